@@ -1,0 +1,241 @@
+#pragma once
+/// @file ancf_cable.hpp
+/// The planar gradient-deficient ANCF cable element (Gerstmayr & Shabana 2006; THEORY.md section 1).
+///
+/// Element vector e = [r_a; r_x,a; r_b; r_x,b] (8), reference length L, r(x) = S(x) e. Strain energy
+/// U = 1/2 Int (EA eps^2 + EI kappa^2) dx, Kelvin-Voigt force
+/// Q_d = -Int (EA C eps_dot deps/de + EI C kappa_dot dkappa/de) dx, exact tangents K = -dQ/de and
+/// D = -dQ/de_dot. The axial and bending measures are policies (strain_measures.hpp).
+///
+///     aancf::ancf_cable_element<double> element(0.5, aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1));
+///     element.internal_forces_and_tangents(e, e_dot, Q, K, D);     // Q = Q_e + Q_d
+///
+/// The tangents are analytic: each strain measure returns its gradient and Hessian in (r_x, r_xx), and
+/// with B = dr_x/de (or [dr_x/de; dr_xx/de]) the chain rule gives deps/de = B^T grad and
+/// d2eps/de2 = B^T H B exactly. Automatic differentiation of the same code would cost several times more
+/// per element (bench/element_bench prints the cost of this path).
+#include <Eigen/Core>
+#include <cmath>
+#include <vector>
+
+#include "aancf/element/quadrature.hpp"
+#include "aancf/element/shape_functions.hpp"
+#include "aancf/element/strain_measures.hpp"
+#include "aancf/model/cable_properties.hpp"
+
+namespace aancf {
+
+/// Gauss points for the axial and the bending integral. Defaults 5 and 3: exact for the Green-Lagrange
+/// axial energy density of a cubic (degree 8 integrand needs 5 points), and the usual reduced choice for
+/// bending that established codes make.
+struct quadrature_orders {
+    int axial = 5;
+    int bending = 3;
+};
+
+template <class Scalar = double, class AxialStrain = green_lagrange_strain, class Curvature = geometric_curvature>
+class ancf_cable_element {
+public:
+    using scalar_type = Scalar;
+    using axial_strain = AxialStrain;
+    using curvature_measure = Curvature;
+    using vector2 = Eigen::Matrix<Scalar, 2, 1>;
+    using vector8 = Eigen::Matrix<Scalar, 8, 1>;
+    using matrix8 = Eigen::Matrix<Scalar, 8, 8>;
+    static constexpr int dofs = 8;
+
+    /// An element of reference length `length` [m]. Throws std::invalid_argument on a non-positive or
+    /// non-finite length, invalid properties or quadrature orders outside [1, 64].
+    ancf_cable_element(Scalar length, const cable_properties<Scalar>& properties, quadrature_orders orders = {})
+        : length_(length), properties_(properties), orders_(orders) {
+        require_positive(length, "ancf_cable_element", "length", "m");
+        properties.validate();
+        require_parameter(orders.axial >= 1 && orders.axial <= 64, "ancf_cable_element", "quadrature_orders.axial",
+                          "in [1, 64]", orders.axial);
+        require_parameter(orders.bending >= 1 && orders.bending <= 64, "ancf_cable_element",
+                          "quadrature_orders.bending", "in [1, 64]", orders.bending);
+        build_points(gauss_legendre_unit<Scalar>(orders.axial), axial_points_);
+        build_points(gauss_legendre_unit<Scalar>(orders.bending), bending_points_);
+    }
+
+    Scalar length() const { return length_; }
+    const cable_properties<Scalar>& properties() const { return properties_; }
+    quadrature_orders orders() const { return orders_; }
+
+    /// Consistent mass matrix rho A L/420 [156 22L 54 -13L; ...] (x) I2 (THEORY.md section 1), exact.
+    matrix8 mass_matrix() const {
+        const Scalar L = length_;
+        Eigen::Matrix<Scalar, 4, 4> m;
+        m << 156, 22 * L, 54, -13 * L,          //
+            22 * L, 4 * L * L, 13 * L, -3 * L * L,  //
+            54, 13 * L, 156, -22 * L,            //
+            -13 * L, -3 * L * L, -22 * L, 4 * L * L;
+        m *= properties_.mass_per_length() * L / 420;
+        matrix8 M = matrix8::Zero();
+        for (int i = 0; i < 4; ++i)
+            for (int j = 0; j < 4; ++j) M(2 * i, 2 * j) = M(2 * i + 1, 2 * j + 1) = m(i, j);
+        return M;
+    }
+
+    /// Gravity force Q_g = rho A L [1/2, L/12, 1/2, -L/12] (x) g, g in m/s^2.
+    vector8 gravity_force(const vector2& g) const {
+        const Scalar mass = properties_.mass_per_length() * length_;
+        const Scalar weights[4] = {Scalar(0.5), length_ / 12, Scalar(0.5), -length_ / 12};
+        vector8 Q;
+        for (int k = 0; k < 4; ++k) Q.template segment<2>(2 * k) = mass * weights[k] * g;
+        return Q;
+    }
+
+    /// r(x), x in [0, L] the material coordinate of the element.
+    template <class E>
+    vector2 position(const E& e, Scalar x) const { return interpolate(hermite_shape(x, length_).value, e); }
+    /// r_x(x), the slope.
+    template <class E>
+    vector2 slope(const E& e, Scalar x) const { return interpolate(hermite_shape(x, length_).dx, e); }
+    /// r_xx(x).
+    template <class E>
+    vector2 second_derivative(const E& e, Scalar x) const { return interpolate(hermite_shape(x, length_).dxx, e); }
+    /// The element's bending measure (Curvature policy) at x [1/m].
+    template <class E>
+    Scalar curvature(const E& e, Scalar x) const {
+        const auto s = hermite_shape(x, length_);
+        return Curvature::template evaluate<Scalar>(interpolate(s.dx, e), interpolate(s.dxx, e)).value;
+    }
+    /// The element's axial strain (AxialStrain policy) at x [-].
+    template <class E>
+    Scalar axial_strain_at(const E& e, Scalar x) const {
+        const vector2 a = slope(e, x);
+        return AxialStrain::template evaluate<Scalar>(a, a).value;
+    }
+
+    /// Signed angle between the end tangents, phi = atan2(r_x(0) x r_x(L), r_x(0) . r_x(L)) [rad]
+    /// (the paper's error criterion; the sign is the bending direction).
+    template <class E>
+    Scalar bending_angle(const E& e) const {
+        using std::atan2;
+        const vector2 a0 = e.template segment<2>(2), a1 = e.template segment<2>(6);
+        return atan2(cross2(a0, a1), a0.dot(a1));
+    }
+
+    /// Strain energy U = 1/2 Int (EA eps^2 + EI kappa^2) dx [J].
+    template <class E>
+    Scalar strain_energy(const E& e) const {
+        return energy_of<AxialStrain>(axial_points_, properties_.axial_stiffness(), e) +
+               energy_of<Curvature>(bending_points_, properties_.bending_stiffness(), e);
+    }
+
+    /// Kinetic energy T = 1/2 e_dot^T M e_dot [J].
+    template <class E>
+    Scalar kinetic_energy(const E& e_dot) const {
+        const vector8 v = e_dot;
+        return v.dot(mass_matrix() * v) / 2;
+    }
+
+    /// Damping power -e_dot^T Q_d = Int C (EA eps_dot^2 + EI kappa_dot^2) dx >= 0 [W].
+    template <class E, class V>
+    Scalar damping_power(const E& e, const V& e_dot) const {
+        return power_of<AxialStrain>(axial_points_, properties_.axial_stiffness(), e, e_dot) +
+               power_of<Curvature>(bending_points_, properties_.bending_stiffness(), e, e_dot);
+    }
+
+    /// Q = Q_e + Q_d, the elastic and Kelvin-Voigt forces (gravity is separate: gravity_force).
+    template <class E, class V>
+    void internal_forces(const E& e, const V& e_dot, vector8& Q) const {
+        Q.setZero();
+        accumulate<AxialStrain, false>(axial_points_, properties_.axial_stiffness(), e, e_dot, Q, nullptr, nullptr);
+        accumulate<Curvature, false>(bending_points_, properties_.bending_stiffness(), e, e_dot, Q, nullptr, nullptr);
+    }
+
+    /// Q = Q_e + Q_d and the exact tangents K = -dQ/de, D = -dQ/de_dot.
+    template <class E, class V>
+    void internal_forces_and_tangents(const E& e, const V& e_dot, vector8& Q, matrix8& K, matrix8& D) const {
+        Q.setZero();
+        K.setZero();
+        D.setZero();
+        accumulate<AxialStrain, true>(axial_points_, properties_.axial_stiffness(), e, e_dot, Q, &K, &D);
+        accumulate<Curvature, true>(bending_points_, properties_.bending_stiffness(), e, e_dot, Q, &K, &D);
+    }
+
+private:
+    /// A quadrature point: its weight times L, and B = d(r_x)/de stacked over d(r_xx)/de (4 x 8).
+    struct point {
+        Scalar weight;
+        Eigen::Matrix<Scalar, 4, 8> B;
+    };
+
+    void build_points(const quadrature_rule<Scalar>& rule, std::vector<point>& points) const {
+        points.clear();
+        for (std::size_t i = 0; i < rule.size(); ++i) {
+            const auto s = hermite_shape(rule.points[i] * length_, length_);
+            point p{rule.weights[i] * length_, Eigen::Matrix<Scalar, 4, 8>::Zero()};
+            for (int k = 0; k < 4; ++k) {
+                p.B(0, 2 * k) = p.B(1, 2 * k + 1) = s.dx(k);
+                p.B(2, 2 * k) = p.B(3, 2 * k + 1) = s.dxx(k);
+            }
+            points.push_back(p);
+        }
+    }
+
+    template <class Measure, class E>
+    static strain_evaluation<Scalar, Measure::arity> evaluate_at(const point& p, const E& e) {
+        const vector8 v = e;
+        const vector2 a = p.B.template topRows<2>() * v, b = p.B.template bottomRows<2>() * v;
+        return Measure::template evaluate<Scalar>(a, b);
+    }
+
+    template <class Measure, class E>
+    Scalar energy_of(const std::vector<point>& points, Scalar stiffness, const E& e) const {
+        Scalar energy = 0;
+        for (const point& p : points) {
+            const Scalar strain = evaluate_at<Measure>(p, e).value;
+            energy += p.weight * stiffness * strain * strain / 2;
+        }
+        return energy;
+    }
+
+    template <class Measure, class E, class V>
+    Scalar power_of(const std::vector<point>& points, Scalar stiffness, const E& e, const V& e_dot) const {
+        constexpr int n = Measure::arity;
+        Scalar power = 0;
+        for (const point& p : points) {
+            const auto ev = evaluate_at<Measure>(p, e);
+            const Scalar rate = ev.gradient.dot(p.B.template topRows<n>() * vector8(e_dot));
+            power += p.weight * stiffness * properties_.damping * rate * rate;
+        }
+        return power;
+    }
+
+    /// Adds one strain term at all its points: with g8 = deps/de, H8 = d2eps/de2, s = X (eps + C eps_dot),
+    ///   Q -= w s g8,   K += w [X g8 (g8 + C H8 e_dot)^T + s H8],   D += w X C g8 g8^T.
+    template <class Measure, bool WithTangents, class E, class V>
+    void accumulate(const std::vector<point>& points, Scalar stiffness, const E& e, const V& e_dot, vector8& Q,
+                    matrix8* K, matrix8* D) const {
+        constexpr int n = Measure::arity;
+        const vector8 v = e_dot;
+        const Scalar C = properties_.damping;
+        for (const point& p : points) {
+            const auto B = p.B.template topRows<n>();
+            const auto ev = evaluate_at<Measure>(p, e);
+            const vector8 g8 = B.transpose() * ev.gradient;
+            const Scalar strain_rate = g8.dot(v);
+            const Scalar resultant = stiffness * (ev.value + C * strain_rate);
+            Q.noalias() -= (p.weight * resultant) * g8;
+            if constexpr (WithTangents) {
+                const Eigen::Matrix<Scalar, n, 8> HB = ev.hessian * B;
+                const matrix8 H8 = B.transpose() * HB;
+                const vector8 stiff_direction = g8 + C * (H8 * v);
+                K->noalias() += (p.weight * stiffness) * g8 * stiff_direction.transpose();
+                K->noalias() += (p.weight * resultant) * H8;
+                D->noalias() += (p.weight * stiffness * C) * g8 * g8.transpose();
+            }
+        }
+    }
+
+    Scalar length_;
+    cable_properties<Scalar> properties_;
+    quadrature_orders orders_;
+    std::vector<point> axial_points_;
+    std::vector<point> bending_points_;
+};
+
+}  // namespace aancf

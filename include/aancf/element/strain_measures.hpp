@@ -1,0 +1,114 @@
+#pragma once
+/// @file strain_measures.hpp
+/// Strain measures of the planar ANCF cable as policies (THEORY.md section 1).
+///
+/// A strain measure is a function of the slope a = r_x and, for bending, of b = r_xx. Each policy gives
+/// its value, gradient and Hessian with respect to the variables it depends on: `arity` = 2 means
+/// (a) only, `arity` = 4 means (a, b) stacked. The element chains these to the nodal coordinates, so
+/// a new measure is a new type with this interface, never a branch in the element.
+///
+///     auto eval = aancf::green_lagrange_strain::evaluate<double>(r_x, r_xx);   // eval.value, .gradient, .hessian
+#include <Eigen/Core>
+#include <cmath>
+
+namespace aancf {
+
+/// Value, gradient and Hessian of a strain measure with respect to its `Arity` variables.
+template <class Scalar, int Arity>
+struct strain_evaluation {
+    Scalar value;
+    Eigen::Matrix<Scalar, Arity, 1> gradient;
+    Eigen::Matrix<Scalar, Arity, Arity> hessian;
+};
+
+/// 2D cross product a x b = a1 b2 - a2 b1.
+template <class Scalar>
+Scalar cross2(const Eigen::Matrix<Scalar, 2, 1>& a, const Eigen::Matrix<Scalar, 2, 1>& b) {
+    return a(0) * b(1) - a(1) * b(0);
+}
+
+/// Axial Green-Lagrange strain eps = (r_x . r_x - 1)/2 (Gerstmayr & Shabana 2006, ref. [7]; Chrono).
+/// The default: it is the paper's element.
+struct green_lagrange_strain {
+    static constexpr int arity = 2;
+    static constexpr const char* name = "green";
+    template <class Scalar>
+    static strain_evaluation<Scalar, 2> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
+                                                 const Eigen::Matrix<Scalar, 2, 1>& /*b*/) {
+        return {(a.squaredNorm() - 1) / 2, a, Eigen::Matrix<Scalar, 2, 2>::Identity()};
+    }
+};
+
+/// Axial engineering strain eps = |r_x| - 1 (Gerstmayr & Irschik 2008, ref. [8]; Exudyn).
+struct engineering_strain {
+    static constexpr int arity = 2;
+    static constexpr const char* name = "engineering";
+    template <class Scalar>
+    static strain_evaluation<Scalar, 2> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
+                                                 const Eigen::Matrix<Scalar, 2, 1>& /*b*/) {
+        using std::sqrt;
+        const Scalar norm = sqrt(a.squaredNorm());
+        const Eigen::Matrix<Scalar, 2, 1> unit = a / norm;
+        return {norm - 1, unit, (Eigen::Matrix<Scalar, 2, 2>::Identity() - unit * unit.transpose()) / norm};
+    }
+};
+
+namespace detail {
+/// kappa = (a x b) / |a|^(2m): m = 3/2 gives the geometric curvature, m = 1 the material one.
+/// With c = a x b and g = a.a (both derivatives are exact; kappa is linear in b, so H_bb = 0):
+///   dk/da = g^-m c_a - 2m c g^(-m-1) a,            c_a = (b2, -b1)
+///   dk/db = g^-m c_b,                               c_b = (-a2, a1)
+///   H_aa  = -2m g^(-m-1) (c_a a^T + a c_a^T) + 4m(m+1) c g^(-m-2) a a^T - 2m c g^(-m-1) I
+///   H_ab  = g^-m J - 2m g^(-m-1) a c_b^T,           J = [0 1; -1 0]
+template <int TwiceM, class Scalar>
+strain_evaluation<Scalar, 4> power_curvature(const Eigen::Matrix<Scalar, 2, 1>& a,
+                                             const Eigen::Matrix<Scalar, 2, 1>& b) {
+    static_assert(TwiceM == 2 || TwiceM == 3, "power_curvature: m must be 1 or 3/2");
+    using std::sqrt;
+    const Scalar m = Scalar(TwiceM) / 2;
+    using vec2 = Eigen::Matrix<Scalar, 2, 1>;
+    using mat2 = Eigen::Matrix<Scalar, 2, 2>;
+    const Scalar c = cross2(a, b);
+    const Scalar g = a.squaredNorm();
+    const Scalar g_m = TwiceM == 2 ? 1 / g : 1 / (g * sqrt(g)), g_m1 = g_m / g, g_m2 = g_m1 / g;
+    const vec2 c_a(b(1), -b(0)), c_b(-a(1), a(0));
+    mat2 J;
+    J << 0, 1, -1, 0;
+    strain_evaluation<Scalar, 4> out;
+    out.value = c * g_m;
+    out.gradient.template head<2>() = g_m * c_a - 2 * m * c * g_m1 * a;
+    out.gradient.template tail<2>() = g_m * c_b;
+    const mat2 h_aa = -2 * m * g_m1 * (c_a * a.transpose() + a * c_a.transpose()) +
+                      4 * m * (m + 1) * c * g_m2 * (a * a.transpose()) - 2 * m * c * g_m1 * mat2::Identity();
+    const mat2 h_ab = g_m * J - 2 * m * g_m1 * a * c_b.transpose();
+    out.hessian.template topLeftCorner<2, 2>() = h_aa;
+    out.hessian.template topRightCorner<2, 2>() = h_ab;
+    out.hessian.template bottomLeftCorner<2, 2>() = h_ab.transpose();
+    out.hessian.template bottomRightCorner<2, 2>().setZero();
+    return out;
+}
+}  // namespace detail
+
+/// Geometric curvature kappa = (r_x x r_xx)/|r_x|^3 (ref. [7]); the default, the paper's element.
+struct geometric_curvature {
+    static constexpr int arity = 4;
+    static constexpr const char* name = "geometric";
+    template <class Scalar>
+    static strain_evaluation<Scalar, 4> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
+                                                 const Eigen::Matrix<Scalar, 2, 1>& b) {
+        return detail::power_curvature<3>(a, b);
+    }
+};
+
+/// Material curvature K = (r_x x r_xx)/|r_x|^2 = d(theta)/dx, theta = atan2(r_x) (ref. [8]; Exudyn).
+struct material_curvature {
+    static constexpr int arity = 4;
+    static constexpr const char* name = "material";
+    template <class Scalar>
+    static strain_evaluation<Scalar, 4> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
+                                                 const Eigen::Matrix<Scalar, 2, 1>& b) {
+        return detail::power_curvature<2>(a, b);
+    }
+};
+
+}  // namespace aancf
