@@ -1,0 +1,123 @@
+cmake_minimum_required(VERSION 3.16)
+
+# Release means -O2 here, not CMake's -O3 default: a value given on the
+# command line (-DCMAKE_CXX_FLAGS_RELEASE=...) still wins. This has to be set
+# before project(), which would otherwise create the cache entry.
+if(NOT DEFINED CMAKE_CXX_FLAGS_RELEASE)
+  set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING
+      "Flags used by the C++ compiler during Release builds.")
+endif()
+
+project(aancf
+  VERSION 0.1.0
+  DESCRIPTION "Adaptive ANCF cable simulation (header-only C++17)"
+  LANGUAGES CXX)
+
+get_property(_aancf_multi_config GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
+if(NOT _aancf_multi_config AND NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  set_property(CACHE CMAKE_BUILD_TYPE PROPERTY STRINGS Debug Release RelWithDebInfo MinSizeRel)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Tests, examples and benchmarks are built by default only when aancf is the
+# top-level project, not when it is pulled in with add_subdirectory().
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(_aancf_top_level ON)
+else()
+  set(_aancf_top_level OFF)
+endif()
+option(AANCF_BUILD_TESTS "Build the test suite" ${_aancf_top_level})
+option(AANCF_BUILD_EXAMPLES "Build the example programs" ${_aancf_top_level})
+option(AANCF_BUILD_BENCHMARKS "Build the benchmark programs" ${_aancf_top_level})
+
+# --- Core library: headers + Eigen ---------------------------------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_library(aancf INTERFACE)
+add_library(aancf::aancf ALIAS aancf)
+target_include_directories(aancf INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(aancf INTERFACE cxx_std_17)
+target_link_libraries(aancf INTERFACE Eigen3::Eigen)
+
+# --- Optional backends: each is its own target, as its headers are opt-in ---
+# aancf::cholmod = aancf + SuiteSparse CHOLMOD (include/aancf/linear_solver/cholmod.hpp)
+find_package(CHOLMOD)
+if(CHOLMOD_FOUND)
+  add_library(aancf_cholmod INTERFACE)
+  add_library(aancf::cholmod ALIAS aancf_cholmod)
+  set_target_properties(aancf_cholmod PROPERTIES EXPORT_NAME cholmod)
+  target_link_libraries(aancf_cholmod INTERFACE aancf CHOLMOD::CHOLMOD)
+else()
+  message(STATUS "aancf: CHOLMOD not found, target aancf::cholmod is not available")
+endif()
+
+# aancf::sundials = aancf + SUNDIALS IDA (include/aancf/integrator/sundials_ida.hpp)
+set(AANCF_SUNDIALS_COMPONENTS ida nvecserial sunmatrixdense sunlinsoldense)
+find_package(SUNDIALS 6 CONFIG QUIET COMPONENTS ${AANCF_SUNDIALS_COMPONENTS})
+if(SUNDIALS_FOUND)
+  message(STATUS "aancf: found SUNDIALS ${SUNDIALS_VERSION}")
+  add_library(aancf_sundials INTERFACE)
+  add_library(aancf::sundials ALIAS aancf_sundials)
+  set_target_properties(aancf_sundials PROPERTIES EXPORT_NAME sundials)
+  target_link_libraries(aancf_sundials INTERFACE aancf
+    SUNDIALS::ida SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+else()
+  message(STATUS "aancf: SUNDIALS (IDA) not found, target aancf::sundials is not available")
+endif()
+
+# --- Install and package config --------------------------------------------
+# Everything a consumer needs is in the component "aancf_development", so
+# that it can be installed without building any test, example or benchmark.
+set(AANCF_INSTALL_CMAKEDIR "lib/cmake/aancf" CACHE STRING
+    "Where aancfConfig.cmake is installed, relative to the prefix")
+set(_aancf_component COMPONENT aancf_development)
+
+install(DIRECTORY include/aancf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${_aancf_component})
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/aancf ${_aancf_component}
+        OPTIONAL)
+
+install(TARGETS aancf EXPORT aancfTargets ${_aancf_component})
+install(EXPORT aancfTargets NAMESPACE aancf:: DESTINATION ${AANCF_INSTALL_CMAKEDIR}
+        ${_aancf_component})
+if(TARGET aancf_cholmod)
+  install(TARGETS aancf_cholmod EXPORT aancfCholmodTargets ${_aancf_component})
+  install(EXPORT aancfCholmodTargets NAMESPACE aancf:: DESTINATION ${AANCF_INSTALL_CMAKEDIR}
+          ${_aancf_component})
+  install(FILES cmake/FindCHOLMOD.cmake DESTINATION ${AANCF_INSTALL_CMAKEDIR}
+          ${_aancf_component})
+endif()
+if(TARGET aancf_sundials)
+  install(TARGETS aancf_sundials EXPORT aancfSundialsTargets ${_aancf_component})
+  install(EXPORT aancfSundialsTargets NAMESPACE aancf:: DESTINATION ${AANCF_INSTALL_CMAKEDIR}
+          ${_aancf_component})
+endif()
+
+configure_package_config_file(cmake/aancfConfig.cmake.in
+  "${PROJECT_BINARY_DIR}/aancfConfig.cmake"
+  INSTALL_DESTINATION ${AANCF_INSTALL_CMAKEDIR})
+# 0.x releases may break the interface in any minor version.
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/aancfConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion
+  ARCH_INDEPENDENT)
+install(FILES
+  "${PROJECT_BINARY_DIR}/aancfConfig.cmake"
+  "${PROJECT_BINARY_DIR}/aancfConfigVersion.cmake"
+  DESTINATION ${AANCF_INSTALL_CMAKEDIR} ${_aancf_component})
+
+# --- Tests, examples, benchmarks ---------------------------------------------
+if(AANCF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")
+  add_subdirectory(examples)
+endif()
+if(AANCF_BUILD_BENCHMARKS AND EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
+  add_subdirectory(bench)
+endif()
