@@ -1,0 +1,63 @@
+# Test suite. Each test executable is made with aancf_add_test(); Catch2
+# test cases become separate ctest entries named "<test name>.<case>".
+
+find_package(Catch2 2 REQUIRED)  # Debian 12: Catch2 v2, header <catch2/catch.hpp>
+include(Catch)                   # catch_discover_tests()
+
+# Catch2's main(), compiled once for all test executables.
+add_library(aancf_catch_main STATIC catch_main.cpp)
+target_link_libraries(aancf_catch_main PUBLIC Catch2::Catch2)
+target_compile_features(aancf_catch_main PUBLIC cxx_std_17)
+
+# aancf_add_test(NAME <name> SOURCES <file>... [LIBS <target>...])
+#
+# Builds executable <name> from SOURCES (relative to tests/), linked to
+# Catch2's main and aancf::aancf plus LIBS (e.g. aancf::cholmod), always
+# optimised (-O2: Eigen code at -O0 makes the numeric tests crawl), and
+# registers each of its test cases with ctest. If a LIBS target does not
+# exist (its backend was not found), the test is skipped with a warning.
+function(aancf_add_test)
+  cmake_parse_arguments(PARSE_ARGV 0 ARG "" "NAME" "SOURCES;LIBS")
+  if(NOT ARG_NAME OR NOT ARG_SOURCES)
+    message(FATAL_ERROR "aancf_add_test: NAME and SOURCES are required")
+  endif()
+  if(ARG_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "aancf_add_test(${ARG_NAME}): unknown arguments ${ARG_UNPARSED_ARGUMENTS}")
+  endif()
+  foreach(lib IN LISTS ARG_LIBS)
+    if(lib MATCHES "::" AND NOT TARGET ${lib})
+      message(WARNING "aancf_add_test: skipping ${ARG_NAME}, ${lib} is not available")
+      return()
+    endif()
+  endforeach()
+
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE aancf_catch_main aancf::aancf ${ARG_LIBS})
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${ARG_NAME} PRIVATE -O2)
+  endif()
+  catch_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}.")
+endfunction()
+
+# aancf_add_test_if_present(...): as aancf_add_test, but only once all
+# SOURCES exist, for tests whose files are still being written.
+function(aancf_add_test_if_present)
+  cmake_parse_arguments(PARSE_ARGV 0 ARG "" "NAME" "SOURCES;LIBS")
+  foreach(source IN LISTS ARG_SOURCES)
+    if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${source}")
+      return()
+    endif()
+  endforeach()
+  aancf_add_test(NAME ${ARG_NAME} SOURCES ${ARG_SOURCES} LIBS ${ARG_LIBS})
+endfunction()
+
+# Installs the library and builds a consumer project against it.
+add_subdirectory(package)
+
+# --- Test executables ---------------------------------------------------------
+aancf_add_test_if_present(NAME test_element    SOURCES element/ancf_cable.test.cpp)
+aancf_add_test_if_present(NAME test_mesh       SOURCES mesh/line_mesh.test.cpp)
+aancf_add_test_if_present(NAME test_integrator SOURCES integrator/hht_index3.test.cpp
+                          LIBS aancf::cholmod)
+aancf_add_test_if_present(NAME test_adaptivity SOURCES adaptivity/adaptivity.test.cpp
+                          LIBS aancf::cholmod)
