@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Installs the Debian packages aancf needs to build, test and plot, and only
+# those that are missing; silent when everything is there.
+#   AANCF_SKIP_DEPS=1  skip the check (e.g. on a non-Debian system set up by hand)
+set -euo pipefail
+
+packages=(
+  cmake g++ ninja-build           # toolchain
+  libeigen3-dev                   # core dependency
+  libsuitesparse-dev              # CHOLMOD backend (aancf::cholmod)
+  libsundials-dev                 # SUNDIALS IDA backend (aancf::sundials)
+  catch2                          # tests
+  libcli11-dev nlohmann-json3-dev # examples: command line, scenario files
+  python3-matplotlib              # scripts/plot_study.py
+)
+
+if [[ ${AANCF_SKIP_DEPS:-0} == 1 ]]; then
+  exit 0
+fi
+if ! command -v dpkg-query >/dev/null 2>&1; then
+  echo "install-deps.sh: not a Debian system (no dpkg-query); install the equivalents of" >&2
+  echo "  ${packages[*]}" >&2
+  echo "yourself, then rerun with AANCF_SKIP_DEPS=1." >&2
+  exit 1
+fi
+
+missing=()
+for package in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${db:Status-Status}' "$package" 2>/dev/null || true)
+  if [[ $status != installed ]]; then
+    missing+=("$package")
+  fi
+done
+
+if (( ${#missing[@]} == 0 )); then
+  exit 0
+fi
+
+if [[ $(id -u) -ne 0 ]]; then
+  echo "install-deps.sh: missing Debian packages: ${missing[*]}" >&2
+  echo "Install them as root:" >&2
+  echo "  apt-get update && apt-get install -y --no-install-recommends ${missing[*]}" >&2
+  exit 1
+fi
+
+echo "install-deps.sh: installing ${missing[*]}"
+apt-get update
+DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
