@@ -1,0 +1,350 @@
+#pragma once
+/// @file cable_problem.hpp
+/// A chain of ANCF cable elements with supports and loads, assembled as the constrained dynamic
+/// problem M q_dd + Phi_q^T lambda = Q(q, q_dot, t), Phi(q, t) = 0 (THEORY.md section 2).
+///
+/// This is the interface an integrator sees (the HHT stepper knows nothing else):
+///   dofs(), constraint_count(), topology_version()
+///   iteration_matrix_pattern(), constraint_jacobian_pattern()     -- sparsity, fixed per topology
+///   forces(t, q, q_dot, Q)
+///   forces_and_iteration_matrix(t, q, q_dot, c_M, c_D, c_K, symmetric, Q, A)   -- A = c_M M + c_D D + c_K K
+///   constraints(t, q, Phi, Phi_q), constraint_acceleration_rhs(t, q, q_dot, gamma)
+///
+/// Node j's coordinates [r_j; r_x,j] are q(4j .. 4j+3), nodes ordered along the cable, so element i
+/// reads the contiguous q(4i .. 4i+7). The sparsity pattern and the scatter map (element entry ->
+/// value slot) are built once per mesh topology; each Newton iteration refills values in place.
+///
+///     aancf::cable_problem<> cable(aancf::line_mesh<double>(3.0, 36), props);
+///     cable.add_constraint(aancf::clamped_node<double>(0, {0, 0}, {1, 0}));
+///     Eigen::VectorXd q = cable.straight_configuration({0, 0}, {1, 0});
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "aancf/element/ancf_cable.hpp"
+#include "aancf/mesh/line_mesh.hpp"
+#include "aancf/model/cable_properties.hpp"
+#include "aancf/model/constraints.hpp"
+#include "aancf/model/loads.hpp"
+
+namespace aancf {
+
+template <class Element = ancf_cable_element<double>>
+class cable_problem {
+public:
+    using element_type = Element;
+    using scalar = typename Element::scalar_type;
+    using vector = Eigen::Matrix<scalar, Eigen::Dynamic, 1>;
+    using vector2 = Eigen::Matrix<scalar, 2, 1>;
+    using sparse_matrix = Eigen::SparseMatrix<scalar>;
+    static constexpr int node_dofs = 4;
+
+    /// A cable on `mesh` with uniform `properties`; gravity in m/s^2 (default 9.81 in -y).
+    cable_problem(line_mesh<scalar> mesh, const cable_properties<scalar>& properties, quadrature_orders orders = {},
+                  const vector2& gravity = vector2(0, scalar(-9.81)))
+        : mesh_(std::move(mesh)), properties_(properties), orders_(orders), gravity_(gravity) {
+        properties_.validate();
+        using std::isfinite;
+        require_parameter(isfinite(gravity_(0)) && isfinite(gravity_(1)), "cable_problem", "gravity", "finite",
+                          gravity_.norm(), "m/s^2");
+        rebuild();
+    }
+
+    // --- the model -------------------------------------------------------------------------------
+    const line_mesh<scalar>& mesh() const { return mesh_; }
+    const cable_properties<scalar>& properties() const { return properties_; }
+    quadrature_orders orders() const { return orders_; }
+    const vector2& gravity() const { return gravity_; }
+    const std::vector<Element>& elements() const { return elements_; }
+    const Element& element(std::size_t i) const { return elements_.at(i); }
+    const std::vector<node_constraint<scalar>>& constraint_list() const { return constraints_; }
+
+    /// Adds a constraint; its nodes must exist. Rebuilds the constraint rows.
+    void add_constraint(node_constraint<scalar> constraint) {
+        for (std::size_t id : constraint.node_ids) node_index_or_throw(id, constraint.name.c_str());
+        require_parameter(constraint.rows >= 1 && constraint.evaluate && constraint.acceleration_rhs, "cable_problem",
+                          (constraint.name + " rows/evaluate/acceleration_rhs").c_str(), "set", constraint.rows);
+        constraints_.push_back(std::move(constraint));
+        rebuild();
+    }
+    void add_point_mass(const point_mass<scalar>& mass) {
+        node_index_or_throw(mass.node_id, "point_mass");
+        require_non_negative(mass.mass, "point_mass", "mass", "kg");
+        point_masses_.push_back(mass);
+        rebuild();
+    }
+    void add_point_force(point_force<scalar> force) {
+        node_index_or_throw(force.node_id, "point_force");
+        point_forces_.push_back(std::move(force));
+    }
+
+    /// True if a constraint, point mass or point force is attached to the node (it must not be deleted).
+    bool node_carries_attachment(std::size_t node_id) const {
+        for (const auto& c : constraints_)
+            if (std::find(c.node_ids.begin(), c.node_ids.end(), node_id) != c.node_ids.end()) return true;
+        for (const auto& m : point_masses_)
+            if (m.node_id == node_id) return true;
+        for (const auto& f : point_forces_)
+            if (f.node_id == node_id) return true;
+        return false;
+    }
+
+    /// Divides element i (mesh and caches; the state is transferred separately, see state_transfer.hpp).
+    mesh_change<scalar> divide(std::size_t i) {
+        auto change = mesh_.divide(i);
+        rebuild();
+        return change;
+    }
+    /// Merges elements i and i + 1. Throws std::logic_error if their common node carries an attachment.
+    mesh_change<scalar> merge(std::size_t i) {
+        if (i + 1 < mesh_.node_count() && node_carries_attachment(mesh_.node_at(i + 1).id))
+            throw std::logic_error("cable_problem::merge: node " + std::to_string(mesh_.node_at(i + 1).id) +
+                                   " carries a constraint or load and cannot be deleted");
+        auto change = mesh_.merge(i);
+        rebuild();
+        return change;
+    }
+
+    /// The straight, unstretched configuration r(s) = origin + s d (d normalised), r_x = d.
+    vector straight_configuration(const vector2& origin, const vector2& direction) const {
+        const vector2 d = direction.normalized();
+        vector q(dofs());
+        for (std::size_t j = 0; j < mesh_.node_count(); ++j) {
+            q.template segment<2>(4 * j) = origin + mesh_.node_at(j).s * d;
+            q.template segment<2>(4 * j + 2) = d;
+        }
+        return q;
+    }
+
+    // --- the problem interface -------------------------------------------------------------------
+    Eigen::Index dofs() const { return static_cast<Eigen::Index>(node_dofs * mesh_.node_count()); }
+    Eigen::Index constraint_count() const { return constraint_rows_; }
+    std::size_t topology_version() const { return mesh_.topology_version(); }
+    const sparse_matrix& iteration_matrix_pattern() const { return pattern_; }
+    const sparse_matrix& constraint_jacobian_pattern() const { return constraint_pattern_; }
+    /// The mass matrix, in the iteration matrix's pattern.
+    const sparse_matrix& mass_matrix() const { return mass_; }
+    /// Q_g: gravity on the elements and point masses (constant per topology).
+    const vector& gravity_force() const { return gravity_force_; }
+
+    /// Q = Q_g + point forces + elastic + Kelvin-Voigt forces at (t, q, q_dot).
+    void forces(scalar t, const vector& q, const vector& q_dot, vector& Q) const {
+        check_size(q, "q");
+        check_size(q_dot, "q_dot");
+        external_forces(t, Q);
+        typename Element::vector8 Qe;
+        for (std::size_t i = 0; i < elements_.size(); ++i) {
+            elements_[i].internal_forces(q.template segment<8>(4 * i), q_dot.template segment<8>(4 * i), Qe);
+            Q.template segment<8>(4 * i) += Qe;
+        }
+    }
+
+    /// Q as in forces(), and A = c_M M + c_D D + c_K K with D = -dQ/dq_dot, K = -dQ/dq, refilled in place in
+    /// a matrix that has iteration_matrix_pattern(). With `symmetric` the element tangents are replaced by
+    /// their symmetric parts (for Cholesky solvers; the non-symmetric part is the small Kelvin-Voigt term
+    /// EA C deps (d2eps e_dot)^T, so Newton stays fast).
+    void forces_and_iteration_matrix(scalar t, const vector& q, const vector& q_dot, scalar c_M, scalar c_D, scalar c_K,
+                                     bool symmetric, vector& Q, sparse_matrix& A) const {
+        check_size(q, "q");
+        check_size(q_dot, "q_dot");
+        if (A.nonZeros() != mass_.nonZeros() || A.rows() != dofs())
+            throw std::invalid_argument("cable_problem: iteration matrix does not have the current pattern");
+        external_forces(t, Q);
+        scalar* values = A.valuePtr();
+        const scalar* mass_values = mass_.valuePtr();
+        for (Eigen::Index k = 0; k < mass_.nonZeros(); ++k) values[k] = c_M * mass_values[k];
+        typename Element::vector8 Qe;
+        typename Element::matrix8 Ke, De, Ae;
+        for (std::size_t i = 0; i < elements_.size(); ++i) {
+            elements_[i].internal_forces_and_tangents(q.template segment<8>(4 * i), q_dot.template segment<8>(4 * i),
+                                                      Qe, Ke, De);
+            Q.template segment<8>(4 * i) += Qe;
+            Ae = c_D * De + c_K * Ke;
+            if (symmetric) Ae = (Ae + Ae.transpose()).eval() / 2;
+            const auto& slots = element_slots_[i];
+            for (int c = 0; c < 8; ++c)
+                for (int r = 0; r < 8; ++r) values[slots[8 * c + r]] += Ae(r, c);
+        }
+    }
+
+    /// Phi(q, t) and Phi_q (refilled in a matrix with constraint_jacobian_pattern()).
+    void constraints(scalar t, const vector& q, vector& phi, sparse_matrix& jacobian) const {
+        check_size(q, "q");
+        phi.resize(constraint_rows_);
+        if (jacobian.nonZeros() != constraint_pattern_.nonZeros() || jacobian.cols() != dofs())
+            throw std::invalid_argument("cable_problem: constraint Jacobian does not have the current pattern");
+        scalar* values = jacobian.valuePtr();
+        for (std::size_t c = 0; c < constraints_.size(); ++c) {
+            const auto& block = constraint_blocks_[c];
+            gather(block.node_indices, q, local_x_);
+            constraints_[c].evaluate(t, local_x_, local_phi_, local_jacobian_);
+            phi.segment(block.row, constraints_[c].rows) = local_phi_;
+            const Eigen::Index local_cols = local_jacobian_.cols();
+            for (Eigen::Index lc = 0; lc < local_cols; ++lc)
+                for (int lr = 0; lr < constraints_[c].rows; ++lr)
+                    values[block.slots[lc * constraints_[c].rows + lr]] = local_jacobian_(lr, lc);
+        }
+    }
+
+    /// gamma with Phi_q q_dd = gamma: -(Phi_q q_dot)_q q_dot - 2 Phi_qt q_dot - Phi_tt.
+    void constraint_acceleration_rhs(scalar t, const vector& q, const vector& q_dot, vector& gamma) const {
+        gamma.resize(constraint_rows_);
+        for (std::size_t c = 0; c < constraints_.size(); ++c) {
+            const auto& block = constraint_blocks_[c];
+            gather(block.node_indices, q, local_x_);
+            gather(block.node_indices, q_dot, local_x_dot_);
+            constraints_[c].acceleration_rhs(t, local_x_, local_x_dot_, local_phi_);
+            gamma.segment(block.row, constraints_[c].rows) = local_phi_;
+        }
+    }
+
+    // --- energies (THEORY.md section 2) ----------------------------------------------------------
+    scalar kinetic_energy(const vector& q_dot) const { return q_dot.dot(mass_ * q_dot) / 2; }
+    scalar strain_energy(const vector& q) const {
+        scalar energy = 0;
+        for (std::size_t i = 0; i < elements_.size(); ++i) energy += elements_[i].strain_energy(q.template segment<8>(4 * i));
+        return energy;
+    }
+    /// V = -Q_g^T q: zero at y = 0 for gravity along -y.
+    scalar gravity_potential(const vector& q) const { return -gravity_force_.dot(q); }
+    /// -q_dot^T Q_d >= 0, the power the Kelvin-Voigt damping dissipates [W].
+    scalar damping_power(const vector& q, const vector& q_dot) const {
+        scalar power = 0;
+        for (std::size_t i = 0; i < elements_.size(); ++i)
+            power += elements_[i].damping_power(q.template segment<8>(4 * i), q_dot.template segment<8>(4 * i));
+        return power;
+    }
+    /// Total mass of cable and point masses [kg].
+    scalar total_mass() const {
+        scalar mass = properties_.mass_per_length() * mesh_.length();
+        for (const auto& m : point_masses_) mass += m.mass;
+        return mass;
+    }
+
+private:
+    struct constraint_block {
+        Eigen::Index row;
+        std::vector<std::size_t> node_indices;
+        std::vector<Eigen::Index> slots;  ///< local (row, col) column-major -> Jacobian value index
+    };
+
+    std::size_t node_index_or_throw(std::size_t id, const char* who) const {
+        const auto index = mesh_.index_of(id);
+        if (!index)
+            throw std::invalid_argument(std::string("cable_problem: ") + who + " names node id " + std::to_string(id) +
+                                        ", which is not in the mesh");
+        return *index;
+    }
+
+    void check_size(const vector& v, const char* name) const {
+        if (v.size() != dofs())
+            throw std::invalid_argument(std::string("cable_problem: ") + name + " has size " + std::to_string(v.size()) +
+                                        ", expected " + std::to_string(dofs()));
+    }
+
+    void gather(const std::vector<std::size_t>& nodes, const vector& q, vector& x) const {
+        x.resize(static_cast<Eigen::Index>(4 * nodes.size()));
+        for (std::size_t k = 0; k < nodes.size(); ++k) x.template segment<4>(4 * k) = q.template segment<4>(4 * nodes[k]);
+    }
+
+    void external_forces(scalar t, vector& Q) const {
+        Q = gravity_force_;
+        for (const auto& f : point_forces_) Q.template segment<2>(4 * *mesh_.index_of(f.node_id)) += f.force(t);
+    }
+
+    static Eigen::Index slot_of(const sparse_matrix& m, Eigen::Index row, Eigen::Index col) {
+        const auto* begin = m.innerIndexPtr() + m.outerIndexPtr()[col];
+        const auto* end = m.innerIndexPtr() + m.outerIndexPtr()[col + 1];
+        const auto* found = std::lower_bound(begin, end, static_cast<typename sparse_matrix::StorageIndex>(row));
+        if (found == end || *found != row) throw std::logic_error("cable_problem: entry outside the pattern");
+        return static_cast<Eigen::Index>(found - m.innerIndexPtr());
+    }
+
+    /// Rebuilds elements, pattern, scatter maps, mass matrix, gravity and constraint rows for the current mesh.
+    void rebuild() {
+        const Eigen::Index n = dofs();
+        elements_.clear();
+        for (std::size_t i = 0; i < mesh_.element_count(); ++i)
+            elements_.emplace_back(mesh_.element_length(i), properties_, orders_);
+
+        // pattern: the 8 x 8 block of every element (block tridiagonal in 4 x 4 node blocks)
+        std::vector<Eigen::Triplet<scalar>> entries;
+        entries.reserve(64 * elements_.size());
+        for (std::size_t i = 0; i < elements_.size(); ++i)
+            for (int c = 0; c < 8; ++c)
+                for (int r = 0; r < 8; ++r) entries.emplace_back(4 * i + r, 4 * i + c, scalar(0));
+        pattern_.resize(n, n);
+        pattern_.setFromTriplets(entries.begin(), entries.end());
+        pattern_.makeCompressed();
+        element_slots_.assign(elements_.size(), {});
+        for (std::size_t i = 0; i < elements_.size(); ++i)
+            for (int c = 0; c < 8; ++c)
+                for (int r = 0; r < 8; ++r) element_slots_[i][8 * c + r] = slot_of(pattern_, 4 * i + r, 4 * i + c);
+
+        // mass and gravity
+        mass_ = pattern_;
+        std::fill(mass_.valuePtr(), mass_.valuePtr() + mass_.nonZeros(), scalar(0));
+        gravity_force_.setZero(n);
+        for (std::size_t i = 0; i < elements_.size(); ++i) {
+            const auto Me = elements_[i].mass_matrix();
+            for (int c = 0; c < 8; ++c)
+                for (int r = 0; r < 8; ++r) mass_.valuePtr()[element_slots_[i][8 * c + r]] += Me(r, c);
+            gravity_force_.template segment<8>(4 * i) += elements_[i].gravity_force(gravity_);
+        }
+        for (const auto& m : point_masses_) {
+            const std::size_t j = *mesh_.index_of(m.node_id);
+            for (int d = 0; d < 2; ++d) mass_.coeffRef(4 * j + d, 4 * j + d) += m.mass;
+            gravity_force_.template segment<2>(4 * j) += m.mass * gravity_;
+        }
+
+        // constraint rows
+        constraint_blocks_.clear();
+        std::vector<Eigen::Triplet<scalar>> jacobian_entries;
+        Eigen::Index row = 0;
+        for (const auto& c : constraints_) {
+            constraint_block block{row, {}, {}};
+            for (std::size_t id : c.node_ids) block.node_indices.push_back(node_index_or_throw(id, c.name.c_str()));
+            for (std::size_t k = 0; k < block.node_indices.size(); ++k)
+                for (int d = 0; d < 4; ++d)
+                    for (int r = 0; r < c.rows; ++r)
+                        jacobian_entries.emplace_back(row + r, 4 * block.node_indices[k] + d, scalar(0));
+            constraint_blocks_.push_back(std::move(block));
+            row += c.rows;
+        }
+        constraint_rows_ = row;
+        constraint_pattern_.resize(constraint_rows_, n);
+        constraint_pattern_.setFromTriplets(jacobian_entries.begin(), jacobian_entries.end());
+        constraint_pattern_.makeCompressed();
+        for (std::size_t ci = 0; ci < constraints_.size(); ++ci) {
+            auto& block = constraint_blocks_[ci];
+            for (std::size_t k = 0; k < block.node_indices.size(); ++k)
+                for (int d = 0; d < 4; ++d)
+                    for (int r = 0; r < constraints_[ci].rows; ++r)
+                        block.slots.push_back(slot_of(constraint_pattern_, block.row + r, 4 * block.node_indices[k] + d));
+        }
+    }
+
+    line_mesh<scalar> mesh_;
+    cable_properties<scalar> properties_;
+    quadrature_orders orders_;
+    vector2 gravity_;
+    std::vector<node_constraint<scalar>> constraints_;
+    std::vector<point_mass<scalar>> point_masses_;
+    std::vector<point_force<scalar>> point_forces_;
+
+    // caches of the current topology (rebuild())
+    std::vector<Element> elements_;
+    sparse_matrix pattern_, mass_, constraint_pattern_;
+    std::vector<std::array<Eigen::Index, 64>> element_slots_;
+    std::vector<constraint_block> constraint_blocks_;
+    Eigen::Index constraint_rows_ = 0;
+    vector gravity_force_;
+    mutable vector local_x_, local_x_dot_, local_phi_;
+    mutable typename node_constraint<scalar>::matrix local_jacobian_;
+};
+
+}  // namespace aancf

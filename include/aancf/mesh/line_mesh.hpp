@@ -1,0 +1,113 @@
+#pragma once
+/// @file line_mesh.hpp
+/// A line mesh of cable elements with stable node identities (THEORY.md section 4).
+///
+/// Nodes are ordered along the cable by their material (reference arc-length) coordinate s; element i
+/// joins nodes i and i + 1 and has reference length s_{i+1} - s_i. Each node keeps its id for life,
+/// ids are never reused, and topology_version() grows with every change, so any cache built on the
+/// mesh can tell that it is stale (as MFEM's Mesh::GetSequence).
+///
+///     aancf::line_mesh<double> mesh(3.0, 6);          // 6 equal elements on [0, 3] m
+///     auto change = mesh.divide(0);                    // 7 elements, new node id 7 at s = 0.25
+///     auto merged = mesh.merge(0);                     // back to 6 (node id 7 deleted)
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "aancf/mesh/mesh_change.hpp"
+#include "aancf/model/cable_properties.hpp"
+
+namespace aancf {
+
+template <class Scalar = double>
+class line_mesh {
+public:
+    struct node {
+        std::size_t id;  ///< stable identity
+        Scalar s;        ///< material coordinate [m]
+    };
+
+    /// `elements` equal elements on [0, length]. Throws std::invalid_argument for length <= 0 or elements < 1.
+    line_mesh(Scalar length, int elements) {
+        require_positive(length, "line_mesh", "length", "m");
+        require_parameter(elements >= 1, "line_mesh", "elements", ">= 1", elements);
+        for (int j = 0; j <= elements; ++j) nodes_.push_back({next_id_++, length * Scalar(j) / Scalar(elements)});
+        nodes_.back().s = length;
+    }
+
+    /// Nodes at the given material coordinates (strictly increasing, at least two).
+    explicit line_mesh(const std::vector<Scalar>& coordinates) {
+        require_parameter(coordinates.size() >= 2, "line_mesh", "number of node coordinates", ">= 2",
+                          coordinates.size());
+        for (std::size_t j = 0; j < coordinates.size(); ++j) {
+            using std::isfinite;
+            require_parameter(isfinite(coordinates[j]), "line_mesh", "node coordinate", "finite", coordinates[j], "m");
+            if (j > 0)
+                require_parameter(coordinates[j] > coordinates[j - 1], "line_mesh", "node coordinates",
+                                  "strictly increasing", coordinates[j], "m");
+            nodes_.push_back({next_id_++, coordinates[j]});
+        }
+    }
+
+    std::size_t node_count() const { return nodes_.size(); }
+    std::size_t element_count() const { return nodes_.size() - 1; }
+    const node& node_at(std::size_t j) const { return nodes_.at(j); }
+    const std::vector<node>& nodes() const { return nodes_; }
+    Scalar element_start(std::size_t i) const { return nodes_.at(i).s; }
+    Scalar element_length(std::size_t i) const { return nodes_.at(i + 1).s - nodes_.at(i).s; }
+    Scalar length() const { return nodes_.back().s - nodes_.front().s; }
+    std::size_t topology_version() const { return topology_version_; }
+
+    /// Index of the node with this id, if it still exists.
+    std::optional<std::size_t> index_of(std::size_t id) const {
+        for (std::size_t j = 0; j < nodes_.size(); ++j)
+            if (nodes_[j].id == id) return j;
+        return std::nullopt;
+    }
+
+    /// Index of the element that contains material coordinate s (the left one at a node).
+    std::size_t element_containing(Scalar s) const {
+        for (std::size_t i = 0; i + 1 < nodes_.size(); ++i)
+            if (s <= nodes_[i + 1].s) return i;
+        return element_count() - 1;
+    }
+
+    /// Divides element i at its centre: a new node at index i + 1.
+    mesh_change<Scalar> divide(std::size_t i) {
+        check_element(i, "divide");
+        const Scalar x0 = nodes_[i].s, x1 = nodes_[i + 1].s;
+        const std::size_t id = next_id_++;
+        nodes_.insert(nodes_.begin() + static_cast<std::ptrdiff_t>(i + 1), node{id, (x0 + x1) / 2});
+        ++topology_version_;
+        return {mesh_action::divide, i, i + 1, id, x0, x1, nodes_.size() - 1, nodes_.size(), topology_version_};
+    }
+
+    /// Merges elements i and i + 1 by deleting their common node (old index i + 1); the outer nodes stay.
+    mesh_change<Scalar> merge(std::size_t i) {
+        check_element(i, "merge");
+        if (i + 2 >= nodes_.size())
+            throw std::out_of_range("line_mesh::merge: element " + std::to_string(i) + " has no right neighbour (" +
+                                    std::to_string(element_count()) + " elements)");
+        const Scalar x0 = nodes_[i].s, x1 = nodes_[i + 2].s;
+        const std::size_t id = nodes_[i + 1].id;
+        nodes_.erase(nodes_.begin() + static_cast<std::ptrdiff_t>(i + 1));
+        ++topology_version_;
+        return {mesh_action::merge, i, i + 1, id, x0, x1, nodes_.size() + 1, nodes_.size(), topology_version_};
+    }
+
+private:
+    void check_element(std::size_t i, const char* what) const {
+        if (i + 1 >= nodes_.size())
+            throw std::out_of_range(std::string("line_mesh::") + what + ": element " + std::to_string(i) +
+                                    " does not exist (" + std::to_string(element_count()) + " elements)");
+    }
+
+    std::vector<node> nodes_;
+    std::size_t next_id_ = 0;
+    std::size_t topology_version_ = 0;
+};
+
+}  // namespace aancf
