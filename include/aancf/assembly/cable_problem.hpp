@@ -158,12 +158,11 @@ public:
         const scalar* mass_values = mass_.valuePtr();
         for (Eigen::Index k = 0; k < mass_.nonZeros(); ++k) values[k] = c_M * mass_values[k];
         typename Element::vector8 Qe;
-        typename Element::matrix8 Ke, De, Ae;
+        typename Element::matrix8 Ae;
         for (std::size_t i = 0; i < elements_.size(); ++i) {
-            elements_[i].internal_forces_and_tangents(q.template segment<8>(4 * i), q_dot.template segment<8>(4 * i),
-                                                      Qe, Ke, De);
+            elements_[i].internal_forces_and_combined_tangent(q.template segment<8>(4 * i),
+                                                              q_dot.template segment<8>(4 * i), c_D, c_K, Qe, Ae);
             Q.template segment<8>(4 * i) += Qe;
-            Ae = c_D * De + c_K * Ke;
             if (symmetric) Ae = (Ae + Ae.transpose()).eval() / 2;
             const auto& slots = element_slots_[i];
             for (int c = 0; c < 8; ++c)

@@ -156,38 +156,57 @@ public:
         accumulate<Curvature, true>(bending_points_, properties_.bending_stiffness(), e, e_dot, Q, &K, &D);
     }
 
+    /// Q = Q_e + Q_d and the combination A = c_D D + c_K K in one pass (what an implicit integrator's
+    /// iteration matrix needs; cheaper than forming K and D apart).
+    template <class E, class V>
+    void internal_forces_and_combined_tangent(const E& e, const V& e_dot, Scalar c_D, Scalar c_K, vector8& Q,
+                                              matrix8& A) const {
+        Q.setZero();
+        A.setZero();
+        accumulate<AxialStrain, true>(axial_points_, properties_.axial_stiffness(), e, e_dot, Q, &A, nullptr, c_D, c_K);
+        accumulate<Curvature, true>(bending_points_, properties_.bending_stiffness(), e, e_dot, Q, &A, nullptr, c_D,
+                                    c_K);
+    }
+
 private:
-    /// A quadrature point: its weight times L, and B = d(r_x)/de stacked over d(r_xx)/de (4 x 8).
+    /// A quadrature point: its weight times L and the shape derivatives S_k,x and S_k,xx there.
     struct point {
         Scalar weight;
-        Eigen::Matrix<Scalar, 4, 8> B;
+        Eigen::Matrix<Scalar, 4, 1> dx, dxx;
     };
 
     void build_points(const quadrature_rule<Scalar>& rule, std::vector<point>& points) const {
         points.clear();
         for (std::size_t i = 0; i < rule.size(); ++i) {
             const auto s = hermite_shape(rule.points[i] * length_, length_);
-            point p{rule.weights[i] * length_, Eigen::Matrix<Scalar, 4, 8>::Zero()};
-            for (int k = 0; k < 4; ++k) {
-                p.B(0, 2 * k) = p.B(1, 2 * k + 1) = s.dx(k);
-                p.B(2, 2 * k) = p.B(3, 2 * k + 1) = s.dxx(k);
-            }
-            points.push_back(p);
+            points.push_back({rule.weights[i] * length_, s.dx, s.dxx});
         }
     }
 
-    template <class Measure, class E>
-    static strain_evaluation<Scalar, Measure::arity> evaluate_at(const point& p, const E& e) {
-        const vector8 v = e;
-        const vector2 a = p.B.template topRows<2>() * v, b = p.B.template bottomRows<2>() * v;
-        return Measure::template evaluate<Scalar>(a, b);
+    /// The measure's variables at a point: (r_x) or (r_x, r_xx), and their rates from e_dot.
+    template <int N, class E>
+    static Eigen::Matrix<Scalar, N, 1> variables_at(const point& p, const E& e) {
+        Eigen::Matrix<Scalar, N, 1> out;
+        out.template head<2>() = interpolate(p.dx, e);
+        if constexpr (N == 4) out.template tail<2>() = interpolate(p.dxx, e);
+        return out;
+    }
+
+    /// The measure evaluated at a point (b = r_xx is passed only to measures that use it).
+    template <class Measure, bool WithHessian, class E>
+    static strain_evaluation<Scalar, Measure::arity> evaluate_measure(const point& p, const E& e) {
+        const auto x = variables_at<Measure::arity>(p, e);
+        if constexpr (Measure::arity == 4)
+            return Measure::template evaluate<Scalar, WithHessian>(x.template head<2>(), x.template tail<2>());
+        else
+            return Measure::template evaluate<Scalar, WithHessian>(x, x);
     }
 
     template <class Measure, class E>
     Scalar energy_of(const std::vector<point>& points, Scalar stiffness, const E& e) const {
         Scalar energy = 0;
         for (const point& p : points) {
-            const Scalar strain = evaluate_at<Measure>(p, e).value;
+            const Scalar strain = evaluate_measure<Measure, false>(p, e).value;
             energy += p.weight * stiffness * strain * strain / 2;
         }
         return energy;
@@ -198,35 +217,64 @@ private:
         constexpr int n = Measure::arity;
         Scalar power = 0;
         for (const point& p : points) {
-            const auto ev = evaluate_at<Measure>(p, e);
-            const Scalar rate = ev.gradient.dot(p.B.template topRows<n>() * vector8(e_dot));
+            const Scalar rate = evaluate_measure<Measure, false>(p, e).gradient.dot(variables_at<n>(p, e_dot));
             power += p.weight * stiffness * properties_.damping * rate * rate;
         }
         return power;
     }
 
-    /// Adds one strain term at all its points: with g8 = deps/de, H8 = d2eps/de2, s = X (eps + C eps_dot),
-    ///   Q -= w s g8,   K += w [X g8 (g8 + C H8 e_dot)^T + s H8],   D += w X C g8 g8^T.
+    /// out += B^T M B with B = [S_x; S_xx] (x) I2 restricted to the measure's N variables, using the
+    /// Kronecker structure: block (k, l) = sum_{alpha,beta} P_alpha,k P_beta,l M_alpha,beta (2 x 2 blocks).
+    template <int N>
+    static void add_expanded(const point& p, const Eigen::Matrix<Scalar, N, N>& M, matrix8& out) {
+        for (int l = 0; l < 4; ++l) {
+            Eigen::Matrix<Scalar, 2, 2> column_a = p.dx(l) * M.template topLeftCorner<2, 2>();
+            Eigen::Matrix<Scalar, 2, 2> column_b;
+            if constexpr (N == 4) {
+                column_a.noalias() += p.dxx(l) * M.template topRightCorner<2, 2>();
+                column_b = p.dx(l) * M.template bottomLeftCorner<2, 2>() + p.dxx(l) * M.template bottomRightCorner<2, 2>();
+            }
+            for (int k = 0; k < 4; ++k) {
+                if constexpr (N == 4)
+                    out.template block<2, 2>(2 * k, 2 * l) += p.dx(k) * column_a + p.dxx(k) * column_b;
+                else
+                    out.template block<2, 2>(2 * k, 2 * l) += p.dx(k) * column_a;
+            }
+        }
+    }
+
+    /// Adds one strain term at all its points. With x the measure's variables, g, H its gradient and
+    /// Hessian in x, B = dx/de, g8 = B^T g, the resultant s = X (eps + C eps_dot), eps_dot = g . x_dot:
+    ///   Q -= w s g8,   K += w B^T [X g (g + C H x_dot)^T + s H] B,   D += w B^T [X C g g^T] B.
+    /// With D == nullptr, K receives c_K K + c_D D instead.
     template <class Measure, bool WithTangents, class E, class V>
     void accumulate(const std::vector<point>& points, Scalar stiffness, const E& e, const V& e_dot, vector8& Q,
-                    matrix8* K, matrix8* D) const {
+                    matrix8* K, matrix8* D, Scalar c_D = 0, Scalar c_K = 1) const {
         constexpr int n = Measure::arity;
-        const vector8 v = e_dot;
+        using vector_n = Eigen::Matrix<Scalar, n, 1>;
+        using matrix_n = Eigen::Matrix<Scalar, n, n>;
         const Scalar C = properties_.damping;
         for (const point& p : points) {
-            const auto B = p.B.template topRows<n>();
-            const auto ev = evaluate_at<Measure>(p, e);
-            const vector8 g8 = B.transpose() * ev.gradient;
-            const Scalar strain_rate = g8.dot(v);
+            const vector_n x_dot = variables_at<n>(p, e_dot);
+            const auto ev = evaluate_measure<Measure, WithTangents>(p, e);
+            const Scalar strain_rate = ev.gradient.dot(x_dot);
             const Scalar resultant = stiffness * (ev.value + C * strain_rate);
-            Q.noalias() -= (p.weight * resultant) * g8;
+            const vector_n force = (p.weight * resultant) * ev.gradient;  // per variable
+            for (int k = 0; k < 4; ++k) {
+                Q.template segment<2>(2 * k) -= p.dx(k) * force.template head<2>();
+                if constexpr (n == 4) Q.template segment<2>(2 * k) -= p.dxx(k) * force.template tail<2>();
+            }
             if constexpr (WithTangents) {
-                const Eigen::Matrix<Scalar, n, 8> HB = ev.hessian * B;
-                const matrix8 H8 = B.transpose() * HB;
-                const vector8 stiff_direction = g8 + C * (H8 * v);
-                K->noalias() += (p.weight * stiffness) * g8 * stiff_direction.transpose();
-                K->noalias() += (p.weight * resultant) * H8;
-                D->noalias() += (p.weight * stiffness * C) * g8 * g8.transpose();
+                const vector_n direction = ev.gradient + C * (ev.hessian * x_dot);
+                const matrix_n stiff = (p.weight * stiffness) * ev.gradient * direction.transpose() +
+                                       (p.weight * resultant) * ev.hessian;
+                const matrix_n damp = (p.weight * stiffness * C) * ev.gradient * ev.gradient.transpose();
+                if (D) {
+                    add_expanded<n>(p, stiff, *K);
+                    add_expanded<n>(p, damp, *D);
+                } else {
+                    add_expanded<n>(p, matrix_n(c_K * stiff + c_D * damp), *K);
+                }
             }
         }
     }

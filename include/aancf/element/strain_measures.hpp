@@ -13,7 +13,8 @@
 
 namespace aancf {
 
-/// Value, gradient and Hessian of a strain measure with respect to its `Arity` variables.
+/// Value, gradient and Hessian of a strain measure with respect to its `Arity` variables (the Hessian is
+/// left unset when a policy's evaluate<Scalar, false> is asked for value and gradient only).
 template <class Scalar, int Arity>
 struct strain_evaluation {
     Scalar value;
@@ -32,7 +33,7 @@ Scalar cross2(const Eigen::Matrix<Scalar, 2, 1>& a, const Eigen::Matrix<Scalar, 
 struct green_lagrange_strain {
     static constexpr int arity = 2;
     static constexpr const char* name = "green";
-    template <class Scalar>
+    template <class Scalar, bool WithHessian = true>
     static strain_evaluation<Scalar, 2> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
                                                  const Eigen::Matrix<Scalar, 2, 1>& /*b*/) {
         return {(a.squaredNorm() - 1) / 2, a, Eigen::Matrix<Scalar, 2, 2>::Identity()};
@@ -43,13 +44,15 @@ struct green_lagrange_strain {
 struct engineering_strain {
     static constexpr int arity = 2;
     static constexpr const char* name = "engineering";
-    template <class Scalar>
+    template <class Scalar, bool WithHessian = true>
     static strain_evaluation<Scalar, 2> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
                                                  const Eigen::Matrix<Scalar, 2, 1>& /*b*/) {
         using std::sqrt;
         const Scalar norm = sqrt(a.squaredNorm());
         const Eigen::Matrix<Scalar, 2, 1> unit = a / norm;
-        return {norm - 1, unit, (Eigen::Matrix<Scalar, 2, 2>::Identity() - unit * unit.transpose()) / norm};
+        strain_evaluation<Scalar, 2> out{norm - 1, unit, {}};
+        if constexpr (WithHessian) out.hessian = (Eigen::Matrix<Scalar, 2, 2>::Identity() - unit * unit.transpose()) / norm;
+        return out;
     }
 };
 
@@ -60,7 +63,7 @@ namespace detail {
 ///   dk/db = g^-m c_b,                               c_b = (-a2, a1)
 ///   H_aa  = -2m g^(-m-1) (c_a a^T + a c_a^T) + 4m(m+1) c g^(-m-2) a a^T - 2m c g^(-m-1) I
 ///   H_ab  = g^-m J - 2m g^(-m-1) a c_b^T,           J = [0 1; -1 0]
-template <int TwiceM, class Scalar>
+template <int TwiceM, bool WithHessian, class Scalar>
 strain_evaluation<Scalar, 4> power_curvature(const Eigen::Matrix<Scalar, 2, 1>& a,
                                              const Eigen::Matrix<Scalar, 2, 1>& b) {
     static_assert(TwiceM == 2 || TwiceM == 3, "power_curvature: m must be 1 or 3/2");
@@ -78,6 +81,7 @@ strain_evaluation<Scalar, 4> power_curvature(const Eigen::Matrix<Scalar, 2, 1>& 
     out.value = c * g_m;
     out.gradient.template head<2>() = g_m * c_a - 2 * m * c * g_m1 * a;
     out.gradient.template tail<2>() = g_m * c_b;
+    if constexpr (!WithHessian) return out;
     const mat2 h_aa = -2 * m * g_m1 * (c_a * a.transpose() + a * c_a.transpose()) +
                       4 * m * (m + 1) * c * g_m2 * (a * a.transpose()) - 2 * m * c * g_m1 * mat2::Identity();
     const mat2 h_ab = g_m * J - 2 * m * g_m1 * a * c_b.transpose();
@@ -93,10 +97,10 @@ strain_evaluation<Scalar, 4> power_curvature(const Eigen::Matrix<Scalar, 2, 1>& 
 struct geometric_curvature {
     static constexpr int arity = 4;
     static constexpr const char* name = "geometric";
-    template <class Scalar>
+    template <class Scalar, bool WithHessian = true>
     static strain_evaluation<Scalar, 4> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
                                                  const Eigen::Matrix<Scalar, 2, 1>& b) {
-        return detail::power_curvature<3>(a, b);
+        return detail::power_curvature<3, WithHessian>(a, b);
     }
 };
 
@@ -104,10 +108,10 @@ struct geometric_curvature {
 struct material_curvature {
     static constexpr int arity = 4;
     static constexpr const char* name = "material";
-    template <class Scalar>
+    template <class Scalar, bool WithHessian = true>
     static strain_evaluation<Scalar, 4> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
                                                  const Eigen::Matrix<Scalar, 2, 1>& b) {
-        return detail::power_curvature<2>(a, b);
+        return detail::power_curvature<2, WithHessian>(a, b);
     }
 };
 
