@@ -1,0 +1,307 @@
+#pragma once
+/// @file hht_index3.hpp
+/// The HHT-alpha method for index-3 DAEs of Negrut et al. 2007 (THEORY.md section 3):
+///
+///     q_{n+1}   = q_n + h q_d,n + h^2/2 [(1 - 2 beta) q_dd,n + 2 beta q_dd,n+1]
+///     q_d,n+1   = q_d,n + h [(1 - gamma) q_dd,n + gamma q_dd,n+1]
+///     (1/(1+alpha)) M q_dd,n+1 + (Phi_q^T lambda - Q)_{n+1} - (alpha/(1+alpha)) (Phi_q^T lambda - Q)_n = 0
+///     (1/(beta h^2)) Phi(q_{n+1}, t_{n+1}) = 0
+///
+/// alpha in [-1/3, 0], gamma = (1 - 2 alpha)/2, beta = (1 - alpha)^2/4. Newton on (q_dd, lambda) with the
+/// iteration matrix [M/(1+alpha) + gamma h D + beta h^2 K, Phi_q^T; Phi_q, 0] solved by a saddle-point
+/// solver policy (linear_solver/saddle_point.hpp). A step that does not converge is rejected (the state is
+/// left as it was); advance() retries it with halved steps down to a minimum and otherwise throws
+/// step_failure naming the time, the step, the residual and the iterations.
+///
+/// The stepper knows only the problem interface documented in assembly/cable_problem.hpp.
+///
+///     aancf::hht_index3<aancf::eigen_schur_solver> stepper({-0.1});
+///     aancf::dynamic_state<double> state{0, q0, v0};
+///     stepper.initialize(problem, state);              // consistent q_dd, lambda (index-1 system)
+///     while (state.t < 3) stepper.advance(problem, state, 2.5e-4);
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "aancf/linear_solver/saddle_point.hpp"
+#include "aancf/model/cable_properties.hpp"
+
+namespace aancf {
+
+/// Time, coordinates, velocities, accelerations and multipliers of a constrained mechanical system.
+template <class Scalar = double>
+struct dynamic_state {
+    using vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+    Scalar t = 0;
+    vector q, q_dot, q_ddot, lambda;
+};
+
+/// When the iteration matrix is re-evaluated and refactorised.
+enum class jacobian_update {
+    every_iteration,  ///< full Newton
+    when_slow,        ///< modified Newton: keep the factorisation across iterations and steps while the
+                      ///< iteration contracts by at least `contraction_limit` per iteration
+};
+
+struct hht_options {
+    double alpha = -0.1;            ///< HHT alpha in [-1/3, 0] (THEORY.md section 5: -0.1)
+    int max_iterations = 12;        ///< Newton iterations per step attempt
+    /// Increment test: ||beta h^2 dq_dd||_inf <= increment_abs + increment_rel ||q||_inf [m]
+    double increment_abs = 1e-10;
+    double increment_rel = 1e-10;
+    /// Residual test: ||r_1||_inf <= residual_abs + residual_rel * force scale [N], where the force scale is
+    /// the largest of ||Q||, ||M q_dd||, ||Phi_q^T lambda|| (so a cable nearly at rest is not held to a
+    /// relative test that round-off cannot pass).
+    double residual_abs = 1e-9;
+    double residual_rel = 1e-8;
+    /// A stiff cable has a residual floor: its force round-off is the stiffness times the round-off of q
+    /// (EA/L * 1e-15 m ~ 1e-8 N for the paper's cable). So an iterate is also accepted when the residual
+    /// test fails but the correction has reached round-off: ||beta h^2 dq_dd|| <= 64 eps ||q||
+    /// (Newton cannot improve it further).
+    /// Constraint test: ||Phi||_inf <= constraint_tolerance (in the constraints' units, m for supports).
+    double constraint_tolerance = 1e-11;
+    jacobian_update update = jacobian_update::every_iteration;
+    double contraction_limit = 0.25;  ///< with when_slow: refresh if ||dx_k|| > limit ||dx_{k-1}||
+    int max_halvings = 12;            ///< advance(): a step may be halved this often before failing
+};
+
+/// Counters of a run, available after it.
+struct hht_counters {
+    std::size_t steps = 0, rejected_steps = 0, newton_iterations = 0, factorizations = 0, symbolic_analyses = 0,
+                force_evaluations = 0, jacobian_evaluations = 0;
+};
+
+/// What try_step found; the state is advanced only if converged.
+struct step_result {
+    bool converged = false;
+    int iterations = 0;
+    double residual = 0;   ///< ||r_1||_inf at the last evaluation [N]
+    double increment = 0;  ///< ||beta h^2 dq_dd||_inf of the last correction [m]
+    std::string reason;    ///< why it failed, empty if converged
+};
+
+/// Thrown when a step cannot be completed even with the smallest allowed step.
+struct step_failure : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+template <class LinearSolver = eigen_schur_solver>
+class hht_index3 {
+public:
+    using sparse_matrix = Eigen::SparseMatrix<double>;
+    using vector = Eigen::VectorXd;
+
+    explicit hht_index3(hht_options options = {}) : options_(options) {
+        require_parameter(std::isfinite(options_.alpha) && options_.alpha >= -1.0 / 3 && options_.alpha <= 0,
+                          "hht_index3", "alpha", "in [-1/3, 0]", options_.alpha);
+        require_parameter(options_.max_iterations >= 1, "hht_index3", "max_iterations", ">= 1", options_.max_iterations);
+        require_non_negative(options_.increment_abs, "hht_index3", "increment_abs", "m");
+        require_non_negative(options_.increment_rel, "hht_index3", "increment_rel");
+        require_non_negative(options_.residual_abs, "hht_index3", "residual_abs", "N");
+        require_non_negative(options_.residual_rel, "hht_index3", "residual_rel");
+        require_positive(options_.constraint_tolerance, "hht_index3", "constraint_tolerance");
+        require_parameter(options_.max_halvings >= 0, "hht_index3", "max_halvings", ">= 0", options_.max_halvings);
+        gamma_ = (1 - 2 * options_.alpha) / 2;
+        beta_ = (1 - options_.alpha) * (1 - options_.alpha) / 4;
+    }
+
+    const hht_options& options() const { return options_; }
+    const hht_counters& counters() const { return counters_; }
+    double gamma() const { return gamma_; }
+    double beta() const { return beta_; }
+
+    /// Builds the patterns and symbolic analysis for the problem's topology, and makes the state
+    /// consistent: q_dd and lambda from [M Phi_q^T; Phi_q 0][q_dd; lambda] = [Q; gamma] (THEORY.md
+    /// section 3). Call it at the start and after every mesh change (the old HHT history has no meaning
+    /// on a new mesh). Throws std::invalid_argument for a state of the wrong size or with NaN/inf.
+    template <class Problem>
+    void initialize(const Problem& problem, dynamic_state<double>& state) {
+        const Eigen::Index n = problem.dofs(), m = problem.constraint_count();
+        check_vector(state.q, n, "q");
+        check_vector(state.q_dot, n, "q_dot");
+        require_parameter(std::isfinite(state.t), "hht_index3", "t", "finite", state.t, "s");
+        iteration_matrix_ = problem.iteration_matrix_pattern();
+        constraint_jacobian_ = problem.constraint_jacobian_pattern();
+        solver_.analyzePattern(iteration_matrix_, constraint_jacobian_);
+        ++counters_.symbolic_analyses;
+        topology_version_ = problem.topology_version();
+        factorization_valid_ = false;
+
+        problem.forces_and_iteration_matrix(state.t, state.q, state.q_dot, 1.0, 0.0, 0.0, LinearSolver::symmetric, forces_,
+                                            iteration_matrix_);
+        ++counters_.jacobian_evaluations;
+        problem.constraints(state.t, state.q, phi_, constraint_jacobian_);
+        problem.constraint_acceleration_rhs(state.t, state.q, state.q_dot, gamma_rhs_);
+        solver_.factorize(iteration_matrix_, constraint_jacobian_);
+        ++counters_.factorizations;
+        if (solver_.info() != Eigen::Success)
+            throw step_failure("hht_index3::initialize: the index-1 system [M Phi_q^T; Phi_q 0] is singular at t = " +
+                               std::to_string(state.t) + " s (redundant constraints?)");
+        solver_.solve(constraint_jacobian_, forces_, gamma_rhs_, state.q_ddot, state.lambda);
+        if (!state.q_ddot.allFinite() || !state.lambda.allFinite())
+            throw step_failure("hht_index3::initialize: consistent accelerations are not finite at t = " +
+                               std::to_string(state.t) + " s");
+        history_ = constraint_jacobian_.transpose() * state.lambda - forces_;
+        (void)m;
+    }
+
+    /// One HHT step of size h from state (which must have been initialised on this topology). On
+    /// convergence the state moves to t + h; otherwise it is left unchanged and the result says why.
+    template <class Problem>
+    step_result try_step(const Problem& problem, dynamic_state<double>& state, double h) {
+        if (problem.topology_version() != topology_version_)
+            throw std::logic_error("hht_index3::try_step: the problem's topology changed; call initialize() first");
+        require_positive(h, "hht_index3::try_step", "h", "s");
+        const double alpha = options_.alpha, t_next = state.t + h;
+        const double c_mass = 1 / (1 + alpha), c_damping = gamma_ * h, c_stiffness = beta_ * h * h;
+        if (factorization_valid_ && h != factorized_step_) factorization_valid_ = false;
+
+        // predictor: q_dd,n+1 = q_dd,n, lambda_n+1 = lambda_n
+        q_ddot_ = state.q_ddot;
+        lambda_ = state.lambda;
+        base_q_ = state.q + h * state.q_dot + (h * h / 2 * (1 - 2 * beta_)) * state.q_ddot;
+        base_q_dot_ = state.q_dot + (h * (1 - gamma_)) * state.q_ddot;
+
+        step_result result;
+        bool increment_small = false, increment_at_round_off = false;
+        double previous_increment = 0;
+        for (int iteration = 0;; ++iteration) {
+            q_ = base_q_ + c_stiffness * q_ddot_;
+            q_dot_ = base_q_dot_ + c_damping * q_ddot_;
+            const bool refresh = !factorization_valid_ || options_.update == jacobian_update::every_iteration;
+            const bool evaluate_jacobian = refresh && !(increment_small && iteration > 0);
+            if (evaluate_jacobian) {
+                problem.forces_and_iteration_matrix(t_next, q_, q_dot_, c_mass, c_damping, c_stiffness,
+                                                    LinearSolver::symmetric, forces_, iteration_matrix_);
+                ++counters_.jacobian_evaluations;
+            } else {
+                problem.forces(t_next, q_, q_dot_, forces_);
+            }
+            ++counters_.force_evaluations;
+            problem.constraints(t_next, q_, phi_, constraint_jacobian_);
+
+            // r_1 = M q_dd/(1+alpha) + Phi_q^T lambda - Q - alpha/(1+alpha) (Phi_q^T lambda - Q)_n
+            constraint_force_ = constraint_jacobian_.transpose() * lambda_;
+            mass_acceleration_ = problem.mass_matrix() * q_ddot_;
+            residual_ = c_mass * mass_acceleration_ + constraint_force_ - forces_ - (alpha * c_mass) * history_;
+            const double force_scale = std::max({forces_.lpNorm<Eigen::Infinity>(),
+                                                 mass_acceleration_.lpNorm<Eigen::Infinity>(),
+                                                 constraint_force_.lpNorm<Eigen::Infinity>()});
+            result.residual = residual_.lpNorm<Eigen::Infinity>();
+            const double constraint_violation = phi_.size() ? phi_.lpNorm<Eigen::Infinity>() : 0.0;
+            if (!std::isfinite(result.residual) || !std::isfinite(constraint_violation)) {
+                result.reason = "the residual is not finite";
+                break;
+            }
+            const bool residual_small = result.residual <= options_.residual_abs + options_.residual_rel * force_scale &&
+                                        constraint_violation <= options_.constraint_tolerance;
+            if (iteration > 0 && increment_small && (residual_small || increment_at_round_off)) {
+                result.converged = true;
+                break;
+            }
+            if (iteration == options_.max_iterations) {
+                result.reason = "no convergence in " + std::to_string(options_.max_iterations) + " iterations";
+                break;
+            }
+            if (evaluate_jacobian || !factorization_valid_) {
+                if (!evaluate_jacobian) {  // an increment-small iterate without a fresh matrix: get one
+                    problem.forces_and_iteration_matrix(t_next, q_, q_dot_, c_mass, c_damping, c_stiffness,
+                                                        LinearSolver::symmetric, forces_, iteration_matrix_);
+                    ++counters_.jacobian_evaluations;
+                }
+                solver_.factorize(iteration_matrix_, constraint_jacobian_);
+                ++counters_.factorizations;
+                if (solver_.info() != Eigen::Success) {
+                    factorization_valid_ = false;
+                    result.reason = "the iteration matrix could not be factorised";
+                    break;
+                }
+                factorization_valid_ = true;
+                factorized_step_ = h;
+            }
+            constraint_residual_ = phi_ / c_stiffness;
+            solver_.solve(constraint_jacobian_, residual_, constraint_residual_, delta_q_ddot_, delta_lambda_);
+            q_ddot_ -= delta_q_ddot_;
+            lambda_ -= delta_lambda_;
+            ++result.iterations;
+            ++counters_.newton_iterations;
+            result.increment = c_stiffness * delta_q_ddot_.lpNorm<Eigen::Infinity>();
+            if (!std::isfinite(result.increment)) {
+                result.reason = "the Newton increment is not finite";
+                break;
+            }
+            const double q_scale = q_.lpNorm<Eigen::Infinity>();
+            increment_small = result.increment <= options_.increment_abs + options_.increment_rel * q_scale;
+            increment_at_round_off = result.increment <= round_off_factor * q_scale;
+            if (options_.update == jacobian_update::when_slow && iteration > 0 &&
+                (result.increment > options_.contraction_limit * previous_increment || iteration >= 3))
+                factorization_valid_ = false;  // contracting too slowly: refresh at the next iterate
+            previous_increment = result.increment;
+        }
+        if (!result.converged) {
+            factorization_valid_ = false;
+            return result;
+        }
+        state.t = t_next;
+        state.q = q_;
+        state.q_dot = q_dot_;
+        state.q_ddot = q_ddot_;
+        state.lambda = lambda_;
+        history_ = constraint_force_ - forces_;
+        ++counters_.steps;
+        return result;
+    }
+
+    /// Advances by h, retrying a rejected step as two halves (recursively, at most max_halvings deep).
+    /// Throws step_failure naming time, step size, residual and iterations if even that fails.
+    template <class Problem>
+    void advance(const Problem& problem, dynamic_state<double>& state, double h) { advance_impl(problem, state, h, 0); }
+
+private:
+    template <class Problem>
+    void advance_impl(const Problem& problem, dynamic_state<double>& state, double h, int depth) {
+        const step_result result = try_step(problem, state, h);
+        if (result.converged) return;
+        ++counters_.rejected_steps;
+        if (depth >= options_.max_halvings) {
+            std::ostringstream message;
+            message.precision(10);
+            message << "hht_index3: step rejected at t = " << state.t << " s with h = " << h << " s (" << result.reason
+                    << "; residual " << result.residual << " N, last increment " << result.increment << " m, "
+                    << result.iterations << " iterations) after " << depth << " halvings";
+            throw step_failure(message.str());
+        }
+        const double t_end = state.t + h;
+        advance_impl(problem, state, h / 2, depth + 1);
+        advance_impl(problem, state, t_end - state.t, depth + 1);
+    }
+
+    static constexpr double round_off_factor = 64 * std::numeric_limits<double>::epsilon();
+
+    static void check_vector(const vector& v, Eigen::Index n, const char* name) {
+        if (v.size() != n)
+            throw std::invalid_argument(std::string("hht_index3: state.") + name + " has size " +
+                                        std::to_string(v.size()) + ", expected " + std::to_string(n));
+        if (!v.allFinite())
+            throw std::invalid_argument(std::string("hht_index3: state.") + name + " contains NaN or infinity");
+    }
+
+    hht_options options_;
+    double gamma_, beta_;
+    hht_counters counters_;
+    LinearSolver solver_;
+    std::size_t topology_version_ = static_cast<std::size_t>(-1);
+    bool factorization_valid_ = false;
+    double factorized_step_ = 0;
+    sparse_matrix iteration_matrix_, constraint_jacobian_;
+    vector forces_, phi_, gamma_rhs_, history_, q_, q_dot_, q_ddot_, lambda_, base_q_, base_q_dot_, residual_,
+        constraint_residual_, constraint_force_, mass_acceleration_, delta_q_ddot_, delta_lambda_;
+};
+
+}  // namespace aancf

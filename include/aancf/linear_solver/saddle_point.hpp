@@ -1,0 +1,197 @@
+#pragma once
+/// @file saddle_point.hpp
+/// Solvers for the HHT iteration system (THEORY.md section 3)
+///
+///     [ A   G^T ] [ x ]   [ f ]
+///     [ G   0   ] [ y ] = [ g ],      A = M/(1+alpha) + gamma h D + beta h^2 K,  G = Phi_q,
+///
+/// as policies with Eigen's interface (analyzePattern, factorize, info, solve):
+///
+///   schur_complement_solver<SpdSolver>  factorises A with an SPD solver (CHOLMOD, Eigen's Simplicial
+///       LLT/LDLT) and treats the few constraint rows with the dense m x m Schur matrix S = G A^-1 G^T.
+///       If A is not positive definite it falls back to SparseLU on A, and says so once on std::cerr.
+///   full_saddle_point_solver<Solver>    assembles the whole (n+m) square matrix and factorises it
+///       (Eigen SparseLU, or SimplicialLDLT with the constraint rows ordered last).
+///
+///     aancf::schur_complement_solver<Eigen::SimplicialLLT<Eigen::SparseMatrix<double>>> solver;
+///     solver.analyzePattern(A, G); solver.factorize(A, G); solver.solve(f, g, x, y);
+#include <Eigen/Dense>
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace aancf {
+
+/// Whether a solver policy uses only the lower triangle of a symmetric A (true for Cholesky/LDLT).
+template <class Solver>
+struct requires_symmetric_matrix : std::true_type {};
+template <class M, class O>
+struct requires_symmetric_matrix<Eigen::SparseLU<M, O>> : std::false_type {};
+
+template <class SpdSolver>
+class schur_complement_solver {
+public:
+    using sparse_matrix = Eigen::SparseMatrix<double>;
+    using vector = Eigen::VectorXd;
+    static constexpr bool symmetric = true;
+    static constexpr const char* name = "schur";
+
+    void analyzePattern(const sparse_matrix& A, const sparse_matrix& G) {
+        spd_.analyzePattern(A);
+        lu_analyzed_ = false;
+        constraint_transpose_.setZero(A.rows(), G.rows());
+        a_inverse_g_transpose_.setZero(A.rows(), G.rows());
+        info_ = Eigen::Success;
+    }
+
+    void factorize(const sparse_matrix& A, const sparse_matrix& G) {
+        using_fallback_ = false;
+        spd_.factorize(A);
+        if (spd_.info() != Eigen::Success) {
+            if (!warned_) {
+                std::cerr << "aancf: the iteration matrix is not positive definite; falling back to SparseLU "
+                             "(said once)\n";
+                warned_ = true;
+            }
+            if (!lu_analyzed_) {
+                lu_.analyzePattern(A);
+                lu_analyzed_ = true;
+            }
+            lu_.factorize(A);
+            using_fallback_ = true;
+            info_ = lu_.info();
+            if (info_ != Eigen::Success) return;
+        }
+        // X = A^-1 G^T (n x m, dense), S = G X (m x m)
+        constraint_transpose_.setZero();
+        for (int k = 0; k < G.outerSize(); ++k)
+            for (sparse_matrix::InnerIterator it(G, k); it; ++it) constraint_transpose_(it.col(), it.row()) = it.value();
+        if (G.rows() > 0) {
+            if (using_fallback_)
+                a_inverse_g_transpose_ = lu_.solve(constraint_transpose_);
+            else
+                a_inverse_g_transpose_ = spd_.solve(constraint_transpose_);
+            schur_.compute(G * a_inverse_g_transpose_);
+            if (schur_.rcond() < 1e-14) {
+                info_ = Eigen::NumericalIssue;  // redundant or inconsistent constraints
+                return;
+            }
+        }
+        info_ = Eigen::Success;
+    }
+
+    Eigen::ComputationInfo info() const { return info_; }
+    bool using_fallback() const { return using_fallback_; }
+
+    /// x = A^-1 (f - G^T y), y = S^-1 (G A^-1 f - g).
+    void solve(const sparse_matrix& G, const vector& f, const vector& g, vector& x, vector& y) {
+        if (using_fallback_)
+            x = lu_.solve(f);
+        else
+            x = spd_.solve(f);
+        if (G.rows() == 0) {
+            y.resize(0);
+            return;
+        }
+        y = schur_.solve(G * x - g);
+        x.noalias() -= a_inverse_g_transpose_ * y;
+    }
+
+private:
+    SpdSolver spd_;
+    Eigen::SparseLU<sparse_matrix, Eigen::COLAMDOrdering<int>> lu_;
+    bool lu_analyzed_ = false, using_fallback_ = false, warned_ = false;
+    Eigen::MatrixXd constraint_transpose_, a_inverse_g_transpose_;
+    Eigen::PartialPivLU<Eigen::MatrixXd> schur_;
+    Eigen::ComputationInfo info_ = Eigen::InvalidInput;
+};
+
+/// The whole saddle-point matrix [A G^T; G 0] (constraint rows last), factorised by `Solver`.
+/// With a symmetric solver (SimplicialLDLT with NaturalOrdering) only the lower triangle is filled; the
+/// chain's natural order is already banded and puts the zero block last, where LDLT meets no zero pivot.
+template <class Solver>
+class full_saddle_point_solver {
+public:
+    using sparse_matrix = Eigen::SparseMatrix<double>;
+    using vector = Eigen::VectorXd;
+    static constexpr bool symmetric = requires_symmetric_matrix<Solver>::value;
+    static constexpr const char* name = "full";
+
+    void analyzePattern(const sparse_matrix& A, const sparse_matrix& G) {
+        const Eigen::Index n = A.rows(), m = G.rows();
+        std::vector<Eigen::Triplet<double>> entries;
+        for (int k = 0; k < A.outerSize(); ++k)
+            for (sparse_matrix::InnerIterator it(A, k); it; ++it)
+                if (!symmetric || it.row() >= it.col()) entries.emplace_back(it.row(), it.col(), 0.0);
+        for (int k = 0; k < G.outerSize(); ++k)
+            for (sparse_matrix::InnerIterator it(G, k); it; ++it) {
+                entries.emplace_back(n + it.row(), it.col(), 0.0);
+                if (!symmetric) entries.emplace_back(it.col(), n + it.row(), 0.0);
+            }
+        for (Eigen::Index r = 0; r < m; ++r) entries.emplace_back(n + r, n + r, 0.0);
+        kkt_.resize(n + m, n + m);
+        kkt_.setFromTriplets(entries.begin(), entries.end());
+        kkt_.makeCompressed();
+        a_slots_.clear();
+        for (int k = 0; k < A.outerSize(); ++k)
+            for (sparse_matrix::InnerIterator it(A, k); it; ++it)
+                a_slots_.push_back(!symmetric || it.row() >= it.col() ? slot(it.row(), it.col()) : -1);
+        g_slots_.clear();
+        g_transpose_slots_.clear();
+        for (int k = 0; k < G.outerSize(); ++k)
+            for (sparse_matrix::InnerIterator it(G, k); it; ++it) {
+                g_slots_.push_back(slot(n + it.row(), it.col()));
+                g_transpose_slots_.push_back(symmetric ? -1 : slot(it.col(), n + it.row()));
+            }
+        solver_.analyzePattern(kkt_);
+        rhs_.resize(n + m);
+        solution_.resize(n + m);
+    }
+
+    void factorize(const sparse_matrix& A, const sparse_matrix& G) {
+        std::fill(kkt_.valuePtr(), kkt_.valuePtr() + kkt_.nonZeros(), 0.0);
+        for (Eigen::Index k = 0; k < A.nonZeros(); ++k)
+            if (a_slots_[k] >= 0) kkt_.valuePtr()[a_slots_[k]] = A.valuePtr()[k];
+        for (Eigen::Index k = 0; k < G.nonZeros(); ++k) {
+            kkt_.valuePtr()[g_slots_[k]] = G.valuePtr()[k];
+            if (g_transpose_slots_[k] >= 0) kkt_.valuePtr()[g_transpose_slots_[k]] = G.valuePtr()[k];
+        }
+        solver_.factorize(kkt_);
+    }
+
+    Eigen::ComputationInfo info() const { return solver_.info(); }
+    bool using_fallback() const { return false; }
+
+    void solve(const sparse_matrix& G, const vector& f, const vector& g, vector& x, vector& y) {
+        const Eigen::Index n = f.size(), m = G.rows();
+        rhs_.head(n) = f;
+        rhs_.tail(m) = g;
+        solution_ = solver_.solve(rhs_);
+        x = solution_.head(n);
+        y = solution_.tail(m);
+    }
+
+private:
+    Eigen::Index slot(Eigen::Index row, Eigen::Index col) const {
+        const auto* begin = kkt_.innerIndexPtr() + kkt_.outerIndexPtr()[col];
+        const auto* end = kkt_.innerIndexPtr() + kkt_.outerIndexPtr()[col + 1];
+        return static_cast<Eigen::Index>(std::lower_bound(begin, end, static_cast<int>(row)) - kkt_.innerIndexPtr());
+    }
+
+    Solver solver_;
+    sparse_matrix kkt_;
+    std::vector<Eigen::Index> a_slots_, g_slots_, g_transpose_slots_;
+    vector rhs_, solution_;
+};
+
+/// Eigen-only defaults (no CHOLMOD): Schur complement over Eigen's SimplicialLLT.
+using eigen_schur_solver = schur_complement_solver<Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>;
+using eigen_ldlt_saddle_solver =
+    full_saddle_point_solver<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>>;
+using eigen_lu_saddle_solver = full_saddle_point_solver<Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>>>;
+
+}  // namespace aancf
