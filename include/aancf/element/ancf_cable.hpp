@@ -184,17 +184,26 @@ private:
     }
 
     /// The measure's variables at a point: (r_x) or (r_x, r_xx), and their rates from e_dot.
-    template <int N, class E>
-    static Eigen::Matrix<Scalar, N, 1> variables_at(const point& p, const E& e) {
+    /// The element vector as the 2 x 4 matrix of its nodal vectors [r_a, r_x,a, r_b, r_x,b], so that
+    /// r_x = E S_x and r_xx = E S_xx.
+    using nodal_matrix = Eigen::Matrix<Scalar, 2, 4>;
+    template <class E>
+    static nodal_matrix as_nodal_matrix(const E& e) {
+        const vector8 v = e;
+        return Eigen::Map<const nodal_matrix>(v.data());
+    }
+
+    template <int N>
+    static Eigen::Matrix<Scalar, N, 1> variables_at(const point& p, const nodal_matrix& E) {
         Eigen::Matrix<Scalar, N, 1> out;
-        out.template head<2>() = interpolate(p.dx, e);
-        if constexpr (N == 4) out.template tail<2>() = interpolate(p.dxx, e);
+        out.template head<2>().noalias() = E * p.dx;
+        if constexpr (N == 4) out.template tail<2>().noalias() = E * p.dxx;
         return out;
     }
 
     /// The measure evaluated at a point (b = r_xx is passed only to measures that use it).
-    template <class Measure, bool WithHessian, class E>
-    static strain_evaluation<Scalar, Measure::arity> evaluate_measure(const point& p, const E& e) {
+    template <class Measure, bool WithHessian>
+    static strain_evaluation<Scalar, Measure::arity> evaluate_measure(const point& p, const nodal_matrix& e) {
         const auto x = variables_at<Measure::arity>(p, e);
         if constexpr (Measure::arity == 4)
             return Measure::template evaluate<Scalar, WithHessian>(x.template head<2>(), x.template tail<2>());
@@ -203,7 +212,8 @@ private:
     }
 
     template <class Measure, class E>
-    Scalar energy_of(const std::vector<point>& points, Scalar stiffness, const E& e) const {
+    Scalar energy_of(const std::vector<point>& points, Scalar stiffness, const E& e_vector) const {
+        const nodal_matrix e = as_nodal_matrix(e_vector);
         Scalar energy = 0;
         for (const point& p : points) {
             const Scalar strain = evaluate_measure<Measure, false>(p, e).value;
@@ -213,8 +223,9 @@ private:
     }
 
     template <class Measure, class E, class V>
-    Scalar power_of(const std::vector<point>& points, Scalar stiffness, const E& e, const V& e_dot) const {
+    Scalar power_of(const std::vector<point>& points, Scalar stiffness, const E& e_vector, const V& e_dot_vector) const {
         constexpr int n = Measure::arity;
+        const nodal_matrix e = as_nodal_matrix(e_vector), e_dot = as_nodal_matrix(e_dot_vector);
         Scalar power = 0;
         for (const point& p : points) {
             const Scalar rate = evaluate_measure<Measure, false>(p, e).gradient.dot(variables_at<n>(p, e_dot));
@@ -248,9 +259,11 @@ private:
     ///   Q -= w s g8,   K += w B^T [X g (g + C H x_dot)^T + s H] B,   D += w B^T [X C g g^T] B.
     /// With D == nullptr, K receives c_K K + c_D D instead.
     template <class Measure, bool WithTangents, class E, class V>
-    void accumulate(const std::vector<point>& points, Scalar stiffness, const E& e, const V& e_dot, vector8& Q,
-                    matrix8* K, matrix8* D, Scalar c_D = 0, Scalar c_K = 1) const {
+    void accumulate(const std::vector<point>& points, Scalar stiffness, const E& e_vector, const V& e_dot_vector,
+                    vector8& Q, matrix8* K, matrix8* D, Scalar c_D = 0, Scalar c_K = 1) const {
         constexpr int n = Measure::arity;
+        const nodal_matrix e = as_nodal_matrix(e_vector), e_dot = as_nodal_matrix(e_dot_vector);
+        Eigen::Map<nodal_matrix> force_matrix(Q.data());
         using vector_n = Eigen::Matrix<Scalar, n, 1>;
         using matrix_n = Eigen::Matrix<Scalar, n, n>;
         const Scalar C = properties_.damping;
@@ -260,10 +273,8 @@ private:
             const Scalar strain_rate = ev.gradient.dot(x_dot);
             const Scalar resultant = stiffness * (ev.value + C * strain_rate);
             const vector_n force = (p.weight * resultant) * ev.gradient;  // per variable
-            for (int k = 0; k < 4; ++k) {
-                Q.template segment<2>(2 * k) -= p.dx(k) * force.template head<2>();
-                if constexpr (n == 4) Q.template segment<2>(2 * k) -= p.dxx(k) * force.template tail<2>();
-            }
+            force_matrix.noalias() -= force.template head<2>() * p.dx.transpose();
+            if constexpr (n == 4) force_matrix.noalias() -= force.template tail<2>() * p.dxx.transpose();
             if constexpr (WithTangents) {
                 const vector_n direction = ev.gradient + C * (ev.hessian * x_dot);
                 const matrix_n stiff = (p.weight * stiffness) * ev.gradient * direction.transpose() +

@@ -148,6 +148,7 @@ public:
             throw step_failure("hht_index3::initialize: consistent accelerations are not finite at t = " +
                                std::to_string(state.t) + " s");
         history_ = constraint_jacobian_.transpose() * state.lambda - forces_;
+        previous_step_ = 0;  // no extrapolation across a (re)start
         (void)m;
     }
 
@@ -162,9 +163,15 @@ public:
         const double c_mass = 1 / (1 + alpha), c_damping = gamma_ * h, c_stiffness = beta_ * h * h;
         if (factorization_valid_ && h != factorized_step_) factorization_valid_ = false;
 
-        // predictor: q_dd,n+1 = q_dd,n, lambda_n+1 = lambda_n
+        // predictor: q_dd and lambda extrapolated linearly from the last two steps (second-order accurate,
+        // so Newton starts closer), or held constant after a (re)start
         q_ddot_ = state.q_ddot;
         lambda_ = state.lambda;
+        if (previous_step_ > 0 && previous_q_ddot_.size() == q_ddot_.size()) {
+            const double ratio = h / previous_step_;
+            q_ddot_ += ratio * (state.q_ddot - previous_q_ddot_);
+            lambda_ += ratio * (state.lambda - previous_lambda_);
+        }
         base_q_ = state.q + h * state.q_dot + (h * h / 2 * (1 - 2 * beta_)) * state.q_ddot;
         base_q_dot_ = state.q_dot + (h * (1 - gamma_)) * state.q_ddot;
 
@@ -248,6 +255,9 @@ public:
             factorization_valid_ = false;
             return result;
         }
+        previous_q_ddot_ = state.q_ddot;
+        previous_lambda_ = state.lambda;
+        previous_step_ = h;
         state.t = t_next;
         state.q = q_;
         state.q_dot = q_dot_;
@@ -299,6 +309,8 @@ private:
     std::size_t topology_version_ = static_cast<std::size_t>(-1);
     bool factorization_valid_ = false;
     double factorized_step_ = 0;
+    double previous_step_ = 0;                   ///< h of the last accepted step (0: none since initialize)
+    vector previous_q_ddot_, previous_lambda_;  ///< q_dd, lambda before the last accepted step
     sparse_matrix iteration_matrix_, constraint_jacobian_;
     vector forces_, phi_, gamma_rhs_, history_, q_, q_dot_, q_ddot_, lambda_, base_q_, base_q_dot_, residual_,
         constraint_residual_, constraint_force_, mass_acceleration_, delta_q_ddot_, delta_lambda_;
