@@ -6,7 +6,7 @@
 /// This is the interface an integrator sees (the HHT stepper knows nothing else):
 ///   dofs(), constraint_count(), topology_version()
 ///   iteration_matrix_pattern(), constraint_jacobian_pattern()     -- sparsity, fixed per topology
-///   forces(t, q, q_dot, Q)
+///   forces(t, q, q_dot, Q), mass_times(v, out)
 ///   forces_and_iteration_matrix(t, q, q_dot, c_M, c_D, c_K, symmetric, Q, A)   -- A = c_M M + c_D D + c_K K
 ///   constraints(t, q, Phi, Phi_q), constraint_acceleration_rhs(t, q, q_dot, gamma)
 ///
@@ -128,6 +128,21 @@ public:
     const sparse_matrix& constraint_jacobian_pattern() const { return constraint_pattern_; }
     /// The mass matrix, in the iteration matrix's pattern.
     const sparse_matrix& mass_matrix() const { return mass_; }
+    /// out = M v, element by element (M_e is rho A L/420 [...] (x) I2: a 4 x 4 block per direction), which
+    /// is several times cheaper than a general sparse product.
+    void mass_times(const vector& v, vector& out) const {
+        check_size(v, "v");
+        out.setZero(dofs());
+        for (std::size_t i = 0; i < elements_.size(); ++i) {
+            const Eigen::Map<const Eigen::Matrix<scalar, 2, 4>> nodal(v.data() + 4 * i);
+            Eigen::Map<Eigen::Matrix<scalar, 2, 4>> result(out.data() + 4 * i);
+            result.noalias() += nodal * element_mass_blocks_[i];  // (M_e (x) I2) e = E m_e (m_e symmetric)
+        }
+        for (const auto& m : point_masses_) {
+            const std::size_t j = *mesh_.index_of(m.node_id);
+            out.template segment<2>(4 * j) += m.mass * v.template segment<2>(4 * j);
+        }
+    }
     /// Q_g: gravity on the elements and point masses (constant per topology).
     const vector& gravity_force() const { return gravity_force_; }
 
@@ -288,8 +303,13 @@ private:
         mass_ = pattern_;
         std::fill(mass_.valuePtr(), mass_.valuePtr() + mass_.nonZeros(), scalar(0));
         gravity_force_.setZero(n);
+        element_mass_blocks_.clear();
         for (std::size_t i = 0; i < elements_.size(); ++i) {
             const auto Me = elements_[i].mass_matrix();
+            Eigen::Matrix<scalar, 4, 4> block;
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r) block(r, c) = Me(2 * r, 2 * c);
+            element_mass_blocks_.push_back(block);
             for (int c = 0; c < 8; ++c)
                 for (int r = 0; r < 8; ++r) mass_.valuePtr()[element_slots_[i][8 * c + r]] += Me(r, c);
             gravity_force_.template segment<8>(4 * i) += elements_[i].gravity_force(gravity_);
@@ -339,6 +359,7 @@ private:
     std::vector<Element> elements_;
     sparse_matrix pattern_, mass_, constraint_pattern_;
     std::vector<std::array<Eigen::Index, 64>> element_slots_;
+    std::vector<Eigen::Matrix<scalar, 4, 4>> element_mass_blocks_;  ///< the scalar 4 x 4 factor of each M_e
     std::vector<constraint_block> constraint_blocks_;
     Eigen::Index constraint_rows_ = 0;
     vector gravity_force_;

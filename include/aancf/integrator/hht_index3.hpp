@@ -52,21 +52,25 @@ enum class jacobian_update {
 struct hht_options {
     double alpha = -0.1;            ///< HHT alpha in [-1/3, 0] (THEORY.md section 5: -0.1)
     int max_iterations = 12;        ///< Newton iterations per step attempt
-    /// Increment test: ||beta h^2 dq_dd||_inf <= increment_abs + increment_rel ||q||_inf [m]
-    double increment_abs = 1e-10;
-    double increment_rel = 1e-10;
-    /// Residual test: ||r_1||_inf <= residual_abs + residual_rel * force scale [N], where the force scale is
-    /// the largest of ||Q||, ||M q_dd||, ||Phi_q^T lambda|| (so a cable nearly at rest is not held to a
-    /// relative test that round-off cannot pass).
-    double residual_abs = 1e-9;
-    double residual_rel = 1e-8;
-    /// A stiff cable has a residual floor: its force round-off is the stiffness times the round-off of q
-    /// (EA/L * 1e-15 m ~ 1e-8 N for the paper's cable). So an iterate is also accepted when the residual
-    /// test fails but the correction has reached round-off: ||beta h^2 dq_dd|| <= 64 eps ||q||
-    /// (Newton cannot improve it further).
+    /// Increment test: ||beta h^2 dq_dd||_inf <= increment_abs + increment_rel ||q||_inf [m]. The defaults
+    /// keep the Newton error of the paper's benchmark (1e-8 m at t = 1 s, accumulated over 4000 steps) far
+    /// below its time-step error (5e-7 m at dt = 2.5e-4 s) and its mesh error (1e-3 m at 36 elements).
+    double increment_abs = 1e-12;
+    double increment_rel = 1e-12;
+    /// Scaled residual test: ||beta h^2 r_1,i / A_ii||_inf <= residual_abs + residual_rel ||q||_inf [m], the
+    /// residual of each equation expressed as the position change that would remove it (A_ii the diagonal
+    /// of the iteration matrix). A force test in newtons would be meaningless across DOFs: along the stiff,
+    /// damped axial direction of the paper's cable 1e-4 N moves the node by 1e-13 m, and the force
+    /// round-off there (EA/L times the round-off of q) already exceeds a relative 1e-8.
+    double residual_abs = 1e-12;
+    double residual_rel = 1e-12;
+    /// An iterate is also accepted when its correction has reached round-off, ||beta h^2 dq_dd|| <=
+    /// 64 eps ||q|| (Newton cannot improve it further).
     /// Constraint test: ||Phi||_inf <= constraint_tolerance (in the constraints' units, m for supports).
     double constraint_tolerance = 1e-11;
-    jacobian_update update = jacobian_update::every_iteration;
+    /// Modified Newton by default: on the benchmark it needs 0.3 factorisations and 1.9 solves per step
+    /// against 1.5 and 1.5 for full Newton, 3x less time (bench/stepper_bench).
+    jacobian_update update = jacobian_update::when_slow;
     double contraction_limit = 0.25;  ///< with when_slow: refresh if ||dx_k|| > limit ||dx_{k-1}||
     int max_halvings = 12;            ///< advance(): a step may be halved this often before failing
 };
@@ -81,7 +85,8 @@ struct hht_counters {
 struct step_result {
     bool converged = false;
     int iterations = 0;
-    double residual = 0;   ///< ||r_1||_inf at the last evaluation [N]
+    double residual = 0;         ///< ||r_1||_inf at the last evaluation [N]
+    double scaled_residual = 0;  ///< ||beta h^2 r_1,i / A_ii||_inf at the last evaluation [m]
     double increment = 0;  ///< ||beta h^2 dq_dd||_inf of the last correction [m]
     std::string reason;    ///< why it failed, empty if converged
 };
@@ -103,7 +108,7 @@ public:
         require_parameter(options_.max_iterations >= 1, "hht_index3", "max_iterations", ">= 1", options_.max_iterations);
         require_non_negative(options_.increment_abs, "hht_index3", "increment_abs", "m");
         require_non_negative(options_.increment_rel, "hht_index3", "increment_rel");
-        require_non_negative(options_.residual_abs, "hht_index3", "residual_abs", "N");
+        require_non_negative(options_.residual_abs, "hht_index3", "residual_abs", "m");
         require_non_negative(options_.residual_rel, "hht_index3", "residual_rel");
         require_positive(options_.constraint_tolerance, "hht_index3", "constraint_tolerance");
         require_parameter(options_.max_halvings >= 0, "hht_index3", "max_halvings", ">= 0", options_.max_halvings);
@@ -176,14 +181,14 @@ public:
         base_q_dot_ = state.q_dot + (h * (1 - gamma_)) * state.q_ddot;
 
         step_result result;
-        bool increment_small = false, increment_at_round_off = false;
+        bool increment_small = false;
         double previous_increment = 0;
         for (int iteration = 0;; ++iteration) {
             q_ = base_q_ + c_stiffness * q_ddot_;
             q_dot_ = base_q_dot_ + c_damping * q_ddot_;
-            const bool refresh = !factorization_valid_ || options_.update == jacobian_update::every_iteration;
-            const bool evaluate_jacobian = refresh && !(increment_small && iteration > 0);
-            if (evaluate_jacobian) {
+            const bool need_matrix = !factorization_valid_ ||
+                                     (options_.update == jacobian_update::every_iteration && !increment_small);
+            if (need_matrix) {
                 problem.forces_and_iteration_matrix(t_next, q_, q_dot_, c_mass, c_damping, c_stiffness,
                                                     LinearSolver::symmetric, forces_, iteration_matrix_);
                 ++counters_.jacobian_evaluations;
@@ -195,33 +200,15 @@ public:
 
             // r_1 = M q_dd/(1+alpha) + Phi_q^T lambda - Q - alpha/(1+alpha) (Phi_q^T lambda - Q)_n
             constraint_force_ = constraint_jacobian_.transpose() * lambda_;
-            mass_acceleration_ = problem.mass_matrix() * q_ddot_;
+            problem.mass_times(q_ddot_, mass_acceleration_);
             residual_ = c_mass * mass_acceleration_ + constraint_force_ - forces_ - (alpha * c_mass) * history_;
-            const double force_scale = std::max({forces_.lpNorm<Eigen::Infinity>(),
-                                                 mass_acceleration_.lpNorm<Eigen::Infinity>(),
-                                                 constraint_force_.lpNorm<Eigen::Infinity>()});
             result.residual = residual_.lpNorm<Eigen::Infinity>();
             const double constraint_violation = phi_.size() ? phi_.lpNorm<Eigen::Infinity>() : 0.0;
             if (!std::isfinite(result.residual) || !std::isfinite(constraint_violation)) {
                 result.reason = "the residual is not finite";
                 break;
             }
-            const bool residual_small = result.residual <= options_.residual_abs + options_.residual_rel * force_scale &&
-                                        constraint_violation <= options_.constraint_tolerance;
-            if (iteration > 0 && increment_small && (residual_small || increment_at_round_off)) {
-                result.converged = true;
-                break;
-            }
-            if (iteration == options_.max_iterations) {
-                result.reason = "no convergence in " + std::to_string(options_.max_iterations) + " iterations";
-                break;
-            }
-            if (evaluate_jacobian || !factorization_valid_) {
-                if (!evaluate_jacobian) {  // an increment-small iterate without a fresh matrix: get one
-                    problem.forces_and_iteration_matrix(t_next, q_, q_dot_, c_mass, c_damping, c_stiffness,
-                                                        LinearSolver::symmetric, forces_, iteration_matrix_);
-                    ++counters_.jacobian_evaluations;
-                }
+            if (need_matrix) {
                 solver_.factorize(iteration_matrix_, constraint_jacobian_);
                 ++counters_.factorizations;
                 if (solver_.info() != Eigen::Success) {
@@ -231,6 +218,22 @@ public:
                 }
                 factorization_valid_ = true;
                 factorized_step_ = h;
+                // position change per unit residual, DOF by DOF: beta h^2 / A_ii
+                residual_scale_ = c_stiffness * iteration_matrix_.diagonal().cwiseAbs().cwiseMax(1e-300).cwiseInverse();
+            }
+            const double q_scale = q_.lpNorm<Eigen::Infinity>();
+            const double tolerance = options_.increment_abs + options_.increment_rel * q_scale;
+            result.scaled_residual = residual_.cwiseProduct(residual_scale_).lpNorm<Eigen::Infinity>();
+            const bool residual_small =
+                result.scaled_residual <= options_.residual_abs + options_.residual_rel * q_scale &&
+                constraint_violation <= options_.constraint_tolerance;
+            if (iteration > 0 && increment_small && residual_small) {
+                result.converged = true;
+                break;
+            }
+            if (iteration == options_.max_iterations) {
+                result.reason = "no convergence in " + std::to_string(options_.max_iterations) + " iterations";
+                break;
             }
             constraint_residual_ = phi_ / c_stiffness;
             solver_.solve(constraint_jacobian_, residual_, constraint_residual_, delta_q_ddot_, delta_lambda_);
@@ -243,9 +246,17 @@ public:
                 result.reason = "the Newton increment is not finite";
                 break;
             }
-            const double q_scale = q_.lpNorm<Eigen::Infinity>();
-            increment_small = result.increment <= options_.increment_abs + options_.increment_rel * q_scale;
-            increment_at_round_off = result.increment <= round_off_factor * q_scale;
+            increment_small = result.increment <= tolerance;
+            // Accept the corrected iterate when its correction was small and the residual that produced it
+            // was small (the new residual is smaller still), or when the correction reached round-off.
+            const bool at_round_off = iteration > 0 && result.increment <= round_off_factor * q_scale;
+            if ((increment_small && residual_small) || at_round_off) {
+                q_ = base_q_ + c_stiffness * q_ddot_;
+                q_dot_ = base_q_dot_ + c_damping * q_ddot_;
+                problem.mass_times(q_ddot_, mass_acceleration_);
+                result.converged = true;
+                break;
+            }
             if (options_.update == jacobian_update::when_slow && iteration > 0 &&
                 (result.increment > options_.contraction_limit * previous_increment || iteration >= 3))
                 factorization_valid_ = false;  // contracting too slowly: refresh at the next iterate
@@ -263,7 +274,9 @@ public:
         state.q_dot = q_dot_;
         state.q_ddot = q_ddot_;
         state.lambda = lambda_;
-        history_ = constraint_force_ - forces_;
+        // (Phi_q^T lambda - Q)_{n+1} from the converged equation r_1 = 0 (exact to the residual tolerance,
+        // and needs no force evaluation at the final iterate)
+        history_ = (alpha * c_mass) * history_ - c_mass * mass_acceleration_;
         ++counters_.steps;
         return result;
     }
@@ -313,7 +326,7 @@ private:
     vector previous_q_ddot_, previous_lambda_;  ///< q_dd, lambda before the last accepted step
     sparse_matrix iteration_matrix_, constraint_jacobian_;
     vector forces_, phi_, gamma_rhs_, history_, q_, q_dot_, q_ddot_, lambda_, base_q_, base_q_dot_, residual_,
-        constraint_residual_, constraint_force_, mass_acceleration_, delta_q_ddot_, delta_lambda_;
+        constraint_residual_, constraint_force_, mass_acceleration_, delta_q_ddot_, delta_lambda_, residual_scale_;
 };
 
 }  // namespace aancf

@@ -4,17 +4,58 @@
 /// (1,1) block of the HHT iteration matrix, through Eigen's CholmodSupport (THEORY.md section 3).
 ///
 ///     aancf::hht_index3<aancf::cholmod_schur_solver> stepper(options);
+///
+/// Eigen's wrapper allocates CHOLMOD's solution and workspace on every solve; at cable sizes (a few
+/// hundred unknowns) that costs as much as the triangular solves, so the solvers here keep them
+/// (cholmod_solve2 with reused X, Y, E handles).
 #include <Eigen/CholmodSupport>
 
 #include "aancf/linear_solver/saddle_point.hpp"
 
 namespace aancf {
 
-using cholmod_supernodal_schur_solver =
-    schur_complement_solver<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>;
-using cholmod_simplicial_schur_solver =
-    schur_complement_solver<Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>;
-/// The default CHOLMOD solver (see bench/stepper_bench for the choice).
+/// An Eigen CHOLMOD solver (CholmodSimplicialLLT, CholmodSupernodalLLT, ...) whose solve_into() reuses
+/// CHOLMOD's dense workspaces between calls.
+template <class CholmodSolver>
+class cholmod_reusing_solver : public CholmodSolver {
+public:
+    cholmod_reusing_solver() = default;
+    cholmod_reusing_solver(const cholmod_reusing_solver&) = delete;
+    cholmod_reusing_solver& operator=(const cholmod_reusing_solver&) = delete;
+    ~cholmod_reusing_solver() {
+        for (cholmod_dense** handle : {&x_, &y_, &e_})
+            if (*handle) cholmod_free_dense(handle, &this->cholmod());
+    }
+
+    /// x = A^-1 b for a dense, column-major b (vector or matrix).
+    template <class Rhs, class Dest>
+    void solve_into(const Rhs& b, Dest& x) {
+        eigen_assert(this->m_factorizationIsOk && "cholmod_reusing_solver: factorize() first");
+        cholmod_dense b_view{};
+        b_view.nrow = static_cast<std::size_t>(b.rows());
+        b_view.ncol = static_cast<std::size_t>(b.cols());
+        b_view.nzmax = b_view.nrow * b_view.ncol;
+        b_view.d = b_view.nrow;
+        b_view.x = const_cast<double*>(b.data());
+        b_view.z = nullptr;
+        b_view.xtype = CHOLMOD_REAL;
+        b_view.dtype = CHOLMOD_DOUBLE;
+        if (!cholmod_solve2(CHOLMOD_A, this->m_cholmodFactor, &b_view, nullptr, &x_, nullptr, &y_, &e_,
+                            &this->cholmod()))
+            throw std::runtime_error("cholmod_solve2 failed (status " + std::to_string(this->cholmod().status) + ")");
+        x = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x_->x), b.rows(), b.cols());
+    }
+
+private:
+    cholmod_dense *x_ = nullptr, *y_ = nullptr, *e_ = nullptr;
+};
+
+using cholmod_supernodal_schur_solver = schur_complement_solver<
+    cholmod_reusing_solver<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>>;
+using cholmod_simplicial_schur_solver = schur_complement_solver<
+    cholmod_reusing_solver<Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>>;
+/// The default CHOLMOD solver: simplicial LL^T, which bench/stepper_bench measures faster than the
+/// supernodal one at cable sizes (a banded matrix has no dense supernodes to exploit).
 using cholmod_schur_solver = cholmod_simplicial_schur_solver;
 
 }  // namespace aancf

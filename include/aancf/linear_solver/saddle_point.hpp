@@ -26,6 +26,19 @@
 
 namespace aancf {
 
+namespace detail {
+/// Solves with `solver` into x: through solver.solve_into(b, x) where the solver has it (a backend that
+/// reuses its workspace, e.g. cholmod.hpp), else x = solver.solve(b).
+template <class Solver, class Rhs, class Dest>
+auto solve_into(Solver& solver, const Rhs& b, Dest& x, int) -> decltype(solver.solve_into(b, x), void()) {
+    solver.solve_into(b, x);
+}
+template <class Solver, class Rhs, class Dest>
+void solve_into(Solver& solver, const Rhs& b, Dest& x, long) {
+    x = solver.solve(b);
+}
+}  // namespace detail
+
 /// Whether a solver policy uses only the lower triangle of a symmetric A (true for Cholesky/LDLT).
 template <class Solver>
 struct requires_symmetric_matrix : std::true_type {};
@@ -74,7 +87,7 @@ public:
             if (using_fallback_)
                 a_inverse_g_transpose_ = lu_.solve(constraint_transpose_);
             else
-                a_inverse_g_transpose_ = spd_.solve(constraint_transpose_);
+                detail::solve_into(spd_, constraint_transpose_, a_inverse_g_transpose_, 0);
             schur_.compute(G * a_inverse_g_transpose_);
             if (schur_.rcond() < 1e-14) {
                 info_ = Eigen::NumericalIssue;  // redundant or inconsistent constraints
@@ -92,7 +105,7 @@ public:
         if (using_fallback_)
             x = lu_.solve(f);
         else
-            x = spd_.solve(f);
+            detail::solve_into(spd_, f, x, 0);
         if (G.rows() == 0) {
             y.resize(0);
             return;
