@@ -61,3 +61,48 @@ aancf_add_test_if_present(NAME test_integrator SOURCES integrator/hht_index3.tes
                           LIBS aancf::cholmod)
 aancf_add_test_if_present(NAME test_adaptivity SOURCES adaptivity/adaptivity.test.cpp
                           LIBS aancf::cholmod)
+
+# --- CLI tests of the falling_cable benchmark program ---------------------------
+# Bad options must exit with status 2 and a message naming the option, before the
+# --out folder is created (cli/expect_failure.cmake); a short good run must write
+# history.csv and run.json as documented in falling_cable_study.hpp
+# (cli/check_run.cmake). examples/ is added after tests/: the program is named by
+# a generator expression, which is resolved once all targets exist.
+if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")
+  set(_aancf_cli_out "${CMAKE_CURRENT_BINARY_DIR}/cli")
+  # <test name>|<options>|<the option the message must name>
+  foreach(_case IN ITEMS
+      "unknown_flag|--bogus|--bogus"
+      "elements_zero|--elements 0|--elements"
+      "dt_zero|--dt 0|--dt"
+      "t_end_negative|--t-end -1|--t-end"
+      "alpha_positive|--alpha 0.5|--alpha"
+      "density_zero|--density 0|--density"
+      "damping_negative|--damping -1|--damping"
+      "dt_not_a_number|--dt abc|--dt")
+    string(REPLACE "|" ";" _fields "${_case}")
+    list(GET _fields 0 _name)
+    list(GET _fields 1 _options)
+    list(GET _fields 2 _option)
+    add_test(NAME cli.falling_cable.rejects.${_name}
+      COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>" "-DARGS=${_options}"
+              "-DOPTION=${_option}" "-DOUT=${_aancf_cli_out}/rejects_${_name}"
+              -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_failure.cmake")
+  endforeach()
+
+  # 0.05 s with output every 0.01 s: 6 rows from t = 0; 200 steps of the default dt = 2.5e-4 s.
+  set(_aancf_cli_times "0,0.01,0.02,0.03,0.04,0.05")
+  # The short run with explicit snapshot times inside [0, t-end] ...
+  add_test(NAME cli.falling_cable.short_run
+    COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>"
+            "-DARGS=--elements 6 --t-end 0.05 --snapshots 0.05" "-DOUT=${_aancf_cli_out}/short_run"
+            -DELEMENTS=6 "-DTIMES=${_aancf_cli_times}" -DSTEPS=200
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
+  # ... and with the default snapshot times (0.5 ... 3 s), which lie beyond a short t-end: a user
+  # who only shortens the run must not have to name --snapshots.
+  add_test(NAME cli.falling_cable.short_run_default_snapshots
+    COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>"
+            "-DARGS=--elements 6 --t-end 0.05" "-DOUT=${_aancf_cli_out}/short_run_default_snapshots"
+            -DELEMENTS=6 "-DTIMES=${_aancf_cli_times}" -DSTEPS=200
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
+endif()

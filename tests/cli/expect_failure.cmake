@@ -1,0 +1,42 @@
+# expect_failure.cmake: runs a program with options it must refuse, and checks that it does so cleanly.
+#
+#   cmake -DPROGRAM=<exe> "-DARGS=<options, space separated>" -DOPTION=<name> -DOUT=<folder>
+#         [-DSTATUS=<exit status>] -P expect_failure.cmake
+#
+# Runs `<exe> <ARGS> --out <OUT>` and fails unless
+#   - it exits with status STATUS (default 2, falling_cable's status for bad options; a crash or signal
+#     is not an exit status and fails too),
+#   - its output (stdout and stderr) names OPTION, and
+#   - the folder OUT was not created (bad options are refused before anything is written).
+foreach(var PROGRAM ARGS OPTION OUT)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "expect_failure.cmake: -D${var}=... is required")
+  endif()
+endforeach()
+if(NOT DEFINED STATUS)
+  set(STATUS 2)
+endif()
+
+file(REMOVE_RECURSE "${OUT}")
+separate_arguments(args UNIX_COMMAND "${ARGS}")
+execute_process(COMMAND "${PROGRAM}" ${args} --out "${OUT}"
+                RESULT_VARIABLE status OUTPUT_VARIABLE output ERROR_VARIABLE output
+                TIMEOUT 60)
+set(what "`${PROGRAM} ${ARGS} --out ${OUT}`")
+if(NOT status MATCHES "^[0-9]+$")
+  message(FATAL_ERROR "${what} did not exit normally (${status}); output:\n${output}")
+endif()
+if(status EQUAL 0)
+  message(FATAL_ERROR "${what} exited with status 0, expected a refusal; output:\n${output}")
+endif()
+if(NOT status EQUAL STATUS)
+  message(FATAL_ERROR "${what} exited with status ${status}, expected ${STATUS}; output:\n${output}")
+endif()
+string(FIND "${output}" "${OPTION}" position)
+if(position EQUAL -1)
+  message(FATAL_ERROR "${what}: the message does not name ${OPTION}:\n${output}")
+endif()
+if(EXISTS "${OUT}")
+  message(FATAL_ERROR "${what} created its output folder ${OUT} although it refused the options")
+endif()
+message(STATUS "${what} refused with status ${status}: ${output}")

@@ -1,0 +1,584 @@
+// Tests of the HHT-alpha index-3 stepper and the simulation driver (include/aancf/integrator/,
+// THEORY.md sections 2, 3 and 5) on the assembled cable problem:
+//   - physics limits with closed-form answers: a stiff cable swings like a rigid bar pendulum (exact
+//     large-amplitude period), a cantilever vibrates at the Euler-Bernoulli frequency, a cantilever with
+//     a tip mass sags by the beam-theory deflection;
+//   - the method itself: second-order convergence in h, supports and prescribed motion held at every
+//     step, the energy balance with and without Kelvin-Voigt damping, identical trajectories with every
+//     linear-solver policy;
+//   - the contract: parameter validation, rejected steps that leave the state alone, step_failure
+//     messages and the run counters.
+// Each case documents its parameters and why its tolerance is what it is. The whole file runs in well
+// under a minute at -O2 on two cores (meshes of 4-16 elements, runs of at most 2.5 s of model time).
+#include <catch2/catch.hpp>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "aancf/assembly/cable_problem.hpp"
+#include "aancf/integrator/hht_index3.hpp"
+#include "aancf/integrator/simulation.hpp"
+#include "aancf/linear_solver/cholmod.hpp"
+#include "aancf/linear_solver/saddle_point.hpp"
+
+namespace {
+
+using vec2 = Eigen::Vector2d;
+using problem_type = aancf::cable_problem<>;
+using state_type = aancf::dynamic_state<double>;
+using stepper_type = aancf::hht_index3<aancf::cholmod_schur_solver>;
+
+const double pi = 3.14159265358979323846;
+
+// --- models -------------------------------------------------------------------------------------
+
+// The paper's cable (THEORY.md section 5): L = 3 m, d = 1 cm, E = 2e9 Pa, rho = 7800 kg/m^3, g = 9.81 m/s^2,
+// Kelvin-Voigt C [s]; clamped (r = 0, r_x parallel to +x) or pinned at x = 0, lying along +x.
+problem_type benchmark_cable(int elements, const std::string& support = "clamped", double damping = 0.1) {
+    problem_type cable(aancf::line_mesh<double>(3.0, elements),
+                       aancf::cable_properties<double>::circular(2e9, 7800, 0.01, damping));
+    const std::size_t root = cable.mesh().node_at(0).id;
+    if (support == "clamped")
+        cable.add_constraint(aancf::clamped_node<double>(root, {0, 0}, {1, 0}));
+    else
+        cable.add_constraint(aancf::pinned_node<double>(root, {0, 0}));
+    return cable;
+}
+
+// Straight along +x from the origin, at rest: the benchmark's release state.
+state_type released_at_rest(const problem_type& cable) {
+    state_type state;
+    state.q = cable.straight_configuration({0, 0}, {1, 0});
+    state.q_dot.setZero(state.q.size());
+    return state;
+}
+
+std::size_t tip_offset(const problem_type& cable) { return 4 * (cable.mesh().node_count() - 1); }
+vec2 tip_position(const problem_type& cable, const state_type& s) { return s.q.segment<2>(tip_offset(cable)); }
+
+aancf::hht_options options_with(double alpha, aancf::jacobian_update update = aancf::jacobian_update::every_iteration) {
+    aancf::hht_options o;
+    o.alpha = alpha;
+    o.update = update;
+    return o;
+}
+
+// Advances `state` to t_end in equal steps h, calling after_step(state) after each one.
+template <class Stepper, class AfterStep>
+void integrate(Stepper& stepper, const problem_type& problem, state_type& state, double t_end, double h,
+               AfterStep&& after_step) {
+    const long steps = std::lround((t_end - state.t) / h);
+    const double t0 = state.t;
+    for (long k = 1; k <= steps; ++k) {
+        stepper.advance(problem, state, t0 + static_cast<double>(k) * h - state.t);
+        after_step(state);
+    }
+}
+
+// Times at which the sampled signal x(t) crosses zero downwards (direction < 0) or upwards (> 0),
+// linearly interpolated between samples. Both uses below cross where the signal's second time
+// derivative vanishes, so the interpolation error is O(h^3 |x'''| / |x'|), orders below what is measured.
+std::vector<double> zero_crossings(const std::vector<double>& t, const std::vector<double>& x, int direction) {
+    std::vector<double> out;
+    for (std::size_t k = 1; k < x.size(); ++k) {
+        const bool down = x[k - 1] > 0 && x[k] <= 0, up = x[k - 1] < 0 && x[k] >= 0;
+        if ((direction < 0 && down) || (direction > 0 && up))
+            out.push_back(t[k - 1] + (t[k] - t[k - 1]) * x[k - 1] / (x[k - 1] - x[k]));
+    }
+    return out;
+}
+
+// Complete elliptic integral of the first kind, K(k) = pi / (2 AGM(1, sqrt(1 - k^2))).
+double elliptic_k(double k) {
+    double a = 1, b = std::sqrt(1 - k * k);
+    while (std::abs(a - b) > 1e-15 * a) {
+        const double next = (a + b) / 2;
+        b = std::sqrt(a * b);
+        a = next;
+    }
+    return pi / (2 * a);
+}
+
+double max_abs(const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
+
+// |Phi(q, t)|_inf of the problem's constraints at a state.
+double constraint_violation(const problem_type& problem, const state_type& state) {
+    Eigen::VectorXd phi;
+    Eigen::SparseMatrix<double> jacobian = problem.constraint_jacobian_pattern();
+    problem.constraints(state.t, state.q, phi, jacobian);
+    return max_abs(phi);
+}
+
+// The node positions r_j (not the slopes) of a state, stacked.
+Eigen::VectorXd node_positions(const Eigen::VectorXd& q) {
+    Eigen::VectorXd r(q.size() / 2);
+    for (Eigen::Index j = 0; j < q.size() / 4; ++j) r.segment<2>(2 * j) = q.segment<2>(4 * j);
+    return r;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------------
+
+TEST_CASE("the AGM gives the complete elliptic integral K", "[integrator][reference]") {
+    // Reference values of K(k) (Abramowitz & Stegun 17.3, k^2 = m): K(0) = pi/2, K(1/sqrt 2) = 1.854074677301372.
+    // 1e-14 is a few ulps: the AGM converges quadratically and stops at relative 1e-15.
+    CHECK(elliptic_k(0.0) == Approx(pi / 2).epsilon(1e-14));
+    CHECK(elliptic_k(std::sin(pi / 4)) == Approx(1.854074677301372).epsilon(1e-14));
+}
+
+TEST_CASE("a very stiff pinned cable swings like a rigid bar pendulum", "[integrator][physics]") {
+    // A short thick steel rod: L = 1 m, d = 5 cm, E = 2e11 Pa, rho = 7800 kg/m^3, undamped, 4 elements, pinned
+    // at x = 0 and released horizontally at rest. Its first free-pinned bending frequency,
+    // 3.927^2 sqrt(EI / (rho A L^4)) ~ 970 rad/s, and first axial frequency, (pi/2) sqrt(E/rho)/L ~ 8000 rad/s,
+    // are far above the pendulum's sqrt(3g/(2L)) ~ 3.8 rad/s, and the largest strain (the pin force
+    // 2.5 m g ~ 380 N over EA ~ 4e8 N) is ~1e-6: the rod is rigid to ~1e-5, far inside the 0.1 % tested.
+    // Exact period of a uniform bar pinned at one end and released from 90 degrees:
+    //   T = 4 sqrt(2L/(3g)) K(sin(pi/4)) = 1.93349... s.
+    const double L = 1, g = 9.81;
+    problem_type rod(aancf::line_mesh<double>(L, 4), aancf::cable_properties<double>::circular(2e11, 7800, 0.05, 0.0),
+                     {}, vec2(0, -g));
+    rod.add_constraint(aancf::pinned_node<double>(rod.mesh().node_at(0).id, {0, 0}));
+    const double exact = 4 * std::sqrt(2 * L / (3 * g)) * elliptic_k(std::sin(pi / 4));
+
+    // alpha = 0: no numerical damping, so the swing keeps its amplitude. h = 1 ms: HHT's period error on the
+    // pendulum mode is ~(omega h)^2/12 ~ 1e-6 (omega <= 5.4 rad/s at the bottom), and omega h ~ 1 on the first
+    // bending mode keeps that mode resolved.
+    stepper_type stepper(options_with(0.0));
+    state_type state = released_at_rest(rod);
+    stepper.initialize(rod, state);
+    std::vector<double> t{state.t}, x{tip_position(rod, state)(0)};
+    // 1.3 periods: the tip passes its lowest point (x = 0) downwards-left at T/4 and 5T/4, right at 3T/4.
+    integrate(stepper, rod, state, 2.5, 1e-3, [&](const state_type& s) {
+        t.push_back(s.t);
+        x.push_back(tip_position(rod, s)(0));
+    });
+    const auto leftwards = zero_crossings(t, x, -1), rightwards = zero_crossings(t, x, +1);
+    REQUIRE(leftwards.size() == 2);
+    REQUIRE(rightwards.size() == 1);
+    const double period = leftwards[1] - leftwards[0];
+    const double half_period = rightwards[0] - leftwards[0];
+    std::cout << "[stiff pendulum] period " << period << " s, exact " << exact << " s, error "
+              << 100 * (period / exact - 1) << " %; half period error " << 100 * (2 * half_period / exact - 1)
+              << " %\n";
+    CHECK(period == Approx(exact).epsilon(1e-3));
+    CHECK(2 * half_period == Approx(exact).epsilon(1e-3));
+    // The first passage through the bottom is at T/4 (the swing starts at rest at 90 degrees).
+    CHECK(leftwards[0] == Approx(exact / 4).epsilon(1e-3));
+}
+
+TEST_CASE("HHT-I3 converges with second order in the time step", "[integrator][order]") {
+    // The falling cable (6 elements, clamped, C = 0.1 s as the paper), alpha = -0.1. Tip position at
+    // t = 0.2 s with h = 4 ms, h/2, h/4, h/8 (the asymptotic range starts near h = 8 ms); differences
+    // e1 = |x_h - x_h/2|, e2, e3: for a second-order method e_k / e_k+1 -> 4.
+    // Full Newton: a modified Newton stops wherever its last refresh left it, within the tolerance and
+    // differently for each step size, while full Newton converges quadratically far below it. (Measured,
+    // jacobian_update::when_slow gives the same ratios to 1e-3 here, so either would do; full Newton keeps
+    // the test independent of the refresh heuristics.)
+    const double h = 4e-3, t_end = 0.2;
+    std::vector<vec2> tips;
+    for (int level = 0; level < 4; ++level) {
+        const problem_type cable = benchmark_cable(6);
+        stepper_type stepper(options_with(-0.1));
+        state_type state = released_at_rest(cable);
+        stepper.initialize(cable, state);
+        integrate(stepper, cable, state, t_end, h / std::pow(2.0, level), [](const state_type&) {});
+        REQUIRE(state.t == Approx(t_end).margin(1e-12));
+        tips.push_back(tip_position(cable, state));
+    }
+    const double e1 = (tips[0] - tips[1]).norm(), e2 = (tips[1] - tips[2]).norm(), e3 = (tips[2] - tips[3]).norm();
+    std::cout << "[order] e1 " << e1 << " m, e2 " << e2 << " m, e3 " << e3 << " m; ratios " << e1 / e2 << ", "
+              << e2 / e3 << '\n';
+    // The smallest difference must stand far above what the Newton stopping test leaves (the increment
+    // test, at most 1e-10 m per step by the options' defaults, and far less with full Newton's quadratic
+    // convergence; even 1e-10 m at each of the 400 steps of h/8, accumulating randomly, is 2e-9 m), or the
+    // ratios would measure noise: 1e-8 m keeps that pollution below 20 % of e3, i.e. +-0.2 on the ratios.
+    CHECK(e3 > 1e-8);
+    // Second order: 4 asymptotically; [3.5, 4.5] leaves room for the O(h^3) term at these step sizes.
+    CHECK(e1 / e2 > 3.5);
+    CHECK(e1 / e2 < 4.5);
+    CHECK(e2 / e3 > 3.5);
+    CHECK(e2 / e3 < 4.5);
+}
+
+TEST_CASE("clamped and pinned supports hold at every step", "[integrator][constraints]") {
+    // 0.3 s of the benchmark as falling_cable runs it (dt = 2.5e-4 s, alpha = -0.1, modified Newton),
+    // 6 and 12 elements, clamped and pinned at x = 0. Newton accepts a step only after an iterate with
+    // |Phi| <= 1e-11 (hht_options::constraint_tolerance) and a correction that reduces it further (these
+    // constraints are linear in q, so one correction makes them exact to round-off): 1e-10 holds with
+    // margin unless a step is accepted unconverged.
+    const int elements = GENERATE(6, 12);
+    const std::string support = GENERATE(as<std::string>{}, "clamped", "pinned");
+    CAPTURE(elements, support);
+    problem_type cable = benchmark_cable(elements, support);
+    stepper_type stepper(options_with(-0.1, aancf::jacobian_update::when_slow));
+    aancf::simulation sim(cable, stepper, released_at_rest(cable));
+    double worst_phi = 0, worst_root = 0, worst_slope = 0;
+    long steps = 0;
+    sim.run_to(0.3, 2.5e-4, [&](auto& s) {
+        const auto& q = s.state().q;
+        worst_phi = std::max(worst_phi, constraint_violation(s.problem(), s.state()));
+        worst_root = std::max({worst_root, std::abs(q(0)), std::abs(q(1))});  // r(0) = (0, 0)
+        worst_slope = std::max(worst_slope, std::abs(q(3)));                  // r_x,y(0) = 0 if clamped
+        ++steps;
+        return false;
+    });
+    std::cout << "[supports] " << support << ' ' << elements << " elements: max |Phi| " << worst_phi
+              << ", max |r(0)| " << worst_root << ", max |r_x,y(0)| " << worst_slope << '\n';
+    REQUIRE(steps == 1200);
+    CHECK(worst_phi <= 1e-10);
+    CHECK(worst_root <= 1e-10);  // the position rows, read off q directly rather than through Phi
+    if (support == "clamped") {
+        CHECK(worst_slope <= 1e-10);
+    } else {
+        // A pinned root must turn freely: by 0.3 s the root slope has rotated by well over 1e-3 rad (the
+        // cable swings down by ~0.3 rad), so a pin that secretly clamps fails here.
+        CHECK(std::abs(sim.state().q(3)) > 1e-3);
+    }
+    // The cable really fell (free fall would be 0.44 m in 0.3 s), so the supports were loaded.
+    CHECK(tip_position(cable, sim.state())(1) < -0.1);
+}
+
+TEST_CASE("the energy balance holds with and without Kelvin-Voigt damping", "[integrator][energy]") {
+    // 1 s of the benchmark, clamped, 12 elements, dt = 2.5e-4 s, alpha = 0 (HHT's numerical dissipation
+    // vanishes; the trapezoidal rule conserves the energy of the linearised system exactly), full Newton.
+    // Undamped: T + U + V is conserved; damped (C = 0.1 s): T + U + V + W_d is, with W_d integrated by
+    // simulation with the trapezoidal rule. What remains is the O(h^2) error of the nonlinear terms and
+    // of the W_d quadrature; the brief's bound is 1e-3 of the peak kinetic energy.
+    const double damping = GENERATE(0.0, 0.1);
+    CAPTURE(damping);
+    problem_type cable = benchmark_cable(12, "clamped", damping);
+    stepper_type stepper(options_with(0.0));
+    aancf::simulation sim(cable, stepper, released_at_rest(cable));
+    const double initial = sim.energies().total;
+    double drift = 0, peak_kinetic = 0, mechanical_change = 0;
+    sim.run_to(1.0, 2.5e-4, [&](auto& s) {
+        const auto e = s.energies();
+        drift = std::max(drift, std::abs(e.total - initial));
+        mechanical_change = std::max(mechanical_change, std::abs(e.kinetic + e.strain + e.gravity - initial));
+        peak_kinetic = std::max(peak_kinetic, e.kinetic);
+        return false;
+    });
+    const auto e = sim.energies();
+    std::cout << "[energy] C = " << damping << ": max |E - E0| " << drift << " J = " << drift / peak_kinetic
+              << " of the peak kinetic energy " << peak_kinetic << " J; dissipated " << e.dissipated << " J\n";
+    REQUIRE(sim.state().t == Approx(1.0).margin(1e-12));
+    // The cable fell and swung: the peak kinetic energy is of the order of m g L / 2 ~ 27 J.
+    REQUIRE(peak_kinetic > 1.0);
+    CHECK(drift <= 1e-3 * peak_kinetic);
+    if (damping == 0) {
+        CHECK(e.dissipated == 0);
+    } else {
+        // The damping matters, so the damped balance tests W_d: T + U + V alone changes by far more than
+        // the tolerance.
+        CHECK(e.dissipated > 0);
+        CHECK(mechanical_change > 10 * 1e-3 * peak_kinetic);
+    }
+}
+
+TEST_CASE("a cantilever vibrates at the Euler-Bernoulli first natural frequency", "[integrator][physics]") {
+    // Steel cantilever L = 1 m, d = 1 cm (EI = 98.2 N m^2, rho A = 0.613 kg/m), 16 elements, no gravity, no
+    // damping, alpha = 0, full Newton. Started at rest in the Euler-Bernoulli first mode shape with a tip
+    // deflection of 1e-4 L: a linear problem (the axial strain it implies is ~1e-8) that rings at
+    //   omega_1 = 1.8751041^2 sqrt(EI / (rho A L^4)) = 44.5 rad/s, T_1 = 0.141 s.
+    // 16 cubic elements put the discrete first frequency within ~1e-8 of that, h = 2.5e-4 s (T_1/565) makes
+    // HHT's period error (omega h)^2/12 ~ 1e-5, and the higher modes that the not-quite-discrete mode shape
+    // excites are ~1e-4 of the amplitude: 0.5 % is a generous bound.
+    const double L = 1, beta_l = 1.8751040687119611;
+    const auto properties = aancf::cable_properties<double>::circular(2e11, 7800, 0.01, 0.0);
+    problem_type beam(aancf::line_mesh<double>(L, 16), properties, {}, vec2(0, 0));
+    beam.add_constraint(aancf::clamped_node<double>(beam.mesh().node_at(0).id, {0, 0}, {1, 0}));
+    const double omega = beta_l * beta_l *
+                         std::sqrt(properties.bending_stiffness() / (properties.mass_per_length() * L * L * L * L));
+    const double b = beta_l / L;
+    const double sigma = (std::cosh(beta_l) + std::cos(beta_l)) / (std::sinh(beta_l) + std::sin(beta_l));
+    auto shape = [&](double x) {  // w(x): w(0) = w'(0) = 0 (clamped), w''(L) = w'''(L) = 0 (free)
+        return std::cosh(b * x) - std::cos(b * x) - sigma * (std::sinh(b * x) - std::sin(b * x));
+    };
+    auto slope = [&](double x) {  // w'(x)
+        return b * (std::sinh(b * x) + std::sin(b * x) - sigma * (std::cosh(b * x) - std::cos(b * x)));
+    };
+    const double amplitude = 1e-4 * L;
+    state_type state = released_at_rest(beam);
+    for (std::size_t j = 0; j < beam.mesh().node_count(); ++j) {
+        const double x = beam.mesh().node_at(j).s;
+        state.q(4 * j + 1) = amplitude * shape(x) / shape(L);
+        state.q(4 * j + 3) = amplitude * slope(x) / shape(L);
+    }
+    stepper_type stepper(options_with(0.0));
+    stepper.initialize(beam, state);
+    std::vector<double> t{state.t}, y{tip_position(beam, state)(1)};
+    const double period = 2 * pi / omega;
+    integrate(stepper, beam, state, 0.5, 2.5e-4, [&](const state_type& s) {  // 3.5 periods
+        t.push_back(s.t);
+        y.push_back(tip_position(beam, s)(1));
+    });
+    // y(t) = a cos(omega t): downward crossings at T/4, 5T/4, 9T/4, 13T/4, upward at 3T/4, 7T/4, 11T/4
+    // (0.5 s = 3.54 T). A count other than that means spurious crossings (higher modes of comparable
+    // amplitude) or a frequency far off.
+    const auto down = zero_crossings(t, y, -1), up = zero_crossings(t, y, +1);
+    REQUIRE(down.size() == 4);
+    REQUIRE(up.size() == 3);
+    // the mean period over the three (down) and two (up) whole periods spanned
+    const double measured = ((down.back() - down.front()) + (up.back() - up.front())) / 5;
+    std::cout << "[cantilever] period " << measured << " s, Euler-Bernoulli " << period << " s, error "
+              << 100 * (measured / period - 1) << " %\n";
+    CHECK(measured == Approx(period).epsilon(5e-3));
+    // alpha = 0 keeps the amplitude: the last peak is within 1 % of the first (a check that the run is
+    // the free vibration intended, not a decaying or drifting one).
+    const double late_peak = *std::max_element(y.end() - static_cast<long>(period / 2.5e-4), y.end(),
+                                               [](double a, double c) { return std::abs(a) < std::abs(c); });
+    CHECK(std::abs(late_peak) == Approx(amplitude).epsilon(1e-2));
+}
+
+namespace {
+
+// 0.2 s of the benchmark (6 elements, clamped, alpha = -0.1, full Newton, dt = 2.5e-4 s) with a solver policy.
+template <class Solver>
+Eigen::VectorXd benchmark_positions_with() {
+    const problem_type cable = benchmark_cable(6);
+    aancf::hht_index3<Solver> stepper(options_with(-0.1));
+    state_type state = released_at_rest(cable);
+    stepper.initialize(cable, state);
+    integrate(stepper, cable, state, 0.2, 2.5e-4, [](const state_type&) {});
+    REQUIRE(stepper.counters().steps == 800);
+    REQUIRE(stepper.counters().rejected_steps == 0);
+    return node_positions(state.q);
+}
+
+}  // namespace
+
+TEST_CASE("every linear-solver policy gives the same trajectory", "[integrator][solvers]") {
+    // The policies solve the same Newton systems (the symmetric ones with the symmetrised tangent, the LU
+    // one with the full tangent); full Newton converges quadratically, far below its increment test
+    // (<= 1e-10 m), so the trajectories agree to round-off amplified over 800 steps, except that the LU
+    // policy's different (unsymmetrised) matrix stops Newton at a slightly different iterate. 1e-9 m is
+    // ten times the largest increment tolerance a step may be left with.
+    const Eigen::VectorXd reference = benchmark_positions_with<aancf::cholmod_schur_solver>();
+    const std::vector<std::pair<std::string, Eigen::VectorXd>> others = {
+        {"cholmod_supernodal_schur_solver", benchmark_positions_with<aancf::cholmod_supernodal_schur_solver>()},
+        {"cholmod_simplicial_schur_solver", benchmark_positions_with<aancf::cholmod_simplicial_schur_solver>()},
+        {"eigen_schur_solver", benchmark_positions_with<aancf::eigen_schur_solver>()},
+        {"eigen_ldlt_saddle_solver", benchmark_positions_with<aancf::eigen_ldlt_saddle_solver>()},
+        {"eigen_lu_saddle_solver", benchmark_positions_with<aancf::eigen_lu_saddle_solver>()}};
+    // The run went somewhere: the tip has fallen by ~0.2 m.
+    REQUIRE(reference(reference.size() - 1) < -0.1);
+    for (const auto& [name, positions] : others) {
+        const double difference = max_abs(positions - reference);
+        std::cout << "[solvers] " << name << " vs cholmod_schur_solver: max node position difference " << difference
+                  << " m\n";
+        CAPTURE(name, difference);
+        CHECK(difference <= 1e-9);
+    }
+}
+
+TEST_CASE("hht_index3 rejects bad parameters and states", "[integrator][errors]") {
+    SECTION("alpha outside [-1/3, 0]") {
+        const double alpha = GENERATE(0.5, 1e-3, -0.34, -1.0, std::numeric_limits<double>::quiet_NaN());
+        CAPTURE(alpha);
+        REQUIRE_THROWS_AS(stepper_type(options_with(alpha)), std::invalid_argument);
+        REQUIRE_THROWS_WITH(stepper_type(options_with(alpha)), Catch::Contains("alpha"));
+    }
+    SECTION("the ends of [-1/3, 0] are allowed") {
+        REQUIRE_NOTHROW(stepper_type(options_with(0.0)));
+        REQUIRE_NOTHROW(stepper_type(options_with(-1.0 / 3)));
+    }
+    SECTION("other options") {
+        aancf::hht_options o;
+        o.max_iterations = 0;
+        REQUIRE_THROWS_WITH(stepper_type(o), Catch::Contains("max_iterations"));
+        o = {};
+        o.max_halvings = -1;
+        REQUIRE_THROWS_WITH(stepper_type(o), Catch::Contains("max_halvings"));
+        o = {};
+        o.constraint_tolerance = 0;
+        REQUIRE_THROWS_WITH(stepper_type(o), Catch::Contains("constraint_tolerance"));
+    }
+    const problem_type cable = benchmark_cable(6);
+    stepper_type stepper;
+    SECTION("a state with NaN or infinity") {
+        const double bad = GENERATE(std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity());
+        const int where = GENERATE(0, 1, 2);  // q, q_dot, t
+        CAPTURE(bad, where);
+        state_type state = released_at_rest(cable);
+        if (where == 0) state.q(5) = bad;
+        if (where == 1) state.q_dot(9) = bad;
+        if (where == 2) state.t = bad;
+        REQUIRE_THROWS_AS(stepper.initialize(cable, state), std::invalid_argument);
+        const char* named = where == 2 ? "t " : where == 0 ? "q " : "q_dot";  // "state.q contains NaN ..."
+        REQUIRE_THROWS_WITH(stepper.initialize(cable, state), Catch::Contains(named));
+    }
+    SECTION("a state of the wrong size") {
+        state_type state = released_at_rest(cable);
+        state.q.conservativeResize(state.q.size() - 4);
+        REQUIRE_THROWS_AS(stepper.initialize(cable, state), std::invalid_argument);
+    }
+    SECTION("a non-positive step") {
+        state_type state = released_at_rest(cable);
+        stepper.initialize(cable, state);
+        const double h = GENERATE(0.0, -1e-3, std::numeric_limits<double>::quiet_NaN());
+        REQUIRE_THROWS_AS(stepper.try_step(cable, state, h), std::invalid_argument);
+        REQUIRE_THROWS_WITH(stepper.try_step(cable, state, h), Catch::Contains("h"));
+    }
+    SECTION("a step on a changed topology without initialize()") {
+        problem_type changing = benchmark_cable(6);
+        state_type state = released_at_rest(changing);
+        stepper.initialize(changing, state);
+        changing.divide(2);
+        REQUIRE_THROWS_AS(stepper.try_step(changing, state, 1e-3), std::logic_error);
+    }
+}
+
+TEST_CASE("a step that cannot converge is rejected and leaves the state unchanged", "[integrator][errors]") {
+    // One Newton iteration allowed and a zero increment tolerance: the one correction cannot pass the
+    // increment test (it would have to be exactly zero) nor be at round-off (the state is moving, so it is
+    // ~1e-9 m), so every attempt fails, whatever the step size.
+    aancf::hht_options o;
+    o.max_iterations = 1;
+    o.increment_abs = 0;
+    o.increment_rel = 0;
+    o.max_halvings = 2;
+    const problem_type cable = benchmark_cable(6);
+    stepper_type stepper(o);
+    state_type state = released_at_rest(cable);
+    // Take the state off its rest position first with a normal stepper, so that it is not trivially zero.
+    {
+        stepper_type normal;
+        normal.initialize(cable, state);
+        for (int k = 0; k < 20; ++k) normal.advance(cable, state, 2.5e-4);
+        stepper.initialize(cable, state);
+    }
+    const state_type before = state;
+
+    SECTION("try_step") {
+        const aancf::step_result result = stepper.try_step(cable, state, 2.5e-4);
+        std::cout << "[rejected step] " << result.reason << "; correction " << result.increment << " m\n";
+        CHECK_FALSE(result.converged);
+        CHECK(result.iterations == 1);
+        // the premise above: the correction was not at round-off (64 eps |q| ~ 4e-14 m here)
+        CHECK(result.increment > 1e-13);
+        CHECK_FALSE(result.reason.empty());
+        CHECK(result.residual > 0);
+        CHECK(stepper.counters().rejected_steps == 0);  // counted by advance(), not by try_step()
+    }
+    SECTION("advance throws step_failure naming time, step, residual and iterations") {
+        std::string message;
+        try {
+            stepper.advance(cable, state, 2.5e-4);
+        } catch (const aancf::step_failure& failure) {
+            message = failure.what();
+        }
+        INFO(message);
+        REQUIRE_FALSE(message.empty());  // empty if nothing (or something else) was thrown
+        CHECK_THAT(message, Catch::Contains("t ="));
+        CHECK_THAT(message, Catch::Contains("h ="));
+        CHECK_THAT(message, Catch::Contains("residual"));
+        CHECK_THAT(message, Catch::Contains("iterations"));
+        // the full step, its half and its quarter (max_halvings = 2) were each rejected once
+        CHECK(stepper.counters().rejected_steps == 3);
+    }
+    // Either way: bit for bit the state the attempt started from, and no step counted.
+    CHECK(state.t == before.t);
+    CHECK(state.q == before.q);
+    CHECK(state.q_dot == before.q_dot);
+    CHECK(state.q_ddot == before.q_ddot);
+    CHECK(state.lambda == before.lambda);
+    CHECK(stepper.counters().steps == 0);
+}
+
+TEST_CASE("the run counters are consistent", "[integrator][counters]") {
+    // 400 steps of 2.5e-4 s of the benchmark (6 elements) on a fixed mesh, with full and modified Newton.
+    const auto update = GENERATE(aancf::jacobian_update::every_iteration, aancf::jacobian_update::when_slow);
+    const bool full = update == aancf::jacobian_update::every_iteration;
+    CAPTURE(full);
+    const problem_type cable = benchmark_cable(6);
+    stepper_type stepper(options_with(-0.1, update));
+    state_type state = released_at_rest(cable);
+    stepper.initialize(cable, state);
+    integrate(stepper, cable, state, 0.1, 2.5e-4, [](const state_type&) {});
+    const auto& c = stepper.counters();
+    std::cout << "[counters] " << (full ? "full" : "modified") << " Newton: steps " << c.steps << ", rejected "
+              << c.rejected_steps << ", iterations " << c.newton_iterations << ", factorizations " << c.factorizations
+              << ", symbolic " << c.symbolic_analyses << ", forces " << c.force_evaluations << ", jacobians "
+              << c.jacobian_evaluations << '\n';
+    CHECK(c.steps == 400);
+    CHECK(c.rejected_steps == 0);
+    CHECK(c.symbolic_analyses == 1);  // one fixed mesh: one symbolic analysis, in initialize()
+    CHECK(c.newton_iterations >= c.steps);  // a step is accepted only after at least one correction
+    CHECK(c.factorizations >= 1);
+    CHECK(c.factorizations <= c.newton_iterations + 1);  // at most one per iteration, plus initialize()'s
+    CHECK(c.factorizations <= c.jacobian_evaluations);   // every factorisation of a freshly evaluated matrix
+    CHECK(c.force_evaluations >= c.newton_iterations);   // every correction needs a residual
+    if (!full) CHECK(c.factorizations < c.newton_iterations);  // modified Newton does reuse factorisations
+    // initialize() again (as after a mesh change) repeats the symbolic analysis
+    stepper.initialize(cable, state);
+    CHECK(c.symbolic_analyses == 2);
+}
+
+TEST_CASE("a prescribed node follows its path at every step", "[integrator][constraints]") {
+    // The benchmark cable (6 elements, C = 0.1 s, alpha = -0.1, dt = 2.5e-4 s, 0.3 s) with its root driven
+    // along r(t) = a (1 - cos w t) (1, 1/2), a = 5 cm, w = 4 pi rad/s (r(0) = 0 and r'(0) = 0, so the
+    // rest state is consistent). Newton accepts a step after an iterate with |Phi| <= 1e-11 m and a
+    // correction that makes this linear constraint exact, so 1e-10 m holds unless a step is accepted
+    // unconverged or the path is evaluated at the wrong time (a lag of one step would be ~1e-4 m).
+    const double a = 0.05, w = 4 * pi;
+    const vec2 direction(1, 0.5);
+    problem_type cable(aancf::line_mesh<double>(3.0, 6),
+                       aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1));
+    auto path = [=](double t) -> vec2 { return a * (1 - std::cos(w * t)) * direction; };
+    auto acceleration = [=](double t) -> vec2 { return a * w * w * std::cos(w * t) * direction; };
+    cable.add_constraint(aancf::prescribed_node<double>(cable.mesh().node_at(0).id, path, acceleration));
+    stepper_type stepper(options_with(-0.1));
+    state_type state = released_at_rest(cable);
+    stepper.initialize(cable, state);
+    double worst = 0, farthest = 0;
+    integrate(stepper, cable, state, 0.3, 2.5e-4, [&](const state_type& s) {
+        worst = std::max(worst, (s.q.segment<2>(0) - path(s.t)).lpNorm<Eigen::Infinity>());
+        farthest = std::max(farthest, s.q.segment<2>(0).norm());
+    });
+    std::cout << "[prescribed] max |r_0 - r(t)| " << worst << " m over a path reaching " << farthest << " m\n";
+    CHECK(worst <= 1e-10);
+    CHECK(farthest > 0.1);  // the node did travel: 2 a |(1, 1/2)| = 0.11 m at w t = pi
+}
+
+TEST_CASE("a tip mass adds the beam-theory deflection of a cantilever", "[integrator][physics][loads]") {
+    // Steel cantilever L = 1 m, d = 2 cm (EI = 1571 N m^2, rho A g = 24.0 N/m), 8 elements, with and without
+    // a 2 kg point mass at the tip, brought to rest by dynamic relaxation: Kelvin-Voigt C = 0.05 s (about
+    // critical for the first mode, omega_1 ~ 43 rad/s with the mass; the higher modes decay at ~1/C =
+    // 20 /s), alpha = -0.1, dt = 1e-3 s, 1.2 s. Linear beam theory:
+    //   own weight   delta_q = rho A g L^4 / (8 EI) = 1.9 mm,   tip load   delta_P = m g L^3 / (3 EI) = 4.2 mm.
+    // Cubic Hermite elements give the exact nodal deflections of both; the geometric nonlinearity is of
+    // relative size (delta/L)^2 ~ 4e-5 and the residual transient e^-24 ~ 1e-10: 5e-4 is ten times that.
+    const double L = 1, m = 2, g = 9.81;
+    const auto properties = aancf::cable_properties<double>::circular(2e11, 7800, 0.02, 0.05);
+    const double EI = properties.bending_stiffness(), weight = properties.mass_per_length() * g;
+    auto static_tip = [&](bool with_mass, double& speed) {
+        problem_type beam(aancf::line_mesh<double>(L, 8), properties, {}, vec2(0, -g));
+        beam.add_constraint(aancf::clamped_node<double>(beam.mesh().node_at(0).id, {0, 0}, {1, 0}));
+        if (with_mass) beam.add_point_mass({beam.mesh().node_at(8).id, m});
+        stepper_type stepper(options_with(-0.1));
+        state_type state = released_at_rest(beam);
+        stepper.initialize(beam, state);
+        integrate(stepper, beam, state, 1.2, 1e-3, [](const state_type&) {});
+        speed = max_abs(state.q_dot);
+        return -tip_position(beam, state)(1);
+    };
+    double speed_without = 0, speed_with = 0;
+    const double without = static_tip(false, speed_without), with = static_tip(true, speed_with);
+    const double delta_q = weight * L * L * L * L / (8 * EI), delta_p = m * g * L * L * L / (3 * EI);
+    std::cout << "[tip mass] deflection " << without << " m (beam theory " << delta_q << "), with mass " << with
+              << " m (beam theory " << delta_q + delta_p << "); final speeds " << speed_without << ", " << speed_with
+              << " m/s\n";
+    // at rest: the transient is gone (a speed of 1e-6 m/s is ~1e-5 of the peak, below the 5e-4 tested)
+    CHECK(speed_without < 1e-6);
+    CHECK(speed_with < 1e-6);
+    CHECK(without == Approx(delta_q).epsilon(5e-4));
+    CHECK(with - without == Approx(delta_p).epsilon(5e-4));
+}
