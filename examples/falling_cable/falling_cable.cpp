@@ -32,8 +32,18 @@ int main(int argc, char** argv) {
     app.add_option("--bending-points", s.bending_points, "Gauss points of the bending term")->capture_default_str();
     app.add_option("--newton", s.newton, "full | modified (keep the factorisation while it converges fast)")
         ->capture_default_str();
+    app.add_option("--merge", s.merge, "adaptive mesh: plain | continuity (continuity-optimised merge)")
+        ->capture_default_str();
+    app.add_option("--phi-max", s.phi_max, "adaptive: divide when |bending angle| > phi-max [rad]")->capture_default_str();
+    app.add_option("--phi-min", s.phi_min, "adaptive: merge when |phi_i + phi_i+1| < phi-min [rad]")->capture_default_str();
+    app.add_option("--l-max", s.l_max, "adaptive: longest merged element [m]")->capture_default_str();
+    app.add_option("--delta0", s.delta0, "continuity merge: bound on the position jump |dq_d0| [m]")->capture_default_str();
+    app.add_option("--delta1", s.delta1, "continuity merge: bound on the slope jump |dq_d1| [-]")->capture_default_str();
+    app.add_option("--min-length", s.min_length, "adaptive: shortest element a divide may make [m]")->capture_default_str();
+    app.add_option("--max-elements", s.max_elements, "adaptive: most elements a divide may make")->capture_default_str();
+    app.add_option("--check-every", s.check_every, "adaptive: run the policy after every N-th step")->capture_default_str();
     app.add_option("--output-every", s.output_every, "output interval of history.csv [s]")->capture_default_str();
-    app.add_option("--snapshots", s.snapshots, "snapshot times [s], comma separated")
+    app.add_option("--snapshots", s.snapshots, "snapshot times [s], comma separated (defaults after --t-end are dropped)")
         ->delimiter(',')
         ->capture_default_str();
     app.add_option("--curvature-samples", s.curvature_samples, "curvature samples per element")->capture_default_str();
@@ -43,6 +53,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? 0 : 2;
     }
+    if (app.count("--snapshots") == 0) s.drop_default_snapshots_after_end();
     try {
         s.validate();
     } catch (const std::exception& e) {

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <aancf/aancf.hpp>
+#include <aancf/adaptivity/adaptive_driver.hpp>
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/integrator/simulation.hpp>
 #include <aancf/linear_solver/cholmod.hpp>
@@ -47,10 +48,27 @@ struct scenario {
     std::string curvature = "geometric"; ///< geometric | material
     int axial_points = 5, bending_points = 3;
     std::string newton = "modified";     ///< full | modified
+    // adaptive mesh (the paper's sect. 7-8; THEORY.md section 4)
+    std::string merge = "plain";         ///< plain | continuity
+    double phi_max = 0.6;                ///< divide when |phi| > phi_max [rad]
+    double phi_min = 0.25;               ///< merge when |phi_i + phi_i+1| < phi_min [rad]
+    double l_max = 0.9;                  ///< longest merged element [m]
+    double delta0 = 1e-4;                ///< continuity merge: bound on |dq_d0| [m]
+    double delta1 = 1e-2;                ///< continuity merge: bound on |dq_d1| [-]
+    double min_length = 1e-3;            ///< shortest element a divide may make [m]
+    int max_elements = 10000;            ///< most elements a divide may make
+    int check_every = 1;                 ///< run the refinement policy after every check_every-th step
     double output_every = 0.01;          ///< [s]
     std::vector<double> snapshots = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0};  ///< [s]
     int curvature_samples = 16;          ///< curvature samples per element (both ends included)
     std::string out = "out/falling_cable";
+
+    /// Drops default snapshot times after t_end (so a short run keeps the defaults that fit); call it only
+    /// when the user did not give --snapshots, whose times validate() checks.
+    void drop_default_snapshots_after_end() {
+        snapshots.erase(std::remove_if(snapshots.begin(), snapshots.end(), [&](double t) { return t > t_end; }),
+                        snapshots.end());
+    }
 
     /// Throws std::invalid_argument naming the option and its value.
     void validate() const {
@@ -84,6 +102,16 @@ struct scenario {
         if (bending_points < 1 || bending_points > 64)
             fail("bending-points", "in [1, 64]", std::to_string(bending_points));
         if (newton != "full" && newton != "modified") fail("newton", "full or modified", newton);
+        if (merge != "plain" && merge != "continuity") fail("merge", "plain or continuity", merge);
+        positive("phi-max", phi_max);
+        positive("phi-min", phi_min);
+        if (!(phi_min < phi_max)) fail("phi-min", "less than --phi-max (" + number(phi_max) + ")", number(phi_min));
+        positive("l-max", l_max);
+        positive("delta0", delta0);
+        positive("delta1", delta1);
+        positive("min-length", min_length);
+        if (max_elements < 1) fail("max-elements", ">= 1", std::to_string(max_elements));
+        if (check_every < 1) fail("check-every", ">= 1", std::to_string(check_every));
         positive("output-every", output_every);
         for (double s : snapshots)
             if (!(std::isfinite(s) && s >= 0 && s <= t_end)) fail("snapshots", "times in [0, t-end]", number(s));
@@ -102,6 +130,11 @@ struct scenario {
                 {"curvature", curvature}, {"axial_points", axial_points},
                 {"bending_points", bending_points},
                 {"newton", newton},       {"output_every", output_every},
+                {"merge", merge},         {"phi_max", phi_max},
+                {"phi_min", phi_min},     {"l_max", l_max},
+                {"delta0", delta0},       {"delta1", delta1},
+                {"min_length", min_length}, {"max_elements", max_elements},
+                {"check_every", check_every},
                 {"snapshots", snapshots}, {"curvature_samples", curvature_samples},
                 {"out", out}};
     }
@@ -140,9 +173,31 @@ struct run_summary {
     std::size_t final_elements = 0;
 };
 
-/// Runs one scenario with the element type chosen by the caller and writes the output files.
-template <class Element>
-run_summary run(const scenario& s) {
+/// The adaptive driver a scenario asks for (refinement policy plus merge policy).
+template <class MergePolicy>
+aancf::adaptive_driver<aancf::bending_angle_refinement<double>, MergePolicy> make_driver(const scenario& s,
+                                                                                          MergePolicy merge) {
+    aancf::bending_angle_parameters<double> p;
+    p.phi_max = s.phi_max;
+    p.phi_min = s.phi_min;
+    p.l_max = s.l_max;
+    p.min_length = s.min_length;
+    p.max_elements = static_cast<std::size_t>(s.max_elements);
+    p.check_every = static_cast<std::size_t>(s.check_every);
+    return {aancf::bending_angle_refinement<double>(p), std::move(merge)};
+}
+
+/// A hook for uniform meshes: never changes anything, logs nothing.
+struct fixed_mesh {
+    std::vector<aancf::adaptation_log_entry> none;
+    template <class Simulation>
+    bool operator()(Simulation&) { return false; }
+    const std::vector<aancf::adaptation_log_entry>& events() const { return none; }
+};
+
+/// Runs one scenario with the element type and mesh hook chosen by the caller; writes the output files.
+template <class Element, class Hook>
+run_summary run(const scenario& s, Hook hook) {
     namespace fs = std::filesystem;
     using problem_type = aancf::cable_problem<Element>;
     const auto properties =
@@ -198,6 +253,18 @@ run_summary run(const scenario& s) {
             }
         }
     };
+    std::size_t events_written = 0;
+    auto write_events = [&]() {
+        const auto& log = hook.events();
+        for (; events_written < log.size(); ++events_written) {
+            const auto& e = log[events_written];
+            events << e.t << ',' << aancf::to_string(e.action) << ',' << e.element << ',' << e.x0 << ',' << e.x1 << ','
+                   << e.length << ',' << e.dq_d0 << ',' << e.dq_d1 << ',' << e.energy_before << ',' << e.energy_after
+                   << '\n';
+        }
+        events.flush();
+        history.flush();
+    };
     auto is_snapshot = [&](double t) {
         return std::any_of(s.snapshots.begin(), s.snapshots.end(),
                            [&](double ts) { return std::abs(ts - t) <= 1e-9 * std::max(1.0, s.t_end); });
@@ -213,12 +280,14 @@ run_summary run(const scenario& s) {
         record(is_snapshot(0));
         for (std::size_t k = 1; k < times.size(); ++k) {
             const auto t0 = std::chrono::steady_clock::now();
-            sim.run_to(times[k], s.dt, [](auto&) { return false; });
+            sim.run_to(times[k], s.dt, hook);
             integration_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            write_events();
             record(is_snapshot(times[k]));
         }
         report["status"] = "completed";
     } catch (const std::exception& error) {
+        write_events();
         report["status"] = "failed";
         report["error"] = error.what();
     }
@@ -232,6 +301,7 @@ run_summary run(const scenario& s) {
     summary.final_elements = sim.problem().mesh().element_count();
     report["final_time"] = sim.state().t;
     report["final_elements"] = summary.final_elements;
+    report["mesh_changes"] = hook.events().size();
     report["counters"] = {{"steps", c.steps},
                           {"rejected_steps", c.rejected_steps},
                           {"newton_iterations", c.newton_iterations},
@@ -247,17 +317,25 @@ run_summary run(const scenario& s) {
     return summary;
 }
 
+/// Dispatches on the mesh kind and merge policy named in the scenario.
+template <class Element>
+run_summary run_with_element(const scenario& s) {
+    if (s.mesh == "uniform") return run<Element>(s, fixed_mesh{});
+    if (s.merge == "plain") return run<Element>(s, make_driver(s, aancf::plain_merge{}));
+    return run<Element>(s, make_driver(s, aancf::continuity_merge<double>(s.delta0, s.delta1)));
+}
+
 /// Dispatches on the strain policies named in the scenario.
 inline run_summary run_scenario(const scenario& s) {
     s.validate();
     using namespace aancf;
     if (s.axial_strain == "green" && s.curvature == "geometric")
-        return run<ancf_cable_element<double, green_lagrange_strain, geometric_curvature>>(s);
+        return run_with_element<ancf_cable_element<double, green_lagrange_strain, geometric_curvature>>(s);
     if (s.axial_strain == "green")
-        return run<ancf_cable_element<double, green_lagrange_strain, material_curvature>>(s);
+        return run_with_element<ancf_cable_element<double, green_lagrange_strain, material_curvature>>(s);
     if (s.curvature == "geometric")
-        return run<ancf_cable_element<double, engineering_strain, geometric_curvature>>(s);
-    return run<ancf_cable_element<double, engineering_strain, material_curvature>>(s);
+        return run_with_element<ancf_cable_element<double, engineering_strain, geometric_curvature>>(s);
+    return run_with_element<ancf_cable_element<double, engineering_strain, material_curvature>>(s);
 }
 
 }  // namespace falling_cable

@@ -19,7 +19,9 @@ namespace aancf {
 template <class CholmodSolver>
 class cholmod_reusing_solver : public CholmodSolver {
 public:
-    cholmod_reusing_solver() = default;
+    /// CHOLMOD prints its warnings (e.g. "not positive definite") itself; here the caller decides what to
+    /// say, so CHOLMOD is kept quiet (print level 1: only its own internal errors).
+    cholmod_reusing_solver() { this->cholmod().print = 1; }
     cholmod_reusing_solver(const cholmod_reusing_solver&) = delete;
     cholmod_reusing_solver& operator=(const cholmod_reusing_solver&) = delete;
     ~cholmod_reusing_solver() {

@@ -67,9 +67,10 @@ public:
         if (spd_.info() != Eigen::Success) {
             if (!warned_) {
                 std::cerr << "aancf: the iteration matrix is not positive definite; falling back to SparseLU "
-                             "(said once)\n";
+                             "for such matrices (said once)\n";
                 warned_ = true;
             }
+            ++fallbacks_;
             if (!lu_analyzed_) {
                 lu_.analyzePattern(A);
                 lu_analyzed_ = true;
@@ -99,6 +100,8 @@ public:
 
     Eigen::ComputationInfo info() const { return info_; }
     bool using_fallback() const { return using_fallback_; }
+    /// How many factorisations fell back to SparseLU.
+    std::size_t fallbacks() const { return fallbacks_; }
 
     /// x = A^-1 (f - G^T y), y = S^-1 (G A^-1 f - g).
     void solve(const sparse_matrix& G, const vector& f, const vector& g, vector& x, vector& y) {
@@ -118,6 +121,7 @@ private:
     SpdSolver spd_;
     Eigen::SparseLU<sparse_matrix, Eigen::COLAMDOrdering<int>> lu_;
     bool lu_analyzed_ = false, using_fallback_ = false, warned_ = false;
+    std::size_t fallbacks_ = 0;
     Eigen::MatrixXd constraint_transpose_, a_inverse_g_transpose_;
     Eigen::PartialPivLU<Eigen::MatrixXd> schur_;
     Eigen::ComputationInfo info_ = Eigen::InvalidInput;
