@@ -1,0 +1,24 @@
+# Benchmarks: programs that print timings (they are not tests and are not registered with ctest).
+#
+# aancf_add_bench(<name> <source> [<lib>...])
+#
+# Builds executable <name> from <source> (relative to bench/), linked to aancf::aancf and the optional
+# libs (e.g. aancf::cholmod). Always optimised (-O2), whatever the build type, as a timing of Eigen code
+# at -O0 means nothing. If a lib target does not exist (its backend was not found), the benchmark is
+# skipped with a message. One benchmark is one line below.
+function(aancf_add_bench name source)
+  foreach(lib IN LISTS ARGN)
+    if(lib MATCHES "::" AND NOT TARGET ${lib})
+      message(STATUS "aancf_add_bench: skipping ${name}, ${lib} is not available")
+      return()
+    endif()
+  endforeach()
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE aancf::aancf ${ARGN})
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${name} PRIVATE -O2)
+  endif()
+endfunction()
+
+# --- Benchmark executables ----------------------------------------------------
+aancf_add_bench(element_bench element_bench.cpp)  # element forces and tangents: analytic vs autodiff
