@@ -106,3 +106,30 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
             -DELEMENTS=6 "-DTIMES=${_aancf_cli_times}" -DSTEPS=200
             -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
 endif()
+
+# --- Smoke test of scripts/plot_study.py (the study's figures) ------------------------------------
+# Two short uniform runs of falling_cable into a folder, then the plot script on it; checks that
+# fig09, fig10 and summary.txt are written (plot/run_plot_smoke.cmake). The script needs Debian's
+# /usr/bin/python3 with matplotlib (python3-matplotlib), not a python3 earlier on PATH.
+if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")
+  find_program(AANCF_SYSTEM_PYTHON /usr/bin/python3)
+  set(_aancf_plot_ok FALSE)
+  if(AANCF_SYSTEM_PYTHON)
+    execute_process(COMMAND "${AANCF_SYSTEM_PYTHON}" -c "import matplotlib, numpy"
+                    RESULT_VARIABLE _aancf_plot_status OUTPUT_QUIET ERROR_QUIET)
+    if(_aancf_plot_status EQUAL 0)
+      set(_aancf_plot_ok TRUE)
+    endif()
+  endif()
+  if(_aancf_plot_ok)
+    add_test(NAME plot.study.smoke
+      COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>" "-DPYTHON=${AANCF_SYSTEM_PYTHON}"
+              "-DSCRIPT=${PROJECT_SOURCE_DIR}/scripts/plot_study.py"
+              "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/plot/smoke"
+              -P "${CMAKE_CURRENT_SOURCE_DIR}/plot/run_plot_smoke.cmake")
+    set_tests_properties(plot.study.smoke PROPERTIES TIMEOUT 600)
+  else()
+    message(STATUS "aancf: skipping the test plot.study.smoke: needs /usr/bin/python3 with matplotlib "
+                   "and numpy (Debian: apt-get install python3-matplotlib)")
+  endif()
+endif()
