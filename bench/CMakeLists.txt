@@ -22,3 +22,4 @@ endfunction()
 
 # --- Benchmark executables ----------------------------------------------------
 aancf_add_bench(element_bench element_bench.cpp)  # element forces and tangents: analytic vs autodiff
+aancf_add_bench(stepper_bench stepper_bench.cpp aancf::cholmod)  # HHT-I3 on the benchmark: us/step per mesh, variants side by side

@@ -166,7 +166,10 @@ public:
         require_positive(h, "hht_index3::try_step", "h", "s");
         const double alpha = options_.alpha, t_next = state.t + h;
         const double c_mass = 1 / (1 + alpha), c_damping = gamma_ * h, c_stiffness = beta_ * h * h;
-        if (factorization_valid_ && h != factorized_step_) factorization_valid_ = false;
+        // the iteration matrix depends on h; a kept factorisation stays good for a step within 1 % of the
+        // one it was made for (equal steps that land on output times differ in their last bits)
+        if (factorization_valid_ && std::abs(h - factorized_step_) > 0.01 * factorized_step_)
+            factorization_valid_ = false;
 
         // predictor: q_dd and lambda extrapolated linearly from the last two steps (second-order accurate,
         // so Newton starts closer), or held constant after a (re)start

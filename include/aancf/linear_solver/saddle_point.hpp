@@ -56,21 +56,23 @@ public:
     void analyzePattern(const sparse_matrix& A, const sparse_matrix& G) {
         spd_.analyzePattern(A);
         lu_analyzed_ = false;
+        using_fallback_ = false;
         constraint_transpose_.setZero(A.rows(), G.rows());
         a_inverse_g_transpose_.setZero(A.rows(), G.rows());
         info_ = Eigen::Success;
     }
 
+    /// Factorises A (and the Schur matrix). Once A has been found indefinite, SparseLU is used for the rest
+    /// of this pattern's life (until analyzePattern), rather than failing a Cholesky attempt every time.
     void factorize(const sparse_matrix& A, const sparse_matrix& G) {
-        using_fallback_ = false;
-        spd_.factorize(A);
-        if (spd_.info() != Eigen::Success) {
-            if (!warned_) {
+        if (!using_fallback_) spd_.factorize(A);
+        if (using_fallback_ || spd_.info() != Eigen::Success) {
+            if (!warned_ && !using_fallback_) {
                 std::cerr << "aancf: the iteration matrix is not positive definite; falling back to SparseLU "
                              "for such matrices (said once)\n";
                 warned_ = true;
             }
-            ++fallbacks_;
+            if (!using_fallback_) ++fallbacks_;
             if (!lu_analyzed_) {
                 lu_.analyzePattern(A);
                 lu_analyzed_ = true;
@@ -100,7 +102,7 @@ public:
 
     Eigen::ComputationInfo info() const { return info_; }
     bool using_fallback() const { return using_fallback_; }
-    /// How many factorisations fell back to SparseLU.
+    /// How many patterns (topologies) fell back to SparseLU.
     std::size_t fallbacks() const { return fallbacks_; }
 
     /// x = A^-1 (f - G^T y), y = S^-1 (G A^-1 f - g).

@@ -1,0 +1,123 @@
+/// stepper_bench: the speed of the HHT-I3 stepper on the paper's benchmark (THEORY.md section 5).
+///
+///     stepper_bench [t_end=3] [repeats=3]
+///
+/// Part 1 runs the clamped falling cable on uniform meshes of 6 to 144 elements (dt = 2.5e-4 s) with the
+/// default stepper (CHOLMOD Schur complement, modified Newton) and prints, per mesh, microseconds per
+/// step, Newton iterations, factorisations and force evaluations per step (median of `repeats` runs).
+/// Part 2 compares variants on 36 elements side by side in one run, interleaved so that machine noise
+/// hits all alike, and prints each one's time relative to the default.
+#include <aancf/assembly/cable_problem.hpp>
+#include <aancf/integrator/simulation.hpp>
+#include <aancf/linear_solver/cholmod.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct measurement {
+    double microseconds_per_step;
+    aancf::hht_counters counters;
+    double tip_x, tip_y;
+};
+
+/// One run of the benchmark: clamped at x = 0, released horizontally at rest, to t_end.
+template <class Solver>
+measurement run_benchmark(int elements, double t_end, aancf::jacobian_update update) {
+    const auto properties = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
+    aancf::cable_problem<> cable(aancf::line_mesh<double>(3.0, elements), properties);
+    cable.add_constraint(aancf::clamped_node<double>(0, {0, 0}, {1, 0}));
+    aancf::hht_options options;
+    options.update = update;
+    aancf::hht_index3<Solver> stepper(options);
+    aancf::dynamic_state<double> initial;
+    initial.q = cable.straight_configuration({0, 0}, {1, 0});
+    initial.q_dot.setZero(initial.q.size());
+    aancf::simulation sim(cable, stepper, initial);
+    const auto start = std::chrono::steady_clock::now();
+    sim.run_to(t_end, 2.5e-4, [](auto&) { return false; });
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto& c = stepper.counters();
+    const Eigen::Index tip = cable.dofs() - 4;
+    return {1e6 * seconds / double(c.steps), c, sim.state().q(tip), sim.state().q(tip + 1)};
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const double t_end = argc > 1 ? std::atof(argv[1]) : 3.0;
+    const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;
+    if (!(t_end > 0)) {
+        std::fprintf(stderr, "stepper_bench: t_end must be positive, got %s\n", argv[1]);
+        return 2;
+    }
+    std::printf("stepper_bench: clamped falling cable, dt = 2.5e-4 s, t_end = %g s, median of %d runs\n", t_end,
+                repeats);
+    std::printf("default stepper: CHOLMOD simplicial LL^T Schur complement, modified Newton\n\n");
+    std::printf("%9s %10s %12s %14s %12s %12s %14s %14s\n", "elements", "us/step", "Newton/step", "factor./step",
+                "forces/step", "rejected", "tip_x [m]", "tip_y [m]");
+    for (int elements : {6, 12, 24, 36, 72, 144}) {
+        std::vector<double> times;
+        measurement m{};
+        for (int r = 0; r < repeats; ++r) {
+            m = run_benchmark<aancf::cholmod_schur_solver>(elements, t_end, aancf::jacobian_update::when_slow);
+            times.push_back(m.microseconds_per_step);
+        }
+        const double steps = double(m.counters.steps);
+        std::printf("%9d %10.1f %12.2f %14.3f %12.2f %12zu %14.9f %14.9f\n", elements, median(times),
+                    double(m.counters.newton_iterations) / steps, double(m.counters.factorizations) / steps,
+                    double(m.counters.force_evaluations) / steps, m.counters.rejected_steps, m.tip_x, m.tip_y);
+    }
+
+    // Part 2: variants on 36 elements, interleaved.
+    using update = aancf::jacobian_update;
+    struct variant {
+        std::string name;
+        std::function<measurement()> run;
+    };
+    const double t_variant = std::min(t_end, 1.0);
+    const std::vector<variant> variants = {
+        {"CHOLMOD simplicial, modified Newton (default)",
+         [&] { return run_benchmark<aancf::cholmod_schur_solver>(36, t_variant, update::when_slow); }},
+        {"CHOLMOD simplicial, full Newton",
+         [&] { return run_benchmark<aancf::cholmod_schur_solver>(36, t_variant, update::every_iteration); }},
+        {"CHOLMOD supernodal, modified Newton",
+         [&] { return run_benchmark<aancf::cholmod_supernodal_schur_solver>(36, t_variant, update::when_slow); }},
+        {"Eigen SimplicialLLT Schur, modified Newton",
+         [&] { return run_benchmark<aancf::eigen_schur_solver>(36, t_variant, update::when_slow); }},
+        {"Eigen SimplicialLDLT full KKT, modified Newton",
+         [&] { return run_benchmark<aancf::eigen_ldlt_saddle_solver>(36, t_variant, update::when_slow); }},
+        {"Eigen SparseLU full KKT, modified Newton",
+         [&] { return run_benchmark<aancf::eigen_lu_saddle_solver>(36, t_variant, update::when_slow); }},
+    };
+    std::vector<std::vector<double>> times(variants.size());
+    std::vector<measurement> last(variants.size());
+    for (int r = 0; r < repeats; ++r)
+        for (std::size_t v = 0; v < variants.size(); ++v) {
+            last[v] = variants[v].run();
+            times[v].push_back(last[v].microseconds_per_step);
+        }
+    const double reference = median(times[0]);
+    std::printf("\n36 elements, t_end = %g s, variants measured side by side (median of %d, interleaved):\n", t_variant,
+                repeats);
+    std::printf("%-48s %10s %10s %14s %16s\n", "variant", "us/step", "ratio", "factor./step", "|tip - default| [m]");
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+        const double difference = std::hypot(last[v].tip_x - last[0].tip_x, last[v].tip_y - last[0].tip_y);
+        std::printf("%-48s %10.1f %10.2f %14.3f %16.2e\n", variants[v].name.c_str(), median(times[v]),
+                    median(times[v]) / reference, double(last[v].counters.factorizations) / double(last[v].counters.steps),
+                    difference);
+    }
+    std::printf("\ntarget: <= 40 us/step at 36 elements (an established C++ code: ~155 us/step on this model)\n");
+    return 0;
+}
