@@ -4,7 +4,7 @@
     /usr/bin/python3 scripts/plot_study.py OUT_DIR
 
 OUT_DIR holds one sub-folder per run of examples/falling_cable (any names); every sub-folder with a
-history.csv and a run.json is read (events.csv, snapshots.csv and curvature.csv are optional). Writes
+history.csv and a run.json is read (events.csv, snapshots.csv, shape.csv and curvature.csv are optional). Writes
 into OUT_DIR/figures/:
 
     fig07_configurations.png           configurations at the snapshot times, element nodes marked
@@ -160,6 +160,7 @@ class Run:
                                                      ["t", "node", "s", "x", "y"]))
         self.curvature = group_by_time(numeric_table(os.path.join(folder, "curvature.csv"),
                                                      ["t", "s", "curvature"]))
+        self.shape = group_by_time(numeric_table(os.path.join(folder, "shape.csv"), ["t", "s", "x", "y"]))
         if self.adaptive:
             self.label = {"plain": "AANCF (plain merge)",
                           "continuity": "AANCF (continuity-optimised)"}.get(
@@ -196,6 +197,12 @@ class Run:
 
     def snapshot_at(self, time):
         for ts, group in self.snapshots:
+            if abs(ts - time) <= TIME_TOLERANCE:
+                return group
+        return None
+
+    def shape_at(self, time):
+        for ts, group in self.shape:
             if abs(ts - time) <= TIME_TOLERANCE:
                 return group
         return None
@@ -350,10 +357,18 @@ VELOCITY = [(lambda r: r.history["tip_vx"], "tip velocity $\\dot x_{tip}$ [m/s]"
             (lambda r: r.history["tip_vy"], "tip velocity $\\dot y_{tip}$ [m/s]")]
 
 
-def draw_configuration(ax, group, color, label, marker="o", linestyle="-", markersize=3.5):
+def draw_configuration(ax, group, color, label, marker="o", linestyle="-", markersize=3.5, shape=None):
+    """The cable's centre line (from shape.csv when given, else straight lines between the nodes) with the
+    element nodes marked."""
     order = np.argsort(group["s"], kind="stable")
-    ax.plot(group["x"][order], group["y"][order], color=color, linestyle=linestyle, linewidth=1.2,
-            marker=marker, markersize=markersize, label=label)
+    if shape is not None:
+        along = np.argsort(shape["s"], kind="stable")
+        ax.plot(shape["x"][along], shape["y"][along], color=color, linestyle=linestyle, linewidth=1.2, label=label)
+        ax.plot(group["x"][order], group["y"][order], color=color, linestyle="none", marker=marker,
+                markersize=markersize)
+    else:
+        ax.plot(group["x"][order], group["y"][order], color=color, linestyle=linestyle, linewidth=1.2,
+                marker=marker, markersize=markersize, label=label)
 
 
 def configuration_axes(ax):
@@ -376,9 +391,11 @@ def fig07(study, path):
     for ax, r in zip(axes[0], runs):
         for t, group in r.snapshots:
             count = group["x"].size - 1
-            draw_configuration(ax, group, colors[round(t, 9)], "t = %.2f s (%d elements)" % (t, count))
+            draw_configuration(ax, group, colors[round(t, 9)], "t = %.2f s (%d elements)" % (t, count),
+                               shape=r.shape_at(t))
         configuration_axes(ax)
-        ax.set_title(r.label + "\n(nodes marked, joined by straight lines)", fontsize=10)
+        ax.set_title(r.label + ("\n(element nodes marked)" if r.shape else
+                                "\n(nodes marked, joined by straight lines)"), fontsize=10)
         ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
     fig.suptitle("Configurations of the cable at the snapshot times (cf. the paper's Fig. 7)")
     save(fig, path)
@@ -428,11 +445,12 @@ def fig12(study, path):
             if group is not None:
                 reference = r.linestyle == "--"
                 draw_configuration(ax, group, r.color, r.label, marker="x" if reference else "o",
-                                   linestyle=r.linestyle, markersize=4 if reference else 3.5)
+                                   linestyle=r.linestyle, markersize=4 if reference else 3.5,
+                                   shape=r.shape_at(t))
         configuration_axes(ax)
         ax.set_title("t = %.2f s" % t)
     axes[0][0].legend(fontsize=8, loc="lower left")
-    fig.suptitle("Configurations compared (nodes marked, joined by straight lines; cf. the paper's Fig. 12)")
+    fig.suptitle("Configurations compared (element nodes marked; cf. the paper's Fig. 12)")
     save(fig, path)
 
 

@@ -32,8 +32,15 @@ run_case() {
 }
 
 # --- The study: one run_case line per case -----------------------------------
-run_case uniform36 --elements 36
-# (the adaptive cases and the other uniform meshes go here)
+# The paper's sect. 8 (THEORY.md section 5): uniform meshes for the convergence study and the
+# reference, then the adaptive mesh with the plain and the continuity-optimised merge.
+run_case uniform6 --mesh uniform --elements 6
+run_case uniform12 --mesh uniform --elements 12
+run_case uniform24 --mesh uniform --elements 24
+run_case uniform36 --mesh uniform --elements 36
+run_case uniform72 --mesh uniform --elements 72
+run_case adaptive_plain --mesh adaptive --elements 6 --merge plain
+run_case adaptive_continuity --mesh adaptive --elements 6 --merge continuity
 
 # --- Plots -------------------------------------------------------------------
 if [[ -f scripts/plot_study.py ]]; then

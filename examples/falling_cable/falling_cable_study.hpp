@@ -6,6 +6,7 @@
 ///   events.csv     t,action,element,x0,x1,length,dq_d0,dq_d1,energy_before,energy_after
 ///   snapshots.csv  t,node,s,x,y
 ///   curvature.csv  t,s,curvature
+///   shape.csv      t,s,x,y  (the centre line sampled densely at the snapshot times, for drawing it)
 ///   run.json       parameters, counters, wall time of the integration alone
 /// All values in SI units (m, s, kg, J, rad, 1/m).
 #include <nlohmann/json.hpp>
@@ -221,8 +222,9 @@ run_summary run(const scenario& s, Hook hook) {
 
     fs::create_directories(s.out);
     std::ofstream history(fs::path(s.out) / "history.csv"), events(fs::path(s.out) / "events.csv"),
-        snapshots(fs::path(s.out) / "snapshots.csv"), curvature(fs::path(s.out) / "curvature.csv");
-    for (auto* f : {&history, &events, &snapshots, &curvature}) {
+        snapshots(fs::path(s.out) / "snapshots.csv"), curvature(fs::path(s.out) / "curvature.csv"),
+        shape(fs::path(s.out) / "shape.csv");
+    for (auto* f : {&history, &events, &snapshots, &curvature, &shape}) {
         if (!*f) throw std::runtime_error("cannot write into folder " + s.out);
         *f << std::setprecision(12);
     }
@@ -230,6 +232,7 @@ run_summary run(const scenario& s, Hook hook) {
     events << "t,action,element,x0,x1,length,dq_d0,dq_d1,energy_before,energy_after\n";
     snapshots << "t,node,s,x,y\n";
     curvature << "t,s,curvature\n";
+    shape << "t,s,x,y\n";
 
     aancf::simulation sim(cable, stepper, initial);
     auto record = [&](bool snapshot) {
@@ -250,6 +253,10 @@ run_summary run(const scenario& s, Hook hook) {
             for (int k = 0; k < s.curvature_samples; ++k) {
                 const double x = element.length() * k / (s.curvature_samples - 1);
                 write_row(curvature, {state.t, mesh.element_start(i) + x, element.curvature(qe, x)});
+                if (k + 1 < s.curvature_samples || i + 1 == mesh.element_count()) {
+                    const auto r = element.position(qe, x);
+                    write_row(shape, {state.t, mesh.element_start(i) + x, r(0), r(1)});
+                }
             }
         }
     };
