@@ -532,6 +532,32 @@ def tip_distance_to(run, reference):
     return float(distance[k]), float(t[k])
 
 
+ROOT_DOMAIN = 0.5  # [m], the paper's "root domain" (sect. 8.1.1)
+
+
+def element_length_range(run):
+    """(smallest, largest) element length over the run: the initial uniform length, halves of divided
+    elements and merged lengths, from events.csv; None without an initial element count."""
+    if run.initial_elements is None or not run.history["t"].size:
+        return None
+    snapshots = run.snapshots
+    if snapshots:
+        s = np.sort(snapshots[0][1]["s"])
+        initial = [float(x) for x in np.diff(s)] if s.size > 1 else []
+    else:
+        initial = []
+    lengths = initial + [e["length"] / 2 for e in run.divisions] + [e["length"] for e in run.merges]
+    lengths = [x for x in lengths if math.isfinite(x) and x > 0]
+    return (min(lengths), max(lengths)) if lengths else None
+
+
+def count_in(group, start, end):
+    """Number of elements whose nodes both lie in [start, end] (material coordinates of a snapshot)."""
+    s = np.sort(group["s"])
+    tolerance = 1e-9 * max(1.0, float(s[-1]))
+    return int(sum(1 for a, b in zip(s[:-1], s[1:]) if a >= start - tolerance and b <= end + tolerance))
+
+
 def summary(study):
     lines = ["Falling-cable study: %d run(s)" % len(study.runs)]
     ref = study.reference
@@ -550,6 +576,13 @@ def summary(study):
             lines.append("  integration wall time %.3g s for %s steps" % (r.wall_time, r.steps))
         if r.adaptive:
             lines.append("  mesh changes: %d divisions, %d merges" % (len(r.divisions), len(r.merges)))
+            lengths = element_length_range(r)
+            if lengths:
+                lines.append("  smallest element %.6g m, largest %.6g m (over the run, from events.csv)" % lengths)
+            root = ["%d at %g s" % (count_in(group, 0.0, ROOT_DOMAIN), t) for t in COMPARED_TIMES
+                    for group in [r.snapshot_at(t)] if group is not None]
+            if root:
+                lines.append("  elements in the root domain 0-%g m: %s" % (ROOT_DOMAIN, ", ".join(root)))
             if r.merges:
                 lines.append("  merge times [s]: " + ", ".join("%.4g" % e["t"] for e in r.merges))
                 jumps = [(abs(e["energy_after"] - e["energy_before"]), e["t"]) for e in r.merges
