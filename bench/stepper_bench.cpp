@@ -12,12 +12,40 @@
 #include <aancf/linear_solver/cholmod.hpp>
 
 #include <algorithm>
+#include <cstddef>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <string>
 #include <vector>
+
+// Counts heap allocations, to show that a step allocates nothing once the first steps have sized every
+// buffer: Eigen allocates with malloc and CHOLMOD too (its workspaces are reused, see cholmod.hpp), so the
+// count interposes glibc's malloc family (elsewhere it counts nothing and says so).
+static std::size_t allocations = 0;
+#if defined(__GLIBC__)
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* malloc(std::size_t size) {
+    ++allocations;
+    return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+    ++allocations;
+    return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t size) {
+    ++allocations;
+    return __libc_realloc(p, size);
+}
+}
+static constexpr bool counting_allocations = true;
+#else
+static constexpr bool counting_allocations = false;
+#endif
 
 namespace {
 
@@ -78,6 +106,25 @@ int main(int argc, char** argv) {
         std::printf("%9d %10.1f %12.2f %14.3f %12.2f %12zu %14.9f %14.9f\n", elements, median(times),
                     double(m.counters.newton_iterations) / steps, double(m.counters.factorizations) / steps,
                     double(m.counters.force_evaluations) / steps, m.counters.rejected_steps, m.tip_x, m.tip_y);
+    }
+
+    {  // allocations per step in the steady stepping of 36 elements (after 100 warm-up steps)
+        const auto properties = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
+        aancf::cable_problem<> cable(aancf::line_mesh<double>(3.0, 36), properties);
+        cable.add_constraint(aancf::clamped_node<double>(0, {0, 0}, {1, 0}));
+        aancf::hht_index3<aancf::cholmod_schur_solver> stepper;
+        aancf::dynamic_state<double> state;
+        state.q = cable.straight_configuration({0, 0}, {1, 0});
+        state.q_dot.setZero(state.q.size());
+        stepper.initialize(cable, state);
+        for (int k = 0; k < 100; ++k) stepper.advance(cable, state, 2.5e-4);
+        const std::size_t before = allocations, factorizations = stepper.counters().factorizations;
+        for (int k = 0; k < 1000; ++k) stepper.advance(cable, state, 2.5e-4);
+        if (counting_allocations)
+            std::printf("\nheap allocations per step, 36 elements, steps 100-1100: %.3f (%zu factorisations)\n",
+                        double(allocations - before) / 1000, stepper.counters().factorizations - factorizations);
+        else
+            std::printf("\nheap allocations: not counted (needs glibc)\n");
     }
 
     // Part 2: variants on 36 elements, interleaved.

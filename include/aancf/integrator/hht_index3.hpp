@@ -202,7 +202,7 @@ public:
             problem.constraints(t_next, q_, phi_, constraint_jacobian_);
 
             // r_1 = M q_dd/(1+alpha) + Phi_q^T lambda - Q - alpha/(1+alpha) (Phi_q^T lambda - Q)_n
-            constraint_force_ = constraint_jacobian_.transpose() * lambda_;
+            constraint_force_.noalias() = constraint_jacobian_.transpose() * lambda_;
             problem.mass_times(q_ddot_, mass_acceleration_);
             residual_ = c_mass * mass_acceleration_ + constraint_force_ - forces_ - (alpha * c_mass) * history_;
             result.residual = residual_.lpNorm<Eigen::Infinity>();

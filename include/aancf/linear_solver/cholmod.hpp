@@ -7,7 +7,9 @@
 ///
 /// Eigen's wrapper allocates CHOLMOD's solution and workspace on every solve; at cable sizes (a few
 /// hundred unknowns) that costs as much as the triangular solves, so the solvers here keep them
-/// (cholmod_solve2 with reused X, Y, E handles).
+/// (cholmod_solve2 with reused X, Y, E handles). Measured with Debian 12's CHOLMOD 3.0.14, its simplicial
+/// solve still reallocates the 4 x n workspace Y on every call (two small allocations per solve, inside
+/// CHOLMOD; bench/stepper_bench counts them); nothing else in a step allocates.
 #include <Eigen/CholmodSupport>
 
 #include "aancf/linear_solver/saddle_point.hpp"
@@ -25,8 +27,9 @@ public:
     cholmod_reusing_solver(const cholmod_reusing_solver&) = delete;
     cholmod_reusing_solver& operator=(const cholmod_reusing_solver&) = delete;
     ~cholmod_reusing_solver() {
-        for (cholmod_dense** handle : {&x_, &y_, &e_})
-            if (*handle) cholmod_free_dense(handle, &this->cholmod());
+        for (workspace& w : workspaces_)
+            for (cholmod_dense** handle : {&w.x, &w.y, &w.e})
+                if (*handle) cholmod_free_dense(handle, &this->cholmod());
     }
 
     /// x = A^-1 b for a dense, column-major b (vector or matrix).
@@ -42,14 +45,20 @@ public:
         b_view.z = nullptr;
         b_view.xtype = CHOLMOD_REAL;
         b_view.dtype = CHOLMOD_DOUBLE;
-        if (!cholmod_solve2(CHOLMOD_A, this->m_cholmodFactor, &b_view, nullptr, &x_, nullptr, &y_, &e_,
+        // CHOLMOD reallocates a workspace whose shape differs, so single and multiple right-hand sides
+        // (the Newton solve and the Schur columns) keep a workspace each
+        workspace& w = workspaces_[b.cols() == 1 ? 0 : 1];
+        if (!cholmod_solve2(CHOLMOD_A, this->m_cholmodFactor, &b_view, nullptr, &w.x, nullptr, &w.y, &w.e,
                             &this->cholmod()))
             throw std::runtime_error("cholmod_solve2 failed (status " + std::to_string(this->cholmod().status) + ")");
-        x = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x_->x), b.rows(), b.cols());
+        x = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(w.x->x), b.rows(), b.cols());
     }
 
 private:
-    cholmod_dense *x_ = nullptr, *y_ = nullptr, *e_ = nullptr;
+    struct workspace {
+        cholmod_dense *x = nullptr, *y = nullptr, *e = nullptr;
+    };
+    workspace workspaces_[2];
 };
 
 using cholmod_supernodal_schur_solver = schur_complement_solver<

@@ -115,7 +115,10 @@ public:
             y.resize(0);
             return;
         }
-        y = schur_.solve(G * x - g);
+        schur_rhs_.noalias() = G * x;
+        schur_rhs_ -= g;
+        y.resize(schur_rhs_.size());
+        y.noalias() = schur_.solve(schur_rhs_);
         x.noalias() -= a_inverse_g_transpose_ * y;
     }
 
@@ -125,6 +128,7 @@ private:
     bool lu_analyzed_ = false, using_fallback_ = false, warned_ = false;
     std::size_t fallbacks_ = 0;
     Eigen::MatrixXd constraint_transpose_, a_inverse_g_transpose_;
+    vector schur_rhs_;
     Eigen::PartialPivLU<Eigen::MatrixXd> schur_;
     Eigen::ComputationInfo info_ = Eigen::InvalidInput;
 };
