@@ -50,29 +50,15 @@ public:
         auto& state = sim.mutable_state();
         const adaptation_marks marks = refinement_.mark(problem, state.q, merge_policy_);
         if (marks.empty()) return false;
-        // one change at a time, from the highest element index down, so every mark keeps naming the
-        // element it was made on and each change gets its own energy balance
-        struct operation {
-            std::size_t element;
-            bool divide;
-        };
-        std::vector<operation> operations;
-        for (std::size_t i : marks.divide) operations.push_back({i, true});
-        for (std::size_t i : marks.merge) operations.push_back({i, false});
-        std::sort(operations.begin(), operations.end(),
-                  [](const operation& a, const operation& b) { return a.element > b.element; });
-        for (const operation& op : operations) {
-            adaptation_marks single;
-            (op.divide ? single.divide : single.merge).push_back(op.element);
-            const double before = mechanical_energy(problem, state);
-            const auto executed = apply_marks(problem, state.q, state.q_dot, state.q_ddot, single);
+        // the observer logs each change with the energy just before and after it
+        double before = mechanical_energy(problem, state);
+        apply_marks(problem, state.q, state.q_dot, state.q_ddot, marks, [&](const auto& event) {
             const double after = mechanical_energy(problem, state);
-            for (const auto& event : executed) {
-                const auto& c = event.change;
-                events_.push_back({state.t, c.action, c.element, c.x0, c.x1, c.x1 - c.x0,
-                                   event.jumps.position_norm(), event.jumps.slope_norm(), before, after});
-            }
-        }
+            const auto& c = event.change;
+            events_.push_back({state.t, c.action, c.element, c.x0, c.x1, c.x1 - c.x0, event.jumps.position_norm(),
+                               event.jumps.slope_norm(), before, after});
+            before = after;
+        });
         return true;
     }
 

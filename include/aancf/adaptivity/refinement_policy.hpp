@@ -172,12 +172,21 @@ struct adaptation_event {
 /// element k renumbers only elements after k (or k + 1). Everything is checked before anything changes:
 /// sizes, indices in range, no duplicate or overlapping marks, no deleted node with an attachment
 /// (std::invalid_argument). Returns the events in the order executed; replaying their changes in that order
-/// on the old mesh gives the new one. The integrator is not touched (it must be told of the new topology).
-template <class Problem>
+/// on the old mesh gives the new one. `observer(event)` runs right after each change, with the problem and
+/// the state already on the new mesh (a driver measures energies there). The integrator is not touched (it
+/// must be told of the new topology).
+/// No-op observer for apply_marks.
+struct ignore_adaptation_events {
+    template <class Event>
+    void operator()(const Event&) const {}
+};
+
+template <class Problem, class Observer = ignore_adaptation_events>
 std::vector<adaptation_event<typename Problem::scalar>> apply_marks(Problem& problem, typename Problem::vector& q,
                                                                     typename Problem::vector& q_dot,
                                                                     typename Problem::vector& q_dd,
-                                                                    const adaptation_marks& marks) {
+                                                                    const adaptation_marks& marks,
+                                                                    Observer&& observer = Observer{}) {
     using Scalar = typename Problem::scalar;
     const char* who = "apply_marks";
     const auto fail = [who](const std::string& what) { throw std::invalid_argument(std::string(who) + ": " + what); };
@@ -223,6 +232,7 @@ std::vector<adaptation_event<typename Problem::scalar>> apply_marks(Problem& pro
             transfer_state(change, q, q_dot, q_dd);
             events.push_back({change, merge_jumps<Scalar>{}, problem.mesh().element_length(op.element),
                               problem.mesh().element_length(op.element + 1)});
+            observer(events.back());
         } else {
             const Scalar L1 = problem.mesh().element_length(op.element);
             const Scalar L2 = problem.mesh().element_length(op.element + 1);
@@ -230,6 +240,7 @@ std::vector<adaptation_event<typename Problem::scalar>> apply_marks(Problem& pro
             const merge_jumps<Scalar> jumps = merge_jumps_of(change, q, L1);
             transfer_state(change, q, q_dot, q_dd);
             events.push_back({change, jumps, L1, L2});
+            observer(events.back());
         }
     }
     return events;
