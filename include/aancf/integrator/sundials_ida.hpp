@@ -60,6 +60,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "aancf/integrator/hht_index3.hpp"
 #include "aancf/linear_solver/saddle_point.hpp"
@@ -101,8 +102,9 @@ struct ida_statistics {
 /// constraint_jacobian_pattern, forces, constraints, constraint_acceleration_rhs). LinearSolver: a
 /// saddle-point policy of linear_solver/saddle_point.hpp (M is symmetric positive definite, so the
 /// Schur complement over Eigen's LL^T is the default). The object keeps a reference to the problem,
-/// whose topology must not change during its life, and a pointer to itself inside IDA, so it is neither
-/// copyable nor movable.
+/// which must not change during its life (its mesh is checked through topology_version(); M is copied
+/// at construction, so neither may point masses be added), and a pointer to itself inside IDA, so it is
+/// neither copyable nor movable.
 template <class Problem, class LinearSolver = eigen_schur_solver>
 class ida_reference {
 public:
@@ -139,9 +141,9 @@ public:
 
         const sunindextype size = static_cast<sunindextype>(2 * n_);
 #if SUNDIALS_VERSION_MAJOR >= 7
-        check_flag(SUNContext_Create(SUN_COMM_NULL, &context_.raw), "SUNContext_Create");
+        check_flag(SUNContext_Create(SUN_COMM_NULL, &context_.raw), "SUNContext_Create", flag_kind::sundials);
 #else
-        check_flag(SUNContext_Create(nullptr, &context_.raw), "SUNContext_Create");
+        check_flag(SUNContext_Create(nullptr, &context_.raw), "SUNContext_Create", flag_kind::sundials);
 #endif
         y_.reset(N_VNew_Serial(size, context_.raw));
         check_pointer(y_.get(), "N_VNew_Serial");
@@ -166,7 +168,8 @@ public:
         linear_solver_.reset(SUNLinSol_Dense(y_.get(), matrix_.get(), context_.raw));
         check_pointer(linear_solver_.get(), "SUNLinSol_Dense");
         // no IDASetJacFn: IDA's difference-quotient dense Jacobian
-        check_flag(IDASetLinearSolver(memory_.raw, linear_solver_.get(), matrix_.get()), "IDASetLinearSolver");
+        check_flag(IDASetLinearSolver(memory_.raw, linear_solver_.get(), matrix_.get()), "IDASetLinearSolver",
+                   flag_kind::ida_ls);
         check_flag(IDASetMaxNumSteps(memory_.raw, options_.max_steps), "IDASetMaxNumSteps");
         check_flag(IDASetMaxOrd(memory_.raw, options_.max_order), "IDASetMaxOrd");
         if (options_.max_step > 0) check_flag(IDASetMaxStep(memory_.raw, options_.max_step), "IDASetMaxStep");
@@ -198,6 +201,7 @@ public:
             sunrealtype t_reached = t_;
             message_.clear();
             callback_error_ = nullptr;
+            nonfinite_residuals_ = 0;
             const int flag = IDASolve(memory_.raw, t_out, &t_reached, y_.get(), y_dot_.get(), IDA_NORMAL);
             load(y_.get(), q_, v_);
             t_ = t_reached;
@@ -232,8 +236,9 @@ public:
         ida_statistics s;
         check_flag(IDAGetNumSteps(memory_.raw, &s.steps), "IDAGetNumSteps");
         check_flag(IDAGetNumResEvals(memory_.raw, &s.residual_evaluations), "IDAGetNumResEvals");
-        check_flag(IDAGetNumJacEvals(memory_.raw, &s.jacobian_evaluations), "IDAGetNumJacEvals");
-        check_flag(IDAGetNumLinResEvals(memory_.raw, &s.jacobian_residual_evaluations), "IDAGetNumLinResEvals");
+        check_flag(IDAGetNumJacEvals(memory_.raw, &s.jacobian_evaluations), "IDAGetNumJacEvals", flag_kind::ida_ls);
+        check_flag(IDAGetNumLinResEvals(memory_.raw, &s.jacobian_residual_evaluations), "IDAGetNumLinResEvals",
+                   flag_kind::ida_ls);
         check_flag(IDAGetNumLinSolvSetups(memory_.raw, &s.linear_solver_setups), "IDAGetNumLinSolvSetups");
         check_flag(IDAGetNumErrTestFails(memory_.raw, &s.error_test_failures), "IDAGetNumErrTestFails");
         check_flag(IDAGetNumNonlinSolvIters(memory_.raw, &s.nonlinear_iterations), "IDAGetNumNonlinSolvIters");
@@ -293,18 +298,25 @@ private:
         if (!p) throw std::runtime_error(std::string("ida_reference: ") + call + " failed (returned NULL)");
     }
 
-    /// Throws for a negative flag (all SUNDIALS failures are negative; IDA_SUCCESS and the other
-    /// non-negative returns are successes).
-    void check_flag(int flag, const char* call) const {
-        if (flag < 0) fail(call, flag);
+    /// Which family a return flag belongs to, for its name: IDA_* (ida.h), IDALS_* (ida_ls.h) or a
+    /// plain SUNDIALS code.
+    enum class flag_kind { ida, ida_ls, sundials };
+
+    /// Throws for a failure: a negative IDA/IDALS flag (IDA_SUCCESS and the other non-negative returns,
+    /// IDA_TSTOP_RETURN, IDA_WARNING, are successes), or any non-zero plain SUNDIALS code.
+    void check_flag(int flag, const char* call, flag_kind kind = flag_kind::ida) const {
+        if (flag < 0 || (kind == flag_kind::sundials && flag != 0)) fail(call, flag, kind);
     }
 
-    [[noreturn]] void fail(const char* call, int flag) const {
+    [[noreturn]] void fail(const char* call, int flag, flag_kind kind = flag_kind::ida) const {
         std::ostringstream message;
         message.precision(12);
-        message << "ida_reference: " << call << " failed with " << flag_name(flag) << " (flag " << flag << ") at t = " << t_
-                << " s";
+        message << "ida_reference: " << call << " failed with " << flag_name(flag, kind) << " (flag " << flag
+                << ") at t = " << t_ << " s";
         if (!message_.empty()) message << ": " << message_;
+        if (nonfinite_residuals_ > 0)
+            message << "; the acceleration was not finite in " << nonfinite_residuals_
+                    << " residual evaluations of this call, the last at t = " << last_nonfinite_time_ << " s";
         if (callback_error_) {
             try {
                 std::rethrow_exception(callback_error_);
@@ -317,9 +329,10 @@ private:
         throw std::runtime_error(message.str());
     }
 
-    static std::string flag_name(int flag) {
-        // IDA's return flags (IDAGetReturnFlagName allocates the name; the caller frees it)
-        char* name = IDAGetReturnFlagName(flag);
+    static std::string flag_name(int flag, flag_kind kind) {
+        if (kind == flag_kind::sundials) return "SUNDIALS error code";
+        // IDA{,LS}GetReturnFlagName allocate the name; the caller frees it
+        char* name = kind == flag_kind::ida ? IDAGetReturnFlagName(flag) : IDAGetLinReturnFlagName(flag);
         std::string out = name ? name : "unknown flag";
         std::free(name);
         return out;
@@ -387,7 +400,11 @@ private:
             const Eigen::Index n = self->n_;
             self->load(y, self->work_q_, self->work_v_);
             self->evaluate_acceleration(t, self->work_q_, self->work_v_);
-            if (!self->acceleration_.allFinite()) return 1;
+            if (!self->acceleration_.allFinite()) {
+                ++self->nonfinite_residuals_;
+                self->last_nonfinite_time_ = t;
+                return 1;
+            }
             const Eigen::Map<const vector> yd(N_VGetArrayPointer(y_dot), 2 * n);
             Eigen::Map<vector> out(N_VGetArrayPointer(r), 2 * n);
             out.head(n) = yd.head(n) - self->work_v_;
@@ -414,6 +431,8 @@ private:
 
     std::string message_;                ///< IDA's messages during the current call
     std::exception_ptr callback_error_;  ///< what the residual function caught
+    long nonfinite_residuals_ = 0;       ///< residual evaluations of the current call with a non-finite a
+    double last_nonfinite_time_ = 0;
 
     context_holder context_;
     std::unique_ptr<std::remove_pointer_t<N_Vector>, vector_deleter> y_, y_dot_;
