@@ -78,13 +78,14 @@ struct restart_record {
     double t = 0;
     double acceleration_constraint_residual = 0;  // ||Phi_q q_dd - gamma||_inf [m/s^2, 1/s^2]
     double acceleration_scale = 0;                // ||q_dd||_inf
-    double dynamics_residual = 0;                 // ||M q_dd + Phi_q^T lambda - Q||_inf [N]
-    double force_scale = 0;                       // max(||M q_dd||, ||Phi_q^T lambda||, ||Q||)_inf [N]
+    double projection_change = 0;                 // ||q_dd after restart - q_dd transferred||_inf
+    double lambda_residual = 0;                   // ||Phi_q M^-1 (Q - Phi_q^T lambda) - gamma||-type check, see below
+    double force_scale = 0;                       // max(||Phi_q^T lambda||, ||Q||)_inf [N]
     std::size_t first_step_rejections = 0;        // rejected attempts of the first step after the restart
     bool first_step_done = false;
 };
 
-// hht_index3 with a probe on initialize() and on the first step after it. Forwards everything.
+// hht_index3 with a probe on restart() and on the first step after it. Forwards everything.
 class restart_probing_stepper {
 public:
     explicit restart_probing_stepper(aancf::hht_options options) : inner_(options) {}
@@ -93,20 +94,30 @@ public:
     void initialize(const Problem& problem, state_type& state) {
         inner_.initialize(problem, state);
         ++initializations_;
-        if (initializations_ == 1) return;  // the start, made by simulation's constructor
+    }
+
+    template <class Problem>
+    void restart(const Problem& problem, state_type& state) {
+        const Eigen::VectorXd transferred = state.q_ddot;
+        inner_.restart(problem, state);
+        ++initializations_;
         restart_record r;
         r.t = state.t;
-        Eigen::VectorXd phi, gamma, forces, mass_acceleration;
+        Eigen::VectorXd phi, gamma, forces;
         Eigen::SparseMatrix<double> jacobian = problem.constraint_jacobian_pattern();
         problem.constraints(state.t, state.q, phi, jacobian);
         problem.constraint_acceleration_rhs(state.t, state.q, state.q_dot, gamma);
         problem.forces(state.t, state.q, state.q_dot, forces);
-        problem.mass_times(state.q_ddot, mass_acceleration);
-        const Eigen::VectorXd constraint_force = jacobian.transpose() * state.lambda;
         r.acceleration_constraint_residual = max_abs(jacobian * state.q_ddot - gamma);
         r.acceleration_scale = max_abs(state.q_ddot);
-        r.dynamics_residual = max_abs(mass_acceleration + constraint_force - forces);
-        r.force_scale = std::max({max_abs(mass_acceleration), max_abs(constraint_force), max_abs(forces)});
+        r.projection_change = max_abs(state.q_ddot - transferred);
+        // lambda is the index-1 multiplier of the new mesh: with a the index-1 accelerations,
+        // M a = Q - Phi_q^T lambda and Phi_q a = gamma; check the second through a dense solve
+        const Eigen::MatrixXd mass = Eigen::MatrixXd(problem.mass_matrix());
+        const Eigen::VectorXd constraint_force = jacobian.transpose() * state.lambda;
+        const Eigen::VectorXd a = mass.ldlt().solve(forces - constraint_force);
+        r.lambda_residual = max_abs(jacobian * a - gamma);
+        r.force_scale = std::max(max_abs(constraint_force), max_abs(forces));
         restarts_.push_back(r);
     }
 
@@ -538,20 +549,24 @@ TEST_CASE("restart after a mesh change: consistent accelerations, converging ste
 
     for (const restart_record& r : run.restarts) {
         INFO("restart at t = " << r.t << " s: ||q_dd|| = " << r.acceleration_scale << ", ||Phi_q q_dd - gamma|| = "
-                               << r.acceleration_constraint_residual << ", ||M q_dd + Phi_q^T lambda - Q|| = "
-                               << r.dynamics_residual << " N of " << r.force_scale << " N");
-        // [M Phi_q^T; Phi_q 0][q_dd; lambda] = [Q; gamma] solved by Cholesky and a Schur complement: both block
-        // rows hold to round-off. Measured: Phi_q q_dd - gamma <= 4e-14 ||q_dd|| (||q_dd|| is 2.5e3 .. 1e7 right
-        // after a change), the force balance <= 1.2e-13 of its largest term; bounds 1e-12 and 1e-11 (>= 25x).
+                               << r.acceleration_constraint_residual << ", ||q_dd - q_dd,transferred|| = "
+                               << r.projection_change << ", index-1 residual of lambda " << r.lambda_residual);
+        // restart() keeps the transferred accelerations, projected onto Phi_q q_dd = gamma (hht_index3.hpp explains
+        // why). The projection is a Cholesky + Schur solve: the constraint rows hold to round-off (bound 1e-12
+        // relative, the solve's error is ~1e-14). The root node is never changed, so the transferred q_dd already
+        // satisfies the clamp and the projection moves it only by round-off (bound 1e-10 relative).
         CHECK(r.acceleration_constraint_residual <= 1e-12 * std::max(1.0, r.acceleration_scale));
-        CHECK(r.dynamics_residual <= 1e-11 * r.force_scale);
+        CHECK(r.projection_change <= 1e-10 * std::max(1.0, r.acceleration_scale));
+        // lambda is the new mesh's index-1 multiplier: the accelerations it implies meet the constraints. The
+        // dense LDLT of M has a condition number up to ~1e10 (slope DOFs of 1/32 m elements), hence 1e-5 of the
+        // force scale in m/s^2 per N (measured below 1e-7).
+        CHECK(r.lambda_residual <= 1e-5 * std::max(1.0, r.force_scale));
         // the first step on the new mesh converges at once
         CHECK(r.first_step_done);
         CHECK(r.first_step_rejections == 0);
     }
-    // No rejected steps over the whole run. (Measured with this library: 9 rejected steps, all within three
-    // steps of a restart: the first step after the restarts at 1.067, 1.130, 1.143, 1.360 and 2.263 s, and the
-    // 2nd and 3rd after those at 1.130 and 1.360 s; Newton diverges there, see the report.)
+    // No rejected steps over the whole run. (With restart_accelerations::index1 there were 9, all within three
+    // steps of a restart: index-1 accelerations of 1e3-1e7 m/s^2 at the new node's stiff, damped modes.)
     CHECK(run.counters.rejected_steps == 0);
     // one symbolic analysis at the start and one per hook call that changed the mesh (measured 25 = 1 + 24)
     CHECK(run.counters.symbolic_analyses == 1 + run.changing_hook_calls);

@@ -49,6 +49,12 @@ enum class jacobian_update {
                       ///< iteration contracts by at least `contraction_limit` per iteration
 };
 
+/// How restart() sets the accelerations after a mesh change.
+enum class restart_accelerations {
+    transferred,  ///< the transferred q_dd, projected onto the acceleration-level constraints
+    index1,       ///< recomputed from the index-1 system on the new mesh
+};
+
 struct hht_options {
     double alpha = -0.1;            ///< HHT alpha in [-1/3, 0] (THEORY.md section 5: -0.1)
     int max_iterations = 12;        ///< Newton iterations per step attempt
@@ -73,6 +79,7 @@ struct hht_options {
     jacobian_update update = jacobian_update::when_slow;
     double contraction_limit = 0.25;  ///< with when_slow: refresh if ||dx_k|| > limit ||dx_{k-1}||
     int max_halvings = 12;            ///< advance(): a step may be halved this often before failing
+    restart_accelerations restart = restart_accelerations::transferred;  ///< see hht_index3::restart()
 };
 
 /// Counters of a run, available after it.
@@ -123,38 +130,28 @@ public:
 
     /// Builds the patterns and symbolic analysis for the problem's topology, and makes the state
     /// consistent: q_dd and lambda from [M Phi_q^T; Phi_q 0][q_dd; lambda] = [Q; gamma] (THEORY.md
-    /// section 3). Call it at the start and after every mesh change (the old HHT history has no meaning
-    /// on a new mesh). Throws std::invalid_argument for a state of the wrong size or with NaN/inf.
+    /// section 3). Call it at the start. Throws std::invalid_argument for a state of the wrong size or with
+    /// NaN/inf, step_failure if the index-1 system is singular.
     template <class Problem>
     void initialize(const Problem& problem, dynamic_state<double>& state) {
-        const Eigen::Index n = problem.dofs(), m = problem.constraint_count();
-        check_vector(state.q, n, "q");
-        check_vector(state.q_dot, n, "q_dot");
-        require_parameter(std::isfinite(state.t), "hht_index3", "t", "finite", state.t, "s");
-        iteration_matrix_ = problem.iteration_matrix_pattern();
-        constraint_jacobian_ = problem.constraint_jacobian_pattern();
-        solver_.analyzePattern(iteration_matrix_, constraint_jacobian_);
-        ++counters_.symbolic_analyses;
-        topology_version_ = problem.topology_version();
-        factorization_valid_ = false;
+        start(problem, state, false);
+    }
 
-        problem.forces_and_iteration_matrix(state.t, state.q, state.q_dot, 1.0, 0.0, 0.0, LinearSolver::symmetric, forces_,
-                                            iteration_matrix_);
-        ++counters_.jacobian_evaluations;
-        problem.constraints(state.t, state.q, phi_, constraint_jacobian_);
-        problem.constraint_acceleration_rhs(state.t, state.q, state.q_dot, gamma_rhs_);
-        solver_.factorize(iteration_matrix_, constraint_jacobian_);
-        ++counters_.factorizations;
-        if (solver_.info() != Eigen::Success)
-            throw step_failure("hht_index3::initialize: the index-1 system [M Phi_q^T; Phi_q 0] is singular at t = " +
-                               std::to_string(state.t) + " s (redundant constraints?)");
-        solver_.solve(constraint_jacobian_, forces_, gamma_rhs_, state.q_ddot, state.lambda);
-        if (!state.q_ddot.allFinite() || !state.lambda.allFinite())
-            throw step_failure("hht_index3::initialize: consistent accelerations are not finite at t = " +
-                               std::to_string(state.t) + " s");
-        history_ = constraint_jacobian_.transpose() * state.lambda - forces_;
-        previous_step_ = 0;  // no extrapolation across a (re)start
-        (void)m;
+    /// The restart after a mesh change (the old HHT history has no meaning on the new mesh; THEORY.md
+    /// sections 3-4): patterns and symbolic analysis are rebuilt, lambda is the index-1 multiplier of the
+    /// new mesh, and q_dd depends on options().restart:
+    ///  - restart_accelerations::transferred (default): the transferred q_dd, made consistent with the
+    ///    acceleration-level constraints by the M-orthogonal projection
+    ///    [M Phi_q^T; Phi_q 0][q_dd; mu] = [M q_dd,transferred; gamma];
+    ///  - restart_accelerations::index1: q_dd from the index-1 system, as initialize().
+    /// Why the default: a divide leaves the field exact, but on the new mesh the stiff, heavily damped axial
+    /// and slope modes at the new node are slightly out of balance, and with their tiny masses the index-1
+    /// accelerations there reach 1e3-1e7 m/s^2; HHT's displacement update uses q_dd,n explicitly, so the
+    /// first step then starts centimetres off and Newton fails (the step is rejected and halved). The
+    /// transferred accelerations carry the motion on, and the first step relaxes those modes.
+    template <class Problem>
+    void restart(const Problem& problem, dynamic_state<double>& state) {
+        start(problem, state, options_.restart == restart_accelerations::transferred);
     }
 
     /// One HHT step of size h from state (which must have been initialised on this topology). On
@@ -162,7 +159,8 @@ public:
     template <class Problem>
     step_result try_step(const Problem& problem, dynamic_state<double>& state, double h) {
         if (problem.topology_version() != topology_version_)
-            throw std::logic_error("hht_index3::try_step: the problem's topology changed; call initialize() first");
+            throw std::logic_error(
+                "hht_index3::try_step: the problem's topology changed; call initialize() or restart() first");
         require_positive(h, "hht_index3::try_step", "h", "s");
         const double alpha = options_.alpha, t_next = state.t + h;
         const double c_mass = 1 / (1 + alpha), c_damping = gamma_ * h, c_stiffness = beta_ * h * h;
@@ -290,6 +288,48 @@ public:
     void advance(const Problem& problem, dynamic_state<double>& state, double h) { advance_impl(problem, state, h, 0); }
 
 private:
+    template <class Problem>
+    void start(const Problem& problem, dynamic_state<double>& state, bool keep_accelerations) {
+        const Eigen::Index n = problem.dofs();
+        check_vector(state.q, n, "q");
+        check_vector(state.q_dot, n, "q_dot");
+        if (keep_accelerations) check_vector(state.q_ddot, n, "q_ddot");
+        require_parameter(std::isfinite(state.t), "hht_index3", "t", "finite", state.t, "s");
+        iteration_matrix_ = problem.iteration_matrix_pattern();
+        constraint_jacobian_ = problem.constraint_jacobian_pattern();
+        solver_.analyzePattern(iteration_matrix_, constraint_jacobian_);
+        ++counters_.symbolic_analyses;
+        topology_version_ = problem.topology_version();
+        factorization_valid_ = false;
+        previous_step_ = 0;  // no extrapolation across a (re)start
+
+        problem.forces_and_iteration_matrix(state.t, state.q, state.q_dot, 1.0, 0.0, 0.0, LinearSolver::symmetric, forces_,
+                                            iteration_matrix_);
+        ++counters_.jacobian_evaluations;
+        problem.constraints(state.t, state.q, phi_, constraint_jacobian_);
+        problem.constraint_acceleration_rhs(state.t, state.q, state.q_dot, gamma_rhs_);
+        solver_.factorize(iteration_matrix_, constraint_jacobian_);
+        ++counters_.factorizations;
+        if (solver_.info() != Eigen::Success)
+            throw step_failure("hht_index3: the index-1 system [M Phi_q^T; Phi_q 0] is singular at t = " +
+                               std::to_string(state.t) + " s (redundant constraints?)");
+        solver_.solve(constraint_jacobian_, forces_, gamma_rhs_, delta_q_ddot_, state.lambda);
+        if (keep_accelerations) {
+            problem.mass_times(state.q_ddot, mass_acceleration_);
+            solver_.solve(constraint_jacobian_, mass_acceleration_, gamma_rhs_, q_ddot_, delta_lambda_);
+            state.q_ddot = q_ddot_;
+        } else {
+            state.q_ddot = delta_q_ddot_;
+        }
+        if (!state.q_ddot.allFinite() || !state.lambda.allFinite())
+            throw step_failure("hht_index3: consistent accelerations are not finite at t = " + std::to_string(state.t) +
+                               " s");
+        // (Phi_q^T lambda - Q)_n such that the equation of motion holds with the state's q_dd:
+        // -M q_dd (for the index-1 start, exactly Phi_q^T lambda - Q)
+        problem.mass_times(state.q_ddot, mass_acceleration_);
+        history_ = -mass_acceleration_;
+    }
+
     template <class Problem>
     void advance_impl(const Problem& problem, dynamic_state<double>& state, double h, int depth) {
         const step_result result = try_step(problem, state, h);

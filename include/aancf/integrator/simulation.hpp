@@ -50,10 +50,11 @@ public:
         return e;
     }
 
-    /// After the hook changed the problem's topology and transferred the state: rebuild the stepper's
-    /// pattern and make q_dd and lambda consistent again (the old HHT history means nothing on a new mesh).
+    /// After the hook changed the problem's topology and transferred the state: the stepper's restart()
+    /// (pattern, symbolic analysis, q_dd and lambda consistent on the new mesh; the old HHT history means
+    /// nothing there).
     void on_topology_change() {
-        stepper_.initialize(problem_, state_);
+        stepper_.restart(problem_, state_);
         power_ = problem_.damping_power(state_.q, state_.q_dot);
     }
 

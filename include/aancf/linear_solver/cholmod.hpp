@@ -22,8 +22,8 @@ template <class CholmodSolver>
 class cholmod_reusing_solver : public CholmodSolver {
 public:
     /// CHOLMOD prints its warnings (e.g. "not positive definite") itself; here the caller decides what to
-    /// say, so CHOLMOD is kept quiet (print level 1: only its own internal errors).
-    cholmod_reusing_solver() { this->cholmod().print = 1; }
+    /// say, so CHOLMOD is kept quiet (print level 0; every status is checked through info()).
+    cholmod_reusing_solver() { this->cholmod().print = 0; }
     cholmod_reusing_solver(const cholmod_reusing_solver&) = delete;
     cholmod_reusing_solver& operator=(const cholmod_reusing_solver&) = delete;
     ~cholmod_reusing_solver() {

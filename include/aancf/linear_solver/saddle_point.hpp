@@ -20,7 +20,10 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
+#include <algorithm>
+#include <cmath>
 #include <iostream>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -54,6 +57,7 @@ public:
     static constexpr const char* name = "schur";
 
     void analyzePattern(const sparse_matrix& A, const sparse_matrix& G) {
+        plan_augmentation(A, G);
         spd_.analyzePattern(A);
         lu_analyzed_ = false;
         using_fallback_ = false;
@@ -64,7 +68,8 @@ public:
 
     /// Factorises A (and the Schur matrix). Once A has been found indefinite, SparseLU is used for the rest
     /// of this pattern's life (until analyzePattern), rather than failing a Cholesky attempt every time.
-    void factorize(const sparse_matrix& A, const sparse_matrix& G) {
+    void factorize(const sparse_matrix& A_in, const sparse_matrix& G) {
+        const sparse_matrix& A = augment(A_in, G);
         if (!using_fallback_) spd_.factorize(A);
         if (using_fallback_ || spd_.info() != Eigen::Success) {
             if (!warned_ && !using_fallback_) {
@@ -105,12 +110,18 @@ public:
     /// How many patterns (topologies) fell back to SparseLU.
     std::size_t fallbacks() const { return fallbacks_; }
 
-    /// x = A^-1 (f - G^T y), y = S^-1 (G A^-1 f - g).
+    /// x = A^-1 (f - G^T y), y = S^-1 (G A^-1 f - g) (with A and f augmented, see augment()).
     void solve(const sparse_matrix& G, const vector& f, const vector& g, vector& x, vector& y) {
+        const vector* rhs = &f;
+        if (augmented_ && G.rows() > 0) {
+            augmented_rhs_ = f;
+            augmented_rhs_.noalias() += weight_ * (G.transpose() * g);
+            rhs = &augmented_rhs_;
+        }
         if (using_fallback_)
-            x = lu_.solve(f);
+            x = lu_.solve(*rhs);
         else
-            detail::solve_into(spd_, f, x, 0);
+            detail::solve_into(spd_, *rhs, x, 0);
         if (G.rows() == 0) {
             y.resize(0);
             return;
@@ -122,7 +133,68 @@ public:
         x.noalias() -= a_inverse_g_transpose_ * y;
     }
 
+    /// True when A is augmented by w G^T G (see augment()).
+    bool augmented() const { return augmented_; }
+
 private:
+    /// The constraints remove some directions from the problem (a clamped root's slope, say), and A need not
+    /// be positive definite along them: there a slope DOF has a tiny mass and a negative geometric
+    /// stiffness can win. Adding w G^T G to A and w G^T g to f changes nothing in the solution (G x = g)
+    /// but makes A positive definite wherever it is so on the null space of G. It is done when G^T G fits
+    /// in A's pattern (true for supports, which act within one node); w = max |A_ii|.
+    void plan_augmentation(const sparse_matrix& A, const sparse_matrix& G) {
+        augmentation_.clear();
+        augmented_ = G.rows() > 0;
+        std::vector<std::vector<std::pair<Eigen::Index, Eigen::Index>>> rows(static_cast<std::size_t>(G.rows()));
+        for (int k = 0; k < G.outerSize(); ++k)
+            for (sparse_matrix::InnerIterator it(G, k); it; ++it)
+                rows[static_cast<std::size_t>(it.row())].push_back(
+                    {it.col(), static_cast<Eigen::Index>(&it.value() - G.valuePtr())});
+        for (const auto& row : rows)
+            for (const auto& [column_a, value_a] : row)
+                for (const auto& [column_b, value_b] : row) {
+                    const Eigen::Index slot = find_slot(A, column_a, column_b);
+                    if (slot < 0) {
+                        augmented_ = false;
+                        augmentation_.clear();
+                        return;
+                    }
+                    augmentation_.push_back({slot, value_a, value_b});
+                }
+        diagonal_slots_.clear();
+        for (Eigen::Index j = 0; j < A.rows(); ++j) diagonal_slots_.push_back(find_slot(A, j, j));
+        augmented_matrix_ = A;
+    }
+
+    static Eigen::Index find_slot(const sparse_matrix& A, Eigen::Index row, Eigen::Index col) {
+        const auto* begin = A.innerIndexPtr() + A.outerIndexPtr()[col];
+        const auto* end = A.innerIndexPtr() + A.outerIndexPtr()[col + 1];
+        const auto* found = std::lower_bound(begin, end, static_cast<int>(row));
+        return found != end && *found == row ? static_cast<Eigen::Index>(found - A.innerIndexPtr()) : -1;
+    }
+
+    const sparse_matrix& augment(const sparse_matrix& A, const sparse_matrix& G) {
+        if (!augmented_) return A;
+        weight_ = 0;
+        for (Eigen::Index slot : diagonal_slots_)
+            if (slot >= 0) weight_ = std::max(weight_, std::abs(A.valuePtr()[slot]));
+        std::copy(A.valuePtr(), A.valuePtr() + A.nonZeros(), augmented_matrix_.valuePtr());
+        for (const auto& entry : augmentation_)
+            augmented_matrix_.valuePtr()[entry.slot] +=
+                weight_ * G.valuePtr()[entry.first_value] * G.valuePtr()[entry.second_value];
+        return augmented_matrix_;
+    }
+
+    struct augmentation_entry {
+        Eigen::Index slot, first_value, second_value;  ///< A slot += w G[first] G[second]
+    };
+    std::vector<augmentation_entry> augmentation_;
+    std::vector<Eigen::Index> diagonal_slots_;
+    sparse_matrix augmented_matrix_;
+    vector augmented_rhs_;
+    bool augmented_ = false;
+    double weight_ = 0;
+
     SpdSolver spd_;
     Eigen::SparseLU<sparse_matrix, Eigen::COLAMDOrdering<int>> lu_;
     bool lu_analyzed_ = false, using_fallback_ = false, warned_ = false;
