@@ -77,7 +77,7 @@ struct hht_options {
     /// Modified Newton by default: on the benchmark it needs 0.3 factorisations and 1.9 solves per step
     /// against 1.5 and 1.5 for full Newton, 3x less time (bench/stepper_bench).
     jacobian_update update = jacobian_update::when_slow;
-    double contraction_limit = 0.25;  ///< with when_slow: refresh if ||dx_k|| > limit ||dx_{k-1}||
+    double contraction_limit = 0.25;  ///< with when_slow: refresh if ||dx_k|| > limit ||dx_{k-1}|| or after 3 iterations
     int max_halvings = 12;            ///< advance(): a step may be halved this often before failing
     restart_accelerations restart = restart_accelerations::transferred;  ///< see hht_index3::restart()
 };
