@@ -315,7 +315,8 @@ run_summary run(const scenario& s, Hook hook) {
                           {"factorizations", c.factorizations},
                           {"symbolic_analyses", c.symbolic_analyses},
                           {"force_evaluations", c.force_evaluations},
-                          {"jacobian_evaluations", c.jacobian_evaluations}};
+                          {"jacobian_evaluations", c.jacobian_evaluations},
+                          {"cholesky_fallbacks_to_lu", stepper.linear_solver().fallbacks()}};
     report["wall_time_integration_s"] = integration_time;
     report["microseconds_per_step"] = c.steps ? 1e6 * integration_time / double(c.steps) : 0.0;
     std::ofstream(fs::path(s.out) / "run.json") << report.dump(2) << '\n';

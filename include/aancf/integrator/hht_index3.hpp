@@ -125,6 +125,8 @@ public:
 
     const hht_options& options() const { return options_; }
     const hht_counters& counters() const { return counters_; }
+    /// The linear solver (e.g. to read a Schur solver's fallbacks()).
+    const LinearSolver& linear_solver() const { return solver_; }
     double gamma() const { return gamma_; }
     double beta() const { return beta_; }
 
