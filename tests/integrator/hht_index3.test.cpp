@@ -582,3 +582,68 @@ TEST_CASE("a tip mass adds the beam-theory deflection of a cantilever", "[integr
     CHECK(without == Approx(delta_q).epsilon(5e-4));
     CHECK(with - without == Approx(delta_p).epsilon(5e-4));
 }
+
+namespace {
+/// The dense solution of [A G^T; G 0][x; y] = [f; g].
+void dense_saddle_solution(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eigen::VectorXd& f,
+                           const Eigen::VectorXd& g, Eigen::VectorXd& x, Eigen::VectorXd& y) {
+    const Eigen::Index n = A.rows(), m = G.rows();
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
+    K.topLeftCorner(n, n) = A;
+    K.topRightCorner(n, m) = G.transpose();
+    K.bottomLeftCorner(m, n) = G;
+    Eigen::VectorXd rhs(n + m);
+    rhs << f, g;
+    const Eigen::VectorXd solution = K.fullPivLu().solve(rhs);
+    x = solution.head(n);
+    y = solution.tail(m);
+}
+}  // namespace
+
+TEST_CASE("the Schur solver augments A where the constraints remove its indefinite directions",
+          "[integrator][linear_solver]") {
+    // A is indefinite only along DOF 2, which the constraint fixes (like a clamped root's slope DOF, whose tiny
+    // mass can lose against a negative geometric stiffness): A + w G^T G is positive definite, Cholesky works
+    // and the solution is the saddle point's. The second constraint couples DOFs 0 and 1, inside the pattern.
+    Eigen::MatrixXd A_dense(4, 4);
+    A_dense << 4, 1, 0, 0,  //
+        1, 3, 0, 0,         //
+        0, 0, -0.5, 0.2,    //
+        0, 0, 0.2, 2;
+    Eigen::MatrixXd G_dense(2, 4);
+    G_dense << 0, 0, 1, 0,  //
+        1, -1, 0, 0;
+    const Eigen::SparseMatrix<double> A = A_dense.sparseView(), G = G_dense.sparseView();
+    const Eigen::Vector4d f(1, -2, 3, 0.5);
+    const Eigen::Vector2d g(0.25, -1);
+    Eigen::VectorXd x_expected, y_expected, x, y;
+    dense_saddle_solution(A_dense, G_dense, f, g, x_expected, y_expected);
+
+    aancf::eigen_schur_solver solver;
+    solver.analyzePattern(A, G);
+    solver.factorize(A, G);
+    REQUIRE(solver.info() == Eigen::Success);
+    CHECK(solver.augmented());
+    CHECK(solver.fallbacks() == 0);  // Cholesky of the augmented block succeeded
+    solver.solve(G, f, g, x, y);
+    // a 4 x 4 system with condition ~10: agreement to 1e-13 is round-off
+    CHECK((x - x_expected).lpNorm<Eigen::Infinity>() < 1e-13);
+    CHECK((y - y_expected).lpNorm<Eigen::Infinity>() < 1e-13);
+
+    // A constraint coupling DOFs 0 and 3, whose G^T G leaves A's pattern: no augmentation; the indefinite
+    // block then falls back to SparseLU (once per pattern) and the solution is still the saddle point's.
+    Eigen::MatrixXd G_far(2, 4);
+    G_far << 0, 0, 1, 0,  //
+        1, 0, 0, -1;
+    const Eigen::SparseMatrix<double> G2 = G_far.sparseView();
+    dense_saddle_solution(A_dense, G_far, f, g, x_expected, y_expected);
+    aancf::eigen_schur_solver plain;
+    plain.analyzePattern(A, G2);
+    plain.factorize(A, G2);
+    REQUIRE(plain.info() == Eigen::Success);
+    CHECK_FALSE(plain.augmented());
+    CHECK(plain.fallbacks() == 1);
+    plain.solve(G2, f, g, x, y);
+    CHECK((x - x_expected).lpNorm<Eigen::Infinity>() < 1e-12);
+    CHECK((y - y_expected).lpNorm<Eigen::Infinity>() < 1e-12);
+}
