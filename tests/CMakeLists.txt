@@ -80,7 +80,13 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
       "alpha_positive|--alpha 0.5|--alpha"
       "density_zero|--density 0|--density"
       "damping_negative|--damping -1|--damping"
-      "dt_not_a_number|--dt abc|--dt")
+      "dt_not_a_number|--dt abc|--dt"
+      "mesh_unknown|--mesh coarse|--mesh"
+      "merge_unknown|--mesh adaptive --merge smooth|--merge"
+      "phi_min_not_below_phi_max|--mesh adaptive --phi-min 0.7|--phi-min"
+      "l_max_zero|--mesh adaptive --l-max 0|--l-max"
+      "delta0_negative|--mesh adaptive --merge continuity --delta0 -1e-4|--delta0"
+      "snapshot_after_end|--t-end 0.5 --snapshots 0.6|--snapshots")
     string(REPLACE "|" ";" _fields "${_case}")
     list(GET _fields 0 _name)
     list(GET _fields 1 _options)
@@ -97,6 +103,14 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
   add_test(NAME cli.falling_cable.short_run
     COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>"
             "-DARGS=--elements 6 --t-end 0.05 --snapshots 0.05" "-DOUT=${_aancf_cli_out}/short_run"
+            -DELEMENTS=6 "-DTIMES=${_aancf_cli_times}" -DSTEPS=200
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
+  # The adaptive mesh writes the same files (no change happens in the first 0.05 s: the first divide of the
+  # benchmark is at 0.37 s).
+  add_test(NAME cli.falling_cable.short_run_adaptive
+    COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>"
+            "-DARGS=--mesh adaptive --merge continuity --elements 6 --t-end 0.05 --snapshots 0.05"
+            "-DOUT=${_aancf_cli_out}/short_run_adaptive"
             -DELEMENTS=6 "-DTIMES=${_aancf_cli_times}" -DSTEPS=200
             -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
   # ... and with the default snapshot times (0.5 ... 3 s), which lie beyond a short t-end: a user

@@ -6,6 +6,7 @@
 # Runs `<exe> <ARGS> --out <OUT>` and fails unless it exits with status 0 and
 #   - OUT/history.csv has exactly the documented header, then one row of 11 numbers per output time
 #     in TIMES (in order, compared as numbers), each with ELEMENTS elements;
+#   - OUT/events.csv, snapshots.csv, curvature.csv and shape.csv exist with their documented headers;
 #   - OUT/run.json parses, says status "completed", final_time T_END, final_elements ELEMENTS,
 #     counters.steps STEPS and parameters.elements ELEMENTS, T_END being the last of TIMES.
 # (CMake's if(EQUAL) compares numbers as doubles, so "0.03" matches 3 * 0.01 printed to 12 digits.)
@@ -74,6 +75,24 @@ endforeach()
 if(NOT t EQUAL T_END)
   message(FATAL_ERROR "${history}: the last row is at t = ${t}, expected t-end = ${T_END}")
 endif()
+
+# --- the other files: their documented headers (the contract with scripts) ---
+foreach(entry IN ITEMS
+    "events.csv|t,action,element,x0,x1,length,dq_d0,dq_d1,energy_before,energy_after"
+    "snapshots.csv|t,node,s,x,y"
+    "curvature.csv|t,s,curvature"
+    "shape.csv|t,s,x,y")
+  string(REPLACE "|" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(GET parts 1 expected)
+  if(NOT EXISTS "${OUT}/${name}")
+    message(FATAL_ERROR "${what} wrote no ${OUT}/${name}")
+  endif()
+  file(STRINGS "${OUT}/${name}" file_lines LIMIT_COUNT 1)
+  if(NOT file_lines STREQUAL expected)
+    message(FATAL_ERROR "${OUT}/${name}: header is\n  ${file_lines}\nexpected\n  ${expected}")
+  endif()
+endforeach()
 
 # --- run.json ---
 set(report_file "${OUT}/run.json")
