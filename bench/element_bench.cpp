@@ -25,37 +25,6 @@
 
 using ad_scalar = Eigen::AutoDiffScalar<Eigen::Matrix<double, 8, 1>>;
 
-// --- Shim: what the element headers need before they compile with ad_scalar -------------------------
-// The element's templated code does not compile for ad_scalar as it stands, for three reasons (reported;
-// the headers are not this file's to change). Each is bridged here by one small overload that Eigen
-// lacks, found by argument-dependent lookup, without copying or changing any of the element's code:
-//  1. cable_properties.hpp, require_positive/require_non_negative: `using std::isfinite; isfinite(value)`
-//     finds no overload for AutoDiffScalar (Eigen declares none). Bridged by an isfinite.
-//  2. ancf_cable.hpp, build_points: `hermite_shape(rule.points[i] * length_, length_)` deduces Scalar
-//     from both arguments, but the product is an AutoDiffScalar<expression> while length_ is an
-//     ad_scalar, so deduction conflicts. Bridged by an overload that converts the first argument.
-//  3. strain_measures.hpp, detail::power_curvature: `TwiceM == 2 ? 1 / g : 1 / (g * sqrt(g))` has two
-//     operands of different AutoDiffScalar<expression> types and no conversion between them, so the
-//     conditional expression is ill-formed. Bridged by an int / AutoDiffScalar that returns a plain
-//     ad_scalar (a better match than Eigen's double / AutoDiffScalar), so both operands have one type.
-// The AD tangent is checked against the analytic one below, so a bridge that changed a value would show.
-namespace Eigen {
-template <class Derivatives>
-bool isfinite(const AutoDiffScalar<Derivatives>& x) {
-    return std::isfinite(x.value());
-}
-template <class A, class B, std::enable_if_t<!std::is_same<A, B>::value, int> = 0>
-aancf::hermite_shape_values<AutoDiffScalar<B>> hermite_shape(const AutoDiffScalar<A>& x, const AutoDiffScalar<B>& L) {
-    return aancf::hermite_shape<AutoDiffScalar<B>>(AutoDiffScalar<B>(x), L);
-}
-template <class Derivatives>
-ad_scalar operator/(int numerator, const AutoDiffScalar<Derivatives>& x) {
-    const ad_scalar y(x);
-    const double inverse = 1 / y.value();
-    return ad_scalar(numerator * inverse, (-numerator * inverse * inverse) * y.derivatives());
-}
-}  // namespace Eigen
-// --- end of shim --------------------------------------------------------------------------------------
 
 namespace {
 

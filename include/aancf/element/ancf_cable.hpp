@@ -178,7 +178,7 @@ private:
     void build_points(const quadrature_rule<Scalar>& rule, std::vector<point>& points) const {
         points.clear();
         for (std::size_t i = 0; i < rule.size(); ++i) {
-            const auto s = hermite_shape(rule.points[i] * length_, length_);
+            const auto s = aancf::hermite_shape<Scalar>(rule.points[i] * length_, length_);
             points.push_back({rule.weights[i] * length_, s.dx, s.dxx});
         }
     }

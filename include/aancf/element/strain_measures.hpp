@@ -73,7 +73,12 @@ strain_evaluation<Scalar, 4> power_curvature(const Eigen::Matrix<Scalar, 2, 1>& 
     using mat2 = Eigen::Matrix<Scalar, 2, 2>;
     const Scalar c = cross2(a, b);
     const Scalar g = a.squaredNorm();
-    const Scalar g_m = TwiceM == 2 ? 1 / g : 1 / (g * sqrt(g)), g_m1 = g_m / g, g_m2 = g_m1 / g;
+    Scalar g_m;  // g^-m
+    if constexpr (TwiceM == 2)
+        g_m = 1 / g;
+    else
+        g_m = 1 / (g * sqrt(g));
+    const Scalar g_m1 = g_m / g, g_m2 = g_m1 / g;
     const vec2 c_a(b(1), -b(0)), c_b(-a(1), a(0));
     mat2 J;
     J << 0, 1, -1, 0;

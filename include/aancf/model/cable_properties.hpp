@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace aancf {
 
@@ -23,18 +24,26 @@ void require_parameter(bool ok, const char* owner, const char* name, const char*
     throw std::invalid_argument(message.str());
 }
 
+/// True if value is neither NaN nor infinite; for non-arithmetic scalars (automatic differentiation,
+/// multiprecision) through comparisons only: NaN != NaN and inf - inf is NaN.
+template <class Scalar>
+bool is_finite(const Scalar& value) {
+    if constexpr (std::is_arithmetic_v<Scalar>)
+        return std::isfinite(value);
+    else
+        return value == value && value - value == Scalar(0);
+}
+
 /// Checks value > 0 and finite.
 template <class Scalar>
 void require_positive(Scalar value, const char* owner, const char* name, const char* unit = "") {
-    using std::isfinite;
-    require_parameter(isfinite(value) && value > 0, owner, name, "positive and finite", value, unit);
+    require_parameter(is_finite(value) && value > 0, owner, name, "positive and finite", value, unit);
 }
 
 /// Checks value >= 0 and finite.
 template <class Scalar>
 void require_non_negative(Scalar value, const char* owner, const char* name, const char* unit = "") {
-    using std::isfinite;
-    require_parameter(isfinite(value) && value >= 0, owner, name, "non-negative and finite", value, unit);
+    require_parameter(is_finite(value) && value >= 0, owner, name, "non-negative and finite", value, unit);
 }
 
 /// Homogeneous elastic cable: Young's modulus E [Pa], density rho [kg/m^3], cross-section area A [m^2],
