@@ -281,7 +281,6 @@ run_summary run(const scenario& s, Hook hook) {
                              {"parameters", s.to_json()}};
     run_summary summary;
     const auto times = output_times(s);
-    const auto start = std::chrono::steady_clock::now();
     double integration_time = 0;
     try {
         record(is_snapshot(0));
@@ -298,7 +297,6 @@ run_summary run(const scenario& s, Hook hook) {
         report["status"] = "failed";
         report["error"] = error.what();
     }
-    (void)start;
     const auto& c = sim.stepper().counters();
     summary.wall_time = integration_time;
     summary.counters = c;
