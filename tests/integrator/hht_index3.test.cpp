@@ -583,6 +583,29 @@ TEST_CASE("a tip mass adds the beam-theory deflection of a cantilever", "[integr
     CHECK(with - without == Approx(delta_p).epsilon(5e-4));
 }
 
+TEST_CASE("a tip point force gives the beam-theory deflection of a cantilever", "[integrator][physics][loads]") {
+    // The cantilever of the tip-mass test without gravity, loaded by a point force P = 30 N down at the tip and
+    // brought to rest the same way: delta = P L^3 / (3 EI) = 6.4 mm. Cubic Hermite elements give this nodal
+    // deflection exactly; the geometric nonlinearity is of relative size (delta/L)^2 ~ 4e-5, the residual
+    // transient ~1e-10: 5e-4 is ten times that. The force must also point where it is told: no x deflection
+    // beyond the nonlinear shortening (delta^2 / L order, < 1e-4 m).
+    const double L = 1, P = 30;
+    const auto properties = aancf::cable_properties<double>::circular(2e11, 7800, 0.02, 0.05);
+    problem_type beam(aancf::line_mesh<double>(L, 8), properties, {}, vec2(0, 0));
+    beam.add_constraint(aancf::clamped_node<double>(beam.mesh().node_at(0).id, {0, 0}, {1, 0}));
+    beam.add_point_force({beam.mesh().node_at(8).id, [&](double) { return vec2(0, -P); }});
+    CHECK(beam.node_carries_attachment(beam.mesh().node_at(8).id));
+    stepper_type stepper(options_with(-0.1));
+    state_type state = released_at_rest(beam);
+    stepper.initialize(beam, state);
+    integrate(stepper, beam, state, 1.2, 1e-3, [](const state_type&) {});
+    const double delta = P * L * L * L / (3 * properties.bending_stiffness());
+    std::cout << "[tip force] deflection " << -tip_position(beam, state)(1) << " m (beam theory " << delta << ")\n";
+    CHECK(max_abs(state.q_dot) < 1e-6);
+    CHECK(-tip_position(beam, state)(1) == Approx(delta).epsilon(5e-4));
+    CHECK(std::abs(tip_position(beam, state)(0) - L) < 1e-4);
+}
+
 namespace {
 /// The dense solution of [A G^T; G 0][x; y] = [f; g].
 void dense_saddle_solution(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eigen::VectorXd& f,
