@@ -113,6 +113,14 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
             "-DOUT=${_aancf_cli_out}/short_run_adaptive"
             -DELEMENTS=6 "-DTIMES=${_aancf_cli_times}" -DSTEPS=200
             -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
+  # ParaView output (--vtk-every): the collection and every frame are consistent (io/check_vtk.py, needs
+  # only Python's standard library). 0.05 s every 0.01 s: 6 frames; adaptive, so the frames follow the mesh.
+  find_program(AANCF_PYTHON3 NAMES python3)
+  if(AANCF_PYTHON3)
+    add_test(NAME cli.falling_cable.vtk_frames
+      COMMAND "${AANCF_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/io/check_vtk.py" "$<TARGET_FILE:falling_cable>"
+              "${_aancf_cli_out}/vtk_frames" 6 0.01 --mesh adaptive --t-end 0.05 --snapshots 0.05)
+  endif()
   # ... and with the default snapshot times (0.5 ... 3 s), which lie beyond a short t-end: a user
   # who only shortens the run must not have to name --snapshots.
   add_test(NAME cli.falling_cable.short_run_default_snapshots

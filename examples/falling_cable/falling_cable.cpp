@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
         ->delimiter(',')
         ->capture_default_str();
     app.add_option("--curvature-samples", s.curvature_samples, "curvature samples per element")->capture_default_str();
+    app.add_option("--vtk-every", s.vtk_every, "ParaView frames (vtk/cable.pvd) every DT seconds; 0: none")
+        ->capture_default_str();
     app.add_option("--out", s.out, "output folder")->capture_default_str();
     try {
         app.parse(argc, argv);

@@ -7,6 +7,7 @@
 ///   snapshots.csv  t,node,s,x,y
 ///   curvature.csv  t,s,curvature
 ///   shape.csv      t,s,x,y  (the centre line sampled densely at the snapshot times, for drawing it)
+///   vtk/cable.pvd, vtk/cable_NNNN.vtp  with --vtk-every DT > 0: the centre line for ParaView every DT
 ///   run.json       parameters, counters, wall time of the integration alone
 /// All values in SI units (m, s, kg, J, rad, 1/m).
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include <aancf/adaptivity/adaptive_driver.hpp>
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/integrator/simulation.hpp>
+#include <aancf/io/vtk.hpp>
 #include <aancf/linear_solver/cholmod.hpp>
 
 #include <algorithm>
@@ -24,6 +26,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -62,6 +65,7 @@ struct scenario {
     double output_every = 0.01;          ///< [s]
     std::vector<double> snapshots = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0};  ///< [s]
     int curvature_samples = 16;          ///< curvature samples per element (both ends included)
+    double vtk_every = 0;                ///< ParaView frames every vtk_every seconds (0: none) [s]
     std::string out = "out/falling_cable";
 
     /// Drops default snapshot times after t_end (so a short run keeps the defaults that fit); call it only
@@ -117,6 +121,7 @@ struct scenario {
         for (double s : snapshots)
             if (!(std::isfinite(s) && s >= 0 && s <= t_end)) fail("snapshots", "times in [0, t-end]", number(s));
         if (curvature_samples < 2) fail("curvature-samples", ">= 2", std::to_string(curvature_samples));
+        if (!(std::isfinite(vtk_every) && vtk_every >= 0)) fail("vtk-every", "non-negative and finite", number(vtk_every));
         if (out.empty()) fail("out", "a folder name", "''");
     }
 
@@ -137,6 +142,7 @@ struct scenario {
                 {"min_length", min_length}, {"max_elements", max_elements},
                 {"check_every", check_every},
                 {"snapshots", snapshots}, {"curvature_samples", curvature_samples},
+                {"vtk_every", vtk_every},
                 {"out", out}};
     }
 };
@@ -235,9 +241,16 @@ run_summary run(const scenario& s, Hook hook) {
     shape << "t,s,x,y\n";
 
     aancf::simulation sim(cable, stepper, initial);
+    std::unique_ptr<aancf::vtk_collection> vtk;
+    if (s.vtk_every > 0) vtk = std::make_unique<aancf::vtk_collection>(fs::path(s.out) / "vtk", "cable");
+    double next_vtk_time = 0;
     auto record = [&](bool snapshot) {
         const auto& state = sim.state();
         const auto& problem = sim.problem();
+        if (vtk && state.t >= next_vtk_time - 1e-9 * std::max(1.0, s.t_end)) {
+            vtk->write(state.t, aancf::sample_centre_line(problem, state.q, s.curvature_samples));
+            while (next_vtk_time <= state.t + 1e-9 * std::max(1.0, s.t_end)) next_vtk_time += s.vtk_every;
+        }
         const std::size_t tip = 4 * *problem.mesh().index_of(tip_id);
         const auto e = sim.energies();
         write_row(history, {state.t, double(problem.mesh().element_count()), state.q(tip), state.q(tip + 1),
