@@ -22,6 +22,7 @@ endif()
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+include(aancf_executable)  # aancf_add_optimised_executable(), for tests and benchmarks
 
 # Tests, examples and benchmarks are built by default only when aancf is the
 # top-level project, not when it is pulled in with add_subdirectory().

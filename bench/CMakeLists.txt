@@ -7,17 +7,7 @@
 # at -O0 means nothing. If a lib target does not exist (its backend was not found), the benchmark is
 # skipped with a message. One benchmark is one line below.
 function(aancf_add_bench name source)
-  foreach(lib IN LISTS ARGN)
-    if(lib MATCHES "::" AND NOT TARGET ${lib})
-      message(STATUS "aancf_add_bench: skipping ${name}, ${lib} is not available")
-      return()
-    endif()
-  endforeach()
-  add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE aancf::aancf ${ARGN})
-  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    target_compile_options(${name} PRIVATE -O2)
-  endif()
+  aancf_add_optimised_executable(${name} SOURCES ${source} LIBS ${ARGN} WHAT benchmark)
 endfunction()
 
 # --- Benchmark executables ----------------------------------------------------

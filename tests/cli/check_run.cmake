@@ -19,12 +19,8 @@ string(REPLACE "," ";" times "${TIMES}")
 list(LENGTH times ROWS)
 list(GET times -1 T_END)
 
-file(REMOVE_RECURSE "${OUT}")
-separate_arguments(args UNIX_COMMAND "${ARGS}")
-execute_process(COMMAND "${PROGRAM}" ${args} --out "${OUT}"
-                RESULT_VARIABLE status OUTPUT_VARIABLE output ERROR_VARIABLE output
-                TIMEOUT 120)
-set(what "`${PROGRAM} ${ARGS} --out ${OUT}`")
+set(RUN_TIMEOUT 120)
+include("${CMAKE_CURRENT_LIST_DIR}/run_program.cmake")
 if(NOT status STREQUAL "0")
   message(FATAL_ERROR "${what} failed (status ${status}); output:\n${output}")
 endif()

@@ -17,12 +17,8 @@ if(NOT DEFINED STATUS)
   set(STATUS 2)
 endif()
 
-file(REMOVE_RECURSE "${OUT}")
-separate_arguments(args UNIX_COMMAND "${ARGS}")
-execute_process(COMMAND "${PROGRAM}" ${args} --out "${OUT}"
-                RESULT_VARIABLE status OUTPUT_VARIABLE output ERROR_VARIABLE output
-                TIMEOUT 60)
-set(what "`${PROGRAM} ${ARGS} --out ${OUT}`")
+set(RUN_TIMEOUT 60)
+include("${CMAKE_CURRENT_LIST_DIR}/run_program.cmake")
 if(NOT status MATCHES "^[0-9]+$")
   message(FATAL_ERROR "${what} did not exit normally (${status}); output:\n${output}")
 endif()
