@@ -3,6 +3,7 @@
 /// Umbrella header of the core (Eigen only; the CHOLMOD and SUNDIALS backends have their own headers:
 /// aancf/linear_solver/cholmod.hpp and aancf/integrator/sundials_ida.hpp).
 #include "aancf/version.hpp"
+#include "aancf/diagnostics.hpp"
 #include "aancf/model/cable_properties.hpp"
 #include "aancf/model/constraints.hpp"
 #include "aancf/model/loads.hpp"

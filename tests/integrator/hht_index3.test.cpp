@@ -660,12 +660,21 @@ TEST_CASE("the Schur solver augments A where the constraints remove its indefini
         1, 0, 0, -1;
     const Eigen::SparseMatrix<double> G2 = G_far.sparseView();
     dense_saddle_solution(A_dense, G_far, f, g, x_expected, y_expected);
+    std::vector<aancf::diagnostic> said;
     aancf::eigen_schur_solver plain;
-    plain.analyzePattern(A, G2);
-    plain.factorize(A, G2);
+    {
+        aancf::scoped_diagnostic_sink capture([&](const aancf::diagnostic& d) { said.push_back(d); });
+        plain.analyzePattern(A, G2);
+        plain.factorize(A, G2);
+        plain.factorize(A, G2);  // the fallback is said once, not at every factorisation
+    }
     REQUIRE(plain.info() == Eigen::Success);
     CHECK_FALSE(plain.augmented());
     CHECK(plain.fallbacks() == 1);
+    REQUIRE(said.size() == 1);  // through the diagnostics sink, not std::cerr
+    CHECK(said[0].level == aancf::diagnostic_level::warning);
+    CHECK(said[0].source == "schur_complement_solver");
+    CHECK_THAT(said[0].message, Catch::Contains("SparseLU"));
     plain.solve(G2, f, g, x, y);
     CHECK((x - x_expected).lpNorm<Eigen::Infinity>() < 1e-12);
     CHECK((y - y_expected).lpNorm<Eigen::Infinity>() < 1e-12);

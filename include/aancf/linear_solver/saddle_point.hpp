@@ -9,7 +9,8 @@
 ///
 ///   schur_complement_solver<SpdSolver>  factorises A with an SPD solver (CHOLMOD, Eigen's Simplicial
 ///       LLT/LDLT) and treats the few constraint rows with the dense m x m Schur matrix S = G A^-1 G^T.
-///       If A is not positive definite it falls back to SparseLU on A, and says so once on std::cerr.
+///       If A is not positive definite it falls back to SparseLU on A, and says so once through the
+///       diagnostics sink (diagnostics.hpp).
 ///   full_saddle_point_solver<Solver>    assembles the whole (n+m) square matrix and factorises it
 ///       (Eigen SparseLU, or SimplicialLDLT with the constraint rows ordered last).
 ///
@@ -22,10 +23,11 @@
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
-#include <iostream>
 #include <utility>
 #include <string>
 #include <vector>
+
+#include "aancf/diagnostics.hpp"
 
 namespace aancf {
 
@@ -73,8 +75,9 @@ public:
         if (!using_fallback_) spd_.factorize(A);
         if (using_fallback_ || spd_.info() != Eigen::Success) {
             if (!warned_ && !using_fallback_) {
-                std::cerr << "aancf: the iteration matrix is not positive definite; falling back to SparseLU "
-                             "for such matrices (said once)\n";
+                report_diagnostic(diagnostic_level::warning, "schur_complement_solver",
+                                  "the iteration matrix is not positive definite; falling back to SparseLU for "
+                                  "such matrices (said once)");
                 warned_ = true;
             }
             if (!using_fallback_) ++fallbacks_;
