@@ -182,8 +182,7 @@ struct run_summary {
 
 /// The adaptive driver a scenario asks for (refinement policy plus merge policy).
 template <class MergePolicy>
-aancf::adaptive_driver<aancf::bending_angle_refinement<double>, MergePolicy> make_driver(const scenario& s,
-                                                                                          MergePolicy merge) {
+auto make_driver(const scenario& s, MergePolicy merge) {
     aancf::bending_angle_parameters<double> p;
     p.phi_max = s.phi_max;
     p.phi_min = s.phi_min;
@@ -191,7 +190,7 @@ aancf::adaptive_driver<aancf::bending_angle_refinement<double>, MergePolicy> mak
     p.min_length = s.min_length;
     p.max_elements = static_cast<std::size_t>(s.max_elements);
     p.check_every = static_cast<std::size_t>(s.check_every);
-    return {aancf::bending_angle_refinement<double>(p), std::move(merge)};
+    return aancf::paper_adaptive_driver(p, std::move(merge));
 }
 
 /// A hook for uniform meshes: never changes anything, logs nothing.

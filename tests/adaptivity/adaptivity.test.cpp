@@ -9,7 +9,7 @@
 //     the change (before the simulation restarts the stepper) and again after the next step;
 //   - the stepper is wrapped to record, right after every initialize() that simulation::on_topology_change()
 //     makes, whether the restart state is consistent, and whether the first step after it was rejected;
-//   - the refinement policy is wrapped to record at which driver steps mark() runs.
+//   - the estimator is wrapped to record at which driver steps it is asked for indicators (a check).
 // All three only observe and forward; the run is the one the benchmark program makes. The test cases assert
 // on the records after the run, so a failure names the change (INFO) instead of stopping the run.
 //
@@ -30,8 +30,8 @@
 #include <vector>
 
 #include "aancf/adaptivity/adaptive_driver.hpp"
-#include "aancf/adaptivity/merge_policies.hpp"
-#include "aancf/adaptivity/refinement_policy.hpp"
+#include "aancf/adaptivity/bending_angle_estimator.hpp"
+#include "aancf/adaptivity/merge_rules.hpp"
 #include "aancf/assembly/cable_problem.hpp"
 #include "aancf/integrator/hht_index3.hpp"
 #include "aancf/integrator/simulation.hpp"
@@ -141,21 +141,21 @@ private:
     std::vector<restart_record> restarts_;
 };
 
-// bending_angle_refinement with a record of the driver's step count at every mark() (the driver calls
-// mark() only when is_check_step(step) holds). Forwards everything.
-struct recording_refinement {
-    aancf::bending_angle_refinement<double> inner;
-    std::shared_ptr<std::size_t> last_step = std::make_shared<std::size_t>(0);
-    std::shared_ptr<std::vector<std::size_t>> marked_at = std::make_shared<std::vector<std::size_t>>();
+// The paper's bending-angle estimator with a record of the driver's step count at every check (the driver asks
+// for indicators only when a check is due). Forwards everything.
+struct recording_estimator {
+    aancf::bending_angle_estimator inner;
+    std::shared_ptr<std::vector<std::size_t>> checked_at = std::make_shared<std::vector<std::size_t>>();
 
-    bool is_check_step(std::size_t completed_steps) const {
-        *last_step = completed_steps;
-        return inner.is_check_step(completed_steps);
+    template <class Problem>
+    void indicators(const aancf::adaptation_context<Problem>& ctx, std::vector<double>& eta) {
+        checked_at->push_back(ctx.steps);
+        inner.indicators(ctx, eta);
     }
-    template <class Problem, class MergePolicy>
-    aancf::adaptation_marks mark(const Problem& problem, const Eigen::VectorXd& q, const MergePolicy& merge) const {
-        marked_at->push_back(*last_step);
-        return inner.mark(problem, q, merge);
+    template <class Problem>
+    double merged_indicator(const aancf::adaptation_context<Problem>& ctx, std::size_t i,
+                            const std::vector<double>& eta) const {
+        return inner.merged_indicator(ctx, i, eta);
     }
 };
 
@@ -273,9 +273,9 @@ struct probing_hook {
     }
 };
 
-// One 3 s adaptive run of the benchmark with the given refinement and merge policies.
-template <class Refinement, class MergePolicy>
-run_result run_benchmark(Refinement refinement, MergePolicy merge) {
+// One 3 s adaptive run of the benchmark with the given adaptive driver.
+template <class Driver>
+run_result run_benchmark(Driver driver) {
     problem_type cable(aancf::line_mesh<double>(cable_length, initial_elements),
                        aancf::cable_properties<double>::circular(youngs_modulus, density, diameter, damping));
     const std::size_t root_id = cable.mesh().node_at(0).id;
@@ -289,7 +289,6 @@ run_result run_benchmark(Refinement refinement, MergePolicy merge) {
     initial.q = cable.straight_configuration({0, 0}, {1, 0});
     initial.q_dot.setZero(initial.q.size());
 
-    aancf::adaptive_driver<Refinement, MergePolicy> driver(std::move(refinement), std::move(merge));
     run_result out;
     out.element_count.emplace_back(0.0, cable.mesh().element_count());
     aancf::simulation sim(cable, stepper, initial);
@@ -306,16 +305,18 @@ run_result run_benchmark(Refinement refinement, MergePolicy merge) {
 }
 
 run_result run_plain(std::size_t check_every = 1) {
-    recording_refinement refinement{aancf::bending_angle_refinement<double>(paper_parameters(check_every))};
-    auto marked_at = refinement.marked_at;
-    run_result out = run_benchmark(refinement, aancf::plain_merge{});
-    out.marked_at = *marked_at;
+    // the paper's AANCF (paper_adaptive_driver) with the estimator wrapped
+    const auto p = paper_parameters(check_every);
+    recording_estimator estimator;
+    auto checked_at = estimator.checked_at;
+    run_result out = run_benchmark(aancf::adaptive_driver(estimator, aancf::threshold_marker(p.phi_max, p.phi_min),
+                                                          aancf::plain_merge{}, p.rules()));
+    out.marked_at = *checked_at;
     return out;
 }
 
 run_result run_continuity() {
-    return run_benchmark(aancf::bending_angle_refinement<double>(paper_parameters()),
-                         aancf::continuity_merge<double>(1e-4, 1e-2));
+    return run_benchmark(aancf::paper_adaptive_driver(paper_parameters(), aancf::continuity_merge<double>(1e-4, 1e-2)));
 }
 
 // Each test case is its own process under ctest; a run is made at most once per process.

@@ -20,8 +20,9 @@
 #include <tuple>
 #include <vector>
 
-#include "aancf/adaptivity/merge_policies.hpp"
-#include "aancf/adaptivity/refinement_policy.hpp"
+#include "aancf/adaptivity/adaptive_driver.hpp"
+#include "aancf/adaptivity/marks.hpp"
+#include "aancf/adaptivity/merge_rules.hpp"
 #include "aancf/adaptivity/state_transfer.hpp"
 #include "aancf/assembly/cable_problem.hpp"
 #include "aancf/element/ancf_cable.hpp"
@@ -529,10 +530,21 @@ TEST_CASE("mass: total mass is kept over 50 random changes, and a divide keeps t
 // ------------------------------------------------------------------------------------------------------
 
 namespace {
+// The marks of the paper's AANCF (paper_adaptive_driver: bending-angle estimator, threshold marker, shared
+// rules) for a state at rest at q.
+template <class Problem, class MergeRule = aancf::plain_merge>
+aancf::adaptation_marks paper_marks(const Problem& problem, const vec& q,
+                                    const aancf::bending_angle_parameters<double>& p = {},
+                                    MergeRule merge_rule = MergeRule{}) {
+    const vec zero = vec::Zero(q.size());
+    const aancf::adaptation_context<Problem> ctx{0.0, 0.0, 1, problem, q, zero, zero};
+    auto driver = aancf::paper_adaptive_driver(p, merge_rule);
+    return driver.mark(ctx);
+}
 template <class Problem>
 aancf::adaptation_marks mark_plain(const Problem& problem, const vec& q,
                                    const aancf::bending_angle_parameters<double>& p = {}) {
-    return aancf::bending_angle_refinement<double>(p).mark(problem, q, aancf::plain_merge{});
+    return paper_marks(problem, q, p);
 }
 using index_list = std::vector<std::size_t>;
 }  // namespace
@@ -635,7 +647,6 @@ TEST_CASE("policy: continuity_merge bounds the jumps of the deleted node", "[pol
         return q;
     };
     const aancf::continuity_merge<double> continuity(delta0, delta1);
-    const aancf::bending_angle_refinement<double> refinement;
     for (const auto& [f0, f1, allowed] : std::vector<std::tuple<double, double, bool>>{
              {0.99, 0.99, true}, {1.01, 0.5, false}, {0.5, 1.01, false}, {1.01, 1.01, false}}) {
         const vec q = state_with_jumps(f0, f1);
@@ -647,15 +658,15 @@ TEST_CASE("policy: continuity_merge bounds the jumps of the deleted node", "[pol
         REQUIRE(phi[0] > 0);
         REQUIRE(phi[1] > 0);
         CHECK(continuity.allows(jumps) == allowed);
-        CHECK(refinement.mark(cable, q, continuity).merge == (allowed ? index_list{0} : index_list{}));
-        CHECK(refinement.mark(cable, q, aancf::plain_merge{}).merge == index_list{0});  // the paper's AANCF merges
+        CHECK(paper_marks(cable, q, {}, continuity).merge == (allowed ? index_list{0} : index_list{}));
+        CHECK(paper_marks(cable, q).merge == index_list{0});  // the paper's AANCF merges
     }
 }
 
 TEST_CASE("policy: parameter validation names the parameter", "[policy]") {
     using params = aancf::bending_angle_parameters<double>;
-    using refinement = aancf::bending_angle_refinement<double>;
-    const auto rejects = [](params p, const char* name) {
+    const auto refinement = [](params p) { return aancf::paper_adaptive_driver(p, aancf::plain_merge{}); };
+    const auto rejects = [&](params p, const char* name) {
         CHECK_THROWS_AS(refinement(p), std::invalid_argument);
         CHECK_THROWS_WITH(refinement(p), Catch::Contains(name));
     };
@@ -698,11 +709,12 @@ TEST_CASE("policy: parameter validation names the parameter", "[policy]") {
 
     p = {};
     p.check_every = 3;
-    const refinement every_third(p);
-    CHECK_FALSE(every_third.is_check_step(1));
-    CHECK_FALSE(every_third.is_check_step(2));
-    CHECK(every_third.is_check_step(3));
-    CHECK(every_third.is_check_step(6));
+    const auto every_third = refinement(p).rules();
+    const double never = -std::numeric_limits<double>::infinity();
+    CHECK_FALSE(every_third.check_due(1, 0.1, never));
+    CHECK_FALSE(every_third.check_due(2, 0.2, never));
+    CHECK(every_third.check_due(3, 0.3, never));
+    CHECK(every_third.check_due(6, 0.6, 0.3));
 }
 
 // ------------------------------------------------------------------------------------------------------
@@ -807,8 +819,7 @@ TEST_CASE("apply_marks: marking then applying on an arc shape", "[policy][apply]
     default_problem cable(line_mesh<double>(3.0, 8), paper_properties());
     const std::vector<double> angles{0.3, 0.8, 0.3, 0.3, 0.05, 0.1, 0.05, 0.1};
     vec q = arc_state(cable.mesh(), angles), qd = vec::Zero(q.size()), qdd = vec::Zero(q.size());
-    const aancf::bending_angle_refinement<double> refinement;
-    const auto marks = refinement.mark(cable, q, aancf::plain_merge{});
+    const auto marks = mark_plain(cable, q);
     REQUIRE(marks.divide == index_list{1});
     REQUIRE(marks.merge == index_list{4, 6});
     aancf::apply_marks(cable, q, qd, qdd, marks);
@@ -822,7 +833,7 @@ TEST_CASE("apply_marks: marking then applying on an arc shape", "[policy][apply]
     CHECK(phi[1] == Approx(0.4).margin(1e-14));
     CHECK(phi[2] == Approx(0.4).margin(1e-14));
     // nothing more to do at the next check
-    const auto next = refinement.mark(cable, q, aancf::plain_merge{});
+    const auto next = mark_plain(cable, q);
     CHECK(next.divide.empty());
     CHECK(next.merge.empty());
 }

@@ -1,20 +1,42 @@
 #pragma once
 /// @file adaptive_driver.hpp
-/// The AANCF loop (THEORY.md section 4; the paper's Fig. 2): after every converged step (every
-/// check_every-th), the refinement policy marks divisions and merges, the marks are executed on the
-/// problem and its state one change at a time, each change is logged with the mechanical energy before
-/// and after it, and the stepper is restarted on the new mesh (pattern, symbolic analysis, consistent
-/// q_dd and lambda). It is the hook that simulation::run_to calls after each step.
+/// The adaptive loop (THEORY.md sections 4 and 6; the paper's Fig. 2; deal.II's estimate, mark, refine):
+/// after a converged step, when a check is due (adaptation_rules::check_due), the estimator gives one
+/// indicator per element (and per merged pair), the marker proposes divisions and merges, the shared rules
+/// (adaptation_rules.hpp) and the merge rule decide, and the marks are executed on the problem and its state
+/// one change at a time; each change is logged with the mechanical energy before and after it, and the
+/// simulation restarts its stepper on the new mesh. The driver is the hook simulation::run_to calls.
 ///
-///     aancf::adaptive_driver driver(aancf::bending_angle_refinement<double>{}, aancf::plain_merge{});
+///     // the paper's AANCF: bending angle, thresholds phi_max / phi_min, plain merge
+///     auto paper = aancf::paper_adaptive_driver(aancf::bending_angle_parameters<double>{}, aancf::plain_merge{});
+///     // any combination of policies:
+///     aancf::adaptation_rules rules;
+///     rules.min_dwell = 0.02;
+///     aancf::adaptive_driver driver(aancf::curvature_jump_estimator{}, aancf::tolerance_marker(1e-3),
+///                                   aancf::continuity_merge<double>(), rules);
 ///     sim.run_to(3.0, 2.5e-4, driver);
 ///     for (const auto& e : driver.events()) ...   // e.t, e.action, e.x0, e.x1, e.dq_d0, e.energy_before, ...
+///
+/// Policies may keep state (the estimator and the marker are held by value and called non-const). The
+/// driver's own state (step count, last check, how each element was made) is adaptive_driver_state.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstddef>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
-#include "aancf/adaptivity/merge_policies.hpp"
-#include "aancf/adaptivity/refinement_policy.hpp"
-#include "aancf/adaptivity/state_transfer.hpp"
+#include "aancf/adaptivity/adaptation_context.hpp"
+#include "aancf/adaptivity/adaptation_rules.hpp"
+#include "aancf/adaptivity/bending_angle_estimator.hpp"
+#include "aancf/adaptivity/estimator.hpp"
+#include "aancf/adaptivity/marks.hpp"
+#include "aancf/adaptivity/markers.hpp"
+#include "aancf/adaptivity/merge_rules.hpp"
 #include "aancf/mesh/mesh_change.hpp"
 
 namespace aancf {
@@ -28,39 +50,104 @@ struct adaptation_log_entry {
     double length;           ///< reference length of the divided element, or of the merged one [m]
     double dq_d0, dq_d1;     ///< |jump| of the deleted node's position [m] and slope [-] (0 for a divide)
     double energy_before, energy_after;
+    double s_node;           ///< material coordinate of the new or deleted node [m]
 };
 
-template <class Refinement, class MergePolicy>
+/// What the driver remembers between checks (everything that decides its future, for a restart).
+struct adaptive_driver_state {
+    std::size_t steps = 0;  ///< converged steps seen
+    double last_time = std::numeric_limits<double>::quiet_NaN();         ///< time of the last step seen [s]
+    double last_check_time = -std::numeric_limits<double>::infinity();   ///< [s]
+    std::size_t checks = 0;                                              ///< checks made
+    std::vector<element_origin> origins;                                 ///< one per element
+};
+
+template <class Estimator, class Marker, class MergeRule = plain_merge>
 class adaptive_driver {
 public:
-    adaptive_driver(Refinement refinement, MergePolicy merge_policy)
-        : refinement_(std::move(refinement)), merge_policy_(std::move(merge_policy)) {}
+    /// Throws std::invalid_argument if a rule is out of range (adaptation_rules::validate).
+    adaptive_driver(Estimator estimator, Marker marker, MergeRule merge_rule = MergeRule{},
+                    adaptation_rules rules = adaptation_rules{})
+        : estimator_(std::move(estimator)),
+          marker_(std::move(marker)),
+          merge_rule_(std::move(merge_rule)),
+          rules_(rules) {
+        check_merge_rule<MergeRule>();
+        rules_.validate();
+    }
 
-    const Refinement& refinement() const { return refinement_; }
-    const MergePolicy& merge_policy() const { return merge_policy_; }
+    const Estimator& estimator() const { return estimator_; }
+    const Marker& marker() const { return marker_; }
+    const MergeRule& merge_rule() const { return merge_rule_; }
+    const adaptation_rules& rules() const { return rules_; }
     const std::vector<adaptation_log_entry>& events() const { return events_; }
+    const adaptive_driver_state& state() const { return state_; }
+    /// Wall time spent in the checks (estimate, mark, rules; not the execution of the changes) [s].
+    double check_seconds() const { return check_seconds_; }
 
-    /// The hook: marks and executes changes after a converged step; returns true if the mesh changed
-    /// (the simulation then restarts its stepper on the new mesh).
+    /// Estimate, propose and apply the rules for ctx: the marks, nothing changed (for tests and tools).
+    template <class Problem>
+    adaptation_marks mark(const adaptation_context<Problem>& ctx) {
+        check_estimator<Estimator, Problem>();
+        check_marker<Marker, Problem>();
+        const std::size_t n = ctx.element_count();
+        if (state_.origins.size() != n) state_.origins.assign(n, element_origin{});
+        estimator_.indicators(ctx, eta_);
+        if (eta_.size() != n)
+            throw std::logic_error("adaptive_driver: the estimator gave " + std::to_string(eta_.size()) +
+                                   " indicators for " + std::to_string(n) + " elements");
+        merged_.clear();
+        if constexpr (estimator_predicts_merges_v<Estimator, Problem>) {
+            merged_.resize(n > 0 ? n - 1 : 0);
+            for (std::size_t i = 0; i + 1 < n; ++i) merged_[i] = estimator_.merged_indicator(ctx, i, eta_);
+        }
+        const indicator_set indicators{eta_, merged_, global_estimate_of(estimator_, eta_)};
+        last_global_estimate_ = indicators.global;
+        const mark_proposal proposal = marker_.propose(ctx, indicators);
+        fractions_.clear();
+        if constexpr (estimator_splits_v<Estimator, Problem>) {
+            if (rules_.divide_at == divide_point::equidistribute && !proposal.divide.empty()) {
+                fractions_.assign(n, 0.5);
+                const double lowest = rules_.min_split_fraction;
+                for (std::size_t i : proposal.divide)
+                    fractions_[i] = std::clamp(estimator_.split_fraction(ctx, i), lowest, 1 - lowest);
+            }
+        }
+        return apply_rules(rules_, ctx, proposal, eta_, merged_, fractions_, state_.origins, merge_rule_);
+    }
+
+    /// The hook: after a converged step, checks when due and executes the marks; returns true if the mesh
+    /// changed (the simulation then restarts its stepper on the new mesh).
     template <class Simulation>
     bool operator()(Simulation& sim) {
-        ++steps_;
-        if (!refinement_.is_check_step(steps_)) return false;
         auto& problem = sim.problem();
         auto& state = sim.mutable_state();
-        const adaptation_marks marks = refinement_.mark(problem, state.q, merge_policy_);
+        ++state_.steps;
+        const double h = std::isnan(state_.last_time) ? 0.0 : state.t - state_.last_time;
+        state_.last_time = state.t;
+        if (!rules_.check_due(state_.steps, state.t, state_.last_check_time)) return false;
+        state_.last_check_time = state.t;
+        ++state_.checks;
+        const auto started = std::chrono::steady_clock::now();
+        const adaptation_context<std::remove_reference_t<decltype(problem)>> ctx{
+            state.t, h, state_.steps, problem, state.q, state.q_dot, state.q_ddot};
+        const adaptation_marks marks = mark(ctx);
+        check_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         if (marks.empty()) return false;
-        // the observer logs each change with the energy just before and after it
         double before = mechanical_energy(problem, state);
         apply_marks(problem, state.q, state.q_dot, state.q_ddot, marks, [&](const auto& event) {
             const double after = mechanical_energy(problem, state);
             const auto& c = event.change;
+            record_origin(state_.origins, c.action, c.element, state.t);
             events_.push_back({state.t, c.action, c.element, c.x0, c.x1, c.x1 - c.x0, event.jumps.position_norm(),
-                               event.jumps.slope_norm(), before, after});
+                               event.jumps.slope_norm(), before, after, c.s_node});
             before = after;
         });
         return true;
     }
+
+    /// The global estimate of the last check (the estimator's global_estimate, e.g. (sum eta^2)^(1/2)).
+    double last_global_estimate() const { return last_global_estimate_; }
 
 private:
     template <class Problem, class State>
@@ -68,10 +155,67 @@ private:
         return problem.kinetic_energy(state.q_dot) + problem.strain_energy(state.q) + problem.gravity_potential(state.q);
     }
 
-    Refinement refinement_;
-    MergePolicy merge_policy_;
-    std::size_t steps_ = 0;
+    Estimator estimator_;
+    Marker marker_;
+    MergeRule merge_rule_;
+    adaptation_rules rules_;
+    adaptive_driver_state state_;
     std::vector<adaptation_log_entry> events_;
+    std::vector<double> eta_, merged_, fractions_;
+    double check_seconds_ = 0;
+    double last_global_estimate_ = 0;
 };
+
+/// Parameters of the paper's AANCF (sect. 7-8); the defaults are the paper's benchmark.
+template <class Scalar = double>
+struct bending_angle_parameters {
+    Scalar phi_max = Scalar(0.6);      ///< divide when |phi_i| > phi_max [rad]
+    Scalar phi_min = Scalar(0.25);     ///< merge only when |phi_i + phi_{i+1}| < phi_min [rad]
+    Scalar l_max = Scalar(0.9);        ///< merge only when L_i + L_{i+1} <= l_max [m]
+    Scalar min_length = Scalar(1e-3);  ///< divide only when L_i / 2 >= min_length [m] (never binds in the benchmark)
+    std::size_t max_elements = 10000;  ///< divide only while the element count (before merges) stays <= this
+    std::size_t check_every = 1;       ///< mark after every check_every-th converged step
+    /// |phi| <= straight_angle counts as straight, with no bending direction (it may merge with a neighbour
+    /// bending either way). The default 0 treats only exact zeros (+0 and -0) so; a tiny positive value
+    /// keeps round-off noise of a straight cable from blocking merges by its random sign. [rad]
+    Scalar straight_angle = Scalar(0);
+
+    /// Throws std::invalid_argument naming the parameter and its value unless 0 < phi_min < phi_max (finite),
+    /// 0 <= straight_angle < phi_min, l_max > 0, min_length > 0, max_elements >= 1 and check_every >= 1.
+    void validate() const {
+        const char* who = "bending_angle_parameters";
+        require_positive(phi_min, who, "phi_min", "rad");
+        require_positive(phi_max, who, "phi_max", "rad");
+        require_parameter(phi_min < phi_max, who, "phi_min", "less than phi_max", phi_min, "rad");
+        require_non_negative(straight_angle, who, "straight_angle", "rad");
+        require_parameter(straight_angle < phi_min, who, "straight_angle", "less than phi_min", straight_angle, "rad");
+        require_positive(l_max, who, "l_max", "m");
+        require_positive(min_length, who, "min_length", "m");
+        require_parameter(max_elements >= 1, who, "max_elements", ">= 1", max_elements);
+        require_parameter(check_every >= 1, who, "check_every", ">= 1", check_every);
+    }
+
+    /// The shared rules these parameters set (everything else at its default).
+    adaptation_rules rules() const {
+        adaptation_rules r;
+        r.min_length = min_length;
+        r.max_elements = max_elements;
+        r.l_max = l_max;
+        r.check_every_steps = check_every;
+        return r;
+    }
+};
+
+/// The paper's AANCF (sect. 7.2; THEORY.md section 4): the bending-angle estimator, the threshold marker
+/// (divide when |phi_i| > phi_max; merge a pair bending the same way with |phi_i + phi_{i+1}| < phi_min,
+/// greedily from left to right), bisection, L_i + L_{i+1} <= l_max, and the merge rule given (plain_merge:
+/// the paper's AANCF; continuity_merge: its sect. 8.1.2).
+template <class MergeRule>
+adaptive_driver<bending_angle_estimator, threshold_marker, MergeRule> paper_adaptive_driver(
+    const bending_angle_parameters<double>& p, MergeRule merge_rule) {
+    p.validate();
+    return {bending_angle_estimator(p.straight_angle), threshold_marker(p.phi_max, p.phi_min), std::move(merge_rule),
+            p.rules()};
+}
 
 }  // namespace aancf

@@ -72,6 +72,19 @@ Eigen::Matrix<Scalar, 4, 1> midpoint_node(const ElementVector& e, Scalar L) {
     return node;
 }
 
+/// The coordinates [r(x); r_x(x)] of a node placed at x = xi L inside an element e of length L: the cubic and
+/// its slope evaluated there (THEORY.md section 6). Exact for any xi in (0, 1): the cubic restricted to
+/// [0, x] and [x, L] is two cubics with these nodal values, so the field is unchanged. At xi = 1/2 it equals
+/// midpoint_node() (which is what divide-at-the-centre uses, to the bit).
+template <class Scalar, class ElementVector>
+Eigen::Matrix<Scalar, 4, 1> split_node(const ElementVector& e, Scalar L, Scalar xi) {
+    const auto shape = hermite_shape(xi * L, L);
+    Eigen::Matrix<Scalar, 4, 1> node;
+    node.template head<2>() = interpolate(shape.value, e);
+    node.template tail<2>() = interpolate(shape.dx, e);
+    return node;
+}
+
 namespace detail {
 template <class Scalar>
 void check_transfer(const mesh_change<Scalar>& change, mesh_action expected, Eigen::Index size, const char* who) {
@@ -94,9 +107,10 @@ void check_transfer(const mesh_change<Scalar>& change, mesh_action expected, Eig
 }
 }  // namespace detail
 
-/// After a divide: `old` with the new node's 4 coordinates inserted at change.node_index (midpoint_node of
-/// the divided element, L = change.x1 - change.x0). Exact: the field the new mesh interpolates is the old
-/// one. Throws std::invalid_argument if the change is not a divide or the size is not 4 x old_node_count.
+/// After a divide: `old` with the new node's 4 coordinates inserted at change.node_index: midpoint_node of the
+/// divided element (L = change.x1 - change.x0) for a division at its centre, split_node at
+/// xi = change.node_fraction() otherwise. Exact: the field the new mesh interpolates is the old one. Throws
+/// std::invalid_argument if the change is not a divide or the size is not 4 x old_node_count.
 template <class Scalar>
 Eigen::Matrix<Scalar, Eigen::Dynamic, 1> transfer_divide(const mesh_change<Scalar>& change,
                                                          const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& old) {
@@ -104,7 +118,12 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, 1> transfer_divide(const mesh_change<Scala
     const Eigen::Index at = static_cast<Eigen::Index>(4 * change.node_index);
     Eigen::Matrix<Scalar, Eigen::Dynamic, 1> out(old.size() + 4);
     out.head(at) = old.head(at);
-    out.template segment<4>(at) = midpoint_node(old.template segment<8>(at - 4), change.x1 - change.x0);
+    const Scalar L = change.x1 - change.x0;
+    const auto element = old.template segment<8>(at - 4);
+    if (change.s_node == (change.x0 + change.x1) / 2)
+        out.template segment<4>(at) = midpoint_node(element, L);
+    else
+        out.template segment<4>(at) = split_node(element, L, change.node_fraction());
     out.tail(old.size() - at) = old.tail(old.size() - at);
     return out;
 }
@@ -124,7 +143,7 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, 1> transfer_merge(const mesh_change<Scalar
 }
 
 /// The jumps of a merge that has happened, from the old vector (q, or q_dot for the velocity jumps) and
-/// the length L1 = s_d - x0 of the first element of the pair (mesh_change does not record s_d). The merged
+/// the length L1 = s_d - x0 of the first element of the pair (change.s_node - change.x0). The merged
 /// element has the length the mesh gives it, change.x1 - change.x0. Throws std::invalid_argument on a
 /// wrong change, size, or L1 outside (0, x1 - x0).
 template <class Scalar>
@@ -135,6 +154,13 @@ merge_jumps<Scalar> merge_jumps_of(const mesh_change<Scalar>& change,
     require_parameter(L1 > 0 && L1 < L, "merge_jumps_of", "L1", "in (0, x1 - x0)", L1, "m");
     const Eigen::Matrix<Scalar, 12, 1> three = old.template segment<12>(static_cast<Eigen::Index>(4 * change.node_index) - 4);
     return predict_merge_jumps(L1, L - L1, three);
+}
+
+/// The jumps of a merge that has happened, with L1 = change.s_node - change.x0 from the record.
+template <class Scalar>
+merge_jumps<Scalar> merge_jumps_of(const mesh_change<Scalar>& change,
+                                   const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& old) {
+    return merge_jumps_of(change, old, change.s_node - change.x0);
 }
 
 /// Applies the transfer the change calls for (transfer_divide or transfer_merge) to q, q_dot and q_dd

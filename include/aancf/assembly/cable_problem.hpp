@@ -93,9 +93,10 @@ public:
         return false;
     }
 
-    /// Divides element i (mesh and caches; the state is transferred separately, see state_transfer.hpp).
-    mesh_change<scalar> divide(std::size_t i) {
-        auto change = mesh_.divide(i);
+    /// Divides element i at the fraction xi of its length (mesh and caches; the state is transferred
+    /// separately, see state_transfer.hpp).
+    mesh_change<scalar> divide(std::size_t i, scalar xi = scalar(0.5)) {
+        auto change = mesh_.divide(i, xi);
         rebuild();
         return change;
     }

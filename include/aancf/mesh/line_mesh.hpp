@@ -10,6 +10,8 @@
 ///     aancf::line_mesh<double> mesh(3.0, 6);          // 6 equal elements on [0, 3] m
 ///     auto change = mesh.divide(0);                    // 7 elements, new node id 7 at s = 0.25
 ///     auto merged = mesh.merge(0);                     // back to 6 (node id 7 deleted)
+///     mesh.divide(2, 0.25);                            // a node a quarter of the way along element 2
+///     auto graded = aancf::line_mesh<double>::graded(3.0, 14, 1.1);  // each element 1.1 x the one before
 #include <cmath>
 #include <cstddef>
 #include <optional>
@@ -52,6 +54,33 @@ public:
         }
     }
 
+    /// `elements` elements on [0, length] in geometric progression: element i + 1 is `ratio` times as long as
+    /// element i (ratio > 1 grows away from the first node, ratio < 1 shrinks; ratio = 1 is uniform), so
+    /// L_i = length ratio^i (ratio - 1) / (ratio^elements - 1). Throws std::invalid_argument for length <= 0,
+    /// elements < 1 or a ratio that is not positive and finite.
+    static line_mesh graded(Scalar length, int elements, Scalar ratio) {
+        require_positive(length, "line_mesh::graded", "length", "m");
+        require_parameter(elements >= 1, "line_mesh::graded", "elements", ">= 1", elements);
+        require_positive(ratio, "line_mesh::graded", "ratio");
+        using std::pow;
+        std::vector<Scalar> s(static_cast<std::size_t>(elements) + 1, Scalar(0));
+        // partial sums of ratio^i, normalised by the whole sum; for ratio = 1 this is j / elements exactly
+        Scalar total = 0, term = 1;
+        std::vector<Scalar> partial(static_cast<std::size_t>(elements) + 1, Scalar(0));
+        for (int i = 0; i < elements; ++i) {
+            total += term;
+            partial[static_cast<std::size_t>(i) + 1] = total;
+            term *= ratio;
+        }
+        for (int j = 1; j < elements; ++j)
+            s[static_cast<std::size_t>(j)] = length * (partial[static_cast<std::size_t>(j)] / total);
+        s.back() = length;
+        for (int j = 1; j <= elements; ++j)
+            require_parameter(s[static_cast<std::size_t>(j)] > s[static_cast<std::size_t>(j) - 1], "line_mesh::graded",
+                              "ratio", "moderate enough that every element keeps a positive length", ratio);
+        return line_mesh(s);
+    }
+
     std::size_t node_count() const { return nodes_.size(); }
     std::size_t element_count() const { return nodes_.size() - 1; }
     const node& node_at(std::size_t j) const { return nodes_.at(j); }
@@ -75,14 +104,21 @@ public:
         return element_count() - 1;
     }
 
-    /// Divides element i at its centre: a new node at index i + 1.
-    mesh_change<Scalar> divide(std::size_t i) {
+    /// Divides element i at the fraction xi of its length (default: its centre), a new node at index i + 1 and
+    /// material coordinate s_i + xi L_i. Throws std::invalid_argument unless 0 < xi < 1 and the new node lies
+    /// strictly between the element's nodes in floating point.
+    mesh_change<Scalar> divide(std::size_t i, Scalar xi = Scalar(0.5)) {
         check_element(i, "divide");
+        require_parameter(is_finite(xi) && xi > 0 && xi < 1, "line_mesh::divide", "xi", "in (0, 1)", xi);
         const Scalar x0 = nodes_[i].s, x1 = nodes_[i + 1].s;
+        // the centre as (x0 + x1) / 2, as it always was, so that bisection meshes stay exactly dyadic
+        const Scalar s_new = xi == Scalar(0.5) ? (x0 + x1) / 2 : x0 + xi * (x1 - x0);
+        require_parameter(s_new > x0 && s_new < x1, "line_mesh::divide", "xi",
+                          "far enough from 0 and 1 to give a new node strictly inside the element", xi);
         const std::size_t id = next_id_++;
-        nodes_.insert(nodes_.begin() + static_cast<std::ptrdiff_t>(i + 1), node{id, (x0 + x1) / 2});
+        nodes_.insert(nodes_.begin() + static_cast<std::ptrdiff_t>(i + 1), node{id, s_new});
         ++topology_version_;
-        return {mesh_action::divide, i, i + 1, id, x0, x1, nodes_.size() - 1, nodes_.size(), topology_version_};
+        return {mesh_action::divide, i, i + 1, id, x0, x1, nodes_.size() - 1, nodes_.size(), topology_version_, s_new};
     }
 
     /// Merges elements i and i + 1 by deleting their common node (old index i + 1); the outer nodes stay.
@@ -91,11 +127,12 @@ public:
         if (i + 2 >= nodes_.size())
             throw std::out_of_range("line_mesh::merge: element " + std::to_string(i) + " has no right neighbour (" +
                                     std::to_string(element_count()) + " elements)");
-        const Scalar x0 = nodes_[i].s, x1 = nodes_[i + 2].s;
+        const Scalar x0 = nodes_[i].s, x1 = nodes_[i + 2].s, s_deleted = nodes_[i + 1].s;
         const std::size_t id = nodes_[i + 1].id;
         nodes_.erase(nodes_.begin() + static_cast<std::ptrdiff_t>(i + 1));
         ++topology_version_;
-        return {mesh_action::merge, i, i + 1, id, x0, x1, nodes_.size() + 1, nodes_.size(), topology_version_};
+        return {mesh_action::merge, i, i + 1, id, x0, x1, nodes_.size() + 1, nodes_.size(), topology_version_,
+                s_deleted};
     }
 
 private:

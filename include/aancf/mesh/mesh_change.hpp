@@ -24,6 +24,11 @@ struct mesh_change {
     std::size_t old_node_count;
     std::size_t new_node_count;
     std::size_t topology_version;  ///< the mesh's topology_version() after the change
+    Scalar s_node;               ///< material coordinate of the new or deleted node [m]
+
+    /// Where the node lies along the element(s) concerned, (s_node - x0) / (x1 - x0): the ratio of a divide
+    /// (0.5 at the centre), or L1 / (L1 + L2) of a merged pair.
+    Scalar node_fraction() const { return (s_node - x0) / (x1 - x0); }
 
     /// Where old node j is in the new mesh; empty for the deleted node of a merge.
     std::optional<std::size_t> new_index_of_old_node(std::size_t j) const {

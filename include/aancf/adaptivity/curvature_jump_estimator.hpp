@@ -1,0 +1,100 @@
+#pragma once
+/// @file curvature_jump_estimator.hpp
+/// The curvature-jump (Kelly-type) estimator (THEORY.md section 6, Eq. 6.1). The cubic Hermite interpolation
+/// is C1, not C2, so the element curvatures differ at a node j:
+///
+///     [kappa]_j = kappa_{e+1}(0) - kappa_e(L_e),                                            (6.1a)
+///
+/// and for the cubic element [kappa] = O(h^2 |r''''|), the order of the element's own curvature error. The
+/// indicator of element e, with its two end nodes,
+///
+///     eta_e^2 = (EI h_e / 2) ([kappa]_left^2 + [kappa]_right^2)            [J]              (6.1b)
+///
+/// is a computable proxy of its bending energy error (eta in J^(1/2)). At an end of the cable the jump is
+/// replaced by the boundary defect: the curvature itself where the end carries no moment (free, pinned,
+/// prescribed position: the exact curvature vanishes there), and zero at a clamp (slope_is_held()).
+/// Under uniform refinement of a smooth shape eta_e = O(h^(5/2)) and the global (sum eta_e^2)^(1/2) = O(h^2).
+///
+/// The merged pair (i, i + 1) is one cubic through the outer nodes; merged_indicator() evaluates (6.1b) for
+/// it against its neighbours as they are, which is what the estimator would give right after the merge.
+/// split_fraction() weights the element by the squared end jumps interpolated linearly along it.
+///
+///     aancf::curvature_jump_estimator estimator;
+///     estimator.indicators(ctx, eta);           // eta[e] [J^(1/2)]
+///
+/// The estimator keeps the end curvatures and jumps of its last indicators() call (no other state).
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "aancf/adaptivity/adaptation_context.hpp"
+#include "aancf/adaptivity/estimator.hpp"
+
+namespace aancf {
+
+class curvature_jump_estimator {
+public:
+    template <class Problem>
+    void indicators(const adaptation_context<Problem>& ctx, std::vector<double>& eta) {
+        using element_type = typename Problem::element_type;
+        const std::size_t n = ctx.element_count();
+        left_curvature_.resize(n);
+        right_curvature_.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const double L = ctx.mesh().element_length(i);
+            const auto e = ctx.element_coordinates(i);
+            left_curvature_[i] = curvature_of_cubic<element_type>(e, 0.0, L);
+            right_curvature_[i] = curvature_of_cubic<element_type>(e, L, L);
+        }
+        start_held_ = slope_is_held(ctx.problem, ctx.t, ctx.q, 0);
+        end_held_ = slope_is_held(ctx.problem, ctx.t, ctx.q, n);
+        // jump_[j] at node j = 0 .. n
+        jump_.resize(n + 1);
+        jump_[0] = start_held_ ? 0.0 : left_curvature_[0];
+        for (std::size_t j = 1; j < n; ++j) jump_[j] = left_curvature_[j] - right_curvature_[j - 1];
+        jump_[n] = end_held_ ? 0.0 : right_curvature_[n - 1];
+        eta.resize(n);
+        for (std::size_t i = 0; i < n; ++i)
+            eta[i] = element_indicator(bending_stiffness(ctx, i), ctx.mesh().element_length(i), jump_[i], jump_[i + 1]);
+    }
+
+    /// (6.1b) for the cubic through nodes i and i + 2, against the neighbours' end curvatures.
+    template <class Problem>
+    double merged_indicator(const adaptation_context<Problem>& ctx, std::size_t i, const std::vector<double>&) const {
+        using element_type = typename Problem::element_type;
+        const std::size_t n = ctx.element_count();
+        const double L = ctx.mesh().element_length(i) + ctx.mesh().element_length(i + 1);
+        Eigen::Matrix<double, 8, 1> merged;
+        merged << ctx.q.template segment<4>(static_cast<Eigen::Index>(4 * i)),
+            ctx.q.template segment<4>(static_cast<Eigen::Index>(4 * (i + 2)));
+        const double k0 = curvature_of_cubic<element_type>(merged, 0.0, L);
+        const double k1 = curvature_of_cubic<element_type>(merged, L, L);
+        const double left = i == 0 ? (start_held_ ? 0.0 : k0) : k0 - right_curvature_[i - 1];
+        const double right = i + 2 == n ? (end_held_ ? 0.0 : k1) : left_curvature_[i + 2] - k1;
+        return element_indicator(bending_stiffness(ctx, i), L, left, right);
+    }
+
+    /// Divides where the squared end jumps, interpolated linearly along the element, are split evenly.
+    template <class Problem>
+    double split_fraction(const adaptation_context<Problem>&, std::size_t i) const {
+        const double a = jump_[i] * jump_[i], b = jump_[i + 1] * jump_[i + 1];
+        return equidistributing_fraction([&](double xi) { return (1 - xi) * a + xi * b; });
+    }
+
+    /// The jumps [kappa]_j of the last indicators() call at nodes 0 .. n (boundary defects at the ends) [1/m].
+    const std::vector<double>& jumps() const { return jump_; }
+
+private:
+    template <class Problem>
+    static double bending_stiffness(const adaptation_context<Problem>& ctx, std::size_t i) {
+        return ctx.problem.element(i).properties().bending_stiffness();
+    }
+    static double element_indicator(double EI, double h, double jump_left, double jump_right) {
+        return std::sqrt(EI * h / 2 * (jump_left * jump_left + jump_right * jump_right));
+    }
+
+    std::vector<double> left_curvature_, right_curvature_, jump_;
+    bool start_held_ = false, end_held_ = false;
+};
+
+}  // namespace aancf

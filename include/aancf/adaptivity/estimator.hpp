@@ -1,0 +1,162 @@
+#pragma once
+/// @file estimator.hpp
+/// The estimator concept (THEORY.md section 6; MFEM's ErrorEstimator, deal.II's KellyErrorEstimator): an
+/// estimator turns an adaptation_context into one indicator eta_i >= 0 per element, where a larger eta_i
+/// means that element i needs division more. Markers (markers.hpp) turn indicators into marks.
+///
+/// Requirements on an estimator type E, for a problem type P and `ctx` an adaptation_context<P>:
+///   e.indicators(ctx, eta)             REQUIRED. Fills the std::vector<double>& eta with one finite
+///                                      indicator >= 0 per element (eta.size() == ctx.element_count()).
+///   e.merged_indicator(ctx, i, eta)    optional. The indicator that the element made by merging elements i
+///                                      and i + 1 would have (eta: what indicators() just gave); +infinity
+///                                      means the pair must not be merged. Without it no merges are proposed.
+///   e.split_fraction(ctx, i)           optional. Where to divide element i so that its estimated error is
+///                                      split evenly, xi in (0, 1) (used with divide_point::equidistribute).
+///                                      Without it elements are divided at their centre.
+///   e.global_estimate(eta)             optional. The estimate for the whole cable; default (sum eta_i^2)^(1/2).
+/// `indicators` and the others may be non-const: an estimator may keep state between checks (document it).
+///
+///     struct my_estimator {   // a user's estimator: nothing of the library's needs copying
+///         template <class P> void indicators(const aancf::adaptation_context<P>& ctx, std::vector<double>& eta) {
+///             eta.assign(ctx.element_count(), 0.0);
+///             for (std::size_t i = 0; i < eta.size(); ++i) eta[i] = ...;
+///         }
+///     };
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "aancf/adaptivity/adaptation_context.hpp"
+#include "aancf/element/shape_functions.hpp"
+
+namespace aancf {
+
+namespace detail {
+template <class E, class P, class = void>
+struct has_indicators : std::false_type {};
+template <class E, class P>
+struct has_indicators<E, P,
+                      std::void_t<decltype(std::declval<E&>().indicators(
+                          std::declval<const adaptation_context<P>&>(), std::declval<std::vector<double>&>()))>>
+    : std::true_type {};
+
+template <class E, class P, class = void>
+struct has_merged_indicator : std::false_type {};
+template <class E, class P>
+struct has_merged_indicator<
+    E, P,
+    std::enable_if_t<std::is_convertible_v<decltype(std::declval<E&>().merged_indicator(
+                                               std::declval<const adaptation_context<P>&>(), std::size_t{},
+                                               std::declval<const std::vector<double>&>())),
+                                           double>>> : std::true_type {};
+
+template <class E, class P, class = void>
+struct has_split_fraction : std::false_type {};
+template <class E, class P>
+struct has_split_fraction<E, P,
+                          std::enable_if_t<std::is_convertible_v<
+                              decltype(std::declval<E&>().split_fraction(std::declval<const adaptation_context<P>&>(),
+                                                                         std::size_t{})),
+                              double>>> : std::true_type {};
+
+template <class E, class = void>
+struct has_global_estimate : std::false_type {};
+template <class E>
+struct has_global_estimate<E, std::enable_if_t<std::is_convertible_v<
+                                  decltype(std::declval<const E&>().global_estimate(
+                                      std::declval<const std::vector<double>&>())),
+                                  double>>> : std::true_type {};
+}  // namespace detail
+
+/// True if E meets the estimator requirements for problem type P (see the file comment).
+template <class E, class P>
+inline constexpr bool is_estimator_v = detail::has_indicators<E, P>::value;
+/// True if E can predict the indicator of a merged pair (then markers may propose merges).
+template <class E, class P>
+inline constexpr bool estimator_predicts_merges_v = detail::has_merged_indicator<E, P>::value;
+/// True if E can say where to divide an element so that its error is split evenly.
+template <class E, class P>
+inline constexpr bool estimator_splits_v = detail::has_split_fraction<E, P>::value;
+
+/// Compile-time check with a readable message; call it where E and P are both known.
+template <class E, class P>
+constexpr void check_estimator() {
+    static_assert(is_estimator_v<E, P>,
+                  "aancf: this Estimator type does not meet the estimator requirements: it needs a member "
+                  "`void indicators(const aancf::adaptation_context<Problem>&, std::vector<double>& eta)` "
+                  "(see aancf/adaptivity/estimator.hpp)");
+}
+
+/// The whole cable's estimate: E's global_estimate(eta) if it has one, else (sum eta_i^2)^(1/2).
+template <class E>
+double global_estimate_of(const E& estimator, const std::vector<double>& eta) {
+    if constexpr (detail::has_global_estimate<E>::value) {
+        return estimator.global_estimate(eta);
+    } else {
+        double sum = 0;
+        for (double e : eta) sum += e * e;
+        return std::sqrt(sum);
+    }
+}
+
+/// The fraction xi in (0, 1) at which the integral of a density rho(xi) >= 0 over [0, 1] reaches half its
+/// value (the point that divides an element's estimated error evenly), from `samples` midpoint-rule cells;
+/// 0.5 where the density vanishes or is not finite. Linear inside the cell where half is reached.
+template <class Density>
+double equidistributing_fraction(Density&& density, int samples = 32) {
+    std::vector<double> cumulative(static_cast<std::size_t>(samples) + 1, 0.0);
+    for (int k = 0; k < samples; ++k) {
+        const double value = density((k + 0.5) / samples);
+        cumulative[static_cast<std::size_t>(k) + 1] =
+            cumulative[static_cast<std::size_t>(k)] + (std::isfinite(value) && value > 0 ? value : 0.0);
+    }
+    const double total = cumulative.back();
+    if (!(total > 0) || !std::isfinite(total)) return 0.5;
+    const double half = total / 2;
+    for (int k = 0; k < samples; ++k) {
+        const double a = cumulative[static_cast<std::size_t>(k)], b = cumulative[static_cast<std::size_t>(k) + 1];
+        if (b >= half && b > a) return (k + (half - a) / (b - a)) / samples;
+    }
+    return 0.5;
+}
+
+/// The bending measure of Element (its curvature_measure policy) at x in [0, L] of the cubic e of length L
+/// [1/m]: what Element::curvature gives, without building an element (for merged pairs and samples).
+template <class Element, class E>
+double curvature_of_cubic(const E& e, double x, double L) {
+    const auto s = hermite_shape(x, L);
+    return Element::curvature_measure::template evaluate<double, false>(interpolate(s.dx, e), interpolate(s.dxx, e))
+        .value;
+}
+
+/// True if a constraint of the problem holds the slope direction of the node at `node_index` (a clamp), as
+/// its Jacobian at (t, q) has a non-zero entry in the node's slope columns; false for a free, pinned or
+/// prescribed-position end, where the bending moment, and so the curvature, vanishes.
+template <class Problem>
+bool slope_is_held(const Problem& problem, double t, const typename Problem::vector& q, std::size_t node_index) {
+    using vector = Eigen::Matrix<double, Eigen::Dynamic, 1>;
+    using matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
+    const std::size_t id = problem.mesh().node_at(node_index).id;
+    vector x, phi;
+    matrix jacobian;
+    for (const auto& constraint : problem.constraint_list()) {
+        const auto& ids = constraint.node_ids;
+        std::size_t local = ids.size();
+        for (std::size_t k = 0; k < ids.size(); ++k)
+            if (ids[k] == id) local = k;
+        if (local == ids.size()) continue;
+        x.resize(static_cast<Eigen::Index>(4 * ids.size()));
+        for (std::size_t k = 0; k < ids.size(); ++k)
+            x.template segment<4>(static_cast<Eigen::Index>(4 * k)) =
+                q.template segment<4>(static_cast<Eigen::Index>(4 * *problem.mesh().index_of(ids[k])));
+        constraint.evaluate(t, x, phi, jacobian);
+        if (jacobian.cols() != x.size()) continue;
+        if (jacobian.middleCols(static_cast<Eigen::Index>(4 * local + 2), 2).cwiseAbs().maxCoeff() > 0) return true;
+    }
+    return false;
+}
+
+}  // namespace aancf
