@@ -13,3 +13,7 @@ endfunction()
 # --- Benchmark executables ----------------------------------------------------
 aancf_add_bench(element_bench element_bench.cpp)  # element forces and tangents: analytic vs autodiff
 aancf_add_bench(stepper_bench stepper_bench.cpp aancf::cholmod)  # HHT-I3 on the benchmark: us/step per mesh, variants side by side
+find_package(CLI11 CONFIG QUIET)
+if(TARGET CLI11::CLI11)
+  aancf_add_bench(adapt_lab adapt_lab.cpp aancf::cholmod CLI11::CLI11)  # one run of the accuracy-per-cost runner
+endif()

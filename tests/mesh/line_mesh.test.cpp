@@ -283,7 +283,8 @@ namespace {
 /// on two halves, so the discrete energy changes by its quadrature error; 32 points make that error
 /// ~1e-16 for these smooth fields.
 template <class Element>
-void check_divide_is_exact(aancf::quadrature_orders orders, bool exact_quadrature) {
+void check_divide_is_exact(aancf::quadrature_orders orders, bool exact_quadrature,
+                           std::vector<double> fractions = {0.5, 0.5, 0.5, 0.5, 0.5}) {
     std::mt19937 rng(7);
     const aancf::cable_problem<Element> original(line_mesh<double>(3.0, 6), paper_properties(), orders);
     const smooth_field shape(rng, 1.05, 0.15), velocity(rng, 0.0, 0.8, v2(0.3, -0.5)), acceleration(rng, 0.0, 5.0);
@@ -300,8 +301,10 @@ void check_divide_is_exact(aancf::quadrature_orders orders, bool exact_quadratur
     vec q = q0, qd = qd0, qdd = qdd0;
     // element 2 = [1.0, 1.5]; then its left half [1.0, 1.25] (the same place), then [1.0, 1.125];
     // then the last element and the first one.
-    for (std::size_t element : {2u, 2u, 2u, 8u, 0u}) {
-        const auto change = problem.divide(element);
+    const std::vector<std::size_t> elements{2u, 2u, 2u, 8u, 0u};
+    for (std::size_t k = 0; k < elements.size(); ++k) {
+        const auto change = problem.divide(elements[k], fractions[k]);
+        REQUIRE(change.s_node == Approx(change.x0 + fractions[k] * (change.x1 - change.x0)).margin(1e-15));
         aancf::transfer_state(change, q, qd, qdd);
         REQUIRE(q.size() == problem.dofs());
         // sample the NEW mesh densely: 50 points per current element
@@ -339,6 +342,60 @@ TEST_CASE("divide: the state and the strain energy are unchanged (default elemen
 TEST_CASE("divide: the state and the strain energy are unchanged (engineering strain, material curvature)",
           "[transfer][divide]") {
     check_divide_is_exact<exudyn_element>({32, 32}, true);
+}
+
+TEST_CASE("divide at any fraction: the state and the strain energy are unchanged (32-point rules)",
+          "[transfer][divide]") {
+    // a cubic restricted to [0, xi L] and [xi L, L] is two cubics (THEORY.md section 6): the same checks as
+    // the midpoint division, at fractions that make unequal and very unequal neighbours
+    const std::vector<double> fractions{0.3, 0.8, 0.6, 0.9, 0.2};  // shortest element 0.072 m (tolerances above)
+    check_divide_is_exact<default_element>({32, 32}, true, fractions);
+    check_divide_is_exact<exudyn_element>({32, 32}, true, fractions);
+    check_divide_is_exact<default_element>({}, false, fractions);
+}
+
+TEST_CASE("divide: split_node at 1/2 is midpoint_node, and a fraction outside (0, 1) is refused",
+          "[transfer][divide]") {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Eigen::Matrix<double, 8, 1> e;
+    for (int k = 0; k < 8; ++k) e(k) = u(rng);
+    const double L = 0.37;
+    // two formulas for one cubic at its centre: equal to round-off of O(1) values (a few ulp)
+    CHECK((aancf::split_node(e, L, 0.5) - aancf::midpoint_node(e, L)).norm() <= 1e-15);
+    line_mesh<double> mesh(3.0, 3);
+    for (double xi : {0.0, 1.0, -0.2, 1.5, std::numeric_limits<double>::quiet_NaN()}) {
+        CHECK_THROWS_AS(mesh.divide(1, xi), std::invalid_argument);
+        CHECK_THROWS_WITH(mesh.divide(1, xi), Catch::Contains("xi"));
+    }
+    CHECK(mesh.topology_version() == 0);
+    const auto change = mesh.divide(1, 0.25);
+    CHECK(change.s_node == 1.25);  // 1 + 0.25 * 1: exact in binary
+    CHECK(change.node_fraction() == 0.25);
+    CHECK(mesh.node_at(2).s == 1.25);
+}
+
+TEST_CASE("line_mesh::graded: the asked ratio of consecutive lengths and the whole length", "[mesh][graded]") {
+    for (double ratio : {1.1, 0.8, 1.0, 2.0}) {
+        const auto mesh = line_mesh<double>::graded(3.0, 14, ratio);
+        REQUIRE(mesh.element_count() == 14);
+        CHECK(mesh.node_at(0).s == 0);
+        CHECK(mesh.node_at(14).s == 3.0);
+        // consecutive ratios: differences of node coordinates of O(1), relative round-off ~1e-15 per length
+        for (std::size_t i = 0; i + 1 < 14; ++i)
+            CHECK(mesh.element_length(i + 1) / mesh.element_length(i) == Approx(ratio).epsilon(1e-12));
+        // the first element is length (ratio - 1) / (ratio^n - 1) (or length / n)
+        const double first = ratio == 1.0 ? 3.0 / 14 : 3.0 * (ratio - 1) / (std::pow(ratio, 14) - 1);
+        CHECK(mesh.element_length(0) == Approx(first).epsilon(1e-12));
+    }
+    // ratio 1 is the uniform mesh to the bit
+    const auto uniform = line_mesh<double>(3.0, 6), graded = line_mesh<double>::graded(3.0, 6, 1.0);
+    for (std::size_t j = 0; j < 7; ++j) CHECK(graded.node_at(j).s == Approx(uniform.node_at(j).s).margin(1e-15));
+    CHECK_THROWS_WITH(line_mesh<double>::graded(3.0, 14, 0.0), Catch::Contains("ratio"));
+    CHECK_THROWS_WITH(line_mesh<double>::graded(3.0, 14, -1.0), Catch::Contains("ratio"));
+    CHECK_THROWS_WITH(line_mesh<double>::graded(-3.0, 14, 1.1), Catch::Contains("length"));
+    CHECK_THROWS_WITH(line_mesh<double>::graded(3.0, 0, 1.1), Catch::Contains("elements"));
+    CHECK_THROWS_WITH(line_mesh<double>::graded(3.0, 2000, 1e10), Catch::Contains("ratio"));  // underflow
 }
 
 TEST_CASE("divide: midpoint_node is the cubic at the element centre", "[transfer][divide]") {

@@ -10,17 +10,30 @@
 ///
 ///     eta_e^2 = (EI h_e / 2) ([kappa]_left^2 + [kappa]_right^2)            [J]              (6.1b)
 ///
-/// is a computable proxy of its bending energy error (eta in J^(1/2)). At an end of the cable the jump is
-/// replaced by the boundary defect: the curvature itself where the end carries no moment (free, pinned,
-/// prescribed position: the exact curvature vanishes there), and zero at a clamp (slope_is_held()).
-/// Under uniform refinement of a smooth shape eta_e = O(h^(5/2)) and the global (sum eta_e^2)^(1/2) = O(h^2).
+/// is a computable proxy of its bending energy error (eta in J^(1/2)). In the displacement norm, with the
+/// relation |e|_L2 = h^2/sqrt(504) |e''|_L2 of the cubic's leading-order error (recovery_estimator.hpp) and
+/// the end jumps standing for the size of e'',
+///
+///     eta_e^2 = h_e^4 / 504 (h_e / 2) ([kappa]_left^2 + [kappa]_right^2) / L     [m^2]          (6.1c)
+///
+/// (L the cable's length), (sum eta_e^2)^(1/2) is a root-mean-square displacement error [m]. At an end of the
+/// cable the jump is replaced by the boundary defect: the curvature itself where the end carries no moment
+/// (free, pinned, prescribed position: the exact curvature vanishes there), and zero at a clamp
+/// (slope_is_held()).
+///
+/// What the jump sees: for the Hermite interpolant of a smooth curve the leading-order curvature errors at
+/// both ends of an element are equal, f^(4) h^2/12, so on a uniform mesh the jump is of higher order,
+/// O(h^3 f^(5)), and it is O(h^2 f^(4)) where neighbours differ in length. It measures how fast the
+/// fourth derivative changes against the mesh: it finds boundary layers, kinks and fronts, and it
+/// under-estimates a smooth error on a uniform mesh (the recovery estimator does not).
 ///
 /// The merged pair (i, i + 1) is one cubic through the outer nodes; merged_indicator() evaluates (6.1b) for
 /// it against its neighbours as they are, which is what the estimator would give right after the merge.
 /// split_fraction() weights the element by the squared end jumps interpolated linearly along it.
 ///
-///     aancf::curvature_jump_estimator estimator;
-///     estimator.indicators(ctx, eta);           // eta[e] [J^(1/2)]
+///     aancf::curvature_jump_estimator estimator;                                   // energy norm [J^(1/2)]
+///     aancf::curvature_jump_estimator displacement(aancf::estimate_norm::displacement);   // [m]
+///     estimator.indicators(ctx, eta);
 ///
 /// The estimator keeps the end curvatures and jumps of its last indicators() call (no other state).
 #include <cmath>
@@ -34,6 +47,8 @@ namespace aancf {
 
 class curvature_jump_estimator {
 public:
+    explicit curvature_jump_estimator(estimate_norm norm = estimate_norm::energy) : norm_(norm) {}
+    estimate_norm norm() const { return norm_; }
     template <class Problem>
     void indicators(const adaptation_context<Problem>& ctx, std::vector<double>& eta) {
         using element_type = typename Problem::element_type;
@@ -55,7 +70,7 @@ public:
         jump_[n] = end_held_ ? 0.0 : right_curvature_[n - 1];
         eta.resize(n);
         for (std::size_t i = 0; i < n; ++i)
-            eta[i] = element_indicator(bending_stiffness(ctx, i), ctx.mesh().element_length(i), jump_[i], jump_[i + 1]);
+            eta[i] = element_indicator(ctx, i, ctx.mesh().element_length(i), jump_[i], jump_[i + 1]);
     }
 
     /// (6.1b) for the cubic through nodes i and i + 2, against the neighbours' end curvatures.
@@ -71,7 +86,7 @@ public:
         const double k1 = curvature_of_cubic<element_type>(merged, L, L);
         const double left = i == 0 ? (start_held_ ? 0.0 : k0) : k0 - right_curvature_[i - 1];
         const double right = i + 2 == n ? (end_held_ ? 0.0 : k1) : left_curvature_[i + 2] - k1;
-        return element_indicator(bending_stiffness(ctx, i), L, left, right);
+        return element_indicator(ctx, i, L, left, right);
     }
 
     /// Divides where the squared end jumps, interpolated linearly along the element, are split evenly.
@@ -85,16 +100,19 @@ public:
     const std::vector<double>& jumps() const { return jump_; }
 
 private:
+    /// (6.1b) in the energy norm, or (6.1c) in the displacement norm, for an element (or pair) of length h.
     template <class Problem>
-    static double bending_stiffness(const adaptation_context<Problem>& ctx, std::size_t i) {
-        return ctx.problem.element(i).properties().bending_stiffness();
-    }
-    static double element_indicator(double EI, double h, double jump_left, double jump_right) {
-        return std::sqrt(EI * h / 2 * (jump_left * jump_left + jump_right * jump_right));
+    double element_indicator(const adaptation_context<Problem>& ctx, std::size_t i, double h, double jump_left,
+                             double jump_right) const {
+        const double jumps = h / 2 * (jump_left * jump_left + jump_right * jump_right);
+        if (norm_ == estimate_norm::energy)
+            return std::sqrt(ctx.problem.element(i).properties().bending_stiffness() * jumps);
+        return h * h * std::sqrt(jumps / (504 * ctx.mesh().length()));
     }
 
     std::vector<double> left_curvature_, right_curvature_, jump_;
     bool start_held_ = false, end_held_ = false;
+    estimate_norm norm_;
 };
 
 }  // namespace aancf

@@ -31,8 +31,17 @@
 
 #include "aancf/adaptivity/adaptation_context.hpp"
 #include "aancf/element/shape_functions.hpp"
+#include "aancf/element/strain_measures.hpp"
 
 namespace aancf {
+
+/// The norm a curvature estimator measures the error in (THEORY section 6; docs/ADAPTIVITY.md).
+enum class estimate_norm {
+    energy,        ///< the bending energy norm (EI Int (kappa_h - kappa)^2)^(1/2): eta in J^(1/2)
+    displacement,  ///< the root-mean-square displacement error over the cable: eta in m
+};
+
+inline const char* to_string(estimate_norm n) { return n == estimate_norm::energy ? "energy" : "displacement"; }
 
 namespace detail {
 template <class E, class P, class = void>
@@ -123,13 +132,25 @@ double equidistributing_fraction(Density&& density, int samples = 32) {
     return 0.5;
 }
 
+/// The value of a curvature policy at (r_x, r_xx) = (a, b) [1/m], without its derivatives where the policy is
+/// one of the library's: a x b / |a|^3 (geometric) or a x b / |a|^2 (material).
+template <class Curvature>
+double curvature_value(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const double c = a(0) * b(1) - a(1) * b(0), g = a.squaredNorm();
+    if constexpr (std::is_same_v<Curvature, geometric_curvature>)
+        return c / (g * std::sqrt(g));
+    else if constexpr (std::is_same_v<Curvature, material_curvature>)
+        return c / g;
+    else
+        return Curvature::template evaluate<double, false>(a, b).value;
+}
+
 /// The bending measure of Element (its curvature_measure policy) at x in [0, L] of the cubic e of length L
 /// [1/m]: what Element::curvature gives, without building an element (for merged pairs and samples).
 template <class Element, class E>
 double curvature_of_cubic(const E& e, double x, double L) {
     const auto s = hermite_shape(x, L);
-    return Element::curvature_measure::template evaluate<double, false>(interpolate(s.dx, e), interpolate(s.dxx, e))
-        .value;
+    return curvature_value<typename Element::curvature_measure>(interpolate(s.dx, e), interpolate(s.dxx, e));
 }
 
 /// True if a constraint of the problem holds the slope direction of the node at `node_index` (a clamp), as

@@ -1,27 +1,35 @@
 #pragma once
 /// @file recovery_estimator.hpp
-/// The recovered-curvature (Zienkiewicz-Zhu type) estimator (THEORY.md section 6, Eq. 6.2). The curvature of
-/// the cubic Hermite element is superconvergent at the two Gauss points of each element (the second
-/// derivative of the Hermite interpolant's error, f''''/24 d^2/dx^2 [(x - a)^2 (x - b)^2], vanishes there).
-/// On the patch of element e and its neighbours a smooth curvature is fitted through those samples,
+/// The recovered-curvature (Zienkiewicz-Zhu type) estimator (THEORY.md section 6, Eq. 6.2). For the cubic
+/// Hermite interpolant of a smooth curve the error e = r - r_h is f''''/24 x^2 (h - x)^2 to leading order, and
+/// its second derivative f''''/2 (x^2 - h x + h^2/6) vanishes at the two Gauss points of the element: there
+/// the element's curvature kappa_h is superconvergent. On the patch of element e and its neighbours a smooth
+/// curvature is fitted through those samples,
 ///
-///     kappa*_e(s) = least-squares polynomial of degree 2 in s through kappa_h at the patch's Gauss points,  (6.2a)
+///     kappa*_e(s) = least-squares quadratic through kappa_h at the patch's Gauss points,             (6.2a)
 ///
-/// one degree higher than the element's nearly linear curvature, and
+/// (a line for a one-element mesh), and kappa* - kappa_h estimates the curvature error. In the energy norm
 ///
-///     eta_e^2 = EI Int_e (kappa*_e - kappa_h)^2 ds      [J]                                               (6.2b)
+///     eta_e^2 = EI Int_e (kappa*_e - kappa_h)^2 ds                          [J]                    (6.2b)
 ///
-/// with 4 Gauss points (eta in J^(1/2)). At the ends of the cable the patch has two elements; a one-element
-/// mesh fits a line through its two samples. Under uniform refinement of a smooth shape kappa* - kappa is of
-/// higher order than kappa_h - kappa, so the global (sum eta_e^2)^(1/2) converges like the true error,
-/// O(h^2), and their ratio tends to 1.
+/// and in the displacement norm, from the same leading-order error (|e|_L2 = h^2/sqrt(504) |e''|_L2 on
+/// an element, 504 = 576 630 / (4 180) from the two integrals of the squared error shapes above),
 ///
-/// merged_indicator() integrates (6.2b) over the pair with the merged cubic in place of kappa_h and each
+///     eta_e^2 = h_e^4 / 504 Int_e (kappa*_e - kappa_h)^2 ds / L             [m^2]                  (6.2c)
+///
+/// with L the cable's length, so that (sum eta_e^2)^(1/2) estimates the root-mean-square displacement error
+/// of the cable [m]. Under uniform refinement of a smooth shape both estimates converge like the true error
+/// (O(h^2) and O(h^4)) and their ratio to it tends to 1. The integrals take kappa_h as the line through its
+/// two Gauss-point values (exact for a cubic without stretch, whose r_xx is linear), so an element costs two
+/// curvature evaluations and a merged pair two more.
+///
+/// merged_indicator() evaluates (6.2b/c) over the pair with the merged cubic in place of kappa_h and each
 /// element's own kappa* (the best estimate of the true curvature there): the error the merged element would
-/// make. split_fraction() divides where the density (kappa* - kappa_h)^2 is split evenly.
+/// make. split_fraction() divides where (kappa*_e - kappa_h)^2 is split evenly.
 ///
-///     aancf::recovery_estimator estimator;
-///     estimator.indicators(ctx, eta);           // eta[e] [J^(1/2)]
+///     aancf::recovery_estimator estimator;                                     // energy norm [J^(1/2)]
+///     aancf::recovery_estimator displacement(aancf::estimate_norm::displacement);   // [m]
+///     estimator.indicators(ctx, eta);
 ///
 /// The estimator keeps the fits of its last indicators() call (no other state).
 #include <Eigen/Dense>
@@ -31,51 +39,44 @@
 
 #include "aancf/adaptivity/adaptation_context.hpp"
 #include "aancf/adaptivity/estimator.hpp"
-#include "aancf/element/quadrature.hpp"
 
 namespace aancf {
 
 class recovery_estimator {
 public:
-    recovery_estimator() : integration_(gauss_legendre_unit<double>(4)) {}
+    explicit recovery_estimator(estimate_norm norm = estimate_norm::energy) : norm_(norm) {}
+    estimate_norm norm() const { return norm_; }
 
     template <class Problem>
     void indicators(const adaptation_context<Problem>& ctx, std::vector<double>& eta) {
         using element_type = typename Problem::element_type;
         const auto& mesh = ctx.mesh();
         const std::size_t n = ctx.element_count();
-        // kappa_h at the two Gauss points of every element
-        const double offset = 0.5 / std::sqrt(3.0);
         samples_.resize(2 * n);
         sample_s_.resize(2 * n);
         for (std::size_t i = 0; i < n; ++i) {
-            const double L = mesh.element_length(i);
+            const double L = mesh.element_length(i), s0 = mesh.element_start(i);
             const auto e = ctx.element_coordinates(i);
             for (int k = 0; k < 2; ++k) {
-                const double x = L * (k == 0 ? 0.5 - offset : 0.5 + offset);
-                samples_[2 * i + k] = curvature_of_cubic<element_type>(e, x, L);
-                sample_s_[2 * i + k] = mesh.element_start(i) + x;
+                samples_[2 * i + k] = curvature_of_cubic<element_type>(e, gauss_[k] * L, L);
+                sample_s_[2 * i + k] = s0 + gauss_[k] * L;
             }
         }
+        if (fit_topology_ != ctx.problem.topology_version() || fit_weights_.size() != n) plan_fits(ctx);
         fits_.resize(n);
         eta.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
-            const std::size_t first = i > 0 ? i - 1 : 0, last = i + 1 < n ? i + 1 : i;
-            fits_[i] = fit(mesh.element_start(i) + mesh.element_length(i) / 2, mesh.element_length(i), 2 * first,
-                           2 * (last + 1));
             const double L = mesh.element_length(i), s0 = mesh.element_start(i);
-            const auto e = ctx.element_coordinates(i);
-            double integral = 0;
-            for (std::size_t g = 0; g < integration_.size(); ++g) {
-                const double x = integration_.points[g] * L;
-                const double d = fits_[i](s0 + x) - curvature_of_cubic<element_type>(e, x, L);
-                integral += integration_.weights[g] * L * d * d;
-            }
-            eta[i] = std::sqrt(bending_stiffness(ctx, i) * integral);
+            const auto& plan = fit_weights_[i];
+            fits_[i].centre = s0 + L / 2;
+            fits_[i].scale = L;
+            fits_[i].coefficients = plan.weights.leftCols(plan.count) *
+                                    Eigen::Map<const Eigen::VectorXd>(samples_.data() + plan.first, plan.count);
+            eta[i] = scaled(ctx, i, L, squared_difference(fits_[i], s0, L, samples_[2 * i], samples_[2 * i + 1]));
         }
     }
 
-    /// (6.2b) over the pair, with the merged cubic through nodes i and i + 2 against kappa*_i and kappa*_{i+1}.
+    /// (6.2b/c) over the pair, with the merged cubic through nodes i and i + 2 against kappa*_i and kappa*_{i+1}.
     template <class Problem>
     double merged_indicator(const adaptation_context<Problem>& ctx, std::size_t i, const std::vector<double>&) const {
         using element_type = typename Problem::element_type;
@@ -85,26 +86,27 @@ public:
         Eigen::Matrix<double, 8, 1> merged;
         merged << ctx.q.template segment<4>(static_cast<Eigen::Index>(4 * i)),
             ctx.q.template segment<4>(static_cast<Eigen::Index>(4 * (i + 2)));
+        // the merged curvature as the line through its Gauss-point values, evaluated on each half
+        const double k0 = curvature_of_cubic<element_type>(merged, gauss_[0] * L, L);
+        const double k1 = curvature_of_cubic<element_type>(merged, gauss_[1] * L, L);
+        const auto merged_at = [&](double s) {
+            return k0 + (k1 - k0) * ((s - s0) / L - gauss_[0]) / (gauss_[1] - gauss_[0]);
+        };
         double integral = 0;
         for (std::size_t k = i; k <= i + 1; ++k) {
             const double Lk = mesh.element_length(k), sk = mesh.element_start(k);
-            for (std::size_t g = 0; g < integration_.size(); ++g) {
-                const double s = sk + integration_.points[g] * Lk;
-                const double d = fits_[k](s) - curvature_of_cubic<element_type>(merged, s - s0, L);
-                integral += integration_.weights[g] * Lk * d * d;
-            }
+            integral += squared_difference(fits_[k], sk, Lk, merged_at(sk + gauss_[0] * Lk), merged_at(sk + gauss_[1] * Lk));
         }
-        return std::sqrt(bending_stiffness(ctx, i) * integral);
+        return scaled(ctx, i, L, integral);
     }
 
     /// Divides where (kappa*_e - kappa_h)^2 is split evenly along the element.
     template <class Problem>
     double split_fraction(const adaptation_context<Problem>& ctx, std::size_t i) const {
-        using element_type = typename Problem::element_type;
         const double L = ctx.mesh().element_length(i), s0 = ctx.mesh().element_start(i);
-        const auto e = ctx.element_coordinates(i);
+        const double a = samples_[2 * i], b = samples_[2 * i + 1];
         return equidistributing_fraction([&](double xi) {
-            const double d = fits_[i](s0 + xi * L) - curvature_of_cubic<element_type>(e, xi * L, L);
+            const double d = fits_[i](s0 + xi * L) - (a + (b - a) * (xi - gauss_[0]) / (gauss_[1] - gauss_[0]));
             return d * d;
         });
     }
@@ -123,35 +125,66 @@ private:
         }
     };
 
-    /// Least-squares fit through samples [begin, end), of degree 2, or 1 with only two samples.
-    polynomial fit(double centre, double scale, std::size_t begin, std::size_t end) {
-        const Eigen::Index count = static_cast<Eigen::Index>(end - begin);
-        const Eigen::Index terms = count >= 3 ? 3 : 2;
-        vandermonde_.resize(count, terms);
-        rhs_.resize(count);
-        for (Eigen::Index r = 0; r < count; ++r) {
-            const double u = (sample_s_[begin + static_cast<std::size_t>(r)] - centre) / scale;
-            double power = 1;
-            for (Eigen::Index c = 0; c < terms; ++c, power *= u) vandermonde_(r, c) = power;
-            rhs_(r) = samples_[begin + static_cast<std::size_t>(r)];
-        }
-        polynomial p;
-        p.centre = centre;
-        p.scale = scale;
-        p.coefficients.head(terms) = vandermonde_.colPivHouseholderQr().solve(rhs_);
-        return p;
-    }
+    /// The least-squares fit (6.2a) is linear in the samples, c = W kappa_patch, with W depending only on the
+    /// mesh: W = (V^T V)^-1 V^T for the patch's Vandermonde matrix V in u = (s - centre) / L_e, built once per
+    /// topology. Degree 2, or 1 with only two samples (a one-element mesh).
+    struct fit_plan {
+        Eigen::Index first = 0, count = 0;          ///< the patch's samples [first, first + count)
+        Eigen::Matrix<double, 3, 6> weights = Eigen::Matrix<double, 3, 6>::Zero();
+    };
 
     template <class Problem>
-    static double bending_stiffness(const adaptation_context<Problem>& ctx, std::size_t i) {
-        return ctx.problem.element(i).properties().bending_stiffness();
+    void plan_fits(const adaptation_context<Problem>& ctx) {
+        const auto& mesh = ctx.mesh();
+        const std::size_t n = ctx.element_count();
+        fit_weights_.assign(n, fit_plan{});
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t first = i > 0 ? i - 1 : 0, last = i + 1 < n ? i + 1 : i;
+            fit_plan& plan = fit_weights_[i];
+            plan.first = static_cast<Eigen::Index>(2 * first);
+            plan.count = static_cast<Eigen::Index>(2 * (last + 1 - first));
+            const double L = mesh.element_length(i), centre = mesh.element_start(i) + L / 2;
+            const Eigen::Index terms = plan.count >= 3 ? 3 : 2;
+            Eigen::MatrixXd V(plan.count, terms);
+            for (Eigen::Index r = 0; r < plan.count; ++r) {
+                const double u = (sample_s_[static_cast<std::size_t>(plan.first + r)] - centre) / L;
+                double power = 1;
+                for (Eigen::Index c = 0; c < terms; ++c, power *= u) V(r, c) = power;
+            }
+            // (V^T V)^-1 V^T by a QR solve (the scaled u keeps V well conditioned)
+            plan.weights.topLeftCorner(terms, plan.count) =
+                V.colPivHouseholderQr().solve(Eigen::MatrixXd::Identity(plan.count, plan.count));
+        }
+        fit_topology_ = ctx.problem.topology_version();
     }
 
-    quadrature_rule<double> integration_;
+    /// Int over [s0, s0 + L] of (p - k)^2, k the line through k_a, k_b at the two Gauss points: a quartic,
+    /// integrated exactly by the 3-point Gauss rule.
+    double squared_difference(const polynomial& p, double s0, double L, double k_a, double k_b) const {
+        static constexpr double points[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
+        static constexpr double weights[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
+        double sum = 0;
+        for (int g = 0; g < 3; ++g) {
+            const double line = k_a + (k_b - k_a) * (points[g] - gauss_[0]) / (gauss_[1] - gauss_[0]);
+            const double d = p(s0 + points[g] * L) - line;
+            sum += weights[g] * d * d;
+        }
+        return sum * L;
+    }
+
+    /// eta from Int (kappa* - kappa_h)^2 over an element (or pair) of length h: (6.2b) or (6.2c).
+    template <class Problem>
+    double scaled(const adaptation_context<Problem>& ctx, std::size_t i, double h, double integral) const {
+        if (norm_ == estimate_norm::energy) return std::sqrt(ctx.problem.element(i).properties().bending_stiffness() * integral);
+        return h * h * std::sqrt(integral / (504 * ctx.mesh().length()));
+    }
+
+    static constexpr double gauss_[2] = {0.21132486540518713, 0.78867513459481287};  ///< 1/2 -+ 1/(2 sqrt 3)
+    estimate_norm norm_;
     std::vector<double> samples_, sample_s_;
     std::vector<polynomial> fits_;
-    Eigen::MatrixXd vandermonde_;
-    Eigen::VectorXd rhs_;
+    std::vector<fit_plan> fit_weights_;
+    std::size_t fit_topology_ = static_cast<std::size_t>(-1);
 };
 
 }  // namespace aancf

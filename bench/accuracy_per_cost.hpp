@@ -1,0 +1,218 @@
+#pragma once
+/// @file accuracy_per_cost.hpp
+/// The runner of bench/accuracy_per_cost: one run of the falling cable or the taut-cable pulse on a uniform,
+/// graded or adaptive mesh, with the positions of material points at every output time, the time-averaged
+/// element count and the wall time of the integration alone.
+#include <aancf/aancf.hpp>
+#include <aancf/adaptivity/any_policy.hpp>
+#include <aancf/linear_solver/cholmod.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace accuracy {
+
+using problem_type = aancf::cable_problem<>;
+using vector2 = Eigen::Vector2d;
+
+enum class model_kind { falling_cable, taut_pulse };
+
+/// The two cases of issue 7 (THEORY.md section 5 for the first).
+struct model_parameters {
+    model_kind kind = model_kind::falling_cable;
+    double length = 3, diameter = 0.01, youngs_modulus = 2e9, density = 7800;
+    double damping = 0.1;  ///< Kelvin-Voigt C [s]
+    double gravity = 9.81;
+    double t_end = 3, dt = 2.5e-4, output_every = 0.01;
+    double pre_stretch = 1e-3;           ///< pulse: eps0
+    double pulse_amplitude = 0.05;       ///< pulse: [m]
+    double pulse_duration = 0.02;        ///< pulse: [s]
+    std::vector<double> probes = {3.0};  ///< material coordinates whose positions are recorded [m]
+
+    static model_parameters falling_cable() { return {}; }
+    static model_parameters taut_pulse() {
+        model_parameters p;
+        p.kind = model_kind::taut_pulse;
+        p.damping = 1e-3;
+        p.gravity = 0;
+        p.t_end = 0.1;
+        p.dt = 2.5e-5;
+        p.output_every = 5e-4;
+        p.probes = {0.75, 1.5, 2.25};
+        return p;
+    }
+};
+
+/// The mesh and the adaptivity of one run.
+struct run_configuration {
+    std::string mesh = "uniform";  ///< uniform | graded | adaptive
+    int elements = 6;
+    double grading = 1;            ///< graded: ratio of consecutive element lengths away from s = 0
+    std::string estimator = "bending-angle";  ///< bending-angle | curvature-jump | recovery
+    std::string marker = "threshold";         ///< threshold | tolerance | fraction
+    double divide_above = 0.6, merge_below = 0.25;  ///< threshold marker (the paper's phi_max, phi_min)
+    double tolerance = 1e-3;         ///< tolerance and fraction markers
+    double coarsening_margin = 4;    ///< tolerance marker
+    double fraction = 0.5, coarsen_fraction = 0.01;  ///< fraction marker
+    double look_ahead = 0;           ///< [s]
+    std::size_t restart_every = 0;
+    std::string norm = "displacement";
+    std::string merge = "plain";     ///< plain | continuity
+    double delta0 = 1e-4, delta1 = 1e-2;
+    aancf::adaptation_rules rules = paper_rules();
+
+    static aancf::adaptation_rules paper_rules() {
+        aancf::adaptation_rules r;
+        r.l_max = 0.9;
+        return r;
+    }
+};
+
+struct run_result {
+    std::vector<double> times;                      ///< output times [s]
+    std::vector<std::vector<vector2>> positions;    ///< positions[k][p]: probe p at times[k] [m]
+    std::vector<std::size_t> elements_at;           ///< element count at times[k]
+    double average_elements = 0;                    ///< time average of the element count
+    std::size_t max_elements = 0, final_elements = 0;
+    double wall_time = 0;                           ///< integration alone [s]
+    double check_time = 0;                          ///< of which in adaptivity checks [s]
+    std::size_t steps = 0, rejected_steps = 0, mesh_changes = 0, checks = 0;
+    double min_element = 0;                         ///< shortest element ever [m]
+};
+
+inline aancf::line_mesh<double> make_mesh(const model_parameters& m, const run_configuration& c) {
+    if (c.mesh == "graded") return aancf::line_mesh<double>::graded(m.length, c.elements, c.grading);
+    return aancf::line_mesh<double>(m.length, c.elements);
+}
+
+/// The position of material point s on the current mesh.
+inline vector2 position_at(const problem_type& problem, const Eigen::VectorXd& q, double s) {
+    const std::size_t i = problem.mesh().element_containing(s);
+    return problem.element(i).position(q.segment<8>(4 * static_cast<Eigen::Index>(i)),
+                                       s - problem.mesh().element_start(i));
+}
+
+/// A hook that keeps the mesh and integrates the element count over time.
+struct fixed_mesh_hook {
+    std::size_t restart_every = 0, steps = 0;  ///< > 0: restart the stepper every N steps (a study of restarts)
+    template <class Simulation>
+    bool operator()(Simulation&) {
+        ++steps;
+        return restart_every > 0 && steps % restart_every == 0;
+    }
+};
+
+inline aancf::any_estimator<problem_type> make_estimator(const run_configuration& c) {
+    if (c.estimator == "bending-angle") return aancf::look_ahead(aancf::bending_angle_estimator{}, c.look_ahead);
+    if (c.estimator == "curvature-jump") return aancf::look_ahead(aancf::curvature_jump_estimator{c.norm == "displacement" ? aancf::estimate_norm::displacement : aancf::estimate_norm::energy}, c.look_ahead);
+    if (c.estimator == "recovery") return aancf::look_ahead(aancf::recovery_estimator{c.norm == "displacement" ? aancf::estimate_norm::displacement : aancf::estimate_norm::energy}, c.look_ahead);
+    throw std::invalid_argument("unknown estimator " + c.estimator);
+}
+
+inline aancf::any_marker<problem_type> make_marker(const run_configuration& c) {
+    if (c.marker == "threshold") return aancf::threshold_marker(c.divide_above, c.merge_below);
+    if (c.marker == "tolerance") return aancf::tolerance_marker(c.tolerance, c.coarsening_margin);
+    if (c.marker == "fraction") return aancf::fraction_marker(c.fraction, c.coarsen_fraction, c.tolerance);
+    throw std::invalid_argument("unknown marker " + c.marker);
+}
+
+inline aancf::any_merge_rule make_merge_rule(const run_configuration& c) {
+    if (c.merge == "plain") return aancf::plain_merge{};
+    if (c.merge == "continuity") return aancf::continuity_merge<double>(c.delta0, c.delta1);
+    throw std::invalid_argument("unknown merge rule " + c.merge);
+}
+
+/// One run.
+inline run_result run(const model_parameters& m, const run_configuration& c) {
+    const auto properties = aancf::cable_properties<double>::circular(m.youngs_modulus, m.density, m.diameter, m.damping);
+    problem_type cable(make_mesh(m, c), properties, aancf::quadrature_orders{}, vector2(0, -m.gravity));
+    const std::size_t first = cable.mesh().node_at(0).id, last = cable.mesh().node_at(cable.mesh().node_count() - 1).id;
+    aancf::dynamic_state<double> initial;
+    if (m.kind == model_kind::falling_cable) {
+        cable.add_constraint(aancf::clamped_node<double>(first, {0, 0}, {1, 0}));
+        initial.q = cable.straight_configuration({0, 0}, {1, 0});
+    } else {
+        const double stretch = 1 + m.pre_stretch, amplitude = m.pulse_amplitude, duration = m.pulse_duration;
+        const double pi = 3.14159265358979323846, omega = pi / duration;
+        cable.add_constraint(aancf::prescribed_node<double>(
+            first,
+            [=](double t) { return vector2(0, t <= duration ? amplitude * std::pow(std::sin(omega * t), 2) : 0.0); },
+            [=](double t) { return vector2(0, t <= duration ? 2 * amplitude * omega * omega * std::cos(2 * omega * t) : 0.0); }));
+        cable.add_constraint(aancf::pinned_node<double>(last, {m.length * stretch, 0}));
+        initial.q = cable.straight_configuration({0, 0}, {1, 0});
+        for (std::size_t j = 0; j < cable.mesh().node_count(); ++j) {
+            initial.q(4 * j) *= stretch;
+            initial.q(4 * j + 2) *= stretch;
+        }
+    }
+    initial.q_dot.setZero(initial.q.size());
+
+    aancf::hht_options options;
+    aancf::hht_index3<aancf::cholmod_schur_solver> stepper(options);
+    aancf::simulation sim(cable, stepper, initial);
+
+    run_result out;
+    double element_time = 0, last_t = 0;
+    out.min_element = 1e300;
+    auto observe_mesh = [&](const auto& s) {
+        const auto& mesh = s.problem().mesh();
+        element_time += double(mesh.element_count()) * (s.state().t - last_t);
+        last_t = s.state().t;
+        out.max_elements = std::max(out.max_elements, mesh.element_count());
+        for (std::size_t i = 0; i < mesh.element_count(); ++i) out.min_element = std::min(out.min_element, mesh.element_length(i));
+    };
+    auto record = [&]() {
+        out.times.push_back(sim.state().t);
+        std::vector<vector2> p;
+        for (double s : m.probes) p.push_back(position_at(sim.problem(), sim.state().q, s));
+        out.positions.push_back(p);
+        out.elements_at.push_back(sim.problem().mesh().element_count());
+    };
+    const long outputs = std::lround(m.t_end / m.output_every);
+    auto integrate = [&](auto& hook) {
+        auto counting = [&](auto& s) {
+            const bool changed = hook(s);
+            observe_mesh(s);
+            return changed;
+        };
+        record();
+        for (long k = 1; k <= outputs; ++k) {
+            const auto t0 = std::chrono::steady_clock::now();
+            sim.run_to(std::min(m.t_end, double(k) * m.output_every), m.dt, counting);
+            out.wall_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            record();
+        }
+    };
+    if (c.mesh == "adaptive") {
+        aancf::adaptive_driver driver(make_estimator(c), make_marker(c), make_merge_rule(c), c.rules);
+        integrate(driver);
+        out.mesh_changes = driver.events().size();
+        out.checks = driver.state().checks;
+        out.check_time = driver.check_seconds();
+    } else {
+        fixed_mesh_hook hook;
+        hook.restart_every = c.restart_every;
+        integrate(hook);
+    }
+    out.average_elements = element_time / m.t_end;
+    out.final_elements = sim.problem().mesh().element_count();
+    out.steps = stepper.counters().steps;
+    out.rejected_steps = stepper.counters().rejected_steps;
+    return out;
+}
+
+/// max over the output times and probes of the distance to the reference [m].
+inline double max_distance(const run_result& run, const run_result& reference) {
+    if (run.positions.size() != reference.positions.size())
+        throw std::invalid_argument("max_distance: the runs have different output times");
+    double worst = 0;
+    for (std::size_t k = 0; k < run.positions.size(); ++k)
+        for (std::size_t p = 0; p < run.positions[k].size(); ++p)
+            worst = std::max(worst, (run.positions[k][p] - reference.positions[k][p]).norm());
+    return worst;
+}
+
+}  // namespace accuracy
