@@ -94,8 +94,13 @@ void autodiff_tangent(const ADElement& element, const vec8& e, const vec8& e_dot
 }
 
 aancf::cable_properties<ad_scalar> to_ad(const aancf::cable_properties<double>& p) {
-    return {ad_scalar(p.youngs_modulus), ad_scalar(p.density), ad_scalar(p.area), ad_scalar(p.second_moment),
-            ad_scalar(p.damping)};
+    aancf::cable_properties<ad_scalar> out;
+    out.EA = p.EA;
+    out.EI = p.EI;
+    out.rhoA = p.rhoA;
+    out.damping_axial = p.damping_axial;
+    out.damping_bending = p.damping_bending;
+    return out;
 }
 
 struct timings {

@@ -59,7 +59,7 @@ struct measurement {
 template <class Solver>
 measurement run_benchmark(int elements, double t_end, aancf::jacobian_update update) {
     const auto properties = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
-    aancf::cable_problem<> cable(aancf::line_mesh<double>(3.0, elements), properties);
+    aancf::cable_problem<> cable(aancf::line_mesh<double>(3.0, elements), properties, {}, {0.0, -9.81});
     cable.add_constraint(aancf::clamped_node<double>(0, {0, 0}, {1, 0}));
     aancf::hht_options options;
     options.update = update;
@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
 
     {  // allocations per step in the steady stepping of 36 elements (after 100 warm-up steps)
         const auto properties = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
-        aancf::cable_problem<> cable(aancf::line_mesh<double>(3.0, 36), properties);
+        aancf::cable_problem<> cable(aancf::line_mesh<double>(3.0, 36), properties, {}, {0.0, -9.81});
         cable.add_constraint(aancf::clamped_node<double>(0, {0, 0}, {1, 0}));
         aancf::hht_index3<aancf::cholmod_schur_solver> stepper;
         aancf::dynamic_state<double> state;

@@ -8,7 +8,8 @@ packages=(
   cmake g++ ninja-build           # toolchain
   libeigen3-dev                   # core dependency
   libsuitesparse-dev              # CHOLMOD backend (aancf::cholmod)
-  libsundials-dev                 # SUNDIALS IDA backend (aancf::sundials)
+  libsundials-dev                 # SUNDIALS IDA and KINSOL backend (aancf::sundials, aancf::kinsol)
+  libspectra-dev                  # modal analysis: Spectra shift-and-invert eigensolver
   catch2                          # tests
   libcli11-dev nlohmann-json3-dev # examples: command line, scenario files
   python3-matplotlib              # scripts/plot_study.py

@@ -54,6 +54,7 @@ aancf_add_test_if_present(NAME test_integrator SOURCES integrator/hht_index3.tes
 aancf_add_test_if_present(NAME test_adaptivity SOURCES adaptivity/adaptivity.test.cpp
                           LIBS aancf::cholmod)
 aancf_add_test_if_present(NAME test_sundials SOURCES integrator/sundials_ida.test.cpp LIBS aancf::cholmod aancf::sundials)
+aancf_add_test_if_present(NAME test_model      SOURCES model/model.test.cpp)
 
 # --- CLI tests of the falling_cable benchmark program ---------------------------
 # Bad options must exit with status 2 and a message naming the option, before the

@@ -277,7 +277,8 @@ struct probing_hook {
 template <class Refinement, class MergePolicy>
 run_result run_benchmark(Refinement refinement, MergePolicy merge) {
     problem_type cable(aancf::line_mesh<double>(cable_length, initial_elements),
-                       aancf::cable_properties<double>::circular(youngs_modulus, density, diameter, damping));
+                       aancf::cable_properties<double>::circular(youngs_modulus, density, diameter, damping), {},
+                       Eigen::Vector2d(0, -9.81));
     const std::size_t root_id = cable.mesh().node_at(0).id;
     const std::size_t tip_id = cable.mesh().node_at(cable.mesh().node_count() - 1).id;
     cable.add_constraint(aancf::clamped_node<double>(root_id, {0, 0}, {1, 0}));

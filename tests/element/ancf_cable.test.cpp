@@ -40,15 +40,16 @@ constexpr bool uses_material = std::is_same<typename Element::curvature_measure,
 aancf::cable_properties<double> steel_cable() { return aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1); }
 
 // A section with EA = EI/L^2 for L = 0.5 m, so that the bending terms are not hidden behind the axial
-// ones in the max-norm comparisons below.
+// ones in the max-norm comparisons below; separate Kelvin-Voigt times (0.05 s axial, 0.2 s bending), so that
+// a time used for the wrong term shows.
 aancf::cable_properties<double> balanced_section() {
-    aancf::cable_properties<double> p;
-    p.youngs_modulus = 1e6;
-    p.density = 1200;
-    p.area = 1e-2;
-    p.second_moment = 1e-2 * 0.25;
-    p.damping = 0.05;
-    return p;
+    return aancf::cable_properties<double>::section(1e6, 1200, 1e-2, 1e-2 * 0.25).with_damping(0.05, 0.2);
+}
+
+// The steel cable without bending stiffness (EI = 0, a pure cable: the bending term drops).
+aancf::cable_properties<double> pure_cable() {
+    const auto steel = steel_cable();
+    return aancf::cable_properties<double>::resultants(steel.EA, 0.0, steel.rhoA, 0.1);
 }
 
 double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
@@ -135,15 +136,16 @@ mat8 central_jacobian(F&& f, const vec8& x, double h) {
 }
 
 // Calls check(element, e, e_dot) on `trials` random deformed, moving states (deformed_state,
-// random_velocity) of an element of 0.5 m, for each of the two sections in turn.
+// random_velocity) of an element of 0.5 m, for each of the three sections in turn (steel, balanced with
+// split damping, pure cable).
 template <class Element, class Check>
 void for_random_states(unsigned seed, int trials, aancf::quadrature_orders orders, Check&& check) {
     const double L = 0.5;
     std::mt19937 rng(seed);
-    for (const auto& props : {steel_cable(), balanced_section()}) {
+    for (const auto& props : {steel_cable(), balanced_section(), pure_cable()}) {
         const Element element(L, props, orders);
         for (int trial = 0; trial < trials; ++trial) {
-            CAPTURE(props.second_moment, seed, trial);
+            CAPTURE(props.EI, props.damping_axial, props.damping_bending, seed, trial);
             const vec8 e = deformed_state(rng, L);
             const vec8 e_dot = random_velocity(rng);
             check(element, e, e_dot);
@@ -289,7 +291,7 @@ TEMPLATE_TEST_CASE("A rigidly moved element has no strain, force or damping forc
     const vec8 Q = forces(element, e, e_dot);
     CHECK(max_abs(Q) <= 1e-10 * EA);
     // power = Int C EA eps_dot^2 dx with eps_dot ~1e-16 omega instead of ~omega: far below 1e-20 of that scale
-    CHECK(std::abs(element.damping_power(e, e_dot)) <= 1e-20 * EA * props.damping * L * omega * omega);
+    CHECK(std::abs(element.damping_power(e, e_dot)) <= 1e-20 * EA * props.damping_axial * L * omega * omega);
 
     // the same on deformed states: a rigid velocity adds no damping force to the elastic one
     std::mt19937 rng(11);
@@ -359,9 +361,7 @@ TEMPLATE_TEST_CASE("The combined tangent is c_D D + c_K K with the same forces",
 TEMPLATE_TEST_CASE("The elastic force is -dU/de and its tangent is symmetric", "[element][energy]",
                    green_geometric, green_material, engineering_geometric, engineering_material) {
     for_random_states<TestType>(99, 4, {}, [](const TestType& element, const vec8& e, const vec8& e_dot) {
-        auto undamped_props = element.properties();
-        undamped_props.damping = 0;
-        const TestType undamped(element.length(), undamped_props);
+        const TestType undamped(element.length(), element.properties().with_damping(0));
 
         // Q_e = -grad U, central differences of U with the step of the tangent test
         vec8 grad_fd;
@@ -538,6 +538,92 @@ TEMPLATE_TEST_CASE("A circular arc: exact bending angle, its sign, and curvature
     }
 }
 
+TEST_CASE("The section forms give the same resultants; C sets both damping times", "[element][properties]") {
+    using props = aancf::cable_properties<double>;
+    const double pi = 3.14159265358979323846, E = 2e9, rho = 7800, d = 0.01, C = 0.1;
+    const double A = pi * d * d / 4, I = pi * d * d * d * d / 64;
+    const props circular = props::circular(E, rho, d, C);
+    // the circular section is (E, A, I) with A and I computed as above: the same roundings, bit for bit
+    const props general = props::section(E, rho, A, I, C);
+    const props direct = props::resultants(E * A, E * I, rho * A, C);
+    for (const props& p : {general, direct}) {
+        CHECK(p.axial_stiffness() == circular.axial_stiffness());
+        CHECK(p.bending_stiffness() == circular.bending_stiffness());
+        CHECK(p.mass_per_length() == circular.mass_per_length());
+        CHECK(p.damping_axial == C);
+        CHECK(p.damping_bending == C);
+    }
+    // independent values: EA = 1.5708e5 N, EI = 0.98175 N m^2, rho A = 0.61261 kg/m (to the 5 digits shown)
+    CHECK(circular.axial_stiffness() == Approx(1.5707963e5).epsilon(1e-7));
+    CHECK(circular.bending_stiffness() == Approx(0.98174770).epsilon(1e-7));
+    CHECK(circular.mass_per_length() == Approx(0.61261057).epsilon(1e-7));
+    const props split = circular.with_damping(0.05, 0.2);
+    CHECK(split.damping_axial == 0.05);
+    CHECK(split.damping_bending == 0.2);
+    CHECK(!circular.pure_cable());
+    CHECK(props::resultants(1e5, 0, 1).pure_cable());
+}
+
+TEMPLATE_TEST_CASE("Separate axial and bending damping times: each term is damped by its own time",
+                   "[element][damping]", green_geometric, green_material, engineering_geometric,
+                   engineering_material) {
+    // The axial term alone is the element of a pure cable (EI = 0), so with (C_a, C_b) the forces must be
+    //   Q(C_a, C_b) = Q_pure(C_a) + [Q(C_b, C_b) - Q_pure(C_b)],
+    // and the tangents likewise; a time applied to the wrong term changes Q_d by O(1).
+    using props = aancf::cable_properties<double>;
+    const double L = 0.5, C_a = 0.05, C_b = 0.3;
+    const props base = balanced_section();
+    const props pure = props::resultants(base.EA, 0.0, base.rhoA);
+    const TestType split(L, base.with_damping(C_a, C_b)), bending_time(L, base.with_damping(C_b)),
+        axial_only(L, pure.with_damping(C_a)), axial_bending_time(L, pure.with_damping(C_b));
+    std::mt19937 rng(23);
+    for (int trial = 0; trial < 4; ++trial) {
+        CAPTURE(trial);
+        const vec8 e = deformed_state(rng, L), e_dot = random_velocity(rng);
+        vec8 Q[4];
+        mat8 K[4], D[4];
+        split.internal_forces_and_tangents(e, e_dot, Q[0], K[0], D[0]);
+        axial_only.internal_forces_and_tangents(e, e_dot, Q[1], K[1], D[1]);
+        bending_time.internal_forces_and_tangents(e, e_dot, Q[2], K[2], D[2]);
+        axial_bending_time.internal_forces_and_tangents(e, e_dot, Q[3], K[3], D[3]);
+        // sums of the same point terms in another order: a few ulp of the largest term
+        CHECK(relative_difference(Q[0], Q[1] + Q[2] - Q[3]) <= 1e-13);
+        CHECK(relative_difference(K[0], K[1] + K[2] - K[3]) <= 1e-13);
+        CHECK(relative_difference(D[0], D[1] + D[2] - D[3]) <= 1e-13);
+        // the power splits the same way, and is the D-form of each part
+        const double power = split.damping_power(e, e_dot);
+        CHECK(power == Approx(axial_only.damping_power(e, e_dot) + bending_time.damping_power(e, e_dot) -
+                              axial_bending_time.damping_power(e, e_dot))
+                           .epsilon(1e-12));
+        CHECK(power == Approx(e_dot.dot(D[0] * e_dot)).epsilon(1e-12));
+    }
+}
+
+TEMPLATE_TEST_CASE("A pure cable (EI = 0) has no bending term, even where r_x = 0", "[element][pure_cable]",
+                   green_geometric, green_material, engineering_geometric, engineering_material) {
+    const TestType cable(0.5, pure_cable());
+    // a bent element: the full steel element stores bending energy, the pure cable only the axial part
+    std::mt19937 rng(3);
+    const vec8 e = deformed_state(rng, 0.5);
+    const TestType steel(0.5, steel_cable());
+    const aancf::ancf_cable_element<double, typename TestType::axial_strain, typename TestType::curvature_measure>
+        steel_pure(0.5, aancf::cable_properties<double>::resultants(steel_cable().EA, 0.0, steel_cable().rhoA));
+    CHECK(cable.strain_energy(e) == steel_pure.strain_energy(e));
+    CHECK(steel.strain_energy(e) > cable.strain_energy(e));
+    // a collapsed element, r_x = 0 at both ends and r constant: the curvature is 0/0 there, but a pure
+    // cable never evaluates it, so its forces stay finite (the Green-Lagrange strain is -1/2 there)
+    vec8 collapsed;
+    collapsed << 0.1, 0.2, 0, 0, 0.1, 0.2, 0, 0;
+    vec8 Q;
+    mat8 K, D;
+    cable.internal_forces_and_tangents(collapsed, vec8::Zero(), Q, K, D);
+    if (uses_green<TestType>) {
+        CHECK(Q.allFinite());
+        CHECK(K.allFinite());
+        CHECK(std::isfinite(cable.strain_energy(collapsed)));
+    }
+}
+
 TEMPLATE_TEST_CASE("Invalid parameters throw std::invalid_argument naming the parameter", "[element][validation]",
                    green_geometric, green_material, engineering_geometric, engineering_material) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -555,7 +641,7 @@ TEMPLATE_TEST_CASE("Invalid parameters throw std::invalid_argument naming the pa
         REQUIRE_THROWS_WITH(make(bad, valid), Catch::Contains("length"));
     }
 
-    // each property in turn: non-positive and NaN (and negative damping, NaN damping)
+    // each field in turn: EA and rhoA must be positive, EI and the damping times non-negative; all finite
     using member = double aancf::cable_properties<double>::*;
     struct field {
         member pointer;
@@ -563,11 +649,11 @@ TEMPLATE_TEST_CASE("Invalid parameters throw std::invalid_argument naming the pa
         std::vector<double> bad_values;
     };
     const std::vector<field> fields = {
-        {&aancf::cable_properties<double>::youngs_modulus, "youngs_modulus", {0.0, -2e9, nan}},
-        {&aancf::cable_properties<double>::density, "density", {0.0, -1.0, nan}},
-        {&aancf::cable_properties<double>::area, "area", {0.0, -1e-4, nan}},
-        {&aancf::cable_properties<double>::second_moment, "second_moment", {0.0, -1e-9, nan}},
-        {&aancf::cable_properties<double>::damping, "damping", {-0.1, nan, inf}},
+        {&aancf::cable_properties<double>::EA, "EA", {0.0, -2e9, nan, inf}},
+        {&aancf::cable_properties<double>::EI, "EI", {-1e-9, nan, inf}},
+        {&aancf::cable_properties<double>::rhoA, "rhoA", {0.0, -1.0, nan}},
+        {&aancf::cable_properties<double>::damping_axial, "damping_axial", {-0.1, nan, inf}},
+        {&aancf::cable_properties<double>::damping_bending, "damping_bending", {-0.1, nan, inf}},
     };
     for (const field& f : fields) {
         for (double bad : f.bad_values) {
@@ -578,9 +664,22 @@ TEMPLATE_TEST_CASE("Invalid parameters throw std::invalid_argument naming the pa
             REQUIRE_THROWS_WITH(make(0.5, props), Catch::Contains(f.name));
         }
     }
-    auto zero_damping = valid;
-    zero_damping.damping = 0;
-    REQUIRE_NOTHROW(make(0.5, zero_damping));  // C = 0 is allowed: no damping
+    REQUIRE_NOTHROW(make(0.5, valid.with_damping(0)));     // C = 0 is allowed: no damping
+    REQUIRE_NOTHROW(make(0.5, valid.with_damping(0, 0.3)));  // damping on one term only
+    REQUIRE_NOTHROW(make(0.5, pure_cable()));               // EI = 0: a pure cable
+    REQUIRE_THROWS_WITH(valid.with_damping(0.1, -1), Catch::Contains("damping_bending"));
+
+    // the factories name the parameter as the caller gave it
+    using props = aancf::cable_properties<double>;
+    REQUIRE_THROWS_WITH(props::circular(0, 7800, 0.01), Catch::Contains("youngs_modulus"));
+    REQUIRE_THROWS_WITH(props::circular(2e9, -1, 0.01), Catch::Contains("density"));
+    REQUIRE_THROWS_WITH(props::circular(2e9, 7800, 0.01, -0.1), Catch::Contains("damping_axial"));
+    REQUIRE_THROWS_WITH(props::section(2e9, 7800, 0, 1e-9), Catch::Contains("area"));
+    REQUIRE_THROWS_WITH(props::section(2e9, 7800, 1e-4, -1e-9), Catch::Contains("second_moment"));
+    REQUIRE_NOTHROW(props::section(2e9, 7800, 1e-4, 0));  // I = 0: a pure cable
+    REQUIRE_THROWS_WITH(props::resultants(0, 1, 1), Catch::Contains("EA"));
+    REQUIRE_THROWS_WITH(props::resultants(1, -1, 1), Catch::Contains("EI"));
+    REQUIRE_THROWS_WITH(props::resultants(1, 1, nan), Catch::Contains("rhoA"));
 
     for (int bad : {0, 65, -1}) {
         CAPTURE(bad);

@@ -43,7 +43,7 @@ const double pi = 3.14159265358979323846;
 // Kelvin-Voigt C [s]; clamped (r = 0, r_x parallel to +x) or pinned at x = 0, lying along +x.
 problem_type benchmark_cable(int elements, const std::string& support = "clamped", double damping = 0.1) {
     problem_type cable(aancf::line_mesh<double>(3.0, elements),
-                       aancf::cable_properties<double>::circular(2e9, 7800, 0.01, damping));
+                       aancf::cable_properties<double>::circular(2e9, 7800, 0.01, damping), {}, vec2(0, -9.81));
     const std::size_t root = cable.mesh().node_at(0).id;
     if (support == "clamped")
         cable.add_constraint(aancf::clamped_node<double>(root, {0, 0}, {1, 0}));
@@ -531,7 +531,7 @@ TEST_CASE("a prescribed node follows its path at every step", "[integrator][cons
     const double a = 0.05, w = 4 * pi;
     const vec2 direction(1, 0.5);
     problem_type cable(aancf::line_mesh<double>(3.0, 6),
-                       aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1));
+                       aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1), {}, vec2(0, -9.81));
     auto path = [=](double t) -> vec2 { return a * (1 - std::cos(w * t)) * direction; };
     auto acceleration = [=](double t) -> vec2 { return a * w * w * std::cos(w * t) * direction; };
     cable.add_constraint(aancf::prescribed_node<double>(cable.mesh().node_at(0).id, path, acceleration));

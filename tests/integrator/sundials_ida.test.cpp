@@ -38,7 +38,8 @@ using reference_type = aancf::ida_reference<problem_type>;
 // Kelvin-Voigt C [s], clamped at x = 0 (r = 0, r_x parallel to +x), lying along +x.
 problem_type benchmark_cable(int elements, double damping = 0.1) {
     problem_type cable(aancf::line_mesh<double>(3.0, elements),
-                       aancf::cable_properties<double>::circular(2e9, 7800, 0.01, damping));
+                       aancf::cable_properties<double>::circular(2e9, 7800, 0.01, damping), {},
+                       Eigen::Vector2d(0, -9.81));
     cable.add_constraint(aancf::clamped_node<double>(cable.mesh().node_at(0).id, {0, 0}, {1, 0}));
     return cable;
 }

@@ -41,6 +41,7 @@ using default_problem = aancf::cable_problem<default_element>;
 aancf::cable_properties<double> paper_properties() {
     return aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
 }
+const Eigen::Vector2d paper_gravity(0, -9.81);  // [m/s^2] (the problem's default is none)
 
 /// A smooth random plane curve (or velocity field) r(s) = base + stretch s e_x + sum_k a_k sin(k s + p_k),
 /// with its exact derivative, so nodal vectors are exact samples of a known C-infinity field.
@@ -284,7 +285,7 @@ namespace {
 template <class Element>
 void check_divide_is_exact(aancf::quadrature_orders orders, bool exact_quadrature) {
     std::mt19937 rng(7);
-    const aancf::cable_problem<Element> original(line_mesh<double>(3.0, 6), paper_properties(), orders);
+    const aancf::cable_problem<Element> original(line_mesh<double>(3.0, 6), paper_properties(), orders, paper_gravity);
     const smooth_field shape(rng, 1.05, 0.15), velocity(rng, 0.0, 0.8, v2(0.3, -0.5)), acceleration(rng, 0.0, 5.0);
     const vec q0 = nodal_vector(original.mesh(), shape), qd0 = nodal_vector(original.mesh(), velocity),
               qdd0 = nodal_vector(original.mesh(), acceleration);
@@ -357,7 +358,7 @@ TEST_CASE("divide: midpoint_node is the cubic at the element centre", "[transfer
 
 TEST_CASE("merge: merging the two halves of one cubic restores q exactly with zero jumps", "[transfer][merge]") {
     std::mt19937 rng(11);
-    default_problem problem(line_mesh<double>(3.0, 6), paper_properties());
+    default_problem problem(line_mesh<double>(3.0, 6), paper_properties(), {}, paper_gravity);
     const smooth_field shape(rng, 1.0, 0.2), velocity(rng, 0.0, 1.0);
     const vec q0 = nodal_vector(problem.mesh(), shape), qd0 = nodal_vector(problem.mesh(), velocity);
     vec q = q0, qd = qd0, qdd = vec::Zero(q0.size());
@@ -393,7 +394,8 @@ TEST_CASE("merge: the change of the field is S3 dq_d0 + S4 dq_d1 (left) and S1 d
     //       r_after - r_before = S1(y; L2) dq_d0 + S2(y; L2) dq_d1.
     //   The same holds for the slopes with S_x, and for velocities with the jumps of q_dot.
     std::mt19937 rng(5);
-    const default_problem original(line_mesh<double>(std::vector<double>{0, 0.3, 0.7, 1.2, 1.5}), paper_properties());
+    const default_problem original(line_mesh<double>(std::vector<double>{0, 0.3, 0.7, 1.2, 1.5}),
+                                   paper_properties(), {}, paper_gravity);
     const smooth_field shape(rng, 1.0, 0.3), velocity(rng, 0.0, 1.0, v2(0.1, 0.2));
     const vec q0 = nodal_vector(original.mesh(), shape), qd0 = nodal_vector(original.mesh(), velocity);
 
@@ -435,7 +437,7 @@ TEST_CASE("merge: the change of the field is S3 dq_d0 + S4 dq_d1 (left) and S1 d
 }
 
 TEST_CASE("transfer: size and kind of change are validated", "[transfer]") {
-    default_problem problem(line_mesh<double>(3.0, 3), paper_properties());
+    default_problem problem(line_mesh<double>(3.0, 3), paper_properties(), {}, paper_gravity);
     const vec q = problem.straight_configuration({0, 0}, {1, 0});
     auto divided = problem.divide(1);
     CHECK_THROWS_AS(aancf::transfer_merge(divided, q), std::invalid_argument);
@@ -463,7 +465,7 @@ TEST_CASE("transfer: size and kind of change are validated", "[transfer]") {
 
 TEST_CASE("mass: total mass is kept over 50 random changes, and a divide keeps the momentum", "[transfer][mass]") {
     std::mt19937 rng(3);
-    default_problem problem(line_mesh<double>(3.0, 6), paper_properties());
+    default_problem problem(line_mesh<double>(3.0, 6), paper_properties(), {}, paper_gravity);
     const double mass = paper_properties().mass_per_length() * 3.0;
     const smooth_field shape(rng, 1.0, 0.2), velocity(rng, 0.0, 1.0, v2(0.5, -1.0));
     vec q = nodal_vector(problem.mesh(), shape), qd = nodal_vector(problem.mesh(), velocity);
@@ -538,14 +540,16 @@ using index_list = std::vector<std::size_t>;
 }  // namespace
 
 TEST_CASE("policy: the arc shapes have the bending angles they are built with", "[policy]") {
-    const default_problem cable(line_mesh<double>(std::vector<double>{0, 0.3, 0.7, 1.2}), paper_properties());
+    const default_problem cable(line_mesh<double>(std::vector<double>{0, 0.3, 0.7, 1.2}),
+                                paper_properties(), {}, paper_gravity);
     const std::vector<double> angles{0.61, -0.2, 1.3};
     const auto phi = aancf::bending_angles(cable, arc_state(cable.mesh(), angles));
     for (std::size_t i = 0; i < 3; ++i) CHECK(phi[i] == Approx(angles[i]).margin(1e-14));  // atan2 of unit vectors
 }
 
 TEST_CASE("policy: divide when |phi| > phi_max, subject to min_length and max_elements", "[policy][divide]") {
-    const default_problem cable(line_mesh<double>(3.0, 6), paper_properties());  // L = 0.5: no merge (1.0 > 0.9)
+    const default_problem cable(line_mesh<double>(3.0, 6),
+                                paper_properties(), {}, paper_gravity);  // L = 0.5: no merge (1.0 > 0.9)
     const vec q = arc_state(cable.mesh(), {0.6 + 1e-6, 0.6 - 1e-6, -0.6 - 1e-6, -0.6 + 1e-6, 0.7, 0.65});
     CHECK(mark_plain(cable, q).divide == index_list{0, 2, 4, 5});
     CHECK(mark_plain(cable, q).merge.empty());
@@ -566,7 +570,7 @@ TEST_CASE("policy: divide when |phi| > phi_max, subject to min_length and max_el
 TEST_CASE("policy: merge pairs bending the same way with a small total angle, greedily left to right",
           "[policy][merge]") {
     // five elements of 0.4 m: every pair is 0.8 <= 0.9 m
-    const default_problem cable(line_mesh<double>(2.0, 5), paper_properties());
+    const default_problem cable(line_mesh<double>(2.0, 5), paper_properties(), {}, paper_gravity);
     const auto merges = [&](std::vector<double> angles, aancf::bending_angle_parameters<double> p = {}) {
         return mark_plain(cable, arc_state(cable.mesh(), angles), p).merge;
     };
@@ -591,7 +595,7 @@ TEST_CASE("policy: merge pairs bending the same way with a small total angle, gr
 
 TEST_CASE("policy: the length limit blocks L_i + L_{i+1} > l_max and allows exactly l_max", "[policy][merge]") {
     const auto merges_of = [](std::vector<double> coordinates) {
-        const default_problem cable(line_mesh<double>(coordinates), paper_properties());
+        const default_problem cable(line_mesh<double>(coordinates), paper_properties(), {}, paper_gravity);
         return mark_plain(cable, cable.straight_configuration({0, 0}, {1, 0})).merge;
     };
     CHECK(merges_of({0, 0.5, 1.0}).empty());                 // 1.0 > 0.9
@@ -603,7 +607,7 @@ TEST_CASE("policy: the length limit blocks L_i + L_{i+1} > l_max and allows exac
 
 TEST_CASE("policy: a node with an attachment is never deleted", "[policy][merge]") {
     // four straight elements of 0.3 m: without attachments the pairs (0,1) and (2,3) merge
-    default_problem cable(line_mesh<double>(1.2, 4), paper_properties());
+    default_problem cable(line_mesh<double>(1.2, 4), paper_properties(), {}, paper_gravity);
     const vec q = cable.straight_configuration({0, 0}, {1, 0});
     CHECK(mark_plain(cable, q).merge == index_list{0, 2});
     cable.add_constraint(aancf::pinned_node<double>(1, {0.3, 0}));  // node id 1, between elements 0 and 1
@@ -624,7 +628,8 @@ TEST_CASE("policy: continuity_merge bounds the jumps of the deleted node", "[pol
     // at (r_new(L1), r_new,x(L1)) minus chosen jumps, so predict_merge_jumps returns them; the slope jump
     // (<= 0.0101) turns the middle tangent by ~0.01 rad, so both elements keep bending the same way.
     const double L1 = 0.3, L2 = 0.4, delta0 = 1e-3, delta1 = 1e-2;
-    const default_problem cable(line_mesh<double>(std::vector<double>{0, L1, L1 + L2}), paper_properties());
+    const default_problem cable(line_mesh<double>(std::vector<double>{0, L1, L1 + L2}),
+                                paper_properties(), {}, paper_gravity);
     Eigen::Matrix<double, 8, 1> outer;
     outer << 0, 0, 1, 0, 0.69, 0.05, std::cos(0.2), std::sin(0.2);
     const default_element merged(L1 + L2, paper_properties());
@@ -711,7 +716,7 @@ TEST_CASE("policy: parameter validation names the parameter", "[policy]") {
 
 TEST_CASE("apply_marks: several divides and merges in one pass keep indices valid", "[policy][apply]") {
     std::mt19937 rng(17);
-    const default_problem original(line_mesh<double>(3.0, 8), paper_properties());  // L = 0.375
+    const default_problem original(line_mesh<double>(3.0, 8), paper_properties(), {}, paper_gravity);  // L = 0.375
     const smooth_field shape(rng, 1.0, 0.2), velocity(rng, 0.0, 1.0), acceleration(rng, 0.0, 3.0);
     const vec q0 = nodal_vector(original.mesh(), shape), qd0 = nodal_vector(original.mesh(), velocity),
               qdd0 = nodal_vector(original.mesh(), acceleration);
@@ -780,7 +785,7 @@ TEST_CASE("apply_marks: several divides and merges in one pass keep indices vali
 }
 
 TEST_CASE("apply_marks: invalid marks throw before anything changes", "[policy][apply]") {
-    default_problem cable(line_mesh<double>(3.0, 8), paper_properties());
+    default_problem cable(line_mesh<double>(3.0, 8), paper_properties(), {}, paper_gravity);
     const vec q0 = cable.straight_configuration({0, 0}, {1, 0});
     const auto rejects = [&](index_list divide, index_list merge, const char* what) {
         aancf::adaptation_marks marks;
@@ -804,7 +809,7 @@ TEST_CASE("apply_marks: invalid marks throw before anything changes", "[policy][
 TEST_CASE("apply_marks: marking then applying on an arc shape", "[policy][apply]") {
     // 8 elements of 0.375 m: element 1 bends 0.8 rad (divide), pairs (4,5) and (6,7) bend 0.05 + 0.1 rad
     // (merge, 0.75 m <= 0.9 m); (2,3) bend 0.3 rad each (kept).
-    default_problem cable(line_mesh<double>(3.0, 8), paper_properties());
+    default_problem cable(line_mesh<double>(3.0, 8), paper_properties(), {}, paper_gravity);
     const std::vector<double> angles{0.3, 0.8, 0.3, 0.3, 0.05, 0.1, 0.05, 0.1};
     vec q = arc_state(cable.mesh(), angles), qd = vec::Zero(q.size()), qdd = vec::Zero(q.size());
     const aancf::bending_angle_refinement<double> refinement;
@@ -829,7 +834,8 @@ TEST_CASE("apply_marks: marking then applying on an arc shape", "[policy][apply]
 
 TEST_CASE("apply_marks: events record the lengths on both sides of the node and the jumps", "[policy][apply]") {
     std::mt19937 rng(23);
-    default_problem cable(line_mesh<double>(std::vector<double>{0, 0.3, 0.7, 1.2}), paper_properties());
+    default_problem cable(line_mesh<double>(std::vector<double>{0, 0.3, 0.7, 1.2}),
+                          paper_properties(), {}, paper_gravity);
     const vec q0 = nodal_vector(cable.mesh(), smooth_field(rng, 1.0, 0.2));
     vec q = q0, qd = vec::Zero(q0.size()), qdd = vec::Zero(q0.size());
     aancf::adaptation_marks marks;

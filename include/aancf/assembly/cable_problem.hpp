@@ -43,14 +43,21 @@ public:
     using sparse_matrix = Eigen::SparseMatrix<scalar>;
     static constexpr int node_dofs = 4;
 
-    /// A cable on `mesh` with uniform `properties`; gravity in m/s^2 (default 9.81 in -y).
+    /// A cable on `mesh` with uniform `properties`; gravity [m/s^2], a vector, none by default (a program
+    /// sets it from its input, e.g. {0, -9.81}; set_gravity() changes it later).
     cable_problem(line_mesh<scalar> mesh, const cable_properties<scalar>& properties, quadrature_orders orders = {},
-                  const vector2& gravity = vector2(0, scalar(-9.81)))
-        : mesh_(std::move(mesh)), properties_(properties), orders_(orders), gravity_(gravity) {
+                  const vector2& gravity = vector2::Zero())
+        : mesh_(std::move(mesh)), properties_(properties), orders_(orders) {
         properties_.validate();
-        using std::isfinite;
-        require_parameter(isfinite(gravity_(0)) && isfinite(gravity_(1)), "cable_problem", "gravity", "finite",
-                          gravity_.norm(), "m/s^2");
+        check_gravity(gravity);
+        gravity_ = gravity;
+        rebuild();
+    }
+
+    /// Sets the gravitational acceleration [m/s^2] (each component finite); rebuilds the gravity force.
+    void set_gravity(const vector2& gravity) {
+        check_gravity(gravity);
+        gravity_ = gravity;
         rebuild();
     }
 
@@ -223,7 +230,7 @@ public:
         for (std::size_t i = 0; i < elements_.size(); ++i) energy += elements_[i].strain_energy(q.template segment<8>(4 * i));
         return energy;
     }
-    /// V = -Q_g^T q: zero at y = 0 for gravity along -y.
+    /// V = -Q_g^T q: zero at y = 0 for gravity along -y (zero without gravity).
     scalar gravity_potential(const vector& q) const { return -gravity_force_.dot(q); }
     /// -q_dot^T Q_d >= 0, the power the Kelvin-Voigt damping dissipates [W].
     scalar damping_power(const vector& q, const vector& q_dot) const {
@@ -252,6 +259,11 @@ private:
             throw std::invalid_argument(std::string("cable_problem: ") + who + " names node id " + std::to_string(id) +
                                         ", which is not in the mesh");
         return *index;
+    }
+
+    static void check_gravity(const vector2& g) {
+        require_parameter(is_finite(g(0)), "cable_problem", "gravity x", "finite", g(0), "m/s^2");
+        require_parameter(is_finite(g(1)), "cable_problem", "gravity y", "finite", g(1), "m/s^2");
     }
 
     void check_size(const vector& v, const char* name) const {

@@ -4,8 +4,10 @@
 ///
 /// Element vector e = [r_a; r_x,a; r_b; r_x,b] (8), reference length L, r(x) = S(x) e. Strain energy
 /// U = 1/2 Int (EA eps^2 + EI kappa^2) dx, Kelvin-Voigt force
-/// Q_d = -Int (EA C eps_dot deps/de + EI C kappa_dot dkappa/de) dx, exact tangents K = -dQ/de and
-/// D = -dQ/de_dot. The axial and bending measures are policies (strain_measures.hpp).
+/// Q_d = -Int (EA C_a eps_dot deps/de + EI C_b kappa_dot dkappa/de) dx with the axial and bending times
+/// C_a = damping_axial, C_b = damping_bending, exact tangents K = -dQ/de and D = -dQ/de_dot. The axial and
+/// bending measures are policies (strain_measures.hpp). With EI = 0 (a pure cable) the bending term is
+/// dropped, not evaluated (its curvature is undefined where r_x = 0).
 ///
 ///     aancf::ancf_cable_element<double> element(0.5, aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1));
 ///     element.internal_forces_and_tangents(e, e_dot, Q, K, D);     // Q = Q_e + Q_d
@@ -120,8 +122,9 @@ public:
     /// Strain energy U = 1/2 Int (EA eps^2 + EI kappa^2) dx [J].
     template <class E>
     Scalar strain_energy(const E& e) const {
-        return energy_of<AxialStrain>(axial_points_, properties_.axial_stiffness(), e) +
-               energy_of<Curvature>(bending_points_, properties_.bending_stiffness(), e);
+        Scalar energy = energy_of<AxialStrain>(axial_points_, properties_.axial_stiffness(), e);
+        if (has_bending()) energy += energy_of<Curvature>(bending_points_, properties_.bending_stiffness(), e);
+        return energy;
     }
 
     /// Kinetic energy T = 1/2 e_dot^T M e_dot [J].
@@ -131,19 +134,26 @@ public:
         return v.dot(mass_matrix() * v) / 2;
     }
 
-    /// Damping power -e_dot^T Q_d = Int C (EA eps_dot^2 + EI kappa_dot^2) dx >= 0 [W].
+    /// Damping power -e_dot^T Q_d = Int (C_a EA eps_dot^2 + C_b EI kappa_dot^2) dx >= 0 [W].
     template <class E, class V>
     Scalar damping_power(const E& e, const V& e_dot) const {
-        return power_of<AxialStrain>(axial_points_, properties_.axial_stiffness(), e, e_dot) +
-               power_of<Curvature>(bending_points_, properties_.bending_stiffness(), e, e_dot);
+        Scalar power =
+            power_of<AxialStrain>(axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot);
+        if (has_bending())
+            power += power_of<Curvature>(bending_points_, properties_.bending_stiffness(), properties_.damping_bending,
+                                         e, e_dot);
+        return power;
     }
 
     /// Q = Q_e + Q_d, the elastic and Kelvin-Voigt forces (gravity is separate: gravity_force).
     template <class E, class V>
     void internal_forces(const E& e, const V& e_dot, vector8& Q) const {
         Q.setZero();
-        accumulate<AxialStrain, false>(axial_points_, properties_.axial_stiffness(), e, e_dot, Q, nullptr, nullptr);
-        accumulate<Curvature, false>(bending_points_, properties_.bending_stiffness(), e, e_dot, Q, nullptr, nullptr);
+        accumulate<AxialStrain, false>(axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
+                                       Q, nullptr, nullptr);
+        if (has_bending())
+            accumulate<Curvature, false>(bending_points_, properties_.bending_stiffness(), properties_.damping_bending, e,
+                                         e_dot, Q, nullptr, nullptr);
     }
 
     /// Q = Q_e + Q_d and the exact tangents K = -dQ/de, D = -dQ/de_dot.
@@ -152,8 +162,11 @@ public:
         Q.setZero();
         K.setZero();
         D.setZero();
-        accumulate<AxialStrain, true>(axial_points_, properties_.axial_stiffness(), e, e_dot, Q, &K, &D);
-        accumulate<Curvature, true>(bending_points_, properties_.bending_stiffness(), e, e_dot, Q, &K, &D);
+        accumulate<AxialStrain, true>(axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
+                                      Q, &K, &D);
+        if (has_bending())
+            accumulate<Curvature, true>(bending_points_, properties_.bending_stiffness(), properties_.damping_bending, e,
+                                        e_dot, Q, &K, &D);
     }
 
     /// Q = Q_e + Q_d and the combination A = c_D D + c_K K in one pass (what an implicit integrator's
@@ -163,9 +176,11 @@ public:
                                               matrix8& A) const {
         Q.setZero();
         A.setZero();
-        accumulate<AxialStrain, true>(axial_points_, properties_.axial_stiffness(), e, e_dot, Q, &A, nullptr, c_D, c_K);
-        accumulate<Curvature, true>(bending_points_, properties_.bending_stiffness(), e, e_dot, Q, &A, nullptr, c_D,
-                                    c_K);
+        accumulate<AxialStrain, true>(axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
+                                      Q, &A, nullptr, c_D, c_K);
+        if (has_bending())
+            accumulate<Curvature, true>(bending_points_, properties_.bending_stiffness(), properties_.damping_bending, e,
+                                        e_dot, Q, &A, nullptr, c_D, c_K);
     }
 
 private:
@@ -223,13 +238,14 @@ private:
     }
 
     template <class Measure, class E, class V>
-    Scalar power_of(const std::vector<point>& points, Scalar stiffness, const E& e_vector, const V& e_dot_vector) const {
+    Scalar power_of(const std::vector<point>& points, Scalar stiffness, Scalar damping, const E& e_vector,
+                    const V& e_dot_vector) const {
         constexpr int n = Measure::arity;
         const nodal_matrix e = as_nodal_matrix(e_vector), e_dot = as_nodal_matrix(e_dot_vector);
         Scalar power = 0;
         for (const point& p : points) {
             const Scalar rate = evaluate_measure<Measure, false>(p, e).gradient.dot(variables_at<n>(p, e_dot));
-            power += p.weight * stiffness * properties_.damping * rate * rate;
+            power += p.weight * stiffness * damping * rate * rate;
         }
         return power;
     }
@@ -254,19 +270,23 @@ private:
         }
     }
 
+    /// False for a pure cable (EI = 0), whose bending term is skipped.
+    bool has_bending() const { return !(properties_.bending_stiffness() == Scalar(0)); }
+
     /// Adds one strain term at all its points. With x the measure's variables, g, H its gradient and
-    /// Hessian in x, B = dx/de, g8 = B^T g, the resultant s = X (eps + C eps_dot), eps_dot = g . x_dot:
+    /// Hessian in x, B = dx/de, g8 = B^T g, X the term's stiffness and C its damping time, the resultant
+    /// s = X (eps + C eps_dot), eps_dot = g . x_dot:
     ///   Q -= w s g8,   K += w B^T [X g (g + C H x_dot)^T + s H] B,   D += w B^T [X C g g^T] B.
     /// With D == nullptr, K receives c_K K + c_D D instead.
     template <class Measure, bool WithTangents, class E, class V>
-    void accumulate(const std::vector<point>& points, Scalar stiffness, const E& e_vector, const V& e_dot_vector,
-                    vector8& Q, matrix8* K, matrix8* D, Scalar c_D = 0, Scalar c_K = 1) const {
+    void accumulate(const std::vector<point>& points, Scalar stiffness, Scalar damping, const E& e_vector,
+                    const V& e_dot_vector, vector8& Q, matrix8* K, matrix8* D, Scalar c_D = 0, Scalar c_K = 1) const {
         constexpr int n = Measure::arity;
         const nodal_matrix e = as_nodal_matrix(e_vector), e_dot = as_nodal_matrix(e_dot_vector);
         Eigen::Map<nodal_matrix> force_matrix(Q.data());
         using vector_n = Eigen::Matrix<Scalar, n, 1>;
         using matrix_n = Eigen::Matrix<Scalar, n, n>;
-        const Scalar C = properties_.damping;
+        const Scalar C = damping;
         for (const point& p : points) {
             const vector_n x_dot = variables_at<n>(p, e_dot);
             const auto ev = evaluate_measure<Measure, WithTangents>(p, e);
