@@ -31,6 +31,7 @@ struct model_parameters {
     double pulse_amplitude = 0.05;       ///< pulse: [m]
     double pulse_duration = 0.02;        ///< pulse: [s]
     std::vector<double> probes = {3.0};  ///< material coordinates whose positions are recorded [m]
+    bool keep_meshes = false;            ///< record the node coordinates at every output time
 
     static model_parameters falling_cable() { return {}; }
     static model_parameters taut_pulse() {
@@ -60,6 +61,8 @@ struct run_configuration {
     double look_ahead = 0;           ///< [s]
     std::size_t restart_every = 0;
     std::string norm = "displacement";
+    int initial_passes = 0;
+    std::vector<double> nodes;       ///< explicit initial node coordinates (overrides elements / grading)          ///< adapt_initial_mesh passes before the first step
     std::string merge = "plain";     ///< plain | continuity
     double delta0 = 1e-4, delta1 = 1e-2;
     aancf::adaptation_rules rules = paper_rules();
@@ -75,6 +78,7 @@ struct run_result {
     std::vector<double> times;                      ///< output times [s]
     std::vector<std::vector<vector2>> positions;    ///< positions[k][p]: probe p at times[k] [m]
     std::vector<std::size_t> elements_at;           ///< element count at times[k]
+    std::vector<std::vector<double>> nodes_at;      ///< node coordinates at times[k] (with keep_meshes)
     double average_elements = 0;                    ///< time average of the element count
     std::size_t max_elements = 0, final_elements = 0;
     double wall_time = 0;                           ///< integration alone [s]
@@ -84,6 +88,7 @@ struct run_result {
 };
 
 inline aancf::line_mesh<double> make_mesh(const model_parameters& m, const run_configuration& c) {
+    if (!c.nodes.empty()) return aancf::line_mesh<double>(c.nodes);
     if (c.mesh == "graded") return aancf::line_mesh<double>::graded(m.length, c.elements, c.grading);
     return aancf::line_mesh<double>(m.length, c.elements);
 }
@@ -170,6 +175,11 @@ inline run_result run(const model_parameters& m, const run_configuration& c) {
         for (double s : m.probes) p.push_back(position_at(sim.problem(), sim.state().q, s));
         out.positions.push_back(p);
         out.elements_at.push_back(sim.problem().mesh().element_count());
+        if (m.keep_meshes) {
+            std::vector<double> nodes;
+            for (const auto& node : sim.problem().mesh().nodes()) nodes.push_back(node.s);
+            out.nodes_at.push_back(nodes);
+        }
     };
     const long outputs = std::lround(m.t_end / m.output_every);
     auto integrate = [&](auto& hook) {
@@ -188,6 +198,7 @@ inline run_result run(const model_parameters& m, const run_configuration& c) {
     };
     if (c.mesh == "adaptive") {
         aancf::adaptive_driver driver(make_estimator(c), make_marker(c), make_merge_rule(c), c.rules);
+        if (c.initial_passes > 0) aancf::adapt_initial_mesh(driver, sim, c.initial_passes);
         integrate(driver);
         out.mesh_changes = driver.events().size();
         out.checks = driver.state().checks;

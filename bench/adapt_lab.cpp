@@ -63,6 +63,8 @@ int main(int argc, char** argv) {
     app.add_option("--look-ahead", c.look_ahead);
     app.add_option("--restart-every", c.restart_every);
     app.add_option("--norm", c.norm);
+    app.add_option("--initial-passes", c.initial_passes);
+    app.add_option("--nodes", c.nodes)->delimiter(',');
     app.add_option("--merge", c.merge);
     app.add_option("--delta0", c.delta0);
     app.add_option("--delta1", c.delta1);
@@ -75,6 +77,8 @@ int main(int argc, char** argv) {
     app.add_option("--divide-at", divide_at);
     app.add_option("--min-split", c.rules.min_split_fraction);
     int dense = 0;
+    std::string mesh_trace;
+    app.add_option("--mesh-trace", mesh_trace, "write t and the node coordinates per output time");
     app.add_option("--dense-probes", dense, "probe N + 1 equally spaced points (with --trace: dump positions)");
     CLI11_PARSE(app, argc, argv);
     c.rules.divide_at = divide_at == "equidistribute" ? aancf::divide_point::equidistribute : aancf::divide_point::midpoint;
@@ -100,7 +104,16 @@ int main(int argc, char** argv) {
         save(run(mr, rc), reference_file);
     }
     const run_result reference = load(reference_file);
+    m.keep_meshes = !mesh_trace.empty();
     const run_result r = run(m, c);
+    if (!mesh_trace.empty()) {
+        std::ofstream out(mesh_trace);
+        for (std::size_t k = 0; k < r.times.size(); ++k) {
+            out << r.times[k];
+            for (double s : r.nodes_at[k]) out << ' ' << s;
+            out << '\n';
+        }
+    }
     if (!trace.empty()) {
         std::ofstream out(trace);
         for (std::size_t k = 0; k < r.times.size(); ++k) {

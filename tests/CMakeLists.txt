@@ -53,6 +53,7 @@ aancf_add_test_if_present(NAME test_integrator SOURCES integrator/hht_index3.tes
                           LIBS aancf::cholmod)
 aancf_add_test_if_present(NAME test_adaptivity SOURCES adaptivity/adaptivity.test.cpp
                           LIBS aancf::cholmod)
+aancf_add_test_if_present(NAME test_estimators SOURCES adaptivity/estimators.test.cpp)
 aancf_add_test_if_present(NAME test_sundials SOURCES integrator/sundials_ida.test.cpp LIBS aancf::cholmod aancf::sundials)
 aancf_add_test_if_present(NAME test_model      SOURCES model/model.test.cpp)
 

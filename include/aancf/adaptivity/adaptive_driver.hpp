@@ -120,12 +120,29 @@ public:
     /// changed (the simulation then restarts its stepper on the new mesh).
     template <class Simulation>
     bool operator()(Simulation& sim) {
-        auto& problem = sim.problem();
-        auto& state = sim.mutable_state();
+        const auto& state = sim.state();
         ++state_.steps;
         const double h = std::isnan(state_.last_time) ? 0.0 : state.t - state_.last_time;
         state_.last_time = state.t;
         if (!rules_.check_due(state_.steps, state.t, state_.last_check_time)) return false;
+        return check(sim, h);
+    }
+
+    /// A check now, whatever the schedule (e.g. on the initial state, see adapt_initial_mesh); returns true
+    /// if the mesh changed, and then the caller must restart the stepper (simulation::on_topology_change).
+    template <class Simulation>
+    bool adapt_now(Simulation& sim) {
+        return check(sim, 0.0);
+    }
+
+    /// The global estimate of the last check (the estimator's global_estimate, e.g. (sum eta^2)^(1/2)).
+    double last_global_estimate() const { return last_global_estimate_; }
+
+private:
+    template <class Simulation>
+    bool check(Simulation& sim, double h) {
+        auto& problem = sim.problem();
+        auto& state = sim.mutable_state();
         state_.last_check_time = state.t;
         ++state_.checks;
         const auto started = std::chrono::steady_clock::now();
@@ -146,10 +163,6 @@ public:
         return true;
     }
 
-    /// The global estimate of the last check (the estimator's global_estimate, e.g. (sum eta^2)^(1/2)).
-    double last_global_estimate() const { return last_global_estimate_; }
-
-private:
     template <class Problem, class State>
     static double mechanical_energy(const Problem& problem, const State& state) {
         return problem.kinetic_energy(state.q_dot) + problem.strain_energy(state.q) + problem.gravity_potential(state.q);
@@ -165,6 +178,22 @@ private:
     double check_seconds_ = 0;
     double last_global_estimate_ = 0;
 };
+
+/// Adapts the mesh to the initial state before the first step (the initial refinement of adaptive FEM): the
+/// driver checks the simulation's state and restarts the stepper after every change, up to `passes` times
+/// or until nothing changes. With a look-ahead estimator (look_ahead.hpp) the check sees the motion the
+/// initial accelerations start (a cable at rest has no curvature yet). Returns the number of passes that
+/// changed the mesh.
+template <class Driver, class Simulation>
+int adapt_initial_mesh(Driver& driver, Simulation& sim, int passes = 8) {
+    int changed = 0;
+    for (int pass = 0; pass < passes; ++pass) {
+        if (!driver.adapt_now(sim)) break;
+        sim.on_topology_change();
+        ++changed;
+    }
+    return changed;
+}
 
 /// Parameters of the paper's AANCF (sect. 7-8); the defaults are the paper's benchmark.
 template <class Scalar = double>

@@ -18,8 +18,8 @@
 ///
 /// (L the cable's length), (sum eta_e^2)^(1/2) is a root-mean-square displacement error [m]. At an end of the
 /// cable the jump is replaced by the boundary defect: the curvature itself where the end carries no moment
-/// (free, pinned, prescribed position: the exact curvature vanishes there), and zero at a clamp
-/// (slope_is_held()).
+/// (free, pinned, prescribed position: the exact curvature vanishes there); a clamp (slope_is_held())
+/// prescribes no curvature, and there the element's other jump stands for the missing one.
 ///
 /// What the jump sees: for the Hermite interpolant of a smooth curve the leading-order curvature errors at
 /// both ends of an element are equal, f^(4) h^2/12, so on a uniform mesh the jump is of higher order,
@@ -65,9 +65,9 @@ public:
         end_held_ = slope_is_held(ctx.problem, ctx.t, ctx.q, n);
         // jump_[j] at node j = 0 .. n
         jump_.resize(n + 1);
-        jump_[0] = start_held_ ? 0.0 : left_curvature_[0];
         for (std::size_t j = 1; j < n; ++j) jump_[j] = left_curvature_[j] - right_curvature_[j - 1];
-        jump_[n] = end_held_ ? 0.0 : right_curvature_[n - 1];
+        jump_[0] = boundary_jump(start_held_, left_curvature_[0], n > 1 ? jump_[1] : 0.0);
+        jump_[n] = boundary_jump(end_held_, right_curvature_[n - 1], n > 1 ? jump_[n - 1] : 0.0);
         eta.resize(n);
         for (std::size_t i = 0; i < n; ++i)
             eta[i] = element_indicator(ctx, i, ctx.mesh().element_length(i), jump_[i], jump_[i + 1]);
@@ -84,8 +84,10 @@ public:
             ctx.q.template segment<4>(static_cast<Eigen::Index>(4 * (i + 2)));
         const double k0 = curvature_of_cubic<element_type>(merged, 0.0, L);
         const double k1 = curvature_of_cubic<element_type>(merged, L, L);
-        const double left = i == 0 ? (start_held_ ? 0.0 : k0) : k0 - right_curvature_[i - 1];
-        const double right = i + 2 == n ? (end_held_ ? 0.0 : k1) : left_curvature_[i + 2] - k1;
+        const double inner_left = i > 0 ? k0 - right_curvature_[i - 1] : 0.0;
+        const double inner_right = i + 2 < n ? left_curvature_[i + 2] - k1 : 0.0;
+        const double left = i == 0 ? boundary_jump(start_held_, k0, inner_right) : inner_left;
+        const double right = i + 2 == n ? boundary_jump(end_held_, k1, inner_left) : inner_right;
         return element_indicator(ctx, i, L, left, right);
     }
 
@@ -100,6 +102,13 @@ public:
     const std::vector<double>& jumps() const { return jump_; }
 
 private:
+    /// The jump at an end of the cable: the curvature where the end carries no moment; at a clamp, which
+    /// prescribes no curvature, the element's other jump (a mirror image across the clamp), so that the end
+    /// element is judged like its neighbours.
+    static double boundary_jump(bool held, double end_curvature, double inner_jump) {
+        return held ? inner_jump : end_curvature;
+    }
+
     /// (6.1b) in the energy norm, or (6.1c) in the displacement norm, for an element (or pair) of length h.
     template <class Problem>
     double element_indicator(const adaptation_context<Problem>& ctx, std::size_t i, double h, double jump_left,

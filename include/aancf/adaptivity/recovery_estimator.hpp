@@ -23,9 +23,8 @@
 /// two Gauss-point values (exact for a cubic without stretch, whose r_xx is linear), so an element costs two
 /// curvature evaluations and a merged pair two more.
 ///
-/// merged_indicator() evaluates (6.2b/c) over the pair with the merged cubic in place of kappa_h and each
-/// element's own kappa* (the best estimate of the true curvature there): the error the merged element would
-/// make. split_fraction() divides where (kappa*_e - kappa_h)^2 is split evenly.
+/// merged_indicator() bounds the error the merged element would make by the change the merge makes plus the
+/// pair's present error (6.2d, below). split_fraction() divides where (kappa*_e - kappa_h)^2 is split evenly.
 ///
 ///     aancf::recovery_estimator estimator;                                     // energy norm [J^(1/2)]
 ///     aancf::recovery_estimator displacement(aancf::estimate_norm::displacement);   // [m]
@@ -76,28 +75,44 @@ public:
         }
     }
 
-    /// (6.2b/c) over the pair, with the merged cubic through nodes i and i + 2 against kappa*_i and kappa*_{i+1}.
+    /// The error of the element made by merging i and i + 1 (the cubic c_m through nodes i and i + 2): the
+    /// change the merge makes, |c_m - r_h|, combined with the pair's present error |r_h - r| as
+    ///     eta_m = (|c_m - r_h|^2 + eta_i^2 + eta_{i+1}^2)^(1/2)                                    (6.2d)
+    /// (the two are nearly orthogonal where the mesh resolves the shape; their sum bounds eta_m). The change
+    /// is exact: (EI Int (kappa_m - kappa_h)^2)^(1/2) in the energy norm, (Int |r_m - r_h|^2 / L)^(1/2) in
+    /// the displacement norm, over both halves with 3 Gauss points each, so the prediction does not fall
+    /// below the merged element's error where the mesh does not resolve the shape (where kappa* is poor).
     template <class Problem>
-    double merged_indicator(const adaptation_context<Problem>& ctx, std::size_t i, const std::vector<double>&) const {
+    double merged_indicator(const adaptation_context<Problem>& ctx, std::size_t i, const std::vector<double>& eta) const {
         using element_type = typename Problem::element_type;
+        static constexpr double points[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
+        static constexpr double weights[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
         const auto& mesh = ctx.mesh();
         const double s0 = mesh.element_start(i);
         const double L = mesh.element_length(i) + mesh.element_length(i + 1);
         Eigen::Matrix<double, 8, 1> merged;
         merged << ctx.q.template segment<4>(static_cast<Eigen::Index>(4 * i)),
             ctx.q.template segment<4>(static_cast<Eigen::Index>(4 * (i + 2)));
-        // the merged curvature as the line through its Gauss-point values, evaluated on each half
-        const double k0 = curvature_of_cubic<element_type>(merged, gauss_[0] * L, L);
-        const double k1 = curvature_of_cubic<element_type>(merged, gauss_[1] * L, L);
-        const auto merged_at = [&](double s) {
-            return k0 + (k1 - k0) * ((s - s0) / L - gauss_[0]) / (gauss_[1] - gauss_[0]);
-        };
-        double integral = 0;
+        double change = 0;
         for (std::size_t k = i; k <= i + 1; ++k) {
             const double Lk = mesh.element_length(k), sk = mesh.element_start(k);
-            integral += squared_difference(fits_[k], sk, Lk, merged_at(sk + gauss_[0] * Lk), merged_at(sk + gauss_[1] * Lk));
+            const auto e = ctx.element_coordinates(k);
+            for (int g = 0; g < 3; ++g) {
+                const double x = points[g] * Lk, xm = sk + x - s0;
+                double d2;
+                if (norm_ == estimate_norm::energy) {
+                    const double d = curvature_of_cubic<element_type>(merged, xm, L) - curvature_of_cubic<element_type>(e, x, Lk);
+                    d2 = d * d;
+                } else {
+                    d2 = (interpolate(hermite_shape(xm, L).value, merged) - interpolate(hermite_shape(x, Lk).value, e))
+                             .squaredNorm();
+                }
+                change += weights[g] * Lk * d2;
+            }
         }
-        return scaled(ctx, i, L, integral);
+        change = norm_ == estimate_norm::energy ? std::sqrt(ctx.problem.element(i).properties().bending_stiffness() * change)
+                                                : std::sqrt(change / mesh.length());
+        return std::sqrt(change * change + eta[i] * eta[i] + eta[i + 1] * eta[i + 1]);
     }
 
     /// Divides where (kappa*_e - kappa_h)^2 is split evenly along the element.

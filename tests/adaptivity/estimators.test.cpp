@@ -1,0 +1,335 @@
+// Tests of the adaptivity policies on constructed shapes (no integration): the estimators against the exact
+// curvature error of the interpolated shape (docs/ADAPTIVITY.md, THEORY.md section 6), their convergence
+// under uniform refinement, the markers, the shared rules (dwell, hysteresis, the merge candidate), and a
+// user-defined estimator and merge rule plugged into the driver.
+//
+// A shape is a curve r(s) given with its exact slope, second derivative and curvature; the nodal vector
+// interpolates it (q = [r(s_j); r'(s_j)]), so the element's field is the cubic Hermite interpolant and the
+// exact error of element e is E_e^2 = EI Int_e (kappa_h - kappa)^2 ds (energy) or Int_e |r_h - r|^2 ds / L
+// (displacement, squared RMS share), computed with a 24-point Gauss rule per element (far below the
+// tolerances: the integrands are smooth on each element).
+#include <catch2/catch.hpp>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <vector>
+
+#include "aancf/adaptivity/adaptive_driver.hpp"
+#include "aancf/adaptivity/any_policy.hpp"
+#include "aancf/adaptivity/bending_angle_estimator.hpp"
+#include "aancf/adaptivity/curvature_jump_estimator.hpp"
+#include "aancf/adaptivity/look_ahead.hpp"
+#include "aancf/adaptivity/markers.hpp"
+#include "aancf/adaptivity/recovery_estimator.hpp"
+#include "aancf/assembly/cable_problem.hpp"
+#include "aancf/element/quadrature.hpp"
+
+namespace {
+
+using problem_type = aancf::cable_problem<>;
+using vec = Eigen::VectorXd;
+using v2 = Eigen::Vector2d;
+using context = aancf::adaptation_context<problem_type>;
+
+aancf::cable_properties<double> steel() { return aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1); }
+
+/// A plane curve with its derivatives in the material coordinate s.
+struct shape {
+    std::function<v2(double)> r, r_s, r_ss;
+    double curvature(double s) const {  // geometric curvature, as the default element
+        const v2 a = r_s(s), b = r_ss(s);
+        return (a(0) * b(1) - a(1) * b(0)) / std::pow(a.norm(), 3);
+    }
+};
+
+/// A circular arc of radius R from the origin along +x (|r_s| = 1, kappa = 1/R).
+shape arc(double R) {
+    return {[R](double s) { return v2(R * std::sin(s / R), R * (1 - std::cos(s / R))); },
+            [R](double s) { return v2(std::cos(s / R), std::sin(s / R)); },
+            [R](double s) { return v2(-std::sin(s / R) / R, std::cos(s / R) / R); }};
+}
+
+/// A cubic curve r = (s, c s^3): the Hermite interpolant reproduces it exactly.
+shape cubic(double c) {
+    return {[c](double s) { return v2(s, c * s * s * s); }, [c](double s) { return v2(1, 3 * c * s * s); },
+            [c](double s) { return v2(0, 6 * c * s); }};
+}
+
+/// A graph r = (s, w(s)) with w a sum of a Gaussian bump a exp(-((s - s0)/w)^2) (a localised feature).
+shape bump(double a, double s0, double width) {
+    auto w = [=](double s, int d) {
+        const double x = (s - s0) / width, g = a * std::exp(-x * x);
+        if (d == 0) return g;
+        if (d == 1) return g * (-2 * x) / width;
+        return g * (4 * x * x - 2) / (width * width);
+    };
+    return {[w](double s) { return v2(s, w(s, 0)); }, [w](double s) { return v2(1, w(s, 1)); },
+            [w](double s) { return v2(0, w(s, 2)); }};
+}
+
+/// The small deflection of a cantilever of length L under a uniform load (clamped at s = 0, free at L):
+/// w = q s^2 (6 L^2 - 4 L s + s^2) / (24 EI), scaled to a tip deflection `tip`.
+shape cantilever(double L, double tip) {
+    const double k = tip / (3 * L * L * L * L);  // w(L) = k 3 L^4
+    return {[=](double s) { return v2(s, k * s * s * (6 * L * L - 4 * L * s + s * s)); },
+            [=](double s) { return v2(1, k * (12 * L * L * s - 12 * L * s * s + 4 * s * s * s)); },
+            [=](double s) { return v2(0, k * (12 * L * L - 24 * L * s + 12 * s * s)); }};
+}
+
+vec interpolate_shape(const problem_type& problem, const shape& f) {
+    vec q(problem.dofs());
+    for (std::size_t j = 0; j < problem.mesh().node_count(); ++j) {
+        q.segment<2>(4 * j) = f.r(problem.mesh().node_at(j).s);
+        q.segment<2>(4 * j + 2) = f.r_s(problem.mesh().node_at(j).s);
+    }
+    return q;
+}
+
+/// The exact error of every element of the interpolant (energy: EI Int (kappa_h - kappa)^2, displacement:
+/// Int |r_h - r|^2 / L), square-rooted.
+std::vector<double> exact_errors(const problem_type& problem, const vec& q, const shape& f, aancf::estimate_norm norm) {
+    const auto rule = aancf::gauss_legendre_unit<double>(24);
+    std::vector<double> out;
+    for (std::size_t i = 0; i < problem.mesh().element_count(); ++i) {
+        const auto& element = problem.element(i);
+        const double L = element.length(), s0 = problem.mesh().element_start(i);
+        const Eigen::Matrix<double, 8, 1> e = q.segment<8>(4 * i);
+        double sum = 0;
+        for (std::size_t g = 0; g < rule.size(); ++g) {
+            const double x = rule.points[g] * L;
+            const double d = norm == aancf::estimate_norm::energy
+                                 ? element.curvature(e, x) - f.curvature(s0 + x)
+                                 : (element.position(e, x) - f.r(s0 + x)).norm();
+            sum += rule.weights[g] * L * d * d;
+        }
+        out.push_back(norm == aancf::estimate_norm::energy ? std::sqrt(steel().bending_stiffness() * sum)
+                                                           : std::sqrt(sum / problem.mesh().length()));
+    }
+    return out;
+}
+
+template <class Estimator>
+std::vector<double> indicators(Estimator& estimator, const problem_type& problem, const vec& q) {
+    const vec zero = vec::Zero(q.size());
+    const context ctx{0.0, 0.0, 1, problem, q, zero, zero};
+    std::vector<double> eta;
+    estimator.indicators(ctx, eta);
+    return eta;
+}
+
+double global(const std::vector<double>& eta) {
+    return std::sqrt(std::inner_product(eta.begin(), eta.end(), eta.begin(), 0.0));
+}
+
+/// Spearman's rank correlation of two lists (no ties in the data used here).
+double rank_correlation(const std::vector<double>& a, const std::vector<double>& b) {
+    const auto ranks = [](const std::vector<double>& v) {
+        std::vector<std::size_t> order(v.size());
+        std::iota(order.begin(), order.end(), 0);
+        std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return v[x] < v[y]; });
+        std::vector<double> r(v.size());
+        for (std::size_t k = 0; k < order.size(); ++k) r[order[k]] = double(k);
+        return r;
+    };
+    const auto ra = ranks(a), rb = ranks(b);
+    double d2 = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) d2 += (ra[k] - rb[k]) * (ra[k] - rb[k]);
+    const double n = double(a.size());
+    return 1 - 6 * d2 / (n * (n * n - 1));
+}
+
+/// A problem on `mesh` clamped at both ends along the shape's end tangents (a clamp has no curvature
+/// defect, so only interior errors count), or clamped at s = 0 only (the cantilever).
+problem_type clamped(aancf::line_mesh<double> mesh, const shape& f, bool both_ends = true) {
+    problem_type p(std::move(mesh), steel());
+    const double L = p.mesh().length();
+    p.add_constraint(aancf::clamped_node<double>(p.mesh().node_at(0).id, f.r(0), f.r_s(0)));
+    if (both_ends)
+        p.add_constraint(aancf::clamped_node<double>(p.mesh().node_at(p.mesh().node_count() - 1).id, f.r(L), f.r_s(L)));
+    return p;
+}
+
+std::size_t argmax(const std::vector<double>& v) {
+    return static_cast<std::size_t>(std::max_element(v.begin(), v.end()) - v.begin());
+}
+
+}  // namespace
+
+TEST_CASE("estimators: a cubic is interpolated exactly; the jump estimator says so, the recovery nearly",
+          "[adaptivity][estimator]") {
+    const shape f = cubic(0.05);
+    const problem_type p = clamped(aancf::line_mesh<double>(std::vector<double>{0, 0.3, 0.7, 1.2, 1.5, 2.0}), f);
+    const vec q = interpolate_shape(p, f);
+    // the exact error is zero (a cubic in s is a cubic); the interpolant's curvature is the exact one, up
+    // to the round-off of r_xx from O(1) nodal values (6/L^2 ulp ~ 1e-14 1/m) against kappa ~ 0.6 1/m
+    for (double e : exact_errors(p, q, f, aancf::estimate_norm::energy)) CHECK(e <= 1e-12);
+    aancf::curvature_jump_estimator jump;
+    const double scale = std::sqrt(steel().bending_stiffness() * 2.0) * 0.6;  // (EI Int kappa^2)^(1/2) scale
+    for (double e : indicators(jump, p, q)) CHECK(e <= 1e-12 * scale);
+    // the recovery fits a quadratic to kappa(s) = 6cs / (1 + 9c^2 s^4)^(3/2), which is not one: what it
+    // reports is that fit's error, O(c^3), far below the curvature itself
+    aancf::recovery_estimator recovery;
+    CHECK(global(indicators(recovery, p, q)) <= 1e-2 * scale);
+}
+
+TEST_CASE("estimators: on a graded mesh over a circular arc they rank the elements as the exact error does",
+          "[adaptivity][estimator]") {
+    // the arc's error is the same function of h everywhere (kappa constant), E_e ~ h_e^(5/2): the ranking
+    // is that of the lengths, and each estimator must give it exactly
+    const shape f = arc(1.0);
+    const problem_type p = clamped(aancf::line_mesh<double>::graded(2.0, 8, 1.3), f);
+    const vec q = interpolate_shape(p, f);
+    for (auto norm : {aancf::estimate_norm::energy, aancf::estimate_norm::displacement}) {
+        const auto exact = exact_errors(p, q, f, norm);
+        REQUIRE(std::is_sorted(exact.begin(), exact.end()));  // growing with the element length
+        aancf::curvature_jump_estimator jump(norm);
+        aancf::recovery_estimator recovery(norm);
+        CHECK(rank_correlation(indicators(jump, p, q), exact) == 1.0);
+        CHECK(rank_correlation(indicators(recovery, p, q), exact) == 1.0);
+    }
+    aancf::bending_angle_estimator angle;  // phi_e = h_e / R exactly: the same order
+    const auto phi = indicators(angle, p, q);
+    for (std::size_t i = 0; i < phi.size(); ++i) CHECK(phi[i] == Approx(p.mesh().element_length(i)).epsilon(1e-12));
+}
+
+TEST_CASE("estimators: a localised bump is found where the exact error is", "[adaptivity][estimator]") {
+    // a Gaussian bump (amplitude 0.05 m, width 0.15 m) at s = 1.3 on a uniform mesh of 20 elements: the
+    // exact error is concentrated in a few elements around the bump
+    const shape f = bump(0.05, 1.3, 0.15);
+    const problem_type p = clamped(aancf::line_mesh<double>(3.0, 20), f);
+    const vec q = interpolate_shape(p, f);
+    for (auto norm : {aancf::estimate_norm::energy, aancf::estimate_norm::displacement}) {
+        const auto exact = exact_errors(p, q, f, norm);
+        aancf::curvature_jump_estimator jump(norm);
+        aancf::recovery_estimator recovery(norm);
+        const auto eta_jump = indicators(jump, p, q), eta_recovery = indicators(recovery, p, q);
+        // the worst element, or its neighbour (the two can be close on a symmetric bump)
+        CHECK(std::abs(double(argmax(eta_recovery)) - double(argmax(exact))) <= 1);
+        CHECK(std::abs(double(argmax(eta_jump)) - double(argmax(exact))) <= 1);
+        // measured rank correlations: recovery 0.99, jump 0.93 (energy); away from the bump both the error
+        // and the indicators are at the 1e-6 level and their order there is noise-like, hence the margin
+        CHECK(rank_correlation(eta_recovery, exact) >= 0.9);
+        CHECK(rank_correlation(eta_jump, exact) >= 0.8);
+    }
+}
+
+TEST_CASE("estimators: convergence under uniform refinement at the theoretical rates", "[adaptivity][estimator]") {
+    // the bump on 24, 48, 96, 192 elements: the exact error and the recovery estimate fall as h^2 (energy)
+    // and h^4 (displacement), the jump estimate one order faster (on a uniform mesh the leading-order
+    // curvature errors at both ends of an element are equal, so the jump is O(h^3 f^(5)), docs/ADAPTIVITY.md)
+    const shape f = bump(0.05, 1.3, 0.3);
+    for (auto norm : {aancf::estimate_norm::energy, aancf::estimate_norm::displacement}) {
+        const double p_exact = norm == aancf::estimate_norm::energy ? 2 : 4;
+        std::vector<double> exact, recovery, jump;
+        for (int n : {24, 48, 96, 192}) {
+            const problem_type p = clamped(aancf::line_mesh<double>(3.0, n), f);
+            const vec q = interpolate_shape(p, f);
+            exact.push_back(global(exact_errors(p, q, f, norm)));
+            aancf::recovery_estimator r(norm);
+            aancf::curvature_jump_estimator j(norm);
+            recovery.push_back(global(indicators(r, p, q)));
+            jump.push_back(global(indicators(j, p, q)));
+        }
+        const auto order = [](const std::vector<double>& v) { return std::log2(v[2] / v[3]); };
+        INFO("norm " << aancf::to_string(norm) << ": exact " << order(exact) << ", recovery " << order(recovery)
+                     << ", jump " << order(jump));
+        // observed orders over the last doubling; the margin 0.15 covers the pre-asymptotic part
+        CHECK(order(exact) == Approx(p_exact).margin(0.15));
+        CHECK(order(recovery) == Approx(p_exact).margin(0.15));
+        CHECK(order(jump) == Approx(p_exact + 1).margin(0.15));
+        // the recovery estimate is asymptotically exact: its ratio to the true error tends to 1
+        CHECK(recovery.back() / exact.back() == Approx(1.0).margin(0.05));
+    }
+}
+
+TEST_CASE("estimators: a cantilever's free end carries its curvature defect, a clamp none", "[adaptivity][estimator]") {
+    // the uniform-load cantilever is a quartic: w'''' is constant, so on a uniform mesh every interior jump
+    // vanishes to leading order and the jump estimator sees only the free end, where the interpolant's
+    // curvature is -w'''' h^2/12 instead of 0; the exact error is the same in every element
+    const shape f = cantilever(2.0, 0.01);
+    const problem_type p = clamped(aancf::line_mesh<double>(2.0, 8), f, false);
+    const vec q = interpolate_shape(p, f);
+    aancf::curvature_jump_estimator jump;
+    const auto eta = indicators(jump, p, q);
+    const double w4 = 24 * 0.01 / (3 * 16.0);  // w'''' = 24 k, k = tip / (3 L^4)
+    const double h = 0.25;
+    // interior jumps: O(h^3 w^(5)) = 0 for a quartic, round-off of ~1e-15 against |jump| ~ 1e-3
+    for (std::size_t j = 1; j < 8; ++j) CHECK(std::abs(jump.jumps()[j]) <= 1e-12);
+    CHECK(std::abs(jump.jumps()[0]) <= 1e-12);  // the clamp mirrors the first interior jump
+    // the free end's defect; the relative 1e-3 covers the geometric terms w'^2 ~ (4 tip / L)^2 = 4e-4 that the
+    // beam formula neglects
+    CHECK(jump.jumps()[8] == Approx(-w4 * h * h / 12).epsilon(1e-3));
+    CHECK(argmax(eta) == 7);
+    // the recovery estimator sees the uniform error everywhere: all elements within 25 % of each other away
+    // from the two ends, whose patches are one-sided
+    aancf::recovery_estimator recovery;
+    const auto eta_r = indicators(recovery, p, q);
+    const auto exact = exact_errors(p, q, f, aancf::estimate_norm::energy);
+    for (std::size_t i = 1; i + 1 < 8; ++i) CHECK(eta_r[i] == Approx(exact[i]).epsilon(0.25));
+}
+
+TEST_CASE("estimators: the merged indicator bounds the merged element's error", "[adaptivity][estimator]") {
+    // on a bump that 24 elements barely resolve and on one they resolve well (48): the recovery estimate of
+    // the merged pair combines the change the merge makes with the pair's present error,
+    // (change^2 + eta_i^2 + eta_i+1^2)^(1/2), and is compared with the exact error of the merged element
+    // (the cubic through the outer nodes, as apply_marks leaves it). Measured: 0.9 .. 1.95 times it (the
+    // largest where the merged cubic happens to fit better than the pair did); the bounds 0.8 and 2.5 fail
+    // for a prediction from the parts alone (0.4 x at the under-resolved bump) or from the h^(5/2) scaling
+    // law (3 x).
+    for (int n : {24, 48}) {
+        for (auto norm : {aancf::estimate_norm::energy, aancf::estimate_norm::displacement}) {
+            const shape f = bump(0.05, 1.3, 0.15);
+            const problem_type p = clamped(aancf::line_mesh<double>(3.0, n), f);
+            const vec q = interpolate_shape(p, f), zero = vec::Zero(q.size());
+            const context ctx{0.0, 0.0, 1, p, q, zero, zero};
+            aancf::recovery_estimator recovery(norm);
+            std::vector<double> eta;
+            recovery.indicators(ctx, eta);
+            const auto exact = exact_errors(p, q, f, norm);
+            // the pairs at the bump (far from it both errors are at round-off, 1e-12 of the bump's)
+            for (std::size_t pair : {argmax(exact) - 1, argmax(exact), argmax(exact) + 1}) {
+                const double merged = recovery.merged_indicator(ctx, pair, eta);
+                problem_type coarse = p;
+                vec qc = q, vc = zero, ac = zero;
+                aancf::adaptation_marks marks;
+                marks.merge = {pair};
+                aancf::apply_marks(coarse, qc, vc, ac, marks);
+                const double exact_merged = exact_errors(coarse, qc, f, norm)[pair];
+                INFO(n << " elements, " << aancf::to_string(norm) << " norm, pair " << pair << ": estimate " << merged
+                       << ", exact " << exact_merged);
+                CHECK(merged >= 0.8 * exact_merged);
+                CHECK(merged <= 2.5 * exact_merged);
+            }
+        }
+    }
+}
+
+TEST_CASE("estimators: the split point leans where the error density grows", "[adaptivity][estimator]") {
+    // w = a exp(+-s/l): the fourth derivative, and with it the interpolation error, grows (or falls) by
+    // e^(h/l) = e^(1/2) across each 0.5 m element (slowly enough for the patch's quadratic to follow the
+    // curvature), so the point that splits the estimated error evenly lies right (or left) of the centre
+    for (double sign : {1.0, -1.0}) {
+        const double a = 1e-3, l = 1.0;
+        const shape f{[=](double s) { return v2(s, a * std::exp(sign * s / l)); },
+                      [=](double s) { return v2(1, sign * a / l * std::exp(sign * s / l)); },
+                      [=](double s) { return v2(0, a / (l * l) * std::exp(sign * s / l)); }};
+        const problem_type p = clamped(aancf::line_mesh<double>(3.0, 6), f);
+        const vec q = interpolate_shape(p, f), zero = vec::Zero(q.size());
+        const context ctx{0.0, 0.0, 1, p, q, zero, zero};
+        aancf::recovery_estimator recovery;
+        aancf::curvature_jump_estimator jump;
+        std::vector<double> eta;
+        recovery.indicators(ctx, eta);
+        jump.indicators(ctx, eta);
+        for (std::size_t i : {2u, 3u}) {  // interior elements (whole patches)
+            INFO("sign " << sign << ", element " << i);
+            INFO("recovery " << recovery.split_fraction(ctx, i) << ", jump " << jump.split_fraction(ctx, i));
+            CHECK((recovery.split_fraction(ctx, i) - 0.5) * sign > 0.02);
+            CHECK((jump.split_fraction(ctx, i) - 0.5) * sign > 0.02);
+        }
+    }
+}
