@@ -60,6 +60,8 @@ struct run_configuration {
     double fraction = 0.5, coarsen_fraction = 0.01;  ///< fraction marker
     double look_ahead = 0;           ///< [s]
     std::size_t restart_every = 0;
+    double switch_time = -1;
+    int switch_kind = 0;
     std::string norm = "displacement";
     int initial_passes = 0;
     std::vector<double> nodes;       ///< explicit initial node coordinates (overrides elements / grading)          ///< adapt_initial_mesh passes before the first step
@@ -103,17 +105,37 @@ inline vector2 position_at(const problem_type& problem, const Eigen::VectorXd& q
 /// A hook that keeps the mesh and integrates the element count over time.
 struct fixed_mesh_hook {
     std::size_t restart_every = 0, steps = 0;  ///< > 0: restart the stepper every N steps (a study of restarts)
+    double switch_time = -1;                   ///< >= 0: at this time divide (+1) or merge (-1) every element once
+    int switch_kind = 0;
     template <class Simulation>
-    bool operator()(Simulation&) {
+    bool operator()(Simulation& sim) {
         ++steps;
+        if (switch_time >= 0 && sim.state().t >= switch_time - 1e-12) {
+            switch_time = -1;
+            aancf::adaptation_marks marks;
+            const std::size_t n = sim.problem().mesh().element_count();
+            for (std::size_t i = 0; i < n; ++i)
+                if (switch_kind > 0) marks.divide.push_back(i);
+                else if (i % 2 == 0 && i + 1 < n) marks.merge.push_back(i);
+            auto& st = sim.mutable_state();
+            aancf::apply_marks(sim.problem(), st.q, st.q_dot, st.q_ddot, marks);
+            return true;
+        }
         return restart_every > 0 && steps % restart_every == 0;
     }
 };
 
+inline aancf::estimate_norm norm_named(const std::string& name) {
+    if (name == "energy") return aancf::estimate_norm::energy;
+    if (name == "slope") return aancf::estimate_norm::slope;
+    if (name == "displacement") return aancf::estimate_norm::displacement;
+    throw std::invalid_argument("unknown norm " + name);
+}
+
 inline aancf::any_estimator<problem_type> make_estimator(const run_configuration& c) {
     if (c.estimator == "bending-angle") return aancf::look_ahead(aancf::bending_angle_estimator{}, c.look_ahead);
-    if (c.estimator == "curvature-jump") return aancf::look_ahead(aancf::curvature_jump_estimator{c.norm == "displacement" ? aancf::estimate_norm::displacement : aancf::estimate_norm::energy}, c.look_ahead);
-    if (c.estimator == "recovery") return aancf::look_ahead(aancf::recovery_estimator{c.norm == "displacement" ? aancf::estimate_norm::displacement : aancf::estimate_norm::energy}, c.look_ahead);
+    if (c.estimator == "curvature-jump") return aancf::look_ahead(aancf::curvature_jump_estimator{norm_named(c.norm)}, c.look_ahead);
+    if (c.estimator == "recovery") return aancf::look_ahead(aancf::recovery_estimator{norm_named(c.norm)}, c.look_ahead);
     throw std::invalid_argument("unknown estimator " + c.estimator);
 }
 
@@ -206,6 +228,8 @@ inline run_result run(const model_parameters& m, const run_configuration& c) {
     } else {
         fixed_mesh_hook hook;
         hook.restart_every = c.restart_every;
+        hook.switch_time = c.switch_time;
+        hook.switch_kind = c.switch_kind;
         integrate(hook);
     }
     out.average_elements = element_time / m.t_end;

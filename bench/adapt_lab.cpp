@@ -62,6 +62,8 @@ int main(int argc, char** argv) {
     app.add_option("--coarsen-fraction", c.coarsen_fraction);
     app.add_option("--look-ahead", c.look_ahead);
     app.add_option("--restart-every", c.restart_every);
+    app.add_option("--switch-time", c.switch_time);
+    app.add_option("--switch-kind", c.switch_kind);
     app.add_option("--norm", c.norm);
     app.add_option("--initial-passes", c.initial_passes);
     app.add_option("--nodes", c.nodes)->delimiter(',');

@@ -150,3 +150,23 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
                    "and numpy (Debian: apt-get install python3-matplotlib)")
   endif()
 endif()
+
+# --- Compile-time checks of the adaptivity policies --------------------------------------------------
+# A type that does not meet the estimator, marker or merge-rule requirements must stop the compiler with
+# the library's message (adaptivity/policy_checks/bad_policy.cpp); the control case must compile.
+set(_aancf_policy_includes "${PROJECT_SOURCE_DIR}/include;$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>")
+foreach(_case IN ITEMS
+    "control||"
+    "estimator|BAD_ESTIMATOR|does not meet the estimator requirements"
+    "marker|BAD_MARKER|does not meet the marker requirements"
+    "merge_rule|BAD_MERGE_RULE|does not meet the merge-rule requirements")
+  string(REPLACE "|" ";" _fields "${_case}")
+  list(GET _fields 0 _name)
+  list(GET _fields 1 _define)
+  list(GET _fields 2 _message)
+  add_test(NAME policy_check.${_name}
+    COMMAND ${CMAKE_COMMAND} "-DCOMPILER=${CMAKE_CXX_COMPILER}"
+            "-DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/adaptivity/policy_checks/bad_policy.cpp"
+            "-DINCLUDES=${_aancf_policy_includes}" "-DDEFINE=${_define}" "-DMESSAGE=${_message}"
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/adaptivity/policy_checks/expect_compile_error.cmake")
+endforeach()

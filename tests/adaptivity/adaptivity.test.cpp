@@ -31,7 +31,9 @@
 
 #include "aancf/adaptivity/adaptive_driver.hpp"
 #include "aancf/adaptivity/bending_angle_estimator.hpp"
+#include "aancf/adaptivity/look_ahead.hpp"
 #include "aancf/adaptivity/merge_rules.hpp"
+#include "aancf/adaptivity/recovery_estimator.hpp"
 #include "aancf/assembly/cable_problem.hpp"
 #include "aancf/integrator/hht_index3.hpp"
 #include "aancf/integrator/simulation.hpp"
@@ -601,4 +603,278 @@ TEST_CASE("check_every = 10: the policy marks only after every 10th step", "[ada
         const double units = e.t / (10 * time_step);
         return std::abs(units - std::round(units)) > 0.05;
     }));
+}
+
+// ------------------------------------------------------------------------------------------------
+// The policy decomposition, dwell, user policies
+// ------------------------------------------------------------------------------------------------
+
+namespace {
+
+// The paper's AANCF rules written out in one function (sect. 7.2; THEORY.md section 4), as the library had
+// them before they were split into an estimator, a marker and the shared rules, and computed independently
+// of those: the bending angle from the end slopes of q, the divide and merge rules in one pass.
+template <class MergeRule>
+aancf::adaptation_marks paper_rules_written_out(const problem_type& problem, const Eigen::VectorXd& q,
+                                                const aancf::bending_angle_parameters<double>& p,
+                                                const MergeRule& rule, double t) {
+    const auto& mesh = problem.mesh();
+    const std::size_t n = mesh.element_count();
+    std::vector<double> phi(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector2d a0 = q.segment<2>(4 * i + 2), a1 = q.segment<2>(4 * i + 6);
+        phi[i] = std::atan2(a0(0) * a1(1) - a0(1) * a1(0), a0.dot(a1));
+    }
+    aancf::adaptation_marks marks;
+    for (std::size_t i = 0; i < n; ++i)
+        if (std::abs(phi[i]) > p.phi_max && mesh.element_length(i) / 2 >= p.min_length) marks.divide.push_back(i);
+    const std::size_t room = p.max_elements > n ? p.max_elements - n : 0;
+    if (marks.divide.size() > room) {
+        std::stable_sort(marks.divide.begin(), marks.divide.end(),
+                         [&](std::size_t a, std::size_t b) { return std::abs(phi[a]) > std::abs(phi[b]); });
+        marks.divide.resize(room);
+        std::sort(marks.divide.begin(), marks.divide.end());
+    }
+    const auto direction = [&](double angle) { return std::abs(angle) > p.straight_angle ? (angle > 0 ? 1 : -1) : 0; };
+    std::vector<bool> dividing(n, false);
+    for (std::size_t i : marks.divide) dividing[i] = true;
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+        if (dividing[i] || dividing[i + 1]) continue;
+        if (direction(phi[i]) * direction(phi[i + 1]) < 0) continue;
+        if (!(std::abs(phi[i] + phi[i + 1]) < p.phi_min)) continue;
+        if (!(mesh.node_at(i + 2).s - mesh.node_at(i).s <= p.l_max * (1 + 1e-12))) continue;
+        if (problem.node_carries_attachment(mesh.node_at(i + 1).id)) continue;
+        const aancf::merge_candidate<double> candidate{
+            t, i, mesh.node_at(i).id, mesh.node_at(i + 1).id, mesh.node_at(i + 2).id, mesh.node_at(i).s,
+            mesh.node_at(i + 1).s, mesh.node_at(i + 2).s,
+            aancf::predict_merge_jumps(mesh.element_length(i), mesh.element_length(i + 1),
+                                       Eigen::Matrix<double, 12, 1>(q.segment<12>(4 * i))),
+            std::abs(phi[i] + phi[i + 1])};
+        if (!rule.allows(candidate)) continue;
+        marks.merge.push_back(i);
+        ++i;
+    }
+    return marks;
+}
+
+// A hook that marks with paper_rules_written_out after every step and executes the marks.
+template <class MergeRule>
+struct written_out_paper_hook {
+    aancf::bending_angle_parameters<double> p;
+    MergeRule rule;
+    std::vector<aancf::adaptation_log_entry> events;
+    template <class Simulation>
+    bool operator()(Simulation& sim) {
+        auto& state = sim.mutable_state();
+        const auto marks = paper_rules_written_out(sim.problem(), state.q, p, rule, state.t);
+        if (marks.empty()) return false;
+        aancf::apply_marks(sim.problem(), state.q, state.q_dot, state.q_ddot, marks, [&](const auto& event) {
+            const auto& c = event.change;
+            events.push_back({state.t, c.action, c.element, c.x0, c.x1, c.x1 - c.x0, event.jumps.position_norm(),
+                              event.jumps.slope_norm(), 0, 0, c.s_node});
+        });
+        return true;
+    }
+};
+
+// The benchmark's run with any hook; the tip position after every step.
+struct tip_history {
+    std::vector<Eigen::Vector2d> tip;
+    std::size_t final_elements = 0;
+};
+template <class Hook>
+tip_history run_with_hook(Hook& hook, double t_end = end_time) {
+    problem_type cable(aancf::line_mesh<double>(cable_length, initial_elements),
+                       aancf::cable_properties<double>::circular(youngs_modulus, density, diameter, damping), {},
+                       Eigen::Vector2d(0, -9.81));
+    const std::size_t tip_id = cable.mesh().node_at(cable.mesh().node_count() - 1).id;
+    cable.add_constraint(aancf::clamped_node<double>(cable.mesh().node_at(0).id, {0, 0}, {1, 0}));
+    stepper_type stepper;
+    state_type initial;
+    initial.q = cable.straight_configuration({0, 0}, {1, 0});
+    initial.q_dot.setZero(initial.q.size());
+    aancf::simulation sim(cable, stepper, initial);
+    tip_history out;
+    sim.run_to(t_end, time_step, [&](auto& s) {
+        const bool changed = hook(s);
+        out.tip.push_back(s.state().q.template segment<2>(4 * *s.problem().mesh().index_of(tip_id)));
+        return changed;
+    });
+    out.final_elements = sim.problem().mesh().element_count();
+    return out;
+}
+
+// The elements of a run, rebuilt from its events: (x0, x1) -> (time made, made by a merge).
+struct element_birth {
+    double x0, x1, born;
+    bool by_merge;
+};
+// Replays the events on the initial uniform mesh; calls check(event, left, right) before each merge with the
+// two elements it joins, and check(event, element, element) before each divide.
+template <class Check>
+void replay_births(const std::vector<aancf::adaptation_log_entry>& events, Check&& check) {
+    std::vector<element_birth> elements;
+    for (int i = 0; i < initial_elements; ++i)
+        elements.push_back({cable_length * i / initial_elements, cable_length * (i + 1) / initial_elements,
+                            -1e300, false});
+    const auto find = [&](double x0) {
+        for (std::size_t k = 0; k < elements.size(); ++k)
+            if (std::abs(elements[k].x0 - x0) <= 1e-12) return k;
+        FAIL("no element starts at " << x0);
+        return std::size_t(0);
+    };
+    for (const auto& e : events) {
+        const std::size_t k = find(e.x0);
+        if (e.action == aancf::mesh_action::divide) {
+            check(e, elements[k], elements[k]);
+            elements[k] = {e.x0, e.s_node, e.t, false};
+            elements.insert(elements.begin() + static_cast<std::ptrdiff_t>(k + 1), element_birth{e.s_node, e.x1, e.t, false});
+        } else {
+            check(e, elements[k], elements[k + 1]);
+            elements[k] = {e.x0, e.x1, e.t, true};
+            elements.erase(elements.begin() + static_cast<std::ptrdiff_t>(k + 1));
+        }
+    }
+}
+
+}  // namespace
+
+TEST_CASE("the paper's AANCF composed from estimator, marker and rules equals its rules written out",
+          "[adaptivity][driver][paper]") {
+    // Two full 3 s runs of the benchmark, one with paper_adaptive_driver, one with the rules written out in
+    // one function (above): the same changes at the same times, and the same trajectory. Both compute the
+    // same floating-point operations in the same order, so the tip histories agree to the bit; 1e-12 m
+    // allows for a compiler that contracts them differently.
+    for (bool continuity : {false, true}) {
+        INFO((continuity ? "continuity" : "plain") << " merge");
+        const auto p = paper_parameters();
+        tip_history library, written;
+        std::vector<aancf::adaptation_log_entry> library_events, written_events;
+        if (continuity) {
+            auto driver = aancf::paper_adaptive_driver(p, aancf::continuity_merge<double>(1e-4, 1e-2));
+            library = run_with_hook(driver);
+            library_events = driver.events();
+            written_out_paper_hook<aancf::continuity_merge<double>> hook{p, aancf::continuity_merge<double>(1e-4, 1e-2), {}};
+            written = run_with_hook(hook);
+            written_events = hook.events;
+        } else {
+            auto driver = aancf::paper_adaptive_driver(p, aancf::plain_merge{});
+            library = run_with_hook(driver);
+            library_events = driver.events();
+            written_out_paper_hook<aancf::plain_merge> hook{p, aancf::plain_merge{}, {}};
+            written = run_with_hook(hook);
+            written_events = hook.events;
+        }
+        REQUIRE(library_events.size() >= 10);  // measured 24 (plain) and 19 (continuity) changes
+        REQUIRE(library_events.size() == written_events.size());
+        for (std::size_t k = 0; k < library_events.size(); ++k) {
+            INFO("change " << k);
+            CHECK(library_events[k].t == written_events[k].t);
+            CHECK(library_events[k].action == written_events[k].action);
+            CHECK(library_events[k].element == written_events[k].element);
+            CHECK(library_events[k].x0 == written_events[k].x0);
+            CHECK(library_events[k].x1 == written_events[k].x1);
+        }
+        REQUIRE(library.tip.size() == written.tip.size());
+        double largest = 0;
+        for (std::size_t k = 0; k < library.tip.size(); ++k) largest = std::max(largest, (library.tip[k] - written.tip[k]).norm());
+        CHECK(largest <= 1e-12);
+    }
+}
+
+TEST_CASE("min_dwell holds in a real run: no element is merged within it of its making, none divided within "
+          "it of the merge that made it",
+          "[adaptivity][driver][dwell]") {
+    // the recovery estimator with a 50 ms look-ahead and the tolerance marker: a run with many divides and
+    // merges; with min_dwell = 0.1 s the dwell rule must hold at every change, and without it (0) it is
+    // broken (the same policies then merge elements a few checks after making them)
+    std::size_t broken_without = 0, merges_with = 0;
+    for (double dwell : {0.1, 0.0}) {
+        aancf::adaptation_rules rules;
+        rules.min_dwell = dwell;
+        rules.check_every_steps = 10;
+        aancf::adaptive_driver driver(aancf::look_ahead(aancf::recovery_estimator(aancf::estimate_norm::slope), 0.05),
+                                      aancf::tolerance_marker(1e-3, 2), aancf::plain_merge{}, rules);
+        run_with_hook(driver);
+        const auto& events = driver.events();
+        REQUIRE(events.size() >= 20);
+        std::size_t violations = 0, merges = 0;
+        replay_births(events, [&](const aancf::adaptation_log_entry& e, const element_birth& a, const element_birth& b) {
+            if (e.action == aancf::mesh_action::merge) {
+                ++merges;
+                if (e.t - a.born < 0.1 || e.t - b.born < 0.1) ++violations;
+            } else if (a.by_merge && e.t - a.born < 0.1) {
+                ++violations;
+            }
+        });
+        if (dwell > 0) {
+            CHECK(violations == 0);
+            merges_with = merges;
+        } else {
+            broken_without = violations;
+        }
+    }
+    CHECK(merges_with >= 5);     // the rule was exercised
+    CHECK(broken_without >= 1);  // and it is what prevents the short-lived elements
+}
+
+namespace {
+// A user's estimator, written here and nowhere in the library: h_e times the largest |curvature| of five
+// samples along the element (a turning angle), and for a merged pair the sum of the two.
+struct user_turning_estimator {
+    template <class Problem>
+    void indicators(const aancf::adaptation_context<Problem>& ctx, std::vector<double>& eta) {
+        eta.assign(ctx.element_count(), 0.0);
+        for (std::size_t i = 0; i < eta.size(); ++i) {
+            const auto& element = ctx.problem.element(i);
+            double largest = 0;
+            for (int k = 0; k <= 4; ++k)
+                largest = std::max(largest, std::abs(element.curvature(ctx.element_coordinates(i), element.length() * k / 4)));
+            eta[i] = element.length() * largest;
+        }
+    }
+    template <class Problem>
+    double merged_indicator(const aancf::adaptation_context<Problem>&, std::size_t i, const std::vector<double>& eta) const {
+        return eta[i] + eta[i + 1];
+    }
+};
+// A user's merge rule: never coarsen the first 0.6 m (the clamped root).
+struct keep_root_fine {
+    bool allows(const aancf::merge_candidate<double>& c) const { return c.s_left >= 0.6; }
+};
+static_assert(aancf::is_estimator_v<user_turning_estimator, problem_type>);
+static_assert(aancf::estimator_predicts_merges_v<user_turning_estimator, problem_type>);
+static_assert(aancf::is_merge_rule_v<keep_root_fine>);
+}  // namespace
+
+TEST_CASE("a user's estimator and merge rule plug into the driver without library code", "[adaptivity][driver][user]") {
+    aancf::adaptation_rules rules;
+    rules.check_every_steps = 10;
+    aancf::adaptive_driver driver(user_turning_estimator{}, aancf::threshold_marker(0.3, 0.1), keep_root_fine{}, rules);
+    run_with_hook(driver);
+    const auto& events = driver.events();
+    std::size_t root_divides = 0, merges = 0;
+    for (const auto& e : events) {
+        if (e.action == aancf::mesh_action::divide && e.x0 < 0.5) ++root_divides;
+        if (e.action == aancf::mesh_action::merge) {
+            ++merges;
+            CHECK(e.x0 >= 0.6);  // the user's rule held at every merge
+        }
+    }
+    // the estimator drove refinement where the cable bends most, and coarsening happened elsewhere
+    CHECK(root_divides >= 3);
+    CHECK(merges >= 1);
+}
+
+TEST_CASE("check_interval: the checks follow simulated time, not steps", "[adaptivity][driver][schedule]") {
+    aancf::adaptation_rules rules;
+    rules.check_interval = 0.01;  // every 40 steps of 2.5e-4 s
+    rules.l_max = 0.9;
+    recording_estimator estimator;
+    auto checked_at = estimator.checked_at;
+    aancf::adaptive_driver driver(estimator, aancf::threshold_marker(0.6, 0.25), aancf::plain_merge{}, rules);
+    run_with_hook(driver, 1.0);
+    // 100 checks in 1 s: at steps 40, 80, ... (the interval compared with a relative 1e-9 slack)
+    REQUIRE(checked_at->size() == 100);
+    for (std::size_t k = 0; k < checked_at->size(); ++k) CHECK((*checked_at)[k] == 40 * (k + 1));
 }

@@ -74,7 +74,7 @@ struct adaptation_rules {
     }
 
     /// True when a check is due after `steps` converged steps at time t, the last check having been at
-    /// last_check_time (-inf before the first).
+    /// last_check_time.
     bool check_due(std::size_t steps, double t, double last_check_time) const {
         if (check_interval > 0) return t - last_check_time >= check_interval * (1 - 1e-9);
         return steps % check_every_steps == 0;

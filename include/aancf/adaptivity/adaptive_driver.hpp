@@ -57,7 +57,9 @@ struct adaptation_log_entry {
 struct adaptive_driver_state {
     std::size_t steps = 0;  ///< converged steps seen
     double last_time = std::numeric_limits<double>::quiet_NaN();         ///< time of the last step seen [s]
-    double last_check_time = -std::numeric_limits<double>::infinity();   ///< [s]
+    /// [s]; 0 before the first check, so that an interval schedule checks at DT, 2 DT, ... of a run from
+    /// t = 0 (a run that starts later checks after its first step)
+    double last_check_time = 0;
     std::size_t checks = 0;                                              ///< checks made
     std::vector<element_origin> origins;                                 ///< one per element
 };

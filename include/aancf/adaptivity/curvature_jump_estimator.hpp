@@ -10,14 +10,15 @@
 ///
 ///     eta_e^2 = (EI h_e / 2) ([kappa]_left^2 + [kappa]_right^2)            [J]              (6.1b)
 ///
-/// is a computable proxy of its bending energy error (eta in J^(1/2)). In the displacement norm, with the
-/// relation |e|_L2 = h^2/sqrt(504) |e''|_L2 of the cubic's leading-order error (recovery_estimator.hpp) and
-/// the end jumps standing for the size of e'',
+/// is a computable proxy of its bending energy error (eta in J^(1/2)). In the slope and displacement norms
+/// the same quantity, (h_e / 2) ([kappa]_left^2 + [kappa]_right^2), stands for |e''|^2_L2(e) in (6.0)
+/// (estimator.hpp):
 ///
-///     eta_e^2 = h_e^4 / 504 (h_e / 2) ([kappa]_left^2 + [kappa]_right^2) / L     [m^2]          (6.1c)
-///
-/// (L the cable's length), (sum eta_e^2)^(1/2) is a root-mean-square displacement error [m]. At an end of the
-/// cable the jump is replaced by the boundary defect: the curvature itself where the end carries no moment
+///     eta_e^2 = h_e^2 / 42 (h_e / 2) (...) / L   [rad^2],    eta_e^2 = h_e^4 / 504 (h_e / 2) (...) / L   [m^2]
+///                                                                                                  (6.1c)
+/// (L the cable's length), so that (sum eta_e^2)^(1/2) is a root-mean-square slope or displacement error.
+/// At an end of the cable the jump is replaced by the boundary defect: the curvature itself where the end
+/// carries no moment
 /// (free, pinned, prescribed position: the exact curvature vanishes there); a clamp (slope_is_held())
 /// prescribes no curvature, and there the element's other jump stands for the missing one.
 ///
@@ -114,9 +115,8 @@ private:
     double element_indicator(const adaptation_context<Problem>& ctx, std::size_t i, double h, double jump_left,
                              double jump_right) const {
         const double jumps = h / 2 * (jump_left * jump_left + jump_right * jump_right);
-        if (norm_ == estimate_norm::energy)
-            return std::sqrt(ctx.problem.element(i).properties().bending_stiffness() * jumps);
-        return h * h * std::sqrt(jumps / (504 * ctx.mesh().length()));
+        return indicator_in_norm(norm_, ctx.problem.element(i).properties().bending_stiffness(), h, ctx.mesh().length(),
+                                 jumps);
     }
 
     std::vector<double> left_curvature_, right_curvature_, jump_;

@@ -35,13 +35,31 @@
 
 namespace aancf {
 
-/// The norm a curvature estimator measures the error in (THEORY section 6; docs/ADAPTIVITY.md).
+/// The norm a curvature estimator measures the error in (docs/ADAPTIVITY.md, Eq. 6.0). For the cubic
+/// Hermite interpolant the leading-order error on an element of length h is e = f^(4)/24 x^2 (h - x)^2, so
+///     |e'|_L2 = h / sqrt(42) |e''|_L2,    |e|_L2 = h^2 / sqrt(504) |e''|_L2            (6.0)
+/// (42 = 144 210 / 720 and 504 = 576 630 / 720 from the integrals of the squared shapes), and an estimate of
+/// the curvature error |kappa_h - kappa|_L2(e) gives the slope and displacement errors of the element too.
 enum class estimate_norm {
-    energy,        ///< the bending energy norm (EI Int (kappa_h - kappa)^2)^(1/2): eta in J^(1/2)
+    energy,        ///< the bending energy norm (EI Int_e (kappa_h - kappa)^2)^(1/2): eta in J^(1/2)
+    slope,         ///< the root-mean-square slope error over the cable: eta in rad
     displacement,  ///< the root-mean-square displacement error over the cable: eta in m
 };
 
-inline const char* to_string(estimate_norm n) { return n == estimate_norm::energy ? "energy" : "displacement"; }
+inline const char* to_string(estimate_norm n) {
+    return n == estimate_norm::energy ? "energy" : n == estimate_norm::slope ? "slope" : "displacement";
+}
+
+/// An element's indicator in `norm` from I = Int_e (kappa_h - kappa)^2 ds [1/m] (6.0): (EI I)^(1/2),
+/// h (I / (42 L))^(1/2) or h^2 (I / (504 L))^(1/2), L the cable's length (so that (sum eta_e^2)^(1/2) is a
+/// root-mean-square value over the cable).
+inline double indicator_in_norm(estimate_norm norm, double EI, double h, double cable_length, double I) {
+    switch (norm) {
+        case estimate_norm::energy: return std::sqrt(EI * I);
+        case estimate_norm::slope: return h * std::sqrt(I / (42 * cable_length));
+        default: return h * h * std::sqrt(I / (504 * cable_length));
+    }
+}
 
 namespace detail {
 template <class E, class P, class = void>

@@ -12,14 +12,14 @@
 ///
 ///     eta_e^2 = EI Int_e (kappa*_e - kappa_h)^2 ds                          [J]                    (6.2b)
 ///
-/// and in the displacement norm, from the same leading-order error (|e|_L2 = h^2/sqrt(504) |e''|_L2 on
-/// an element, 504 = 576 630 / (4 180) from the two integrals of the squared error shapes above),
+/// and in the slope and displacement norms, from the same leading-order error (6.0, estimator.hpp),
 ///
-///     eta_e^2 = h_e^4 / 504 Int_e (kappa*_e - kappa_h)^2 ds / L             [m^2]                  (6.2c)
+///     eta_e^2 = h_e^2 / 42 Int_e (kappa*_e - kappa_h)^2 ds / L   [rad^2]
+///     eta_e^2 = h_e^4 / 504 Int_e (kappa*_e - kappa_h)^2 ds / L  [m^2]                               (6.2c)
 ///
-/// with L the cable's length, so that (sum eta_e^2)^(1/2) estimates the root-mean-square displacement error
-/// of the cable [m]. Under uniform refinement of a smooth shape both estimates converge like the true error
-/// (O(h^2) and O(h^4)) and their ratio to it tends to 1. The integrals take kappa_h as the line through its
+/// with L the cable's length, so that (sum eta_e^2)^(1/2) estimates the root-mean-square slope or
+/// displacement error of the cable. Under uniform refinement of a smooth shape the estimates converge like
+/// the true error (O(h^2), O(h^3), O(h^4)) and their ratio to it tends to 1. The integrals take kappa_h as the line through its
 /// two Gauss-point values (exact for a cubic without stretch, whose r_xx is linear), so an element costs two
 /// curvature evaluations and a merged pair two more.
 ///
@@ -79,9 +79,10 @@ public:
     /// change the merge makes, |c_m - r_h|, combined with the pair's present error |r_h - r| as
     ///     eta_m = (|c_m - r_h|^2 + eta_i^2 + eta_{i+1}^2)^(1/2)                                    (6.2d)
     /// (the two are nearly orthogonal where the mesh resolves the shape; their sum bounds eta_m). The change
-    /// is exact: (EI Int (kappa_m - kappa_h)^2)^(1/2) in the energy norm, (Int |r_m - r_h|^2 / L)^(1/2) in
-    /// the displacement norm, over both halves with 3 Gauss points each, so the prediction does not fall
-    /// below the merged element's error where the mesh does not resolve the shape (where kappa* is poor).
+    /// is exact: (EI Int (kappa_m - kappa_h)^2)^(1/2) in the energy norm, (Int |r_m,x - r_h,x|^2 / L)^(1/2)
+    /// and (Int |r_m - r_h|^2 / L)^(1/2) in the slope and displacement norms, over both halves with 3 Gauss
+    /// points each, so the prediction does not fall below the merged element's error where the mesh does not
+    /// resolve the shape (where kappa* is poor).
     template <class Problem>
     double merged_indicator(const adaptation_context<Problem>& ctx, std::size_t i, const std::vector<double>& eta) const {
         using element_type = typename Problem::element_type;
@@ -104,8 +105,10 @@ public:
                     const double d = curvature_of_cubic<element_type>(merged, xm, L) - curvature_of_cubic<element_type>(e, x, Lk);
                     d2 = d * d;
                 } else {
-                    d2 = (interpolate(hermite_shape(xm, L).value, merged) - interpolate(hermite_shape(x, Lk).value, e))
-                             .squaredNorm();
+                    const auto merged_shape = hermite_shape(xm, L), shape = hermite_shape(x, Lk);
+                    d2 = norm_ == estimate_norm::slope
+                             ? (interpolate(merged_shape.dx, merged) - interpolate(shape.dx, e)).squaredNorm()
+                             : (interpolate(merged_shape.value, merged) - interpolate(shape.value, e)).squaredNorm();
                 }
                 change += weights[g] * Lk * d2;
             }
@@ -190,8 +193,8 @@ private:
     /// eta from Int (kappa* - kappa_h)^2 over an element (or pair) of length h: (6.2b) or (6.2c).
     template <class Problem>
     double scaled(const adaptation_context<Problem>& ctx, std::size_t i, double h, double integral) const {
-        if (norm_ == estimate_norm::energy) return std::sqrt(ctx.problem.element(i).properties().bending_stiffness() * integral);
-        return h * h * std::sqrt(integral / (504 * ctx.mesh().length()));
+        return indicator_in_norm(norm_, ctx.problem.element(i).properties().bending_stiffness(), h, ctx.mesh().length(),
+                                 integral);
     }
 
     static constexpr double gauss_[2] = {0.21132486540518713, 0.78867513459481287};  ///< 1/2 -+ 1/(2 sqrt 3)

@@ -1,0 +1,37 @@
+// Compiled by ctest with -fsyntax-only and one of -DBAD_ESTIMATOR, -DBAD_MARKER, -DBAD_MERGE_RULE: each
+// plugs a type that does not meet a policy's requirements into the adaptive driver, and the compiler must
+// stop with the library's readable message (expect_compile_error.cmake checks it). Without any of the three
+// macros the file compiles (the test's control case), so a failure is the policy check's, not a typo's.
+#include <aancf/adaptivity/adaptive_driver.hpp>
+#include <aancf/assembly/cable_problem.hpp>
+#include <aancf/integrator/hht_index3.hpp>
+#include <aancf/integrator/simulation.hpp>
+
+namespace {
+struct no_indicators {  // an estimator that forgot indicators()
+    template <class P>
+    void indicator(const aancf::adaptation_context<P>&, std::vector<double>&) {}
+};
+struct no_propose {};  // a marker without propose()
+struct merge_by_jumps_only {  // a merge rule that takes the old argument
+    bool allows(const aancf::merge_jumps<double>&) const { return true; }
+};
+}  // namespace
+
+int main() {
+    using problem_type = aancf::cable_problem<>;
+    problem_type cable(aancf::line_mesh<double>(1.0, 2), aancf::cable_properties<double>::circular(2e9, 7800, 0.01));
+    Eigen::VectorXd q = cable.straight_configuration({0, 0}, {1, 0}), zero = Eigen::VectorXd::Zero(q.size());
+    const aancf::adaptation_context<problem_type> ctx{0.0, 0.0, 1, cable, q, zero, zero};
+#if defined(BAD_ESTIMATOR)
+    aancf::adaptive_driver driver(no_indicators{}, aancf::threshold_marker(0.6, 0.25));
+#elif defined(BAD_MARKER)
+    aancf::adaptive_driver driver(aancf::bending_angle_estimator{}, no_propose{});
+#elif defined(BAD_MERGE_RULE)
+    aancf::adaptive_driver driver(aancf::bending_angle_estimator{}, aancf::threshold_marker(0.6, 0.25),
+                                  merge_by_jumps_only{});
+#else
+    aancf::adaptive_driver driver(aancf::bending_angle_estimator{}, aancf::threshold_marker(0.6, 0.25));
+#endif
+    return static_cast<int>(driver.mark(ctx).divide.size());
+}
