@@ -16,4 +16,9 @@ aancf_add_bench(stepper_bench stepper_bench.cpp aancf::cholmod)  # HHT-I3 on the
 find_package(CLI11 CONFIG QUIET)
 if(TARGET CLI11::CLI11)
   aancf_add_bench(adapt_lab adapt_lab.cpp aancf::cholmod CLI11::CLI11)  # one run of the accuracy-per-cost runner
+  # error against cost of uniform, graded and adaptive meshes (issue 7; docs/RESULTS.md)
+  aancf_add_bench(accuracy_per_cost accuracy_per_cost.cpp aancf::cholmod CLI11::CLI11)
+  if(TARGET accuracy_per_cost)
+    target_compile_definitions(accuracy_per_cost PRIVATE "AANCF_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+  endif()
 endif()

@@ -8,6 +8,7 @@
 #include <aancf/linear_solver/cholmod.hpp>
 
 #include <chrono>
+#include <optional>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -15,8 +16,11 @@
 
 namespace accuracy {
 
-using problem_type = aancf::cable_problem<>;
 using vector2 = Eigen::Vector2d;
+/// The falling cable's element (the paper's: Green-Lagrange strain, geometric curvature) and the pulse's
+/// (engineering strain, so that the pre-stretch eps0 carries exactly the tension EA eps0).
+using falling_element = aancf::ancf_cable_element<double>;
+using pulse_element = aancf::ancf_cable_element<double, aancf::engineering_strain, aancf::geometric_curvature>;
 
 enum class model_kind { falling_cable, taut_pulse };
 
@@ -64,7 +68,9 @@ struct run_configuration {
     int switch_kind = 0;
     std::string norm = "displacement";
     int initial_passes = 0;
-    std::vector<double> nodes;       ///< explicit initial node coordinates (overrides elements / grading)          ///< adapt_initial_mesh passes before the first step
+    std::vector<double> nodes;       ///< explicit initial node coordinates (overrides elements / grading)
+    /// mesh "adaptive" with a preset: aancf::recommended_adaptivity (its dt is the run's), not the fields above
+    std::optional<aancf::recommended_adaptivity> preset;          ///< adapt_initial_mesh passes before the first step
     std::string merge = "plain";     ///< plain | continuity
     double delta0 = 1e-4, delta1 = 1e-2;
     aancf::adaptation_rules rules = paper_rules();
@@ -96,7 +102,8 @@ inline aancf::line_mesh<double> make_mesh(const model_parameters& m, const run_c
 }
 
 /// The position of material point s on the current mesh.
-inline vector2 position_at(const problem_type& problem, const Eigen::VectorXd& q, double s) {
+template <class Problem>
+vector2 position_at(const Problem& problem, const Eigen::VectorXd& q, double s) {
     const std::size_t i = problem.mesh().element_containing(s);
     return problem.element(i).position(q.segment<8>(4 * static_cast<Eigen::Index>(i)),
                                        s - problem.mesh().element_start(i));
@@ -132,14 +139,16 @@ inline aancf::estimate_norm norm_named(const std::string& name) {
     throw std::invalid_argument("unknown norm " + name);
 }
 
-inline aancf::any_estimator<problem_type> make_estimator(const run_configuration& c) {
+template <class Problem>
+aancf::any_estimator<Problem> make_estimator(const run_configuration& c) {
     if (c.estimator == "bending-angle") return aancf::look_ahead(aancf::bending_angle_estimator{}, c.look_ahead);
     if (c.estimator == "curvature-jump") return aancf::look_ahead(aancf::curvature_jump_estimator{norm_named(c.norm)}, c.look_ahead);
     if (c.estimator == "recovery") return aancf::look_ahead(aancf::recovery_estimator{norm_named(c.norm)}, c.look_ahead);
     throw std::invalid_argument("unknown estimator " + c.estimator);
 }
 
-inline aancf::any_marker<problem_type> make_marker(const run_configuration& c) {
+template <class Problem>
+aancf::any_marker<Problem> make_marker(const run_configuration& c) {
     if (c.marker == "threshold") return aancf::threshold_marker(c.divide_above, c.merge_below);
     if (c.marker == "tolerance") return aancf::tolerance_marker(c.tolerance, c.coarsening_margin);
     if (c.marker == "fraction") return aancf::fraction_marker(c.fraction, c.coarsen_fraction, c.tolerance);
@@ -152,8 +161,10 @@ inline aancf::any_merge_rule make_merge_rule(const run_configuration& c) {
     throw std::invalid_argument("unknown merge rule " + c.merge);
 }
 
-/// One run.
-inline run_result run(const model_parameters& m, const run_configuration& c) {
+/// One run with the given element type.
+template <class Element>
+run_result run_with(const model_parameters& m, const run_configuration& c) {
+    using problem_type = aancf::cable_problem<Element>;
     const auto properties = aancf::cable_properties<double>::circular(m.youngs_modulus, m.density, m.diameter, m.damping);
     problem_type cable(make_mesh(m, c), properties, aancf::quadrature_orders{}, vector2(0, -m.gravity));
     const std::size_t first = cable.mesh().node_at(0).id, last = cable.mesh().node_at(cable.mesh().node_count() - 1).id;
@@ -218,13 +229,22 @@ inline run_result run(const model_parameters& m, const run_configuration& c) {
             record();
         }
     };
-    if (c.mesh == "adaptive") {
-        aancf::adaptive_driver driver(make_estimator(c), make_marker(c), make_merge_rule(c), c.rules);
-        if (c.initial_passes > 0) aancf::adapt_initial_mesh(driver, sim, c.initial_passes);
+    auto adaptive_run = [&](auto& driver, int initial_passes) {
+        if (initial_passes > 0) aancf::adapt_initial_mesh(driver, sim, initial_passes);
         integrate(driver);
         out.mesh_changes = driver.events().size();
         out.checks = driver.state().checks;
         out.check_time = driver.check_seconds();
+    };
+    if (c.mesh == "adaptive" && c.preset) {
+        auto preset = *c.preset;
+        preset.dt = m.dt;
+        auto driver = preset.driver();
+        adaptive_run(driver, preset.initial_passes);
+    } else if (c.mesh == "adaptive") {
+        aancf::adaptive_driver driver(make_estimator<problem_type>(c), make_marker<problem_type>(c), make_merge_rule(c),
+                                      c.rules);
+        adaptive_run(driver, c.initial_passes);
     } else {
         fixed_mesh_hook hook;
         hook.restart_every = c.restart_every;
@@ -237,6 +257,11 @@ inline run_result run(const model_parameters& m, const run_configuration& c) {
     out.steps = stepper.counters().steps;
     out.rejected_steps = stepper.counters().rejected_steps;
     return out;
+}
+
+/// One run of the model's case.
+inline run_result run(const model_parameters& m, const run_configuration& c) {
+    return m.kind == model_kind::falling_cable ? run_with<falling_element>(m, c) : run_with<pulse_element>(m, c);
 }
 
 /// max over the output times and probes of the distance to the reference [m].

@@ -34,9 +34,11 @@
 #include "aancf/adaptivity/adaptation_rules.hpp"
 #include "aancf/adaptivity/bending_angle_estimator.hpp"
 #include "aancf/adaptivity/estimator.hpp"
+#include "aancf/adaptivity/look_ahead.hpp"
 #include "aancf/adaptivity/marks.hpp"
 #include "aancf/adaptivity/markers.hpp"
 #include "aancf/adaptivity/merge_rules.hpp"
+#include "aancf/adaptivity/recovery_estimator.hpp"
 #include "aancf/mesh/mesh_change.hpp"
 
 namespace aancf {
@@ -248,5 +250,58 @@ adaptive_driver<bending_angle_estimator, threshold_marker, MergeRule> paper_adap
     return {bending_angle_estimator(p.straight_angle), threshold_marker(p.phi_max, p.phi_min), std::move(merge_rule),
             p.rules()};
 }
+
+/// The recommended adaptive configuration, chosen by bench/accuracy_per_cost on the paper's falling cable and
+/// the taut-cable pulse (docs/RESULTS.md): the recovered-curvature estimator (6.2) in `norm`, looking ahead
+/// `look_ahead_steps` time steps (6.3), the tolerance marker (equidistribution with a coarsening margin),
+/// the paper's plain merge, bisection, a check every `check_every_steps` steps and a dwell of `dwell_steps`
+/// steps. Times are in steps of the run because the user's dt already resolves the motion's time scale.
+/// `tolerance` is the one accuracy knob: the estimated root-mean-square slope error of the cable [rad]
+/// (displacement norm: [m]; energy norm: [J^(1/2)]); a smaller one gives a smaller error.
+///
+///     aancf::recommended_adaptivity preset{1e-3, 2.5e-4};   // TOL = 1e-3 rad, dt = 2.5e-4 s
+///     auto driver = preset.driver();
+///     aancf::adapt_initial_mesh(driver, sim, preset.initial_passes);
+///     sim.run_to(3.0, 2.5e-4, driver);
+struct recommended_adaptivity {
+    double tolerance;  ///< TOL, in the unit of `norm`
+    double dt;         ///< the run's time step [s]
+    estimate_norm norm = estimate_norm::slope;
+    double coarsening_margin = 4;         ///< merge below TOL / (margin sqrt(N))
+    std::size_t check_every_steps = 10;
+    double look_ahead_steps = 200;        ///< tau = look_ahead_steps dt
+    double dwell_steps = 200;             ///< min_dwell = dwell_steps dt
+    int initial_passes = 0;               ///< adapt_initial_mesh passes before the first step
+    double min_length = 1e-3;             ///< [m]
+    std::size_t max_elements = 10000;
+
+    /// Throws std::invalid_argument naming a parameter out of range.
+    void validate() const {
+        const char* who = "recommended_adaptivity";
+        require_positive(tolerance, who, "tolerance");
+        require_positive(dt, who, "dt", "s");
+        require_parameter(is_finite(coarsening_margin) && coarsening_margin >= 1, who, "coarsening_margin",
+                          ">= 1 and finite", coarsening_margin);
+        require_non_negative(look_ahead_steps, who, "look_ahead_steps");
+        require_non_negative(dwell_steps, who, "dwell_steps");
+        require_parameter(initial_passes >= 0, who, "initial_passes", ">= 0", initial_passes);
+        rules().validate();
+    }
+
+    adaptation_rules rules() const {
+        adaptation_rules r;
+        r.min_length = min_length;
+        r.max_elements = max_elements;
+        r.min_dwell = dwell_steps * dt;
+        r.check_every_steps = check_every_steps;
+        return r;
+    }
+
+    auto driver() const {
+        validate();
+        return adaptive_driver(look_ahead(recovery_estimator(norm), look_ahead_steps * dt),
+                               tolerance_marker(tolerance, coarsening_margin), plain_merge{}, rules());
+    }
+};
 
 }  // namespace aancf
