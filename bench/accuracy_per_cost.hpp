@@ -92,6 +92,7 @@ struct run_result {
     double wall_time = 0;                           ///< integration alone [s]
     double check_time = 0;                          ///< of which in adaptivity checks [s]
     std::size_t steps = 0, rejected_steps = 0, mesh_changes = 0, checks = 0;
+    std::size_t newton_iterations = 0, factorizations = 0, force_evaluations = 0;
     double min_element = 0;                         ///< shortest element ever [m]
 };
 
@@ -256,6 +257,9 @@ run_result run_with(const model_parameters& m, const run_configuration& c) {
     out.final_elements = sim.problem().mesh().element_count();
     out.steps = stepper.counters().steps;
     out.rejected_steps = stepper.counters().rejected_steps;
+    out.newton_iterations = stepper.counters().newton_iterations;
+    out.factorizations = stepper.counters().factorizations;
+    out.force_evaluations = stepper.counters().force_evaluations;
     return out;
 }
 

@@ -127,7 +127,8 @@ int main(int argc, char** argv) {
     }
     std::cout.precision(4);
     std::cout << "error " << max_distance(r, reference) << " avg " << r.average_elements << " max " << r.max_elements
-              << " final " << r.final_elements << " wall " << r.wall_time << " check " << r.check_time << " changes "
+              << " final " << r.final_elements << " newton " << r.newton_iterations << " fact " << r.factorizations
+              << " forces " << r.force_evaluations << " wall " << r.wall_time << " check " << r.check_time << " changes "
               << r.mesh_changes << " checks " << r.checks << " rejected " << r.rejected_steps << " hmin " << r.min_element
               << '\n';
 }

@@ -682,8 +682,12 @@ struct tip_history {
     std::vector<Eigen::Vector2d> tip;
     std::size_t final_elements = 0;
 };
-template <class Hook>
-tip_history run_with_hook(Hook& hook, double t_end = end_time, int elements = initial_elements) {
+struct start_as_is {
+    template <class Simulation>
+    void operator()(Simulation&) const {}
+};
+template <class Hook, class Start = start_as_is>
+tip_history run_with_hook(Hook& hook, double t_end = end_time, int elements = initial_elements, Start start = {}) {
     problem_type cable(aancf::line_mesh<double>(cable_length, elements),
                        aancf::cable_properties<double>::circular(youngs_modulus, density, diameter, damping), {},
                        Eigen::Vector2d(0, -9.81));
@@ -694,6 +698,7 @@ tip_history run_with_hook(Hook& hook, double t_end = end_time, int elements = in
     initial.q = cable.straight_configuration({0, 0}, {1, 0});
     initial.q_dot.setZero(initial.q.size());
     aancf::simulation sim(cable, stepper, initial);
+    start(sim);
     tip_history out;
     sim.run_to(t_end, time_step, [&](auto& s) {
         const bool changed = hook(s);
@@ -883,13 +888,15 @@ TEST_CASE("the recommended configuration: TOL is an accuracy knob, and the mesh 
           "[adaptivity][driver][recommended]") {
     // The falling cable at TOL = 1e-2 and 1e-3 rad against a uniform 72-element run (whose own error, 2e-4 m,
     // is far below the errors compared): a tenfold smaller TOL gives a smaller tip error (measured
-    // 0.059 m and 0.0041 m); the mesh changes at most 40 times per simulated second (measured 14 and 23).
+    // 0.041 m and 0.0035 m); the mesh changes at most 40 times per simulated second (measured 8 and 18).
     const auto keep_mesh = [](auto&) { return false; };
     const tip_history reference = run_with_hook(keep_mesh, end_time, 72);
     std::vector<double> errors;
     for (double tolerance : {1e-2, 1e-3}) {
-        auto driver = aancf::recommended_adaptivity{tolerance, time_step}.driver();
-        const tip_history run = run_with_hook(driver);
+        const aancf::recommended_adaptivity preset{tolerance, time_step};
+        auto driver = preset.driver();
+        const tip_history run = run_with_hook(driver, end_time, initial_elements,
+                                              [&](auto& sim) { aancf::adapt_initial_mesh(driver, sim, preset.initial_passes); });
         REQUIRE(run.tip.size() == reference.tip.size());
         double worst = 0;
         for (std::size_t k = 0; k < run.tip.size(); ++k) worst = std::max(worst, (run.tip[k] - reference.tip[k]).norm());

@@ -267,11 +267,11 @@ struct recommended_adaptivity {
     double tolerance;  ///< TOL, in the unit of `norm`
     double dt;         ///< the run's time step [s]
     estimate_norm norm = estimate_norm::slope;
-    double coarsening_margin = 4;         ///< merge below TOL / (margin sqrt(N))
-    std::size_t check_every_steps = 10;
-    double look_ahead_steps = 200;        ///< tau = look_ahead_steps dt
+    double coarsening_margin = 6;         ///< merge below TOL / (margin sqrt(N))
+    std::size_t check_every_steps = 40;   ///< (the check then costs about 1 % of a run)
+    double look_ahead_steps = 100;        ///< tau = look_ahead_steps dt
     double dwell_steps = 200;             ///< min_dwell = dwell_steps dt
-    int initial_passes = 0;               ///< adapt_initial_mesh passes before the first step
+    int initial_passes = 8;               ///< adapt_initial_mesh passes before the first step
     double min_length = 1e-3;             ///< [m]
     std::size_t max_elements = 10000;
 
