@@ -9,6 +9,7 @@
 /// hits all alike, and prints each one's time relative to the default.
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/integrator/simulation.hpp>
+#include <aancf/linear_solver/chain.hpp>
 #include <aancf/linear_solver/cholmod.hpp>
 
 #include <algorithm>
@@ -137,6 +138,8 @@ int main(int argc, char** argv) {
     const std::vector<variant> variants = {
         {"CHOLMOD simplicial, modified Newton (default)",
          [&] { return run_benchmark<aancf::cholmod_schur_solver>(36, t_variant, update::when_slow); }},
+        {"chain, modified Newton",
+         [&] { return run_benchmark<aancf::chain_solver>(36, t_variant, update::when_slow); }},
         {"CHOLMOD simplicial, full Newton",
          [&] { return run_benchmark<aancf::cholmod_schur_solver>(36, t_variant, update::every_iteration); }},
         {"CHOLMOD supernodal, modified Newton",

@@ -51,6 +51,8 @@ aancf_add_test_if_present(NAME test_element    SOURCES element/ancf_cable.test.c
 aancf_add_test_if_present(NAME test_mesh       SOURCES mesh/line_mesh.test.cpp)
 aancf_add_test_if_present(NAME test_integrator SOURCES integrator/hht_index3.test.cpp
                           LIBS aancf::cholmod)
+aancf_add_test_if_present(NAME test_linear_solver SOURCES linear_solver/saddle_point.test.cpp
+                          LIBS aancf::cholmod)
 aancf_add_test_if_present(NAME test_adaptivity SOURCES adaptivity/adaptivity.test.cpp
                           LIBS aancf::cholmod)
 aancf_add_test_if_present(NAME test_estimators SOURCES adaptivity/estimators.test.cpp)

@@ -25,6 +25,7 @@
 #include "aancf/assembly/cable_problem.hpp"
 #include "aancf/integrator/hht_index3.hpp"
 #include "aancf/integrator/simulation.hpp"
+#include "aancf/linear_solver/chain.hpp"
 #include "aancf/linear_solver/cholmod.hpp"
 #include "aancf/linear_solver/saddle_point.hpp"
 
@@ -363,6 +364,7 @@ TEST_CASE("every linear-solver policy gives the same trajectory", "[integrator][
     // ten times the largest increment tolerance a step may be left with.
     const Eigen::VectorXd reference = benchmark_positions_with<aancf::cholmod_schur_solver>();
     const std::vector<std::pair<std::string, Eigen::VectorXd>> others = {
+        {"chain_solver", benchmark_positions_with<aancf::chain_solver>()},
         {"cholmod_supernodal_schur_solver", benchmark_positions_with<aancf::cholmod_supernodal_schur_solver>()},
         {"cholmod_simplicial_schur_solver", benchmark_positions_with<aancf::cholmod_simplicial_schur_solver>()},
         {"eigen_schur_solver", benchmark_positions_with<aancf::eigen_schur_solver>()},
@@ -604,78 +606,4 @@ TEST_CASE("a tip point force gives the beam-theory deflection of a cantilever", 
     CHECK(max_abs(state.q_dot) < 1e-6);
     CHECK(-tip_position(beam, state)(1) == Approx(delta).epsilon(5e-4));
     CHECK(std::abs(tip_position(beam, state)(0) - L) < 1e-4);
-}
-
-namespace {
-/// The dense solution of [A G^T; G 0][x; y] = [f; g].
-void dense_saddle_solution(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eigen::VectorXd& f,
-                           const Eigen::VectorXd& g, Eigen::VectorXd& x, Eigen::VectorXd& y) {
-    const Eigen::Index n = A.rows(), m = G.rows();
-    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
-    K.topLeftCorner(n, n) = A;
-    K.topRightCorner(n, m) = G.transpose();
-    K.bottomLeftCorner(m, n) = G;
-    Eigen::VectorXd rhs(n + m);
-    rhs << f, g;
-    const Eigen::VectorXd solution = K.fullPivLu().solve(rhs);
-    x = solution.head(n);
-    y = solution.tail(m);
-}
-}  // namespace
-
-TEST_CASE("the Schur solver augments A where the constraints remove its indefinite directions",
-          "[integrator][linear_solver]") {
-    // A is indefinite only along DOF 2, which the constraint fixes (like a clamped root's slope DOF, whose tiny
-    // mass can lose against a negative geometric stiffness): A + w G^T G is positive definite, Cholesky works
-    // and the solution is the saddle point's. The second constraint couples DOFs 0 and 1, inside the pattern.
-    Eigen::MatrixXd A_dense(4, 4);
-    A_dense << 4, 1, 0, 0,  //
-        1, 3, 0, 0,         //
-        0, 0, -0.5, 0.2,    //
-        0, 0, 0.2, 2;
-    Eigen::MatrixXd G_dense(2, 4);
-    G_dense << 0, 0, 1, 0,  //
-        1, -1, 0, 0;
-    const Eigen::SparseMatrix<double> A = A_dense.sparseView(), G = G_dense.sparseView();
-    const Eigen::Vector4d f(1, -2, 3, 0.5);
-    const Eigen::Vector2d g(0.25, -1);
-    Eigen::VectorXd x_expected, y_expected, x, y;
-    dense_saddle_solution(A_dense, G_dense, f, g, x_expected, y_expected);
-
-    aancf::eigen_schur_solver solver;
-    solver.analyzePattern(A, G);
-    solver.factorize(A, G);
-    REQUIRE(solver.info() == Eigen::Success);
-    CHECK(solver.augmented());
-    CHECK(solver.fallbacks() == 0);  // Cholesky of the augmented block succeeded
-    solver.solve(G, f, g, x, y);
-    // a 4 x 4 system with condition ~10: agreement to 1e-13 is round-off
-    CHECK((x - x_expected).lpNorm<Eigen::Infinity>() < 1e-13);
-    CHECK((y - y_expected).lpNorm<Eigen::Infinity>() < 1e-13);
-
-    // A constraint coupling DOFs 0 and 3, whose G^T G leaves A's pattern: no augmentation; the indefinite
-    // block then falls back to SparseLU (once per pattern) and the solution is still the saddle point's.
-    Eigen::MatrixXd G_far(2, 4);
-    G_far << 0, 0, 1, 0,  //
-        1, 0, 0, -1;
-    const Eigen::SparseMatrix<double> G2 = G_far.sparseView();
-    dense_saddle_solution(A_dense, G_far, f, g, x_expected, y_expected);
-    std::vector<aancf::diagnostic> said;
-    aancf::eigen_schur_solver plain;
-    {
-        aancf::scoped_diagnostic_sink capture([&](const aancf::diagnostic& d) { said.push_back(d); });
-        plain.analyzePattern(A, G2);
-        plain.factorize(A, G2);
-        plain.factorize(A, G2);  // the fallback is said once, not at every factorisation
-    }
-    REQUIRE(plain.info() == Eigen::Success);
-    CHECK_FALSE(plain.augmented());
-    CHECK(plain.fallbacks() == 1);
-    REQUIRE(said.size() == 1);  // through the diagnostics sink, not std::cerr
-    CHECK(said[0].level == aancf::diagnostic_level::warning);
-    CHECK(said[0].source == "schur_complement_solver");
-    CHECK_THAT(said[0].message, Catch::Contains("SparseLU"));
-    plain.solve(G2, f, g, x, y);
-    CHECK((x - x_expected).lpNorm<Eigen::Infinity>() < 1e-12);
-    CHECK((y - y_expected).lpNorm<Eigen::Infinity>() < 1e-12);
 }

@@ -5,14 +5,16 @@
 ///
 /// This is the interface an integrator sees (the HHT stepper knows nothing else):
 ///   dofs(), constraint_count(), topology_version()
-///   iteration_matrix_pattern(), constraint_jacobian_pattern()     -- sparsity, fixed per topology
+///   iteration_matrix_pattern(upper_triangle_only), constraint_jacobian_pattern()  -- sparsity, fixed per topology
 ///   forces(t, q, q_dot, Q), mass_times(v, out)
 ///   forces_and_iteration_matrix(t, q, q_dot, c_M, c_D, c_K, symmetric, Q, A)   -- A = c_M M + c_D D + c_K K
 ///   constraints(t, q, Phi, Phi_q), constraint_acceleration_rhs(t, q, q_dot, gamma)
 ///
 /// Node j's coordinates [r_j; r_x,j] are q(4j .. 4j+3), nodes ordered along the cable, so element i
-/// reads the contiguous q(4i .. 4i+7). The sparsity pattern and the scatter map (element entry ->
-/// value slot) are built once per mesh topology; each Newton iteration refills values in place.
+/// reads the contiguous q(4i .. 4i+7) and the iteration matrix is block tridiagonal in 4 x 4 node blocks.
+/// Its pattern is that chain (all of it, or its upper triangle for symmetric solvers), so the scatter of
+/// an element's 8 x 8 block is computed from the column starts (no map is stored); each Newton iteration
+/// refills values in place.
 ///
 ///     aancf::cable_problem<> cable(aancf::line_mesh<double>(3.0, 36), props);
 ///     cable.add_constraint(aancf::clamped_node<double>(0, {0, 0}, {1, 0}));
@@ -132,10 +134,37 @@ public:
     Eigen::Index dofs() const { return static_cast<Eigen::Index>(node_dofs * mesh_.node_count()); }
     Eigen::Index constraint_count() const { return constraint_rows_; }
     std::size_t topology_version() const { return mesh_.topology_version(); }
-    const sparse_matrix& iteration_matrix_pattern() const { return pattern_; }
+    /// The pattern of the iteration matrix: the chain of 4 x 4 node blocks, whole or (upper_triangle_only,
+    /// for solvers that read only that) its upper triangle. Built on demand (the caller keeps it).
+    sparse_matrix iteration_matrix_pattern(bool upper_triangle_only = false) const {
+        const Eigen::Index n = dofs();
+        sparse_matrix pattern(n, n);
+        pattern.reserve(upper_triangle_only ? upper_nonzeros() : full_nonzeros());
+        // column by column: the rows of the previous, own and (full only) next node, ascending
+        std::vector<typename sparse_matrix::StorageIndex> outer(static_cast<std::size_t>(n + 1), 0);
+        for (Eigen::Index col = 0; col < n; ++col) {
+            const Eigen::Index first = column_first_row(col);
+            const Eigen::Index last = upper_triangle_only ? col : std::min(n - 1, 4 * (col / 4) + 7);
+            outer[static_cast<std::size_t>(col + 1)] =
+                outer[static_cast<std::size_t>(col)] + static_cast<typename sparse_matrix::StorageIndex>(last - first + 1);
+        }
+        pattern.resizeNonZeros(outer.back());
+        std::copy(outer.begin(), outer.end(), pattern.outerIndexPtr());
+        for (Eigen::Index col = 0; col < n; ++col)
+            for (auto k = outer[static_cast<std::size_t>(col)]; k < outer[static_cast<std::size_t>(col + 1)]; ++k) {
+                pattern.innerIndexPtr()[k] =
+                    static_cast<typename sparse_matrix::StorageIndex>(column_first_row(col) + (k - outer[static_cast<std::size_t>(col)]));
+                pattern.valuePtr()[k] = scalar(0);
+            }
+        return pattern;
+    }
     const sparse_matrix& constraint_jacobian_pattern() const { return constraint_pattern_; }
-    /// The mass matrix, in the iteration matrix's pattern.
-    const sparse_matrix& mass_matrix() const { return mass_; }
+    /// The mass matrix (whole, in the iteration matrix's pattern), built on demand.
+    sparse_matrix mass_matrix() const {
+        sparse_matrix M = iteration_matrix_pattern();
+        add_mass(scalar(1), M);
+        return M;
+    }
     /// out = M v, element by element (M_e is rho A L/420 [...] (x) I2: a 4 x 4 block per direction), which
     /// is several times cheaper than a general sparse product.
     void mass_times(const vector& v, vector& out) const {
@@ -170,27 +199,31 @@ public:
     /// a matrix that has iteration_matrix_pattern(). With `symmetric` the element tangents are replaced by
     /// their symmetric parts (for Cholesky solvers; the non-symmetric part is the small Kelvin-Voigt term
     /// EA C deps (d2eps e_dot)^T, so Newton stays fast).
+    /// A may have the whole pattern or its upper triangle (iteration_matrix_pattern(true)), which is filled
+    /// with the symmetric part whatever `symmetric` says.
     void forces_and_iteration_matrix(scalar t, const vector& q, const vector& q_dot, scalar c_M, scalar c_D, scalar c_K,
                                      bool symmetric, vector& Q, sparse_matrix& A) const {
         check_size(q, "q");
         check_size(q_dot, "q_dot");
-        if (A.nonZeros() != mass_.nonZeros() || A.rows() != dofs())
+        const bool upper = A.nonZeros() == upper_nonzeros();
+        if (A.rows() != dofs() || A.cols() != dofs() || !A.isCompressed() ||
+            (!upper && A.nonZeros() != full_nonzeros()))
             throw std::invalid_argument("cable_problem: iteration matrix does not have the current pattern");
         external_forces(t, Q);
-        scalar* values = A.valuePtr();
-        const scalar* mass_values = mass_.valuePtr();
-        for (Eigen::Index k = 0; k < mass_.nonZeros(); ++k) values[k] = c_M * mass_values[k];
+        std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), scalar(0));
         typename Element::vector8 Qe;
         typename Element::matrix8 Ae;
         for (std::size_t i = 0; i < elements_.size(); ++i) {
             elements_[i].internal_forces_and_combined_tangent(q.template segment<8>(4 * i),
                                                               q_dot.template segment<8>(4 * i), c_D, c_K, Qe, Ae);
             Q.template segment<8>(4 * i) += Qe;
-            if (symmetric) Ae = (Ae + Ae.transpose()).eval() / 2;
-            const auto& slots = element_slots_[i];
-            for (int c = 0; c < 8; ++c)
-                for (int r = 0; r < 8; ++r) values[slots[8 * c + r]] += Ae(r, c);
+            add_element_mass(i, c_M, Ae);
+            if (upper || symmetric)
+                scatter_symmetric(i, Ae, upper, A);
+            else
+                scatter(i, Ae, A);
         }
+        add_point_masses(c_M, A);
     }
 
     /// Phi(q, t) and Phi_q (refilled in a matrix with constraint_jacobian_pattern()).
@@ -225,7 +258,11 @@ public:
     }
 
     // --- energies (THEORY.md section 2) ----------------------------------------------------------
-    scalar kinetic_energy(const vector& q_dot) const { return q_dot.dot(mass_ * q_dot) / 2; }
+    scalar kinetic_energy(const vector& q_dot) const {
+        vector momentum;
+        mass_times(q_dot, momentum);
+        return q_dot.dot(momentum) / 2;
+    }
     scalar strain_energy(const vector& q) const {
         scalar energy = 0;
         for (std::size_t i = 0; i < elements_.size(); ++i) energy += elements_[i].strain_energy(q.template segment<8>(4 * i));
@@ -283,6 +320,73 @@ private:
         for (const auto& f : point_forces_) Q.template segment<2>(4 * *mesh_.index_of(f.node_id)) += f.force(t);
     }
 
+    // --- the chain pattern: column col (of node J = col / 4) holds the rows of nodes J - 1, J (and J + 1
+    // in the whole pattern), ascending; in the upper triangle only those up to col ---
+    static Eigen::Index column_first_row(Eigen::Index col) { return 4 * std::max<Eigen::Index>(col / 4 - 1, 0); }
+    Eigen::Index full_nonzeros() const {
+        const Eigen::Index nodes = dofs() / 4;
+        return 16 * (3 * nodes - 2);
+    }
+    Eigen::Index upper_nonzeros() const {
+        const Eigen::Index nodes = dofs() / 4;
+        return 16 * (nodes - 1) + 10 * nodes;
+    }
+    /// The value index of (row, col) in a chain pattern with the column starts `outer`.
+    static Eigen::Index chain_slot(const typename sparse_matrix::StorageIndex* outer, Eigen::Index row, Eigen::Index col) {
+        return outer[col] + (row - column_first_row(col));
+    }
+
+    /// Ae += c_M M_e (M_e = m_e (x) I2, THEORY.md section 1).
+    void add_element_mass(std::size_t i, scalar c_M, typename Element::matrix8& Ae) const {
+        const auto& m = element_mass_blocks_[i];
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) {
+                const scalar v = c_M * m(r, c);
+                Ae(2 * r, 2 * c) += v;
+                Ae(2 * r + 1, 2 * c + 1) += v;
+            }
+    }
+    /// The symmetric part of element i's block into A (its upper triangle only if `upper`, else whole).
+    void scatter_symmetric(std::size_t i, const typename Element::matrix8& Ae, bool upper, sparse_matrix& A) const {
+        const auto* outer = A.outerIndexPtr();
+        scalar* values = A.valuePtr();
+        const Eigen::Index base = static_cast<Eigen::Index>(4 * i);
+        for (int c = 0; c < 8; ++c) {
+            scalar* column = values + chain_slot(outer, base, base + c);
+            for (int r = 0; r <= c; ++r) column[r] += (Ae(r, c) + Ae(c, r)) / 2;
+            if (!upper)
+                for (int r = c + 1; r < 8; ++r) column[r] += (Ae(r, c) + Ae(c, r)) / 2;
+        }
+    }
+    /// Element i's whole block into the whole pattern of A.
+    void scatter(std::size_t i, const typename Element::matrix8& Ae, sparse_matrix& A) const {
+        const auto* outer = A.outerIndexPtr();
+        scalar* values = A.valuePtr();
+        const Eigen::Index base = static_cast<Eigen::Index>(4 * i);
+        for (int c = 0; c < 8; ++c) {
+            scalar* column = values + chain_slot(outer, base, base + c);
+            for (int r = 0; r < 8; ++r) column[r] += Ae(r, c);
+        }
+    }
+    void add_point_masses(scalar c_M, sparse_matrix& A) const {
+        for (const auto& m : point_masses_) {
+            const Eigen::Index j = static_cast<Eigen::Index>(*mesh_.index_of(m.node_id));
+            for (Eigen::Index d = 0; d < 2; ++d)
+                A.valuePtr()[chain_slot(A.outerIndexPtr(), 4 * j + d, 4 * j + d)] += c_M * m.mass;
+        }
+    }
+    /// A += c_M M in a chain pattern (whole or upper).
+    void add_mass(scalar c_M, sparse_matrix& A) const {
+        const bool upper = A.nonZeros() == upper_nonzeros();
+        typename Element::matrix8 Me;
+        for (std::size_t i = 0; i < elements_.size(); ++i) {
+            Me.setZero();
+            add_element_mass(i, c_M, Me);
+            scatter_symmetric(i, Me, upper, A);
+        }
+        add_point_masses(c_M, A);
+    }
+
     static Eigen::Index slot_of(const sparse_matrix& m, Eigen::Index row, Eigen::Index col) {
         const auto* begin = m.innerIndexPtr() + m.outerIndexPtr()[col];
         const auto* end = m.innerIndexPtr() + m.outerIndexPtr()[col + 1];
@@ -298,23 +402,7 @@ private:
         for (std::size_t i = 0; i < mesh_.element_count(); ++i)
             elements_.emplace_back(mesh_.element_length(i), properties_, orders_);
 
-        // pattern: the 8 x 8 block of every element (block tridiagonal in 4 x 4 node blocks)
-        std::vector<Eigen::Triplet<scalar>> entries;
-        entries.reserve(64 * elements_.size());
-        for (std::size_t i = 0; i < elements_.size(); ++i)
-            for (int c = 0; c < 8; ++c)
-                for (int r = 0; r < 8; ++r) entries.emplace_back(4 * i + r, 4 * i + c, scalar(0));
-        pattern_.resize(n, n);
-        pattern_.setFromTriplets(entries.begin(), entries.end());
-        pattern_.makeCompressed();
-        element_slots_.assign(elements_.size(), {});
-        for (std::size_t i = 0; i < elements_.size(); ++i)
-            for (int c = 0; c < 8; ++c)
-                for (int r = 0; r < 8; ++r) element_slots_[i][8 * c + r] = slot_of(pattern_, 4 * i + r, 4 * i + c);
-
-        // mass and gravity
-        mass_ = pattern_;
-        std::fill(mass_.valuePtr(), mass_.valuePtr() + mass_.nonZeros(), scalar(0));
+        // mass blocks and gravity (the iteration matrix's chain pattern is built on demand)
         gravity_force_.setZero(n);
         element_mass_blocks_.clear();
         for (std::size_t i = 0; i < elements_.size(); ++i) {
@@ -323,13 +411,10 @@ private:
             for (int c = 0; c < 4; ++c)
                 for (int r = 0; r < 4; ++r) block(r, c) = Me(2 * r, 2 * c);
             element_mass_blocks_.push_back(block);
-            for (int c = 0; c < 8; ++c)
-                for (int r = 0; r < 8; ++r) mass_.valuePtr()[element_slots_[i][8 * c + r]] += Me(r, c);
             gravity_force_.template segment<8>(4 * i) += elements_[i].gravity_force(gravity_);
         }
         for (const auto& m : point_masses_) {
             const std::size_t j = *mesh_.index_of(m.node_id);
-            for (int d = 0; d < 2; ++d) mass_.coeffRef(4 * j + d, 4 * j + d) += m.mass;
             gravity_force_.template segment<2>(4 * j) += m.mass * gravity_;
         }
 
@@ -370,8 +455,7 @@ private:
 
     // caches of the current topology (rebuild())
     std::vector<Element> elements_;
-    sparse_matrix pattern_, mass_, constraint_pattern_;
-    std::vector<std::array<Eigen::Index, 64>> element_slots_;
+    sparse_matrix constraint_pattern_;
     std::vector<Eigen::Matrix<scalar, 4, 4>> element_mass_blocks_;  ///< the scalar 4 x 4 factor of each M_e
     std::vector<constraint_block> constraint_blocks_;
     Eigen::Index constraint_rows_ = 0;

@@ -23,11 +23,13 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstddef>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "aancf/linear_solver/saddle_point.hpp"
 #include "aancf/model/cable_properties.hpp"
@@ -82,6 +84,26 @@ struct hht_options {
     restart_accelerations restart = restart_accelerations::transferred;  ///< see hht_index3::restart()
 };
 
+/// Which guess of q_dd,n+1 the predictor takes for a coordinate (hht_history::predictor).
+enum class acceleration_predictor : std::uint8_t {
+    hold,         ///< q_dd,n
+    extrapolate,  ///< q_dd,n + (h / h_prev) (q_dd,n - q_dd,n-1), second order on smooth motion
+    stiff,        ///< -(1 - 2 beta)/(2 beta) q_dd,n: the displacement update's q_dd terms cancel
+};
+
+/// What the stepper carries from step to step beyond the state (t, q, q_dot, q_dd, lambda): the HHT
+/// history vector and the predictor's data. A plain struct, so that it can be read and set as a whole
+/// (for a checkpoint; hht_index3::history()). The kept factorisation of a modified Newton iteration is not
+/// part of it: it is a cache (a restart refactorises, which moves the iterates within the tolerances).
+struct hht_history {
+    Eigen::VectorXd force_history;    ///< (Phi_q^T lambda - Q)_n [N], the HHT alpha term
+    Eigen::VectorXd previous_q_ddot;  ///< q_dd,n-1 (empty: none since the last (re)start)
+    Eigen::VectorXd previous_lambda;  ///< lambda_n-1
+    double previous_step = 0;         ///< h_n-1 [s] (0: no step since the last (re)start)
+    /// Per coordinate, the guess that was closest to the converged q_dd in the last step (see try_step).
+    std::vector<acceleration_predictor> predictor;
+};
+
 /// Counters of a run, available after it.
 struct hht_counters {
     std::size_t steps = 0, rejected_steps = 0, newton_iterations = 0, factorizations = 0, symbolic_analyses = 0,
@@ -127,6 +149,8 @@ public:
     const hht_counters& counters() const { return counters_; }
     /// The linear solver (e.g. to read a Schur solver's fallbacks()).
     const LinearSolver& linear_solver() const { return solver_; }
+    /// The HHT history and predictor data (hht_history).
+    const hht_history& history() const { return history_; }
     double gamma() const { return gamma_; }
     double beta() const { return beta_; }
 
@@ -171,15 +195,7 @@ public:
         if (factorization_valid_ && std::abs(h - factorized_step_) > 0.01 * factorized_step_)
             factorization_valid_ = false;
 
-        // predictor: q_dd and lambda extrapolated linearly from the last two steps (second-order accurate,
-        // so Newton starts closer), or held constant after a (re)start
-        q_ddot_ = state.q_ddot;
-        lambda_ = state.lambda;
-        if (previous_step_ > 0 && previous_q_ddot_.size() == q_ddot_.size()) {
-            const double ratio = h / previous_step_;
-            q_ddot_ += ratio * (state.q_ddot - previous_q_ddot_);
-            lambda_ += ratio * (state.lambda - previous_lambda_);
-        }
+        predict(state, h);
         base_q_ = state.q + h * state.q_dot + (h * h / 2 * (1 - 2 * beta_)) * state.q_ddot;
         base_q_dot_ = state.q_dot + (h * (1 - gamma_)) * state.q_ddot;
 
@@ -204,7 +220,7 @@ public:
             // r_1 = M q_dd/(1+alpha) + Phi_q^T lambda - Q - alpha/(1+alpha) (Phi_q^T lambda - Q)_n
             constraint_force_.noalias() = constraint_jacobian_.transpose() * lambda_;
             problem.mass_times(q_ddot_, mass_acceleration_);
-            residual_ = c_mass * mass_acceleration_ + constraint_force_ - forces_ - (alpha * c_mass) * history_;
+            residual_ = c_mass * mass_acceleration_ + constraint_force_ - forces_ - (alpha * c_mass) * history_.force_history;
             result.residual = residual_.lpNorm<Eigen::Infinity>();
             const double constraint_violation = phi_.size() ? phi_.lpNorm<Eigen::Infinity>() : 0.0;
             if (!std::isfinite(result.residual) || !std::isfinite(constraint_violation)) {
@@ -214,6 +230,17 @@ public:
             if (need_matrix) {
                 solver_.factorize(iteration_matrix_, constraint_jacobian_);
                 ++counters_.factorizations;
+                if (solver_.info() != Eigen::Success) {
+                    // The matrix at this iterate is not positive definite (far from the solution, e.g. the
+                    // first step after a start, whose predictor carries the index-1 accelerations of the
+                    // clamp's boundary layer): use the one at the step's start state, which is.
+                    problem.forces_and_iteration_matrix(state.t, state.q, state.q_dot, c_mass, c_damping,
+                                                        c_stiffness, LinearSolver::symmetric, forces_,
+                                                        iteration_matrix_);
+                    ++counters_.jacobian_evaluations;
+                    solver_.factorize(iteration_matrix_, constraint_jacobian_);
+                    ++counters_.factorizations;
+                }
                 if (solver_.info() != Eigen::Success) {
                     factorization_valid_ = false;
                     result.reason = "the iteration matrix could not be factorised";
@@ -269,9 +296,10 @@ public:
             factorization_valid_ = false;
             return result;
         }
-        previous_q_ddot_ = state.q_ddot;
-        previous_lambda_ = state.lambda;
-        previous_step_ = h;
+        learn_predictor(state, h);
+        history_.previous_q_ddot = state.q_ddot;
+        history_.previous_lambda = state.lambda;
+        history_.previous_step = h;
         state.t = t_next;
         state.q = q_;
         state.q_dot = q_dot_;
@@ -279,7 +307,7 @@ public:
         state.lambda = lambda_;
         // (Phi_q^T lambda - Q)_{n+1} from the converged equation r_1 = 0 (exact to the residual tolerance,
         // and needs no force evaluation at the final iterate)
-        history_ = (alpha * c_mass) * history_ - c_mass * mass_acceleration_;
+        history_.force_history = (alpha * c_mass) * history_.force_history - c_mass * mass_acceleration_;
         ++counters_.steps;
         return result;
     }
@@ -297,13 +325,16 @@ private:
         check_vector(state.q_dot, n, "q_dot");
         if (keep_accelerations) check_vector(state.q_ddot, n, "q_ddot");
         require_parameter(std::isfinite(state.t), "hht_index3", "t", "finite", state.t, "s");
-        iteration_matrix_ = problem.iteration_matrix_pattern();
+        iteration_matrix_ = problem.iteration_matrix_pattern(LinearSolver::symmetric);  // upper triangle for symmetric solvers
         constraint_jacobian_ = problem.constraint_jacobian_pattern();
         solver_.analyzePattern(iteration_matrix_, constraint_jacobian_);
         ++counters_.symbolic_analyses;
         topology_version_ = problem.topology_version();
         factorization_valid_ = false;
-        previous_step_ = 0;  // no extrapolation across a (re)start
+        history_.previous_step = 0;  // no extrapolation across a (re)start
+        history_.previous_q_ddot.resize(0);
+        history_.previous_lambda.resize(0);
+        history_.predictor.assign(static_cast<std::size_t>(n), acceleration_predictor::stiff);
 
         problem.forces_and_iteration_matrix(state.t, state.q, state.q_dot, 1.0, 0.0, 0.0, LinearSolver::symmetric, forces_,
                                             iteration_matrix_);
@@ -329,7 +360,59 @@ private:
         // (Phi_q^T lambda - Q)_n such that the equation of motion holds with the state's q_dd:
         // -M q_dd (for the index-1 start, exactly Phi_q^T lambda - Q)
         problem.mass_times(state.q_ddot, mass_acceleration_);
-        history_ = -mass_acceleration_;
+        history_.force_history = -mass_acceleration_;
+    }
+
+    /// The Newton start q_dd,n+1 (into q_ddot_) and lambda_n+1 (into lambda_). No single guess suits every
+    /// coordinate: on smooth motion the linear extrapolation from the last two steps is second-order
+    /// accurate, but a stiff, heavily damped mode (the boundary layer of the index-1 accelerations at a
+    /// clamp, the new node after a divide) has HHT accelerations that alternate in sign from step to step
+    /// and decay only by the spectral radius, and there the extrapolation is several times worse than
+    /// holding q_dd; on such modes the converged step barely moves, which the `stiff` guess predicts.
+    /// So each coordinate takes the guess that was closest to its converged q_dd in the last step
+    /// (learn_predictor()), starting from `stiff` after a (re)start, where nothing has been learnt: a
+    /// smooth coordinate's error is then linear in the Newton correction, a stiff one's is not (on a 3 m
+    /// cable of 3e4 elements, holding the index-1 accelerations predicts slope changes that make the
+    /// first iteration matrix indefinite). lambda is extrapolated linearly (held after a (re)start).
+    void predict(const dynamic_state<double>& state, double h) {
+        q_ddot_ = state.q_ddot;
+        lambda_ = state.lambda;
+        const bool extrapolation = history_.previous_step > 0 && history_.previous_q_ddot.size() == q_ddot_.size();
+        const double ratio = extrapolation ? h / history_.previous_step : 0.0, stiff = -(1 - 2 * beta_) / (2 * beta_);
+        const auto n = static_cast<std::size_t>(q_ddot_.size());
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto k = static_cast<Eigen::Index>(i);
+            switch (history_.predictor[i]) {
+                case acceleration_predictor::hold: break;
+                case acceleration_predictor::extrapolate:
+                    if (extrapolation) q_ddot_(k) += ratio * (state.q_ddot(k) - history_.previous_q_ddot(k));
+                    break;
+                case acceleration_predictor::stiff: q_ddot_(k) *= stiff; break;
+            }
+        }
+        if (extrapolation && history_.previous_lambda.size() == lambda_.size())
+            lambda_ += ratio * (state.lambda - history_.previous_lambda);
+    }
+
+    /// After a converged step (q_ddot_ converged, state still at t_n): per coordinate, the guess of
+    /// predict() that would have been closest.
+    void learn_predictor(const dynamic_state<double>& state, double h) {
+        const bool extrapolation =
+            history_.previous_step > 0 && history_.previous_q_ddot.size() == q_ddot_.size();
+        const double ratio = extrapolation ? h / history_.previous_step : 0.0, stiff = -(1 - 2 * beta_) / (2 * beta_);
+        for (std::size_t i = 0; i < history_.predictor.size(); ++i) {
+            const auto k = static_cast<Eigen::Index>(i);
+            const double a = state.q_ddot(k), target = q_ddot_(k);
+            const double error_hold = std::abs(target - a), error_stiff = std::abs(target - stiff * a);
+            const double error_extrapolate =
+                extrapolation ? std::abs(target - a - ratio * (a - history_.previous_q_ddot(k)))
+                              : std::numeric_limits<double>::infinity();
+            acceleration_predictor best = acceleration_predictor::extrapolate;
+            double best_error = error_extrapolate;
+            if (error_hold < best_error) best = acceleration_predictor::hold, best_error = error_hold;
+            if (error_stiff < best_error) best = acceleration_predictor::stiff;
+            history_.predictor[i] = best;
+        }
     }
 
     template <class Problem>
@@ -367,10 +450,9 @@ private:
     std::size_t topology_version_ = static_cast<std::size_t>(-1);
     bool factorization_valid_ = false;
     double factorized_step_ = 0;
-    double previous_step_ = 0;                   ///< h of the last accepted step (0: none since initialize)
-    vector previous_q_ddot_, previous_lambda_;  ///< q_dd, lambda before the last accepted step
+    hht_history history_;
     sparse_matrix iteration_matrix_, constraint_jacobian_;
-    vector forces_, phi_, gamma_rhs_, history_, q_, q_dot_, q_ddot_, lambda_, base_q_, base_q_dot_, residual_,
+    vector forces_, phi_, gamma_rhs_, q_, q_dot_, q_ddot_, lambda_, base_q_, base_q_dot_, residual_,
         constraint_residual_, constraint_force_, mass_acceleration_, delta_q_ddot_, delta_lambda_, residual_scale_;
 };
 

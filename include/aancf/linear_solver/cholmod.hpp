@@ -62,9 +62,12 @@ private:
 };
 
 using cholmod_supernodal_schur_solver = schur_complement_solver<
-    cholmod_reusing_solver<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>>;
+    cholmod_reusing_solver<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Upper>>>;
 using cholmod_simplicial_schur_solver = schur_complement_solver<
-    cholmod_reusing_solver<Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>>;
+    cholmod_reusing_solver<Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Upper>>>;
+/// The CHOLMOD policies are given the upper triangle of A (stype = 1 in CHOLMOD's terms, which Eigen's
+/// CholmodSupport sets for Eigen::Upper): CHOLMOD's simplicial factorisation reads a symmetric matrix
+/// stored by upper columns directly, where a lower one is transposed on every factorisation.
 /// The default CHOLMOD solver: simplicial LL^T, which bench/stepper_bench measures faster than the
 /// supernodal one at cable sizes (a banded matrix has no dense supernodes to exploit).
 using cholmod_schur_solver = cholmod_simplicial_schur_solver;

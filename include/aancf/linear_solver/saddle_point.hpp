@@ -44,7 +44,7 @@ void solve_into(Solver& solver, const Rhs& b, Dest& x, long) {
 }
 }  // namespace detail
 
-/// Whether a solver policy uses only the lower triangle of a symmetric A (true for Cholesky/LDLT).
+/// Whether a solver policy uses only the upper triangle of a symmetric A (true for Cholesky/LDLT).
 template <class Solver>
 struct requires_symmetric_matrix : std::true_type {};
 template <class M, class O>
@@ -81,11 +81,13 @@ public:
                 warned_ = true;
             }
             if (!using_fallback_) ++fallbacks_;
+            // the SPD solvers read the upper triangle; LU needs the whole symmetric matrix
+            symmetric_matrix_ = A.template selfadjointView<Eigen::Upper>();
             if (!lu_analyzed_) {
-                lu_.analyzePattern(A);
+                lu_.analyzePattern(symmetric_matrix_);
                 lu_analyzed_ = true;
             }
-            lu_.factorize(A);
+            lu_.factorize(symmetric_matrix_);
             using_fallback_ = true;
             info_ = lu_.info();
             if (info_ != Eigen::Success) return;
@@ -156,6 +158,7 @@ private:
         for (const auto& row : rows)
             for (const auto& [column_a, value_a] : row)
                 for (const auto& [column_b, value_b] : row) {
+                    if (column_a > column_b) continue;  // the upper triangle is what the SPD solver reads
                     const Eigen::Index slot = find_slot(A, column_a, column_b);
                     if (slot < 0) {
                         augmented_ = false;
@@ -193,7 +196,7 @@ private:
     };
     std::vector<augmentation_entry> augmentation_;
     std::vector<Eigen::Index> diagonal_slots_;
-    sparse_matrix augmented_matrix_;
+    sparse_matrix augmented_matrix_, symmetric_matrix_;
     vector augmented_rhs_;
     bool augmented_ = false;
     double weight_ = 0;
@@ -209,8 +212,9 @@ private:
 };
 
 /// The whole saddle-point matrix [A G^T; G 0] (constraint rows last), factorised by `Solver`.
-/// With a symmetric solver (SimplicialLDLT with NaturalOrdering) only the lower triangle is filled; the
-/// chain's natural order is already banded and puts the zero block last, where LDLT meets no zero pivot.
+/// With a symmetric solver (SimplicialLDLT with NaturalOrdering) only the upper triangle is filled (and
+/// read of A); the chain's natural order is already banded and puts the zero block last, where LDLT meets
+/// no zero pivot.
 template <class Solver>
 class full_saddle_point_solver {
 public:
@@ -224,11 +228,11 @@ public:
         std::vector<Eigen::Triplet<double>> entries;
         for (int k = 0; k < A.outerSize(); ++k)
             for (sparse_matrix::InnerIterator it(A, k); it; ++it)
-                if (!symmetric || it.row() >= it.col()) entries.emplace_back(it.row(), it.col(), 0.0);
+                if (!symmetric || it.row() <= it.col()) entries.emplace_back(it.row(), it.col(), 0.0);
         for (int k = 0; k < G.outerSize(); ++k)
             for (sparse_matrix::InnerIterator it(G, k); it; ++it) {
-                entries.emplace_back(n + it.row(), it.col(), 0.0);
-                if (!symmetric) entries.emplace_back(it.col(), n + it.row(), 0.0);
+                entries.emplace_back(it.col(), n + it.row(), 0.0);
+                if (!symmetric) entries.emplace_back(n + it.row(), it.col(), 0.0);
             }
         for (Eigen::Index r = 0; r < m; ++r) entries.emplace_back(n + r, n + r, 0.0);
         kkt_.resize(n + m, n + m);
@@ -237,13 +241,13 @@ public:
         a_slots_.clear();
         for (int k = 0; k < A.outerSize(); ++k)
             for (sparse_matrix::InnerIterator it(A, k); it; ++it)
-                a_slots_.push_back(!symmetric || it.row() >= it.col() ? slot(it.row(), it.col()) : -1);
+                a_slots_.push_back(!symmetric || it.row() <= it.col() ? slot(it.row(), it.col()) : -1);
         g_slots_.clear();
         g_transpose_slots_.clear();
         for (int k = 0; k < G.outerSize(); ++k)
             for (sparse_matrix::InnerIterator it(G, k); it; ++it) {
-                g_slots_.push_back(slot(n + it.row(), it.col()));
-                g_transpose_slots_.push_back(symmetric ? -1 : slot(it.col(), n + it.row()));
+                g_transpose_slots_.push_back(slot(it.col(), n + it.row()));
+                g_slots_.push_back(symmetric ? -1 : slot(n + it.row(), it.col()));
             }
         solver_.analyzePattern(kkt_);
         rhs_.resize(n + m);
@@ -255,8 +259,8 @@ public:
         for (Eigen::Index k = 0; k < A.nonZeros(); ++k)
             if (a_slots_[k] >= 0) kkt_.valuePtr()[a_slots_[k]] = A.valuePtr()[k];
         for (Eigen::Index k = 0; k < G.nonZeros(); ++k) {
-            kkt_.valuePtr()[g_slots_[k]] = G.valuePtr()[k];
-            if (g_transpose_slots_[k] >= 0) kkt_.valuePtr()[g_transpose_slots_[k]] = G.valuePtr()[k];
+            kkt_.valuePtr()[g_transpose_slots_[k]] = G.valuePtr()[k];
+            if (g_slots_[k] >= 0) kkt_.valuePtr()[g_slots_[k]] = G.valuePtr()[k];
         }
         solver_.factorize(kkt_);
     }
@@ -287,9 +291,10 @@ private:
 };
 
 /// Eigen-only defaults (no CHOLMOD): Schur complement over Eigen's SimplicialLLT.
-using eigen_schur_solver = schur_complement_solver<Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>;
+/// The symmetric policies read the upper triangle of A (the cable problem fills only that for them).
+using eigen_schur_solver = schur_complement_solver<Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Upper>>;
 using eigen_ldlt_saddle_solver =
-    full_saddle_point_solver<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>>;
+    full_saddle_point_solver<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>>;
 using eigen_lu_saddle_solver = full_saddle_point_solver<Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>>>;
 
 }  // namespace aancf

@@ -1,0 +1,400 @@
+#pragma once
+/// @file chain.hpp
+/// A saddle-point solver for a chain of 4 x 4 node blocks (THEORY.md section 3): the HHT iteration system
+///
+///     [ A   G^T ] [ x ]   [ f ]
+///     [ G   0   ] [ y ] = [ g ]
+///
+/// where A is block tridiagonal in the nodes (node j owns x(4j .. 4j+3); an element couples nodes i and
+/// i + 1, a point mass or a support acts within one node) and the rows of G are supports.
+///
+/// How the constraints are handled, and why. A row of G that acts within one node j (every support:
+/// pinned, clamped, prescribed, slider) is eliminated exactly by a null-space method at that node:
+/// G_j^T = Q_j [R_j; 0] (Householder QR of the m_j x 4 block, Q_j orthogonal), so in the rotated
+/// coordinates x^_j = Q_j^T x_j the first m_j are fixed by the constraint, R_j^T x^_j,a = g_j, and the
+/// other 4 - m_j are free. The chain is factorised on the free coordinates only (the fixed ones become
+/// decoupled identity rows), so the 4 x 4 block structure stays, nothing is added to A and no Schur
+/// complement is needed; the multipliers follow from the fixed rows, R_j y_j = (f^ - A^ x^)_j,a. The
+/// augmented Schur approach of schur_complement_solver needs a weight w (A + w G^T G), three more chain
+/// solves per factorisation and a dense m x m Schur matrix, and w mixes the scale of the stiffest DOF
+/// into the root node's block; the elimination has none of this, and it removes the directions along
+/// which A need not be positive definite (a clamped root's slope, whose tiny mass can lose against a
+/// negative geometric stiffness): only the reduced matrix Z^T A Z must be.
+///
+/// Rows of G that couple different nodes (a user constraint between distant nodes) are the documented
+/// fallback: they are kept as a dense Schur complement over the reduced chain (one chain solve per such
+/// row and factorisation; exact, but meant for a few rows). A that is not block tridiagonal in 4 x 4
+/// node blocks (a size that is not a multiple of 4, or an entry coupling nodes i and j with |i - j| > 1)
+/// is refused with std::invalid_argument by analyzePattern().
+///
+/// The factorisation is the block Cholesky A^ = L L^T: L_jj L_jj^T = A^_jj - W_{j-1}^T W_{j-1},
+/// W_j = L_jj^-1 A^_{j,j+1}, about 150 flops per node. Before it, A^ is scaled symmetrically by its
+/// diagonal, S A^ S with S_ii = 1/sqrt(A^_ii), so every pivot is relative to one: a pivot below
+/// `pivot_tolerance` (1e-13 by default, ~500 eps) means A^ is not positive definite to working
+/// precision, and info() is NumericalIssue (the stepper then rejects the step and halves it). The
+/// scaling makes the test independent of units and of the element length (EA/L, EI/L^3 and rho A L
+/// differ by 20 orders of magnitude between the position and slope rows of a finely meshed cable).
+/// Only the upper triangle of A is read (a full A is accepted as well); all memory is sized by
+/// analyzePattern(): factorize() and solve() allocate nothing.
+///
+///     aancf::hht_index3<aancf::chain_solver> stepper(options);      // or directly:
+///     aancf::chain_solver solver;
+///     solver.analyzePattern(A, G); solver.factorize(A, G); solver.solve(G, f, g, x, y);
+#include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace aancf {
+
+class chain_solver {
+public:
+    using sparse_matrix = Eigen::SparseMatrix<double>;
+    using vector = Eigen::VectorXd;
+    static constexpr bool symmetric = true;
+    static constexpr const char* name = "chain";
+    static constexpr int node_size = 4;
+
+    /// A pivot of the diagonally scaled matrix below this means "not positive definite" (see the file comment).
+    double pivot_tolerance = 1e-13;
+
+    /// Reads the patterns: which entries of A go into which node block, which rows of G act within one
+    /// node. Throws std::invalid_argument if A is not a chain of 4 x 4 node blocks.
+    void analyzePattern(const sparse_matrix& A, const sparse_matrix& G) {
+        if (A.rows() != A.cols() || A.rows() % node_size != 0 || A.rows() == 0)
+            throw std::invalid_argument("chain_solver: A is " + std::to_string(A.rows()) + " x " +
+                                        std::to_string(A.cols()) +
+                                        ", not a square matrix of 4 x 4 node blocks");
+        if (G.cols() != A.cols())
+            throw std::invalid_argument("chain_solver: G has " + std::to_string(G.cols()) + " columns, A has " +
+                                        std::to_string(A.cols()));
+        nodes_ = A.rows() / node_size;
+        blocks_.assign(static_cast<std::size_t>(2 * nodes_ - 1), block_matrix::Zero());
+        inverse_pivots_.resize(A.rows());
+        scale_.resize(A.rows());
+        work_.resize(A.rows());
+        destination_.assign(static_cast<std::size_t>(A.nonZeros()), -1);
+        for (Eigen::Index c = 0; c < A.outerSize(); ++c)
+            for (sparse_matrix::InnerIterator it(A, c); it; ++it) {
+                const Eigen::Index r = it.row(), upper_row = std::min(r, c), upper_col = std::max(r, c);
+                const Eigen::Index I = upper_row / node_size, J = upper_col / node_size;
+                if (J - I > 1)
+                    throw std::invalid_argument("chain_solver: A has an entry at (" + std::to_string(r) + ", " +
+                                                std::to_string(c) + "), which couples nodes " + std::to_string(I) +
+                                                " and " + std::to_string(J) +
+                                                ": not a chain (use schur_complement_solver)");
+                if (r > c) continue;  // the upper triangle is read
+                destination_[static_cast<std::size_t>(&it.value() - A.valuePtr())] =
+                    static_cast<int>((2 * I + (J - I)) * 16 + (r % node_size) + node_size * (c % node_size));
+            }
+
+        // rows of G: within one node (eliminated) or coupling nodes (Schur complement)
+        std::vector<Eigen::Index> first(static_cast<std::size_t>(G.rows()), nodes_), last(first.size(), -1);
+        for (Eigen::Index c = 0; c < G.outerSize(); ++c)
+            for (sparse_matrix::InnerIterator it(G, c); it; ++it) {
+                auto k = static_cast<std::size_t>(it.row());
+                first[k] = std::min(first[k], c / node_size);
+                last[k] = std::max(last[k], c / node_size);
+            }
+        supports_.clear();
+        coupling_rows_.clear();
+        coupling_entries_.clear();
+        std::vector<int> support_of_node(static_cast<std::size_t>(nodes_), -1), local_row(first.size(), -1);
+        for (std::size_t k = 0; k < first.size(); ++k) {
+            if (last[k] < 0) continue;  // an empty row: a singular constraint, found by factorize()
+            if (first[k] != last[k]) {
+                local_row[k] = static_cast<int>(coupling_rows_.size());
+                coupling_rows_.push_back(static_cast<Eigen::Index>(k));
+                continue;
+            }
+            int& s = support_of_node[static_cast<std::size_t>(first[k])];
+            if (s < 0) {
+                s = static_cast<int>(supports_.size());
+                supports_.emplace_back();
+                supports_.back().node = first[k];
+            }
+            local_row[k] = static_cast<int>(supports_[static_cast<std::size_t>(s)].rows.size());
+            supports_[static_cast<std::size_t>(s)].rows.push_back(static_cast<Eigen::Index>(k));
+        }
+        empty_rows_ = std::count(last.begin(), last.end(), Eigen::Index(-1));
+        for (Eigen::Index c = 0; c < G.outerSize(); ++c)
+            for (sparse_matrix::InnerIterator it(G, c); it; ++it) {
+                const auto k = static_cast<std::size_t>(it.row());
+                const auto value = static_cast<Eigen::Index>(&it.value() - G.valuePtr());
+                if (first[k] == last[k]) {
+                    auto& s = supports_[static_cast<std::size_t>(support_of_node[static_cast<std::size_t>(first[k])])];
+                    s.entries.push_back({value, local_row[k], static_cast<int>(c % node_size)});
+                } else {
+                    coupling_entries_.push_back({value, local_row[k], static_cast<int>(c)});
+                }
+            }
+        const auto m_c = static_cast<Eigen::Index>(coupling_rows_.size());
+        coupling_hat_.setZero(m_c, A.rows());
+        coupling_free_.setZero(m_c, A.rows());
+        coupling_solutions_.setZero(A.rows(), m_c);
+        coupling_rhs_.setZero(m_c);
+        coupling_multipliers_.setZero(m_c);
+        if (m_c > 0) coupling_schur_.compute(Eigen::MatrixXd::Identity(m_c, m_c));
+        info_ = Eigen::Success;
+    }
+
+    /// Factorises the reduced chain (and the Schur matrix of coupling rows, if any).
+    void factorize(const sparse_matrix& A, const sparse_matrix& G) {
+        info_ = Eigen::NumericalIssue;
+        if (empty_rows_ > 0) return;  // a constraint row with no entries is singular
+        for (block_matrix& b : blocks_) b.setZero();
+        double* storage = blocks_.front().data();
+        const double* values = A.valuePtr();
+        for (std::size_t k = 0; k < destination_.size(); ++k)
+            if (destination_[k] >= 0) storage[destination_[k]] += values[k];
+        for (Eigen::Index j = 0; j < nodes_; ++j) {  // mirror the diagonal blocks' upper triangle
+            block_matrix& d = diagonal(j);
+            for (int c = 0; c < 4; ++c)
+                for (int r = c + 1; r < 4; ++r) d(r, c) = d(c, r);
+        }
+        if (!rotate_supports(G)) return;
+        if (!scale_and_factorize()) return;
+        if (!coupling_rows_.empty() && !factorize_coupling_rows(G)) return;
+        info_ = Eigen::Success;
+    }
+
+    Eigen::ComputationInfo info() const { return info_; }
+    /// The chain solver has no fallback: an indefinite reduced matrix is reported through info().
+    bool using_fallback() const { return false; }
+    std::size_t fallbacks() const { return 0; }
+    /// Rows of G that couple different nodes (kept as a dense Schur complement).
+    std::size_t coupling_rows() const { return coupling_rows_.size(); }
+
+    /// x and y of the saddle-point system, with G as passed to factorize() (a modified Newton iteration
+    /// keeps the factorised constraint Jacobian as it keeps the factorised A).
+    void solve(const sparse_matrix& /*G*/, const vector& f, const vector& g, vector& x, vector& y) {
+        const Eigen::Index n = f.size();
+        x.resize(n);
+        y.resize(g.size());
+        // right-hand side in rotated coordinates, the fixed coordinates moved to it
+        work_ = f;
+        for (support& s : supports_) {
+            const auto m = static_cast<Eigen::Index>(s.rows.size());
+            s.fixed.setZero();  // R^T x^_fixed = g_j (forward substitution, R upper triangular)
+            for (Eigen::Index k = 0; k < m; ++k) {
+                double v = g(s.rows[static_cast<std::size_t>(k)]);
+                for (Eigen::Index p = 0; p < k; ++p) v -= s.r_factor(p, k) * s.fixed(p);
+                s.fixed(k) = v / s.r_factor(k, k);
+            }
+            work_.segment<4>(4 * s.node) = s.rotation.transpose() * f.segment<4>(4 * s.node);
+        }
+        for (const support& s : supports_) {
+            const Eigen::Index j = s.node;
+            work_.segment<4>(4 * j).noalias() -= s.diagonal * s.fixed;
+            if (j > 0) work_.segment<4>(4 * (j - 1)).noalias() -= s.left * s.fixed;
+            if (j + 1 < nodes_) work_.segment<4>(4 * (j + 1)).noalias() -= s.right.transpose() * s.fixed;
+        }
+        for (const support& s : supports_) work_.segment(4 * s.node, static_cast<Eigen::Index>(s.rows.size())).setZero();
+        if (!coupling_rows_.empty()) {
+            coupling_rhs_ = coupling_rows_hat_fixed(g);  // G^_c,fixed a - g_c
+            solve_reduced(work_);
+            coupling_rhs_.noalias() += coupling_free_ * work_;
+            coupling_multipliers_ = coupling_schur_.solve(coupling_rhs_);
+            work_.noalias() -= coupling_solutions_ * coupling_multipliers_;
+        } else {
+            solve_reduced(work_);
+        }
+        for (const support& s : supports_) work_.segment<4>(4 * s.node) += s.fixed;  // x^ (rotated)
+        // multipliers from the fixed rows: R y = (f^ - A^ x^ - G^_c^T y_c)_fixed
+        for (support& s : supports_) {
+            const Eigen::Index j = s.node, m = static_cast<Eigen::Index>(s.rows.size());
+            block_vector r = s.rotation.transpose() * f.segment<4>(4 * j);
+            r.noalias() -= s.diagonal * work_.segment<4>(4 * j);
+            if (j > 0) r.noalias() -= s.left.transpose() * work_.segment<4>(4 * (j - 1));
+            if (j + 1 < nodes_) r.noalias() -= s.right * work_.segment<4>(4 * (j + 1));
+            if (!coupling_rows_.empty())
+                r.noalias() -= coupling_hat_.middleCols<4>(4 * j).transpose() * coupling_multipliers_;
+            for (Eigen::Index k = m - 1; k >= 0; --k) {  // R y_j = r (back substitution)
+                for (Eigen::Index p = k + 1; p < m; ++p) r(k) -= s.r_factor(k, p) * r(p);
+                r(k) /= s.r_factor(k, k);
+                y(s.rows[static_cast<std::size_t>(k)]) = r(k);
+            }
+        }
+        for (std::size_t k = 0; k < coupling_rows_.size(); ++k)
+            y(coupling_rows_[k]) = coupling_multipliers_(static_cast<Eigen::Index>(k));
+        x = work_;
+        for (const support& s : supports_) x.segment<4>(4 * s.node) = s.rotation * work_.segment<4>(4 * s.node);
+    }
+
+private:
+    using block_matrix = Eigen::Matrix<double, 4, 4>;
+    using block_vector = Eigen::Matrix<double, 4, 1>;
+    using r_matrix = Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 4>;
+
+    struct g_entry {
+        Eigen::Index value;  ///< index into G's values
+        int row, col;        ///< local row (in the support or the coupling rows) and column (local or global)
+    };
+    /// The rows of G acting within one node, and what the solve needs of the rotated A around it.
+    struct support {
+        Eigen::Index node = 0;
+        std::vector<Eigen::Index> rows;  ///< rows of G, in the order of the local rows
+        std::vector<g_entry> entries;
+        block_matrix rotation, r_factor;  ///< Q and [R; 0] of G_j^T = Q [R; 0]
+        block_matrix diagonal, left, right;  ///< A^_jj, A^_{j-1,j}, A^_{j,j+1} before the elimination
+        block_vector fixed;  ///< the fixed coordinates of the current solve (zero beyond m)
+    };
+
+    block_matrix& diagonal(Eigen::Index j) { return blocks_[static_cast<std::size_t>(2 * j)]; }
+    block_matrix& coupling(Eigen::Index j) { return blocks_[static_cast<std::size_t>(2 * j + 1)]; }
+
+    /// Rotates each support node into its constraint frame, keeps the rotated blocks, and decouples the
+    /// fixed coordinates. False if a node's constraint rows are dependent or more than 4.
+    bool rotate_supports(const sparse_matrix& G) {
+        const double* values = G.valuePtr();
+        for (support& s : supports_) {
+            const auto m = static_cast<Eigen::Index>(s.rows.size());
+            if (m > node_size) return false;
+            r_matrix transpose_block = r_matrix::Zero(4, m);
+            for (const g_entry& e : s.entries) transpose_block(e.col, e.row) = values[e.value];
+            Eigen::HouseholderQR<r_matrix> qr(transpose_block);
+            s.rotation = qr.householderQ();
+            s.r_factor.setZero();
+            s.r_factor.topLeftCorner(m, m) = qr.matrixQR().topRows(m).triangularView<Eigen::Upper>();
+            const double largest = s.r_factor.diagonal().head(m).cwiseAbs().maxCoeff();
+            if (!(s.r_factor.diagonal().head(m).cwiseAbs().minCoeff() > 1e-12 * largest)) return false;
+            const Eigen::Index j = s.node;
+            diagonal(j) = (s.rotation.transpose() * diagonal(j) * s.rotation).eval();
+            if (j > 0) coupling(j - 1) = (coupling(j - 1) * s.rotation).eval();
+            if (j + 1 < nodes_) coupling(j) = (s.rotation.transpose() * coupling(j)).eval();
+        }
+        for (support& s : supports_) {  // after every rotation (adjacent supports rotate a block twice)
+            const Eigen::Index j = s.node, m = static_cast<Eigen::Index>(s.rows.size());
+            s.diagonal = diagonal(j);
+            s.left = j > 0 ? coupling(j - 1) : block_matrix::Zero();
+            s.right = j + 1 < nodes_ ? coupling(j) : block_matrix::Zero();
+            diagonal(j).topRows(m).setZero();
+            diagonal(j).leftCols(m).setZero();
+            for (Eigen::Index k = 0; k < m; ++k) diagonal(j)(k, k) = 1;
+            if (j > 0) coupling(j - 1).leftCols(m).setZero();
+            if (j + 1 < nodes_) coupling(j).topRows(m).setZero();
+        }
+        return true;
+    }
+
+    /// Scales by the diagonal and factorises the chain in place (L_jj in the diagonal blocks, W_j in the
+    /// coupling blocks). False if a pivot is not positive (to pivot_tolerance) or not finite.
+    bool scale_and_factorize() {
+        for (Eigen::Index j = 0; j < nodes_; ++j) {
+            const block_matrix& d = diagonal(j);
+            for (int k = 0; k < 4; ++k) {
+                const double a = d(k, k);
+                if (!(a > 0) || !std::isfinite(a)) return false;
+                scale_(4 * j + k) = 1 / std::sqrt(a);
+            }
+        }
+        for (Eigen::Index j = 0; j < nodes_; ++j) {
+            const auto s = scale_.segment<4>(4 * j);
+            block_matrix& d = diagonal(j);
+            d = s.asDiagonal() * d * s.asDiagonal();
+            if (j + 1 < nodes_) coupling(j) = s.asDiagonal() * coupling(j) * scale_.segment<4>(4 * j + 4).asDiagonal();
+        }
+        for (Eigen::Index j = 0; j < nodes_; ++j) {
+            block_matrix& d = diagonal(j);
+            if (j > 0) {
+                const block_matrix& w = coupling(j - 1);
+                d.noalias() -= w.transpose() * w;
+            }
+            double* inverse = inverse_pivots_.data() + 4 * j;
+            for (int k = 0; k < 4; ++k) {  // d = L L^T in the lower triangle of d
+                double pivot = d(k, k);
+                for (int p = 0; p < k; ++p) pivot -= d(k, p) * d(k, p);
+                if (!(pivot > pivot_tolerance) || !std::isfinite(pivot)) return false;
+                const double l = std::sqrt(pivot);
+                d(k, k) = l;
+                inverse[k] = 1 / l;
+                for (int i = k + 1; i < 4; ++i) {
+                    double v = d(i, k);
+                    for (int p = 0; p < k; ++p) v -= d(i, p) * d(k, p);
+                    d(i, k) = v * inverse[k];
+                }
+            }
+            if (j + 1 < nodes_) {  // W_j = L_jj^-1 A_{j,j+1}
+                block_matrix& w = coupling(j);
+                for (int k = 0; k < 4; ++k) {
+                    for (int p = 0; p < k; ++p) w.row(k) -= d(k, p) * w.row(p);
+                    w.row(k) *= inverse[k];
+                }
+            }
+        }
+        return true;
+    }
+
+    /// b := A^_reduced^-1 b (scaled block forward and back substitution).
+    template <class Vector>
+    void solve_reduced(Vector& b) const {
+        b.array() *= scale_.array();
+        for (Eigen::Index j = 0; j < nodes_; ++j) {  // L z = b
+            auto z = b.template segment<4>(4 * j);
+            if (j > 0) z.noalias() -= blocks_[static_cast<std::size_t>(2 * j - 1)].transpose() * b.template segment<4>(4 * j - 4);
+            const block_matrix& l = blocks_[static_cast<std::size_t>(2 * j)];
+            const double* inverse = inverse_pivots_.data() + 4 * j;
+            for (int k = 0; k < 4; ++k) {
+                for (int p = 0; p < k; ++p) z(k) -= l(k, p) * z(p);
+                z(k) *= inverse[k];
+            }
+        }
+        for (Eigen::Index j = nodes_ - 1; j >= 0; --j) {  // L^T x = z
+            auto x = b.template segment<4>(4 * j);
+            if (j + 1 < nodes_) x.noalias() -= blocks_[static_cast<std::size_t>(2 * j + 1)] * b.template segment<4>(4 * j + 4);
+            const block_matrix& l = blocks_[static_cast<std::size_t>(2 * j)];
+            const double* inverse = inverse_pivots_.data() + 4 * j;
+            for (int k = 3; k >= 0; --k) {
+                for (int p = k + 1; p < 4; ++p) x(k) -= l(p, k) * x(p);
+                x(k) *= inverse[k];
+            }
+        }
+        b.array() *= scale_.array();
+    }
+
+    /// G^_c x^ restricted to the fixed coordinates: the part of the coupling rows that the supports fix.
+    Eigen::VectorXd& coupling_rows_hat_fixed(const vector& g) {
+        coupling_multipliers_.setZero();
+        for (const support& s : supports_)
+            coupling_multipliers_.noalias() += coupling_hat_.middleCols<4>(4 * s.node) * s.fixed;
+        for (std::size_t k = 0; k < coupling_rows_.size(); ++k)
+            coupling_multipliers_(static_cast<Eigen::Index>(k)) -= g(coupling_rows_[k]);
+        return coupling_multipliers_;
+    }
+
+    bool factorize_coupling_rows(const sparse_matrix& G) {
+        coupling_hat_.setZero();
+        for (const g_entry& e : coupling_entries_) coupling_hat_(e.row, e.col) = G.valuePtr()[e.value];
+        for (const support& s : supports_)
+            coupling_hat_.middleCols<4>(4 * s.node) = (coupling_hat_.middleCols<4>(4 * s.node) * s.rotation).eval();
+        coupling_free_ = coupling_hat_;
+        for (const support& s : supports_)
+            coupling_free_.middleCols(4 * s.node, static_cast<Eigen::Index>(s.rows.size())).setZero();
+        for (Eigen::Index k = 0; k < coupling_free_.rows(); ++k) {
+            auto column = coupling_solutions_.col(k);
+            column = coupling_free_.row(k).transpose();
+            solve_reduced(column);
+        }
+        coupling_schur_.compute(coupling_free_ * coupling_solutions_);
+        return coupling_schur_.rcond() > 1e-14;
+    }
+
+    Eigen::Index nodes_ = 0;
+    std::vector<block_matrix> blocks_;  ///< A^_00, A^_01, A^_11, A^_12, ... (then L_jj and W_j)
+    std::vector<int> destination_;     ///< A value k -> index into blocks_ (as doubles), -1 if not read
+    Eigen::VectorXd inverse_pivots_, scale_, work_;
+    std::vector<support> supports_;
+    std::ptrdiff_t empty_rows_ = 0;
+    std::vector<Eigen::Index> coupling_rows_;
+    std::vector<g_entry> coupling_entries_;
+    Eigen::MatrixXd coupling_hat_, coupling_free_, coupling_solutions_;
+    Eigen::VectorXd coupling_rhs_, coupling_multipliers_;
+    Eigen::PartialPivLU<Eigen::MatrixXd> coupling_schur_;
+    Eigen::ComputationInfo info_ = Eigen::InvalidInput;
+};
+
+}  // namespace aancf

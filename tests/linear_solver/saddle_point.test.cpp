@@ -1,0 +1,258 @@
+// Tests of the saddle-point solver policies (include/aancf/linear_solver/, THEORY.md section 3) on
+// systems [A G^T; G 0][x; y] = [f; g] with a known dense solution: a chain of random symmetric positive
+// definite 8 x 8 element blocks (A block tridiagonal in 4 x 4 node blocks, like the cable's iteration
+// matrix) with supports of the cable's kinds and, for the chain solver's fallback, a constraint coupling
+// distant nodes. The chain solver must match the dense solve to round-off, read only the upper triangle,
+// refuse what is not a chain, and report what it cannot factorise.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <random>
+#include <tuple>
+#include <stdexcept>
+#include <vector>
+
+#include "aancf/linear_solver/chain.hpp"
+#include "aancf/linear_solver/cholmod.hpp"
+#include "aancf/diagnostics.hpp"
+#include "aancf/linear_solver/saddle_point.hpp"
+
+namespace {
+
+using sparse = Eigen::SparseMatrix<double>;
+
+/// A chain of `elements` random SPD 8 x 8 blocks plus a diagonal (mass-like) term; the scales of the
+/// position and slope rows differ by `slope_scale`^2 (like rho A L vs rho A L^3), so the diagonal scaling
+/// of the chain solver is exercised.
+Eigen::MatrixXd random_chain(int elements, unsigned seed, double slope_scale = 1.0) {
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<double> uniform(-1, 1);
+    const int n = 4 * (elements + 1);
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+    for (int e = 0; e < elements; ++e) {
+        Eigen::MatrixXd B(8, 8);
+        for (int i = 0; i < 8; ++i)
+            for (int j = 0; j < 8; ++j) B(i, j) = uniform(random);
+        A.block(4 * e, 4 * e, 8, 8) += B * B.transpose() / 8;
+    }
+    A.diagonal().array() += 0.05;
+    Eigen::VectorXd scale(n);
+    for (int i = 0; i < n; ++i) scale(i) = (i % 4) < 2 ? 1.0 : slope_scale;
+    return scale.asDiagonal() * A * scale.asDiagonal();
+}
+
+/// The upper triangle of a dense symmetric matrix, as the problem fills it for symmetric solvers.
+sparse upper(const Eigen::MatrixXd& A) {
+    const Eigen::MatrixXd triangle = A.triangularView<Eigen::Upper>();
+    return triangle.sparseView();
+}
+
+/// Dense solution of [A G^T; G 0][x; y] = [f; g].
+void dense_solution(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eigen::VectorXd& f,
+                    const Eigen::VectorXd& g, Eigen::VectorXd& x, Eigen::VectorXd& y) {
+    const Eigen::Index n = A.rows(), m = G.rows();
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
+    K.topLeftCorner(n, n) = A;
+    K.topRightCorner(n, m) = G.transpose();
+    K.bottomLeftCorner(m, n) = G;
+    Eigen::VectorXd rhs(n + m);
+    rhs << f, g;
+    const Eigen::VectorXd solution = K.fullPivLu().solve(rhs);
+    x = solution.head(n);
+    y = solution.tail(m);
+}
+
+/// Supports of the cable's kinds: a clamp at node 0 (3 rows: position, slope direction (cos 0.3, sin 0.3)),
+/// a pin at node 3, a slider (one coordinate) at the last node, and optionally a row coupling nodes 1 and
+/// `far` (a user constraint between distant nodes).
+Eigen::MatrixXd supports(int nodes, int far = -1) {
+    const int rows = 6 + (far >= 0 ? 1 : 0);
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(rows, 4 * nodes);
+    G(0, 0) = G(1, 1) = 1;
+    G(2, 2) = -std::sin(0.3);
+    G(2, 3) = std::cos(0.3);
+    G(3, 12) = G(4, 13) = 1;
+    G(5, 4 * nodes - 3) = 1;
+    if (far >= 0) {
+        G(6, 4) = 1;
+        G(6, 4 * far + 1) = -0.5;
+    }
+    return G;
+}
+
+template <class Solver>
+void check_against_dense(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, double tolerance) {
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> uniform(-1, 1);
+    Eigen::VectorXd f(A.rows()), g(G.rows());
+    for (Eigen::Index i = 0; i < f.size(); ++i) f(i) = uniform(random);
+    for (Eigen::Index i = 0; i < g.size(); ++i) g(i) = uniform(random);
+    Eigen::VectorXd x_expected, y_expected, x, y;
+    dense_solution(A, G, f, g, x_expected, y_expected);
+    const sparse A_sparse = Solver::symmetric ? upper(A) : sparse(A.sparseView());
+    const sparse G_sparse = G.sparseView();
+    Solver solver;
+    solver.analyzePattern(A_sparse, G_sparse);
+    solver.factorize(A_sparse, G_sparse);
+    REQUIRE(solver.info() == Eigen::Success);
+    solver.solve(G_sparse, f, g, x, y);
+    const double scale = std::max(x_expected.lpNorm<Eigen::Infinity>(), y_expected.lpNorm<Eigen::Infinity>());
+    CAPTURE(Solver::name, scale);
+    CHECK((x - x_expected).lpNorm<Eigen::Infinity>() <= tolerance * scale);
+    CHECK((y - y_expected).lpNorm<Eigen::Infinity>() <= tolerance * scale);
+    // a second factorisation with other values in the same pattern (the Newton loop's use)
+    const Eigen::MatrixXd A2 = A + Eigen::MatrixXd(Eigen::VectorXd::LinSpaced(A.rows(), 0.1, 0.3).asDiagonal());
+    const sparse A2_sparse = Solver::symmetric ? upper(A2) : sparse(A2.sparseView());
+    solver.factorize(A2_sparse, G_sparse);
+    REQUIRE(solver.info() == Eigen::Success);
+    solver.solve(G_sparse, f, g, x, y);
+    dense_solution(A2, G, f, g, x_expected, y_expected);
+    CHECK((x - x_expected).lpNorm<Eigen::Infinity>() <= tolerance * scale);
+    CHECK((y - y_expected).lpNorm<Eigen::Infinity>() <= tolerance * scale);
+}
+
+}  // namespace
+
+TEST_CASE("every saddle-point policy solves a supported chain like a dense solve", "[linear_solver]") {
+    // 12 elements, condition of A ~1e3 (random blocks plus 0.05 I) and of the slope rows scaled by
+    // 1e-2: every policy is backward stable, so 1e-10 of the solution's size is round-off (eps times the
+    // condition of the saddle-point matrix, ~1e6) with margin.
+    const double slope_scale = GENERATE(1.0, 1e-2);
+    CAPTURE(slope_scale);
+    const Eigen::MatrixXd A = random_chain(12, 1, slope_scale), G = supports(13);
+    check_against_dense<aancf::chain_solver>(A, G, 1e-10);
+    check_against_dense<aancf::eigen_schur_solver>(A, G, 1e-10);
+    check_against_dense<aancf::cholmod_schur_solver>(A, G, 1e-10);
+    check_against_dense<aancf::eigen_ldlt_saddle_solver>(A, G, 1e-10);
+    check_against_dense<aancf::eigen_lu_saddle_solver>(A, G, 1e-10);
+}
+
+TEST_CASE("the chain solver keeps a row coupling distant nodes as a Schur complement", "[linear_solver][chain]") {
+    // The supports plus a user row coupling nodes 1 and 9 (the documented fallback): still exact.
+    const Eigen::MatrixXd A = random_chain(12, 2), G = supports(13, 9);
+    check_against_dense<aancf::chain_solver>(A, G, 1e-10);
+    aancf::chain_solver solver;
+    solver.analyzePattern(upper(A), sparse(G.sparseView()));
+    CHECK(solver.coupling_rows() == 1);
+}
+
+TEST_CASE("the chain solver reads only the upper triangle", "[linear_solver][chain]") {
+    // The same matrix given in full, and with garbage in the chain's strictly lower triangle: the same solution.
+    const Eigen::MatrixXd A = random_chain(6, 3), G = supports(7);
+    Eigen::MatrixXd garbage = A;
+    for (Eigen::Index c = 0; c < A.cols(); ++c)
+        for (Eigen::Index r = c + 1; r < A.rows() && r / 4 <= c / 4 + 1; ++r) garbage(r, c) = 1e3;
+    const sparse G_sparse = G.sparseView();
+    const Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(A.rows(), -1, 1), g = Eigen::VectorXd::Ones(G.rows());
+    Eigen::VectorXd x1, y1, x2, y2;
+    for (auto [matrix, x, y] : {std::tuple<const Eigen::MatrixXd*, Eigen::VectorXd*, Eigen::VectorXd*>{&A, &x1, &y1},
+                                {&garbage, &x2, &y2}}) {
+        const sparse full = matrix->sparseView();
+        aancf::chain_solver solver;
+        solver.analyzePattern(full, G_sparse);
+        solver.factorize(full, G_sparse);
+        REQUIRE(solver.info() == Eigen::Success);
+        solver.solve(G_sparse, f, g, *x, *y);
+    }
+    CHECK(x1 == x2);  // bit for bit: the lower triangle is never read
+    CHECK(y1 == y2);
+}
+
+TEST_CASE("the chain solver refuses a matrix that is not a chain and reports what it cannot factorise",
+          "[linear_solver][chain][errors]") {
+    const Eigen::MatrixXd A = random_chain(6, 4), G = supports(7);
+    const sparse G_sparse = G.sparseView();
+    aancf::chain_solver solver;
+    SECTION("an entry coupling nodes 0 and 2") {
+        Eigen::MatrixXd far = A;
+        far(1, 9) = far(9, 1) = 0.01;
+        REQUIRE_THROWS_AS(solver.analyzePattern(upper(far), G_sparse), std::invalid_argument);
+        REQUIRE_THROWS_WITH(solver.analyzePattern(upper(far), G_sparse), Catch::Contains("not a chain"));
+    }
+    SECTION("a size that is not a multiple of 4") {
+        const Eigen::MatrixXd odd = A.topLeftCorner(27, 27);
+        REQUIRE_THROWS_AS(solver.analyzePattern(upper(odd), sparse(G.leftCols(27).sparseView())),
+                          std::invalid_argument);
+    }
+    SECTION("an indefinite matrix") {
+        // A negative direction at node 4 that no support removes
+        Eigen::MatrixXd indefinite = A;
+        indefinite(17, 17) = -1;
+        solver.analyzePattern(upper(indefinite), G_sparse);
+        solver.factorize(upper(indefinite), G_sparse);
+        CHECK(solver.info() == Eigen::NumericalIssue);
+    }
+    SECTION("an indefinite direction that a support removes is no problem") {
+        // The clamp fixes node 0's slope direction (-sin 0.3, cos 0.3): make A negative exactly along it
+        Eigen::MatrixXd negative = A;
+        Eigen::Vector4d direction(0, 0, -std::sin(0.3), std::cos(0.3));
+        negative.topLeftCorner(4, 4) -= 10 * direction * direction.transpose();
+        check_against_dense<aancf::chain_solver>(negative, G, 1e-10);
+    }
+    SECTION("dependent support rows at one node") {
+        Eigen::MatrixXd twice = Eigen::MatrixXd::Zero(2, A.cols());
+        twice(0, 0) = 1;
+        twice(1, 0) = 2;
+        solver.analyzePattern(upper(A), sparse(twice.sparseView()));
+        solver.factorize(upper(A), sparse(twice.sparseView()));
+        CHECK(solver.info() == Eigen::NumericalIssue);
+    }
+}
+
+TEST_CASE("the Schur solver augments A where the constraints remove its indefinite directions",
+          "[integrator][linear_solver]") {
+    // A is indefinite only along DOF 2, which the constraint fixes (like a clamped root's slope DOF, whose tiny
+    // mass can lose against a negative geometric stiffness): A + w G^T G is positive definite, Cholesky works
+    // and the solution is the saddle point's. The second constraint couples DOFs 0 and 1, inside the pattern.
+    Eigen::MatrixXd A_dense(4, 4);
+    A_dense << 4, 1, 0, 0,  //
+        1, 3, 0, 0,         //
+        0, 0, -0.5, 0.2,    //
+        0, 0, 0.2, 2;
+    Eigen::MatrixXd G_dense(2, 4);
+    G_dense << 0, 0, 1, 0,  //
+        1, -1, 0, 0;
+    const Eigen::SparseMatrix<double> A = A_dense.sparseView(), G = G_dense.sparseView();
+    const Eigen::Vector4d f(1, -2, 3, 0.5);
+    const Eigen::Vector2d g(0.25, -1);
+    Eigen::VectorXd x_expected, y_expected, x, y;
+    dense_solution(A_dense, G_dense, f, g, x_expected, y_expected);
+
+    aancf::eigen_schur_solver solver;
+    solver.analyzePattern(A, G);
+    solver.factorize(A, G);
+    REQUIRE(solver.info() == Eigen::Success);
+    CHECK(solver.augmented());
+    CHECK(solver.fallbacks() == 0);  // Cholesky of the augmented block succeeded
+    solver.solve(G, f, g, x, y);
+    // a 4 x 4 system with condition ~10: agreement to 1e-13 is round-off
+    CHECK((x - x_expected).lpNorm<Eigen::Infinity>() < 1e-13);
+    CHECK((y - y_expected).lpNorm<Eigen::Infinity>() < 1e-13);
+
+    // A constraint coupling DOFs 0 and 3, whose G^T G leaves A's pattern: no augmentation; the indefinite
+    // block then falls back to SparseLU (once per pattern) and the solution is still the saddle point's.
+    Eigen::MatrixXd G_far(2, 4);
+    G_far << 0, 0, 1, 0,  //
+        1, 0, 0, -1;
+    const Eigen::SparseMatrix<double> G2 = G_far.sparseView();
+    dense_solution(A_dense, G_far, f, g, x_expected, y_expected);
+    std::vector<aancf::diagnostic> said;
+    aancf::eigen_schur_solver plain;
+    {
+        aancf::scoped_diagnostic_sink capture([&](const aancf::diagnostic& d) { said.push_back(d); });
+        plain.analyzePattern(A, G2);
+        plain.factorize(A, G2);
+        plain.factorize(A, G2);  // the fallback is said once, not at every factorisation
+    }
+    REQUIRE(plain.info() == Eigen::Success);
+    CHECK_FALSE(plain.augmented());
+    CHECK(plain.fallbacks() == 1);
+    REQUIRE(said.size() == 1);  // through the diagnostics sink, not std::cerr
+    CHECK(said[0].level == aancf::diagnostic_level::warning);
+    CHECK(said[0].source == "schur_complement_solver");
+    CHECK_THAT(said[0].message, Catch::Contains("SparseLU"));
+    plain.solve(G2, f, g, x, y);
+    CHECK((x - x_expected).lpNorm<Eigen::Infinity>() < 1e-12);
+    CHECK((y - y_expected).lpNorm<Eigen::Infinity>() < 1e-12);
+}
