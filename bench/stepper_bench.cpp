@@ -3,16 +3,20 @@
 ///     stepper_bench [t_end=3] [repeats=3]
 ///
 /// Part 1 runs the clamped falling cable on uniform meshes of 6 to 144 elements (dt = 2.5e-4 s) with the
-/// default stepper (CHOLMOD Schur complement, modified Newton) and prints, per mesh, microseconds per
-/// step, Newton iterations, factorisations and force evaluations per step (median of `repeats` runs).
-/// Part 2 compares variants on 36 elements side by side in one run, interleaved so that machine noise
-/// hits all alike, and prints each one's time relative to the default.
+/// default stepper (chain solver, modified Newton) and prints, per mesh, microseconds per step, Newton
+/// iterations, factorisations and force evaluations per step (median of `repeats` runs), and the heap
+/// allocations per step of the steady stepping (zero: every buffer is sized by the first steps).
+/// Part 2 runs every saddle-point solver policy (and the chain with full Newton) on 36 elements side by
+/// side in one run, interleaved so that machine noise hits all alike, and prints each one's time relative
+/// to the default, its Newton iterations and factorisations per step, and how far its tip ends from the
+/// default's: every policy must agree to 1e-9 m (printed as a check; exit status 1 if one does not).
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/integrator/simulation.hpp>
 #include <aancf/linear_solver/chain.hpp>
 #include <aancf/linear_solver/cholmod.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <chrono>
 #include <cstdio>
@@ -93,14 +97,14 @@ int main(int argc, char** argv) {
     }
     std::printf("stepper_bench: clamped falling cable, dt = 2.5e-4 s, t_end = %g s, median of %d runs\n", t_end,
                 repeats);
-    std::printf("default stepper: CHOLMOD simplicial LL^T Schur complement, modified Newton\n\n");
+    std::printf("default stepper: chain solver (block-tridiagonal Cholesky, supports eliminated), modified Newton\n\n");
     std::printf("%9s %10s %12s %14s %12s %12s %14s %14s\n", "elements", "us/step", "Newton/step", "factor./step",
                 "forces/step", "rejected", "tip_x [m]", "tip_y [m]");
     for (int elements : {6, 12, 24, 36, 72, 144}) {
         std::vector<double> times;
         measurement m{};
         for (int r = 0; r < repeats; ++r) {
-            m = run_benchmark<aancf::cholmod_schur_solver>(elements, t_end, aancf::jacobian_update::when_slow);
+            m = run_benchmark<aancf::chain_solver>(elements, t_end, aancf::jacobian_update::when_slow);
             times.push_back(m.microseconds_per_step);
         }
         const double steps = double(m.counters.steps);
@@ -113,7 +117,7 @@ int main(int argc, char** argv) {
         const auto properties = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
         aancf::cable_problem<> cable(aancf::line_mesh<double>(3.0, 36), properties, {}, {0.0, -9.81});
         cable.add_constraint(aancf::clamped_node<double>(0, {0, 0}, {1, 0}));
-        aancf::hht_index3<aancf::cholmod_schur_solver> stepper;
+        aancf::hht_index3<aancf::chain_solver> stepper;
         aancf::dynamic_state<double> state;
         state.q = cable.straight_configuration({0, 0}, {1, 0});
         state.q_dot.setZero(state.q.size());
@@ -136,13 +140,13 @@ int main(int argc, char** argv) {
     };
     const double t_variant = std::min(t_end, 1.0);
     const std::vector<variant> variants = {
-        {"CHOLMOD simplicial, modified Newton (default)",
-         [&] { return run_benchmark<aancf::cholmod_schur_solver>(36, t_variant, update::when_slow); }},
-        {"chain, modified Newton",
+        {"chain, modified Newton (default)",
          [&] { return run_benchmark<aancf::chain_solver>(36, t_variant, update::when_slow); }},
-        {"CHOLMOD simplicial, full Newton",
-         [&] { return run_benchmark<aancf::cholmod_schur_solver>(36, t_variant, update::every_iteration); }},
-        {"CHOLMOD supernodal, modified Newton",
+        {"chain, full Newton",
+         [&] { return run_benchmark<aancf::chain_solver>(36, t_variant, update::every_iteration); }},
+        {"CHOLMOD simplicial Schur, modified Newton",
+         [&] { return run_benchmark<aancf::cholmod_schur_solver>(36, t_variant, update::when_slow); }},
+        {"CHOLMOD supernodal Schur, modified Newton",
          [&] { return run_benchmark<aancf::cholmod_supernodal_schur_solver>(36, t_variant, update::when_slow); }},
         {"Eigen SimplicialLLT Schur, modified Newton",
          [&] { return run_benchmark<aancf::eigen_schur_solver>(36, t_variant, update::when_slow); }},
@@ -158,16 +162,24 @@ int main(int argc, char** argv) {
             last[v] = variants[v].run();
             times[v].push_back(last[v].microseconds_per_step);
         }
-    const double reference = median(times[0]);
+    const double reference = median(times[0]), agreement = 1e-9;
     std::printf("\n36 elements, t_end = %g s, variants measured side by side (median of %d, interleaved):\n", t_variant,
                 repeats);
-    std::printf("%-48s %10s %10s %14s %16s\n", "variant", "us/step", "ratio", "factor./step", "|tip - default| [m]");
+    std::printf("%-46s %9s %7s %12s %13s %12s %20s\n", "variant", "us/step", "ratio", "Newton/step", "factor./step",
+                "forces/step", "|tip - default| [m]");
+    bool all_agree = true;
     for (std::size_t v = 0; v < variants.size(); ++v) {
         const double difference = std::hypot(last[v].tip_x - last[0].tip_x, last[v].tip_y - last[0].tip_y);
-        std::printf("%-48s %10.1f %10.2f %14.3f %16.2e\n", variants[v].name.c_str(), median(times[v]),
-                    median(times[v]) / reference, double(last[v].counters.factorizations) / double(last[v].counters.steps),
-                    difference);
+        const double steps = double(last[v].counters.steps);
+        const bool policy = variants[v].name.find("full Newton") == std::string::npos;  // others vary the solver only
+        const bool agrees = difference <= agreement || !policy;
+        all_agree = all_agree && agrees;
+        std::printf("%-46s %9.1f %7.2f %12.2f %13.3f %12.2f %12.2e %s\n", variants[v].name.c_str(), median(times[v]),
+                    median(times[v]) / reference, double(last[v].counters.newton_iterations) / steps,
+                    double(last[v].counters.factorizations) / steps, double(last[v].counters.force_evaluations) / steps,
+                    difference, !policy ? "(not a solver policy)" : agrees ? "ok" : "DIFFERS");
     }
-    std::printf("\ntarget: <= 40 us/step at 36 elements (an established C++ code: ~155 us/step on this model)\n");
-    return 0;
+    std::printf("\ncheck: every solver policy's tip within %g m of the default's: %s\n", agreement, all_agree ? "yes" : "NO");
+    std::printf("target: <= 15 us/step at 36 elements on an unloaded machine\n");
+    return all_agree ? 0 : 1;
 }

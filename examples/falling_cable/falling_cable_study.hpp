@@ -17,7 +17,7 @@
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/integrator/simulation.hpp>
 #include <aancf/io/vtk.hpp>
-#include <aancf/linear_solver/cholmod.hpp>
+#include <aancf/linear_solver/chain.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -220,7 +220,7 @@ run_summary run(const scenario& s, Hook hook) {
     aancf::hht_options options;
     options.alpha = s.alpha;
     options.update = s.newton == "full" ? aancf::jacobian_update::every_iteration : aancf::jacobian_update::when_slow;
-    aancf::hht_index3<aancf::cholmod_schur_solver> stepper(options);
+    aancf::hht_index3<aancf::chain_solver> stepper(options);  // the fastest policy (bench/stepper_bench)
     aancf::dynamic_state<double> initial;
     initial.q = cable.straight_configuration({0, 0}, {1, 0});
     initial.q_dot.setZero(initial.q.size());

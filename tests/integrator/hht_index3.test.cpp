@@ -429,6 +429,14 @@ TEST_CASE("hht_index3 rejects bad parameters and states", "[integrator][errors]"
         REQUIRE_THROWS_AS(stepper.try_step(cable, state, h), std::invalid_argument);
         REQUIRE_THROWS_WITH(stepper.try_step(cable, state, h), Catch::Contains("h"));
     }
+    SECTION("a step on another problem, even one of the same size and state") {
+        const problem_type other = benchmark_cable(6);
+        state_type state = released_at_rest(cable);
+        stepper.initialize(cable, state);
+        REQUIRE_THROWS_AS(stepper.try_step(other, state, 1e-3), std::logic_error);
+        REQUIRE_THROWS_WITH(stepper.try_step(other, state, 1e-3), Catch::Contains("another problem"));
+        REQUIRE_NOTHROW(stepper.try_step(cable, state, 1e-3));  // the problem it was initialised on
+    }
     SECTION("a step on a changed topology without initialize()") {
         problem_type changing = benchmark_cable(6);
         state_type state = released_at_rest(changing);
@@ -606,4 +614,51 @@ TEST_CASE("a tip point force gives the beam-theory deflection of a cantilever", 
     CHECK(max_abs(state.q_dot) < 1e-6);
     CHECK(-tip_position(beam, state)(1) == Approx(delta).epsilon(5e-4));
     CHECK(std::abs(tip_position(beam, state)(0) - L) < 1e-4);
+}
+
+TEST_CASE("run_to takes steps of dt and shortens only the last one to land on the target", "[integrator][simulation]") {
+    // The benchmark (6 elements). 0.0105 s is 42 steps of 2.5e-4 s (a whole number within round-off: no
+    // sliver step); 0.0106 s is 42 steps and a last one of 1e-4 s. Every step but the last is dt to
+    // round-off of t (1e-15 s at t ~ 1e-2 s), and the run ends exactly at the target.
+    problem_type cable = benchmark_cable(6);
+    stepper_type stepper;
+    aancf::simulation sim(cable, stepper, released_at_rest(cable));
+    std::vector<double> times{0.0};
+    auto record = [&](auto& s) {
+        times.push_back(s.state().t);
+        return false;
+    };
+    sim.run_to(0.0105, 2.5e-4, record);
+    CHECK(sim.state().t == 0.0105);
+    REQUIRE(times.size() == 43);
+    sim.run_to(0.0106, 2.5e-4, record);
+    CHECK(sim.state().t == 0.0106);
+    REQUIRE(times.size() == 44);
+    for (std::size_t k = 1; k + 1 < times.size(); ++k) CHECK(times[k] - times[k - 1] == Approx(2.5e-4).margin(1e-15));
+    CHECK(times.back() - times[times.size() - 2] == Approx(1e-4).margin(1e-15));
+    // the overload without a hook, and a target in the past, which does nothing
+    sim.run_to(0.011, 2.5e-4);
+    CHECK(sim.state().t == 0.011);
+    sim.run_to(0.005, 2.5e-4);
+    CHECK(sim.state().t == 0.011);
+    CHECK(stepper.counters().steps == 43 + 2);  // 43 to 0.0106, then 2.5e-4 and 1.5e-4 to 0.011
+}
+
+TEST_CASE("the damping power of the last force evaluation is the converged state's", "[integrator][energy]") {
+    // The stepper's damping_power() comes from its last force evaluation, the converged iterate before its
+    // final correction (at most 1e-12 m by the increment test, i.e. ~1e-8 m/s in q_dot at h = 2.5e-4 s):
+    // relative to the power of a falling, damped cable (velocities ~1 m/s) that is ~1e-8; 1e-6 bounds it.
+    problem_type cable = benchmark_cable(12);
+    stepper_type stepper(options_with(-0.1, aancf::jacobian_update::when_slow));
+    state_type state = released_at_rest(cable);
+    stepper.initialize(cable, state);
+    CHECK(stepper.damping_power() == 0);  // at rest
+    double largest = 0;
+    for (int k = 0; k < 800; ++k) {
+        stepper.advance(cable, state, 2.5e-4);
+        const double exact = cable.damping_power(state.q, state.q_dot);
+        largest = std::max(largest, exact);
+        CHECK(stepper.damping_power() == Approx(exact).epsilon(1e-6).margin(1e-9 * largest));
+    }
+    REQUIRE(largest > 1e-3);  // the damping did work [W]
 }

@@ -183,16 +183,21 @@ public:
     /// Q_g: gravity on the elements and point masses (constant per topology).
     const vector& gravity_force() const { return gravity_force_; }
 
-    /// Q = Q_g + point forces + elastic + Kelvin-Voigt forces at (t, q, q_dot).
-    void forces(scalar t, const vector& q, const vector& q_dot, vector& Q) const {
+    /// Q = Q_g + point forces + elastic + Kelvin-Voigt forces at (t, q, q_dot). With damping_power, also
+    /// the Kelvin-Voigt power -q_dot^T Q_d of the same evaluation (as damping_power(q, q_dot)) [W].
+    void forces(scalar t, const vector& q, const vector& q_dot, vector& Q, scalar* damping_power = nullptr) const {
         check_size(q, "q");
         check_size(q_dot, "q_dot");
         external_forces(t, Q);
         typename Element::vector8 Qe;
+        scalar power = 0, element_power = 0;
         for (std::size_t i = 0; i < elements_.size(); ++i) {
-            elements_[i].internal_forces(q.template segment<8>(4 * i), q_dot.template segment<8>(4 * i), Qe);
+            elements_[i].internal_forces(q.template segment<8>(4 * i), q_dot.template segment<8>(4 * i), Qe,
+                                         damping_power ? &element_power : nullptr);
             Q.template segment<8>(4 * i) += Qe;
+            power += element_power;
         }
+        if (damping_power) *damping_power = power;
     }
 
     /// Q as in forces(), and A = c_M M + c_D D + c_K K with D = -dQ/dq_dot, K = -dQ/dq, refilled in place in
@@ -202,7 +207,7 @@ public:
     /// A may have the whole pattern or its upper triangle (iteration_matrix_pattern(true)), which is filled
     /// with the symmetric part whatever `symmetric` says.
     void forces_and_iteration_matrix(scalar t, const vector& q, const vector& q_dot, scalar c_M, scalar c_D, scalar c_K,
-                                     bool symmetric, vector& Q, sparse_matrix& A) const {
+                                     bool symmetric, vector& Q, sparse_matrix& A, scalar* damping_power = nullptr) const {
         check_size(q, "q");
         check_size(q_dot, "q_dot");
         const bool upper = A.nonZeros() == upper_nonzeros();
@@ -213,10 +218,13 @@ public:
         std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), scalar(0));
         typename Element::vector8 Qe;
         typename Element::matrix8 Ae;
+        scalar power = 0, element_power = 0;
         for (std::size_t i = 0; i < elements_.size(); ++i) {
             elements_[i].internal_forces_and_combined_tangent(q.template segment<8>(4 * i),
-                                                              q_dot.template segment<8>(4 * i), c_D, c_K, Qe, Ae);
+                                                              q_dot.template segment<8>(4 * i), c_D, c_K, Qe, Ae,
+                                                              damping_power ? &element_power : nullptr);
             Q.template segment<8>(4 * i) += Qe;
+            power += element_power;
             add_element_mass(i, c_M, Ae);
             if (upper || symmetric)
                 scatter_symmetric(i, Ae, upper, A);
@@ -224,6 +232,7 @@ public:
                 scatter(i, Ae, A);
         }
         add_point_masses(c_M, A);
+        if (damping_power) *damping_power = power;
     }
 
     /// Phi(q, t) and Phi_q (refilled in a matrix with constraint_jacobian_pattern()).

@@ -145,15 +145,17 @@ public:
         return power;
     }
 
-    /// Q = Q_e + Q_d, the elastic and Kelvin-Voigt forces (gravity is separate: gravity_force).
+    /// Q = Q_e + Q_d, the elastic and Kelvin-Voigt forces (gravity is separate: gravity_force). With
+    /// damping_power, also -e_dot^T Q_d (as damping_power(), at the same points, in the same pass) [W].
     template <class E, class V>
-    void internal_forces(const E& e, const V& e_dot, vector8& Q) const {
+    void internal_forces(const E& e, const V& e_dot, vector8& Q, Scalar* damping_power = nullptr) const {
         Q.setZero();
+        if (damping_power) *damping_power = 0;
         accumulate<AxialStrain, false>(axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
-                                       Q, nullptr, nullptr);
+                                       Q, nullptr, nullptr, 0, 1, damping_power);
         if (has_bending())
             accumulate<Curvature, false>(bending_points_, properties_.bending_stiffness(), properties_.damping_bending, e,
-                                         e_dot, Q, nullptr, nullptr);
+                                         e_dot, Q, nullptr, nullptr, 0, 1, damping_power);
     }
 
     /// Q = Q_e + Q_d and the exact tangents K = -dQ/de, D = -dQ/de_dot.
@@ -170,17 +172,18 @@ public:
     }
 
     /// Q = Q_e + Q_d and the combination A = c_D D + c_K K in one pass (what an implicit integrator's
-    /// iteration matrix needs; cheaper than forming K and D apart).
+    /// iteration matrix needs; cheaper than forming K and D apart); damping_power as in internal_forces().
     template <class E, class V>
     void internal_forces_and_combined_tangent(const E& e, const V& e_dot, Scalar c_D, Scalar c_K, vector8& Q,
-                                              matrix8& A) const {
+                                              matrix8& A, Scalar* damping_power = nullptr) const {
         Q.setZero();
         A.setZero();
+        if (damping_power) *damping_power = 0;
         accumulate<AxialStrain, true>(axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
-                                      Q, &A, nullptr, c_D, c_K);
+                                      Q, &A, nullptr, c_D, c_K, damping_power);
         if (has_bending())
             accumulate<Curvature, true>(bending_points_, properties_.bending_stiffness(), properties_.damping_bending, e,
-                                        e_dot, Q, &A, nullptr, c_D, c_K);
+                                        e_dot, Q, &A, nullptr, c_D, c_K, damping_power);
     }
 
 private:
@@ -277,10 +280,11 @@ private:
     /// Hessian in x, B = dx/de, g8 = B^T g, X the term's stiffness and C its damping time, the resultant
     /// s = X (eps + C eps_dot), eps_dot = g . x_dot:
     ///   Q -= w s g8,   K += w B^T [X g (g + C H x_dot)^T + s H] B,   D += w B^T [X C g g^T] B.
-    /// With D == nullptr, K receives c_K K + c_D D instead.
+    /// With D == nullptr, K receives c_K K + c_D D instead. With power, w X C eps_dot^2 is added to it.
     template <class Measure, bool WithTangents, class E, class V>
     void accumulate(const std::vector<point>& points, Scalar stiffness, Scalar damping, const E& e_vector,
-                    const V& e_dot_vector, vector8& Q, matrix8* K, matrix8* D, Scalar c_D = 0, Scalar c_K = 1) const {
+                    const V& e_dot_vector, vector8& Q, matrix8* K, matrix8* D, Scalar c_D = 0, Scalar c_K = 1,
+                    Scalar* power = nullptr) const {
         constexpr int n = Measure::arity;
         const nodal_matrix e = as_nodal_matrix(e_vector), e_dot = as_nodal_matrix(e_dot_vector);
         Eigen::Map<nodal_matrix> force_matrix(Q.data());
@@ -292,6 +296,7 @@ private:
             const auto ev = evaluate_measure<Measure, WithTangents>(p, e);
             const Scalar strain_rate = ev.gradient.dot(x_dot);
             const Scalar resultant = stiffness * (ev.value + C * strain_rate);
+            if (power) *power += p.weight * stiffness * C * strain_rate * strain_rate;
             const vector_n force = (p.weight * resultant) * ev.gradient;  // per variable
             force_matrix.noalias() -= force.template head<2>() * p.dx.transpose();
             if constexpr (n == 4) force_matrix.noalias() -= force.template tail<2>() * p.dxx.transpose();

@@ -149,6 +149,10 @@ public:
     const hht_counters& counters() const { return counters_; }
     /// The linear solver (e.g. to read a Schur solver's fallbacks()).
     const LinearSolver& linear_solver() const { return solver_; }
+    /// The Kelvin-Voigt power -q_dot^T Q_d [W] of the last accepted step, from its last force evaluation (the
+    /// converged iterate before its final correction, which is below the increment tolerance): what
+    /// simulation integrates for the dissipated energy without an extra pass over the elements.
+    double damping_power() const { return damping_power_; }
     /// The HHT history and predictor data (hht_history).
     const hht_history& history() const { return history_; }
     double gamma() const { return gamma_; }
@@ -184,6 +188,9 @@ public:
     /// convergence the state moves to t + h; otherwise it is left unchanged and the result says why.
     template <class Problem>
     step_result try_step(const Problem& problem, dynamic_state<double>& state, double h) {
+        if (static_cast<const void*>(&problem) != problem_)
+            throw std::logic_error("hht_index3::try_step: the stepper was initialised on another problem (its history, "
+                                   "patterns and factorisation belong to that one); call initialize() with this one");
         if (problem.topology_version() != topology_version_)
             throw std::logic_error(
                 "hht_index3::try_step: the problem's topology changed; call initialize() or restart() first");
@@ -209,10 +216,11 @@ public:
                                      (options_.update == jacobian_update::every_iteration && !increment_small);
             if (need_matrix) {
                 problem.forces_and_iteration_matrix(t_next, q_, q_dot_, c_mass, c_damping, c_stiffness,
-                                                    LinearSolver::symmetric, forces_, iteration_matrix_);
+                                                    LinearSolver::symmetric, forces_, iteration_matrix_,
+                                                    &evaluated_damping_power_);
                 ++counters_.jacobian_evaluations;
             } else {
-                problem.forces(t_next, q_, q_dot_, forces_);
+                problem.forces(t_next, q_, q_dot_, forces_, &evaluated_damping_power_);
             }
             ++counters_.force_evaluations;
             problem.constraints(t_next, q_, phi_, constraint_jacobian_);
@@ -296,6 +304,7 @@ public:
             factorization_valid_ = false;
             return result;
         }
+        damping_power_ = evaluated_damping_power_;
         learn_predictor(state, h);
         history_.previous_q_ddot = state.q_ddot;
         history_.previous_lambda = state.lambda;
@@ -330,6 +339,7 @@ private:
         solver_.analyzePattern(iteration_matrix_, constraint_jacobian_);
         ++counters_.symbolic_analyses;
         topology_version_ = problem.topology_version();
+        problem_ = static_cast<const void*>(&problem);
         factorization_valid_ = false;
         history_.previous_step = 0;  // no extrapolation across a (re)start
         history_.previous_q_ddot.resize(0);
@@ -337,7 +347,7 @@ private:
         history_.predictor.assign(static_cast<std::size_t>(n), acceleration_predictor::stiff);
 
         problem.forces_and_iteration_matrix(state.t, state.q, state.q_dot, 1.0, 0.0, 0.0, LinearSolver::symmetric, forces_,
-                                            iteration_matrix_);
+                                            iteration_matrix_, &damping_power_);
         ++counters_.jacobian_evaluations;
         problem.constraints(state.t, state.q, phi_, constraint_jacobian_);
         problem.constraint_acceleration_rhs(state.t, state.q, state.q_dot, gamma_rhs_);
@@ -448,6 +458,8 @@ private:
     hht_counters counters_;
     LinearSolver solver_;
     std::size_t topology_version_ = static_cast<std::size_t>(-1);
+    const void* problem_ = nullptr;  ///< the problem initialize() or restart() bound the stepper to
+    double evaluated_damping_power_ = 0, damping_power_ = 0;
     bool factorization_valid_ = false;
     double factorized_step_ = 0;
     hht_history history_;

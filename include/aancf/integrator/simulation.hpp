@@ -5,13 +5,20 @@
 ///
 /// The dissipated energy W_d = Int_0^t q_dot^T (-Q_d) dt is integrated with the trapezoidal rule over
 /// every step (second order, like HHT itself), so T + U + V + W_d stays constant up to the integrator's
-/// own numerical dissipation (alpha < 0) and, on an adaptive mesh, the jumps of a merge.
+/// own numerical dissipation (alpha < 0) and, on an adaptive mesh, the jumps of a merge. The power at the
+/// end of a step is the one the stepper computed in its last force evaluation of the step (a stepper with
+/// damping_power(), as hht_index3), which is the converged state to within the Newton increment
+/// tolerance, so no extra pass over the elements is made; for another stepper the problem's
+/// damping_power(q, q_dot) is evaluated after each step.
 ///
 ///     aancf::simulation sim(cable, stepper, {0, q0, v0});
-///     sim.run_to(3.0, 2.5e-4, [](auto&) { return false; });   // the hook returns true if it changed the mesh
+///     sim.run_to(3.0, 2.5e-4);                                // steps of 2.5e-4 s, the last one shortened to hit 3 s
+///     sim.run_to(4.0, 2.5e-4, [](auto&) { return false; });   // a hook after each step; true if it changed the mesh
 ///     auto e = sim.energies();                                 // e.kinetic, e.strain, e.gravity, e.dissipated, e.total
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 #include "aancf/integrator/hht_index3.hpp"
 #include "aancf/model/cable_properties.hpp"
@@ -23,13 +30,21 @@ struct energy_sample {
     double kinetic = 0, strain = 0, gravity = 0, dissipated = 0, total = 0;
 };
 
+namespace detail {
+template <class Stepper, class = void>
+struct reports_damping_power : std::false_type {};
+template <class Stepper>
+struct reports_damping_power<Stepper, std::void_t<decltype(double(std::declval<const Stepper&>().damping_power()))>>
+    : std::true_type {};
+}  // namespace detail
+
 template <class Problem, class Stepper>
 class simulation {
 public:
     simulation(Problem& problem, Stepper& stepper, dynamic_state<double> initial)
         : problem_(problem), stepper_(stepper), state_(std::move(initial)) {
         stepper_.initialize(problem_, state_);
-        power_ = problem_.damping_power(state_.q, state_.q_dot);
+        power_ = damping_power_now();
     }
 
     Problem& problem() { return problem_; }
@@ -55,31 +70,45 @@ public:
     /// nothing there).
     void on_topology_change() {
         stepper_.restart(problem_, state_);
-        power_ = problem_.damping_power(state_.q, state_.q_dot);
+        power_ = damping_power_now();
     }
 
-    /// Advances to t_target in equal steps no larger than dt; after each step calls hook(*this), which
-    /// returns true if it changed the mesh (then on_topology_change() runs here).
+    /// Advances to t_target in steps of dt; the last step is shortened so that the run ends exactly at
+    /// t_target (dt itself is never changed; a remainder below 1e-9 dt, round-off of a whole number of
+    /// steps, is taken with the last step rather than as a sliver step of its own). After each step calls
+    /// hook(*this), which returns true if it changed the mesh (then on_topology_change() runs here).
+    /// Step k ends at t_start + k dt, so equal steps do not accumulate round-off in t.
     template <class Hook>
     void run_to(double t_target, double dt, Hook&& hook) {
         require_positive(dt, "simulation::run_to", "dt", "s");
         require_parameter(std::isfinite(t_target), "simulation::run_to", "t_target", "finite", t_target, "s");
-        const double span = t_target - state_.t;
-        if (span <= 0) return;
-        // equal steps that land exactly on t_target; a span that is a whole number of dt within
-        // round-off does not get an extra sliver step
-        const long steps = std::max(1L, static_cast<long>(std::ceil(span / dt * (1 - 1e-9))));
-        const double t_start = state_.t, h = span / static_cast<double>(steps);
-        for (long k = 1; k <= steps; ++k) {
-            const double t_next = k == steps ? t_target : t_start + static_cast<double>(k) * h;
+        if (!(t_target > state_.t)) return;
+        const double t_start = state_.t, last_sliver = 1e-9 * dt;
+        for (double k = 1;; ++k) {
+            const double planned = t_start + k * dt;
+            const bool last = planned >= t_target - last_sliver;
+            const double t_next = last ? t_target : planned;
             stepper_.advance(problem_, state_, t_next - state_.t);
-            const double power = problem_.damping_power(state_.q, state_.q_dot);
-            dissipated_ += step_dissipation(power);
+            if (last) state_.t = t_target;  // exactly, whatever the rounding of t + h
+            dissipated_ += step_dissipation(damping_power_now());
             if (hook(*this)) on_topology_change();
+            if (last) return;
         }
     }
 
+    /// run_to without a hook (a fixed mesh).
+    void run_to(double t_target, double dt) {
+        run_to(t_target, dt, [](simulation&) { return false; });
+    }
+
 private:
+    double damping_power_now() const {
+        if constexpr (detail::reports_damping_power<Stepper>::value)
+            return stepper_.damping_power();
+        else
+            return problem_.damping_power(state_.q, state_.q_dot);
+    }
+
     double step_dissipation(double power) {
         const double h = state_.t - last_time_;
         last_time_ = state_.t;

@@ -1,0 +1,178 @@
+/// scaling: how the HHT-I3 stepper scales with the number of elements (issue 10).
+///
+///     scaling [--steps N] [--sizes 100,1000,...] [--solver chain|cholmod] [--out FILE.csv] [--no-figure]
+///
+/// Two cables of the paper's section (d = 1 cm, E = 2e9 Pa, rho = 7800 kg/m^3, Kelvin-Voigt 0.1 s, clamped at
+/// x = 0, released horizontally at rest under gravity, alpha = -0.1, dt = 2.5e-4 s, modified Newton):
+///   refined       the 3 m cable divided into N elements (element length 3/N m: 30 um at 1e5);
+///   fixed_length  N elements of 3/36 m (the paper's 36-element mesh), a cable N/12 m long.
+/// Each (cable, N) runs `steps` steps (default 20) in a process of its own (this program started again
+/// with --single), so that the peak resident memory read from the operating system (getrusage ru_maxrss)
+/// is that size's alone. Prints and writes the CSV (default out/scaling.csv)
+///     cable,elements,element_length,steps,seconds,us_per_step_per_element,newton_per_step,
+///     factorizations_per_step,rejected_steps,fallbacks,peak_rss_kib,bytes_per_element,tip_x,tip_y
+/// and, unless --no-figure, draws it with scripts/plot_scaling.py (/usr/bin/python3 with matplotlib) into
+/// the same folder. The default run takes about a minute on two cores; it is not run in CI (only built).
+/// The time is that of the steps alone (initialize() and the problem's set-up excluded), including the
+/// first steps after the release, where the clamp's boundary layer makes Newton work hardest.
+#include <aancf/assembly/cable_problem.hpp>
+#include <aancf/integrator/simulation.hpp>
+#include <aancf/linear_solver/chain.hpp>
+#include <aancf/linear_solver/cholmod.hpp>
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#ifndef AANCF_SOURCE_DIR
+#define AANCF_SOURCE_DIR "."
+#endif
+
+namespace {
+
+struct result {
+    double seconds = 0;
+    aancf::hht_counters counters;
+    std::size_t fallbacks = 0;
+    double tip_x = 0, tip_y = 0;
+};
+
+template <class Solver>
+result run(const std::string& cable_kind, int elements, int steps) {
+    const double length = cable_kind == "refined" ? 3.0 : elements * (3.0 / 36);
+    const auto section = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
+    aancf::cable_problem<> cable(aancf::line_mesh<double>(length, elements), section, {},
+                                 Eigen::Vector2d(0, -9.81));
+    cable.add_constraint(aancf::clamped_node<double>(cable.mesh().node_at(0).id, {0, 0}, {1, 0}));
+    aancf::hht_index3<Solver> stepper;
+    aancf::dynamic_state<double> state;
+    state.q = cable.straight_configuration({0, 0}, {1, 0});
+    state.q_dot.setZero(state.q.size());
+    stepper.initialize(cable, state);
+    const auto start = std::chrono::steady_clock::now();
+    for (int k = 1; k <= steps; ++k) stepper.advance(cable, state, k * 2.5e-4 - state.t);
+    result r;
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.counters = stepper.counters();
+    r.fallbacks = stepper.linear_solver().fallbacks();
+    r.tip_x = state.q(cable.dofs() - 4);
+    r.tip_y = state.q(cable.dofs() - 3);
+    return r;
+}
+
+/// The child: one size, one line "seconds newton factorizations rejected fallbacks steps rss tip_x tip_y".
+int single(const std::string& solver, const std::string& cable, int elements, int steps) {
+    const result r = solver == "cholmod" ? run<aancf::cholmod_schur_solver>(cable, elements, steps)
+                                         : run<aancf::chain_solver>(cable, elements, steps);
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);  // ru_maxrss in KiB on Linux
+    std::printf("%.9g %zu %zu %zu %zu %zu %ld %.12g %.12g\n", r.seconds, r.counters.newton_iterations,
+                r.counters.factorizations, r.counters.rejected_steps, r.fallbacks, r.counters.steps,
+                static_cast<long>(usage.ru_maxrss), r.tip_x, r.tip_y);
+    return 0;
+}
+
+std::vector<int> parse_sizes(const std::string& text) {
+    std::vector<int> sizes;
+    std::stringstream in(text);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+        const int n = std::atoi(item.c_str());
+        if (n < 1) throw std::invalid_argument("--sizes must be positive integers, got '" + item + "'");
+        sizes.push_back(n);
+    }
+    return sizes;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        int steps = 20;
+        std::string solver = "chain", out = "out/scaling.csv";
+        std::vector<int> sizes = {100, 1000, 10000, 30000, 100000};
+        bool figure = true;
+        std::vector<std::string> args(argv + 1, argv + argc);
+        if (args.size() == 5 && args[0] == "--single")
+            return single(args[1], args[2], std::atoi(args[3].c_str()), std::atoi(args[4].c_str()));
+        for (std::size_t i = 0; i < args.size(); ++i) {
+            auto value = [&]() -> std::string {
+                if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
+                return args[++i];
+            };
+            if (args[i] == "--steps") {
+                steps = std::atoi(value().c_str());
+                if (steps < 1) throw std::invalid_argument("--steps must be >= 1");
+            } else if (args[i] == "--sizes") {
+                sizes = parse_sizes(value());
+            } else if (args[i] == "--solver") {
+                solver = value();
+                if (solver != "chain" && solver != "cholmod")
+                    throw std::invalid_argument("--solver must be chain or cholmod, got " + solver);
+            } else if (args[i] == "--out") {
+                out = value();
+            } else if (args[i] == "--no-figure") {
+                figure = false;
+            } else {
+                throw std::invalid_argument("unknown option " + args[i]);
+            }
+        }
+        const std::filesystem::path csv_path(out);
+        if (csv_path.has_parent_path()) std::filesystem::create_directories(csv_path.parent_path());
+        std::ofstream csv(csv_path);
+        if (!csv) throw std::runtime_error("cannot write " + out);
+        csv << "cable,elements,element_length,steps,seconds,us_per_step_per_element,newton_per_step,"
+               "factorizations_per_step,rejected_steps,fallbacks,peak_rss_kib,bytes_per_element,tip_x,tip_y\n";
+        std::printf("scaling: %d steps of 2.5e-4 s per size, solver %s, each size in its own process\n", steps,
+                    solver.c_str());
+        std::printf("%-13s %9s %10s %11s %11s %11s %9s %10s %10s %10s\n", "cable", "elements", "L_e [m]",
+                    "us/step/el", "Newton/st", "factor./st", "rejected", "fallbacks", "RSS [MiB]", "B/element");
+        const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+        for (const std::string cable : {"refined", "fixed_length"})
+            for (int elements : sizes) {
+                const std::string command = "'" + self + "' --single " + solver + " " + cable + " " +
+                                            std::to_string(elements) + " " + std::to_string(steps);
+                std::unique_ptr<FILE, int (*)(FILE*)> child(popen(command.c_str(), "r"), pclose);
+                if (!child) throw std::runtime_error("cannot start " + command);
+                double seconds = 0, tip_x = 0, tip_y = 0;
+                std::size_t newton = 0, factorizations = 0, rejected = 0, fallbacks = 0, taken = 0;
+                long rss = 0;
+                if (std::fscanf(child.get(), "%lf %zu %zu %zu %zu %zu %ld %lf %lf", &seconds, &newton, &factorizations,
+                                &rejected, &fallbacks, &taken, &rss, &tip_x, &tip_y) != 9) {
+                    std::printf("%-13s %9d  failed (see the message above)\n", cable.c_str(), elements);
+                    continue;
+                }
+                const double length = 3.0 / (cable == "refined" ? elements : 36);
+                const double per_element = 1e6 * seconds / double(taken) / elements;
+                const double bytes = 1024.0 * double(rss) / elements;
+                std::printf("%-13s %9d %10.3g %11.3f %11.2f %11.3f %9zu %10zu %10.1f %10.0f\n", cable.c_str(), elements,
+                            length, per_element, double(newton) / double(taken), double(factorizations) / double(taken),
+                            rejected, fallbacks, double(rss) / 1024, bytes);
+                std::fflush(stdout);
+                csv << cable << ',' << elements << ',' << length << ',' << taken << ',' << seconds << ',' << per_element
+                    << ',' << double(newton) / double(taken) << ',' << double(factorizations) / double(taken) << ','
+                    << rejected << ',' << fallbacks << ',' << rss << ',' << bytes << ',' << tip_x << ',' << tip_y
+                    << '\n';
+            }
+        csv.close();
+        std::printf("wrote %s\n", out.c_str());
+        if (figure) {
+            const std::string script = std::string(AANCF_SOURCE_DIR) + "/scripts/plot_scaling.py";
+            const std::string command = "/usr/bin/python3 '" + script + "' '" + out + "'";
+            if (std::system(command.c_str()) != 0) std::printf("(no figure: %s failed)\n", command.c_str());
+        }
+        return 0;
+    } catch (const std::exception& error) {
+        std::fprintf(stderr, "scaling: %s\n", error.what());
+        return 2;
+    }
+}
