@@ -9,7 +9,10 @@
 /// Part 2 runs every saddle-point solver policy (and the chain with full Newton) on 36 elements side by
 /// side in one run, interleaved so that machine noise hits all alike, and prints each one's time relative
 /// to the default, its Newton iterations and factorisations per step, and how far its tip ends from the
-/// default's: every policy must agree to 1e-9 m (printed as a check; exit status 1 if one does not).
+/// default's (at the Newton tolerance's level: the LU policy's unsymmetrised matrix takes other iterates).
+/// Part 3 checks that the policies solve the same systems: full Newton (converged far below its
+/// tolerance) for 0.2 s on 36 elements, every policy's tip within 1e-9 m of the chain's (exit status 1
+/// if one is not).
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/integrator/simulation.hpp>
 #include <aancf/linear_solver/chain.hpp>
@@ -22,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -167,19 +171,37 @@ int main(int argc, char** argv) {
                 repeats);
     std::printf("%-46s %9s %7s %12s %13s %12s %20s\n", "variant", "us/step", "ratio", "Newton/step", "factor./step",
                 "forces/step", "|tip - default| [m]");
-    bool all_agree = true;
     for (std::size_t v = 0; v < variants.size(); ++v) {
         const double difference = std::hypot(last[v].tip_x - last[0].tip_x, last[v].tip_y - last[0].tip_y);
         const double steps = double(last[v].counters.steps);
-        const bool policy = variants[v].name.find("full Newton") == std::string::npos;  // others vary the solver only
-        const bool agrees = difference <= agreement || !policy;
-        all_agree = all_agree && agrees;
+        const bool policy = variants[v].name.find("full Newton") == std::string::npos;
+        (void)agreement;
         std::printf("%-46s %9.1f %7.2f %12.2f %13.3f %12.2f %12.2e %s\n", variants[v].name.c_str(), median(times[v]),
                     median(times[v]) / reference, double(last[v].counters.newton_iterations) / steps,
                     double(last[v].counters.factorizations) / steps, double(last[v].counters.force_evaluations) / steps,
-                    difference, !policy ? "(not a solver policy)" : agrees ? "ok" : "DIFFERS");
+                    difference, !policy ? "(not a solver policy)" : "");
     }
-    std::printf("\ncheck: every solver policy's tip within %g m of the default's: %s\n", agreement, all_agree ? "yes" : "NO");
+    // Part 3: the policies agree (full Newton, 0.2 s)
+    const auto full = update::every_iteration;
+    const std::vector<std::pair<std::string, std::function<measurement()>>> policies = {
+        {"chain", [&] { return run_benchmark<aancf::chain_solver>(36, 0.2, full); }},
+        {"CHOLMOD simplicial Schur", [&] { return run_benchmark<aancf::cholmod_schur_solver>(36, 0.2, full); }},
+        {"CHOLMOD supernodal Schur", [&] { return run_benchmark<aancf::cholmod_supernodal_schur_solver>(36, 0.2, full); }},
+        {"Eigen SimplicialLLT Schur", [&] { return run_benchmark<aancf::eigen_schur_solver>(36, 0.2, full); }},
+        {"Eigen SimplicialLDLT full KKT", [&] { return run_benchmark<aancf::eigen_ldlt_saddle_solver>(36, 0.2, full); }},
+        {"Eigen SparseLU full KKT", [&] { return run_benchmark<aancf::eigen_lu_saddle_solver>(36, 0.2, full); }},
+    };
+    const measurement chain = policies[0].second();
+    std::printf("\nagreement of the solver policies (36 elements, full Newton, 0.2 s), |tip - chain| [m]:\n");
+    bool agree = true;
+    for (std::size_t v = 1; v < policies.size(); ++v) {
+        const measurement m = policies[v].second();
+        const double difference = std::hypot(m.tip_x - chain.tip_x, m.tip_y - chain.tip_y);
+        agree = agree && difference <= agreement;
+        std::printf("  %-32s %10.2e %s\n", policies[v].first.c_str(), difference, difference <= agreement ? "ok" : "DIFFERS");
+    }
+    std::printf("check: every solver policy within %g m of the chain's: %s\n", agreement, agree ? "yes" : "NO");
+
     std::printf("target: <= 15 us/step at 36 elements on an unloaded machine\n");
-    return all_agree ? 0 : 1;
+    return agree ? 0 : 1;
 }

@@ -25,6 +25,8 @@
 #include <array>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "aancf/element/ancf_cable.hpp"
@@ -34,6 +36,20 @@
 #include "aancf/model/loads.hpp"
 
 namespace aancf {
+
+namespace detail {
+/// Whether the element has internal_forces_and_symmetric_tangent (the upper triangle of the symmetric
+/// tangent only, for symmetric solvers); other elements are symmetrised from the combined tangent.
+template <class Element, class = void>
+struct has_symmetric_tangent : std::false_type {};
+template <class Element>
+struct has_symmetric_tangent<
+    Element, std::void_t<decltype(std::declval<const Element&>().internal_forces_and_symmetric_tangent(
+                 std::declval<const typename Element::vector8&>(), std::declval<const typename Element::vector8&>(),
+                 typename Element::scalar_type(), typename Element::scalar_type(),
+                 std::declval<typename Element::vector8&>(), std::declval<typename Element::matrix8&>(),
+                 static_cast<typename Element::scalar_type*>(nullptr)))>> : std::true_type {};
+}  // namespace detail
 
 template <class Element = ancf_cable_element<double>>
 class cable_problem {
@@ -220,9 +236,20 @@ public:
         typename Element::matrix8 Ae;
         scalar power = 0, element_power = 0;
         for (std::size_t i = 0; i < elements_.size(); ++i) {
-            elements_[i].internal_forces_and_combined_tangent(q.template segment<8>(4 * i),
-                                                              q_dot.template segment<8>(4 * i), c_D, c_K, Qe, Ae,
-                                                              damping_power ? &element_power : nullptr);
+            const auto e = q.template segment<8>(4 * i);
+            const auto e_dot = q_dot.template segment<8>(4 * i);
+            scalar* const power_out = damping_power ? &element_power : nullptr;
+            if constexpr (detail::has_symmetric_tangent<Element>::value) {
+                if (upper) {  // the element's symmetric kernel fills just the upper triangle
+                    elements_[i].internal_forces_and_symmetric_tangent(e, e_dot, c_D, c_K, Qe, Ae, power_out);
+                    add_element_mass(i, c_M, Ae);
+                    scatter_upper(i, Ae, A);
+                    Q.template segment<8>(4 * i) += Qe;
+                    power += element_power;
+                    continue;
+                }
+            }
+            elements_[i].internal_forces_and_combined_tangent(e, e_dot, c_D, c_K, Qe, Ae, power_out);
             Q.template segment<8>(4 * i) += Qe;
             power += element_power;
             add_element_mass(i, c_M, Ae);
@@ -365,6 +392,17 @@ private:
             for (int r = 0; r <= c; ++r) column[r] += (Ae(r, c) + Ae(c, r)) / 2;
             if (!upper)
                 for (int r = c + 1; r < 8; ++r) column[r] += (Ae(r, c) + Ae(c, r)) / 2;
+        }
+    }
+    /// The upper triangle of element i's symmetric block (as the element's symmetric kernel fills it) into
+    /// the upper pattern of A.
+    void scatter_upper(std::size_t i, const typename Element::matrix8& Ae, sparse_matrix& A) const {
+        const auto* outer = A.outerIndexPtr();
+        scalar* values = A.valuePtr();
+        const Eigen::Index base = static_cast<Eigen::Index>(4 * i);
+        for (int c = 0; c < 8; ++c) {
+            scalar* column = values + chain_slot(outer, base, base + c);
+            for (int r = 0; r <= c; ++r) column[r] += Ae(r, c);
         }
     }
     /// Element i's whole block into the whole pattern of A.

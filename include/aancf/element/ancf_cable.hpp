@@ -17,7 +17,10 @@
 /// d2eps/de2 = B^T H B exactly. Automatic differentiation of the same code would cost several times more
 /// per element (bench/element_bench prints the cost of this path).
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "aancf/element/quadrature.hpp"
@@ -34,6 +37,37 @@ struct quadrature_orders {
     int axial = 5;
     int bending = 3;
 };
+
+namespace detail {
+/// A Gauss point on the unit element: weight w (summing to 1), and the shape derivatives with respect to
+/// xi of S1, S2/L, S3, S4/L (first) and their second derivatives. An element of length L scales them by
+/// (1/L, 1, 1/L, 1) and (1/L^2, 1/L, 1/L^2, 1/L) to get S_x and S_xx, and w by L.
+template <class Scalar>
+struct unit_gauss_point {
+    Scalar weight;
+    Eigen::Matrix<Scalar, 4, 1> d_xi, d_xi2;
+};
+
+/// The n-point table on the unit element, built once per order and shared by every element (so an
+/// element holds two pointers, not its own points: the same data for elements of every length).
+template <class Scalar>
+const std::vector<unit_gauss_point<Scalar>>& unit_gauss_points(int order) {
+    static std::mutex mutex;
+    static std::array<std::unique_ptr<const std::vector<unit_gauss_point<Scalar>>>, 65> tables;
+    const std::lock_guard<std::mutex> lock(mutex);
+    auto& table = tables.at(static_cast<std::size_t>(order));
+    if (!table) {
+        const quadrature_rule<Scalar> rule = gauss_legendre_unit<Scalar>(order);
+        auto points = std::make_unique<std::vector<unit_gauss_point<Scalar>>>();
+        for (std::size_t i = 0; i < rule.size(); ++i) {
+            const auto s = hermite_shape<Scalar>(rule.points[i], Scalar(1));  // on L = 1: d/dx = d/dxi
+            points->push_back({rule.weights[i], s.dx, s.dxx});
+        }
+        table = std::move(points);
+    }
+    return *table;
+}
+}  // namespace detail
 
 template <class Scalar = double, class AxialStrain = green_lagrange_strain, class Curvature = geometric_curvature>
 class ancf_cable_element {
@@ -56,8 +90,11 @@ public:
                           "in [1, 64]", orders.axial);
         require_parameter(orders.bending >= 1 && orders.bending <= 64, "ancf_cable_element",
                           "quadrature_orders.bending", "in [1, 64]", orders.bending);
-        build_points(gauss_legendre_unit<Scalar>(orders.axial), axial_points_);
-        build_points(gauss_legendre_unit<Scalar>(orders.bending), bending_points_);
+        axial_points_ = &detail::unit_gauss_points<Scalar>(orders.axial);
+        bending_points_ = &detail::unit_gauss_points<Scalar>(orders.bending);
+        const Scalar inverse = 1 / length;
+        dx_scale_ << inverse, Scalar(1), inverse, Scalar(1);
+        dxx_scale_ << inverse * inverse, inverse, inverse * inverse, inverse;
     }
 
     Scalar length() const { return length_; }
@@ -122,8 +159,8 @@ public:
     /// Strain energy U = 1/2 Int (EA eps^2 + EI kappa^2) dx [J].
     template <class E>
     Scalar strain_energy(const E& e) const {
-        Scalar energy = energy_of<AxialStrain>(axial_points_, properties_.axial_stiffness(), e);
-        if (has_bending()) energy += energy_of<Curvature>(bending_points_, properties_.bending_stiffness(), e);
+        Scalar energy = energy_of<AxialStrain>(*axial_points_, properties_.axial_stiffness(), e);
+        if (has_bending()) energy += energy_of<Curvature>(*bending_points_, properties_.bending_stiffness(), e);
         return energy;
     }
 
@@ -138,9 +175,9 @@ public:
     template <class E, class V>
     Scalar damping_power(const E& e, const V& e_dot) const {
         Scalar power =
-            power_of<AxialStrain>(axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot);
+            power_of<AxialStrain>(*axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot);
         if (has_bending())
-            power += power_of<Curvature>(bending_points_, properties_.bending_stiffness(), properties_.damping_bending,
+            power += power_of<Curvature>(*bending_points_, properties_.bending_stiffness(), properties_.damping_bending,
                                          e, e_dot);
         return power;
     }
@@ -151,10 +188,10 @@ public:
     void internal_forces(const E& e, const V& e_dot, vector8& Q, Scalar* damping_power = nullptr) const {
         Q.setZero();
         if (damping_power) *damping_power = 0;
-        accumulate<AxialStrain, false>(axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
+        accumulate<AxialStrain, false>(*axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
                                        Q, nullptr, nullptr, 0, 1, damping_power);
         if (has_bending())
-            accumulate<Curvature, false>(bending_points_, properties_.bending_stiffness(), properties_.damping_bending, e,
+            accumulate<Curvature, false>(*bending_points_, properties_.bending_stiffness(), properties_.damping_bending, e,
                                          e_dot, Q, nullptr, nullptr, 0, 1, damping_power);
     }
 
@@ -164,10 +201,10 @@ public:
         Q.setZero();
         K.setZero();
         D.setZero();
-        accumulate<AxialStrain, true>(axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
+        accumulate<AxialStrain, true>(*axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
                                       Q, &K, &D);
         if (has_bending())
-            accumulate<Curvature, true>(bending_points_, properties_.bending_stiffness(), properties_.damping_bending, e,
+            accumulate<Curvature, true>(*bending_points_, properties_.bending_stiffness(), properties_.damping_bending, e,
                                         e_dot, Q, &K, &D);
     }
 
@@ -179,11 +216,28 @@ public:
         Q.setZero();
         A.setZero();
         if (damping_power) *damping_power = 0;
-        accumulate<AxialStrain, true>(axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
+        accumulate<AxialStrain, true>(*axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
                                       Q, &A, nullptr, c_D, c_K, damping_power);
         if (has_bending())
-            accumulate<Curvature, true>(bending_points_, properties_.bending_stiffness(), properties_.damping_bending, e,
+            accumulate<Curvature, true>(*bending_points_, properties_.bending_stiffness(), properties_.damping_bending, e,
                                         e_dot, Q, &A, nullptr, c_D, c_K, damping_power);
+    }
+
+    /// Q = Q_e + Q_d and the upper triangle of the symmetric part of c_D D + c_K K (what a symmetric solver
+    /// reads; the strictly lower triangle of A is left unset): half the tangent's work. damping_power as
+    /// in internal_forces().
+    template <class E, class V>
+    void internal_forces_and_symmetric_tangent(const E& e, const V& e_dot, Scalar c_D, Scalar c_K, vector8& Q,
+                                               matrix8& A, Scalar* damping_power = nullptr) const {
+        Q.setZero();
+        A.setZero();
+        if (damping_power) *damping_power = 0;
+        accumulate<AxialStrain, true, true>(*axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e,
+                                            e_dot, Q, &A, nullptr, c_D, c_K, damping_power);
+        if (has_bending())
+            accumulate<Curvature, true, true>(*bending_points_, properties_.bending_stiffness(),
+                                              properties_.damping_bending, e, e_dot, Q, &A, nullptr, c_D, c_K,
+                                              damping_power);
     }
 
 private:
@@ -193,12 +247,10 @@ private:
         Eigen::Matrix<Scalar, 4, 1> dx, dxx;
     };
 
-    void build_points(const quadrature_rule<Scalar>& rule, std::vector<point>& points) const {
-        points.clear();
-        for (std::size_t i = 0; i < rule.size(); ++i) {
-            const auto s = aancf::hermite_shape<Scalar>(rule.points[i] * length_, length_);
-            points.push_back({rule.weights[i] * length_, s.dx, s.dxx});
-        }
+    using unit_points = std::vector<detail::unit_gauss_point<Scalar>>;
+    /// The point of this element's length from the shared unit table.
+    point scaled(const detail::unit_gauss_point<Scalar>& u) const {
+        return {u.weight * length_, u.d_xi.cwiseProduct(dx_scale_), u.d_xi2.cwiseProduct(dxx_scale_)};
     }
 
     /// The measure's variables at a point: (r_x) or (r_x, r_xx), and their rates from e_dot.
@@ -230,10 +282,11 @@ private:
     }
 
     template <class Measure, class E>
-    Scalar energy_of(const std::vector<point>& points, Scalar stiffness, const E& e_vector) const {
+    Scalar energy_of(const unit_points& points, Scalar stiffness, const E& e_vector) const {
         const nodal_matrix e = as_nodal_matrix(e_vector);
         Scalar energy = 0;
-        for (const point& p : points) {
+        for (const auto& unit : points) {
+            const point p = scaled(unit);
             const Scalar strain = evaluate_measure<Measure, false>(p, e).value;
             energy += p.weight * stiffness * strain * strain / 2;
         }
@@ -241,12 +294,13 @@ private:
     }
 
     template <class Measure, class E, class V>
-    Scalar power_of(const std::vector<point>& points, Scalar stiffness, Scalar damping, const E& e_vector,
+    Scalar power_of(const unit_points& points, Scalar stiffness, Scalar damping, const E& e_vector,
                     const V& e_dot_vector) const {
         constexpr int n = Measure::arity;
         const nodal_matrix e = as_nodal_matrix(e_vector), e_dot = as_nodal_matrix(e_dot_vector);
         Scalar power = 0;
-        for (const point& p : points) {
+        for (const auto& unit : points) {
+            const point p = scaled(unit);
             const Scalar rate = evaluate_measure<Measure, false>(p, e).gradient.dot(variables_at<n>(p, e_dot));
             power += p.weight * stiffness * damping * rate * rate;
         }
@@ -255,7 +309,8 @@ private:
 
     /// out += B^T M B with B = [S_x; S_xx] (x) I2 restricted to the measure's N variables, using the
     /// Kronecker structure: block (k, l) = sum_{alpha,beta} P_alpha,k P_beta,l M_alpha,beta (2 x 2 blocks).
-    template <int N>
+    /// With UpperOnly (M symmetric), only the 2 x 2 blocks (k, l), k <= l, which hold the upper triangle.
+    template <int N, bool UpperOnly = false>
     static void add_expanded(const point& p, const Eigen::Matrix<Scalar, N, N>& M, matrix8& out) {
         for (int l = 0; l < 4; ++l) {
             Eigen::Matrix<Scalar, 2, 2> column_a = p.dx(l) * M.template topLeftCorner<2, 2>();
@@ -264,7 +319,7 @@ private:
                 column_a.noalias() += p.dxx(l) * M.template topRightCorner<2, 2>();
                 column_b = p.dx(l) * M.template bottomLeftCorner<2, 2>() + p.dxx(l) * M.template bottomRightCorner<2, 2>();
             }
-            for (int k = 0; k < 4; ++k) {
+            for (int k = 0; k < (UpperOnly ? l + 1 : 4); ++k) {
                 if constexpr (N == 4)
                     out.template block<2, 2>(2 * k, 2 * l) += p.dx(k) * column_a + p.dxx(k) * column_b;
                 else
@@ -281,8 +336,10 @@ private:
     /// s = X (eps + C eps_dot), eps_dot = g . x_dot:
     ///   Q -= w s g8,   K += w B^T [X g (g + C H x_dot)^T + s H] B,   D += w B^T [X C g g^T] B.
     /// With D == nullptr, K receives c_K K + c_D D instead. With power, w X C eps_dot^2 is added to it.
-    template <class Measure, bool WithTangents, class E, class V>
-    void accumulate(const std::vector<point>& points, Scalar stiffness, Scalar damping, const E& e_vector,
+    /// With Symmetric (and D == nullptr), K receives the upper triangle (add_expanded's upper blocks) of the
+    /// symmetric part of c_K K + c_D D: sym(g (g + C H x_dot)^T) = g g^T + C (g v^T + v g^T)/2, v = H x_dot.
+    template <class Measure, bool WithTangents, bool Symmetric = false, class E, class V>
+    void accumulate(const unit_points& points, Scalar stiffness, Scalar damping, const E& e_vector,
                     const V& e_dot_vector, vector8& Q, matrix8* K, matrix8* D, Scalar c_D = 0, Scalar c_K = 1,
                     Scalar* power = nullptr) const {
         constexpr int n = Measure::arity;
@@ -291,7 +348,8 @@ private:
         using vector_n = Eigen::Matrix<Scalar, n, 1>;
         using matrix_n = Eigen::Matrix<Scalar, n, n>;
         const Scalar C = damping;
-        for (const point& p : points) {
+        for (const auto& unit : points) {
+            const point p = scaled(unit);
             const vector_n x_dot = variables_at<n>(p, e_dot);
             const auto ev = evaluate_measure<Measure, WithTangents>(p, e);
             const Scalar strain_rate = ev.gradient.dot(x_dot);
@@ -301,11 +359,19 @@ private:
             force_matrix.noalias() -= force.template head<2>() * p.dx.transpose();
             if constexpr (n == 4) force_matrix.noalias() -= force.template tail<2>() * p.dxx.transpose();
             if constexpr (WithTangents) {
-                const vector_n direction = ev.gradient + C * (ev.hessian * x_dot);
-                const matrix_n stiff = (p.weight * stiffness) * ev.gradient * direction.transpose() +
-                                       (p.weight * resultant) * ev.hessian;
                 const matrix_n damp = (p.weight * stiffness * C) * ev.gradient * ev.gradient.transpose();
-                if (D) {
+                matrix_n stiff;
+                if constexpr (!Symmetric)
+                    stiff = (p.weight * stiffness) * ev.gradient * (ev.gradient + C * (ev.hessian * x_dot)).transpose() +
+                            (p.weight * resultant) * ev.hessian;
+                if constexpr (Symmetric) {
+                    const vector_n rate_term = (p.weight * stiffness * C) * (ev.hessian * x_dot);
+                    const matrix_n symmetric_part = (p.weight * stiffness) * ev.gradient * ev.gradient.transpose() +
+                                                    (rate_term * ev.gradient.transpose() +
+                                                     ev.gradient * rate_term.transpose()) / 2 +
+                                                    (p.weight * resultant) * ev.hessian;
+                    add_expanded<n, true>(p, matrix_n(c_K * symmetric_part + c_D * damp), *K);
+                } else if (D) {
                     add_expanded<n>(p, stiff, *K);
                     add_expanded<n>(p, damp, *D);
                 } else {
@@ -318,8 +384,9 @@ private:
     Scalar length_;
     cable_properties<Scalar> properties_;
     quadrature_orders orders_;
-    std::vector<point> axial_points_;
-    std::vector<point> bending_points_;
+    const unit_points* axial_points_;    ///< shared (detail::unit_gauss_points)
+    const unit_points* bending_points_;
+    Eigen::Matrix<Scalar, 4, 1> dx_scale_, dxx_scale_;  ///< (1/L, 1, 1/L, 1), (1/L^2, 1/L, 1/L^2, 1/L)
 };
 
 }  // namespace aancf

@@ -73,12 +73,13 @@ strain_evaluation<Scalar, 4> power_curvature(const Eigen::Matrix<Scalar, 2, 1>& 
     using mat2 = Eigen::Matrix<Scalar, 2, 2>;
     const Scalar c = cross2(a, b);
     const Scalar g = a.squaredNorm();
-    Scalar g_m;  // g^-m
+    const Scalar inverse_g = 1 / g;  // the only division
+    Scalar g_m;                      // g^-m
     if constexpr (TwiceM == 2)
-        g_m = 1 / g;
+        g_m = inverse_g;
     else
-        g_m = 1 / (g * sqrt(g));
-    const Scalar g_m1 = g_m / g, g_m2 = g_m1 / g;
+        g_m = inverse_g * sqrt(inverse_g);
+    const Scalar g_m1 = g_m * inverse_g, g_m2 = g_m1 * inverse_g;
     const vec2 c_a(b(1), -b(0)), c_b(-a(1), a(0));
     mat2 J;
     J << 0, 1, -1, 0;

@@ -60,10 +60,15 @@ enum class restart_accelerations {
 struct hht_options {
     double alpha = -0.1;            ///< HHT alpha in [-1/3, 0] (THEORY.md section 5: -0.1)
     int max_iterations = 12;        ///< Newton iterations per step attempt
-    /// Increment test: ||beta h^2 dq_dd||_inf <= increment_abs + increment_rel ||q||_inf [m]. The defaults
-    /// keep the Newton error of the paper's benchmark (1e-8 m at t = 1 s, accumulated over 4000 steps) far
-    /// below its time-step error (5e-7 m at dt = 2.5e-4 s) and its mesh error (1e-3 m at 36 elements).
-    double increment_abs = 1e-12;
+    /// Increment test: ||beta h^2 dq_dd||_inf <= increment_abs + increment_rel ||q||_inf [m], applied to the
+    /// correction itself and to the error it leaves, estimated from the contraction rate theta measured in
+    /// the step, theta / (1 - theta) ||beta h^2 dq_dd||. Why these values: the Newton error accumulates
+    /// about linearly over the steps (the tip of the paper's benchmark at t = 1 s, 4000 steps, differs
+    /// from a run converged to round-off by 1.1e-8 m with these defaults, 3.4e-8 m with increment_abs =
+    /// 1e-11 and 1.3e-7 m with 5e-11; bench/stepper_bench, issue 10), and it must stay well below the
+    /// time-step error (5e-7 m at dt = 2.5e-4 s), itself far below the mesh error (1e-3 m at 36 elements):
+    /// 3e-12 keeps it 1/50 of the time-step error, and the solver policies agree to 1e-9 m.
+    double increment_abs = 3e-12;
     double increment_rel = 1e-12;
     /// Scaled residual test: ||beta h^2 r_1,i / A_ii||_inf <= residual_abs + residual_rel ||q||_inf [m], the
     /// residual of each equation expressed as the position change that would remove it (A_ii the diagonal
@@ -102,6 +107,8 @@ struct hht_history {
     double previous_step = 0;         ///< h_n-1 [s] (0: no step since the last (re)start)
     /// Per coordinate, the guess that was closest to the converged q_dd in the last step (see try_step).
     std::vector<acceleration_predictor> predictor;
+    /// The last measured contraction rate of the Newton iteration, ||d_k|| / ||d_k-1|| (1: none yet).
+    double newton_contraction = 1;
 };
 
 /// Counters of a run, available after it.
@@ -285,10 +292,19 @@ public:
                 break;
             }
             increment_small = result.increment <= tolerance;
-            // Accept the corrected iterate when its correction was small and the residual that produced it
-            // was small (the new residual is smaller still), or when the correction reached round-off.
+            // The contraction rate theta = ||d_k|| / ||d_k-1|| of this iteration (or, at the first one, the
+            // last rate measured), and the error left in the corrected iterate, theta / (1 - theta) ||d_k||
+            // (the tail of a geometric series; Hairer & Wanner, Solving ODEs II, sect. IV.8).
+            if (iteration > 0 && previous_increment > 0)
+                history_.newton_contraction = std::min(1.0, result.increment / previous_increment);
+            const double theta = history_.newton_contraction;
+            const bool error_small = iteration > 0 && theta < 1 && theta / (1 - theta) * result.increment <= tolerance &&
+                                     constraint_violation <= options_.constraint_tolerance;
+            // Accept the corrected iterate when its estimated error is below the tolerance, or its correction
+            // was small and the residual that produced it was small (the new residual is smaller still), or
+            // the correction reached round-off.
             const bool at_round_off = iteration > 0 && result.increment <= round_off_factor * q_scale;
-            if ((increment_small && residual_small) || at_round_off) {
+            if (error_small || (increment_small && residual_small) || at_round_off) {
                 q_ = base_q_ + c_stiffness * q_ddot_;
                 q_dot_ = base_q_dot_ + c_damping * q_ddot_;
                 problem.mass_times(q_ddot_, mass_acceleration_);
@@ -345,6 +361,7 @@ private:
         history_.previous_q_ddot.resize(0);
         history_.previous_lambda.resize(0);
         history_.predictor.assign(static_cast<std::size_t>(n), acceleration_predictor::stiff);
+        history_.newton_contraction = 1;
 
         problem.forces_and_iteration_matrix(state.t, state.q, state.q_dot, 1.0, 0.0, 0.0, LinearSolver::symmetric, forces_,
                                             iteration_matrix_, &damping_power_);
