@@ -15,6 +15,7 @@
 
 #include "aancf/linear_solver/chain.hpp"
 #include "aancf/linear_solver/cholmod.hpp"
+#include "aancf/assembly/cable_problem.hpp"
 #include "aancf/diagnostics.hpp"
 #include "aancf/linear_solver/saddle_point.hpp"
 
@@ -255,4 +256,47 @@ TEST_CASE("the Schur solver augments A where the constraints remove its indefini
     plain.solve(G2, f, g, x, y);
     CHECK((x - x_expected).lpNorm<Eigen::Infinity>() < 1e-12);
     CHECK((y - y_expected).lpNorm<Eigen::Infinity>() < 1e-12);
+}
+
+TEST_CASE("the cable problem fills the upper pattern with the symmetric part of the whole iteration matrix",
+          "[linear_solver][assembly]") {
+    // A symmetric solver gets the upper triangle, filled by the element's symmetric kernel (half the
+    // tangent); it must equal the upper triangle of the symmetrised whole matrix (filled from the combined
+    // tangent) to round-off of the largest entry, in a moving, strained, damped state with a point mass,
+    // for both the green/geometric and the engineering/material elements. The forces and damping powers of
+    // the two paths are the same computation in the same order: equal to round-off as well.
+    auto check = [](auto element_tag) {
+        using element = decltype(element_tag);
+        aancf::cable_problem<element> cable(aancf::line_mesh<double>(3.0, 7),
+                                            aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1), {},
+                                            Eigen::Vector2d(0, -9.81));
+        cable.add_point_mass({cable.mesh().node_at(4).id, 0.5});
+        Eigen::VectorXd q = cable.straight_configuration({0, 0}, {1, 0}), q_dot(q.size());
+        for (Eigen::Index i = 0; i < q.size(); ++i) {
+            q(i) += 1e-3 * std::sin(0.7 * double(i));
+            q_dot(i) = std::cos(0.3 * double(i));
+        }
+        sparse upper_matrix = cable.iteration_matrix_pattern(true), whole = cable.iteration_matrix_pattern(false);
+        Eigen::VectorXd Q_upper, Q_whole;
+        double power_upper = 0, power_whole = 0;
+        cable.forces_and_iteration_matrix(0.0, q, q_dot, 0.9, 1.5e-4, 1.9e-8, true, Q_upper, upper_matrix, &power_upper);
+        cable.forces_and_iteration_matrix(0.0, q, q_dot, 0.9, 1.5e-4, 1.9e-8, true, Q_whole, whole, &power_whole);
+        const Eigen::MatrixXd U = Eigen::MatrixXd(upper_matrix), W = Eigen::MatrixXd(whole);
+        const Eigen::MatrixXd W_upper = W.triangularView<Eigen::Upper>();
+        CHECK(U.triangularView<Eigen::StrictlyLower>().toDenseMatrix().isZero(0));  // nothing below the diagonal
+        CHECK((U - W_upper).cwiseAbs().maxCoeff() <= 1e-13 * W.cwiseAbs().maxCoeff());
+        CHECK((W - W.transpose()).cwiseAbs().maxCoeff() <= 1e-13 * W.cwiseAbs().maxCoeff());
+        CHECK((Q_upper - Q_whole).lpNorm<Eigen::Infinity>() <= 1e-13 * Q_whole.lpNorm<Eigen::Infinity>());
+        CHECK(power_upper == Approx(power_whole).epsilon(1e-12));
+        CHECK(power_whole == Approx(cable.damping_power(q, q_dot)).epsilon(1e-12));
+        CHECK(power_whole > 0);
+        // c_M M alone is the mass matrix (with the point mass on node 4's position rows)
+        cable.forces_and_iteration_matrix(0.0, q, q_dot, 1.0, 0.0, 0.0, false, Q_whole, whole);
+        const Eigen::MatrixXd mass = Eigen::MatrixXd(cable.mass_matrix());
+        CHECK((Eigen::MatrixXd(whole) - mass).cwiseAbs().maxCoeff() <= 1e-13 * mass.cwiseAbs().maxCoeff());
+        CHECK(mass(16, 16) - mass(15, 15) > 0.4);  // the 0.5 kg point mass sits on node 4's x row (16)
+    };
+    check(aancf::ancf_cable_element<double>{1.0, aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1)});
+    check(aancf::ancf_cable_element<double, aancf::engineering_strain, aancf::material_curvature>{
+        1.0, aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1)});
 }

@@ -243,7 +243,7 @@ public:
                 if (upper) {  // the element's symmetric kernel fills just the upper triangle
                     elements_[i].internal_forces_and_symmetric_tangent(e, e_dot, c_D, c_K, Qe, Ae, power_out);
                     add_element_mass(i, c_M, Ae);
-                    scatter_upper(i, Ae, A);
+                    scatter(i, Ae, A, true);
                     Q.template segment<8>(4 * i) += Qe;
                     power += element_power;
                     continue;
@@ -394,25 +394,15 @@ private:
                 for (int r = c + 1; r < 8; ++r) column[r] += (Ae(r, c) + Ae(c, r)) / 2;
         }
     }
-    /// The upper triangle of element i's symmetric block (as the element's symmetric kernel fills it) into
-    /// the upper pattern of A.
-    void scatter_upper(std::size_t i, const typename Element::matrix8& Ae, sparse_matrix& A) const {
+    /// Element i's block into A: its upper triangle (as the element's symmetric kernel fills it) into the
+    /// upper pattern, or the whole block into the whole pattern.
+    void scatter(std::size_t i, const typename Element::matrix8& Ae, sparse_matrix& A, bool upper = false) const {
         const auto* outer = A.outerIndexPtr();
         scalar* values = A.valuePtr();
         const Eigen::Index base = static_cast<Eigen::Index>(4 * i);
         for (int c = 0; c < 8; ++c) {
             scalar* column = values + chain_slot(outer, base, base + c);
-            for (int r = 0; r <= c; ++r) column[r] += Ae(r, c);
-        }
-    }
-    /// Element i's whole block into the whole pattern of A.
-    void scatter(std::size_t i, const typename Element::matrix8& Ae, sparse_matrix& A) const {
-        const auto* outer = A.outerIndexPtr();
-        scalar* values = A.valuePtr();
-        const Eigen::Index base = static_cast<Eigen::Index>(4 * i);
-        for (int c = 0; c < 8; ++c) {
-            scalar* column = values + chain_slot(outer, base, base + c);
-            for (int r = 0; r < 8; ++r) column[r] += Ae(r, c);
+            for (int r = 0; r < (upper ? c + 1 : 8); ++r) column[r] += Ae(r, c);
         }
     }
     void add_point_masses(scalar c_M, sparse_matrix& A) const {

@@ -213,14 +213,7 @@ public:
     template <class E, class V>
     void internal_forces_and_combined_tangent(const E& e, const V& e_dot, Scalar c_D, Scalar c_K, vector8& Q,
                                               matrix8& A, Scalar* damping_power = nullptr) const {
-        Q.setZero();
-        A.setZero();
-        if (damping_power) *damping_power = 0;
-        accumulate<AxialStrain, true>(*axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
-                                      Q, &A, nullptr, c_D, c_K, damping_power);
-        if (has_bending())
-            accumulate<Curvature, true>(*bending_points_, properties_.bending_stiffness(), properties_.damping_bending, e,
-                                        e_dot, Q, &A, nullptr, c_D, c_K, damping_power);
+        forces_and_combined<false>(e, e_dot, c_D, c_K, Q, A, damping_power);
     }
 
     /// Q = Q_e + Q_d and the upper triangle of the symmetric part of c_D D + c_K K (what a symmetric solver
@@ -229,18 +222,25 @@ public:
     template <class E, class V>
     void internal_forces_and_symmetric_tangent(const E& e, const V& e_dot, Scalar c_D, Scalar c_K, vector8& Q,
                                                matrix8& A, Scalar* damping_power = nullptr) const {
-        Q.setZero();
-        A.setZero();
-        if (damping_power) *damping_power = 0;
-        accumulate<AxialStrain, true, true>(*axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e,
-                                            e_dot, Q, &A, nullptr, c_D, c_K, damping_power);
-        if (has_bending())
-            accumulate<Curvature, true, true>(*bending_points_, properties_.bending_stiffness(),
-                                              properties_.damping_bending, e, e_dot, Q, &A, nullptr, c_D, c_K,
-                                              damping_power);
+        forces_and_combined<true>(e, e_dot, c_D, c_K, Q, A, damping_power);
     }
 
 private:
+    template <bool Symmetric, class E, class V>
+    void forces_and_combined(const E& e, const V& e_dot, Scalar c_D, Scalar c_K, vector8& Q, matrix8& A,
+                             Scalar* damping_power) const {
+        Q.setZero();
+        A.setZero();
+        if (damping_power) *damping_power = 0;
+        accumulate<AxialStrain, true, Symmetric>(*axial_points_, properties_.axial_stiffness(),
+                                                 properties_.damping_axial, e, e_dot, Q, &A, nullptr, c_D, c_K,
+                                                 damping_power);
+        if (has_bending())
+            accumulate<Curvature, true, Symmetric>(*bending_points_, properties_.bending_stiffness(),
+                                                   properties_.damping_bending, e, e_dot, Q, &A, nullptr, c_D, c_K,
+                                                   damping_power);
+    }
+
     /// A quadrature point: its weight times L and the shape derivatives S_k,x and S_k,xx there.
     struct point {
         Scalar weight;
