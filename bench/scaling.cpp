@@ -6,15 +6,17 @@
 /// x = 0, released horizontally at rest under gravity, alpha = -0.1, dt = 2.5e-4 s, modified Newton):
 ///   refined       the 3 m cable divided into N elements (element length 3/N m: 30 um at 1e5);
 ///   fixed_length  N elements of 3/36 m (the paper's 36-element mesh), a cable N/12 m long.
-/// Each (cable, N) runs `steps` steps (default 20) in a process of its own (this program started again
+/// Each (cable, N) runs 1 + max(`steps`, 2e5 / N) steps (default 20, so 20 from 1e4 elements on and more on
+/// small meshes, to time each over at least 2e5 element-steps; the first step, which sizes every buffer,
+/// is not timed, its rejections are counted) in a process of its own (this program started again
 /// with --single), so that the peak resident memory read from the operating system (getrusage ru_maxrss)
 /// is that size's alone. Prints and writes the CSV (default out/scaling.csv)
 ///     cable,elements,element_length,steps,seconds,us_per_step_per_element,newton_per_step,
 ///     factorizations_per_step,rejected_steps,fallbacks,peak_rss_kib,bytes_per_element,tip_x,tip_y
 /// and, unless --no-figure, draws it with scripts/plot_scaling.py (/usr/bin/python3 with matplotlib) into
 /// the same folder. The default run takes about a minute on two cores; it is not run in CI (only built).
-/// The time is that of the steps alone (initialize() and the problem's set-up excluded), including the
-/// first steps after the release, where the clamp's boundary layer makes Newton work hardest.
+/// The time is that of the steps alone (initialize(), the problem's set-up and the first step excluded),
+/// including the early steps after the release, where the clamp's boundary layer makes Newton work hardest.
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/integrator/simulation.hpp>
 #include <aancf/linear_solver/chain.hpp>
@@ -22,6 +24,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -58,11 +61,16 @@ result run(const std::string& cable_kind, int elements, int steps) {
     state.q = cable.straight_configuration({0, 0}, {1, 0});
     state.q_dot.setZero(state.q.size());
     stepper.initialize(cable, state);
+    stepper.advance(cable, state, 2.5e-4);  // the first step sizes every buffer: not timed, not counted
+    const aancf::hht_counters first = stepper.counters();
     const auto start = std::chrono::steady_clock::now();
-    for (int k = 1; k <= steps; ++k) stepper.advance(cable, state, k * 2.5e-4 - state.t);
+    for (int k = 2; k <= steps + 1; ++k) stepper.advance(cable, state, k * 2.5e-4 - state.t);
     result r;
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     r.counters = stepper.counters();
+    r.counters.steps -= first.steps;
+    r.counters.newton_iterations -= first.newton_iterations;
+    r.counters.factorizations -= first.factorizations;  // rejected_steps: all of them, the first step's too
     r.fallbacks = stepper.linear_solver().fallbacks();
     r.tip_x = state.q(cable.dofs() - 4);
     r.tip_y = state.q(cable.dofs() - 3);
@@ -132,15 +140,18 @@ int main(int argc, char** argv) {
         if (!csv) throw std::runtime_error("cannot write " + out);
         csv << "cable,elements,element_length,steps,seconds,us_per_step_per_element,newton_per_step,"
                "factorizations_per_step,rejected_steps,fallbacks,peak_rss_kib,bytes_per_element,tip_x,tip_y\n";
-        std::printf("scaling: %d steps of 2.5e-4 s per size, solver %s, each size in its own process\n", steps,
+        std::printf("scaling: max(%d, 2e5/N) steps of 2.5e-4 s per size, solver %s, each size in its own process\n", steps,
                     solver.c_str());
         std::printf("%-13s %9s %10s %11s %11s %11s %9s %10s %10s %10s\n", "cable", "elements", "L_e [m]",
                     "us/step/el", "Newton/st", "factor./st", "rejected", "fallbacks", "RSS [MiB]", "B/element");
         const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
         for (const std::string cable : {"refined", "fixed_length"})
             for (int elements : sizes) {
+                // at least 2e5 element-steps per measurement, so that a small mesh is timed over more
+                // than a few milliseconds
+                const int size_steps = std::max(steps, static_cast<int>((200000 + elements - 1) / elements));
                 const std::string command = "'" + self + "' --single " + solver + " " + cable + " " +
-                                            std::to_string(elements) + " " + std::to_string(steps);
+                                            std::to_string(elements) + " " + std::to_string(size_steps);
                 std::unique_ptr<FILE, int (*)(FILE*)> child(popen(command.c_str(), "r"), pclose);
                 if (!child) throw std::runtime_error("cannot start " + command);
                 double seconds = 0, tip_x = 0, tip_y = 0;

@@ -53,8 +53,8 @@ def main(path):
     axes[0].set_ylim(bottom=0)
     axes[1].set_ylim(bottom=0)
     axes[2].set_yscale("log")
-    steps = rows[0]["steps"]
-    figure.suptitle(f"bench/scaling: {steps} steps of 2.5e-4 s per size, each size in its own process")
+    steps = min(int(r["steps"]) for r in rows)
+    figure.suptitle(f"bench/scaling: max({steps}, 2e5/N) timed steps of 2.5e-4 s per size, each size in its own process")
     figure.tight_layout()
     target = os.path.join(os.path.dirname(os.path.abspath(path)), "scaling.png")
     figure.savefig(target, dpi=120)

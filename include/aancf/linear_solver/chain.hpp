@@ -28,7 +28,8 @@
 /// is refused with std::invalid_argument by analyzePattern().
 ///
 /// The factorisation is the block Cholesky A^ = L L^T: L_jj L_jj^T = A^_jj - W_{j-1}^T W_{j-1},
-/// W_j = L_jj^-1 A^_{j,j+1}, about 150 flops per node. Before it, A^ is scaled symmetrically by its
+/// W_j = L_jj^-1 A^_{j,j+1}, about 250 flops per node; L_jj^-1 is kept, so a solve is four 4 x 4
+/// products per node. Before it, A^ is scaled symmetrically by its
 /// diagonal, S A^ S with S_ii = 1/sqrt(A^_ii), so every pivot is relative to one: a pivot below
 /// `pivot_tolerance` (1e-13 by default, ~500 eps) means A^ is not positive definite to working
 /// precision, and info() is NumericalIssue (the stepper then rejects the step and halves it). The
@@ -318,13 +319,18 @@ private:
                     d(i, k) = v * inverse[k];
                 }
             }
-            if (j + 1 < nodes_) {  // W_j = L_jj^-1 A_{j,j+1}
-                block_matrix& w = coupling(j);
-                for (int k = 0; k < 4; ++k) {
-                    for (int p = 0; p < k; ++p) w.row(k) -= d(k, p) * w.row(p);
-                    w.row(k) *= inverse[k];
+            // d := L_jj^-1 (lower triangular), so that the solves are 4 x 4 products
+            block_matrix l_inverse = block_matrix::Zero();
+            for (int c = 0; c < 4; ++c) {
+                l_inverse(c, c) = inverse[c];
+                for (int r = c + 1; r < 4; ++r) {
+                    double v = 0;
+                    for (int p = c; p < r; ++p) v -= d(r, p) * l_inverse(p, c);
+                    l_inverse(r, c) = v * inverse[r];
                 }
             }
+            d = l_inverse;
+            if (j + 1 < nodes_) coupling(j) = (l_inverse * coupling(j)).eval();  // W_j = L_jj^-1 A_{j,j+1}
         }
         return true;
     }
@@ -333,25 +339,18 @@ private:
     template <class Vector>
     void solve_reduced(Vector& b) const {
         b.array() *= scale_.array();
-        for (Eigen::Index j = 0; j < nodes_; ++j) {  // L z = b
+        block_vector v;
+        for (Eigen::Index j = 0; j < nodes_; ++j) {  // L z = b: z_j = L_jj^-1 (b_j - W_j-1^T z_j-1)
             auto z = b.template segment<4>(4 * j);
-            if (j > 0) z.noalias() -= blocks_[static_cast<std::size_t>(2 * j - 1)].transpose() * b.template segment<4>(4 * j - 4);
-            const block_matrix& l = blocks_[static_cast<std::size_t>(2 * j)];
-            const double* inverse = inverse_pivots_.data() + 4 * j;
-            for (int k = 0; k < 4; ++k) {
-                for (int p = 0; p < k; ++p) z(k) -= l(k, p) * z(p);
-                z(k) *= inverse[k];
-            }
+            v = z;
+            if (j > 0) v.noalias() -= blocks_[static_cast<std::size_t>(2 * j - 1)].transpose() * b.template segment<4>(4 * j - 4);
+            z.noalias() = blocks_[static_cast<std::size_t>(2 * j)] * v;
         }
-        for (Eigen::Index j = nodes_ - 1; j >= 0; --j) {  // L^T x = z
+        for (Eigen::Index j = nodes_ - 1; j >= 0; --j) {  // L^T x = z: x_j = L_jj^-T (z_j - W_j x_j+1)
             auto x = b.template segment<4>(4 * j);
-            if (j + 1 < nodes_) x.noalias() -= blocks_[static_cast<std::size_t>(2 * j + 1)] * b.template segment<4>(4 * j + 4);
-            const block_matrix& l = blocks_[static_cast<std::size_t>(2 * j)];
-            const double* inverse = inverse_pivots_.data() + 4 * j;
-            for (int k = 3; k >= 0; --k) {
-                for (int p = k + 1; p < 4; ++p) x(k) -= l(p, k) * x(p);
-                x(k) *= inverse[k];
-            }
+            v = x;
+            if (j + 1 < nodes_) v.noalias() -= blocks_[static_cast<std::size_t>(2 * j + 1)] * b.template segment<4>(4 * j + 4);
+            x.noalias() = blocks_[static_cast<std::size_t>(2 * j)].transpose() * v;
         }
         b.array() *= scale_.array();
     }
@@ -384,7 +383,7 @@ private:
     }
 
     Eigen::Index nodes_ = 0;
-    std::vector<block_matrix> blocks_;  ///< A^_00, A^_01, A^_11, A^_12, ... (then L_jj and W_j)
+    std::vector<block_matrix> blocks_;  ///< A^_00, A^_01, A^_11, A^_12, ... (then L_jj^-1 and W_j)
     std::vector<int> destination_;     ///< A value k -> index into blocks_ (as doubles), -1 if not read
     Eigen::VectorXd inverse_pivots_, scale_, work_;
     std::vector<support> supports_;
