@@ -5,6 +5,7 @@
 /// element count and the wall time of the integration alone.
 #include <aancf/aancf.hpp>
 #include <aancf/adaptivity/any_policy.hpp>
+#include <aancf/linear_solver/chain.hpp>
 #include <aancf/linear_solver/cholmod.hpp>
 
 #include <chrono>
@@ -190,7 +191,7 @@ run_result run_with(const model_parameters& m, const run_configuration& c) {
     initial.q_dot.setZero(initial.q.size());
 
     aancf::hht_options options;
-    aancf::hht_index3<aancf::cholmod_schur_solver> stepper(options);
+    aancf::hht_index3<aancf::chain_solver> stepper(options);
     aancf::simulation sim(cable, stepper, initial);
 
     run_result out;

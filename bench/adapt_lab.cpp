@@ -42,13 +42,14 @@ int main(int argc, char** argv) {
     std::string model = "falling", reference_file, divide_at = "midpoint", trace;
     run_configuration c;
     int reference_elements = 144;
-    double reference_dt = 0, dt = 0;
+    double reference_dt = 0, dt = 0, damping = -1;
     app.add_option("--model", model);
     app.add_option("--reference", reference_file);
     app.add_option("--trace", trace, "write t, error, elements per output time");
     app.add_option("--reference-elements", reference_elements);
     app.add_option("--reference-dt", reference_dt);
     app.add_option("--dt", dt);
+    app.add_option("--damping", damping);
     app.add_option("--mesh", c.mesh);
     app.add_option("--elements", c.elements);
     app.add_option("--grading", c.grading);
@@ -86,6 +87,7 @@ int main(int argc, char** argv) {
     c.rules.divide_at = divide_at == "equidistribute" ? aancf::divide_point::equidistribute : aancf::divide_point::midpoint;
     model_parameters m = model == "falling" ? model_parameters::falling_cable() : model_parameters::taut_pulse();
     if (dt > 0) m.dt = dt;
+    if (damping >= 0) m.damping = damping;
     if (dense > 0) {
         m.probes.clear();
         for (int k = 0; k <= dense; ++k) m.probes.push_back(m.length * k / dense);

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <vector>
 
@@ -332,4 +333,59 @@ TEST_CASE("estimators: the split point leans where the error density grows", "[a
             CHECK((jump.split_fraction(ctx, i) - 0.5) * sign > 0.02);
         }
     }
+}
+
+namespace {
+// An estimator that records the coordinates it is shown (both copies inside look_ahead share the record).
+struct recording_state {
+    std::shared_ptr<std::vector<vec>> seen = std::make_shared<std::vector<vec>>();
+    template <class Problem>
+    void indicators(const aancf::adaptation_context<Problem>& ctx, std::vector<double>& eta) {
+        seen->push_back(ctx.q);
+        eta.assign(ctx.element_count(), 0.0);
+    }
+};
+}  // namespace
+
+TEST_CASE("look_ahead: the prediction from the rates averaged since the last check, carried across a divide",
+          "[adaptivity][estimator][look_ahead]") {
+    // A field moving uniformly, q(t) = q0 + t w (w a smooth nodal field), with q_dot = w and a q_dd of
+    // noise: the averaged velocity is w exactly and the averaged acceleration zero, so the predicted state is
+    // q + tau w whatever the instantaneous q_dd says; across a divide (the last check's field evaluated at
+    // the new nodes, exact for a cubic) the same holds on the new mesh. At rest (q_dot = 0) the prediction
+    // is q + tau^2/2 q_dd. Round-off: O(1) coordinates differenced over a 0.01 s interval, 1e-12.
+    const shape f = bump(0.05, 1.3, 0.3), g = arc(2.0);
+    problem_type p(aancf::line_mesh<double>(3.0, 6), steel());
+    const double tau = 0.05, dt = 0.01;
+    recording_state record;
+    aancf::look_ahead<recording_state> estimator(record, tau);
+    std::vector<double> eta;
+    const auto field = [](const problem_type& problem, const shape& s) { return interpolate_shape(problem, s); };
+
+    // at rest
+    vec q = field(p, f), w = field(p, g), noise = vec::Random(q.size()) * 1e3, zero = vec::Zero(q.size());
+    estimator.indicators(context{0.0, 0.0, 1, p, q, zero, noise}, eta);
+    REQUIRE(record.seen->size() == 2);  // the present state and the prediction
+    CHECK(((*record.seen)[1] - (q + tau * tau / 2 * noise)).norm() <= 1e-12 * q.norm());
+
+    // moving: the first check after rest has the average of [0, dt]
+    vec q1 = q + dt * w;
+    estimator.indicators(context{dt, dt, 2, p, q1, w, noise}, eta);
+    REQUIRE(record.seen->size() == 4);
+    // the average acceleration over [0, dt] is (w - 0) / dt: the start was at rest
+    CHECK(((*record.seen)[3] - (q1 + tau * w + tau * tau / 2 * (w / dt))).norm() <= 1e-9 * q1.norm());
+    vec q2 = q + 2 * dt * w;
+    estimator.indicators(context{2 * dt, dt, 3, p, q2, w, noise}, eta);
+    CHECK(((*record.seen)[5] - (q2 + tau * w)).norm() <= 1e-12 * q2.norm());
+
+    // a divide, then the next check: the last check's field is carried to the new mesh
+    vec v = w, a = noise;
+    aancf::adaptation_marks marks;
+    marks.divide = {2};
+    marks.divide_at = {0.3};
+    aancf::apply_marks(p, q2, v, a, marks);
+    const vec q3 = q2 + dt * v;  // v is w on the new mesh (the divide is exact)
+    estimator.indicators(context{3 * dt, dt, 4, p, q3, v, a}, eta);
+    REQUIRE(record.seen->size() == 8);
+    CHECK(((*record.seen)[7] - (q3 + tau * v)).norm() <= 1e-11 * q3.norm());
 }

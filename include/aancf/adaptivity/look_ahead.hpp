@@ -1,23 +1,34 @@
 #pragma once
 /// @file look_ahead.hpp
-/// An estimator that also looks ahead (THEORY.md section 6): the error of a dynamic run is made where the
-/// cable is about to bend as much as where it bends now, so an element should be divided before it bends.
-/// look_ahead<E> evaluates the estimator E on the state and on its Taylor prediction a time tau ahead,
+/// An estimator that also looks ahead (docs/ADAPTIVITY.md, Eq. 6.3): the error of a dynamic run is made where
+/// the cable is about to bend as much as where it bends now, so an element should be divided before it bends.
+/// look_ahead<E> evaluates the estimator E on the state and on its prediction a time tau ahead,
 ///
-///     q~ = q + tau q_dot + tau^2/2 q_dd,   q~_dot = q_dot + tau q_dd,                         (6.3)
+///     q~ = q + tau v + tau^2/2 a,   q~_dot = q_dot + tau a,                                      (6.3)
 ///
-/// and takes the larger indicator of each element (and of each merged pair). The prediction costs nothing
-/// but a second evaluation of E: the rates are in the state. split_fraction() is E's on the present state.
+/// and takes the larger indicator of each element (and of each merged pair). The rates v and a are the
+/// averages over the interval since the previous check on the same mesh, v = (q - q_prev) / Dt and
+/// a = (q_dot - q_dot_prev) / Dt: an average filters the oscillations shorter than Dt (the stiff axial and
+/// bending vibrations that an undamped cable keeps), whose instantaneous accelerations extrapolated over tau
+/// would predict curvature that never comes and refine without end (measured: an undamped falling cable
+/// grew to 845 elements with q_dd, 30 with the averages). On a state at rest (the initial adaptation) the
+/// instantaneous q_dot and q_dd are used: nothing oscillates yet, and the accelerations are all there is to
+/// see the coming motion by. After a mesh change the last check's q and q_dot are carried to the new mesh
+/// by evaluating their cubics at the new nodes (exact: a divide's node lies inside an old element, a merge
+/// keeps old nodes).
 ///
 ///     aancf::look_ahead<aancf::curvature_jump_estimator> estimator({}, 0.05);   // 50 ms ahead
 ///
-/// It keeps two copies of E (one for each state), so a stateful E sees each state's history separately.
+/// It keeps two copies of E (one for each state), so a stateful E sees each state's history separately, and
+/// the state of its last check (q, q_dot, t, the mesh's topology version).
 #include <algorithm>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "aancf/adaptivity/adaptation_context.hpp"
 #include "aancf/adaptivity/estimator.hpp"
+#include "aancf/element/shape_functions.hpp"
 #include "aancf/model/cable_properties.hpp"
 
 namespace aancf {
@@ -37,9 +48,9 @@ public:
     void indicators(const adaptation_context<Problem>& ctx, std::vector<double>& eta) {
         check_estimator<Estimator, Problem>();
         now_.indicators(ctx, eta);
-        if (!(tau_ > 0)) return;
-        predicted_q_ = ctx.q + tau_ * ctx.q_dot + (tau_ * tau_ / 2) * ctx.q_ddot;
-        predicted_q_dot_ = ctx.q_dot + tau_ * ctx.q_ddot;
+        predicted_ = tau_ > 0 && predict(ctx);
+        remember(ctx);
+        if (!predicted_) return;
         const adaptation_context<Problem> ahead{ctx.t + tau_, ctx.h, ctx.steps, ctx.problem, predicted_q_,
                                                 predicted_q_dot_, ctx.q_ddot};
         ahead_.indicators(ahead, ahead_eta_);
@@ -49,7 +60,7 @@ public:
     template <class Problem, class E = Estimator, class = std::enable_if_t<estimator_predicts_merges_v<E, Problem>>>
     double merged_indicator(const adaptation_context<Problem>& ctx, std::size_t i, const std::vector<double>& eta) {
         const double now = now_.merged_indicator(ctx, i, eta);
-        if (!(tau_ > 0)) return now;
+        if (!predicted_) return now;
         const adaptation_context<Problem> ahead{ctx.t + tau_, ctx.h, ctx.steps, ctx.problem, predicted_q_,
                                                 predicted_q_dot_, ctx.q_ddot};
         return std::max(now, ahead_.merged_indicator(ahead, i, ahead_eta_));
@@ -63,10 +74,76 @@ public:
     double global_estimate(const std::vector<double>& eta) const { return global_estimate_of(now_, eta); }
 
 private:
+    /// The prediction (6.3), if there is one: from the averaged rates since the last check on this mesh, or
+    /// from the instantaneous ones on a state at rest.
+    template <class Problem>
+    bool predict(const adaptation_context<Problem>& ctx) {
+        const double interval = ctx.t - last_t_;
+        if (has_last_ && last_topology_ != ctx.problem.topology_version()) carry_to_mesh(ctx.mesh());
+        if (has_last_ && last_q_.size() == ctx.q.size() && interval > 0) {
+            velocity_ = (ctx.q - last_q_) / interval;
+            acceleration_ = (ctx.q_dot - last_q_dot_) / interval;
+        } else if (ctx.q_dot.isZero(0)) {
+            velocity_ = ctx.q_dot;
+            acceleration_ = ctx.q_ddot;
+        } else {
+            return false;
+        }
+        predicted_q_ = ctx.q + tau_ * velocity_ + (tau_ * tau_ / 2) * acceleration_;
+        predicted_q_dot_ = ctx.q_dot + tau_ * acceleration_;
+        return true;
+    }
+
+    template <class Problem>
+    void remember(const adaptation_context<Problem>& ctx) {
+        last_q_ = ctx.q;
+        last_q_dot_ = ctx.q_dot;
+        last_t_ = ctx.t;
+        last_topology_ = ctx.problem.topology_version();
+        last_nodes_.resize(ctx.mesh().node_count());
+        for (std::size_t j = 0; j < last_nodes_.size(); ++j) last_nodes_[j] = ctx.mesh().node_at(j).s;
+        has_last_ = true;
+    }
+
+    /// The last check's q and q_dot on `mesh`: their cubics evaluated at its nodes (both meshes sorted by s,
+    /// one walk). A node outside the old mesh's span means another problem: the history is dropped.
+    template <class Mesh>
+    void carry_to_mesh(const Mesh& mesh) {
+        const std::size_t old_elements = last_nodes_.size() - 1;
+        carried_q_.resize(static_cast<Eigen::Index>(4 * mesh.node_count()));
+        carried_q_dot_.resize(carried_q_.size());
+        std::size_t e = 0;
+        for (std::size_t j = 0; j < mesh.node_count(); ++j) {
+            const double s = mesh.node_at(j).s;
+            if (s < last_nodes_.front() || s > last_nodes_.back()) {
+                has_last_ = false;
+                return;
+            }
+            while (e + 1 < old_elements && s > last_nodes_[e + 1]) ++e;
+            const double L = last_nodes_[e + 1] - last_nodes_[e];
+            const auto shape = hermite_shape(s - last_nodes_[e], L);
+            for (auto [from, to] : {std::pair<const Eigen::VectorXd*, Eigen::VectorXd*>{&last_q_, &carried_q_},
+                                    {&last_q_dot_, &carried_q_dot_}}) {
+                const auto element = from->template segment<8>(static_cast<Eigen::Index>(4 * e));
+                to->template segment<2>(static_cast<Eigen::Index>(4 * j)) = interpolate(shape.value, element);
+                to->template segment<2>(static_cast<Eigen::Index>(4 * j + 2)) = interpolate(shape.dx, element);
+            }
+        }
+        last_q_.swap(carried_q_);
+        last_q_dot_.swap(carried_q_dot_);
+    }
+
     Estimator now_, ahead_;
     double tau_;
-    Eigen::VectorXd predicted_q_, predicted_q_dot_;
+    bool predicted_ = false;
+    Eigen::VectorXd predicted_q_, predicted_q_dot_, velocity_, acceleration_;
     std::vector<double> ahead_eta_;
+    // the last check's state (on the mesh of topology version last_topology_)
+    Eigen::VectorXd last_q_, last_q_dot_, carried_q_, carried_q_dot_;
+    std::vector<double> last_nodes_;  ///< its material coordinates
+    double last_t_ = 0;
+    std::size_t last_topology_ = 0;
+    bool has_last_ = false;
 };
 
 }  // namespace aancf
