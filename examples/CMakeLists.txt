@@ -1,10 +1,18 @@
-# Example programs. falling_cable is the paper's benchmark (THEORY.md section 5).
+# Example programs: falling_cable (the paper's benchmark, THEORY.md section 5) and taut_pulse (a pulse
+# on a pre-stretched cable, issue 7). Both are a model on the shared program layer in common/ (options,
+# output folder, run.json, CSV and VTK writers, signals, health monitors).
 find_package(CLI11 CONFIG REQUIRED)          # Debian: libcli11-dev
 find_package(nlohmann_json 3 CONFIG REQUIRED) # Debian: nlohmann-json3-dev
 
-add_library(aancf_falling_cable_study INTERFACE)
-target_include_directories(aancf_falling_cable_study INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/falling_cable)
-target_link_libraries(aancf_falling_cable_study INTERFACE aancf::cholmod nlohmann_json::nlohmann_json)
+# The shared program layer (header-only).
+add_library(aancf_program INTERFACE)
+target_include_directories(aancf_program INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(aancf_program INTERFACE aancf::cholmod nlohmann_json::nlohmann_json CLI11::CLI11)
+
+# The models, each usable from benchmarks and tests (falling_cable_model.hpp, taut_pulse_model.hpp).
+add_library(aancf_falling_cable_model INTERFACE)
+target_include_directories(aancf_falling_cable_model INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/falling_cable)
+target_link_libraries(aancf_falling_cable_model INTERFACE aancf_program)
 
 add_executable(falling_cable falling_cable/falling_cable.cpp)
-target_link_libraries(falling_cable PRIVATE aancf_falling_cable_study CLI11::CLI11)
+target_link_libraries(falling_cable PRIVATE aancf_falling_cable_model)

@@ -62,7 +62,7 @@ aancf_add_test_if_present(NAME test_model      SOURCES model/model.test.cpp)
 # --- CLI tests of the falling_cable benchmark program ---------------------------
 # Bad options must exit with status 2 and a message naming the option, before the
 # --out folder is created (cli/expect_failure.cmake); a short good run must write
-# history.csv and run.json as documented in falling_cable_study.hpp
+# history.csv and run.json as documented in examples/common/program.hpp
 # (cli/check_run.cmake). examples/ is added after tests/: the program is named by
 # a generator expression, which is resolved once all targets exist.
 if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")

@@ -3,7 +3,7 @@
 // C = 0.1 s, clamped at x = 0, released horizontally at rest, 6 initial elements, HHT-I3 with alpha = -0.1
 // and dt = 2.5e-4 s, phi_max = 0.6 rad, phi_min = 0.25 rad, l_max = 0.9 m, 3 s of model time.
 //
-// The run is composed from the library as falling_cable_study.hpp composes it (cable_problem +
+// The run is composed from the library as examples/common/program.hpp composes it (cable_problem +
 // clamped_node + hht_index3<cholmod_schur_solver> + simulation + adaptive_driver), with three probes:
 //   - the hook wraps the driver and, whenever it returns true, records the mesh and the state right after
 //     the change (before the simulation restarts the stepper) and again after the next step;

@@ -1,4 +1,4 @@
-# check_run.cmake: runs falling_cable and checks the files it documents (falling_cable_study.hpp).
+# check_run.cmake: runs falling_cable and checks the files it documents (examples/common/program.hpp).
 #
 #   cmake -DPROGRAM=<exe> "-DARGS=<options, space separated>" -DOUT=<folder> -DELEMENTS=<n>
 #         -DTIMES=<t0,t1,...> -DSTEPS=<n> -P check_run.cmake

@@ -1,0 +1,365 @@
+#pragma once
+/// @file program_options.hpp
+/// The options every program shares (the cable's material and section, the integrator, the outputs,
+/// the limits of a run and its health monitors), their validation, and the parsing of a command line
+/// against a model (program.hpp describes the model). The mesh options are in mesh_options.hpp.
+/// docs/PARAMETERS.md lists every option with its unit, range and the error a bad value gets.
+///
+///     falling_cable_model model;
+///     aancf_program::program_parameters p;
+///     auto outcome = aancf_program::parse_and_validate(model, p, {"--elements", "12"});
+///     if (!outcome.proceed) { print(outcome.message); return outcome.exit_status; }   // 0 (--help) or 2
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <aancf/assembly/cable_problem.hpp>
+#include <aancf/model/cable_properties.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "mesh_options.hpp"
+#include "run_folder.hpp"
+
+namespace aancf_program {
+
+/// Material and section of a homogeneous cable with a solid circular section; gravity along -y.
+struct cable_options {
+    double length = 3;                   ///< [m]
+    double diameter = 0.01;              ///< [m]
+    double youngs_modulus = 2e9;         ///< [Pa]
+    double density = 7800;               ///< [kg/m^3]
+    double damping = 0.1;                ///< Kelvin-Voigt coefficient C [s]
+    double gravity = 9.81;               ///< [m/s^2], along -y
+    std::string axial_strain = "green";  ///< green | engineering
+    std::string curvature = "geometric"; ///< geometric | material
+    int axial_points = 5, bending_points = 3;
+};
+
+/// The HHT-alpha integrator (THEORY.md section 3).
+struct integrator_options {
+    double t_end = 3;                    ///< [s]
+    double dt = 2.5e-4;                  ///< [s]
+    double alpha = -0.1;                 ///< HHT alpha in [-1/3, 0]
+    std::string newton = "modified";     ///< full | modified
+};
+
+/// What a run writes and where.
+struct output_options {
+    double output_every = 0.01;          ///< [s]
+    std::vector<double> snapshots = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0};  ///< [s]
+    int curvature_samples = 16;          ///< curvature samples per element (both ends included)
+    double vtk_every = 0;                ///< ParaView frames every vtk_every seconds (0: none) [s]
+    std::vector<double> probes;          ///< material coordinates written to probes.csv [m] (none: no file)
+    std::string out = "out/run";
+    bool overwrite = false;              ///< replace an earlier run in `out`
+};
+
+/// Documented limits on the size of a run, checked before anything is computed (run_size below).
+struct limit_options {
+    double max_steps = 1e8;              ///< most time steps (t_end / dt, plus one per output time)
+    double max_memory = 16384;           ///< most memory the estimate may reach [MB]
+};
+
+/// Run health monitors (program.hpp): a warning when one is exceeded; with strict, the run stops.
+struct health_options {
+    /// |E(t) - E(0)| / max(T + U) so far, E = T + U + V + W_d, checked at every output time; 0: off.
+    double max_energy_error = 0.25;
+    /// mesh changes per step, averaged over the last mesh_change_window steps; 0: off.
+    double max_mesh_change_rate = 0.2;
+    int mesh_change_window = 100;        ///< [steps]
+    bool strict = false;                 ///< stop with status "unhealthy" when a monitor is exceeded
+};
+
+/// Hard bounds of the ranges in docs/PARAMETERS.md.
+constexpr double hard_max_steps = 1e12;  ///< so that dt / t_end >= 1e-12, far above round-off
+constexpr int max_curvature_samples = 10000;
+constexpr std::size_t max_probes = 10000;
+
+/// Everything a program reads from its command line, except its model's own options.
+struct program_parameters {
+    cable_options cable;
+    mesh_options mesh;
+    integrator_options integrator;
+    output_options output;
+    limit_options limits;
+    health_options health;
+
+    /// Drops default snapshot times after t_end (so a short run keeps the defaults that fit); called when
+    /// the user did not give --snapshots, whose times validate() checks.
+    void drop_default_snapshots_after_end() {
+        auto& s = output.snapshots;
+        const double t_end = integrator.t_end;
+        s.erase(std::remove_if(s.begin(), s.end(), [&](double t) { return t > t_end; }), s.end());
+    }
+
+    /// Throws std::invalid_argument naming the option and its value.
+    void validate() const {
+        mesh.validate();
+        const auto& c = cable;
+        const auto& i = integrator;
+        const auto& o = output;
+        require_positive_option("t-end", i.t_end);
+        require_positive_option("dt", i.dt);
+        if (!(std::isfinite(i.alpha) && i.alpha >= -1.0 / 3 && i.alpha <= 0))
+            reject_option("alpha", "in [-1/3, 0]", format_number(i.alpha));
+        require_positive_option("length", c.length);
+        require_positive_option("diameter", c.diameter);
+        require_positive_option("youngs-modulus", c.youngs_modulus);
+        require_positive_option("density", c.density);
+        if (!(std::isfinite(c.damping) && c.damping >= 0))
+            reject_option("damping", "non-negative and finite", format_number(c.damping));
+        if (!(std::isfinite(c.gravity))) reject_option("gravity", "finite", format_number(c.gravity));
+        if (c.axial_strain != "green" && c.axial_strain != "engineering")
+            reject_option("axial-strain", "green or engineering", c.axial_strain);
+        if (c.curvature != "geometric" && c.curvature != "material")
+            reject_option("curvature", "geometric or material", c.curvature);
+        if (c.axial_points < 1 || c.axial_points > 64)
+            reject_option("axial-points", "in [1, 64]", std::to_string(c.axial_points));
+        if (c.bending_points < 1 || c.bending_points > 64)
+            reject_option("bending-points", "in [1, 64]", std::to_string(c.bending_points));
+        if (i.newton != "full" && i.newton != "modified") reject_option("newton", "full or modified", i.newton);
+        require_positive_option("output-every", o.output_every);
+        for (double s : o.snapshots)
+            if (!(std::isfinite(s) && s >= 0 && s <= i.t_end))
+                reject_option("snapshots", "times in [0, t-end]", format_number(s));
+        if (o.curvature_samples < 2 || o.curvature_samples > max_curvature_samples)
+            reject_option("curvature-samples", "in [2, " + std::to_string(max_curvature_samples) + "]",
+                          std::to_string(o.curvature_samples));
+        if (!(std::isfinite(o.vtk_every) && o.vtk_every >= 0))
+            reject_option("vtk-every", "non-negative and finite", format_number(o.vtk_every));
+        if (o.probes.size() > max_probes)
+            reject_option("probes", "at most " + std::to_string(max_probes) + " material coordinates",
+                          std::to_string(o.probes.size()));
+        for (double s : o.probes)
+            if (!(std::isfinite(s) && s >= 0 && s <= c.length))
+                reject_option("probes", "material coordinates in [0, --length " + format_number(c.length) + "]",
+                              format_number(s));
+        if (o.out.empty()) reject_option("out", "a folder name", "''");
+        const auto& l = limits;
+        if (!(l.max_steps >= 1 && l.max_steps <= hard_max_steps && l.max_steps == std::floor(l.max_steps)))
+            reject_option("max-steps", "a whole number in [1, 1e12]", format_number(l.max_steps));
+        if (!(std::isfinite(l.max_memory) && l.max_memory > 0))
+            reject_option("max-memory", "positive and finite (MB)", format_number(l.max_memory));
+        const auto& h = health;
+        if (!(std::isfinite(h.max_energy_error) && h.max_energy_error >= 0))
+            reject_option("max-energy-error", "non-negative and finite (0: off)", format_number(h.max_energy_error));
+        if (!(std::isfinite(h.max_mesh_change_rate) && h.max_mesh_change_rate >= 0))
+            reject_option("max-mesh-change-rate", "non-negative and finite (0: off)",
+                          format_number(h.max_mesh_change_rate));
+        if (h.mesh_change_window < 1 || h.mesh_change_window > 1000000)
+            reject_option("mesh-change-window", "in [1, 1000000] steps", std::to_string(h.mesh_change_window));
+    }
+
+    /// The run.json "parameters" of these options (the model adds its own).
+    nlohmann::json to_json() const {
+        nlohmann::json p;
+        mesh.to_json(p);
+        p["t_end"] = integrator.t_end;
+        p["dt"] = integrator.dt;
+        p["alpha"] = integrator.alpha;
+        p["newton"] = integrator.newton;
+        p["length"] = cable.length;
+        p["diameter"] = cable.diameter;
+        p["youngs_modulus"] = cable.youngs_modulus;
+        p["density"] = cable.density;
+        p["damping"] = cable.damping;
+        p["gravity"] = cable.gravity;
+        p["axial_strain"] = cable.axial_strain;
+        p["curvature"] = cable.curvature;
+        p["axial_points"] = cable.axial_points;
+        p["bending_points"] = cable.bending_points;
+        p["output_every"] = output.output_every;
+        p["snapshots"] = output.snapshots;
+        p["curvature_samples"] = output.curvature_samples;
+        p["vtk_every"] = output.vtk_every;
+        p["probes"] = output.probes;
+        p["out"] = output.out;
+        p["overwrite"] = output.overwrite;
+        p["max_steps"] = limits.max_steps;
+        p["max_memory_mb"] = limits.max_memory;
+        p["max_energy_error"] = health.max_energy_error;
+        p["max_mesh_change_rate"] = health.max_mesh_change_rate;
+        p["mesh_change_window"] = health.mesh_change_window;
+        p["strict"] = health.strict;
+        return p;
+    }
+};
+
+/// The cable's material and section as the library takes them.
+inline aancf::cable_properties<double> cable_properties_of(const program_parameters& p) {
+    return aancf::cable_properties<double>::circular(p.cable.youngs_modulus, p.cable.density, p.cable.diameter,
+                                                     p.cable.damping);
+}
+
+/// The cable of the shared options on its initial uniform mesh, gravity along -y, no supports yet.
+template <class Element>
+aancf::cable_problem<Element> make_cable(const program_parameters& p) {
+    const auto& c = p.cable;
+    return aancf::cable_problem<Element>(aancf::line_mesh<double>(c.length, p.mesh.elements), cable_properties_of(p),
+                                         aancf::quadrature_orders{c.axial_points, c.bending_points},
+                                         {0.0, -c.gravity});
+}
+
+/// The size of a run, estimated before it starts.
+struct run_size {
+    double steps = 0;         ///< t_end / dt, rounded up
+    double output_times = 0;  ///< history.csv rows: t = 0, every output_every, t_end and the snapshots
+    double memory_mb = 0;     ///< estimated peak memory [MB]
+
+    /// Estimates measured on falling_cable (Release): 19 MB for 2000 elements, 202 MB for 20000, i.e.
+    /// about 10 kB per element (matrices, factor, element caches) on a base of 17 MB; the estimate takes
+    /// 16 kB per element and 32 MB as a margin, 16 bytes per output time (the list of times, sorted), and,
+    /// for VTK frames, 40 bytes per centre-line sample.
+    static constexpr double bytes_per_element = 16e3, base_bytes = 32e6, bytes_per_output_time = 16,
+                            bytes_per_sample = 40;
+
+    explicit run_size(const program_parameters& p) {
+        steps = std::ceil(p.integrator.t_end / p.integrator.dt);
+        output_times = std::floor(p.integrator.t_end / p.output.output_every) + 2 + double(p.output.snapshots.size());
+        const double elements = p.mesh.largest_element_count();
+        double bytes = base_bytes + bytes_per_element * elements + bytes_per_output_time * output_times;
+        if (p.output.vtk_every > 0) bytes += bytes_per_sample * elements * p.output.curvature_samples;
+        memory_mb = bytes / 1e6;
+    }
+
+    /// Throws usage_error naming the options whose combination exceeds a limit.
+    static void check(const program_parameters& p) {
+        const run_size size(p);
+        const auto& i = p.integrator;
+        const auto& l = p.limits;
+        const std::string limit = "--max-steps " + format_number(l.max_steps);
+        if (!(size.steps <= l.max_steps))
+            throw usage_error("--t-end " + format_number(i.t_end) + " s with --dt " + format_number(i.dt) +
+                              " s needs " + format_number(size.steps) + " steps, more than " + limit +
+                              " (raise --max-steps, or choose a larger --dt or a shorter --t-end)");
+        if (!(size.output_times <= l.max_steps))
+            throw usage_error("--t-end " + format_number(i.t_end) + " s with --output-every " +
+                              format_number(p.output.output_every) + " s gives " + format_number(size.output_times) +
+                              " output times, more than " + limit +
+                              " (every output time ends a step; choose a larger --output-every)");
+        if (!(size.steps + size.output_times <= l.max_steps))
+            throw usage_error("--t-end " + format_number(i.t_end) + " s, --dt " + format_number(i.dt) +
+                              " s and --output-every " + format_number(p.output.output_every) + " s need up to " +
+                              format_number(size.steps + size.output_times) + " steps, more than " + limit);
+        if (!(size.memory_mb <= l.max_memory))
+            throw usage_error(p.mesh.element_count_options() +
+                              (p.output.vtk_every > 0
+                                   ? " with --curvature-samples " + std::to_string(p.output.curvature_samples) +
+                                         " for --vtk-every"
+                                   : std::string()) +
+                              " needs an estimated " + format_number(std::ceil(size.memory_mb)) +
+                              " MB of memory, more than --max-memory " + format_number(l.max_memory) + " MB");
+    }
+};
+
+/// Registers the options of program_parameters except the mesh options.
+inline void add_cable_options(CLI::App& app, cable_options& c) {
+    app.add_option("--length", c.length, "cable length [m]")->capture_default_str();
+    app.add_option("--diameter", c.diameter, "cable diameter [m]")->capture_default_str();
+    app.add_option("--youngs-modulus", c.youngs_modulus, "Young's modulus [Pa]")->capture_default_str();
+    app.add_option("--density", c.density, "density [kg/m^3]")->capture_default_str();
+    app.add_option("--damping", c.damping, "Kelvin-Voigt damping coefficient C [s]")->capture_default_str();
+    app.add_option("--gravity", c.gravity, "gravitational acceleration along -y [m/s^2]")->capture_default_str();
+    app.add_option("--axial-strain", c.axial_strain, "green | engineering")->capture_default_str();
+    app.add_option("--curvature", c.curvature, "geometric | material")->capture_default_str();
+    app.add_option("--axial-points", c.axial_points, "Gauss points of the axial term")->capture_default_str();
+    app.add_option("--bending-points", c.bending_points, "Gauss points of the bending term")->capture_default_str();
+}
+
+inline void add_integrator_options(CLI::App& app, integrator_options& i) {
+    app.add_option("--t-end", i.t_end, "end time [s]")->capture_default_str();
+    app.add_option("--dt", i.dt, "time step [s]")->capture_default_str();
+    app.add_option("--alpha", i.alpha, "HHT alpha in [-1/3, 0]")->capture_default_str();
+    app.add_option("--newton", i.newton, "full | modified (keep the factorisation while it converges fast)")
+        ->capture_default_str();
+}
+
+inline void add_output_options(CLI::App& app, output_options& o) {
+    app.add_option("--output-every", o.output_every, "output interval of history.csv [s]")->capture_default_str();
+    app.add_option("--snapshots", o.snapshots,
+                   "snapshot times [s], comma separated (defaults after --t-end are dropped)")
+        ->delimiter(',')
+        ->capture_default_str();
+    app.add_option("--curvature-samples", o.curvature_samples, "curvature samples per element")
+        ->capture_default_str();
+    app.add_option("--vtk-every", o.vtk_every, "ParaView frames (vtk/cable.pvd) every DT seconds; 0: none")
+        ->capture_default_str();
+    app.add_option("--probes", o.probes,
+                   "material coordinates s [m], comma separated: probes.csv (t,s,x,y) at every output time")
+        ->delimiter(',')
+        ->capture_default_str();
+    app.add_option("--out", o.out, "output folder")->capture_default_str();
+    app.add_flag("--overwrite", o.overwrite, "replace an earlier run (a run.json) in --out");
+}
+
+inline void add_limit_and_health_options(CLI::App& app, limit_options& l, health_options& h) {
+    app.add_option("--max-steps", l.max_steps, "most time steps a run may need (t-end / dt + output times)")
+        ->capture_default_str();
+    app.add_option("--max-memory", l.max_memory, "most memory a run may need, estimated [MB]")->capture_default_str();
+    app.add_option("--max-energy-error", h.max_energy_error,
+                   "health: energy balance error relative to the peak kinetic + strain energy; 0: off")
+        ->capture_default_str();
+    app.add_option("--max-mesh-change-rate", h.max_mesh_change_rate,
+                   "health: mesh changes per step over --mesh-change-window steps; 0: off")
+        ->capture_default_str();
+    app.add_option("--mesh-change-window", h.mesh_change_window, "health: window of the mesh-change rate [steps]")
+        ->capture_default_str();
+    app.add_flag("--strict", h.strict, "stop with status \"unhealthy\" (exit 3) when a health monitor is exceeded");
+}
+
+/// What parsing a command line decided: run (proceed), or exit with exit_status and message
+/// (0: --help, printed on stdout; 2: a bad option, printed on stderr).
+struct parse_outcome {
+    bool proceed = false;
+    int exit_status = 0;
+    std::string message;
+};
+
+/// Parses `args` (without the program name) into the model's options and `p`, then validates them and
+/// the size of the run; writes nothing. The model's set_defaults(p) runs first (program.hpp).
+template <class Model>
+parse_outcome parse_and_validate(Model& model, program_parameters& p, const std::vector<std::string>& args) {
+    model.set_defaults(p);
+    CLI::App app{std::string("aancf ") + Model::name + ": " + Model::description + " (SI units)"};
+    add_mesh_options(app, p.mesh);
+    model.add_options(app);
+    add_integrator_options(app, p.integrator);
+    add_cable_options(app, p.cable);
+    add_output_options(app, p.output);
+    add_limit_and_health_options(app, p.limits, p.health);
+    parse_outcome outcome;
+    try {
+        std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
+        app.parse(reversed);
+    } catch (const CLI::CallForHelp&) {
+        outcome.message = app.help();
+        return outcome;
+    } catch (const CLI::CallForAllHelp&) {
+        outcome.message = app.help("", CLI::AppFormatMode::All);
+        return outcome;
+    } catch (const CLI::ParseError& e) {
+        outcome.exit_status = e.get_exit_code() == 0 ? 0 : 2;
+        outcome.message = std::string(Model::name) + ": " + e.what() + "\nRun with --help for more information.";
+        return outcome;
+    }
+    if (app.count("--snapshots") == 0) p.drop_default_snapshots_after_end();
+    try {
+        p.validate();
+        model.validate(p);
+        run_size::check(p);
+        run_folder::check_available(p.output.out, p.output.overwrite);
+    } catch (const std::invalid_argument& e) {
+        outcome.exit_status = 2;
+        outcome.message = std::string(Model::name) + ": " + e.what();
+        return outcome;
+    }
+    outcome.proceed = true;
+    return outcome;
+}
+
+}  // namespace aancf_program

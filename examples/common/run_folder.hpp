@@ -1,0 +1,92 @@
+#pragma once
+/// @file run_folder.hpp
+/// The output folder of one run (issue 11). A folder that holds a run.json is a run folder: a new run
+/// refuses it (exit status 2) unless --overwrite is given, which clears it first by removing the files a
+/// run writes (listed in `run_folder::output_names`; other files are left alone). run.json is written when
+/// the run starts (status "running") and replaced atomically at its end.
+///
+///     aancf_program::run_folder::check_available("out/a", overwrite);   // throws usage_error (exit 2)
+///     aancf_program::run_folder folder("out/a", overwrite);              // creates or clears it
+///     folder.write_report(report);                                       // out/a/run.json, atomically
+#include <filesystem>
+#include <initializer_list>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "checked_output.hpp"
+
+namespace aancf_program {
+
+/// A bad option or an impossible combination of options: programs exit with status 2, before writing.
+class usage_error : public std::invalid_argument {
+public:
+    using std::invalid_argument::invalid_argument;
+};
+
+class run_folder {
+public:
+    /// The files a run writes into its folder (vtk/ holds the ParaView frames).
+    static constexpr std::initializer_list<const char*> output_names = {
+        "run.json", "run.json.tmp", "history.csv", "events.csv", "snapshots.csv",
+        "curvature.csv", "shape.csv", "probes.csv"};
+
+    /// Throws usage_error if `folder` is not a folder, or holds a run.json and `overwrite` is false.
+    static void check_available(const std::filesystem::path& folder, bool overwrite) {
+        namespace fs = std::filesystem;
+        std::error_code error;
+        const auto status = fs::status(folder, error);
+        if (fs::exists(status) && !fs::is_directory(status))
+            throw usage_error("--out " + folder.string() + " exists and is not a folder");
+        if (!overwrite && fs::exists(folder / "run.json", error))
+            throw usage_error("--out " + folder.string() +
+                              " holds an earlier run (run.json); --overwrite replaces it, or choose another --out");
+    }
+
+    /// Creates the folder, or clears the outputs of an earlier run from it if `overwrite` is set.
+    run_folder(std::filesystem::path folder, bool overwrite) : folder_(std::move(folder)) {
+        namespace fs = std::filesystem;
+        std::error_code error;
+        if (overwrite) clear();
+        fs::create_directories(folder_, error);
+        if (error || !fs::is_directory(folder_))
+            throw output_error("creating the folder " + folder_.string() + " failed: " + error.message());
+    }
+
+    const std::filesystem::path& path() const { return folder_; }
+    std::filesystem::path file(const std::string& name) const { return folder_ / name; }
+
+    /// run.json, replaced atomically (run.json.tmp, then rename).
+    void write_report(const nlohmann::json& report) const {
+        write_file_atomically(file("run.json"), report.dump(2) + "\n");
+    }
+
+private:
+    void clear() const {
+        namespace fs = std::filesystem;
+        std::error_code error;
+        if (!fs::is_directory(folder_, error)) return;
+        for (const char* name : output_names) remove(folder_ / name);
+        const fs::path vtk = folder_ / "vtk";
+        if (fs::is_directory(vtk, error)) {
+            for (const auto& entry : fs::directory_iterator(vtk)) {
+                const std::string name = entry.path().filename().string();
+                const bool frame = name.rfind("cable", 0) == 0 &&
+                                   (entry.path().extension() == ".vtp" || entry.path().extension() == ".pvd");
+                if (frame) remove(entry.path());
+            }
+            fs::remove(vtk, error);  // only if it is empty now
+        }
+    }
+    static void remove(const std::filesystem::path& path) {
+        std::error_code error;
+        std::filesystem::remove(path, error);
+        if (error) throw output_error("removing " + path.string() + " (--overwrite) failed: " + error.message());
+    }
+
+    std::filesystem::path folder_;
+};
+
+}  // namespace aancf_program
