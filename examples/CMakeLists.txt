@@ -13,6 +13,11 @@ target_link_libraries(aancf_program INTERFACE aancf::cholmod nlohmann_json::nloh
 add_library(aancf_falling_cable_model INTERFACE)
 target_include_directories(aancf_falling_cable_model INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/falling_cable)
 target_link_libraries(aancf_falling_cable_model INTERFACE aancf_program)
+add_library(aancf_taut_pulse_model INTERFACE)
+target_include_directories(aancf_taut_pulse_model INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/taut_pulse)
+target_link_libraries(aancf_taut_pulse_model INTERFACE aancf_program)
 
 add_executable(falling_cable falling_cable/falling_cable.cpp)
 target_link_libraries(falling_cable PRIVATE aancf_falling_cable_model)
+add_executable(taut_pulse taut_pulse/taut_pulse.cpp)
+target_link_libraries(taut_pulse PRIVATE aancf_taut_pulse_model)
