@@ -59,37 +59,75 @@ aancf_add_test_if_present(NAME test_estimators SOURCES adaptivity/estimators.tes
 aancf_add_test_if_present(NAME test_sundials SOURCES integrator/sundials_ida.test.cpp LIBS aancf::cholmod aancf::sundials)
 aancf_add_test_if_present(NAME test_model      SOURCES model/model.test.cpp)
 
-# --- CLI tests of the falling_cable benchmark program ---------------------------
-# Bad options must exit with status 2 and a message naming the option, before the
-# --out folder is created (cli/expect_failure.cmake); a short good run must write
-# history.csv and run.json as documented in examples/common/program.hpp
-# (cli/check_run.cmake). examples/ is added after tests/: the program is named by
-# a generator expression, which is resolved once all targets exist.
+# --- CLI tests of the example programs (falling_cable, taut_pulse) -----------------------------
+# Bad options must exit with status 2 and a message naming the option (or every option of an impossible
+# combination), before the --out folder is created (cli/expect_failure.cmake); a short good run must write
+# history.csv and run.json as documented in examples/common/program.hpp (cli/check_run.cmake).
+# examples/ is added after tests/: the program is named by a generator expression, which is resolved
+# once all targets exist.
 if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")
   set(_aancf_cli_out "${CMAKE_CURRENT_BINARY_DIR}/cli")
-  # <test name>|<options>|<the option the message must name>
+  # <program>|<test name>|<options>|<the options the message must name, comma separated>
+  # The counts and sizes (issue 11) are checked against --max-steps (1e8) and --max-memory (16384 MB).
   foreach(_case IN ITEMS
-      "unknown_flag|--bogus|--bogus"
-      "elements_zero|--elements 0|--elements"
-      "dt_zero|--dt 0|--dt"
-      "t_end_negative|--t-end -1|--t-end"
-      "alpha_positive|--alpha 0.5|--alpha"
-      "density_zero|--density 0|--density"
-      "damping_negative|--damping -1|--damping"
-      "dt_not_a_number|--dt abc|--dt"
-      "mesh_unknown|--mesh coarse|--mesh"
-      "merge_unknown|--mesh adaptive --merge smooth|--merge"
-      "phi_min_not_below_phi_max|--mesh adaptive --phi-min 0.7|--phi-min"
-      "l_max_zero|--mesh adaptive --l-max 0|--l-max"
-      "delta0_negative|--mesh adaptive --merge continuity --delta0 -1e-4|--delta0"
-      "snapshot_after_end|--t-end 0.5 --snapshots 0.6|--snapshots")
+      "falling_cable|unknown_flag|--bogus|--bogus"
+      "falling_cable|elements_zero|--elements 0|--elements"
+      "falling_cable|dt_zero|--dt 0|--dt"
+      "falling_cable|t_end_negative|--t-end -1|--t-end"
+      "falling_cable|alpha_positive|--alpha 0.5|--alpha"
+      "falling_cable|density_zero|--density 0|--density"
+      "falling_cable|damping_negative|--damping -1|--damping"
+      "falling_cable|dt_not_a_number|--dt abc|--dt"
+      "falling_cable|mesh_unknown|--mesh coarse|--mesh"
+      "falling_cable|merge_unknown|--mesh adaptive --merge smooth|--merge"
+      "falling_cable|phi_min_not_below_phi_max|--mesh adaptive --phi-min 0.7|--phi-min"
+      "falling_cable|l_max_zero|--mesh adaptive --l-max 0|--l-max"
+      "falling_cable|delta0_negative|--mesh adaptive --merge continuity --delta0 -1e-4|--delta0"
+      "falling_cable|snapshot_after_end|--t-end 0.5 --snapshots 0.6|--snapshots"
+      "falling_cable|dt_1e-30|--dt 1e-30|--t-end,--dt,--max-steps"
+      "falling_cable|dt_1e-300|--dt 1e-300|--t-end,--dt,--max-steps"
+      "falling_cable|dt_nan|--dt nan|--dt"
+      "falling_cable|t_end_inf|--t-end inf|--t-end"
+      "falling_cable|t_end_1e30|--t-end 1e30|--t-end,--dt,--max-steps"
+      "falling_cable|t_end_1e8|--t-end 1e8|--t-end,--dt,--max-steps"
+      "falling_cable|output_every_1e-300|--output-every 1e-300|--t-end,--output-every,--max-steps"
+      "falling_cable|output_every_1e-12|--output-every 1e-12|--t-end,--output-every,--max-steps"
+      "falling_cable|steps_plus_outputs|--t-end 1e4 --dt 1e-4 --output-every 1e-4 --max-steps 1.5e8|--t-end,--dt,--output-every,--max-steps"
+      "falling_cable|elements_1e9|--elements 1000000000|--elements,--max-memory"
+      "falling_cable|elements_beyond_int|--elements 1e10|--elements"
+      "falling_cable|max_elements_2e9|--mesh adaptive --max-elements 2000000000|--elements,--max-elements,--max-memory"
+      "falling_cable|vtk_samples_memory|--vtk-every 0.1 --curvature-samples 10000 --elements 200000|--elements,--curvature-samples,--vtk-every,--max-memory"
+      "falling_cable|curvature_samples_too_many|--curvature-samples 100000|--curvature-samples"
+      "falling_cable|vtk_every_negative|--vtk-every -1|--vtk-every"
+      "falling_cable|max_steps_zero|--max-steps 0|--max-steps"
+      "falling_cable|max_steps_fraction|--max-steps 1.5|--max-steps"
+      "falling_cable|max_steps_beyond_limit|--max-steps 1e13|--max-steps"
+      "falling_cable|max_memory_zero|--max-memory 0|--max-memory"
+      "falling_cable|probe_beyond_length|--probes 0.5,3.5|--probes,--length"
+      "falling_cable|probe_negative|--probes -0.1|--probes"
+      "falling_cable|probe_nan|--probes nan|--probes"
+      "falling_cable|max_energy_error_negative|--max-energy-error -0.1|--max-energy-error"
+      "falling_cable|max_mesh_change_rate_nan|--max-mesh-change-rate nan|--max-mesh-change-rate"
+      "falling_cable|mesh_change_window_zero|--mesh-change-window 0|--mesh-change-window"
+      "falling_cable|support_unknown|--support free|--support"
+      "taut_pulse|prestretch_negative|--prestretch -0.1|--prestretch"
+      "taut_pulse|prestretch_one|--prestretch 1|--prestretch"
+      "taut_pulse|pulse_duration_zero|--pulse-duration 0|--pulse-duration"
+      "taut_pulse|pulse_amplitude_inf|--pulse-amplitude inf|--pulse-amplitude"
+      "taut_pulse|support_is_not_its_option|--support clamped|--support"
+      "taut_pulse|dt_1e-30|--dt 1e-30|--t-end,--dt,--max-steps"
+      "taut_pulse|output_every_1e-12|--output-every 1e-12|--t-end,--output-every,--max-steps"
+      "taut_pulse|elements_1e9|--elements 1000000000|--elements,--max-memory"
+      "taut_pulse|probe_beyond_length|--probes 3.01|--probes"
+      "taut_pulse|mesh_unknown|--mesh graded2|--mesh")
     string(REPLACE "|" ";" _fields "${_case}")
-    list(GET _fields 0 _name)
-    list(GET _fields 1 _options)
-    list(GET _fields 2 _option)
-    add_test(NAME cli.falling_cable.rejects.${_name}
-      COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>" "-DARGS=${_options}"
-              "-DOPTION=${_option}" "-DOUT=${_aancf_cli_out}/rejects_${_name}"
+    list(GET _fields 0 _program)
+    list(GET _fields 1 _name)
+    list(GET _fields 2 _options)
+    list(GET _fields 3 _option)
+    add_test(NAME cli.${_program}.rejects.${_name}
+      COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:${_program}>" "-DARGS=${_options}"
+              "-DOPTION=${_option}" "-DOUT=${_aancf_cli_out}/rejects_${_program}_${_name}"
               -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_failure.cmake")
   endforeach()
 
@@ -116,6 +154,26 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
     add_test(NAME cli.falling_cable.vtk_frames
       COMMAND "${AANCF_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/io/check_vtk.py" "$<TARGET_FILE:falling_cable>"
               "${_aancf_cli_out}/vtk_frames" 6 0.01 --mesh adaptive --t-end 0.05 --snapshots 0.05)
+    # Output integrity, probes and the pulse (cli/program_checks.py, Python's standard library): a signal
+    # mid-run, a file-size limit, an earlier run in --out, probes.csv, and taut_pulse's physics.
+    set(_aancf_checks "${CMAKE_CURRENT_SOURCE_DIR}/cli/program_checks.py")
+    foreach(_signal SIGINT SIGTERM SIGHUP)
+      add_test(NAME cli.falling_cable.interrupted_by_${_signal}
+        COMMAND "${AANCF_PYTHON3}" "${_aancf_checks}" interrupt "$<TARGET_FILE:falling_cable>"
+                "${_aancf_cli_out}/interrupted_${_signal}" ${_signal})
+    endforeach()
+    add_test(NAME cli.falling_cable.full_disk
+      COMMAND "${AANCF_PYTHON3}" "${_aancf_checks}" full-disk "$<TARGET_FILE:falling_cable>"
+              "${_aancf_cli_out}/full_disk")
+    add_test(NAME cli.falling_cable.existing_run_folder
+      COMMAND "${AANCF_PYTHON3}" "${_aancf_checks}" existing "$<TARGET_FILE:falling_cable>"
+              "${_aancf_cli_out}/existing_run_folder")
+    add_test(NAME cli.falling_cable.probes
+      COMMAND "${AANCF_PYTHON3}" "${_aancf_checks}" probes "$<TARGET_FILE:falling_cable>"
+              "${_aancf_cli_out}/probes")
+    add_test(NAME cli.taut_pulse.files_left_end_and_wave_speed
+      COMMAND "${AANCF_PYTHON3}" "${_aancf_checks}" taut-pulse "$<TARGET_FILE:taut_pulse>"
+              "${_aancf_cli_out}/taut_pulse")
   endif()
   # ... and with the default snapshot times (0.5 ... 3 s), which lie beyond a short t-end: a user
   # who only shortens the run must not have to name --snapshots.

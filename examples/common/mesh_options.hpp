@@ -31,11 +31,18 @@ namespace aancf_program {
     throw std::invalid_argument("--" + option + " must be " + condition + ", got " + value);
 }
 
-/// A number as the messages print it (17 significant digits: the value the program read).
+/// A number as the messages print it: the fewest significant digits (up to 17) that read back as v.
 inline std::string format_number(double v) {
-    std::ostringstream s;
-    s << std::setprecision(17) << v;
-    return s.str();
+    std::string text;
+    for (int digits = 6; digits <= 17; ++digits) {
+        std::ostringstream s;
+        s << std::setprecision(digits) << v;
+        text = s.str();
+        std::istringstream back(text);
+        double read = 0;
+        if ((back >> read) && read == v) break;
+    }
+    return text;
 }
 
 /// Throws unless v is positive and finite.

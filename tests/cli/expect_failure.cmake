@@ -1,12 +1,12 @@
 # expect_failure.cmake: runs a program with options it must refuse, and checks that it does so cleanly.
 #
-#   cmake -DPROGRAM=<exe> "-DARGS=<options, space separated>" -DOPTION=<name> -DOUT=<folder>
+#   cmake -DPROGRAM=<exe> "-DARGS=<options, space separated>" -DOPTION=<name>[,<name>...] -DOUT=<folder>
 #         [-DSTATUS=<exit status>] -P expect_failure.cmake
 #
 # Runs `<exe> <ARGS> --out <OUT>` and fails unless
 #   - it exits with status STATUS (default 2, falling_cable's status for bad options; a crash or signal
 #     is not an exit status and fails too),
-#   - its output (stdout and stderr) names OPTION, and
+#   - its output (stdout and stderr) names OPTION (each of them: the options of an impossible combination), and
 #   - the folder OUT was not created (bad options are refused before anything is written).
 foreach(var PROGRAM ARGS OPTION OUT)
   if(NOT DEFINED ${var})
@@ -28,10 +28,13 @@ endif()
 if(NOT status EQUAL STATUS)
   message(FATAL_ERROR "${what} exited with status ${status}, expected ${STATUS}; output:\n${output}")
 endif()
-string(FIND "${output}" "${OPTION}" position)
-if(position EQUAL -1)
-  message(FATAL_ERROR "${what}: the message does not name ${OPTION}:\n${output}")
-endif()
+string(REPLACE "," ";" options "${OPTION}")
+foreach(option IN LISTS options)
+  string(FIND "${output}" "${option}" position)
+  if(position EQUAL -1)
+    message(FATAL_ERROR "${what}: the message does not name ${option}:\n${output}")
+  endif()
+endforeach()
 if(EXISTS "${OUT}")
   message(FATAL_ERROR "${what} created its output folder ${OUT} although it refused the options")
 endif()

@@ -8,7 +8,9 @@
 ///     movie.write(t, aancf::sample_centre_line(cable, q, 16));   // out/vtk/cable_0000.vtp, ...
 ///     movie.close();                                              // out/vtk/cable.pvd (also written on the way)
 #include <Eigen/Core>
+#include <cerrno>
 #include <cstddef>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -77,7 +79,8 @@ inline void write_vtp(const std::filesystem::path& path, const centre_line& line
     for (std::size_t k = 0; k < n; ++k) out << k << '\n';
     out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n" << n << "\n</DataArray>\n</Lines>\n";
     out << "</Piece>\n</PolyData>\n</VTKFile>\n";
-    if (!out) throw std::runtime_error("write_vtp: writing " + path.string() + " failed");
+    out.close();  // the last buffered bytes are written here: check them too
+    if (!out) throw std::runtime_error("write_vtp: writing " + path.string() + " failed: " + std::strerror(errno));
 }
 
 /// A time series of .vtp files in one folder with its .pvd index, rewritten after every file so that a run
@@ -106,6 +109,10 @@ public:
         for (const auto& entry : entries_)
             out << "<DataSet timestep=\"" << entry.t << "\" part=\"0\" file=\"" << entry.file << "\"/>\n";
         out << "</Collection>\n</VTKFile>\n";
+        out.close();
+        if (!out)
+            throw std::runtime_error("vtk_collection: writing " + (folder_ / (name_ + ".pvd")).string() +
+                                     " failed: " + std::strerror(errno));
     }
 
     std::size_t size() const { return entries_.size(); }

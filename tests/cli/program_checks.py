@@ -1,0 +1,291 @@
+#!/usr/bin/env python3
+"""Checks of the example programs that a CMake script cannot make (signals, file-size limits, numbers).
+
+    program_checks.py interrupt PROGRAM OUT SIGNAL   a signal mid-run: exit 128 + N, valid files, "interrupted"
+    program_checks.py full-disk PROGRAM OUT          ulimit -f: exit 1, the file and error named, whole rows
+    program_checks.py existing PROGRAM OUT           a run folder is refused, --overwrite clears it
+    program_checks.py probes PROGRAM OUT             falling_cable --probes: probes.csv against history.csv
+    program_checks.py taut-pulse PROGRAM OUT         taut_pulse: files, the left end's y(t), the wave speed
+
+Python's standard library only. Exits non-zero with a message on the first failed check.
+"""
+import csv
+import json
+import math
+import os
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+HEADERS = {
+    "history.csv": "t,elements,tip_x,tip_y,tip_vx,tip_vy,kinetic,strain,gravity,dissipated,total",
+    "events.csv": "t,action,element,x0,x1,length,dq_d0,dq_d1,energy_before,energy_after",
+    "snapshots.csv": "t,node,s,x,y",
+    "curvature.csv": "t,s,curvature",
+    "shape.csv": "t,s,x,y",
+    "probes.csv": "t,s,x,y",
+}
+
+
+def fail(message):
+    print("FAILED: " + message, file=sys.stderr)
+    sys.exit(1)
+
+
+def check(condition, message):
+    if not condition:
+        fail(message)
+
+
+def fresh(out):
+    shutil.rmtree(out, ignore_errors=True)
+
+
+def run(program, args, out, **kwargs):
+    command = [program] + args + ["--out", out]
+    result = subprocess.run(command, capture_output=True, text=True, timeout=300, **kwargs)
+    return result.returncode, result.stdout + result.stderr, " ".join(command)
+
+
+def read_report(out):
+    path = os.path.join(out, "run.json")
+    check(os.path.exists(path), "no " + path)
+    with open(path) as f:
+        return json.load(f)
+
+
+def read_csv(out, name):
+    """The rows of a documented CSV file, after checking its header and that every row is whole: ends with a
+    newline, has the header's number of fields, and holds numbers (events.csv: its action column a word)."""
+    path = os.path.join(out, name)
+    check(os.path.exists(path), "no " + path)
+    with open(path, newline="") as f:
+        text = f.read()
+    check(text.endswith("\n"), path + " ends in the middle of a row")
+    lines = text.splitlines()
+    check(lines and lines[0] == HEADERS[name], path + ": header is " + (lines[0] if lines else "missing") +
+          ", expected " + HEADERS[name])
+    fields = HEADERS[name].split(",")
+    rows = []
+    for number, line in enumerate(lines[1:], start=2):
+        values = line.split(",")
+        check(len(values) == len(fields), "%s line %d has %d fields, expected %d: %s" %
+              (path, number, len(values), len(fields), line))
+        row = {}
+        for key, value in zip(fields, values):
+            if key == "action":
+                check(value in ("divide", "merge"), "%s line %d: action %r" % (path, number, value))
+                row[key] = value
+            else:
+                try:
+                    row[key] = float(value)
+                except ValueError:
+                    fail("%s line %d: %r is not a number" % (path, number, value))
+                check(math.isfinite(row[key]), "%s line %d: %r is not finite" % (path, number, value))
+        rows.append(row)
+    return rows
+
+
+def check_all_csv(out, names=("history.csv", "events.csv", "snapshots.csv", "curvature.csv", "shape.csv")):
+    return {name: read_csv(out, name) for name in names}
+
+
+def interrupt(program, out, signal_name):
+    """A long run, interrupted after its first output rows: run.json said "running" before, says
+    "interrupted" after, with exit status 128 + the signal number; every CSV holds whole rows."""
+    number = getattr(signal, signal_name)
+    fresh(out)
+    # 400,000 steps of 24 elements: many seconds even in an optimised build; it is stopped long before
+    args = ["--elements", "24", "--t-end", "100", "--output-every", "0.01", "--snapshots", "0.02,0.05"]
+    process = subprocess.Popen([program] + args + ["--out", out], stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True)
+    history = os.path.join(out, "history.csv")
+    deadline = time.time() + 120
+    rows = 0
+    while time.time() < deadline and process.poll() is None:
+        if os.path.exists(history):
+            with open(history) as f:
+                rows = sum(1 for _ in f)
+            if rows > 10:
+                break
+        time.sleep(0.05)
+    check(process.poll() is None, "the run ended before it could be interrupted")
+    check(rows > 10, "no rows in history.csv after 120 s")
+    report = read_report(out)
+    check(report["status"] == "running", "run.json during the run says %r, expected 'running'" % report["status"])
+    check(report["parameters"]["t_end"] == 100, "run.json during the run lacks the parameters")
+    process.send_signal(number)
+    output, _ = process.communicate(timeout=120)
+    check(process.returncode == 128 + number, "exit status %d after %s, expected %d; output:\n%s" %
+          (process.returncode, signal_name, 128 + number, output))
+    check(signal_name in output, "the message does not name %s:\n%s" % (signal_name, output))
+    report = read_report(out)
+    check(report["status"] == "interrupted", "run.json says %r, expected 'interrupted'" % report["status"])
+    check(report.get("signal") == number, "run.json signal %r, expected %d" % (report.get("signal"), number))
+    files = check_all_csv(out)
+    last = files["history.csv"][-1]["t"]
+    check(0 < last <= report["final_time"] < 100, "history ends at %g, run.json final_time %g" %
+          (last, report["final_time"]))
+    check(len(files["snapshots.csv"]) == 2 * 25, "snapshots.csv: %d rows, expected 2 snapshots of 25 nodes" %
+          len(files["snapshots.csv"]))
+    print("%s: exit %d at t = %g s, %d history rows, every file whole" %
+          (signal_name, process.returncode, report["final_time"], len(files["history.csv"])))
+
+
+def full_disk(program, out):
+    """Files limited to 32 KiB (ulimit -f): history.csv (301 rows of about 150 bytes) outgrows it, the run
+    stops with exit 1 naming the file and the error, and never says "completed"."""
+    fresh(out)
+    limit = 32 * 1024
+
+    def limit_file_size():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    status, output, command = run(program, ["--elements", "6"], out, preexec_fn=limit_file_size)
+    check(status == 1, "`%s` with ulimit -f: exit status %d, expected 1; output:\n%s" % (command, status, output))
+    check("history.csv" in output and os.strerror(27) in output,  # EFBIG: "File too large"
+          "the message does not name history.csv and '%s':\n%s" % (os.strerror(27), output))
+    report = read_report(out)
+    check(report["status"] == "failed", "run.json says %r, expected 'failed'" % report["status"])
+    check("history.csv" in report.get("error", ""), "run.json error %r" % report.get("error"))
+    rows = read_csv(out, "history.csv")
+    check(os.path.getsize(os.path.join(out, "history.csv")) <= limit, "history.csv is larger than the limit")
+    print("ulimit -f %d: exit 1, '%s'; history.csv keeps %d whole rows" %
+          (limit // 1024, output.strip().splitlines()[-1], len(rows)))
+
+
+def existing(program, out):
+    """A folder that holds run.json is refused (exit 2, naming --overwrite, nothing touched); --overwrite
+    removes the outputs of the earlier run (a stale VTK frame) and keeps files of other names."""
+    fresh(out)
+    os.makedirs(os.path.join(out, "vtk"))
+    earlier = '{"status": "completed", "program": "earlier"}\n'
+    for name, text in (("run.json", earlier), ("vtk/cable_0099.vtp", "<stale/>\n"), ("notes.txt", "mine\n")):
+        with open(os.path.join(out, name), "w") as f:
+            f.write(text)
+    short = ["--elements", "6", "--t-end", "0.02"]
+    status, output, command = run(program, short, out)
+    check(status == 2, "`%s` into an earlier run: exit %d, expected 2; output:\n%s" % (command, status, output))
+    check("--overwrite" in output and "run.json" in output, "the message does not name --overwrite:\n" + output)
+    with open(os.path.join(out, "run.json")) as f:
+        check(f.read() == earlier, "the refused run changed run.json")
+    check(not os.path.exists(os.path.join(out, "history.csv")), "the refused run wrote history.csv")
+    status, output, command = run(program, short + ["--overwrite"], out)
+    check(status == 0, "`%s`: exit %d; output:\n%s" % (command, status, output))
+    check(read_report(out)["status"] == "completed", "run.json after --overwrite is not 'completed'")
+    check(not os.path.exists(os.path.join(out, "vtk", "cable_0099.vtp")), "--overwrite kept a stale VTK frame")
+    check(os.path.exists(os.path.join(out, "notes.txt")), "--overwrite removed a file the run does not write")
+    check(len(read_csv(out, "history.csv")) == 3, "history.csv after --overwrite: not 3 rows")
+    print("refused with exit 2; --overwrite cleared the earlier outputs")
+
+
+def probes(program, out):
+    """falling_cable --probes 0,1.5,3: one row per probe and output time; s = 0 stays at the clamp, and
+    s = 3 (the tip, interpolated at the element's end) equals history.csv's tip to round-off."""
+    fresh(out)
+    status, output, command = run(program, ["--elements", "6", "--t-end", "0.2", "--probes", "0,1.5,3"], out)
+    check(status == 0, "`%s`: exit %d; output:\n%s" % (command, status, output))
+    history = read_csv(out, "history.csv")
+    rows = read_csv(out, "probes.csv")
+    check(len(rows) == 3 * len(history), "probes.csv has %d rows, expected 3 per output time (%d)" %
+          (len(rows), 3 * len(history)))
+    for k, h in enumerate(history):
+        p0, p1, p2 = rows[3 * k:3 * k + 3]
+        check([p0["s"], p1["s"], p2["s"]] == [0, 1.5, 3] and p0["t"] == p2["t"] == h["t"], "probes.csv row order")
+        check(abs(p0["x"]) < 1e-12 and abs(p0["y"]) < 1e-12, "the clamped end moved: %r" % p0)
+        # the interpolated end point equals the nodal coordinates up to the shape functions' round-off
+        check(abs(p2["x"] - h["tip_x"]) < 1e-9 and abs(p2["y"] - h["tip_y"]) < 1e-9,
+              "probe s = 3 (%g, %g) differs from the tip (%g, %g) at t = %g" %
+              (p2["x"], p2["y"], h["tip_x"], h["tip_y"], h["t"]))
+    check(min(r["y"] for r in rows if r["s"] == 3) < -0.1, "the tip did not fall")
+    print("probes.csv: %d rows, s = 3 equals the tip to 1e-9 m" % len(rows))
+
+
+def centroid_time(rows, s):
+    """Time centroid int t y dt / int y dt and int y dt of a probe's y(t) (trapezoidal rule)."""
+    series = [(r["t"], r["y"]) for r in rows if r["s"] == s]
+    area = moment = 0.0
+    for (t0, y0), (t1, y1) in zip(series, series[1:]):
+        area += (t1 - t0) * (y0 + y1) / 2
+        moment += (t1 - t0) * (t0 * y0 + t1 * y1) / 2
+    return moment / area, area
+
+
+def taut_pulse(program, out):
+    # 1. a short run with the defaults writes every documented file; probes.csv at 0.75, 1.5, 2.25 m
+    fresh(out)
+    status, output, command = run(program, ["--t-end", "0.005"], out)
+    check(status == 0, "`%s`: exit %d; output:\n%s" % (command, status, output))
+    files = check_all_csv(out, tuple(HEADERS))
+    history, rows = files["history.csv"], files["probes.csv"]
+    check(len(history) == 11, "history.csv: %d rows, expected 11 (every 5e-4 s from 0 to 0.005)" % len(history))
+    check(len(rows) == 3 * len(history) and sorted({r["s"] for r in rows}) == [0.75, 1.5, 2.25],
+          "probes.csv: %d rows at s = %r" % (len(rows), sorted({r["s"] for r in rows})))
+    check(all(abs(h["tip_x"] - 3.003) < 1e-12 and abs(h["tip_y"]) < 1e-12 for h in history),
+          "the tip (the pinned right end) is not at (3.003, 0)")
+    report = read_report(out)
+    check(report["status"] == "completed" and report["parameters"]["elements"] == 12, "run.json: " + str(report))
+    check(report["health"]["healthy"], "the default pulse is reported unhealthy: %r" % report["health"])
+
+    # 2. the left end follows y(t) = 0.05 sin^2(pi t / 0.02) for t <= 0.02 s, 0 after, at x = 0: a position
+    #    constraint of the index-3 DAE, met to round-off (1e-9 m is far above it, far below the 0.05 m motion)
+    fresh(out)
+    status, output, command = run(program, ["--t-end", "0.03", "--probes", "0"], out)
+    check(status == 0, "`%s`: exit %d; output:\n%s" % (command, status, output))
+    worst = 0.0
+    for r in read_csv(out, "probes.csv"):
+        t = r["t"]
+        expected = 0.05 * math.sin(math.pi * t / 0.02) ** 2 if t <= 0.02 else 0.0
+        worst = max(worst, abs(r["y"] - expected), abs(r["x"]))
+    check(worst < 1e-9, "the left end is %g m off (0, y(t))" % worst)
+
+    # 3. the wave speed. A small pulse (a = 1 mm) is linear: the time centroid of y at material point s moves
+    #    with 1 / k'(0) = c = sqrt(T / (rho A)) = sqrt(E eps0 / rho) (group velocity at zero frequency; the
+    #    bending term, EI k^4, and the Kelvin-Voigt damping change only higher orders in k), whatever the
+    #    dispersion does to the peak, as long as the whole signal passes before t-end. Measured from the
+    #    prescribed end (centroid 0.01 s) to s = 0.375 and 0.75 m on 48 elements: 0.03 % and 0.44 % above c
+    #    (the rest of the signal at 0.75 m after 0.1 s, 0.4 % of its area; the nonlinear rise of the tension,
+    #    6.4 (a / 0.05 m)^2 eps0, adds 0.13 %); 1 % allows that. Also int y dt is carried unchanged
+    #    (a tau / 2 = 1e-5 m s): checked to 1 %.
+    fresh(out)
+    args = ["--pulse-amplitude", "1e-3", "--elements", "48", "--t-end", "0.1", "--output-every", "1e-4",
+            "--probes", "0,0.375,0.75"]
+    status, output, command = run(program, args, out)
+    check(status == 0, "`%s`: exit %d; output:\n%s" % (command, status, output))
+    rows = read_csv(out, "probes.csv")
+    c = math.sqrt(2e9 * 1e-3 / 7800)
+    t0, area0 = centroid_time(rows, 0.0)
+    check(abs(t0 - 0.01) < 1e-6 and abs(area0 - 1e-5) < 1e-9, "the left end's centroid %g s, area %g" % (t0, area0))
+    for s in (0.375, 0.75):
+        t, area = centroid_time(rows, s)
+        speed = s / (t - t0)
+        print("s = %g m: centroid at %.6f s, wave speed %.4f m/s (c = %.4f m/s), int y dt = %.4g m s" %
+              (s, t, speed, c, area))
+        check(abs(speed / c - 1) < 0.01, "the pulse travels at %g m/s to s = %g, expected c = %g m/s" % (speed, s, c))
+        check(abs(area / 1e-5 - 1) < 0.01, "int y dt at s = %g is %g, expected 1e-5 m s" % (s, area))
+
+
+def main():
+    if len(sys.argv) < 4:
+        print(__doc__, file=sys.stderr)
+        sys.exit(2)
+    command, program, out = sys.argv[1:4]
+    if command == "interrupt":
+        interrupt(program, out, sys.argv[4])
+    elif command == "full-disk":
+        full_disk(program, out)
+    elif command == "existing":
+        existing(program, out)
+    elif command == "probes":
+        probes(program, out)
+    elif command == "taut-pulse":
+        taut_pulse(program, out)
+    else:
+        fail("unknown check " + command)
+
+
+if __name__ == "__main__":
+    main()
