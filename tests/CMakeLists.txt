@@ -171,6 +171,9 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
     add_test(NAME cli.falling_cable.probes
       COMMAND "${AANCF_PYTHON3}" "${_aancf_checks}" probes "$<TARGET_FILE:falling_cable>"
               "${_aancf_cli_out}/probes")
+    add_test(NAME cli.falling_cable.health_monitors
+      COMMAND "${AANCF_PYTHON3}" "${_aancf_checks}" health "$<TARGET_FILE:falling_cable>"
+              "${_aancf_cli_out}/health")
     add_test(NAME cli.taut_pulse.files_left_end_and_wave_speed
       COMMAND "${AANCF_PYTHON3}" "${_aancf_checks}" taut-pulse "$<TARGET_FILE:taut_pulse>"
               "${_aancf_cli_out}/taut_pulse")

@@ -6,6 +6,7 @@
     program_checks.py existing PROGRAM OUT           a run folder is refused, --overwrite clears it
     program_checks.py probes PROGRAM OUT             falling_cable --probes: probes.csv against history.csv
     program_checks.py taut-pulse PROGRAM OUT         taut_pulse: files, the left end's y(t), the wave speed
+    program_checks.py health PROGRAM OUT             the health monitors on the paper's benchmark
 
 Python's standard library only. Exits non-zero with a message on the first failed check.
 """
@@ -268,6 +269,52 @@ def taut_pulse(program, out):
         check(abs(area / 1e-5 - 1) < 0.01, "int y dt at s = %g is %g, expected 1e-5 m s" % (s, area))
 
 
+def health(program, out):
+    """The paper's benchmark stays healthy under --strict (uniform 6, adaptive with both merges, 3 s); the
+    undamped adaptive plain-merge run is flagged: --strict stops it with status "unhealthy" (exit 3) at the
+    first merge that breaks the energy balance (0.41 s; it fails on its own at 1.49 s after 22,547 mesh
+    changes), and without --strict it warns on stderr and in run.json, the churn monitor too by 0.8 s."""
+    for name, args, worst in (("uniform6", ["--elements", "6"], 1e-3),
+                              ("plain", ["--mesh", "adaptive", "--merge", "plain"], 0.2),
+                              ("continuity", ["--mesh", "adaptive", "--merge", "continuity"], 0.01)):
+        folder = os.path.join(out, name)
+        fresh(folder)
+        status, output, command = run(program, args + ["--strict"], folder)
+        check(status == 0, "`%s`: exit %d; output:\n%s" % (command, status, output))
+        h = read_report(folder)["health"]
+        e = h["energy_balance"]["max_relative_error"]
+        rate = h["mesh_change_rate"]["max_changes_per_step"]
+        # measured: 3e-5 (uniform), 0.134 (plain merge: its energy jumps), 0.0008 (continuity); the bounds
+        # here are those figures with a margin, below the 0.25 threshold
+        check(h["healthy"] and e < worst and rate <= 0.05, "%s: health %r" % (name, h))
+        print("%s: healthy, energy error %.3g of the peak, at most %.3g mesh changes per step" % (name, e, rate))
+    folder = os.path.join(out, "undamped_plain_strict")
+    fresh(folder)
+    undamped = ["--damping", "0", "--mesh", "adaptive", "--merge", "plain", "--t-end", "1.5"]
+    status, output, command = run(program, undamped + ["--strict"], folder)
+    check(status == 3, "`%s`: exit %d, expected 3; output:\n%s" % (command, status, output))
+    check("unhealthy" in output and "--max-energy-error" in output, "the message does not say why:\n" + output)
+    report = read_report(folder)
+    check(report["status"] == "unhealthy", "run.json says %r, expected 'unhealthy'" % report["status"])
+    at = report["health"]["energy_balance"]["exceeded_at"]
+    check(at is not None and at < 0.5 and report["final_time"] < 0.5,
+          "flagged at %r, stopped at %g s: expected before 0.5 s" % (at, report["final_time"]))
+    check_all_csv(folder)
+    print("undamped plain merge, --strict: exit 3 at t = %g s (energy balance exceeded at %g s)" %
+          (report["final_time"], at))
+    folder = os.path.join(out, "undamped_plain")
+    fresh(folder)
+    status, output, command = run(program, undamped[:-1] + ["0.8"], folder)
+    check(status == 0, "`%s`: exit %d; output:\n%s" % (command, status, output))
+    check("warning" in output and "energy balance" in output and "mesh changes" in output,
+          "no warnings on stderr:\n" + output)
+    h = read_report(folder)["health"]
+    check(not h["healthy"] and len(h["warnings"]) == 2 and h["mesh_change_rate"]["exceeded_at"] is not None,
+          "run.json health %r" % h)
+    print("undamped plain merge to 0.8 s: warned (energy at %g s, churn at %g s)" %
+          (h["energy_balance"]["exceeded_at"], h["mesh_change_rate"]["exceeded_at"]))
+
+
 def main():
     if len(sys.argv) < 4:
         print(__doc__, file=sys.stderr)
@@ -281,6 +328,8 @@ def main():
         existing(program, out)
     elif command == "probes":
         probes(program, out)
+    elif command == "health":
+        health(program, out)
     elif command == "taut-pulse":
         taut_pulse(program, out)
     else:
