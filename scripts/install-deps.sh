@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages aancf needs to build, test and plot, and only
 # those that are missing; silent when everything is there.
+#   --fuzz             also what scripts/fuzz.sh needs (clang with libFuzzer and the sanitizers)
 #   AANCF_SKIP_DEPS=1  skip the check (e.g. on a non-Debian system set up by hand)
 set -euo pipefail
 
@@ -14,6 +15,9 @@ packages=(
   libcli11-dev nlohmann-json3-dev # examples: command line, scenario files
   python3-matplotlib              # scripts/plot_study.py
 )
+if [[ ${1:-} == --fuzz ]]; then
+  packages+=(clang libclang-rt-14-dev) # scripts/fuzz.sh: clang++ -fsanitize=fuzzer (libFuzzer, sanitizer runtimes)
+fi
 
 if [[ ${AANCF_SKIP_DEPS:-0} == 1 ]]; then
   exit 0

@@ -187,6 +187,20 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
             -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
 endif()
 
+# --- Replay of the fuzz corpus of the programs' options (tests/fuzz) ------------------------------
+# scripts/fuzz.sh grows the corpus with libFuzzer (clang); here every input is replayed through the same
+# target, built with the normal compiler: a finding aborts (an uncaught exception, a broken invariant).
+if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")
+  find_package(CLI11 CONFIG QUIET)
+  if(CLI11_FOUND)
+    aancf_add_optimised_executable(fuzz_program_options_replay
+      SOURCES fuzz/program_options.fuzz.cpp fuzz/fuzz_replay.cpp
+      LIBS aancf_falling_cable_model aancf_taut_pulse_model WHAT test)
+    add_test(NAME fuzz.program_options.replay
+      COMMAND fuzz_program_options_replay "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/program_options")
+  endif()
+endif()
+
 # --- Smoke test of scripts/plot_study.py (the study's figures) ------------------------------------
 # Two short uniform runs of falling_cable into a folder, then the plot script on it; checks that
 # fig09, fig10 and summary.txt are written (plot/run_plot_smoke.cmake). The script needs Debian's

@@ -94,22 +94,6 @@ struct run_stopped {
     std::string reason;
 };
 
-/// The output times: the grid k * output_every up to t_end, t_end itself, and the snapshot times
-/// (run_size::check bounds their number).
-inline std::vector<double> output_times(const program_parameters& p) {
-    const double t_end = p.integrator.t_end, every = p.output.output_every;
-    std::vector<double> times;
-    const long count = static_cast<long>(std::floor(t_end / every * (1 + 1e-12)));
-    for (long k = 0; k <= count; ++k) times.push_back(std::min(t_end, static_cast<double>(k) * every));
-    times.push_back(t_end);
-    times.insert(times.end(), p.output.snapshots.begin(), p.output.snapshots.end());
-    std::sort(times.begin(), times.end());
-    std::vector<double> unique;
-    for (double t : times)
-        if (unique.empty() || t - unique.back() > 1e-9 * std::max(1.0, t_end)) unique.push_back(t);
-    return unique;
-}
-
 inline const char* signal_name(int signal) {
     switch (signal) {
         case SIGINT: return "SIGINT";
@@ -326,17 +310,6 @@ decltype(auto) with_element_type(const cable_options& c, F&& f) {
     if (c.curvature == "geometric")
         return f(element_tag<ancf_cable_element<double, engineering_strain, geometric_curvature>>{});
     return f(element_tag<ancf_cable_element<double, engineering_strain, material_curvature>>{});
-}
-
-/// The run.json written when a run starts.
-template <class Model>
-nlohmann::json initial_report(const Model& model, const program_parameters& p) {
-    nlohmann::json parameters = p.to_json();
-    model.to_json(parameters);
-    return {{"program", Model::name},
-            {"aancf_version", aancf::version_string},
-            {"parameters", parameters},
-            {"status", "running"}};
 }
 
 /// Runs validated parameters: prepares the folder (clearing it with --overwrite), writes run.json

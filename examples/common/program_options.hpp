@@ -14,6 +14,7 @@
 
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/model/cable_properties.hpp>
+#include <aancf/version.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -310,6 +311,33 @@ inline void add_limit_and_health_options(CLI::App& app, limit_options& l, health
     app.add_option("--mesh-change-window", h.mesh_change_window, "health: window of the mesh-change rate [steps]")
         ->capture_default_str();
     app.add_flag("--strict", h.strict, "stop with status \"unhealthy\" (exit 3) when a health monitor is exceeded");
+}
+
+/// The output times: the grid k * output_every up to t_end, t_end itself, and the snapshot times
+/// (run_size::check bounds their number).
+inline std::vector<double> output_times(const program_parameters& p) {
+    const double t_end = p.integrator.t_end, every = p.output.output_every;
+    std::vector<double> times;
+    const long count = static_cast<long>(std::floor(t_end / every * (1 + 1e-12)));
+    for (long k = 0; k <= count; ++k) times.push_back(std::min(t_end, static_cast<double>(k) * every));
+    times.push_back(t_end);
+    times.insert(times.end(), p.output.snapshots.begin(), p.output.snapshots.end());
+    std::sort(times.begin(), times.end());
+    std::vector<double> unique;
+    for (double t : times)
+        if (unique.empty() || t - unique.back() > 1e-9 * std::max(1.0, t_end)) unique.push_back(t);
+    return unique;
+}
+
+/// The run.json written when a run starts.
+template <class Model>
+nlohmann::json initial_report(const Model& model, const program_parameters& p) {
+    nlohmann::json parameters = p.to_json();
+    model.to_json(parameters);
+    return {{"program", Model::name},
+            {"aancf_version", aancf::version_string},
+            {"parameters", parameters},
+            {"status", "running"}};
 }
 
 /// What parsing a command line decided: run (proceed), or exit with exit_status and message

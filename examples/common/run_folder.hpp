@@ -26,6 +26,12 @@ public:
     using std::invalid_argument::invalid_argument;
 };
 
+/// The text of a run.json: indented JSON; bytes of strings that are not UTF-8 (a folder name in another
+/// encoding) are replaced by U+FFFD, so that the file is always valid JSON.
+inline std::string report_text(const nlohmann::json& report) {
+    return report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
 class run_folder {
 public:
     /// The files a run writes into its folder (vtk/ holds the ParaView frames).
@@ -60,7 +66,7 @@ public:
 
     /// run.json, replaced atomically (run.json.tmp, then rename).
     void write_report(const nlohmann::json& report) const {
-        write_file_atomically(file("run.json"), report.dump(2) + "\n");
+        write_file_atomically(file("run.json"), report_text(report));
     }
 
 private:
