@@ -1,9 +1,13 @@
 # aancf_add_optimised_executable(<name> SOURCES <file>... [LIBS <target>...] [WHAT <word>])
 #
 # The executable <name>, linked to aancf::aancf and LIBS, always compiled with -O2 (timings and numeric
-# tests of Eigen code at -O0 mean nothing). If a LIBS target of the form ns::name does not exist (its
-# backend was not found), nothing is built and a message says which <WHAT> (e.g. "test") is skipped.
+# tests of Eigen code at -O0 mean nothing); AANCF_OPTIMISE_FLAG overrides it (the sanitizer build of
+# scripts/sanitize-and-test.sh uses -O1, which compiles a third faster there). If a LIBS target of the
+# form ns::name does not exist (its backend was not found), nothing is built and a message says which
+# <WHAT> (e.g. "test") is skipped.
 # Sets AANCF_EXECUTABLE_ADDED in the caller's scope to TRUE or FALSE. Used by tests/ and bench/.
+set(AANCF_OPTIMISE_FLAG -O2 CACHE STRING "Optimisation flag of the test and benchmark executables")
+
 function(aancf_add_optimised_executable name)
   cmake_parse_arguments(PARSE_ARGV 1 ARG "" "WHAT" "SOURCES;LIBS")
   if(NOT ARG_WHAT)
@@ -19,7 +23,7 @@ function(aancf_add_optimised_executable name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE aancf::aancf ${ARG_LIBS})
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    target_compile_options(${name} PRIVATE -O2)
+    target_compile_options(${name} PRIVATE ${AANCF_OPTIMISE_FLAG})
   endif()
   set(AANCF_EXECUTABLE_ADDED TRUE PARENT_SCOPE)
 endfunction()

@@ -4,10 +4,12 @@
 find_package(CLI11 CONFIG REQUIRED)          # Debian: libcli11-dev
 find_package(nlohmann_json 3 CONFIG REQUIRED) # Debian: nlohmann-json3-dev
 
-# The shared program layer (header-only).
+# The shared program layer: headers, and its run loop compiled once for all programs (common/run_loop_elements.cpp).
 add_library(aancf_program INTERFACE)
 target_include_directories(aancf_program INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(aancf_program INTERFACE aancf::cholmod nlohmann_json::nlohmann_json CLI11::CLI11)
+add_library(aancf_program_runs STATIC common/run_loop_elements.cpp)
+target_link_libraries(aancf_program_runs PUBLIC aancf_program)
 
 # The models, each usable from benchmarks and tests (falling_cable_model.hpp, taut_pulse_model.hpp).
 add_library(aancf_falling_cable_model INTERFACE)
@@ -18,6 +20,6 @@ target_include_directories(aancf_taut_pulse_model INTERFACE ${CMAKE_CURRENT_SOUR
 target_link_libraries(aancf_taut_pulse_model INTERFACE aancf_program)
 
 add_executable(falling_cable falling_cable/falling_cable.cpp)
-target_link_libraries(falling_cable PRIVATE aancf_falling_cable_model)
+target_link_libraries(falling_cable PRIVATE aancf_falling_cable_model aancf_program_runs)
 add_executable(taut_pulse taut_pulse/taut_pulse.cpp)
-target_link_libraries(taut_pulse PRIVATE aancf_taut_pulse_model)
+target_link_libraries(taut_pulse PRIVATE aancf_taut_pulse_model aancf_program_runs)

@@ -1,0 +1,74 @@
+#pragma once
+/// @file run_loop.hpp
+/// The run loop of the programs, compiled once for every element type in the static library
+/// aancf_program_runs (run_loop_elements.cpp) and shared by all programs: a program's own code only turns
+/// its model into a model_interface (the two functions that depend on the element type).
+///
+///     aancf_program::model_interface<Element> model{"falling_cable", make_problem, initial_state};
+///     aancf_program::run_summary s = aancf_program::run_with<Element>(model, parameters, folder, report);
+#include <nlohmann/json.hpp>
+
+#include <aancf/assembly/cable_problem.hpp>
+#include <aancf/element/ancf_cable.hpp>
+#include <aancf/integrator/hht_index3.hpp>
+
+#include <functional>
+#include <string>
+
+#include "program_options.hpp"
+#include "run_folder.hpp"
+
+namespace aancf_program {
+
+/// Result of one run.
+struct run_summary {
+    std::string status;       ///< completed | failed | interrupted | unhealthy
+    int exit_status = 0;      ///< as in the file comment
+    std::string error;        ///< why it did not complete
+    double final_time = 0;    ///< [s]
+    double wall_time = 0;     ///< [s] of the integration alone
+    aancf::hht_counters counters;
+    double tip_x = 0, tip_y = 0;
+    std::size_t final_elements = 0;
+};
+
+/// What the run loop needs of a model, for one element type: its name, the cable with its supports on the
+/// initial mesh, and the initial state.
+template <class Element>
+struct model_interface {
+    using problem_type = aancf::cable_problem<Element>;
+    std::string name;
+    std::function<problem_type(const program_parameters&)> make_problem;
+    std::function<aancf::dynamic_state<double>(const problem_type&, const program_parameters&)> initial_state;
+};
+
+/// Runs the model into `folder` (report: the run.json written at the start) on the mesh the options
+/// select; never throws for a failed run: the summary says what happened. Defined in run_loop_impl.hpp,
+/// instantiated for the element types of with_element_type() in run_loop_elements.cpp.
+template <class Element>
+run_summary run_with(const model_interface<Element>& model, const program_parameters& p, const run_folder& folder,
+                     nlohmann::json report);
+
+/// The element types a program can run (--axial-strain, --curvature): one instantiation of run_with each.
+using element_green_geometric =
+    aancf::ancf_cable_element<double, aancf::green_lagrange_strain, aancf::geometric_curvature>;
+using element_green_material = aancf::ancf_cable_element<double, aancf::green_lagrange_strain, aancf::material_curvature>;
+using element_engineering_geometric =
+    aancf::ancf_cable_element<double, aancf::engineering_strain, aancf::geometric_curvature>;
+using element_engineering_material =
+    aancf::ancf_cable_element<double, aancf::engineering_strain, aancf::material_curvature>;
+
+/// Calls f(element_tag<Element>{}) with the element type of the strain measures the options name.
+template <class Element>
+struct element_tag {
+    using type = Element;
+};
+template <class F>
+decltype(auto) with_element_type(const cable_options& c, F&& f) {
+    if (c.axial_strain == "green" && c.curvature == "geometric") return f(element_tag<element_green_geometric>{});
+    if (c.axial_strain == "green") return f(element_tag<element_green_material>{});
+    if (c.curvature == "geometric") return f(element_tag<element_engineering_geometric>{});
+    return f(element_tag<element_engineering_material>{});
+}
+
+}  // namespace aancf_program

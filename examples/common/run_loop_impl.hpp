@@ -1,0 +1,247 @@
+#pragma once
+/// @file run_loop_impl.hpp
+/// The definition of run_with() (run_loop.hpp): included only by run_loop_elements.cpp, which instantiates
+/// it for every element type. It integrates with HHT-alpha (THEORY.md section 3) and writes the files
+/// listed in program.hpp.
+#include <nlohmann/json.hpp>
+
+#include <aancf/aancf.hpp>
+#include <aancf/assembly/cable_problem.hpp>
+#include <aancf/integrator/simulation.hpp>
+#include <aancf/io/vtk.hpp>
+#include <aancf/linear_solver/chain.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "checked_output.hpp"
+#include "mesh_options.hpp"
+#include "program_options.hpp"
+#include "run_folder.hpp"
+#include "run_health.hpp"
+#include "run_loop.hpp"
+#include "run_signals.hpp"
+
+namespace aancf_program {
+
+/// Thrown from the step hook to stop a run after a complete step: by a signal, or by --strict.
+struct run_stopped {
+    int signal = 0;           ///< the signal, or 0 for an unhealthy run
+    std::string reason;
+};
+
+inline const char* signal_name(int signal) {
+    switch (signal) {
+        case SIGINT: return "SIGINT";
+        case SIGTERM: return "SIGTERM";
+        case SIGHUP: return "SIGHUP";
+        default: return "a signal";
+    }
+}
+
+/// run_with() with the mesh hook given (mesh_options.hpp's with_mesh_hook chooses it).
+template <class Element, class Hook>
+run_summary run_with_hook(const model_interface<Element>& model, const program_parameters& p, Hook hook,
+                          const run_folder& folder, nlohmann::json report) {
+    run_summary summary;
+    const double time_tolerance = 1e-9 * std::max(1.0, p.integrator.t_end);
+    auto problem = model.make_problem(p);
+    const std::size_t tip_id = problem.mesh().node_at(problem.mesh().node_count() - 1).id;
+
+    aancf::hht_options options;
+    options.alpha = p.integrator.alpha;
+    options.update = p.integrator.newton == "full" ? aancf::jacobian_update::every_iteration
+                                                   : aancf::jacobian_update::when_slow;
+    aancf::hht_index3<aancf::chain_solver> stepper(options);  // the fastest policy (bench/stepper_bench)
+    aancf::simulation sim(problem, stepper, model.initial_state(problem, p));
+
+    health_monitor health(p.health, model.name);
+    support_work work_of_supports;
+    work_of_supports.after_step(sim);
+    row_file history, events, snapshots, curvature, shape, probes;
+    std::unique_ptr<aancf::vtk_collection> vtk;
+    double next_vtk_time = 0, integration_time = 0;
+    std::size_t events_written = 0;
+
+    auto is_snapshot = [&](double t) {
+        return std::any_of(p.output.snapshots.begin(), p.output.snapshots.end(),
+                           [&](double ts) { return std::abs(ts - t) <= time_tolerance; });
+    };
+    auto record = [&](bool snapshot) {
+        const auto& state = sim.state();
+        const auto& cable = sim.problem();
+        const auto& mesh = cable.mesh();
+        if (vtk && state.t >= next_vtk_time - time_tolerance) {
+            vtk->write(state.t, aancf::sample_centre_line(cable, state.q, p.output.curvature_samples));
+            next_vtk_time = (std::floor((state.t + time_tolerance) / p.output.vtk_every) + 1) * p.output.vtk_every;
+        }
+        const std::size_t tip = 4 * *mesh.index_of(tip_id);
+        const auto e = sim.energies();
+        history.row(state.t, double(mesh.element_count()), state.q(tip), state.q(tip + 1), state.q_dot(tip),
+                    state.q_dot(tip + 1), e.kinetic, e.strain, e.gravity, e.dissipated, e.total);
+        for (double s : p.output.probes) {
+            const std::size_t i = mesh.element_containing(s);
+            const auto& element = cable.element(i);
+            const double x = std::clamp(s - mesh.element_start(i), 0.0, element.length());
+            const auto r = element.position(state.q.template segment<8>(4 * i), x);
+            probes.row(state.t, s, r(0), r(1));
+        }
+        history.flush();
+        probes.flush();
+        health.check_energy(state.t, e, work_of_supports.work());
+        if (!snapshot) return;
+        for (std::size_t j = 0; j < mesh.node_count(); ++j)
+            snapshots.row(state.t, double(j), mesh.node_at(j).s, state.q(4 * j), state.q(4 * j + 1));
+        for (std::size_t i = 0; i < mesh.element_count(); ++i) {
+            const auto& element = cable.element(i);
+            const auto qe = state.q.template segment<8>(4 * i);
+            for (int k = 0; k < p.output.curvature_samples; ++k) {
+                const double x = element.length() * k / (p.output.curvature_samples - 1);
+                curvature.row(state.t, mesh.element_start(i) + x, element.curvature(qe, x));
+                if (k + 1 < p.output.curvature_samples || i + 1 == mesh.element_count()) {
+                    const auto r = element.position(qe, x);
+                    shape.row(state.t, mesh.element_start(i) + x, r(0), r(1));
+                }
+            }
+        }
+        snapshots.flush();
+        curvature.flush();
+        shape.flush();
+    };
+    auto write_events = [&]() {
+        const auto& log = hook.events();
+        for (; events_written < log.size(); ++events_written) {
+            const auto& e = log[events_written];
+            events.row(e.t, aancf::to_string(e.action), e.element, e.x0, e.x1, e.length, e.dq_d0, e.dq_d1,
+                       e.energy_before, e.energy_after);
+        }
+        events.flush();
+    };
+    // After every step (simulation::run_to calls it): the mesh hook, then the health of the mesh changes;
+    // a signal or an unhealthy --strict run stops here, after a complete step and its mesh change.
+    auto step_hook = [&](auto& s) {
+        work_of_supports.after_step(s);
+        const bool changed = hook(s);
+        health.check_mesh_changes(s.state().t, hook.events().size());
+        const int signal = interrupt_guard::pending();
+        if (signal != 0 || (p.health.strict && health.exceeded())) {
+            if (changed) s.on_topology_change();
+            throw run_stopped{signal, signal != 0 ? std::string() : health.warnings().front()};
+        }
+        return changed;
+    };
+
+    try {
+        history = row_file(folder.file("history.csv"));
+        events = row_file(folder.file("events.csv"));
+        snapshots = row_file(folder.file("snapshots.csv"));
+        curvature = row_file(folder.file("curvature.csv"));
+        shape = row_file(folder.file("shape.csv"));
+        history.text("t,elements,tip_x,tip_y,tip_vx,tip_vy,kinetic,strain,gravity,dissipated,total\n");
+        events.text("t,action,element,x0,x1,length,dq_d0,dq_d1,energy_before,energy_after\n");
+        snapshots.text("t,node,s,x,y\n");
+        curvature.text("t,s,curvature\n");
+        shape.text("t,s,x,y\n");
+        if (!p.output.probes.empty()) {
+            probes = row_file(folder.file("probes.csv"));
+            probes.text("t,s,x,y\n");
+        }
+        if (p.output.vtk_every > 0) vtk = std::make_unique<aancf::vtk_collection>(folder.file("vtk"), "cable");
+
+        const auto times = output_times(p);
+        record(is_snapshot(0));
+        if (p.health.strict && health.exceeded()) throw run_stopped{0, health.warnings().front()};
+        for (std::size_t k = 1; k < times.size(); ++k) {
+            if (const int signal = interrupt_guard::pending()) throw run_stopped{signal, {}};
+            const auto t0 = std::chrono::steady_clock::now();
+            try {
+                sim.run_to(times[k], p.integrator.dt, step_hook);
+            } catch (...) {
+                integration_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                throw;
+            }
+            integration_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            write_events();
+            record(is_snapshot(times[k]));
+            if (p.health.strict && health.exceeded()) throw run_stopped{0, health.warnings().front()};
+        }
+        for (auto* file : {&history, &events, &snapshots, &curvature, &shape, &probes}) file->close();
+        summary.status = "completed";
+    } catch (const run_stopped& stop) {
+        summary.status = stop.signal != 0 ? "interrupted" : "unhealthy";
+        summary.exit_status = stop.signal != 0 ? 128 + stop.signal : 3;
+        summary.error = stop.signal != 0 ? std::string("interrupted by ") + signal_name(stop.signal)
+                                         : "stopped by --strict: " + stop.reason;
+        if (stop.signal != 0) report["signal"] = stop.signal;
+        // CHECKPOINT (issue 11, a later task): write the checkpoint of the state here, after the complete
+        // step, and name it in run.json ("checkpoint": "<file name in the folder>").
+    } catch (const output_error& error) {
+        summary.status = "failed";
+        summary.exit_status = 1;
+        summary.error = error.what();
+    } catch (const std::exception& error) {
+        summary.status = "failed";
+        summary.exit_status = 1;
+        summary.error = error.what();
+    }
+    if (summary.status != "completed") {
+        // keep what was computed: the events so far and every buffered row
+        try {
+            write_events();
+            for (auto* file : {&history, &events, &snapshots, &curvature, &shape, &probes}) file->close();
+        } catch (const output_error& error) {
+            if (summary.status != "failed") summary.error += "; " + std::string(error.what());
+            summary.status = "failed";
+            summary.exit_status = 1;
+        }
+    }
+
+    const auto& c = sim.stepper().counters();
+    summary.final_time = sim.state().t;
+    summary.wall_time = integration_time;
+    summary.counters = c;
+    const std::size_t tip = 4 * *sim.problem().mesh().index_of(tip_id);
+    summary.tip_x = sim.state().q(tip);
+    summary.tip_y = sim.state().q(tip + 1);
+    summary.final_elements = sim.problem().mesh().element_count();
+    report["status"] = summary.status;
+    if (!summary.error.empty()) report["error"] = summary.error;
+    report["final_time"] = summary.final_time;
+    report["final_elements"] = summary.final_elements;
+    report["mesh_changes"] = hook.events().size();
+    report["counters"] = {{"steps", c.steps},
+                          {"rejected_steps", c.rejected_steps},
+                          {"newton_iterations", c.newton_iterations},
+                          {"factorizations", c.factorizations},
+                          {"symbolic_analyses", c.symbolic_analyses},
+                          {"force_evaluations", c.force_evaluations},
+                          {"jacobian_evaluations", c.jacobian_evaluations},
+                          {"cholesky_fallbacks_to_lu", stepper.linear_solver().fallbacks()}};
+    report["health"] = health.to_json();
+    report["wall_time_integration_s"] = integration_time;
+    report["microseconds_per_step"] = c.steps ? 1e6 * integration_time / double(c.steps) : 0.0;
+    try {
+        folder.write_report(report);
+    } catch (const output_error& error) {
+        summary.error += (summary.error.empty() ? "" : "; ") + std::string(error.what());
+        summary.status = "failed";
+        summary.exit_status = 1;
+    }
+    return summary;
+}
+
+template <class Element>
+run_summary run_with(const model_interface<Element>& model, const program_parameters& p, const run_folder& folder,
+                     nlohmann::json report) {
+    return with_mesh_hook(p.mesh, [&](auto hook) {
+        return run_with_hook<Element>(model, p, std::move(hook), folder, std::move(report));
+    });
+}
+
+}  // namespace aancf_program
