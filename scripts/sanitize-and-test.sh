@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the tests and example programs with AddressSanitizer and UndefinedBehaviorSanitizer (plus
 # -fsanitize=float-cast-overflow, which -fsanitize=undefined leaves out in GCC) in a second build folder,
-# and runs the test suite there, except the tests that only rebuild or plot (package_consumer,
-# plot.study.smoke). Any sanitizer report fails its test (-fno-sanitize-recover=all, halt_on_error).
+# and runs the test suite there, except the tests that only rebuild, compile or plot (package_consumer,
+# policy_check.*, plot.study.smoke). Any sanitizer report fails its test (-fno-sanitize-recover=all, halt_on_error).
 # Called by .ci/run after scripts/build-and-test.sh.
 #   AANCF_SANITIZE_BUILD_DIR   build folder (default: build-sanitize)
 set -euo pipefail
@@ -20,4 +20,4 @@ cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DAANCF_BUILD_BEN
 cmake --build "$build_dir" -j 2
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir "$build_dir" -j2 --output-on-failure --no-tests=error -E '^(package_consumer|plot\.study\.smoke)$'
+ctest --test-dir "$build_dir" -j2 --output-on-failure --no-tests=error -E '^(package_consumer|plot\.study\.smoke|policy_check\..*)$'
