@@ -1,10 +1,25 @@
-# Example programs. falling_cable is the paper's benchmark (THEORY.md section 5).
+# Example programs: falling_cable (the paper's benchmark, THEORY.md section 5) and taut_pulse (a pulse
+# on a pre-stretched cable, issue 7). Both are a model on the shared program layer in common/ (options,
+# output folder, run.json, CSV and VTK writers, signals, health monitors).
 find_package(CLI11 CONFIG REQUIRED)          # Debian: libcli11-dev
 find_package(nlohmann_json 3 CONFIG REQUIRED) # Debian: nlohmann-json3-dev
 
-add_library(aancf_falling_cable_study INTERFACE)
-target_include_directories(aancf_falling_cable_study INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/falling_cable)
-target_link_libraries(aancf_falling_cable_study INTERFACE aancf::cholmod nlohmann_json::nlohmann_json)
+# The shared program layer: headers, and its run loop compiled once for all programs (common/run_loop_elements.cpp).
+add_library(aancf_program INTERFACE)
+target_include_directories(aancf_program INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(aancf_program INTERFACE aancf::cholmod nlohmann_json::nlohmann_json CLI11::CLI11)
+add_library(aancf_program_runs STATIC common/run_loop_elements.cpp)
+target_link_libraries(aancf_program_runs PUBLIC aancf_program)
+
+# The models, each usable from benchmarks and tests (falling_cable_model.hpp, taut_pulse_model.hpp).
+add_library(aancf_falling_cable_model INTERFACE)
+target_include_directories(aancf_falling_cable_model INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/falling_cable)
+target_link_libraries(aancf_falling_cable_model INTERFACE aancf_program)
+add_library(aancf_taut_pulse_model INTERFACE)
+target_include_directories(aancf_taut_pulse_model INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/taut_pulse)
+target_link_libraries(aancf_taut_pulse_model INTERFACE aancf_program)
 
 add_executable(falling_cable falling_cable/falling_cable.cpp)
-target_link_libraries(falling_cable PRIVATE aancf_falling_cable_study CLI11::CLI11)
+target_link_libraries(falling_cable PRIVATE aancf_falling_cable_model aancf_program_runs)
+add_executable(taut_pulse taut_pulse/taut_pulse.cpp)
+target_link_libraries(taut_pulse PRIVATE aancf_taut_pulse_model aancf_program_runs)
