@@ -119,7 +119,26 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
       "taut_pulse|output_every_1e-12|--output-every 1e-12|--t-end,--output-every,--max-steps"
       "taut_pulse|elements_1e9|--elements 1000000000|--elements,--max-memory"
       "taut_pulse|probe_beyond_length|--probes 3.01|--probes"
-      "taut_pulse|mesh_unknown|--mesh graded2|--mesh")
+      "taut_pulse|mesh_unknown|--mesh graded2|--mesh"
+      "falling_cable|grading_zero|--mesh graded --grading 0|--grading"
+      "falling_cable|grading_underflow|--mesh graded --elements 2000 --grading 1e10|--grading"
+      "falling_cable|preset_unknown|--preset best|--preset"
+      "falling_cable|preset_with_uniform|--preset recommended --mesh uniform|--mesh"
+      "falling_cable|estimator_unknown|--mesh adaptive --estimator kelly|--estimator"
+      "falling_cable|norm_unknown|--mesh adaptive --estimator recovery --norm h1|--norm"
+      "falling_cable|marker_unknown|--mesh adaptive --marker doerfler|--marker"
+      "falling_cable|tolerance_zero|--mesh adaptive --marker tolerance --tolerance 0|--tolerance"
+      "falling_cable|fraction_above_one|--mesh adaptive --marker fraction --fraction 1.5|--fraction"
+      "falling_cable|coarsening_margin_below_one|--mesh adaptive --coarsening-margin 0.5|--coarsening-margin"
+      "falling_cable|merge_below_above_divide|--mesh adaptive --estimator recovery --divide-above 1e-3 --merge-below 2e-3|--merge-below"
+      "falling_cable|look_ahead_negative|--mesh adaptive --look-ahead -0.1|--look-ahead"
+      "falling_cable|check_interval_nan|--mesh adaptive --check-interval nan|--check-interval"
+      "falling_cable|check_every_steps_zero|--mesh adaptive --check-every-steps 0|--check-every"
+      "falling_cable|min_dwell_negative|--mesh adaptive --min-dwell -1|--min-dwell"
+      "falling_cable|hysteresis_below_one|--mesh adaptive --hysteresis 0.5|--hysteresis"
+      "falling_cable|divide_at_unknown|--mesh adaptive --divide-at golden|--divide-at"
+      "falling_cable|initial_passes_negative|--mesh adaptive --initial-passes -1|--initial-passes"
+      "taut_pulse|preset_unknown|--preset fast|--preset")
     string(REPLACE "|" ";" _fields "${_case}")
     list(GET _fields 0 _program)
     list(GET _fields 1 _name)
@@ -147,6 +166,29 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
             "-DOUT=${_aancf_cli_out}/short_run_adaptive"
             -DELEMENTS=6 "-DTIMES=${_aancf_cli_times}" -DSTEPS=200
             -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
+  # A graded mesh keeps its elements; the recommended preset and each estimator and marker run and write
+  # the documented files (0.05 s: the preset refines the initial mesh at t = 0, so the element count is
+  # not checked for it).
+  add_test(NAME cli.falling_cable.short_run_graded
+    COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>"
+            "-DARGS=--mesh graded --elements 14 --grading 1.1 --t-end 0.05 --snapshots 0.05"
+            "-DOUT=${_aancf_cli_out}/short_run_graded"
+            -DELEMENTS=14 "-DTIMES=${_aancf_cli_times}" -DSTEPS=200
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
+  foreach(_case IN ITEMS
+      "preset|--preset recommended --tolerance 1e-3"
+      "jump_tolerance|--mesh adaptive --estimator curvature-jump --norm displacement --marker tolerance --tolerance 1e-5 --check-interval 0.005 --min-dwell 0.01"
+      "recovery_fraction|--mesh adaptive --estimator recovery --marker fraction --fraction 0.3 --tolerance 1e-3 --divide-at equidistribute"
+      "recovery_threshold|--mesh adaptive --estimator recovery --norm energy --marker threshold --divide-above 0.1 --look-ahead 0.02")
+    string(REPLACE "|" ";" _fields "${_case}")
+    list(GET _fields 0 _name)
+    list(GET _fields 1 _options)
+    add_test(NAME cli.falling_cable.short_run_${_name}
+      COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>"
+              "-DARGS=${_options} --t-end 0.05 --snapshots 0.05" "-DOUT=${_aancf_cli_out}/short_run_${_name}"
+              "-DTIMES=${_aancf_cli_times}" -DSTEPS=200
+              -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
+  endforeach()
   # ParaView output (--vtk-every): the collection and every frame are consistent (io/check_vtk.py, needs
   # only Python's standard library). 0.05 s every 0.01 s: 6 frames; adaptive, so the frames follow the mesh.
   find_program(AANCF_PYTHON3 NAMES python3)

@@ -101,6 +101,15 @@ struct program_parameters {
     /// Throws std::invalid_argument naming the option and its value.
     void validate() const {
         mesh.validate();
+        if (mesh.grading != 1) {
+            try {
+                aancf::line_mesh<double>::graded(cable.length, mesh.elements, mesh.grading);
+            } catch (const std::invalid_argument&) {
+                reject_option("grading", "moderate enough for --elements " + std::to_string(mesh.elements) +
+                                             " to keep every element longer than zero",
+                              format_number(mesh.grading));
+            }
+        }
         const auto& c = cable;
         const auto& i = integrator;
         const auto& o = output;
@@ -201,7 +210,9 @@ inline aancf::cable_properties<double> cable_properties_of(const program_paramet
 template <class Element>
 aancf::cable_problem<Element> make_cable(const program_parameters& p) {
     const auto& c = p.cable;
-    return aancf::cable_problem<Element>(aancf::line_mesh<double>(c.length, p.mesh.elements), cable_properties_of(p),
+    const auto mesh = p.mesh.grading == 1 ? aancf::line_mesh<double>(c.length, p.mesh.elements)
+                                          : aancf::line_mesh<double>::graded(c.length, p.mesh.elements, p.mesh.grading);
+    return aancf::cable_problem<Element>(mesh, cable_properties_of(p),
                                          aancf::quadrature_orders{c.axial_points, c.bending_points},
                                          {0.0, -c.gravity});
 }
@@ -376,6 +387,13 @@ parse_outcome parse_and_validate(Model& model, program_parameters& p, const std:
         return outcome;
     }
     if (app.count("--snapshots") == 0) p.drop_default_snapshots_after_end();
+    try {
+        apply_preset(p.mesh, p.integrator.dt, [&](const char* option) { return app.count(option) > 0; });
+    } catch (const std::invalid_argument& e) {
+        outcome.exit_status = 2;
+        outcome.message = std::string(Model::name) + ": " + e.what();
+        return outcome;
+    }
     try {
         p.validate();
         model.validate(p);

@@ -155,6 +155,8 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
         if (p.output.vtk_every > 0) vtk = std::make_unique<aancf::vtk_collection>(folder.file("vtk"), "cable");
 
         const auto times = output_times(p);
+        hook.prepare(sim);
+        write_events();
         record(is_snapshot(0));
         if (p.health.strict && health.exceeded()) throw run_stopped{0, health.warnings().front()};
         for (std::size_t k = 1; k < times.size(); ++k) {
@@ -239,7 +241,7 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
 template <class Element>
 run_summary run_with(const model_interface<Element>& model, const program_parameters& p, const run_folder& folder,
                      nlohmann::json report) {
-    return with_mesh_hook(p.mesh, [&](auto hook) {
+    return with_mesh_hook<aancf::cable_problem<Element>>(p.mesh, [&](auto hook) {
         return run_with_hook<Element>(model, p, std::move(hook), folder, std::move(report));
     });
 }

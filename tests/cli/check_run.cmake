@@ -9,8 +9,9 @@
 #   - OUT/events.csv, snapshots.csv, curvature.csv and shape.csv exist with their documented headers;
 #   - OUT/run.json parses, says status "completed", final_time T_END, final_elements ELEMENTS,
 #     counters.steps STEPS and parameters.elements ELEMENTS, T_END being the last of TIMES.
+# Without -DELEMENTS (an adaptive run whose count varies) the element counts are not compared.
 # (CMake's if(EQUAL) compares numbers as doubles, so "0.03" matches 3 * 0.01 printed to 12 digits.)
-foreach(var PROGRAM ARGS OUT ELEMENTS TIMES STEPS)
+foreach(var PROGRAM ARGS OUT TIMES STEPS)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "check_run.cmake: -D${var}=... is required")
   endif()
@@ -64,7 +65,7 @@ foreach(k RANGE 1 ${rows})
   if(NOT t EQUAL expected_t)
     message(FATAL_ERROR "${history} row ${k} is at t = ${t}, expected ${expected_t}: ${row}")
   endif()
-  if(NOT elements EQUAL ELEMENTS)
+  if(DEFINED ELEMENTS AND NOT elements EQUAL ELEMENTS)
     message(FATAL_ERROR "${history} row ${k} has ${elements} elements, expected ${ELEMENTS}: ${row}")
   endif()
 endforeach()
@@ -113,7 +114,7 @@ endif()
 if(NOT final_time EQUAL T_END)
   message(FATAL_ERROR "${report_file}: final_time is ${final_time}, expected ${T_END}")
 endif()
-if(NOT final_elements EQUAL ELEMENTS OR NOT parameter_elements EQUAL ELEMENTS)
+if(DEFINED ELEMENTS AND (NOT final_elements EQUAL ELEMENTS OR NOT parameter_elements EQUAL ELEMENTS))
   message(FATAL_ERROR "${report_file}: final_elements ${final_elements}, parameters.elements ${parameter_elements}, expected ${ELEMENTS}")
 endif()
 if(NOT steps EQUAL STEPS)
