@@ -14,10 +14,10 @@ endfunction()
 aancf_add_bench(element_bench element_bench.cpp)  # element forces and tangents: analytic vs autodiff
 aancf_add_bench(stepper_bench stepper_bench.cpp aancf::cholmod)  # HHT-I3 on the benchmark: us/step per mesh, variants side by side
 find_package(CLI11 CONFIG QUIET)
-if(TARGET CLI11::CLI11)
-  aancf_add_bench(adapt_lab adapt_lab.cpp aancf::cholmod CLI11::CLI11)  # one run of the accuracy-per-cost runner
+if(TARGET CLI11::CLI11 AND TARGET aancf_falling_cable_model AND TARGET aancf_taut_pulse_model)  # the examples' models
+  aancf_add_bench(adapt_lab adapt_lab.cpp aancf_falling_cable_model aancf_taut_pulse_model)  # one run of the accuracy-per-cost runner
   # error against cost of uniform, graded and adaptive meshes (issue 7; docs/RESULTS.md)
-  aancf_add_bench(accuracy_per_cost accuracy_per_cost.cpp aancf::cholmod CLI11::CLI11)
+  aancf_add_bench(accuracy_per_cost accuracy_per_cost.cpp aancf_falling_cable_model aancf_taut_pulse_model)
   if(TARGET accuracy_per_cost)
     target_compile_definitions(accuracy_per_cost PRIVATE "AANCF_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
   endif()

@@ -112,7 +112,7 @@ std::vector<double> decades(double first, int count, double factor) {
 
 case_definition falling_case(bool quick) {
     case_definition c{"falling_cable", model_parameters::falling_cable(), 144, 2.5e-4, {}, {24, 36}, 0, 0.6, 0.5};
-    const double dt = c.model.dt;
+    const double dt = c.model.dt();
     for (int n : quick ? std::vector<int>{6, 12, 24, 36} : std::vector<int>{6, 12, 18, 24, 36, 48, 72})
         c.runs.push_back({"uniform " + std::to_string(n), "uniform", uniform(n)});
     for (auto [n, r] : quick ? std::vector<std::pair<int, double>>{{14, 1.1}}
@@ -144,7 +144,7 @@ case_definition falling_case(bool quick) {
 
 case_definition pulse_case(bool quick) {
     case_definition c{"taut_pulse", model_parameters::taut_pulse(), 384, 1.25e-5, {}, {48, 96}, 0.4, 0.5, 0.5};
-    const double dt = c.model.dt;
+    const double dt = c.model.dt();
     for (int n : quick ? std::vector<int>{12, 24, 48} : std::vector<int>{12, 24, 36, 48, 72, 96, 144})
         c.runs.push_back({"uniform " + std::to_string(n), "uniform", uniform(n)});
     c.runs.push_back({"paper AANCF, plain merge", "paper", paper(12, "plain")});
@@ -224,7 +224,7 @@ int main(int argc, char** argv) {
         std::cout << "== " << c.name << ": reference uniform " << c.reference_elements << " at dt = " << c.reference_dt
                   << " s" << std::endl;
         model_parameters reference_model = c.model;
-        reference_model.dt = c.reference_dt;
+        reference_model.program.integrator.dt = c.reference_dt;
         const run_result reference = run(reference_model, uniform(c.reference_elements));
         const double reference_check = max_distance(run(reference_model, uniform(c.reference_elements / 2)), reference);
         std::cout << "   reference converged: uniform " << c.reference_elements / 2 << " differs from it by "

@@ -4,6 +4,10 @@
 /// graded or adaptive mesh, with the positions of material points at every output time, the time-averaged
 /// element count and the wall time of the integration alone.
 #include <aancf/aancf.hpp>
+
+#include "falling_cable_model.hpp"
+#include "run_loop.hpp"
+#include "taut_pulse_model.hpp"
 #include <aancf/adaptivity/any_policy.hpp>
 #include <aancf/linear_solver/chain.hpp>
 #include <aancf/linear_solver/cholmod.hpp>
@@ -18,37 +22,40 @@
 namespace accuracy {
 
 using vector2 = Eigen::Vector2d;
-/// The falling cable's element (the paper's: Green-Lagrange strain, geometric curvature) and the pulse's
-/// (engineering strain, so that the pre-stretch eps0 carries exactly the tension EA eps0).
-using falling_element = aancf::ancf_cable_element<double>;
-using pulse_element = aancf::ancf_cable_element<double, aancf::engineering_strain, aancf::geometric_curvature>;
+/// The models' default elements: the falling cable's (Green-Lagrange strain, geometric curvature) and the
+/// pulse's (engineering strain, taut_pulse_model.hpp).
+using falling_element = aancf_program::element_green_geometric;
+using pulse_element = aancf_program::element_engineering_geometric;
 
 enum class model_kind { falling_cable, taut_pulse };
 
-/// The two cases of issue 7 (THEORY.md section 5 for the first).
+/// A benchmark case: the example program's model with its defaults (examples/falling_cable,
+/// examples/taut_pulse: one owner of each model), the probes whose positions measure the error, and the
+/// interval at which they are sampled.
 struct model_parameters {
     model_kind kind = model_kind::falling_cable;
-    double length = 3, diameter = 0.01, youngs_modulus = 2e9, density = 7800;
-    double damping = 0.1;  ///< Kelvin-Voigt C [s]
-    double gravity = 9.81;
-    double t_end = 3, dt = 2.5e-4, output_every = 0.01;
-    double pre_stretch = 1e-3;           ///< pulse: eps0
-    double pulse_amplitude = 0.05;       ///< pulse: [m]
-    double pulse_duration = 0.02;        ///< pulse: [s]
-    std::vector<double> probes = {3.0};  ///< material coordinates whose positions are recorded [m]
-    bool keep_meshes = false;            ///< record the node coordinates at every output time
+    aancf_program::program_parameters program;  ///< the model's defaults; dt, t_end and the cable from here
+    std::vector<double> probes;                 ///< material coordinates whose positions are recorded [m]
+    double output_every = 0.01;                 ///< [s]
+    bool keep_meshes = false;                   ///< record the node coordinates at every output time
 
-    static model_parameters falling_cable() { return {}; }
+    double dt() const { return program.integrator.dt; }
+    double t_end() const { return program.integrator.t_end; }
+    double length() const { return program.cable.length; }
+
+    static model_parameters falling_cable() {
+        model_parameters m;
+        falling_cable_model{}.set_defaults(m.program);
+        m.probes = {m.program.cable.length};  // the tip
+        return m;
+    }
     static model_parameters taut_pulse() {
-        model_parameters p;
-        p.kind = model_kind::taut_pulse;
-        p.damping = 1e-3;
-        p.gravity = 0;
-        p.t_end = 0.1;
-        p.dt = 2.5e-5;
-        p.output_every = 5e-4;
-        p.probes = {0.75, 1.5, 2.25};
-        return p;
+        model_parameters m;
+        m.kind = model_kind::taut_pulse;
+        taut_pulse_model{}.set_defaults(m.program);
+        m.probes = m.program.output.probes;
+        m.output_every = 5e-4;
+        return m;
     }
 };
 
@@ -64,12 +71,10 @@ struct run_configuration {
     double coarsening_margin = 4;    ///< tolerance marker
     double fraction = 0.5, coarsen_fraction = 0.01;  ///< fraction marker
     double look_ahead = 0;           ///< [s]
-    std::size_t restart_every = 0;
     double switch_time = -1;
     int switch_kind = 0;
     std::string norm = "displacement";
     int initial_passes = 0;
-    std::vector<double> nodes;       ///< explicit initial node coordinates (overrides elements / grading)
     /// mesh "adaptive" with a preset: aancf::recommended_adaptivity (its dt is the run's), not the fields above
     std::optional<aancf::recommended_adaptivity> preset;          ///< adapt_initial_mesh passes before the first step
     std::string merge = "plain";     ///< plain | continuity
@@ -97,12 +102,6 @@ struct run_result {
     double min_element = 0;                         ///< shortest element ever [m]
 };
 
-inline aancf::line_mesh<double> make_mesh(const model_parameters& m, const run_configuration& c) {
-    if (!c.nodes.empty()) return aancf::line_mesh<double>(c.nodes);
-    if (c.mesh == "graded") return aancf::line_mesh<double>::graded(m.length, c.elements, c.grading);
-    return aancf::line_mesh<double>(m.length, c.elements);
-}
-
 /// The position of material point s on the current mesh.
 template <class Problem>
 vector2 position_at(const Problem& problem, const Eigen::VectorXd& q, double s) {
@@ -112,13 +111,13 @@ vector2 position_at(const Problem& problem, const Eigen::VectorXd& q, double s) 
 }
 
 /// A hook that keeps the mesh and integrates the element count over time.
+/// The hook of a fixed mesh; for a study of when the error is made it can change the mesh once, at
+/// switch_time, dividing every element (switch_kind +1) or merging pairs (-1).
 struct fixed_mesh_hook {
-    std::size_t restart_every = 0, steps = 0;  ///< > 0: restart the stepper every N steps (a study of restarts)
     double switch_time = -1;                   ///< >= 0: at this time divide (+1) or merge (-1) every element once
     int switch_kind = 0;
     template <class Simulation>
     bool operator()(Simulation& sim) {
-        ++steps;
         if (switch_time >= 0 && sim.state().t >= switch_time - 1e-12) {
             switch_time = -1;
             aancf::adaptation_marks marks;
@@ -130,7 +129,7 @@ struct fixed_mesh_hook {
             aancf::apply_marks(sim.problem(), st.q, st.q_dot, st.q_ddot, marks);
             return true;
         }
-        return restart_every > 0 && steps % restart_every == 0;
+        return false;
     }
 };
 
@@ -167,28 +166,14 @@ inline aancf::any_merge_rule make_merge_rule(const run_configuration& c) {
 template <class Element>
 run_result run_with(const model_parameters& m, const run_configuration& c) {
     using problem_type = aancf::cable_problem<Element>;
-    const auto properties = aancf::cable_properties<double>::circular(m.youngs_modulus, m.density, m.diameter, m.damping);
-    problem_type cable(make_mesh(m, c), properties, aancf::quadrature_orders{}, vector2(0, -m.gravity));
-    const std::size_t first = cable.mesh().node_at(0).id, last = cable.mesh().node_at(cable.mesh().node_count() - 1).id;
-    aancf::dynamic_state<double> initial;
-    if (m.kind == model_kind::falling_cable) {
-        cable.add_constraint(aancf::clamped_node<double>(first, {0, 0}, {1, 0}));
-        initial.q = cable.straight_configuration({0, 0}, {1, 0});
-    } else {
-        const double stretch = 1 + m.pre_stretch, amplitude = m.pulse_amplitude, duration = m.pulse_duration;
-        const double pi = 3.14159265358979323846, omega = pi / duration;
-        cable.add_constraint(aancf::prescribed_node<double>(
-            first,
-            [=](double t) { return vector2(0, t <= duration ? amplitude * std::pow(std::sin(omega * t), 2) : 0.0); },
-            [=](double t) { return vector2(0, t <= duration ? 2 * amplitude * omega * omega * std::cos(2 * omega * t) : 0.0); }));
-        cable.add_constraint(aancf::pinned_node<double>(last, {m.length * stretch, 0}));
-        initial.q = cable.straight_configuration({0, 0}, {1, 0});
-        for (std::size_t j = 0; j < cable.mesh().node_count(); ++j) {
-            initial.q(4 * j) *= stretch;
-            initial.q(4 * j + 2) *= stretch;
-        }
-    }
-    initial.q_dot.setZero(initial.q.size());
+    aancf_program::program_parameters p = m.program;
+    p.mesh.elements = c.elements;
+    p.mesh.grading = c.mesh == "graded" ? c.grading : 1.0;
+    problem_type cable = m.kind == model_kind::falling_cable ? falling_cable_model{}.make_problem<Element>(p)
+                                                             : taut_pulse_model{}.make_problem<Element>(p);
+    const aancf::dynamic_state<double> initial = m.kind == model_kind::falling_cable
+                                                     ? falling_cable_model{}.initial_state(cable, p)
+                                                     : taut_pulse_model{}.initial_state(cable, p);
 
     aancf::hht_options options;
     aancf::hht_index3<aancf::chain_solver> stepper(options);
@@ -216,7 +201,7 @@ run_result run_with(const model_parameters& m, const run_configuration& c) {
             out.nodes_at.push_back(nodes);
         }
     };
-    const long outputs = std::lround(m.t_end / m.output_every);
+    const long outputs = std::lround(m.t_end() / m.output_every);
     auto integrate = [&](auto& hook) {
         auto counting = [&](auto& s) {
             const bool changed = hook(s);
@@ -226,7 +211,7 @@ run_result run_with(const model_parameters& m, const run_configuration& c) {
         record();
         for (long k = 1; k <= outputs; ++k) {
             const auto t0 = std::chrono::steady_clock::now();
-            sim.run_to(std::min(m.t_end, double(k) * m.output_every), m.dt, counting);
+            sim.run_to(std::min(m.t_end(), double(k) * m.output_every), m.dt(), counting);
             out.wall_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             record();
         }
@@ -240,7 +225,7 @@ run_result run_with(const model_parameters& m, const run_configuration& c) {
     };
     if (c.mesh == "adaptive" && c.preset) {
         auto preset = *c.preset;
-        preset.dt = m.dt;
+        preset.dt = m.dt();
         auto driver = preset.driver();
         adaptive_run(driver, preset.initial_passes);
     } else if (c.mesh == "adaptive") {
@@ -249,12 +234,11 @@ run_result run_with(const model_parameters& m, const run_configuration& c) {
         adaptive_run(driver, c.initial_passes);
     } else {
         fixed_mesh_hook hook;
-        hook.restart_every = c.restart_every;
         hook.switch_time = c.switch_time;
         hook.switch_kind = c.switch_kind;
         integrate(hook);
     }
-    out.average_elements = element_time / m.t_end;
+    out.average_elements = element_time / m.t_end();
     out.final_elements = sim.problem().mesh().element_count();
     out.steps = stepper.counters().steps;
     out.rejected_steps = stepper.counters().rejected_steps;

@@ -62,12 +62,10 @@ int main(int argc, char** argv) {
     app.add_option("--fraction", c.fraction);
     app.add_option("--coarsen-fraction", c.coarsen_fraction);
     app.add_option("--look-ahead", c.look_ahead);
-    app.add_option("--restart-every", c.restart_every);
     app.add_option("--switch-time", c.switch_time);
     app.add_option("--switch-kind", c.switch_kind);
     app.add_option("--norm", c.norm);
     app.add_option("--initial-passes", c.initial_passes);
-    app.add_option("--nodes", c.nodes)->delimiter(',');
     app.add_option("--merge", c.merge);
     app.add_option("--delta0", c.delta0);
     app.add_option("--delta1", c.delta1);
@@ -86,11 +84,11 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
     c.rules.divide_at = divide_at == "equidistribute" ? aancf::divide_point::equidistribute : aancf::divide_point::midpoint;
     model_parameters m = model == "falling" ? model_parameters::falling_cable() : model_parameters::taut_pulse();
-    if (dt > 0) m.dt = dt;
-    if (damping >= 0) m.damping = damping;
+    if (dt > 0) m.program.integrator.dt = dt;
+    if (damping >= 0) m.program.cable.damping = damping;
     if (dense > 0) {
         m.probes.clear();
-        for (int k = 0; k <= dense; ++k) m.probes.push_back(m.length * k / dense);
+        for (int k = 0; k <= dense; ++k) m.probes.push_back(m.length() * k / dense);
         const run_result r = run(m, c);
         std::ofstream out(trace);
         for (std::size_t k = 0; k < r.times.size(); ++k)
@@ -102,7 +100,7 @@ int main(int argc, char** argv) {
     if (reference_file.empty()) reference_file = "/tmp/adapt_lab_reference_" + model + ".txt";
     if (!std::filesystem::exists(reference_file)) {
         model_parameters mr = m;
-        if (reference_dt > 0) mr.dt = reference_dt;
+        if (reference_dt > 0) mr.program.integrator.dt = reference_dt;
         run_configuration rc;
         rc.elements = reference_elements;
         save(run(mr, rc), reference_file);
