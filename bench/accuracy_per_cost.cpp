@@ -47,6 +47,12 @@ struct case_definition {
     double target_elements_ratio, target_time_ratio_first, target_time_ratio_second;
 };
 
+std::string number(double v, int digits = 3) {
+    std::ostringstream s;
+    s << std::setprecision(digits) << v;
+    return s.str();
+}
+
 run_configuration uniform(int n) {
     run_configuration c;
     c.elements = n;
@@ -122,21 +128,21 @@ case_definition falling_case(bool quick) {
     c.runs.push_back({"paper AANCF, plain merge", "paper", paper(6, "plain")});
     c.runs.push_back({"paper AANCF, continuity merge", "paper", paper(6, "continuity")});
     aancf::recommended_adaptivity recommended{1, dt};
-    for (double tol : quick ? std::vector<double>{3e-3, 1e-3} : decades(1e-1, 10, std::sqrt(10.0)))
-        c.runs.push_back({"recommended TOL " + std::to_string(tol), "recommended", preset(6, tol, recommended), tol});
+    for (double tol : quick ? std::vector<double>{3e-3, 1e-3} : decades(1e-1, 19, std::pow(10.0, 0.25)))
+        c.runs.push_back({"recommended TOL " + number(tol), "recommended", preset(6, tol, recommended), tol});
     if (!quick) {
         for (double tol : decades(1e-3, 4, std::sqrt(10.0))) {
             const auto timed = [&](run_configuration r) { return with_times(r, 200 * dt, 200 * dt, 4, 0); };
-            c.runs.push_back({"recovery, displacement norm, TOL " + std::to_string(tol * 1e-1), "recovery displacement",
+            c.runs.push_back({"recovery, displacement norm, TOL " + number(tol * 1e-1), "recovery displacement",
                               timed(policies(6, "recovery", "displacement", "tolerance", tol * 1e-1)), tol * 1e-1});
-            c.runs.push_back({"curvature jump, slope norm, TOL " + std::to_string(tol), "jump slope",
+            c.runs.push_back({"curvature jump, slope norm, TOL " + number(tol), "jump slope",
                               timed(policies(6, "curvature-jump", "slope", "tolerance", tol)), tol});
-            c.runs.push_back({"recovery, energy norm, TOL " + std::to_string(tol * 100), "recovery energy",
+            c.runs.push_back({"recovery, energy norm, TOL " + number(tol * 100), "recovery energy",
                               timed(policies(6, "recovery", "energy", "tolerance", tol * 100)), tol * 100});
             auto fraction = timed(policies(6, "recovery", "slope", "fraction", tol));
             fraction.fraction = 0.3;
             fraction.coarsen_fraction = 0.01;
-            c.runs.push_back({"recovery, slope norm, fraction 0.3, TOL " + std::to_string(tol), "fraction", fraction, tol});
+            c.runs.push_back({"recovery, slope norm, fraction 0.3, TOL " + number(tol), "fraction", fraction, tol});
         }
     }
     return c;
@@ -150,14 +156,14 @@ case_definition pulse_case(bool quick) {
     c.runs.push_back({"paper AANCF, plain merge", "paper", paper(12, "plain")});
     c.runs.push_back({"paper AANCF, continuity merge", "paper", paper(12, "continuity")});
     aancf::recommended_adaptivity recommended{1, dt};
-    for (double tol : quick ? std::vector<double>{1e-3, 3e-4} : decades(1e-2, 10, std::sqrt(10.0)))
-        c.runs.push_back({"recommended TOL " + std::to_string(tol), "recommended", preset(12, tol, recommended), tol});
+    for (double tol : quick ? std::vector<double>{1e-3, 3e-4} : decades(1e-2, 13, std::pow(10.0, 0.25)))
+        c.runs.push_back({"recommended TOL " + number(tol), "recommended", preset(12, tol, recommended), tol});
     if (!quick) {
         for (double tol : decades(1e-4, 5, std::sqrt(10.0))) {
             const auto timed = [&](run_configuration r) { return with_times(r, 200 * dt, 400 * dt, 8, 8); };
-            c.runs.push_back({"recovery, displacement norm, TOL " + std::to_string(tol), "recovery displacement",
+            c.runs.push_back({"recovery, displacement norm, TOL " + number(tol), "recovery displacement",
                               timed(policies(12, "recovery", "displacement", "tolerance", tol)), tol});
-            c.runs.push_back({"curvature jump, displacement norm, TOL " + std::to_string(tol), "jump displacement",
+            c.runs.push_back({"curvature jump, displacement norm, TOL " + number(tol), "jump displacement",
                               timed(policies(12, "curvature-jump", "displacement", "tolerance", tol)), tol});
         }
     }
@@ -183,11 +189,6 @@ double equivalent_uniform(const std::vector<std::pair<double, double>>& uniform_
     return std::nan("");
 }
 
-std::string number(double v, int digits = 3) {
-    std::ostringstream s;
-    s << std::setprecision(digits) << v;
-    return s.str();
-}
 
 }  // namespace
 
