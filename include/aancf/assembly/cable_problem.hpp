@@ -3,12 +3,14 @@
 /// A chain of ANCF cable elements with supports and loads, assembled as the constrained dynamic
 /// problem M q_dd + Phi_q^T lambda = Q(q, q_dot, t), Phi(q, t) = 0 (THEORY.md section 2).
 ///
-/// This is the interface an integrator sees (the HHT stepper knows nothing else):
+/// This is the interface an integrator or an analysis sees (the HHT stepper knows nothing else):
 ///   dofs(), constraint_count(), topology_version()
 ///   iteration_matrix_pattern(upper_triangle_only), constraint_jacobian_pattern()  -- sparsity, fixed per topology
-///   forces(t, q, q_dot, Q), mass_times(v, out)
+///   forces(t, q, q_dot, Q), mass_times(v, out), mass_matrix()
 ///   forces_and_iteration_matrix(t, q, q_dot, c_M, c_D, c_K, symmetric, Q, A)   -- A = c_M M + c_D D + c_K K
 ///   constraints(t, q, Phi, Phi_q), constraint_acceleration_rhs(t, q, q_dot, gamma)
+///   check_model(t, q, purpose)                                    -- model validation before a run
+///   load_factor(), set_load_factor(f)                             -- what the static solver steps
 ///
 /// Node j's coordinates [r_j; r_x,j] are q(4j .. 4j+3), nodes ordered along the cable, so element i
 /// reads the contiguous q(4i .. 4i+7) and the iteration matrix is block tridiagonal in 4 x 4 node blocks.
@@ -16,9 +18,23 @@
 /// an element's 8 x 8 block is computed from the column starts (no map is stored); each Newton iteration
 /// refills values in place.
 ///
+/// Q = Q_internal(q, q_dot) + load_factor * Q_external(q, t): the external part is gravity (on the cable and
+/// the point masses), point forces (dead or follower) and distributed loads; the load factor is 1 unless a
+/// static solver steps it.
+///
+/// The Element (a policy) must provide, as ancf_cable_element does (checked at compile time):
+///   scalar_type, vector8, matrix8; a constructor Element(length, cable_properties<scalar_type>, quadrature_orders);
+///   mass_matrix() -> matrix8, gravity_force(vector2 g) -> vector8,
+///   internal_forces(e, e_dot, vector8& Q), internal_forces_and_combined_tangent(e, e_dot, c_D, c_K, Q, matrix8& A),
+///   strain_energy(e), damping_power(e, e_dot), position/slope/curvature/axial_strain_at(e, x), bending_angle(e)
+/// (e, e_dot: 8-vectors of the element's nodal coordinates; x in [0, length] its material coordinate).
+///
 ///     aancf::cable_problem<> cable(aancf::line_mesh<double>(3.0, 36), props);
+///     cable.set_gravity({0, -9.81});
 ///     cable.add_constraint(aancf::clamped_node<double>(0, {0, 0}, {1, 0}));
 ///     Eigen::VectorXd q = cable.straight_configuration({0, 0}, {1, 0});
+///     cable.check_model(0.0, q);                        // throws naming a contradictory support, ...
+///     Eigen::Vector2d tip = cable.tip_position(q);
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -29,7 +45,13 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/QR>
+#include <sstream>
+#include <type_traits>
+#include <utility>
+
 #include "aancf/element/ancf_cable.hpp"
+#include "aancf/element/quadrature.hpp"
 #include "aancf/mesh/line_mesh.hpp"
 #include "aancf/model/cable_properties.hpp"
 #include "aancf/model/constraints.hpp"
@@ -49,10 +71,63 @@ struct has_symmetric_tangent<
                  typename Element::scalar_type(), typename Element::scalar_type(),
                  std::declval<typename Element::vector8&>(), std::declval<typename Element::matrix8&>(),
                  static_cast<typename Element::scalar_type*>(nullptr)))>> : std::true_type {};
+template <class E, class = void>
+struct is_cable_element : std::false_type {};
+template <class E>
+struct is_cable_element<
+    E, std::void_t<typename E::scalar_type, typename E::vector8, typename E::matrix8,
+                   decltype(E(std::declval<typename E::scalar_type>(),
+                              std::declval<const cable_properties<typename E::scalar_type>&>(),
+                              std::declval<quadrature_orders>())),
+                   decltype(std::declval<typename E::matrix8&>() = std::declval<const E&>().mass_matrix()),
+                   decltype(std::declval<typename E::vector8&>() = std::declval<const E&>().gravity_force(
+                                std::declval<Eigen::Matrix<typename E::scalar_type, 2, 1>>())),
+                   decltype(std::declval<const E&>().internal_forces(std::declval<const typename E::vector8&>(),
+                                                                     std::declval<const typename E::vector8&>(),
+                                                                     std::declval<typename E::vector8&>())),
+                   decltype(std::declval<const E&>().internal_forces_and_combined_tangent(
+                       std::declval<const typename E::vector8&>(), std::declval<const typename E::vector8&>(),
+                       std::declval<typename E::scalar_type>(), std::declval<typename E::scalar_type>(),
+                       std::declval<typename E::vector8&>(), std::declval<typename E::matrix8&>())),
+                   decltype(std::declval<const E&>().strain_energy(std::declval<const typename E::vector8&>())),
+                   decltype(std::declval<const E&>().damping_power(std::declval<const typename E::vector8&>(),
+                                                                   std::declval<const typename E::vector8&>())),
+                   decltype(std::declval<const E&>().position(std::declval<const typename E::vector8&>(),
+                                                              std::declval<typename E::scalar_type>())),
+                   decltype(std::declval<const E&>().slope(std::declval<const typename E::vector8&>(),
+                                                           std::declval<typename E::scalar_type>())),
+                   decltype(std::declval<const E&>().curvature(std::declval<const typename E::vector8&>(),
+                                                               std::declval<typename E::scalar_type>())),
+                   decltype(std::declval<const E&>().axial_strain_at(std::declval<const typename E::vector8&>(),
+                                                                     std::declval<typename E::scalar_type>())),
+                   decltype(std::declval<const E&>().bending_angle(std::declval<const typename E::vector8&>()))>>
+    : std::true_type {};
 }  // namespace detail
+
+/// What check_model() checks for: any run, or a static solve (which also needs a stiffness matrix that is
+/// not singular at the start: a pure cable, EI = 0, must be in tension there).
+enum class model_purpose { dynamic, static_equilibrium };
+
+/// Tolerances of cable_problem::check_model.
+struct model_check_options {
+    /// The start must satisfy each constraint to |Phi_i| <= this, in the constraint's units (m for positions,
+    /// - for slopes): a nanometre, far above the round-off of coordinates of O(1-100 m) (~1e-14 m) and far below
+    /// any offset that means something; a larger violation would be removed by a jolt in the first step.
+    double constraint_tolerance = 1e-9;
+    /// Rows of Phi_q, each scaled to unit length, are dependent when a singular value of the stack falls below
+    /// this (supports give O(1) rows, so their rank is exact to ~1e-16).
+    double rank_tolerance = 1e-10;
+};
 
 template <class Element = ancf_cable_element<double>>
 class cable_problem {
+    static_assert(detail::is_cable_element<Element>::value,
+                  "cable_problem<Element>: Element must provide what ancf_cable_element does (scalar_type, vector8, "
+                  "matrix8, Element(length, cable_properties, quadrature_orders), mass_matrix(), gravity_force(g), "
+                  "internal_forces(e, e_dot, Q), internal_forces_and_combined_tangent(e, e_dot, c_D, c_K, Q, A), "
+                  "strain_energy(e), damping_power(e, e_dot), position/slope/curvature/axial_strain_at(e, x), "
+                  "bending_angle(e)); see the list in cable_problem.hpp");
+
 public:
     using element_type = Element;
     using scalar = typename Element::scalar_type;
@@ -102,9 +177,42 @@ public:
         point_masses_.push_back(mass);
         rebuild();
     }
+    /// Adds a point force (its function must not be empty).
     void add_point_force(point_force<scalar> force) {
         node_index_or_throw(force.node_id, "point_force");
+        if (!force.force)
+            throw std::invalid_argument("cable_problem: the point force on node " + std::to_string(force.node_id) +
+                                        " has an empty force function");
         point_forces_.push_back(std::move(force));
+    }
+    /// Adds a distributed load on [start, end] (0 <= start < end; end clipped to the cable's length).
+    void add_distributed_load(distributed_load<scalar> load) {
+        require_parameter(is_finite(load.intensity.norm()), "distributed_load", "intensity", "finite",
+                          load.intensity.norm(), "N/m");
+        const scalar s0 = mesh_.node_at(0).s, s1 = mesh_.nodes().back().s;
+        require_parameter(is_finite(load.start) && load.start >= s0 && load.start < s1, "distributed_load", "start",
+                          "in [0, length) of the cable", load.start, "m");
+        require_parameter(!(load.end <= load.start) && !(load.end != load.end), "distributed_load", "end",
+                          "greater than start", load.end, "m");
+        if (load.end > s1) load.end = s1;
+        distributed_loads_.push_back(std::move(load));
+        rebuild();
+    }
+    const std::vector<point_mass<scalar>>& point_masses() const { return point_masses_; }
+    const std::vector<point_force<scalar>>& point_forces() const { return point_forces_; }
+    const std::vector<distributed_load<scalar>>& distributed_loads() const { return distributed_loads_; }
+
+    /// The factor on all external loads (gravity, point forces, distributed loads); 1 by default.
+    scalar load_factor() const { return load_factor_; }
+    void set_load_factor(scalar factor) {
+        require_parameter(is_finite(factor), "cable_problem", "load_factor", "finite", factor);
+        load_factor_ = factor;
+    }
+    /// True if a follower force makes the iteration matrix non-symmetric.
+    bool has_follower_loads() const {
+        for (const auto& f : point_forces_)
+            if (f.frame == force_frame::tangent) return true;
+        return false;
     }
 
     /// True if a constraint, point mass or point force is attached to the node (it must not be deleted).
@@ -145,6 +253,59 @@ public:
         }
         return q;
     }
+
+    // --- the configuration at a material coordinate, a node, the tip --------------------------------
+    /// r(s) at material coordinate s in [0, length] [m].
+    vector2 position(const vector& q, scalar s) const {
+        const auto [i, x] = locate(s);
+        return elements_[i].position(q.template segment<8>(4 * i), x);
+    }
+    /// r_x(s), the slope [-] (its length is the stretch).
+    vector2 slope(const vector& q, scalar s) const {
+        const auto [i, x] = locate(s);
+        return elements_[i].slope(q.template segment<8>(4 * i), x);
+    }
+    /// The element's bending measure at s [1/m] (the Element's Curvature policy).
+    scalar curvature(const vector& q, scalar s) const {
+        const auto [i, x] = locate(s);
+        return elements_[i].curvature(q.template segment<8>(4 * i), x);
+    }
+    /// The axial strain at s [-] (the Element's AxialStrain policy).
+    scalar axial_strain(const vector& q, scalar s) const {
+        const auto [i, x] = locate(s);
+        return elements_[i].axial_strain_at(q.template segment<8>(4 * i), x);
+    }
+    /// The elastic axial force EA eps at s [N], positive in tension.
+    scalar axial_force(const vector& q, scalar s) const { return properties_.axial_stiffness() * axial_strain(q, s); }
+    /// The elastic bending moment EI kappa at s [N m].
+    scalar bending_moment(const vector& q, scalar s) const {
+        return properties_.bending_stiffness() * curvature(q, s);
+    }
+    /// Position of the node with this id [m]; throws std::invalid_argument if it is not in the mesh.
+    vector2 node_position(const vector& q, std::size_t node_id) const {
+        check_size(q, "q");
+        return q.template segment<2>(4 * node_index_or_throw(node_id, "node_position"));
+    }
+    /// Slope of the node with this id.
+    vector2 node_slope(const vector& q, std::size_t node_id) const {
+        check_size(q, "q");
+        return q.template segment<2>(4 * node_index_or_throw(node_id, "node_slope") + 2);
+    }
+    /// Id of the first and the last node ("start" and "end" of a scenario).
+    std::size_t start_node_id() const { return mesh_.node_at(0).id; }
+    std::size_t end_node_id() const { return mesh_.nodes().back().id; }
+    /// The node a scenario names: "start", "end", or the index of a node in the current mesh ("0", "6", ...).
+    /// Throws std::invalid_argument naming the allowed values.
+    std::size_t node_id_at(const std::string& where) const {
+        if (where == "start") return start_node_id();
+        if (where == "end") return end_node_id();
+        const bool digits = !where.empty() && where.find_first_not_of("0123456789") == std::string::npos;
+        if (digits && where.size() < 10 && std::stoul(where) < mesh_.node_count()) return mesh_.node_at(std::stoul(where)).id;
+        throw std::invalid_argument("cable_problem: node \"" + where + "\" is not \"start\", \"end\" or a node index in [0, " +
+                                    std::to_string(mesh_.node_count() - 1) + "]");
+    }
+    /// Position of the end node (the tip) [m].
+    vector2 tip_position(const vector& q) const { return node_position(q, end_node_id()); }
 
     // --- the problem interface -------------------------------------------------------------------
     Eigen::Index dofs() const { return static_cast<Eigen::Index>(node_dofs * mesh_.node_count()); }
@@ -199,12 +360,13 @@ public:
     /// Q_g: gravity on the elements and point masses (constant per topology).
     const vector& gravity_force() const { return gravity_force_; }
 
-    /// Q = Q_g + point forces + elastic + Kelvin-Voigt forces at (t, q, q_dot). With damping_power, also
-    /// the Kelvin-Voigt power -q_dot^T Q_d of the same evaluation (as damping_power(q, q_dot)) [W].
+    /// Q = load_factor (Q_g + point forces + distributed loads) + elastic + Kelvin-Voigt forces at (t, q, q_dot).
+    /// With damping_power, also the Kelvin-Voigt power -q_dot^T Q_d of the same evaluation (as
+    /// damping_power(q, q_dot)) [W].
     void forces(scalar t, const vector& q, const vector& q_dot, vector& Q, scalar* damping_power = nullptr) const {
         check_size(q, "q");
         check_size(q_dot, "q_dot");
-        external_forces(t, Q);
+        external_forces(t, q, Q);
         typename Element::vector8 Qe;
         scalar power = 0, element_power = 0;
         for (std::size_t i = 0; i < elements_.size(); ++i) {
@@ -216,10 +378,11 @@ public:
         if (damping_power) *damping_power = power;
     }
 
-    /// Q as in forces(), and A = c_M M + c_D D + c_K K with D = -dQ/dq_dot, K = -dQ/dq, refilled in place in
-    /// a matrix that has iteration_matrix_pattern(). With `symmetric` the element tangents are replaced by
-    /// their symmetric parts (for Cholesky solvers; the non-symmetric part is the small Kelvin-Voigt term
-    /// EA C deps (d2eps e_dot)^T, so Newton stays fast).
+    /// Q as in forces(), and A = c_M M + c_D D + c_K K with D = -dQ/dq_dot, K = -dQ/dq (follower loads' load
+    /// stiffness included), refilled in place in a matrix that has iteration_matrix_pattern(). With `symmetric`
+    /// the element tangents are replaced by their symmetric parts (for Cholesky solvers; the non-symmetric
+    /// part is the small Kelvin-Voigt term EA C deps (d2eps e_dot)^T, so Newton stays fast), and so is the
+    /// load stiffness of follower forces (which then costs Newton its quadratic convergence).
     /// A may have the whole pattern or its upper triangle (iteration_matrix_pattern(true)), which is filled
     /// with the symmetric part whatever `symmetric` says.
     void forces_and_iteration_matrix(scalar t, const vector& q, const vector& q_dot, scalar c_M, scalar c_D, scalar c_K,
@@ -230,7 +393,7 @@ public:
         if (A.rows() != dofs() || A.cols() != dofs() || !A.isCompressed() ||
             (!upper && A.nonZeros() != full_nonzeros()))
             throw std::invalid_argument("cable_problem: iteration matrix does not have the current pattern");
-        external_forces(t, Q);
+        external_forces(t, q, Q);
         std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), scalar(0));
         typename Element::vector8 Qe;
         typename Element::matrix8 Ae;
@@ -259,6 +422,7 @@ public:
                 scatter(i, Ae, A);
         }
         add_point_masses(c_M, A);
+        add_load_stiffness(t, q, c_K, symmetric || upper, upper, A);
         if (damping_power) *damping_power = power;
     }
 
@@ -273,6 +437,7 @@ public:
             const auto& block = constraint_blocks_[c];
             gather(block.node_indices, q, local_x_);
             constraints_[c].evaluate(t, local_x_, local_phi_, local_jacobian_);
+            check_constraint_shape(constraints_[c], local_phi_, &local_jacobian_, "evaluate");
             phi.segment(block.row, constraints_[c].rows) = local_phi_;
             const Eigen::Index local_cols = local_jacobian_.cols();
             for (Eigen::Index lc = 0; lc < local_cols; ++lc)
@@ -283,13 +448,71 @@ public:
 
     /// gamma with Phi_q q_dd = gamma: -(Phi_q q_dot)_q q_dot - 2 Phi_qt q_dot - Phi_tt.
     void constraint_acceleration_rhs(scalar t, const vector& q, const vector& q_dot, vector& gamma) const {
+        check_size(q, "q");
+        check_size(q_dot, "q_dot");
         gamma.resize(constraint_rows_);
         for (std::size_t c = 0; c < constraints_.size(); ++c) {
             const auto& block = constraint_blocks_[c];
             gather(block.node_indices, q, local_x_);
             gather(block.node_indices, q_dot, local_x_dot_);
             constraints_[c].acceleration_rhs(t, local_x_, local_x_dot_, local_phi_);
+            check_constraint_shape(constraints_[c], local_phi_, nullptr, "acceleration_rhs");
             gamma.segment(block.row, constraints_[c].rows) = local_phi_;
+        }
+    }
+
+    // --- model validation (issue 11) -----------------------------------------------------------------
+    /// Checks the model before a run at (t, q) and throws std::invalid_argument saying what is wrong:
+    ///  - q of the wrong size or not finite;
+    ///  - a constraint whose phi, Jacobian or gamma has the wrong shape (named);
+    ///  - dependent constraint rows (rank of Phi_q, rows scaled to unit length, below options.rank_tolerance):
+    ///    the constraints involved are named with their nodes, and called contradictory when they cannot
+    ///    hold together at q (a least-squares residual above constraint_tolerance), redundant otherwise;
+    ///  - a constraint that q violates by more than options.constraint_tolerance (named, with |Phi|);
+    ///  - for model_purpose::static_equilibrium, a pure cable (EI = 0) with an element not in tension at one
+    ///    of its axial Gauss points: its stiffness matrix is singular there (transverse motions cost no energy),
+    ///    so Newton has no direction; start from a stretched configuration, or give EI > 0.
+    void check_model(scalar t, const vector& q, model_purpose purpose = model_purpose::dynamic,
+                     const model_check_options& options = {}) const {
+        check_size(q, "q");
+        if (!q.allFinite()) throw std::invalid_argument("cable_problem::check_model: q contains NaN or infinity");
+        const vector q_dot = vector::Zero(dofs());
+        vector gamma;
+        constraint_acceleration_rhs(t, q, q_dot, gamma);  // shapes of gamma
+        vector phi;
+        sparse_matrix jacobian = constraint_pattern_;
+        constraints(t, q, phi, jacobian);  // shapes of phi and the Jacobian
+        check_constraint_rank(phi, jacobian, options);
+        for (std::size_t c = 0; c < constraints_.size(); ++c) {
+            const auto& block = constraint_blocks_[c];
+            const scalar violation = phi.segment(block.row, constraints_[c].rows).template lpNorm<Eigen::Infinity>();
+            if (!(violation <= options.constraint_tolerance)) {
+                std::ostringstream message;
+                message.precision(6);
+                message << "cable_problem::check_model: the state at t = " << t << " s violates " << constraints_[c].name
+                        << " by " << violation << " (max |Phi|, in its units: m for positions; tolerance "
+                        << options.constraint_tolerance << "); phi = [" << phi.segment(block.row, constraints_[c].rows).transpose()
+                        << "]";
+                throw std::invalid_argument(message.str());
+            }
+        }
+        if (purpose == model_purpose::static_equilibrium && properties_.pure_cable()) {
+            const auto rule = gauss_legendre_unit<scalar>(orders_.axial);
+            for (std::size_t i = 0; i < elements_.size(); ++i)
+                for (scalar point : rule.points) {
+                    const scalar x = point * mesh_.element_length(i);
+                    const scalar strain = elements_[i].axial_strain_at(q.template segment<8>(4 * i), x);
+                    if (!(strain > 0)) {
+                        std::ostringstream message;
+                        message.precision(6);
+                        message << "cable_problem::check_model: a pure cable (EI = 0) has no stiffness across a slack "
+                                   "element, so its static problem is singular there: element "
+                                << i << " (s = " << mesh_.element_start(i) + x << " m) has axial strain " << strain
+                                << " <= 0 in the starting configuration; start from a stretched one (a pre-stretch, "
+                                   "or supports farther apart than its length) or give EI > 0";
+                        throw std::invalid_argument(message.str());
+                    }
+                }
         }
     }
 
@@ -304,7 +527,7 @@ public:
         for (std::size_t i = 0; i < elements_.size(); ++i) energy += elements_[i].strain_energy(q.template segment<8>(4 * i));
         return energy;
     }
-    /// V = -Q_g^T q: zero at y = 0 for gravity along -y (zero without gravity).
+    /// V = -Q_g^T q: zero at y = 0 for gravity along -y (zero without gravity; at load factor 1, as dynamics runs).
     scalar gravity_potential(const vector& q) const { return -gravity_force_.dot(q); }
     /// -q_dot^T Q_d >= 0, the power the Kelvin-Voigt damping dissipates [W].
     scalar damping_power(const vector& q, const vector& q_dot) const {
@@ -335,6 +558,109 @@ private:
         return *index;
     }
 
+    /// The element that holds material coordinate s and the local coordinate there; throws naming s if it is
+    /// outside the cable.
+    std::pair<std::size_t, scalar> locate(scalar s) const {
+        const scalar s0 = mesh_.node_at(0).s, s1 = mesh_.nodes().back().s;
+        if (!(s >= s0 && s <= s1)) {
+            std::ostringstream message;
+            message.precision(17);
+            message << "cable_problem: material coordinate s = " << s << " m is outside the cable [" << s0 << ", " << s1
+                    << "] m";
+            throw std::invalid_argument(message.str());
+        }
+        const std::size_t i = mesh_.element_containing(s);
+        return {i, s - mesh_.element_start(i)};
+    }
+
+    void check_constraint_shape(const node_constraint<scalar>& c, const vector& values,
+                                const typename node_constraint<scalar>::matrix* jacobian, const char* what) const {
+        const Eigen::Index columns = static_cast<Eigen::Index>(4 * c.node_ids.size());
+        if (values.size() != c.rows || (jacobian && (jacobian->rows() != c.rows || jacobian->cols() != columns))) {
+            std::ostringstream message;
+            message << "cable_problem: constraint '" << c.name << "' (" << c.rows << " rows on " << c.node_ids.size()
+                    << " nodes) returned from " << what << " " << (jacobian ? "phi" : "gamma") << " of length "
+                    << values.size();
+            if (jacobian) message << " and a " << jacobian->rows() << " x " << jacobian->cols() << " Jacobian";
+            message << "; expected length " << c.rows;
+            if (jacobian) message << " and " << c.rows << " x " << columns;
+            throw std::invalid_argument(message.str());
+        }
+        if (!values.allFinite() || (jacobian && !jacobian->allFinite()))
+            throw std::invalid_argument("cable_problem: constraint '" + c.name + "' returned NaN or infinity from " +
+                                        what);
+    }
+
+    /// See check_model(): the rank of Phi_q built constraint by constraint, naming the first dependent set.
+    void check_constraint_rank(const vector& phi, const sparse_matrix& jacobian, const model_check_options& options) const {
+        using dense = Eigen::Matrix<scalar, Eigen::Dynamic, Eigen::Dynamic>;
+        const dense full = dense(jacobian);
+        dense accepted(0, dofs());
+        for (std::size_t c = 0; c < constraints_.size(); ++c) {
+            const auto& block = constraint_blocks_[c];
+            dense rows = full.middleRows(block.row, constraints_[c].rows);
+            for (Eigen::Index r = 0; r < rows.rows(); ++r) {
+                const scalar norm = rows.row(r).norm();
+                if (!(norm > 0))
+                    throw std::invalid_argument("cable_problem::check_model: row " + std::to_string(r) + " of '" +
+                                                constraints_[c].name + "' has a zero Jacobian (it constrains nothing)");
+                rows.row(r) /= norm;
+            }
+            dense stacked(accepted.rows() + rows.rows(), dofs());
+            stacked << accepted, rows;
+            Eigen::ColPivHouseholderQR<dense> qr(stacked.transpose());
+            qr.setThreshold(options.rank_tolerance);
+            if (qr.rank() == stacked.rows()) {
+                accepted = stacked;
+                continue;
+            }
+            // the constraints before c that share a node with it, and whether they can hold together
+            std::vector<std::size_t> involved;
+            for (std::size_t other = 0; other < c; ++other)
+                for (std::size_t id : constraints_[other].node_ids)
+                    if (std::find(constraints_[c].node_ids.begin(), constraints_[c].node_ids.end(), id) !=
+                        constraints_[c].node_ids.end()) {
+                        involved.push_back(other);
+                        break;
+                    }
+            involved.push_back(c);
+            Eigen::Index group_rows = 0;
+            for (std::size_t k : involved) group_rows += constraints_[k].rows;
+            dense group(group_rows, dofs());
+            vector group_phi(group_rows);
+            Eigen::Index row = 0;
+            for (std::size_t k : involved) {
+                group.middleRows(row, constraints_[k].rows) = full.middleRows(constraint_blocks_[k].row, constraints_[k].rows);
+                group_phi.segment(row, constraints_[k].rows) = phi.segment(constraint_blocks_[k].row, constraints_[k].rows);
+                row += constraints_[k].rows;
+            }
+            // the smallest change dq with group dq = -phi; a residual left means no dq satisfies all of them
+            const vector step = group.completeOrthogonalDecomposition().solve(-group_phi);
+            const scalar residual = (group * step + group_phi).template lpNorm<Eigen::Infinity>();
+            std::ostringstream message;
+            message.precision(6);
+            message << "cable_problem::check_model: ";
+            if (involved.size() == 1) {
+                message << "the rows of '" << constraints_[c].name << "' are linearly dependent";
+            } else {
+                message << "'" << constraints_[c].name << "' repeats conditions of ";
+                for (std::size_t k = 0; k + 1 < involved.size(); ++k)
+                    message << (k ? ", " : "") << "'" << constraints_[involved[k]].name << "'";
+            }
+            message << " on node";
+            if (constraints_[c].node_ids.size() > 1) message << "s";
+            for (std::size_t id : constraints_[c].node_ids) message << " " << id;
+            if (residual > options.constraint_tolerance)
+                message << ": they are contradictory (no configuration satisfies them all; they disagree by "
+                        << residual << ")";
+            else
+                message << ": they are redundant (the same condition twice makes Phi_q rank-deficient); remove one";
+            if (involved.size() == 1 && constraints_.size() > 1 && accepted.rows() > 0)
+                message << " (or depend on the constraints added before it)";
+            throw std::invalid_argument(message.str());
+        }
+    }
+
     static void check_gravity(const vector2& g) {
         require_parameter(is_finite(g(0)), "cable_problem", "gravity x", "finite", g(0), "m/s^2");
         require_parameter(is_finite(g(1)), "cable_problem", "gravity y", "finite", g(1), "m/s^2");
@@ -351,9 +677,51 @@ private:
         for (std::size_t k = 0; k < nodes.size(); ++k) x.template segment<4>(4 * k) = q.template segment<4>(4 * nodes[k]);
     }
 
-    void external_forces(scalar t, vector& Q) const {
+    /// Q = load_factor (Q_g + point forces + distributed loads) at (t, q).
+    void external_forces(scalar t, const vector& q, vector& Q) const {
         Q = gravity_force_;
-        for (const auto& f : point_forces_) Q.template segment<2>(4 * *mesh_.index_of(f.node_id)) += f.force(t);
+        for (std::size_t k = 0; k < distributed_loads_.size(); ++k)
+            Q += distributed_loads_[k].time(t).value * distributed_unit_forces_[k];
+        for (const auto& f : point_forces_) {
+            const std::size_t j = *mesh_.index_of(f.node_id);
+            const vector2 F = f.force(t);
+            if (f.frame == force_frame::global) {
+                Q.template segment<2>(4 * j) += F;
+            } else {
+                const vector2 a = q.template segment<2>(4 * j + 2);
+                const vector2 tangent = a / a.norm(), normal(-tangent(1), tangent(0));
+                Q.template segment<2>(4 * j) += F(0) * tangent + F(1) * normal;
+            }
+        }
+        if (load_factor_ != scalar(1)) Q *= load_factor_;
+    }
+
+    /// A += c_K K_load, K_load = -dQ_follower/dq on each follower force's (position, slope) block of its node
+    /// (see loads.hpp); its symmetric part when `symmetric` (only the upper half of it when A is `upper`).
+    void add_load_stiffness(scalar t, const vector& q, scalar c_K, bool symmetric, bool upper, sparse_matrix& A) const {
+        if (c_K == scalar(0)) return;
+        for (const auto& f : point_forces_) {
+            if (f.frame != force_frame::tangent) continue;
+            const std::size_t j = *mesh_.index_of(f.node_id);
+            const vector2 F = f.force(t);
+            const vector2 a = q.template segment<2>(4 * j + 2);
+            const scalar length = a.norm();
+            const vector2 tangent = a / length;
+            Eigen::Matrix<scalar, 2, 2> rotation_sum;  // f_t I + f_n J
+            rotation_sum << F(0), -F(1), F(1), F(0);
+            const Eigen::Matrix<scalar, 2, 2> projector =
+                Eigen::Matrix<scalar, 2, 2>::Identity() - tangent * tangent.transpose();
+            const Eigen::Matrix<scalar, 2, 2> block = -(c_K * load_factor_ / length) * rotation_sum * projector;
+            for (int r = 0; r < 2; ++r)
+                for (int c = 0; c < 2; ++c) {
+                    if (symmetric) {  // the block sits above the diagonal (position rows, slope columns)
+                        A.valuePtr()[slot_of(A, 4 * j + r, 4 * j + 2 + c)] += block(r, c) / 2;
+                        if (!upper) A.valuePtr()[slot_of(A, 4 * j + 2 + c, 4 * j + r)] += block(r, c) / 2;
+                    } else {
+                        A.valuePtr()[slot_of(A, 4 * j + r, 4 * j + 2 + c)] += block(r, c);
+                    }
+                }
+        }
     }
 
     // --- the chain pattern: column col (of node J = col / 4) holds the rows of nodes J - 1, J (and J + 1
@@ -455,6 +823,28 @@ private:
             gravity_force_.template segment<2>(4 * j) += m.mass * gravity_;
         }
 
+        // distributed loads: Int S^T w ds over each element's overlap with [start, end] (3 Gauss points: exact
+        // for the cubic S times a constant w)
+        distributed_unit_forces_.clear();
+        const auto rule = gauss_legendre_unit<scalar>(3);
+        for (const auto& load : distributed_loads_) {
+            vector unit = vector::Zero(n);
+            for (std::size_t i = 0; i < elements_.size(); ++i) {
+                const scalar a = std::max(load.start, mesh_.element_start(i)) - mesh_.element_start(i);
+                const scalar b = std::min(load.end, mesh_.element_start(i) + mesh_.element_length(i)) -
+                                 mesh_.element_start(i);
+                if (!(b > a)) continue;
+                for (std::size_t k = 0; k < rule.size(); ++k) {
+                    const scalar x = a + rule.points[k] * (b - a);
+                    const auto shape = hermite_shape<scalar>(x, mesh_.element_length(i));
+                    for (int node_vector = 0; node_vector < 4; ++node_vector)
+                        unit.template segment<2>(4 * i + 2 * node_vector) +=
+                            rule.weights[k] * (b - a) * shape.value(node_vector) * load.intensity;
+                }
+            }
+            distributed_unit_forces_.push_back(std::move(unit));
+        }
+
         // constraint rows
         constraint_blocks_.clear();
         std::vector<Eigen::Triplet<scalar>> jacobian_entries;
@@ -489,6 +879,8 @@ private:
     std::vector<node_constraint<scalar>> constraints_;
     std::vector<point_mass<scalar>> point_masses_;
     std::vector<point_force<scalar>> point_forces_;
+    std::vector<distributed_load<scalar>> distributed_loads_;
+    scalar load_factor_ = 1;
 
     // caches of the current topology (rebuild())
     std::vector<Element> elements_;
@@ -497,6 +889,7 @@ private:
     std::vector<constraint_block> constraint_blocks_;
     Eigen::Index constraint_rows_ = 0;
     vector gravity_force_;
+    std::vector<vector> distributed_unit_forces_;  ///< Int S^T w ds of each distributed load (before f(t))
     mutable vector local_x_, local_x_dot_, local_phi_;
     mutable typename node_constraint<scalar>::matrix local_jacobian_;
 };

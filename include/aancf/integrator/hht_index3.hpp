@@ -29,6 +29,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "aancf/linear_solver/saddle_point.hpp"
@@ -132,6 +134,15 @@ struct step_failure : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+namespace detail {
+/// Whether a problem offers check_model(t, q) (model validation before a run).
+template <class Problem, class = void>
+struct has_check_model : std::false_type {};
+template <class Problem>
+struct has_check_model<Problem, std::void_t<decltype(std::declval<const Problem&>().check_model(
+                                    0.0, std::declval<const Eigen::VectorXd&>()))>> : std::true_type {};
+}  // namespace detail
+
 template <class LinearSolver = eigen_schur_solver>
 class hht_index3 {
 public:
@@ -167,10 +178,16 @@ public:
 
     /// Builds the patterns and symbolic analysis for the problem's topology, and makes the state
     /// consistent: q_dd and lambda from [M Phi_q^T; Phi_q 0][q_dd; lambda] = [Q; gamma] (THEORY.md
-    /// section 3). Call it at the start. Throws std::invalid_argument for a state of the wrong size or with
-    /// NaN/inf, step_failure if the index-1 system is singular.
+    /// section 3). Call it at the start. A problem that offers check_model(t, q) (cable_problem does) is
+    /// validated first: contradictory or redundant supports, a start that violates them, bad constraint
+    /// shapes. Throws std::invalid_argument for those and for a state of the wrong size or with NaN/inf,
+    /// step_failure if the index-1 system is singular.
     template <class Problem>
     void initialize(const Problem& problem, dynamic_state<double>& state) {
+        if constexpr (detail::has_check_model<Problem>::value) {
+            check_vector(state.q, problem.dofs(), "q");
+            problem.check_model(state.t, state.q);
+        }
         start(problem, state, false);
     }
 

@@ -5,18 +5,28 @@
 ///
 /// A node_constraint sees the 4k coordinates x = [r_1; r_x,1; ...; r_k; r_x,k] of its k nodes and gives
 /// Phi(x, t), its Jacobian Phi_x (rows x 4k, dense) and the acceleration right-hand side
-/// gamma = -(Phi_x x_dot)_x x_dot - 2 Phi_xt x_dot - Phi_tt of the index-1 system. Supports are
-/// factory functions that build one:
+/// gamma = -(Phi_x x_dot)_x x_dot - 2 Phi_xt x_dot - Phi_tt of the index-1 system. cable_problem checks the
+/// shapes a constraint returns (phi and gamma of `rows` entries, a rows x 4k Jacobian) on every call and
+/// refuses a wrong one with an error naming it. The supports are factory functions that build one:
 ///
-///     auto root = aancf::clamped_node<double>(0, {0, 0}, {1, 0});   // node id 0: r = 0, r_x parallel to (1, 0)
-///     auto pin  = aancf::pinned_node<double>(6, {3, 0});
+///     auto root  = aancf::clamped_node<double>(0, {0, 0}, {1, 0});   // r = 0, r_x parallel to (1, 0)
+///     auto pin   = aancf::pinned_node<double>(6, {3, 0});             // r = (3, 0), slope free
+///     auto wall  = aancf::fixed_node<double>(0, {0, 0}, {1, 0});      // r = 0 and r_x = (1, 0)
+///     auto rail  = aancf::slider_node<double>(6, aancf::node_coordinate::y, 0.0);       // y = 0, x free
+///     auto shake = aancf::prescribed_coordinate<double>(0, aancf::node_coordinate::y, 0.0,
+///                                                       aancf::time_function<>::sine(0.05, 0.04));
+///     auto drive = aancf::prescribed_position<double>(0, {0, 0}, {0.1, 0}, aancf::time_function<>::ramp(0, 1));
+///
+/// All supports here are linear in q (Phi_qq = 0), which the static solver's tangent relies on.
 #include <Eigen/Core>
 #include <cmath>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "aancf/model/cable_properties.hpp"
+#include "aancf/model/time_function.hpp"
 
 namespace aancf {
 
@@ -81,11 +91,14 @@ node_constraint<Scalar> clamped_node(std::size_t node_id, const Eigen::Matrix<Sc
     return out;
 }
 
-/// Prescribed motion of a node: r = f(t), given f, f' and f'' (2 rows).
+/// Prescribed motion of a node: r = f(t), given f, f' and f'' (2 rows). Neither function may be empty.
 template <class Scalar = double>
 node_constraint<Scalar> prescribed_node(std::size_t node_id,
                                         std::function<Eigen::Matrix<Scalar, 2, 1>(Scalar)> position,
                                         std::function<Eigen::Matrix<Scalar, 2, 1>(Scalar)> acceleration) {
+    if (!position || !acceleration)
+        throw std::invalid_argument("prescribed_node " + std::to_string(node_id) + ": the " +
+                                    (!position ? "position" : "acceleration") + " function is empty");
     using c = node_constraint<Scalar>;
     c out;
     out.name = "prescribed node " + std::to_string(node_id);
@@ -98,6 +111,105 @@ node_constraint<Scalar> prescribed_node(std::size_t node_id,
     };
     out.acceleration_rhs = [acceleration](Scalar t, const typename c::vector&, const typename c::vector&,
                                           typename c::vector& g) { g = acceleration(t); };
+    return out;
+}
+
+/// One of a node's four coordinates [x, y, r_x,x, r_x,y] (the order of q).
+enum class node_coordinate { x = 0, y = 1, slope_x = 2, slope_y = 3 };
+
+/// "x", "y", "slope_x", "slope_y".
+inline const char* to_string(node_coordinate c) {
+    static const char* const names[] = {"x", "y", "slope_x", "slope_y"};
+    return names[static_cast<int>(c)];
+}
+
+/// The coordinate named "x", "y", "slope_x" or "slope_y"; throws std::invalid_argument naming the allowed ones.
+inline node_coordinate node_coordinate_from_string(const std::string& name) {
+    for (int c = 0; c < 4; ++c)
+        if (name == to_string(static_cast<node_coordinate>(c))) return static_cast<node_coordinate>(c);
+    throw std::invalid_argument("node_coordinate: \"" + name + "\" is not one of x, y, slope_x, slope_y");
+}
+
+/// Fixed node: r = r0 and r_x = slope (4 rows): position and the whole slope, its length too, so the
+/// cable cannot stretch at the support (a clamped_node leaves the slope's length free).
+template <class Scalar = double>
+node_constraint<Scalar> fixed_node(std::size_t node_id, const Eigen::Matrix<Scalar, 2, 1>& r0,
+                                   const Eigen::Matrix<Scalar, 2, 1>& slope) {
+    require_parameter(is_finite(r0(0)) && is_finite(r0(1)), "fixed_node", "position", "finite", r0.norm(), "m");
+    require_parameter(is_finite(slope.norm()) && slope.norm() > 0, "fixed_node", "slope length",
+                      "positive and finite", slope.norm());
+    using c = node_constraint<Scalar>;
+    c out;
+    out.name = "fixed node " + std::to_string(node_id);
+    out.node_ids = {node_id};
+    out.rows = 4;
+    out.evaluate = [r0, slope](Scalar, const typename c::vector& x, typename c::vector& phi, typename c::matrix& J) {
+        phi.resize(4);
+        phi.template head<2>() = x.template head<2>() - r0;
+        phi.template tail<2>() = x.template segment<2>(2) - slope;
+        J.setIdentity(4, 4);
+    };
+    out.acceleration_rhs = [](Scalar, const typename c::vector&, const typename c::vector&, typename c::vector& g) {
+        g.setZero(4);
+    };
+    return out;
+}
+
+/// One coordinate of a node following a time function: x_c = reference + f(t) (1 row; gamma = f'').
+template <class Scalar = double>
+node_constraint<Scalar> prescribed_coordinate(std::size_t node_id, node_coordinate coordinate, Scalar reference,
+                                              time_function<Scalar> motion) {
+    require_parameter(is_finite(reference), "prescribed_coordinate", "reference", "finite", reference);
+    using c = node_constraint<Scalar>;
+    const int k = static_cast<int>(coordinate);
+    c out;
+    out.name = "prescribed " + std::string(to_string(coordinate)) + " of node " + std::to_string(node_id);
+    out.node_ids = {node_id};
+    out.rows = 1;
+    out.evaluate = [k, reference, motion](Scalar t, const typename c::vector& x, typename c::vector& phi,
+                                          typename c::matrix& J) {
+        phi.resize(1);
+        phi(0) = x(k) - (reference + motion(t).value);
+        J.setZero(1, 4);
+        J(0, k) = 1;
+    };
+    out.acceleration_rhs = [motion](Scalar t, const typename c::vector&, const typename c::vector&,
+                                    typename c::vector& g) {
+        g.resize(1);
+        g(0) = motion(t).acceleration;
+    };
+    return out;
+}
+
+/// A node's position moving along a fixed displacement vector: r = r0 + displacement f(t) (2 rows).
+template <class Scalar = double>
+node_constraint<Scalar> prescribed_position(std::size_t node_id, const Eigen::Matrix<Scalar, 2, 1>& r0,
+                                            const Eigen::Matrix<Scalar, 2, 1>& displacement,
+                                            time_function<Scalar> motion) {
+    require_parameter(is_finite(r0.norm()), "prescribed_position", "position", "finite", r0.norm(), "m");
+    require_parameter(is_finite(displacement.norm()), "prescribed_position", "displacement", "finite",
+                      displacement.norm(), "m");
+    using c = node_constraint<Scalar>;
+    c out;
+    out.name = "prescribed node " + std::to_string(node_id);
+    out.node_ids = {node_id};
+    out.rows = 2;
+    out.evaluate = [r0, displacement, motion](Scalar t, const typename c::vector& x, typename c::vector& phi,
+                                              typename c::matrix& J) {
+        phi = x.template head<2>() - (r0 + motion(t).value * displacement);
+        J.setZero(2, 4);
+        J(0, 0) = J(1, 1) = 1;
+    };
+    out.acceleration_rhs = [displacement, motion](Scalar t, const typename c::vector&, const typename c::vector&,
+                                                  typename c::vector& g) { g = motion(t).acceleration * displacement; };
+    return out;
+}
+
+/// Slider: one coordinate of a node held at a value (1 row), e.g. y = 0 for a roller on the x axis.
+template <class Scalar = double>
+node_constraint<Scalar> slider_node(std::size_t node_id, node_coordinate coordinate, Scalar value) {
+    auto out = prescribed_coordinate<Scalar>(node_id, coordinate, value, time_function<Scalar>::constant(0));
+    out.name = "slider (" + std::string(to_string(coordinate)) + ") node " + std::to_string(node_id);
     return out;
 }
 
