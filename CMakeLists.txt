@@ -47,13 +47,19 @@ target_compile_features(aancf INTERFACE cxx_std_17)
 target_link_libraries(aancf INTERFACE Eigen3::Eigen)
 
 # --- Optional backends: each is its own target, as its headers are opt-in ---
+# aancf_add_backend(<name> <imported target>...): the INTERFACE target aancf::<name> = aancf + those targets,
+# exported under that name (installed below, each with its own export file).
+function(aancf_add_backend name)
+  add_library(aancf_${name} INTERFACE)
+  add_library(aancf::${name} ALIAS aancf_${name})
+  set_target_properties(aancf_${name} PROPERTIES EXPORT_NAME ${name})
+  target_link_libraries(aancf_${name} INTERFACE aancf ${ARGN})
+endfunction()
+
 # aancf::cholmod = aancf + SuiteSparse CHOLMOD (include/aancf/linear_solver/cholmod.hpp)
 find_package(CHOLMOD)
 if(CHOLMOD_FOUND)
-  add_library(aancf_cholmod INTERFACE)
-  add_library(aancf::cholmod ALIAS aancf_cholmod)
-  set_target_properties(aancf_cholmod PROPERTIES EXPORT_NAME cholmod)
-  target_link_libraries(aancf_cholmod INTERFACE aancf CHOLMOD::CHOLMOD)
+  aancf_add_backend(cholmod CHOLMOD::CHOLMOD)
 else()
   message(STATUS "aancf: CHOLMOD not found, target aancf::cholmod is not available")
 endif()
@@ -63,13 +69,27 @@ set(AANCF_SUNDIALS_COMPONENTS ida nvecserial sunmatrixdense sunlinsoldense)
 find_package(SUNDIALS 6 CONFIG QUIET COMPONENTS ${AANCF_SUNDIALS_COMPONENTS})
 if(SUNDIALS_FOUND)
   message(STATUS "aancf: found SUNDIALS ${SUNDIALS_VERSION}")
-  add_library(aancf_sundials INTERFACE)
-  add_library(aancf::sundials ALIAS aancf_sundials)
-  set_target_properties(aancf_sundials PROPERTIES EXPORT_NAME sundials)
-  target_link_libraries(aancf_sundials INTERFACE aancf
+  aancf_add_backend(sundials
     SUNDIALS::ida SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 else()
   message(STATUS "aancf: SUNDIALS (IDA) not found, target aancf::sundials is not available")
+endif()
+
+# aancf::kinsol = aancf + SUNDIALS KINSOL (include/aancf/analysis/static_kinsol.hpp)
+find_package(SUNDIALS 6 CONFIG QUIET COMPONENTS kinsol nvecserial sunmatrixdense sunlinsoldense)
+if(SUNDIALS_FOUND AND TARGET SUNDIALS::kinsol)
+  aancf_add_backend(kinsol
+    SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+else()
+  message(STATUS "aancf: SUNDIALS KINSOL not found, target aancf::kinsol is not available")
+endif()
+
+# aancf::spectra = aancf + Spectra (include/aancf/analysis/modal_spectra.hpp; header-only)
+find_package(Spectra CONFIG QUIET)
+if(Spectra_FOUND)
+  aancf_add_backend(spectra Spectra::Spectra)
+else()
+  message(STATUS "aancf: Spectra not found, target aancf::spectra is not available")
 endif()
 
 # --- Install and package config --------------------------------------------
@@ -93,11 +113,16 @@ if(TARGET aancf_cholmod)
   install(FILES cmake/FindCHOLMOD.cmake DESTINATION ${AANCF_INSTALL_CMAKEDIR}
           ${_aancf_component})
 endif()
-if(TARGET aancf_sundials)
-  install(TARGETS aancf_sundials EXPORT aancfSundialsTargets ${_aancf_component})
-  install(EXPORT aancfSundialsTargets NAMESPACE aancf:: DESTINATION ${AANCF_INSTALL_CMAKEDIR}
-          ${_aancf_component})
-endif()
+# the other backends: aancf<Name>Targets.cmake each (aancfConfig.cmake includes those present)
+foreach(_backend IN ITEMS "sundials;Sundials" "kinsol;Kinsol" "spectra;Spectra")
+  list(GET _backend 0 _name)
+  list(GET _backend 1 _export)
+  if(TARGET aancf_${_name})
+    install(TARGETS aancf_${_name} EXPORT aancf${_export}Targets ${_aancf_component})
+    install(EXPORT aancf${_export}Targets NAMESPACE aancf:: DESTINATION ${AANCF_INSTALL_CMAKEDIR}
+            ${_aancf_component})
+  endif()
+endforeach()
 
 configure_package_config_file(cmake/aancfConfig.cmake.in
   "${PROJECT_BINARY_DIR}/aancfConfig.cmake"

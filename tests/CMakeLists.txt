@@ -58,6 +58,8 @@ aancf_add_test_if_present(NAME test_adaptivity SOURCES adaptivity/adaptivity.tes
 aancf_add_test_if_present(NAME test_estimators SOURCES adaptivity/estimators.test.cpp)
 aancf_add_test_if_present(NAME test_sundials SOURCES integrator/sundials_ida.test.cpp LIBS aancf::cholmod aancf::sundials)
 aancf_add_test_if_present(NAME test_model      SOURCES model/model.test.cpp)
+aancf_add_test_if_present(NAME test_analysis   SOURCES analysis/analysis.test.cpp
+                          LIBS aancf::cholmod aancf::kinsol aancf::spectra)
 
 # --- CLI tests of the example programs (falling_cable, taut_pulse) -----------------------------
 # Bad options must exit with status 2 and a message naming the option (or every option of an impossible

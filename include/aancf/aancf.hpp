@@ -1,10 +1,12 @@
 #pragma once
 /// @file aancf.hpp
-/// Umbrella header of the core (Eigen only; the CHOLMOD and SUNDIALS backends have their own headers:
-/// aancf/linear_solver/cholmod.hpp and aancf/integrator/sundials_ida.hpp).
+/// Umbrella header of the core (Eigen only; the CHOLMOD, SUNDIALS and Spectra backends have their own headers:
+/// aancf/linear_solver/cholmod.hpp, aancf/integrator/sundials_ida.hpp, aancf/analysis/static_kinsol.hpp and
+/// aancf/analysis/modal_spectra.hpp).
 #include "aancf/version.hpp"
 #include "aancf/diagnostics.hpp"
 #include "aancf/model/cable_properties.hpp"
+#include "aancf/model/time_function.hpp"
 #include "aancf/model/constraints.hpp"
 #include "aancf/model/loads.hpp"
 #include "aancf/element/quadrature.hpp"
@@ -17,6 +19,8 @@
 #include "aancf/linear_solver/saddle_point.hpp"
 #include "aancf/integrator/hht_index3.hpp"
 #include "aancf/integrator/simulation.hpp"
+#include "aancf/analysis/static_solver.hpp"
+#include "aancf/analysis/modal.hpp"
 #include "aancf/adaptivity/state_transfer.hpp"
 #include "aancf/adaptivity/adaptation_context.hpp"
 #include "aancf/adaptivity/estimator.hpp"
