@@ -358,6 +358,14 @@ TEST_CASE("A follower force turns with the tangent, and its load stiffness is -d
         const Eigen::MatrixXd expected = symmetric ? Eigen::MatrixXd((K_fd + K_fd.transpose()) / 2) : K_fd;
         CHECK((K_load - expected).lpNorm<Eigen::Infinity>() <= 1e-7 * K_fd.lpNorm<Eigen::Infinity>());
         CHECK(K_fd.lpNorm<Eigen::Infinity>() > 1.0);  // not trivially zero: |f| / |r_x| ~ 10 N
+        // the upper-triangle pattern (what symmetric solvers read) holds the upper half of the symmetric part
+        auto U = cable.iteration_matrix_pattern(true), U_bare = bare.iteration_matrix_pattern(true);
+        cable.forces_and_iteration_matrix(0, q, zero, 0, 0, 1, true, Q, U);
+        bare.forces_and_iteration_matrix(0, q, zero, 0, 0, 1, true, Q_bare, U_bare);
+        const Eigen::MatrixXd upper_load = Eigen::MatrixXd(U) - Eigen::MatrixXd(U_bare);
+        const Eigen::MatrixXd symmetric_fd = (K_fd + K_fd.transpose()) / 2;
+        CHECK((upper_load - Eigen::MatrixXd(symmetric_fd.triangularView<Eigen::Upper>())).lpNorm<Eigen::Infinity>() <=
+              1e-7 * K_fd.lpNorm<Eigen::Infinity>());
     }
 }
 

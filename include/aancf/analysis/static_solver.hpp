@@ -117,7 +117,8 @@ struct is_static_problem : std::false_type {};
 template <class P>
 struct is_static_problem<
     P, std::void_t<decltype(std::declval<const P&>().dofs()), decltype(std::declval<const P&>().constraint_count()),
-                   decltype(std::declval<const P&>().iteration_matrix_pattern()),
+                   decltype(std::declval<const P&>().iteration_matrix_pattern(true)),
+                   decltype(std::declval<const P&>().topology_version()),
                    decltype(std::declval<const P&>().constraint_jacobian_pattern()),
                    decltype(std::declval<const P&>().forces(0.0, std::declval<const Eigen::VectorXd&>(),
                                                             std::declval<const Eigen::VectorXd&>(),
@@ -270,7 +271,7 @@ private:
     void prepare(const Problem& problem) {
         const std::size_t version = problem.topology_version();
         if (analysed_ && version == topology_version_) return;
-        tangent_ = problem.iteration_matrix_pattern();
+        tangent_ = problem.iteration_matrix_pattern(LinearSolver::symmetric);  // upper triangle for symmetric solvers
         jacobian_ = problem.constraint_jacobian_pattern();
         solver_.analyzePattern(tangent_, jacobian_);
         topology_version_ = version;
@@ -313,7 +314,8 @@ public:
     template <class Problem>
     static_result solve(Problem& problem, const vector& q_start) {
         static_assert(detail::is_static_problem<Problem>::value,
-                      "static_solver: the problem must provide dofs(), constraint_count(), iteration_matrix_pattern(), "
+                      "static_solver: the problem must provide dofs(), constraint_count(), topology_version(), "
+                      "iteration_matrix_pattern(upper_triangle_only), "
                       "constraint_jacobian_pattern(), forces(), forces_and_iteration_matrix(), constraints(), "
                       "load_factor() and set_load_factor() (see assembly/cable_problem.hpp)");
         static_assert(detail::is_static_corrector<Corrector, Problem>::value,
