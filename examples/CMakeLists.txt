@@ -3,11 +3,12 @@
 # output folder, run.json, CSV and VTK writers, signals, health monitors).
 find_package(CLI11 CONFIG REQUIRED)          # Debian: libcli11-dev
 find_package(nlohmann_json 3 CONFIG REQUIRED) # Debian: nlohmann-json3-dev
+find_package(ZLIB REQUIRED)                   # Debian: zlib1g-dev (CRC-32 of checkpoints and output files)
 
 # The shared program layer: headers, and its run loop compiled once for all programs (common/run_loop_elements.cpp).
 add_library(aancf_program INTERFACE)
 target_include_directories(aancf_program INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(aancf_program INTERFACE aancf::cholmod nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(aancf_program INTERFACE aancf::cholmod nlohmann_json::nlohmann_json CLI11::CLI11 ZLIB::ZLIB)
 add_library(aancf_program_runs STATIC common/run_loop_elements.cpp)
 target_link_libraries(aancf_program_runs PUBLIC aancf_program)
 

@@ -13,6 +13,7 @@ packages=(
   libspectra-dev                  # modal analysis: Spectra shift-and-invert eigensolver
   catch2                          # tests
   libcli11-dev nlohmann-json3-dev # examples: command line, scenario files
+  zlib1g-dev                      # examples: CRC-32 of checkpoints (examples/common/checkpoint.hpp)
   python3-matplotlib              # scripts/plot_study.py
 )
 if [[ ${1:-} == --fuzz ]]; then

@@ -4,7 +4,8 @@
 ///
 /// - `row_file`: a text file written in whole rows. Rows are formatted into a buffer and written with
 ///   POSIX write(); a failed or short write (disk full, `ulimit -f`, I/O error) truncates the file back to
-///   its last complete row and throws `output_error` naming the file and the system's error.
+///   its last complete row and throws `output_error` naming the file and the system's error. It counts the
+///   bytes written and their CRC-32 (zlib), which a checkpoint records (checkpoint.hpp).
 /// - `write_file_atomically`: the whole content into `<path>.tmp`, then rename() over `<path>`, so a reader
 ///   sees either the old file or the new one, never half of it (run.json).
 ///
@@ -14,6 +15,7 @@
 ///     history.flush();                // throws output_error("writing out/history.csv failed: File too large")
 ///     aancf_program::write_file_atomically("out/run.json", report.dump(2) + "\n");
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -25,6 +27,7 @@
 
 #include <fcntl.h>
 #include <unistd.h>
+#include <zlib.h>
 
 namespace aancf_program {
 
@@ -61,6 +64,7 @@ public:
             path_ = std::move(other.path_);
             fd_ = std::exchange(other.fd_, -1);
             committed_ = other.committed_;
+            crc_ = other.crc_;
             pending_ = std::move(other.pending_);
         }
         return *this;
@@ -75,6 +79,9 @@ public:
 
     const std::filesystem::path& path() const { return path_; }
     bool is_open() const { return fd_ >= 0; }
+    /// Bytes of the file written in full (after the last flush) and their CRC-32 (zlib's crc32).
+    std::uint64_t bytes_written() const { return static_cast<std::uint64_t>(committed_); }
+    std::uint32_t crc() const { return crc_; }
 
     /// Appends whole lines of text (must end with '\n', e.g. a header).
     void text(const std::string& lines) {
@@ -112,6 +119,8 @@ public:
             written += static_cast<std::size_t>(n);
         }
         committed_ += static_cast<off_t>(data.size());
+        crc_ = static_cast<std::uint32_t>(
+            ::crc32_z(crc_, reinterpret_cast<const Bytef*>(data.data()), static_cast<z_size_t>(data.size())));
     }
 
     /// Flushes and closes; throws output_error if either fails.
@@ -133,6 +142,7 @@ private:
     std::filesystem::path path_;
     int fd_ = -1;
     off_t committed_ = 0;  ///< bytes of complete rows in the file
+    std::uint32_t crc_ = 0;  ///< their CRC-32 (not kept after a failed write, which stops the run)
     std::ostringstream pending_;
 };
 

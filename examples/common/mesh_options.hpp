@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <iomanip>
 #include <sstream>
@@ -290,7 +291,7 @@ inline void add_mesh_options(CLI::App& app, mesh_options& m) {
         ->capture_default_str();
 }
 
-/// The hook of a uniform or graded mesh: never changes anything, logs nothing.
+/// The hook of a uniform or graded mesh: never changes anything, logs nothing, keeps no state.
 struct fixed_mesh {
     std::vector<aancf::adaptation_log_entry> none;
     template <class Simulation>
@@ -298,6 +299,10 @@ struct fixed_mesh {
     template <class Simulation>
     bool operator()(Simulation&) { return false; }
     const std::vector<aancf::adaptation_log_entry>& events() const { return none; }
+    std::string saved_state() const { return {}; }
+    void restore(const std::string& bytes) {
+        if (!bytes.empty()) throw aancf::state_stream_error("checkpoint mesh hook: a fixed mesh has no state");
+    }
 };
 
 /// The hook of an adaptive mesh: the driver of the policies the options name, chosen at run time
@@ -315,6 +320,40 @@ public:
     template <class Simulation>
     bool operator()(Simulation& sim) { return driver_(sim); }
     const std::vector<aancf::adaptation_log_entry>& events() const { return driver_.events(); }
+
+    /// For a checkpoint (checkpoint.hpp): the driver's state (adaptive_driver_state) and its policies'
+    /// (aancf/adaptivity/policy_state.hpp); the event log is the program's (events.csv).
+    std::string saved_state() const {
+        aancf::state_writer out;
+        const auto& s = driver_.state();
+        out.write_size(s.steps);
+        out.write_double(s.last_time);
+        out.write_double(s.last_check_time);
+        out.write_size(s.checks);
+        out.write_size(s.origins.size());
+        for (const auto& o : s.origins) {
+            out.write_double(o.born);
+            out.write_bool(o.by_merge);
+        }
+        driver_.save_policies(out);
+        return out.bytes();
+    }
+    void restore(const std::string& bytes) {
+        aancf::state_reader in(bytes, "checkpoint mesh hook");
+        aancf::adaptive_driver_state s;
+        s.steps = in.read_size("driver steps", ~std::uint64_t(0));
+        s.last_time = in.read_double("driver last_time");
+        s.last_check_time = in.read_double("driver last_check_time");
+        s.checks = in.read_size("driver checks", ~std::uint64_t(0));
+        s.origins.resize(in.read_count("element origins", 9));
+        for (auto& o : s.origins) {
+            o.born = in.read_double("element origin born");
+            o.by_merge = in.read_bool("element origin by_merge");
+        }
+        driver_.set_state(std::move(s));
+        driver_.load_policies(in);
+        in.expect_end();
+    }
 
 private:
     static aancf::estimate_norm norm_of(const mesh_options& m) {

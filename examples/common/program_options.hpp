@@ -18,11 +18,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "checkpoint.hpp"
 #include "mesh_options.hpp"
 #include "run_folder.hpp"
 
@@ -76,6 +79,14 @@ struct health_options {
     bool strict = false;                 ///< stop with status "unhealthy" when a monitor is exceeded
 };
 
+/// Checkpoints and restarts (checkpoint.hpp, docs/CHECKPOINT.md).
+struct checkpoint_options {
+    /// Write a checkpoint at the first output time at or after every multiple of this, and at the end of
+    /// the run [s]; 0: only when a signal interrupts the run.
+    double every = 0;
+    std::string restart;                 ///< --restart FILE: continue the run of this checkpoint
+};
+
 /// Hard bounds of the ranges in docs/PARAMETERS.md.
 constexpr double hard_max_steps = 1e12;  ///< so that dt / t_end >= 1e-12, far above round-off
 constexpr int max_curvature_samples = 10000;
@@ -89,6 +100,12 @@ struct program_parameters {
     output_options output;
     limit_options limits;
     health_options health;
+    checkpoint_options checkpoint;
+    /// The command lines that made these parameters: the run's, then each restart's (the checkpoint keeps
+    /// them, so that a restart rebuilds the very same parameters); set by parse_and_validate.
+    std::vector<std::vector<std::string>> command_lines;
+    /// With --restart: the checkpoint, read and checked by parse_and_validate.
+    std::shared_ptr<const run_checkpoint> restart_from;
 
     /// Drops default snapshot times after t_end (so a short run keeps the defaults that fit); called when
     /// the user did not give --snapshots, whose times validate() checks.
@@ -163,6 +180,9 @@ struct program_parameters {
                           format_number(h.max_mesh_change_rate));
         if (h.mesh_change_window < 1 || h.mesh_change_window > 1000000)
             reject_option("mesh-change-window", "in [1, 1000000] steps", std::to_string(h.mesh_change_window));
+        if (!(std::isfinite(checkpoint.every) && checkpoint.every >= 0))
+            reject_option("checkpoint-every", "non-negative and finite (0: only at an interruption)",
+                          format_number(checkpoint.every));
     }
 
     /// The run.json "parameters" of these options (the model adds its own).
@@ -196,6 +216,7 @@ struct program_parameters {
         p["max_mesh_change_rate"] = health.max_mesh_change_rate;
         p["mesh_change_window"] = health.mesh_change_window;
         p["strict"] = health.strict;
+        p["checkpoint_every"] = checkpoint.every;
         return p;
     }
 };
@@ -324,6 +345,16 @@ inline void add_limit_and_health_options(CLI::App& app, limit_options& l, health
     app.add_flag("--strict", h.strict, "stop with status \"unhealthy\" (exit 3) when a health monitor is exceeded");
 }
 
+inline void add_checkpoint_options(CLI::App& app, checkpoint_options& c) {
+    app.add_option("--checkpoint-every", c.every,
+                   "write checkpoint.bin at the first output time after every DT and at the end [s]; 0: only "
+                   "when interrupted")
+        ->capture_default_str();
+    app.add_option("--restart", c.restart,
+                   "continue the run of this checkpoint into a new --out folder (--t-end and the output options "
+                   "may be given anew)");
+}
+
 /// The output times: the grid k * output_every up to t_end, t_end itself, and the snapshot times
 /// (run_size::check bounds their number).
 inline std::vector<double> output_times(const program_parameters& p) {
@@ -345,10 +376,13 @@ template <class Model>
 nlohmann::json initial_report(const Model& model, const program_parameters& p) {
     nlohmann::json parameters = p.to_json();
     model.to_json(parameters);
-    return {{"program", Model::name},
-            {"aancf_version", aancf::version_string},
-            {"parameters", parameters},
-            {"status", "running"}};
+    nlohmann::json report = {{"program", Model::name},
+                             {"aancf_version", aancf::version_string},
+                             {"parameters", parameters},
+                             {"status", "running"}};
+    if (p.restart_from)
+        report["restarted_from"] = {{"checkpoint", p.checkpoint.restart}, {"time", p.restart_from->state.t}};
+    return report;
 }
 
 /// What parsing a command line decided: run (proceed), or exit with exit_status and message
@@ -359,11 +393,12 @@ struct parse_outcome {
     std::string message;
 };
 
-/// Parses `args` (without the program name) into the model's options and `p`, then validates them and
-/// the size of the run; writes nothing. The model's set_defaults(p) runs first (program.hpp).
-template <class Model>
-parse_outcome parse_and_validate(Model& model, program_parameters& p, const std::vector<std::string>& args) {
-    model.set_defaults(p);
+/// Parses `args` into the model's options and `p` (options not given keep their values), then calls
+/// after(app); false with `outcome` set for --help (0), a parse error or an std::invalid_argument from
+/// after (2).
+template <class Model, class After>
+bool parse_into(Model& model, program_parameters& p, const std::vector<std::string>& args, parse_outcome& outcome,
+                After&& after) {
     CLI::App app{std::string("aancf ") + Model::name + ": " + Model::description + " (SI units)"};
     add_mesh_options(app, p.mesh);
     model.add_options(app);
@@ -371,30 +406,169 @@ parse_outcome parse_and_validate(Model& model, program_parameters& p, const std:
     add_cable_options(app, p.cable);
     add_output_options(app, p.output);
     add_limit_and_health_options(app, p.limits, p.health);
-    parse_outcome outcome;
+    add_checkpoint_options(app, p.checkpoint);
     try {
         std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
         app.parse(reversed);
     } catch (const CLI::CallForHelp&) {
         outcome.message = app.help();
-        return outcome;
+        return false;
     } catch (const CLI::CallForAllHelp&) {
         outcome.message = app.help("", CLI::AppFormatMode::All);
-        return outcome;
+        return false;
     } catch (const CLI::ParseError& e) {
         outcome.exit_status = e.get_exit_code() == 0 ? 0 : 2;
         outcome.message = std::string(Model::name) + ": " + e.what() + "\nRun with --help for more information.";
-        return outcome;
+        return false;
     }
-    if (app.count("--snapshots") == 0) p.drop_default_snapshots_after_end();
     try {
-        apply_preset(p.mesh, p.integrator.dt, [&](const char* option) { return app.count(option) > 0; });
+        after(app);
     } catch (const std::invalid_argument& e) {
         outcome.exit_status = 2;
         outcome.message = std::string(Model::name) + ": " + e.what();
-        return outcome;
+        return false;
     }
+    return true;
+}
+
+/// The run.json "parameters" keys a restart may change (--t-end, the output options, the limits of a run's
+/// size and the checkpoint interval); every other one must be the checkpoint's.
+inline bool restart_may_change(const std::string& key) {
+    for (const char* k : {"t_end", "output_every", "snapshots", "curvature_samples", "vtk_every", "probes", "out",
+                          "overwrite", "max_steps", "max_memory_mb", "checkpoint_every"})
+        if (key == k) return true;
+    return false;
+}
+
+/// The option of a run.json "parameters" key ("max_steps" -> "--max-steps").
+inline std::string option_of_key(const std::string& key) {
+    if (key == "max_memory_mb") return "--max-memory";
+    std::string option = "--" + key;
+    std::replace(option.begin(), option.end(), '_', '-');
+    return option;
+}
+
+namespace detail {
+template <class Model>
+nlohmann::json parameters_json(const Model& model, const program_parameters& p) {
+    nlohmann::json j = p.to_json();
+    model.to_json(j);
+    return j;
+}
+
+/// The model's default snapshot times up to t_end (for a run that never named --snapshots).
+template <class Model>
+std::vector<double> default_snapshots(double t_end) {
+    Model model;
+    program_parameters d;
+    model.set_defaults(d);
+    d.integrator.t_end = t_end;
+    d.drop_default_snapshots_after_end();
+    return d.output.snapshots;
+}
+
+/// --restart FILE (docs/CHECKPOINT.md): reads and checks the checkpoint, rebuilds the parameters of the run
+/// that wrote it from its command lines, then applies `args` (this restart's command line), refusing any
+/// option that differs from the checkpoint's except --t-end, the output options and the limits. Throws
+/// std::invalid_argument naming the option or the checkpoint and the reason.
+template <class Model>
+void prepare_restart(Model& model, program_parameters& p, const std::vector<std::string>& args) {
+    const std::string file = p.checkpoint.restart;
+    std::shared_ptr<run_checkpoint> checkpoint;
     try {
+        checkpoint = std::make_shared<run_checkpoint>(read_checkpoint_file(file));
+    } catch (const checkpoint_error& e) {
+        throw usage_error(std::string("--restart ") + e.what());
+    }
+    const auto refuse = [&](const std::string& why) { throw usage_error("--restart " + file + ": " + why); };
+    if (checkpoint->program != Model::name) refuse("a checkpoint of " + checkpoint->program + ", not of " + Model::name);
+
+    // the parameters of the run that wrote it, from its command lines
+    Model original_model;
+    program_parameters original;
+    original_model.set_defaults(original);
+    bool snapshots_given = false;
+    for (std::size_t k = 0; k < checkpoint->command_lines.size(); ++k) {
+        parse_outcome o;
+        const bool parsed = parse_into(original_model, original, checkpoint->command_lines[k], o, [&](CLI::App& app) {
+            snapshots_given = snapshots_given || app.count("--snapshots") > 0;
+            if (k == 0)
+                apply_preset(original.mesh, original.integrator.dt,
+                             [&](const char* option) { return app.count(option) > 0; });
+        });
+        if (!parsed) refuse("its command line (" + std::to_string(k + 1) + ") does not parse: " + o.message);
+    }
+    if (!snapshots_given) original.output.snapshots = default_snapshots<Model>(original.integrator.t_end);
+    nlohmann::json saved;
+    try {
+        saved = nlohmann::json::parse(checkpoint->parameters_json);
+    } catch (const nlohmann::json::exception&) {
+        refuse("its parameters are not JSON");
+    }
+    const nlohmann::json replayed = parameters_json(original_model, original);
+    if (!saved.is_object()) refuse("its parameters are not a JSON object");
+    for (const auto& [key, value] : replayed.items())
+        if (key != "out" && key != "overwrite" && (!saved.contains(key) || saved[key] != value))
+            refuse("its parameter " + key + " is " + (saved.contains(key) ? saved[key].dump() : "missing") +
+                   ", but its command line gives " + value.dump() + " (written by aancf " +
+                   checkpoint->aancf_version + ")");
+    if (saved.size() != replayed.size()) refuse("it has parameters this program does not know");
+
+    // this restart's options on top
+    model = original_model;
+    p = original;
+    p.output.out.clear();
+    p.output.overwrite = false;
+    p.checkpoint.restart.clear();
+    const nlohmann::json before = parameters_json(model, p);
+    bool snapshots_now = false;
+    parse_outcome o;
+    if (!parse_into(model, p, args, o, [&](CLI::App& app) { snapshots_now = app.count("--snapshots") > 0; }))
+        throw usage_error(o.message);
+    const nlohmann::json after = parameters_json(model, p);
+    for (const auto& [key, value] : after.items())
+        if (!restart_may_change(key) && before[key] != value)
+            throw usage_error(option_of_key(key) + " " + value.dump() + " differs from the checkpoint's " +
+                              before[key].dump() + ": a restart (--restart " + file +
+                              ") continues the same run; only --t-end, the output options, --max-steps, "
+                              "--max-memory and --checkpoint-every may be given anew");
+    if (!snapshots_given && !snapshots_now) p.output.snapshots = default_snapshots<Model>(p.integrator.t_end);
+    if (p.output.out.empty()) refuse("needs --out DIR, a new folder for the continued run");
+    const double t = checkpoint->state.t;
+    if (!(p.integrator.t_end > t + 1e-9 * std::max(1.0, t)))
+        reject_option("t-end", "after the checkpoint's time " + format_number(t) + " s (--restart " + file + ")",
+                      format_number(p.integrator.t_end));
+    namespace fs = std::filesystem;
+    std::error_code error;
+    const fs::path source = fs::weakly_canonical(fs::absolute(file).parent_path(), error);
+    const fs::path target = fs::weakly_canonical(fs::absolute(p.output.out), error);
+    if (!error && source == target)
+        throw usage_error("--out " + p.output.out + " is the folder of the checkpoint (--restart " + file +
+                          "); a restart continues into a new folder");
+    p.command_lines = checkpoint->command_lines;
+    p.command_lines.push_back(args);
+    p.restart_from = std::move(checkpoint);
+}
+}  // namespace detail
+
+/// Parses `args` (without the program name) into the model's options and `p`, then validates them and
+/// the size of the run; writes nothing. The model's set_defaults(p) runs first (program.hpp). With
+/// --restart FILE the checkpoint is read and checked here too (detail::prepare_restart).
+template <class Model>
+parse_outcome parse_and_validate(Model& model, program_parameters& p, const std::vector<std::string>& args) {
+    model.set_defaults(p);
+    parse_outcome outcome;
+    const bool parsed = parse_into(model, p, args, outcome, [&](CLI::App& app) {
+        if (app.count("--snapshots") == 0) p.drop_default_snapshots_after_end();
+        if (app.count("--restart") == 0)
+            apply_preset(p.mesh, p.integrator.dt, [&](const char* option) { return app.count(option) > 0; });
+    });
+    if (!parsed) return outcome;
+    try {
+        if (!p.checkpoint.restart.empty())
+            detail::prepare_restart(model, p, args);
+        else
+            p.command_lines = {args};
         p.validate();
         model.validate(p);
         run_size::check(p);

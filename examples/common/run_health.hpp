@@ -31,10 +31,12 @@
 #include <Eigen/SparseCore>
 
 #include <aancf/diagnostics.hpp>
+#include <aancf/io/state_stream.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -64,6 +66,24 @@ public:
         have_previous_ = true;
     }
     double work() const { return work_; }
+
+    /// For a checkpoint (checkpoint.hpp): the integral so far and its left end.
+    std::string saved_state() const {
+        aancf::state_writer out;
+        out.write_bool(have_previous_);
+        out.write_double(previous_power_);
+        out.write_double(previous_time_);
+        out.write_double(work_);
+        return out.bytes();
+    }
+    void restore(const std::string& bytes) {
+        aancf::state_reader in(bytes, "checkpoint support work");
+        have_previous_ = in.read_bool("have_previous");
+        previous_power_ = in.read_double("previous_power");
+        previous_time_ = in.read_double("previous_time");
+        work_ = in.read_double("work");
+        in.expect_end();
+    }
 
 private:
     Eigen::SparseMatrix<double> jacobian_;
@@ -123,6 +143,38 @@ public:
     }
 
     bool exceeded() const { return energy_exceeded_at_ >= 0 || rate_exceeded_at_ >= 0; }
+
+    /// For a checkpoint (checkpoint.hpp): everything the monitors remember (not the options).
+    std::string saved_state() const {
+        aancf::state_writer out;
+        out.write_bool(have_initial_);
+        for (double v : {initial_total_, peak_, support_work_, max_energy_error_, max_energy_error_time_,
+                         energy_exceeded_at_, max_rate_, max_rate_time_, rate_exceeded_at_})
+            out.write_double(v);
+        out.write_size(window_.size());
+        for (std::size_t v : window_) out.write_size(v);
+        out.write_size(steps_);
+        out.write_size(warnings_.size());
+        for (const auto& w : warnings_) out.write_string(w);
+        return out.bytes();
+    }
+    /// Throws aancf::state_stream_error if the bytes do not fit these options (another window).
+    void restore(const std::string& bytes) {
+        aancf::state_reader in(bytes, "checkpoint health monitors");
+        have_initial_ = in.read_bool("have_initial");
+        for (double* v : {&initial_total_, &peak_, &support_work_, &max_energy_error_, &max_energy_error_time_,
+                          &energy_exceeded_at_, &max_rate_, &max_rate_time_, &rate_exceeded_at_})
+            *v = in.read_double("health value");
+        const std::size_t window = in.read_count("mesh-change window", 8);
+        if (window != window_.size())
+            in.fail("mesh-change window of " + std::to_string(window) + " steps, the run's is " +
+                    std::to_string(window_.size()));
+        for (std::size_t& v : window_) v = in.read_size("mesh-change window entry", ~std::uint64_t(0));
+        steps_ = in.read_size("health steps", ~std::uint64_t(0));
+        warnings_.resize(in.read_count("health warnings", 8));
+        for (auto& w : warnings_) w = in.read_string("health warning");
+        in.expect_end();
+    }
     const std::vector<std::string>& warnings() const { return warnings_; }
 
     /// run.json "health".

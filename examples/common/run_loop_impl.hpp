@@ -15,12 +15,17 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "checked_output.hpp"
+#include "checkpoint.hpp"
 #include "mesh_options.hpp"
 #include "program_options.hpp"
 #include "run_folder.hpp"
@@ -45,12 +50,36 @@ inline const char* signal_name(int signal) {
     }
 }
 
+/// An output file of the run loop: its name in the folder, its header, whether this run writes it.
+struct output_file_slot {
+    const char* name;
+    const char* header;
+    bool wanted;
+    row_file* file;
+};
+
+/// Copies the first `mark.bytes` bytes of `from`/`mark.name` into `file` (the rows of a run up to its
+/// checkpoint, for a restart), checking their CRC-32 against the mark; throws output_error.
+inline void copy_output_prefix(const std::filesystem::path& from, const output_file_mark& mark, row_file& file) {
+    const std::filesystem::path source = from / mark.name;
+    std::ifstream in(source, std::ios::binary);
+    std::string prefix(static_cast<std::size_t>(mark.bytes), '\0');
+    if (!in || !in.read(prefix.data(), static_cast<std::streamsize>(prefix.size())))
+        throw output_error("reading the rows up to the checkpoint from " + source.string() + " failed");
+    if (crc32_of(prefix) != mark.crc)
+        throw output_error(source.string() + " changed since the checkpoint (its first " + std::to_string(mark.bytes) +
+                           " bytes have another CRC-32)");
+    file.text(prefix);
+    file.flush();
+}
+
 /// run_with() with the mesh hook given (mesh_options.hpp's with_mesh_hook chooses it).
 template <class Element, class Hook>
 run_summary run_with_hook(const model_interface<Element>& model, const program_parameters& p, Hook hook,
                           const run_folder& folder, nlohmann::json report) {
     run_summary summary;
     const double time_tolerance = 1e-9 * std::max(1.0, p.integrator.t_end);
+    const run_checkpoint* restart = p.restart_from.get();
     auto problem = model.make_problem(p);
     const std::size_t tip_id = problem.mesh().node_at(problem.mesh().node_count() - 1).id;
 
@@ -63,11 +92,19 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
 
     health_monitor health(p.health, model.name);
     support_work work_of_supports;
-    work_of_supports.after_step(sim);
     row_file history, events, snapshots, curvature, shape, probes;
+    const std::vector<output_file_slot> files = {
+        {"history.csv", "t,elements,tip_x,tip_y,tip_vx,tip_vy,kinetic,strain,gravity,dissipated,total\n", true, &history},
+        {"events.csv", "t,action,element,x0,x1,length,dq_d0,dq_d1,energy_before,energy_after\n", true, &events},
+        {"snapshots.csv", "t,node,s,x,y\n", true, &snapshots},
+        {"curvature.csv", "t,s,curvature\n", true, &curvature},
+        {"shape.csv", "t,s,x,y\n", true, &shape},
+        {"probes.csv", "t,s,x,y\n", !p.output.probes.empty(), &probes}};
     std::unique_ptr<aancf::vtk_collection> vtk;
-    double next_vtk_time = 0, integration_time = 0;
-    std::size_t events_written = 0;
+    double next_vtk_time = 0, integration_time = 0, checkpoint_time = 0;
+    std::size_t events_written = 0, mesh_changes_before = 0, checkpoints = 0;
+    double last_recorded_time = -1, next_checkpoint_time = p.checkpoint.every, last_checkpoint_time = -1;
+    const auto mesh_changes = [&]() { return mesh_changes_before + hook.events().size(); };
 
     auto is_snapshot = [&](double t) {
         return std::any_of(p.output.snapshots.begin(), p.output.snapshots.end(),
@@ -77,6 +114,7 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
         const auto& state = sim.state();
         const auto& cable = sim.problem();
         const auto& mesh = cable.mesh();
+        last_recorded_time = state.t;
         if (vtk && state.t >= next_vtk_time - time_tolerance) {
             vtk->write(state.t, aancf::sample_centre_line(cable, state.q, p.output.curvature_samples));
             next_vtk_time = (std::floor((state.t + time_tolerance) / p.output.vtk_every) + 1) * p.output.vtk_every;
@@ -123,12 +161,57 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
         }
         events.flush();
     };
+    // The checkpoint (checkpoint.hpp) of the run as it is now, between two steps with every row written;
+    // run.json then names it.
+    auto write_checkpoint = [&]() {
+        const auto started = std::chrono::steady_clock::now();
+        write_events();
+        run_checkpoint c;
+        c.program = model.name;
+        c.aancf_version = aancf::version_string;
+        c.command_lines = p.command_lines;
+        c.parameters_json = report["parameters"].dump();
+        c.last_recorded_time = last_recorded_time;
+        c.next_vtk_time = next_vtk_time;
+        if (vtk)
+            for (const auto& frame : vtk->entries()) c.vtk_times.push_back(frame.t);
+        for (const auto& slot : files) {
+            if (slot.file->path().empty()) continue;
+            slot.file->flush();
+            c.files.push_back({slot.name, slot.file->bytes_written(), slot.file->crc()});
+        }
+        c.mesh_changes = mesh_changes();
+        c.integration_time = integration_time;
+        const auto& mesh = sim.problem().mesh();
+        c.nodes = mesh.nodes();
+        c.next_node_id = mesh.next_id();
+        c.topology_version = mesh.topology_version();
+        c.state = sim.state();
+        c.stepper = stepper.saved_state();
+        c.simulation = sim.saved_state();
+        c.support_work = work_of_supports.saved_state();
+        c.health = health.saved_state();
+        c.mesh_hook = hook.saved_state();
+        write_checkpoint_file(folder.file(checkpoint_file_name), c);
+        report["checkpoint"] = checkpoint_file_name;
+        report["checkpoint_time"] = c.state.t;
+        folder.write_report(report);
+        last_checkpoint_time = c.state.t;
+        ++checkpoints;
+        checkpoint_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    };
+    auto checkpoint_if_due = [&]() {
+        const double t = sim.state().t, every = p.checkpoint.every;
+        if (!(every > 0) || t < next_checkpoint_time - time_tolerance) return;
+        write_checkpoint();
+        next_checkpoint_time = (std::floor((t + time_tolerance) / every) + 1) * every;
+    };
     // After every step (simulation::run_to calls it): the mesh hook, then the health of the mesh changes;
     // a signal or an unhealthy --strict run stops here, after a complete step and its mesh change.
     auto step_hook = [&](auto& s) {
         work_of_supports.after_step(s);
         const bool changed = hook(s);
-        health.check_mesh_changes(s.state().t, hook.events().size());
+        health.check_mesh_changes(s.state().t, mesh_changes());
         const int signal = interrupt_guard::pending();
         if (signal != 0 || (p.health.strict && health.exceeded())) {
             if (changed) s.on_topology_change();
@@ -138,32 +221,82 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
     };
 
     try {
-        history = row_file(folder.file("history.csv"));
-        events = row_file(folder.file("events.csv"));
-        snapshots = row_file(folder.file("snapshots.csv"));
-        curvature = row_file(folder.file("curvature.csv"));
-        shape = row_file(folder.file("shape.csv"));
-        history.text("t,elements,tip_x,tip_y,tip_vx,tip_vy,kinetic,strain,gravity,dissipated,total\n");
-        events.text("t,action,element,x0,x1,length,dq_d0,dq_d1,energy_before,energy_after\n");
-        snapshots.text("t,node,s,x,y\n");
-        curvature.text("t,s,curvature\n");
-        shape.text("t,s,x,y\n");
-        if (!p.output.probes.empty()) {
-            probes = row_file(folder.file("probes.csv"));
-            probes.text("t,s,x,y\n");
+        if (restart) {  // the state, the stepper, the monitors and the mesh hook as they were (docs/CHECKPOINT.md)
+            const auto& c = *restart;
+            problem.restore_mesh(aancf::line_mesh<double>::restore(c.nodes, static_cast<std::size_t>(c.next_node_id),
+                                                                   static_cast<std::size_t>(c.topology_version)));
+            sim.restore(c.state, c.simulation);
+            stepper.restore(problem, sim.state(), c.stepper);
+            work_of_supports.restore(c.support_work);
+            health.restore(c.health);
+            hook.restore(c.mesh_hook);
+            mesh_changes_before = static_cast<std::size_t>(c.mesh_changes);
+            integration_time = c.integration_time;
+            next_vtk_time = c.next_vtk_time;
+            last_recorded_time = c.last_recorded_time;
+            if (p.checkpoint.every > 0)
+                next_checkpoint_time =
+                    (std::floor((c.state.t + time_tolerance) / p.checkpoint.every) + 1) * p.checkpoint.every;
+        } else {
+            work_of_supports.after_step(sim);
         }
-        if (p.output.vtk_every > 0) vtk = std::make_unique<aancf::vtk_collection>(folder.file("vtk"), "cable");
+        // the files: with a restart, the rows up to the checkpoint copied from its folder, then the rows after
+        const std::filesystem::path source =
+            restart ? std::filesystem::absolute(p.checkpoint.restart).parent_path() : std::filesystem::path();
+        for (const auto& slot : files) {
+            if (!slot.wanted) continue;
+            *slot.file = row_file(folder.file(slot.name));
+            const output_file_mark* mark = nullptr;
+            if (restart)
+                for (const auto& m : restart->files)
+                    if (m.name == slot.name) mark = &m;
+            if (mark)
+                copy_output_prefix(source, *mark, *slot.file);
+            else
+                slot.file->text(slot.header);
+        }
+        if (p.output.vtk_every > 0) {
+            vtk = std::make_unique<aancf::vtk_collection>(folder.file("vtk"), "cable");
+            if (restart && !restart->vtk_times.empty()) {
+                std::vector<aancf::vtk_collection::entry> frames;
+                for (std::size_t k = 0; k < restart->vtk_times.size(); ++k) {
+                    std::ostringstream name;
+                    name << "cable_" << std::setw(4) << std::setfill('0') << k << ".vtp";
+                    std::error_code error;
+                    std::filesystem::copy_file(source / "vtk" / name.str(), folder.file("vtk") / name.str(),
+                                               std::filesystem::copy_options::overwrite_existing, error);
+                    if (error)
+                        throw output_error("copying " + (source / "vtk" / name.str()).string() + " failed: " +
+                                           error.message());
+                    frames.push_back({restart->vtk_times[k], name.str()});
+                }
+                vtk->resume(std::move(frames));
+            }
+        }
 
         const auto times = output_times(p);
-        hook.prepare(sim);
-        write_events();
-        record(is_snapshot(0));
-        if (p.health.strict && health.exceeded()) throw run_stopped{0, health.warnings().front()};
-        for (std::size_t k = 1; k < times.size(); ++k) {
+        std::size_t first = 1;
+        if (!restart) {
+            hook.prepare(sim);
+            write_events();
+            record(is_snapshot(0));
+            if (p.health.strict && health.exceeded()) throw run_stopped{0, health.warnings().front()};
+        } else {
+            const double t = sim.state().t;
+            first = 0;
+            while (first < times.size() && times[first] <= t + time_tolerance) ++first;
+            // stopped right at an output time, before its rows: write them now
+            if (first > 0 && std::abs(times[first - 1] - t) <= time_tolerance && last_recorded_time < t - time_tolerance) {
+                write_events();
+                record(is_snapshot(t));
+                if (p.health.strict && health.exceeded()) throw run_stopped{0, health.warnings().front()};
+            }
+        }
+        for (std::size_t k = first; k < times.size(); ++k) {
             if (const int signal = interrupt_guard::pending()) throw run_stopped{signal, {}};
             const auto t0 = std::chrono::steady_clock::now();
             try {
-                sim.run_to(times[k], p.integrator.dt, step_hook);
+                sim.resume_to(times[k], p.integrator.dt, step_hook, sim.position());
             } catch (...) {
                 integration_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 throw;
@@ -172,7 +305,9 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
             write_events();
             record(is_snapshot(times[k]));
             if (p.health.strict && health.exceeded()) throw run_stopped{0, health.warnings().front()};
+            checkpoint_if_due();
         }
+        if (p.checkpoint.every > 0 && last_checkpoint_time != sim.state().t) write_checkpoint();
         for (auto* file : {&history, &events, &snapshots, &curvature, &shape, &probes}) file->close();
         summary.status = "completed";
     } catch (const run_stopped& stop) {
@@ -181,8 +316,6 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
         summary.error = stop.signal != 0 ? std::string("interrupted by ") + signal_name(stop.signal)
                                          : "stopped by --strict: " + stop.reason;
         if (stop.signal != 0) report["signal"] = stop.signal;
-        // CHECKPOINT (issue 11, a later task): write the checkpoint of the state here, after the complete
-        // step, and name it in run.json ("checkpoint": "<file name in the folder>").
     } catch (const output_error& error) {
         summary.status = "failed";
         summary.exit_status = 1;
@@ -193,11 +326,13 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
         summary.error = error.what();
     }
     if (summary.status != "completed") {
-        // keep what was computed: the events so far and every buffered row
+        // keep what was computed: the events so far and every buffered row; an interrupted run also its
+        // checkpoint, after the complete step it stopped at
         try {
             write_events();
             for (auto* file : {&history, &events, &snapshots, &curvature, &shape, &probes}) file->close();
-        } catch (const output_error& error) {
+            if (summary.status == "interrupted") write_checkpoint();
+        } catch (const std::exception& error) {
             if (summary.status != "failed") summary.error += "; " + std::string(error.what());
             summary.status = "failed";
             summary.exit_status = 1;
@@ -216,7 +351,7 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
     if (!summary.error.empty()) report["error"] = summary.error;
     report["final_time"] = summary.final_time;
     report["final_elements"] = summary.final_elements;
-    report["mesh_changes"] = hook.events().size();
+    report["mesh_changes"] = mesh_changes();
     report["counters"] = {{"steps", c.steps},
                           {"rejected_steps", c.rejected_steps},
                           {"newton_iterations", c.newton_iterations},
@@ -228,6 +363,7 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
     report["health"] = health.to_json();
     report["wall_time_integration_s"] = integration_time;
     report["microseconds_per_step"] = c.steps ? 1e6 * integration_time / double(c.steps) : 0.0;
+    if (checkpoints > 0) report["checkpoints"] = {{"written", checkpoints}, {"wall_time_s", checkpoint_time}};
     try {
         folder.write_report(report);
     } catch (const output_error& error) {

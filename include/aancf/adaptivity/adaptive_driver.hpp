@@ -18,7 +18,8 @@
 ///     for (const auto& e : driver.events()) ...   // e.t, e.action, e.x0, e.x1, e.dq_d0, e.energy_before, ...
 ///
 /// Policies may keep state (the estimator and the marker are held by value and called non-const). The
-/// driver's own state (step count, last check, how each element was made) is adaptive_driver_state.
+/// driver's own state (step count, last check, how each element was made) is adaptive_driver_state; with the
+/// policies' states (policy_state.hpp) it is what a checkpoint saves (set_state, save_policies, load_policies).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -38,6 +39,7 @@
 #include "aancf/adaptivity/marks.hpp"
 #include "aancf/adaptivity/markers.hpp"
 #include "aancf/adaptivity/merge_rules.hpp"
+#include "aancf/adaptivity/policy_state.hpp"
 #include "aancf/adaptivity/recovery_estimator.hpp"
 #include "aancf/mesh/mesh_change.hpp"
 
@@ -77,6 +79,8 @@ public:
           merge_rule_(std::move(merge_rule)),
           rules_(rules) {
         check_merge_rule<MergeRule>();
+        check_policy_state<Estimator>();
+        check_policy_state<Marker>();
         rules_.validate();
     }
 
@@ -86,6 +90,17 @@ public:
     const adaptation_rules& rules() const { return rules_; }
     const std::vector<adaptation_log_entry>& events() const { return events_; }
     const adaptive_driver_state& state() const { return state_; }
+    /// For a restart: the driver's state as state() gave it (the event log is not part of it).
+    void set_state(adaptive_driver_state state) { state_ = std::move(state); }
+    /// The estimator's and the marker's states, those that have one (policy_state.hpp).
+    void save_policies(state_writer& out) const {
+        save_policy_state(estimator_, out);
+        save_policy_state(marker_, out);
+    }
+    void load_policies(state_reader& in) {
+        load_policy_state(estimator_, in);
+        load_policy_state(marker_, in);
+    }
     /// Wall time spent in the checks (estimate, mark, rules; not the execution of the changes) [s].
     double check_seconds() const { return check_seconds_; }
 

@@ -10,7 +10,8 @@
 ///     aancf::adaptive_driver driver(std::move(estimator), std::move(marker), std::move(rule), rules);
 ///
 /// An estimator without merged_indicator() gives +infinity for every pair (no merges); one without
-/// split_fraction() gives 0.5.
+/// split_fraction() gives 0.5. save_state / load_state (policy_state.hpp) forward to the wrapped policy, and
+/// do nothing for one without a state.
 #include <functional>
 #include <limits>
 #include <memory>
@@ -22,6 +23,7 @@
 #include "aancf/adaptivity/estimator.hpp"
 #include "aancf/adaptivity/markers.hpp"
 #include "aancf/adaptivity/merge_rules.hpp"
+#include "aancf/adaptivity/policy_state.hpp"
 
 namespace aancf {
 
@@ -47,6 +49,8 @@ public:
     }
     double split_fraction(const context& ctx, std::size_t i) { return self_->split_fraction(ctx, i); }
     double global_estimate(const std::vector<double>& eta) const { return self_->global_estimate(eta); }
+    void save_state(state_writer& out) const { self_->save_state(out); }
+    void load_state(state_reader& in) { self_->load_state(in); }
     /// The wrapped estimator, if it is an E.
     template <class E>
     const E* target() const {
@@ -61,6 +65,8 @@ private:
         virtual double merged_indicator(const context&, std::size_t, const std::vector<double>&) = 0;
         virtual double split_fraction(const context&, std::size_t) = 0;
         virtual double global_estimate(const std::vector<double>&) const = 0;
+        virtual void save_state(state_writer&) const = 0;
+        virtual void load_state(state_reader&) = 0;
         virtual std::unique_ptr<concept_t> clone() const = 0;
     };
     template <class E>
@@ -82,6 +88,8 @@ private:
         double global_estimate(const std::vector<double>& eta) const override {
             return global_estimate_of(estimator, eta);
         }
+        void save_state(state_writer& out) const override { save_policy_state(estimator, out); }
+        void load_state(state_reader& in) override { load_policy_state(estimator, in); }
         std::unique_ptr<concept_t> clone() const override { return std::make_unique<model>(estimator); }
         E estimator;
     };
@@ -105,17 +113,23 @@ public:
     }
 
     mark_proposal propose(const context& ctx, const indicator_set& eta) { return self_->propose(ctx, eta); }
+    void save_state(state_writer& out) const { self_->save_state(out); }
+    void load_state(state_reader& in) { self_->load_state(in); }
 
 private:
     struct concept_t {
         virtual ~concept_t() = default;
         virtual mark_proposal propose(const context&, const indicator_set&) = 0;
+        virtual void save_state(state_writer&) const = 0;
+        virtual void load_state(state_reader&) = 0;
         virtual std::unique_ptr<concept_t> clone() const = 0;
     };
     template <class M>
     struct model final : concept_t {
         explicit model(M m) : marker(std::move(m)) {}
         mark_proposal propose(const context& ctx, const indicator_set& eta) override { return marker.propose(ctx, eta); }
+        void save_state(state_writer& out) const override { save_policy_state(marker, out); }
+        void load_state(state_reader& in) override { load_policy_state(marker, in); }
         std::unique_ptr<concept_t> clone() const override { return std::make_unique<model>(marker); }
         M marker;
     };

@@ -20,14 +20,18 @@
 ///     aancf::look_ahead<aancf::curvature_jump_estimator> estimator({}, 0.05);   // 50 ms ahead
 ///
 /// It keeps two copies of E (one for each state), so a stateful E sees each state's history separately, and
-/// the state of its last check (q, q_dot, t, the mesh's topology version).
+/// the state of its last check (q, q_dot, t, the mesh's topology version): save_state / load_state
+/// (policy_state.hpp) write and read that, and the two copies' states if E has one.
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "aancf/adaptivity/adaptation_context.hpp"
 #include "aancf/adaptivity/estimator.hpp"
+#include "aancf/adaptivity/policy_state.hpp"
 #include "aancf/element/shape_functions.hpp"
 #include "aancf/model/cable_properties.hpp"
 
@@ -72,6 +76,35 @@ public:
     }
 
     double global_estimate(const std::vector<double>& eta) const { return global_estimate_of(now_, eta); }
+
+    /// The last check's state (policy_state.hpp); the prediction itself is scratch of a check.
+    void save_state(state_writer& out) const {
+        out.write_bool(has_last_);
+        out.write_double(last_t_);
+        out.write_size(last_topology_);
+        out.write_vector(last_q_);
+        out.write_vector(last_q_dot_);
+        out.write_doubles(last_nodes_);
+        save_policy_state(now_, out);
+        save_policy_state(ahead_, out);
+    }
+    /// Throws state_stream_error if the sizes do not fit together.
+    void load_state(state_reader& in) {
+        has_last_ = in.read_bool("look_ahead has_last");
+        last_t_ = in.read_double("look_ahead last_t");
+        last_topology_ = in.read_size("look_ahead last_topology", ~std::uint64_t(0));
+        last_q_ = in.read_vector("look_ahead last_q");
+        last_q_dot_ = in.read_vector("look_ahead last_q_dot");
+        last_nodes_ = in.read_doubles("look_ahead last_nodes");
+        if (has_last_ && (last_nodes_.size() < 2 || last_q_.size() != Eigen::Index(4 * last_nodes_.size()) ||
+                          last_q_dot_.size() != last_q_.size()))
+            in.fail("look_ahead: the last check's state has " + std::to_string(last_q_.size()) + " coordinates for " +
+                    std::to_string(last_nodes_.size()) + " nodes");
+        for (std::size_t j = 1; has_last_ && j < last_nodes_.size(); ++j)
+            if (!(last_nodes_[j] > last_nodes_[j - 1])) in.fail("look_ahead: the last check's nodes are not increasing");
+        load_policy_state(now_, in);
+        load_policy_state(ahead_, in);
+    }
 
 private:
     /// The prediction (6.3), if there is one: from the averaged rates since the last check on this mesh, or

@@ -226,6 +226,29 @@ public:
         return false;
     }
 
+    /// Replaces the mesh by `mesh` (a checkpoint's, issue 11) and rebuilds every cache for it, as divide() and
+    /// merge() do, so that the problem is the one that had this mesh. Throws std::invalid_argument, leaving
+    /// the problem as it was, if a node that carries a constraint, point mass or point force is not in it,
+    /// or if it spans another length.
+    void restore_mesh(line_mesh<scalar> mesh) {
+        const auto require_node = [&](std::size_t id, const std::string& what) {
+            if (!mesh.index_of(id))
+                throw std::invalid_argument("cable_problem::restore_mesh: node " + std::to_string(id) + " (" + what +
+                                            ") is not in the restored mesh");
+        };
+        for (const auto& c : constraints_)
+            for (std::size_t id : c.node_ids) require_node(id, "constraint " + c.name);
+        for (const auto& m : point_masses_) require_node(m.node_id, "a point mass");
+        for (const auto& f : point_forces_) require_node(f.node_id, "a point force");
+        if (mesh.node_at(0).s != mesh_.node_at(0).s || mesh.nodes().back().s != mesh_.nodes().back().s)
+            throw std::invalid_argument("cable_problem::restore_mesh: the restored mesh spans [" +
+                                        std::to_string(mesh.node_at(0).s) + ", " + std::to_string(mesh.nodes().back().s) +
+                                        "] m, the cable [" + std::to_string(mesh_.node_at(0).s) + ", " +
+                                        std::to_string(mesh_.nodes().back().s) + "] m");
+        mesh_ = std::move(mesh);
+        rebuild();
+    }
+
     /// Divides element i at the fraction xi of its length (mesh and caches; the state is transferred
     /// separately, see state_transfer.hpp).
     mesh_change<scalar> divide(std::size_t i, scalar xi = scalar(0.5)) {

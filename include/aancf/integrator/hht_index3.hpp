@@ -100,8 +100,8 @@ enum class acceleration_predictor : std::uint8_t {
 
 /// What the stepper carries from step to step beyond the state (t, q, q_dot, q_dd, lambda): the HHT
 /// history vector and the predictor's data. A plain struct, so that it can be read and set as a whole
-/// (for a checkpoint; hht_index3::history()). The kept factorisation of a modified Newton iteration is not
-/// part of it: it is a cache (a restart refactorises, which moves the iterates within the tolerances).
+/// (hht_index3::history()). The kept factorisation of a modified Newton iteration is not part of it; a
+/// checkpoint holds it in hht_stepper_state.
 struct hht_history {
     Eigen::VectorXd force_history;    ///< (Phi_q^T lambda - Q)_n [N], the HHT alpha term
     Eigen::VectorXd previous_q_ddot;  ///< q_dd,n-1 (empty: none since the last (re)start)
@@ -117,6 +117,24 @@ struct hht_history {
 struct hht_counters {
     std::size_t steps = 0, rejected_steps = 0, newton_iterations = 0, factorizations = 0, symbolic_analyses = 0,
                 force_evaluations = 0, jacobian_evaluations = 0;
+};
+
+/// Everything the stepper carries between steps that decides a later step's floating-point result, for a
+/// checkpoint and a bit-exact restart (issue 11; hht_index3::saved_state() and restore()): the history and
+/// predictor, the counters, the damping power of the last step, and the kept factorisation of a modified
+/// Newton iteration as the values of the iteration matrix and of the constraint Jacobian it was made from
+/// (in the problem's patterns), the step it was made for and its residual scaling. A restore refactorises
+/// exactly those values, which gives the very same factors (the factorisation is a deterministic function
+/// of them), so the run goes on as if it had never stopped.
+struct hht_stepper_state {
+    hht_history history;
+    hht_counters counters;
+    double damping_power = 0;           ///< [W]
+    bool factorization_valid = false;
+    double factorized_step = 0;         ///< [s]
+    Eigen::VectorXd factorized_matrix;      ///< the iteration matrix's values (empty if none is kept)
+    Eigen::VectorXd factorized_constraints; ///< the constraint Jacobian's values it was factorised with
+    Eigen::VectorXd residual_scale;         ///< beta h^2 / |A_ii| [m/N]
 };
 
 /// What try_step found; the state is advanced only if converged.
@@ -173,6 +191,72 @@ public:
     double damping_power() const { return damping_power_; }
     /// The HHT history and predictor data (hht_history).
     const hht_history& history() const { return history_; }
+
+    /// What a checkpoint saves of the stepper (hht_stepper_state).
+    hht_stepper_state saved_state() const {
+        hht_stepper_state s;
+        s.history = history_;
+        s.counters = counters_;
+        s.damping_power = damping_power_;
+        s.factorization_valid = factorization_valid_;
+        s.factorized_step = factorized_step_;
+        if (factorization_valid_) {
+            s.factorized_matrix = Eigen::Map<const vector>(iteration_matrix_.valuePtr(), iteration_matrix_.nonZeros());
+            s.factorized_constraints = factorized_constraints_;
+            s.residual_scale = residual_scale_;
+        }
+        return s;
+    }
+
+    /// Binds the stepper to `problem` with `state` (whose q_dd and lambda are kept, not recomputed) and the
+    /// saved stepper state: the patterns and symbolic analysis of the problem's topology, and the kept
+    /// factorisation refactorised from its saved values. Throws std::invalid_argument if a size does not
+    /// fit the problem, step_failure if the saved matrix does not factorise.
+    template <class Problem>
+    void restore(const Problem& problem, const dynamic_state<double>& state, const hht_stepper_state& saved) {
+        const Eigen::Index n = problem.dofs();
+        const auto m = static_cast<Eigen::Index>(problem.constraint_count());
+        check_vector(state.q, n, "q");
+        check_vector(state.q_dot, n, "q_dot");
+        check_vector(state.q_ddot, n, "q_ddot");
+        check_vector(state.lambda, m, "lambda");
+        const hht_history& h = saved.history;
+        check_vector(h.force_history, n, "force_history");
+        if (h.previous_q_ddot.size() != 0) check_vector(h.previous_q_ddot, n, "previous_q_ddot");
+        if (h.previous_lambda.size() != 0) check_vector(h.previous_lambda, m, "previous_lambda");
+        if (h.predictor.size() != static_cast<std::size_t>(n))
+            throw std::invalid_argument("hht_index3::restore: the predictor has " + std::to_string(h.predictor.size()) +
+                                        " entries, expected " + std::to_string(n));
+        require_parameter(std::isfinite(h.previous_step) && h.previous_step >= 0, "hht_index3::restore",
+                          "previous_step", "non-negative and finite", h.previous_step, "s");
+        require_parameter(std::isfinite(saved.damping_power), "hht_index3::restore", "damping_power", "finite",
+                          saved.damping_power, "W");
+        iteration_matrix_ = problem.iteration_matrix_pattern(LinearSolver::symmetric);
+        constraint_jacobian_ = problem.constraint_jacobian_pattern();
+        solver_.analyzePattern(iteration_matrix_, constraint_jacobian_);
+        topology_version_ = problem.topology_version();
+        problem_ = static_cast<const void*>(&problem);
+        history_ = h;
+        damping_power_ = saved.damping_power;
+        factorization_valid_ = false;
+        factorized_step_ = saved.factorized_step;
+        if (saved.factorization_valid) {
+            require_positive(saved.factorized_step, "hht_index3::restore", "factorized_step", "s");
+            check_vector(saved.factorized_matrix, iteration_matrix_.nonZeros(), "factorized_matrix");
+            check_vector(saved.factorized_constraints, constraint_jacobian_.nonZeros(), "factorized_constraints");
+            check_vector(saved.residual_scale, n, "residual_scale");
+            Eigen::Map<vector>(iteration_matrix_.valuePtr(), iteration_matrix_.nonZeros()) = saved.factorized_matrix;
+            Eigen::Map<vector>(constraint_jacobian_.valuePtr(), constraint_jacobian_.nonZeros()) =
+                saved.factorized_constraints;
+            solver_.factorize(iteration_matrix_, constraint_jacobian_);
+            if (solver_.info() != Eigen::Success)
+                throw step_failure("hht_index3::restore: the saved iteration matrix does not factorise");
+            factorized_constraints_ = saved.factorized_constraints;
+            residual_scale_ = saved.residual_scale;
+            factorization_valid_ = true;
+        }
+        counters_ = saved.counters;
+    }
     double gamma() const { return gamma_; }
     double beta() const { return beta_; }
 
@@ -280,6 +364,9 @@ public:
                 }
                 factorization_valid_ = true;
                 factorized_step_ = h;
+                // the constraint Jacobian the factors were made with (a checkpoint saves it, hht_stepper_state)
+                factorized_constraints_ = Eigen::Map<const vector>(constraint_jacobian_.valuePtr(),
+                                                                   constraint_jacobian_.nonZeros());
                 // position change per unit residual, DOF by DOF: beta h^2 / A_ii
                 residual_scale_ = c_stiffness * iteration_matrix_.diagonal().cwiseAbs().cwiseMax(1e-300).cwiseInverse();
             }
@@ -498,6 +585,7 @@ private:
     double factorized_step_ = 0;
     hht_history history_;
     sparse_matrix iteration_matrix_, constraint_jacobian_;
+    vector factorized_constraints_;  ///< constraint_jacobian_'s values at the last factorisation
     vector forces_, phi_, gamma_rhs_, q_, q_dot_, q_ddot_, lambda_, base_q_, base_q_dot_, residual_,
         constraint_residual_, constraint_force_, mass_acceleration_, delta_q_ddot_, delta_lambda_, residual_scale_;
 };

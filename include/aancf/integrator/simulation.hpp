@@ -30,6 +30,22 @@ struct energy_sample {
     double kinetic = 0, strain = 0, gravity = 0, dissipated = 0, total = 0;
 };
 
+/// Where a run_to() in progress is: the time it started from and the steps it has taken (step k ends at
+/// start + k dt). After its last step, {t_target, 0}: the next run_to starts there.
+struct run_position {
+    double start = 0;  ///< [s]
+    double steps = 0;  ///< a whole number
+};
+
+/// What the simulation itself carries between steps (a checkpoint's part, issue 11): the dissipated energy,
+/// the damping power and time of the last step (the trapezoidal rule's left end) and the run position.
+struct simulation_state {
+    double dissipated = 0;  ///< W_d [J]
+    double power = 0;       ///< [W]
+    double last_time = 0;   ///< [s]
+    run_position position;
+};
+
 namespace detail {
 template <class Stepper, class = void>
 struct reports_damping_power : std::false_type {};
@@ -54,6 +70,27 @@ public:
     /// For a mesh-change hook: the state to transfer (then call on_topology_change()).
     dynamic_state<double>& mutable_state() { return state_; }
     double dissipated_energy() const { return dissipated_; }
+    /// Where the run_to() in progress (or the last one) is.
+    const run_position& position() const { return position_; }
+
+    /// What a checkpoint saves of the simulation (the stepper's part is its own, e.g. hht_stepper_state).
+    simulation_state saved_state() const { return {dissipated_, power_, last_time_, position_}; }
+    /// Sets the state and the simulation's own part from a checkpoint; the stepper is restored separately
+    /// (hht_index3::restore) on the restored problem. Throws std::invalid_argument for non-finite values.
+    void restore(dynamic_state<double> state, const simulation_state& saved) {
+        require_parameter(std::isfinite(state.t), "simulation::restore", "t", "finite", state.t, "s");
+        require_parameter(std::isfinite(saved.dissipated) && std::isfinite(saved.power) && std::isfinite(saved.last_time),
+                          "simulation::restore", "dissipated energy, power and time", "finite", saved.dissipated);
+        require_parameter(std::isfinite(saved.position.start) && saved.position.steps >= 0 &&
+                              saved.position.steps == std::floor(saved.position.steps) &&
+                              saved.position.steps < 1e15,
+                          "simulation::restore", "position.steps", "a whole number >= 0", saved.position.steps);
+        state_ = std::move(state);
+        dissipated_ = saved.dissipated;
+        power_ = saved.power;
+        last_time_ = saved.last_time;
+        position_ = saved.position;
+    }
 
     energy_sample energies() const {
         energy_sample e;
@@ -80,17 +117,25 @@ public:
     /// Step k ends at t_start + k dt, so equal steps do not accumulate round-off in t.
     template <class Hook>
     void run_to(double t_target, double dt, Hook&& hook) {
+        resume_to(t_target, dt, std::forward<Hook>(hook), run_position{state_.t, 0});
+    }
+
+    /// run_to() continued from `from` (a run_to interrupted after from.steps steps, e.g. by a checkpoint and
+    /// restart: position() tells where it was), so that the steps end where the uninterrupted ones would.
+    template <class Hook>
+    void resume_to(double t_target, double dt, Hook&& hook, run_position from) {
         require_positive(dt, "simulation::run_to", "dt", "s");
         require_parameter(std::isfinite(t_target), "simulation::run_to", "t_target", "finite", t_target, "s");
         if (!(t_target > state_.t)) return;
-        const double t_start = state_.t, last_sliver = 1e-9 * dt;
-        for (double k = 1;; ++k) {
+        const double t_start = from.start, last_sliver = 1e-9 * dt;
+        for (double k = from.steps + 1;; ++k) {
             const double planned = t_start + k * dt;
             const bool last = planned >= t_target - last_sliver;
             const double t_next = last ? t_target : planned;
             stepper_.advance(problem_, state_, t_next - state_.t);
             if (last) state_.t = t_target;  // exactly, whatever the rounding of t + h
             dissipated_ += step_dissipation(damping_power_now());
+            position_ = last ? run_position{t_target, 0} : run_position{t_start, k};
             if (hook(*this)) on_topology_change();
             if (last) return;
         }
@@ -123,6 +168,7 @@ private:
     double dissipated_ = 0;
     double power_ = 0;
     double last_time_ = state_.t;
+    run_position position_{state_.t, 0};
 };
 
 }  // namespace aancf

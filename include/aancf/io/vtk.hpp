@@ -17,6 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace aancf {
@@ -117,11 +118,20 @@ public:
 
     std::size_t size() const { return entries_.size(); }
 
-private:
+    /// One frame of the collection: its time [s] and file name (in the folder).
     struct entry {
         double t;
         std::string file;
     };
+    const std::vector<entry>& entries() const { return entries_; }
+    /// Continues a collection whose frames `entries` are in the folder already (a restart, issue 11):
+    /// rewrites the .pvd index of them; the next write() numbers on.
+    void resume(std::vector<entry> entries) {
+        entries_ = std::move(entries);
+        close();
+    }
+
+private:
     std::filesystem::path folder_;
     std::string name_;
     std::vector<entry> entries_;

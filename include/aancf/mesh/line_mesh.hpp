@@ -12,6 +12,7 @@
 ///     auto merged = mesh.merge(0);                     // back to 6 (node id 7 deleted)
 ///     mesh.divide(2, 0.25);                            // a node a quarter of the way along element 2
 ///     auto graded = aancf::line_mesh<double>::graded(3.0, 14, 1.1);  // each element 1.1 x the one before
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <optional>
@@ -81,6 +82,32 @@ public:
         return line_mesh(s);
     }
 
+    /// A mesh as it was saved (a checkpoint, issue 11): its nodes with their ids, the next id to give and its
+    /// topology version, so that ids and versions continue as they would have. Throws std::invalid_argument
+    /// unless there are at least two nodes, their coordinates are finite and strictly increasing, and their
+    /// ids are distinct and below next_id.
+    static line_mesh restore(std::vector<node> nodes, std::size_t next_id, std::size_t topology_version) {
+        require_parameter(nodes.size() >= 2, "line_mesh::restore", "number of nodes", ">= 2", nodes.size());
+        std::vector<std::size_t> ids;
+        for (std::size_t j = 0; j < nodes.size(); ++j) {
+            using std::isfinite;
+            require_parameter(isfinite(nodes[j].s), "line_mesh::restore", "node coordinate", "finite", nodes[j].s, "m");
+            if (j > 0)
+                require_parameter(nodes[j].s > nodes[j - 1].s, "line_mesh::restore", "node coordinates",
+                                  "strictly increasing", nodes[j].s, "m");
+            require_parameter(nodes[j].id < next_id, "line_mesh::restore", "node id", "below the next id", nodes[j].id);
+            ids.push_back(nodes[j].id);
+        }
+        std::sort(ids.begin(), ids.end());
+        require_parameter(std::adjacent_find(ids.begin(), ids.end()) == ids.end(), "line_mesh::restore", "node ids",
+                          "distinct", nodes.size());
+        line_mesh mesh;
+        mesh.nodes_ = std::move(nodes);
+        mesh.next_id_ = next_id;
+        mesh.topology_version_ = topology_version;
+        return mesh;
+    }
+
     std::size_t node_count() const { return nodes_.size(); }
     std::size_t element_count() const { return nodes_.size() - 1; }
     const node& node_at(std::size_t j) const { return nodes_.at(j); }
@@ -89,6 +116,8 @@ public:
     Scalar element_length(std::size_t i) const { return nodes_.at(i + 1).s - nodes_.at(i).s; }
     Scalar length() const { return nodes_.back().s - nodes_.front().s; }
     std::size_t topology_version() const { return topology_version_; }
+    /// The id the next new node gets (ids are never reused).
+    std::size_t next_id() const { return next_id_; }
 
     /// Index of the node with this id, if it still exists.
     std::optional<std::size_t> index_of(std::size_t id) const {
@@ -136,6 +165,8 @@ public:
     }
 
 private:
+    line_mesh() = default;
+
     void check_element(std::size_t i, const char* what) const {
         if (i + 1 >= nodes_.size())
             throw std::out_of_range(std::string("line_mesh::") + what + ": element " + std::to_string(i) +

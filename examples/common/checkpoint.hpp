@@ -1,0 +1,319 @@
+#pragma once
+/// @file checkpoint.hpp
+/// The checkpoint of a program's run (issue 11): everything that decides the rest of the run, so that a
+/// restart (--restart FILE) continues it bit for bit. The format is docs/CHECKPOINT.md, version 1:
+///
+///     bytes 0-7     magic "AANCFCKP"
+///     bytes 8-11    format version, uint32 little-endian (checkpoint_format_version)
+///     bytes 12-19   payload length in bytes, uint64 little-endian
+///     bytes 20-23   CRC-32 of the payload (zlib's crc32, the IEEE 802.3 polynomial), uint32 little-endian
+///     bytes 24-     the payload: the fields of run_checkpoint in the order of encode_checkpoint(), written
+///                   by aancf::state_writer (numbers little-endian, doubles bitwise, sizes uint64)
+///
+/// A file that is truncated, corrupt (checksum), of another format version, or whose payload does not decode
+/// into consistent parts is refused by read_checkpoint_file() with a checkpoint_error naming the file and
+/// the reason; programs exit with status 2 (a bad --restart option) before they write anything.
+///
+///     aancf_program::write_checkpoint_file(folder.file("checkpoint.bin"), checkpoint);   // atomically
+///     aancf_program::run_checkpoint c = aancf_program::read_checkpoint_file("out/a/checkpoint.bin");
+#include <aancf/integrator/hht_index3.hpp>
+#include <aancf/integrator/simulation.hpp>
+#include <aancf/io/state_stream.hpp>
+#include <aancf/mesh/line_mesh.hpp>
+
+#include <zlib.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "checked_output.hpp"
+
+namespace aancf_program {
+
+constexpr char checkpoint_magic[9] = "AANCFCKP";
+constexpr std::uint32_t checkpoint_format_version = 1;
+constexpr std::size_t checkpoint_header_bytes = 24;
+/// The checkpoint's name in the output folder (rewritten atomically at every checkpoint; run.json names it).
+constexpr const char* checkpoint_file_name = "checkpoint.bin";
+
+/// A checkpoint that cannot be read: the message names the file and why.
+class checkpoint_error : public std::invalid_argument {
+public:
+    using std::invalid_argument::invalid_argument;
+};
+
+/// An output file at the checkpoint: its name in the folder, its length and the CRC-32 of those bytes.
+struct output_file_mark {
+    std::string name;
+    std::uint64_t bytes = 0;
+    std::uint32_t crc = 0;
+};
+
+/// Everything of a run at a checkpoint (docs/CHECKPOINT.md lists the fields in their order).
+struct run_checkpoint {
+    // --- what run it is
+    std::string program;                               ///< Model::name
+    std::string aancf_version;                         ///< of the program that wrote it
+    std::vector<std::vector<std::string>> command_lines;  ///< the run's, then each restart's overrides
+    std::string parameters_json;                       ///< run.json "parameters" of the run that wrote it
+    // --- where the outputs are
+    double last_recorded_time = -1;   ///< the last output time whose rows were written [s] (-1: none)
+    double next_vtk_time = 0;         ///< [s]
+    std::vector<double> vtk_times;    ///< the frames written, in order (vtk/cable_NNNN.vtp)
+    std::vector<output_file_mark> files;
+    std::uint64_t mesh_changes = 0;   ///< logged (and written to events.csv) so far
+    double integration_time = 0;      ///< wall time of the integration so far [s]
+    // --- the model's state
+    std::vector<aancf::line_mesh<double>::node> nodes;
+    std::uint64_t next_node_id = 0, topology_version = 0;
+    aancf::dynamic_state<double> state;
+    aancf::hht_stepper_state stepper;
+    aancf::simulation_state simulation;
+    std::string support_work, health, mesh_hook;  ///< their own streams (run_health.hpp, mesh_options.hpp)
+};
+
+inline void write_stepper_state(aancf::state_writer& out, const aancf::hht_stepper_state& s) {
+    const auto& h = s.history;
+    out.write_vector(h.force_history);
+    out.write_vector(h.previous_q_ddot);
+    out.write_vector(h.previous_lambda);
+    out.write_double(h.previous_step);
+    out.write_size(h.predictor.size());
+    for (auto p : h.predictor) out.write_u32(static_cast<std::uint32_t>(p));
+    out.write_double(h.newton_contraction);
+    const auto& c = s.counters;
+    for (std::size_t v : {c.steps, c.rejected_steps, c.newton_iterations, c.factorizations, c.symbolic_analyses,
+                          c.force_evaluations, c.jacobian_evaluations})
+        out.write_size(v);
+    out.write_double(s.damping_power);
+    out.write_bool(s.factorization_valid);
+    out.write_double(s.factorized_step);
+    out.write_vector(s.factorized_matrix);
+    out.write_vector(s.factorized_constraints);
+    out.write_vector(s.residual_scale);
+}
+
+inline aancf::hht_stepper_state read_stepper_state(aancf::state_reader& in) {
+    aancf::hht_stepper_state s;
+    auto& h = s.history;
+    h.force_history = in.read_vector("stepper force_history");
+    h.previous_q_ddot = in.read_vector("stepper previous_q_ddot");
+    h.previous_lambda = in.read_vector("stepper previous_lambda");
+    h.previous_step = in.read_double("stepper previous_step");
+    h.predictor.resize(in.read_count("stepper predictor", 4));
+    for (auto& p : h.predictor) {
+        const std::uint32_t v = in.read_u32("stepper predictor");
+        if (v > static_cast<std::uint32_t>(aancf::acceleration_predictor::stiff))
+            in.fail("stepper predictor " + std::to_string(v) + " is not a predictor");
+        p = static_cast<aancf::acceleration_predictor>(v);
+    }
+    h.newton_contraction = in.read_double("stepper newton_contraction");
+    auto& c = s.counters;
+    for (std::size_t* v : {&c.steps, &c.rejected_steps, &c.newton_iterations, &c.factorizations, &c.symbolic_analyses,
+                           &c.force_evaluations, &c.jacobian_evaluations})
+        *v = in.read_size("stepper counters");
+    s.damping_power = in.read_double("stepper damping_power");
+    s.factorization_valid = in.read_bool("stepper factorization_valid");
+    s.factorized_step = in.read_double("stepper factorized_step");
+    s.factorized_matrix = in.read_vector("stepper factorized_matrix");
+    s.factorized_constraints = in.read_vector("stepper factorized_constraints");
+    s.residual_scale = in.read_vector("stepper residual_scale");
+    return s;
+}
+
+/// The payload (the fields in their documented order).
+inline std::string encode_checkpoint(const run_checkpoint& c) {
+    aancf::state_writer out;
+    out.write_string(c.program);
+    out.write_string(c.aancf_version);
+    out.write_size(c.command_lines.size());
+    for (const auto& line : c.command_lines) {
+        out.write_size(line.size());
+        for (const auto& arg : line) out.write_string(arg);
+    }
+    out.write_string(c.parameters_json);
+    out.write_double(c.last_recorded_time);
+    out.write_double(c.next_vtk_time);
+    out.write_doubles(c.vtk_times);
+    out.write_size(c.files.size());
+    for (const auto& f : c.files) {
+        out.write_string(f.name);
+        out.write_u64(f.bytes);
+        out.write_u32(f.crc);
+    }
+    out.write_u64(c.mesh_changes);
+    out.write_double(c.integration_time);
+    out.write_size(c.nodes.size());
+    for (const auto& n : c.nodes) {
+        out.write_size(n.id);
+        out.write_double(n.s);
+    }
+    out.write_u64(c.next_node_id);
+    out.write_u64(c.topology_version);
+    out.write_double(c.state.t);
+    out.write_vector(c.state.q);
+    out.write_vector(c.state.q_dot);
+    out.write_vector(c.state.q_ddot);
+    out.write_vector(c.state.lambda);
+    write_stepper_state(out, c.stepper);
+    out.write_double(c.simulation.dissipated);
+    out.write_double(c.simulation.power);
+    out.write_double(c.simulation.last_time);
+    out.write_double(c.simulation.position.start);
+    out.write_double(c.simulation.position.steps);
+    out.write_string(c.support_work);
+    out.write_string(c.health);
+    out.write_string(c.mesh_hook);
+    return out.bytes();
+}
+
+/// Decodes a payload and checks that its parts fit together (sizes, finite values, a valid mesh); throws
+/// aancf::state_stream_error or checkpoint_error. It does not check it against a problem: restoring does.
+inline run_checkpoint decode_checkpoint(const std::string& payload) {
+    aancf::state_reader in(payload, "checkpoint payload");
+    run_checkpoint c;
+    c.program = in.read_string("program");
+    c.aancf_version = in.read_string("aancf version");
+    c.command_lines.resize(in.read_count("command lines", 8));
+    for (auto& line : c.command_lines) {
+        line.resize(in.read_count("command line", 8));
+        for (auto& arg : line) arg = in.read_string("argument");
+    }
+    c.parameters_json = in.read_string("parameters");
+    c.last_recorded_time = in.read_double("last recorded time");
+    c.next_vtk_time = in.read_double("next vtk time");
+    c.vtk_times = in.read_doubles("vtk times");
+    c.files.resize(in.read_count("output files", 20));
+    for (auto& f : c.files) {
+        f.name = in.read_string("output file name");
+        f.bytes = in.read_u64("output file length");
+        f.crc = in.read_u32("output file crc");
+    }
+    c.mesh_changes = in.read_u64("mesh changes");
+    c.integration_time = in.read_double("integration time");
+    c.nodes.resize(in.read_count("nodes", 16));
+    for (auto& n : c.nodes) {
+        n.id = in.read_size("node id", ~std::uint64_t(0));
+        n.s = in.read_double("node s");
+    }
+    c.next_node_id = in.read_u64("next node id");
+    c.topology_version = in.read_u64("topology version");
+    c.state.t = in.read_double("t");
+    c.state.q = in.read_vector("q");
+    c.state.q_dot = in.read_vector("q_dot");
+    c.state.q_ddot = in.read_vector("q_ddot");
+    c.state.lambda = in.read_vector("lambda");
+    c.stepper = read_stepper_state(in);
+    c.simulation.dissipated = in.read_double("dissipated energy");
+    c.simulation.power = in.read_double("damping power");
+    c.simulation.last_time = in.read_double("last time");
+    c.simulation.position.start = in.read_double("run position start");
+    c.simulation.position.steps = in.read_double("run position steps");
+    c.support_work = in.read_string("support work");
+    c.health = in.read_string("health");
+    c.mesh_hook = in.read_string("mesh hook");
+    in.expect_end();
+
+    // the parts fit together
+    const auto fail = [](const std::string& what) { throw checkpoint_error("inconsistent checkpoint: " + what); };
+    try {
+        (void)aancf::line_mesh<double>::restore(c.nodes, static_cast<std::size_t>(c.next_node_id),
+                                                static_cast<std::size_t>(c.topology_version));
+    } catch (const std::invalid_argument& e) {
+        fail(std::string("its mesh: ") + e.what());
+    }
+    const auto n = static_cast<Eigen::Index>(4 * c.nodes.size());
+    for (const auto* v : {&c.state.q, &c.state.q_dot, &c.state.q_ddot})
+        if (v->size() != n) fail("the state has " + std::to_string(v->size()) + " coordinates for " +
+                                 std::to_string(c.nodes.size()) + " nodes");
+    for (const auto* v : {&c.state.q, &c.state.q_dot, &c.state.q_ddot, &c.state.lambda})
+        if (!v->allFinite()) fail("the state is not finite");
+    if (!std::isfinite(c.state.t) || !(c.state.t >= 0)) fail("its time is not a finite time >= 0");
+    for (double v : {c.simulation.dissipated, c.simulation.power, c.simulation.last_time, c.simulation.position.start,
+                     c.integration_time, c.next_vtk_time, c.last_recorded_time})
+        if (!std::isfinite(v)) fail("a time or energy is not finite");
+    const double steps = c.simulation.position.steps;
+    if (!(steps >= 0 && steps < 1e15 && steps == std::floor(steps))) fail("its run position is not a step count");
+    if (c.simulation.position.start > c.state.t) fail("its run position starts after its time");
+    if (c.last_recorded_time > c.state.t) fail("its outputs are ahead of its time");
+    for (const auto& f : c.files)
+        if (f.name.empty() || f.name.find('/') != std::string::npos || f.name.find('\0') != std::string::npos ||
+            f.name == "." || f.name == "..")
+            fail("an output file name is not a plain file name");
+    if (c.command_lines.empty()) fail("it has no command line");
+    return c;
+}
+
+/// The CRC-32 (zlib) of `bytes`.
+inline std::uint32_t crc32_of(const std::string& bytes) {
+    return static_cast<std::uint32_t>(
+        ::crc32_z(0, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<z_size_t>(bytes.size())));
+}
+
+/// The whole file: header and payload.
+inline std::string checkpoint_file_bytes(const run_checkpoint& c) {
+    const std::string payload = encode_checkpoint(c);
+    aancf::state_writer header;
+    for (int k = 0; k < 8; ++k) header.write_bool(false);  // room for the magic, overwritten below
+    header.write_u32(checkpoint_format_version);
+    header.write_u64(payload.size());
+    header.write_u32(crc32_of(payload));
+    std::string bytes = header.bytes();
+    bytes.replace(0, 8, checkpoint_magic, 8);
+    return bytes + payload;
+}
+
+/// Checks the header and checksum of a checkpoint file's bytes and decodes its payload; throws
+/// checkpoint_error "<what>: <reason>".
+inline run_checkpoint parse_checkpoint_bytes(const std::string& bytes, const std::string& what) {
+    const auto refuse = [&](const std::string& reason) -> run_checkpoint { throw checkpoint_error(what + ": " + reason); };
+    if (bytes.size() < 8 || bytes.compare(0, 8, checkpoint_magic, 8) != 0)
+        return refuse("not an aancf checkpoint (no \"AANCFCKP\" at its start)");
+    if (bytes.size() < checkpoint_header_bytes)
+        return refuse("truncated: " + std::to_string(bytes.size()) + " bytes, shorter than the header");
+    const std::string rest = bytes.substr(8, checkpoint_header_bytes - 8);
+    aancf::state_reader fields(rest, what);
+    const std::uint32_t version = fields.read_u32("format version");
+    const std::uint64_t length = fields.read_u64("payload length");
+    const std::uint32_t crc = fields.read_u32("checksum");
+    if (version != checkpoint_format_version)
+        return refuse("format version " + std::to_string(version) + "; this program reads version " +
+                      std::to_string(checkpoint_format_version));
+    const std::uint64_t available = bytes.size() - checkpoint_header_bytes;
+    if (length != available)
+        return refuse(length > available ? "truncated: the payload has " + std::to_string(available) + " of its " +
+                                               std::to_string(length) + " bytes"
+                                         : "corrupt: " + std::to_string(available - length) +
+                                               " bytes follow the payload");
+    const std::string payload = bytes.substr(checkpoint_header_bytes);
+    if (crc32_of(payload) != crc) return refuse("corrupt: the checksum (CRC-32) of the payload does not match");
+    try {
+        return decode_checkpoint(payload);
+    } catch (const aancf::state_stream_error& e) {
+        return refuse(std::string("corrupt: ") + e.what());
+    } catch (const checkpoint_error& e) {
+        return refuse(e.what());
+    }
+}
+
+/// Writes the checkpoint to `path` atomically (`<path>.tmp`, then rename); throws output_error.
+inline void write_checkpoint_file(const std::filesystem::path& path, const run_checkpoint& c) {
+    write_file_atomically(path, checkpoint_file_bytes(c));
+}
+
+/// Reads and checks a checkpoint file; throws checkpoint_error naming the file and the reason.
+inline run_checkpoint read_checkpoint_file(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw checkpoint_error(path.string() + ": cannot be read (no such file, or no permission)");
+    const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    if (in.bad()) throw checkpoint_error(path.string() + ": reading it failed");
+    return parse_checkpoint_bytes(bytes, path.string());
+}
+
+}  // namespace aancf_program
