@@ -218,6 +218,32 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
     add_test(NAME cli.falling_cable.health_monitors
       COMMAND "${AANCF_PYTHON3}" "${_aancf_checks}" health "$<TARGET_FILE:falling_cable>"
               "${_aancf_cli_out}/health")
+    # Checkpoint and bit-exact restart (cli/checkpoint_checks.py, docs/CHECKPOINT.md): 0 -> 0.2 s in one go
+    # against 0 -> 0.1 s, checkpoint, restart, 0.1 -> 0.2 s, every output file byte for byte and the final
+    # state bit for bit: uniform, the paper's adaptive mesh (thresholds lowered so that it divides and merges
+    # within 0.2 s; with VTK frames), the recommended preset (look-ahead and dwell: policy state), and taut_pulse (a prescribed
+    # end, constraint rows that move); a run interrupted by SIGINT and restarted; refused checkpoints.
+    set(_aancf_checkpoints "${CMAKE_CURRENT_SOURCE_DIR}/cli/checkpoint_checks.py")
+    foreach(_case IN ITEMS
+        "falling_cable|uniform|--elements 6"
+        "falling_cable|paper_adaptive|--mesh adaptive --elements 6 --phi-max 0.05 --phi-min 0.02 --vtk-every 0.02"
+        "falling_cable|preset|--preset recommended --tolerance 1e-3"
+        "taut_pulse|uniform|--elements 12 --output-every 0.005 --dt 1e-4")
+      string(REPLACE "|" ";" _fields "${_case}")
+      list(GET _fields 0 _program)
+      list(GET _fields 1 _name)
+      list(GET _fields 2 _options)
+      separate_arguments(_options UNIX_COMMAND "${_options}")
+      add_test(NAME cli.${_program}.restart_bit_exact_${_name}
+        COMMAND "${AANCF_PYTHON3}" "${_aancf_checkpoints}" restart "$<TARGET_FILE:${_program}>"
+                "${_aancf_cli_out}/restart_${_program}_${_name}" ${_name} ${_options})
+    endforeach()
+    add_test(NAME cli.falling_cable.interrupted_restart_bit_exact
+      COMMAND "${AANCF_PYTHON3}" "${_aancf_checkpoints}" interrupt "$<TARGET_FILE:falling_cable>"
+              "${_aancf_cli_out}/interrupted_restart")
+    add_test(NAME cli.falling_cable.restart_refusals
+      COMMAND "${AANCF_PYTHON3}" "${_aancf_checkpoints}" refusals "$<TARGET_FILE:falling_cable>"
+              "$<TARGET_FILE:taut_pulse>" "${_aancf_cli_out}/restart_refusals")
     add_test(NAME cli.taut_pulse.files_left_end_and_wave_speed
       COMMAND "${AANCF_PYTHON3}" "${_aancf_checks}" taut-pulse "$<TARGET_FILE:taut_pulse>"
               "${_aancf_cli_out}/taut_pulse")
@@ -242,6 +268,11 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
       LIBS aancf_falling_cable_model aancf_taut_pulse_model WHAT test)
     add_test(NAME fuzz.program_options.replay
       COMMAND fuzz_program_options_replay "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/program_options")
+    # the checkpoint reader (fuzz/checkpoint.fuzz.cpp): header, checksum, decoding and restore
+    aancf_add_optimised_executable(fuzz_checkpoint_replay
+      SOURCES fuzz/checkpoint.fuzz.cpp fuzz/fuzz_replay.cpp LIBS aancf_program WHAT test)
+    add_test(NAME fuzz.checkpoint.replay
+      COMMAND fuzz_checkpoint_replay "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/checkpoint")
   endif()
 endif()
 
@@ -280,7 +311,8 @@ foreach(_case IN ITEMS
     "control||"
     "estimator|BAD_ESTIMATOR|does not meet the estimator requirements"
     "marker|BAD_MARKER|does not meet the marker requirements"
-    "merge_rule|BAD_MERGE_RULE|does not meet the merge-rule requirements")
+    "merge_rule|BAD_MERGE_RULE|does not meet the merge-rule requirements"
+    "policy_state|BAD_POLICY_STATE|has only one of save_state / load_state")
   string(REPLACE "|" ";" _fields "${_case}")
   list(GET _fields 0 _name)
   list(GET _fields 1 _define)

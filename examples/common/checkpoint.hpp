@@ -23,6 +23,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -300,6 +301,34 @@ inline run_checkpoint parse_checkpoint_bytes(const std::string& bytes, const std
     } catch (const checkpoint_error& e) {
         return refuse(e.what());
     }
+}
+
+/// The first `mark.bytes` bytes of `folder`/`mark.name` (the rows a run had written at its checkpoint, which
+/// a restart copies), checked against the mark's CRC-32; throws checkpoint_error naming the file.
+inline std::string output_prefix(const std::filesystem::path& folder, const output_file_mark& mark) {
+    const std::filesystem::path source = folder / mark.name;
+    std::ifstream in(source, std::ios::binary);
+    if (!in) throw checkpoint_error(source.string() + ", the run's output up to the checkpoint, cannot be read");
+    in.seekg(0, std::ios::end);
+    const auto size = static_cast<std::uint64_t>(std::max<std::streamoff>(0, in.tellg()));
+    if (size < mark.bytes)
+        throw checkpoint_error(source.string() + " has " + std::to_string(size) + " bytes, fewer than the " +
+                               std::to_string(mark.bytes) + " it had at the checkpoint");
+    in.seekg(0);
+    std::string prefix(static_cast<std::size_t>(mark.bytes), '\0');
+    if (!in.read(prefix.data(), static_cast<std::streamsize>(prefix.size())))
+        throw checkpoint_error("reading " + source.string() + " failed");
+    if (crc32_of(prefix) != mark.crc)
+        throw checkpoint_error(source.string() + " changed since the checkpoint (its first " +
+                               std::to_string(mark.bytes) + " bytes have another CRC-32)");
+    return prefix;
+}
+
+/// The name of VTK frame k (vtk/cable_NNNN.vtp, as aancf::vtk_collection numbers them).
+inline std::string vtk_frame_name(std::size_t k) {
+    std::string digits = std::to_string(k);
+    if (digits.size() < 4) digits.insert(0, 4 - digits.size(), '0');
+    return "cable_" + digits + ".vtp";
 }
 
 /// Writes the checkpoint to `path` atomically (`<path>.tmp`, then rename); throws output_error.

@@ -321,37 +321,16 @@ public:
     bool operator()(Simulation& sim) { return driver_(sim); }
     const std::vector<aancf::adaptation_log_entry>& events() const { return driver_.events(); }
 
-    /// For a checkpoint (checkpoint.hpp): the driver's state (adaptive_driver_state) and its policies'
-    /// (aancf/adaptivity/policy_state.hpp); the event log is the program's (events.csv).
+    /// For a checkpoint (checkpoint.hpp): the driver's state and its policies' (adaptive_driver::save_state);
+    /// the event log is the program's (events.csv).
     std::string saved_state() const {
         aancf::state_writer out;
-        const auto& s = driver_.state();
-        out.write_size(s.steps);
-        out.write_double(s.last_time);
-        out.write_double(s.last_check_time);
-        out.write_size(s.checks);
-        out.write_size(s.origins.size());
-        for (const auto& o : s.origins) {
-            out.write_double(o.born);
-            out.write_bool(o.by_merge);
-        }
-        driver_.save_policies(out);
+        driver_.save_state(out);
         return out.bytes();
     }
     void restore(const std::string& bytes) {
         aancf::state_reader in(bytes, "checkpoint mesh hook");
-        aancf::adaptive_driver_state s;
-        s.steps = in.read_size("driver steps", ~std::uint64_t(0));
-        s.last_time = in.read_double("driver last_time");
-        s.last_check_time = in.read_double("driver last_check_time");
-        s.checks = in.read_size("driver checks", ~std::uint64_t(0));
-        s.origins.resize(in.read_count("element origins", 9));
-        for (auto& o : s.origins) {
-            o.born = in.read_double("element origin born");
-            o.by_merge = in.read_bool("element origin by_merge");
-        }
-        driver_.set_state(std::move(s));
-        driver_.load_policies(in);
+        driver_.load_state(in);
         in.expect_end();
     }
 

@@ -545,6 +545,17 @@ void prepare_restart(Model& model, program_parameters& p, const std::vector<std:
     if (!error && source == target)
         throw usage_error("--out " + p.output.out + " is the folder of the checkpoint (--restart " + file +
                           "); a restart continues into a new folder");
+    // the rows up to the checkpoint, which the restart copies from beside it, are still those it saw
+    const fs::path folder = fs::absolute(file).parent_path();
+    try {
+        for (const auto& mark : checkpoint->files) (void)output_prefix(folder, mark);
+    } catch (const checkpoint_error& e) {
+        refuse(e.what());
+    }
+    if (p.output.vtk_every > 0)
+        for (std::size_t k = 0; k < checkpoint->vtk_times.size(); ++k)
+            if (!fs::is_regular_file(folder / "vtk" / vtk_frame_name(k), error))
+                refuse("its VTK frame " + (folder / "vtk" / vtk_frame_name(k)).string() + " is missing");
     p.command_lines = checkpoint->command_lines;
     p.command_lines.push_back(args);
     p.restart_from = std::move(checkpoint);

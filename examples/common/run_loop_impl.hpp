@@ -16,9 +16,6 @@
 #include <cmath>
 #include <csignal>
 #include <filesystem>
-#include <fstream>
-#include <iomanip>
-#include <sstream>
 #include <memory>
 #include <string>
 #include <utility>
@@ -57,21 +54,6 @@ struct output_file_slot {
     bool wanted;
     row_file* file;
 };
-
-/// Copies the first `mark.bytes` bytes of `from`/`mark.name` into `file` (the rows of a run up to its
-/// checkpoint, for a restart), checking their CRC-32 against the mark; throws output_error.
-inline void copy_output_prefix(const std::filesystem::path& from, const output_file_mark& mark, row_file& file) {
-    const std::filesystem::path source = from / mark.name;
-    std::ifstream in(source, std::ios::binary);
-    std::string prefix(static_cast<std::size_t>(mark.bytes), '\0');
-    if (!in || !in.read(prefix.data(), static_cast<std::streamsize>(prefix.size())))
-        throw output_error("reading the rows up to the checkpoint from " + source.string() + " failed");
-    if (crc32_of(prefix) != mark.crc)
-        throw output_error(source.string() + " changed since the checkpoint (its first " + std::to_string(mark.bytes) +
-                           " bytes have another CRC-32)");
-    file.text(prefix);
-    file.flush();
-}
 
 /// run_with() with the mesh hook given (mesh_options.hpp's with_mesh_hook chooses it).
 template <class Element, class Hook>
@@ -250,9 +232,10 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
             if (restart)
                 for (const auto& m : restart->files)
                     if (m.name == slot.name) mark = &m;
-            if (mark)
-                copy_output_prefix(source, *mark, *slot.file);
-            else
+            if (mark) {
+                slot.file->text(output_prefix(source, *mark));  // checked against its CRC-32 again
+                slot.file->flush();
+            } else
                 slot.file->text(slot.header);
         }
         if (p.output.vtk_every > 0) {
@@ -260,15 +243,13 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
             if (restart && !restart->vtk_times.empty()) {
                 std::vector<aancf::vtk_collection::entry> frames;
                 for (std::size_t k = 0; k < restart->vtk_times.size(); ++k) {
-                    std::ostringstream name;
-                    name << "cable_" << std::setw(4) << std::setfill('0') << k << ".vtp";
+                    const std::string name = vtk_frame_name(k);
                     std::error_code error;
-                    std::filesystem::copy_file(source / "vtk" / name.str(), folder.file("vtk") / name.str(),
+                    std::filesystem::copy_file(source / "vtk" / name, folder.file("vtk") / name,
                                                std::filesystem::copy_options::overwrite_existing, error);
                     if (error)
-                        throw output_error("copying " + (source / "vtk" / name.str()).string() + " failed: " +
-                                           error.message());
-                    frames.push_back({restart->vtk_times[k], name.str()});
+                        throw output_error("copying " + (source / "vtk" / name).string() + " failed: " + error.message());
+                    frames.push_back({restart->vtk_times[k], name});
                 }
                 vtk->resume(std::move(frames));
             }

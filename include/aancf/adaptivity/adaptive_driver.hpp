@@ -24,6 +24,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -92,14 +93,36 @@ public:
     const adaptive_driver_state& state() const { return state_; }
     /// For a restart: the driver's state as state() gave it (the event log is not part of it).
     void set_state(adaptive_driver_state state) { state_ = std::move(state); }
-    /// The estimator's and the marker's states, those that have one (policy_state.hpp).
-    void save_policies(state_writer& out) const {
+    /// For a checkpoint (policy_state.hpp): the driver's state and the estimator's and the marker's, those
+    /// that have one; the event log is not part of it (a program writes it out as it goes).
+    void save_state(state_writer& out) const {
+        out.write_size(state_.steps);
+        out.write_double(state_.last_time);
+        out.write_double(state_.last_check_time);
+        out.write_size(state_.checks);
+        out.write_size(state_.origins.size());
+        for (const auto& o : state_.origins) {
+            out.write_double(o.born);
+            out.write_bool(o.by_merge);
+        }
         save_policy_state(estimator_, out);
         save_policy_state(marker_, out);
     }
-    void load_policies(state_reader& in) {
+    /// Throws state_stream_error for a truncated or inconsistent stream.
+    void load_state(state_reader& in) {
+        adaptive_driver_state s;
+        s.steps = in.read_size("driver steps", ~std::uint64_t(0));
+        s.last_time = in.read_double("driver last_time");
+        s.last_check_time = in.read_double("driver last_check_time");
+        s.checks = in.read_size("driver checks", ~std::uint64_t(0));
+        s.origins.resize(in.read_count("element origins", 9));
+        for (auto& o : s.origins) {
+            o.born = in.read_double("element origin born");
+            o.by_merge = in.read_bool("element origin by_merge");
+        }
         load_policy_state(estimator_, in);
         load_policy_state(marker_, in);
+        state_ = std::move(s);
     }
     /// Wall time spent in the checks (estimate, mark, rules; not the execution of the changes) [s].
     double check_seconds() const { return check_seconds_; }

@@ -1,4 +1,5 @@
-// Compiled by ctest with -fsyntax-only and one of -DBAD_ESTIMATOR, -DBAD_MARKER, -DBAD_MERGE_RULE: each
+// Compiled by ctest with -fsyntax-only and one of -DBAD_ESTIMATOR, -DBAD_MARKER, -DBAD_MERGE_RULE,
+// -DBAD_POLICY_STATE (a stateful estimator that can save its state but not load it, policy_state.hpp): each
 // plugs a type that does not meet a policy's requirements into the adaptive driver, and the compiler must
 // stop with the library's readable message (expect_compile_error.cmake checks it). Without any of the three
 // macros the file compiles (the test's control case), so a failure is the policy check's, not a typo's.
@@ -13,6 +14,13 @@ struct no_indicators {  // an estimator that forgot indicators()
     void indicator(const aancf::adaptation_context<P>&, std::vector<double>&) {}
 };
 struct no_propose {};  // a marker without propose()
+struct saves_only {  // an estimator with save_state() but no load_state()
+    template <class P>
+    void indicators(const aancf::adaptation_context<P>& ctx, std::vector<double>& eta) {
+        eta.assign(ctx.element_count(), 0.0);
+    }
+    void save_state(aancf::state_writer& out) const { out.write_double(0); }
+};
 struct merge_by_jumps_only {  // a merge rule that takes the old argument
     bool allows(const aancf::merge_jumps<double>&) const { return true; }
 };
@@ -27,6 +35,8 @@ int main() {
     aancf::adaptive_driver driver(no_indicators{}, aancf::threshold_marker(0.6, 0.25));
 #elif defined(BAD_MARKER)
     aancf::adaptive_driver driver(aancf::bending_angle_estimator{}, no_propose{});
+#elif defined(BAD_POLICY_STATE)
+    aancf::adaptive_driver driver(saves_only{}, aancf::threshold_marker(0.6, 0.25));
 #elif defined(BAD_MERGE_RULE)
     aancf::adaptive_driver driver(aancf::bending_angle_estimator{}, aancf::threshold_marker(0.6, 0.25),
                                   merge_by_jumps_only{});
