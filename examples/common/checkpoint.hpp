@@ -28,7 +28,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -336,11 +335,24 @@ inline void write_checkpoint_file(const std::filesystem::path& path, const run_c
     write_file_atomically(path, checkpoint_file_bytes(c));
 }
 
+/// The largest checkpoint file read (about 550 bytes per element: 10,000 elements take 6 MB).
+constexpr std::uint64_t max_checkpoint_bytes = std::uint64_t(1) << 30;
+
 /// Reads and checks a checkpoint file; throws checkpoint_error naming the file and the reason.
 inline run_checkpoint read_checkpoint_file(const std::filesystem::path& path) {
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(path, error))
+        throw checkpoint_error(path.string() + ": cannot be read (no such file, or not a regular file)");
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw checkpoint_error(path.string() + ": cannot be read (no such file, or no permission)");
-    const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    if (!in) throw checkpoint_error(path.string() + ": cannot be read (no permission)");
+    std::string bytes;
+    char chunk[1 << 16];
+    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+        bytes.append(chunk, static_cast<std::size_t>(in.gcount()));
+        if (bytes.size() > max_checkpoint_bytes)
+            throw checkpoint_error(path.string() + ": larger than " + std::to_string(max_checkpoint_bytes >> 20) +
+                                   " MB, not a checkpoint");
+    }
     if (in.bad()) throw checkpoint_error(path.string() + ": reading it failed");
     return parse_checkpoint_bytes(bytes, path.string());
 }
