@@ -54,7 +54,6 @@ void check(const std::vector<std::string>& args) {
     for (double s : o.snapshots) require(in(s, 0, i.t_end), "snapshots in [0, t-end]");
     for (double s : o.probes) require(in(s, 0, p.cable.length), "probes in [0, length]");
     require(in(p.checkpoint.every, 0, 1e300), "checkpoint interval non-negative and finite");
-    require(p.restart_from == nullptr, "no restart from a file that does not hold a checkpoint");
     require(o.curvature_samples >= 2 && o.curvature_samples <= aancf_program::max_curvature_samples, "samples");
     const aancf_program::run_size size(p);
     require(size.steps >= 1 && size.steps <= p.limits.max_steps, "steps within --max-steps");
