@@ -104,26 +104,31 @@ public:
         return v;
     }
     std::string read_string(const char* name) {
-        const std::size_t n = read_size(name, remaining());
+        const std::size_t n = read_count(name, 1);
         std::string s(data_ + position_, n);
         position_ += n;
         return s;
     }
     Eigen::VectorXd read_vector(const char* name) {
-        const std::size_t n = read_size(name, remaining() / 8);
+        const std::size_t n = read_count(name, 8);
         Eigen::VectorXd v(static_cast<Eigen::Index>(n));
         for (std::size_t i = 0; i < n; ++i) v(static_cast<Eigen::Index>(i)) = read_double(name);
         return v;
     }
     std::vector<double> read_doubles(const char* name) {
-        const std::size_t n = read_size(name, remaining() / 8);
+        const std::size_t n = read_count(name, 8);
         std::vector<double> v(n);
         for (double& x : v) x = read_double(name);
         return v;
     }
-    /// A count of records of at least `record_bytes` bytes each (bounded by what remains).
+    /// A count of records of at least `record_bytes` bytes each, refused if they cannot fit in the bytes that
+    /// remain after it (a corrupt length never allocates more than the stream holds).
     std::size_t read_count(const char* name, std::size_t record_bytes) {
-        return read_size(name, remaining() / (record_bytes ? record_bytes : 1));
+        const std::uint64_t v = read_u64(name);  // read first: the limit is what remains after the count
+        if (v > remaining() / (record_bytes ? record_bytes : 1))
+            fail(std::string(name) + ": " + std::to_string(v) + " entries of " + std::to_string(record_bytes) +
+                 " bytes do not fit in the " + std::to_string(remaining()) + " bytes left");
+        return static_cast<std::size_t>(v);
     }
 
     std::size_t remaining() const { return size_ - position_; }
