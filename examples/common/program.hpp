@@ -15,13 +15,17 @@
 ///   shape.csv      t,s,x,y  (the centre line sampled densely at the snapshot times, for drawing it)
 ///   probes.csv     t,s,x,y  (with --probes: the material points s at every output time)
 ///   vtk/cable.pvd, vtk/cable_NNNN.vtp  with --vtk-every DT > 0: the centre line for ParaView every DT
-///   run.json       program, parameters, status, counters, health, wall time of the integration alone
+///   run.json       program, parameters, status, counters, health, wall time of the integration alone,
+///                  the latest checkpoint ("checkpoint": "checkpoint.bin")
+///   checkpoint.bin with --checkpoint-every DT, and when a signal stops the run: the whole state of the run
+///                  (checkpoint.hpp, docs/CHECKPOINT.md); --restart DIR/checkpoint.bin --out NEW continues it
+///                  bit for bit into NEW, which then holds the whole run
 /// The tip is the last node of the initial mesh (the end at s = length).
 ///
 /// Exit status: 0 completed; 1 failed (a step that cannot be completed, a failed write: the message names
 /// the file and the error); 2 bad options, before anything is written; 3 stopped by --strict when a health
 /// monitor was exceeded (status "unhealthy"); 128 + N interrupted by signal N (SIGINT, SIGTERM, SIGHUP:
-/// the current step is finished, every file flushed, run.json says "interrupted").
+/// the current step is finished, every file flushed, a checkpoint written, run.json says "interrupted").
 ///
 /// A model (falling_cable_model.hpp, taut_pulse_model.hpp) is a type with
 ///     static constexpr const char* name, *description;

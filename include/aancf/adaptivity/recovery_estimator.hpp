@@ -30,7 +30,8 @@
 ///     aancf::recovery_estimator displacement(aancf::estimate_norm::displacement);   // [m]
 ///     estimator.indicators(ctx, eta);
 ///
-/// The estimator keeps the fits of its last indicators() call (no other state).
+/// The estimator keeps the fits of its last indicators() call and the least-squares weights of the mesh's
+/// topology (a cache rebuilt identically from the mesh, so a restart needs no state of it: policy_state.hpp).
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstddef>
