@@ -23,3 +23,20 @@ add_executable(falling_cable falling_cable/falling_cable.cpp)
 target_link_libraries(falling_cable PRIVATE aancf_falling_cable_model aancf_program_runs)
 add_executable(taut_pulse taut_pulse/taut_pulse.cpp)
 target_link_libraries(taut_pulse PRIVATE aancf_taut_pulse_model aancf_program_runs)
+
+# aancf-run: any planar cable problem from a TOML scenario file (run/, docs/SCENARIOS.md), read with toml++.
+find_package(tomlplusplus 3 CONFIG QUIET)
+if(NOT tomlplusplus_FOUND)
+  message(FATAL_ERROR "aancf: aancf-run needs toml++ 3 (Debian: libtomlplusplus-dev; scripts/install-deps.sh installs "
+                      "it), or configure with -DAANCF_BUILD_EXAMPLES=OFF")
+endif()
+# The scenario reader (run/scenario.hpp), shared by the program and its fuzz target.
+add_library(aancf_scenario INTERFACE)
+target_include_directories(aancf_scenario INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/run)
+target_link_libraries(aancf_scenario INTERFACE aancf_program tomlplusplus::tomlplusplus)
+add_executable(aancf-run run/aancf_run.cpp)
+target_link_libraries(aancf-run PRIVATE aancf_scenario aancf_program_runs)
+if(TARGET aancf::spectra)
+  target_link_libraries(aancf-run PRIVATE aancf::spectra)
+  target_compile_definitions(aancf-run PRIVATE AANCF_RUN_HAS_SPECTRA)
+endif()

@@ -12,7 +12,9 @@ packages=(
   libsundials-dev                 # SUNDIALS IDA and KINSOL backend (aancf::sundials, aancf::kinsol)
   libspectra-dev                  # modal analysis: Spectra shift-and-invert eigensolver
   catch2                          # tests
-  libcli11-dev nlohmann-json3-dev # examples: command line, scenario files
+  libcli11-dev nlohmann-json3-dev # examples: command line, result files
+  libtomlplusplus-dev             # aancf-run: scenario files (toml++)
+  libboost-dev                    # tests: Boost.Odeint integrates the elastica references
   python3-matplotlib              # scripts/plot_study.py
 )
 if [[ ${1:-} == --fuzz ]]; then

@@ -32,14 +32,25 @@ struct run_summary {
     std::size_t final_elements = 0;
 };
 
+/// Where a run is, passed to model_interface::progress at every output time.
+struct run_progress {
+    double t = 0, t_end = 0;          ///< simulated time and end time [s]
+    std::size_t steps = 0;            ///< steps taken so far
+    std::size_t elements = 0;         ///< elements of the current mesh
+    double wall_time = 0;             ///< [s] of the integration so far
+};
+
 /// What the run loop needs of a model, for one element type: its name, the cable with its supports on the
-/// initial mesh, and the initial state.
+/// initial mesh, and the initial state; optionally a progress display (called at every output time) and a
+/// receiver of the final problem and state (called once at the end of the run, whatever its status).
 template <class Element>
 struct model_interface {
     using problem_type = aancf::cable_problem<Element>;
     std::string name;
     std::function<problem_type(const program_parameters&)> make_problem;
     std::function<aancf::dynamic_state<double>(const problem_type&, const program_parameters&)> initial_state;
+    std::function<void(const run_progress&)> progress = {};
+    std::function<void(const problem_type&, const aancf::dynamic_state<double>&)> final_state = {};
 };
 
 /// Runs the model into `folder` (report: the run.json written at the start) on the mesh the options

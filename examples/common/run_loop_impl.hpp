@@ -171,6 +171,9 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
             integration_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             write_events();
             record(is_snapshot(times[k]));
+            if (model.progress)
+                model.progress({sim.state().t, p.integrator.t_end, sim.stepper().counters().steps,
+                                sim.problem().mesh().element_count(), integration_time});
             if (p.health.strict && health.exceeded()) throw run_stopped{0, health.warnings().front()};
         }
         for (auto* file : {&history, &events, &snapshots, &curvature, &shape, &probes}) file->close();
@@ -212,6 +215,7 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
     summary.tip_x = sim.state().q(tip);
     summary.tip_y = sim.state().q(tip + 1);
     summary.final_elements = sim.problem().mesh().element_count();
+    if (model.final_state) model.final_state(sim.problem(), sim.state());
     report["status"] = summary.status;
     if (!summary.error.empty()) report["error"] = summary.error;
     report["final_time"] = summary.final_time;

@@ -1,0 +1,483 @@
+/// aancf-run: any planar cable problem from a TOML scenario file (issue 8), with a static, dynamic or modal
+/// analysis; docs/SCENARIOS.md documents every key, the outputs and the exit statuses.
+///
+///     aancf-run examples/scenarios/cantilever_tip_force.toml --out out/cantilever [--quiet] [--overwrite]
+///
+/// Writes into --out (default out/<scenario name>): result.json (status, analysis, tip, tip_displacement,
+/// load_factor | frequencies and rigid_body_modes, counters, wall times), run.json (the shared program
+/// layer's report), configuration.csv (s,x,y,axial_strain,axial_force,curvature,bending_moment of the final
+/// configuration); for dynamics the files of falling_cable (history.csv, events.csv, snapshots.csv,
+/// curvature.csv, shape.csv, probes.csv, vtk/) through the shared run loop (examples/common); for modes
+/// modes.csv (mode,omega,s,x,y). A malformed scenario exits with status 2 before anything is written.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <aancf/analysis/modal.hpp>
+#include <aancf/analysis/static_solver.hpp>
+#include <aancf/version.hpp>
+#ifdef AANCF_RUN_HAS_SPECTRA
+#include <aancf/analysis/modal_spectra.hpp>
+#endif
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include <unistd.h>
+
+#include "checked_output.hpp"
+#include "program_options.hpp"
+#include "run_folder.hpp"
+#include "run_loop.hpp"
+#include "run_signals.hpp"
+#include "scenario.hpp"
+#include "scenario_problem.hpp"
+
+namespace {
+
+using aancf_run::scenario;
+using clock_type = std::chrono::steady_clock;
+
+double seconds_since(clock_type::time_point start) {
+    return std::chrono::duration<double>(clock_type::now() - start).count();
+}
+
+/// The shared program layer's parameters of a scenario: the element type's strain measures, the dynamic
+/// analysis' integrator and outputs, the mesh and adaptivity options. Their validation (the shared one)
+/// names command-line options; the messages are translated to the scenario's keys.
+aancf_program::program_parameters program_parameters_of(const scenario& s, const std::string& out, bool overwrite) {
+    aancf_program::program_parameters p;
+    p.cable.length = s.cable.length;
+    p.cable.axial_strain = s.cable.axial_strain == "green" ? "green" : "engineering";
+    p.cable.curvature = s.cable.curvature;
+    p.cable.axial_points = s.cable.axial_points;
+    p.cable.bending_points = s.cable.bending_points;
+    p.mesh = s.mesh;
+    const auto& a = s.analysis;
+    if (a.type == "dynamic") {
+        p.integrator.t_end = a.t_end;
+        p.integrator.dt = a.dt;
+        p.integrator.alpha = a.alpha;
+        p.integrator.newton = a.newton;
+        p.output.output_every = a.output_every;
+    } else {  // not integrated: any valid values
+        p.integrator.t_end = 1;
+        p.integrator.dt = 1;
+        p.output.output_every = 1;
+    }
+    p.output.snapshots = a.type == "dynamic" ? s.output.snapshots : std::vector<double>{};
+    p.output.probes = s.output.probes;
+    p.output.vtk_every = s.output.vtk_every;
+    p.output.curvature_samples = s.output.samples;
+    p.output.out = out;
+    p.output.overwrite = overwrite;
+    return p;
+}
+
+/// "--dt must be ..." -> the scenario key of the option.
+std::string scenario_key_of_option(const std::string& message) {
+    static const std::pair<const char*, const char*> names[] = {
+        {"--t-end", "analysis.t_end"},       {"--dt", "analysis.dt"},           {"--alpha", "analysis.alpha"},
+        {"--output-every", "analysis.output_every"}, {"--max-steps", "(the limit of 1e8 steps)"},
+        {"--snapshots", "output.snapshots"}, {"--vtk-every", "output.vtk_every"}, {"--probes", "output.probes"},
+        {"--curvature-samples", "output.samples"}, {"--elements", "cable.elements"},
+        {"--max-elements", "adaptivity.max_elements"}, {"--max-memory", "(the memory limit of 16384 MB)"},
+        {"--length", "cable.length"}};
+    std::string text = message;
+    for (const auto& [option, key] : names) {
+        for (std::size_t at = text.find(option); at != std::string::npos; at = text.find(option, at + 1)) {
+            const std::size_t after = at + std::strlen(option);
+            if (after < text.size() && (std::isalnum(static_cast<unsigned char>(text[after])) || text[after] == '-'))
+                continue;
+            text.replace(at, std::strlen(option), key);
+        }
+    }
+    std::string key;
+    return aancf_run::detail::translate_option_message(text, key);
+}
+
+/// A number with all 17 significant digits (configuration.csv, modes.csv: references compare to 1e-10).
+struct full_precision_rows {
+    std::ostringstream line;
+    full_precision_rows() { line << std::setprecision(17); }
+    template <class... Values>
+    std::string row(const Values&... values) {
+        line.str("");
+        bool first = true;
+        ((line << (first ? "" : ",") << values, first = false), ...);
+        line << '\n';
+        return line.str();
+    }
+};
+
+/// configuration.csv of configuration q: `samples` points per element (both ends; shared nodes once).
+template <class Problem>
+void write_configuration(const aancf_program::run_folder& folder, const Problem& cable, const Eigen::VectorXd& q,
+                         int samples) {
+    aancf_program::row_file file(folder.file("configuration.csv"));
+    file.text("s,x,y,axial_strain,axial_force,curvature,bending_moment\n");
+    full_precision_rows rows;
+    const auto& mesh = cable.mesh();
+    for (std::size_t i = 0; i < mesh.element_count(); ++i) {
+        const double s0 = mesh.element_start(i), h = mesh.element_length(i);
+        for (int k = (i == 0 ? 0 : 1); k < samples; ++k) {
+            // the element's own points (its end is the next element's start: the element of s0 + h would be
+            // the next one, so evaluate through the element itself)
+            const double x = h * k / (samples - 1);
+            const double s = k + 1 == samples ? mesh.node_at(i + 1).s : s0 + x;
+            const auto& element = cable.element(i);
+            const auto e = q.template segment<8>(4 * static_cast<Eigen::Index>(i));
+            const Eigen::Vector2d r = element.position(e, x);
+            const double eps = element.axial_strain_at(e, x), kappa = element.curvature(e, x);
+            const double force = aancf_run::axial_force(element, cable.properties(), e, x);
+            const double moment = aancf_run::bending_moment(element, cable.properties(), e, x);
+            file.text(rows.row(s, r(0), r(1), eps, force, kappa, moment));
+        }
+        file.flush();
+    }
+    file.close();
+}
+
+/// modes.csv: each mode's displacement shape at `samples` points per element, scaled so that its largest
+/// displacement along the cable is 1 and that largest component positive.
+template <class Problem>
+void write_modes(const aancf_program::run_folder& folder, const Problem& cable, const aancf::modal_result& modes,
+                 int samples) {
+    aancf_program::row_file file(folder.file("modes.csv"));
+    file.text("mode,omega,s,x,y\n");
+    full_precision_rows rows;
+    const auto& mesh = cable.mesh();
+    for (std::size_t m = 0; m < modes.frequencies.size(); ++m) {
+        const Eigen::VectorXd v = modes.shapes.col(static_cast<Eigen::Index>(m));
+        std::vector<std::array<double, 3>> points;
+        double largest = 0, sign = 1;
+        for (std::size_t i = 0; i < mesh.element_count(); ++i) {
+            const double s0 = mesh.element_start(i), h = mesh.element_length(i);
+            for (int k = (i == 0 ? 0 : 1); k < samples; ++k) {
+                const double x = h * k / (samples - 1);
+                const Eigen::Vector2d u = cable.element(i).position(v.template segment<8>(4 * Eigen::Index(i)), x);
+                points.push_back({k + 1 == samples ? mesh.node_at(i + 1).s : s0 + x, u(0), u(1)});
+                for (int d = 0; d < 2; ++d)
+                    if (std::abs(u(d)) > largest) {
+                        largest = std::abs(u(d));
+                        sign = u(d) < 0 ? -1 : 1;
+                    }
+            }
+        }
+        const double scale = largest > 0 ? sign / largest : 1;
+        for (const auto& p : points) file.text(rows.row(m + 1, modes.frequencies[m], p[0], scale * p[1], scale * p[2]));
+        file.flush();
+    }
+    file.close();
+}
+
+/// The one-line progress display on a terminal: simulated time, steps per second, elements, time left.
+class progress_line {
+public:
+    explicit progress_line(bool enabled) : enabled_(enabled) {}
+    ~progress_line() { finish(); }
+    void show(const aancf_program::run_progress& p) {
+        if (!enabled_) return;
+        const double now = seconds_since(start_);
+        if (now - last_ < 0.2 && p.t < p.t_end) return;
+        last_ = now;
+        const double rate = p.wall_time > 0 ? double(p.steps) / p.wall_time : 0;
+        const double left = p.t > 0 ? p.wall_time * (p.t_end - p.t) / p.t : 0;
+        std::fprintf(stderr, "\r  t = %.6g / %.6g s   %.0f steps/s   %zu elements   %.0f s left   ", p.t, p.t_end, rate,
+                     p.elements, left);
+        std::fflush(stderr);
+        shown_ = true;
+    }
+    void finish() {
+        if (shown_) std::fprintf(stderr, "\r%*s\r", 90, "");
+        shown_ = false;
+    }
+
+private:
+    bool enabled_;
+    bool shown_ = false;
+    clock_type::time_point start_ = clock_type::now();
+    double last_ = -1;
+};
+
+/// What a run ends with.
+struct outcome {
+    std::string status = "completed";
+    int exit_status = 0;
+    std::string error;
+};
+
+nlohmann::json vector_json(const Eigen::Vector2d& v) { return nlohmann::json::array({v(0), v(1)}); }
+
+nlohmann::json static_counters(const aancf::static_result& r) {
+    return {{"load_steps", r.load_steps},   {"rejected_steps", r.rejected_steps},
+            {"iterations", r.iterations},   {"backtracks", r.backtracks},
+            {"factorizations", r.factorizations}, {"force_evaluations", r.force_evaluations}};
+}
+
+template <class Element>
+struct analysis_run {
+    const scenario& s;
+    const aancf_program::program_parameters& p;
+    const aancf_program::run_folder& folder;
+    nlohmann::json& report;   ///< run.json
+    nlohmann::json& result;   ///< result.json
+    bool show_progress;
+
+    using problem_type = aancf::cable_problem<Element>;
+
+    void tip_of(const problem_type& cable, const Eigen::VectorXd& q) {
+        const Eigen::Vector2d tip = cable.tip_position(q);
+        result["tip"] = vector_json(tip);
+        result["tip_displacement"] = vector_json(tip - s.reference_position(s.cable.length));
+    }
+
+    /// The static equilibrium from the initial configuration (throws aancf::static_failure).
+    aancf::static_result equilibrium(problem_type& cable, double& wall) {
+        aancf::static_solver<> solver(s.analysis.statics);
+        const auto t0 = clock_type::now();
+        try {
+            auto r = solver.solve(cable, aancf_run::initial_configuration(s, cable));
+            wall = seconds_since(t0);
+            return r;
+        } catch (...) {
+            wall = seconds_since(t0);
+            throw;
+        }
+    }
+
+    outcome run_static() {
+        outcome o;
+        auto cable = aancf_run::make_problem<Element>(s);
+        double wall = 0;
+        try {
+            const auto r = equilibrium(cable, wall);
+            result["load_factor"] = r.load_factor;
+            result["counters"] = static_counters(r);
+            result["scaled_residual"] = r.scaled_residual;
+            result["constraint_violation"] = r.constraint_violation;
+            tip_of(cable, r.q);
+            write_configuration(folder, cable, r.q, s.output.samples);
+        } catch (const aancf::static_failure& failure) {
+            o = {"failed", 1, failure.what()};
+            result["load_factor"] = failure.load_factor;
+            tip_of(cable, failure.q);
+            write_configuration(folder, cable, failure.q, s.output.samples);
+        }
+        result["wall_time_static_s"] = wall;
+        return o;
+    }
+
+    outcome run_modes() {
+        outcome o;
+        auto cable = aancf_run::make_problem<Element>(s);
+        Eigen::VectorXd q = aancf_run::initial_configuration(s, cable);
+        if (s.analysis.about == "static") {
+            double wall = 0;
+            try {
+                const auto r = equilibrium(cable, wall);
+                q = r.q;
+                result["static_counters"] = static_counters(r);
+            } catch (const aancf::static_failure& failure) {
+                result["wall_time_static_s"] = wall;
+                result["load_factor"] = failure.load_factor;
+                tip_of(cable, failure.q);
+                return {"failed", 1, std::string("the static equilibrium to take the modes about: ") + failure.what()};
+            }
+            result["wall_time_static_s"] = wall;
+        }
+        aancf::modal_options options;
+        options.count = s.analysis.count;
+        const auto t0 = clock_type::now();
+#ifdef AANCF_RUN_HAS_SPECTRA
+        const auto modes = aancf::modal_analysis<aancf::automatic_modal_eigensolver>(cable, q, options);
+#else
+        const auto modes = aancf::modal_analysis(cable, q, options);
+#endif
+        result["wall_time_modes_s"] = seconds_since(t0);
+        result["frequencies"] = modes.frequencies;
+        result["rigid_body_modes"] = modes.rigid_body_modes;
+        result["counters"] = {{"reduced_dofs", modes.reduced_dofs}, {"eigensolver", modes.method}};
+        tip_of(cable, q);
+        write_configuration(folder, cable, q, s.output.samples);
+        write_modes(folder, cable, modes, s.output.samples);
+        if (modes.frequencies.size() < std::size_t(s.analysis.count))
+            result["note"] = "the system has only " + std::to_string(modes.frequencies.size()) + " elastic modes";
+        return o;
+    }
+
+    outcome run_dynamic() {
+        aancf_program::model_interface<Element> model;
+        model.name = "aancf-run";
+        std::optional<aancf::static_result> start;
+        double static_wall = 0;
+        model.make_problem = [&](const aancf_program::program_parameters&) { return aancf_run::make_problem<Element>(s); };
+        std::string static_error;
+        model.initial_state = [&](const problem_type& cable, const aancf_program::program_parameters&) {
+            aancf::dynamic_state<double> initial;
+            initial.q = aancf_run::initial_configuration(s, cable);
+            initial.q_dot = aancf_run::initial_velocity(s, cable);
+            if (s.analysis.start_from_static) {
+                problem_type copy = cable;
+                start = equilibrium(copy, static_wall);  // a static_failure ends the run as "failed"
+                initial.q = start->q;
+            }
+            return initial;
+        };
+        progress_line progress(show_progress);
+        model.progress = [&](const aancf_program::run_progress& at) { progress.show(at); };
+        std::optional<problem_type> final_problem;
+        Eigen::VectorXd final_q;
+        model.final_state = [&](const problem_type& cable, const aancf::dynamic_state<double>& state) {
+            final_problem.emplace(cable);
+            final_q = state.q;
+        };
+        const auto summary = aancf_program::run_with<Element>(model, p, folder, report);
+        progress.finish();
+        outcome o{summary.status, summary.exit_status, summary.error};
+        const auto& c = summary.counters;
+        result["counters"] = {{"steps", c.steps},
+                              {"rejected_steps", c.rejected_steps},
+                              {"newton_iterations", c.newton_iterations},
+                              {"factorizations", c.factorizations},
+                              {"force_evaluations", c.force_evaluations},
+                              {"jacobian_evaluations", c.jacobian_evaluations}};
+        result["final_time"] = summary.final_time;
+        result["final_elements"] = summary.final_elements;
+        result["wall_time_integration_s"] = summary.wall_time;
+        if (start) {
+            result["static_counters"] = static_counters(*start);
+            result["wall_time_static_s"] = static_wall;
+        }
+        if (final_problem) {
+            tip_of(*final_problem, final_q);
+            try {
+                write_configuration(folder, *final_problem, final_q, s.output.samples);
+            } catch (const aancf_program::output_error& e) {
+                if (o.exit_status == 0) o = {"failed", 1, e.what()};
+            }
+        }
+        return o;
+    }
+
+    outcome run() {
+        if (s.analysis.type == "static") return run_static();
+        if (s.analysis.type == "modes") return run_modes();
+        return run_dynamic();
+    }
+};
+
+/// Parses the command line and the scenario, checks the model, runs, writes result.json. Returns the exit status.
+int run(int argc, char** argv) {
+    CLI::App app{"aancf-run: a planar cable problem from a TOML scenario file (docs/SCENARIOS.md), SI units"};
+    std::string file, out;
+    bool quiet = false, overwrite = false;
+    app.add_option("scenario", file, "the scenario file (TOML)")->required();
+    app.add_option("--out", out, "output folder (default out/<scenario name>)");
+    app.add_flag("--quiet", quiet, "no progress display");
+    app.add_flag("--overwrite", overwrite, "replace an earlier run (a run.json) in --out");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) {
+            std::cout << app.help();
+            return 0;
+        }
+        std::cerr << "aancf-run: " << e.what() << "\nRun with --help for more information.\n";
+        return 2;
+    }
+    if (out.empty()) out = (std::filesystem::path("out") / std::filesystem::path(file).stem()).string();
+
+    scenario s;
+    aancf_program::program_parameters p;
+    try {
+        std::ifstream in(file, std::ios::binary);
+        if (!in) throw aancf_program::usage_error(file + ": cannot be read");
+        std::stringstream text;
+        text << in.rdbuf();
+        s = aancf_run::read_scenario(text.str(), file);
+        p = program_parameters_of(s, out, overwrite);
+        try {
+            p.validate();
+            aancf_program::run_size::check(p);
+        } catch (const std::invalid_argument& e) {
+            throw aancf_program::usage_error(file + ": " + scenario_key_of_option(e.what()));
+        }
+        // the model itself: supports that contradict each other or the initial configuration, a pure cable
+        // that is slack where a static analysis needs tension
+        aancf_program::with_element_type(p.cable, [&](auto tag) {
+            using Element = typename decltype(tag)::type;
+            const auto cable = aancf_run::make_problem<Element>(s);
+            const bool statics = s.analysis.type == "static" || s.analysis.start_from_static ||
+                                 (s.analysis.type == "modes" && s.analysis.about == "static");
+            try {
+                cable.check_model(0.0, aancf_run::initial_configuration(s, cable),
+                                  statics ? aancf::model_purpose::static_equilibrium : aancf::model_purpose::dynamic);
+            } catch (const std::invalid_argument& e) {
+                throw aancf_program::usage_error(file + ": the model is not well posed: " + std::string(e.what()));
+            }
+            return 0;
+        });
+        aancf_program::run_folder::check_available(out, overwrite);
+    } catch (const std::invalid_argument& e) {  // usage_error, scenario_error, the library's refusals
+        std::cerr << "aancf-run: " << e.what() << '\n';
+        return 2;
+    }
+
+    aancf_program::interrupt_guard signals;
+    nlohmann::json report = {{"program", "aancf-run"},
+                             {"aancf_version", aancf::version_string},
+                             {"scenario", file},
+                             {"analysis", s.analysis.type},
+                             {"parameters", p.to_json()},
+                             {"status", "running"}};
+    nlohmann::json result = {{"status", "running"}, {"analysis", s.analysis.type}, {"scenario", file}};
+    outcome o;
+    const auto t0 = clock_type::now();
+    try {
+        const aancf_program::run_folder folder(out, overwrite);
+        folder.write_report(report);
+        const bool progress = !quiet && isatty(STDERR_FILENO);
+        o = aancf_program::with_element_type(p.cable, [&](auto tag) {
+            using Element = typename decltype(tag)::type;
+            analysis_run<Element> run{s, p, folder, report, result, progress};
+            return run.run();
+        });
+        result["status"] = o.status;
+        if (!o.error.empty()) result["error"] = o.error;
+        result["wall_time_s"] = seconds_since(t0);
+        if (s.analysis.type != "dynamic") {  // the run loop writes run.json for dynamics
+            report["status"] = o.status;
+            if (!o.error.empty()) report["error"] = o.error;
+            report["wall_time_s"] = seconds_since(t0);
+            folder.write_report(report);
+        }
+        aancf_program::write_file_atomically(folder.file("result.json"), aancf_program::report_text(result));
+    } catch (const std::exception& e) {
+        std::cerr << "aancf-run: " << e.what() << " (status failed; partial output kept in " << out << "/)\n";
+        return 1;
+    }
+    if (o.exit_status != 0) {
+        std::cerr << "aancf-run: " << o.error << " (status " << o.status << "; partial output kept in " << out << "/)\n";
+        return o.exit_status;
+    }
+    if (!quiet) {
+        std::cout << "aancf-run: " << s.analysis.type << " analysis of " << file << " completed in "
+                  << result["wall_time_s"].get<double>() << " s; tip (" << result["tip"][0].get<double>() << ", "
+                  << result["tip"][1].get<double>() << ") m; output in " << out << "/\n";
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return run(argc, argv); }
