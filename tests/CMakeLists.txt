@@ -231,6 +231,27 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
             -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
 endif()
 
+# --- The scenarios of aancf-run (examples/scenarios) against their references (issue 8) ------------------
+# tests/scenarios/scenarios.test.cpp runs the program on each shipped scenario (scenario_runner.hpp) and
+# compares with references it computes itself (Boost.Odeint for the elastica: Debian's libboost-dev).
+if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")
+  find_package(Boost 1.66 QUIET)
+  find_package(nlohmann_json 3 CONFIG QUIET)
+  if(Boost_FOUND AND nlohmann_json_FOUND)
+    aancf_add_test(NAME test_scenarios SOURCES scenarios/scenarios.test.cpp)
+    target_link_libraries(test_scenarios PRIVATE Boost::headers nlohmann_json::nlohmann_json)
+    target_compile_definitions(test_scenarios PRIVATE
+      "AANCF_RUN_PROGRAM=\"$<TARGET_FILE:aancf-run>\""
+      "AANCF_FALLING_CABLE=\"$<TARGET_FILE:falling_cable>\""
+      "AANCF_TAUT_PULSE=\"$<TARGET_FILE:taut_pulse>\""
+      "AANCF_SCENARIOS=\"${PROJECT_SOURCE_DIR}/examples/scenarios\""
+      "AANCF_TEST_OUT=\"${CMAKE_CURRENT_BINARY_DIR}/scenarios\"")
+    add_dependencies(test_scenarios aancf-run falling_cable taut_pulse)
+  else()
+    message(STATUS "aancf: skipping test_scenarios: needs Boost (libboost-dev) and nlohmann-json")
+  endif()
+endif()
+
 # --- Replay of the fuzz corpus of the programs' options (tests/fuzz) ------------------------------
 # scripts/fuzz.sh grows the corpus with libFuzzer (clang); here every input is replayed through the same
 # target, built with the normal compiler: a finding aborts (an uncaught exception, a broken invariant).

@@ -37,7 +37,8 @@ public:
     /// The files a run writes into its folder (vtk/ holds the ParaView frames).
     static constexpr std::initializer_list<const char*> output_names = {
         "run.json", "run.json.tmp", "history.csv", "events.csv", "snapshots.csv",
-        "curvature.csv", "shape.csv", "probes.csv"};
+        "curvature.csv", "shape.csv", "probes.csv",
+        "result.json", "result.json.tmp", "configuration.csv", "modes.csv"};  // aancf-run's own
 
     /// Throws usage_error if `folder` is not a folder, or holds a run.json and `overwrite` is false.
     static void check_available(const std::filesystem::path& folder, bool overwrite) {

@@ -147,7 +147,7 @@ inline std::string describe(const toml::node& node) {
     return out.str();
 }
 
-/// One table of the file: typed getters that remember which keys were read; finish() refuses the rest.
+/// One table of the file: typed getters that name the key and its line in errors; finish() refuses unknown keys.
 class table_reader {
 public:
     table_reader(const toml::table& table, std::string name, std::string file)
@@ -157,10 +157,7 @@ public:
     std::string key_name(const std::string& key) const { return name_.empty() ? key : name_ + "." + key; }
     std::size_t line() const { return table_.source().begin.line; }
 
-    const toml::node* get(const std::string& key) {
-        used_.insert(key);
-        return table_.get(key);
-    }
+    const toml::node* get(const std::string& key) const { return table_.get(key); }
     bool has(const std::string& key) const { return table_.contains(key); }
     std::size_t line_of(const std::string& key) const {
         const toml::node* n = table_.get(key);
@@ -246,10 +243,7 @@ public:
     }
 
     Eigen::Vector2d vector2(const std::string& key, const Eigen::Vector2d& fallback) {
-        if (!has(key)) {
-            used_.insert(key);
-            return fallback;
-        }
+        if (!has(key)) return fallback;
         const auto v = numbers(key, {});
         if (v.size() != 2 || !std::isfinite(v[0]) || !std::isfinite(v[1]))
             fail(key, "two finite numbers [x, y]", describe(*table_.get(key)));
@@ -263,11 +257,12 @@ public:
         return n->as_table();
     }
 
-    /// Refuses every key that was not read, naming the keys this table takes.
+    /// Refuses every key that is not one of `known`, naming the keys this table takes. Called before the
+    /// values are read (a misspelt key is reported as such, not as the missing key it was meant to be).
     void finish(const std::vector<std::string>& known) const {
         for (auto&& [key, node] : table_) {
             const std::string k(key.str());
-            if (used_.count(k)) continue;
+            if (std::find(known.begin(), known.end(), k) != known.end()) continue;
             std::string list;
             for (std::size_t i = 0; i < known.size(); ++i) list += (i ? ", " : "") + known[i];
             throw scenario_error(file_, key_name(k), key.source().begin.line,
@@ -279,7 +274,6 @@ public:
 private:
     const toml::table& table_;
     std::string name_, file_;
-    std::set<std::string> used_;
 };
 
 /// The text of an std::invalid_argument from the library, after "<owner>: " (its own naming of the value).
@@ -295,32 +289,33 @@ inline aancf::time_function<double> read_time_function(const toml::table& table,
     const double inf = std::numeric_limits<double>::infinity();
     tf f;
     std::vector<std::string> known{"type"};
+    if (type == "constant") known.insert(known.end(), {"value"});
+    if (type == "ramp" || type == "smooth_step") known.insert(known.end(), {"start", "end", "from", "to"});
+    if (type == "step") known.insert(known.end(), {"at", "from", "to"});
+    if (type == "sine") known.insert(known.end(), {"amplitude", "period", "phase", "start", "until", "offset"});
+    if (type == "table") known.insert(known.end(), {"times", "values"});
+    r.finish(known);
     try {
         if (type == "constant") {
             f = tf::constant(r.number("value", 1));
-            known.insert(known.end(), {"value"});
         } else if (type == "ramp" || type == "smooth_step") {
             const double start = r.required_number("start", "s, where the transition starts");
             const double end = r.required_number("end", "s, where it ends");
             const double from = r.number("from", 0), to = r.number("to", 1);
             f = type == "ramp" ? tf::ramp(start, end, from, to) : tf::smooth_step(start, end, from, to);
-            known.insert(known.end(), {"start", "end", "from", "to"});
         } else if (type == "step") {
             const double at = r.required_number("at", "s, the time of the jump");
             f = tf::step(at, r.number("from", 0), r.number("to", 1));
-            known.insert(known.end(), {"at", "from", "to"});
         } else if (type == "sine") {
             const double amplitude = r.required_number("amplitude", "the amplitude");
             const double period = r.required_number("period", "s");
             f = tf::sine(amplitude, period, r.number("phase", 0), r.number("start", 0), r.number("until", inf),
                          r.number("offset", 0));
-            known.insert(known.end(), {"amplitude", "period", "phase", "start", "until", "offset"});
         } else {
-            const auto times = r.numbers("times", {}), values = r.numbers("values", {});
             if (!r.has("times")) r.fail_message("times", "is required (s, ascending)");
             if (!r.has("values")) r.fail_message("values", "is required (one per time)");
+            const auto times = r.numbers("times", {}), values = r.numbers("values", {});
             f = tf::table(times, values);
-            known.insert(known.end(), {"times", "values"});
         }
     } catch (const scenario_error&) {
         throw;
@@ -328,7 +323,6 @@ inline aancf::time_function<double> read_time_function(const toml::table& table,
         throw scenario_error(file, name, table.source().begin.line, "is not a valid time function: " +
                                                                         library_message(e));
     }
-    r.finish(known);
     return f;
 }
 
@@ -364,6 +358,9 @@ inline node_reference read_node(table_reader& r, const std::string& key, std::si
 
 inline void read_cable(table_reader& r, scenario& s) {
     auto& c = s.cable;
+    r.finish({"length", "elements", "nodes", "start", "direction", "stretch", "EA", "EI", "E", "d", "A", "I", "rhoA",
+              "rho", "damping", "damping_axial", "damping_bending", "axial_strain", "curvature", "gauss",
+              "initial_velocity"});
     const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
     const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
     // the mesh: elements or nodes
@@ -485,8 +482,6 @@ inline void read_cable(table_reader& r, scenario& s) {
             r.fail("gauss", "two whole numbers in [1, 10]: [axial, bending] Gauss points", describe(*r.get("gauss")));
         c.axial_points = static_cast<int>(g[0]);
         c.bending_points = static_cast<int>(g[1]);
-    } else {
-        r.get("gauss");
     }
     // initial velocity: [v_x, v_y] or a table of rows [s, v_x, v_y]
     if (const toml::node* v = r.get("initial_velocity")) {
@@ -518,9 +513,6 @@ inline void read_cable(table_reader& r, scenario& s) {
             if (c.velocity_table.empty()) r.fail("initial_velocity", allowed, "[]");
         }
     }
-    r.finish({"length", "elements", "nodes", "start", "direction", "stretch", "EA", "EI", "E", "d", "A", "I", "rhoA",
-              "rho", "damping", "damping_axial", "damping_bending", "axial_strain", "curvature", "gauss",
-              "initial_velocity"});
 }
 
 inline aancf::node_coordinate read_coordinate(table_reader& r) {
@@ -530,19 +522,19 @@ inline aancf::node_coordinate read_coordinate(table_reader& r) {
 inline support_spec read_support(table_reader& r, const scenario& s) {
     support_spec out;
     out.line = r.line();
-    out.at = read_node(r, "at", s.cable.node_count(), true);
     out.type = r.choice("type", "", {"pinned", "clamped", "fixed", "prescribed", "slider"});
     std::vector<std::string> known{"at", "type"};
+    if (out.type == "prescribed") known.insert(known.end(), {"coordinate", "value"});
+    if (out.type == "slider") known.push_back("coordinate");
+    r.finish(known);
+    out.at = read_node(r, "at", s.cable.node_count(), true);
     if (out.type == "prescribed") {
         out.coordinate = read_coordinate(r);
         if (!r.has("value")) r.fail_message("value", "is required: the time function f(t) the coordinate moves by");
         out.motion = time_function_key(r, "value");
-        known.insert(known.end(), {"coordinate", "value"});
     } else if (out.type == "slider") {
         out.coordinate = read_coordinate(r);
-        known.push_back("coordinate");
     }
-    r.finish(known);
     return out;
 }
 
@@ -551,21 +543,21 @@ inline load_spec read_load(table_reader& r, const scenario& s) {
     out.line = r.line();
     out.type = r.choice("type", "", {"point_force", "point_mass", "distributed"});
     std::vector<std::string> known{"type"};
-    if (out.type == "point_force" || out.type == "point_mass") {
-        out.at = read_node(r, "at", s.cable.node_count(), true);
-        known.push_back("at");
-    }
+    if (out.type == "point_force" || out.type == "point_mass") known.push_back("at");
+    if (out.type == "point_force") known.insert(known.end(), {"force", "frame", "time"});
+    if (out.type == "point_mass") known.push_back("mass");
+    if (out.type == "distributed") known.insert(known.end(), {"intensity", "start", "end", "time"});
+    r.finish(known);
+    if (out.type == "point_force" || out.type == "point_mass") out.at = read_node(r, "at", s.cable.node_count(), true);
     if (out.type == "point_force") {
         if (!r.has("force")) r.fail_message("force", "is required: [F_x, F_y] (N), or (f_t, f_n) for a follower force");
         out.force = r.vector2("force", {0, 0});
         out.frame = r.choice("frame", "dead", {"dead", "follower"});
         out.time = time_function_key(r, "time");
-        known.insert(known.end(), {"force", "frame", "time"});
     } else if (out.type == "point_mass") {
         out.mass = r.required_number("mass", "kg");
         if (!(std::isfinite(out.mass) && out.mass > 0))
             r.fail("mass", "positive and finite (kg)", aancf_program::format_number(out.mass));
-        known.push_back("mass");
     } else {
         if (!r.has("intensity")) r.fail_message("intensity", "is required: [w_x, w_y] (N/m per reference length)");
         out.intensity = r.vector2("intensity", {0, 0});
@@ -574,9 +566,7 @@ inline load_spec read_load(table_reader& r, const scenario& s) {
         out.end = r.checked_number("end", s.cable.length, [&](double v) { return v > out.start && v <= s.cable.length; },
                                    "in (start, cable.length] (m)");
         out.time = time_function_key(r, "time");
-        known.insert(known.end(), {"intensity", "start", "end", "time"});
     }
-    r.finish(known);
     return out;
 }
 
@@ -584,8 +574,20 @@ inline void read_analysis(table_reader& r, scenario& s) {
     auto& a = s.analysis;
     a.type = r.choice("type", "", {"static", "dynamic", "modes"});
     std::vector<std::string> known{"type"};
-    const bool statics_used = a.type == "static";
-    if (statics_used) {
+    if (a.type == "dynamic") {
+        known.insert(known.end(), {"t_end", "dt", "alpha", "output_every", "newton", "start_from_static"});
+        a.start_from_static = r.boolean("start_from_static", false);
+    }
+    if (a.type == "modes") {
+        known.insert(known.end(), {"count", "about"});
+        a.about = r.choice("about", "reference", {"reference", "static"});
+    }
+    // the static solver's options: of a static analysis, and of the equilibrium a dynamic one starts from or
+    // the modes are taken about
+    const bool statics = a.type == "static" || a.start_from_static || a.about == "static";
+    if (statics) known.insert(known.end(), {"load_steps", "tolerance", "max_iterations", "min_increment"});
+    r.finish(known);
+    if (statics) {
         a.statics.load_steps = r.integer("load_steps", 1, 1, 1000000);
         a.statics.tolerance = r.checked_number("tolerance", 1e-10, [](double v) { return std::isfinite(v) && v > 0; },
                                                "positive and finite (relative)");
@@ -593,7 +595,6 @@ inline void read_analysis(table_reader& r, scenario& s) {
         a.statics.min_increment = r.checked_number("min_increment", 1e-6,
                                                    [](double v) { return std::isfinite(v) && v > 0 && v <= 1; },
                                                    "in (0, 1]");
-        known.insert(known.end(), {"load_steps", "tolerance", "max_iterations", "min_increment"});
     }
     if (a.type == "dynamic") {
         const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
@@ -605,28 +606,13 @@ inline void read_analysis(table_reader& r, scenario& s) {
                                    "in [-1/3, 0]");
         a.output_every = r.checked_number("output_every", 0.01, positive, "positive and finite (s)");
         a.newton = r.choice("newton", "modified", {"modified", "full"});
-        a.start_from_static = r.boolean("start_from_static", false);
-        known.insert(known.end(), {"t_end", "dt", "alpha", "output_every", "newton", "start_from_static"});
     }
-    if (a.type == "modes") {
-        a.count = r.integer("count", 3, 1, 100000);
-        a.about = r.choice("about", "reference", {"reference", "static"});
-        known.insert(known.end(), {"count", "about"});
-    }
-    // the static solver's options also serve start_from_static and about = "static"
-    if (!statics_used && ((a.type == "dynamic" && a.start_from_static) || (a.type == "modes" && a.about == "static"))) {
-        a.statics.load_steps = r.integer("load_steps", 1, 1, 1000000);
-        a.statics.tolerance = r.checked_number("tolerance", 1e-10, [](double v) { return std::isfinite(v) && v > 0; },
-                                               "positive and finite (relative)");
-        a.statics.max_iterations = r.integer("max_iterations", 50, 1, 100000);
-        known.insert(known.end(), {"load_steps", "tolerance", "max_iterations"});
-    }
+    if (a.type == "modes") a.count = r.integer("count", 3, 1, 100000);
     try {
         a.statics.validate();
     } catch (const std::invalid_argument& e) {
         throw scenario_error(r.file(), "[analysis]", r.line(), e.what());
     }
-    r.finish(known);
 }
 
 /// One [adaptivity] key onto its mesh_options field and command-line name (the one owner of the options).
@@ -668,6 +654,9 @@ inline std::string translate_option_message(std::string message, std::string& fi
 }
 
 inline void read_adaptivity(table_reader& r, scenario& s) {
+    std::vector<std::string> known;
+    for (const auto& k : adaptivity_keys()) known.push_back(k.key);
+    r.finish(known);
     auto& m = s.mesh;
     s.adaptive = true;
     s.adaptivity_line = r.line();
@@ -708,9 +697,6 @@ inline void read_adaptivity(table_reader& r, scenario& s) {
     number("hysteresis", m.hysteresis);
     text("divide_at", m.divide_at);
     whole("initial_passes", m.initial_passes);
-    std::vector<std::string> known;
-    for (const auto& k : adaptivity_keys()) known.push_back(k.key);
-    r.finish(known);
     // the dt of the preset: the dynamic analysis' step (statics: none, the preset's dwell and look-ahead
     // are in steps of the dynamic run)
     const double dt = s.analysis.type == "dynamic" ? s.analysis.dt : 1.0;
@@ -733,6 +719,7 @@ inline void read_adaptivity(table_reader& r, scenario& s) {
 }
 
 inline void read_output(table_reader& r, scenario& s) {
+    r.finish({"vtk_every", "snapshots", "probes", "samples"});
     auto& o = s.output;
     o.vtk_every = r.checked_number("vtk_every", 0, [](double v) { return std::isfinite(v) && v >= 0; },
                                    "non-negative and finite (s; 0: no VTK)");
@@ -748,7 +735,6 @@ inline void read_output(table_reader& r, scenario& s) {
         if (!(std::isfinite(p) && p >= 0 && p <= s.cable.length))
             r.fail("probes", "material coordinates in [0, cable.length] (m)", aancf_program::format_number(p));
     o.samples = r.integer("samples", 16, 2, aancf_program::max_curvature_samples);
-    r.finish({"vtk_every", "snapshots", "probes", "samples"});
 }
 
 }  // namespace detail
@@ -764,6 +750,7 @@ inline scenario read_scenario(std::string_view text, const std::string& file) {
     scenario s;
     s.file = file;
     detail::table_reader top(root, "", file);
+    top.finish({"cable", "gravity", "support", "load", "analysis", "adaptivity", "output"});
     const auto table = [&](const char* key, bool required) -> const toml::table* {
         const toml::node* n = top.get(key);
         if (!n) {
@@ -811,7 +798,6 @@ inline scenario read_scenario(std::string_view text, const std::string& file) {
         detail::table_reader r(*t, "output", file);
         detail::read_output(r, s);
     }
-    top.finish({"cable", "gravity", "support", "load", "analysis", "adaptivity", "output"});
     return s;
 }
 

@@ -46,40 +46,36 @@ Eigen::VectorXd initial_configuration(const scenario& s, const Problem& cable) {
 }
 
 /// The initial velocity: uniform, or the piecewise-linear table of rows [s, v_x, v_y] (held beyond its ends),
-/// with the slope rates its derivative d v / d s (at a row, the mean of the two sides).
+/// with the slope rates its derivative d v / d s: at a row between two pieces the mean of their slopes, at the
+/// first and the last row the slope of the piece inside the table, beyond the table 0.
 template <class Problem>
 Eigen::VectorXd initial_velocity(const scenario& s, const Problem& cable) {
     const auto& mesh = cable.mesh();
     Eigen::VectorXd v = Eigen::VectorXd::Zero(cable.dofs());
     const auto& table = s.cable.velocity_table;
+    const auto row = [&](std::size_t k) { return Eigen::Vector2d(table[k][1], table[k][2]); };
+    const auto slope_of = [&](std::size_t k) {  // of the piece [row k, row k + 1]
+        return Eigen::Vector2d((row(k + 1) - row(k)) / (table[k + 1][0] - table[k][0]));
+    };
     for (std::size_t j = 0; j < mesh.node_count(); ++j) {
         if (table.empty()) {
             v.segment<2>(4 * j) = s.cable.initial_velocity;
             continue;
         }
         const double sj = mesh.node_at(j).s;
-        const auto row = [&](std::size_t k) { return Eigen::Vector2d(table[k][1], table[k][2]); };
-        const auto slope_of = [&](std::size_t k) {  // of the piece [k, k + 1]
-            return Eigen::Vector2d((row(k + 1) - row(k)) / (table[k + 1][0] - table[k][0]));
-        };
-        if (sj <= table.front()[0] || table.size() == 1) {
-            v.segment<2>(4 * j) = sj <= table.front()[0] ? row(0) : row(table.size() - 1);
-            if (table.size() > 1 && sj == table.front()[0]) v.segment<2>(4 * j + 2) = slope_of(0) / 2;
-            continue;
-        }
-        if (sj >= table.back()[0]) {
-            v.segment<2>(4 * j) = row(table.size() - 1);
-            if (sj == table.back()[0]) v.segment<2>(4 * j + 2) = slope_of(table.size() - 2) / 2;
+        const std::size_t last = table.size() - 1;
+        if (sj <= table.front()[0] || sj >= table.back()[0] || last == 0) {
+            const bool before = sj <= table.front()[0];
+            v.segment<2>(4 * j) = before ? row(0) : row(last);
+            if (last > 0 && sj == table.front()[0]) v.segment<2>(4 * j + 2) = slope_of(0);
+            if (last > 0 && sj == table.back()[0]) v.segment<2>(4 * j + 2) = slope_of(last - 1);
             continue;
         }
         std::size_t k = 0;
-        while (table[k + 1][0] < sj) ++k;
+        while (table[k + 1][0] < sj) ++k;  // sj in (s_k, s_k+1]
         const double w = (sj - table[k][0]) / (table[k + 1][0] - table[k][0]);
         v.segment<2>(4 * j) = (1 - w) * row(k) + w * row(k + 1);
-        if (table[k + 1][0] == sj && k + 2 < table.size())
-            v.segment<2>(4 * j + 2) = (slope_of(k) + slope_of(k + 1)) / 2;
-        else
-            v.segment<2>(4 * j + 2) = slope_of(k);
+        v.segment<2>(4 * j + 2) = table[k + 1][0] == sj ? Eigen::Vector2d((slope_of(k) + slope_of(k + 1)) / 2) : slope_of(k);
     }
     return v;
 }

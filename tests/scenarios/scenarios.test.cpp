@@ -1,0 +1,431 @@
+// The scenarios that ship with aancf-run (examples/scenarios/, issue 8), each run through the program and
+// checked against an independent reference computed here: the extensible elastica (shooting with Boost.Odeint's
+// Dormand-Prince 5(4) at 1e-13), Euler-Bernoulli frequencies, Irvine's elastic catenary, the compound pendulum,
+// and the programs falling_cable and taut_pulse. Also: malformed scenarios are refused with the key and its
+// line (exit 2, nothing written), and the [adaptivity] table is the shared mesh options of falling_cable.
+#include <catch2/catch.hpp>
+
+#include <boost/numeric/odeint.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <iomanip>
+#include <string>
+#include <vector>
+
+#include "scenario_runner.hpp"
+
+namespace {
+
+using scenario_runner::csv_table;
+using scenario_runner::read_csv;
+namespace fs = std::filesystem;
+constexpr double pi = 3.14159265358979323846;
+
+// --- the extensible elastica ----------------------------------------------------------------------------
+// A rod along x from the origin, clamped there, with N = EA (lambda - 1) and M = EI theta' (theta the tangent's
+// angle, ' = d/ds along the reference length), under a dead tip force F and a dead load w per reference length.
+// n(s) = F + w (L - s) is the force the part beyond s exerts on [0, s] (n' = -w); with t = (cos theta, sin theta):
+//   x' = lambda cos theta,  y' = lambda sin theta,  theta' = m / EI,  m' = -lambda (t x n),  lambda = 1 + n.t / EA,
+// theta(0) = 0, r(0) = 0, m(L) = 0: shooting on m(0) (secant).
+struct elastica {
+    double length, EA, EI;
+    std::array<double, 2> tip_force, load;  // [N], [N/m]
+
+    using state = std::array<double, 4>;  // x, y, theta, m
+
+    std::array<double, 2> n(double s) const {
+        return {tip_force[0] + load[0] * (length - s), tip_force[1] + load[1] * (length - s)};
+    }
+    void rhs(const state& y, state& dy, double s) const {
+        const auto f = n(s);
+        const double c = std::cos(y[2]), sn = std::sin(y[2]);
+        const double lambda = 1 + (f[0] * c + f[1] * sn) / EA;
+        dy[0] = lambda * c;
+        dy[1] = lambda * sn;
+        dy[2] = y[3] / EI;
+        dy[3] = -lambda * (c * f[1] - sn * f[0]);
+    }
+    /// The states at the sorted points `at` (from 0 to length) for the root moment m0.
+    std::vector<state> integrate(double m0, const std::vector<double>& at, double tolerance) const {
+        namespace odeint = boost::numeric::odeint;
+        auto stepper = odeint::make_dense_output(tolerance, tolerance, odeint::runge_kutta_dopri5<state>());
+        state y{0, 0, 0, m0};
+        std::vector<state> out;
+        odeint::integrate_times(
+            stepper, [this](const state& x, state& dx, double s) { rhs(x, dx, s); }, y, at.begin(), at.end(),
+            1e-3 * length, [&](const state& x, double) { out.push_back(x); });
+        return out;
+    }
+    /// The solution at the sorted points `at` (the last one must be length): the secant method on m(0), the
+    /// loads raised from a tenth in ten steps (continuation: each step starts from the last root moment, on the
+    /// branch of the straight rod; from the straight rod's guess alone the secant method wanders off for
+    /// F L^2 / EI = 10).
+    std::vector<state> solve(const std::vector<double>& at, double tolerance = 1e-13) const {
+        elastica scaled = *this;
+        double m0 = 0;
+        for (int step = 1; step <= 10; ++step) {
+            const double f = step / 10.0;
+            scaled.tip_force = {f * tip_force[0], f * tip_force[1]};
+            scaled.load = {f * load[0], f * load[1]};
+            const auto end_moment = [&](double m) { return scaled.integrate(m, {0.0, length}, tolerance).back()[3]; };
+            const double straight = scaled.tip_force[1] * length + scaled.load[1] * length * length / 2;
+            double a = step == 1 ? straight : m0, b = step == 1 ? 0.9 * straight : m0 * (1 + 0.1 / step);
+            double fa = end_moment(a), fb = end_moment(b);
+            const double scale = std::abs(straight) + 1;
+            for (int k = 0; k < 100 && std::abs(fb) > 1e-14 * scale && fb != fa; ++k) {
+                const double c = b - fb * (b - a) / (fb - fa);
+                a = b;
+                fa = fb;
+                b = c;
+                fb = end_moment(b);
+            }
+            REQUIRE(std::abs(fb) <= 1e-14 * scale);
+            m0 = b;
+        }
+        return integrate(m0, at, tolerance);
+    }
+};
+
+/// The cantilever scenarios' rod (examples/scenarios/cantilever_*.toml).
+elastica cantilever(std::array<double, 2> tip_force, std::array<double, 2> load) {
+    return {2.0, 1e6, 833.3333333333333, tip_force, load};
+}
+
+double rate(double coarse, double fine) { return std::log2(coarse / fine); }
+
+/// The largest |a - b| / max(1, |b|) over two tables' common numeric columns (same header and rows).
+double largest_relative_difference(const csv_table& a, const csv_table& b) {
+    REQUIRE(a.header == b.header);
+    REQUIRE(a.rows.size() == b.rows.size());
+    double largest = 0;
+    for (std::size_t r = 0; r < a.rows.size(); ++r)
+        for (std::size_t c = 0; c < a.header.size(); ++c) {
+            const double x = a.rows[r][c], y = b.rows[r][c];
+            if (std::isnan(x) && std::isnan(y)) continue;  // a text column (events.csv's action)
+            largest = std::max(largest, std::abs(x - y) / std::max(1.0, std::abs(y)));
+        }
+    return largest;
+}
+
+/// Runs one of the programs (falling_cable, taut_pulse) with options into <out>/<tag>.
+std::string run_program(const std::string& program, const std::string& options, const std::string& tag) {
+    const std::string folder = scenario_runner::out_root() + "/" + tag;
+    fs::remove_all(folder);
+    const auto [status, messages] = scenario_runner::shell(
+        "'" + program + "' " + options + " --out '" + folder + "'", scenario_runner::out_root() + "/" + tag + ".log");
+    INFO(messages);
+    REQUIRE(status == 0);
+    return folder;
+}
+
+}  // namespace
+
+TEST_CASE("falling_cable.toml: its history equals the falling_cable program's", "[scenario]") {
+    const auto run = scenario_runner::run("falling_cable");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    REQUIRE(run.result["status"] == "completed");
+    const std::string program = run_program(AANCF_FALLING_CABLE, "", "falling_cable_program");
+    // The same model, mesh, integrator and output times built from the same numbers: the files are equal to the
+    // last digit they print (12 significant digits), so any difference above 1e-12 is a different computation.
+    for (const char* file : {"history.csv", "snapshots.csv", "curvature.csv"}) {
+        INFO(file);
+        CHECK(largest_relative_difference(read_csv(run.folder + "/" + file), read_csv(program + "/" + file)) <= 1e-12);
+    }
+    // result.json's tip is the history's last row
+    const auto history = read_csv(run.folder + "/history.csv");
+    CHECK(run.result["tip"][0].get<double>() == Approx(history.rows.back()[2]).epsilon(1e-11));
+    CHECK(run.result["tip"][1].get<double>() == Approx(history.rows.back()[3]).epsilon(1e-11));
+    CHECK(run.result["counters"]["steps"] == 12000);
+}
+
+TEST_CASE("[adaptivity] is falling_cable's adaptive mesh: the same divides and merges, the same history",
+          "[scenario]") {
+    // 0.6 s: past the benchmark's first divides (0.37 s); the continuity merge, one non-default key
+    const auto run = scenario_runner::run("falling_cable", {{"t_end", "t_end = 0.6"}, {"snapshots", "snapshots = [0.5]"}},
+                                          "_adaptive", "\n[adaptivity]\nmerge = \"continuity\"\n");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    const std::string program =
+        run_program(AANCF_FALLING_CABLE, "--mesh adaptive --merge continuity --t-end 0.6", "falling_cable_adaptive_program");
+    const auto events = read_csv(run.folder + "/events.csv");
+    REQUIRE(events.rows.size() >= 2);  // the mesh did change
+    CHECK(largest_relative_difference(events, read_csv(program + "/events.csv")) <= 1e-12);
+    CHECK(largest_relative_difference(read_csv(run.folder + "/history.csv"), read_csv(program + "/history.csv")) <= 1e-12);
+    CHECK(run.result["final_elements"].get<int>() > 6);
+}
+
+TEST_CASE("cantilever_tip_force.toml: the extensible elastica, converging at fourth order", "[scenario]") {
+    const elastica rod = cantilever({0.0, -2083.3333333333333}, {0.0, 0.0});
+    // the reference itself: two tolerances agree far below the errors measured (1e-10 m)
+    const auto tip = rod.solve({0.0, rod.length}).back();
+    const auto tip_loose = rod.solve({0.0, rod.length}, 1e-11).back();
+    REQUIRE(std::hypot(tip[0] - tip_loose[0], tip[1] - tip_loose[1]) < 1e-10);
+
+    std::vector<double> errors, position, force, moment;
+    for (int elements : {4, 8, 16, 32, 64}) {
+        const auto run = scenario_runner::run("cantilever_tip_force",
+                                              {{"elements", "elements = " + std::to_string(elements)}},
+                                              "_" + std::to_string(elements));
+        INFO(run.messages);
+        REQUIRE(run.exit_status == 0);
+        REQUIRE(run.result["load_factor"] == 1.0);
+        const double ex = run.result["tip"][0].get<double>() - tip[0], ey = run.result["tip"][1].get<double>() - tip[1];
+        errors.push_back(std::hypot(ex, ey));
+        // the tip displacement is the tip from the reference position (2, 0)
+        CHECK(run.result["tip_displacement"][0].get<double>() == Approx(run.result["tip"][0].get<double>() - 2.0));
+        if (elements < 16) continue;
+        // configuration.csv along the cable: position, axial force n.t and bending moment m of the elastica
+        const auto c = read_csv(run.folder + "/configuration.csv");
+        const auto s = c.values("s");
+        const auto exact = rod.solve(s);
+        double p = 0, f = 0, m = 0;
+        for (std::size_t k = 0; k < s.size(); ++k) {
+            const auto& row = c.rows[k];
+            p = std::max(p, std::hypot(row[1] - exact[k][0], row[2] - exact[k][1]));
+            const auto n = rod.n(s[k]);
+            const double N = n[0] * std::cos(exact[k][2]) + n[1] * std::sin(exact[k][2]);
+            f = std::max(f, std::abs(row[c.column("axial_force")] - N));
+            m = std::max(m, std::abs(row[c.column("bending_moment")] - exact[k][3]));
+        }
+        position.push_back(p);
+        force.push_back(f);
+        moment.push_back(m);
+    }
+    INFO("tip errors [m]: " << errors[0] << ", " << errors[1] << ", " << errors[2] << ", " << errors[3] << ", "
+                            << errors[4]);
+    INFO("16, 32, 64 elements: position " << position[0] << ", " << position[1] << ", " << position[2] << " m; axial force "
+                                          << force[0] << ", " << force[1] << ", " << force[2] << " N; moment "
+                                          << moment[0] << ", " << moment[1] << ", " << moment[2] << " N m");
+    // cubic Hermite elements: the tip converges at fourth order or better (measured 4.9, 5.1, 4.7, 4.6)
+    for (std::size_t k = 0; k + 1 < errors.size(); ++k) CHECK(rate(errors[k], errors[k + 1]) > 3.7);
+    CHECK(errors[2] < 2e-5);  // the shipped 16 elements (measured 8.5e-6 m of a 1.6 m deflection)
+    // along the cable: positions at fourth order too; the bending moment EI theta' from the second derivative
+    // at second order; the axial force from the first derivative of position at better than second (measured 2.7):
+    // it is the slowest, the membrane locking of the cubic cable element (EA L^2 / EI = 4800), 20 % of F at
+    // 16 elements, 0.5 % at 64
+    CHECK(rate(position[0], position[1]) > 3.7);
+    CHECK(rate(position[1], position[2]) > 3.7);
+    CHECK(rate(moment[0], moment[1]) > 1.7);
+    CHECK(rate(moment[1], moment[2]) > 1.7);
+    CHECK(rate(force[0], force[1]) > 2.0);
+    CHECK(rate(force[1], force[2]) > 2.0);
+}
+
+TEST_CASE("cantilever_self_weight.toml: the elastica under its weight", "[scenario]") {
+    const elastica rod = cantilever({0.0, 0.0}, {0.0, -78.0 * 9.81});
+    const auto tip = rod.solve({0.0, rod.length}).back();
+    std::vector<double> errors;
+    for (int elements : {16, 32}) {
+        const auto run = scenario_runner::run("cantilever_self_weight",
+                                              {{"elements", "elements = " + std::to_string(elements)}},
+                                              "_" + std::to_string(elements));
+        INFO(run.messages);
+        REQUIRE(run.exit_status == 0);
+        errors.push_back(std::hypot(run.result["tip"][0].get<double>() - tip[0], run.result["tip"][1].get<double>() - tip[1]));
+    }
+    INFO("tip errors [m]: " << errors[0] << ", " << errors[1] << "; tip " << tip[0] << ", " << tip[1]);
+    CHECK(errors[0] < 1e-5);                  // measured 3.0e-6 m of a 1.4 m deflection
+    CHECK(rate(errors[0], errors[1]) > 3.7);  // fourth order or better, as for the tip force (measured 5.4)
+}
+
+namespace {
+/// Euler-Bernoulli: omega_n = (beta_n L)^2 sqrt(EI / (rho A L^4)) for the scenarios' beam (L = 1, EI = 100,
+/// rho A = 1): the relative errors of the four lowest bending frequencies of `run`.
+std::vector<double> frequency_errors(const nlohmann::json& result, const std::array<double, 4>& beta_l) {
+    std::vector<double> errors;
+    for (std::size_t k = 0; k < 4; ++k) {
+        const double exact = beta_l[k] * beta_l[k] * std::sqrt(100.0 / 1.0);
+        errors.push_back(std::abs(result["frequencies"][k].get<double>() - exact) / exact);
+    }
+    return errors;
+}
+
+void check_modes(const std::string& name, const std::array<double, 4>& beta_l, int rigid_body_modes) {
+    std::vector<std::vector<double>> errors;
+    for (int elements : {8, 16, 32}) {
+        const auto run = scenario_runner::run(name, {{"elements", "elements = " + std::to_string(elements)}},
+                                              "_" + std::to_string(elements));
+        INFO(run.messages);
+        REQUIRE(run.exit_status == 0);
+        REQUIRE(run.result["frequencies"].size() == 4);
+        CHECK(run.result["rigid_body_modes"] == rigid_body_modes);
+        errors.push_back(frequency_errors(run.result, beta_l));
+        if (elements == 8) {  // the shipped mesh
+            const auto modes = read_csv(run.folder + "/modes.csv");
+            CHECK(modes.header == std::vector<std::string>{"mode", "omega", "s", "x", "y"});
+            CHECK(modes.rows.size() == 4 * (8 * 15 + 1));
+        }
+    }
+    for (std::size_t k = 0; k < 4; ++k) {
+        INFO("mode " << k + 1 << ": relative errors " << errors[0][k] << ", " << errors[1][k] << ", " << errors[2][k]);
+        // the shipped 8 elements: the first mode to 1e-4, the fourth (two elements per half wave) to 1e-2
+        // (measured 8e-5 and 5e-3 free-free, 2.2e-3 clamped)
+        CHECK(errors[0][k] < (k == 0 ? 1e-4 : 1e-2));
+        // cubic Hermite elements: omega^2 and omega converge as h^4 (Rayleigh-Ritz, 2 (p + 1 - m) = 4); the
+        // fourth mode is asymptotic from 16 elements on
+        if (k < 3) CHECK(rate(errors[0][k], errors[1][k]) > 3.6);
+        CHECK(rate(errors[1][k], errors[2][k]) > 3.8);
+    }
+}
+}  // namespace
+
+TEST_CASE("free_free_modes.toml: Euler-Bernoulli frequencies at fourth order, three rigid-body modes", "[scenario]") {
+    check_modes("free_free_modes", {4.730040744862704, 7.853204624095838, 10.995607838001671, 14.137165491257464}, 3);
+}
+
+TEST_CASE("clamped_modes.toml: Euler-Bernoulli cantilever frequencies at fourth order", "[scenario]") {
+    check_modes("clamped_modes", {1.8751040687119611, 4.6940911329741746, 7.8547574382376126, 10.995540734875467}, 0);
+}
+
+TEST_CASE("catenary.toml: Irvine's elastic catenary", "[scenario]") {
+    // L0 = 10 m unstretched, span 10.01 m, w = 9.81 N/m, EA = 1e5 N: H from the span equation
+    // S = H L0 / EA + (2 H / w) asinh(w L0 / (2 H)) (increasing in H: bisection), V = w L0 / 2.
+    const double L0 = 10, span = 10.01, w = 9.81, EA = 1e5, V = w * L0 / 2;
+    const auto span_of = [&](double H) { return H * L0 / EA + 2 * H / w * std::asinh(w * L0 / (2 * H)); };
+    double low = 1e-3, high = 1e6;
+    for (int k = 0; k < 200; ++k) {
+        const double mid = (low + high) / 2;
+        (span_of(mid) < span ? low : high) = mid;
+    }
+    const double H = (low + high) / 2;
+    const auto x_of = [&](double s) { return H * s / EA + H / w * (std::asinh(V / H) - std::asinh((V - w * s) / H)); };
+    const auto y_of = [&](double s) {
+        return -(w * s / EA * (V / w - s / 2) +
+                 H / w * (std::sqrt(1 + (V / H) * (V / H)) - std::sqrt(1 + ((V - w * s) / H) * ((V - w * s) / H))));
+    };
+    const auto tension = [&](double s) { return std::hypot(H, V - w * s); };
+
+    const auto run = scenario_runner::run("catenary");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    const auto c = read_csv(run.folder + "/configuration.csv");
+    double position = 0, force = 0;
+    for (const auto& row : c.rows) {
+        position = std::max(position, std::hypot(row[1] - x_of(row[0]), row[2] - y_of(row[0])));
+        force = std::max(force, std::abs(row[c.column("axial_force")] - tension(row[0])));
+    }
+    INFO("sag " << -y_of(L0 / 2) << " m, H = " << H << " N; errors: position " << position << " m, tension " << force
+                << " N");
+    REQUIRE(-y_of(L0 / 2) > 0.2);  // a real sag, not a straight line
+    // 20 cubic elements on a smooth curve: positions to 2e-8 m, the tension (from the strain, an order lower)
+    // to 5e-3 N of 378 N (measured 4.5e-9 m and 1.7e-3 N)
+    CHECK(position < 2e-8);
+    CHECK(force < 5e-3);
+    CHECK(run.result["tip"][0].get<double>() == Approx(span).epsilon(1e-14));  // the pinned end stays
+}
+
+TEST_CASE("pendulum_tip_mass.toml: energy conserved, the compound pendulum's period", "[scenario]") {
+    const auto run = scenario_runner::run("pendulum_tip_mass");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    const auto h = read_csv(run.folder + "/history.csv");
+    const auto t = h.values("t"), x = h.values("tip_x"), y = h.values("tip_y"), total = h.values("total"),
+               kinetic = h.values("kinetic");
+    // start_from_static: at rest in the stretched equilibrium, tip at -(L + (M + m/2) g L / EA)
+    CHECK(y.front() == Approx(-(1 + (1 + 0.5e-3) * 9.81 / 1e6)).epsilon(1e-9));
+    CHECK(kinetic.front() == Approx(0.5 * (1 + 1e-3 / 3) * 0.01).epsilon(1e-9));  // (M + m/3) (0.1 m/s)^2 / 2
+    // HHT with alpha = 0 and no damping conserves energy up to O(dt^2) (measured 1e-9 of the kinetic energy)
+    const double peak = *std::max_element(kinetic.begin(), kinetic.end());
+    double drift = 0;
+    for (double e : total) drift = std::max(drift, std::abs(e - total.front()));
+    INFO("energy drift " << drift / peak << " of the peak kinetic energy");
+    CHECK(drift < 1e-6 * peak);
+    // the period from the upward zero crossings of tip_x (linear interpolation between rows 1 ms apart)
+    std::vector<double> crossings;
+    for (std::size_t k = 1; k < x.size(); ++k)
+        if (x[k - 1] < 0 && x[k] >= 0) crossings.push_back(t[k - 1] + (t[k] - t[k - 1]) * -x[k - 1] / (x[k] - x[k - 1]));
+    REQUIRE(crossings.size() >= 2);
+    const double period = crossings[1] - crossings[0];
+    // the compound pendulum: I = (M + m/3) L^2 about the pin, torque (M + m/2) g L sin(theta); L stretched by
+    // the tension; the amplitude theta0 from the energy, the period 2 K(sin(theta0/2)) / pi times the small one
+    const double M = 1, m = 1e-3, g = 9.81, L = 1 + (M + m / 2) * g / 1e6;
+    const double omega = 0.1;  // the initial angular velocity [rad/s]
+    const double theta0 = std::acos(1 - (M + m / 3) * L * omega * omega / (2 * (M + m / 2) * g));
+    const double exact = 2 * pi * std::sqrt(L * (M + m / 3) / (g * (M + m / 2))) * 2 / pi *
+                         std::comp_ellint_1(std::sin(theta0 / 2));
+    INFO("period " << std::setprecision(10) << period << " s, compound pendulum " << exact << " s");
+    // HHT's period error (omega dt)^2 / 12 = 8e-7, the cable's flexibility below that: 1e-5
+    CHECK(period == Approx(exact).epsilon(1e-5));
+}
+
+TEST_CASE("taut_pulse.toml: its history and probes equal the taut_pulse program's", "[scenario]") {
+    const auto run = scenario_runner::run("taut_pulse");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    const std::string program = run_program(AANCF_TAUT_PULSE, "", "taut_pulse_program");
+    // The left end's motion is the same function written two ways (a sin^2(pi t / tau) in the program, a sine
+    // with offset and phase here) and held by two constraints (y, x) instead of one: equal up to round-off
+    // (1e-16 in y(t)), which Newton's convergence tolerance (1e-10 relative) bounds in the states; measured
+    // 5e-12.
+    for (const char* file : {"history.csv", "probes.csv", "snapshots.csv"}) {
+        INFO(file);
+        CHECK(largest_relative_difference(read_csv(run.folder + "/" + file), read_csv(program + "/" + file)) <= 1e-9);
+    }
+}
+
+TEST_CASE("Malformed scenarios: exit 2 naming the key and its line, nothing written", "[scenario]") {
+    struct bad_case {
+        const char* name;
+        std::map<std::string, std::string> replace;
+        std::string append;
+        std::vector<std::string> message;  // what the message must contain
+    };
+    const std::vector<bad_case> cases = {
+        {"misspelt_key", {{"elements", "elemnts = 16"}}, "", {":7:", "cable.elemnts", "is not a key of [cable]", "elements"}},
+        {"wrong_type", {{"elements", "elements = \"sixteen\""}}, "", {":7:", "cable.elements", "an integer in [1, 100000]"}},
+        {"bad_choice", {}, "", {":14:", "support.type", "\"pinned\", \"clamped\", \"fixed\""}},
+        {"negative_EA", {{"EA", "EA = -1.0"}}, "", {":8:", "cable.EA", "positive"}},
+        {"node_out_of_range", {{"at", "at = 17"}}, "", {":13:", "support.at", "a node index in [0, 16]"}},
+        {"bad_time_function", {{"force", "force = [0.0, -1.0]\ntime = { type = \"ramp\", start = 1.0, end = 0.5 }"}}, "",
+         {"load.time", "ramp"}},
+        {"unknown_table", {}, "\n[outputs]\nsamples = 4\n", {"outputs", "is not a key of the top level"}},
+        {"adaptivity_option", {}, "\n[adaptivity]\nphi_min = 0.7\n", {":27:", "adaptivity.phi_min", "adaptivity.phi_max"}},
+        {"syntax", {{"EI", "EI = 833.3.3"}}, "", {":9:", "not valid TOML"}},
+        {"missing_analysis_key", {{"load_steps", ""}, {"tolerance", ""}}, "", {":21:", "analysis.t_end", "is required"}},
+        {"static_key_of_dynamic", {}, "", {":23:", "analysis.load_steps", "is not a key of [analysis]"}},
+    };
+    for (const auto& c : cases) {
+        INFO(c.name);
+        const std::string name = c.name;
+        std::string text = scenario_runner::scenario_text("cantilever_tip_force", {});
+        if (name == "bad_choice") {  // the support's type, not the load's or the analysis'
+            text.replace(text.find("type = \"clamped\""), 16, "type = \"clamp\"");
+        } else if (name == "missing_analysis_key" || name == "static_key_of_dynamic") {
+            text = scenario_runner::scenario_text("cantilever_tip_force", c.replace);
+            text.replace(text.find("type = \"static\""), 15, "type = \"dynamic\"");
+        } else if (std::string(c.name) == "node_out_of_range") {
+            text.replace(text.find("at = \"start\""), 12, "at = 17");
+        } else {
+            text = scenario_runner::scenario_text("cantilever_tip_force", c.replace);
+        }
+        text += c.append;
+        const auto run = scenario_runner::run_text(text, std::string("bad_") + c.name);
+        INFO(run.messages);
+        CHECK(run.exit_status == 2);
+        CHECK(!fs::exists(run.folder));
+        for (const auto& part : c.message) CHECK(run.messages.find(part) != std::string::npos);
+    }
+    // a contradictory model (a fixed end that also slides) is refused before anything is written
+    const auto run = scenario_runner::run("cantilever_tip_force", {}, "_contradictory",
+                                          "\n[[support]]\nat = \"start\"\ntype = \"pinned\"\n");
+    INFO(run.messages);
+    CHECK(run.exit_status == 2);
+    CHECK(run.messages.find("not well posed") != std::string::npos);
+    CHECK(!fs::exists(run.folder));
+}
+
+TEST_CASE("No progress display when the output is not a terminal", "[scenario]") {
+    const auto text = scenario_runner::scenario_text("falling_cable", {{"t_end", "t_end = 0.05"}, {"snapshots", ""}});
+    const auto run = scenario_runner::run_text(text, "falling_cable_not_a_terminal", "");  // without --quiet
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    CHECK(run.messages.find('\r') == std::string::npos);
+    CHECK(run.messages.find("completed") != std::string::npos);  // the closing line on stdout stays
+    const auto quiet = scenario_runner::run_text(text, "falling_cable_quiet", "--quiet");
+    CHECK(quiet.messages.empty());
+}
