@@ -315,6 +315,8 @@ public:
     template <class Simulation>
     bool operator()(Simulation& sim) { return driver_(sim); }
     const std::vector<aancf::adaptation_log_entry>& events() const { return driver_.events(); }
+    /// The driver itself (for adaptive statics, aancf/analysis/adaptive_static.hpp).
+    auto& driver() { return driver_; }
 
 private:
     static aancf::estimate_norm norm_of(const mesh_options& m) {

@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <aancf/analysis/adaptive_static.hpp>
 #include <aancf/analysis/modal.hpp>
 #include <aancf/analysis/static_solver.hpp>
 #include <aancf/version.hpp>
@@ -35,6 +36,7 @@
 #include <unistd.h>
 
 #include "checked_output.hpp"
+#include "mesh_options.hpp"
 #include "program_options.hpp"
 #include "run_folder.hpp"
 #include "run_loop.hpp"
@@ -255,7 +257,45 @@ struct analysis_run {
         }
     }
 
+    /// Adaptive statics: solve, estimate, refine / coarsen until the estimate meets adaptivity.tolerance.
+    outcome run_adaptive_static() {
+        outcome o;
+        auto cable = aancf_run::make_problem<Element>(s);
+        aancf_program::adaptive_mesh<problem_type> mesh(s.mesh);
+        const auto t0 = clock_type::now();
+        try {
+            const auto r = aancf::solve_adaptive_static(cable, aancf_run::initial_configuration(s, cable), mesh.driver(),
+                                                        s.analysis.statics, {s.mesh.tolerance, s.max_cycles});
+            result["load_factor"] = r.last.load_factor;
+            nlohmann::json cycles = nlohmann::json::array();
+            int iterations = 0, load_steps = 0;
+            for (const auto& c : r.cycles) {
+                cycles.push_back({{"elements", c.elements}, {"estimate", c.estimate}, {"load_steps", c.load_steps},
+                                  {"iterations", c.iterations}});
+                iterations += c.iterations;
+                load_steps += c.load_steps;
+            }
+            result["adaptivity"] = {{"converged", r.converged}, {"cycles", cycles}, {"estimate", r.cycles.back().estimate},
+                                    {"tolerance", s.mesh.tolerance}, {"mesh_changes", mesh.events().size()}};
+            if (!r.converged) result["adaptivity"]["reason"] = r.reason;
+            result["counters"] = static_counters(r.last);
+            result["counters"]["iterations_all_cycles"] = iterations;
+            result["counters"]["load_steps_all_cycles"] = load_steps;
+            result["final_elements"] = cable.mesh().element_count();
+            tip_of(cable, r.last.q);
+            write_configuration(folder, cable, r.last.q, s.output.samples);
+        } catch (const aancf::static_failure& failure) {
+            o = {"failed", 1, failure.what()};
+            result["load_factor"] = failure.load_factor;
+            tip_of(cable, failure.q);
+            write_configuration(folder, cable, failure.q, s.output.samples);
+        }
+        result["wall_time_static_s"] = seconds_since(t0);
+        return o;
+    }
+
     outcome run_static() {
+        if (s.adaptive) return run_adaptive_static();
         outcome o;
         auto cable = aancf_run::make_problem<Element>(s);
         double wall = 0;

@@ -126,6 +126,7 @@ struct scenario {
     std::vector<load_spec> loads;
     analysis_spec analysis;
     bool adaptive = false;                    ///< an [adaptivity] table was given
+    int max_cycles = 10;                      ///< adaptive statics: most solves
     aancf_program::mesh_options mesh;         ///< its options (mesh = "adaptive"), or uniform
     std::size_t adaptivity_line = 0;
     output_spec output;
@@ -656,9 +657,22 @@ inline std::string translate_option_message(std::string message, std::string& fi
 inline void read_adaptivity(table_reader& r, scenario& s) {
     std::vector<std::string> known;
     for (const auto& k : adaptivity_keys()) known.push_back(k.key);
+    const bool statics = s.analysis.type == "static";
+    if (statics) known.push_back("max_cycles");
     r.finish(known);
+    if (s.analysis.type == "modes")
+        throw scenario_error(r.file(), "[adaptivity]", r.line(),
+                             "is for static and dynamic analyses (a modal analysis takes the cable's mesh)");
     auto& m = s.mesh;
     s.adaptive = true;
+    if (statics) {
+        // adaptive statics: an error estimate and its tolerance (adaptive_static.hpp); the bending angle
+        // is no error estimate
+        m.estimator = "recovery";
+        m.marker = "tolerance";
+        m.norm = "displacement";
+        s.max_cycles = r.integer("max_cycles", 10, 1, 1000);
+    }
     s.adaptivity_line = r.line();
     m.mesh = "adaptive";
     m.elements = static_cast<int>(s.cable.node_count() - 1);
@@ -697,6 +711,10 @@ inline void read_adaptivity(table_reader& r, scenario& s) {
     number("hysteresis", m.hysteresis);
     text("divide_at", m.divide_at);
     whole("initial_passes", m.initial_passes);
+    if (statics && m.estimator == "bending-angle")
+        r.fail("estimator", "\"recovery\" or \"curvature-jump\" in a static analysis (an error estimate for the "
+                            "tolerance)", "\"bending-angle\"");
+    if (statics && r.has("preset")) r.fail_message("preset", "is for dynamic analyses");
     // the dt of the preset: the dynamic analysis' step (statics: none, the preset's dwell and look-ahead
     // are in steps of the dynamic run)
     const double dt = s.analysis.type == "dynamic" ? s.analysis.dt : 1.0;

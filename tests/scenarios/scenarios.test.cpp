@@ -429,3 +429,47 @@ TEST_CASE("No progress display when the output is not a terminal", "[scenario]")
     const auto quiet = scenario_runner::run_text(text, "falling_cable_quiet", "--quiet");
     CHECK(quiet.messages.empty());
 }
+
+TEST_CASE("Adaptive statics: the estimate and the true error of the elastica fall together", "[scenario]") {
+    const elastica rod = cantilever({0.0, -2083.3333333333333}, {0.0, 0.0});
+    std::vector<double> estimates, errors, elements;
+    for (const char* tolerance : {"0.3", "0.1", "0.03", "0.01"}) {
+        // cantilever_tip_force.toml from 2 elements: the recovery estimator in the energy norm (J^1/2) to TOL
+        const auto run = scenario_runner::run(
+            "cantilever_tip_force", {{"elements", "elements = 2"}}, std::string("_adaptive_") + tolerance,
+            std::string("\n[adaptivity]\nnorm = \"energy\"\ntolerance = ") + tolerance + "\n");
+        INFO(run.messages);
+        REQUIRE(run.exit_status == 0);
+        const auto& a = run.result["adaptivity"];
+        REQUIRE(a["converged"] == true);
+        const double estimate = a["estimate"].get<double>();
+        CHECK(estimate <= std::stod(tolerance));
+        CHECK(a["cycles"].size() >= 2);
+        // the true error in the same norm, (Int EI (kappa_h - theta')^2 ds)^(1/2) (the material curvature is
+        // theta' exactly), by the trapezoidal rule on configuration.csv's 16 points per element; the curvature
+        // jumps at the nodes, so each element's points are its own: a node's row belongs to the element before
+        const auto c = read_csv(run.folder + "/configuration.csv");
+        const auto s = c.values("s"), kappa = c.values("curvature");
+        const auto exact = rod.solve(s);
+        double integral = 0;
+        for (std::size_t k = 1; k < s.size(); ++k) {
+            const double e0 = kappa[k - 1] - exact[k - 1][3] / rod.EI, e1 = kappa[k] - exact[k][3] / rod.EI;
+            integral += (s[k] - s[k - 1]) * rod.EI * (e0 * e0 + e1 * e1) / 2;
+        }
+        estimates.push_back(estimate);
+        errors.push_back(std::sqrt(integral));
+        elements.push_back(run.result["final_elements"].get<double>());
+    }
+    for (std::size_t k = 0; k < errors.size(); ++k) {
+        INFO("TOL " << k << ": " << elements[k] << " elements, estimate " << estimates[k] << ", true " << errors[k]
+                    << " J^1/2");
+        // the effectivity index true / estimated: measured 1.4, 1.5, 3.2, 1.9 (the recovered curvature is poorer
+        // at the free end and the root, where the patch is one-sided): the estimate tracks the error within 5
+        CHECK(errors[k] / estimates[k] > 0.5);
+        CHECK(errors[k] / estimates[k] < 5);
+        if (k > 0) {  // both fall with the tolerance
+            CHECK(estimates[k] < estimates[k - 1]);
+            CHECK(errors[k] < errors[k - 1]);
+        }
+    }
+}
