@@ -30,10 +30,10 @@ if(NOT tomlplusplus_FOUND)
   message(FATAL_ERROR "aancf: aancf-run needs toml++ 3 (Debian: libtomlplusplus-dev; scripts/install-deps.sh installs "
                       "it), or configure with -DAANCF_BUILD_EXAMPLES=OFF")
 endif()
-# The scenario reader (run/scenario.hpp), shared by the program and its fuzz target.
-add_library(aancf_scenario INTERFACE)
-target_include_directories(aancf_scenario INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/run)
-target_link_libraries(aancf_scenario INTERFACE aancf_program tomlplusplus::tomlplusplus)
+# The scenario reader (run/scenario.hpp), compiled once for the program and its fuzz target.
+add_library(aancf_scenario STATIC run/scenario.cpp)
+target_include_directories(aancf_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/run)
+target_link_libraries(aancf_scenario PUBLIC aancf_program PRIVATE tomlplusplus::tomlplusplus)
 add_executable(aancf-run run/aancf_run.cpp)
 target_link_libraries(aancf-run PRIVATE aancf_scenario aancf_program_runs)
 if(TARGET aancf::spectra)

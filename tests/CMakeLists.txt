@@ -264,6 +264,14 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
     add_test(NAME fuzz.program_options.replay
       COMMAND fuzz_program_options_replay "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/program_options")
   endif()
+  # the scenario files of aancf-run (fuzz/scenario.fuzz.cpp; corpus: the shipped scenarios and malformed ones)
+  find_package(tomlplusplus 3 CONFIG QUIET)
+  if(tomlplusplus_FOUND)  # examples/ (added after tests/) defines aancf_scenario with it
+    aancf_add_optimised_executable(fuzz_scenario_replay
+      SOURCES fuzz/scenario.fuzz.cpp fuzz/fuzz_replay.cpp LIBS aancf_scenario WHAT test)
+    add_test(NAME fuzz.scenario.replay
+      COMMAND fuzz_scenario_replay "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/scenario")
+  endif()
 endif()
 
 # --- Smoke test of scripts/plot_study.py (the study's figures) ------------------------------------

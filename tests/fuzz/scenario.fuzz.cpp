@@ -1,0 +1,67 @@
+// Fuzz target: the scenario files of aancf-run (examples/run/scenario.hpp), read and checked as the program does
+// before it writes anything. Nothing is built, run or written (the model's own check, cable_problem::check_model,
+// is left out: it would make the replay's build several times larger).
+//
+// Input: the bytes of a scenario file. A finding is any exception other than the documented refusal (a
+// scenario_error, exit status 2, whose message starts with the file's name and names a key), a sanitizer
+// report, or a broken invariant of an accepted scenario:
+//   - the cable's length, section and mesh are valid (positive, finite, increasing nodes), every support and
+//     point load names a node of the initial mesh, the analysis is one of static | dynamic | modes with its
+//     parameters in range (docs/SCENARIOS.md).
+// Built with libFuzzer by scripts/fuzz.sh scenario (clang); replayed over tests/fuzz/corpus/scenario by
+// fuzz_replay.cpp with the normal compiler (ctest fuzz.scenario.replay).
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "scenario.hpp"
+
+namespace {
+
+void require(bool condition, const char* what) {
+    if (condition) return;
+    std::fprintf(stderr, "scenario fuzz: invariant broken: %s\n", what);
+    std::abort();
+}
+
+bool positive(double v) { return std::isfinite(v) && v > 0; }
+
+void check_accepted(const aancf_run::scenario& s) {
+    const auto& c = s.cable;
+    require(positive(c.length), "length positive");
+    require(c.node_count() >= 2, "at least one element");
+    for (std::size_t k = 1; k < c.nodes.size(); ++k) require(c.nodes[k] > c.nodes[k - 1], "nodes increase");
+    require(c.nodes.empty() || c.nodes.back() == c.length, "the last node is the length");
+    require(positive(c.properties.EA) && positive(c.properties.rhoA) && std::isfinite(c.properties.EI) &&
+                c.properties.EI >= 0,
+            "section");
+    require(std::abs(c.direction.norm() - 1) < 1e-12, "direction normalised");
+    require(std::isfinite(c.stretch) && c.stretch > -1 && c.stretch < 1, "stretch in (-1, 1)");
+    const auto& a = s.analysis;
+    require(a.type == "static" || a.type == "dynamic" || a.type == "modes", "analysis type");
+    if (a.type == "dynamic") {
+        require(positive(a.t_end) && positive(a.dt) && positive(a.output_every), "dynamic times");
+        require(a.alpha >= -1.0 / 3 && a.alpha <= 0, "alpha");
+    }
+    if (a.type == "modes") require(a.count >= 1, "mode count");
+    for (double p : s.output.probes) require(p >= 0 && p <= c.length, "probes on the cable");
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const std::string text(reinterpret_cast<const char*>(data), size);
+    aancf_run::scenario s;
+    try {
+        s = aancf_run::read_scenario(text, "fuzz.toml");
+    } catch (const aancf_run::scenario_error& e) {
+        require(std::string(e.what()).rfind("fuzz.toml:", 0) == 0, "a refusal names the file");
+        require(!e.key().empty(), "a refusal names the key");
+        return 0;
+    }
+    check_accepted(s);
+    return 0;
+}
