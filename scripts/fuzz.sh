@@ -4,6 +4,7 @@
 # fuzz.TARGET.replay). Targets:
 #   program_options   the command-line parsing and validation of the example programs (program_options.fuzz.cpp)
 #   checkpoint        checkpoint files: header, checksum, decoding, restore (checkpoint.fuzz.cpp)
+#   scenario          the scenario files of aancf-run (scenario.fuzz.cpp)
 # A finding stops the run and leaves crash-* / timeout-* files in the build folder; fix it, add the input
 # to the corpus, rerun.
 #   scripts/fuzz.sh [SECONDS] [TARGET]     default 60 s, program_options
@@ -16,21 +17,23 @@ target=${2:-program_options}
 build_dir=${AANCF_FUZZ_BUILD_DIR:-build-fuzz}
 corpus=tests/fuzz/corpus/$target
 case $target in
-  program_options) options=(-max_len=512 -dict=tests/fuzz/program_options.dict) ;;
-  checkpoint) options=(-max_len=32768) ;;  # the seeds are checkpoints of 6 to 16 elements (6-12 kB)
-  *) echo "fuzz.sh: unknown target $target (program_options, checkpoint)" >&2; exit 2 ;;
+  program_options) options=(-max_len=512 -dict=tests/fuzz/program_options.dict); extra=() ;;
+  checkpoint) options=(-max_len=32768); extra=() ;;  # the seeds are checkpoints of 6 to 16 elements (6-12 kB)
+  scenario) options=(-max_len=4096 -dict=tests/fuzz/scenario.dict)
+            extra=(-I examples/run examples/run/scenario.cpp -DTOML_HEADER_ONLY=0 -DTOML_SHARED_LIB=1 -ltomlplusplus) ;;
+  *) echo "fuzz.sh: unknown target $target (program_options, checkpoint, scenario)" >&2; exit 2 ;;
 esac
 
 bash scripts/install-deps.sh --fuzz
 mkdir -p "$build_dir"
 fuzzer="$build_dir/${target}_fuzz"
 sanitizers=fuzzer,address,undefined,float-cast-overflow
-sources=(include examples/common examples/falling_cable examples/taut_pulse tests/fuzz)
+sources=(include examples/common examples/falling_cable examples/taut_pulse examples/run tests/fuzz)
 if [[ ! -x $fuzzer || -n $(find "${sources[@]}" -name '*.?pp' -newer "$fuzzer" | head -n 1) ]]; then
   echo "fuzz.sh: building $fuzzer (clang++, -fsanitize=$sanitizers)"
   clang++ -std=c++17 -O1 -g -fno-omit-frame-pointer -fsanitize=$sanitizers -fno-sanitize-recover=all \
     -DNDEBUG -I include -I examples/common -I examples/falling_cable -I examples/taut_pulse \
-    -isystem /usr/include/eigen3 "tests/fuzz/$target.fuzz.cpp" -o "$fuzzer" -lz
+    -isystem /usr/include/eigen3 "tests/fuzz/$target.fuzz.cpp" "${extra[@]}" -o "$fuzzer" -lz
 fi
 
 work="$build_dir/corpus-$target"

@@ -320,6 +320,8 @@ public:
     template <class Simulation>
     bool operator()(Simulation& sim) { return driver_(sim); }
     const std::vector<aancf::adaptation_log_entry>& events() const { return driver_.events(); }
+    /// The driver itself (for adaptive statics, aancf/analysis/adaptive_static.hpp).
+    auto& driver() { return driver_; }
 
     /// For a checkpoint (checkpoint.hpp): the driver's state and its policies' (adaptive_driver::save_state);
     /// the event log is the program's (events.csv).

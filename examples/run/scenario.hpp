@@ -1,0 +1,147 @@
+#pragma once
+/// @file scenario.hpp
+/// A scenario file of aancf-run (issue 8; docs/SCENARIOS.md documents every key with its unit, default and
+/// allowed values): TOML, read with toml++ into a `scenario`, checked completely before anything is
+/// computed or written. Every error names the key, its line and what it may be, and is a usage_error (the
+/// program exits with status 2); an unknown key is an error too, so a misspelt key is never ignored.
+///
+///     aancf_run::scenario s = aancf_run::read_scenario(text, "cantilever.toml");   // throws scenario_error
+///     s.analysis.type;     // "static" | "dynamic" | "modes"
+///
+/// Values are checked by their owners where the library has one: the section by aancf::cable_properties,
+/// time functions by aancf::time_function's factories, the static options by aancf::static_options, the
+/// adaptivity options by the shared mesh_options (examples/common/mesh_options.hpp), whose messages name
+/// the command-line option; they are translated here into the scenario's key and line. The reader is
+/// compiled once (scenario.cpp, the library aancf_scenario) for the program and its fuzz target.
+#include <Eigen/Core>
+
+#include <aancf/analysis/static_solver.hpp>
+#include <aancf/model/cable_properties.hpp>
+#include <aancf/model/constraints.hpp>
+#include <aancf/model/time_function.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "mesh_options.hpp"
+#include "program_options.hpp"
+#include "run_folder.hpp"
+
+namespace aancf_run {
+
+/// A malformed scenario: the message is "<file>:<line>: <key> ..." (line 0 if the key is absent).
+class scenario_error : public aancf_program::usage_error {
+public:
+    scenario_error(const std::string& file, std::string key, std::size_t line, const std::string& message)
+        : usage_error(file + ":" + (line ? std::to_string(line) + ":" : std::string()) + " " + key + " " + message),
+          key_(std::move(key)), line_(line) {}
+    const std::string& key() const { return key_; }
+    std::size_t line() const { return line_; }
+
+private:
+    std::string key_;
+    std::size_t line_;
+};
+
+/// Where a support or a point load acts: "start", "end" or a node index of the initial mesh.
+struct node_reference {
+    std::string where = "end";  ///< "start", "end" or the index as text (cable_problem::node_id_at takes it)
+    std::size_t line = 0;
+};
+
+struct support_spec {
+    node_reference at;
+    std::string type;                                       ///< pinned | clamped | fixed | prescribed | slider
+    aancf::node_coordinate coordinate = aancf::node_coordinate::y;  ///< prescribed, slider
+    aancf::time_function<double> motion;                    ///< prescribed: the coordinate moves by f(t)
+    std::size_t line = 0;
+};
+
+struct load_spec {
+    std::string type;                                       ///< point_force | point_mass | distributed
+    node_reference at;                                      ///< point loads
+    Eigen::Vector2d force = Eigen::Vector2d::Zero();        ///< point_force [N]: global (F_x, F_y) or (f_t, f_n)
+    std::string frame = "dead";                             ///< point_force: dead | follower
+    double mass = 0;                                        ///< point_mass [kg]
+    Eigen::Vector2d intensity = Eigen::Vector2d::Zero();    ///< distributed [N/m] per reference length
+    double start = 0, end = std::numeric_limits<double>::infinity();  ///< distributed: s range [m]
+    aancf::time_function<double> time;                      ///< the load is its vector times f(t)
+    std::size_t line = 0;
+};
+
+struct cable_spec {
+    double length = 0;                        ///< [m]
+    int elements = 0;                         ///< initial uniform mesh (or nodes)
+    std::vector<double> nodes;                ///< material coordinates of the initial mesh [m]
+    Eigen::Vector2d start = Eigen::Vector2d::Zero();  ///< [m]
+    Eigen::Vector2d direction{1, 0};          ///< unit
+    double stretch = 0;                       ///< |r_x| - 1 of the initial configuration [-]
+    aancf::cable_properties<double> properties;
+    std::string axial_strain = "engineering"; ///< engineering | green
+    std::string curvature = "material";       ///< material | geometric
+    int axial_points = 5, bending_points = 3;
+    Eigen::Vector2d initial_velocity = Eigen::Vector2d::Zero();   ///< [m/s], uniform
+    std::vector<std::array<double, 3>> velocity_table;           ///< rows [s, v_x, v_y], or empty
+
+    std::size_t node_count() const { return nodes.empty() ? std::size_t(elements) + 1 : nodes.size(); }
+};
+
+struct analysis_spec {
+    std::string type;                         ///< static | dynamic | modes
+    aancf::static_options statics;            ///< static (and start_from_static, about = "static")
+    // dynamic
+    double t_end = 0, dt = 0, alpha = -0.1, output_every = 0;
+    std::string newton = "modified";
+    bool start_from_static = false;
+    // modes
+    int count = 3;
+    std::string about = "reference";          ///< reference | static
+};
+
+struct output_spec {
+    double vtk_every = 0;                     ///< [s], 0: none
+    std::vector<double> snapshots;            ///< [s]
+    std::vector<double> probes;               ///< [m]
+    int samples = 16;                         ///< configuration.csv, modes.csv: points per element (ends included)
+};
+
+/// The whole scenario, checked.
+struct scenario {
+    std::string file;                         ///< as given, for messages
+    cable_spec cable;
+    Eigen::Vector2d gravity = Eigen::Vector2d::Zero();
+    std::vector<support_spec> supports;
+    std::vector<load_spec> loads;
+    analysis_spec analysis;
+    bool adaptive = false;                    ///< an [adaptivity] table was given
+    int max_cycles = 10;                      ///< adaptive statics: most solves
+    aancf_program::mesh_options mesh;         ///< its options (mesh = "adaptive"), or uniform
+    std::size_t adaptivity_line = 0;
+    output_spec output;
+
+    /// The reference configuration's position of s (unstretched, straight) [m].
+    Eigen::Vector2d reference_position(double s) const { return cable.start + s * cable.direction; }
+};
+
+/// Reads and checks a scenario from its text; `file` names it in messages. Throws scenario_error.
+scenario read_scenario(std::string_view text, const std::string& file);
+
+namespace detail {
+/// "--phi-min must be less than --phi-max (0.6), got 0.7" -> "adaptivity.phi_min must be less than
+/// adaptivity.phi_max (0.6), got 0.7": the shared mesh options' messages in the scenario's keys; first_key is
+/// the key of the first option named (empty if none).
+std::string translate_option_message(std::string message, std::string& first_key);
+}  // namespace detail
+
+}  // namespace aancf_run
