@@ -1,8 +1,9 @@
 #pragma once
 /// @file ancf_cable.hpp
-/// The planar gradient-deficient ANCF cable element (Gerstmayr & Shabana 2006; THEORY.md section 1).
+/// The gradient-deficient ANCF cable element (Gerstmayr & Shabana 2006; THEORY.md section 1), planar
+/// (Dim = 2, the default) or spatial (Dim = 3, docs/SPATIAL.md), one code for both.
 ///
-/// Element vector e = [r_a; r_x,a; r_b; r_x,b] (8), reference length L, r(x) = S(x) e. Strain energy
+/// Element vector e = [r_a; r_x,a; r_b; r_x,b] (4 Dim: 8 or 12), reference length L, r(x) = S(x) e. Strain energy
 /// U = 1/2 Int (EA eps^2 + EI kappa^2) dx, Kelvin-Voigt force
 /// Q_d = -Int (EA C_a eps_dot deps/de + EI C_b kappa_dot dkappa/de) dx with the axial and bending times
 /// C_a = damping_axial, C_b = damping_bending, exact tangents K = -dQ/de and D = -dQ/de_dot. The axial and
@@ -11,6 +12,12 @@
 ///
 ///     aancf::ancf_cable_element<double> element(0.5, aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1));
 ///     element.internal_forces_and_tangents(e, e_dot, Q, K, D);     // Q = Q_e + Q_d
+///     aancf::spatial_cable_element<> cable3d(0.5, props);           // 12 coordinates, kappa a 3-vector
+///
+/// In space the curvature is the vector kappa = (r_x x r_xx)/|r_x|^p, the energy 1/2 EI |kappa|^2 (isotropic
+/// bending, no torsion), and the bending damping acts on the rate properties.bending_damping_form names
+/// (docs/SPATIAL.md section 2): objective, d|kappa|/dt (zero under any rigid motion), or global-rate, kappa_dot
+/// (established codes' form). In the plane the element is, to the bit, what it always was.
 ///
 /// The tangents are analytic: each strain measure returns its gradient and Hessian in (r_x, r_xx), and
 /// with B = dr_x/de (or [dr_x/de; dr_xx/de]) the chain rule gives deps/de = B^T grad and
@@ -21,6 +28,8 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "aancf/element/quadrature.hpp"
@@ -69,16 +78,37 @@ const std::vector<unit_gauss_point<Scalar>>& unit_gauss_points(int order) {
 }
 }  // namespace detail
 
-template <class Scalar = double, class AxialStrain = green_lagrange_strain, class Curvature = geometric_curvature>
+/// True if a measure's evaluation is vector-valued (the spatial curvature), i.e. has a `jacobian`.
+template <class Evaluation, class = void>
+struct is_vector_evaluation : std::false_type {};
+template <class Evaluation>
+struct is_vector_evaluation<Evaluation, std::void_t<decltype(std::declval<Evaluation>().jacobian)>> : std::true_type {};
+
+template <class Scalar = double, class AxialStrain = green_lagrange_strain, class Curvature = geometric_curvature,
+          int Dim = 2>
 class ancf_cable_element {
+    static_assert(Dim == 2 || Dim == 3, "ancf_cable_element: Dim must be 2 (planar) or 3 (spatial)");
+
 public:
     using scalar_type = Scalar;
     using axial_strain = AxialStrain;
     using curvature_measure = Curvature;
-    using vector2 = Eigen::Matrix<Scalar, 2, 1>;
-    using vector8 = Eigen::Matrix<Scalar, 8, 1>;
-    using matrix8 = Eigen::Matrix<Scalar, 8, 8>;
-    static constexpr int dofs = 8;
+    static constexpr int dimension = Dim;      ///< 2 or 3
+    static constexpr int node_dofs = 2 * Dim;  ///< [r_j; r_x,j]
+    static constexpr int dofs = 4 * Dim;       ///< 8 or 12
+    using space_vector = Eigen::Matrix<Scalar, Dim, 1>;  ///< a position, slope, force or gravity
+    using element_vector = Eigen::Matrix<Scalar, dofs, 1>;
+    using element_matrix = Eigen::Matrix<Scalar, dofs, dofs>;
+    using vector2 = space_vector;      ///< the planar names, kept (2 -> Dim, 8 -> 4 Dim)
+    using vector8 = element_vector;
+    using matrix8 = element_matrix;
+    /// The curvature: a scalar in the plane, a vector in space.
+    using curvature_type = std::conditional_t<Dim == 2, Scalar, space_vector>;
+    /// The curvature the objective damping treats as straight, as an angle over the element: below
+    /// |kappa| L = this [rad] the direction kappa/|kappa| is round-off (a straight element's r_xx is ~1e-16 of
+    /// |r|/L^2), and the damped rate is kappa_dot itself (which a rigid rotation makes O(|kappa|), so the
+    /// form stays objective there). See docs/SPATIAL.md section 2.
+    static constexpr double straight_angle = 1e-10;
 
     /// An element of reference length `length` [m]. Throws std::invalid_argument on a non-positive or
     /// non-finite length, invalid properties or quadrature orders outside [1, 64].
@@ -101,7 +131,7 @@ public:
     const cable_properties<Scalar>& properties() const { return properties_; }
     quadrature_orders orders() const { return orders_; }
 
-    /// Consistent mass matrix rho A L/420 [156 22L 54 -13L; ...] (x) I2 (THEORY.md section 1), exact.
+    /// Consistent mass matrix rho A L/420 [156 22L 54 -13L; ...] (x) I_Dim (THEORY.md section 1), exact.
     matrix8 mass_matrix() const {
         const Scalar L = length_;
         Eigen::Matrix<Scalar, 4, 4> m;
@@ -112,48 +142,71 @@ public:
         m *= properties_.mass_per_length() * L / 420;
         matrix8 M = matrix8::Zero();
         for (int i = 0; i < 4; ++i)
-            for (int j = 0; j < 4; ++j) M(2 * i, 2 * j) = M(2 * i + 1, 2 * j + 1) = m(i, j);
+            for (int j = 0; j < 4; ++j)
+                for (int d = 0; d < Dim; ++d) M(Dim * i + d, Dim * j + d) = m(i, j);
         return M;
     }
 
     /// Gravity force Q_g = rho A L [1/2, L/12, 1/2, -L/12] (x) g, g in m/s^2.
-    vector8 gravity_force(const vector2& g) const {
+    vector8 gravity_force(const space_vector& g) const {
         const Scalar mass = properties_.mass_per_length() * length_;
         const Scalar weights[4] = {Scalar(0.5), length_ / 12, Scalar(0.5), -length_ / 12};
         vector8 Q;
-        for (int k = 0; k < 4; ++k) Q.template segment<2>(2 * k) = mass * weights[k] * g;
+        for (int k = 0; k < 4; ++k) Q.template segment<Dim>(Dim * k) = mass * weights[k] * g;
         return Q;
     }
 
     /// r(x), x in [0, L] the material coordinate of the element.
     template <class E>
-    vector2 position(const E& e, Scalar x) const { return interpolate(hermite_shape(x, length_).value, e); }
+    space_vector position(const E& e, Scalar x) const { return interpolate(hermite_shape(x, length_).value, e); }
     /// r_x(x), the slope.
     template <class E>
-    vector2 slope(const E& e, Scalar x) const { return interpolate(hermite_shape(x, length_).dx, e); }
+    space_vector slope(const E& e, Scalar x) const { return interpolate(hermite_shape(x, length_).dx, e); }
     /// r_xx(x).
     template <class E>
-    vector2 second_derivative(const E& e, Scalar x) const { return interpolate(hermite_shape(x, length_).dxx, e); }
-    /// The element's bending measure (Curvature policy) at x [1/m].
+    space_vector second_derivative(const E& e, Scalar x) const { return interpolate(hermite_shape(x, length_).dxx, e); }
+    /// The element's bending measure (Curvature policy) at x [1/m]: a scalar in the plane, a vector in space.
     template <class E>
-    Scalar curvature(const E& e, Scalar x) const {
+    curvature_type curvature(const E& e, Scalar x) const {
         const auto s = hermite_shape(x, length_);
-        return Curvature::template evaluate<Scalar>(interpolate(s.dx, e), interpolate(s.dxx, e)).value;
+        const space_vector a = interpolate(s.dx, e), b = interpolate(s.dxx, e);
+        return Curvature::template evaluate<Scalar, false>(a, b).value;
     }
     /// The element's axial strain (AxialStrain policy) at x [-].
     template <class E>
     Scalar axial_strain_at(const E& e, Scalar x) const {
-        const vector2 a = slope(e, x);
+        const space_vector a = slope(e, x);
         return AxialStrain::template evaluate<Scalar>(a, a).value;
     }
 
-    /// Signed angle between the end tangents, phi = atan2(r_x(0) x r_x(L), r_x(0) . r_x(L)) [rad]
-    /// (the paper's error criterion; the sign is the bending direction).
+    /// The angle between the end tangents [rad] (the paper's error criterion). In the plane it is signed,
+    /// phi = atan2(r_x(0) x r_x(L), r_x(0) . r_x(L)), the sign the bending direction; in space it is
+    /// atan2(|r_x(0) x r_x(L)|, r_x(0) . r_x(L)) >= 0, its direction given by bending_vector().
     template <class E>
     Scalar bending_angle(const E& e) const {
         using std::atan2;
-        const vector2 a0 = e.template segment<2>(2), a1 = e.template segment<2>(6);
-        return atan2(cross2(a0, a1), a0.dot(a1));
+        const space_vector a0 = e.template segment<Dim>(Dim), a1 = e.template segment<Dim>(3 * Dim);
+        if constexpr (Dim == 2)
+            return atan2(cross2(a0, a1), a0.dot(a1));
+        else
+            return atan2(a0.cross(a1).norm(), a0.dot(a1));
+    }
+
+    /// The turn of the tangent over the element [rad]: in the plane the signed angle (bending_angle()); in space
+    /// the rotation vector phi n, n = r_x(0) x r_x(L) / |r_x(0) x r_x(L)| the normal of the element's bending
+    /// plane (zero for a straight element). A planar motion in space gives (0, 0, phi) exactly.
+    template <class E>
+    curvature_type bending_vector(const E& e) const {
+        if constexpr (Dim == 2) {
+            return bending_angle(e);
+        } else {
+            using std::atan2;
+            const space_vector a0 = e.template segment<3>(3), a1 = e.template segment<3>(9);
+            const space_vector axis = a0.cross(a1);
+            const Scalar sine = axis.norm();
+            if (!(sine > 0)) return space_vector::Zero();
+            return atan2(sine, a0.dot(a1)) * (axis / sine);  // (axis / sine)_z = +-1 exactly in a plane
+        }
     }
 
     /// Strain energy U = 1/2 Int (EA eps^2 + EI kappa^2) dx [J].
@@ -171,7 +224,8 @@ public:
         return v.dot(mass_matrix() * v) / 2;
     }
 
-    /// Damping power -e_dot^T Q_d = Int (C_a EA eps_dot^2 + C_b EI kappa_dot^2) dx >= 0 [W].
+    /// Damping power -e_dot^T Q_d = Int (C_a EA eps_dot^2 + C_b EI kappa_dot^2) dx >= 0 [W] (in space kappa_dot^2
+    /// is (d|kappa|/dt)^2 or |kappa_dot|^2, as the damping form says).
     template <class E, class V>
     Scalar damping_power(const E& e, const V& e_dot) const {
         Scalar power =
@@ -254,9 +308,12 @@ private:
     }
 
     /// The measure's variables at a point: (r_x) or (r_x, r_xx), and their rates from e_dot.
-    /// The element vector as the 2 x 4 matrix of its nodal vectors [r_a, r_x,a, r_b, r_x,b], so that
+    /// The element vector as the Dim x 4 matrix of its nodal vectors [r_a, r_x,a, r_b, r_x,b], so that
     /// r_x = E S_x and r_xx = E S_xx.
-    using nodal_matrix = Eigen::Matrix<Scalar, 2, 4>;
+    using nodal_matrix = Eigen::Matrix<Scalar, Dim, 4>;
+    /// The number of variables of a measure: its planar arity (2: r_x, 4: r_x and r_xx) in Dim dimensions.
+    template <class Measure>
+    static constexpr int variables_of = Measure::arity / 2 * Dim;
     template <class E>
     static nodal_matrix as_nodal_matrix(const E& e) {
         const vector8 v = e;
@@ -266,20 +323,28 @@ private:
     template <int N>
     static Eigen::Matrix<Scalar, N, 1> variables_at(const point& p, const nodal_matrix& E) {
         Eigen::Matrix<Scalar, N, 1> out;
-        out.template head<2>().noalias() = E * p.dx;
-        if constexpr (N == 4) out.template tail<2>().noalias() = E * p.dxx;
+        out.template head<Dim>().noalias() = E * p.dx;
+        if constexpr (N == 2 * Dim) out.template tail<Dim>().noalias() = E * p.dxx;
         return out;
     }
 
     /// The measure evaluated at a point (b = r_xx is passed only to measures that use it).
     template <class Measure, bool WithHessian>
-    static strain_evaluation<Scalar, Measure::arity> evaluate_measure(const point& p, const nodal_matrix& e) {
-        const auto x = variables_at<Measure::arity>(p, e);
-        if constexpr (Measure::arity == 4)
-            return Measure::template evaluate<Scalar, WithHessian>(x.template head<2>(), x.template tail<2>());
-        else
-            return Measure::template evaluate<Scalar, WithHessian>(x, x);
+    static auto evaluate_measure(const point& p, const nodal_matrix& e) {
+        constexpr int n = variables_of<Measure>;
+        const auto x = variables_at<n>(p, e);
+        const space_vector a = x.template head<Dim>();
+        if constexpr (n == 2 * Dim) {
+            const space_vector b = x.template tail<Dim>();
+            return Measure::template evaluate<Scalar, WithHessian>(a, b);
+        } else {
+            return Measure::template evaluate<Scalar, WithHessian>(a, a);
+        }
     }
+    template <class Measure>
+    static constexpr bool vector_valued =
+        is_vector_evaluation<decltype(evaluate_measure<Measure, false>(std::declval<const point&>(),
+                                                                        std::declval<const nodal_matrix&>()))>::value;
 
     template <class Measure, class E>
     Scalar energy_of(const unit_points& points, Scalar stiffness, const E& e_vector) const {
@@ -287,8 +352,11 @@ private:
         Scalar energy = 0;
         for (const auto& unit : points) {
             const point p = scaled(unit);
-            const Scalar strain = evaluate_measure<Measure, false>(p, e).value;
-            energy += p.weight * stiffness * strain * strain / 2;
+            const auto strain = evaluate_measure<Measure, false>(p, e).value;
+            if constexpr (vector_valued<Measure>)
+                energy += p.weight * stiffness * strain.squaredNorm() / 2;
+            else
+                energy += p.weight * stiffness * strain * strain / 2;
         }
         return energy;
     }
@@ -296,34 +364,134 @@ private:
     template <class Measure, class E, class V>
     Scalar power_of(const unit_points& points, Scalar stiffness, Scalar damping, const E& e_vector,
                     const V& e_dot_vector) const {
-        constexpr int n = Measure::arity;
+        constexpr int n = variables_of<Measure>;
         const nodal_matrix e = as_nodal_matrix(e_vector), e_dot = as_nodal_matrix(e_dot_vector);
         Scalar power = 0;
         for (const auto& unit : points) {
             const point p = scaled(unit);
-            const Scalar rate = evaluate_measure<Measure, false>(p, e).gradient.dot(variables_at<n>(p, e_dot));
-            power += p.weight * stiffness * damping * rate * rate;
+            const auto ev = evaluate_measure<Measure, false>(p, e);
+            if constexpr (vector_valued<Measure>) {
+                const damped_rate rate = damped_rate_of(ev.value, (ev.jacobian * variables_at<n>(p, e_dot)).eval());
+                power += p.weight * stiffness * damping * rate.rate.squaredNorm();
+            } else {
+                const Scalar rate = ev.gradient.dot(variables_at<n>(p, e_dot));
+                power += p.weight * stiffness * damping * rate * rate;
+            }
         }
         return power;
     }
 
-    /// out += B^T M B with B = [S_x; S_xx] (x) I2 restricted to the measure's N variables, using the
-    /// Kronecker structure: block (k, l) = sum_{alpha,beta} P_alpha,k P_beta,l M_alpha,beta (2 x 2 blocks).
-    /// With UpperOnly (M symmetric), only the 2 x 2 blocks (k, l), k <= l, which hold the upper triangle.
+    /// out += B^T M B with B = [S_x; S_xx] (x) I_Dim restricted to the measure's N variables, using the
+    /// Kronecker structure: block (k, l) = sum_{alpha,beta} P_alpha,k P_beta,l M_alpha,beta (Dim x Dim blocks).
+    /// With UpperOnly (M symmetric), only the Dim x Dim blocks (k, l), k <= l, which hold the upper triangle.
     template <int N, bool UpperOnly = false>
     static void add_expanded(const point& p, const Eigen::Matrix<Scalar, N, N>& M, matrix8& out) {
+        using block = Eigen::Matrix<Scalar, Dim, Dim>;
         for (int l = 0; l < 4; ++l) {
-            Eigen::Matrix<Scalar, 2, 2> column_a = p.dx(l) * M.template topLeftCorner<2, 2>();
-            Eigen::Matrix<Scalar, 2, 2> column_b;
-            if constexpr (N == 4) {
-                column_a.noalias() += p.dxx(l) * M.template topRightCorner<2, 2>();
-                column_b = p.dx(l) * M.template bottomLeftCorner<2, 2>() + p.dxx(l) * M.template bottomRightCorner<2, 2>();
+            block column_a = p.dx(l) * M.template topLeftCorner<Dim, Dim>();
+            block column_b;
+            if constexpr (N == 2 * Dim) {
+                column_a.noalias() += p.dxx(l) * M.template topRightCorner<Dim, Dim>();
+                column_b = p.dx(l) * M.template bottomLeftCorner<Dim, Dim>() +
+                           p.dxx(l) * M.template bottomRightCorner<Dim, Dim>();
             }
             for (int k = 0; k < (UpperOnly ? l + 1 : 4); ++k) {
-                if constexpr (N == 4)
-                    out.template block<2, 2>(2 * k, 2 * l) += p.dx(k) * column_a + p.dxx(k) * column_b;
+                if constexpr (N == 2 * Dim)
+                    out.template block<Dim, Dim>(Dim * k, Dim * l) += p.dx(k) * column_a + p.dxx(k) * column_b;
                 else
-                    out.template block<2, 2>(2 * k, 2 * l) += p.dx(k) * column_a;
+                    out.template block<Dim, Dim>(Dim * k, Dim * l) += p.dx(k) * column_a;
+            }
+        }
+    }
+
+    /// The rate of the spatial curvature vector that the bending damping acts on (docs/SPATIAL.md section 2), from
+    /// kappa and kappa_dot = G x_dot: objective, u = P kappa_dot with P = khat khat^T, khat = kappa/|kappa| (the
+    /// rate of |kappa| along khat); global-rate, or where the element is straight (|kappa| L <= straight_angle),
+    /// u = kappa_dot, P = I.
+    struct damped_rate {
+        Eigen::Matrix<Scalar, 3, 1> rate;       ///< u
+        Eigen::Matrix<Scalar, 3, 3> projector;  ///< P = du/dkappa_dot
+        bool projected;                         ///< P = khat khat^T (else I)
+        Eigen::Matrix<Scalar, 3, 1> unit;       ///< khat (if projected)
+        Scalar magnitude;                       ///< |kappa|
+    };
+    damped_rate damped_rate_of(const Eigen::Matrix<Scalar, 3, 1>& kappa, const Eigen::Matrix<Scalar, 3, 1>& kappa_dot) const {
+        using std::sqrt;
+        damped_rate out;
+        out.magnitude = sqrt(kappa.squaredNorm());
+        out.projected = properties_.bending_damping_form == damping_form::objective &&
+                        out.magnitude * length_ > Scalar(straight_angle);
+        if (out.projected) {
+            out.unit = kappa / out.magnitude;
+            out.projector = out.unit * out.unit.transpose();
+            out.rate = out.unit.dot(kappa_dot) * out.unit;
+        } else {
+            out.unit.setZero();
+            out.projector.setIdentity();
+            out.rate = kappa_dot;
+        }
+        return out;
+    }
+
+    /// The bending term in space, kappa a 3-vector with Jacobian G = dkappa/dx (3 x 6) and component Hessians
+    /// H_i: with u the damped rate (damped_rate_of) and s = X (kappa + C u),
+    ///   Q -= w G^T s (expanded),   D += w X C G^T P G,
+    ///   K += w [X G^T (G + C du/dx) + sum_i s_i H_i],   du/dx = P R + (objective) [(khat . kdot)(I - P) +
+    ///        khat kdot^T (I - P)] G / |kappa|,   R = [(H_i x_dot)^T]_i,
+    /// the last term the turning of khat (dkhat = (I - P) dkappa / |kappa|). Arguments as accumulate().
+    template <class Measure, bool WithTangents, bool Symmetric, class E, class V>
+    void accumulate_vector(const unit_points& points, Scalar stiffness, Scalar damping, const E& e_vector,
+                           const V& e_dot_vector, vector8& Q, matrix8* K, matrix8* D, Scalar c_D, Scalar c_K,
+                           Scalar* power) const {
+        constexpr int n = variables_of<Measure>;
+        static_assert(n == 6, "accumulate_vector: the spatial curvature has the 6 variables (r_x, r_xx)");
+        using vector3 = Eigen::Matrix<Scalar, 3, 1>;
+        using matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+        using vector_n = Eigen::Matrix<Scalar, n, 1>;
+        using matrix_n = Eigen::Matrix<Scalar, n, n>;
+        using jacobian_type = Eigen::Matrix<Scalar, 3, n>;
+        const nodal_matrix e = as_nodal_matrix(e_vector), e_dot = as_nodal_matrix(e_dot_vector);
+        Eigen::Map<nodal_matrix> force_matrix(Q.data());
+        const Scalar C = damping;
+        for (const auto& unit : points) {
+            const point p = scaled(unit);
+            const vector_n x_dot = variables_at<n>(p, e_dot);
+            const auto ev = evaluate_measure<Measure, WithTangents>(p, e);
+            const jacobian_type& G = ev.jacobian;
+            const vector3 kappa_dot = G * x_dot;
+            const damped_rate u = damped_rate_of(ev.value, kappa_dot);
+            const vector3 resultant = stiffness * (ev.value + C * u.rate);
+            if (power) *power += p.weight * stiffness * C * u.rate.squaredNorm();
+            const vector_n force = p.weight * (G.transpose() * resultant);
+            force_matrix.noalias() -= force.template head<Dim>() * p.dx.transpose();
+            force_matrix.noalias() -= force.template tail<Dim>() * p.dxx.transpose();
+            if constexpr (WithTangents) {
+                const jacobian_type PG = u.projector * G;
+                const matrix_n damp = (p.weight * stiffness * C) * G.transpose() * PG;
+                jacobian_type rate_jacobian;  // du/dx
+                for (int i = 0; i < 3; ++i)
+                    rate_jacobian.row(i) = (ev.hessians[static_cast<std::size_t>(i)] * x_dot).transpose();
+                rate_jacobian = (u.projector * rate_jacobian).eval();
+                if (u.projected) {
+                    const matrix3 normal = matrix3::Identity() - u.projector;
+                    const Scalar along = u.unit.dot(kappa_dot);
+                    rate_jacobian.noalias() +=
+                        ((along * normal + u.unit * (normal * kappa_dot).transpose()) * G) / u.magnitude;
+                }
+                matrix_n curvature_hessian = resultant(0) * ev.hessians[0];
+                curvature_hessian.noalias() += resultant(1) * ev.hessians[1];
+                curvature_hessian.noalias() += resultant(2) * ev.hessians[2];
+                const matrix_n elastic = (p.weight * stiffness) * G.transpose() * G + p.weight * curvature_hessian;
+                const matrix_n rate_part = (p.weight * stiffness * C) * G.transpose() * rate_jacobian;
+                if constexpr (Symmetric) {
+                    add_expanded<n, true>(
+                        p, matrix_n(c_K * (elastic + (rate_part + rate_part.transpose()) / 2) + c_D * damp), *K);
+                } else if (D) {
+                    add_expanded<n>(p, matrix_n(elastic + rate_part), *K);
+                    add_expanded<n>(p, damp, *D);
+                } else {
+                    add_expanded<n>(p, matrix_n(c_K * (elastic + rate_part) + c_D * damp), *K);
+                }
             }
         }
     }
@@ -342,7 +510,22 @@ private:
     void accumulate(const unit_points& points, Scalar stiffness, Scalar damping, const E& e_vector,
                     const V& e_dot_vector, vector8& Q, matrix8* K, matrix8* D, Scalar c_D = 0, Scalar c_K = 1,
                     Scalar* power = nullptr) const {
-        constexpr int n = Measure::arity;
+        if constexpr (vector_valued<Measure>) {
+            accumulate_vector<Measure, WithTangents, Symmetric>(points, stiffness, damping, e_vector, e_dot_vector, Q,
+                                                                K, D, c_D, c_K, power);
+            return;
+        } else {
+            accumulate_scalar<Measure, WithTangents, Symmetric>(points, stiffness, damping, e_vector, e_dot_vector, Q,
+                                                                K, D, c_D, c_K, power);
+        }
+    }
+
+    /// accumulate() for a scalar measure (the axial strain, the planar curvature).
+    template <class Measure, bool WithTangents, bool Symmetric, class E, class V>
+    void accumulate_scalar(const unit_points& points, Scalar stiffness, Scalar damping, const E& e_vector,
+                           const V& e_dot_vector, vector8& Q, matrix8* K, matrix8* D, Scalar c_D, Scalar c_K,
+                           Scalar* power) const {
+        constexpr int n = variables_of<Measure>;
         const nodal_matrix e = as_nodal_matrix(e_vector), e_dot = as_nodal_matrix(e_dot_vector);
         Eigen::Map<nodal_matrix> force_matrix(Q.data());
         using vector_n = Eigen::Matrix<Scalar, n, 1>;
@@ -356,8 +539,8 @@ private:
             const Scalar resultant = stiffness * (ev.value + C * strain_rate);
             if (power) *power += p.weight * stiffness * C * strain_rate * strain_rate;
             const vector_n force = (p.weight * resultant) * ev.gradient;  // per variable
-            force_matrix.noalias() -= force.template head<2>() * p.dx.transpose();
-            if constexpr (n == 4) force_matrix.noalias() -= force.template tail<2>() * p.dxx.transpose();
+            force_matrix.noalias() -= force.template head<Dim>() * p.dx.transpose();
+            if constexpr (n == 2 * Dim) force_matrix.noalias() -= force.template tail<Dim>() * p.dxx.transpose();
             if constexpr (WithTangents) {
                 const matrix_n damp = (p.weight * stiffness * C) * ev.gradient * ev.gradient.transpose();
                 matrix_n stiff;
@@ -388,5 +571,9 @@ private:
     const unit_points* bending_points_;
     Eigen::Matrix<Scalar, 4, 1> dx_scale_, dxx_scale_;  ///< (1/L, 1, 1/L, 1), (1/L^2, 1/L, 1/L^2, 1/L)
 };
+
+/// The spatial cable (docs/SPATIAL.md): 6 coordinates per node, the curvature a 3-vector.
+template <class Scalar = double, class AxialStrain = green_lagrange_strain, class Curvature = geometric_curvature>
+using spatial_cable_element = ancf_cable_element<Scalar, AxialStrain, Curvature, 3>;
 
 }  // namespace aancf

@@ -1,10 +1,10 @@
 #pragma once
 /// @file shape_functions.hpp
-/// Cubic Hermite shape functions of the planar gradient-deficient ANCF cable (THEORY.md section 1):
+/// Cubic Hermite shape functions of the gradient-deficient ANCF cable (THEORY.md section 1), planar or spatial:
 ///
 ///     S1 = 1 - 3xi^2 + 2xi^3,  S2 = L (xi - 2xi^2 + xi^3),  S3 = 3xi^2 - 2xi^3,  S4 = L (xi^3 - xi^2)
 ///
-/// with xi = x/L. r(x) = sum_k S_k(x) e_k, where e_k are the 2-vectors r_a, r_x,a, r_b, r_x,b.
+/// with xi = x/L. r(x) = sum_k S_k(x) e_k, where e_k are the 2- (or 3-) vectors r_a, r_x,a, r_b, r_x,b.
 /// Derivatives are with respect to the material coordinate x (not xi).
 #include <Eigen/Core>
 
@@ -29,11 +29,15 @@ hermite_shape_values<Scalar> hermite_shape(Scalar x, Scalar L) {
     return s;
 }
 
-/// Evaluates sum_k w_k e_k for a weight 4-vector w (S, S_x or S_xx) and an element vector e (8).
+/// Evaluates sum_k w_k e_k for a weight 4-vector w (S, S_x or S_xx) and an element vector e of 4 Dim entries
+/// (8 in the plane, 12 in space; Dim is read from e's compile-time size).
 template <class Weights, class ElementVector>
-Eigen::Matrix<typename ElementVector::Scalar, 2, 1> interpolate(const Weights& w, const ElementVector& e) {
-    return w(0) * e.template segment<2>(0) + w(1) * e.template segment<2>(2) + w(2) * e.template segment<2>(4) +
-           w(3) * e.template segment<2>(6);
+Eigen::Matrix<typename ElementVector::Scalar, ElementVector::SizeAtCompileTime / 4, 1> interpolate(
+    const Weights& w, const ElementVector& e) {
+    constexpr int Dim = ElementVector::SizeAtCompileTime / 4;
+    static_assert(Dim == 2 || Dim == 3, "interpolate: the element vector must have 8 or 12 entries (fixed size)");
+    return w(0) * e.template segment<Dim>(0) + w(1) * e.template segment<Dim>(Dim) +
+           w(2) * e.template segment<Dim>(2 * Dim) + w(3) * e.template segment<Dim>(3 * Dim);
 }
 
 }  // namespace aancf

@@ -60,6 +60,20 @@ void require_non_negative(Scalar value, const char* owner, const char* name, con
     require_parameter(is_finite(value) && value >= 0, owner, name, "non-negative and finite", value, unit);
 }
 
+/// Which rate of the bending measure the Kelvin-Voigt term damps in space (docs/SPATIAL.md section 2). In the plane
+/// both are the planar element's form, C kappa_dot (the curvature is a scalar there, and rotation-invariant).
+enum class damping_form {
+    /// The rate of the curvature magnitude, d|kappa|/dt = (kappa/|kappa|) . kappa_dot, and the axial strain rate:
+    /// zero for every rigid motion (objective). The default.
+    objective,
+    /// The rate of the global curvature vector, kappa_dot, as established codes damp it: not objective in space
+    /// (a rigid rotation of a bent cable is damped). For comparisons with them.
+    global_rate
+};
+
+/// "objective", "global-rate".
+inline const char* to_string(damping_form form) { return form == damping_form::objective ? "objective" : "global-rate"; }
+
 /// A homogeneous elastic cable section (THEORY.md section 1): axial force N = EA (eps + damping_axial eps_dot),
 /// bending moment M = EI (kappa + damping_bending kappa_dot) (Kelvin-Voigt, each with its own time).
 template <class Scalar = double>
@@ -69,6 +83,8 @@ struct cable_properties {
     Scalar rhoA = 0;             ///< mass per unit reference length [kg/m], > 0
     Scalar damping_axial = 0;    ///< Kelvin-Voigt time of the axial term [s], >= 0
     Scalar damping_bending = 0;  ///< Kelvin-Voigt time of the bending term [s], >= 0
+    /// The rate the bending damping acts on in space (docs/SPATIAL.md section 2); no effect in the plane.
+    aancf::damping_form bending_damping_form = aancf::damping_form::objective;
 
     /// A solid circular section of diameter d [m]: A = pi d^2/4, I = pi d^4/64; C [s] on both terms.
     static cable_properties circular(Scalar youngs_modulus, Scalar density, Scalar diameter, Scalar damping = 0) {
@@ -108,6 +124,13 @@ struct cable_properties {
         p.damping_axial = axial;
         p.damping_bending = bending;
         p.validate();
+        return p;
+    }
+
+    /// A copy whose bending damping acts on the given rate (in space; see damping_form).
+    cable_properties with_damping_form(aancf::damping_form form) const {
+        cable_properties p = *this;
+        p.bending_damping_form = form;
         return p;
     }
 
