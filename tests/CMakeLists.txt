@@ -56,7 +56,7 @@ aancf_add_test_if_present(NAME test_linear_solver SOURCES linear_solver/saddle_p
 aancf_add_test_if_present(NAME test_adaptivity SOURCES adaptivity/adaptivity.test.cpp
                           LIBS aancf::cholmod)
 aancf_add_test_if_present(NAME test_estimators SOURCES adaptivity/estimators.test.cpp)
-aancf_add_test_if_present(NAME test_spatial  SOURCES spatial/spatial.test.cpp LIBS aancf::cholmod)
+aancf_add_test_if_present(NAME test_spatial  SOURCES spatial/spatial.test.cpp LIBS aancf::cholmod aancf_falling_cable_model)
 aancf_add_test_if_present(NAME test_sundials SOURCES integrator/sundials_ida.test.cpp LIBS aancf::cholmod aancf::sundials)
 aancf_add_test_if_present(NAME test_model      SOURCES model/model.test.cpp)
 aancf_add_test_if_present(NAME test_analysis   SOURCES analysis/analysis.test.cpp

@@ -39,6 +39,8 @@ struct cable_options {
     std::string axial_strain = "green";  ///< green | engineering
     std::string curvature = "geometric"; ///< geometric | material
     int axial_points = 5, bending_points = 3;
+    /// In space, the rate the bending damping acts on: objective | global-rate (docs/SPATIAL.md section 2).
+    std::string damping_form = "objective";
 };
 
 /// The HHT-alpha integrator (THEORY.md section 3).
@@ -203,18 +205,23 @@ struct program_parameters {
 /// The cable's material and section as the library takes them.
 inline aancf::cable_properties<double> cable_properties_of(const program_parameters& p) {
     return aancf::cable_properties<double>::circular(p.cable.youngs_modulus, p.cable.density, p.cable.diameter,
-                                                     p.cable.damping);
+                                                     p.cable.damping)
+        .with_damping_form(p.cable.damping_form == "global-rate" ? aancf::damping_form::global_rate
+                                                                 : aancf::damping_form::objective);
 }
 
-/// The cable of the shared options on its initial uniform mesh, gravity along -y, no supports yet.
+/// The cable of the shared options on its initial uniform mesh, gravity along -y, no supports yet (planar or, for
+/// a spatial Element, in space: docs/SPATIAL.md).
 template <class Element>
 aancf::cable_problem<Element> make_cable(const program_parameters& p) {
     const auto& c = p.cable;
     const auto mesh = p.mesh.grading == 1 ? aancf::line_mesh<double>(c.length, p.mesh.elements)
                                           : aancf::line_mesh<double>::graded(c.length, p.mesh.elements, p.mesh.grading);
-    return aancf::cable_problem<Element>(mesh, cable_properties_of(p),
-                                         aancf::quadrature_orders{c.axial_points, c.bending_points},
-                                         {0.0, -c.gravity});
+    using problem_type = aancf::cable_problem<Element>;
+    typename problem_type::space_vector gravity = problem_type::space_vector::Zero();
+    gravity(1) = -c.gravity;
+    return problem_type(mesh, cable_properties_of(p), aancf::quadrature_orders{c.axial_points, c.bending_points},
+                        gravity);
 }
 
 /// The size of a run, estimated before it starts.

@@ -4,6 +4,11 @@
 /// of 3 m, clamped (or pinned) at x = 0, released horizontally at rest under gravity. Its defaults are
 /// the paper's values and THEORY.md's assumptions; its own option is --support.
 ///
+/// The same model in space (a spatial Element, docs/SPATIAL.md) gives the spatial benchmarks of issue 9: S1, the
+/// paper's cable (at rest: it stays in its plane); S2, clamped, damped, v_z(s) = V (s/L)^2 with V = 2 m/s
+/// (initial_velocity_profile "quadratic"); S3, pinned, undamped, v_z(s) = V s/L with V = 1 m/s ("linear").
+/// Both profiles are polynomials of degree <= 2 in s, so the cubic elements carry them exactly.
+///
 ///     falling_cable_model model;
 ///     aancf_program::program_parameters p;       // uniform 6 elements, 3 s, dt = 2.5e-4 s
 ///     p.output.out = "out/uniform6";
@@ -15,6 +20,7 @@
 #include <aancf/integrator/hht_index3.hpp>
 #include <aancf/model/constraints.hpp>
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +31,9 @@ struct falling_cable_model {
     static constexpr const char* description = "the paper's falling-cable benchmark";
 
     std::string support = "clamped";  ///< clamped | pinned, the condition at x = 0
+    /// In space: the initial velocity along z, v_z(s) = V (s/L)^2 ("quadratic") or V s/L ("linear").
+    std::string initial_velocity_profile = "quadratic";
+    double initial_velocity = 0;  ///< V [m/s] (in space; 0: released at rest)
 
     void set_defaults(aancf_program::program_parameters& p) const { p.output.out = "out/falling_cable"; }
 
@@ -35,6 +44,10 @@ struct falling_cable_model {
     void validate(const aancf_program::program_parameters&) const {
         if (support != "clamped" && support != "pinned")
             aancf_program::reject_option("support", "clamped or pinned", support);
+        if (initial_velocity_profile != "quadratic" && initial_velocity_profile != "linear")
+            aancf_program::reject_option("initial-velocity-profile", "quadratic or linear", initial_velocity_profile);
+        if (!std::isfinite(initial_velocity))
+            aancf_program::reject_option("initial-velocity", "finite", aancf_program::format_number(initial_velocity));
     }
 
     void to_json(nlohmann::json& parameters) const { parameters["support"] = support; }
@@ -42,21 +55,34 @@ struct falling_cable_model {
     /// The cable on its initial mesh with gravity along -y and the support at node 0.
     template <class Element>
     aancf::cable_problem<Element> make_problem(const aancf_program::program_parameters& p) const {
+        using problem_type = aancf::cable_problem<Element>;
+        constexpr int dim = problem_type::dim;
         auto cable = aancf_program::make_cable<Element>(p);
         const std::size_t root_id = cable.mesh().node_at(0).id;
+        const auto origin = problem_type::space_vector::Zero().eval();
+        const auto along_x = problem_type::space_vector::Unit(0).eval();
         if (support == "clamped")
-            cable.add_constraint(aancf::clamped_node<double>(root_id, {0, 0}, {1, 0}));
+            cable.add_constraint(aancf::clamped_node<double, dim>(root_id, origin, along_x));
         else
-            cable.add_constraint(aancf::pinned_node<double>(root_id, {0, 0}));
+            cable.add_constraint(aancf::pinned_node<double, dim>(root_id, origin));
         return cable;
     }
 
-    /// Straight along +x, at rest.
+    /// Straight along +x, at rest (in space with the initial velocity profile along z).
     template <class Problem>
     aancf::dynamic_state<double> initial_state(const Problem& cable, const aancf_program::program_parameters&) const {
         aancf::dynamic_state<double> initial;
-        initial.q = cable.straight_configuration({0, 0}, {1, 0});
+        initial.q = cable.straight_configuration(Problem::space_vector::Zero(), Problem::space_vector::Unit(0));
         initial.q_dot.setZero(initial.q.size());
+        if constexpr (Problem::dim == 3) {
+            const double L = cable.mesh().length(), V = initial_velocity;
+            const bool quadratic = initial_velocity_profile == "quadratic";
+            for (std::size_t j = 0; j < cable.mesh().node_count(); ++j) {
+                const double s = cable.mesh().node_at(j).s / L;  // v_z and its derivative d v_z / ds
+                initial.q_dot(6 * static_cast<Eigen::Index>(j) + 2) = quadratic ? V * s * s : V * s;
+                initial.q_dot(6 * static_cast<Eigen::Index>(j) + 5) = quadratic ? 2 * V * s / L : V / L;
+            }
+        }
         return initial;
     }
 };

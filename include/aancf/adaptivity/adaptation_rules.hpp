@@ -124,7 +124,9 @@ adaptation_marks apply_rules(const adaptation_rules& rules, const adaptation_con
         if (std::isfinite(proposal.divide_threshold) &&
             !(merged[i] * rules.hysteresis <= proposal.divide_threshold))
             continue;
-        const Eigen::Matrix<double, 12, 1> three = ctx.q.template segment<12>(static_cast<Eigen::Index>(4 * i));
+        constexpr int node = Problem::node_dofs;
+        const Eigen::Matrix<double, 3 * node, 1> three =
+            ctx.q.template segment<3 * node>(static_cast<Eigen::Index>(node * i));
         const merge_candidate<double> candidate{
             ctx.t,
             i,

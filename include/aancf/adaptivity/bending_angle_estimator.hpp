@@ -11,6 +11,13 @@
 /// merged_indicator() returns |phi_i + phi_{i+1}| when both bend the same way and +infinity when they bend
 /// opposite ways (the paper's sign rule: then |phi_i + phi_{i+1}| would not bound each angle). An angle with
 /// |phi| <= straight_angle counts as straight, with no bending direction. The estimator has no state.
+///
+/// On the spatial cable (docs/SPATIAL.md section 3) phi_i is the angle between the end tangents and the element's
+/// bending vector phi_i n_i (n_i the normal of its bending plane, oriented by the turn) replaces the sign: eta_i =
+/// phi_i; two elements bend the same way when their bending planes' normals make an angle below 90 degrees,
+/// n_i . n_{i+1} >= 0 (in a plane n = +-e_z, and that is the paper's sign rule); the merged indicator is
+/// |phi_i n_i + phi_{i+1} n_{i+1}|, in a plane |phi_i + phi_{i+1}| exactly, in space the first-order turn of the
+/// merged element.
 #include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
@@ -35,7 +42,8 @@ std::vector<typename Problem::scalar> bending_angles(const Problem& problem, con
     const std::size_t n = problem.mesh().element_count();
     std::vector<typename Problem::scalar> phi(n);
     for (std::size_t i = 0; i < n; ++i)
-        phi[i] = problem.element(i).bending_angle(q.template segment<8>(static_cast<Eigen::Index>(4 * i)));
+        phi[i] = problem.element(i).bending_angle(
+            q.template segment<Problem::element_dofs>(static_cast<Eigen::Index>(Problem::node_dofs * i)));
     return phi;
 }
 
@@ -53,17 +61,33 @@ public:
         const std::size_t n = ctx.element_count();
         phi_.resize(n);
         eta.resize(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            phi_[i] = ctx.problem.element(i).bending_angle(ctx.element_coordinates(i));
-            eta[i] = std::abs(phi_[i]);
+        if constexpr (Problem::dim == 2) {
+            for (std::size_t i = 0; i < n; ++i) {
+                phi_[i] = ctx.problem.element(i).bending_angle(ctx.element_coordinates(i));
+                eta[i] = std::abs(phi_[i]);
+            }
+        } else {
+            bending_vectors_.resize(n);
+            for (std::size_t i = 0; i < n; ++i) {
+                bending_vectors_[i] = ctx.problem.element(i).bending_vector(ctx.element_coordinates(i));
+                phi_[i] = eta[i] = bending_vectors_[i].norm();
+            }
         }
     }
 
     /// |phi_i + phi_{i+1}| for a pair bending the same way (or with a straight member), +infinity otherwise.
+    /// In space: |phi_i n_i + phi_{i+1} n_{i+1}| when n_i . n_{i+1} >= 0 or one is straight, +infinity otherwise.
     template <class Problem>
     double merged_indicator(const adaptation_context<Problem>&, std::size_t i, const std::vector<double>&) const {
-        if (direction(phi_[i]) * direction(phi_[i + 1]) < 0) return std::numeric_limits<double>::infinity();
-        return std::abs(phi_[i] + phi_[i + 1]);
+        if constexpr (Problem::dim == 2) {
+            if (direction(phi_[i]) * direction(phi_[i + 1]) < 0) return std::numeric_limits<double>::infinity();
+            return std::abs(phi_[i] + phi_[i + 1]);
+        } else {
+            const bool both_bent = direction(phi_[i]) != 0 && direction(phi_[i + 1]) != 0;
+            if (both_bent && bending_vectors_[i].dot(bending_vectors_[i + 1]) < 0)
+                return std::numeric_limits<double>::infinity();
+            return (bending_vectors_[i] + bending_vectors_[i + 1]).norm();
+        }
     }
 
     /// The fraction at which half of the element's turning angle, the integral of |theta'(x)| (theta the
@@ -76,7 +100,10 @@ public:
         return equidistributing_fraction([&](double xi) {
             const auto a = element.slope(e, xi * L);
             const auto b = element.second_derivative(e, xi * L);
-            return std::abs(a(0) * b(1) - a(1) * b(0)) / a.squaredNorm();
+            if constexpr (Problem::dim == 2)
+                return std::abs(a(0) * b(1) - a(1) * b(0)) / a.squaredNorm();
+            else
+                return a.cross(b).norm() / a.squaredNorm();
         });
     }
 
@@ -87,7 +114,7 @@ public:
         return largest;
     }
 
-    /// The signed angles of the last indicators() call [rad].
+    /// The signed angles of the last indicators() call [rad] (in space the unsigned angles).
     const std::vector<double>& angles() const { return phi_; }
 
 private:
@@ -99,6 +126,7 @@ private:
 
     double straight_angle_;
     std::vector<double> phi_;
+    std::vector<Eigen::Vector3d> bending_vectors_;  ///< in space: phi_i n_i of the last indicators() call
 };
 
 }  // namespace aancf

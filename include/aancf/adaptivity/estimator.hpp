@@ -187,13 +187,15 @@ bool slope_is_held(const Problem& problem, double t, const typename Problem::vec
         for (std::size_t k = 0; k < ids.size(); ++k)
             if (ids[k] == id) local = k;
         if (local == ids.size()) continue;
-        x.resize(static_cast<Eigen::Index>(4 * ids.size()));
+        constexpr int node = Problem::node_dofs, dim = node / 2;
+        x.resize(static_cast<Eigen::Index>(node * ids.size()));
         for (std::size_t k = 0; k < ids.size(); ++k)
-            x.template segment<4>(static_cast<Eigen::Index>(4 * k)) =
-                q.template segment<4>(static_cast<Eigen::Index>(4 * *problem.mesh().index_of(ids[k])));
+            x.template segment<node>(static_cast<Eigen::Index>(node * k)) =
+                q.template segment<node>(static_cast<Eigen::Index>(node * *problem.mesh().index_of(ids[k])));
         constraint.evaluate(t, x, phi, jacobian);
         if (jacobian.cols() != x.size()) continue;
-        if (jacobian.middleCols(static_cast<Eigen::Index>(4 * local + 2), 2).cwiseAbs().maxCoeff() > 0) return true;
+        if (jacobian.middleCols(static_cast<Eigen::Index>(node * local + dim), dim).cwiseAbs().maxCoeff() > 0)
+            return true;
     }
     return false;
 }

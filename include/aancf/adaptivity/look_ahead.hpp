@@ -110,7 +110,8 @@ private:
     template <class Mesh>
     void carry_to_mesh(const Mesh& mesh) {
         const std::size_t old_elements = last_nodes_.size() - 1;
-        carried_q_.resize(static_cast<Eigen::Index>(4 * mesh.node_count()));
+        const Eigen::Index node = last_q_.size() / static_cast<Eigen::Index>(last_nodes_.size());  // 4 or 6
+        carried_q_.resize(node * static_cast<Eigen::Index>(mesh.node_count()));
         carried_q_dot_.resize(carried_q_.size());
         std::size_t e = 0;
         for (std::size_t j = 0; j < mesh.node_count(); ++j) {
@@ -124,13 +125,25 @@ private:
             const auto shape = hermite_shape(s - last_nodes_[e], L);
             for (auto [from, to] : {std::pair<const Eigen::VectorXd*, Eigen::VectorXd*>{&last_q_, &carried_q_},
                                     {&last_q_dot_, &carried_q_dot_}}) {
-                const auto element = from->template segment<8>(static_cast<Eigen::Index>(4 * e));
-                to->template segment<2>(static_cast<Eigen::Index>(4 * j)) = interpolate(shape.value, element);
-                to->template segment<2>(static_cast<Eigen::Index>(4 * j + 2)) = interpolate(shape.dx, element);
+                if (node == 4) {
+                    carry_node<2>(*from, *to, e, j, shape);
+                } else {
+                    carry_node<3>(*from, *to, e, j, shape);
+                }
             }
         }
         last_q_.swap(carried_q_);
         last_q_dot_.swap(carried_q_dot_);
+    }
+
+    /// Node j of `to` from the cubic of element e of `from` (Dim-dimensional nodes).
+    template <int Dim, class Shape>
+    static void carry_node(const Eigen::VectorXd& from, Eigen::VectorXd& to, std::size_t e, std::size_t j,
+                           const Shape& shape) {
+        constexpr int node = 2 * Dim;
+        const auto element = from.template segment<2 * node>(static_cast<Eigen::Index>(node * e));
+        to.template segment<Dim>(static_cast<Eigen::Index>(node * j)) = interpolate(shape.value, element);
+        to.template segment<Dim>(static_cast<Eigen::Index>(node * j + Dim)) = interpolate(shape.dx, element);
     }
 
     Estimator now_, ahead_;

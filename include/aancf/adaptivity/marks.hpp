@@ -118,7 +118,7 @@ std::vector<adaptation_event<typename Problem::scalar>> apply_marks(Problem& pro
     for (const operation& op : operations) {
         if (op.divide) {
             auto change = problem.divide(op.element, op.xi);
-            transfer_state(change, q, q_dot, q_dd);
+            transfer_state<Problem::dim>(change, q, q_dot, q_dd);
             events.push_back({change, merge_jumps<Scalar>{}, problem.mesh().element_length(op.element),
                               problem.mesh().element_length(op.element + 1)});
             observer(events.back());
@@ -126,8 +126,8 @@ std::vector<adaptation_event<typename Problem::scalar>> apply_marks(Problem& pro
             const Scalar L1 = problem.mesh().element_length(op.element);
             const Scalar L2 = problem.mesh().element_length(op.element + 1);
             auto change = problem.merge(op.element);
-            const merge_jumps<Scalar> jumps = merge_jumps_of(change, q, L1);
-            transfer_state(change, q, q_dot, q_dd);
+            const merge_jumps<Scalar> jumps = merge_jumps_of<Problem::dim>(change, q, L1);
+            transfer_state<Problem::dim>(change, q, q_dot, q_dd);
             events.push_back({change, jumps, L1, L2});
             observer(events.back());
         }

@@ -12,8 +12,9 @@
 ///   check_model(t, q, purpose)                                    -- model validation before a run
 ///   load_factor(), set_load_factor(f)                             -- what the static solver steps
 ///
-/// Node j's coordinates [r_j; r_x,j] are q(4j .. 4j+3), nodes ordered along the cable, so element i
-/// reads the contiguous q(4i .. 4i+7) and the iteration matrix is block tridiagonal in 4 x 4 node blocks.
+/// Node j's coordinates [r_j; r_x,j] are q(n j .. n j + n - 1), n = node_dofs = 2 dim (4 for the planar cable,
+/// 6 for the spatial one, docs/SPATIAL.md), nodes ordered along the cable, so element i reads the contiguous
+/// q(n i .. n i + 2n - 1) and the iteration matrix is block tridiagonal in n x n node blocks.
 /// Its pattern is that chain (all of it, or its upper triangle for symmetric solvers), so the scatter of
 /// an element's 8 x 8 block is computed from the column starts (no map is stored); each Newton iteration
 /// refills values in place.
@@ -24,7 +25,7 @@
 ///
 /// The Element (a policy) must provide, as ancf_cable_element does (checked at compile time):
 ///   scalar_type, vector8, matrix8; a constructor Element(length, cable_properties<scalar_type>, quadrature_orders);
-///   mass_matrix() -> matrix8, gravity_force(vector2 g) -> vector8,
+///   mass_matrix() -> matrix8, gravity_force(vector2 g) -> vector8, optionally `dimension` (2 or 3; 2 if absent),
 ///   internal_forces(e, e_dot, vector8& Q), internal_forces_and_combined_tangent(e, e_dot, c_D, c_K, Q, matrix8& A),
 ///   strain_energy(e), damping_power(e, e_dot), position/slope/curvature/axial_strain_at(e, x), bending_angle(e)
 /// (e, e_dot: 8-vectors of the element's nodal coordinates; x in [0, length] its material coordinate).
@@ -35,6 +36,10 @@
 ///     Eigen::VectorXd q = cable.straight_configuration({0, 0}, {1, 0});
 ///     cable.check_model(0.0, q);                        // throws naming a contradictory support, ...
 ///     Eigen::Vector2d tip = cable.tip_position(q);
+///
+///     aancf::cable_problem<aancf::spatial_cable_element<>> cable3d(aancf::line_mesh<double>(3.0, 36), props);
+///     cable3d.set_gravity({0, -9.81, 0});
+///     cable3d.add_constraint(aancf::pinned_node<double, 3>(0, {0, 0, 0}));
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -60,6 +65,13 @@
 namespace aancf {
 
 namespace detail {
+/// Element::dimension, or 2 for an element that does not say.
+template <class Element, class = void>
+struct element_dimension : std::integral_constant<int, 2> {};
+template <class Element>
+struct element_dimension<Element, std::void_t<decltype(Element::dimension)>>
+    : std::integral_constant<int, Element::dimension> {};
+
 /// Whether the element has internal_forces_and_symmetric_tangent (the upper triangle of the symmetric
 /// tangent only, for symmetric solvers); other elements are symmetrised from the combined tangent.
 template <class Element, class = void>
@@ -81,7 +93,7 @@ struct is_cable_element<
                               std::declval<quadrature_orders>())),
                    decltype(std::declval<typename E::matrix8&>() = std::declval<const E&>().mass_matrix()),
                    decltype(std::declval<typename E::vector8&>() = std::declval<const E&>().gravity_force(
-                                std::declval<Eigen::Matrix<typename E::scalar_type, 2, 1>>())),
+                                std::declval<Eigen::Matrix<typename E::scalar_type, element_dimension<E>::value, 1>>())),
                    decltype(std::declval<const E&>().internal_forces(std::declval<const typename E::vector8&>(),
                                                                      std::declval<const typename E::vector8&>(),
                                                                      std::declval<typename E::vector8&>())),
@@ -132,9 +144,16 @@ public:
     using element_type = Element;
     using scalar = typename Element::scalar_type;
     using vector = Eigen::Matrix<scalar, Eigen::Dynamic, 1>;
-    using vector2 = Eigen::Matrix<scalar, 2, 1>;
+    static constexpr int dim = detail::element_dimension<Element>::value;  ///< 2 (planar) or 3 (spatial)
+    static_assert(dim == 2 || dim == 3, "cable_problem: Element::dimension must be 2 or 3");
+    static constexpr int node_dofs = 2 * dim;     ///< [r_j; r_x,j]
+    static constexpr int element_dofs = 4 * dim;  ///< two nodes
+    /// A position, slope, force or gravity vector (2 or 3 components).
+    using space_vector = Eigen::Matrix<scalar, dim, 1>;
+    using vector2 = space_vector;  ///< the planar name, kept
+    using point_force_type = point_force<scalar, dim>;
+    using distributed_load_type = distributed_load<scalar, dim>;
     using sparse_matrix = Eigen::SparseMatrix<scalar>;
-    static constexpr int node_dofs = 4;
 
     /// A cable on `mesh` with uniform `properties`; gravity [m/s^2], a vector, none by default (a program
     /// sets it from its input, e.g. {0, -9.81}; set_gravity() changes it later).
@@ -177,16 +196,21 @@ public:
         point_masses_.push_back(mass);
         rebuild();
     }
-    /// Adds a point force (its function must not be empty).
-    void add_point_force(point_force<scalar> force) {
+    /// Adds a point force (its function must not be empty). A follower force (force_frame::tangent) exists in
+    /// the plane only: the spatial cable has no normal frame (no torsion), so there it is refused.
+    void add_point_force(point_force_type force) {
         node_index_or_throw(force.node_id, "point_force");
         if (!force.force)
             throw std::invalid_argument("cable_problem: the point force on node " + std::to_string(force.node_id) +
                                         " has an empty force function");
+        if (dim == 3 && force.frame == force_frame::tangent)
+            throw std::invalid_argument("cable_problem: the point force on node " + std::to_string(force.node_id) +
+                                        " is a follower force (frame tangent), which the spatial cable does not "
+                                        "define (no normal frame without torsion); give it in the global frame");
         point_forces_.push_back(std::move(force));
     }
     /// Adds a distributed load on [start, end] (0 <= start < end; end clipped to the cable's length).
-    void add_distributed_load(distributed_load<scalar> load) {
+    void add_distributed_load(distributed_load_type load) {
         require_parameter(is_finite(load.intensity.norm()), "distributed_load", "intensity", "finite",
                           load.intensity.norm(), "N/m");
         const scalar s0 = mesh_.node_at(0).s, s1 = mesh_.nodes().back().s;
@@ -199,8 +223,8 @@ public:
         rebuild();
     }
     const std::vector<point_mass<scalar>>& point_masses() const { return point_masses_; }
-    const std::vector<point_force<scalar>>& point_forces() const { return point_forces_; }
-    const std::vector<distributed_load<scalar>>& distributed_loads() const { return distributed_loads_; }
+    const std::vector<point_force_type>& point_forces() const { return point_forces_; }
+    const std::vector<distributed_load_type>& distributed_loads() const { return distributed_loads_; }
 
     /// The factor on all external loads (gravity, point forces, distributed loads); 1 by default.
     scalar load_factor() const { return load_factor_; }
@@ -248,8 +272,8 @@ public:
         const vector2 d = direction.normalized();
         vector q(dofs());
         for (std::size_t j = 0; j < mesh_.node_count(); ++j) {
-            q.template segment<2>(4 * j) = origin + mesh_.node_at(j).s * d;
-            q.template segment<2>(4 * j + 2) = d;
+            q.template segment<dim>(node_dofs * j) = origin + mesh_.node_at(j).s * d;
+            q.template segment<dim>(node_dofs * j + dim) = d;
         }
         return q;
     }
@@ -258,38 +282,38 @@ public:
     /// r(s) at material coordinate s in [0, length] [m].
     vector2 position(const vector& q, scalar s) const {
         const auto [i, x] = locate(s);
-        return elements_[i].position(q.template segment<8>(4 * i), x);
+        return elements_[i].position(q.template segment<element_dofs>(node_dofs * i), x);
     }
     /// r_x(s), the slope [-] (its length is the stretch).
     vector2 slope(const vector& q, scalar s) const {
         const auto [i, x] = locate(s);
-        return elements_[i].slope(q.template segment<8>(4 * i), x);
+        return elements_[i].slope(q.template segment<element_dofs>(node_dofs * i), x);
     }
-    /// The element's bending measure at s [1/m] (the Element's Curvature policy).
-    scalar curvature(const vector& q, scalar s) const {
+    /// The element's bending measure at s [1/m] (the Element's Curvature policy; a vector in space).
+    auto curvature(const vector& q, scalar s) const {
         const auto [i, x] = locate(s);
-        return elements_[i].curvature(q.template segment<8>(4 * i), x);
+        return elements_[i].curvature(q.template segment<element_dofs>(node_dofs * i), x);
     }
     /// The axial strain at s [-] (the Element's AxialStrain policy).
     scalar axial_strain(const vector& q, scalar s) const {
         const auto [i, x] = locate(s);
-        return elements_[i].axial_strain_at(q.template segment<8>(4 * i), x);
+        return elements_[i].axial_strain_at(q.template segment<element_dofs>(node_dofs * i), x);
     }
     /// The elastic axial force EA eps at s [N], positive in tension.
     scalar axial_force(const vector& q, scalar s) const { return properties_.axial_stiffness() * axial_strain(q, s); }
-    /// The elastic bending moment EI kappa at s [N m].
-    scalar bending_moment(const vector& q, scalar s) const {
+    /// The elastic bending moment EI kappa at s [N m] (a vector in space).
+    auto bending_moment(const vector& q, scalar s) const {
         return properties_.bending_stiffness() * curvature(q, s);
     }
     /// Position of the node with this id [m]; throws std::invalid_argument if it is not in the mesh.
     vector2 node_position(const vector& q, std::size_t node_id) const {
         check_size(q, "q");
-        return q.template segment<2>(4 * node_index_or_throw(node_id, "node_position"));
+        return q.template segment<dim>(node_dofs * node_index_or_throw(node_id, "node_position"));
     }
     /// Slope of the node with this id.
     vector2 node_slope(const vector& q, std::size_t node_id) const {
         check_size(q, "q");
-        return q.template segment<2>(4 * node_index_or_throw(node_id, "node_slope") + 2);
+        return q.template segment<dim>(node_dofs * node_index_or_throw(node_id, "node_slope") + dim);
     }
     /// Id of the first and the last node ("start" and "end" of a scenario).
     std::size_t start_node_id() const { return mesh_.node_at(0).id; }
@@ -311,7 +335,7 @@ public:
     Eigen::Index dofs() const { return static_cast<Eigen::Index>(node_dofs * mesh_.node_count()); }
     Eigen::Index constraint_count() const { return constraint_rows_; }
     std::size_t topology_version() const { return mesh_.topology_version(); }
-    /// The pattern of the iteration matrix: the chain of 4 x 4 node blocks, whole or (upper_triangle_only,
+    /// The pattern of the iteration matrix: the chain of node_dofs x node_dofs node blocks, whole or (upper_triangle_only,
     /// for solvers that read only that) its upper triangle. Built on demand (the caller keeps it).
     sparse_matrix iteration_matrix_pattern(bool upper_triangle_only = false) const {
         const Eigen::Index n = dofs();
@@ -321,7 +345,8 @@ public:
         std::vector<typename sparse_matrix::StorageIndex> outer(static_cast<std::size_t>(n + 1), 0);
         for (Eigen::Index col = 0; col < n; ++col) {
             const Eigen::Index first = column_first_row(col);
-            const Eigen::Index last = upper_triangle_only ? col : std::min(n - 1, 4 * (col / 4) + 7);
+            const Eigen::Index last =
+                upper_triangle_only ? col : std::min(n - 1, node_dofs * (col / node_dofs) + 2 * node_dofs - 1);
             outer[static_cast<std::size_t>(col + 1)] =
                 outer[static_cast<std::size_t>(col)] + static_cast<typename sparse_matrix::StorageIndex>(last - first + 1);
         }
@@ -342,19 +367,19 @@ public:
         add_mass(scalar(1), M);
         return M;
     }
-    /// out = M v, element by element (M_e is rho A L/420 [...] (x) I2: a 4 x 4 block per direction), which
+    /// out = M v, element by element (M_e is rho A L/420 [...] (x) I_dim: a 4 x 4 block per direction), which
     /// is several times cheaper than a general sparse product.
     void mass_times(const vector& v, vector& out) const {
         check_size(v, "v");
         out.setZero(dofs());
         for (std::size_t i = 0; i < elements_.size(); ++i) {
-            const Eigen::Map<const Eigen::Matrix<scalar, 2, 4>> nodal(v.data() + 4 * i);
-            Eigen::Map<Eigen::Matrix<scalar, 2, 4>> result(out.data() + 4 * i);
+            const Eigen::Map<const Eigen::Matrix<scalar, dim, 4>> nodal(v.data() + node_dofs * i);
+            Eigen::Map<Eigen::Matrix<scalar, dim, 4>> result(out.data() + node_dofs * i);
             result.noalias() += nodal * element_mass_blocks_[i];  // (M_e (x) I2) e = E m_e (m_e symmetric)
         }
         for (const auto& m : point_masses_) {
             const std::size_t j = *mesh_.index_of(m.node_id);
-            out.template segment<2>(4 * j) += m.mass * v.template segment<2>(4 * j);
+            out.template segment<dim>(node_dofs * j) += m.mass * v.template segment<dim>(node_dofs * j);
         }
     }
     /// Q_g: gravity on the elements and point masses (constant per topology).
@@ -370,9 +395,9 @@ public:
         typename Element::vector8 Qe;
         scalar power = 0, element_power = 0;
         for (std::size_t i = 0; i < elements_.size(); ++i) {
-            elements_[i].internal_forces(q.template segment<8>(4 * i), q_dot.template segment<8>(4 * i), Qe,
+            elements_[i].internal_forces(q.template segment<element_dofs>(node_dofs * i), q_dot.template segment<element_dofs>(node_dofs * i), Qe,
                                          damping_power ? &element_power : nullptr);
-            Q.template segment<8>(4 * i) += Qe;
+            Q.template segment<element_dofs>(node_dofs * i) += Qe;
             power += element_power;
         }
         if (damping_power) *damping_power = power;
@@ -399,21 +424,21 @@ public:
         typename Element::matrix8 Ae;
         scalar power = 0, element_power = 0;
         for (std::size_t i = 0; i < elements_.size(); ++i) {
-            const auto e = q.template segment<8>(4 * i);
-            const auto e_dot = q_dot.template segment<8>(4 * i);
+            const auto e = q.template segment<element_dofs>(node_dofs * i);
+            const auto e_dot = q_dot.template segment<element_dofs>(node_dofs * i);
             scalar* const power_out = damping_power ? &element_power : nullptr;
             if constexpr (detail::has_symmetric_tangent<Element>::value) {
                 if (upper) {  // the element's symmetric kernel fills just the upper triangle
                     elements_[i].internal_forces_and_symmetric_tangent(e, e_dot, c_D, c_K, Qe, Ae, power_out);
                     add_element_mass(i, c_M, Ae);
                     scatter(i, Ae, A, true);
-                    Q.template segment<8>(4 * i) += Qe;
+                    Q.template segment<element_dofs>(node_dofs * i) += Qe;
                     power += element_power;
                     continue;
                 }
             }
             elements_[i].internal_forces_and_combined_tangent(e, e_dot, c_D, c_K, Qe, Ae, power_out);
-            Q.template segment<8>(4 * i) += Qe;
+            Q.template segment<element_dofs>(node_dofs * i) += Qe;
             power += element_power;
             add_element_mass(i, c_M, Ae);
             if (upper || symmetric)
@@ -501,7 +526,7 @@ public:
             for (std::size_t i = 0; i < elements_.size(); ++i)
                 for (scalar point : rule.points) {
                     const scalar x = point * mesh_.element_length(i);
-                    const scalar strain = elements_[i].axial_strain_at(q.template segment<8>(4 * i), x);
+                    const scalar strain = elements_[i].axial_strain_at(q.template segment<element_dofs>(node_dofs * i), x);
                     if (!(strain > 0)) {
                         std::ostringstream message;
                         message.precision(6);
@@ -524,7 +549,7 @@ public:
     }
     scalar strain_energy(const vector& q) const {
         scalar energy = 0;
-        for (std::size_t i = 0; i < elements_.size(); ++i) energy += elements_[i].strain_energy(q.template segment<8>(4 * i));
+        for (std::size_t i = 0; i < elements_.size(); ++i) energy += elements_[i].strain_energy(q.template segment<element_dofs>(node_dofs * i));
         return energy;
     }
     /// V = -Q_g^T q: zero at y = 0 for gravity along -y (zero without gravity; at load factor 1, as dynamics runs).
@@ -533,9 +558,49 @@ public:
     scalar damping_power(const vector& q, const vector& q_dot) const {
         scalar power = 0;
         for (std::size_t i = 0; i < elements_.size(); ++i)
-            power += elements_[i].damping_power(q.template segment<8>(4 * i), q_dot.template segment<8>(4 * i));
+            power += elements_[i].damping_power(q.template segment<element_dofs>(node_dofs * i), q_dot.template segment<element_dofs>(node_dofs * i));
         return power;
     }
+    /// Linear momentum Int rho A r_dot ds plus the point masses' [kg m/s] (exact for the cubic: the weights of
+    /// gravity_force per unit g).
+    space_vector linear_momentum(const vector& q_dot) const {
+        check_size(q_dot, "q_dot");
+        space_vector p = space_vector::Zero();
+        for (std::size_t i = 0; i < elements_.size(); ++i) {
+            const scalar L = mesh_.element_length(i), m = properties_.mass_per_length() * L;
+            const scalar weights[4] = {scalar(0.5), L / 12, scalar(0.5), -L / 12};
+            for (int k = 0; k < 4; ++k) p += m * weights[k] * q_dot.template segment<dim>(node_dofs * i + dim * k);
+        }
+        for (const auto& mass : point_masses_)
+            p += mass.mass * q_dot.template segment<dim>(node_dofs * *mesh_.index_of(mass.node_id));
+        return p;
+    }
+    /// Angular momentum about `origin`, Int rho A (r - origin) x r_dot ds plus the point masses' [kg m^2/s]: with
+    /// the consistent mass m_kl (M_e = m (x) I), sum_kl m_kl e_k x e_dot_l - origin x p, exact for the cubic. A
+    /// 3-vector in space, the scalar (z) component in the plane.
+    auto angular_momentum(const vector& q, const vector& q_dot, const space_vector& origin) const {
+        check_size(q, "q");
+        check_size(q_dot, "q_dot");
+        const auto cross = [](const space_vector& a, const space_vector& b) {
+            if constexpr (dim == 2)
+                return cross2(a, b);
+            else
+                return space_vector(a.cross(b));
+        };
+        using value = decltype(cross(origin, origin));
+        value h = cross(origin, origin);  // zero of the right type
+        for (std::size_t i = 0; i < elements_.size(); ++i)
+            for (int k = 0; k < 4; ++k)
+                for (int l = 0; l < 4; ++l)
+                    h += element_mass_blocks_[i](k, l) * cross(q.template segment<dim>(node_dofs * i + dim * k),
+                                                               q_dot.template segment<dim>(node_dofs * i + dim * l));
+        for (const auto& mass : point_masses_) {
+            const Eigen::Index j = static_cast<Eigen::Index>(node_dofs * *mesh_.index_of(mass.node_id));
+            h += mass.mass * cross(q.template segment<dim>(j), q_dot.template segment<dim>(j));
+        }
+        return value(h - cross(origin, linear_momentum(q_dot)));
+    }
+
     /// Total mass of cable and point masses [kg].
     scalar total_mass() const {
         scalar mass = properties_.mass_per_length() * mesh_.length();
@@ -575,7 +640,7 @@ private:
 
     void check_constraint_shape(const node_constraint<scalar>& c, const vector& values,
                                 const typename node_constraint<scalar>::matrix* jacobian, const char* what) const {
-        const Eigen::Index columns = static_cast<Eigen::Index>(4 * c.node_ids.size());
+        const Eigen::Index columns = static_cast<Eigen::Index>(node_dofs * c.node_ids.size());
         if (values.size() != c.rows || (jacobian && (jacobian->rows() != c.rows || jacobian->cols() != columns))) {
             std::ostringstream message;
             message << "cable_problem: constraint '" << c.name << "' (" << c.rows << " rows on " << c.node_ids.size()
@@ -664,6 +729,7 @@ private:
     static void check_gravity(const vector2& g) {
         require_parameter(is_finite(g(0)), "cable_problem", "gravity x", "finite", g(0), "m/s^2");
         require_parameter(is_finite(g(1)), "cable_problem", "gravity y", "finite", g(1), "m/s^2");
+        if constexpr (dim == 3) require_parameter(is_finite(g(2)), "cable_problem", "gravity z", "finite", g(2), "m/s^2");
     }
 
     void check_size(const vector& v, const char* name) const {
@@ -673,8 +739,9 @@ private:
     }
 
     void gather(const std::vector<std::size_t>& nodes, const vector& q, vector& x) const {
-        x.resize(static_cast<Eigen::Index>(4 * nodes.size()));
-        for (std::size_t k = 0; k < nodes.size(); ++k) x.template segment<4>(4 * k) = q.template segment<4>(4 * nodes[k]);
+        x.resize(static_cast<Eigen::Index>(node_dofs * nodes.size()));
+        for (std::size_t k = 0; k < nodes.size(); ++k)
+            x.template segment<node_dofs>(node_dofs * k) = q.template segment<node_dofs>(node_dofs * nodes[k]);
     }
 
     /// Q = load_factor (Q_g + point forces + distributed loads) at (t, q).
@@ -686,8 +753,8 @@ private:
             const std::size_t j = *mesh_.index_of(f.node_id);
             const vector2 F = f.force(t);
             if (f.frame == force_frame::global) {
-                Q.template segment<2>(4 * j) += F;
-            } else {
+                Q.template segment<dim>(node_dofs * j) += F;
+            } else if constexpr (dim == 2) {  // add_point_force refuses followers in space
                 const vector2 a = q.template segment<2>(4 * j + 2);
                 const vector2 tangent = a / a.norm(), normal(-tangent(1), tangent(0));
                 Q.template segment<2>(4 * j) += F(0) * tangent + F(1) * normal;
@@ -699,67 +766,72 @@ private:
     /// A += c_K K_load, K_load = -dQ_follower/dq on each follower force's (position, slope) block of its node
     /// (see loads.hpp); its symmetric part when `symmetric` (only the upper half of it when A is `upper`).
     void add_load_stiffness(scalar t, const vector& q, scalar c_K, bool symmetric, bool upper, sparse_matrix& A) const {
-        if (c_K == scalar(0)) return;
-        for (const auto& f : point_forces_) {
-            if (f.frame != force_frame::tangent) continue;
-            const std::size_t j = *mesh_.index_of(f.node_id);
-            const vector2 F = f.force(t);
-            const vector2 a = q.template segment<2>(4 * j + 2);
-            const scalar length = a.norm();
-            const vector2 tangent = a / length;
-            Eigen::Matrix<scalar, 2, 2> rotation_sum;  // f_t I + f_n J
-            rotation_sum << F(0), -F(1), F(1), F(0);
-            const Eigen::Matrix<scalar, 2, 2> projector =
-                Eigen::Matrix<scalar, 2, 2>::Identity() - tangent * tangent.transpose();
-            const Eigen::Matrix<scalar, 2, 2> block = -(c_K * load_factor_ / length) * rotation_sum * projector;
-            for (int r = 0; r < 2; ++r)
-                for (int c = 0; c < 2; ++c) {
-                    if (symmetric) {  // the block sits above the diagonal (position rows, slope columns)
-                        A.valuePtr()[slot_of(A, 4 * j + r, 4 * j + 2 + c)] += block(r, c) / 2;
-                        if (!upper) A.valuePtr()[slot_of(A, 4 * j + 2 + c, 4 * j + r)] += block(r, c) / 2;
-                    } else {
-                        A.valuePtr()[slot_of(A, 4 * j + r, 4 * j + 2 + c)] += block(r, c);
+        if constexpr (dim == 2) {  // no follower forces in space
+            if (c_K == scalar(0)) return;
+            for (const auto& f : point_forces_) {
+                if (f.frame != force_frame::tangent) continue;
+                const std::size_t j = *mesh_.index_of(f.node_id);
+                const vector2 F = f.force(t);
+                const vector2 a = q.template segment<2>(4 * j + 2);
+                const scalar length = a.norm();
+                const vector2 tangent = a / length;
+                Eigen::Matrix<scalar, 2, 2> rotation_sum;  // f_t I + f_n J
+                rotation_sum << F(0), -F(1), F(1), F(0);
+                const Eigen::Matrix<scalar, 2, 2> projector =
+                    Eigen::Matrix<scalar, 2, 2>::Identity() - tangent * tangent.transpose();
+                const Eigen::Matrix<scalar, 2, 2> block = -(c_K * load_factor_ / length) * rotation_sum * projector;
+                for (int r = 0; r < 2; ++r)
+                    for (int c = 0; c < 2; ++c) {
+                        if (symmetric) {  // the block sits above the diagonal (position rows, slope columns)
+                            A.valuePtr()[slot_of(A, 4 * j + r, 4 * j + 2 + c)] += block(r, c) / 2;
+                            if (!upper) A.valuePtr()[slot_of(A, 4 * j + 2 + c, 4 * j + r)] += block(r, c) / 2;
+                        } else {
+                            A.valuePtr()[slot_of(A, 4 * j + r, 4 * j + 2 + c)] += block(r, c);
+                        }
                     }
-                }
+            }
+        } else {
+            (void)t, (void)q, (void)c_K, (void)symmetric, (void)upper, (void)A;
         }
     }
 
-    // --- the chain pattern: column col (of node J = col / 4) holds the rows of nodes J - 1, J (and J + 1
-    // in the whole pattern), ascending; in the upper triangle only those up to col ---
-    static Eigen::Index column_first_row(Eigen::Index col) { return 4 * std::max<Eigen::Index>(col / 4 - 1, 0); }
+    // --- the chain pattern: column col (of node J = col / n, n = node_dofs) holds the rows of nodes J - 1, J
+    // (and J + 1 in the whole pattern), ascending; in the upper triangle only those up to col ---
+    static Eigen::Index column_first_row(Eigen::Index col) {
+        return node_dofs * std::max<Eigen::Index>(col / node_dofs - 1, 0);
+    }
     Eigen::Index full_nonzeros() const {
-        const Eigen::Index nodes = dofs() / 4;
-        return 16 * (3 * nodes - 2);
+        const Eigen::Index nodes = dofs() / node_dofs;
+        return node_dofs * node_dofs * (3 * nodes - 2);
     }
     Eigen::Index upper_nonzeros() const {
-        const Eigen::Index nodes = dofs() / 4;
-        return 16 * (nodes - 1) + 10 * nodes;
+        const Eigen::Index nodes = dofs() / node_dofs;
+        return node_dofs * node_dofs * (nodes - 1) + node_dofs * (node_dofs + 1) / 2 * nodes;
     }
     /// The value index of (row, col) in a chain pattern with the column starts `outer`.
     static Eigen::Index chain_slot(const typename sparse_matrix::StorageIndex* outer, Eigen::Index row, Eigen::Index col) {
         return outer[col] + (row - column_first_row(col));
     }
 
-    /// Ae += c_M M_e (M_e = m_e (x) I2, THEORY.md section 1).
+    /// Ae += c_M M_e (M_e = m_e (x) I_dim, THEORY.md section 1).
     void add_element_mass(std::size_t i, scalar c_M, typename Element::matrix8& Ae) const {
         const auto& m = element_mass_blocks_[i];
         for (int c = 0; c < 4; ++c)
             for (int r = 0; r < 4; ++r) {
                 const scalar v = c_M * m(r, c);
-                Ae(2 * r, 2 * c) += v;
-                Ae(2 * r + 1, 2 * c + 1) += v;
+                for (int d = 0; d < dim; ++d) Ae(dim * r + d, dim * c + d) += v;
             }
     }
     /// The symmetric part of element i's block into A (its upper triangle only if `upper`, else whole).
     void scatter_symmetric(std::size_t i, const typename Element::matrix8& Ae, bool upper, sparse_matrix& A) const {
         const auto* outer = A.outerIndexPtr();
         scalar* values = A.valuePtr();
-        const Eigen::Index base = static_cast<Eigen::Index>(4 * i);
-        for (int c = 0; c < 8; ++c) {
+        const Eigen::Index base = static_cast<Eigen::Index>(node_dofs * i);
+        for (int c = 0; c < element_dofs; ++c) {
             scalar* column = values + chain_slot(outer, base, base + c);
             for (int r = 0; r <= c; ++r) column[r] += (Ae(r, c) + Ae(c, r)) / 2;
             if (!upper)
-                for (int r = c + 1; r < 8; ++r) column[r] += (Ae(r, c) + Ae(c, r)) / 2;
+                for (int r = c + 1; r < element_dofs; ++r) column[r] += (Ae(r, c) + Ae(c, r)) / 2;
         }
     }
     /// Element i's block into A: its upper triangle (as the element's symmetric kernel fills it) into the
@@ -767,17 +839,17 @@ private:
     void scatter(std::size_t i, const typename Element::matrix8& Ae, sparse_matrix& A, bool upper = false) const {
         const auto* outer = A.outerIndexPtr();
         scalar* values = A.valuePtr();
-        const Eigen::Index base = static_cast<Eigen::Index>(4 * i);
-        for (int c = 0; c < 8; ++c) {
+        const Eigen::Index base = static_cast<Eigen::Index>(node_dofs * i);
+        for (int c = 0; c < element_dofs; ++c) {
             scalar* column = values + chain_slot(outer, base, base + c);
-            for (int r = 0; r < (upper ? c + 1 : 8); ++r) column[r] += Ae(r, c);
+            for (int r = 0; r < (upper ? c + 1 : element_dofs); ++r) column[r] += Ae(r, c);
         }
     }
     void add_point_masses(scalar c_M, sparse_matrix& A) const {
         for (const auto& m : point_masses_) {
             const Eigen::Index j = static_cast<Eigen::Index>(*mesh_.index_of(m.node_id));
-            for (Eigen::Index d = 0; d < 2; ++d)
-                A.valuePtr()[chain_slot(A.outerIndexPtr(), 4 * j + d, 4 * j + d)] += c_M * m.mass;
+            for (Eigen::Index d = 0; d < dim; ++d)
+                A.valuePtr()[chain_slot(A.outerIndexPtr(), node_dofs * j + d, node_dofs * j + d)] += c_M * m.mass;
         }
     }
     /// A += c_M M in a chain pattern (whole or upper).
@@ -814,13 +886,13 @@ private:
             const auto Me = elements_[i].mass_matrix();
             Eigen::Matrix<scalar, 4, 4> block;
             for (int c = 0; c < 4; ++c)
-                for (int r = 0; r < 4; ++r) block(r, c) = Me(2 * r, 2 * c);
+                for (int r = 0; r < 4; ++r) block(r, c) = Me(dim * r, dim * c);
             element_mass_blocks_.push_back(block);
-            gravity_force_.template segment<8>(4 * i) += elements_[i].gravity_force(gravity_);
+            gravity_force_.template segment<element_dofs>(node_dofs * i) += elements_[i].gravity_force(gravity_);
         }
         for (const auto& m : point_masses_) {
             const std::size_t j = *mesh_.index_of(m.node_id);
-            gravity_force_.template segment<2>(4 * j) += m.mass * gravity_;
+            gravity_force_.template segment<dim>(node_dofs * j) += m.mass * gravity_;
         }
 
         // distributed loads: Int S^T w ds over each element's overlap with [start, end] (3 Gauss points: exact
@@ -838,7 +910,7 @@ private:
                     const scalar x = a + rule.points[k] * (b - a);
                     const auto shape = hermite_shape<scalar>(x, mesh_.element_length(i));
                     for (int node_vector = 0; node_vector < 4; ++node_vector)
-                        unit.template segment<2>(4 * i + 2 * node_vector) +=
+                        unit.template segment<dim>(node_dofs * i + dim * node_vector) +=
                             rule.weights[k] * (b - a) * shape.value(node_vector) * load.intensity;
                 }
             }
@@ -853,9 +925,9 @@ private:
             constraint_block block{row, {}, {}};
             for (std::size_t id : c.node_ids) block.node_indices.push_back(node_index_or_throw(id, c.name.c_str()));
             for (std::size_t k = 0; k < block.node_indices.size(); ++k)
-                for (int d = 0; d < 4; ++d)
+                for (int d = 0; d < node_dofs; ++d)
                     for (int r = 0; r < c.rows; ++r)
-                        jacobian_entries.emplace_back(row + r, 4 * block.node_indices[k] + d, scalar(0));
+                        jacobian_entries.emplace_back(row + r, node_dofs * block.node_indices[k] + d, scalar(0));
             constraint_blocks_.push_back(std::move(block));
             row += c.rows;
         }
@@ -866,9 +938,10 @@ private:
         for (std::size_t ci = 0; ci < constraints_.size(); ++ci) {
             auto& block = constraint_blocks_[ci];
             for (std::size_t k = 0; k < block.node_indices.size(); ++k)
-                for (int d = 0; d < 4; ++d)
+                for (int d = 0; d < node_dofs; ++d)
                     for (int r = 0; r < constraints_[ci].rows; ++r)
-                        block.slots.push_back(slot_of(constraint_pattern_, block.row + r, 4 * block.node_indices[k] + d));
+                        block.slots.push_back(
+                            slot_of(constraint_pattern_, block.row + r, node_dofs * block.node_indices[k] + d));
         }
     }
 
@@ -878,8 +951,8 @@ private:
     vector2 gravity_;
     std::vector<node_constraint<scalar>> constraints_;
     std::vector<point_mass<scalar>> point_masses_;
-    std::vector<point_force<scalar>> point_forces_;
-    std::vector<distributed_load<scalar>> distributed_loads_;
+    std::vector<point_force_type> point_forces_;
+    std::vector<distributed_load_type> distributed_loads_;
     scalar load_factor_ = 1;
 
     // caches of the current topology (rebuild())

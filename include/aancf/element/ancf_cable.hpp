@@ -272,7 +272,10 @@ public:
 
     /// Q = Q_e + Q_d and the upper triangle of the symmetric part of c_D D + c_K K (what a symmetric solver
     /// reads; the strictly lower triangle of A is left unset): half the tangent's work. damping_power as
-    /// in internal_forces().
+    /// in internal_forces(). In space, with the objective damping form, K here holds khat fixed: the
+    /// turning term of (2.1) in docs/SPATIAL.md, unbounded and indefinite near an inflection point, is left
+    /// out of this iteration matrix (it would make it indefinite and the stepper reject steps), so Newton
+    /// converges a little slower there; the forces and the other tangents are exact.
     template <class E, class V>
     void internal_forces_and_symmetric_tangent(const E& e, const V& e_dot, Scalar c_D, Scalar c_K, vector8& Q,
                                                matrix8& A, Scalar* damping_power = nullptr) const {
@@ -438,7 +441,8 @@ private:
     ///   Q -= w G^T s (expanded),   D += w X C G^T P G,
     ///   K += w [X G^T (G + C du/dx) + sum_i s_i H_i],   du/dx = P R + (objective) [(khat . kdot)(I - P) +
     ///        khat kdot^T (I - P)] G / |kappa|,   R = [(H_i x_dot)^T]_i,
-    /// the last term the turning of khat (dkhat = (I - P) dkappa / |kappa|). Arguments as accumulate().
+    /// the last term the turning of khat (dkhat = (I - P) dkappa / |kappa|), left out of the Symmetric kernel
+    /// (see internal_forces_and_symmetric_tangent). Arguments as accumulate().
     template <class Measure, bool WithTangents, bool Symmetric, class E, class V>
     void accumulate_vector(const unit_points& points, Scalar stiffness, Scalar damping, const E& e_vector,
                            const V& e_dot_vector, vector8& Q, matrix8* K, matrix8* D, Scalar c_D, Scalar c_K,
@@ -472,7 +476,7 @@ private:
                 for (int i = 0; i < 3; ++i)
                     rate_jacobian.row(i) = (ev.hessians[static_cast<std::size_t>(i)] * x_dot).transpose();
                 rate_jacobian = (u.projector * rate_jacobian).eval();
-                if (u.projected) {
+                if (u.projected && !Symmetric) {  // the turning of khat (not in the iteration matrix)
                     const matrix3 normal = matrix3::Identity() - u.projector;
                     const Scalar along = u.unit.dot(kappa_dot);
                     rate_jacobian.noalias() +=

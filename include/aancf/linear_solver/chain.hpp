@@ -1,6 +1,7 @@
 #pragma once
 /// @file chain.hpp
-/// A saddle-point solver for a chain of 4 x 4 node blocks (THEORY.md section 3): the HHT iteration system
+/// A saddle-point solver for a chain of 4 x 4 (planar) or 6 x 6 (spatial) node blocks (THEORY.md section 3): the
+/// HHT iteration system
 ///
 ///     [ A   G^T ] [ x ]   [ f ]
 ///     [ G   0   ] [ y ] = [ g ]
@@ -52,13 +53,15 @@
 
 namespace aancf {
 
-class chain_solver {
+/// The chain solver for node blocks of NodeSize coordinates: 4 for the planar cable, 6 for the spatial one.
+template <int NodeSize>
+class block_chain_solver {
 public:
     using sparse_matrix = Eigen::SparseMatrix<double>;
     using vector = Eigen::VectorXd;
     static constexpr bool symmetric = true;
-    static constexpr const char* name = "chain";
-    static constexpr int node_size = 4;
+    static constexpr const char* name = NodeSize == 4 ? "chain" : "chain6";
+    static constexpr int node_size = NodeSize;
 
     /// A pivot of the diagonally scaled matrix below this means "not positive definite" (see the file comment).
     double pivot_tolerance = 1e-13;
@@ -67,11 +70,11 @@ public:
     /// node. Throws std::invalid_argument if A is not a chain of 4 x 4 node blocks.
     void analyzePattern(const sparse_matrix& A, const sparse_matrix& G) {
         if (A.rows() != A.cols() || A.rows() % node_size != 0 || A.rows() == 0)
-            throw std::invalid_argument("chain_solver: A is " + std::to_string(A.rows()) + " x " +
+            throw std::invalid_argument("block_chain_solver: A is " + std::to_string(A.rows()) + " x " +
                                         std::to_string(A.cols()) +
-                                        ", not a square matrix of 4 x 4 node blocks");
+                                        ", not a square matrix of " + std::to_string(NodeSize) + " x " + std::to_string(NodeSize) + " node blocks");
         if (G.cols() != A.cols())
-            throw std::invalid_argument("chain_solver: G has " + std::to_string(G.cols()) + " columns, A has " +
+            throw std::invalid_argument("block_chain_solver: G has " + std::to_string(G.cols()) + " columns, A has " +
                                         std::to_string(A.cols()));
         nodes_ = A.rows() / node_size;
         blocks_.assign(static_cast<std::size_t>(2 * nodes_ - 1), block_matrix::Zero());
@@ -84,13 +87,13 @@ public:
                 const Eigen::Index r = it.row(), upper_row = std::min(r, c), upper_col = std::max(r, c);
                 const Eigen::Index I = upper_row / node_size, J = upper_col / node_size;
                 if (J - I > 1)
-                    throw std::invalid_argument("chain_solver: A has an entry at (" + std::to_string(r) + ", " +
+                    throw std::invalid_argument("block_chain_solver: A has an entry at (" + std::to_string(r) + ", " +
                                                 std::to_string(c) + "), which couples nodes " + std::to_string(I) +
                                                 " and " + std::to_string(J) +
                                                 ": not a chain (use schur_complement_solver)");
                 if (r > c) continue;  // the upper triangle is read
                 destination_[static_cast<std::size_t>(&it.value() - A.valuePtr())] =
-                    static_cast<int>((2 * I + (J - I)) * 16 + (r % node_size) + node_size * (c % node_size));
+                    static_cast<int>((2 * I + (J - I)) * NodeSize * NodeSize + (r % node_size) + node_size * (c % node_size));
             }
 
         // rows of G: within one node (eliminated) or coupling nodes (Schur complement)
@@ -154,8 +157,8 @@ public:
             if (destination_[k] >= 0) storage[destination_[k]] += values[k];
         for (Eigen::Index j = 0; j < nodes_; ++j) {  // mirror the diagonal blocks' upper triangle
             block_matrix& d = diagonal(j);
-            for (int c = 0; c < 4; ++c)
-                for (int r = c + 1; r < 4; ++r) d(r, c) = d(c, r);
+            for (int c = 0; c < NodeSize; ++c)
+                for (int r = c + 1; r < NodeSize; ++r) d(r, c) = d(c, r);
         }
         if (!rotate_supports(G)) return;
         if (!scale_and_factorize()) return;
@@ -186,15 +189,15 @@ public:
                 for (Eigen::Index p = 0; p < k; ++p) v -= s.r_factor(p, k) * s.fixed(p);
                 s.fixed(k) = v / s.r_factor(k, k);
             }
-            work_.segment<4>(4 * s.node) = s.rotation.transpose() * f.segment<4>(4 * s.node);
+            work_.segment<NodeSize>(NodeSize * s.node) = s.rotation.transpose() * f.segment<NodeSize>(NodeSize * s.node);
         }
         for (const support& s : supports_) {
             const Eigen::Index j = s.node;
-            work_.segment<4>(4 * j).noalias() -= s.diagonal * s.fixed;
-            if (j > 0) work_.segment<4>(4 * (j - 1)).noalias() -= s.left * s.fixed;
-            if (j + 1 < nodes_) work_.segment<4>(4 * (j + 1)).noalias() -= s.right.transpose() * s.fixed;
+            work_.segment<NodeSize>(NodeSize * j).noalias() -= s.diagonal * s.fixed;
+            if (j > 0) work_.segment<NodeSize>(NodeSize * (j - 1)).noalias() -= s.left * s.fixed;
+            if (j + 1 < nodes_) work_.segment<NodeSize>(NodeSize * (j + 1)).noalias() -= s.right.transpose() * s.fixed;
         }
-        for (const support& s : supports_) work_.segment(4 * s.node, static_cast<Eigen::Index>(s.rows.size())).setZero();
+        for (const support& s : supports_) work_.segment(NodeSize * s.node, static_cast<Eigen::Index>(s.rows.size())).setZero();
         if (!coupling_rows_.empty()) {
             coupling_rhs_ = coupling_rows_hat_fixed(g);  // G^_c,fixed a - g_c
             solve_reduced(work_);
@@ -204,16 +207,16 @@ public:
         } else {
             solve_reduced(work_);
         }
-        for (const support& s : supports_) work_.segment<4>(4 * s.node) += s.fixed;  // x^ (rotated)
+        for (const support& s : supports_) work_.segment<NodeSize>(NodeSize * s.node) += s.fixed;  // x^ (rotated)
         // multipliers from the fixed rows: R y = (f^ - A^ x^ - G^_c^T y_c)_fixed
         for (support& s : supports_) {
             const Eigen::Index j = s.node, m = static_cast<Eigen::Index>(s.rows.size());
-            block_vector r = s.rotation.transpose() * f.segment<4>(4 * j);
-            r.noalias() -= s.diagonal * work_.segment<4>(4 * j);
-            if (j > 0) r.noalias() -= s.left.transpose() * work_.segment<4>(4 * (j - 1));
-            if (j + 1 < nodes_) r.noalias() -= s.right * work_.segment<4>(4 * (j + 1));
+            block_vector r = s.rotation.transpose() * f.segment<NodeSize>(NodeSize * j);
+            r.noalias() -= s.diagonal * work_.segment<NodeSize>(NodeSize * j);
+            if (j > 0) r.noalias() -= s.left.transpose() * work_.segment<NodeSize>(NodeSize * (j - 1));
+            if (j + 1 < nodes_) r.noalias() -= s.right * work_.segment<NodeSize>(NodeSize * (j + 1));
             if (!coupling_rows_.empty())
-                r.noalias() -= coupling_hat_.middleCols<4>(4 * j).transpose() * coupling_multipliers_;
+                r.noalias() -= coupling_hat_.middleCols<NodeSize>(NodeSize * j).transpose() * coupling_multipliers_;
             for (Eigen::Index k = m - 1; k >= 0; --k) {  // R y_j = r (back substitution)
                 for (Eigen::Index p = k + 1; p < m; ++p) r(k) -= s.r_factor(k, p) * r(p);
                 r(k) /= s.r_factor(k, k);
@@ -223,13 +226,13 @@ public:
         for (std::size_t k = 0; k < coupling_rows_.size(); ++k)
             y(coupling_rows_[k]) = coupling_multipliers_(static_cast<Eigen::Index>(k));
         x = work_;
-        for (const support& s : supports_) x.segment<4>(4 * s.node) = s.rotation * work_.segment<4>(4 * s.node);
+        for (const support& s : supports_) x.segment<NodeSize>(NodeSize * s.node) = s.rotation * work_.segment<NodeSize>(NodeSize * s.node);
     }
 
 private:
-    using block_matrix = Eigen::Matrix<double, 4, 4>;
-    using block_vector = Eigen::Matrix<double, 4, 1>;
-    using r_matrix = Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, 4>;
+    using block_matrix = Eigen::Matrix<double, NodeSize, NodeSize>;
+    using block_vector = Eigen::Matrix<double, NodeSize, 1>;
+    using r_matrix = Eigen::Matrix<double, NodeSize, Eigen::Dynamic, 0, NodeSize, NodeSize>;
 
     struct g_entry {
         Eigen::Index value;  ///< index into G's values
@@ -255,12 +258,12 @@ private:
         for (support& s : supports_) {
             const auto m = static_cast<Eigen::Index>(s.rows.size());
             if (m > node_size) return false;
-            r_matrix transpose_block = r_matrix::Zero(4, m);
+            r_matrix transpose_block = r_matrix::Zero(NodeSize, m);
             for (const g_entry& e : s.entries) transpose_block(e.col, e.row) = values[e.value];
             Eigen::HouseholderQR<r_matrix> qr(transpose_block);
             s.rotation = qr.householderQ();
             s.r_factor.setZero();
-            s.r_factor.topLeftCorner(m, m) = qr.matrixQR().topRows(m).triangularView<Eigen::Upper>();
+            s.r_factor.topLeftCorner(m, m) = qr.matrixQR().topRows(m).template triangularView<Eigen::Upper>();
             const double largest = s.r_factor.diagonal().head(m).cwiseAbs().maxCoeff();
             if (!(s.r_factor.diagonal().head(m).cwiseAbs().minCoeff() > 1e-12 * largest)) return false;
             const Eigen::Index j = s.node;
@@ -287,17 +290,17 @@ private:
     bool scale_and_factorize() {
         for (Eigen::Index j = 0; j < nodes_; ++j) {
             const block_matrix& d = diagonal(j);
-            for (int k = 0; k < 4; ++k) {
+            for (int k = 0; k < NodeSize; ++k) {
                 const double a = d(k, k);
                 if (!(a > 0) || !std::isfinite(a)) return false;
-                scale_(4 * j + k) = 1 / std::sqrt(a);
+                scale_(NodeSize * j + k) = 1 / std::sqrt(a);
             }
         }
         for (Eigen::Index j = 0; j < nodes_; ++j) {
-            const auto s = scale_.segment<4>(4 * j);
+            const auto s = scale_.segment<NodeSize>(NodeSize * j);
             block_matrix& d = diagonal(j);
             d = s.asDiagonal() * d * s.asDiagonal();
-            if (j + 1 < nodes_) coupling(j) = s.asDiagonal() * coupling(j) * scale_.segment<4>(4 * j + 4).asDiagonal();
+            if (j + 1 < nodes_) coupling(j) = s.asDiagonal() * coupling(j) * scale_.segment<NodeSize>(NodeSize * j + NodeSize).asDiagonal();
         }
         for (Eigen::Index j = 0; j < nodes_; ++j) {
             block_matrix& d = diagonal(j);
@@ -305,15 +308,15 @@ private:
                 const block_matrix& w = coupling(j - 1);
                 d.noalias() -= w.transpose() * w;
             }
-            double* inverse = inverse_pivots_.data() + 4 * j;
-            for (int k = 0; k < 4; ++k) {  // d = L L^T in the lower triangle of d
+            double* inverse = inverse_pivots_.data() + NodeSize * j;
+            for (int k = 0; k < NodeSize; ++k) {  // d = L L^T in the lower triangle of d
                 double pivot = d(k, k);
                 for (int p = 0; p < k; ++p) pivot -= d(k, p) * d(k, p);
                 if (!(pivot > pivot_tolerance) || !std::isfinite(pivot)) return false;
                 const double l = std::sqrt(pivot);
                 d(k, k) = l;
                 inverse[k] = 1 / l;
-                for (int i = k + 1; i < 4; ++i) {
+                for (int i = k + 1; i < NodeSize; ++i) {
                     double v = d(i, k);
                     for (int p = 0; p < k; ++p) v -= d(i, p) * d(k, p);
                     d(i, k) = v * inverse[k];
@@ -321,9 +324,9 @@ private:
             }
             // d := L_jj^-1 (lower triangular), so that the solves are 4 x 4 products
             block_matrix l_inverse = block_matrix::Zero();
-            for (int c = 0; c < 4; ++c) {
+            for (int c = 0; c < NodeSize; ++c) {
                 l_inverse(c, c) = inverse[c];
-                for (int r = c + 1; r < 4; ++r) {
+                for (int r = c + 1; r < NodeSize; ++r) {
                     double v = 0;
                     for (int p = c; p < r; ++p) v -= d(r, p) * l_inverse(p, c);
                     l_inverse(r, c) = v * inverse[r];
@@ -341,15 +344,15 @@ private:
         b.array() *= scale_.array();
         block_vector v;
         for (Eigen::Index j = 0; j < nodes_; ++j) {  // L z = b: z_j = L_jj^-1 (b_j - W_j-1^T z_j-1)
-            auto z = b.template segment<4>(4 * j);
+            auto z = b.template segment<NodeSize>(NodeSize * j);
             v = z;
-            if (j > 0) v.noalias() -= blocks_[static_cast<std::size_t>(2 * j - 1)].transpose() * b.template segment<4>(4 * j - 4);
+            if (j > 0) v.noalias() -= blocks_[static_cast<std::size_t>(2 * j - 1)].transpose() * b.template segment<NodeSize>(NodeSize * j - NodeSize);
             z.noalias() = blocks_[static_cast<std::size_t>(2 * j)] * v;
         }
         for (Eigen::Index j = nodes_ - 1; j >= 0; --j) {  // L^T x = z: x_j = L_jj^-T (z_j - W_j x_j+1)
-            auto x = b.template segment<4>(4 * j);
+            auto x = b.template segment<NodeSize>(NodeSize * j);
             v = x;
-            if (j + 1 < nodes_) v.noalias() -= blocks_[static_cast<std::size_t>(2 * j + 1)] * b.template segment<4>(4 * j + 4);
+            if (j + 1 < nodes_) v.noalias() -= blocks_[static_cast<std::size_t>(2 * j + 1)] * b.template segment<NodeSize>(NodeSize * j + NodeSize);
             x.noalias() = blocks_[static_cast<std::size_t>(2 * j)].transpose() * v;
         }
         b.array() *= scale_.array();
@@ -359,7 +362,7 @@ private:
     Eigen::VectorXd& coupling_rows_hat_fixed(const vector& g) {
         coupling_multipliers_.setZero();
         for (const support& s : supports_)
-            coupling_multipliers_.noalias() += coupling_hat_.middleCols<4>(4 * s.node) * s.fixed;
+            coupling_multipliers_.noalias() += coupling_hat_.middleCols<NodeSize>(NodeSize * s.node) * s.fixed;
         for (std::size_t k = 0; k < coupling_rows_.size(); ++k)
             coupling_multipliers_(static_cast<Eigen::Index>(k)) -= g(coupling_rows_[k]);
         return coupling_multipliers_;
@@ -369,10 +372,10 @@ private:
         coupling_hat_.setZero();
         for (const g_entry& e : coupling_entries_) coupling_hat_(e.row, e.col) = G.valuePtr()[e.value];
         for (const support& s : supports_)
-            coupling_hat_.middleCols<4>(4 * s.node) = (coupling_hat_.middleCols<4>(4 * s.node) * s.rotation).eval();
+            coupling_hat_.middleCols<NodeSize>(NodeSize * s.node) = (coupling_hat_.middleCols<NodeSize>(NodeSize * s.node) * s.rotation).eval();
         coupling_free_ = coupling_hat_;
         for (const support& s : supports_)
-            coupling_free_.middleCols(4 * s.node, static_cast<Eigen::Index>(s.rows.size())).setZero();
+            coupling_free_.middleCols(NodeSize * s.node, static_cast<Eigen::Index>(s.rows.size())).setZero();
         for (Eigen::Index k = 0; k < coupling_free_.rows(); ++k) {
             auto column = coupling_solutions_.col(k);
             column = coupling_free_.row(k).transpose();
@@ -395,5 +398,10 @@ private:
     Eigen::PartialPivLU<Eigen::MatrixXd> coupling_schur_;
     Eigen::ComputationInfo info_ = Eigen::InvalidInput;
 };
+
+/// The planar cable's chain of 4 x 4 node blocks.
+using chain_solver = block_chain_solver<4>;
+/// The spatial cable's chain of 6 x 6 node blocks (docs/SPATIAL.md).
+using spatial_chain_solver = block_chain_solver<6>;
 
 }  // namespace aancf

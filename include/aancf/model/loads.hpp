@@ -41,24 +41,25 @@ enum class force_frame {
     tangent  ///< a follower load: (f_t, f_n) along the node's unit tangent and normal
 };
 
-/// A force [N] on a node's position, F(t) (t in s) in the given frame; `force` must not be empty.
-template <class Scalar = double>
+/// A force [N] on a node's position, F(t) (t in s) in the given frame; `force` must not be empty. Dim = 3 for
+/// the spatial cable (docs/SPATIAL.md), which takes global forces only.
+template <class Scalar = double, int Dim = 2>
 struct point_force {
     std::size_t node_id;
-    std::function<Eigen::Matrix<Scalar, 2, 1>(Scalar)> force;
+    std::function<Eigen::Matrix<Scalar, Dim, 1>(Scalar)> force;
     force_frame frame = force_frame::global;
 };
 
-/// A dead force F f(t) [N] on a node.
-template <class Scalar = double>
-point_force<Scalar> dead_force(std::size_t node_id, const Eigen::Matrix<Scalar, 2, 1>& force,
-                               time_function<Scalar> time = {}) {
+/// A dead force F f(t) [N] on a node (F a 2- or a 3-vector: dead_force<double, 3>(id, {0, 0, -30})).
+template <class Scalar = double, int Dim = 2>
+point_force<Scalar, Dim> dead_force(std::size_t node_id, const Eigen::Matrix<Scalar, Dim, 1>& force,
+                                    time_function<Scalar> time = {}) {
     require_parameter(is_finite(force.norm()), "dead_force", "force", "finite", force.norm(), "N");
-    return {node_id, [force, time](Scalar t) -> Eigen::Matrix<Scalar, 2, 1> { return time(t).value * force; },
+    return {node_id, [force, time](Scalar t) -> Eigen::Matrix<Scalar, Dim, 1> { return time(t).value * force; },
             force_frame::global};
 }
 
-/// A follower force (f_t, f_n) f(t) [N] on a node, in the frame of its tangent.
+/// A follower force (f_t, f_n) f(t) [N] on a node, in the frame of its tangent (planar cable only).
 template <class Scalar = double>
 point_force<Scalar> follower_force(std::size_t node_id, const Eigen::Matrix<Scalar, 2, 1>& tangential_normal,
                                    time_function<Scalar> time = {}) {
@@ -72,10 +73,10 @@ point_force<Scalar> follower_force(std::size_t node_id, const Eigen::Matrix<Scal
 }
 
 /// A dead load per unit reference length w f(t) [N/m] on s in [start, end] (the whole cable by default;
-/// end is clipped to the cable's end).
-template <class Scalar = double>
+/// end is clipped to the cable's end). Dim = 3 for the spatial cable.
+template <class Scalar = double, int Dim = 2>
 struct distributed_load {
-    Eigen::Matrix<Scalar, 2, 1> intensity;
+    Eigen::Matrix<Scalar, Dim, 1> intensity;
     Scalar start = 0;
     Scalar end = std::numeric_limits<Scalar>::infinity();
     time_function<Scalar> time = {};
