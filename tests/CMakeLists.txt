@@ -9,6 +9,10 @@ add_library(aancf_catch_main STATIC catch_main.cpp)
 target_link_libraries(aancf_catch_main PUBLIC Catch2::Catch2)
 target_compile_features(aancf_catch_main PUBLIC cxx_std_17)
 
+# AANCF_SKIP_TESTS: test executables (names as below) not to build, e.g. the slowest to compile in the
+# sanitizer build of scripts/sanitize-and-test.sh; empty by default.
+set(AANCF_SKIP_TESTS "" CACHE STRING "test executables not to build (a ;-list of names)")
+
 # aancf_add_test(NAME <name> SOURCES <file>... [LIBS <target>...])
 #
 # Builds executable <name> from SOURCES (relative to tests/), linked to
@@ -20,6 +24,9 @@ function(aancf_add_test)
   cmake_parse_arguments(PARSE_ARGV 0 ARG "" "NAME" "SOURCES;LIBS")
   if(NOT ARG_NAME OR NOT ARG_SOURCES)
     message(FATAL_ERROR "aancf_add_test: NAME and SOURCES are required")
+  endif()
+  if(ARG_NAME IN_LIST AANCF_SKIP_TESTS)
+    return()
   endif()
   if(ARG_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "aancf_add_test(${ARG_NAME}): unknown arguments ${ARG_UNPARSED_ARGUMENTS}")
