@@ -22,6 +22,8 @@
 ///             for (std::size_t i = 0; i < eta.size(); ++i) eta[i] = ...;
 ///         }
 ///     };
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -150,8 +152,46 @@ double equidistributing_fraction(Density&& density, int samples = 32) {
     return 0.5;
 }
 
+/// The bending measure's value type on a cable of dimension Dim: the scalar curvature in the plane, the
+/// curvature vector kappa = r_x x r_xx / |r_x|^p in space (THEORY.md section 6, docs/SPATIAL.md).
+template <int Dim>
+using curvature_value_t = std::conditional_t<Dim == 2, double, Eigen::Vector3d>;
+
+/// What an estimator keeps of its last indicators() call, for planar and for spatial cables (an estimator is
+/// not a template of the problem): Record<2> and Record<3>, selected by the problem's dimension.
+///
+///     template <int Dim> struct my_record { std::vector<aancf::curvature_value_t<Dim>> samples; };
+///     aancf::per_dimension<my_record> records;
+///     records.of<Problem::dim>().samples.resize(n);
+template <template <int> class Record>
+class per_dimension {
+public:
+    template <int Dim>
+    Record<Dim>& of() {
+        static_assert(Dim == 2 || Dim == 3, "aancf: a cable is planar (Dim 2) or spatial (Dim 3)");
+        if constexpr (Dim == 2)
+            return planar_;
+        else
+            return spatial_;
+    }
+    template <int Dim>
+    const Record<Dim>& of() const {
+        return const_cast<per_dimension*>(this)->template of<Dim>();
+    }
+
+private:
+    Record<2> planar_;
+    Record<3> spatial_;
+};
+
+/// kappa^2 for a planar curvature, |kappa|^2 for a spatial one: the estimators' squares of curvatures, their
+/// jumps and their errors (6.1, 6.2) are these in both dimensions.
+inline double squared(double x) { return x * x; }
+inline double squared(const Eigen::Vector3d& v) { return v.squaredNorm(); }
+
 /// The value of a curvature policy at (r_x, r_xx) = (a, b) [1/m], without its derivatives where the policy is
-/// one of the library's: a x b / |a|^3 (geometric) or a x b / |a|^2 (material).
+/// one of the library's: a x b / |a|^3 (geometric) or a x b / |a|^2 (material). In the plane the scalar
+/// (2D) cross product; in space (the overload on 3-vectors) the curvature vector.
 template <class Curvature>
 double curvature_value(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     const double c = a(0) * b(1) - a(1) * b(0), g = a.squaredNorm();
@@ -163,10 +203,24 @@ double curvature_value(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
         return Curvature::template evaluate<double, false>(a, b).value;
 }
 
+/// The curvature vector of a policy at (r_x, r_xx) = (a, b) in space [1/m]: a x b / |a|^3 (geometric) or
+/// a x b / |a|^2 (material), else the policy's own 3D evaluate.
+template <class Curvature>
+Eigen::Vector3d curvature_value(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const double g = a.squaredNorm();
+    if constexpr (std::is_same_v<Curvature, geometric_curvature>)
+        return a.cross(b) / (g * std::sqrt(g));
+    else if constexpr (std::is_same_v<Curvature, material_curvature>)
+        return a.cross(b) / g;
+    else
+        return Curvature::template evaluate<double, false>(a, b).value;
+}
+
 /// The bending measure of Element (its curvature_measure policy) at x in [0, L] of the cubic e of length L
-/// [1/m]: what Element::curvature gives, without building an element (for merged pairs and samples).
+/// [1/m]: what Element::curvature gives, without building an element (for merged pairs and samples). A
+/// double for an element vector of 8 coordinates (planar), the curvature vector for one of 12 (spatial).
 template <class Element, class E>
-double curvature_of_cubic(const E& e, double x, double L) {
+auto curvature_of_cubic(const E& e, double x, double L) {
     const auto s = hermite_shape(x, L);
     return curvature_value<typename Element::curvature_measure>(interpolate(s.dx, e), interpolate(s.dxx, e));
 }

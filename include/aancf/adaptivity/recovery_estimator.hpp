@@ -20,15 +20,27 @@
 /// with L the cable's length, so that (sum eta_e^2)^(1/2) estimates the root-mean-square slope or
 /// displacement error of the cable. Under uniform refinement of a smooth shape the estimates converge like
 /// the true error (O(h^2), O(h^3), O(h^4)) and their ratio to it tends to 1. The integrals take kappa_h as the line through its
-/// two Gauss-point values (exact for a cubic without stretch, whose r_xx is linear), so an element costs two
-/// curvature evaluations and a merged pair two more.
+/// two Gauss-point values (exact where kappa_h is linear along the element, as for small slopes, where it is
+/// r_xx . n), so an element costs two curvature evaluations and a merged pair two more.
+/// LIMITATION (measured, tests/adaptivity/estimators.test.cpp): where the tangent turns by a finite angle
+/// kappa_h is not linear, its quadratic part is the error, and the line misses it: on a circular arc the
+/// estimate is at round-off (1e-10 of the true error), on a helix 0.35 of it, at the right order. Evaluating
+/// kappa_h at the 3 points of the integrals instead gives ratio 1.000 on both (and on the tests' bumps);
+/// it would change the planar results, and is left to be decided.
+///
+/// On the spatial cable (Problem::dim == 3) kappa_h is the curvature vector r_x x r_xx / |r_x|^p
+/// (docs/SPATIAL.md) and the recovery is a vector one: the weights of (6.2a) depend only on the mesh, so the
+/// same least-squares fit is applied to each component of the samples and kappa*_e is a 3-vector; the squares
+/// in (6.2b, c) are |kappa*_e - kappa_h|^2. The indicators are then invariant under a rotation of the cable,
+/// converge at the planar orders, and equal the planar ones for a cable lying in a plane.
 ///
 /// merged_indicator() bounds the error the merged element would make by the change the merge makes plus the
-/// pair's present error (6.2d, below). split_fraction() divides where (kappa*_e - kappa_h)^2 is split evenly.
+/// pair's present error (6.2d, below). split_fraction() divides where |kappa*_e - kappa_h|^2 is split evenly.
 ///
 ///     aancf::recovery_estimator estimator;                                     // energy norm [J^(1/2)]
 ///     aancf::recovery_estimator displacement(aancf::estimate_norm::displacement);   // [m]
 ///     estimator.indicators(ctx, eta);
+///     Eigen::Vector3d k = estimator.recovered_curvature<3>(i, s);   // after a call on a spatial cable
 ///
 /// The estimator keeps the fits of its last indicators() call and the least-squares weights of the mesh's
 /// topology (a cache rebuilt identically from the mesh, so a restart needs no state of it: policy_state.hpp).
@@ -50,29 +62,29 @@ public:
     template <class Problem>
     void indicators(const adaptation_context<Problem>& ctx, std::vector<double>& eta) {
         using element_type = typename Problem::element_type;
+        auto& r = records_.of<Problem::dim>();
         const auto& mesh = ctx.mesh();
         const std::size_t n = ctx.element_count();
-        samples_.resize(2 * n);
+        r.samples.resize(2 * n);
         sample_s_.resize(2 * n);
         for (std::size_t i = 0; i < n; ++i) {
             const double L = mesh.element_length(i), s0 = mesh.element_start(i);
             const auto e = ctx.element_coordinates(i);
             for (int k = 0; k < 2; ++k) {
-                samples_[2 * i + k] = curvature_of_cubic<element_type>(e, gauss_[k] * L, L);
+                r.samples[2 * i + k] = curvature_of_cubic<element_type>(e, gauss_[k] * L, L);
                 sample_s_[2 * i + k] = s0 + gauss_[k] * L;
             }
         }
         if (fit_topology_ != ctx.problem.topology_version() || fit_weights_.size() != n) plan_fits(ctx);
-        fits_.resize(n);
+        r.fits.resize(n);
         eta.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
             const double L = mesh.element_length(i), s0 = mesh.element_start(i);
-            const auto& plan = fit_weights_[i];
-            fits_[i].centre = s0 + L / 2;
-            fits_[i].scale = L;
-            fits_[i].coefficients = plan.weights.leftCols(plan.count) *
-                                    Eigen::Map<const Eigen::VectorXd>(samples_.data() + plan.first, plan.count);
-            eta[i] = scaled(ctx, i, L, squared_difference(fits_[i], s0, L, samples_[2 * i], samples_[2 * i + 1]));
+            auto& fit = r.fits[i];
+            fit.centre = s0 + L / 2;
+            fit.scale = L;
+            fit_patch(fit_weights_[i], r.samples, fit.coefficients);
+            eta[i] = scaled(ctx, i, L, squared_difference(fit, s0, L, r.samples[2 * i], r.samples[2 * i + 1]));
         }
     }
 
@@ -80,21 +92,22 @@ public:
     /// change the merge makes, |c_m - r_h|, combined with the pair's present error |r_h - r| as
     ///     eta_m = (|c_m - r_h|^2 + eta_i^2 + eta_{i+1}^2)^(1/2)                                    (6.2d)
     /// (the two are nearly orthogonal where the mesh resolves the shape; their sum bounds eta_m). The change
-    /// is exact: (EI Int (kappa_m - kappa_h)^2)^(1/2) in the energy norm, (Int |r_m,x - r_h,x|^2 / L)^(1/2)
+    /// is exact: (EI Int |kappa_m - kappa_h|^2)^(1/2) in the energy norm, (Int |r_m,x - r_h,x|^2 / L)^(1/2)
     /// and (Int |r_m - r_h|^2 / L)^(1/2) in the slope and displacement norms, over both halves with 3 Gauss
     /// points each, so the prediction does not fall below the merged element's error where the mesh does not
     /// resolve the shape (where kappa* is poor).
     template <class Problem>
     double merged_indicator(const adaptation_context<Problem>& ctx, std::size_t i, const std::vector<double>& eta) const {
         using element_type = typename Problem::element_type;
+        constexpr int node = Problem::node_dofs;
         static constexpr double points[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
         static constexpr double weights[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
         const auto& mesh = ctx.mesh();
         const double s0 = mesh.element_start(i);
         const double L = mesh.element_length(i) + mesh.element_length(i + 1);
-        Eigen::Matrix<double, 8, 1> merged;
-        merged << ctx.q.template segment<4>(static_cast<Eigen::Index>(4 * i)),
-            ctx.q.template segment<4>(static_cast<Eigen::Index>(4 * (i + 2)));
+        Eigen::Matrix<double, 2 * node, 1> merged;
+        merged << ctx.q.template segment<node>(static_cast<Eigen::Index>(node * i)),
+            ctx.q.template segment<node>(static_cast<Eigen::Index>(node * (i + 2)));
         double change = 0;
         for (std::size_t k = i; k <= i + 1; ++k) {
             const double Lk = mesh.element_length(k), sk = mesh.element_start(k);
@@ -103,8 +116,9 @@ public:
                 const double x = points[g] * Lk, xm = sk + x - s0;
                 double d2;
                 if (norm_ == estimate_norm::energy) {
-                    const double d = curvature_of_cubic<element_type>(merged, xm, L) - curvature_of_cubic<element_type>(e, x, Lk);
-                    d2 = d * d;
+                    const curvature_value_t<Problem::dim> d =
+                        curvature_of_cubic<element_type>(merged, xm, L) - curvature_of_cubic<element_type>(e, x, Lk);
+                    d2 = squared(d);
                 } else {
                     const auto merged_shape = hermite_shape(xm, L), shape = hermite_shape(x, Lk);
                     d2 = norm_ == estimate_norm::slope
@@ -119,38 +133,69 @@ public:
         return std::sqrt(change * change + eta[i] * eta[i] + eta[i + 1] * eta[i + 1]);
     }
 
-    /// Divides where (kappa*_e - kappa_h)^2 is split evenly along the element.
+    /// Divides where |kappa*_e - kappa_h|^2 is split evenly along the element.
     template <class Problem>
     double split_fraction(const adaptation_context<Problem>& ctx, std::size_t i) const {
+        using value = curvature_value_t<Problem::dim>;
+        const auto& r = records_.of<Problem::dim>();
         const double L = ctx.mesh().element_length(i), s0 = ctx.mesh().element_start(i);
-        const double a = samples_[2 * i], b = samples_[2 * i + 1];
+        const value a = r.samples[2 * i], b = r.samples[2 * i + 1];
         return equidistributing_fraction([&](double xi) {
-            const double d = fits_[i](s0 + xi * L) - (a + (b - a) * (xi - gauss_[0]) / (gauss_[1] - gauss_[0]));
-            return d * d;
+            const value d = r.fits[i](s0 + xi * L) - (a + (b - a) * (xi - gauss_[0]) / (gauss_[1] - gauss_[0]));
+            return squared(d);
         });
     }
 
-    /// The recovered curvature kappa*_e at material coordinate s, from the last indicators() call [1/m].
-    double recovered_curvature(std::size_t element, double s) const { return fits_.at(element)(s); }
+    /// The recovered curvature kappa*_e at material coordinate s, from the last indicators() call [1/m]: a
+    /// double on a planar cable, recovered_curvature<3>() the curvature vector on a spatial one.
+    template <int Dim = 2>
+    curvature_value_t<Dim> recovered_curvature(std::size_t element, double s) const {
+        return records_.of<Dim>().fits.at(element)(s);
+    }
 
 private:
-    /// kappa*(s) = c0 + c1 u + c2 u^2, u = (s - centre) / scale.
+    /// kappa*(s) = c0 + c1 u + c2 u^2, u = (s - centre) / scale; row k of `coefficients` is c_k (a scalar, or
+    /// in space a row of the 3 curvature components).
+    template <int Components>
     struct polynomial {
         double centre = 0, scale = 1;
-        Eigen::Vector3d coefficients = Eigen::Vector3d::Zero();
-        double operator()(double s) const {
+        Eigen::Matrix<double, 3, Components> coefficients = Eigen::Matrix<double, 3, Components>::Zero();
+        curvature_value_t<Components == 1 ? 2 : 3> operator()(double s) const {
             const double u = (s - centre) / scale;
-            return coefficients(0) + u * (coefficients(1) + u * coefficients(2));
+            if constexpr (Components == 1)
+                return coefficients(0) + u * (coefficients(1) + u * coefficients(2));
+            else
+                return (coefficients.row(0) + u * (coefficients.row(1) + u * coefficients.row(2))).transpose();
         }
     };
 
+    /// The samples and fits of the last indicators() call on a cable of dimension Dim.
+    template <int Dim>
+    struct fit_record {
+        std::vector<curvature_value_t<Dim>> samples;  ///< kappa_h at the two Gauss points of every element
+        std::vector<polynomial<Dim == 2 ? 1 : 3>> fits;
+    };
     /// The least-squares fit (6.2a) is linear in the samples, c = W kappa_patch, with W depending only on the
     /// mesh: W = (V^T V)^-1 V^T for the patch's Vandermonde matrix V in u = (s - centre) / L_e, built once per
-    /// topology. Degree 2, or 1 with only two samples (a one-element mesh).
+    /// topology. Degree 2, or 1 with only two samples (a one-element mesh). In space the same W fits each
+    /// component of the curvature vector (the patch's samples a count x 3 matrix): kappa* is the vector
+    /// recovery, and it turns with the cable.
     struct fit_plan {
         Eigen::Index first = 0, count = 0;          ///< the patch's samples [first, first + count)
         Eigen::Matrix<double, 3, 6> weights = Eigen::Matrix<double, 3, 6>::Zero();
     };
+
+    static void fit_patch(const fit_plan& plan, const std::vector<double>& samples, Eigen::Vector3d& coefficients) {
+        coefficients = plan.weights.leftCols(plan.count) *
+                       Eigen::Map<const Eigen::VectorXd>(samples.data() + plan.first, plan.count);
+    }
+    static void fit_patch(const fit_plan& plan, const std::vector<Eigen::Vector3d>& samples,
+                          Eigen::Matrix3d& coefficients) {
+        // std::vector<Vector3d> is contiguous, 3 doubles a sample: the patch is a row-major count x 3 matrix
+        using sample_rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+        coefficients = plan.weights.leftCols(plan.count) *
+                       Eigen::Map<const sample_rows>(samples[static_cast<std::size_t>(plan.first)].data(), plan.count, 3);
+    }
 
     template <class Problem>
     void plan_fits(const adaptation_context<Problem>& ctx) {
@@ -177,21 +222,26 @@ private:
         fit_topology_ = ctx.problem.topology_version();
     }
 
-    /// Int over [s0, s0 + L] of (p - k)^2, k the line through k_a, k_b at the two Gauss points: a quartic,
+    /// Int over [s0, s0 + L] of |p - k|^2, k the line through k_a, k_b at the two Gauss points: a quartic,
     /// integrated exactly by the 3-point Gauss rule.
-    double squared_difference(const polynomial& p, double s0, double L, double k_a, double k_b) const {
+    template <int Components, class Value>
+    double squared_difference(const polynomial<Components>& p, double s0, double L, const Value& k_a,
+                              const Value& k_b) const {
         static constexpr double points[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
         static constexpr double weights[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
         double sum = 0;
         for (int g = 0; g < 3; ++g) {
-            const double line = k_a + (k_b - k_a) * (points[g] - gauss_[0]) / (gauss_[1] - gauss_[0]);
-            const double d = p(s0 + points[g] * L) - line;
-            sum += weights[g] * d * d;
+            const Value line = k_a + (k_b - k_a) * (points[g] - gauss_[0]) / (gauss_[1] - gauss_[0]);
+            const Value d = p(s0 + points[g] * L) - line;
+            if constexpr (Components == 1)
+                sum += weights[g] * d * d;  // the planar sum as it always was, to the bit
+            else
+                sum += weights[g] * squared(d);
         }
         return sum * L;
     }
 
-    /// eta from Int (kappa* - kappa_h)^2 over an element (or pair) of length h: (6.2b) or (6.2c).
+    /// eta from Int |kappa* - kappa_h|^2 over an element (or pair) of length h: (6.2b) or (6.2c).
     template <class Problem>
     double scaled(const adaptation_context<Problem>& ctx, std::size_t i, double h, double integral) const {
         return indicator_in_norm(norm_, ctx.problem.element(i).properties().bending_stiffness(), h, ctx.mesh().length(),
@@ -200,8 +250,8 @@ private:
 
     static constexpr double gauss_[2] = {0.21132486540518713, 0.78867513459481287};  ///< 1/2 -+ 1/(2 sqrt 3)
     estimate_norm norm_;
-    std::vector<double> samples_, sample_s_;
-    std::vector<polynomial> fits_;
+    std::vector<double> sample_s_;
+    per_dimension<fit_record> records_;
     std::vector<fit_plan> fit_weights_;
     std::size_t fit_topology_ = static_cast<std::size_t>(-1);
 };
