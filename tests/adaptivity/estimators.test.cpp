@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -81,31 +82,36 @@ shape cantilever(double L, double tip) {
             [=](double s) { return v2(0, k * (12 * L * L - 24 * L * s + 12 * s * s)); }};
 }
 
-vec interpolate_shape(const problem_type& problem, const shape& f) {
+/// q = [r(s_j); r'(s_j)] at every node (planar or spatial problem and shape).
+template <class Problem, class Shape>
+vec interpolate_shape(const Problem& problem, const Shape& f) {
+    constexpr int dim = Problem::dim, node = Problem::node_dofs;
     vec q(problem.dofs());
     for (std::size_t j = 0; j < problem.mesh().node_count(); ++j) {
-        q.segment<2>(4 * j) = f.r(problem.mesh().node_at(j).s);
-        q.segment<2>(4 * j + 2) = f.r_s(problem.mesh().node_at(j).s);
+        q.segment<dim>(node * j) = f.r(problem.mesh().node_at(j).s);
+        q.segment<dim>(node * j + dim) = f.r_s(problem.mesh().node_at(j).s);
     }
     return q;
 }
 
 /// The exact error of every element of the interpolant (energy: EI Int (kappa_h - kappa)^2, displacement:
-/// Int |r_h - r|^2 / L), square-rooted.
-std::vector<double> exact_errors(const problem_type& problem, const vec& q, const shape& f, aancf::estimate_norm norm) {
+/// Int |r_h - r|^2 / L), square-rooted; in space (kappa_h - kappa)^2 is |kappa_h - kappa|^2.
+template <class Problem, class Shape>
+std::vector<double> exact_errors(const Problem& problem, const vec& q, const Shape& f, aancf::estimate_norm norm) {
+    constexpr int node = Problem::node_dofs;
     const auto rule = aancf::gauss_legendre_unit<double>(24);
     std::vector<double> out;
     for (std::size_t i = 0; i < problem.mesh().element_count(); ++i) {
         const auto& element = problem.element(i);
         const double L = element.length(), s0 = problem.mesh().element_start(i);
-        const Eigen::Matrix<double, 8, 1> e = q.segment<8>(4 * i);
+        const Eigen::Matrix<double, 2 * node, 1> e = q.segment<2 * node>(node * i);
         double sum = 0;
         for (std::size_t g = 0; g < rule.size(); ++g) {
             const double x = rule.points[g] * L;
-            const double d = norm == aancf::estimate_norm::energy
-                                 ? element.curvature(e, x) - f.curvature(s0 + x)
-                                 : (element.position(e, x) - f.r(s0 + x)).norm();
-            sum += rule.weights[g] * L * d * d;
+            const double d2 = norm == aancf::estimate_norm::energy
+                                  ? aancf::squared(element.curvature(e, x) - f.curvature(s0 + x))
+                                  : (element.position(e, x) - f.r(s0 + x)).squaredNorm();
+            sum += rule.weights[g] * L * d2;
         }
         out.push_back(norm == aancf::estimate_norm::energy ? std::sqrt(steel().bending_stiffness() * sum)
                                                            : std::sqrt(sum / problem.mesh().length()));
@@ -113,10 +119,10 @@ std::vector<double> exact_errors(const problem_type& problem, const vec& q, cons
     return out;
 }
 
-template <class Estimator>
-std::vector<double> indicators(Estimator& estimator, const problem_type& problem, const vec& q) {
+template <class Estimator, class Problem>
+std::vector<double> indicators(Estimator& estimator, const Problem& problem, const vec& q) {
     const vec zero = vec::Zero(q.size());
-    const context ctx{0.0, 0.0, 1, problem, q, zero, zero};
+    const aancf::adaptation_context<Problem> ctx{0.0, 0.0, 1, problem, q, zero, zero};
     std::vector<double> eta;
     estimator.indicators(ctx, eta);
     return eta;
@@ -145,12 +151,15 @@ double rank_correlation(const std::vector<double>& a, const std::vector<double>&
 
 /// A problem on `mesh` clamped at both ends along the shape's end tangents (a clamp has no curvature
 /// defect, so only interior errors count), or clamped at s = 0 only (the cantilever).
-problem_type clamped(aancf::line_mesh<double> mesh, const shape& f, bool both_ends = true) {
-    problem_type p(std::move(mesh), steel());
+template <class Problem = problem_type, class Shape>
+Problem clamped(aancf::line_mesh<double> mesh, const Shape& f, bool both_ends = true) {
+    constexpr int dim = Problem::dim;
+    Problem p(std::move(mesh), steel());
     const double L = p.mesh().length();
-    p.add_constraint(aancf::clamped_node<double>(p.mesh().node_at(0).id, f.r(0), f.r_s(0)));
+    p.add_constraint(aancf::clamped_node<double, dim>(p.mesh().node_at(0).id, f.r(0), f.r_s(0)));
     if (both_ends)
-        p.add_constraint(aancf::clamped_node<double>(p.mesh().node_at(p.mesh().node_count() - 1).id, f.r(L), f.r_s(L)));
+        p.add_constraint(
+            aancf::clamped_node<double, dim>(p.mesh().node_at(p.mesh().node_count() - 1).id, f.r(L), f.r_s(L)));
     return p;
 }
 
@@ -388,4 +397,305 @@ TEST_CASE("look_ahead: the prediction from the rates averaged since the last che
     estimator.indicators(context{3 * dt, dt, 4, p, q3, v, a}, eta);
     REQUIRE(record.seen->size() == 8);
     CHECK(((*record.seen)[7] - (q3 + tau * v)).norm() <= 1e-11 * q3.norm());
+}
+
+// --- The curvature estimators on the spatial cable (issue 9): kappa the curvature vector ---------------------
+
+namespace {
+
+using spatial_problem = aancf::cable_problem<aancf::spatial_cable_element<>>;
+using v3 = Eigen::Vector3d;
+using m3 = Eigen::Matrix3d;
+
+/// A space curve with its derivatives in the material coordinate s.
+struct space_shape {
+    std::function<v3(double)> r, r_s, r_ss;
+    v3 curvature(double s) const {  // the geometric curvature vector, as the default element
+        const v3 a = r_s(s), b = r_ss(s);
+        return a.cross(b) / std::pow(a.norm(), 3);
+    }
+};
+
+/// The plane curve f moved into space: R (f, 0) + offset (R = I: in the x-y plane, where kappa = kappa e_z).
+space_shape lifted(const shape& f, const m3& R = m3::Identity(), const v3& offset = v3::Zero()) {
+    const auto up = [](const v2& v) { return v3(v(0), v(1), 0); };
+    return {[=](double s) { return v3(R * up(f.r(s)) + offset); }, [=](double s) { return v3(R * up(f.r_s(s))); },
+            [=](double s) { return v3(R * up(f.r_ss(s))); }};
+}
+
+/// The space curve g rotated and moved: R g + offset.
+space_shape rotated(const space_shape& g, const m3& R, const v3& offset) {
+    return {[=](double s) { return v3(R * g.r(s) + offset); }, [=](double s) { return v3(R * g.r_s(s)); },
+            [=](double s) { return v3(R * g.r_ss(s)); }};
+}
+
+/// A circular helix of radius R and pitch 2 pi b about z, by arc length (|r_s| = 1, |kappa| = R / (R^2 + b^2),
+/// torsion b / (R^2 + b^2)), plus a Gaussian bump a exp(-((s - s0)/w)^2) d along a fixed unit direction d
+/// (a = 0: none) -- a genuinely spatial curve with, for a > 0, a localised out-of-plane bend.
+space_shape helix(double R, double b, double a = 0, double s0 = 0, double width = 1, v3 d = v3::UnitX()) {
+    const double c = std::sqrt(R * R + b * b);
+    d.normalize();
+    auto bump = [=](double s, int k) {
+        const double x = (s - s0) / width, g = a * std::exp(-x * x);
+        if (k == 0) return g;
+        if (k == 1) return g * (-2 * x) / width;
+        return g * (4 * x * x - 2) / (width * width);
+    };
+    // (each returns a v3, not an Eigen expression of temporaries)
+    return {[=](double s) -> v3 { return v3(R * std::cos(s / c), R * std::sin(s / c), b * s / c) + bump(s, 0) * d; },
+            [=](double s) -> v3 { return v3(-R / c * std::sin(s / c), R / c * std::cos(s / c), b / c) + bump(s, 1) * d; },
+            [=](double s) -> v3 {
+                return v3(-R / (c * c) * std::cos(s / c), -R / (c * c) * std::sin(s / c), 0) + bump(s, 2) * d;
+            }};
+}
+
+/// Everything an estimator says about a configuration: the indicators, the merged indicator of every pair and
+/// the split fraction of every element.
+struct estimator_output {
+    std::vector<double> eta, merged, split;
+};
+
+template <class Estimator, class Problem>
+estimator_output everything(Estimator estimator, const Problem& problem, const vec& q) {
+    const vec zero = vec::Zero(q.size());
+    const aancf::adaptation_context<Problem> ctx{0.0, 0.0, 1, problem, q, zero, zero};
+    estimator_output out;
+    estimator.indicators(ctx, out.eta);
+    for (std::size_t i = 0; i + 1 < out.eta.size(); ++i) out.merged.push_back(estimator.merged_indicator(ctx, i, out.eta));
+    for (std::size_t i = 0; i < out.eta.size(); ++i) out.split.push_back(estimator.split_fraction(ctx, i));
+    return out;
+}
+
+/// The largest |a_k - b_k| relative to the largest |a_k|.
+double relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+    REQUIRE(a.size() == b.size());
+    double difference = 0, scale = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        difference = std::max(difference, std::abs(a[k] - b[k]));
+        scale = std::max(scale, std::abs(a[k]));
+    }
+    return scale > 0 ? difference / scale : difference;
+}
+
+/// Compares the two outputs: indicators and merged indicators relative to their largest value, split fractions
+/// (in (0, 1)) absolutely, on the elements whose indicator is above `split_floor` of the largest: where an
+/// element's error density is at round-off, its split point is a ratio of round-off and means nothing.
+void check_same(const estimator_output& a, const estimator_output& b, double tolerance, double split_floor) {
+    CHECK(relative_difference(a.eta, b.eta) <= tolerance);
+    CHECK(relative_difference(a.merged, b.merged) <= tolerance);
+    const double largest = *std::max_element(a.eta.begin(), a.eta.end());
+    for (std::size_t i = 0; i < a.split.size(); ++i)
+        if (a.eta[i] > split_floor * largest) CHECK(std::abs(a.split[i] - b.split[i]) <= tolerance);
+}
+
+const aancf::estimate_norm all_norms[] = {aancf::estimate_norm::energy, aancf::estimate_norm::slope,
+                                          aancf::estimate_norm::displacement};
+
+/// An arbitrary proper rotation (about a skew axis, by a non-special angle).
+m3 some_rotation() { return Eigen::AngleAxisd(2.3, v3(0.3, -0.5, 0.8).normalized()).toRotationMatrix(); }
+
+/// The planar configurations of the tests above: an arc on a graded mesh and a bump, clamped at both ends, and
+/// the cantilever, clamped at s = 0 and free at its tip (a boundary defect).
+struct planar_case {
+    shape f;
+    aancf::line_mesh<double> mesh;
+    bool both_ends;
+};
+std::vector<planar_case> planar_cases() {
+    return {{arc(1.0), aancf::line_mesh<double>::graded(2.0, 8, 1.3), true},
+            {bump(0.05, 1.3, 0.15), aancf::line_mesh<double>(3.0, 20), true},
+            {cantilever(2.0, 0.01), aancf::line_mesh<double>(2.0, 8), false}};
+}
+
+/// The driver as examples/common/mesh_options.hpp builds it (adaptive_mesh<Problem>::make_estimator): type-erased
+/// policies, the estimator look_ahead(curvature_jump_estimator or recovery_estimator, tau), here in the slope
+/// norm with tau = 0.01 s, a fraction marker and the plain merge.
+template <class P>
+auto driver_as_programs_build(bool use_recovery, const aancf::adaptation_rules& rules) {
+    const auto norm = aancf::estimate_norm::slope;
+    const double tau = 0.01;
+    aancf::any_estimator<P> estimator = aancf::look_ahead(aancf::curvature_jump_estimator(norm), tau);
+    if (use_recovery) estimator = aancf::look_ahead(aancf::recovery_estimator(norm), tau);
+    aancf::any_marker<P> marker = aancf::fraction_marker(0.5, 0.2);
+    aancf::any_merge_rule rule = aancf::plain_merge{};
+    return aancf::adaptive_driver<aancf::any_estimator<P>, aancf::any_marker<P>, aancf::any_merge_rule>(
+        std::move(estimator), std::move(marker), std::move(rule), rules);
+}
+
+}  // namespace
+
+TEST_CASE("estimators in space: a cable in the x-y plane gives the planar indicators, merges and splits",
+          "[adaptivity][estimator][spatial]") {
+    // the spatial curvature of a curve in the x-y plane is (0, 0, kappa) with kappa computed by the same
+    // operations, so the jumps agree to the bit; the recovery fits the three components with a matrix product
+    // (the planar one a matrix-vector product), which may sum in another order: round-off, ~1e-16 of the
+    // samples. 1e-13 covers that with the squared norms' sums of exact zeros; split fractions are compared
+    // where the element's indicator is above 1e-6 of the largest (the cantilever's interior jumps are 1e-15)
+    for (const auto& c : planar_cases()) {
+        const problem_type planar = clamped(c.mesh, c.f, c.both_ends);
+        const spatial_problem spatial = clamped<spatial_problem>(c.mesh, lifted(c.f), c.both_ends);
+        const vec q2 = interpolate_shape(planar, c.f), q3 = interpolate_shape(spatial, lifted(c.f));
+        for (auto norm : all_norms) {
+            INFO(aancf::to_string(norm) << " norm, " << planar.mesh().element_count() << " elements");
+            check_same(everything(aancf::curvature_jump_estimator(norm), planar, q2),
+                       everything(aancf::curvature_jump_estimator(norm), spatial, q3), 1e-13, 1e-6);
+            check_same(everything(aancf::recovery_estimator(norm), planar, q2),
+                       everything(aancf::recovery_estimator(norm), spatial, q3), 1e-13, 1e-6);
+        }
+        if (c.both_ends && c.mesh.element_count() == 20) {  // the bump: the material curvature a x b / |a|^2 too
+            using material = aancf::green_lagrange_strain;
+            using planar_material =
+                aancf::cable_problem<aancf::ancf_cable_element<double, material, aancf::material_curvature, 2>>;
+            using spatial_material =
+                aancf::cable_problem<aancf::ancf_cable_element<double, material, aancf::material_curvature, 3>>;
+            const auto pm = clamped<planar_material>(c.mesh, c.f);
+            const auto sm = clamped<spatial_material>(c.mesh, lifted(c.f));
+            for (auto norm : all_norms) {
+                check_same(everything(aancf::curvature_jump_estimator(norm), pm, q2),
+                           everything(aancf::curvature_jump_estimator(norm), sm, q3), 1e-13, 1e-6);
+                check_same(everything(aancf::recovery_estimator(norm), pm, q2),
+                           everything(aancf::recovery_estimator(norm), sm, q3), 1e-13, 1e-6);
+            }
+        }
+        // the jump vectors are kappa e_z; the recovered curvature is (0, 0, kappa*)
+        aancf::curvature_jump_estimator jump;
+        aancf::recovery_estimator recovery;
+        indicators(jump, planar, q2);
+        indicators(recovery, planar, q2);
+        aancf::curvature_jump_estimator jump3;
+        aancf::recovery_estimator recovery3;
+        indicators(jump3, spatial, q3);
+        indicators(recovery3, spatial, q3);
+        for (std::size_t j = 0; j < jump.jumps().size(); ++j)
+            CHECK((jump3.jumps<3>()[j] - v3(0, 0, jump.jumps()[j])).norm() <= 1e-13 * (1 + std::abs(jump.jumps()[j])));
+        for (std::size_t i = 0; i < planar.mesh().element_count(); ++i) {
+            const double s = planar.mesh().element_start(i) + 0.3 * planar.mesh().element_length(i);
+            const double k = recovery.recovered_curvature(i, s);
+            CHECK((recovery3.recovered_curvature<3>(i, s) - v3(0, 0, k)).norm() <= 1e-13 * (1 + std::abs(k)));
+        }
+    }
+}
+
+TEST_CASE("estimators in space: a rotation of the cable leaves every indicator unchanged (objectivity)",
+          "[adaptivity][estimator][spatial]") {
+    // positions and slopes (and the clamps) turned by R and moved: |[kappa]| and |kappa* - kappa_h| are
+    // invariant; an estimator that is not (one reading a single component, or the planar cross product)
+    // differs at O(1). Round-off: the rotated coordinates are exact to ~1e-16 |r|, the curvature samples,
+    // from r_xx ~ 6/h^2 times nodal values of O(1 m), to ~1e-13 1/m (h = 0.1 m), and the indicators are
+    // differences of such samples that are 1e-3 (jumps) down to 1e-8 (the arc's recovery estimate) of the
+    // curvature: measured, indicators and merged indicators agree to 2e-9 of the largest (tolerance 1e-8).
+    // A split point is a ratio of the element's small differences: where its indicator is below 1e-2 of
+    // the largest, its round-off reaches 4e-8; above, it is below 1e-10 (tolerance 1e-8, those elements).
+    const m3 R = some_rotation();
+    const v3 offset(0.7, -1.2, 2.5);
+    std::vector<std::pair<space_shape, aancf::line_mesh<double>>> cases;
+    for (const auto& c : planar_cases())
+        if (c.both_ends) cases.emplace_back(lifted(c.f), c.mesh);
+    cases.emplace_back(helix(0.4, 0.15, 0.02, 1.5, 0.15, v3(1, 1, 1)), aancf::line_mesh<double>(3.0, 20));
+    for (const auto& [g, mesh] : cases) {
+        const space_shape turned = rotated(g, R, offset);
+        const spatial_problem p = clamped<spatial_problem>(mesh, g), pr = clamped<spatial_problem>(mesh, turned);
+        const vec q = interpolate_shape(p, g), qr = interpolate_shape(pr, turned);
+        for (auto norm : all_norms) {
+            INFO(aancf::to_string(norm) << " norm, " << mesh.element_count() << " elements");
+            check_same(everything(aancf::curvature_jump_estimator(norm), p, q),
+                       everything(aancf::curvature_jump_estimator(norm), pr, qr), 1e-8, 1e-2);
+            check_same(everything(aancf::recovery_estimator(norm), p, q),
+                       everything(aancf::recovery_estimator(norm), pr, qr), 1e-8, 1e-2);
+        }
+    }
+    {  // the cantilever, its free end's defect a vector: clamped at s = 0 only
+        const space_shape g = lifted(cantilever(2.0, 0.01)), turned = rotated(g, R, offset);
+        const aancf::line_mesh<double> mesh(2.0, 8);
+        const spatial_problem p = clamped<spatial_problem>(mesh, g, false),
+                              pr = clamped<spatial_problem>(mesh, turned, false);
+        const vec q = interpolate_shape(p, g), qr = interpolate_shape(pr, turned);
+        for (auto norm : all_norms) {
+            check_same(everything(aancf::curvature_jump_estimator(norm), p, q),
+                       everything(aancf::curvature_jump_estimator(norm), pr, qr), 1e-8, 1e-2);
+            check_same(everything(aancf::recovery_estimator(norm), p, q),
+                       everything(aancf::recovery_estimator(norm), pr, qr), 1e-8, 1e-2);
+        }
+    }
+}
+
+TEST_CASE("estimators in space: on a helix the recovery converges at the planar orders, the jump finds a bend",
+          "[adaptivity][estimator][spatial]") {
+    // a helix of radius 0.4 m and pitch 2 pi 0.15 m (|kappa| = 2.2 1/m, torsion 0.82 1/m) over 3 m, clamped at
+    // both ends, on 24 .. 192 elements: as the planar test, the exact error and the recovery estimate fall as
+    // h^2 (energy) and h^4 (displacement), within the same 0.15 over the last doubling. (Measured: exact
+    // 2.000 and 4.000, recovery 2.006 and 4.006.) The planar test's asymptotic exactness is not asserted:
+    // (6.2b) takes kappa_h as the line through its Gauss-point values, which is exact only where kappa_h is
+    // linear along the element (small slopes); on a helix, as on a planar circular arc, kappa_h's own
+    // quadratic part carries the error, and the estimate is a fixed 0.35 of the true error here (the arc's
+    // is at round-off). That is the planar estimator's behaviour, kept to the bit in the plane; see
+    // recovery_estimator.hpp.
+    const space_shape g = helix(0.4, 0.15);
+    for (auto norm : {aancf::estimate_norm::energy, aancf::estimate_norm::displacement}) {
+        const double p_exact = norm == aancf::estimate_norm::energy ? 2 : 4;
+        std::vector<double> exact, recovery;
+        for (int n : {24, 48, 96, 192}) {
+            const spatial_problem p = clamped<spatial_problem>(aancf::line_mesh<double>(3.0, n), g);
+            const vec q = interpolate_shape(p, g);
+            exact.push_back(global(exact_errors(p, q, g, norm)));
+            aancf::recovery_estimator r(norm);
+            recovery.push_back(global(indicators(r, p, q)));
+        }
+        const auto order = [](const std::vector<double>& v) { return std::log2(v[2] / v[3]); };
+        INFO("norm " << aancf::to_string(norm) << ": exact " << order(exact) << ", recovery " << order(recovery)
+                     << ", ratio " << recovery.back() / exact.back());
+        CHECK(order(exact) == Approx(p_exact).margin(0.15));
+        CHECK(order(recovery) == Approx(p_exact).margin(0.15));
+    }
+    // the same helix with a narrow bump (2 cm, width 0.15 m) along (1, 1, 1), out of every bending plane of
+    // the helix, centred in element 10 of 20: that element has the largest exact error, and the jump
+    // estimator ranks it highest (measured: so does the recovery; allowed its neighbour, as in 2D)
+    const space_shape bent = helix(0.4, 0.15, 0.02, 1.575, 0.15, v3(1, 1, 1));
+    const spatial_problem p = clamped<spatial_problem>(aancf::line_mesh<double>(3.0, 20), bent);
+    const vec q = interpolate_shape(p, bent);
+    for (auto norm : all_norms) {
+        const auto exact = exact_errors(p, q, bent, norm);
+        aancf::curvature_jump_estimator jump(norm);
+        aancf::recovery_estimator recovery(norm);
+        const auto eta_jump = indicators(jump, p, q), eta_recovery = indicators(recovery, p, q);
+        INFO(aancf::to_string(norm) << " norm: exact " << argmax(exact) << ", jump " << argmax(eta_jump)
+                                    << ", recovery " << argmax(eta_recovery));
+        CHECK(argmax(exact) == 10);
+        CHECK(argmax(eta_jump) == 10);
+        CHECK(std::abs(double(argmax(eta_recovery)) - double(argmax(exact))) <= 1);
+    }
+}
+
+TEST_CASE("estimators in space: the type-erased look-ahead estimators drive a spatial mesh as a planar one",
+          "[adaptivity][estimator][spatial]") {
+    // what the programs build (examples/common/mesh_options.hpp, adaptive_mesh<Problem>::make_estimator):
+    // any_estimator<cable_problem<spatial element>> of look_ahead(curvature_jump or recovery, tau), in an
+    // adaptive_driver with a type-erased marker and merge rule. On the bump in the x-y plane, at rest with an
+    // acceleration field (the look-ahead predicts from it), the spatial driver marks what the planar one does:
+    // the same divisions, division points (to round-off) and merges
+    const shape f = bump(0.05, 1.3, 0.15), a = arc(2.0);
+    const aancf::line_mesh<double> mesh(3.0, 20);
+    const problem_type planar = clamped(mesh, f);
+    const spatial_problem spatial = clamped<spatial_problem>(mesh, lifted(f));
+    const vec q2 = interpolate_shape(planar, f), q3 = interpolate_shape(spatial, lifted(f));
+    const vec a2 = 0.1 * interpolate_shape(planar, a), a3 = 0.1 * interpolate_shape(spatial, lifted(a));
+    const vec v2z = vec::Zero(q2.size()), v3z = vec::Zero(q3.size());
+    aancf::adaptation_rules rules;
+    rules.divide_at = aancf::divide_point::equidistribute;
+    for (const bool use_recovery : {false, true}) {
+        auto driver2 = driver_as_programs_build<problem_type>(use_recovery, rules);
+        auto driver3 = driver_as_programs_build<spatial_problem>(use_recovery, rules);
+        const auto marks2 = driver2.mark(aancf::adaptation_context<problem_type>{0.0, 0.0, 1, planar, q2, v2z, a2});
+        const auto marks3 = driver3.mark(aancf::adaptation_context<spatial_problem>{0.0, 0.0, 1, spatial, q3, v3z, a3});
+        INFO((use_recovery ? "recovery" : "curvature jump") << ": " << marks2.divide.size() << " divisions, "
+                                                            << marks2.merge.size() << " merges");
+        REQUIRE(!marks2.divide.empty());
+        REQUIRE(!marks2.merge.empty());
+        CHECK(marks3.divide == marks2.divide);
+        CHECK(marks3.merge == marks2.merge);
+        REQUIRE(marks3.divide_at.size() == marks2.divide_at.size());
+        // division points from split fractions that agree to 1e-13 (the test above)
+        for (std::size_t k = 0; k < marks2.divide_at.size(); ++k)
+            CHECK(marks3.divide_at[k] == Approx(marks2.divide_at[k]).margin(1e-12));
+    }
 }
