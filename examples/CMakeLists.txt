@@ -9,7 +9,7 @@ find_package(ZLIB REQUIRED)                   # Debian: zlib1g-dev (CRC-32 of ch
 add_library(aancf_program INTERFACE)
 target_include_directories(aancf_program INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(aancf_program INTERFACE aancf::cholmod nlohmann_json::nlohmann_json CLI11::CLI11 ZLIB::ZLIB)
-add_library(aancf_program_runs STATIC common/run_loop_elements.cpp)
+add_library(aancf_program_runs STATIC common/run_loop_elements.cpp common/run_loop_spatial_elements.cpp)
 target_link_libraries(aancf_program_runs PUBLIC aancf_program)
 
 # The models, each usable from benchmarks and tests (falling_cable_model.hpp, taut_pulse_model.hpp).

@@ -1,19 +1,36 @@
 #!/usr/bin/env bash
-# Builds the tests and example programs with AddressSanitizer and UndefinedBehaviorSanitizer (plus
-# -fsanitize=float-cast-overflow, which -fsanitize=undefined leaves out in GCC) in a second build folder,
-# and runs the test suite there, except the tests that only rebuild, compile or plot (package_consumer,
-# policy_check.*, plot.study.smoke). Any sanitizer report fails its test (-fno-sanitize-recover=all, halt_on_error).
-# Called by .ci/run after scripts/build-and-test.sh.
+# Builds the library's core tests, the parsers' fuzz replays and falling_cable (with its command-line
+# tests) with AddressSanitizer and UndefinedBehaviorSanitizer (plus -fsanitize=float-cast-overflow, which
+# -fsanitize=undefined leaves out in GCC) in a second build folder, and runs them there. Any sanitizer
+# report fails its test (-fno-sanitize-recover=all, halt_on_error). Called by .ci/run after
+# scripts/build-and-test.sh, which builds and runs everything without sanitizers.
 #   AANCF_SANITIZE_BUILD_DIR   build folder (default: build-sanitize)
+#   AANCF_SANITIZE_ALL=1       build and run every test under the sanitizers (about twice the time)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 build_dir=${AANCF_SANITIZE_BUILD_DIR:-build-sanitize}
 flags="-fsanitize=address,undefined -fsanitize=float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer"
 
-# Left out to keep CI short: test_spatial takes a sixth of the whole compile time (the 3D element's
-# templates and the falling-cable model); its element code paths are those the planar tests run through.
-skipped_tests="test_spatial"
+# What runs sanitized, to keep CI short: the code that owns memory and reads outside input. The element,
+# mesh, divide/merge and state transfer, chain and sparse solvers, HHT stepper, estimators and drivers
+# (test_element, test_mesh, test_linear_solver, test_integrator, test_estimators, test_adaptivity); the
+# readers of options, checkpoints and scenario files over their fuzz corpora; and the program layer (run
+# loop in 2D and 3D, writers, signals, checkpoints) through falling_cable's command-line tests. Left out:
+# the tests of the analyses, models, SUNDIALS, the spatial element and aancf-run's scenarios
+# (test_analysis, test_model, test_sundials, test_spatial, test_scenarios) and the programs taut_pulse and
+# aancf-run: measured, they are half of the sanitized compile time, and they run through the same
+# containers and solvers as the tests above.
+skipped_tests="test_spatial;test_analysis;test_model;test_sundials;test_scenarios"
+targets=(test_element test_mesh test_linear_solver test_integrator test_estimators test_adaptivity falling_cable
+         fuzz_program_options_replay fuzz_checkpoint_replay fuzz_scenario_replay)
+# the tests that only rebuild, compile or plot, and those of the programs not built
+not_run='^(package_consumer|plot\.study\.smoke|policy_check\..*|cli\.taut_pulse\..*|cli\.falling_cable\.restart_refusals)$'
+if [[ "${AANCF_SANITIZE_ALL:-0}" == 1 ]]; then
+  skipped_tests=""
+  targets=(all)
+  not_run='^(package_consumer|plot\.study\.smoke|policy_check\..*)$'
+fi
 
 bash scripts/install-deps.sh
 # -O1 instead of -O2: with the sanitizers it compiles a third faster (measured: 142 s against 217 s for
@@ -21,7 +38,7 @@ bash scripts/install-deps.sh
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DAANCF_BUILD_BENCHMARKS=OFF \
   "-DCMAKE_CXX_FLAGS=$flags" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
   "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" -DAANCF_OPTIMISE_FLAG=-O1 "-DAANCF_SKIP_TESTS=$skipped_tests"
-cmake --build "$build_dir" -j 2
+cmake --build "$build_dir" -j 2 --target "${targets[@]}"
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir "$build_dir" -j2 --output-on-failure --no-tests=error -E '^(package_consumer|plot\.study\.smoke|policy_check\..*)$'
+ctest --test-dir "$build_dir" -j2 --output-on-failure --no-tests=error -E "$not_run"

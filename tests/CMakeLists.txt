@@ -148,7 +148,13 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
       "falling_cable|hysteresis_below_one|--mesh adaptive --hysteresis 0.5|--hysteresis"
       "falling_cable|divide_at_unknown|--mesh adaptive --divide-at golden|--divide-at"
       "falling_cable|initial_passes_negative|--mesh adaptive --initial-passes -1|--initial-passes"
-      "taut_pulse|preset_unknown|--preset fast|--preset")
+      "taut_pulse|preset_unknown|--preset fast|--preset"
+      "falling_cable|dim_four|--dim 4|--dim"
+      "falling_cable|damping_form_unknown|--dim 3 --damping-form kelvin|--damping-form"
+      "falling_cable|initial_velocity_in_the_plane|--initial-velocity 2|--initial-velocity"
+      "falling_cable|initial_velocity_profile_unknown|--dim 3 --initial-velocity-profile cubic|--initial-velocity-profile"
+      "falling_cable|initial_velocity_inf|--dim 3 --initial-velocity inf|--initial-velocity"
+      "taut_pulse|dim_three_planar_program|--dim 3|--dim")
     string(REPLACE "|" ";" _fields "${_case}")
     list(GET _fields 0 _program)
     list(GET _fields 1 _name)
@@ -223,20 +229,25 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
     add_test(NAME cli.falling_cable.probes
       COMMAND "${AANCF_PYTHON3}" "${_aancf_checks}" probes "$<TARGET_FILE:falling_cable>"
               "${_aancf_cli_out}/probes")
+    add_test(NAME cli.falling_cable.spatial_files_and_planar_equivalence
+      COMMAND "${AANCF_PYTHON3}" "${_aancf_checks}" spatial "$<TARGET_FILE:falling_cable>"
+              "${_aancf_cli_out}/spatial")
     add_test(NAME cli.falling_cable.health_monitors
       COMMAND "${AANCF_PYTHON3}" "${_aancf_checks}" health "$<TARGET_FILE:falling_cable>"
               "${_aancf_cli_out}/health")
     # Checkpoint and bit-exact restart (cli/checkpoint_checks.py, docs/CHECKPOINT.md): 0 -> 0.2 s in one go
     # against 0 -> 0.1 s, checkpoint, restart, 0.1 -> 0.2 s, every output file byte for byte and the final
     # state bit for bit: uniform, the paper's adaptive mesh (thresholds lowered so that it divides and merges
-    # within 0.2 s; with VTK frames), the recommended preset (look-ahead and dwell: policy state), and taut_pulse (a prescribed
-    # end, constraint rows that move); a run interrupted by SIGINT and restarted; refused checkpoints.
+    # within 0.2 s; with VTK frames), the recommended preset (look-ahead and dwell: policy state), taut_pulse (a prescribed
+    # end, constraint rows that move) and the spatial cable (S3, adaptive, out of the plane); a run interrupted by SIGINT
+    # and restarted; refused checkpoints.
     set(_aancf_checkpoints "${CMAKE_CURRENT_SOURCE_DIR}/cli/checkpoint_checks.py")
     foreach(_case IN ITEMS
         "falling_cable|uniform|--elements 6"
         "falling_cable|paper_adaptive|--mesh adaptive --elements 6 --phi-max 0.05 --phi-min 0.02 --vtk-every 0.02"
         "falling_cable|preset|--preset recommended --tolerance 1e-3"
-        "taut_pulse|uniform|--elements 12 --output-every 0.005 --dt 1e-4")
+        "taut_pulse|uniform|--elements 12 --output-every 0.005 --dt 1e-4"
+        "falling_cable|spatial|--dim 3 --support pinned --initial-velocity-profile linear --initial-velocity 1 --mesh adaptive --elements 6 --phi-max 0.05 --phi-min 0.02 --vtk-every 0.02")
       string(REPLACE "|" ";" _fields "${_case}")
       list(GET _fields 0 _program)
       list(GET _fields 1 _name)

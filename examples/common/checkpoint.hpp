@@ -228,8 +228,11 @@ inline run_checkpoint decode_checkpoint(const std::string& payload) {
     } catch (const std::invalid_argument& e) {
         fail(std::string("its mesh: ") + e.what());
     }
-    const auto n = static_cast<Eigen::Index>(4 * c.nodes.size());
-    for (const auto* v : {&c.state.q, &c.state.q_dot, &c.state.q_ddot})
+    // 4 coordinates per node in the plane, 6 in space (the run loop checks the dimension of its cable)
+    const auto n = c.state.q.size();
+    if (n != static_cast<Eigen::Index>(4 * c.nodes.size()) && n != static_cast<Eigen::Index>(6 * c.nodes.size()))
+        fail("the state has " + std::to_string(n) + " coordinates for " + std::to_string(c.nodes.size()) + " nodes");
+    for (const auto* v : {&c.state.q_dot, &c.state.q_ddot})
         if (v->size() != n) fail("the state has " + std::to_string(v->size()) + " coordinates for " +
                                  std::to_string(c.nodes.size()) + " nodes");
     for (const auto* v : {&c.state.q, &c.state.q_dot, &c.state.q_ddot, &c.state.lambda})

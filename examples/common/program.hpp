@@ -11,9 +11,12 @@
 ///   history.csv    t,elements,tip_x,tip_y,tip_vx,tip_vy,kinetic,strain,gravity,dissipated,total
 ///   events.csv     t,action,element,x0,x1,length,dq_d0,dq_d1,energy_before,energy_after
 ///   snapshots.csv  t,node,s,x,y
-///   curvature.csv  t,s,curvature
+///   curvature.csv  t,s,curvature  (signed in the plane; |kappa| in space)
 ///   shape.csv      t,s,x,y  (the centre line sampled densely at the snapshot times, for drawing it)
 ///   probes.csv     t,s,x,y  (with --probes: the material points s at every output time)
+/// With --dim 3 (the spatial cable, docs/SPATIAL.md) the positions and the tip velocity have z too:
+///   history.csv    t,elements,tip_x,tip_y,tip_z,tip_vx,tip_vy,tip_vz,kinetic,strain,gravity,dissipated,total
+///   snapshots.csv  t,node,s,x,y,z;  shape.csv and probes.csv  t,s,x,y,z;  run.json "dim": 3
 ///   vtk/cable.pvd, vtk/cable_NNNN.vtp  with --vtk-every DT > 0: the centre line for ParaView every DT
 ///   run.json       program, parameters, status, counters, health, wall time of the integration alone,
 ///                  the latest checkpoint ("checkpoint": "checkpoint.bin")
@@ -36,7 +39,8 @@
 ///     template <class Element> aancf::cable_problem<Element> make_problem(const program_parameters&) const;
 ///     template <class Problem> aancf::dynamic_state<double> initial_state(const Problem&,
 ///                                                                          const program_parameters&) const;
-/// checked by `is_program_model` below.
+/// checked by `is_program_model` below; `static constexpr bool spatial = true;` if it runs in space too
+/// (--dim 3: make_problem and initial_state for the spatial elements of run_loop.hpp).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -88,7 +92,7 @@ run_summary run_model(const Model& model, const program_parameters& p) {
     try {
         const run_folder folder(p.output.out, p.output.overwrite);
         folder.write_report(report);
-        return with_element_type(p.cable, [&](auto element) {
+        return with_element_type<is_spatial_model<Model>::value>(p.cable, [&](auto element) {
             using Element = typename decltype(element)::type;
             model_interface<Element> interface;
             interface.name = Model::name;
@@ -117,7 +121,9 @@ int run_program(int argc, char** argv) {
     const run_summary s = run_model(model, p);
     if (s.status == "completed") {
         std::cout << Model::name << ": " << p.mesh.mesh << " mesh, " << p.mesh.elements
-                  << " elements, t = " << p.integrator.t_end << " s: tip (" << s.tip_x << ", " << s.tip_y << ") m, "
+                  << " elements, t = " << p.integrator.t_end << " s: tip (" << s.tip_x << ", " << s.tip_y;
+        if (p.cable.dim == 3) std::cout << ", " << s.tip_z;
+        std::cout << ") m, "
                   << s.counters.steps << " steps in " << s.wall_time << " s; output in " << p.output.out << "/\n";
     } else {
         std::cerr << Model::name << ": " << s.error << " at t = " << s.final_time << " s (status " << s.status

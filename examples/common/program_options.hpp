@@ -23,6 +23,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "checkpoint.hpp"
@@ -44,6 +45,7 @@ struct cable_options {
     int axial_points = 5, bending_points = 3;
     /// In space, the rate the bending damping acts on: objective | global-rate (docs/SPATIAL.md section 2).
     std::string damping_form = "objective";
+    int dim = 2;                         ///< 2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)
 };
 
 /// The HHT-alpha integrator (THEORY.md section 3).
@@ -147,6 +149,9 @@ struct program_parameters {
             reject_option("axial-strain", "green or engineering", c.axial_strain);
         if (c.curvature != "geometric" && c.curvature != "material")
             reject_option("curvature", "geometric or material", c.curvature);
+        if (c.dim != 2 && c.dim != 3) reject_option("dim", "2 (planar) or 3 (spatial)", std::to_string(c.dim));
+        if (c.damping_form != "objective" && c.damping_form != "global-rate")
+            reject_option("damping-form", "objective or global-rate", c.damping_form);
         if (c.axial_points < 1 || c.axial_points > 64)
             reject_option("axial-points", "in [1, 64]", std::to_string(c.axial_points));
         if (c.bending_points < 1 || c.bending_points > 64)
@@ -205,6 +210,10 @@ struct program_parameters {
         p["curvature"] = cable.curvature;
         p["axial_points"] = cable.axial_points;
         p["bending_points"] = cable.bending_points;
+        if (cable.dim == 3) {  // the planar run.json stays as it was
+            p["dim"] = cable.dim;
+            p["damping_form"] = cable.damping_form;
+        }
         p["output_every"] = output.output_every;
         p["snapshots"] = output.snapshots;
         p["curvature_samples"] = output.curvature_samples;
@@ -309,6 +318,10 @@ inline void add_cable_options(CLI::App& app, cable_options& c) {
     app.add_option("--curvature", c.curvature, "geometric | material")->capture_default_str();
     app.add_option("--axial-points", c.axial_points, "Gauss points of the axial term")->capture_default_str();
     app.add_option("--bending-points", c.bending_points, "Gauss points of the bending term")->capture_default_str();
+    app.add_option("--dim", c.dim, "2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)")->capture_default_str();
+    app.add_option("--damping-form", c.damping_form,
+                   "in space, what the bending damping acts on: objective | global-rate (the same in the plane)")
+        ->capture_default_str();
 }
 
 inline void add_integrator_options(CLI::App& app, integrator_options& i) {
@@ -387,6 +400,7 @@ nlohmann::json initial_report(const Model& model, const program_parameters& p) {
                              {"aancf_version", aancf::version_string},
                              {"parameters", parameters},
                              {"status", "running"}};
+    if (p.cable.dim == 3) report["dim"] = 3;  // the planar run.json stays as it was
     if (p.restart_from)
         report["restarted_from"] = {{"checkpoint", p.checkpoint.restart}, {"time", p.restart_from->state.t}};
     return report;
@@ -569,6 +583,12 @@ void prepare_restart(Model& model, program_parameters& p, const std::vector<std:
 }
 }  // namespace detail
 
+/// True for a model that also runs the spatial cable (`static constexpr bool spatial = true;`, --dim 3).
+template <class Model, class = void>
+struct is_spatial_model : std::false_type {};
+template <class Model>
+struct is_spatial_model<Model, std::enable_if_t<Model::spatial>> : std::true_type {};
+
 /// Parses `args` (without the program name) into the model's options and `p`, then validates them and
 /// the size of the run; writes nothing. The model's set_defaults(p) runs first (program.hpp). With
 /// --restart FILE the checkpoint is read and checked here too (detail::prepare_restart).
@@ -588,6 +608,8 @@ parse_outcome parse_and_validate(Model& model, program_parameters& p, const std:
         else
             p.command_lines = {args};
         p.validate();
+        if (p.cable.dim == 3 && !is_spatial_model<Model>::value)
+            reject_option("dim", std::string("2 (") + Model::name + " is a planar program)", "3");
         model.validate(p);
         run_size::check(p);
         run_folder::check_available(p.output.out, p.output.overwrite);

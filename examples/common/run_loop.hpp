@@ -13,7 +13,9 @@
 #include <aancf/integrator/hht_index3.hpp>
 
 #include <functional>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "program_options.hpp"
 #include "run_folder.hpp"
@@ -28,7 +30,7 @@ struct run_summary {
     double final_time = 0;    ///< [s]
     double wall_time = 0;     ///< [s] of the integration alone
     aancf::hht_counters counters;
-    double tip_x = 0, tip_y = 0;
+    double tip_x = 0, tip_y = 0, tip_z = 0;  ///< [m] the tip at the end (tip_z = 0 in the plane)
     std::size_t final_elements = 0;
 };
 
@@ -60,26 +62,45 @@ template <class Element>
 run_summary run_with(const model_interface<Element>& model, const program_parameters& p, const run_folder& folder,
                      nlohmann::json report);
 
-/// The element types a program can run (--axial-strain, --curvature): one instantiation of run_with each.
-using element_green_geometric =
-    aancf::ancf_cable_element<double, aancf::green_lagrange_strain, aancf::geometric_curvature>;
-using element_green_material = aancf::ancf_cable_element<double, aancf::green_lagrange_strain, aancf::material_curvature>;
-using element_engineering_geometric =
-    aancf::ancf_cable_element<double, aancf::engineering_strain, aancf::geometric_curvature>;
-using element_engineering_material =
-    aancf::ancf_cable_element<double, aancf::engineering_strain, aancf::material_curvature>;
+/// The element types a program can run (--axial-strain, --curvature, --dim): one instantiation of run_with
+/// each, the planar ones in run_loop_elements.cpp, the spatial ones in run_loop_spatial_elements.cpp.
+template <class AxialStrain, class Curvature, int Dim>
+using program_element = aancf::ancf_cable_element<double, AxialStrain, Curvature, Dim>;
+template <int Dim>
+struct program_elements {
+    using green_geometric = program_element<aancf::green_lagrange_strain, aancf::geometric_curvature, Dim>;
+    using green_material = program_element<aancf::green_lagrange_strain, aancf::material_curvature, Dim>;
+    using engineering_geometric = program_element<aancf::engineering_strain, aancf::geometric_curvature, Dim>;
+    using engineering_material = program_element<aancf::engineering_strain, aancf::material_curvature, Dim>;
+};
+using element_green_geometric = program_elements<2>::green_geometric;
+using element_green_material = program_elements<2>::green_material;
+using element_engineering_geometric = program_elements<2>::engineering_geometric;
+using element_engineering_material = program_elements<2>::engineering_material;
 
-/// Calls f(element_tag<Element>{}) with the element type of the strain measures the options name.
+/// Calls f(element_tag<Element>{}) with the element type of the strain measures and the dimension the options
+/// name; the spatial types only for a program that runs them (Spatial: a model with `spatial = true`).
 template <class Element>
 struct element_tag {
     using type = Element;
 };
-template <class F>
+template <int Dim, class F>
+decltype(auto) with_element_type_in(const cable_options& c, F&& f) {
+    using types = program_elements<Dim>;
+    const bool green = c.axial_strain == "green", geometric = c.curvature == "geometric";
+    if (green && geometric) return f(element_tag<typename types::green_geometric>{});
+    if (green) return f(element_tag<typename types::green_material>{});
+    if (geometric) return f(element_tag<typename types::engineering_geometric>{});
+    return f(element_tag<typename types::engineering_material>{});
+}
+template <bool Spatial = false, class F>
 decltype(auto) with_element_type(const cable_options& c, F&& f) {
-    if (c.axial_strain == "green" && c.curvature == "geometric") return f(element_tag<element_green_geometric>{});
-    if (c.axial_strain == "green") return f(element_tag<element_green_material>{});
-    if (c.curvature == "geometric") return f(element_tag<element_engineering_geometric>{});
-    return f(element_tag<element_engineering_material>{});
+    if constexpr (Spatial) {
+        if (c.dim == 3) return with_element_type_in<3>(c, std::forward<F>(f));
+    } else if (c.dim != 2) {
+        throw std::invalid_argument("--dim " + std::to_string(c.dim) + ": this program is planar");
+    }
+    return with_element_type_in<2>(c, std::forward<F>(f));
 }
 
 }  // namespace aancf_program

@@ -63,25 +63,33 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
     const double time_tolerance = 1e-9 * std::max(1.0, p.integrator.t_end);
     const run_checkpoint* restart = p.restart_from.get();
     auto problem = model.make_problem(p);
+    using problem_type = decltype(problem);
+    constexpr int dim = problem_type::dim, node_dofs = problem_type::node_dofs, element_dofs = problem_type::element_dofs;
+    constexpr bool spatial = dim == 3;
     const std::size_t tip_id = problem.mesh().node_at(problem.mesh().node_count() - 1).id;
 
     aancf::hht_options options;
     options.alpha = p.integrator.alpha;
     options.update = p.integrator.newton == "full" ? aancf::jacobian_update::every_iteration
                                                    : aancf::jacobian_update::when_slow;
-    aancf::hht_index3<aancf::chain_solver> stepper(options);  // the fastest policy (bench/stepper_bench)
+    // the fastest policy (bench/stepper_bench): the chain solver in blocks of a node's coordinates
+    aancf::hht_index3<aancf::block_chain_solver<node_dofs>> stepper(options);
     aancf::simulation sim(problem, stepper, model.initial_state(problem, p));
 
     health_monitor health(p.health, model.name);
     support_work work_of_supports;
     row_file history, events, snapshots, curvature, shape, probes;
+    // the headers of program.hpp; in space with z (and curvature.csv has |kappa|)
     const std::vector<output_file_slot> files = {
-        {"history.csv", "t,elements,tip_x,tip_y,tip_vx,tip_vy,kinetic,strain,gravity,dissipated,total\n", true, &history},
+        {"history.csv",
+         spatial ? "t,elements,tip_x,tip_y,tip_z,tip_vx,tip_vy,tip_vz,kinetic,strain,gravity,dissipated,total\n"
+                 : "t,elements,tip_x,tip_y,tip_vx,tip_vy,kinetic,strain,gravity,dissipated,total\n",
+         true, &history},
         {"events.csv", "t,action,element,x0,x1,length,dq_d0,dq_d1,energy_before,energy_after\n", true, &events},
-        {"snapshots.csv", "t,node,s,x,y\n", true, &snapshots},
+        {"snapshots.csv", spatial ? "t,node,s,x,y,z\n" : "t,node,s,x,y\n", true, &snapshots},
         {"curvature.csv", "t,s,curvature\n", true, &curvature},
-        {"shape.csv", "t,s,x,y\n", true, &shape},
-        {"probes.csv", "t,s,x,y\n", !p.output.probes.empty(), &probes}};
+        {"shape.csv", spatial ? "t,s,x,y,z\n" : "t,s,x,y\n", true, &shape},
+        {"probes.csv", spatial ? "t,s,x,y,z\n" : "t,s,x,y\n", !p.output.probes.empty(), &probes}};
     std::unique_ptr<aancf::vtk_collection> vtk;
     double next_vtk_time = 0, integration_time = 0, checkpoint_time = 0;
     std::size_t events_written = 0, mesh_changes_before = 0, checkpoints = 0;
@@ -101,32 +109,48 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
             vtk->write(state.t, aancf::sample_centre_line(cable, state.q, p.output.curvature_samples));
             next_vtk_time = (std::floor((state.t + time_tolerance) / p.output.vtk_every) + 1) * p.output.vtk_every;
         }
-        const std::size_t tip = 4 * *mesh.index_of(tip_id);
+        const auto tip = static_cast<Eigen::Index>(node_dofs * *mesh.index_of(tip_id));
         const auto e = sim.energies();
-        history.row(state.t, double(mesh.element_count()), state.q(tip), state.q(tip + 1), state.q_dot(tip),
-                    state.q_dot(tip + 1), e.kinetic, e.strain, e.gravity, e.dissipated, e.total);
+        if constexpr (spatial)
+            history.row(state.t, double(mesh.element_count()), state.q(tip), state.q(tip + 1), state.q(tip + 2),
+                        state.q_dot(tip), state.q_dot(tip + 1), state.q_dot(tip + 2), e.kinetic, e.strain, e.gravity,
+                        e.dissipated, e.total);
+        else
+            history.row(state.t, double(mesh.element_count()), state.q(tip), state.q(tip + 1), state.q_dot(tip),
+                        state.q_dot(tip + 1), e.kinetic, e.strain, e.gravity, e.dissipated, e.total);
         for (double s : p.output.probes) {
             const std::size_t i = mesh.element_containing(s);
             const auto& element = cable.element(i);
             const double x = std::clamp(s - mesh.element_start(i), 0.0, element.length());
-            const auto r = element.position(state.q.template segment<8>(4 * i), x);
-            probes.row(state.t, s, r(0), r(1));
+            const auto r = element.position(state.q.template segment<element_dofs>(node_dofs * i), x);
+            if constexpr (spatial)
+                probes.row(state.t, s, r(0), r(1), r(2));
+            else
+                probes.row(state.t, s, r(0), r(1));
         }
         history.flush();
         probes.flush();
         health.check_energy(state.t, e, work_of_supports.work());
         if (!snapshot) return;
-        for (std::size_t j = 0; j < mesh.node_count(); ++j)
-            snapshots.row(state.t, double(j), mesh.node_at(j).s, state.q(4 * j), state.q(4 * j + 1));
+        for (std::size_t j = 0; j < mesh.node_count(); ++j) {
+            const auto r = state.q.template segment<dim>(static_cast<Eigen::Index>(node_dofs * j));
+            if constexpr (spatial)
+                snapshots.row(state.t, double(j), mesh.node_at(j).s, r(0), r(1), r(2));
+            else
+                snapshots.row(state.t, double(j), mesh.node_at(j).s, r(0), r(1));
+        }
         for (std::size_t i = 0; i < mesh.element_count(); ++i) {
             const auto& element = cable.element(i);
-            const auto qe = state.q.template segment<8>(4 * i);
+            const auto qe = state.q.template segment<element_dofs>(node_dofs * i);
             for (int k = 0; k < p.output.curvature_samples; ++k) {
                 const double x = element.length() * k / (p.output.curvature_samples - 1);
-                curvature.row(state.t, mesh.element_start(i) + x, element.curvature(qe, x));
+                curvature.row(state.t, mesh.element_start(i) + x, aancf::curvature_scalar(element.curvature(qe, x)));
                 if (k + 1 < p.output.curvature_samples || i + 1 == mesh.element_count()) {
                     const auto r = element.position(qe, x);
-                    shape.row(state.t, mesh.element_start(i) + x, r(0), r(1));
+                    if constexpr (spatial)
+                        shape.row(state.t, mesh.element_start(i) + x, r(0), r(1), r(2));
+                    else
+                        shape.row(state.t, mesh.element_start(i) + x, r(0), r(1));
                 }
             }
         }
@@ -205,6 +229,11 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
     try {
         if (restart) {  // the state, the stepper, the monitors and the mesh hook as they were (docs/CHECKPOINT.md)
             const auto& c = *restart;
+            if (c.state.q.size() != static_cast<Eigen::Index>(node_dofs * c.nodes.size()))
+                throw std::invalid_argument("the checkpoint's state has " + std::to_string(c.state.q.size()) +
+                                            " coordinates for " + std::to_string(c.nodes.size()) + " nodes, not " +
+                                            std::to_string(node_dofs) + " per node as a cable in " +
+                                            std::to_string(dim) + "D has");
             problem.restore_mesh(aancf::line_mesh<double>::restore(c.nodes, static_cast<std::size_t>(c.next_node_id),
                                                                    static_cast<std::size_t>(c.topology_version)));
             sim.restore(c.state, c.simulation);
@@ -327,9 +356,10 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
     summary.final_time = sim.state().t;
     summary.wall_time = integration_time;
     summary.counters = c;
-    const std::size_t tip = 4 * *sim.problem().mesh().index_of(tip_id);
+    const auto tip = static_cast<Eigen::Index>(node_dofs * *sim.problem().mesh().index_of(tip_id));
     summary.tip_x = sim.state().q(tip);
     summary.tip_y = sim.state().q(tip + 1);
+    if constexpr (spatial) summary.tip_z = sim.state().q(tip + 2);
     summary.final_elements = sim.problem().mesh().element_count();
     if (model.final_state) model.final_state(sim.problem(), sim.state());
     report["status"] = summary.status;
@@ -366,5 +396,17 @@ run_summary run_with(const model_interface<Element>& model, const program_parame
         return run_with_hook<Element>(model, p, std::move(hook), folder, std::move(report));
     });
 }
+
+/// The explicit instantiations of run_with for the four element types of a dimension (run_loop.hpp's
+/// program_elements<DIM>), for run_loop_elements.cpp (2) and run_loop_spatial_elements.cpp (3).
+#define AANCF_PROGRAM_RUN_LOOPS(DIM)                                                                              \
+    template run_summary run_with(const model_interface<program_elements<DIM>::green_geometric>&,                 \
+                                  const program_parameters&, const run_folder&, nlohmann::json);                  \
+    template run_summary run_with(const model_interface<program_elements<DIM>::green_material>&,                  \
+                                  const program_parameters&, const run_folder&, nlohmann::json);                  \
+    template run_summary run_with(const model_interface<program_elements<DIM>::engineering_geometric>&,           \
+                                  const program_parameters&, const run_folder&, nlohmann::json);                  \
+    template run_summary run_with(const model_interface<program_elements<DIM>::engineering_material>&,            \
+                                  const program_parameters&, const run_folder&, nlohmann::json);
 
 }  // namespace aancf_program

@@ -29,6 +29,7 @@
 struct falling_cable_model {
     static constexpr const char* name = "falling_cable";
     static constexpr const char* description = "the paper's falling-cable benchmark";
+    static constexpr bool spatial = true;  ///< runs the spatial cable too (--dim 3: S1-S3 of issue 9)
 
     std::string support = "clamped";  ///< clamped | pinned, the condition at x = 0
     /// In space: the initial velocity along z, v_z(s) = V (s/L)^2 ("quadratic") or V s/L ("linear").
@@ -39,18 +40,32 @@ struct falling_cable_model {
 
     void add_options(CLI::App& app) {
         app.add_option("--support", support, "condition at x = 0: clamped | pinned")->capture_default_str();
+        app.add_option("--initial-velocity-profile", initial_velocity_profile,
+                       "with --dim 3: v_z(s) = V (s/L)^2 (quadratic) or V s/L (linear)")
+            ->capture_default_str();
+        app.add_option("--initial-velocity", initial_velocity, "with --dim 3: V of the initial v_z(s) [m/s]")
+            ->capture_default_str();
     }
 
-    void validate(const aancf_program::program_parameters&) const {
+    void validate(const aancf_program::program_parameters& p) const {
         if (support != "clamped" && support != "pinned")
             aancf_program::reject_option("support", "clamped or pinned", support);
         if (initial_velocity_profile != "quadratic" && initial_velocity_profile != "linear")
             aancf_program::reject_option("initial-velocity-profile", "quadratic or linear", initial_velocity_profile);
         if (!std::isfinite(initial_velocity))
             aancf_program::reject_option("initial-velocity", "finite", aancf_program::format_number(initial_velocity));
+        if (p.cable.dim == 2 && initial_velocity != 0)
+            aancf_program::reject_option("initial-velocity", "0 in the plane (the velocity is along z: give --dim 3)",
+                                         aancf_program::format_number(initial_velocity));
     }
 
-    void to_json(nlohmann::json& parameters) const { parameters["support"] = support; }
+    void to_json(nlohmann::json& parameters) const {
+        parameters["support"] = support;
+        if (parameters.value("dim", 2) == 3) {  // the planar run.json stays as it was
+            parameters["initial_velocity_profile"] = initial_velocity_profile;
+            parameters["initial_velocity"] = initial_velocity;
+        }
+    }
 
     /// The cable on its initial mesh with gravity along -y and the support at node 0.
     template <class Element>

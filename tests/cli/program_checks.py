@@ -7,6 +7,8 @@
     program_checks.py probes PROGRAM OUT             falling_cable --probes: probes.csv against history.csv
     program_checks.py taut-pulse PROGRAM OUT         taut_pulse: files, the left end's y(t), the wave speed
     program_checks.py health PROGRAM OUT             the health monitors on the paper's benchmark
+    program_checks.py spatial PROGRAM OUT            falling_cable --dim 3: the spatial files; the paper's
+                                                     benchmark in space equals the planar run; S3's energy
 
 Python's standard library only. Exits non-zero with a message on the first failed check.
 """
@@ -29,6 +31,13 @@ HEADERS = {
     "shape.csv": "t,s,x,y",
     "probes.csv": "t,s,x,y",
 }
+# --dim 3 (program.hpp): the positions and the tip velocity with z
+SPATIAL_HEADERS = dict(HEADERS, **{
+    "history.csv": "t,elements,tip_x,tip_y,tip_z,tip_vx,tip_vy,tip_vz,kinetic,strain,gravity,dissipated,total",
+    "snapshots.csv": "t,node,s,x,y,z",
+    "shape.csv": "t,s,x,y,z",
+    "probes.csv": "t,s,x,y,z",
+})
 
 
 def fail(message):
@@ -58,11 +67,22 @@ def read_report(out):
         return json.load(f)
 
 
+def headers_of(out):
+    """The documented headers of the run in `out`: planar, or spatial where its run.json says "dim": 3."""
+    path = os.path.join(out, "run.json")
+    if os.path.exists(path):
+        with open(path) as f:
+            if json.load(f).get("dim", 2) == 3:
+                return SPATIAL_HEADERS
+    return HEADERS
+
+
 def read_csv(out, name):
     """The rows of a documented CSV file, after checking its header and that every row is whole: ends with a
     newline, has the header's number of fields, and holds numbers (events.csv: its action column a word)."""
     path = os.path.join(out, name)
     check(os.path.exists(path), "no " + path)
+    HEADERS = headers_of(out)
     with open(path, newline="") as f:
         text = f.read()
     check(text.endswith("\n"), path + " ends in the middle of a row")
@@ -315,6 +335,67 @@ def health(program, out):
           (h["energy_balance"]["exceeded_at"], h["mesh_change_rate"]["exceeded_at"]))
 
 
+def spatial(program, out):
+    """falling_cable --dim 3 (issue 9). S1: the paper's cable, adaptive with lowered thresholds so that it
+    divides and merges within the run, in space and in the plane: the same mesh events, the same tip and
+    energies; z = 0 everywhere. S3 (pinned, undamped, v_z = V s/L): out of the plane, with the energy
+    conserved."""
+    common = ["--mesh", "adaptive", "--elements", "6", "--phi-max", "0.05", "--phi-min", "0.02", "--t-end", "0.3",
+              "--snapshots", "0.3", "--probes", "1.5,3", "--vtk-every", "0.1"]
+    runs = {}
+    for dim in (2, 3):
+        folder = os.path.join(out, "s1_%dd" % dim)
+        fresh(folder)
+        status, text, command = run(program, common + ["--dim", str(dim)], folder)
+        check(status == 0, command + " exited with %d: %s" % (status, text))
+        runs[dim] = check_all_csv(folder, names=tuple(HEADERS))
+        report = read_report(folder)
+        check(report.get("dim", 2) == dim and ("dim" in report) == (dim == 3),
+              folder + ': run.json "dim" is %r' % report.get("dim"))
+    planar, spatial_run = runs[2], runs[3]
+    check(len(planar["events.csv"]) > 0, "S1: no mesh change in 0.3 s: the check does not test adaptivity")
+    # Tolerance: the 3D run solves the same equations with 6 x 6 blocks; with the motion in the plane its
+    # z rows vanish exactly, and the planar rows differ only by the order of floating-point sums (measured
+    # ~1e-12 m; 1e-9 m is the issue's round-off standard, far below the 1e-3 m the tip moves per step).
+    for name, keys in (("history.csv", ("t", "elements", "tip_x", "tip_y", "tip_vx", "tip_vy", "kinetic", "strain",
+                                        "gravity", "dissipated", "total")),
+                       ("events.csv", ("t", "element", "x0", "x1", "length")),
+                       ("probes.csv", ("t", "s", "x", "y")), ("snapshots.csv", ("t", "node", "s", "x", "y")),
+                       ("shape.csv", ("t", "s", "x", "y")), ("curvature.csv", ("t", "s"))):
+        a, b = planar[name], spatial_run[name]
+        check(len(a) == len(b), "S1 %s: %d rows in the plane, %d in space" % (name, len(a), len(b)))
+        for row_a, row_b in zip(a, b):
+            for key in keys:
+                check(abs(row_a[key] - row_b[key]) <= 1e-9 * max(1.0, abs(row_a[key])),
+                      "S1 %s: %s = %r in the plane, %r in space" % (name, key, row_a[key], row_b[key]))
+            for key in ("tip_z", "tip_vz", "z"):
+                if key in row_b:
+                    check(row_b[key] == 0, "S1 %s: %s = %r, not 0" % (name, key, row_b[key]))
+        if name == "curvature.csv":  # |kappa| in space, the signed curvature in the plane
+            for row_a, row_b in zip(a, b):
+                check(abs(abs(row_a["curvature"]) - row_b["curvature"]) <= 1e-9 * max(1.0, abs(row_a["curvature"])),
+                      "S1 curvature.csv: %r in the plane, |kappa| = %r in space" % (row_a["curvature"],
+                                                                                   row_b["curvature"]))
+    with open(os.path.join(out, "s1_3d", "vtk", "cable_0000.vtp")) as f:
+        check(" 0\n" in f.read(), "S1 VTK: the points have no z")
+    # S3, undamped: the total energy stays within the planar program's standard (1e-3 of the peak kinetic
+    # energy, what the 2D runs keep at this dt; measured 5e-6 over 3 s on 36 elements)
+    folder = os.path.join(out, "s3")
+    fresh(folder)
+    status, text, command = run(program, ["--dim", "3", "--support", "pinned", "--damping", "0", "--elements", "6",
+                                          "--initial-velocity-profile", "linear", "--initial-velocity", "1",
+                                          "--t-end", "0.5", "--snapshots", "0.5"], folder)
+    check(status == 0, command + " exited with %d: %s" % (status, text))
+    history = check_all_csv(folder)["history.csv"]
+    check(abs(history[0]["tip_vz"] - 1) < 1e-12, "S3: initial tip v_z %r, expected V = 1 m/s" % history[0]["tip_vz"])
+    check(max(abs(r["tip_z"]) for r in history) > 0.1, "S3: the tip stays in the plane")
+    peak = max(r["kinetic"] for r in history)
+    drift = max(abs(r["total"] - history[0]["total"]) for r in history)
+    check(drift <= 1e-3 * peak, "S3: total energy drifts by %g J, peak kinetic %g J" % (drift, peak))
+    print("S1: %d rows and %d mesh events equal in the plane and in space; S3: energy drift %.3g of the peak "
+          "kinetic energy" % (len(planar["history.csv"]), len(planar["events.csv"]), drift / peak))
+
+
 def main():
     if len(sys.argv) < 4:
         print(__doc__, file=sys.stderr)
@@ -330,6 +411,8 @@ def main():
         probes(program, out)
     elif command == "health":
         health(program, out)
+    elif command == "spatial":
+        spatial(program, out)
     elif command == "taut-pulse":
         taut_pulse(program, out)
     else:

@@ -96,8 +96,9 @@ public:
         last_q_ = in.read_vector("look_ahead last_q");
         last_q_dot_ = in.read_vector("look_ahead last_q_dot");
         last_nodes_ = in.read_doubles("look_ahead last_nodes");
-        if (has_last_ && (last_nodes_.size() < 2 || last_q_.size() != Eigen::Index(4 * last_nodes_.size()) ||
-                          last_q_dot_.size() != last_q_.size()))
+        // 4 coordinates per node in the plane, 6 in space
+        const auto per_node = [&](Eigen::Index n) { return last_q_.size() == n * Eigen::Index(last_nodes_.size()); };
+        if (has_last_ && (last_nodes_.size() < 2 || !(per_node(4) || per_node(6)) || last_q_dot_.size() != last_q_.size()))
             in.fail("look_ahead: the last check's state has " + std::to_string(last_q_.size()) + " coordinates for " +
                     std::to_string(last_nodes_.size()) + " nodes");
         for (std::size_t j = 1; has_last_ && j < last_nodes_.size(); ++j)

@@ -22,14 +22,23 @@
 
 namespace aancf {
 
-/// The centre line sampled along the cable: points (x, y), their material coordinate s and curvature, and
-/// which samples are element nodes.
+/// The centre line sampled along the cable: points (x, y, z), their material coordinate s and curvature, and
+/// which samples are element nodes. A planar cable leaves z empty (z = 0 in the files).
 struct centre_line {
-    std::vector<double> x, y, s, curvature;
+    std::vector<double> x, y, z, s, curvature;
     std::vector<std::size_t> nodes;  ///< sample indices that are element nodes
 };
 
-/// Samples every element at `samples_per_element` points (both ends included; shared nodes once).
+/// The curvature as one number for outputs [1/m]: the signed curvature of a planar cable, the length
+/// |kappa| of the curvature vector of a spatial one.
+inline double curvature_scalar(double kappa) { return kappa; }
+template <class Derived>
+double curvature_scalar(const Eigen::MatrixBase<Derived>& kappa) {
+    return kappa.norm();
+}
+
+/// Samples every element at `samples_per_element` points (both ends included; shared nodes once), in the
+/// plane or in space.
 template <class Problem, class Vector>
 centre_line sample_centre_line(const Problem& problem, const Vector& q, int samples_per_element) {
     if (samples_per_element < 2)
@@ -39,22 +48,23 @@ centre_line sample_centre_line(const Problem& problem, const Vector& q, int samp
     const auto& mesh = problem.mesh();
     for (std::size_t i = 0; i < mesh.element_count(); ++i) {
         const auto& element = problem.element(i);
-        const auto e = q.template segment<8>(static_cast<Eigen::Index>(4 * i));
+        const auto e = q.template segment<Problem::element_dofs>(static_cast<Eigen::Index>(Problem::node_dofs * i));
         for (int k = i == 0 ? 0 : 1; k < samples_per_element; ++k) {
             const double x = element.length() * k / (samples_per_element - 1);
             if (k == 0 || k == samples_per_element - 1) line.nodes.push_back(line.x.size());
             const auto r = element.position(e, x);
             line.x.push_back(r(0));
             line.y.push_back(r(1));
+            if constexpr (Problem::dim == 3) line.z.push_back(r(2));
             line.s.push_back(mesh.element_start(i) + x);
-            line.curvature.push_back(element.curvature(e, x));
+            line.curvature.push_back(curvature_scalar(element.curvature(e, x)));
         }
     }
     return line;
 }
 
 /// Writes one .vtp file: the polyline through all samples, a vertex at every element node, and the point
-/// data s [m] and curvature [1/m].
+/// data s [m] and curvature [1/m] (curvature_scalar).
 inline void write_vtp(const std::filesystem::path& path, const centre_line& line) {
     std::ofstream out(path);
     if (!out) throw std::runtime_error("write_vtp: cannot write " + path.string());
@@ -69,7 +79,11 @@ inline void write_vtp(const std::filesystem::path& path, const centre_line& line
     for (double v : line.curvature) out << v << '\n';
     out << "</DataArray>\n</PointData>\n";
     out << "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-    for (std::size_t k = 0; k < n; ++k) out << line.x[k] << ' ' << line.y[k] << " 0\n";
+    for (std::size_t k = 0; k < n; ++k) {
+        out << line.x[k] << ' ' << line.y[k] << ' ';
+        if (k < line.z.size()) out << line.z[k] << '\n';
+        else out << "0\n";
+    }
     out << "</DataArray>\n</Points>\n";
     out << "<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
     for (std::size_t k : line.nodes) out << k << '\n';
