@@ -9,7 +9,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <type_traits>
+#include <vector>
 
 #include "aancf/element/ancf_cable.hpp"
 #include "aancf/element/quadrature.hpp"
@@ -35,11 +37,15 @@ template <class Element>
 using planar_of = element2<typename Element::axial_strain, typename Element::curvature_measure>;
 
 // A section with EA = EI/L^2 for L = 0.5 m (so that bending is not hidden behind the axial terms in max-norm
-// comparisons), separate damping times (a time used for the wrong term shows).
-aancf::cable_properties<double> balanced_section(aancf::damping_form form = aancf::damping_form::objective) {
+// comparisons), separate damping times (a time used for the wrong term shows); the objective damping's curvature
+// scale delta [1/m] (docs/SPATIAL.md section 5) the default unless given.
+constexpr double default_delta = aancf::cable_properties<double>::default_objective_damping_scale;
+aancf::cable_properties<double> balanced_section(aancf::damping_form form = aancf::damping_form::objective,
+                                                 double delta = default_delta) {
     return aancf::cable_properties<double>::section(1e6, 1200, 1e-2, 1e-2 * 0.25)
         .with_damping(0.05, 0.2)
-        .with_damping_form(form);
+        .with_damping_form(form)
+        .with_objective_damping_scale(delta);
 }
 
 double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
@@ -98,38 +104,80 @@ mat8 planar_part(const mat12& m) {
 
 const aancf::damping_form both_forms[] = {aancf::damping_form::objective, aancf::damping_form::global_rate};
 
-// The turning-of-khat part of the objective bending damping's stiffness (docs/SPATIAL.md, section 2), written
-// from the policy's public kappa and G = dkappa/d(r_x, r_xx) at the element's bending Gauss points:
-//   K_turn = Int EI C B^T G^T [(khat . kdot)(I - P) + khat kdot^T (I - P)] G B / |kappa| dx,  B = d(r_x, r_xx)/de.
+// The element's bending Gauss points as the policy sees them: kappa, G = dkappa/d(r_x, r_xx), kappa_dot = G x_dot,
+// B = d(r_x, r_xx)/de and the weight w L, from the policy's public evaluate().
+struct bending_point {
+    vec3 kappa, kappa_dot;
+    Eigen::Matrix<double, 3, 6> G;
+    Eigen::Matrix<double, 6, 12> B;
+    double weight;
+};
+template <class Element>
+std::vector<bending_point> bending_points(const Element& element, const vec12& e, const vec12& e_dot) {
+    std::vector<bending_point> out;
+    const double L = element.length();
+    const auto rule = aancf::gauss_legendre_unit<double>(element.orders().bending);
+    for (std::size_t k = 0; k < rule.size(); ++k) {
+        const auto s = aancf::hermite_shape(rule.points[k] * L, L);
+        bending_point p;
+        p.B.setZero();
+        for (int n = 0; n < 4; ++n) {
+            p.B.block<3, 3>(0, 3 * n) = s.dx(n) * Eigen::Matrix3d::Identity();
+            p.B.block<3, 3>(3, 3 * n) = s.dxx(n) * Eigen::Matrix3d::Identity();
+        }
+        const Eigen::Matrix<double, 6, 1> x = p.B * e, x_dot = p.B * e_dot;
+        const auto ev = Element::curvature_measure::template evaluate<double, false>(vec3(x.head<3>()),
+                                                                                     vec3(x.tail<3>()));
+        p.kappa = ev.value;
+        p.G = ev.jacobian;
+        p.kappa_dot = p.G * x_dot;
+        p.weight = rule.weights[k] * L;
+        out.push_back(p);
+    }
+    return out;
+}
+
+// The turning part of the objective bending damping's stiffness (docs/SPATIAL.md, section 2): with
+// u = P_delta kdot, P_delta = (kappa kappa^T + delta^2 I)/s, s = |kappa|^2 + delta^2, its derivative in kappa
+//   T = d(P_delta kdot)/dkappa = [(kappa . kdot) I + kappa kdot^T - 2 u kappa^T] / s,
+//   K_turn = Int EI C B^T G^T T G B dx.
 // Zero for the global-rate form.
 template <class Element>
 mat12 turning_term(const Element& element, const vec12& e, const vec12& e_dot) {
     mat12 K = mat12::Zero();
     const auto& p = element.properties();
     if (p.bending_damping_form != aancf::damping_form::objective) return K;
-    const double L = element.length();
-    const auto rule = aancf::gauss_legendre_unit<double>(element.orders().bending);
-    for (std::size_t k = 0; k < rule.size(); ++k) {
-        const auto s = aancf::hermite_shape(rule.points[k] * L, L);
-        Eigen::Matrix<double, 6, 12> B = Eigen::Matrix<double, 6, 12>::Zero();
-        for (int n = 0; n < 4; ++n) {
-            B.block<3, 3>(0, 3 * n) = s.dx(n) * Eigen::Matrix3d::Identity();
-            B.block<3, 3>(3, 3 * n) = s.dxx(n) * Eigen::Matrix3d::Identity();
-        }
-        const Eigen::Matrix<double, 6, 1> x = B * e, x_dot = B * e_dot;
-        const vec3 a = x.head<3>(), b = x.tail<3>();
-        const auto ev = Element::curvature_measure::template evaluate<double, false>(a, b);
-        const vec3 kdot = ev.jacobian * x_dot;
-        const double magnitude = ev.value.norm();
-        const vec3 unit = ev.value / magnitude;
-        const Eigen::Matrix3d normal = Eigen::Matrix3d::Identity() - unit * unit.transpose();
-        const Eigen::Matrix3d turn = (unit.dot(kdot) * normal + unit * (normal * kdot).transpose()) / magnitude;
-        K += rule.weights[k] * L * p.EI * p.damping_bending * B.transpose() * ev.jacobian.transpose() * turn *
-             ev.jacobian * B;
+    const double delta = p.objective_damping_scale;
+    for (const auto& b : bending_points(element, e, e_dot)) {
+        const double s = b.kappa.squaredNorm() + delta * delta;
+        const Eigen::Matrix3d P = (b.kappa * b.kappa.transpose() + delta * delta * Eigen::Matrix3d::Identity()) / s;
+        const vec3 u = P * b.kappa_dot;
+        const Eigen::Matrix3d turn = (b.kappa.dot(b.kappa_dot) * Eigen::Matrix3d::Identity() +
+                                      b.kappa * b.kappa_dot.transpose() - 2 * u * b.kappa.transpose()) / s;
+        K += b.weight * p.EI * p.damping_bending * b.B.transpose() * b.G.transpose() * turn * b.G * b.B;
     }
     return K;
 }
 
+// K and D by central differences of the forces (step h).
+template <class Element>
+void finite_difference_tangents(const Element& element, const vec12& e, const vec12& e_dot, double h, mat12& K_fd,
+                                mat12& D_fd) {
+    for (int j = 0; j < 12; ++j) {
+        vec12 plus = e, minus = e, Qp, Qm;
+        plus(j) += h;
+        minus(j) -= h;
+        element.internal_forces(plus, e_dot, Qp);
+        element.internal_forces(minus, e_dot, Qm);
+        K_fd.col(j) = -(Qp - Qm) / (2 * h);
+        vec12 vp = e_dot, vm = e_dot;
+        vp(j) += h;
+        vm(j) -= h;
+        element.internal_forces(e, vp, Qp);
+        element.internal_forces(e, vm, Qm);
+        D_fd.col(j) = -(Qp - Qm) / (2 * h);
+    }
+}
 }  // namespace
 
 TEMPLATE_TEST_CASE("3D element: K and D match central finite differences of the forces, both damping forms",
@@ -146,22 +194,8 @@ TEMPLATE_TEST_CASE("3D element: K and D match central finite differences of the 
         // Central differences with step h = 1e-6 relative to O(1) coordinates: truncation O(h^2 |Q'''|) ~ 1e-12 and
         // cancellation O(eps |Q| / h) ~ 1e-10 of max |K|; 1e-7 leaves room for the larger third derivatives of the
         // 1/|r_x|^p and |kappa| terms and still fails for any wrong term (those are O(1) relative).
-        const double h = 1e-6;
         mat12 K_fd, D_fd;
-        for (int j = 0; j < 12; ++j) {
-            vec12 plus = e, minus = e, Qp, Qm;
-            plus(j) += h;
-            minus(j) -= h;
-            element.internal_forces(plus, e_dot, Qp);
-            element.internal_forces(minus, e_dot, Qm);
-            K_fd.col(j) = -(Qp - Qm) / (2 * h);
-            vec12 vp = e_dot, vm = e_dot;
-            vp(j) += h;
-            vm(j) -= h;
-            element.internal_forces(e, vp, Qp);
-            element.internal_forces(e, vm, Qm);
-            D_fd.col(j) = -(Qp - Qm) / (2 * h);
-        }
+        finite_difference_tangents(element, e, e_dot, 1e-6, K_fd, D_fd);
         CHECK(relative_difference(K, K_fd) < 1e-7);
         CHECK(relative_difference(D, D_fd) < 1e-7);
 
@@ -175,9 +209,9 @@ TEMPLATE_TEST_CASE("3D element: K and D match central finite differences of the 
         const mat12 expected = c_D * D + c_K * K;
         // the same terms summed in another order: round-off of the largest entries
         CHECK(relative_difference(A, expected) < 1e-13);
-        // the symmetric kernel: the symmetric part, without the turning-of-khat term of the objective form
-        const mat12 frozen = expected - c_K * turning_term(element, e, e_dot);
-        const mat12 symmetric = (frozen + frozen.transpose()) / 2;
+        // the symmetric kernel: the symmetric part, with the turning term of the objective form (bounded by
+        // |kappa_dot|/delta: docs/SPATIAL.md section 5), which is > 1e-6 of K here: leaving it out would show
+        const mat12 symmetric = (expected + expected.transpose()) / 2;
         for (int c = 0; c < 12; ++c)
             for (int r = 0; r <= c; ++r) CHECK(std::abs(A_upper(r, c) - symmetric(r, c)) <= 1e-13 * max_abs(symmetric));
         if (form == aancf::damping_form::objective) CHECK(max_abs(turning_term(element, e, e_dot)) > 1e-6 * max_abs(K));
@@ -245,7 +279,8 @@ TEMPLATE_TEST_CASE("3D element: rigid motions give no elastic force; only object
         const vec3 w = 2.5 * vec3(uniform(random), uniform(random), uniform(random));
         const vec12 rigid = rigid_velocity(e_rotated, w, vec3(uniform(random), uniform(random), uniform(random)));
         for (const auto form : both_forms) {
-            const TestType damped(L, balanced_section(form));
+            // the unregularised objective form (delta = 0): exactly objective (the regularised one is tested below)
+            const TestType damped(L, balanced_section(form, 0.0));
             vec12 Q_moving, Q_rest;
             damped.internal_forces(e_rotated, rigid, Q_moving);
             damped.internal_forces(e_rotated, vec12::Zero(), Q_rest);
@@ -262,6 +297,141 @@ TEMPLATE_TEST_CASE("3D element: rigid motions give no elastic force; only object
             }
         }
     }
+}
+
+namespace {
+// A nearly straight element in general position: straight along t, unstretched, its end slope turned by
+// `turn` [rad] towards n (perpendicular to t), so that |kappa| L ~ turn.
+vec12 nearly_straight_element(double L, double turn) {
+    const vec3 t = vec3(0.8, 0.4, 0.1).normalized();
+    const vec3 n = t.cross(vec3(0.2, -0.5, 0.9)).normalized();
+    const vec3 r0(0.1, -0.2, 0.3);
+    vec12 e;
+    e << r0, t, r0 + L * t, t + turn * n;
+    return e;
+}
+
+// The damping force of the element at (e, e_dot), -D e_dot: the Kelvin-Voigt force is linear in e_dot (P_delta
+// depends on kappa only), so this is Q(e, e_dot) - Q(e, 0) without the cancellation against the elastic force.
+template <class Element>
+vec12 damping_force(const Element& element, const vec12& e, const vec12& e_dot) {
+    vec12 Q;
+    mat12 K, D;
+    element.internal_forces_and_tangents(e, e_dot, Q, K, D);
+    return -D * e_dot;
+}
+
+}  // namespace
+
+TEST_CASE("3D element: the regularised objective damping near a straight cable: an exact, bounded tangent and the "
+          "global rate", "[spatial][element][damping][straight]") {
+    const double L = 0.5, delta = 1e-2;
+    // |kappa| L ~ 1e-9: above straight_angle (1e-10), so the unregularised form projects on khat there
+    const vec12 e = nearly_straight_element(L, 1e-9), e_dot = some_velocity();
+    const green_geometric regularised(L, balanced_section(aancf::damping_form::objective, delta));
+    const green_geometric unregularised(L, balanced_section(aancf::damping_form::objective, 0.0));
+    const green_geometric global(L, balanced_section(aancf::damping_form::global_rate));
+    double largest_curvature = 0;
+    for (const auto& b : bending_points(regularised, e, e_dot)) largest_curvature = std::max(largest_curvature, b.kappa.norm());
+    REQUIRE(largest_curvature * L > 1e-10);
+    REQUIRE(largest_curvature * L < 1e-8);
+
+    vec12 Q, Q_global, Q_unregularised;
+    mat12 K, D, K_global, D_global, K_unregularised, D_unregularised;
+    regularised.internal_forces_and_tangents(e, e_dot, Q, K, D);
+    global.internal_forces_and_tangents(e, e_dot, Q_global, K_global, D_global);
+    unregularised.internal_forces_and_tangents(e, e_dot, Q_unregularised, K_unregularised, D_unregularised);
+
+    // The exact tangent. Central differences: the quadratic term kappa x (kdot x kappa)/delta^2 of u, composed with
+    // the nonlinear kappa(e) and G(e), gives a truncation ~ h^2 EI C |kdot| |dkappa/de|^2 |dG/de| / delta^2, measured
+    // 0.37 h^2/1e-6 of max |K| (1e-6 relative at h = 1e-6, 1e-8 at h = 1e-7, scaling as h^2/delta^2; the bent
+    // state's test has |kappa| >> delta and no such term); cancellation eps |Q| / h stays ~1e-9 relative at 1e-7.
+    mat12 K_fd, D_fd;
+    finite_difference_tangents(regularised, e, e_dot, 1e-7, K_fd, D_fd);
+    CHECK(relative_difference(K, K_fd) < 1e-7);
+    CHECK(relative_difference(D, D_fd) < 1e-7);
+
+    // Where the cable is straight, P_delta = I - O(|kappa|^2/delta^2) (here 1e-13): the global-rate form's force and
+    // D to round-off, and its K plus the turning term, O(EI C |kappa| |kdot| / delta^2 |G|^2), which vanishes with
+    // |kappa| (measured 1.5e-4 of K here). K - K_global is that term to the round-off of K's sums (measured 5e-12
+    // of max |K|; 1e-10 is 1e-6 of the turning term, which is checked with that accuracy).
+    CHECK(relative_difference(Q, Q_global) < 1e-12);
+    CHECK(relative_difference(D, D_global) < 1e-12);
+    const mat12 turning = turning_term(regularised, e, e_dot);
+    CHECK(max_abs(K - K_global - turning) < 1e-10 * max_abs(K_global));
+    CHECK(max_abs(turning) > 1e-5 * max_abs(K_global));
+    CHECK(max_abs(turning) < 1e-3 * max_abs(K_global));
+    // The unregularised form damps only the rate along khat (an O(1) different force) and its tangent has the
+    // turning of khat, ~ EI C |kdot| / |kappa|: ~1e9 times the global-rate tangent here.
+    CHECK(relative_difference(Q_unregularised, Q_global) > 1e-2);
+    CHECK(max_abs(K_unregularised) > 1e4 * max_abs(K_global));
+    WARN("nearly straight (|kappa| L = " << largest_curvature * L << "): max |K| regularised " << max_abs(K)
+                                          << ", global rate " << max_abs(K_global) << ", unregularised "
+                                          << max_abs(K_unregularised));
+
+    // A rigid rotation of the nearly straight element: the regularised form damps kdot = w x kappa as the global
+    // rate does (to |kappa|^2/delta^2: both forms compute the same kdot, and u = kdot - O(1e-13) kdot); the
+    // unregularised one does not (khat . (w x kappa) = 0, to the round-off of kdot, ~1e-16 |G| |x_dot| against
+    // |w x kappa| ~ 1e-8: 1e-7 relative at most). The damping force here as Q(e, v) - Q(e, 0): the elastic force
+    // of the nearly straight element is of the damping force's size, while -D v would cancel terms 1e9 larger.
+    const vec12 rigid = rigid_velocity(e, vec3(0.7, -1.9, 1.3), vec3(0.3, 0.2, -0.1));
+    const auto moving_minus_rest = [&](const green_geometric& element) {
+        vec12 Q_moving, Q_rest;
+        element.internal_forces(e, rigid, Q_moving);
+        element.internal_forces(e, vec12::Zero(), Q_rest);
+        return vec12(Q_moving - Q_rest);
+    };
+    const vec12 F = moving_minus_rest(regularised), F_global = moving_minus_rest(global);
+    CHECK(max_abs(F_global) > 0);
+    CHECK(relative_difference(F, F_global) < 1e-12);
+    CHECK(max_abs(moving_minus_rest(unregularised)) < 1e-4 * max_abs(F_global));
+}
+
+TEST_CASE("cable_properties: the objective damping scale delta is validated, naming it", "[spatial][properties]") {
+    const auto section = balanced_section();
+    CHECK(section.objective_damping_scale == default_delta);
+    CHECK(section.with_objective_damping_scale(0.0).objective_damping_scale == 0.0);  // the unregularised form
+    CHECK_THROWS_WITH(section.with_objective_damping_scale(-1e-3), Catch::Contains("objective_damping_scale"));
+    CHECK_THROWS_AS(section.with_objective_damping_scale(std::nan("")), std::invalid_argument);
+    CHECK_THROWS_AS(section.with_objective_damping_scale(HUGE_VAL), std::invalid_argument);
+}
+
+TEST_CASE("3D element: the regularised objective damping of a rigidly rotating bent cable is O(delta^2/|kappa|^2) "
+          "of the global rate's", "[spatial][element][damping][rigid]") {
+    const double L = 0.5;
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, vec3(0.3, -0.8, 0.5).normalized()).toRotationMatrix();
+    const vec12 e = rotated(bent_element(L), R, vec3(0.2, 0.1, -0.4));
+    const vec3 w(1.7, -0.6, 2.1);
+    const vec12 rigid = rigid_velocity(e, w, vec3(-0.3, 0.5, 0.2));
+    const green_geometric global(L, balanced_section(aancf::damping_form::global_rate));
+    const vec12 F_global = damping_force(global, e, rigid);
+    double smallest_curvature = 1e300;
+    for (const auto& b : bending_points(global, e, rigid)) smallest_curvature = std::min(smallest_curvature, b.kappa.norm());
+    REQUIRE(smallest_curvature > 0.5);  // a bent element: delta << |kappa|
+    vec12 scaled[2];
+    const double deltas[2] = {1e-3, 1e-2};
+    for (int k = 0; k < 2; ++k) {
+        const double delta = deltas[k];
+        const green_geometric element(L, balanced_section(aancf::damping_form::objective, delta));
+        const vec12 F = damping_force(element, e, rigid);
+        // Exactly: kdot = w x kappa is normal to kappa, so P_delta kdot = delta^2/(|kappa|^2 + delta^2) kdot at each
+        // Gauss point (and the axial rate vanishes); the force written from the policy's public kappa and G
+        // agrees to round-off: the force is delta^2/s ~ 4e-7 of the terms it is summed from (P_delta's O(1)
+        // entries, rounded to 1e-16, applied to O(1) rates), so 1e-16/4e-7 = 3e-10 times the cancellation
+        // among the 12 products -D e_dot (measured 1.3e-8 at delta = 1e-3); 1e-7 still fails for any wrong factor.
+        vec12 expected = vec12::Zero();
+        const auto& p = element.properties();
+        for (const auto& b : bending_points(element, e, rigid))
+            expected -= b.weight * p.EI * p.damping_bending * delta * delta / (b.kappa.squaredNorm() + delta * delta) *
+                        b.B.transpose() * b.G.transpose() * b.kappa_dot;
+        CHECK(relative_difference(F, expected) < 1e-7);
+        // |F| <= delta^2/|kappa|_min^2 of the global-rate force's terms (a factor 2 for the mixing of Gauss points)
+        CHECK(max_abs(F) < 2 * delta * delta / (smallest_curvature * smallest_curvature) * max_abs(F_global));
+        scaled[k] = F / (delta * delta);
+    }
+    // F / delta^2 = Sum_g f_g / (|kappa_g|^2 + delta^2) tends to a limit as delta -> 0 with a relative change
+    // O(delta^2/|kappa|^2) (<= 4e-4 here): the force scales as delta^2 (a linear scaling would differ by 10 x)
+    CHECK(relative_difference(scaled[0], scaled[1]) < 2 * deltas[1] * deltas[1] / (smallest_curvature * smallest_curvature));
 }
 
 TEMPLATE_TEST_CASE("3D element: mass matrix and gravity are the integrals of rho A S^T S and rho A S^T g",
@@ -539,6 +709,37 @@ TEST_CASE("S1 (the paper's cable at rest) stays in its plane; S2 (clamped, dampe
     }
     CHECK(energy_error < 1e-2 * peak);
     CHECK(s2.back().energy.dissipated > 0);
+}
+
+TEST_CASE("S2 on 144 elements: the regularised objective damping steps through the straight release",
+          "[spatial][benchmark][S2][damping]") {
+    // The cable is released straight and moving (|kappa| ~ 0 where the rate kappa_dot is not): the unregularised
+    // form failed the first step here (12 halvings, docs/SPATIAL.md section 5). 0.1 s = 400 steps of 2.5e-4 s, the
+    // phase in which the cable first bends.
+    const auto model = spatial_model("clamped", "quadratic", 2.0);
+    aancf_program::program_parameters p;
+    p.cable.damping = 0.1;
+    p.mesh.elements = 144;
+    model.validate(p);
+    auto cable = model.make_problem<aancf::spatial_cable_element<>>(p);
+    REQUIRE(cable.properties().bending_damping_form == aancf::damping_form::objective);
+    REQUIRE(cable.properties().objective_damping_scale == default_delta);
+    aancf::hht_options options;
+    options.alpha = p.integrator.alpha;
+    aancf::hht_index3<aancf::spatial_chain_solver> stepper(options);
+    aancf::simulation sim(cable, stepper, model.initial_state(cable, p));
+    const double E0 = sim.energies().total;
+    sim.run_to(0.1, p.integrator.dt);
+    const auto& n = sim.stepper().counters();
+    // no step rejected; Newton in a few iterations per step (measured ~2, the global-rate form ~1.5; the
+    // unregularised form needed > 10 with rejections on 36 elements): 4 leaves room and fails for a broken tangent
+    CHECK(n.rejected_steps == 0);
+    CHECK(static_cast<double>(n.newton_iterations) < 4.0 * static_cast<double>(n.steps));
+    // the energy balance T + U + V + W_d holds to HHT's numerical dissipation, as in the S2 test above
+    const auto e = sim.energies();
+    CHECK(std::abs(e.total - E0) < 1e-2 * (e.kinetic + e.strain));
+    CHECK(e.dissipated > 0);
+    CHECK(std::abs(sim.problem().tip_position(sim.state().q)(2)) > 0.05);  // moving out of the plane
 }
 
 // ------------------------------------------------------------------------------------------------------------

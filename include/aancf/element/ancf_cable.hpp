@@ -16,14 +16,17 @@
 ///
 /// In space the curvature is the vector kappa = (r_x x r_xx)/|r_x|^p, the energy 1/2 EI |kappa|^2 (isotropic
 /// bending, no torsion), and the bending damping acts on the rate properties.bending_damping_form names
-/// (docs/SPATIAL.md section 2): objective, d|kappa|/dt (zero under any rigid motion), or global-rate, kappa_dot
-/// (established codes' form). In the plane the element is, to the bit, what it always was.
+/// (docs/SPATIAL.md sections 2 and 5): objective, P_delta kappa_dot (the rate of |kappa| where the cable is bent
+/// beyond the curvature scale delta = properties.objective_damping_scale, zero under a rigid motion there, and
+/// the global rate where it is straight), or global-rate, kappa_dot (established codes' form). In the plane the
+/// element is, to the bit, what it always was.
 ///
 /// The tangents are analytic: each strain measure returns its gradient and Hessian in (r_x, r_xx), and
 /// with B = dr_x/de (or [dr_x/de; dr_xx/de]) the chain rule gives deps/de = B^T grad and
 /// d2eps/de2 = B^T H B exactly. Automatic differentiation of the same code would cost several times more
 /// per element (bench/element_bench prints the cost of this path).
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products (the spatial curvature and its damping)
 #include <array>
 #include <cmath>
 #include <memory>
@@ -104,10 +107,10 @@ public:
     using matrix8 = element_matrix;
     /// The curvature: a scalar in the plane, a vector in space.
     using curvature_type = std::conditional_t<Dim == 2, Scalar, space_vector>;
-    /// The curvature the objective damping treats as straight, as an angle over the element: below
-    /// |kappa| L = this [rad] the direction kappa/|kappa| is round-off (a straight element's r_xx is ~1e-16 of
-    /// |r|/L^2), and the damped rate is kappa_dot itself (which a rigid rotation makes O(|kappa|), so the
-    /// form stays objective there). See docs/SPATIAL.md section 2.
+    /// The curvature the objective damping treats as straight, as an angle over the element: where both
+    /// |kappa| L and delta L are below this [rad] (only with delta ~ 0: the unregularised form), the direction
+    /// kappa/|kappa| is round-off (a straight element's r_xx is ~1e-16 of |r|/L^2), and the damped rate is
+    /// kappa_dot itself. See docs/SPATIAL.md section 2.
     static constexpr double straight_angle = 1e-10;
 
     /// An element of reference length `length` [m]. Throws std::invalid_argument on a non-positive or
@@ -225,7 +228,7 @@ public:
     }
 
     /// Damping power -e_dot^T Q_d = Int (C_a EA eps_dot^2 + C_b EI kappa_dot^2) dx >= 0 [W] (in space kappa_dot^2
-    /// is (d|kappa|/dt)^2 or |kappa_dot|^2, as the damping form says).
+    /// is kappa_dot^T P_delta kappa_dot or |kappa_dot|^2, as the damping form says).
     template <class E, class V>
     Scalar damping_power(const E& e, const V& e_dot) const {
         Scalar power =
@@ -272,10 +275,9 @@ public:
 
     /// Q = Q_e + Q_d and the upper triangle of the symmetric part of c_D D + c_K K (what a symmetric solver
     /// reads; the strictly lower triangle of A is left unset): half the tangent's work. damping_power as
-    /// in internal_forces(). In space, with the objective damping form, K here holds khat fixed: the
-    /// turning term of (2.1) in docs/SPATIAL.md, unbounded and indefinite near an inflection point, is left
-    /// out of this iteration matrix (it would make it indefinite and the stepper reject steps), so Newton
-    /// converges a little slower there; the forces and the other tangents are exact.
+    /// in internal_forces(). In space, with the objective damping form, it includes the symmetric part of the
+    /// turning of P_delta (docs/SPATIAL.md sections 2 and 5), bounded by 2 |kappa_dot|/delta; without it Newton
+    /// converged slowly on a cable moving through a straight state (measured on S2).
     template <class E, class V>
     void internal_forces_and_symmetric_tangent(const E& e, const V& e_dot, Scalar c_D, Scalar c_K, vector8& Q,
                                                matrix8& A, Scalar* damping_power = nullptr) const {
@@ -375,7 +377,7 @@ private:
             const auto ev = evaluate_measure<Measure, false>(p, e);
             if constexpr (vector_valued<Measure>) {
                 const damped_rate rate = damped_rate_of(ev.value, (ev.jacobian * variables_at<n>(p, e_dot)).eval());
-                power += p.weight * stiffness * damping * rate.rate.squaredNorm();
+                power += p.weight * stiffness * damping * rate.power_density;
             } else {
                 const Scalar rate = ev.gradient.dot(variables_at<n>(p, e_dot));
                 power += p.weight * stiffness * damping * rate * rate;
@@ -407,31 +409,37 @@ private:
         }
     }
 
-    /// The rate of the spatial curvature vector that the bending damping acts on (docs/SPATIAL.md section 2), from
-    /// kappa and kappa_dot = G x_dot: objective, u = P kappa_dot with P = khat khat^T, khat = kappa/|kappa| (the
-    /// rate of |kappa| along khat); global-rate, or where the element is straight (|kappa| L <= straight_angle),
-    /// u = kappa_dot, P = I.
+    /// The rate of the spatial curvature vector that the bending damping acts on (docs/SPATIAL.md sections 2 and 5),
+    /// from kappa and kappa_dot = G x_dot: objective, u = P_delta kappa_dot with
+    ///   P_delta = (kappa kappa^T + delta^2 I)/(|kappa|^2 + delta^2) = I - (|kappa|^2 I - kappa kappa^T)/s,
+    ///   s = |kappa|^2 + delta^2,  u = kappa_dot - kappa x (kappa_dot x kappa)/s
+    /// (delta = properties.objective_damping_scale; written so that in a plane, kappa || kappa_dot, u = kappa_dot
+    /// to the bit); global-rate, or where both |kappa| L and delta L are <= straight_angle, u = kappa_dot, P = I.
     struct damped_rate {
         Eigen::Matrix<Scalar, 3, 1> rate;       ///< u
-        Eigen::Matrix<Scalar, 3, 3> projector;  ///< P = du/dkappa_dot
-        bool projected;                         ///< P = khat khat^T (else I)
-        Eigen::Matrix<Scalar, 3, 1> unit;       ///< khat (if projected)
-        Scalar magnitude;                       ///< |kappa|
+        Eigen::Matrix<Scalar, 3, 3> projector;  ///< P_delta = du/dkappa_dot (symmetric)
+        bool projected;                         ///< P = P_delta (else I)
+        Scalar scale;                           ///< s = |kappa|^2 + delta^2 (if projected)
+        Scalar power_density;                   ///< kappa_dot . u = kappa_dot^T P kappa_dot >= 0
     };
     damped_rate damped_rate_of(const Eigen::Matrix<Scalar, 3, 1>& kappa, const Eigen::Matrix<Scalar, 3, 1>& kappa_dot) const {
         using std::sqrt;
         damped_rate out;
-        out.magnitude = sqrt(kappa.squaredNorm());
+        const Scalar squared = kappa.squaredNorm(), delta = properties_.objective_damping_scale;
+        const Scalar magnitude = sqrt(squared);
         out.projected = properties_.bending_damping_form == damping_form::objective &&
-                        out.magnitude * length_ > Scalar(straight_angle);
+                        (magnitude > delta ? magnitude : delta) * length_ > Scalar(straight_angle);
         if (out.projected) {
-            out.unit = kappa / out.magnitude;
-            out.projector = out.unit * out.unit.transpose();
-            out.rate = out.unit.dot(kappa_dot) * out.unit;
+            out.scale = squared + delta * delta;
+            out.rate = kappa_dot - kappa.cross(kappa_dot.cross(kappa)) / out.scale;
+            out.projector = (kappa * kappa.transpose() - squared * Eigen::Matrix<Scalar, 3, 3>::Identity()) / out.scale;
+            out.projector.diagonal().array() += Scalar(1);
+            out.power_density = kappa_dot.dot(out.rate);
         } else {
-            out.unit.setZero();
+            out.scale = 0;
             out.projector.setIdentity();
             out.rate = kappa_dot;
+            out.power_density = kappa_dot.squaredNorm();
         }
         return out;
     }
@@ -439,10 +447,10 @@ private:
     /// The bending term in space, kappa a 3-vector with Jacobian G = dkappa/dx (3 x 6) and component Hessians
     /// H_i: with u the damped rate (damped_rate_of) and s = X (kappa + C u),
     ///   Q -= w G^T s (expanded),   D += w X C G^T P G,
-    ///   K += w [X G^T (G + C du/dx) + sum_i s_i H_i],   du/dx = P R + (objective) [(khat . kdot)(I - P) +
-    ///        khat kdot^T (I - P)] G / |kappa|,   R = [(H_i x_dot)^T]_i,
-    /// the last term the turning of khat (dkhat = (I - P) dkappa / |kappa|), left out of the Symmetric kernel
-    /// (see internal_forces_and_symmetric_tangent). Arguments as accumulate().
+    ///   K += w [X G^T (G + C du/dx) + sum_i s_i H_i],   du/dx = P R + (objective) T G,   R = [(H_i x_dot)^T]_i,
+    ///   T = du/dkappa = [(kappa . kdot) I + kappa kdot^T - 2 u kappa^T] / s   (|T| <= 2 |kdot|/delta),
+    /// T the turning of P_delta with kappa (in the Symmetric kernel its symmetric part, as for every term).
+    /// Arguments as accumulate().
     template <class Measure, bool WithTangents, bool Symmetric, class E, class V>
     void accumulate_vector(const unit_points& points, Scalar stiffness, Scalar damping, const E& e_vector,
                            const V& e_dot_vector, vector8& Q, matrix8* K, matrix8* D, Scalar c_D, Scalar c_K,
@@ -465,7 +473,7 @@ private:
             const vector3 kappa_dot = G * x_dot;
             const damped_rate u = damped_rate_of(ev.value, kappa_dot);
             const vector3 resultant = stiffness * (ev.value + C * u.rate);
-            if (power) *power += p.weight * stiffness * C * u.rate.squaredNorm();
+            if (power) *power += p.weight * stiffness * C * u.power_density;
             const vector_n force = p.weight * (G.transpose() * resultant);
             force_matrix.noalias() -= force.template head<Dim>() * p.dx.transpose();
             force_matrix.noalias() -= force.template tail<Dim>() * p.dxx.transpose();
@@ -476,11 +484,11 @@ private:
                 for (int i = 0; i < 3; ++i)
                     rate_jacobian.row(i) = (ev.hessians[static_cast<std::size_t>(i)] * x_dot).transpose();
                 rate_jacobian = (u.projector * rate_jacobian).eval();
-                if (u.projected && !Symmetric) {  // the turning of khat (not in the iteration matrix)
-                    const matrix3 normal = matrix3::Identity() - u.projector;
-                    const Scalar along = u.unit.dot(kappa_dot);
-                    rate_jacobian.noalias() +=
-                        ((along * normal + u.unit * (normal * kappa_dot).transpose()) * G) / u.magnitude;
+                if (u.projected) {  // the turning of P_delta with kappa
+                    const vector3& kappa = ev.value;
+                    matrix3 turning = kappa * kappa_dot.transpose() - 2 * u.rate * kappa.transpose();
+                    turning.diagonal().array() += kappa.dot(kappa_dot);
+                    rate_jacobian.noalias() += (turning * G) / u.scale;
                 }
                 matrix_n curvature_hessian = resultant(0) * ev.hessians[0];
                 curvature_hessian.noalias() += resultant(1) * ev.hessians[1];

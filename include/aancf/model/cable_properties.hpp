@@ -85,6 +85,15 @@ struct cable_properties {
     Scalar damping_bending = 0;  ///< Kelvin-Voigt time of the bending term [s], >= 0
     /// The rate the bending damping acts on in space (docs/SPATIAL.md section 2); no effect in the plane.
     aancf::damping_form bending_damping_form = aancf::damping_form::objective;
+    /// The curvature scale delta [1/m] of the objective bending damping in space (docs/SPATIAL.md sections 2 and 5):
+    /// it damps P_delta kappa_dot, P_delta = (kappa kappa^T + delta^2 I)/(|kappa|^2 + delta^2), the rate of |kappa|
+    /// where |kappa| >> delta (objective to delta^2/|kappa|^2) and the global rate kappa_dot where the cable is
+    /// straight, smoothly (its tangent bounded by 2 |kappa_dot|/delta). A property of the section, not of the mesh,
+    /// so that refining or adapting the mesh does not change the model. >= 0; 0 is the unregularised form, whose
+    /// tangent grows like 1/|kappa| near a straight point. No effect in the plane or with the global-rate form.
+    Scalar objective_damping_scale = Scalar(default_objective_damping_scale);
+    /// The default delta [1/m]: see docs/SPATIAL.md section 5 for the choice.
+    static constexpr double default_objective_damping_scale = 1e-2;
 
     /// A solid circular section of diameter d [m]: A = pi d^2/4, I = pi d^4/64; C [s] on both terms.
     static cable_properties circular(Scalar youngs_modulus, Scalar density, Scalar diameter, Scalar damping = 0) {
@@ -133,6 +142,13 @@ struct cable_properties {
         p.bending_damping_form = form;
         return p;
     }
+    /// A copy with the objective damping's curvature scale delta [1/m] (>= 0; see objective_damping_scale).
+    cable_properties with_objective_damping_scale(Scalar delta) const {
+        cable_properties p = *this;
+        p.objective_damping_scale = delta;
+        p.validate();
+        return p;
+    }
 
     Scalar axial_stiffness() const { return EA; }     ///< EA [N]
     Scalar bending_stiffness() const { return EI; }   ///< EI [N m^2]
@@ -147,6 +163,7 @@ struct cable_properties {
         require_positive(rhoA, "cable_properties", "rhoA (mass per length)", "kg/m");
         require_non_negative(damping_axial, "cable_properties", "damping_axial", "s");
         require_non_negative(damping_bending, "cable_properties", "damping_bending", "s");
+        require_non_negative(objective_damping_scale, "cable_properties", "objective_damping_scale (delta)", "1/m");
     }
 };
 
