@@ -8,8 +8,14 @@
 //                v_z = s/L m/s) at 3 s on uniform meshes of 36 and 144 elements: the tip position; for S3 the
 //                largest relative change of the angular momentum about the vertical axis through the pin and
 //                the largest energy balance error |T + U + V + W_d - E_0| relative to the peak T + U.
+//   damping    - S2 on 36 and 144 elements with the bending damping forms side by side in one run (docs/SPATIAL.md
+//                section 5): global-rate, then objective with each curvature scale delta given (by default the
+//                default delta and delta = 0, the unregularised form): wall time (and its ratio to the global-rate run),
+//                steps, rejected steps, Newton iterations per step and the tip at t_end (3 s by default), or
+//                where the step failed.
 //
 //     spatial_bench [cost | scenarios | all = default]
+//     spatial_bench damping [t_end [delta [delta ...]]]      (t_end [s], delta [1/m])
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -149,6 +155,63 @@ void scenario(const char* name, const char* support, const char* profile, double
     std::printf("  [%.1f s]\n", seconds_since(start));
 }
 
+// S2 with the given bending damping form and curvature scale delta [1/m]: the falling_cable model's cable and clamp
+// (model.make_problem), with the properties changed.
+void damping_run(const char* label, aancf::damping_form form, double delta, int elements, double t_end,
+                 double global_rate_seconds, double* seconds_out) {
+    falling_cable_model model;
+    model.initial_velocity_profile = "quadratic";
+    model.initial_velocity = 2.0;
+    aancf_program::program_parameters p;
+    p.cable.damping = 0.1;
+    p.mesh.elements = elements;
+    model.validate(p);
+    const auto& c = p.cable;
+    using problem_type = aancf::cable_problem<aancf::spatial_cable_element<>>;
+    problem_type cable(aancf::line_mesh<double>(c.length, elements),
+                       aancf_program::cable_properties_of(p).with_damping_form(form).with_objective_damping_scale(delta),
+                       aancf::quadrature_orders{c.axial_points, c.bending_points}, Eigen::Vector3d(0, -c.gravity, 0));
+    cable.add_constraint(aancf::clamped_node<double, 3>(cable.mesh().node_at(0).id, Eigen::Vector3d::Zero(),
+                                                        Eigen::Vector3d::UnitX()));
+    aancf::hht_options options;
+    options.alpha = p.integrator.alpha;
+    aancf::hht_index3<aancf::spatial_chain_solver> stepper(options);
+    aancf::simulation sim(cable, stepper, model.initial_state(cable, p));
+    std::string failure;
+    const auto start = clock_type::now();
+    try {
+        sim.run_to(t_end, p.integrator.dt);
+    } catch (const aancf::step_failure& error) {
+        failure = error.what();
+    }
+    const double seconds = seconds_since(start);
+    if (seconds_out) *seconds_out = seconds;
+    const auto& n = sim.stepper().counters();
+    std::printf("S2 %4d elements, %-28s %7.2f s", elements, label, seconds);
+    if (global_rate_seconds > 0) std::printf(" (x%5.2f)", seconds / global_rate_seconds);
+    std::printf("  %6zu steps, %4zu rejected, %.2f Newton iterations per step", n.steps, n.rejected_steps,
+                n.steps ? static_cast<double>(n.newton_iterations) / static_cast<double>(n.steps) : 0.0);
+    if (failure.empty()) {
+        const Eigen::Vector3d tip = sim.problem().tip_position(sim.state().q);
+        std::printf("; tip at %g s (% .6f, % .6f, % .6f) m\n", t_end, tip(0), tip(1), tip(2));
+    } else {
+        std::printf("; FAILED at t = %.6g s: %s\n", sim.state().t, failure.c_str());
+    }
+    std::fflush(stdout);
+}
+
+void damping_forms(double t_end, const std::vector<double>& deltas) {
+    for (int elements : {36, 144}) {
+        double reference = 0;
+        damping_run("global-rate", aancf::damping_form::global_rate, 0.0, elements, t_end, 0, &reference);
+        char label[64];
+        for (double delta : deltas) {
+            std::snprintf(label, sizeof label, "objective, delta = %g 1/m", delta);
+            damping_run(label, aancf::damping_form::objective, delta, elements, t_end, reference, nullptr);
+        }
+    }
+}
+
 void scenarios() {
     for (int elements : {36, 144}) {
         scenario("S1", "clamped", "quadratic", 0.0, 0.1, elements);
@@ -161,8 +224,17 @@ void scenarios() {
 
 int main(int argc, char** argv) {
     const std::string what = argc > 1 ? argv[1] : "all";
+    if (what == "damping") {
+        const double t_end = argc > 2 ? std::stod(argv[2]) : 3.0;
+        std::vector<double> deltas;
+        for (int k = 3; k < argc; ++k) deltas.push_back(std::stod(argv[k]));
+        if (deltas.empty()) deltas = {aancf::cable_properties<double>::default_objective_damping_scale, 0.0};
+        damping_forms(t_end, deltas);
+        return 0;
+    }
     if (what != "all" && what != "cost" && what != "scenarios") {
-        std::fprintf(stderr, "spatial_bench: the argument must be cost, scenarios or all, got %s\n", what.c_str());
+        std::fprintf(stderr, "spatial_bench: the argument must be cost, scenarios, damping or all, got %s\n",
+                     what.c_str());
         return 2;
     }
     if (what != "scenarios") cost();
