@@ -154,6 +154,7 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
       "falling_cable|initial_velocity_in_the_plane|--initial-velocity 2|--initial-velocity"
       "falling_cable|initial_velocity_profile_unknown|--dim 3 --initial-velocity-profile cubic|--initial-velocity-profile"
       "falling_cable|initial_velocity_inf|--dim 3 --initial-velocity inf|--initial-velocity"
+      "falling_cable|objective_damping_scale_negative|--dim 3 --objective-damping-scale -1|--objective-damping-scale"
       "taut_pulse|dim_three_planar_program|--dim 3|--dim")
     string(REPLACE "|" ";" _fields "${_case}")
     list(GET _fields 0 _program)

@@ -46,6 +46,8 @@ struct cable_options {
     /// In space, the rate the bending damping acts on: objective | global-rate (docs/SPATIAL.md section 2).
     std::string damping_form = "objective";
     int dim = 2;                         ///< 2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)
+    /// In space, the objective form's curvature scale delta [1/m] (docs/SPATIAL.md section 6).
+    double objective_damping_scale = aancf::cable_properties<double>::default_objective_damping_scale;
 };
 
 /// The HHT-alpha integrator (THEORY.md section 3).
@@ -152,6 +154,9 @@ struct program_parameters {
         if (c.dim != 2 && c.dim != 3) reject_option("dim", "2 (planar) or 3 (spatial)", std::to_string(c.dim));
         if (c.damping_form != "objective" && c.damping_form != "global-rate")
             reject_option("damping-form", "objective or global-rate", c.damping_form);
+        if (!(std::isfinite(c.objective_damping_scale) && c.objective_damping_scale >= 0))
+            reject_option("objective-damping-scale", "non-negative and finite (1/m)",
+                          format_number(c.objective_damping_scale));
         if (c.axial_points < 1 || c.axial_points > 64)
             reject_option("axial-points", "in [1, 64]", std::to_string(c.axial_points));
         if (c.bending_points < 1 || c.bending_points > 64)
@@ -213,6 +218,7 @@ struct program_parameters {
         if (cable.dim == 3) {  // the planar run.json stays as it was
             p["dim"] = cable.dim;
             p["damping_form"] = cable.damping_form;
+            p["objective_damping_scale"] = cable.objective_damping_scale;
         }
         p["output_every"] = output.output_every;
         p["snapshots"] = output.snapshots;
@@ -237,7 +243,8 @@ inline aancf::cable_properties<double> cable_properties_of(const program_paramet
     return aancf::cable_properties<double>::circular(p.cable.youngs_modulus, p.cable.density, p.cable.diameter,
                                                      p.cable.damping)
         .with_damping_form(p.cable.damping_form == "global-rate" ? aancf::damping_form::global_rate
-                                                                 : aancf::damping_form::objective);
+                                                                 : aancf::damping_form::objective)
+        .with_objective_damping_scale(p.cable.objective_damping_scale);
 }
 
 /// The cable of the shared options on its initial uniform mesh, gravity along -y, no supports yet (planar or, for
@@ -321,6 +328,9 @@ inline void add_cable_options(CLI::App& app, cable_options& c) {
     app.add_option("--dim", c.dim, "2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)")->capture_default_str();
     app.add_option("--damping-form", c.damping_form,
                    "in space, what the bending damping acts on: objective | global-rate (the same in the plane)")
+        ->capture_default_str();
+    app.add_option("--objective-damping-scale", c.objective_damping_scale,
+                   "in space, the objective damping's curvature scale delta [1/m] (docs/SPATIAL.md section 6)")
         ->capture_default_str();
 }
 

@@ -38,7 +38,7 @@ using planar_of = element2<typename Element::axial_strain, typename Element::cur
 
 // A section with EA = EI/L^2 for L = 0.5 m (so that bending is not hidden behind the axial terms in max-norm
 // comparisons), separate damping times (a time used for the wrong term shows); the objective damping's curvature
-// scale delta [1/m] (docs/SPATIAL.md section 5) the default unless given.
+// scale delta [1/m] (docs/SPATIAL.md section 6) the default unless given.
 constexpr double default_delta = aancf::cable_properties<double>::default_objective_damping_scale;
 aancf::cable_properties<double> balanced_section(aancf::damping_form form = aancf::damping_form::objective,
                                                  double delta = default_delta) {
@@ -210,7 +210,7 @@ TEMPLATE_TEST_CASE("3D element: K and D match central finite differences of the 
         // the same terms summed in another order: round-off of the largest entries
         CHECK(relative_difference(A, expected) < 1e-13);
         // the symmetric kernel: the symmetric part, with the turning term of the objective form (bounded by
-        // |kappa_dot|/delta: docs/SPATIAL.md section 5), which is > 1e-6 of K here: leaving it out would show
+        // |kappa_dot|/delta: docs/SPATIAL.md section 6), which is > 1e-6 of K here: leaving it out would show
         const mat12 symmetric = (expected + expected.transpose()) / 2;
         for (int c = 0; c < 12; ++c)
             for (int r = 0; r <= c; ++r) CHECK(std::abs(A_upper(r, c) - symmetric(r, c)) <= 1e-13 * max_abs(symmetric));
@@ -714,7 +714,7 @@ TEST_CASE("S1 (the paper's cable at rest) stays in its plane; S2 (clamped, dampe
 TEST_CASE("S2 on 144 elements: the regularised objective damping steps through the straight release",
           "[spatial][benchmark][S2][damping]") {
     // The cable is released straight and moving (|kappa| ~ 0 where the rate kappa_dot is not): the unregularised
-    // form failed the first step here (12 halvings, docs/SPATIAL.md section 5). 0.1 s = 400 steps of 2.5e-4 s, the
+    // form failed the first step here (12 halvings, docs/SPATIAL.md section 6). 0.1 s = 400 steps of 2.5e-4 s, the
     // phase in which the cable first bends.
     const auto model = spatial_model("clamped", "quadratic", 2.0);
     aancf_program::program_parameters p;

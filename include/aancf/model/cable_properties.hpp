@@ -92,7 +92,7 @@ struct cable_properties {
     /// so that refining or adapting the mesh does not change the model. >= 0; 0 is the unregularised form, whose
     /// tangent grows like 1/|kappa| near a straight point. No effect in the plane or with the global-rate form.
     Scalar objective_damping_scale = Scalar(default_objective_damping_scale);
-    /// The default delta [1/m]: see docs/SPATIAL.md section 5 for the choice.
+    /// The default delta [1/m]: see docs/SPATIAL.md section 6 for the choice.
     static constexpr double default_objective_damping_scale = 1e-2;
 
     /// A solid circular section of diameter d [m]: A = pi d^2/4, I = pi d^4/64; C [s] on both terms.
