@@ -128,6 +128,7 @@ void scenario(const char* name, const char* support, const char* profile, double
     model.initial_velocity = V;
     aancf_program::program_parameters p;
     p.cable.damping = damping;
+    p.cable.dim = 3;  // the spatial cable (the model checks its options for it)
     p.mesh.elements = elements;
     model.validate(p);
     auto cable = model.make_problem<aancf::spatial_cable_element<>>(p);
@@ -164,6 +165,7 @@ void damping_run(const char* label, aancf::damping_form form, double delta, int 
     model.initial_velocity = 2.0;
     aancf_program::program_parameters p;
     p.cable.damping = 0.1;
+    p.cable.dim = 3;  // the spatial cable (the model checks its options for it)
     p.mesh.elements = elements;
     model.validate(p);
     const auto& c = p.cable;

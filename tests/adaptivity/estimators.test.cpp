@@ -201,6 +201,18 @@ TEST_CASE("estimators: on a graded mesh over a circular arc they rank the elemen
         CHECK(rank_correlation(indicators(jump, p, q), exact) == 1.0);
         CHECK(rank_correlation(indicators(recovery, p, q), exact) == 1.0);
     }
+    // On the arc the tangent turns through a finite angle in every element, so kappa_h is not linear along it
+    // and its quadratic part is the error: the recovery estimate must see it (an estimate that integrated
+    // the line through the two Gauss-point values gave 1e-10 of the true error here). On a uniform mesh of
+    // 96 elements the ratio to the exact error is 1 to within the 5 % of the convergence test.
+    for (auto norm : {aancf::estimate_norm::energy, aancf::estimate_norm::displacement}) {
+        const problem_type uniform = clamped(aancf::line_mesh<double>(2.0, 96), f);
+        const vec qu = interpolate_shape(uniform, f);
+        aancf::recovery_estimator recovery(norm);
+        INFO("norm " << aancf::to_string(norm));
+        CHECK(global(indicators(recovery, uniform, qu)) / global(exact_errors(uniform, qu, f, norm)) ==
+              Approx(1.0).margin(0.05));
+    }
     aancf::bending_angle_estimator angle;  // phi_e = h_e / R exactly: the same order
     const auto phi = indicators(angle, p, q);
     for (std::size_t i = 0; i < phi.size(); ++i) CHECK(phi[i] == Approx(p.mesh().element_length(i)).epsilon(1e-12));
@@ -623,13 +635,10 @@ TEST_CASE("estimators in space: on a helix the recovery converges at the planar 
           "[adaptivity][estimator][spatial]") {
     // a helix of radius 0.4 m and pitch 2 pi 0.15 m (|kappa| = 2.2 1/m, torsion 0.82 1/m) over 3 m, clamped at
     // both ends, on 24 .. 192 elements: as the planar test, the exact error and the recovery estimate fall as
-    // h^2 (energy) and h^4 (displacement), within the same 0.15 over the last doubling. (Measured: exact
-    // 2.000 and 4.000, recovery 2.006 and 4.006.) The planar test's asymptotic exactness is not asserted:
-    // (6.2b) takes kappa_h as the line through its Gauss-point values, which is exact only where kappa_h is
-    // linear along the element (small slopes); on a helix, as on a planar circular arc, kappa_h's own
-    // quadratic part carries the error, and the estimate is a fixed 0.35 of the true error here (the arc's
-    // is at round-off). That is the planar estimator's behaviour, kept to the bit in the plane; see
-    // recovery_estimator.hpp.
+    // h^2 (energy) and h^4 (displacement), within the same 0.15 over the last doubling, and the estimate is
+    // asymptotically exact as in the plane (ratio 1 within 5 %): kappa_h's own quadratic part carries the
+    // error on a helix, and (6.2b) evaluates kappa_h at its integration points (the line through the two
+    // Gauss-point values gave a fixed 0.35 of the true error here; recovery_estimator.hpp).
     const space_shape g = helix(0.4, 0.15);
     for (auto norm : {aancf::estimate_norm::energy, aancf::estimate_norm::displacement}) {
         const double p_exact = norm == aancf::estimate_norm::energy ? 2 : 4;
@@ -646,6 +655,7 @@ TEST_CASE("estimators in space: on a helix the recovery converges at the planar 
                      << ", ratio " << recovery.back() / exact.back());
         CHECK(order(exact) == Approx(p_exact).margin(0.15));
         CHECK(order(recovery) == Approx(p_exact).margin(0.15));
+        CHECK(recovery.back() / exact.back() == Approx(1.0).margin(0.05));
     }
     // the same helix with a narrow bump (2 cm, width 0.15 m) along (1, 1, 1), out of every bending plane of
     // the helix, centred in element 10 of 20: that element has the largest exact error, and the jump

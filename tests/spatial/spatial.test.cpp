@@ -631,6 +631,7 @@ std::vector<spatial_sample> run_spatial_benchmark(const falling_cable_model& mod
                                                   double t_end, double every) {
     aancf_program::program_parameters p;
     p.cable.damping = damping;
+    p.cable.dim = 3;  // the spatial cable (the model checks its options for it)
     p.mesh.elements = elements;
     model.validate(p);
     using element = aancf::spatial_cable_element<>;
@@ -719,6 +720,7 @@ TEST_CASE("S2 on 144 elements: the regularised objective damping steps through t
     const auto model = spatial_model("clamped", "quadratic", 2.0);
     aancf_program::program_parameters p;
     p.cable.damping = 0.1;
+    p.cable.dim = 3;  // the spatial cable (the model checks its options for it)
     p.mesh.elements = 144;
     model.validate(p);
     auto cable = model.make_problem<aancf::spatial_cable_element<>>(p);

@@ -19,14 +19,12 @@
 ///
 /// with L the cable's length, so that (sum eta_e^2)^(1/2) estimates the root-mean-square slope or
 /// displacement error of the cable. Under uniform refinement of a smooth shape the estimates converge like
-/// the true error (O(h^2), O(h^3), O(h^4)) and their ratio to it tends to 1. The integrals take kappa_h as the line through its
-/// two Gauss-point values (exact where kappa_h is linear along the element, as for small slopes, where it is
-/// r_xx . n), so an element costs two curvature evaluations and a merged pair two more.
-/// LIMITATION (measured, tests/adaptivity/estimators.test.cpp): where the tangent turns by a finite angle
-/// kappa_h is not linear, its quadratic part is the error, and the line misses it: on a circular arc the
-/// estimate is at round-off (1e-10 of the true error), on a helix 0.35 of it, at the right order. Evaluating
-/// kappa_h at the 3 points of the integrals instead gives ratio 1.000 on both (and on the tests' bumps);
-/// it would change the planar results, and is left to be decided.
+/// the true error (O(h^2), O(h^3), O(h^4)) and their ratio to it tends to 1. The integrals evaluate kappa_h
+/// itself at their 3 Gauss points, so an element costs five curvature evaluations (two samples, three for the
+/// integral). Where the tangent turns by a finite angle kappa_h is not linear along the element and its
+/// quadratic part is the error: a line through the two sample values, which an earlier version integrated,
+/// misses it (on a circular arc its estimate was 1e-10 of the true error, on a helix 0.35 of it; measured in
+/// tests/adaptivity/estimators.test.cpp, where the ratio is now checked on both).
 ///
 /// On the spatial cable (Problem::dim == 3) kappa_h is the curvature vector r_x x r_xx / |r_x|^p
 /// (docs/SPATIAL.md) and the recovery is a vector one: the weights of (6.2a) depend only on the mesh, so the
@@ -66,6 +64,7 @@ public:
         const auto& mesh = ctx.mesh();
         const std::size_t n = ctx.element_count();
         r.samples.resize(2 * n);
+        r.integrand.resize(3 * n);
         sample_s_.resize(2 * n);
         for (std::size_t i = 0; i < n; ++i) {
             const double L = mesh.element_length(i), s0 = mesh.element_start(i);
@@ -74,6 +73,7 @@ public:
                 r.samples[2 * i + k] = curvature_of_cubic<element_type>(e, gauss_[k] * L, L);
                 sample_s_[2 * i + k] = s0 + gauss_[k] * L;
             }
+            for (int g = 0; g < 3; ++g) r.integrand[3 * i + g] = curvature_of_cubic<element_type>(e, points_[g] * L, L);
         }
         if (fit_topology_ != ctx.problem.topology_version() || fit_weights_.size() != n) plan_fits(ctx);
         r.fits.resize(n);
@@ -84,7 +84,7 @@ public:
             fit.centre = s0 + L / 2;
             fit.scale = L;
             fit_patch(fit_weights_[i], r.samples, fit.coefficients);
-            eta[i] = scaled(ctx, i, L, squared_difference(fit, s0, L, r.samples[2 * i], r.samples[2 * i + 1]));
+            eta[i] = scaled(ctx, i, L, squared_difference(fit, s0, L, &r.integrand[3 * i]));
         }
     }
 
@@ -100,8 +100,8 @@ public:
     double merged_indicator(const adaptation_context<Problem>& ctx, std::size_t i, const std::vector<double>& eta) const {
         using element_type = typename Problem::element_type;
         constexpr int node = Problem::node_dofs;
-        static constexpr double points[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
-        static constexpr double weights[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
+        const auto& points = points_;
+        const auto& weights = weights_;
         const auto& mesh = ctx.mesh();
         const double s0 = mesh.element_start(i);
         const double L = mesh.element_length(i) + mesh.element_length(i + 1);
@@ -136,12 +136,13 @@ public:
     /// Divides where |kappa*_e - kappa_h|^2 is split evenly along the element.
     template <class Problem>
     double split_fraction(const adaptation_context<Problem>& ctx, std::size_t i) const {
+        using element_type = typename Problem::element_type;
         using value = curvature_value_t<Problem::dim>;
         const auto& r = records_.of<Problem::dim>();
         const double L = ctx.mesh().element_length(i), s0 = ctx.mesh().element_start(i);
-        const value a = r.samples[2 * i], b = r.samples[2 * i + 1];
+        const auto e = ctx.element_coordinates(i);
         return equidistributing_fraction([&](double xi) {
-            const value d = r.fits[i](s0 + xi * L) - (a + (b - a) * (xi - gauss_[0]) / (gauss_[1] - gauss_[0]));
+            const value d = r.fits[i](s0 + xi * L) - curvature_of_cubic<element_type>(e, xi * L, L);
             return squared(d);
         });
     }
@@ -173,6 +174,7 @@ private:
     template <int Dim>
     struct fit_record {
         std::vector<curvature_value_t<Dim>> samples;  ///< kappa_h at the two Gauss points of every element
+        std::vector<curvature_value_t<Dim>> integrand;  ///< kappa_h at the 3 points of the integrals (6.2b, c)
         std::vector<polynomial<Dim == 2 ? 1 : 3>> fits;
     };
     /// The least-squares fit (6.2a) is linear in the samples, c = W kappa_patch, with W depending only on the
@@ -222,22 +224,11 @@ private:
         fit_topology_ = ctx.problem.topology_version();
     }
 
-    /// Int over [s0, s0 + L] of |p - k|^2, k the line through k_a, k_b at the two Gauss points: a quartic,
-    /// integrated exactly by the 3-point Gauss rule.
+    /// Int over [s0, s0 + L] of |p - kappa_h|^2 by the 3-point Gauss rule, kappa_h given at its points.
     template <int Components, class Value>
-    double squared_difference(const polynomial<Components>& p, double s0, double L, const Value& k_a,
-                              const Value& k_b) const {
-        static constexpr double points[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
-        static constexpr double weights[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
+    double squared_difference(const polynomial<Components>& p, double s0, double L, const Value* kappa_h) const {
         double sum = 0;
-        for (int g = 0; g < 3; ++g) {
-            const Value line = k_a + (k_b - k_a) * (points[g] - gauss_[0]) / (gauss_[1] - gauss_[0]);
-            const Value d = p(s0 + points[g] * L) - line;
-            if constexpr (Components == 1)
-                sum += weights[g] * d * d;  // the planar sum as it always was, to the bit
-            else
-                sum += weights[g] * squared(d);
-        }
+        for (int g = 0; g < 3; ++g) sum += weights_[g] * squared(Value(p(s0 + points_[g] * L) - kappa_h[g]));
         return sum * L;
     }
 
@@ -249,6 +240,9 @@ private:
     }
 
     static constexpr double gauss_[2] = {0.21132486540518713, 0.78867513459481287};  ///< 1/2 -+ 1/(2 sqrt 3)
+    /// the 3-point Gauss rule on [0, 1] of the integrals
+    static constexpr double points_[3] = {0.11270166537925831, 0.5, 0.88729833462074169};
+    static constexpr double weights_[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
     estimate_norm norm_;
     std::vector<double> sample_s_;
     per_dimension<fit_record> records_;
