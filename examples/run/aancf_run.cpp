@@ -1,14 +1,15 @@
-/// aancf-run: any planar cable problem from a TOML scenario file (issue 8), with a static, dynamic or modal
-/// analysis; docs/SCENARIOS.md documents every key, the outputs and the exit statuses.
+/// aancf-run: any planar or spatial (cable.dim = 3, issue 9) cable problem from a TOML scenario file (issue 8),
+/// with a static, dynamic or modal analysis; docs/SCENARIOS.md documents every key, the outputs and the exit
+/// statuses.
 ///
 ///     aancf-run examples/scenarios/cantilever_tip_force.toml --out out/cantilever [--quiet] [--overwrite]
 ///
 /// Writes into --out (default out/<scenario name>): result.json (status, analysis, tip, tip_displacement,
 /// load_factor | frequencies and rigid_body_modes, counters, wall times), run.json (the shared program
 /// layer's report), configuration.csv (s,x,y,axial_strain,axial_force,curvature,bending_moment of the final
-/// configuration); for dynamics the files of falling_cable (history.csv, events.csv, snapshots.csv,
+/// configuration; s,x,y,z,... with |kappa| and EI |kappa| in space); for dynamics the files of falling_cable (history.csv, events.csv, snapshots.csv,
 /// curvature.csv, shape.csv, probes.csv, vtk/) through the shared run loop (examples/common); for modes
-/// modes.csv (mode,omega,s,x,y). A malformed scenario exits with status 2 before anything is written.
+/// modes.csv (mode,omega,s,x,y; mode,omega,s,x,y,z in space). A malformed scenario exits with status 2 before anything is written.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -58,6 +59,7 @@ double seconds_since(clock_type::time_point start) {
 /// names command-line options; the messages are translated to the scenario's keys.
 aancf_program::program_parameters program_parameters_of(const scenario& s, const std::string& out, bool overwrite) {
     aancf_program::program_parameters p;
+    p.cable.dim = s.cable.dim;
     p.cable.length = s.cable.length;
     p.cable.axial_strain = s.cable.axial_strain == "green" ? "green" : "engineering";
     p.cable.curvature = s.cable.curvature;
@@ -121,12 +123,15 @@ struct full_precision_rows {
     }
 };
 
-/// configuration.csv of configuration q: `samples` points per element (both ends; shared nodes once).
+/// configuration.csv of configuration q: `samples` points per element (both ends; shared nodes once). In space
+/// the position has z and the curvature and the moment are sizes, |kappa| and EI |kappa|.
 template <class Problem>
 void write_configuration(const aancf_program::run_folder& folder, const Problem& cable, const Eigen::VectorXd& q,
                          int samples) {
+    constexpr int dim = Problem::dim, n = Problem::node_dofs, element_dofs = Problem::element_dofs;
     aancf_program::row_file file(folder.file("configuration.csv"));
-    file.text("s,x,y,axial_strain,axial_force,curvature,bending_moment\n");
+    file.text(dim == 3 ? "s,x,y,z,axial_strain,axial_force,curvature,bending_moment\n"
+                       : "s,x,y,axial_strain,axial_force,curvature,bending_moment\n");
     full_precision_rows rows;
     const auto& mesh = cable.mesh();
     for (std::size_t i = 0; i < mesh.element_count(); ++i) {
@@ -137,12 +142,15 @@ void write_configuration(const aancf_program::run_folder& folder, const Problem&
             const double x = h * k / (samples - 1);
             const double s = k + 1 == samples ? mesh.node_at(i + 1).s : s0 + x;
             const auto& element = cable.element(i);
-            const auto e = q.template segment<8>(4 * static_cast<Eigen::Index>(i));
-            const Eigen::Vector2d r = element.position(e, x);
-            const double eps = element.axial_strain_at(e, x), kappa = element.curvature(e, x);
+            const auto e = q.template segment<element_dofs>(n * static_cast<Eigen::Index>(i));
+            const Eigen::Matrix<double, dim, 1> r = element.position(e, x);
+            const double eps = element.axial_strain_at(e, x), kappa = aancf_run::curvature_magnitude(element, e, x);
             const double force = aancf_run::axial_force(element, cable.properties(), e, x);
             const double moment = aancf_run::bending_moment(element, cable.properties(), e, x);
-            file.text(rows.row(s, r(0), r(1), eps, force, kappa, moment));
+            if constexpr (dim == 3)
+                file.text(rows.row(s, r(0), r(1), r(2), eps, force, kappa, moment));
+            else
+                file.text(rows.row(s, r(0), r(1), eps, force, kappa, moment));
         }
         file.flush();
     }
@@ -150,25 +158,27 @@ void write_configuration(const aancf_program::run_folder& folder, const Problem&
 }
 
 /// modes.csv: each mode's displacement shape at `samples` points per element, scaled so that its largest
-/// displacement along the cable is 1 and that largest component positive.
+/// displacement component along the cable is 1 and positive (in space with z: mode,omega,s,x,y,z).
 template <class Problem>
 void write_modes(const aancf_program::run_folder& folder, const Problem& cable, const aancf::modal_result& modes,
                  int samples) {
+    constexpr int dim = Problem::dim, n = Problem::node_dofs, element_dofs = Problem::element_dofs;
     aancf_program::row_file file(folder.file("modes.csv"));
-    file.text("mode,omega,s,x,y\n");
+    file.text(dim == 3 ? "mode,omega,s,x,y,z\n" : "mode,omega,s,x,y\n");
     full_precision_rows rows;
     const auto& mesh = cable.mesh();
     for (std::size_t m = 0; m < modes.frequencies.size(); ++m) {
         const Eigen::VectorXd v = modes.shapes.col(static_cast<Eigen::Index>(m));
-        std::vector<std::array<double, 3>> points;
+        std::vector<std::array<double, 4>> points;
         double largest = 0, sign = 1;
         for (std::size_t i = 0; i < mesh.element_count(); ++i) {
             const double s0 = mesh.element_start(i), h = mesh.element_length(i);
             for (int k = (i == 0 ? 0 : 1); k < samples; ++k) {
                 const double x = h * k / (samples - 1);
-                const Eigen::Vector2d u = cable.element(i).position(v.template segment<8>(4 * Eigen::Index(i)), x);
-                points.push_back({k + 1 == samples ? mesh.node_at(i + 1).s : s0 + x, u(0), u(1)});
-                for (int d = 0; d < 2; ++d)
+                const Eigen::Matrix<double, dim, 1> u =
+                    cable.element(i).position(v.template segment<element_dofs>(n * Eigen::Index(i)), x);
+                points.push_back({k + 1 == samples ? mesh.node_at(i + 1).s : s0 + x, u(0), u(1), dim == 3 ? u(dim - 1) : 0.0});
+                for (int d = 0; d < dim; ++d)
                     if (std::abs(u(d)) > largest) {
                         largest = std::abs(u(d));
                         sign = u(d) < 0 ? -1 : 1;
@@ -176,7 +186,12 @@ void write_modes(const aancf_program::run_folder& folder, const Problem& cable, 
             }
         }
         const double scale = largest > 0 ? sign / largest : 1;
-        for (const auto& p : points) file.text(rows.row(m + 1, modes.frequencies[m], p[0], scale * p[1], scale * p[2]));
+        for (const auto& p : points) {
+            if constexpr (dim == 3)
+                file.text(rows.row(m + 1, modes.frequencies[m], p[0], scale * p[1], scale * p[2], scale * p[3]));
+            else
+                file.text(rows.row(m + 1, modes.frequencies[m], p[0], scale * p[1], scale * p[2]));
+        }
         file.flush();
     }
     file.close();
@@ -218,7 +233,12 @@ struct outcome {
     std::string error;
 };
 
-nlohmann::json vector_json(const Eigen::Vector2d& v) { return nlohmann::json::array({v(0), v(1)}); }
+template <int Dim>
+nlohmann::json vector_json(const Eigen::Matrix<double, Dim, 1>& v) {
+    nlohmann::json out = nlohmann::json::array();
+    for (int d = 0; d < Dim; ++d) out.push_back(v(d));
+    return out;
+}
 
 nlohmann::json static_counters(const aancf::static_result& r) {
     return {{"load_steps", r.load_steps},   {"rejected_steps", r.rejected_steps},
@@ -238,9 +258,10 @@ struct analysis_run {
     using problem_type = aancf::cable_problem<Element>;
 
     void tip_of(const problem_type& cable, const Eigen::VectorXd& q) {
-        const Eigen::Vector2d tip = cable.tip_position(q);
-        result["tip"] = vector_json(tip);
-        result["tip_displacement"] = vector_json(tip - s.reference_position(s.cable.length));
+        constexpr int dim = problem_type::dim;
+        const Eigen::Matrix<double, dim, 1> tip = cable.tip_position(q);
+        result["tip"] = vector_json<dim>(tip);
+        result["tip_displacement"] = vector_json<dim>(tip - s.reference_position<dim>(s.cable.length));
     }
 
     /// The static equilibrium from the initial configuration (throws aancf::static_failure).
@@ -418,7 +439,7 @@ struct analysis_run {
 
 /// Parses the command line and the scenario, checks the model, runs, writes result.json. Returns the exit status.
 int run(int argc, char** argv) {
-    CLI::App app{"aancf-run: a planar cable problem from a TOML scenario file (docs/SCENARIOS.md), SI units"};
+    CLI::App app{"aancf-run: a planar or spatial cable problem from a TOML scenario file (docs/SCENARIOS.md), SI units"};
     std::string file, out;
     bool quiet = false, overwrite = false;
     app.add_option("scenario", file, "the scenario file (TOML)")->required();
@@ -454,7 +475,7 @@ int run(int argc, char** argv) {
         }
         // the model itself: supports that contradict each other or the initial configuration, a pure cable
         // that is slack where a static analysis needs tension
-        aancf_program::with_element_type(p.cable, [&](auto tag) {
+        aancf_program::with_element_type<true>(p.cable, [&](auto tag) {
             using Element = typename decltype(tag)::type;
             const auto cable = aancf_run::make_problem<Element>(s);
             const bool statics = s.analysis.type == "static" || s.analysis.start_from_static ||
@@ -481,13 +502,14 @@ int run(int argc, char** argv) {
                              {"parameters", p.to_json()},
                              {"status", "running"}};
     nlohmann::json result = {{"status", "running"}, {"analysis", s.analysis.type}, {"scenario", file}};
+    if (s.cable.dim == 3) result["dim"] = 3;  // the planar result.json stays as it was
     outcome o;
     const auto t0 = clock_type::now();
     try {
         const aancf_program::run_folder folder(out, overwrite);
         folder.write_report(report);
         const bool progress = !quiet && isatty(STDERR_FILENO);
-        o = aancf_program::with_element_type(p.cable, [&](auto tag) {
+        o = aancf_program::with_element_type<true>(p.cable, [&](auto tag) {
             using Element = typename decltype(tag)::type;
             analysis_run<Element> run{s, p, folder, report, result, progress};
             return run.run();
@@ -513,7 +535,9 @@ int run(int argc, char** argv) {
     if (!quiet) {
         std::cout << "aancf-run: " << s.analysis.type << " analysis of " << file << " completed in "
                   << result["wall_time_s"].get<double>() << " s; tip (" << result["tip"][0].get<double>() << ", "
-                  << result["tip"][1].get<double>() << ") m; output in " << out << "/\n";
+                  << result["tip"][1].get<double>();
+        if (s.cable.dim == 3) std::cout << ", " << result["tip"][2].get<double>();
+        std::cout << ") m; output in " << out << "/\n";
     }
     return 0;
 }

@@ -113,12 +113,17 @@ public:
         return out;
     }
 
-    Eigen::Vector2d vector2(const std::string& key, const Eigen::Vector2d& fallback) {
+    /// A position, direction, force or acceleration of the cable's dimension: [x, y] (z = 0) or [x, y, z].
+    Eigen::Vector3d vector(const std::string& key, const Eigen::Vector3d& fallback, int dim) {
         if (!has(key)) return fallback;
         const auto v = numbers(key, {});
-        if (v.size() != 2 || !std::isfinite(v[0]) || !std::isfinite(v[1]))
-            fail(key, "two finite numbers [x, y]", describe(*table_.get(key)));
-        return {v[0], v[1]};
+        const bool finite = std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+        if (v.size() != std::size_t(dim) || !finite) {
+            if (dim == 3) fail(key, "3 finite numbers [x, y, z] (cable.dim = 3)", describe(*table_.get(key)));
+            fail(key, "two finite numbers [x, y]", describe(*table_.get(key)) +
+                                                       (v.size() == 3 ? " (set cable.dim = 3 for a cable in space)" : ""));
+        }
+        return {v[0], v[1], dim == 3 ? v[2] : 0.0};
     }
 
     const toml::table* subtable(const std::string& key) {
@@ -229,11 +234,17 @@ inline node_reference read_node(table_reader& r, const std::string& key, std::si
 
 inline void read_cable(table_reader& r, scenario& s) {
     auto& c = s.cable;
-    r.finish({"length", "elements", "nodes", "start", "direction", "stretch", "EA", "EI", "E", "d", "A", "I", "rhoA",
+    r.finish({"dim", "length", "elements", "nodes", "start", "direction", "stretch", "EA", "EI", "E", "d", "A", "I", "rhoA",
               "rho", "damping", "damping_axial", "damping_bending", "axial_strain", "curvature", "gauss",
               "initial_velocity"});
     const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
     const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
+    // the dimension first: it gives every vector of the file its length
+    if (const toml::node* n = r.get("dim")) {
+        const auto i = n->as_integer();
+        if (!i || (i->get() != 2 && i->get() != 3)) r.fail("dim", "2 (planar) or 3 (spatial)", describe(*n));
+        c.dim = static_cast<int>(i->get());
+    }
     // the mesh: elements or nodes
     if (r.has("elements") && r.has("nodes"))
         r.fail_message("nodes", "and cable.elements exclude each other: give one (line " +
@@ -257,9 +268,9 @@ inline void read_cable(table_reader& r, scenario& s) {
         c.elements = r.integer("elements", 0, 1, 100000);
         if (!r.has("elements")) r.fail_message("elements", "is required (or cable.nodes): the initial uniform mesh");
     }
-    c.start = r.vector2("start", {0, 0});
-    c.direction = r.vector2("direction", {1, 0});
-    if (!(c.direction.norm() > 0)) r.fail("direction", "a vector of positive length", "[0, 0]");
+    c.start = r.vector("start", {0, 0, 0}, c.dim);
+    c.direction = r.vector("direction", {1, 0, 0}, c.dim);
+    if (!(c.direction.norm() > 0)) r.fail("direction", "a vector of positive length", c.dim == 3 ? "[0, 0, 0]" : "[0, 0]");
     c.direction.normalize();
     c.stretch = r.checked_number("stretch", 0, [](double v) { return std::isfinite(v) && v > -1 && v < 1; },
                                  "in (-1, 1) (|r_x| - 1 of the initial configuration)");
@@ -354,19 +365,26 @@ inline void read_cable(table_reader& r, scenario& s) {
         c.axial_points = static_cast<int>(g[0]);
         c.bending_points = static_cast<int>(g[1]);
     }
-    // initial velocity: [v_x, v_y] or a table of rows [s, v_x, v_y]
+    // initial velocity: [v_x, v_y] or a table of rows [s, v_x, v_y] (in space [v_x, v_y, v_z], [s, v_x, v_y, v_z])
     if (const toml::node* v = r.get("initial_velocity")) {
         const auto* a = v->as_array();
-        const std::string allowed = "[v_x, v_y] (m/s) or rows [[s, v_x, v_y], ...] with s ascending in [0, length]";
+        const std::string allowed =
+            c.dim == 3 ? "[v_x, v_y, v_z] (m/s) or rows [[s, v_x, v_y, v_z], ...] with s ascending in [0, length] "
+                         "(cable.dim = 3)"
+                       : "[v_x, v_y] (m/s) or rows [[s, v_x, v_y], ...] with s ascending in [0, length]";
         if (!a) r.fail("initial_velocity", allowed, describe(*v));
-        if (a->size() == 2 && (*a)[0].is_number() && (*a)[1].is_number()) {
-            c.initial_velocity = r.vector2("initial_velocity", {0, 0});
+        const bool numbers = !a->empty() && std::all_of(a->begin(), a->end(), [](const toml::node& x) { return x.is_number(); });
+        if (c.dim == 2 && a->size() == 2 && (*a)[0].is_number() && (*a)[1].is_number()) {
+            c.initial_velocity = r.vector("initial_velocity", {0, 0, 0}, 2);
+        } else if (c.dim == 3 && numbers) {
+            c.initial_velocity = r.vector("initial_velocity", {0, 0, 0}, 3);
         } else {
+            const std::size_t columns = std::size_t(c.dim) + 1;
             for (const auto& row : *a) {
                 const auto* cells = row.as_array();
-                if (!cells || cells->size() != 3) r.fail("initial_velocity", allowed, describe(*v));
-                std::array<double, 3> values{};
-                for (std::size_t k = 0; k < 3; ++k) {
+                if (!cells || cells->size() != columns) r.fail("initial_velocity", allowed, describe(*v));
+                std::array<double, 4> values{};
+                for (std::size_t k = 0; k < columns; ++k) {
                     const auto& cell = (*cells)[k];
                     if (auto i = cell.as_integer())
                         values[k] = static_cast<double>(i->get());
@@ -386,8 +404,10 @@ inline void read_cable(table_reader& r, scenario& s) {
     }
 }
 
-inline aancf::node_coordinate read_coordinate(table_reader& r) {
-    return aancf::node_coordinate_from_string(r.choice("coordinate", "", {"x", "y", "slope_x", "slope_y"}));
+/// A node's coordinate: x, y, slope_x, slope_y; in space (cable.dim = 3) also z, slope_z.
+inline aancf::node_coordinate read_coordinate(table_reader& r, int dim) {
+    const std::vector<std::string> planar{"x", "y", "slope_x", "slope_y"}, spatial{"x", "y", "z", "slope_x", "slope_y", "slope_z"};
+    return aancf::node_coordinate_from_string(r.choice("coordinate", "", dim == 3 ? spatial : planar), dim);
 }
 
 inline support_spec read_support(table_reader& r, const scenario& s) {
@@ -400,11 +420,11 @@ inline support_spec read_support(table_reader& r, const scenario& s) {
     r.finish(known);
     out.at = read_node(r, "at", s.cable.node_count(), true);
     if (out.type == "prescribed") {
-        out.coordinate = read_coordinate(r);
+        out.coordinate = read_coordinate(r, s.cable.dim);
         if (!r.has("value")) r.fail_message("value", "is required: the time function f(t) the coordinate moves by");
         out.motion = time_function_key(r, "value");
     } else if (out.type == "slider") {
-        out.coordinate = read_coordinate(r);
+        out.coordinate = read_coordinate(r, s.cable.dim);
     }
     return out;
 }
@@ -421,17 +441,27 @@ inline load_spec read_load(table_reader& r, const scenario& s) {
     r.finish(known);
     if (out.type == "point_force" || out.type == "point_mass") out.at = read_node(r, "at", s.cable.node_count(), true);
     if (out.type == "point_force") {
-        if (!r.has("force")) r.fail_message("force", "is required: [F_x, F_y] (N), or (f_t, f_n) for a follower force");
-        out.force = r.vector2("force", {0, 0});
+        const int dim = s.cable.dim;
+        if (!r.has("force"))
+            r.fail_message("force", dim == 3 ? "is required: [F_x, F_y, F_z] (N)"
+                                             : "is required: [F_x, F_y] (N), or (f_t, f_n) for a follower force");
+        if (dim == 2) out.force = r.vector("force", {0, 0, 0}, dim);
         out.frame = r.choice("frame", "dead", {"dead", "follower"});
+        if (dim == 3 && out.frame == "follower")
+            r.fail_message("frame", "\"follower\" is planar only (cable.dim = 3): (f_t, f_n) act along the tangent and "
+                                    "the normal, and the spatial cable has no normal frame (no torsion); give the "
+                                    "force as \"dead\", [F_x, F_y, F_z] in the fixed axes");
+        if (dim == 3) out.force = r.vector("force", {0, 0, 0}, dim);
         out.time = time_function_key(r, "time");
     } else if (out.type == "point_mass") {
         out.mass = r.required_number("mass", "kg");
         if (!(std::isfinite(out.mass) && out.mass > 0))
             r.fail("mass", "positive and finite (kg)", aancf_program::format_number(out.mass));
     } else {
-        if (!r.has("intensity")) r.fail_message("intensity", "is required: [w_x, w_y] (N/m per reference length)");
-        out.intensity = r.vector2("intensity", {0, 0});
+        if (!r.has("intensity"))
+            r.fail_message("intensity", s.cable.dim == 3 ? "is required: [w_x, w_y, w_z] (N/m per reference length)"
+                                                         : "is required: [w_x, w_y] (N/m per reference length)");
+        out.intensity = r.vector("intensity", {0, 0, 0}, s.cable.dim);
         out.start = r.checked_number("start", 0, [&](double v) { return std::isfinite(v) && v >= 0 && v < s.cable.length; },
                                      "in [0, cable.length) (m)");
         out.end = r.checked_number("end", s.cable.length, [&](double v) { return v > out.start && v <= s.cable.length; },
@@ -663,7 +693,7 @@ scenario read_scenario(std::string_view text, const std::string& file) {
         detail::table_reader r(*table("cable", true), "cable", file);
         detail::read_cable(r, s);
     }
-    s.gravity = top.vector2("gravity", {0, 0});
+    s.gravity = top.vector("gravity", {0, 0, 0}, s.cable.dim);  // after [cable]: its dim gives the length
     {
         detail::table_reader r(*table("analysis", true), "analysis", file);
         detail::read_analysis(r, s);

@@ -63,7 +63,7 @@ struct node_reference {
 struct support_spec {
     node_reference at;
     std::string type;                                       ///< pinned | clamped | fixed | prescribed | slider
-    aancf::node_coordinate coordinate = aancf::node_coordinate::y;  ///< prescribed, slider
+    aancf::node_coordinate coordinate = aancf::node_coordinate::y;  ///< prescribed, slider (z, slope_z in 3D)
     aancf::time_function<double> motion;                    ///< prescribed: the coordinate moves by f(t)
     std::size_t line = 0;
 };
@@ -71,28 +71,30 @@ struct support_spec {
 struct load_spec {
     std::string type;                                       ///< point_force | point_mass | distributed
     node_reference at;                                      ///< point loads
-    Eigen::Vector2d force = Eigen::Vector2d::Zero();        ///< point_force [N]: global (F_x, F_y) or (f_t, f_n)
-    std::string frame = "dead";                             ///< point_force: dead | follower
+    Eigen::Vector3d force = Eigen::Vector3d::Zero();        ///< point_force [N]: global (F_x, F_y[, F_z]) or (f_t, f_n)
+    std::string frame = "dead";                             ///< point_force: dead | follower (planar only)
     double mass = 0;                                        ///< point_mass [kg]
-    Eigen::Vector2d intensity = Eigen::Vector2d::Zero();    ///< distributed [N/m] per reference length
+    Eigen::Vector3d intensity = Eigen::Vector3d::Zero();    ///< distributed [N/m] per reference length
     double start = 0, end = std::numeric_limits<double>::infinity();  ///< distributed: s range [m]
     aancf::time_function<double> time;                      ///< the load is its vector times f(t)
     std::size_t line = 0;
 };
 
+/// The vectors of a scenario are 3-vectors; a planar one (cable.dim = 2) has z = 0 and uses head<2>().
 struct cable_spec {
+    int dim = 2;                              ///< 2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)
     double length = 0;                        ///< [m]
     int elements = 0;                         ///< initial uniform mesh (or nodes)
     std::vector<double> nodes;                ///< material coordinates of the initial mesh [m]
-    Eigen::Vector2d start = Eigen::Vector2d::Zero();  ///< [m]
-    Eigen::Vector2d direction{1, 0};          ///< unit
+    Eigen::Vector3d start = Eigen::Vector3d::Zero();  ///< [m]
+    Eigen::Vector3d direction{1, 0, 0};       ///< unit
     double stretch = 0;                       ///< |r_x| - 1 of the initial configuration [-]
     aancf::cable_properties<double> properties;
     std::string axial_strain = "engineering"; ///< engineering | green
     std::string curvature = "material";       ///< material | geometric
     int axial_points = 5, bending_points = 3;
-    Eigen::Vector2d initial_velocity = Eigen::Vector2d::Zero();   ///< [m/s], uniform
-    std::vector<std::array<double, 3>> velocity_table;           ///< rows [s, v_x, v_y], or empty
+    Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();   ///< [m/s], uniform
+    std::vector<std::array<double, 4>> velocity_table;           ///< rows [s, v_x, v_y, v_z (0 in 2D)], or empty
 
     std::size_t node_count() const { return nodes.empty() ? std::size_t(elements) + 1 : nodes.size(); }
 };
@@ -120,7 +122,7 @@ struct output_spec {
 struct scenario {
     std::string file;                         ///< as given, for messages
     cable_spec cable;
-    Eigen::Vector2d gravity = Eigen::Vector2d::Zero();
+    Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
     std::vector<support_spec> supports;
     std::vector<load_spec> loads;
     analysis_spec analysis;
@@ -130,8 +132,11 @@ struct scenario {
     std::size_t adaptivity_line = 0;
     output_spec output;
 
-    /// The reference configuration's position of s (unstretched, straight) [m].
-    Eigen::Vector2d reference_position(double s) const { return cable.start + s * cable.direction; }
+    /// The reference configuration's position of s (unstretched, straight) [m], a Dim-vector (cable.dim).
+    template <int Dim = 2>
+    Eigen::Matrix<double, Dim, 1> reference_position(double s) const {
+        return (cable.start + s * cable.direction).template head<Dim>();
+    }
 };
 
 /// Reads and checks a scenario from its text; `file` names it in messages. Throws scenario_error.

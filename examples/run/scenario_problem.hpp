@@ -16,6 +16,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include "scenario.hpp"
@@ -28,95 +30,124 @@ inline aancf::line_mesh<double> initial_mesh(const scenario& s) {
     return aancf::line_mesh<double>(s.cable.length, s.cable.elements);
 }
 
-/// The initial configuration on `mesh`: straight from cable.start along cable.direction, stretched uniformly,
-/// r(s) = start + s (1 + stretch) d, r_x = (1 + stretch) d.
-inline Eigen::VectorXd initial_configuration(const scenario& s, const aancf::line_mesh<double>& mesh) {
+/// The initial configuration on `mesh` of a Dim-dimensional cable (cable.dim): straight from cable.start along
+/// cable.direction, stretched uniformly, r(s) = start + s (1 + stretch) d, r_x = (1 + stretch) d.
+template <int Dim = 2>
+Eigen::VectorXd initial_configuration(const scenario& s, const aancf::line_mesh<double>& mesh) {
     const double lambda = 1 + s.cable.stretch;
-    Eigen::VectorXd q(4 * mesh.node_count());
+    const Eigen::Matrix<double, Dim, 1> start = s.cable.start.head<Dim>(), d = s.cable.direction.head<Dim>();
+    Eigen::VectorXd q(2 * Dim * mesh.node_count());
     for (std::size_t j = 0; j < mesh.node_count(); ++j) {
         const double sj = mesh.node_at(j).s;
-        q.segment<2>(4 * j) = s.cable.start + (lambda == 1 ? sj : sj * lambda) * s.cable.direction;
-        q.segment<2>(4 * j + 2) = lambda * s.cable.direction;
+        q.segment<Dim>(2 * Dim * j) = start + (lambda == 1 ? sj : sj * lambda) * d;
+        q.segment<Dim>(2 * Dim * j + Dim) = lambda * d;
     }
     return q;
 }
 template <class Problem>
 Eigen::VectorXd initial_configuration(const scenario& s, const Problem& cable) {
-    return initial_configuration(s, cable.mesh());
+    return initial_configuration<Problem::dim>(s, cable.mesh());
 }
 
-/// The initial velocity: uniform, or the piecewise-linear table of rows [s, v_x, v_y] (held beyond its ends),
-/// with the slope rates its derivative d v / d s: at a row between two pieces the mean of their slopes, at the
-/// first and the last row the slope of the piece inside the table, beyond the table 0.
+/// The initial velocity: uniform, or the piecewise-linear table of rows [s, v_x, v_y(, v_z)] (held beyond its
+/// ends), with the slope rates its derivative d v / d s: at a row between two pieces the mean of their slopes, at
+/// the first and the last row the slope of the piece inside the table, beyond the table 0.
 template <class Problem>
 Eigen::VectorXd initial_velocity(const scenario& s, const Problem& cable) {
+    constexpr int dim = Problem::dim, n = Problem::node_dofs;
+    using vector = Eigen::Matrix<double, dim, 1>;
     const auto& mesh = cable.mesh();
     Eigen::VectorXd v = Eigen::VectorXd::Zero(cable.dofs());
     const auto& table = s.cable.velocity_table;
-    const auto row = [&](std::size_t k) { return Eigen::Vector2d(table[k][1], table[k][2]); };
+    const auto row = [&](std::size_t k) { return vector(Eigen::Vector3d(table[k][1], table[k][2], table[k][3]).head<dim>()); };
     const auto slope_of = [&](std::size_t k) {  // of the piece [row k, row k + 1]
-        return Eigen::Vector2d((row(k + 1) - row(k)) / (table[k + 1][0] - table[k][0]));
+        return vector((row(k + 1) - row(k)) / (table[k + 1][0] - table[k][0]));
     };
     for (std::size_t j = 0; j < mesh.node_count(); ++j) {
         if (table.empty()) {
-            v.segment<2>(4 * j) = s.cable.initial_velocity;
+            v.segment<dim>(n * j) = s.cable.initial_velocity.head<dim>();
             continue;
         }
         const double sj = mesh.node_at(j).s;
         const std::size_t last = table.size() - 1;
         if (sj <= table.front()[0] || sj >= table.back()[0] || last == 0) {
             const bool before = sj <= table.front()[0];
-            v.segment<2>(4 * j) = before ? row(0) : row(last);
-            if (last > 0 && sj == table.front()[0]) v.segment<2>(4 * j + 2) = slope_of(0);
-            if (last > 0 && sj == table.back()[0]) v.segment<2>(4 * j + 2) = slope_of(last - 1);
+            v.segment<dim>(n * j) = before ? row(0) : row(last);
+            if (last > 0 && sj == table.front()[0]) v.segment<dim>(n * j + dim) = slope_of(0);
+            if (last > 0 && sj == table.back()[0]) v.segment<dim>(n * j + dim) = slope_of(last - 1);
             continue;
         }
         std::size_t k = 0;
         while (table[k + 1][0] < sj) ++k;  // sj in (s_k, s_k+1]
         const double w = (sj - table[k][0]) / (table[k + 1][0] - table[k][0]);
-        v.segment<2>(4 * j) = (1 - w) * row(k) + w * row(k + 1);
-        v.segment<2>(4 * j + 2) = table[k + 1][0] == sj ? Eigen::Vector2d((slope_of(k) + slope_of(k + 1)) / 2) : slope_of(k);
+        v.segment<dim>(n * j) = (1 - w) * row(k) + w * row(k + 1);
+        v.segment<dim>(n * j + dim) = table[k + 1][0] == sj ? vector((slope_of(k) + slope_of(k + 1)) / 2) : slope_of(k);
     }
     return v;
 }
 
 /// The cable of the scenario on its initial mesh, with gravity, supports and loads. The supports hold their
-/// nodes where the initial configuration puts them.
+/// nodes where the initial configuration puts them. Element is planar or spatial as cable.dim says (a scenario
+/// of the other dimension is refused: std::invalid_argument).
 template <class Element>
 aancf::cable_problem<Element> make_problem(const scenario& s) {
+    using problem = aancf::cable_problem<Element>;
+    constexpr int dim = problem::dim, n = problem::node_dofs;
+    using vector = Eigen::Matrix<double, dim, 1>;
     const auto& c = s.cable;
-    aancf::cable_problem<Element> cable(initial_mesh(s), c.properties,
-                                        aancf::quadrature_orders{c.axial_points, c.bending_points}, s.gravity);
+    if (c.dim != dim)
+        throw std::invalid_argument("aancf-run: a scenario of cable.dim = " + std::to_string(c.dim) + " on a " +
+                                    std::to_string(dim) + "D element");
+    problem cable(initial_mesh(s), c.properties, aancf::quadrature_orders{c.axial_points, c.bending_points},
+                  vector(s.gravity.head<dim>()));
     const Eigen::VectorXd q0 = initial_configuration(s, cable);
     for (const auto& support : s.supports) {
         const std::size_t id = cable.node_id_at(support.at.where);
         const std::size_t j = *cable.mesh().index_of(id);
-        const Eigen::Vector2d r = q0.segment<2>(4 * j), slope = q0.segment<2>(4 * j + 2);
+        const vector r = q0.segment<dim>(n * j), slope = q0.segment<dim>(n * j + dim);
+        const auto coordinate = [&] {
+            return q0(n * Eigen::Index(j) + aancf::coordinate_index<dim>(support.coordinate));
+        };
         if (support.type == "pinned")
-            cable.add_constraint(aancf::pinned_node<double>(id, r));
+            cable.add_constraint(aancf::pinned_node<double, dim>(id, r));
         else if (support.type == "clamped")
-            cable.add_constraint(aancf::clamped_node<double>(id, r, slope));
+            cable.add_constraint(aancf::clamped_node<double, dim>(id, r, slope));
         else if (support.type == "fixed")
-            cable.add_constraint(aancf::fixed_node<double>(id, r, slope));
+            cable.add_constraint(aancf::fixed_node<double, dim>(id, r, slope));
         else if (support.type == "prescribed")
-            cable.add_constraint(aancf::prescribed_coordinate<double>(
-                id, support.coordinate, q0(4 * Eigen::Index(j) + static_cast<int>(support.coordinate)), support.motion));
+            cable.add_constraint(
+                aancf::prescribed_coordinate<double, dim>(id, support.coordinate, coordinate(), support.motion));
         else
-            cable.add_constraint(aancf::slider_node<double>(
-                id, support.coordinate, q0(4 * Eigen::Index(j) + static_cast<int>(support.coordinate))));
+            cable.add_constraint(aancf::slider_node<double, dim>(id, support.coordinate, coordinate()));
     }
     for (const auto& load : s.loads) {
         if (load.type == "point_mass") {
             cable.add_point_mass({cable.node_id_at(load.at.where), load.mass});
         } else if (load.type == "point_force") {
             const std::size_t id = cable.node_id_at(load.at.where);
-            cable.add_point_force(load.frame == "follower" ? aancf::follower_force<double>(id, load.force, load.time)
-                                                           : aancf::dead_force<double>(id, load.force, load.time));
+            if constexpr (dim == 2) {
+                cable.add_point_force(load.frame == "follower"
+                                          ? aancf::follower_force<double>(id, load.force.head<2>(), load.time)
+                                          : aancf::dead_force<double, 2>(id, load.force.head<2>(), load.time));
+            } else {  // the reader refuses a follower force in space
+                cable.add_point_force(aancf::dead_force<double, 3>(id, load.force, load.time));
+            }
         } else {
-            cable.add_distributed_load(aancf::distributed_load<double>{load.intensity, load.start, load.end, load.time});
+            cable.add_distributed_load(
+                aancf::distributed_load<double, dim>{vector(load.intensity.head<dim>()), load.start, load.end, load.time});
         }
     }
     return cable;
+}
+
+/// The size of the element's bending measure at x [1/m]: kappa in the plane (signed), |kappa| in space.
+template <class Element, class Coordinates>
+double curvature_magnitude(const Element& element, const Coordinates& e, double x) {
+    const auto kappa = element.curvature(e, x);
+    if constexpr (std::is_arithmetic_v<std::decay_t<decltype(kappa)>>)
+        return kappa;
+    else
+        return kappa.norm();
 }
 
 /// The force in the cable at x of an element with coordinates e, positive in tension [N]: T = dW/d|r_x| of the
@@ -132,13 +163,13 @@ double axial_force(const Element& element, const aancf::cable_properties<double>
         return properties.EA * eps;
 }
 
-/// The bending moment at x of an element [N m]: M = dW/d(theta') of the bending energy W = EI kappa^2 / 2, theta'
+/// The bending moment at x of an element [N m] (in space its size, EI |kappa| or EI |kappa| / |r_x|): M = dW/d(theta') of the bending energy W = EI kappa^2 / 2, theta'
 /// the rate of the tangent's angle per reference length: EI kappa for the material curvature (kappa = theta'),
 /// EI kappa / |r_x| for the geometric one (kappa = theta' / |r_x|).
 template <class Element, class Coordinates>
 double bending_moment(const Element& element, const aancf::cable_properties<double>& properties, const Coordinates& e,
                       double x) {
-    const double kappa = element.curvature(e, x);
+    const double kappa = curvature_magnitude(element, e, x);
     if constexpr (std::is_same_v<typename Element::curvature_measure, aancf::geometric_curvature>)
         return properties.EI * kappa / element.slope(e, x).norm();
     else

@@ -7,7 +7,8 @@
 // report, or a broken invariant of an accepted scenario:
 //   - the cable's length, section and mesh are valid (positive, finite, increasing nodes), every support and
 //     point load names a node of the initial mesh, the analysis is one of static | dynamic | modes with its
-//     parameters in range (docs/SCENARIOS.md).
+//     parameters in range (docs/SCENARIOS.md); cable.dim is 2 or 3, a planar scenario's vectors have z = 0
+//     and a spatial one no follower force.
 // Built with libFuzzer by scripts/fuzz.sh scenario (clang); replayed over tests/fuzz/corpus/scenario by
 // fuzz_replay.cpp with the normal compiler (ctest fuzz.scenario.replay).
 #include <cmath>
@@ -39,6 +40,17 @@ void check_accepted(const aancf_run::scenario& s) {
                 c.properties.EI >= 0,
             "section");
     require(std::abs(c.direction.norm() - 1) < 1e-12, "direction normalised");
+    // the dimension: a planar scenario's vectors have z = 0; a spatial one has no follower force
+    require(c.dim == 2 || c.dim == 3, "cable.dim 2 or 3");
+    if (c.dim == 2) {
+        require(c.start.z() == 0 && c.direction.z() == 0 && c.initial_velocity.z() == 0 && s.gravity.z() == 0,
+                "planar vectors have z = 0");
+        for (const auto& row : c.velocity_table) require(row[3] == 0, "planar velocity rows have v_z = 0");
+        for (const auto& l : s.loads) require(l.force.z() == 0 && l.intensity.z() == 0, "planar loads have z = 0");
+    }
+    for (const auto& l : s.loads) require(c.dim == 2 || l.frame == "dead", "no follower force in space");
+    for (const auto& sup : s.supports)
+        require(c.dim == 3 || static_cast<int>(sup.coordinate) < 4, "no z coordinate in the plane");
     require(std::isfinite(c.stretch) && c.stretch > -1 && c.stretch < 1, "stretch in (-1, 1)");
     const auto& a = s.analysis;
     require(a.type == "static" || a.type == "dynamic" || a.type == "modes", "analysis type");

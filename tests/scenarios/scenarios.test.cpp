@@ -1,8 +1,10 @@
 // The scenarios that ship with aancf-run (examples/scenarios/, issue 8), each run through the program and
 // checked against an independent reference computed here: the extensible elastica (shooting with Boost.Odeint's
 // Dormand-Prince 5(4) at 1e-13), Euler-Bernoulli frequencies, Irvine's elastic catenary, the compound pendulum,
-// and the programs falling_cable and taut_pulse. Also: malformed scenarios are refused with the key and its
-// line (exit 2, nothing written), and the [adaptivity] table is the shared mesh options of falling_cable.
+// and the programs falling_cable and taut_pulse; in space (cable.dim = 3) the planar references turned onto a
+// skew axis, the bending frequencies in equal pairs, and falling_cable --dim 3. Also: malformed scenarios are
+// refused with the key and its line (exit 2, nothing written), and the [adaptivity] table is the shared mesh
+// options of falling_cable.
 #include <catch2/catch.hpp>
 
 #include <boost/numeric/odeint.hpp>
@@ -280,6 +282,181 @@ TEST_CASE("free_free_modes.toml: Euler-Bernoulli frequencies at fourth order, th
 
 TEST_CASE("clamped_modes.toml: Euler-Bernoulli cantilever frequencies at fourth order", "[scenario]") {
     check_modes("clamped_modes", {1.8751040687119611, 4.6940911329741746, 7.8547574382376126, 10.995540734875467}, 0);
+}
+
+namespace {
+// The skew frame of the spatial scenarios (spatial_*.toml): the cable along d = (1, 2, 2) / 3, the planar
+// scenarios' y axis along n = (2, 1, -2) / 3 (d . n = 0); the planar (x, y) is x d + y n in space.
+const std::array<double, 3> skew_d{1.0 / 3, 2.0 / 3, 2.0 / 3}, skew_n{2.0 / 3, 1.0 / 3, -2.0 / 3};
+std::array<double, 3> turned(double x, double y) {
+    return {x * skew_d[0] + y * skew_n[0], x * skew_d[1] + y * skew_n[1], x * skew_d[2] + y * skew_n[2]};
+}
+double distance(const std::array<double, 3>& a, const nlohmann::json& b) {
+    return std::sqrt(std::pow(a[0] - b[0].get<double>(), 2) + std::pow(a[1] - b[1].get<double>(), 2) +
+                     std::pow(a[2] - b[2].get<double>(), 2));
+}
+}  // namespace
+
+TEST_CASE("spatial_cantilever.toml: the planar elastica turned onto a skew axis in space", "[scenario]") {
+    const elastica rod = cantilever({0.0, -2083.3333333333333}, {0.0, 0.0});
+    const auto tip = rod.solve({0.0, rod.length}).back();
+    const auto run = scenario_runner::run("spatial_cantilever");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    REQUIRE(run.result["load_factor"] == 1.0);
+    CHECK(run.result["dim"] == 3);
+    REQUIRE(run.result["tip"].size() == 3);
+    REQUIRE(run.result["tip_displacement"].size() == 3);
+    // the elastica turned: the tolerance of the planar test at the same 16 elements (planar 8.5e-6 m)
+    const double error = distance(turned(tip[0], tip[1]), run.result["tip"]);
+    INFO("tip error " << error << " m");
+    CHECK(error < 2e-5);
+    for (int k = 0; k < 3; ++k)
+        CHECK(run.result["tip_displacement"][k].get<double>() ==
+              Approx(run.result["tip"][k].get<double>() - 2.0 * skew_d[k]).margin(1e-14));
+    // the planar run of the same mesh: the spatial element on a planar problem is the planar element (the same
+    // energy in a turned frame), so the two discrete equilibria are one, turned, up to the two Newton solves'
+    // convergence (1e-12 relative residual, quadratic: the last step lands at round-off) and the round-off of
+    // the turned loads and coordinates (measured 4e-16 m)
+    const auto planar = scenario_runner::run("cantilever_tip_force", {}, "_for_spatial");
+    INFO(planar.messages);
+    REQUIRE(planar.exit_status == 0);
+    const double discrete =
+        distance(turned(planar.result["tip"][0].get<double>(), planar.result["tip"][1].get<double>()), run.result["tip"]);
+    INFO("spatial tip - turned planar tip: " << discrete << " m");
+    CHECK(discrete < 1e-12);
+    // configuration.csv: the planar rows turned; the curvature and the moment are their sizes
+    const auto c = read_csv(run.folder + "/configuration.csv"), c2 = read_csv(planar.folder + "/configuration.csv");
+    CHECK(c.header == std::vector<std::string>{"s", "x", "y", "z", "axial_strain", "axial_force", "curvature",
+                                               "bending_moment"});
+    REQUIRE(c.rows.size() == c2.rows.size());
+    double position = 0, strain = 0, curvature = 0, moment = 0;
+    for (std::size_t k = 0; k < c.rows.size(); ++k) {
+        const auto& a = c.rows[k];
+        const auto& b = c2.rows[k];
+        REQUIRE(a[0] == b[0]);
+        const auto r = turned(b[1], b[2]);
+        position = std::max(position, std::hypot(a[1] - r[0], a[2] - r[1], a[3] - r[2]));
+        strain = std::max(strain, std::abs(a[4] - b[3]));
+        curvature = std::max(curvature, std::abs(a[6] - std::abs(b[5])));
+        moment = std::max(moment, std::abs(a[7] - std::abs(b[6])));
+    }
+    INFO("largest differences: position " << position << " m, strain " << strain << ", curvature " << curvature
+                                          << " 1/m, moment " << moment << " N m");
+    // the same discrete solution (see the tip): positions as the tip; strain and curvature from its
+    // derivatives, amplified by 1/h and 1/h^2 (h = 1/8 m), the moment by EI = 833 N m^2 (measured 7.5e-16 m,
+    // 6.7e-15, 9.9e-14 1/m, 8.2e-11 N m)
+    CHECK(position < 1e-12);
+    CHECK(strain < 1e-11);
+    CHECK(curvature < 1e-10);
+    CHECK(moment < 1e-7);
+}
+
+TEST_CASE("spatial_modes.toml: each cantilever frequency twice, Euler-Bernoulli's", "[scenario]") {
+    const std::array<double, 4> beta_l{1.8751040687119611, 4.6940911329741746, 7.8547574382376126, 10.995540734875467};
+    const auto run = scenario_runner::run("spatial_modes");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    CHECK(run.result["dim"] == 3);
+    REQUIRE(run.result["frequencies"].size() == 8);
+    CHECK(run.result["rigid_body_modes"] == 0);
+    const auto planar = scenario_runner::run("clamped_modes", {}, "_for_spatial");
+    INFO(planar.messages);
+    REQUIRE(planar.exit_status == 0);
+    const auto& f = run.result["frequencies"];
+    for (std::size_t k = 0; k < 4; ++k) {
+        const double a = f[2 * k].get<double>(), b = f[2 * k + 1].get<double>();
+        const double plane = planar.result["frequencies"][k].get<double>();
+        const double exact = beta_l[k] * beta_l[k] * std::sqrt(100.0 / 1.0);
+        INFO("pair " << k + 1 << ": " << a << ", " << b << " rad/s; planar " << plane << ", Euler-Bernoulli " << exact);
+        // the pair: two bending planes through the axis, by symmetry the same frequency; and the planar
+        // mesh's: the same discrete eigenproblem in each plane. The dense eigensolver resolves omega^2 to round-off
+        // of the largest eigenvalue (the axial modes', ~1e8 times the first bending one's), so the lowest mode is
+        // the least accurate (measured 3.3e-11 between the pair, 4.5e-11 from the planar one; 1e-13 for the fourth)
+        CHECK(std::abs(a - b) / a < 1e-9);
+        CHECK(std::abs(a - plane) / plane < 1e-9);
+        CHECK(std::abs(b - plane) / plane < 1e-9);
+        // Euler-Bernoulli to the planar test's bounds at these 8 elements
+        CHECK(std::abs(a - exact) / exact < (k == 0 ? 1e-4 : 1e-2));
+    }
+    // modes.csv with z; a bending mode about the straight cable has no component along it (the linearised
+    // axial and bending motions decouple)
+    const auto modes = read_csv(run.folder + "/modes.csv");
+    CHECK(modes.header == std::vector<std::string>{"mode", "omega", "s", "x", "y", "z"});
+    CHECK(modes.rows.size() == 8 * (8 * 15 + 1));
+    double axial = 0;
+    for (const auto& row : modes.rows)
+        axial = std::max(axial, std::abs(row[3] * skew_d[0] + row[4] * skew_d[1] + row[5] * skew_d[2]));
+    INFO("largest axial component of a bending mode: " << axial << " (shapes scaled to 1)");
+    CHECK(axial < 1e-12);  // round-off of the eigenvectors (measured 1.9e-15)
+}
+
+TEST_CASE("A spatial dynamic scenario: its history equals falling_cable --dim 3's", "[scenario]") {
+    // falling_cable.toml in space, 0.5 s: gravity along -y and the initial v_z = V s / L as a velocity table
+    // (linear between its two rows, whose slope rate is V / L); falling_cable --dim 3 --initial-velocity-profile
+    // linear builds the same numbers
+    const std::string text = scenario_runner::scenario_text(
+        "falling_cable", {{"gravity", "gravity = [0.0, -9.81, 0.0]"},
+                          {"length", "dim = 3\nlength = 3.0\ninitial_velocity = [[0.0, 0.0, 0.0, 0.0], [3.0, 0.0, 0.0, 2.0]]"},
+                          {"t_end", "t_end = 0.5"},
+                          {"snapshots", "snapshots = [0.25, 0.5]"}});
+    const auto run = scenario_runner::run_text(text, "falling_cable_spatial");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    CHECK(run.result["dim"] == 3);
+    const std::string program = run_program(
+        AANCF_FALLING_CABLE, "--dim 3 --initial-velocity-profile linear --initial-velocity 2 --t-end 0.5 --snapshots 0.25,0.5",
+        "falling_cable_spatial_program");
+    // the same computation: equal to the last printed digit, as in the plane
+    for (const char* file : {"history.csv", "snapshots.csv"}) {
+        INFO(file);
+        const auto a = read_csv(run.folder + "/" + file);
+        CHECK(a.header == read_csv(program + "/" + file).header);
+        CHECK(largest_relative_difference(a, read_csv(program + "/" + file)) <= 1e-12);
+    }
+    const auto history = read_csv(run.folder + "/history.csv");
+    CHECK(history.header[4] == "tip_z");
+    CHECK(std::abs(history.rows.back()[4]) > 0.1);  // it did move out of the plane (v_z = 2 m/s at the tip)
+    REQUIRE(run.result["tip"].size() == 3);
+    CHECK(run.result["tip"][2].get<double>() == Approx(history.rows.back()[4]).epsilon(1e-11));
+}
+
+TEST_CASE("Malformed spatial scenarios: a vector of the wrong length, what space does not define", "[scenario]") {
+    struct bad_case {
+        const char* name;
+        std::string scenario;
+        std::map<std::string, std::string> replace;
+        std::string prepend;
+        std::vector<std::string> message;
+    };
+    const std::vector<bad_case> cases = {
+        {"dim", "spatial_cantilever", {{"dim", "dim = 4"}}, "", {":6:", "cable.dim", "2 (planar) or 3 (spatial)", "got 4"}},
+        {"force_length", "spatial_cantilever", {{"force", "force = [0.0, -2083.3]"}}, "",
+         {":21:", "load.force", "3 finite numbers [x, y, z] (cable.dim = 3)"}},
+        {"direction_length", "spatial_cantilever", {{"direction", "direction = [1.0, 2.0]"}}, "",
+         {":9:", "cable.direction", "3 finite numbers"}},
+        {"gravity_length", "spatial_cantilever", {}, "gravity = [0.0, -9.81]\n",
+         {":1:", "gravity", "3 finite numbers [x, y, z] (cable.dim = 3)"}},
+        {"follower", "spatial_cantilever", {{"force", "force = [0.0, -2083.3]\nframe = \"follower\""}}, "",
+         {":22:", "load.frame", "planar only"}},
+        {"velocity_rows", "spatial_cantilever", {{"rhoA", "rhoA = 78.0\ninitial_velocity = [[0.0, 1.0, 2.0]]"}}, "",
+         {":13:", "cable.initial_velocity", "[s, v_x, v_y, v_z]"}},
+        {"planar_z", "cantilever_tip_force", {{"force", "force = [0.0, -1.0, 0.0]"}}, "",
+         {":19:", "load.force", "two finite numbers", "set cable.dim = 3"}},
+        {"planar_coordinate_z", "cantilever_tip_force", {}, "",
+         {":29:", "support.coordinate", "\"slope_y\", got \"z\""}},
+    };
+    for (const auto& c : cases) {
+        INFO(c.name);
+        std::string text = c.prepend + scenario_runner::scenario_text(c.scenario, c.replace);
+        if (std::string(c.name) == "planar_coordinate_z")
+            text += "\n[[support]]\nat = \"end\"\ntype = \"slider\"\ncoordinate = \"z\"\n";
+        const auto run = scenario_runner::run_text(text, std::string("bad_spatial_") + c.name);
+        INFO(run.messages);
+        CHECK(run.exit_status == 2);
+        CHECK(!fs::exists(run.folder));
+        for (const auto& part : c.message) CHECK(run.messages.find(part) != std::string::npos);
+    }
 }
 
 TEST_CASE("catenary.toml: Irvine's elastic catenary", "[scenario]") {
