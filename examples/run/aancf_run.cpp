@@ -60,6 +60,9 @@ double seconds_since(clock_type::time_point start) {
 aancf_program::program_parameters program_parameters_of(const scenario& s, const std::string& out, bool overwrite) {
     aancf_program::program_parameters p;
     p.cable.dim = s.cable.dim;
+    p.cable.damping_form = s.cable.properties.bending_damping_form == aancf::damping_form::global_rate ? "global-rate"
+                                                                                                   : "objective";
+    p.cable.objective_damping_scale = s.cable.properties.objective_damping_scale;
     p.cable.length = s.cable.length;
     p.cable.axial_strain = s.cable.axial_strain == "green" ? "green" : "engineering";
     p.cable.curvature = s.cable.curvature;

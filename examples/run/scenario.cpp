@@ -235,8 +235,8 @@ inline node_reference read_node(table_reader& r, const std::string& key, std::si
 inline void read_cable(table_reader& r, scenario& s) {
     auto& c = s.cable;
     r.finish({"dim", "length", "elements", "nodes", "start", "direction", "stretch", "EA", "EI", "E", "d", "A", "I", "rhoA",
-              "rho", "damping", "damping_axial", "damping_bending", "axial_strain", "curvature", "gauss",
-              "initial_velocity"});
+              "rho", "damping", "damping_axial", "damping_bending", "damping_form", "objective_damping_scale",
+              "axial_strain", "curvature", "gauss", "initial_velocity"});
     const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
     const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
     // the dimension first: it gives every vector of the file its length
@@ -350,6 +350,19 @@ inline void read_cable(table_reader& r, scenario& s) {
             bending = r.checked_number("damping_bending", 0, damping_ok, "non-negative and finite (s)");
         }
         c.properties = aancf::cable_properties<double>::resultants(EA, EI, rhoA).with_damping(axial, bending);
+        // in space, what the bending damping acts on (docs/SPATIAL.md section 2; in the plane both are one)
+        for (const char* k : {"damping_form", "objective_damping_scale"})
+            if (c.dim == 2 && r.has(k))
+                r.fail_message(k, "is for a cable in space (cable.dim = 3): in the plane the damping forms are one");
+        if (c.dim == 3) {
+            c.properties = c.properties.with_damping_form(
+                r.choice("damping_form", "objective", {"objective", "global-rate"}) == "global-rate"
+                    ? aancf::damping_form::global_rate
+                    : aancf::damping_form::objective);
+            c.properties = c.properties.with_objective_damping_scale(r.checked_number(
+                "objective_damping_scale", aancf::cable_properties<double>::default_objective_damping_scale,
+                non_negative, "non-negative and finite (1/m)"));
+        }
     } catch (const std::invalid_argument& e) {
         if (dynamic_cast<const scenario_error*>(&e)) throw;
         throw scenario_error(r.file(), "[cable]", r.line(), std::string("section: ") + e.what());

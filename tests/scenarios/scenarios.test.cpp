@@ -394,31 +394,42 @@ TEST_CASE("spatial_modes.toml: each cantilever frequency twice, Euler-Bernoulli'
 TEST_CASE("A spatial dynamic scenario: its history equals falling_cable --dim 3's", "[scenario]") {
     // falling_cable.toml in space, 0.5 s: gravity along -y and the initial v_z = V s / L as a velocity table
     // (linear between its two rows, whose slope rate is V / L); falling_cable --dim 3 --initial-velocity-profile
-    // linear builds the same numbers
-    const std::string text = scenario_runner::scenario_text(
-        "falling_cable", {{"gravity", "gravity = [0.0, -9.81, 0.0]"},
-                          {"length", "dim = 3\nlength = 3.0\ninitial_velocity = [[0.0, 0.0, 0.0, 0.0], [3.0, 0.0, 0.0, 2.0]]"},
-                          {"t_end", "t_end = 0.5"},
-                          {"snapshots", "snapshots = [0.25, 0.5]"}});
-    const auto run = scenario_runner::run_text(text, "falling_cable_spatial");
-    INFO(run.messages);
-    REQUIRE(run.exit_status == 0);
-    CHECK(run.result["dim"] == 3);
-    const std::string program = run_program(
-        AANCF_FALLING_CABLE, "--dim 3 --initial-velocity-profile linear --initial-velocity 2 --t-end 0.5 --snapshots 0.25,0.5",
-        "falling_cable_spatial_program");
-    // the same computation: equal to the last printed digit, as in the plane
-    for (const char* file : {"history.csv", "snapshots.csv"}) {
-        INFO(file);
-        const auto a = read_csv(run.folder + "/" + file);
-        CHECK(a.header == read_csv(program + "/" + file).header);
-        CHECK(largest_relative_difference(a, read_csv(program + "/" + file)) <= 1e-12);
+    // linear builds the same numbers. The bending damping in its two forms, the objective one at a delta of
+    // its own (the keys damping_form, objective_damping_scale are the program's options)
+    struct variant {
+        const char* tag;
+        std::string keys, options;
+    };
+    for (const variant& v : {variant{"objective", "\nobjective_damping_scale = 0.5", "--objective-damping-scale 0.5"},
+                             variant{"global_rate", "\ndamping_form = \"global-rate\"", "--damping-form global-rate"}}) {
+        INFO(v.tag);
+        const std::string text = scenario_runner::scenario_text(
+            "falling_cable",
+            {{"gravity", "gravity = [0.0, -9.81, 0.0]"},
+             {"length", "dim = 3\nlength = 3.0\ninitial_velocity = [[0.0, 0.0, 0.0, 0.0], [3.0, 0.0, 0.0, 2.0]]" + v.keys},
+             {"t_end", "t_end = 0.5"},
+             {"snapshots", "snapshots = [0.25, 0.5]"}});
+        const auto run = scenario_runner::run_text(text, std::string("falling_cable_spatial_") + v.tag);
+        INFO(run.messages);
+        REQUIRE(run.exit_status == 0);
+        CHECK(run.result["dim"] == 3);
+        const std::string program = run_program(AANCF_FALLING_CABLE,
+                                                "--dim 3 --initial-velocity-profile linear --initial-velocity 2 "
+                                                "--t-end 0.5 --snapshots 0.25,0.5 " + v.options,
+                                                std::string("falling_cable_spatial_program_") + v.tag);
+        // the same computation: equal to the last printed digit, as in the plane
+        for (const char* file : {"history.csv", "snapshots.csv"}) {
+            INFO(file);
+            const auto a = read_csv(run.folder + "/" + file);
+            CHECK(a.header == read_csv(program + "/" + file).header);
+            CHECK(largest_relative_difference(a, read_csv(program + "/" + file)) <= 1e-12);
+        }
+        const auto history = read_csv(run.folder + "/history.csv");
+        CHECK(history.header[4] == "tip_z");
+        CHECK(std::abs(history.rows.back()[4]) > 0.1);  // it did move out of the plane (v_z = 2 m/s at the tip)
+        REQUIRE(run.result["tip"].size() == 3);
+        CHECK(run.result["tip"][2].get<double>() == Approx(history.rows.back()[4]).epsilon(1e-11));
     }
-    const auto history = read_csv(run.folder + "/history.csv");
-    CHECK(history.header[4] == "tip_z");
-    CHECK(std::abs(history.rows.back()[4]) > 0.1);  // it did move out of the plane (v_z = 2 m/s at the tip)
-    REQUIRE(run.result["tip"].size() == 3);
-    CHECK(run.result["tip"][2].get<double>() == Approx(history.rows.back()[4]).epsilon(1e-11));
 }
 
 TEST_CASE("Malformed spatial scenarios: a vector of the wrong length, what space does not define", "[scenario]") {
@@ -443,6 +454,8 @@ TEST_CASE("Malformed spatial scenarios: a vector of the wrong length, what space
          {":13:", "cable.initial_velocity", "[s, v_x, v_y, v_z]"}},
         {"planar_z", "cantilever_tip_force", {{"force", "force = [0.0, -1.0, 0.0]"}}, "",
          {":19:", "load.force", "two finite numbers", "set cable.dim = 3"}},
+        {"planar_damping_form", "cantilever_tip_force", {{"rhoA", "rhoA = 78.0\ndamping_form = \"objective\""}}, "",
+         {":11:", "cable.damping_form", "is for a cable in space (cable.dim = 3)"}},
         {"planar_coordinate_z", "cantilever_tip_force", {}, "",
          {":29:", "support.coordinate", "\"slope_y\", got \"z\""}},
     };
