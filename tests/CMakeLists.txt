@@ -285,6 +285,8 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
   find_package(nlohmann_json 3 CONFIG QUIET)
   if(Boost_FOUND AND nlohmann_json_FOUND)
     aancf_add_test(NAME test_scenarios SOURCES scenarios/scenarios.test.cpp)
+  endif()
+  if(TARGET test_scenarios)  # (not when AANCF_SKIP_TESTS leaves it out)
     target_link_libraries(test_scenarios PRIVATE Boost::headers nlohmann_json::nlohmann_json)
     target_compile_definitions(test_scenarios PRIVATE
       "AANCF_RUN_PROGRAM=\"$<TARGET_FILE:aancf-run>\""
@@ -293,7 +295,7 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
       "AANCF_SCENARIOS=\"${PROJECT_SOURCE_DIR}/examples/scenarios\""
       "AANCF_TEST_OUT=\"${CMAKE_CURRENT_BINARY_DIR}/scenarios\"")
     add_dependencies(test_scenarios aancf-run falling_cable taut_pulse)
-  else()
+  elseif(NOT (Boost_FOUND AND nlohmann_json_FOUND))
     message(STATUS "aancf: skipping test_scenarios: needs Boost (libboost-dev) and nlohmann-json")
   endif()
 endif()
