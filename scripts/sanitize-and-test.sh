@@ -22,12 +22,16 @@ flags="-fsanitize=address,undefined -fsanitize=float-cast-overflow -fno-sanitize
 # aancf-run: measured, they are half of the sanitized compile time, and they run through the same
 # containers and solvers as the tests above.
 skipped_tests="test_spatial;test_analysis;test_model;test_sundials;test_scenarios"
+# the run loop for the default element type only (green, geometric; in 2D and 3D): the CLI tests use it, and
+# the four types' instantiations differ only in the strain measures, which the unit tests run
+program_elements=default
 targets=(test_element test_mesh test_linear_solver test_integrator test_estimators test_adaptivity falling_cable
          fuzz_program_options_replay fuzz_checkpoint_replay fuzz_scenario_replay)
 # the tests that only rebuild, compile or plot, and those of the programs not built
 not_run='^(package_consumer|plot\.study\.smoke|policy_check\..*|cli\.taut_pulse\..*|cli\.falling_cable\.restart_refusals)$'
 if [[ "${AANCF_SANITIZE_ALL:-0}" == 1 ]]; then
   skipped_tests=""
+  program_elements=all
   targets=(all)
   not_run='^(package_consumer|plot\.study\.smoke|policy_check\..*)$'
 fi
@@ -37,7 +41,8 @@ bash scripts/install-deps.sh
 # the programs' run loop) and still runs the numeric tests in seconds
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DAANCF_BUILD_BENCHMARKS=OFF \
   "-DCMAKE_CXX_FLAGS=$flags" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
-  "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" -DAANCF_OPTIMISE_FLAG=-O1 "-DAANCF_SKIP_TESTS=$skipped_tests"
+  "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" -DAANCF_OPTIMISE_FLAG=-O1 "-DAANCF_SKIP_TESTS=$skipped_tests" \
+  "-DAANCF_PROGRAM_ELEMENTS=$program_elements"
 cmake --build "$build_dir" -j 2 --target "${targets[@]}"
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

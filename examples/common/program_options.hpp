@@ -152,6 +152,12 @@ struct program_parameters {
         if (c.curvature != "geometric" && c.curvature != "material")
             reject_option("curvature", "geometric or material", c.curvature);
         if (c.dim != 2 && c.dim != 3) reject_option("dim", "2 (planar) or 3 (spatial)", std::to_string(c.dim));
+#ifdef AANCF_PROGRAM_DEFAULT_ELEMENT_ONLY  // examples/CMakeLists.txt: AANCF_PROGRAM_ELEMENTS
+        if (c.axial_strain != "green" || c.curvature != "geometric")
+            throw std::invalid_argument("--axial-strain " + c.axial_strain + " --curvature " + c.curvature +
+                                        ": this build of the programs runs only green and geometric "
+                                        "(configured with -DAANCF_PROGRAM_ELEMENTS=default)");
+#endif
         if (c.damping_form != "objective" && c.damping_form != "global-rate")
             reject_option("damping-form", "objective or global-rate", c.damping_form);
         if (!(std::isfinite(c.objective_damping_scale) && c.objective_damping_scale >= 0))

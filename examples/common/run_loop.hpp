@@ -88,10 +88,16 @@ template <int Dim, class F>
 decltype(auto) with_element_type_in(const cable_options& c, F&& f) {
     using types = program_elements<Dim>;
     const bool green = c.axial_strain == "green", geometric = c.curvature == "geometric";
+#ifdef AANCF_PROGRAM_DEFAULT_ELEMENT_ONLY  // -DAANCF_PROGRAM_ELEMENTS=default (program_parameters::validate says so)
+    if (!(green && geometric))
+        throw std::invalid_argument("this build of the programs runs only --axial-strain green --curvature geometric");
+    return f(element_tag<typename types::green_geometric>{});
+#else
     if (green && geometric) return f(element_tag<typename types::green_geometric>{});
     if (green) return f(element_tag<typename types::green_material>{});
     if (geometric) return f(element_tag<typename types::engineering_geometric>{});
     return f(element_tag<typename types::engineering_material>{});
+#endif
 }
 template <bool Spatial = false, class F>
 decltype(auto) with_element_type(const cable_options& c, F&& f) {

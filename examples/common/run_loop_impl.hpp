@@ -398,7 +398,14 @@ run_summary run_with(const model_interface<Element>& model, const program_parame
 }
 
 /// The explicit instantiations of run_with for the four element types of a dimension (run_loop.hpp's
-/// program_elements<DIM>), for run_loop_elements.cpp (2) and run_loop_spatial_elements.cpp (3).
+/// program_elements<DIM>), for run_loop_elements.cpp (2) and run_loop_spatial_elements.cpp (3); only the
+/// default one where the build asks for it (-DAANCF_PROGRAM_ELEMENTS=default: the sanitizer build, where the
+/// run loop's instantiations were a third of the compile time).
+#ifdef AANCF_PROGRAM_DEFAULT_ELEMENT_ONLY
+#define AANCF_PROGRAM_RUN_LOOPS(DIM)                                                                              \
+    template run_summary run_with(const model_interface<program_elements<DIM>::green_geometric>&,                 \
+                                  const program_parameters&, const run_folder&, nlohmann::json);
+#else
 #define AANCF_PROGRAM_RUN_LOOPS(DIM)                                                                              \
     template run_summary run_with(const model_interface<program_elements<DIM>::green_geometric>&,                 \
                                   const program_parameters&, const run_folder&, nlohmann::json);                  \
@@ -408,5 +415,6 @@ run_summary run_with(const model_interface<Element>& model, const program_parame
                                   const program_parameters&, const run_folder&, nlohmann::json);                  \
     template run_summary run_with(const model_interface<program_elements<DIM>::engineering_material>&,            \
                                   const program_parameters&, const run_folder&, nlohmann::json);
+#endif
 
 }  // namespace aancf_program
