@@ -359,7 +359,7 @@ inline void add_output_options(CLI::App& app, output_options& o) {
     app.add_option("--vtk-every", o.vtk_every, "ParaView frames (vtk/cable.pvd) every DT seconds; 0: none")
         ->capture_default_str();
     app.add_option("--probes", o.probes,
-                   "material coordinates s [m], comma separated: probes.csv (t,s,x,y) at every output time")
+                   "material coordinates s [m], comma separated: probes.csv (t,s,x,y; in space with z) at every output time")
         ->delimiter(',')
         ->capture_default_str();
     app.add_option("--out", o.out, "output folder")->capture_default_str();

@@ -82,14 +82,14 @@ def read_csv(out, name):
     newline, has the header's number of fields, and holds numbers (events.csv: its action column a word)."""
     path = os.path.join(out, name)
     check(os.path.exists(path), "no " + path)
-    HEADERS = headers_of(out)
+    headers = headers_of(out)
     with open(path, newline="") as f:
         text = f.read()
     check(text.endswith("\n"), path + " ends in the middle of a row")
     lines = text.splitlines()
-    check(lines and lines[0] == HEADERS[name], path + ": header is " + (lines[0] if lines else "missing") +
-          ", expected " + HEADERS[name])
-    fields = HEADERS[name].split(",")
+    check(lines and lines[0] == headers[name], path + ": header is " + (lines[0] if lines else "missing") +
+          ", expected " + headers[name])
+    fields = headers[name].split(",")
     rows = []
     for number, line in enumerate(lines[1:], start=2):
         values = line.split(",")
