@@ -308,7 +308,7 @@ private:
 
     using unit_points = std::vector<detail::unit_gauss_point<Scalar>>;
     /// The point of this element's length from the shared unit table.
-    point scaled(const detail::unit_gauss_point<Scalar>& u) const {
+    EIGEN_ALWAYS_INLINE point scaled(const detail::unit_gauss_point<Scalar>& u) const {
         return {u.weight * length_, u.d_xi.cwiseProduct(dx_scale_), u.d_xi2.cwiseProduct(dxx_scale_)};
     }
 
@@ -320,13 +320,13 @@ private:
     template <class Measure>
     static constexpr int variables_of = Measure::arity / 2 * Dim;
     template <class E>
-    static nodal_matrix as_nodal_matrix(const E& e) {
+    EIGEN_ALWAYS_INLINE static nodal_matrix as_nodal_matrix(const E& e) {
         const vector8 v = e;
         return Eigen::Map<const nodal_matrix>(v.data());
     }
 
     template <int N>
-    static Eigen::Matrix<Scalar, N, 1> variables_at(const point& p, const nodal_matrix& E) {
+    EIGEN_ALWAYS_INLINE static Eigen::Matrix<Scalar, N, 1> variables_at(const point& p, const nodal_matrix& E) {
         Eigen::Matrix<Scalar, N, 1> out;
         out.template head<Dim>().noalias() = E * p.dx;
         if constexpr (N == 2 * Dim) out.template tail<Dim>().noalias() = E * p.dxx;
@@ -335,7 +335,7 @@ private:
 
     /// The measure evaluated at a point (b = r_xx is passed only to measures that use it).
     template <class Measure, bool WithHessian>
-    static auto evaluate_measure(const point& p, const nodal_matrix& e) {
+    EIGEN_ALWAYS_INLINE static auto evaluate_measure(const point& p, const nodal_matrix& e) {
         constexpr int n = variables_of<Measure>;
         const auto x = variables_at<n>(p, e);
         const space_vector a = x.template head<Dim>();
@@ -551,8 +551,8 @@ private:
             const Scalar resultant = stiffness * (ev.value + C * strain_rate);
             if (power) *power += p.weight * stiffness * C * strain_rate * strain_rate;
             const vector_n force = (p.weight * resultant) * ev.gradient;  // per variable
-            force_matrix.noalias() -= force.template head<Dim>() * p.dx.transpose();
-            if constexpr (n == 2 * Dim) force_matrix.noalias() -= force.template tail<Dim>() * p.dxx.transpose();
+            force_matrix.noalias() -= force.template head<Dim>().lazyProduct(p.dx.transpose());
+            if constexpr (n == 2 * Dim) force_matrix.noalias() -= force.template tail<Dim>().lazyProduct(p.dxx.transpose());
             if constexpr (WithTangents) {
                 const matrix_n damp = (p.weight * stiffness * C) * ev.gradient * ev.gradient.transpose();
                 matrix_n stiff;

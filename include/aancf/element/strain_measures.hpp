@@ -40,7 +40,7 @@ struct vector_strain_evaluation {
 
 /// 2D cross product a x b = a1 b2 - a2 b1.
 template <class Scalar>
-Scalar cross2(const Eigen::Matrix<Scalar, 2, 1>& a, const Eigen::Matrix<Scalar, 2, 1>& b) {
+EIGEN_ALWAYS_INLINE Scalar cross2(const Eigen::Matrix<Scalar, 2, 1>& a, const Eigen::Matrix<Scalar, 2, 1>& b) {
     return a(0) * b(1) - a(1) * b(0);
 }
 
@@ -50,13 +50,13 @@ struct green_lagrange_strain {
     static constexpr int arity = 2;
     static constexpr const char* name = "green";
     template <class Scalar, bool WithHessian = true>
-    static strain_evaluation<Scalar, 2> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
+    EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, 2> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
                                                  const Eigen::Matrix<Scalar, 2, 1>& /*b*/) {
         return {(a.squaredNorm() - 1) / 2, a, Eigen::Matrix<Scalar, 2, 2>::Identity()};
     }
     /// The same in space.
     template <class Scalar, bool WithHessian = true>
-    static strain_evaluation<Scalar, 3> evaluate(const Eigen::Matrix<Scalar, 3, 1>& a,
+    EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, 3> evaluate(const Eigen::Matrix<Scalar, 3, 1>& a,
                                                  const Eigen::Matrix<Scalar, 3, 1>& /*b*/) {
         return {(a.squaredNorm() - 1) / 2, a, Eigen::Matrix<Scalar, 3, 3>::Identity()};
     }
@@ -67,20 +67,20 @@ struct engineering_strain {
     static constexpr int arity = 2;
     static constexpr const char* name = "engineering";
     template <class Scalar, bool WithHessian = true>
-    static strain_evaluation<Scalar, 2> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
+    EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, 2> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
                                                  const Eigen::Matrix<Scalar, 2, 1>& /*b*/) {
         return of<Scalar, WithHessian, 2>(a);
     }
     /// The same in space.
     template <class Scalar, bool WithHessian = true>
-    static strain_evaluation<Scalar, 3> evaluate(const Eigen::Matrix<Scalar, 3, 1>& a,
+    EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, 3> evaluate(const Eigen::Matrix<Scalar, 3, 1>& a,
                                                  const Eigen::Matrix<Scalar, 3, 1>& /*b*/) {
         return of<Scalar, WithHessian, 3>(a);
     }
 
 private:
     template <class Scalar, bool WithHessian, int Dim>
-    static strain_evaluation<Scalar, Dim> of(const Eigen::Matrix<Scalar, Dim, 1>& a) {
+    EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, Dim> of(const Eigen::Matrix<Scalar, Dim, 1>& a) {
         using std::sqrt;
         const Scalar norm = sqrt(a.squaredNorm());
         const Eigen::Matrix<Scalar, Dim, 1> unit = a / norm;
@@ -94,7 +94,7 @@ private:
 namespace detail {
 /// g^-m, g^(-m-1), g^(-m-2) for m = TwiceM / 2 in {1, 3/2}, with a single division.
 template <int TwiceM, class Scalar>
-std::array<Scalar, 3> inverse_powers(Scalar g) {
+EIGEN_ALWAYS_INLINE std::array<Scalar, 3> inverse_powers(Scalar g) {
     using std::sqrt;
     const Scalar inverse_g = 1 / g;  // the only division
     Scalar g_m;                      // g^-m
@@ -113,7 +113,7 @@ std::array<Scalar, 3> inverse_powers(Scalar g) {
 ///   H_aa  = -2m g^(-m-1) (c_a a^T + a c_a^T) + 4m(m+1) c g^(-m-2) a a^T - 2m c g^(-m-1) I
 ///   H_ab  = g^-m J - 2m g^(-m-1) a c_b^T,           J = [0 1; -1 0]
 template <int TwiceM, bool WithHessian, class Scalar>
-strain_evaluation<Scalar, 4> power_curvature(const Eigen::Matrix<Scalar, 2, 1>& a,
+EIGEN_ALWAYS_INLINE strain_evaluation<Scalar, 4> power_curvature(const Eigen::Matrix<Scalar, 2, 1>& a,
                                              const Eigen::Matrix<Scalar, 2, 1>& b) {
     static_assert(TwiceM == 2 || TwiceM == 3, "power_curvature: m must be 1 or 3/2");
     const Scalar m = Scalar(TwiceM) / 2;
@@ -146,7 +146,7 @@ strain_evaluation<Scalar, 4> power_curvature(const Eigen::Matrix<Scalar, 2, 1>& 
 ///   H_aa,i  = -2m g^(-m-1) (alpha_i a^T + a alpha_i^T) + 4m(m+1) c_i g^(-m-2) a a^T - 2m c_i g^(-m-1) I
 ///   H_ab,i  = -g^-m [e_i]x - 2m g^(-m-1) a beta_i^T,  H_bb,i = 0     ([v]x w = v x w)
 template <int TwiceM, bool WithHessian, class Scalar>
-vector_strain_evaluation<Scalar, 3, 6> power_curvature_vector(const Eigen::Matrix<Scalar, 3, 1>& a,
+EIGEN_ALWAYS_INLINE vector_strain_evaluation<Scalar, 3, 6> power_curvature_vector(const Eigen::Matrix<Scalar, 3, 1>& a,
                                                               const Eigen::Matrix<Scalar, 3, 1>& b) {
     static_assert(TwiceM == 2 || TwiceM == 3, "power_curvature_vector: m must be 1 or 3/2");
     const Scalar m = Scalar(TwiceM) / 2;
@@ -184,13 +184,13 @@ struct geometric_curvature {
     static constexpr int arity = 4;
     static constexpr const char* name = "geometric";
     template <class Scalar, bool WithHessian = true>
-    static strain_evaluation<Scalar, 4> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
+    EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, 4> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
                                                  const Eigen::Matrix<Scalar, 2, 1>& b) {
         return detail::power_curvature<3, WithHessian>(a, b);
     }
     /// The curvature vector (r_x x r_xx)/|r_x|^3 in space.
     template <class Scalar, bool WithHessian = true>
-    static vector_strain_evaluation<Scalar, 3, 6> evaluate(const Eigen::Matrix<Scalar, 3, 1>& a,
+    EIGEN_ALWAYS_INLINE static vector_strain_evaluation<Scalar, 3, 6> evaluate(const Eigen::Matrix<Scalar, 3, 1>& a,
                                                            const Eigen::Matrix<Scalar, 3, 1>& b) {
         return detail::power_curvature_vector<3, WithHessian>(a, b);
     }
@@ -201,13 +201,13 @@ struct material_curvature {
     static constexpr int arity = 4;
     static constexpr const char* name = "material";
     template <class Scalar, bool WithHessian = true>
-    static strain_evaluation<Scalar, 4> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
+    EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, 4> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
                                                  const Eigen::Matrix<Scalar, 2, 1>& b) {
         return detail::power_curvature<2, WithHessian>(a, b);
     }
     /// The curvature vector (r_x x r_xx)/|r_x|^2 in space.
     template <class Scalar, bool WithHessian = true>
-    static vector_strain_evaluation<Scalar, 3, 6> evaluate(const Eigen::Matrix<Scalar, 3, 1>& a,
+    EIGEN_ALWAYS_INLINE static vector_strain_evaluation<Scalar, 3, 6> evaluate(const Eigen::Matrix<Scalar, 3, 1>& a,
                                                            const Eigen::Matrix<Scalar, 3, 1>& b) {
         return detail::power_curvature_vector<2, WithHessian>(a, b);
     }
