@@ -402,6 +402,11 @@ TEST_CASE("hht_index3 rejects bad parameters and states", "[integrator][errors]"
         o = {};
         o.constraint_tolerance = 0;
         REQUIRE_THROWS_WITH(stepper_type(o), Catch::Contains("constraint_tolerance"));
+        for (const double growth : {1.0, 0.5, std::numeric_limits<double>::quiet_NaN()}) {
+            o = {};
+            o.divergence_growth = growth;
+            REQUIRE_THROWS_WITH(stepper_type(o), Catch::Contains("divergence_growth"));
+        }
     }
     const problem_type cable = benchmark_cable(6);
     stepper_type stepper;
@@ -501,6 +506,36 @@ TEST_CASE("a step that cannot converge is rejected and leaves the state unchange
     CHECK(state.q_ddot == before.q_ddot);
     CHECK(state.lambda == before.lambda);
     CHECK(stepper.counters().steps == 0);
+}
+
+TEST_CASE("a diverging Newton iteration is abandoned after a few iterations", "[integrator][errors]") {
+    // The 3 m cable on 3000 elements (element length 1 mm) with steps of 1e-2 s, 40x the benchmark's: the second
+    // step's Newton iteration runs away (its correction grows by orders of magnitude per iteration, with fresh
+    // matrices). Without the divergence test it would use all max_iterations = 12 iterations, each with a new
+    // tangent and factorisation, and fail anyway (checked below with the test disabled).
+    const problem_type cable = benchmark_cable(3000);
+    const auto second_step = [&](double growth) {
+        aancf::hht_options o;
+        o.divergence_growth = growth;
+        aancf::hht_index3<aancf::chain_solver> stepper(o);
+        state_type state = released_at_rest(cable);
+        stepper.initialize(cable, state);
+        REQUIRE(stepper.try_step(cable, state, 1e-2).converged);
+        const state_type before = state;
+        const aancf::step_result result = stepper.try_step(cable, state, 1e-2);
+        CHECK(state.t == before.t);  // a rejected attempt leaves the state alone
+        CHECK(state.q == before.q);
+        return result;
+    };
+    const aancf::step_result detected = second_step(2);
+    std::cout << "[diverging step] " << detected.reason << " after " << detected.iterations << " iterations\n";
+    CHECK_FALSE(detected.converged);
+    CHECK_THAT(detected.reason, Catch::Contains("diverges"));
+    CHECK(detected.iterations <= 4);
+    const aancf::step_result undetected = second_step(std::numeric_limits<double>::infinity());
+    CHECK_FALSE(undetected.converged);
+    CHECK(undetected.iterations == 12);
+    CHECK(undetected.increment > 1.0);  // its last correction is still metres: it was nowhere near converging
 }
 
 TEST_CASE("the run counters are consistent", "[integrator][counters]") {

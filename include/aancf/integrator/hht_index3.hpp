@@ -87,6 +87,9 @@ struct hht_options {
     /// against 1.5 and 1.5 for full Newton, 3x less time (bench/stepper_bench).
     jacobian_update update = jacobian_update::when_slow;
     double contraction_limit = 0.25;  ///< with when_slow: refresh if ||dx_k|| > limit ||dx_{k-1}|| or after 3 iterations
+    /// A step attempt is abandoned (and retried as two halves by advance()) once its Newton correction grows by
+    /// more than this factor in two consecutive iterations, the second with a freshly made matrix.
+    double divergence_growth = 2;
     int max_halvings = 12;            ///< advance(): a step may be halved this often before failing
     restart_accelerations restart = restart_accelerations::transferred;  ///< see hht_index3::restart()
 };
@@ -176,6 +179,8 @@ public:
         require_non_negative(options_.residual_abs, "hht_index3", "residual_abs", "m");
         require_non_negative(options_.residual_rel, "hht_index3", "residual_rel");
         require_positive(options_.constraint_tolerance, "hht_index3", "constraint_tolerance");
+        require_parameter(options_.divergence_growth > 1, "hht_index3", "divergence_growth", "> 1",
+                          options_.divergence_growth);
         require_parameter(options_.max_halvings >= 0, "hht_index3", "max_halvings", ">= 0", options_.max_halvings);
         gamma_ = (1 - 2 * options_.alpha) / 2;
         beta_ = (1 - options_.alpha) * (1 - options_.alpha) / 4;
@@ -317,6 +322,7 @@ public:
         step_result result;
         bool increment_small = false;
         double previous_increment = 0;
+        int growths = 0;  // consecutive iterations whose correction grew by more than divergence_growth
         for (int iteration = 0;; ++iteration) {
             q_ = base_q_ + c_stiffness * q_ddot_;
             q_dot_ = base_q_dot_ + c_damping * q_ddot_;
@@ -415,6 +421,16 @@ public:
                 result.converged = true;
                 break;
             }
+            // Divergence: the correction grew more than divergence_growth-fold twice in a row, the second time
+            // from a matrix made at the iterate itself (a kept one is refreshed first); Newton will not recover
+            // (the iterate runs off to overflow), so the attempt stops here instead of using up max_iterations.
+            const bool grew = iteration > 0 && result.increment > options_.divergence_growth * previous_increment;
+            if (grew && need_matrix && growths > 0) {
+                result.reason = "the Newton iteration diverges (its correction grew by more than divergence_growth "
+                                "in two iterations in a row)";
+                break;
+            }
+            growths = grew ? growths + 1 : 0;
             if (options_.update == jacobian_update::when_slow && iteration > 0 &&
                 (result.increment > options_.contraction_limit * previous_increment || iteration >= 3))
                 factorization_valid_ = false;  // contracting too slowly: refresh at the next iterate
