@@ -20,6 +20,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "aancf/assembly/cable_problem.hpp"
@@ -509,33 +510,64 @@ TEST_CASE("a step that cannot converge is rejected and leaves the state unchange
 }
 
 TEST_CASE("a diverging Newton iteration is abandoned after a few iterations", "[integrator][errors]") {
-    // The 3 m cable on 3000 elements (element length 1 mm) with steps of 1e-2 s, 40x the benchmark's: the second
-    // step's Newton iteration runs away (its correction grows by orders of magnitude per iteration, with fresh
-    // matrices). Without the divergence test it would use all max_iterations = 12 iterations, each with a new
-    // tangent and factorisation, and fail anyway (checked below with the test disabled).
-    const problem_type cable = benchmark_cable(3000);
-    const auto second_step = [&](double growth) {
+    // The 3 m cable on 1e4 elements (element length 0.3 mm) released with a step of 3e-2 s, 120x the
+    // benchmark's: the first step's Newton iteration runs away (its correction grows by orders of magnitude per
+    // iteration, with fresh matrices). Without the divergence test it would use all max_iterations = 12
+    // iterations, each with a new tangent and factorisation, and fail anyway (checked below with the test
+    // disabled).
+    const problem_type cable = benchmark_cable(10000);
+    const auto first_step = [&](double growth) {
         aancf::hht_options o;
         o.divergence_growth = growth;
         aancf::hht_index3<aancf::chain_solver> stepper(o);
         state_type state = released_at_rest(cable);
         stepper.initialize(cable, state);
-        REQUIRE(stepper.try_step(cable, state, 1e-2).converged);
         const state_type before = state;
-        const aancf::step_result result = stepper.try_step(cable, state, 1e-2);
+        const aancf::step_result result = stepper.try_step(cable, state, 3e-2);
         CHECK(state.t == before.t);  // a rejected attempt leaves the state alone
         CHECK(state.q == before.q);
         return result;
     };
-    const aancf::step_result detected = second_step(2);
+    const aancf::step_result detected = first_step(2);
     std::cout << "[diverging step] " << detected.reason << " after " << detected.iterations << " iterations\n";
     CHECK_FALSE(detected.converged);
     CHECK_THAT(detected.reason, Catch::Contains("diverges"));
     CHECK(detected.iterations <= 4);
-    const aancf::step_result undetected = second_step(std::numeric_limits<double>::infinity());
+    const aancf::step_result undetected = first_step(std::numeric_limits<double>::infinity());
     CHECK_FALSE(undetected.converged);
     CHECK(undetected.iterations == 12);
     CHECK(undetected.increment > 1.0);  // its last correction is still metres: it was nowhere near converging
+}
+
+TEST_CASE("the global predictor choice keeps the factorisation on a finely meshed cable", "[integrator][predictor]") {
+    // The 3 m cable on 1e4 elements, 20 steps of 2.5e-4 s after the release (the clamp's boundary layer). The
+    // per-coordinate choice of the Newton start gives neighbouring coordinates different guesses; the stiff
+    // axial direction turns that jagged start into large residuals, the kept factorisation stops contracting
+    // and is refreshed at nearly every step (20 factorisations measured). One guess for all coordinates
+    // needs 1. Both solve the same equations, so they end where the Newton tolerance allows: each step within
+    // 6e-12 m, and an error a step leaves moves the later ones through the velocity it implies (gamma/(beta h)
+    // = 8e3 /s times it, over the 5 ms left: x40), so within 20 x 6e-12 x 40 = 5e-9 (measured 4.3e-11, a slope).
+    const problem_type cable = benchmark_cable(10000);
+    const auto run = [&](aancf::predictor_choice choice) {
+        aancf::hht_options o;
+        o.predictor = choice;
+        aancf::hht_index3<aancf::chain_solver> stepper(o);
+        state_type state = released_at_rest(cable);
+        stepper.initialize(cable, state);
+        stepper.advance(cable, state, 2.5e-4);  // the first step starts from `stiff` either way
+        const std::size_t first = stepper.counters().factorizations;
+        for (int k = 2; k <= 21; ++k) stepper.advance(cable, state, k * 2.5e-4 - state.t);
+        return std::make_tuple(state, stepper.counters().factorizations - first, stepper.counters().rejected_steps);
+    };
+    const auto [global_state, global_factorizations, global_rejected] = run(aancf::predictor_choice::global);
+    const auto [local_state, local_factorizations, local_rejected] = run(aancf::predictor_choice::per_coordinate);
+    CAPTURE(global_factorizations, local_factorizations);
+    CHECK(global_rejected == 0);
+    CHECK(local_rejected == 0);
+    CHECK(5 * global_factorizations < local_factorizations);
+    const double difference = (global_state.q - local_state.q).lpNorm<Eigen::Infinity>();
+    std::cout << "[predictor choice] max coordinate difference " << difference << "\n";
+    CHECK(difference < 5e-9);
 }
 
 TEST_CASE("the run counters are consistent", "[integrator][counters]") {

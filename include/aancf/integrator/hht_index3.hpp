@@ -21,6 +21,7 @@
 ///     while (state.t < 3) stepper.advance(problem, state, 2.5e-4);
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <array>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -59,6 +60,12 @@ enum class restart_accelerations {
     index1,       ///< recomputed from the index-1 system on the new mesh
 };
 
+/// How the Newton start chooses among the acceleration guesses (acceleration_predictor) after a step.
+enum class predictor_choice {
+    global,          ///< one guess for every coordinate: the one with the least squared error over all of them
+    per_coordinate,  ///< each coordinate the guess that was closest to its own converged q_dd
+};
+
 struct hht_options {
     double alpha = -0.1;            ///< HHT alpha in [-1/3, 0] (THEORY.md section 5: -0.1)
     int max_iterations = 12;        ///< Newton iterations per step attempt
@@ -91,6 +98,13 @@ struct hht_options {
     /// more than this factor in two consecutive iterations, the second with a freshly made matrix.
     double divergence_growth = 2;
     int max_halvings = 12;            ///< advance(): a step may be halved this often before failing
+    /// Global by default: on the 36- and 144-element benchmarks both choices need the same Newton iterations
+    /// (7220 and 7229 in 4000 steps) and factorisations, but on a finely meshed cable the per-coordinate choice
+    /// makes neighbouring coordinates disagree (one holds, its neighbour alternates), a jagged start that the
+    /// stiff axial direction turns into huge residuals: on the 3 m cable of 1e5 elements it needs 5.7 Newton
+    /// iterations and 3.2 factorisations per step with two rejected steps, the global choice 3.8 and 0.65 with
+    /// none (bench/scaling, the first 20 steps after the release).
+    predictor_choice predictor = predictor_choice::global;
     restart_accelerations restart = restart_accelerations::transferred;  ///< see hht_index3::restart()
 };
 
@@ -516,8 +530,9 @@ private:
     /// clamp, the new node after a divide) has HHT accelerations that alternate in sign from step to step
     /// and decay only by the spectral radius, and there the extrapolation is several times worse than
     /// holding q_dd; on such modes the converged step barely moves, which the `stiff` guess predicts.
-    /// So each coordinate takes the guess that was closest to its converged q_dd in the last step
-    /// (learn_predictor()), starting from `stiff` after a (re)start, where nothing has been learnt: a
+    /// So the guess that was closest to the converged q_dd in the last step is taken (learn_predictor(); for
+    /// all coordinates at once or for each by itself, hht_options::predictor), starting from `stiff` after a
+    /// (re)start, where nothing has been learnt: a
     /// smooth coordinate's error is then linear in the Newton correction, a stiff one's is not (on a 3 m
     /// cable of 3e4 elements, holding the index-1 accelerations predicts slope changes that make the
     /// first iteration matrix indefinite). lambda is extrapolated linearly (held after a (re)start).
@@ -547,19 +562,35 @@ private:
         const bool extrapolation =
             history_.previous_step > 0 && history_.previous_q_ddot.size() == q_ddot_.size();
         const double ratio = extrapolation ? h / history_.previous_step : 0.0, stiff = -(1 - 2 * beta_) / (2 * beta_);
-        for (std::size_t i = 0; i < history_.predictor.size(); ++i) {
-            const auto k = static_cast<Eigen::Index>(i);
-            const double a = state.q_ddot(k), target = q_ddot_(k);
-            const double error_hold = std::abs(target - a), error_stiff = std::abs(target - stiff * a);
-            const double error_extrapolate =
-                extrapolation ? std::abs(target - a - ratio * (a - history_.previous_q_ddot(k)))
-                              : std::numeric_limits<double>::infinity();
+        // the guess with the least error (extrapolate, hold, stiff in this order of preference on ties)
+        const auto best_of = [](double error_extrapolate, double error_hold, double error_stiff) {
             acceleration_predictor best = acceleration_predictor::extrapolate;
             double best_error = error_extrapolate;
             if (error_hold < best_error) best = acceleration_predictor::hold, best_error = error_hold;
             if (error_stiff < best_error) best = acceleration_predictor::stiff;
-            history_.predictor[i] = best;
+            return best;
+        };
+        const auto errors = [&](std::size_t i) {  // |target - guess| of extrapolate, hold and stiff at coordinate i
+            const auto k = static_cast<Eigen::Index>(i);
+            const double a = state.q_ddot(k), target = q_ddot_(k);
+            const double error_extrapolate =
+                extrapolation ? std::abs(target - a - ratio * (a - history_.previous_q_ddot(k)))
+                              : std::numeric_limits<double>::infinity();
+            return std::array<double, 3>{error_extrapolate, std::abs(target - a), std::abs(target - stiff * a)};
+        };
+        if (options_.predictor == predictor_choice::per_coordinate) {
+            for (std::size_t i = 0; i < history_.predictor.size(); ++i) {
+                const auto e = errors(i);
+                history_.predictor[i] = best_of(e[0], e[1], e[2]);
+            }
+            return;
         }
+        std::array<double, 3> squares{0, 0, 0};  // sums of the squared errors over all coordinates
+        for (std::size_t i = 0; i < history_.predictor.size(); ++i) {
+            const auto e = errors(i);
+            for (int g = 0; g < 3; ++g) squares[static_cast<std::size_t>(g)] += e[static_cast<std::size_t>(g)] * e[static_cast<std::size_t>(g)];
+        }
+        std::fill(history_.predictor.begin(), history_.predictor.end(), best_of(squares[0], squares[1], squares[2]));
     }
 
     template <class Problem>
