@@ -6,17 +6,18 @@
 /// x = 0, released horizontally at rest under gravity, alpha = -0.1, dt = 2.5e-4 s, modified Newton):
 ///   refined       the 3 m cable divided into N elements (element length 3/N m: 30 um at 1e5);
 ///   fixed_length  N elements of 3/36 m (the paper's 36-element mesh), a cable N/12 m long.
-/// Each (cable, N) runs 1 + max(`steps`, 2e5 / N) steps (default 20, so 20 from 1e4 elements on and more on
-/// small meshes, to time each over at least 2e5 element-steps; the first step, which sizes every buffer,
-/// is not timed, its rejections are counted) in a process of its own (this program started again
-/// with --single), so that the peak resident memory read from the operating system (getrusage ru_maxrss)
-/// is that size's alone. Prints and writes the CSV (default out/scaling.csv)
+/// Every (cable, N) runs the same 1 + `steps` steps from the release (default 20; the first step, which sizes
+/// every buffer, is not timed, its rejections are counted), so that every size is timed over the same stretch of
+/// motion, the early steps after the release where the clamp's boundary layer makes Newton work hardest. A
+/// small mesh repeats the whole run (a fresh problem each time, same counters) until at least 2e5
+/// element-steps are timed, and its time is the median repetition's. Each size runs in a process of its own
+/// (this program started again with --single), so that the peak resident memory read from the operating
+/// system (getrusage ru_maxrss) is that size's alone. Prints and writes the CSV (default out/scaling.csv)
 ///     cable,elements,element_length,steps,seconds,us_per_step_per_element,newton_per_step,
 ///     factorizations_per_step,rejected_steps,fallbacks,peak_rss_kib,bytes_per_element,tip_x,tip_y
 /// and, unless --no-figure, draws it with scripts/plot_scaling.py (/usr/bin/python3 with matplotlib) into
 /// the same folder. The default run takes about a minute on two cores; it is not run in CI (only built).
-/// The time is that of the steps alone (initialize(), the problem's set-up and the first step excluded),
-/// including the early steps after the release, where the clamp's boundary layer makes Newton work hardest.
+/// The time is that of the steps alone (initialize(), the problem's set-up and the first step excluded).
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/integrator/simulation.hpp>
 #include <aancf/linear_solver/chain.hpp>
@@ -77,10 +78,18 @@ result run(const std::string& cable_kind, int elements, int steps) {
     return r;
 }
 
-/// The child: one size, one line "seconds newton factorizations rejected fallbacks steps rss tip_x tip_y".
-int single(const std::string& solver, const std::string& cable, int elements, int steps) {
-    const result r = solver == "cholmod" ? run<aancf::cholmod_schur_solver>(cable, elements, steps)
-                                         : run<aancf::chain_solver>(cable, elements, steps);
+/// The child: one size, `repeats` runs of it, one line "seconds newton factorizations rejected fallbacks steps
+/// rss tip_x tip_y" (the median run's seconds; the runs are deterministic, so the counters are any run's).
+int single(const std::string& solver, const std::string& cable, int elements, int steps, int repeats) {
+    std::vector<double> seconds;
+    result r;
+    for (int k = 0; k < repeats; ++k) {
+        r = solver == "cholmod" ? run<aancf::cholmod_schur_solver>(cable, elements, steps)
+                                : run<aancf::chain_solver>(cable, elements, steps);
+        seconds.push_back(r.seconds);
+    }
+    std::nth_element(seconds.begin(), seconds.begin() + repeats / 2, seconds.end());
+    r.seconds = seconds[static_cast<std::size_t>(repeats / 2)];
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);  // ru_maxrss in KiB on Linux
     std::printf("%.9g %zu %zu %zu %zu %zu %ld %.12g %.12g\n", r.seconds, r.counters.newton_iterations,
@@ -110,8 +119,9 @@ int main(int argc, char** argv) {
         std::vector<int> sizes = {100, 1000, 10000, 30000, 100000};
         bool figure = true;
         std::vector<std::string> args(argv + 1, argv + argc);
-        if (args.size() == 5 && args[0] == "--single")
-            return single(args[1], args[2], std::atoi(args[3].c_str()), std::atoi(args[4].c_str()));
+        if ((args.size() == 5 || args.size() == 6) && args[0] == "--single")
+            return single(args[1], args[2], std::atoi(args[3].c_str()), std::atoi(args[4].c_str()),
+                          args.size() == 6 ? std::max(1, std::atoi(args[5].c_str())) : 1);
         for (std::size_t i = 0; i < args.size(); ++i) {
             auto value = [&]() -> std::string {
                 if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
@@ -140,18 +150,20 @@ int main(int argc, char** argv) {
         if (!csv) throw std::runtime_error("cannot write " + out);
         csv << "cable,elements,element_length,steps,seconds,us_per_step_per_element,newton_per_step,"
                "factorizations_per_step,rejected_steps,fallbacks,peak_rss_kib,bytes_per_element,tip_x,tip_y\n";
-        std::printf("scaling: max(%d, 2e5/N) steps of 2.5e-4 s per size, solver %s, each size in its own process\n", steps,
-                    solver.c_str());
+        std::printf("scaling: %d steps of 2.5e-4 s after the first, every size (small ones repeated to 2e5 element-steps,"
+                    " median), solver %s, each size in its own process\n", steps, solver.c_str());
         std::printf("%-13s %9s %10s %11s %11s %11s %9s %10s %10s %10s\n", "cable", "elements", "L_e [m]",
                     "us/step/el", "Newton/st", "factor./st", "rejected", "fallbacks", "RSS [MiB]", "B/element");
         const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
         for (const std::string cable : {"refined", "fixed_length"})
             for (int elements : sizes) {
-                // at least 2e5 element-steps per measurement, so that a small mesh is timed over more
-                // than a few milliseconds
-                const int size_steps = std::max(steps, static_cast<int>((200000 + elements - 1) / elements));
+                // the same steps for every size; a small mesh repeats them until at least 2e5 element-steps
+                // are timed, so that it is not timed over a few microseconds
+                const long element_steps = static_cast<long>(elements) * steps;
+                const int repeats = static_cast<int>(std::max(1L, (200000 + element_steps - 1) / element_steps));
                 const std::string command = "'" + self + "' --single " + solver + " " + cable + " " +
-                                            std::to_string(elements) + " " + std::to_string(size_steps);
+                                            std::to_string(elements) + " " + std::to_string(steps) + " " +
+                                            std::to_string(repeats);
                 std::unique_ptr<FILE, int (*)(FILE*)> child(popen(command.c_str(), "r"), pclose);
                 if (!child) throw std::runtime_error("cannot start " + command);
                 double seconds = 0, tip_x = 0, tip_y = 0;
