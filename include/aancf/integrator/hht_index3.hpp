@@ -532,8 +532,7 @@ private:
     /// holding q_dd; on such modes the converged step barely moves, which the `stiff` guess predicts.
     /// So the guess that was closest to the converged q_dd in the last step is taken (learn_predictor(); for
     /// all coordinates at once or for each by itself, hht_options::predictor), starting from `stiff` after a
-    /// (re)start, where nothing has been learnt: a
-    /// smooth coordinate's error is then linear in the Newton correction, a stiff one's is not (on a 3 m
+    /// (re)start, where nothing has been learnt: a smooth coordinate's error is then linear in the Newton correction, a stiff one's is not (on a 3 m
     /// cable of 3e4 elements, holding the index-1 accelerations predicts slope changes that make the
     /// first iteration matrix indefinite). lambda is extrapolated linearly (held after a (re)start).
     void predict(const dynamic_state<double>& state, double h) {
@@ -563,11 +562,11 @@ private:
             history_.previous_step > 0 && history_.previous_q_ddot.size() == q_ddot_.size();
         const double ratio = extrapolation ? h / history_.previous_step : 0.0, stiff = -(1 - 2 * beta_) / (2 * beta_);
         // the guess with the least error (extrapolate, hold, stiff in this order of preference on ties)
-        const auto best_of = [](double error_extrapolate, double error_hold, double error_stiff) {
+        const auto best_of = [](const std::array<double, 3>& error) {  // of extrapolate, hold, stiff
             acceleration_predictor best = acceleration_predictor::extrapolate;
-            double best_error = error_extrapolate;
-            if (error_hold < best_error) best = acceleration_predictor::hold, best_error = error_hold;
-            if (error_stiff < best_error) best = acceleration_predictor::stiff;
+            double best_error = error[0];
+            if (error[1] < best_error) best = acceleration_predictor::hold, best_error = error[1];
+            if (error[2] < best_error) best = acceleration_predictor::stiff;
             return best;
         };
         const auto errors = [&](std::size_t i) {  // |target - guess| of extrapolate, hold and stiff at coordinate i
@@ -579,18 +578,15 @@ private:
             return std::array<double, 3>{error_extrapolate, std::abs(target - a), std::abs(target - stiff * a)};
         };
         if (options_.predictor == predictor_choice::per_coordinate) {
-            for (std::size_t i = 0; i < history_.predictor.size(); ++i) {
-                const auto e = errors(i);
-                history_.predictor[i] = best_of(e[0], e[1], e[2]);
-            }
+            for (std::size_t i = 0; i < history_.predictor.size(); ++i) history_.predictor[i] = best_of(errors(i));
             return;
         }
         std::array<double, 3> squares{0, 0, 0};  // sums of the squared errors over all coordinates
         for (std::size_t i = 0; i < history_.predictor.size(); ++i) {
             const auto e = errors(i);
-            for (int g = 0; g < 3; ++g) squares[static_cast<std::size_t>(g)] += e[static_cast<std::size_t>(g)] * e[static_cast<std::size_t>(g)];
+            for (std::size_t g = 0; g < 3; ++g) squares[g] += e[g] * e[g];
         }
-        std::fill(history_.predictor.begin(), history_.predictor.end(), best_of(squares[0], squares[1], squares[2]));
+        std::fill(history_.predictor.begin(), history_.predictor.end(), best_of(squares));
     }
 
     template <class Problem>
