@@ -73,7 +73,8 @@ struct eigen_pairs {
 
 /// The shift below every eigenvalue used by both eigensolvers: sigma = -1e-8 s, s = max_i K_ii / M_ii (so
 /// K - sigma M is positive definite even with rigid-body modes, and close to zero next to the lowest modes).
-inline double modal_shift(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M) {
+template <class SparseMatrix>
+double modal_shift(const SparseMatrix& K, const SparseMatrix& M) {
     double scale = 0;
     for (Eigen::Index j = 0; j < K.rows(); ++j) scale = std::max(scale, std::abs(K.coeff(j, j)) / M.coeff(j, j));
     return -1e-8 * (scale > 0 ? scale : 1.0);
@@ -87,14 +88,18 @@ inline double modal_shift(const Eigen::SparseMatrix<double>& K, const Eigen::Spa
 struct dense_modal_eigensolver {
     static constexpr const char* name = "dense";
     /// `wanted` is a lower bound of the pairs the caller needs; the dense solver gives them all.
-    eigen_pairs lowest(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M, Eigen::Index wanted,
-                       const modal_options&, std::string& method) const {
+    /// (A template, like the other eigensolvers' lowest(), only so that a translation unit which includes this
+    /// header but runs no modal analysis does not compile the eigensolver: measured, that was 5 s per file.)
+    template <class SparseMatrix = Eigen::SparseMatrix<double>>
+    eigen_pairs lowest(const SparseMatrix& K, const SparseMatrix& M, Eigen::Index wanted, const modal_options&,
+                       std::string& method) const {
+        using dense_matrix = Eigen::Matrix<typename SparseMatrix::Scalar, Eigen::Dynamic, Eigen::Dynamic>;
         (void)wanted;
         method = name;
         const double sigma = modal_shift(K, M);
-        const Eigen::MatrixXd Md(M), shifted = Eigen::MatrixXd(K) - sigma * Md;
-        Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(Md, shifted,
-                                                                         Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
+        const dense_matrix Md(M), shifted = dense_matrix(K) - sigma * Md;
+        Eigen::GeneralizedSelfAdjointEigenSolver<dense_matrix> solver(Md, shifted,
+                                                                      Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
         if (solver.info() != Eigen::Success)
             throw std::runtime_error("modal_analysis (dense): the generalized eigensolver failed (K - sigma M is not "
                                      "positive definite: a negative stiffness, i.e. an unstable configuration?)");
@@ -115,12 +120,14 @@ struct dense_modal_eigensolver {
 namespace detail {
 /// An orthonormal basis Z of the null space of the constraint Jacobian G (m x n), sparse: identity columns for
 /// the coordinates G does not touch, a dense null-space block on those it touches. Also gives rank(G).
-inline Eigen::SparseMatrix<double> constraint_null_space(const Eigen::SparseMatrix<double>& G, double rank_tolerance,
-                                                         Eigen::Index& rank) {
+/// (A template only so that it is compiled where it is used.)
+template <class SparseMatrix>
+SparseMatrix constraint_null_space(const SparseMatrix& G, double rank_tolerance, Eigen::Index& rank) {
+    using dense_matrix = Eigen::Matrix<typename SparseMatrix::Scalar, Eigen::Dynamic, Eigen::Dynamic>;
     const Eigen::Index n = G.cols();
     std::vector<Eigen::Index> touched;
     for (Eigen::Index c = 0; c < G.outerSize(); ++c)
-        for (Eigen::SparseMatrix<double>::InnerIterator it(G, c); it; ++it)
+        for (typename SparseMatrix::InnerIterator it(G, c); it; ++it)
             if (it.value() != 0) {
                 touched.push_back(c);
                 break;
@@ -133,14 +140,14 @@ inline Eigen::SparseMatrix<double> constraint_null_space(const Eigen::SparseMatr
         if (!is_touched[static_cast<std::size_t>(j)]) entries.emplace_back(j, column++, 1.0);
     rank = 0;
     if (!touched.empty()) {
-        const Eigen::MatrixXd dense(G);
-        Eigen::MatrixXd block(G.rows(), static_cast<Eigen::Index>(touched.size()));
+        const dense_matrix dense(G);
+        dense_matrix block(G.rows(), static_cast<Eigen::Index>(touched.size()));
         for (std::size_t k = 0; k < touched.size(); ++k) block.col(static_cast<Eigen::Index>(k)) = dense.col(touched[k]);
         // full QR of block^T (t x m): its last t - rank columns of Q span null(block)
-        Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(block.transpose());
+        Eigen::ColPivHouseholderQR<dense_matrix> qr(block.transpose());
         qr.setThreshold(rank_tolerance);
         rank = qr.rank();
-        const Eigen::MatrixXd Q = qr.householderQ();
+        const dense_matrix Q = qr.householderQ();
         for (Eigen::Index k = rank; k < Q.cols(); ++k) {
             for (std::size_t r = 0; r < touched.size(); ++r) {
                 const double value = Q(static_cast<Eigen::Index>(r), k);
@@ -149,7 +156,7 @@ inline Eigen::SparseMatrix<double> constraint_null_space(const Eigen::SparseMatr
             ++column;
         }
     }
-    Eigen::SparseMatrix<double> Z(n, column);
+    SparseMatrix Z(n, column);
     Z.setFromTriplets(entries.begin(), entries.end());
     Z.makeCompressed();
     return Z;

@@ -29,16 +29,21 @@ struct spectra_modal_eigensolver {
     int max_iterations = 1000;  ///< restarts of the Lanczos iteration
     double tolerance = 1e-12;   ///< Spectra's relative tolerance on the Ritz values
 
-    eigen_pairs lowest(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M,
-                       Eigen::Index wanted, const modal_options&, std::string& method) const {
+    /// (A template, as dense_modal_eigensolver::lowest(), so that it is compiled only where it is used.)
+    template <class SparseMatrix = Eigen::SparseMatrix<double>>
+    eigen_pairs lowest(const SparseMatrix& K, const SparseMatrix& M, Eigen::Index wanted, const modal_options&,
+                       std::string& method) const {
+        using scalar = typename SparseMatrix::Scalar;
+        using dense_matrix = Eigen::Matrix<scalar, Eigen::Dynamic, Eigen::Dynamic>;
+        using dense_vector = Eigen::Matrix<scalar, Eigen::Dynamic, 1>;
         method = name;
         const Eigen::Index n = K.rows();
         if (n < 3) return dense_modal_eigensolver{}.lowest(K, M, wanted, {}, method);
         wanted = std::clamp<Eigen::Index>(wanted, 1, n - 2);
         const Eigen::Index ncv = std::min<Eigen::Index>(n, std::max<Eigen::Index>(2 * wanted + 1, 20));
         const double sigma = modal_shift(K, M);
-        using shift_invert = Spectra::SymShiftInvert<double, Eigen::Sparse, Eigen::Sparse>;
-        using mass_product = Spectra::SparseSymMatProd<double>;
+        using shift_invert = Spectra::SymShiftInvert<scalar, Eigen::Sparse, Eigen::Sparse>;
+        using mass_product = Spectra::SparseSymMatProd<scalar>;
         shift_invert op(K, M);
         mass_product mass(M);
         Spectra::SymGEigsShiftSolver<shift_invert, mass_product, Spectra::GEigsMode::ShiftInvert> solver(op, mass, wanted,
@@ -49,8 +54,8 @@ struct spectra_modal_eigensolver {
             throw std::runtime_error("modal_analysis (spectra): the shift-and-invert Lanczos iteration did not "
                                      "converge in " + std::to_string(max_iterations) + " restarts for " +
                                      std::to_string(wanted) + " modes");
-        const Eigen::VectorXd values = solver.eigenvalues();
-        const Eigen::MatrixXd vectors = solver.eigenvectors();
+        const dense_vector values = solver.eigenvalues();
+        const dense_matrix vectors = solver.eigenvectors();
         std::vector<Eigen::Index> order(static_cast<std::size_t>(values.size()));
         std::iota(order.begin(), order.end(), Eigen::Index(0));
         std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return values(a) < values(b); });
@@ -59,7 +64,7 @@ struct spectra_modal_eigensolver {
         out.vectors.resize(n, values.size());
         for (std::size_t k = 0; k < order.size(); ++k) {
             out.values(static_cast<Eigen::Index>(k)) = values(order[k]);
-            const Eigen::VectorXd v = vectors.col(order[k]);
+            const dense_vector v = vectors.col(order[k]);
             out.vectors.col(static_cast<Eigen::Index>(k)) = v / std::sqrt(v.dot(M * v));  // M-normalised
         }
         return out;
@@ -69,8 +74,9 @@ struct spectra_modal_eigensolver {
 /// Dense up to options.dense_limit reduced DOFs (all modes, exact to round-off), Spectra above.
 struct automatic_modal_eigensolver {
     static constexpr const char* name = "automatic";
-    eigen_pairs lowest(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M, Eigen::Index wanted,
-                       const modal_options& options, std::string& method) const {
+    template <class SparseMatrix = Eigen::SparseMatrix<double>>
+    eigen_pairs lowest(const SparseMatrix& K, const SparseMatrix& M, Eigen::Index wanted, const modal_options& options,
+                       std::string& method) const {
         if (K.rows() <= options.dense_limit) return dense_modal_eigensolver{}.lowest(K, M, wanted, options, method);
         return spectra_modal_eigensolver{}.lowest(K, M, wanted, options, method);
     }
