@@ -10,6 +10,7 @@
 ///   forces_and_iteration_matrix(t, q, q_dot, c_M, c_D, c_K, symmetric, Q, A)   -- A = c_M M + c_D D + c_K K
 ///   constraints(t, q, Phi, Phi_q), constraint_acceleration_rhs(t, q, q_dot, gamma)
 ///   check_model(t, q, purpose)                                    -- model validation before a run
+///   coordinate_position_scales()                                  -- how far each coordinate moves the cable
 ///   load_factor(), set_load_factor(f)                             -- what the static solver steps
 ///
 /// Node j's coordinates [r_j; r_x,j] are q(n j .. n j + n - 1), n = node_dofs = 2 dim (4 for the planar cable,
@@ -356,6 +357,20 @@ public:
 
     // --- the problem interface -------------------------------------------------------------------
     Eigen::Index dofs() const { return static_cast<Eigen::Index>(node_dofs * mesh_.node_count()); }
+    /// The largest change of the cable's position field per unit change of each coordinate [m per unit]: 1 for
+    /// a position; (4/27) L for a slope, L the longer of the node's elements (max |S_2| = max |S_4| = 4/27 L on
+    /// an element of length L). The HHT stepper measures Newton's contraction in this norm (hht_index3.hpp).
+    vector coordinate_position_scales() const {
+        vector scales = vector::Ones(dofs());
+        const std::size_t nodes = mesh_.node_count();
+        for (std::size_t j = 0; j < nodes; ++j) {
+            scalar longest = 0;
+            if (j > 0) longest = std::max(longest, mesh_.element_length(j - 1));
+            if (j + 1 < nodes) longest = std::max(longest, mesh_.element_length(j));
+            scales.template segment<dim>(static_cast<Eigen::Index>(node_dofs * j + dim)).setConstant(scalar(4) / 27 * longest);
+        }
+        return scales;
+    }
     Eigen::Index constraint_count() const { return constraint_rows_; }
     std::size_t topology_version() const { return mesh_.topology_version(); }
     /// The pattern of the iteration matrix: the chain of node_dofs x node_dofs node blocks, whole or (upper_triangle_only,

@@ -60,6 +60,12 @@ enum class restart_accelerations {
     index1,       ///< recomputed from the index-1 system on the new mesh
 };
 
+/// The norm in which the Newton iteration's contraction rate is measured (hht_options::contraction_norm).
+enum class contraction_norm {
+    position,     ///< ||w . beta h^2 dq_dd||_inf, w = the problem's coordinate_position_scales() (1 where it has none)
+    coordinates,  ///< ||beta h^2 dq_dd||_inf, slopes and positions alike (the convergence test's norm)
+};
+
 /// How the Newton start chooses among the acceleration guesses (acceleration_predictor) after a step.
 enum class predictor_choice {
     global,          ///< one guess for every coordinate: the one with the least squared error over all of them
@@ -93,7 +99,18 @@ struct hht_options {
     /// Modified Newton by default: on the benchmark it needs 0.3 factorisations and 1.9 solves per step
     /// against 1.5 and 1.5 for full Newton, 3x less time (bench/stepper_bench).
     jacobian_update update = jacobian_update::when_slow;
-    double contraction_limit = 0.25;  ///< with when_slow: refresh if ||dx_k|| > limit ||dx_{k-1}|| or after 3 iterations
+    /// With when_slow: refresh if ||dx_k|| > limit ||dx_{k-1}|| or after 3 iterations, unless dx_k already passes the
+    /// increment test (then only the residual test is left, and the rate may be a ratio of round-off: a 2D run and
+    /// the same run in space took different refreshes there).
+    double contraction_limit = 0.25;
+    /// The norm of dx_k in the contraction rate theta = ||dx_k|| / ||dx_k-1|| (the refresh above, the error estimate
+    /// and the divergence test): position by default, where a slope's correction counts for the position change it
+    /// makes, at most (4/27) L times it. Why: a slope next to a short element is a soft, weakly coupled coordinate,
+    /// and a kept matrix's correction there can overshoot and be undone in the next iteration while the positions
+    /// contract; in the coordinates' norm that looked like a stall and cost a fresh matrix. Measured, the paper's
+    /// 36-element benchmark over 1 s (4000 steps): 862 -> 488 factorisations, 7220 -> 6920 Newton iterations, the
+    /// largest position error against a converged run 2.1e-8 -> 1.7e-8 m. The convergence test itself is unchanged.
+    contraction_norm contraction = contraction_norm::position;
     /// A step attempt is abandoned (and retried as two halves by advance()) once its Newton correction grows by
     /// more than this factor in two consecutive iterations, the second with a freshly made matrix.
     double divergence_growth = 2;
@@ -170,6 +187,12 @@ struct step_failure : std::runtime_error {
 };
 
 namespace detail {
+/// Whether a problem offers coordinate_position_scales() (hht_options::contraction).
+template <class Problem, class = void>
+struct has_position_scales : std::false_type {};
+template <class Problem>
+struct has_position_scales<Problem, std::void_t<decltype(std::declval<const Problem&>().coordinate_position_scales())>>
+    : std::true_type {};
 /// Whether a problem offers check_model(t, q) (model validation before a run).
 template <class Problem, class = void>
 struct has_check_model : std::false_type {};
@@ -253,6 +276,7 @@ public:
         iteration_matrix_ = problem.iteration_matrix_pattern(LinearSolver::symmetric);
         constraint_jacobian_ = problem.constraint_jacobian_pattern();
         solver_.analyzePattern(iteration_matrix_, constraint_jacobian_);
+        set_position_scales(problem);
         topology_version_ = problem.topology_version();
         problem_ = static_cast<const void*>(&problem);
         history_ = h;
@@ -415,12 +439,16 @@ public:
                 result.reason = "the Newton increment is not finite";
                 break;
             }
+            // the correction in the norm of the contraction rate (hht_options::contraction)
+            const double measured_increment =
+                position_scales_.size() ? c_stiffness * delta_q_ddot_.cwiseProduct(position_scales_).lpNorm<Eigen::Infinity>()
+                                        : result.increment;
             increment_small = result.increment <= tolerance;
             // The contraction rate theta = ||d_k|| / ||d_k-1|| of this iteration (or, at the first one, the
             // last rate measured), and the error left in the corrected iterate, theta / (1 - theta) ||d_k||
             // (the tail of a geometric series; Hairer & Wanner, Solving ODEs II, sect. IV.8).
             if (iteration > 0 && previous_increment > 0)
-                history_.newton_contraction = std::min(1.0, result.increment / previous_increment);
+                history_.newton_contraction = std::min(1.0, measured_increment / previous_increment);
             const double theta = history_.newton_contraction;
             const bool error_small = iteration > 0 && theta < 1 && theta / (1 - theta) * result.increment <= tolerance &&
                                      constraint_violation <= options_.constraint_tolerance;
@@ -438,17 +466,19 @@ public:
             // Divergence: the correction grew more than divergence_growth-fold twice in a row, the second time
             // from a matrix made at the iterate itself (a kept one is refreshed first); Newton will not recover
             // (the iterate runs off to overflow), so the attempt stops here instead of using up max_iterations.
-            const bool grew = iteration > 0 && result.increment > options_.divergence_growth * previous_increment;
+            const bool grew = iteration > 0 && measured_increment > options_.divergence_growth * previous_increment;
             if (grew && need_matrix && growths > 0) {
                 result.reason = "the Newton iteration diverges (its correction grew by more than divergence_growth "
                                 "in two iterations in a row)";
                 break;
             }
             growths = grew ? growths + 1 : 0;
-            if (options_.update == jacobian_update::when_slow && iteration > 0 &&
-                (result.increment > options_.contraction_limit * previous_increment || iteration >= 3))
-                factorization_valid_ = false;  // contracting too slowly: refresh at the next iterate
-            previous_increment = result.increment;
+            // contracting too slowly: refresh at the next iterate (not once the correction is below the tolerance,
+            // where only the residual test is left and the rate may be a ratio of round-off)
+            if (options_.update == jacobian_update::when_slow && iteration > 0 && !increment_small &&
+                (measured_increment > options_.contraction_limit * previous_increment || iteration >= 3))
+                factorization_valid_ = false;
+            previous_increment = measured_increment;
         }
         if (!result.converged) {
             factorization_valid_ = false;
@@ -477,6 +507,18 @@ public:
     void advance(const Problem& problem, dynamic_state<double>& state, double h) { advance_impl(problem, state, h, 0); }
 
 private:
+    /// The weights of the contraction norm (hht_options::contraction) for the problem's current topology.
+    template <class Problem>
+    void set_position_scales(const Problem& problem) {
+        position_scales_.resize(0);
+        if constexpr (detail::has_position_scales<Problem>::value) {
+            if (options_.contraction == contraction_norm::position) {
+                position_scales_ = problem.coordinate_position_scales();
+                check_vector(position_scales_, problem.dofs(), "coordinate_position_scales()");
+            }
+        }
+    }
+
     template <class Problem>
     void start(const Problem& problem, dynamic_state<double>& state, bool keep_accelerations) {
         const Eigen::Index n = problem.dofs();
@@ -488,6 +530,7 @@ private:
         constraint_jacobian_ = problem.constraint_jacobian_pattern();
         solver_.analyzePattern(iteration_matrix_, constraint_jacobian_);
         ++counters_.symbolic_analyses;
+        set_position_scales(problem);
         topology_version_ = problem.topology_version();
         problem_ = static_cast<const void*>(&problem);
         factorization_valid_ = false;
@@ -624,6 +667,7 @@ private:
     std::size_t topology_version_ = static_cast<std::size_t>(-1);
     const void* problem_ = nullptr;  ///< the problem initialize() or restart() bound the stepper to
     double evaluated_damping_power_ = 0, damping_power_ = 0;
+    vector position_scales_;  ///< the contraction norm's weights (empty: the coordinates' norm)
     bool factorization_valid_ = false;
     double factorized_step_ = 0;
     hht_history history_;
