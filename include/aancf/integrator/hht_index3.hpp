@@ -96,8 +96,8 @@ struct hht_options {
     /// 64 eps ||q|| (Newton cannot improve it further).
     /// Constraint test: ||Phi||_inf <= constraint_tolerance (in the constraints' units, m for supports).
     double constraint_tolerance = 1e-11;
-    /// Modified Newton by default: on the benchmark it needs 0.3 factorisations and 1.9 solves per step
-    /// against 1.5 and 1.5 for full Newton, 3x less time (bench/stepper_bench).
+    /// Modified Newton by default: on the benchmark (36 elements, 4000 steps) it needs 0.12 factorisations and
+    /// 1.73 solves per step (488 and 6920), where full Newton needed 1.5 and 1.5 at 3x the time (bench/stepper_bench).
     jacobian_update update = jacobian_update::when_slow;
     /// With when_slow: refresh if ||dx_k|| > limit ||dx_{k-1}|| or after 3 iterations, unless dx_k already passes the
     /// increment test (then only the residual test is left, and the rate may be a ratio of round-off: a 2D run and
