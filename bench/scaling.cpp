@@ -14,7 +14,10 @@
 /// (this program started again with --single), so that the peak resident memory read from the operating
 /// system (getrusage ru_maxrss) is that size's alone. Prints and writes the CSV (default out/scaling.csv)
 ///     cable,elements,element_length,steps,seconds,us_per_step_per_element,newton_per_step,
-///     factorizations_per_step,rejected_steps,fallbacks,peak_rss_kib,bytes_per_element,tip_x,tip_y
+///     factorizations_per_step,rejected_steps,fallbacks,peak_rss_kib,bytes_per_element,tip_x,tip_y,
+///     us_per_newton_per_element
+/// (the last: the steps' time divided among their Newton iterations, the solver's cost apart from how many
+/// iterations the motion needs)
 /// and, unless --no-figure, draws it with scripts/plot_scaling.py (/usr/bin/python3 with matplotlib) into
 /// the same folder. The default run takes about a minute on two cores; it is not run in CI (only built).
 /// The time is that of the steps alone (initialize(), the problem's set-up and the first step excluded).
@@ -149,11 +152,13 @@ int main(int argc, char** argv) {
         std::ofstream csv(csv_path);
         if (!csv) throw std::runtime_error("cannot write " + out);
         csv << "cable,elements,element_length,steps,seconds,us_per_step_per_element,newton_per_step,"
-               "factorizations_per_step,rejected_steps,fallbacks,peak_rss_kib,bytes_per_element,tip_x,tip_y\n";
+               "factorizations_per_step,rejected_steps,fallbacks,peak_rss_kib,bytes_per_element,tip_x,tip_y,"
+               "us_per_newton_per_element\n";
         std::printf("scaling: %d steps of 2.5e-4 s after the first, every size (small ones repeated to 2e5 element-steps,"
                     " median), solver %s, each size in its own process\n", steps, solver.c_str());
-        std::printf("%-13s %9s %10s %11s %11s %11s %9s %10s %10s %10s\n", "cable", "elements", "L_e [m]",
-                    "us/step/el", "Newton/st", "factor./st", "rejected", "fallbacks", "RSS [MiB]", "B/element");
+        std::printf("%-13s %9s %10s %11s %11s %11s %11s %9s %10s %10s %10s\n", "cable", "elements", "L_e [m]",
+                    "us/step/el", "us/Newton/el", "Newton/st", "factor./st", "rejected", "fallbacks", "RSS [MiB]",
+                    "B/element");
         const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
         for (const std::string cable : {"refined", "fixed_length"})
             for (int elements : sizes) {
@@ -177,14 +182,17 @@ int main(int argc, char** argv) {
                 const double length = 3.0 / (cable == "refined" ? elements : 36);
                 const double per_element = 1e6 * seconds / double(taken) / elements;
                 const double bytes = 1024.0 * double(rss) / elements;
-                std::printf("%-13s %9d %10.3g %11.3f %11.2f %11.3f %9zu %10zu %10.1f %10.0f\n", cable.c_str(), elements,
-                            length, per_element, double(newton) / double(taken), double(factorizations) / double(taken),
-                            rejected, fallbacks, double(rss) / 1024, bytes);
+                // the time of a step divided among its Newton iterations: what the solver costs apart from how
+                // many iterations the problem needs (the refined cable needs more as its elements shrink)
+                const double per_newton = 1e6 * seconds / double(std::max<std::size_t>(newton, 1)) / elements;
+                std::printf("%-13s %9d %10.3g %11.3f %11.3f %11.2f %11.3f %9zu %10zu %10.1f %10.0f\n", cable.c_str(),
+                            elements, length, per_element, per_newton, double(newton) / double(taken),
+                            double(factorizations) / double(taken), rejected, fallbacks, double(rss) / 1024, bytes);
                 std::fflush(stdout);
                 csv << cable << ',' << elements << ',' << length << ',' << taken << ',' << seconds << ',' << per_element
                     << ',' << double(newton) / double(taken) << ',' << double(factorizations) / double(taken) << ','
-                    << rejected << ',' << fallbacks << ',' << rss << ',' << bytes << ',' << tip_x << ',' << tip_y
-                    << '\n';
+                    << rejected << ',' << fallbacks << ',' << rss << ',' << bytes << ',' << tip_x << ',' << tip_y << ','
+                    << per_newton << '\n';
             }
         csv.close();
         std::printf("wrote %s\n", out.c_str());

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""The figure of bench/scaling: time per step per element, Newton iterations per step and peak memory per
-element against the number of elements, for the refined 3 m cable and the cable of fixed element length.
+"""The figure of bench/scaling: time per step and per Newton iteration per element, Newton iterations per step
+and peak memory per element against the number of elements, for the refined 3 m cable and the cable of fixed
+element length.
 
     /usr/bin/python3 scripts/plot_scaling.py out/scaling.csv
 
@@ -33,6 +34,9 @@ def main(path):
         n = [int(r["elements"]) for r in mine]
         style = dict(color=COLORS[cable], marker="o", label=LABELS[cable])
         axes[0].plot(n, [float(r["us_per_step_per_element"]) for r in mine], **style)
+        if "us_per_newton_per_element" in mine[0]:  # CSVs written before it was added lack the column
+            axes[0].plot(n, [float(r["us_per_newton_per_element"]) for r in mine], color=COLORS[cable], marker="s",
+                         linestyle="--", label="per Newton iteration, " + cable)
         axes[1].plot(n, [float(r["newton_per_step"]) for r in mine], **style)
         axes[1].plot(n, [float(r["factorizations_per_step"]) for r in mine], color=COLORS[cable], marker="s",
                      linestyle="--", label="factorisations, " + cable)
@@ -41,7 +45,7 @@ def main(path):
             if int(r["rejected_steps"]) > 0 or int(r["fallbacks"]) > 0:
                 axes[0].annotate(f"{r['rejected_steps']} rejected", (x, float(r["us_per_step_per_element"])),
                                  textcoords="offset points", xytext=(4, 6), fontsize=8, color=COLORS[cable])
-    axes[0].set_ylabel("time per step per element [us]")
+    axes[0].set_ylabel("time per element [us]")
     axes[1].set_ylabel("per step")
     axes[2].set_ylabel("peak resident memory per element [KiB]")
     axes[2].axhline(2.0, color="gray", linestyle=":", label="target 2 KiB")

@@ -29,8 +29,8 @@ targets=(test_element test_mesh test_linear_solver test_integrator test_estimato
          fuzz_program_options_replay fuzz_checkpoint_replay fuzz_scenario_replay)
 # the tests that only rebuild, compile or plot, and those of the programs not built
 # the stepper's two 1e4-element cases (divergence, predictor choice) are numerics on code the other cases run
-# sanitized; under ASan they took 39 s of CPU. The contraction-norm case: 3 x 4000 steps of numerics, likewise
-not_run='^(package_consumer|plot\.study\.smoke|policy_check\..*|cli\.taut_pulse\..*|cli\.falling_cable\.restart_refusals|test_integrator\.(a diverging Newton iteration.*|the global predictor choice.*|measuring Newton.s contraction.*))$'
+# sanitized; under ASan they took 39 s of CPU. The correction-norm case: 3 x 4000 steps of numerics, likewise
+not_run='^(package_consumer|plot\.study\.smoke|policy_check\..*|cli\.taut_pulse\..*|cli\.falling_cable\.restart_refusals|test_integrator\.(a diverging Newton iteration.*|the global predictor choice.*|measuring Newton.s corrections.*))$'
 if [[ "${AANCF_SANITIZE_ALL:-0}" == 1 ]]; then
   skipped_tests=""
   program_elements=all

@@ -292,8 +292,10 @@ def taut_pulse(program, out):
 def health(program, out):
     """The paper's benchmark stays healthy under --strict (uniform 6, adaptive with both merges, 3 s); the
     undamped adaptive plain-merge run is flagged: --strict stops it with status "unhealthy" (exit 3) at the
-    first merge that breaks the energy balance (0.41 s; it fails on its own at 1.49 s after 22,547 mesh
-    changes), and without --strict it warns on stderr and in run.json, the churn monitor too by 0.8 s."""
+    first merge that breaks the energy balance (0.41 s; it fails on its own at 1.46 s after 16,719 mesh
+    changes), and without --strict it warns on stderr and in run.json, the churn monitor too by 1 s (measured
+    from 0.89 s; when the churn of this undamped run starts depends on the last digits of its Newton
+    iterates: it moved from 0.76 s to 0.89 s when Newton's tolerance was restated in the position norm)."""
     for name, args, worst in (("uniform6", ["--elements", "6"], 1e-3),
                               ("plain", ["--mesh", "adaptive", "--merge", "plain"], 0.2),
                               ("continuity", ["--mesh", "adaptive", "--merge", "continuity"], 0.01)):
@@ -324,14 +326,14 @@ def health(program, out):
           (report["final_time"], at))
     folder = os.path.join(out, "undamped_plain")
     fresh(folder)
-    status, output, command = run(program, undamped[:-1] + ["0.8"], folder)
+    status, output, command = run(program, undamped[:-1] + ["1.0"], folder)
     check(status == 0, "`%s`: exit %d; output:\n%s" % (command, status, output))
     check("warning" in output and "energy balance" in output and "mesh changes" in output,
           "no warnings on stderr:\n" + output)
     h = read_report(folder)["health"]
     check(not h["healthy"] and len(h["warnings"]) == 2 and h["mesh_change_rate"]["exceeded_at"] is not None,
           "run.json health %r" % h)
-    print("undamped plain merge to 0.8 s: warned (energy at %g s, churn at %g s)" %
+    print("undamped plain merge to 1 s: warned (energy at %g s, churn at %g s)" %
           (h["energy_balance"]["exceeded_at"], h["mesh_change_rate"]["exceeded_at"]))
 
 

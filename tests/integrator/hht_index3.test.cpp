@@ -546,15 +546,16 @@ TEST_CASE("the global predictor choice keeps the factorisation on a finely meshe
     // axial direction turns that jagged start into large residuals, the kept factorisation stops contracting
     // and is refreshed at nearly every step (20 factorisations measured). One guess for all coordinates
     // needs 1. Both solve the same equations, so they end where the Newton tolerance allows: each step within
-    // 6e-12 m, and an error a step leaves moves the later ones through the velocity it implies (gamma/(beta h)
-    // = 8e3 /s times it, over the 5 ms left: x40), so within 20 x 6e-12 x 40 = 5e-9 (measured 4.3e-11, a slope).
-    // Measured in the coordinates' norm (hht_options::contraction), where the stall shows at once; in the default
-    // position norm the per-coordinate start's overshoot is mostly in slopes, and it needs 3 factorisations to 1.
+    // 1e-12 + 3e-13 x 3 = 1.9e-12 m, and an error a step leaves moves the later ones through the velocity it
+    // implies (gamma/(beta h) = 8e3 /s times it, over the 5 ms left: x40), so within 20 x 1.9e-12 x 40 = 1.5e-9;
+    // the bound 5e-9 leaves room for the coordinates' norm below, whose slopes have no length scale (measured
+    // 4.3e-11, a slope). Measured in the coordinates' norm (hht_options::correction), where the stall shows at
+    // once; in the default position norm the per-coordinate start's overshoot is mostly in slopes.
     const problem_type cable = benchmark_cable(10000);
     const auto run = [&](aancf::predictor_choice choice) {
         aancf::hht_options o;
         o.predictor = choice;
-        o.contraction = aancf::contraction_norm::coordinates;
+        o.correction = aancf::correction_norm::coordinates;
         aancf::hht_index3<aancf::chain_solver> stepper(o);
         state_type state = released_at_rest(cable);
         stepper.initialize(cable, state);
@@ -574,15 +575,16 @@ TEST_CASE("the global predictor choice keeps the factorisation on a finely meshe
     CHECK(difference < 5e-9);
 }
 
-TEST_CASE("measuring Newton's contraction in the position norm saves factorisations, not accuracy", "[integrator][contraction]") {
+TEST_CASE("measuring Newton's corrections in the position norm saves iterations and factorisations, not accuracy", "[integrator][contraction]") {
     // The paper's benchmark on 36 elements for 1 s (4000 steps of 2.5e-4 s), with modified Newton. A slope's
-    // correction moves the cable by at most 4/27 L times it; measured so (contraction_norm::position), the kept
-    // matrix is refreshed only when the positions stop contracting. Measured: 488 factorisations against 862 in
-    // the coordinates' norm, 6920 Newton iterations against 7220. The convergence test is the same, so both end
-    // as close to a run converged far below the tolerance (full Newton, 1e-15): measured 1.7e-8 m and 2.1e-8 m
-    // in the largest position error. The bounds: position error no more than 1.5 times the coordinates' (the
-    // two differ by how the rounding of 4000 steps adds up, 20 % here), and the coordinates' error below
-    // 1e-7 m, 5x what is measured, the order of the documented 1.1e-8 m tip error (hht_options::increment_abs).
+    // correction moves the cable by at most 4/27 L times it; measured so (correction_norm::position), a slope is
+    // held to the tolerance of the position change it makes, and the kept matrix is refreshed only when the
+    // positions stop contracting. Measured at the default tolerances: 341 factorisations against 1238 in the
+    // coordinates' norm, 6973 Newton iterations against 8185, and as close to a run converged far below the
+    // tolerance (full Newton, 1e-15): 1.3e-8 m and 1.4e-8 m in the largest position error. The bounds: half the
+    // factorisations (0.28 measured) and 5 % fewer iterations (15 % measured); a position error no more than 1.5
+    // times the coordinates' (the two differ by how the rounding of 4000 steps adds up) and below 3e-8 m, 1/17
+    // of the time-step error (5e-7 m) that hht_options::increment_abs is argued from (1/40 measured).
     const problem_type cable = benchmark_cable(36);
     const auto run = [&](aancf::hht_options o) {
         aancf::hht_index3<aancf::chain_solver> stepper(o);
@@ -597,7 +599,7 @@ TEST_CASE("measuring Newton's contraction in the position norm saves factorisati
     converged.increment_abs = converged.increment_rel = converged.residual_abs = converged.residual_rel = 1e-15;
     converged.max_iterations = 30;
     aancf::hht_options coordinates;
-    coordinates.contraction = aancf::contraction_norm::coordinates;
+    coordinates.correction = aancf::correction_norm::coordinates;
     const state_type reference = run(converged).first;
     const auto [position_state, position_counters] = run(aancf::hht_options{});
     const auto [coordinate_state, coordinate_counters] = run(coordinates);
@@ -608,13 +610,13 @@ TEST_CASE("measuring Newton's contraction in the position norm saves factorisati
         return worst;
     };
     const double error_position = position_error(position_state), error_coordinates = position_error(coordinate_state);
-    std::cout << "[contraction norm] factorisations " << position_counters.factorizations << " (position) "
+    std::cout << "[correction norm] factorisations " << position_counters.factorizations << " (position) "
               << coordinate_counters.factorizations << " (coordinates); Newton " << position_counters.newton_iterations
               << " " << coordinate_counters.newton_iterations << "; position error " << error_position << " "
               << error_coordinates << " m\n";
-    CHECK(10 * position_counters.factorizations < 7 * coordinate_counters.factorizations);
-    CHECK(position_counters.newton_iterations <= coordinate_counters.newton_iterations);
-    CHECK(error_coordinates < 1e-7);
+    CHECK(2 * position_counters.factorizations < coordinate_counters.factorizations);
+    CHECK(100 * position_counters.newton_iterations < 95 * coordinate_counters.newton_iterations);
+    CHECK(error_position < 3e-8);
     CHECK(error_position <= 1.5 * error_coordinates);
 }
 

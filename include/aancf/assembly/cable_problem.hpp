@@ -359,7 +359,7 @@ public:
     Eigen::Index dofs() const { return static_cast<Eigen::Index>(node_dofs * mesh_.node_count()); }
     /// The largest change of the cable's position field per unit change of each coordinate [m per unit]: 1 for
     /// a position; (4/27) L for a slope, L the longer of the node's elements (max |S_2| = max |S_4| = 4/27 L on
-    /// an element of length L). The HHT stepper measures Newton's contraction in this norm (hht_index3.hpp).
+    /// an element of length L). The HHT stepper measures Newton's corrections in this norm (hht_options::correction).
     vector coordinate_position_scales() const {
         vector scales = vector::Ones(dofs());
         const std::size_t nodes = mesh_.node_count();

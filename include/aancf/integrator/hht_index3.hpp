@@ -60,10 +60,11 @@ enum class restart_accelerations {
     index1,       ///< recomputed from the index-1 system on the new mesh
 };
 
-/// The norm in which the Newton iteration's contraction rate is measured (hht_options::contraction_norm).
-enum class contraction_norm {
-    position,     ///< ||w . beta h^2 dq_dd||_inf, w = the problem's coordinate_position_scales() (1 where it has none)
-    coordinates,  ///< ||beta h^2 dq_dd||_inf, slopes and positions alike (the convergence test's norm)
+/// The norm in which Newton's corrections and residuals are measured (hht_options::correction).
+enum class correction_norm {
+    position,     ///< ||w . beta h^2 dq_dd||_inf, w = the problem's coordinate_position_scales() (1 where it has none):
+                  ///< the largest change of the cable's position field [m]
+    coordinates,  ///< ||beta h^2 dq_dd||_inf, slopes (dimensionless) and positions (m) alike
 };
 
 /// How the Newton start chooses among the acceleration guesses (acceleration_predictor) after a step.
@@ -75,42 +76,49 @@ enum class predictor_choice {
 struct hht_options {
     double alpha = -0.1;            ///< HHT alpha in [-1/3, 0] (THEORY.md section 5: -0.1)
     int max_iterations = 12;        ///< Newton iterations per step attempt
-    /// Increment test: ||beta h^2 dq_dd||_inf <= increment_abs + increment_rel ||q||_inf [m], applied to the
-    /// correction itself and to the error it leaves, estimated from the contraction rate theta measured in
-    /// the step, theta / (1 - theta) ||beta h^2 dq_dd||. Why these values: the Newton error accumulates
-    /// about linearly over the steps (the tip of the paper's benchmark at t = 1 s, 4000 steps, differs
-    /// from a run converged to round-off by 1.1e-8 m with these defaults, 3.4e-8 m with increment_abs =
-    /// 1e-11 and 1.3e-7 m with 5e-11; bench/stepper_bench, issue 10), and it must stay well below the
-    /// time-step error (5e-7 m at dt = 2.5e-4 s), itself far below the mesh error (1e-3 m at 36 elements):
-    /// 3e-12 keeps it 1/50 of the time-step error, and the solver policies agree to 1e-9 m.
-    double increment_abs = 3e-12;
-    double increment_rel = 1e-12;
-    /// Scaled residual test: ||beta h^2 r_1,i / A_ii||_inf <= residual_abs + residual_rel ||q||_inf [m], the
-    /// residual of each equation expressed as the position change that would remove it (A_ii the diagonal
-    /// of the iteration matrix). A force test in newtons would be meaningless across DOFs: along the stiff,
-    /// damped axial direction of the paper's cable 1e-4 N moves the node by 1e-13 m, and the force
-    /// round-off there (EA/L times the round-off of q) already exceeds a relative 1e-8.
+    /// Increment test: ||beta h^2 dq_dd|| <= increment_abs + increment_rel ||q||_inf [m] in the norm `correction`
+    /// (by default the largest change of the cable's position field), applied to the correction itself and to
+    /// the error it leaves, estimated from the contraction rate theta measured in the step, theta / (1 - theta)
+    /// ||beta h^2 dq_dd||. Why these values: the Newton error a step leaves is carried on by the later steps
+    /// (through the velocity it implies, gamma / (beta h) times it) and adds up over the run, and it must stay
+    /// well below the time-step error (5e-7 m at dt = 2.5e-4 s on the paper's benchmark), itself far below the
+    /// mesh error (1e-3 m at 36 elements). Measured on the benchmark (36 elements, 1 s, 4000 steps), the largest
+    /// position error against a run converged far below the tolerance (full Newton, 1e-15): 1.3e-8 m with these
+    /// defaults (||q|| = 3 m, so 1.9e-12 m per step), 1/40 of the time-step error; 6.6e-8 m with 6e-12 m per
+    /// step. The relative part (1350 eps) keeps the test above the round-off of long cables' coordinates.
+    double increment_abs = 1e-12;
+    double increment_rel = 3e-13;
+    /// Scaled residual test: ||w . beta h^2 r_1,i / A_ii||_inf <= residual_abs + residual_rel ||q||_inf [m], the
+    /// residual of each equation expressed as the change of the position field that would remove it (A_ii the
+    /// diagonal of the iteration matrix, w the weights of the norm `correction`). A force test in newtons would be
+    /// meaningless across DOFs: along the stiff, damped axial direction of the paper's cable 1e-4 N moves the node
+    /// by 1e-13 m, and the force round-off there (EA/L times the round-off of q) already exceeds a relative 1e-8.
     double residual_abs = 1e-12;
     double residual_rel = 1e-12;
     /// An iterate is also accepted when its correction has reached round-off, ||beta h^2 dq_dd|| <=
     /// 64 eps ||q|| (Newton cannot improve it further).
     /// Constraint test: ||Phi||_inf <= constraint_tolerance (in the constraints' units, m for supports).
     double constraint_tolerance = 1e-11;
-    /// Modified Newton by default: on the benchmark (36 elements, 4000 steps) it needs 0.12 factorisations and
-    /// 1.73 solves per step (488 and 6920), where full Newton needed 1.5 and 1.5 at 3x the time (bench/stepper_bench).
+    /// Modified Newton by default: on the benchmark (36 elements, 4000 steps) it needs 0.09 factorisations and
+    /// 1.74 solves per step (341 and 6973), where full Newton needed 1.5 and 1.5 at 3x the time (bench/stepper_bench).
     jacobian_update update = jacobian_update::when_slow;
     /// With when_slow: refresh if ||dx_k|| > limit ||dx_{k-1}|| or after 3 iterations, unless dx_k already passes the
     /// increment test (then only the residual test is left, and the rate may be a ratio of round-off: a 2D run and
     /// the same run in space took different refreshes there).
     double contraction_limit = 0.25;
-    /// The norm of dx_k in the contraction rate theta = ||dx_k|| / ||dx_k-1|| (the refresh above, the error estimate
-    /// and the divergence test): position by default, where a slope's correction counts for the position change it
-    /// makes, at most (4/27) L times it. Why: a slope next to a short element is a soft, weakly coupled coordinate,
-    /// and a kept matrix's correction there can overshoot and be undone in the next iteration while the positions
-    /// contract; in the coordinates' norm that looked like a stall and cost a fresh matrix. Measured, the paper's
-    /// 36-element benchmark over 1 s (4000 steps): 862 -> 488 factorisations, 7220 -> 6920 Newton iterations, the
-    /// largest position error against a converged run 2.1e-8 -> 1.7e-8 m. The convergence test itself is unchanged.
-    contraction_norm contraction = contraction_norm::position;
+    /// The norm of Newton's correction dx_k and of the scaled residual: in the increment and residual tests, the
+    /// error estimate, and the contraction rate theta = ||dx_k|| / ||dx_k-1|| (the refresh above and the
+    /// divergence test). Position by default, where a slope's correction counts for the change of the position
+    /// field it makes, at most (4/27) L times it; the tolerances are then what they say, metres of the cable's
+    /// position. Why: in the coordinates' norm a dimensionless slope was held to a tolerance in metres, 1/((4/27) L)
+    /// = 81 times tighter than a position on the benchmark's elements and 2e5 times on a 0.03 mm element; and a
+    /// slope next to a short element is a soft, weakly coupled coordinate whose kept-matrix correction can
+    /// overshoot and be undone in the next iteration while the positions contract, which in the coordinates'
+    /// norm looked like a stall and cost a fresh matrix. Measured on the paper's benchmark (36 elements, 1 s) at
+    /// these tolerances: 341 factorisations and 6973 Newton iterations, and 1.3e-8 m against a converged run
+    /// (before, in the coordinates' norm at 3e-12 + 1e-12 ||q||: 862 and 7220, 2.1e-8 m); the 3 m cable on 1e5
+    /// elements, the first 20 steps: 3 factorisations and 78 Newton iterations against 10 and 86 (bench/scaling).
+    correction_norm correction = correction_norm::position;
     /// A step attempt is abandoned (and retried as two halves by advance()) once its Newton correction grows by
     /// more than this factor in two consecutive iterations, the second with a freshly made matrix.
     double divergence_growth = 2;
@@ -176,8 +184,8 @@ struct step_result {
     bool converged = false;
     int iterations = 0;
     double residual = 0;         ///< ||r_1||_inf at the last evaluation [N]
-    double scaled_residual = 0;  ///< ||beta h^2 r_1,i / A_ii||_inf at the last evaluation [m]
-    double increment = 0;  ///< ||beta h^2 dq_dd||_inf of the last correction [m]
+    double scaled_residual = 0;  ///< ||w . beta h^2 r_1,i / A_ii||_inf at the last evaluation [m] (hht_options::correction)
+    double increment = 0;  ///< ||w . beta h^2 dq_dd||_inf of the last correction [m] (hht_options::correction)
     std::string reason;    ///< why it failed, empty if converged
 };
 
@@ -187,7 +195,7 @@ struct step_failure : std::runtime_error {
 };
 
 namespace detail {
-/// Whether a problem offers coordinate_position_scales() (hht_options::contraction).
+/// Whether a problem offers coordinate_position_scales() (hht_options::correction).
 template <class Problem, class = void>
 struct has_position_scales : std::false_type {};
 template <class Problem>
@@ -411,8 +419,9 @@ public:
                 // the constraint Jacobian the factors were made with (a checkpoint saves it, hht_stepper_state)
                 factorized_constraints_ = Eigen::Map<const vector>(constraint_jacobian_.valuePtr(),
                                                                    constraint_jacobian_.nonZeros());
-                // position change per unit residual, DOF by DOF: beta h^2 / A_ii
+                // position change per unit residual, DOF by DOF: beta h^2 / A_ii, times the norm's weight
                 residual_scale_ = c_stiffness * iteration_matrix_.diagonal().cwiseAbs().cwiseMax(1e-300).cwiseInverse();
+                if (position_scales_.size()) residual_scale_.array() *= position_scales_.array();
             }
             const double q_scale = q_.lpNorm<Eigen::Infinity>();
             const double tolerance = options_.increment_abs + options_.increment_rel * q_scale;
@@ -434,21 +443,20 @@ public:
             lambda_ -= delta_lambda_;
             ++result.iterations;
             ++counters_.newton_iterations;
-            result.increment = c_stiffness * delta_q_ddot_.lpNorm<Eigen::Infinity>();
+            // the correction in the norm hht_options::correction
+            result.increment = position_scales_.size()
+                                   ? c_stiffness * delta_q_ddot_.cwiseProduct(position_scales_).lpNorm<Eigen::Infinity>()
+                                   : c_stiffness * delta_q_ddot_.lpNorm<Eigen::Infinity>();
             if (!std::isfinite(result.increment)) {
                 result.reason = "the Newton increment is not finite";
                 break;
             }
-            // the correction in the norm of the contraction rate (hht_options::contraction)
-            const double measured_increment =
-                position_scales_.size() ? c_stiffness * delta_q_ddot_.cwiseProduct(position_scales_).lpNorm<Eigen::Infinity>()
-                                        : result.increment;
             increment_small = result.increment <= tolerance;
             // The contraction rate theta = ||d_k|| / ||d_k-1|| of this iteration (or, at the first one, the
             // last rate measured), and the error left in the corrected iterate, theta / (1 - theta) ||d_k||
             // (the tail of a geometric series; Hairer & Wanner, Solving ODEs II, sect. IV.8).
             if (iteration > 0 && previous_increment > 0)
-                history_.newton_contraction = std::min(1.0, measured_increment / previous_increment);
+                history_.newton_contraction = std::min(1.0, result.increment / previous_increment);
             const double theta = history_.newton_contraction;
             const bool error_small = iteration > 0 && theta < 1 && theta / (1 - theta) * result.increment <= tolerance &&
                                      constraint_violation <= options_.constraint_tolerance;
@@ -466,7 +474,7 @@ public:
             // Divergence: the correction grew more than divergence_growth-fold twice in a row, the second time
             // from a matrix made at the iterate itself (a kept one is refreshed first); Newton will not recover
             // (the iterate runs off to overflow), so the attempt stops here instead of using up max_iterations.
-            const bool grew = iteration > 0 && measured_increment > options_.divergence_growth * previous_increment;
+            const bool grew = iteration > 0 && result.increment > options_.divergence_growth * previous_increment;
             if (grew && need_matrix && growths > 0) {
                 result.reason = "the Newton iteration diverges (its correction grew by more than divergence_growth "
                                 "in two iterations in a row)";
@@ -476,9 +484,9 @@ public:
             // contracting too slowly: refresh at the next iterate (not once the correction is below the tolerance,
             // where only the residual test is left and the rate may be a ratio of round-off)
             if (options_.update == jacobian_update::when_slow && iteration > 0 && !increment_small &&
-                (measured_increment > options_.contraction_limit * previous_increment || iteration >= 3))
+                (result.increment > options_.contraction_limit * previous_increment || iteration >= 3))
                 factorization_valid_ = false;
-            previous_increment = measured_increment;
+            previous_increment = result.increment;
         }
         if (!result.converged) {
             factorization_valid_ = false;
@@ -507,12 +515,12 @@ public:
     void advance(const Problem& problem, dynamic_state<double>& state, double h) { advance_impl(problem, state, h, 0); }
 
 private:
-    /// The weights of the contraction norm (hht_options::contraction) for the problem's current topology.
+    /// The weights of the correction norm (hht_options::correction) for the problem's current topology.
     template <class Problem>
     void set_position_scales(const Problem& problem) {
         position_scales_.resize(0);
         if constexpr (detail::has_position_scales<Problem>::value) {
-            if (options_.contraction == contraction_norm::position) {
+            if (options_.correction == correction_norm::position) {
                 position_scales_ = problem.coordinate_position_scales();
                 check_vector(position_scales_, problem.dofs(), "coordinate_position_scales()");
             }
@@ -667,7 +675,7 @@ private:
     std::size_t topology_version_ = static_cast<std::size_t>(-1);
     const void* problem_ = nullptr;  ///< the problem initialize() or restart() bound the stepper to
     double evaluated_damping_power_ = 0, damping_power_ = 0;
-    vector position_scales_;  ///< the contraction norm's weights (empty: the coordinates' norm)
+    vector position_scales_;  ///< the correction norm's weights (empty: the coordinates' norm)
     bool factorization_valid_ = false;
     double factorized_step_ = 0;
     hht_history history_;
