@@ -176,7 +176,7 @@ struct hht_stepper_state {
     double factorized_step = 0;         ///< [s]
     Eigen::VectorXd factorized_matrix;      ///< the iteration matrix's values (empty if none is kept)
     Eigen::VectorXd factorized_constraints; ///< the constraint Jacobian's values it was factorised with
-    Eigen::VectorXd residual_scale;         ///< beta h^2 / |A_ii| [m/N]
+    Eigen::VectorXd residual_scale;         ///< w beta h^2 / |A_ii| [m/N], w the weights of hht_options::correction
 };
 
 /// What try_step found; the state is advanced only if converged.
@@ -184,8 +184,9 @@ struct step_result {
     bool converged = false;
     int iterations = 0;
     double residual = 0;         ///< ||r_1||_inf at the last evaluation [N]
-    double scaled_residual = 0;  ///< ||w . beta h^2 r_1,i / A_ii||_inf at the last evaluation [m] (hht_options::correction)
-    double increment = 0;  ///< ||w . beta h^2 dq_dd||_inf of the last correction [m] (hht_options::correction)
+    /// ||w . beta h^2 r_1,i / A_ii||_inf at the last evaluation [m], w the weights of hht_options::correction
+    double scaled_residual = 0;
+    double increment = 0;  ///< ||w . beta h^2 dq_dd||_inf of the last correction [m]
     std::string reason;    ///< why it failed, empty if converged
 };
 
@@ -444,9 +445,10 @@ public:
             ++result.iterations;
             ++counters_.newton_iterations;
             // the correction in the norm hht_options::correction
-            result.increment = position_scales_.size()
-                                   ? c_stiffness * delta_q_ddot_.cwiseProduct(position_scales_).lpNorm<Eigen::Infinity>()
-                                   : c_stiffness * delta_q_ddot_.lpNorm<Eigen::Infinity>();
+            const double correction = position_scales_.size()
+                                          ? delta_q_ddot_.cwiseProduct(position_scales_).lpNorm<Eigen::Infinity>()
+                                          : delta_q_ddot_.lpNorm<Eigen::Infinity>();
+            result.increment = c_stiffness * correction;
             if (!std::isfinite(result.increment)) {
                 result.reason = "the Newton increment is not finite";
                 break;
