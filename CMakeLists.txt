@@ -137,12 +137,18 @@ install(FILES
   DESTINATION ${AANCF_INSTALL_CMAKEDIR} ${_aancf_component})
 
 # --- Tests, examples, benchmarks ---------------------------------------------
+# examples/ before tests/: Ninja starts the compilations in this order, and the programs' run loops and
+# aancf-run are the longest of the build; started first, they leave the short test files to fill the two
+# cores at the end (measured on 2 cores: 800 s -> see .ci/run's closing figure). The tests name the programs'
+# targets by generator expressions, which are resolved once all targets exist.
 if(AANCF_BUILD_TESTS)
   enable_testing()
-  add_subdirectory(tests)
 endif()
 if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")
   add_subdirectory(examples)
+endif()
+if(AANCF_BUILD_TESTS)
+  add_subdirectory(tests)
 endif()
 if(AANCF_BUILD_BENCHMARKS AND EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
   add_subdirectory(bench)

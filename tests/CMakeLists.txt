@@ -8,6 +8,11 @@ include(Catch)                   # catch_discover_tests()
 add_library(aancf_catch_main STATIC catch_main.cpp)
 target_link_libraries(aancf_catch_main PUBLIC Catch2::Catch2)
 target_compile_features(aancf_catch_main PUBLIC cxx_std_17)
+# unoptimised: it is the runner (command line, reporters), not the code under test, and -O0 compiles it in a
+# third of the time (a fifth in the sanitizer build)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(aancf_catch_main PRIVATE -O0)
+endif()
 
 # AANCF_SKIP_TESTS: test executables (names as below) not to build, e.g. the slowest to compile in the
 # sanitizer build of scripts/sanitize-and-test.sh; empty by default.
@@ -54,27 +59,28 @@ endfunction()
 add_subdirectory(package)
 
 # --- Test executables ---------------------------------------------------------
-aancf_add_test_if_present(NAME test_element    SOURCES element/ancf_cable.test.cpp)
-aancf_add_test_if_present(NAME test_mesh       SOURCES mesh/line_mesh.test.cpp)
+# Longest to compile first: Ninja starts compilations in the order they are defined here, and the short
+# ones then fill both cores at the end of the build instead of one long file running alone.
+aancf_add_test_if_present(NAME test_spatial  SOURCES spatial/spatial.test.cpp LIBS aancf::cholmod aancf_falling_cable_model)
+aancf_add_test_if_present(NAME test_analysis   SOURCES analysis/analysis.test.cpp
+                          LIBS aancf::cholmod aancf::kinsol aancf::spectra)
 aancf_add_test_if_present(NAME test_integrator SOURCES integrator/hht_index3.test.cpp
-                          LIBS aancf::cholmod)
-aancf_add_test_if_present(NAME test_linear_solver SOURCES linear_solver/saddle_point.test.cpp
                           LIBS aancf::cholmod)
 aancf_add_test_if_present(NAME test_adaptivity SOURCES adaptivity/adaptivity.test.cpp
                           LIBS aancf::cholmod)
-aancf_add_test_if_present(NAME test_estimators SOURCES adaptivity/estimators.test.cpp)
-aancf_add_test_if_present(NAME test_spatial  SOURCES spatial/spatial.test.cpp LIBS aancf::cholmod aancf_falling_cable_model)
-aancf_add_test_if_present(NAME test_sundials SOURCES integrator/sundials_ida.test.cpp LIBS aancf::cholmod aancf::sundials)
 aancf_add_test_if_present(NAME test_model      SOURCES model/model.test.cpp)
-aancf_add_test_if_present(NAME test_analysis   SOURCES analysis/analysis.test.cpp
-                          LIBS aancf::cholmod aancf::kinsol aancf::spectra)
+aancf_add_test_if_present(NAME test_linear_solver SOURCES linear_solver/saddle_point.test.cpp
+                          LIBS aancf::cholmod)
+aancf_add_test_if_present(NAME test_sundials SOURCES integrator/sundials_ida.test.cpp LIBS aancf::cholmod aancf::sundials)
+aancf_add_test_if_present(NAME test_estimators SOURCES adaptivity/estimators.test.cpp)
+aancf_add_test_if_present(NAME test_element    SOURCES element/ancf_cable.test.cpp)
+aancf_add_test_if_present(NAME test_mesh       SOURCES mesh/line_mesh.test.cpp)
 
 # --- CLI tests of the example programs (falling_cable, taut_pulse) -----------------------------
 # Bad options must exit with status 2 and a message naming the option (or every option of an impossible
 # combination), before the --out folder is created (cli/expect_failure.cmake); a short good run must write
 # history.csv and run.json as documented in examples/common/program.hpp (cli/check_run.cmake).
-# examples/ is added after tests/: the program is named by a generator expression, which is resolved
-# once all targets exist.
+# The program is named by a generator expression, which is resolved once all targets exist.
 if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")
   set(_aancf_cli_out "${CMAKE_CURRENT_BINARY_DIR}/cli")
   # <program>|<test name>|<options>|<the options the message must name, comma separated>
@@ -319,7 +325,7 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
   endif()
   # the scenario files of aancf-run (fuzz/scenario.fuzz.cpp; corpus: the shipped scenarios and malformed ones)
   find_package(tomlplusplus 3 CONFIG QUIET)
-  if(tomlplusplus_FOUND)  # examples/ (added after tests/) defines aancf_scenario with it
+  if(tomlplusplus_FOUND)  # examples/ defines aancf_scenario with it
     aancf_add_optimised_executable(fuzz_scenario_replay
       SOURCES fuzz/scenario.fuzz.cpp fuzz/fuzz_replay.cpp LIBS aancf_scenario WHAT test)
     add_test(NAME fuzz.scenario.replay
