@@ -137,10 +137,39 @@ install(FILES
   DESTINATION ${AANCF_INSTALL_CMAKEDIR} ${_aancf_component})
 
 # --- Tests, examples, benchmarks ---------------------------------------------
+# AANCF_PROGRAM_ELEMENTS: the element types the programs' run loop (examples/common) and the compiled
+# instances below are built for: all (the four pairs of strain measures, in 2D and 3D) or default (green and
+# geometric only: the sanitizer build, scripts/sanitize-and-test.sh, where the run loop's instantiations were
+# a third of the compile time; the programs refuse other measures, exit 2).
+set(AANCF_PROGRAM_ELEMENTS all CACHE STRING "element types of the programs' run loop: all | default")
+set_property(CACHE AANCF_PROGRAM_ELEMENTS PROPERTY STRINGS all default)
+if(NOT AANCF_PROGRAM_ELEMENTS MATCHES "^(all|default)$")
+  message(FATAL_ERROR "AANCF_PROGRAM_ELEMENTS must be all or default, got ${AANCF_PROGRAM_ELEMENTS}")
+endif()
+
+# aancf_instances: cable_problem's members that run the element kernels, compiled once for the element types
+# the tests and programs use (instances/, AANCF_COMPILED_INSTANCES in cable_problem.hpp) instead of in every
+# file that uses them; their template instantiation was most of each test file's compile time. Internal to
+# this project: the installed library stays header-only.
+if(AANCF_BUILD_TESTS OR AANCF_BUILD_EXAMPLES)
+  set(_aancf_instance_sources instances/cable_problem_default_planar.cpp instances/cable_problem_default_spatial.cpp)
+  set(_aancf_instance_set 1)
+  if(AANCF_PROGRAM_ELEMENTS STREQUAL "all")
+    list(APPEND _aancf_instance_sources instances/cable_problem_other_planar.cpp instances/cable_problem_other_spatial.cpp)
+    set(_aancf_instance_set 2)
+  endif()
+  add_library(aancf_instances STATIC ${_aancf_instance_sources})
+  target_link_libraries(aancf_instances PUBLIC aancf::aancf)
+  target_compile_definitions(aancf_instances PUBLIC AANCF_COMPILED_INSTANCES=${_aancf_instance_set})
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(aancf_instances PRIVATE ${AANCF_OPTIMISE_FLAG})  # as the tests and programs
+  endif()
+endif()
+
 # examples/ before tests/: Ninja starts the compilations in this order, and the programs' run loops and
 # aancf-run are the longest of the build; started first, they leave the short test files to fill the two
-# cores at the end (measured on 2 cores: 800 s -> see .ci/run's closing figure). The tests name the programs'
-# targets by generator expressions, which are resolved once all targets exist.
+# cores at the end (measured on 2 cores: the Release build's 800 s became 661 s). The tests name the
+# programs' targets by generator expressions, which are resolved once all targets exist.
 if(AANCF_BUILD_TESTS)
   enable_testing()
 endif()

@@ -8,16 +8,10 @@ find_package(ZLIB REQUIRED)                   # Debian: zlib1g-dev (CRC-32 of ch
 # The shared program layer: headers, and its run loop compiled once for all programs (common/run_loop_elements.cpp).
 add_library(aancf_program INTERFACE)
 target_include_directories(aancf_program INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(aancf_program INTERFACE aancf::cholmod nlohmann_json::nlohmann_json CLI11::CLI11 ZLIB::ZLIB)
-# AANCF_PROGRAM_ELEMENTS: the element types the run loop is compiled for: all (the four pairs of strain
-# measures, in 2D and 3D) or default (green and geometric only: the sanitizer build, scripts/sanitize-and-test.sh,
-# where the run loop's instantiations were a third of the compile time; other measures are refused, exit 2).
-set(AANCF_PROGRAM_ELEMENTS all CACHE STRING "element types of the programs' run loop: all | default")
-set_property(CACHE AANCF_PROGRAM_ELEMENTS PROPERTY STRINGS all default)
+target_link_libraries(aancf_program INTERFACE aancf::cholmod aancf_instances nlohmann_json::nlohmann_json CLI11::CLI11 ZLIB::ZLIB)
+# AANCF_PROGRAM_ELEMENTS (top-level CMakeLists.txt): the element types the run loop is compiled for.
 if(AANCF_PROGRAM_ELEMENTS STREQUAL "default")
   target_compile_definitions(aancf_program INTERFACE AANCF_PROGRAM_DEFAULT_ELEMENT_ONLY)
-elseif(NOT AANCF_PROGRAM_ELEMENTS STREQUAL "all")
-  message(FATAL_ERROR "AANCF_PROGRAM_ELEMENTS must be all or default, got ${AANCF_PROGRAM_ELEMENTS}")
 endif()
 add_library(aancf_program_runs STATIC common/run_loop_elements.cpp common/run_loop_spatial_elements.cpp)
 target_link_libraries(aancf_program_runs PUBLIC aancf_program)

@@ -426,20 +426,7 @@ public:
     /// Q = load_factor (Q_g + point forces + distributed loads) + elastic + Kelvin-Voigt forces at (t, q, q_dot).
     /// With damping_power, also the Kelvin-Voigt power -q_dot^T Q_d of the same evaluation (as
     /// damping_power(q, q_dot)) [W].
-    void forces(scalar t, const vector& q, const vector& q_dot, vector& Q, scalar* damping_power = nullptr) const {
-        check_size(q, "q");
-        check_size(q_dot, "q_dot");
-        external_forces(t, q, Q);
-        typename Element::vector8 Qe;
-        scalar power = 0, element_power = 0;
-        for (std::size_t i = 0; i < elements_.size(); ++i) {
-            elements_[i].internal_forces(q.template segment<element_dofs>(node_dofs * i), q_dot.template segment<element_dofs>(node_dofs * i), Qe,
-                                         damping_power ? &element_power : nullptr);
-            Q.template segment<element_dofs>(node_dofs * i) += Qe;
-            power += element_power;
-        }
-        if (damping_power) *damping_power = power;
-    }
+    void forces(scalar t, const vector& q, const vector& q_dot, vector& Q, scalar* damping_power = nullptr) const;
 
     /// Q as in forces(), and A = c_M M + c_D D + c_K K with D = -dQ/dq_dot, K = -dQ/dq (follower loads' load
     /// stiffness included), refilled in place in a matrix that has iteration_matrix_pattern(). With `symmetric`
@@ -449,45 +436,7 @@ public:
     /// A may have the whole pattern or its upper triangle (iteration_matrix_pattern(true)), which is filled
     /// with the symmetric part whatever `symmetric` says.
     void forces_and_iteration_matrix(scalar t, const vector& q, const vector& q_dot, scalar c_M, scalar c_D, scalar c_K,
-                                     bool symmetric, vector& Q, sparse_matrix& A, scalar* damping_power = nullptr) const {
-        check_size(q, "q");
-        check_size(q_dot, "q_dot");
-        const bool upper = A.nonZeros() == upper_nonzeros();
-        if (A.rows() != dofs() || A.cols() != dofs() || !A.isCompressed() ||
-            (!upper && A.nonZeros() != full_nonzeros()))
-            throw std::invalid_argument("cable_problem: iteration matrix does not have the current pattern");
-        external_forces(t, q, Q);
-        std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), scalar(0));
-        typename Element::vector8 Qe;
-        typename Element::matrix8 Ae;
-        scalar power = 0, element_power = 0;
-        for (std::size_t i = 0; i < elements_.size(); ++i) {
-            const auto e = q.template segment<element_dofs>(node_dofs * i);
-            const auto e_dot = q_dot.template segment<element_dofs>(node_dofs * i);
-            scalar* const power_out = damping_power ? &element_power : nullptr;
-            if constexpr (detail::has_symmetric_tangent<Element>::value) {
-                if (upper) {  // the element's symmetric kernel fills just the upper triangle
-                    elements_[i].internal_forces_and_symmetric_tangent(e, e_dot, c_D, c_K, Qe, Ae, power_out);
-                    add_element_mass(i, c_M, Ae);
-                    scatter(i, Ae, A, true);
-                    Q.template segment<element_dofs>(node_dofs * i) += Qe;
-                    power += element_power;
-                    continue;
-                }
-            }
-            elements_[i].internal_forces_and_combined_tangent(e, e_dot, c_D, c_K, Qe, Ae, power_out);
-            Q.template segment<element_dofs>(node_dofs * i) += Qe;
-            power += element_power;
-            add_element_mass(i, c_M, Ae);
-            if (upper || symmetric)
-                scatter_symmetric(i, Ae, upper, A);
-            else
-                scatter(i, Ae, A);
-        }
-        add_point_masses(c_M, A);
-        add_load_stiffness(t, q, c_K, symmetric || upper, upper, A);
-        if (damping_power) *damping_power = power;
-    }
+                                     bool symmetric, vector& Q, sparse_matrix& A, scalar* damping_power = nullptr) const;
 
     /// Phi(q, t) and Phi_q (refilled in a matrix with constraint_jacobian_pattern()).
     void constraints(scalar t, const vector& q, vector& phi, sparse_matrix& jacobian) const {
@@ -536,48 +485,7 @@ public:
     ///    of its axial Gauss points: its stiffness matrix is singular there (transverse motions cost no energy),
     ///    so Newton has no direction; start from a stretched configuration, or give EI > 0.
     void check_model(scalar t, const vector& q, model_purpose purpose = model_purpose::dynamic,
-                     const model_check_options& options = {}) const {
-        check_size(q, "q");
-        if (!q.allFinite()) throw std::invalid_argument("cable_problem::check_model: q contains NaN or infinity");
-        const vector q_dot = vector::Zero(dofs());
-        vector gamma;
-        constraint_acceleration_rhs(t, q, q_dot, gamma);  // shapes of gamma
-        vector phi;
-        sparse_matrix jacobian = constraint_pattern_;
-        constraints(t, q, phi, jacobian);  // shapes of phi and the Jacobian
-        check_constraint_rank(phi, jacobian, options);
-        for (std::size_t c = 0; c < constraints_.size(); ++c) {
-            const auto& block = constraint_blocks_[c];
-            const scalar violation = phi.segment(block.row, constraints_[c].rows).template lpNorm<Eigen::Infinity>();
-            if (!(violation <= options.constraint_tolerance)) {
-                std::ostringstream message;
-                message.precision(6);
-                message << "cable_problem::check_model: the state at t = " << t << " s violates " << constraints_[c].name
-                        << " by " << violation << " (max |Phi|, in its units: m for positions; tolerance "
-                        << options.constraint_tolerance << "); phi = [" << phi.segment(block.row, constraints_[c].rows).transpose()
-                        << "]";
-                throw std::invalid_argument(message.str());
-            }
-        }
-        if (purpose == model_purpose::static_equilibrium && properties_.pure_cable()) {
-            const auto rule = gauss_legendre_unit<scalar>(orders_.axial);
-            for (std::size_t i = 0; i < elements_.size(); ++i)
-                for (scalar point : rule.points) {
-                    const scalar x = point * mesh_.element_length(i);
-                    const scalar strain = elements_[i].axial_strain_at(q.template segment<element_dofs>(node_dofs * i), x);
-                    if (!(strain > 0)) {
-                        std::ostringstream message;
-                        message.precision(6);
-                        message << "cable_problem::check_model: a pure cable (EI = 0) has no stiffness across a slack "
-                                   "element, so its static problem is singular there: element "
-                                << i << " (s = " << mesh_.element_start(i) + x << " m) has axial strain " << strain
-                                << " <= 0 in the starting configuration; start from a stretched one (a pre-stretch, "
-                                   "or supports farther apart than its length) or give EI > 0";
-                        throw std::invalid_argument(message.str());
-                    }
-                }
-        }
-    }
+                     const model_check_options& options = {}) const;
 
     // --- energies (THEORY.md section 2) ----------------------------------------------------------
     scalar kinetic_energy(const vector& q_dot) const {
@@ -585,20 +493,11 @@ public:
         mass_times(q_dot, momentum);
         return q_dot.dot(momentum) / 2;
     }
-    scalar strain_energy(const vector& q) const {
-        scalar energy = 0;
-        for (std::size_t i = 0; i < elements_.size(); ++i) energy += elements_[i].strain_energy(q.template segment<element_dofs>(node_dofs * i));
-        return energy;
-    }
+    scalar strain_energy(const vector& q) const;
     /// V = -Q_g^T q: zero at y = 0 for gravity along -y (zero without gravity; at load factor 1, as dynamics runs).
     scalar gravity_potential(const vector& q) const { return -gravity_force_.dot(q); }
     /// -q_dot^T Q_d >= 0, the power the Kelvin-Voigt damping dissipates [W].
-    scalar damping_power(const vector& q, const vector& q_dot) const {
-        scalar power = 0;
-        for (std::size_t i = 0; i < elements_.size(); ++i)
-            power += elements_[i].damping_power(q.template segment<element_dofs>(node_dofs * i), q_dot.template segment<element_dofs>(node_dofs * i));
-        return power;
-    }
+    scalar damping_power(const vector& q, const vector& q_dot) const;
     /// Linear momentum Int rho A r_dot ds plus the point masses' [kg m/s] (exact for the cubic: the weights of
     /// gravity_force per unit g).
     space_vector linear_momentum(const vector& q_dot) const {
@@ -1004,5 +903,149 @@ private:
     mutable vector local_x_, local_x_dot_, local_phi_;
     mutable typename node_constraint<scalar>::matrix local_jacobian_;
 };
+
+// The members that run the element kernels over the cable, defined outside the class so that an explicit
+// instantiation declaration (cable_problem_instances.hpp) keeps them out of the files that use a compiled
+// instance: they are most of cable_problem's compile time.
+template <class Element>
+void cable_problem<Element>::forces(scalar t, const vector& q, const vector& q_dot, vector& Q, scalar* damping_power) const {
+    check_size(q, "q");
+    check_size(q_dot, "q_dot");
+    external_forces(t, q, Q);
+    typename Element::vector8 Qe;
+    scalar power = 0, element_power = 0;
+    for (std::size_t i = 0; i < elements_.size(); ++i) {
+        elements_[i].internal_forces(q.template segment<element_dofs>(node_dofs * i), q_dot.template segment<element_dofs>(node_dofs * i), Qe,
+                                     damping_power ? &element_power : nullptr);
+        Q.template segment<element_dofs>(node_dofs * i) += Qe;
+        power += element_power;
+    }
+    if (damping_power) *damping_power = power;
+}
+
+template <class Element>
+void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector& q, const vector& q_dot, scalar c_M, scalar c_D, scalar c_K,
+                                     bool symmetric, vector& Q, sparse_matrix& A, scalar* damping_power) const {
+    check_size(q, "q");
+    check_size(q_dot, "q_dot");
+    const bool upper = A.nonZeros() == upper_nonzeros();
+    if (A.rows() != dofs() || A.cols() != dofs() || !A.isCompressed() ||
+        (!upper && A.nonZeros() != full_nonzeros()))
+        throw std::invalid_argument("cable_problem: iteration matrix does not have the current pattern");
+    external_forces(t, q, Q);
+    std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), scalar(0));
+    typename Element::vector8 Qe;
+    typename Element::matrix8 Ae;
+    scalar power = 0, element_power = 0;
+    for (std::size_t i = 0; i < elements_.size(); ++i) {
+        const auto e = q.template segment<element_dofs>(node_dofs * i);
+        const auto e_dot = q_dot.template segment<element_dofs>(node_dofs * i);
+        scalar* const power_out = damping_power ? &element_power : nullptr;
+        if constexpr (detail::has_symmetric_tangent<Element>::value) {
+            if (upper) {  // the element's symmetric kernel fills just the upper triangle
+                elements_[i].internal_forces_and_symmetric_tangent(e, e_dot, c_D, c_K, Qe, Ae, power_out);
+                add_element_mass(i, c_M, Ae);
+                scatter(i, Ae, A, true);
+                Q.template segment<element_dofs>(node_dofs * i) += Qe;
+                power += element_power;
+                continue;
+            }
+        }
+        elements_[i].internal_forces_and_combined_tangent(e, e_dot, c_D, c_K, Qe, Ae, power_out);
+        Q.template segment<element_dofs>(node_dofs * i) += Qe;
+        power += element_power;
+        add_element_mass(i, c_M, Ae);
+        if (upper || symmetric)
+            scatter_symmetric(i, Ae, upper, A);
+        else
+            scatter(i, Ae, A);
+    }
+    add_point_masses(c_M, A);
+    add_load_stiffness(t, q, c_K, symmetric || upper, upper, A);
+    if (damping_power) *damping_power = power;
+}
+
+template <class Element>
+void cable_problem<Element>::check_model(scalar t, const vector& q, model_purpose purpose,
+                     const model_check_options& options) const {
+    check_size(q, "q");
+    if (!q.allFinite()) throw std::invalid_argument("cable_problem::check_model: q contains NaN or infinity");
+    const vector q_dot = vector::Zero(dofs());
+    vector gamma;
+    constraint_acceleration_rhs(t, q, q_dot, gamma);  // shapes of gamma
+    vector phi;
+    sparse_matrix jacobian = constraint_pattern_;
+    constraints(t, q, phi, jacobian);  // shapes of phi and the Jacobian
+    check_constraint_rank(phi, jacobian, options);
+    for (std::size_t c = 0; c < constraints_.size(); ++c) {
+        const auto& block = constraint_blocks_[c];
+        const scalar violation = phi.segment(block.row, constraints_[c].rows).template lpNorm<Eigen::Infinity>();
+        if (!(violation <= options.constraint_tolerance)) {
+            std::ostringstream message;
+            message.precision(6);
+            message << "cable_problem::check_model: the state at t = " << t << " s violates " << constraints_[c].name
+                    << " by " << violation << " (max |Phi|, in its units: m for positions; tolerance "
+                    << options.constraint_tolerance << "); phi = [" << phi.segment(block.row, constraints_[c].rows).transpose()
+                    << "]";
+            throw std::invalid_argument(message.str());
+        }
+    }
+    if (purpose == model_purpose::static_equilibrium && properties_.pure_cable()) {
+        const auto rule = gauss_legendre_unit<scalar>(orders_.axial);
+        for (std::size_t i = 0; i < elements_.size(); ++i)
+            for (scalar point : rule.points) {
+                const scalar x = point * mesh_.element_length(i);
+                const scalar strain = elements_[i].axial_strain_at(q.template segment<element_dofs>(node_dofs * i), x);
+                if (!(strain > 0)) {
+                    std::ostringstream message;
+                    message.precision(6);
+                    message << "cable_problem::check_model: a pure cable (EI = 0) has no stiffness across a slack "
+                               "element, so its static problem is singular there: element "
+                            << i << " (s = " << mesh_.element_start(i) + x << " m) has axial strain " << strain
+                            << " <= 0 in the starting configuration; start from a stretched one (a pre-stretch, "
+                               "or supports farther apart than its length) or give EI > 0";
+                    throw std::invalid_argument(message.str());
+                }
+            }
+    }
+}
+
+template <class Element>
+typename cable_problem<Element>::scalar cable_problem<Element>::strain_energy(const vector& q) const {
+    scalar energy = 0;
+    for (std::size_t i = 0; i < elements_.size(); ++i) energy += elements_[i].strain_energy(q.template segment<element_dofs>(node_dofs * i));
+    return energy;
+}
+
+template <class Element>
+typename cable_problem<Element>::scalar cable_problem<Element>::damping_power(const vector& q, const vector& q_dot) const {
+    scalar power = 0;
+    for (std::size_t i = 0; i < elements_.size(); ++i)
+        power += elements_[i].damping_power(q.template segment<element_dofs>(node_dofs * i), q_dot.template segment<element_dofs>(node_dofs * i));
+    return power;
+}
+
+/// The element types of cable_problem's compiled instances (the library aancf_instances, instances/), as
+/// X(axial strain, curvature), each in 2D and 3D: the default element, and the programs' other three pairs of
+/// strain measures (examples/common/run_loop.hpp).
+#define AANCF_DEFAULT_CABLE_MEASURES(X) X(green_lagrange_strain, geometric_curvature)
+#define AANCF_OTHER_CABLE_MEASURES(X)              \
+    X(green_lagrange_strain, material_curvature)   \
+    X(engineering_strain, geometric_curvature)     \
+    X(engineering_strain, material_curvature)
+
+// Code linked to aancf_instances (the tests and programs of this project) uses its compiled members instead
+// of instantiating them in every file: AANCF_COMPILED_INSTANCES = 1 for the default element's, 2 for all
+// eight. A header-only user defines nothing and instantiates what it uses, as before.
+#ifdef AANCF_COMPILED_INSTANCES
+#define AANCF_EXTERN_CABLE_PROBLEM(Axial, Curvature)                                \
+    extern template class cable_problem<ancf_cable_element<double, Axial, Curvature, 2>>; \
+    extern template class cable_problem<ancf_cable_element<double, Axial, Curvature, 3>>;
+AANCF_DEFAULT_CABLE_MEASURES(AANCF_EXTERN_CABLE_PROBLEM)
+#if AANCF_COMPILED_INSTANCES >= 2
+AANCF_OTHER_CABLE_MEASURES(AANCF_EXTERN_CABLE_PROBLEM)
+#endif
+#undef AANCF_EXTERN_CABLE_PROBLEM
+#endif
 
 }  // namespace aancf
