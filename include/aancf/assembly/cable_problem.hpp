@@ -905,10 +905,11 @@ private:
 };
 
 // The members that run the element kernels over the cable, defined outside the class so that an explicit
-// instantiation declaration (cable_problem_instances.hpp) keeps them out of the files that use a compiled
-// instance: they are most of cable_problem's compile time.
+// instantiation declaration (AANCF_COMPILED_INSTANCES, below) keeps them out of the files that use a
+// compiled instance: they are most of cable_problem's compile time.
 template <class Element>
-void cable_problem<Element>::forces(scalar t, const vector& q, const vector& q_dot, vector& Q, scalar* damping_power) const {
+void cable_problem<Element>::forces(scalar t, const vector& q, const vector& q_dot, vector& Q,
+                                    scalar* damping_power) const {
     check_size(q, "q");
     check_size(q_dot, "q_dot");
     external_forces(t, q, Q);
@@ -924,8 +925,9 @@ void cable_problem<Element>::forces(scalar t, const vector& q, const vector& q_d
 }
 
 template <class Element>
-void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector& q, const vector& q_dot, scalar c_M, scalar c_D, scalar c_K,
-                                     bool symmetric, vector& Q, sparse_matrix& A, scalar* damping_power) const {
+void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector& q, const vector& q_dot,
+                                                         scalar c_M, scalar c_D, scalar c_K, bool symmetric, vector& Q,
+                                                         sparse_matrix& A, scalar* damping_power) const {
     check_size(q, "q");
     check_size(q_dot, "q_dot");
     const bool upper = A.nonZeros() == upper_nonzeros();
@@ -967,7 +969,7 @@ void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector&
 
 template <class Element>
 void cable_problem<Element>::check_model(scalar t, const vector& q, model_purpose purpose,
-                     const model_check_options& options) const {
+                                         const model_check_options& options) const {
     check_size(q, "q");
     if (!q.allFinite()) throw std::invalid_argument("cable_problem::check_model: q contains NaN or infinity");
     const vector q_dot = vector::Zero(dofs());
