@@ -152,13 +152,11 @@ endif()
 # file that uses them; their template instantiation was most of each test file's compile time. Internal to
 # this project: the installed library stays header-only.
 if(AANCF_BUILD_TESTS OR AANCF_BUILD_EXAMPLES)
-  set(_aancf_instance_sources instances/cable_problem_default_planar.cpp instances/cable_problem_default_spatial.cpp)
-  set(_aancf_instance_set 1)
-  if(AANCF_PROGRAM_ELEMENTS STREQUAL "all")
-    list(APPEND _aancf_instance_sources instances/cable_problem_other_planar.cpp instances/cable_problem_other_spatial.cpp)
-    set(_aancf_instance_set 2)
+  set(_aancf_instance_set 2)  # all eight element types
+  if(AANCF_PROGRAM_ELEMENTS STREQUAL "default")
+    set(_aancf_instance_set 1)  # the default element's only
   endif()
-  add_library(aancf_instances STATIC ${_aancf_instance_sources})
+  add_library(aancf_instances STATIC instances/cable_problem_planar.cpp instances/cable_problem_spatial.cpp)
   target_link_libraries(aancf_instances PUBLIC aancf::aancf)
   target_compile_definitions(aancf_instances PUBLIC AANCF_COMPILED_INSTANCES=${_aancf_instance_set})
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -8,8 +8,8 @@ include(Catch)                   # catch_discover_tests()
 add_library(aancf_catch_main STATIC catch_main.cpp)
 target_link_libraries(aancf_catch_main PUBLIC Catch2::Catch2)
 target_compile_features(aancf_catch_main PUBLIC cxx_std_17)
-# unoptimised: it is the runner (command line, reporters), not the code under test, and -O0 compiles it in a
-# third of the time (a fifth in the sanitizer build)
+# unoptimised: it is the runner (command line, reporters), not the code under test, and -O0 compiles it in
+# about half the time (21 s -> 11-15 s; a third in the sanitizer build, 68 s -> 22 s)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(aancf_catch_main PRIVATE -O0)
 endif()
