@@ -29,9 +29,9 @@
 /// is refused with std::invalid_argument by analyzePattern().
 ///
 /// The factorisation is the block Cholesky A^ = L L^T: L_jj L_jj^T = A^_jj - W_{j-1}^T W_{j-1},
-/// W_j = L_jj^-1 A^_{j,j+1}, about 250 flops per node; L_jj^-1 is kept, so a solve is four 4 x 4
-/// products per node. Before it, A^ is scaled symmetrically by its
-/// diagonal, S A^ S with S_ii = 1/sqrt(A^_ii), so every pivot is relative to one: a pivot below
+/// W_j = L_jj^-1 A^_{j,j+1}, about 300 flops per node; L_jj^-1, L_jj^-1 W_j-1^T and L_jj^-T W_j are kept, so
+/// a solve is four 4 x 4 products per node, only one of which in each sweep waits for the previous node.
+/// Before it, A^ is scaled symmetrically by its diagonal, S A^ S with S_ii = 1/sqrt(A^_ii), so every pivot is relative to one: a pivot below
 /// `pivot_tolerance` (1e-13 by default, ~500 eps) means A^ is not positive definite to working
 /// precision, and info() is NumericalIssue (the stepper then rejects the step and halves it). The
 /// scaling makes the test independent of units and of the element length (EA/L, EI/L^3 and rho A L
@@ -78,6 +78,7 @@ public:
                                         std::to_string(A.cols()));
         nodes_ = A.rows() / node_size;
         blocks_.assign(static_cast<std::size_t>(2 * nodes_ - 1), block_matrix::Zero());
+        forward_coupling_.assign(static_cast<std::size_t>(nodes_), block_matrix::Zero());
         inverse_pivots_.resize(A.rows());
         scale_.resize(A.rows());
         work_.resize(A.rows());
@@ -302,12 +303,10 @@ private:
             d = s.asDiagonal() * d * s.asDiagonal();
             if (j + 1 < nodes_) coupling(j) = s.asDiagonal() * coupling(j) * scale_.segment<NodeSize>(NodeSize * j + NodeSize).asDiagonal();
         }
+        block_matrix w;  // W_j-1 (coupling(j - 1) holds L_j-1,j-1^-T W_j-1 once node j is done)
         for (Eigen::Index j = 0; j < nodes_; ++j) {
             block_matrix& d = diagonal(j);
-            if (j > 0) {
-                const block_matrix& w = coupling(j - 1);
-                d.noalias() -= w.transpose() * w;
-            }
+            if (j > 0) d.noalias() -= w.transpose() * w;
             double* inverse = inverse_pivots_.data() + NodeSize * j;
             for (int k = 0; k < NodeSize; ++k) {  // d = L L^T in the lower triangle of d
                 double pivot = d(k, k);
@@ -333,7 +332,11 @@ private:
                 }
             }
             d = l_inverse;
-            if (j + 1 < nodes_) coupling(j) = (l_inverse * coupling(j)).eval();  // W_j = L_jj^-1 A_{j,j+1}
+            if (j > 0) forward_coupling_[static_cast<std::size_t>(j)].noalias() = l_inverse * w.transpose();
+            if (j + 1 < nodes_) {
+                w.noalias() = l_inverse * coupling(j);  // W_j = L_jj^-1 A_{j,j+1}
+                coupling(j).noalias() = l_inverse.transpose() * w;
+            }
         }
         return true;
     }
@@ -341,19 +344,21 @@ private:
     /// b := A^_reduced^-1 b (scaled block forward and back substitution).
     template <class Vector>
     void solve_reduced(Vector& b) const {
+        // Each sweep carries one 4 x 4 product from node to node (the products with L_jj^-1 do not wait for
+        // the previous node), which halves the chain of dependent operations that bounds a solve's time.
         b.array() *= scale_.array();
         block_vector v;
-        for (Eigen::Index j = 0; j < nodes_; ++j) {  // L z = b: z_j = L_jj^-1 (b_j - W_j-1^T z_j-1)
+        for (Eigen::Index j = 0; j < nodes_; ++j) {  // L z = b: z_j = L_jj^-1 b_j - (L_jj^-1 W_j-1^T) z_j-1
             auto z = b.template segment<NodeSize>(NodeSize * j);
-            v = z;
-            if (j > 0) v.noalias() -= blocks_[static_cast<std::size_t>(2 * j - 1)].transpose() * b.template segment<NodeSize>(NodeSize * j - NodeSize);
-            z.noalias() = blocks_[static_cast<std::size_t>(2 * j)] * v;
+            v.noalias() = blocks_[static_cast<std::size_t>(2 * j)] * z;
+            if (j > 0) v.noalias() -= forward_coupling_[static_cast<std::size_t>(j)] * b.template segment<NodeSize>(NodeSize * j - NodeSize);
+            z = v;
         }
-        for (Eigen::Index j = nodes_ - 1; j >= 0; --j) {  // L^T x = z: x_j = L_jj^-T (z_j - W_j x_j+1)
+        for (Eigen::Index j = nodes_ - 1; j >= 0; --j) {  // L^T x = z: x_j = L_jj^-T z_j - (L_jj^-T W_j) x_j+1
             auto x = b.template segment<NodeSize>(NodeSize * j);
-            v = x;
+            v.noalias() = blocks_[static_cast<std::size_t>(2 * j)].transpose() * x;
             if (j + 1 < nodes_) v.noalias() -= blocks_[static_cast<std::size_t>(2 * j + 1)] * b.template segment<NodeSize>(NodeSize * j + NodeSize);
-            x.noalias() = blocks_[static_cast<std::size_t>(2 * j)].transpose() * v;
+            x = v;
         }
         b.array() *= scale_.array();
     }
@@ -386,7 +391,8 @@ private:
     }
 
     Eigen::Index nodes_ = 0;
-    std::vector<block_matrix> blocks_;  ///< A^_00, A^_01, A^_11, A^_12, ... (then L_jj^-1 and W_j)
+    std::vector<block_matrix> blocks_;  ///< A^_00, A^_01, A^_11, A^_12, ... (then L_jj^-1 and L_jj^-T W_j)
+    std::vector<block_matrix> forward_coupling_;  ///< L_jj^-1 W_j-1^T (j >= 1; the forward sweep's)
     std::vector<int> destination_;     ///< A value k -> index into blocks_ (as doubles), -1 if not read
     Eigen::VectorXd inverse_pivots_, scale_, work_;
     std::vector<support> supports_;
