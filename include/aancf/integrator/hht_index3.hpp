@@ -634,11 +634,13 @@ private:
             for (std::size_t i = 0; i < history_.predictor.size(); ++i) history_.predictor[i] = best_of(errors(i));
             return;
         }
-        std::array<double, 3> squares{0, 0, 0};  // sums of the squared errors over all coordinates
-        for (std::size_t i = 0; i < history_.predictor.size(); ++i) {
-            const auto e = errors(i);
-            for (std::size_t g = 0; g < 3; ++g) squares[g] += e[g] * e[g];
-        }
+        // the sums of the squared errors over all coordinates (as errors(i), vectorised)
+        const auto a = state.q_ddot.array();
+        const auto target = q_ddot_.array();
+        const std::array<double, 3> squares{
+            extrapolation ? (target - a - ratio * (a - history_.previous_q_ddot.array())).square().sum()
+                          : std::numeric_limits<double>::infinity(),
+            (target - a).square().sum(), (target - stiff * a).square().sum()};
         std::fill(history_.predictor.begin(), history_.predictor.end(), best_of(squares));
     }
 
