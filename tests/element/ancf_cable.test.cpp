@@ -211,6 +211,41 @@ TEST_CASE("Gauss-Legendre rules on [0, 1] are exact exactly up to degree 2n-1", 
     REQUIRE_THROWS_WITH(aancf::gauss_legendre_unit<double>(65), Catch::Contains("number of points"));
 }
 
+TEST_CASE("An element's Gauss points are the shape derivatives at the rule's points, shared by equal lengths",
+          "[element][quadrature]") {
+    for (const double L : {0.5, 3.0 / 36, 3e-5}) {
+        CAPTURE(L);
+        const auto rule = aancf::gauss_legendre_unit<double>(5);
+        const auto table = aancf::detail::gauss_points<double>(5, L);
+        REQUIRE(table->size() == 5);
+        for (std::size_t i = 0; i < 5; ++i) {
+            const auto s = aancf::hermite_shape<double>(rule.points[i] * L, L);
+            // the unit derivatives scaled by 1/L (or 1/L^2): a few roundings apart from evaluating at x = xi L
+            CHECK((*table)[i].weight == Approx(rule.weights[i] * L).epsilon(1e-15));
+            CHECK(((*table)[i].dx - s.dx).lpNorm<Eigen::Infinity>() <= 1e-14 * s.dx.lpNorm<Eigen::Infinity>());
+            CHECK(((*table)[i].dxx - s.dxx).lpNorm<Eigen::Infinity>() <= 1e-14 * s.dxx.lpNorm<Eigen::Infinity>());
+        }
+        // one table per (order, length) while an element holds it; another length or order has its own
+        CHECK(aancf::detail::gauss_points<double>(5, L) == table);
+        CHECK(aancf::detail::gauss_points<double>(5, L * (1 + 1e-15)) != table);
+        CHECK(aancf::detail::gauss_points<double>(3, L) != table);
+    }
+    // elements of one length read the same points: the same forces, bit for bit, as an element made alone
+    const auto props = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
+    std::mt19937 rng(5);
+    const vec8 e = deformed_state(rng, 0.25), e_dot = deformed_state(rng, 0.25);
+    vec8 first, second;
+    {
+        const aancf::ancf_cable_element<double> alone(0.25, props);
+        alone.internal_forces(e, e_dot, first);
+    }  // its table is released here and made anew below
+    const aancf::ancf_cable_element<double> a(0.25, props), b(0.25, props);
+    b.internal_forces(e, e_dot, second);
+    CHECK(first == second);
+    a.internal_forces(e, e_dot, second);
+    CHECK(first == second);
+}
+
 TEMPLATE_TEST_CASE("Mass matrix, gravity and kinetic energy are the integrals of rho A S^T S and rho A S^T g",
                    "[element][mass]", green_geometric, green_material, engineering_geometric,
                    engineering_material) {
