@@ -31,10 +31,10 @@
 /// The factorisation is the block Cholesky A^ = L L^T: L_jj L_jj^T = A^_jj - W_{j-1}^T W_{j-1},
 /// W_j = L_jj^-1 A^_{j,j+1}, about 300 flops per node; L_jj^-1, L_jj^-1 W_j-1^T and L_jj^-T W_j are kept, so
 /// a solve is four 4 x 4 products per node, only one of which in each sweep waits for the previous node.
-/// Before it, A^ is scaled symmetrically by its diagonal, S A^ S with S_ii = 1/sqrt(A^_ii), so every pivot is relative to one: a pivot below
-/// `pivot_tolerance` (1e-13 by default, ~500 eps) means A^ is not positive definite to working
-/// precision, and info() is NumericalIssue (the stepper then rejects the step and halves it). The
-/// scaling makes the test independent of units and of the element length (EA/L, EI/L^3 and rho A L
+/// Before it, A^ is scaled symmetrically by its diagonal, S A^ S with S_ii = 1/sqrt(A^_ii), so every pivot
+/// is relative to one: a pivot below `pivot_tolerance` (1e-13 by default, ~500 eps) means A^ is not positive
+/// definite to working precision, and info() is NumericalIssue (the stepper then rejects the step and halves
+/// it). The scaling makes the test independent of units and of the element length (EA/L, EI/L^3 and rho A L
 /// differ by 20 orders of magnitude between the position and slope rows of a finely meshed cable).
 /// Only the upper triangle of A is read (a full A is accepted as well); all memory is sized by
 /// analyzePattern(): factorize() and solve() allocate nothing.
@@ -68,104 +68,10 @@ public:
 
     /// Reads the patterns: which entries of A go into which node block, which rows of G act within one
     /// node. Throws std::invalid_argument if A is not a chain of 4 x 4 node blocks.
-    void analyzePattern(const sparse_matrix& A, const sparse_matrix& G) {
-        if (A.rows() != A.cols() || A.rows() % node_size != 0 || A.rows() == 0)
-            throw std::invalid_argument("block_chain_solver: A is " + std::to_string(A.rows()) + " x " +
-                                        std::to_string(A.cols()) +
-                                        ", not a square matrix of " + std::to_string(NodeSize) + " x " + std::to_string(NodeSize) + " node blocks");
-        if (G.cols() != A.cols())
-            throw std::invalid_argument("block_chain_solver: G has " + std::to_string(G.cols()) + " columns, A has " +
-                                        std::to_string(A.cols()));
-        nodes_ = A.rows() / node_size;
-        blocks_.assign(static_cast<std::size_t>(2 * nodes_ - 1), block_matrix::Zero());
-        forward_coupling_.assign(static_cast<std::size_t>(nodes_), block_matrix::Zero());
-        inverse_pivots_.resize(A.rows());
-        scale_.resize(A.rows());
-        work_.resize(A.rows());
-        destination_.assign(static_cast<std::size_t>(A.nonZeros()), -1);
-        for (Eigen::Index c = 0; c < A.outerSize(); ++c)
-            for (sparse_matrix::InnerIterator it(A, c); it; ++it) {
-                const Eigen::Index r = it.row(), upper_row = std::min(r, c), upper_col = std::max(r, c);
-                const Eigen::Index I = upper_row / node_size, J = upper_col / node_size;
-                if (J - I > 1)
-                    throw std::invalid_argument("block_chain_solver: A has an entry at (" + std::to_string(r) + ", " +
-                                                std::to_string(c) + "), which couples nodes " + std::to_string(I) +
-                                                " and " + std::to_string(J) +
-                                                ": not a chain (use schur_complement_solver)");
-                if (r > c) continue;  // the upper triangle is read
-                destination_[static_cast<std::size_t>(&it.value() - A.valuePtr())] =
-                    static_cast<int>((2 * I + (J - I)) * NodeSize * NodeSize + (r % node_size) + node_size * (c % node_size));
-            }
-
-        // rows of G: within one node (eliminated) or coupling nodes (Schur complement)
-        std::vector<Eigen::Index> first(static_cast<std::size_t>(G.rows()), nodes_), last(first.size(), -1);
-        for (Eigen::Index c = 0; c < G.outerSize(); ++c)
-            for (sparse_matrix::InnerIterator it(G, c); it; ++it) {
-                auto k = static_cast<std::size_t>(it.row());
-                first[k] = std::min(first[k], c / node_size);
-                last[k] = std::max(last[k], c / node_size);
-            }
-        supports_.clear();
-        coupling_rows_.clear();
-        coupling_entries_.clear();
-        std::vector<int> support_of_node(static_cast<std::size_t>(nodes_), -1), local_row(first.size(), -1);
-        for (std::size_t k = 0; k < first.size(); ++k) {
-            if (last[k] < 0) continue;  // an empty row: a singular constraint, found by factorize()
-            if (first[k] != last[k]) {
-                local_row[k] = static_cast<int>(coupling_rows_.size());
-                coupling_rows_.push_back(static_cast<Eigen::Index>(k));
-                continue;
-            }
-            int& s = support_of_node[static_cast<std::size_t>(first[k])];
-            if (s < 0) {
-                s = static_cast<int>(supports_.size());
-                supports_.emplace_back();
-                supports_.back().node = first[k];
-            }
-            local_row[k] = static_cast<int>(supports_[static_cast<std::size_t>(s)].rows.size());
-            supports_[static_cast<std::size_t>(s)].rows.push_back(static_cast<Eigen::Index>(k));
-        }
-        empty_rows_ = std::count(last.begin(), last.end(), Eigen::Index(-1));
-        for (Eigen::Index c = 0; c < G.outerSize(); ++c)
-            for (sparse_matrix::InnerIterator it(G, c); it; ++it) {
-                const auto k = static_cast<std::size_t>(it.row());
-                const auto value = static_cast<Eigen::Index>(&it.value() - G.valuePtr());
-                if (first[k] == last[k]) {
-                    auto& s = supports_[static_cast<std::size_t>(support_of_node[static_cast<std::size_t>(first[k])])];
-                    s.entries.push_back({value, local_row[k], static_cast<int>(c % node_size)});
-                } else {
-                    coupling_entries_.push_back({value, local_row[k], static_cast<int>(c)});
-                }
-            }
-        const auto m_c = static_cast<Eigen::Index>(coupling_rows_.size());
-        coupling_hat_.setZero(m_c, A.rows());
-        coupling_free_.setZero(m_c, A.rows());
-        coupling_solutions_.setZero(A.rows(), m_c);
-        coupling_rhs_.setZero(m_c);
-        coupling_multipliers_.setZero(m_c);
-        if (m_c > 0) coupling_schur_.compute(Eigen::MatrixXd::Identity(m_c, m_c));
-        info_ = Eigen::Success;
-    }
+    void analyzePattern(const sparse_matrix& A, const sparse_matrix& G);
 
     /// Factorises the reduced chain (and the Schur matrix of coupling rows, if any).
-    void factorize(const sparse_matrix& A, const sparse_matrix& G) {
-        info_ = Eigen::NumericalIssue;
-        if (empty_rows_ > 0) return;  // a constraint row with no entries is singular
-        for (block_matrix& b : blocks_) b.setZero();
-        double* storage = blocks_.front().data();
-        const double* values = A.valuePtr();
-        for (std::size_t k = 0; k < destination_.size(); ++k)
-            if (destination_[k] >= 0) storage[destination_[k]] += values[k];
-        for (Eigen::Index j = 0; j < nodes_; ++j) {  // mirror the diagonal blocks' upper triangle
-            block_matrix& d = diagonal(j);
-            for (int c = 0; c < NodeSize; ++c)
-                for (int r = c + 1; r < NodeSize; ++r) d(r, c) = d(c, r);
-        }
-        if (!rotate_supports(G)) return;
-        if (!scale_and_factorize()) return;
-        if (!coupling_rows_.empty() && !factorize_coupling_rows(G)) return;
-        info_ = Eigen::Success;
-    }
+    void factorize(const sparse_matrix& A, const sparse_matrix& G);
 
     Eigen::ComputationInfo info() const { return info_; }
     /// The chain solver has no fallback: an indefinite reduced matrix is reported through info().
@@ -176,59 +82,7 @@ public:
 
     /// x and y of the saddle-point system, with G as passed to factorize() (a modified Newton iteration
     /// keeps the factorised constraint Jacobian as it keeps the factorised A).
-    void solve(const sparse_matrix& /*G*/, const vector& f, const vector& g, vector& x, vector& y) {
-        const Eigen::Index n = f.size();
-        x.resize(n);
-        y.resize(g.size());
-        // right-hand side in rotated coordinates, the fixed coordinates moved to it
-        work_ = f;
-        for (support& s : supports_) {
-            const auto m = static_cast<Eigen::Index>(s.rows.size());
-            s.fixed.setZero();  // R^T x^_fixed = g_j (forward substitution, R upper triangular)
-            for (Eigen::Index k = 0; k < m; ++k) {
-                double v = g(s.rows[static_cast<std::size_t>(k)]);
-                for (Eigen::Index p = 0; p < k; ++p) v -= s.r_factor(p, k) * s.fixed(p);
-                s.fixed(k) = v / s.r_factor(k, k);
-            }
-            work_.segment<NodeSize>(NodeSize * s.node) = s.rotation.transpose() * f.segment<NodeSize>(NodeSize * s.node);
-        }
-        for (const support& s : supports_) {
-            const Eigen::Index j = s.node;
-            work_.segment<NodeSize>(NodeSize * j).noalias() -= s.diagonal * s.fixed;
-            if (j > 0) work_.segment<NodeSize>(NodeSize * (j - 1)).noalias() -= s.left * s.fixed;
-            if (j + 1 < nodes_) work_.segment<NodeSize>(NodeSize * (j + 1)).noalias() -= s.right.transpose() * s.fixed;
-        }
-        for (const support& s : supports_) work_.segment(NodeSize * s.node, static_cast<Eigen::Index>(s.rows.size())).setZero();
-        if (!coupling_rows_.empty()) {
-            coupling_rhs_ = coupling_rows_hat_fixed(g);  // G^_c,fixed a - g_c
-            solve_reduced(work_);
-            coupling_rhs_.noalias() += coupling_free_ * work_;
-            coupling_multipliers_ = coupling_schur_.solve(coupling_rhs_);
-            work_.noalias() -= coupling_solutions_ * coupling_multipliers_;
-        } else {
-            solve_reduced(work_);
-        }
-        for (const support& s : supports_) work_.segment<NodeSize>(NodeSize * s.node) += s.fixed;  // x^ (rotated)
-        // multipliers from the fixed rows: R y = (f^ - A^ x^ - G^_c^T y_c)_fixed
-        for (support& s : supports_) {
-            const Eigen::Index j = s.node, m = static_cast<Eigen::Index>(s.rows.size());
-            block_vector r = s.rotation.transpose() * f.segment<NodeSize>(NodeSize * j);
-            r.noalias() -= s.diagonal * work_.segment<NodeSize>(NodeSize * j);
-            if (j > 0) r.noalias() -= s.left.transpose() * work_.segment<NodeSize>(NodeSize * (j - 1));
-            if (j + 1 < nodes_) r.noalias() -= s.right * work_.segment<NodeSize>(NodeSize * (j + 1));
-            if (!coupling_rows_.empty())
-                r.noalias() -= coupling_hat_.middleCols<NodeSize>(NodeSize * j).transpose() * coupling_multipliers_;
-            for (Eigen::Index k = m - 1; k >= 0; --k) {  // R y_j = r (back substitution)
-                for (Eigen::Index p = k + 1; p < m; ++p) r(k) -= s.r_factor(k, p) * r(p);
-                r(k) /= s.r_factor(k, k);
-                y(s.rows[static_cast<std::size_t>(k)]) = r(k);
-            }
-        }
-        for (std::size_t k = 0; k < coupling_rows_.size(); ++k)
-            y(coupling_rows_[k]) = coupling_multipliers_(static_cast<Eigen::Index>(k));
-        x = work_;
-        for (const support& s : supports_) x.segment<NodeSize>(NodeSize * s.node) = s.rotation * work_.segment<NodeSize>(NodeSize * s.node);
-    }
+    void solve(const sparse_matrix& /*G*/, const vector& f, const vector& g, vector& x, vector& y);
 
 private:
     using block_matrix = Eigen::Matrix<double, NodeSize, NodeSize>;
@@ -254,37 +108,7 @@ private:
 
     /// Rotates each support node into its constraint frame, keeps the rotated blocks, and decouples the
     /// fixed coordinates. False if a node's constraint rows are dependent or more than 4.
-    bool rotate_supports(const sparse_matrix& G) {
-        const double* values = G.valuePtr();
-        for (support& s : supports_) {
-            const auto m = static_cast<Eigen::Index>(s.rows.size());
-            if (m > node_size) return false;
-            r_matrix transpose_block = r_matrix::Zero(NodeSize, m);
-            for (const g_entry& e : s.entries) transpose_block(e.col, e.row) = values[e.value];
-            Eigen::HouseholderQR<r_matrix> qr(transpose_block);
-            s.rotation = qr.householderQ();
-            s.r_factor.setZero();
-            s.r_factor.topLeftCorner(m, m) = qr.matrixQR().topRows(m).template triangularView<Eigen::Upper>();
-            const double largest = s.r_factor.diagonal().head(m).cwiseAbs().maxCoeff();
-            if (!(s.r_factor.diagonal().head(m).cwiseAbs().minCoeff() > 1e-12 * largest)) return false;
-            const Eigen::Index j = s.node;
-            diagonal(j) = (s.rotation.transpose() * diagonal(j) * s.rotation).eval();
-            if (j > 0) coupling(j - 1) = (coupling(j - 1) * s.rotation).eval();
-            if (j + 1 < nodes_) coupling(j) = (s.rotation.transpose() * coupling(j)).eval();
-        }
-        for (support& s : supports_) {  // after every rotation (adjacent supports rotate a block twice)
-            const Eigen::Index j = s.node, m = static_cast<Eigen::Index>(s.rows.size());
-            s.diagonal = diagonal(j);
-            s.left = j > 0 ? coupling(j - 1) : block_matrix::Zero();
-            s.right = j + 1 < nodes_ ? coupling(j) : block_matrix::Zero();
-            diagonal(j).topRows(m).setZero();
-            diagonal(j).leftCols(m).setZero();
-            for (Eigen::Index k = 0; k < m; ++k) diagonal(j)(k, k) = 1;
-            if (j > 0) coupling(j - 1).leftCols(m).setZero();
-            if (j + 1 < nodes_) coupling(j).topRows(m).setZero();
-        }
-        return true;
-    }
+    bool rotate_supports(const sparse_matrix& G);
 
     /// Scales by the diagonal and factorises the chain in place (L_jj in the diagonal blocks, W_j in the
     /// coupling blocks). False if a pivot is not positive (to pivot_tolerance) or not finite.
@@ -383,31 +207,9 @@ private:
     }
 
     /// G^_c x^ restricted to the fixed coordinates: the part of the coupling rows that the supports fix.
-    Eigen::VectorXd& coupling_rows_hat_fixed(const vector& g) {
-        coupling_multipliers_.setZero();
-        for (const support& s : supports_)
-            coupling_multipliers_.noalias() += coupling_hat_.middleCols<NodeSize>(NodeSize * s.node) * s.fixed;
-        for (std::size_t k = 0; k < coupling_rows_.size(); ++k)
-            coupling_multipliers_(static_cast<Eigen::Index>(k)) -= g(coupling_rows_[k]);
-        return coupling_multipliers_;
-    }
+    Eigen::VectorXd& coupling_rows_hat_fixed(const vector& g);
 
-    bool factorize_coupling_rows(const sparse_matrix& G) {
-        coupling_hat_.setZero();
-        for (const g_entry& e : coupling_entries_) coupling_hat_(e.row, e.col) = G.valuePtr()[e.value];
-        for (const support& s : supports_)
-            coupling_hat_.middleCols<NodeSize>(NodeSize * s.node) = (coupling_hat_.middleCols<NodeSize>(NodeSize * s.node) * s.rotation).eval();
-        coupling_free_ = coupling_hat_;
-        for (const support& s : supports_)
-            coupling_free_.middleCols(NodeSize * s.node, static_cast<Eigen::Index>(s.rows.size())).setZero();
-        for (Eigen::Index k = 0; k < coupling_free_.rows(); ++k) {
-            auto column = coupling_solutions_.col(k);
-            column = coupling_free_.row(k).transpose();
-            solve_reduced(column);
-        }
-        coupling_schur_.compute(coupling_free_ * coupling_solutions_);
-        return coupling_schur_.rcond() > 1e-14;
-    }
+    bool factorize_coupling_rows(const sparse_matrix& G);
 
     Eigen::Index nodes_ = 0;
     std::vector<block_matrix> blocks_;  ///< A^_00, A^_01, A^_11, A^_12, ... (then L_jj^-1 and L_jj^-T W_j)
@@ -424,9 +226,236 @@ private:
     Eigen::ComputationInfo info_ = Eigen::InvalidInput;
 };
 
+// The members that use dynamic-size dense algebra (Householder QR, LU and products of the coupling rows),
+// defined outside the class so that an explicit instantiation declaration (AANCF_COMPILED_INSTANCES, below)
+// keeps them out of the files that use a compiled instance: they are most of the solver's compile time
+// (measured at -O2: a file that runs the stepper on a cable with chain_solver, 35 s; with the instance, 9 s).
+template <int NodeSize>
+void block_chain_solver<NodeSize>::analyzePattern(const sparse_matrix& A, const sparse_matrix& G) {
+    if (A.rows() != A.cols() || A.rows() % node_size != 0 || A.rows() == 0)
+        throw std::invalid_argument("block_chain_solver: A is " + std::to_string(A.rows()) + " x " +
+                                    std::to_string(A.cols()) +
+                                    ", not a square matrix of " + std::to_string(NodeSize) + " x " + std::to_string(NodeSize) + " node blocks");
+    if (G.cols() != A.cols())
+        throw std::invalid_argument("block_chain_solver: G has " + std::to_string(G.cols()) + " columns, A has " +
+                                    std::to_string(A.cols()));
+    nodes_ = A.rows() / node_size;
+    blocks_.assign(static_cast<std::size_t>(2 * nodes_ - 1), block_matrix::Zero());
+    forward_coupling_.assign(static_cast<std::size_t>(nodes_), block_matrix::Zero());
+    inverse_pivots_.resize(A.rows());
+    scale_.resize(A.rows());
+    work_.resize(A.rows());
+    destination_.assign(static_cast<std::size_t>(A.nonZeros()), -1);
+    for (Eigen::Index c = 0; c < A.outerSize(); ++c)
+        for (sparse_matrix::InnerIterator it(A, c); it; ++it) {
+            const Eigen::Index r = it.row(), upper_row = std::min(r, c), upper_col = std::max(r, c);
+            const Eigen::Index I = upper_row / node_size, J = upper_col / node_size;
+            if (J - I > 1)
+                throw std::invalid_argument("block_chain_solver: A has an entry at (" + std::to_string(r) + ", " +
+                                            std::to_string(c) + "), which couples nodes " + std::to_string(I) +
+                                            " and " + std::to_string(J) +
+                                            ": not a chain (use schur_complement_solver)");
+            if (r > c) continue;  // the upper triangle is read
+            destination_[static_cast<std::size_t>(&it.value() - A.valuePtr())] =
+                static_cast<int>((2 * I + (J - I)) * NodeSize * NodeSize + (r % node_size) + node_size * (c % node_size));
+        }
+
+    // rows of G: within one node (eliminated) or coupling nodes (Schur complement)
+    std::vector<Eigen::Index> first(static_cast<std::size_t>(G.rows()), nodes_), last(first.size(), -1);
+    for (Eigen::Index c = 0; c < G.outerSize(); ++c)
+        for (sparse_matrix::InnerIterator it(G, c); it; ++it) {
+            auto k = static_cast<std::size_t>(it.row());
+            first[k] = std::min(first[k], c / node_size);
+            last[k] = std::max(last[k], c / node_size);
+        }
+    supports_.clear();
+    coupling_rows_.clear();
+    coupling_entries_.clear();
+    std::vector<int> support_of_node(static_cast<std::size_t>(nodes_), -1), local_row(first.size(), -1);
+    for (std::size_t k = 0; k < first.size(); ++k) {
+        if (last[k] < 0) continue;  // an empty row: a singular constraint, found by factorize()
+        if (first[k] != last[k]) {
+            local_row[k] = static_cast<int>(coupling_rows_.size());
+            coupling_rows_.push_back(static_cast<Eigen::Index>(k));
+            continue;
+        }
+        int& s = support_of_node[static_cast<std::size_t>(first[k])];
+        if (s < 0) {
+            s = static_cast<int>(supports_.size());
+            supports_.emplace_back();
+            supports_.back().node = first[k];
+        }
+        local_row[k] = static_cast<int>(supports_[static_cast<std::size_t>(s)].rows.size());
+        supports_[static_cast<std::size_t>(s)].rows.push_back(static_cast<Eigen::Index>(k));
+    }
+    empty_rows_ = std::count(last.begin(), last.end(), Eigen::Index(-1));
+    for (Eigen::Index c = 0; c < G.outerSize(); ++c)
+        for (sparse_matrix::InnerIterator it(G, c); it; ++it) {
+            const auto k = static_cast<std::size_t>(it.row());
+            const auto value = static_cast<Eigen::Index>(&it.value() - G.valuePtr());
+            if (first[k] == last[k]) {
+                auto& s = supports_[static_cast<std::size_t>(support_of_node[static_cast<std::size_t>(first[k])])];
+                s.entries.push_back({value, local_row[k], static_cast<int>(c % node_size)});
+            } else {
+                coupling_entries_.push_back({value, local_row[k], static_cast<int>(c)});
+            }
+        }
+    const auto m_c = static_cast<Eigen::Index>(coupling_rows_.size());
+    coupling_hat_.setZero(m_c, A.rows());
+    coupling_free_.setZero(m_c, A.rows());
+    coupling_solutions_.setZero(A.rows(), m_c);
+    coupling_rhs_.setZero(m_c);
+    coupling_multipliers_.setZero(m_c);
+    if (m_c > 0) coupling_schur_.compute(Eigen::MatrixXd::Identity(m_c, m_c));
+    info_ = Eigen::Success;
+}
+
+template <int NodeSize>
+void block_chain_solver<NodeSize>::factorize(const sparse_matrix& A, const sparse_matrix& G) {
+    info_ = Eigen::NumericalIssue;
+    if (empty_rows_ > 0) return;  // a constraint row with no entries is singular
+    for (block_matrix& b : blocks_) b.setZero();
+    double* storage = blocks_.front().data();
+    const double* values = A.valuePtr();
+    for (std::size_t k = 0; k < destination_.size(); ++k)
+        if (destination_[k] >= 0) storage[destination_[k]] += values[k];
+    for (Eigen::Index j = 0; j < nodes_; ++j) {  // mirror the diagonal blocks' upper triangle
+        block_matrix& d = diagonal(j);
+        for (int c = 0; c < NodeSize; ++c)
+            for (int r = c + 1; r < NodeSize; ++r) d(r, c) = d(c, r);
+    }
+    if (!rotate_supports(G)) return;
+    if (!scale_and_factorize()) return;
+    if (!coupling_rows_.empty() && !factorize_coupling_rows(G)) return;
+    info_ = Eigen::Success;
+}
+
+template <int NodeSize>
+void block_chain_solver<NodeSize>::solve(const sparse_matrix& /*G*/, const vector& f, const vector& g, vector& x, vector& y) {
+    const Eigen::Index n = f.size();
+    x.resize(n);
+    y.resize(g.size());
+    // right-hand side in rotated coordinates, the fixed coordinates moved to it
+    work_ = f;
+    for (support& s : supports_) {
+        const auto m = static_cast<Eigen::Index>(s.rows.size());
+        s.fixed.setZero();  // R^T x^_fixed = g_j (forward substitution, R upper triangular)
+        for (Eigen::Index k = 0; k < m; ++k) {
+            double v = g(s.rows[static_cast<std::size_t>(k)]);
+            for (Eigen::Index p = 0; p < k; ++p) v -= s.r_factor(p, k) * s.fixed(p);
+            s.fixed(k) = v / s.r_factor(k, k);
+        }
+        work_.segment<NodeSize>(NodeSize * s.node) = s.rotation.transpose() * f.segment<NodeSize>(NodeSize * s.node);
+    }
+    for (const support& s : supports_) {
+        const Eigen::Index j = s.node;
+        work_.segment<NodeSize>(NodeSize * j).noalias() -= s.diagonal * s.fixed;
+        if (j > 0) work_.segment<NodeSize>(NodeSize * (j - 1)).noalias() -= s.left * s.fixed;
+        if (j + 1 < nodes_) work_.segment<NodeSize>(NodeSize * (j + 1)).noalias() -= s.right.transpose() * s.fixed;
+    }
+    for (const support& s : supports_) work_.segment(NodeSize * s.node, static_cast<Eigen::Index>(s.rows.size())).setZero();
+    if (!coupling_rows_.empty()) {
+        coupling_rhs_ = coupling_rows_hat_fixed(g);  // G^_c,fixed a - g_c
+        solve_reduced(work_);
+        coupling_rhs_.noalias() += coupling_free_ * work_;
+        coupling_multipliers_ = coupling_schur_.solve(coupling_rhs_);
+        work_.noalias() -= coupling_solutions_ * coupling_multipliers_;
+    } else {
+        solve_reduced(work_);
+    }
+    for (const support& s : supports_) work_.segment<NodeSize>(NodeSize * s.node) += s.fixed;  // x^ (rotated)
+    // multipliers from the fixed rows: R y = (f^ - A^ x^ - G^_c^T y_c)_fixed
+    for (support& s : supports_) {
+        const Eigen::Index j = s.node, m = static_cast<Eigen::Index>(s.rows.size());
+        block_vector r = s.rotation.transpose() * f.segment<NodeSize>(NodeSize * j);
+        r.noalias() -= s.diagonal * work_.segment<NodeSize>(NodeSize * j);
+        if (j > 0) r.noalias() -= s.left.transpose() * work_.segment<NodeSize>(NodeSize * (j - 1));
+        if (j + 1 < nodes_) r.noalias() -= s.right * work_.segment<NodeSize>(NodeSize * (j + 1));
+        if (!coupling_rows_.empty())
+            r.noalias() -= coupling_hat_.middleCols<NodeSize>(NodeSize * j).transpose() * coupling_multipliers_;
+        for (Eigen::Index k = m - 1; k >= 0; --k) {  // R y_j = r (back substitution)
+            for (Eigen::Index p = k + 1; p < m; ++p) r(k) -= s.r_factor(k, p) * r(p);
+            r(k) /= s.r_factor(k, k);
+            y(s.rows[static_cast<std::size_t>(k)]) = r(k);
+        }
+    }
+    for (std::size_t k = 0; k < coupling_rows_.size(); ++k)
+        y(coupling_rows_[k]) = coupling_multipliers_(static_cast<Eigen::Index>(k));
+    x = work_;
+    for (const support& s : supports_) x.segment<NodeSize>(NodeSize * s.node) = s.rotation * work_.segment<NodeSize>(NodeSize * s.node);
+}
+
+template <int NodeSize>
+bool block_chain_solver<NodeSize>::rotate_supports(const sparse_matrix& G) {
+    const double* values = G.valuePtr();
+    for (support& s : supports_) {
+        const auto m = static_cast<Eigen::Index>(s.rows.size());
+        if (m > node_size) return false;
+        r_matrix transpose_block = r_matrix::Zero(NodeSize, m);
+        for (const g_entry& e : s.entries) transpose_block(e.col, e.row) = values[e.value];
+        Eigen::HouseholderQR<r_matrix> qr(transpose_block);
+        s.rotation = qr.householderQ();
+        s.r_factor.setZero();
+        s.r_factor.topLeftCorner(m, m) = qr.matrixQR().topRows(m).template triangularView<Eigen::Upper>();
+        const double largest = s.r_factor.diagonal().head(m).cwiseAbs().maxCoeff();
+        if (!(s.r_factor.diagonal().head(m).cwiseAbs().minCoeff() > 1e-12 * largest)) return false;
+        const Eigen::Index j = s.node;
+        diagonal(j) = (s.rotation.transpose() * diagonal(j) * s.rotation).eval();
+        if (j > 0) coupling(j - 1) = (coupling(j - 1) * s.rotation).eval();
+        if (j + 1 < nodes_) coupling(j) = (s.rotation.transpose() * coupling(j)).eval();
+    }
+    for (support& s : supports_) {  // after every rotation (adjacent supports rotate a block twice)
+        const Eigen::Index j = s.node, m = static_cast<Eigen::Index>(s.rows.size());
+        s.diagonal = diagonal(j);
+        s.left = j > 0 ? coupling(j - 1) : block_matrix::Zero();
+        s.right = j + 1 < nodes_ ? coupling(j) : block_matrix::Zero();
+        diagonal(j).topRows(m).setZero();
+        diagonal(j).leftCols(m).setZero();
+        for (Eigen::Index k = 0; k < m; ++k) diagonal(j)(k, k) = 1;
+        if (j > 0) coupling(j - 1).leftCols(m).setZero();
+        if (j + 1 < nodes_) coupling(j).topRows(m).setZero();
+    }
+    return true;
+}
+
+template <int NodeSize>
+Eigen::VectorXd& block_chain_solver<NodeSize>::coupling_rows_hat_fixed(const vector& g) {
+    coupling_multipliers_.setZero();
+    for (const support& s : supports_)
+        coupling_multipliers_.noalias() += coupling_hat_.middleCols<NodeSize>(NodeSize * s.node) * s.fixed;
+    for (std::size_t k = 0; k < coupling_rows_.size(); ++k)
+        coupling_multipliers_(static_cast<Eigen::Index>(k)) -= g(coupling_rows_[k]);
+    return coupling_multipliers_;
+}
+
+template <int NodeSize>
+bool block_chain_solver<NodeSize>::factorize_coupling_rows(const sparse_matrix& G) {
+    coupling_hat_.setZero();
+    for (const g_entry& e : coupling_entries_) coupling_hat_(e.row, e.col) = G.valuePtr()[e.value];
+    for (const support& s : supports_)
+        coupling_hat_.middleCols<NodeSize>(NodeSize * s.node) = (coupling_hat_.middleCols<NodeSize>(NodeSize * s.node) * s.rotation).eval();
+    coupling_free_ = coupling_hat_;
+    for (const support& s : supports_)
+        coupling_free_.middleCols(NodeSize * s.node, static_cast<Eigen::Index>(s.rows.size())).setZero();
+    for (Eigen::Index k = 0; k < coupling_free_.rows(); ++k) {
+        auto column = coupling_solutions_.col(k);
+        column = coupling_free_.row(k).transpose();
+        solve_reduced(column);
+    }
+    coupling_schur_.compute(coupling_free_ * coupling_solutions_);
+    return coupling_schur_.rcond() > 1e-14;
+}
+
 /// The planar cable's chain of 4 x 4 node blocks.
 using chain_solver = block_chain_solver<4>;
 /// The spatial cable's chain of 6 x 6 node blocks (docs/SPATIAL.md).
 using spatial_chain_solver = block_chain_solver<6>;
+
+// Code linked to aancf_instances (the tests and programs of this project) uses the compiled solvers
+// (instances/chain_solver.cpp) instead of instantiating them in every file; see cable_problem.hpp.
+#ifdef AANCF_COMPILED_INSTANCES
+extern template class block_chain_solver<4>;
+extern template class block_chain_solver<6>;
+#endif
 
 }  // namespace aancf
