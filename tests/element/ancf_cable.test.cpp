@@ -11,6 +11,7 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <thread>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -244,6 +245,34 @@ TEST_CASE("An element's Gauss points are the shape derivatives at the rule's poi
     CHECK(first == second);
     a.internal_forces(e, e_dot, second);
     CHECK(first == second);
+
+    // elements made and dropped on four threads at once, 4 x 300 lengths (the table cache is pruned several
+    // times): every element's forces are those of an element made alone, bit for bit (a table shared by a wrong
+    // length, or freed while in use, would change them or fail under the sanitizers)
+    const std::vector<double> lengths = [] {
+        std::vector<double> out;
+        for (int k = 0; k < 300; ++k) out.push_back(0.1 + 0.001 * k);
+        return out;
+    }();
+    std::vector<vec8> expected;
+    for (double L : lengths) {
+        vec8 Q;
+        aancf::ancf_cable_element<double>(L, props).internal_forces(e, e_dot, Q);
+        expected.push_back(Q);
+    }
+    std::vector<int> mismatches(4, 0);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([&, t] {
+            for (std::size_t k = 0; k < lengths.size(); ++k) {
+                const std::size_t i = (k * 7 + 61 * static_cast<std::size_t>(t)) % lengths.size();
+                vec8 Q;
+                aancf::ancf_cable_element<double>(lengths[i], props).internal_forces(e, e_dot, Q);
+                if (Q != expected[i]) ++mismatches[static_cast<std::size_t>(t)];
+            }
+        });
+    for (auto& thread : threads) thread.join();
+    CHECK(mismatches == std::vector<int>(4, 0));
 }
 
 TEMPLATE_TEST_CASE("Mass matrix, gravity and kinetic energy are the integrals of rho A S^T S and rho A S^T g",
