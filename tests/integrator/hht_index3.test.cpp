@@ -515,7 +515,9 @@ TEST_CASE("a diverging Newton iteration is abandoned after a few iterations", "[
     // benchmark's: the first step's Newton iteration runs away (its correction grows by orders of magnitude per
     // iteration, with fresh matrices). Without the divergence test it would use all max_iterations = 12
     // iterations, each with a new tangent and factorisation, and fail anyway (checked below with the test
-    // disabled).
+    // disabled). Measured, the corrections: 4.6e-3 (fresh), 2.4e-4 (kept), 5.3e-3 (kept, grew), 1.5 (fresh,
+    // grew), 2.5e7 m (fresh, grew): the test stops at the second growth in a row from fresh matrices, the
+    // fifth iteration (a growth from a kept matrix does not count, hht_options::divergence_growth).
     const problem_type cable = benchmark_cable(10000);
     const auto first_step = [&](double growth) {
         aancf::hht_options o;
@@ -533,7 +535,7 @@ TEST_CASE("a diverging Newton iteration is abandoned after a few iterations", "[
     std::cout << "[diverging step] " << detected.reason << " after " << detected.iterations << " iterations\n";
     CHECK_FALSE(detected.converged);
     CHECK_THAT(detected.reason, Catch::Contains("diverges"));
-    CHECK(detected.iterations <= 4);
+    CHECK(detected.iterations <= 5);
     const aancf::step_result undetected = first_step(std::numeric_limits<double>::infinity());
     CHECK_FALSE(undetected.converged);
     CHECK(undetected.iterations == 12);

@@ -120,7 +120,8 @@ struct hht_options {
     /// elements, the first 20 steps: 3 factorisations and 78 Newton iterations against 10 and 86 (bench/scaling).
     correction_norm correction = correction_norm::position;
     /// A step attempt is abandoned (and retried as two halves by advance()) once its Newton correction grows by
-    /// more than this factor in two consecutive iterations, the second with a freshly made matrix.
+    /// more than this factor in two consecutive iterations, each with a matrix made at its iterate (a growth
+    /// from a kept matrix only has the matrix refreshed).
     double divergence_growth = 2;
     int max_halvings = 12;            ///< advance(): a step may be halved this often before failing
     /// Global by default: on the 36- and 144-element benchmarks both choices need the same Newton iterations
@@ -369,7 +370,7 @@ public:
         step_result result;
         bool increment_small = false;
         double previous_increment = 0;
-        int growths = 0;  // consecutive iterations whose correction grew by more than divergence_growth
+        bool fresh_growth = false;  // the last correction grew by more than divergence_growth from a fresh matrix
         for (int iteration = 0;; ++iteration) {
             q_ = base_q_ + c_stiffness * q_ddot_;
             q_dot_ = base_q_dot_ + c_damping * q_ddot_;
@@ -473,16 +474,19 @@ public:
                 result.converged = true;
                 break;
             }
-            // Divergence: the correction grew more than divergence_growth-fold twice in a row, the second time
-            // from a matrix made at the iterate itself (a kept one is refreshed first); Newton will not recover
-            // (the iterate runs off to overflow), so the attempt stops here instead of using up max_iterations.
+            // Divergence: the correction grew more than divergence_growth-fold twice in a row, each time from a
+            // matrix made at the iterate itself (a kept one is refreshed first); Newton will not recover (the
+            // iterate runs off to overflow), so the attempt stops here instead of using up max_iterations. A
+            // growth from a kept matrix does not count: the fresh matrix's first correction then also undoes
+            // the kept one's bad correction and may be larger than it (the 3 m cable on 1e5 elements, 93
+            // steps after the release: 5.9e-11, 1.6e-9 kept, 7.7e-9 fresh, 5.7e-9, 8.1e-11 m, converged).
             const bool grew = iteration > 0 && result.increment > options_.divergence_growth * previous_increment;
-            if (grew && need_matrix && growths > 0) {
+            if (grew && need_matrix && fresh_growth) {
                 result.reason = "the Newton iteration diverges (its correction grew by more than divergence_growth "
-                                "in two iterations in a row)";
+                                "in two iterations in a row, each from a fresh matrix)";
                 break;
             }
-            growths = grew ? growths + 1 : 0;
+            fresh_growth = grew && need_matrix;
             // contracting too slowly: refresh at the next iterate (not once the correction is below the tolerance,
             // where only the residual test is left and the rate may be a ratio of round-off)
             if (options_.update == jacobian_update::when_slow && iteration > 0 && !increment_small &&
