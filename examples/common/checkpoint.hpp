@@ -1,7 +1,7 @@
 #pragma once
 /// @file checkpoint.hpp
 /// The checkpoint of a program's run (issue 11): everything that decides the rest of the run, so that a
-/// restart (--restart FILE) continues it bit for bit. The format is docs/CHECKPOINT.md, version 1:
+/// restart (--restart FILE) continues it bit for bit. The format is docs/CHECKPOINT.md, version 2:
 ///
 ///     bytes 0-7     magic "AANCFCKP"
 ///     bytes 8-11    format version, uint32 little-endian (checkpoint_format_version)
@@ -37,7 +37,8 @@
 namespace aancf_program {
 
 constexpr char checkpoint_magic[9] = "AANCFCKP";
-constexpr std::uint32_t checkpoint_format_version = 1;
+/// 2: the stepper's history holds q_dd,n-2 and h_n-2 (the quadratic predictor); 1 had neither.
+constexpr std::uint32_t checkpoint_format_version = 2;
 constexpr std::size_t checkpoint_header_bytes = 24;
 /// The checkpoint's name in the output folder (rewritten atomically at every checkpoint; run.json names it).
 constexpr const char* checkpoint_file_name = "checkpoint.bin";
@@ -97,6 +98,8 @@ inline void write_stepper_state(aancf::state_writer& out, const aancf::hht_stepp
     out.write_vector(s.factorized_matrix);
     out.write_vector(s.factorized_constraints);
     out.write_vector(s.residual_scale);
+    out.write_vector(h.older_q_ddot);
+    out.write_double(h.older_step);
 }
 
 inline aancf::hht_stepper_state read_stepper_state(aancf::state_reader& in) {
@@ -109,7 +112,7 @@ inline aancf::hht_stepper_state read_stepper_state(aancf::state_reader& in) {
     h.predictor.resize(in.read_count("stepper predictor", 4));
     for (auto& p : h.predictor) {
         const std::uint32_t v = in.read_u32("stepper predictor");
-        if (v > static_cast<std::uint32_t>(aancf::acceleration_predictor::stiff))
+        if (v > static_cast<std::uint32_t>(aancf::acceleration_predictor::quadratic))
             in.fail("stepper predictor " + std::to_string(v) + " is not a predictor");
         p = static_cast<aancf::acceleration_predictor>(v);
     }
@@ -124,6 +127,8 @@ inline aancf::hht_stepper_state read_stepper_state(aancf::state_reader& in) {
     s.factorized_matrix = in.read_vector("stepper factorized_matrix");
     s.factorized_constraints = in.read_vector("stepper factorized_constraints");
     s.residual_scale = in.read_vector("stepper residual_scale");
+    h.older_q_ddot = in.read_vector("stepper older_q_ddot");
+    h.older_step = in.read_double("stepper older_step");
     return s;
 }
 

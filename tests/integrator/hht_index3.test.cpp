@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <iostream>
@@ -61,6 +62,35 @@ state_type released_at_rest(const problem_type& cable) {
     state.q = cable.straight_configuration({0, 0}, {1, 0});
     state.q_dot.setZero(state.q.size());
     return state;
+}
+
+// The paper's benchmark on `cable` for 1 s (4000 steps of 2.5e-4 s) from the release, with the chain solver and
+// the options o: the final state and the counters (and no step may be rejected).
+std::pair<state_type, aancf::hht_counters> benchmark_for_one_second(const problem_type& cable,
+                                                                    const aancf::hht_options& o) {
+    aancf::hht_index3<aancf::chain_solver> stepper(o);
+    state_type state = released_at_rest(cable);
+    stepper.initialize(cable, state);
+    for (int k = 1; k <= 4000; ++k) stepper.advance(cable, state, k * 2.5e-4 - state.t);
+    CHECK(stepper.counters().rejected_steps == 0);
+    return std::make_pair(state, stepper.counters());
+}
+
+// Newton converged far below the default tolerances (full Newton to 1e-15): the reference of a Newton error.
+aancf::hht_options converged_newton() {
+    aancf::hht_options converged;
+    converged.update = aancf::jacobian_update::every_iteration;
+    converged.increment_abs = converged.increment_rel = converged.residual_abs = converged.residual_rel = 1e-15;
+    converged.max_iterations = 30;
+    return converged;
+}
+
+// The largest distance between a node's position in s and in reference [m].
+double largest_position_error(const problem_type& cable, const state_type& s, const state_type& reference) {
+    double worst = 0;
+    for (std::size_t j = 0; j < cable.mesh().node_count(); ++j)
+        worst = std::max(worst, (s.q - reference.q).segment<2>(static_cast<Eigen::Index>(4 * j)).lpNorm<Eigen::Infinity>());
+    return worst;
 }
 
 std::size_t tip_offset(const problem_type& cable) { return 4 * (cable.mesh().node_count() - 1); }
@@ -577,6 +607,43 @@ TEST_CASE("the global predictor choice keeps the factorisation on a finely meshe
     CHECK(difference < 5e-9);
 }
 
+TEST_CASE("the extrapolated Newton starts are exact for accelerations linear and quadratic in time", "[integrator][predictor]") {
+    // The guesses of q_dd(t_n + h) from q_dd at t_n, t_n - h_1 and t_n - h_1 - h_2 (detail::
+    // extrapolation_coefficients_for), on steps equal and unequal, growing and shrinking. Exactness to
+    // round-off: the values are O(10) and the coefficients at most O(10) (h / h_1 <= 2.5), so 1e-12 relative is
+    // some 50 ulps of the sums.
+    const std::vector<std::array<double, 3>> steps{{2.5e-4, 2.5e-4, 2.5e-4}, {2.5e-4, 1.25e-4, 2.5e-4},
+                                                   {1e-3, 4e-4, 7e-4},       {0.3, 1.0, 2.0},
+                                                   {2.5e-4, 2.5e-4, 1e-5}};
+    for (const auto& [h, h_1, h_2] : steps) {
+        CAPTURE(h, h_1, h_2);
+        const double scale = h + h_1 + h_2;  // the samples' span, so that the polynomials stay O(10)
+        const auto quadratic = [&](double t) { return 1.7 - 4.1 * (t / scale) + 9.3 * (t / scale) * (t / scale); };
+        const auto linear = [&](double t) { return -2.2 + 6.4 * (t / scale); };
+        const aancf::detail::extrapolation_coefficients c = aancf::detail::extrapolation_coefficients_for(h, h_1, h_2);
+        const auto parabola = [&](const auto& f) {
+            return f(0) + c.c1 * (f(0) - f(-h_1)) + c.c2 * (f(-h_1) - f(-h_1 - h_2));
+        };
+        CHECK(std::abs(parabola(quadratic) - quadratic(h)) <= 1e-12 * 10);
+        CHECK(std::abs(parabola(linear) - linear(h)) <= 1e-12 * 10);
+        CHECK(std::abs(linear(0) + c.ratio * (linear(0) - linear(-h_1)) - linear(h)) <= 1e-12 * 10);
+        // the line is not exact for the parabola (the test above is not a tautology): off by f'' h (h + h_1) / 2
+        const double curvature_term = 2 * 9.3 / (scale * scale) * h * (h + h_1) / 2;
+        CHECK(std::abs(quadratic(0) + c.ratio * (quadratic(0) - quadratic(-h_1)) - quadratic(h)) ==
+              Approx(curvature_term).epsilon(1e-9));
+    }
+    // equal steps: 3 q_dd,n - 3 q_dd,n-1 + q_dd,n-2, exactly (powers of two of the step are exact)
+    const aancf::detail::extrapolation_coefficients equal = aancf::detail::extrapolation_coefficients_for(0.25, 0.25, 0.25);
+    CHECK(equal.ratio == 1);
+    CHECK(equal.c1 == 2);
+    CHECK(equal.c2 == -1);
+    // no older step: the line only
+    const aancf::detail::extrapolation_coefficients line = aancf::detail::extrapolation_coefficients_for(0.5, 0.25, 0);
+    CHECK(line.ratio == 2);
+    CHECK(line.c1 == 0);
+    CHECK(line.c2 == 0);
+}
+
 TEST_CASE("measuring Newton's corrections in the position norm saves iterations and factorisations, not accuracy", "[integrator][contraction]") {
     // The paper's benchmark on 36 elements for 1 s (4000 steps of 2.5e-4 s), with modified Newton. A slope's
     // correction moves the cable by at most 4/27 L times it; measured so (correction_norm::position), a slope is
@@ -586,32 +653,20 @@ TEST_CASE("measuring Newton's corrections in the position norm saves iterations 
     // tolerance (full Newton, 1e-15): 1.3e-8 m and 1.4e-8 m in the largest position error. The bounds: half the
     // factorisations (0.28 measured) and 5 % fewer iterations (15 % measured); a position error no more than 1.5
     // times the coordinates' (the two differ by how the rounding of 4000 steps adds up) and below 3e-8 m, 1/17
-    // of the time-step error (5e-7 m) that hht_options::increment_abs is argued from (1/40 measured).
+    // of the time-step error (5e-7 m) that hht_options::increment_abs is argued from (1/40 measured). All with
+    // the linear start (hht_options::quadratic_predictor off), on which the norm was chosen; with the quadratic
+    // start (the default) the kept matrix contracts well in either norm: 238 factorisations (position) against
+    // 196, 6023 Newton iterations against 6409, 1.5e-8 m against 4.8e-9 m, at 13.8 against 16.1 us/step.
     const problem_type cable = benchmark_cable(36);
-    const auto run = [&](aancf::hht_options o) {
-        aancf::hht_index3<aancf::chain_solver> stepper(o);
-        state_type state = released_at_rest(cable);
-        stepper.initialize(cable, state);
-        for (int k = 1; k <= 4000; ++k) stepper.advance(cable, state, k * 2.5e-4 - state.t);
-        CHECK(stepper.counters().rejected_steps == 0);
-        return std::make_pair(state, stepper.counters());
-    };
-    aancf::hht_options converged;
-    converged.update = aancf::jacobian_update::every_iteration;
-    converged.increment_abs = converged.increment_rel = converged.residual_abs = converged.residual_rel = 1e-15;
-    converged.max_iterations = 30;
-    aancf::hht_options coordinates;
+    aancf::hht_options position;
+    position.quadratic_predictor = false;
+    aancf::hht_options coordinates = position;
     coordinates.correction = aancf::correction_norm::coordinates;
-    const state_type reference = run(converged).first;
-    const auto [position_state, position_counters] = run(aancf::hht_options{});
-    const auto [coordinate_state, coordinate_counters] = run(coordinates);
-    const auto position_error = [&](const state_type& s) {
-        double worst = 0;
-        for (std::size_t j = 0; j < cable.mesh().node_count(); ++j)
-            worst = std::max(worst, (s.q - reference.q).segment<2>(static_cast<Eigen::Index>(4 * j)).lpNorm<Eigen::Infinity>());
-        return worst;
-    };
-    const double error_position = position_error(position_state), error_coordinates = position_error(coordinate_state);
+    const state_type reference = benchmark_for_one_second(cable, converged_newton()).first;
+    const auto [position_state, position_counters] = benchmark_for_one_second(cable, position);
+    const auto [coordinate_state, coordinate_counters] = benchmark_for_one_second(cable, coordinates);
+    const double error_position = largest_position_error(cable, position_state, reference);
+    const double error_coordinates = largest_position_error(cable, coordinate_state, reference);
     std::cout << "[correction norm] factorisations " << position_counters.factorizations << " (position) "
               << coordinate_counters.factorizations << " (coordinates); Newton " << position_counters.newton_iterations
               << " " << coordinate_counters.newton_iterations << "; position error " << error_position << " "
@@ -620,6 +675,33 @@ TEST_CASE("measuring Newton's corrections in the position norm saves iterations 
     CHECK(100 * position_counters.newton_iterations < 95 * coordinate_counters.newton_iterations);
     CHECK(error_position < 3e-8);
     CHECK(error_position <= 1.5 * error_coordinates);
+}
+
+TEST_CASE("the quadratic Newton start saves iterations and factorisations on the benchmark, not accuracy", "[integrator][predictor]") {
+    // The paper's benchmark on 36 elements for 1 s (4000 steps of 2.5e-4 s), modified Newton at the default
+    // tolerances, with and without the parabola among the guesses (hht_options::quadratic_predictor), both
+    // against a run converged far below the tolerance (full Newton, 1e-15). Measured: 6023 Newton iterations
+    // against 6973 (14 % fewer) and 238 factorisations against 341 (30 % fewer), and 1.49e-8 m against 1.31e-8 m
+    // in the largest position error: both stop at the same tolerance, so the error a step leaves is about the
+    // tolerance either way, and they differ by how the rounding of 4000 steps adds up. The bounds: 8 % fewer
+    // iterations and 20 % fewer factorisations; a position error below 3e-8 m, 1/17 of the time-step error
+    // (5e-7 m) that hht_options::increment_abs is argued from, and no more than 1.5 times the linear start's.
+    const problem_type cable = benchmark_cable(36);
+    aancf::hht_options linear;
+    linear.quadratic_predictor = false;
+    const state_type reference = benchmark_for_one_second(cable, converged_newton()).first;
+    const auto [quadratic_state, quadratic_counters] = benchmark_for_one_second(cable, aancf::hht_options{});
+    const auto [linear_state, linear_counters] = benchmark_for_one_second(cable, linear);
+    const double error_quadratic = largest_position_error(cable, quadratic_state, reference);
+    const double error_linear = largest_position_error(cable, linear_state, reference);
+    std::cout << "[quadratic predictor] Newton " << quadratic_counters.newton_iterations << " (quadratic) "
+              << linear_counters.newton_iterations << " (linear); factorisations " << quadratic_counters.factorizations
+              << " " << linear_counters.factorizations << "; position error " << error_quadratic << " " << error_linear
+              << " m\n";
+    CHECK(100 * quadratic_counters.newton_iterations < 92 * linear_counters.newton_iterations);
+    CHECK(10 * quadratic_counters.factorizations < 8 * linear_counters.factorizations);
+    CHECK(error_quadratic < 3e-8);
+    CHECK(error_quadratic <= 1.5 * error_linear);
 }
 
 TEST_CASE("the run counters are consistent", "[integrator][counters]") {

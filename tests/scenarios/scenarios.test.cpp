@@ -550,11 +550,16 @@ TEST_CASE("taut_pulse.toml: its history and probes equal the taut_pulse program'
     const std::string program = run_program(AANCF_TAUT_PULSE, "", "taut_pulse_program");
     // The left end's motion is the same function written two ways (a sin^2(pi t / tau) in the program, a sine
     // with offset and phase here) and held by two constraints (y, x) instead of one: equal up to round-off
-    // (1e-16 in y(t)), which Newton's convergence tolerance (1e-10 relative) bounds in the states; measured
-    // 5e-12.
+    // (1e-16 in y(t)). That round-off can move the iterate where Newton stops (by one iteration, or by another
+    // choice of the Newton start where two guesses are about as good, hht_index3::predict), within its
+    // tolerance of 1.9e-12 m per step, and the largest effect of that is on the strain energy of the taut
+    // cable: its tension (157 N) times the change of its stretch. Differences of either sign over 4000 steps
+    // add up to about sqrt(4000) x 1.9e-12 = 1.2e-10 m, 1.9e-8 J (measured 2.9e-8 J of 1.04 J; at most 4000 x
+    // 1.9e-12 m x 157 N = 1.2e-6 J if they all had one sign): 2e-7 relative (to max(1, |value|)). A wrong term
+    // (a support that moves another way) is orders of magnitude larger.
     for (const char* file : {"history.csv", "probes.csv", "snapshots.csv"}) {
         INFO(file);
-        CHECK(largest_relative_difference(read_csv(run.folder + "/" + file), read_csv(program + "/" + file)) <= 1e-9);
+        CHECK(largest_relative_difference(read_csv(run.folder + "/" + file), read_csv(program + "/" + file)) <= 2e-7);
     }
 }
 

@@ -578,12 +578,15 @@ void check_planar_run_equals(const benchmark_run& spatial, const benchmark_run& 
                            std::abs(a.energy.strain - b.energy.strain), std::abs(a.energy.total - b.energy.total)});
     }
     // Round-off: the 6 x 6 and the 4 x 4 chain solvers and the 3-vector kernels sum the same terms in another
-    // order (relative 1e-16 per operation); Newton stops at its increment tolerance (3e-12 relative, see
-    // hht_options) at an iteration that the round-off may move by one, so the runs may differ by that much per
-    // step, accumulated over 12000 steps of a motion that does not amplify perturbations: 1e-8 m on a 3 m
-    // cable and 1e-7 J on energies of ~60 J. A wrong term anywhere (a mass, a force, a constraint row) is
+    // order (relative 1e-16 per operation); Newton stops within its increment tolerance (1.9e-12 m per step on
+    // the 3 m cable, see hht_options) at an iterate that the round-off may move (by one iteration, or by
+    // another choice of the Newton start where two guesses are about as good, hht_index3::predict), so the runs
+    // may differ by that much per step. Such a difference d implies a velocity difference gamma / (beta h) d =
+    // 8e3 /s times it, which moves the cable by at most 3 s times that over the run: 4.6e-8 m from one step,
+    // and the steps' differences, of either sign, add up to about that (measured 1.4e-8 m), so 5e-8 m; 1e-7 J on
+    // energies of ~60 J (measured 5.9e-8 J). A wrong term anywhere (a mass, a force, a constraint row) is
     // orders of magnitude larger.
-    CHECK(position < 1e-8);
+    CHECK(position < 5e-8);
     CHECK(energy < 1e-7);
     REQUIRE(spatial.events.size() == planar.events.size());
     for (std::size_t k = 0; k < planar.events.size(); ++k) {

@@ -84,8 +84,9 @@ struct hht_options {
     /// well below the time-step error (5e-7 m at dt = 2.5e-4 s on the paper's benchmark), itself far below the
     /// mesh error (1e-3 m at 36 elements). Measured on the benchmark (36 elements, 1 s, 4000 steps), the largest
     /// position error against a run converged far below the tolerance (full Newton, 1e-15): 1.3e-8 m with these
-    /// defaults (||q|| = 3 m, so 1.9e-12 m per step), 1/40 of the time-step error; 6.6e-8 m with 6e-12 m per
-    /// step. The relative part (1350 eps) keeps the test above the round-off of long cables' coordinates.
+    /// defaults (||q|| = 3 m, so 1.9e-12 m per step), 1/40 of the time-step error, with the linear start
+    /// (1.5e-8 m with the quadratic one, quadratic_predictor); 6.6e-8 m with 6e-12 m per step. The relative
+    /// part (1350 eps) keeps the test above the round-off of long cables' coordinates.
     double increment_abs = 1e-12;
     double increment_rel = 3e-13;
     /// Scaled residual test: ||w . beta h^2 r_1,i / A_ii||_inf <= residual_abs + residual_rel ||q||_inf [m], the
@@ -118,6 +119,9 @@ struct hht_options {
     /// these tolerances: 341 factorisations and 6973 Newton iterations, and 1.3e-8 m against a converged run
     /// (before, in the coordinates' norm at 3e-12 + 1e-12 ||q||: 862 and 7220, 2.1e-8 m); the 3 m cable on 1e5
     /// elements, the first 20 steps: 3 factorisations and 78 Newton iterations against 10 and 86 (bench/scaling).
+    /// These with the linear start; with the quadratic one (quadratic_predictor) the benchmark needs 238
+    /// factorisations and 6023 Newton iterations against 196 and 6409 in the coordinates' norm, which takes
+    /// 1.17x the time per step.
     correction_norm correction = correction_norm::position;
     /// A step attempt is abandoned (and retried as two halves by advance()) once its Newton correction grows by
     /// more than this factor in two consecutive iterations, each with a matrix made at its iterate (a growth
@@ -131,6 +135,13 @@ struct hht_options {
     /// iterations and 3.2 factorisations per step with two rejected steps, the global choice 3.8 and 0.65 with
     /// none (bench/scaling, the first 20 steps after the release).
     predictor_choice predictor = predictor_choice::global;
+    /// Whether the parabola through the last three steps' accelerations is among the guesses of the Newton
+    /// start (acceleration_predictor::quadratic). Measured with and without it (bench/scaling, the 3 m cable,
+    /// chain solver): on 36 elements over 1 s (4000 steps) 6022 Newton iterations and 236 factorisations
+    /// against 6972 and 339; on 1e3 elements over 400 steps 566 against 642; on 1e4 over 100 steps 170 against
+    /// 203; on 1e5 over 100 steps 249 and 16 against 252 and 15, where the clamp's stiff transient keeps the
+    /// global choice on `stiff` for the first 17 steps.
+    bool quadratic_predictor = true;
     restart_accelerations restart = restart_accelerations::transferred;  ///< see hht_index3::restart()
 };
 
@@ -139,6 +150,8 @@ enum class acceleration_predictor : std::uint8_t {
     hold,         ///< q_dd,n
     extrapolate,  ///< q_dd,n + (h / h_prev) (q_dd,n - q_dd,n-1), second order on smooth motion
     stiff,        ///< -(1 - 2 beta)/(2 beta) q_dd,n: the displacement update's q_dd terms cancel
+    quadratic,    ///< the parabola through q_dd,n-2, q_dd,n-1 and q_dd,n at t_n+1, third order on smooth motion
+                  ///< (3 q_dd,n - 3 q_dd,n-1 + q_dd,n-2 for equal steps)
 };
 
 /// What the stepper carries from step to step beyond the state (t, q, q_dot, q_dd, lambda): the HHT
@@ -150,6 +163,8 @@ struct hht_history {
     Eigen::VectorXd previous_q_ddot;  ///< q_dd,n-1 (empty: none since the last (re)start)
     Eigen::VectorXd previous_lambda;  ///< lambda_n-1
     double previous_step = 0;         ///< h_n-1 [s] (0: no step since the last (re)start)
+    Eigen::VectorXd older_q_ddot;     ///< q_dd,n-2 (empty: fewer than two steps since the last (re)start)
+    double older_step = 0;            ///< h_n-2 [s] (0: fewer than two steps since the last (re)start)
     /// Per coordinate, the guess that was closest to the converged q_dd in the last step (see try_step).
     std::vector<acceleration_predictor> predictor;
     /// The last measured contraction rate of the Newton iteration, ||d_k|| / ||d_k-1|| (1: none yet).
@@ -197,6 +212,27 @@ struct step_failure : std::runtime_error {
 };
 
 namespace detail {
+/// The coefficients of the extrapolated guesses of q_dd,n+1 = q_dd(t_n + h) from the accelerations of the
+/// last steps (hht_index3::predict, acceleration_predictor), h_1 = h_n-1 and h_2 = h_n-2 the two steps before:
+/// linear, q_dd,n + ratio (q_dd,n - q_dd,n-1) with ratio = h / h_1; quadratic, the parabola through q_dd,n-2,
+/// q_dd,n-1 and q_dd,n in Newton's divided differences, q_dd,n + c1 (q_dd,n - q_dd,n-1) + c2 (q_dd,n-1 -
+/// q_dd,n-2) with s = h (h + h_1) / (h_1 + h_2), c1 = ratio + s / h_1, c2 = -s / h_2 (equal steps: 3 q_dd,n -
+/// 3 q_dd,n-1 + q_dd,n-2). Exact for accelerations linear, and quadratic, in time.
+struct extrapolation_coefficients {
+    double ratio = 0, c1 = 0, c2 = 0;
+};
+/// h > 0 and h_1 > 0; h_2 = 0: the linear coefficient only (c1 = c2 = 0).
+inline extrapolation_coefficients extrapolation_coefficients_for(double h, double h_1, double h_2) {
+    extrapolation_coefficients c;
+    c.ratio = h / h_1;
+    if (h_2 > 0) {
+        const double s = h * (h + h_1) / (h_1 + h_2);
+        c.c1 = c.ratio + s / h_1;
+        c.c2 = -s / h_2;
+    }
+    return c;
+}
+
 /// Whether a problem offers coordinate_position_scales() (hht_options::correction).
 template <class Problem, class = void>
 struct has_position_scales : std::false_type {};
@@ -275,12 +311,15 @@ public:
         const hht_history& h = saved.history;
         check_vector(h.force_history, n, "force_history");
         if (h.previous_q_ddot.size() != 0) check_vector(h.previous_q_ddot, n, "previous_q_ddot");
+        if (h.older_q_ddot.size() != 0) check_vector(h.older_q_ddot, n, "older_q_ddot");
         if (h.previous_lambda.size() != 0) check_vector(h.previous_lambda, m, "previous_lambda");
         if (h.predictor.size() != static_cast<std::size_t>(n))
             throw std::invalid_argument("hht_index3::restore: the predictor has " + std::to_string(h.predictor.size()) +
                                         " entries, expected " + std::to_string(n));
         require_parameter(std::isfinite(h.previous_step) && h.previous_step >= 0, "hht_index3::restore",
                           "previous_step", "non-negative and finite", h.previous_step, "s");
+        require_parameter(std::isfinite(h.older_step) && h.older_step >= 0, "hht_index3::restore", "older_step",
+                          "non-negative and finite", h.older_step, "s");
         require_parameter(std::isfinite(saved.damping_power), "hht_index3::restore", "damping_power", "finite",
                           saved.damping_power, "W");
         iteration_matrix_ = problem.iteration_matrix_pattern(LinearSolver::symmetric);
@@ -500,6 +539,8 @@ public:
         }
         damping_power_ = evaluated_damping_power_;
         learn_predictor(state, h);
+        history_.older_q_ddot.swap(history_.previous_q_ddot);  // q_dd,n-1 becomes q_dd,n-2 (no copy)
+        history_.older_step = history_.previous_step;
         history_.previous_q_ddot = state.q_ddot;
         history_.previous_lambda = state.lambda;
         history_.previous_step = h;
@@ -551,6 +592,8 @@ private:
         history_.previous_step = 0;  // no extrapolation across a (re)start
         history_.previous_q_ddot.resize(0);
         history_.previous_lambda.resize(0);
+        history_.older_step = 0;
+        history_.older_q_ddot.resize(0);
         history_.predictor.assign(static_cast<std::size_t>(n), acceleration_predictor::stiff);
         history_.newton_contraction = 1;
 
@@ -582,57 +625,82 @@ private:
     }
 
     /// The Newton start q_dd,n+1 (into q_ddot_) and lambda_n+1 (into lambda_). No single guess suits every
-    /// coordinate: on smooth motion the linear extrapolation from the last two steps is second-order
-    /// accurate, but a stiff, heavily damped mode (the boundary layer of the index-1 accelerations at a
-    /// clamp, the new node after a divide) has HHT accelerations that alternate in sign from step to step
-    /// and decay only by the spectral radius, and there the extrapolation is several times worse than
-    /// holding q_dd; on such modes the converged step barely moves, which the `stiff` guess predicts.
-    /// So the guess that was closest to the converged q_dd in the last step is taken (learn_predictor(); for
-    /// all coordinates at once or for each by itself, hht_options::predictor), starting from `stiff` after a
-    /// (re)start, where nothing has been learnt: a smooth coordinate's error is then linear in the Newton correction, a stiff one's is not (on a 3 m
-    /// cable of 3e4 elements, holding the index-1 accelerations predicts slope changes that make the
-    /// first iteration matrix indefinite). lambda is extrapolated linearly (held after a (re)start).
+    /// coordinate: on smooth motion the extrapolations from the last two and three steps are second- and
+    /// third-order accurate (the parabola is the better start for most of a run:
+    /// hht_options::quadratic_predictor), but a stiff, heavily damped mode (the boundary layer of the index-1
+    /// accelerations at a clamp, the new node after a divide) has HHT accelerations that alternate in sign
+    /// from step to step and decay only by the spectral radius, and there the extrapolation is several times
+    /// worse than holding q_dd; on such modes the converged step barely moves, which the `stiff` guess
+    /// predicts. So the guess that was closest to the converged q_dd in the last step is taken
+    /// (learn_predictor(); for all coordinates at once or for each by itself, hht_options::predictor),
+    /// starting from `stiff` after a (re)start, where nothing has been learnt: a smooth coordinate's error is
+    /// then linear in the Newton correction, a stiff one's is not (on a 3 m cable of 3e4 elements, holding
+    /// the index-1 accelerations predicts slope changes that make the first iteration matrix indefinite).
+    /// lambda is extrapolated linearly (held after a (re)start).
     void predict(const dynamic_state<double>& state, double h) {
         q_ddot_ = state.q_ddot;
         lambda_ = state.lambda;
-        const bool extrapolation = history_.previous_step > 0 && history_.previous_q_ddot.size() == q_ddot_.size();
-        const double ratio = extrapolation ? h / history_.previous_step : 0.0, stiff = -(1 - 2 * beta_) / (2 * beta_);
+        const extrapolation_guesses e = extrapolation(h, q_ddot_.size());
+        const detail::extrapolation_coefficients& c = e.coefficients;
+        const double stiff = -(1 - 2 * beta_) / (2 * beta_);
         const auto n = static_cast<std::size_t>(q_ddot_.size());
         for (std::size_t i = 0; i < n; ++i) {
             const auto k = static_cast<Eigen::Index>(i);
             switch (history_.predictor[i]) {
                 case acceleration_predictor::hold: break;
                 case acceleration_predictor::extrapolate:
-                    if (extrapolation) q_ddot_(k) += ratio * (state.q_ddot(k) - history_.previous_q_ddot(k));
+                    if (e.linear) q_ddot_(k) += c.ratio * (state.q_ddot(k) - history_.previous_q_ddot(k));
                     break;
                 case acceleration_predictor::stiff: q_ddot_(k) *= stiff; break;
+                case acceleration_predictor::quadratic:
+                    if (e.quadratic)
+                        q_ddot_(k) += c.c1 * (state.q_ddot(k) - history_.previous_q_ddot(k)) +
+                                      c.c2 * (history_.previous_q_ddot(k) - history_.older_q_ddot(k));
+                    break;
             }
         }
-        if (extrapolation && history_.previous_lambda.size() == lambda_.size())
-            lambda_ += ratio * (state.lambda - history_.previous_lambda);
+        if (e.linear && history_.previous_lambda.size() == lambda_.size())
+            lambda_ += c.ratio * (state.lambda - history_.previous_lambda);
+    }
+
+    /// Which extrapolated guesses predict() and learn_predictor() can form for a step h on n coordinates
+    /// (those whose accelerations are kept since the last (re)start), and their coefficients.
+    struct extrapolation_guesses {
+        bool linear = false, quadratic = false;
+        detail::extrapolation_coefficients coefficients;
+    };
+    extrapolation_guesses extrapolation(double h, Eigen::Index n) const {
+        extrapolation_guesses e;
+        const double h1 = history_.previous_step, h2 = history_.older_step;
+        e.linear = h1 > 0 && history_.previous_q_ddot.size() == n;
+        e.quadratic = e.linear && options_.quadratic_predictor && h2 > 0 && history_.older_q_ddot.size() == n;
+        if (e.linear) e.coefficients = detail::extrapolation_coefficients_for(h, h1, e.quadratic ? h2 : 0.0);
+        return e;
     }
 
     /// After a converged step (q_ddot_ converged, state still at t_n): per coordinate, the guess of
     /// predict() that would have been closest.
     void learn_predictor(const dynamic_state<double>& state, double h) {
-        const bool extrapolation =
-            history_.previous_step > 0 && history_.previous_q_ddot.size() == q_ddot_.size();
-        const double ratio = extrapolation ? h / history_.previous_step : 0.0, stiff = -(1 - 2 * beta_) / (2 * beta_);
-        // the guess with the least error (extrapolate, hold, stiff in this order of preference on ties)
-        const auto best_of = [](const std::array<double, 3>& error) {  // of extrapolate, hold, stiff
+        const extrapolation_guesses e = extrapolation(h, q_ddot_.size());
+        const detail::extrapolation_coefficients& c = e.coefficients;
+        const double stiff = -(1 - 2 * beta_) / (2 * beta_), none = std::numeric_limits<double>::infinity();
+        // the guess with the least error (extrapolate, hold, stiff, quadratic in this order of preference on ties)
+        const auto best_of = [](const std::array<double, 4>& error) {  // of extrapolate, hold, stiff, quadratic
             acceleration_predictor best = acceleration_predictor::extrapolate;
             double best_error = error[0];
             if (error[1] < best_error) best = acceleration_predictor::hold, best_error = error[1];
-            if (error[2] < best_error) best = acceleration_predictor::stiff;
+            if (error[2] < best_error) best = acceleration_predictor::stiff, best_error = error[2];
+            if (error[3] < best_error) best = acceleration_predictor::quadratic;
             return best;
         };
-        const auto errors = [&](std::size_t i) {  // |target - guess| of extrapolate, hold and stiff at coordinate i
+        const auto errors = [&](std::size_t i) {  // |target - guess| of each guess at coordinate i
             const auto k = static_cast<Eigen::Index>(i);
             const double a = state.q_ddot(k), target = q_ddot_(k);
-            const double error_extrapolate =
-                extrapolation ? std::abs(target - a - ratio * (a - history_.previous_q_ddot(k)))
-                              : std::numeric_limits<double>::infinity();
-            return std::array<double, 3>{error_extrapolate, std::abs(target - a), std::abs(target - stiff * a)};
+            const double p = e.linear ? history_.previous_q_ddot(k) : 0.0;
+            const double o = e.quadratic ? history_.older_q_ddot(k) : 0.0;
+            return std::array<double, 4>{e.linear ? std::abs(target - a - c.ratio * (a - p)) : none,
+                                         std::abs(target - a), std::abs(target - stiff * a),
+                                         e.quadratic ? std::abs(target - a - c.c1 * (a - p) - c.c2 * (p - o)) : none};
         };
         if (options_.predictor == predictor_choice::per_coordinate) {
             for (std::size_t i = 0; i < history_.predictor.size(); ++i) history_.predictor[i] = best_of(errors(i));
@@ -641,10 +709,14 @@ private:
         // the sums of the squared errors over all coordinates (as errors(i), vectorised)
         const auto a = state.q_ddot.array();
         const auto target = q_ddot_.array();
-        const std::array<double, 3> squares{
-            extrapolation ? (target - a - ratio * (a - history_.previous_q_ddot.array())).square().sum()
-                          : std::numeric_limits<double>::infinity(),
-            (target - a).square().sum(), (target - stiff * a).square().sum()};
+        const std::array<double, 4> squares{
+            e.linear ? (target - a - c.ratio * (a - history_.previous_q_ddot.array())).square().sum() : none,
+            (target - a).square().sum(), (target - stiff * a).square().sum(),
+            e.quadratic ? (target - a - c.c1 * (a - history_.previous_q_ddot.array()) -
+                           c.c2 * (history_.previous_q_ddot.array() - history_.older_q_ddot.array()))
+                              .square()
+                              .sum()
+                        : none};
         std::fill(history_.predictor.begin(), history_.predictor.end(), best_of(squares));
     }
 
