@@ -37,7 +37,8 @@
 namespace aancf_program {
 
 constexpr char checkpoint_magic[9] = "AANCFCKP";
-/// 2: the stepper's history holds q_dd,n-2 and h_n-2 (the quadratic predictor); 1 had neither.
+/// 2: the stepper's history holds q_dd,n-2, h_n-2 and the fitted guess's weights (the quadratic and fitted
+/// Newton starts); 1 had none of them.
 constexpr std::uint32_t checkpoint_format_version = 2;
 constexpr std::size_t checkpoint_header_bytes = 24;
 /// The checkpoint's name in the output folder (rewritten atomically at every checkpoint; run.json names it).
@@ -100,6 +101,7 @@ inline void write_stepper_state(aancf::state_writer& out, const aancf::hht_stepp
     out.write_vector(s.residual_scale);
     out.write_vector(h.older_q_ddot);
     out.write_double(h.older_step);
+    for (double w : h.fitted_weights) out.write_double(w);
 }
 
 inline aancf::hht_stepper_state read_stepper_state(aancf::state_reader& in) {
@@ -112,7 +114,7 @@ inline aancf::hht_stepper_state read_stepper_state(aancf::state_reader& in) {
     h.predictor.resize(in.read_count("stepper predictor", 4));
     for (auto& p : h.predictor) {
         const std::uint32_t v = in.read_u32("stepper predictor");
-        if (v > static_cast<std::uint32_t>(aancf::acceleration_predictor::quadratic))
+        if (v > static_cast<std::uint32_t>(aancf::acceleration_predictor::fitted))
             in.fail("stepper predictor " + std::to_string(v) + " is not a predictor");
         p = static_cast<aancf::acceleration_predictor>(v);
     }
@@ -129,6 +131,7 @@ inline aancf::hht_stepper_state read_stepper_state(aancf::state_reader& in) {
     s.residual_scale = in.read_vector("stepper residual_scale");
     h.older_q_ddot = in.read_vector("stepper older_q_ddot");
     h.older_step = in.read_double("stepper older_step");
+    for (double& w : h.fitted_weights) w = in.read_double("stepper fitted_weights");
     return s;
 }
 

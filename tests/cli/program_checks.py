@@ -357,8 +357,15 @@ def spatial(program, out):
     planar, spatial_run = runs[2], runs[3]
     check(len(planar["events.csv"]) > 0, "S1: no mesh change in 0.3 s: the check does not test adaptivity")
     # Tolerance: the 3D run solves the same equations with 6 x 6 blocks; with the motion in the plane its
-    # z rows vanish exactly, and the planar rows differ only by the order of floating-point sums (measured
-    # ~1e-12 m; 1e-9 m is the round-off standard, far below the 1e-3 m the tip moves per step).
+    # z rows vanish exactly, and the planar rows differ only by the order of floating-point sums, which can
+    # move the iterate where Newton stops within its tolerance (1.9e-12 m per step; hht_options). Positions:
+    # 1e-9 m, the round-off standard, far below the 1e-3 m the tip moves per step (measured 1.6e-10 m).
+    # Velocities, energies and curvatures are derived from them: a position difference d that a step leaves
+    # carries the velocity difference gamma / (beta h) d = 8e3 /s times it, 1.5e-8 m/s for d = 1.9e-12 m, and
+    # with it 1.84 kg x 3 m/s x 1.5e-8 m/s = 8e-8 J of kinetic energy; a position difference of 1e-10 m over
+    # the shortest element's 0.0625 m is 2.6e-8 /m of curvature. So 1e-7 for those (relative to
+    # max(1, |value|); measured 2.3e-9 m/s, 1.3e-9 J, 1.9e-9 /m).
+    positions = ("t", "elements", "tip_x", "tip_y", "element", "x0", "x1", "length", "s", "x", "y", "node")
     for name, keys in (("history.csv", ("t", "elements", "tip_x", "tip_y", "tip_vx", "tip_vy", "kinetic", "strain",
                                         "gravity", "dissipated", "total")),
                        ("events.csv", ("t", "element", "x0", "x1", "length")),
@@ -368,14 +375,15 @@ def spatial(program, out):
         check(len(a) == len(b), "S1 %s: %d rows in the plane, %d in space" % (name, len(a), len(b)))
         for row_a, row_b in zip(a, b):
             for key in keys:
-                check(abs(row_a[key] - row_b[key]) <= 1e-9 * max(1.0, abs(row_a[key])),
+                tolerance = 1e-9 if key in positions else 1e-7
+                check(abs(row_a[key] - row_b[key]) <= tolerance * max(1.0, abs(row_a[key])),
                       "S1 %s: %s = %r in the plane, %r in space" % (name, key, row_a[key], row_b[key]))
             for key in ("tip_z", "tip_vz", "z"):
                 if key in row_b:
                     check(row_b[key] == 0, "S1 %s: %s = %r, not 0" % (name, key, row_b[key]))
         if name == "curvature.csv":  # |kappa| in space, the signed curvature in the plane
             for row_a, row_b in zip(a, b):
-                check(abs(abs(row_a["curvature"]) - row_b["curvature"]) <= 1e-9 * max(1.0, abs(row_a["curvature"])),
+                check(abs(abs(row_a["curvature"]) - row_b["curvature"]) <= 1e-7 * max(1.0, abs(row_a["curvature"])),
                       "S1 curvature.csv: %r in the plane, |kappa| = %r in space" % (row_a["curvature"],
                                                                                    row_b["curvature"]))
     with open(os.path.join(out, "s1_3d", "vtk", "cable_0000.vtp")) as f:

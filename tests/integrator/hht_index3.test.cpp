@@ -644,6 +644,51 @@ TEST_CASE("the extrapolated Newton starts are exact for accelerations linear and
     CHECK(line.c2 == 0);
 }
 
+TEST_CASE("the fitted Newton start is the least-squares combination of the last three accelerations", "[integrator][predictor]") {
+    // detail::fit_extrapolation_weights on 400 coordinates of O(1). (1) A target that is an exact combination
+    // w_0 a + w_1 (a - p) + w_2 (p - o) gives back its weights and a zero error, to round-off: the scaled
+    // normal equations of three well-separated columns lose a few digits at most (1e-10 relative). (2) With a
+    // target off the span, the fit's error is at most that of every single guess the stepper could take
+    // (each is a combination in the span), and its residual is orthogonal to the three columns (the normal
+    // equations hold to round-off, 1e-10 of the norms' product). (3) A zero column (an acceleration held constant) gets the weight 0.
+    const Eigen::Index n = 400;
+    Eigen::VectorXd a(n), p(n), o(n), noise(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+        const double x = 0.01 * static_cast<double>(i);
+        o(i) = std::sin(3 * x) + 0.3 * std::cos(17 * x);
+        p(i) = std::sin(3 * x + 0.2) - 0.25 * std::cos(17 * x);
+        a(i) = std::sin(3 * x + 0.4) + 0.2 * std::cos(17 * x);
+        noise(i) = std::cos(41 * x + 0.1 * x * x);
+    }
+    const std::array<double, 3> w{0.9, 1.7, -0.6};
+    const Eigen::VectorXd exact = w[0] * a + w[1] * (a - p) + w[2] * (p - o);
+    const auto residual_of = [&](const Eigen::VectorXd& target, const aancf::detail::extrapolation_fit& f) {
+        return Eigen::VectorXd(target - f.weights[0] * a - f.weights[1] * (a - p) - f.weights[2] * (p - o));
+    };
+    const aancf::detail::extrapolation_fit fit = aancf::detail::fit_extrapolation_weights(exact, a, p, o);
+    REQUIRE(fit.valid);
+    for (int j = 0; j < 3; ++j) CHECK(fit.weights[j] == Approx(w[j]).epsilon(1e-10));
+    CHECK(residual_of(exact, fit).squaredNorm() <= 1e-20 * exact.squaredNorm());
+
+    const Eigen::VectorXd target = exact + 0.1 * noise;
+    const aancf::detail::extrapolation_fit noisy = aancf::detail::fit_extrapolation_weights(target, a, p, o);
+    REQUIRE(noisy.valid);
+    const double beta = 0.3025;  // alpha = -0.1
+    const aancf::detail::extrapolation_coefficients c = aancf::detail::extrapolation_coefficients_for(1, 1, 1);
+    const std::vector<Eigen::VectorXd> guesses{a, a + c.ratio * (a - p), -(1 - 2 * beta) / (2 * beta) * a,
+                                               a + c.c1 * (a - p) + c.c2 * (p - o)};
+    const Eigen::VectorXd residual = residual_of(target, noisy);
+    for (const Eigen::VectorXd& guess : guesses) CHECK(residual.squaredNorm() <= (target - guess).squaredNorm());
+    for (const Eigen::VectorXd& column : {Eigen::VectorXd(a), Eigen::VectorXd(a - p), Eigen::VectorXd(p - o)})
+        CHECK(std::abs(residual.dot(column)) <= 1e-10 * residual.norm() * column.norm());
+
+    const aancf::detail::extrapolation_fit held = aancf::detail::fit_extrapolation_weights(2 * a, a, a, a);
+    REQUIRE(held.valid);
+    CHECK(held.weights[0] == Approx(2).epsilon(1e-14));
+    CHECK(held.weights[1] == 0);
+    CHECK(held.weights[2] == 0);
+}
+
 TEST_CASE("measuring Newton's corrections in the position norm saves iterations and factorisations, not accuracy", "[integrator][contraction]") {
     // The paper's benchmark on 36 elements for 1 s (4000 steps of 2.5e-4 s), with modified Newton. A slope's
     // correction moves the cable by at most 4/27 L times it; measured so (correction_norm::position), a slope is
@@ -655,11 +700,11 @@ TEST_CASE("measuring Newton's corrections in the position norm saves iterations 
     // times the coordinates' (the two differ by how the rounding of 4000 steps adds up) and below 3e-8 m, 1/17
     // of the time-step error (5e-7 m) that hht_options::increment_abs is argued from (1/40 measured). All with
     // the linear start (hht_options::quadratic_predictor off), on which the norm was chosen; with the quadratic
-    // start (the default) the kept matrix contracts well in either norm: 238 factorisations (position) against
+    // start (and no fit) the kept matrix contracts well in either norm: 238 factorisations (position) against
     // 196, 6023 Newton iterations against 6409, 1.5e-8 m against 4.8e-9 m, at 13.8 against 16.1 us/step.
     const problem_type cable = benchmark_cable(36);
     aancf::hht_options position;
-    position.quadratic_predictor = false;
+    position.quadratic_predictor = position.fitted_predictor = false;
     aancf::hht_options coordinates = position;
     coordinates.correction = aancf::correction_norm::coordinates;
     const state_type reference = benchmark_for_one_second(cable, converged_newton()).first;
@@ -677,31 +722,42 @@ TEST_CASE("measuring Newton's corrections in the position norm saves iterations 
     CHECK(error_position <= 1.5 * error_coordinates);
 }
 
-TEST_CASE("the quadratic Newton start saves iterations and factorisations on the benchmark, not accuracy", "[integrator][predictor]") {
+TEST_CASE("the quadratic and fitted Newton starts save iterations and factorisations on the benchmark, not accuracy", "[integrator][predictor]") {
     // The paper's benchmark on 36 elements for 1 s (4000 steps of 2.5e-4 s), modified Newton at the default
-    // tolerances, with and without the parabola among the guesses (hht_options::quadratic_predictor), both
-    // against a run converged far below the tolerance (full Newton, 1e-15). Measured: 6023 Newton iterations
-    // against 6973 (14 % fewer) and 238 factorisations against 341 (30 % fewer), and 1.49e-8 m against 1.31e-8 m
-    // in the largest position error: both stop at the same tolerance, so the error a step leaves is about the
-    // tolerance either way, and they differ by how the rounding of 4000 steps adds up. The bounds: 8 % fewer
-    // iterations and 20 % fewer factorisations; a position error below 3e-8 m, 1/17 of the time-step error
-    // (5e-7 m) that hht_options::increment_abs is argued from, and no more than 1.5 times the linear start's.
+    // tolerances: with the linear start only, with the parabola added (hht_options::quadratic_predictor), and
+    // with the fitted guess added too (hht_options::fitted_predictor, the default), all three against a run
+    // converged far below the tolerance (full Newton, 1e-15). Measured: 6973, 6023 and 5683 Newton iterations,
+    // 341, 238 and 215 factorisations, and 1.31e-8, 1.49e-8 and 2.70e-8 m in the largest position error at the
+    // end. All stop at the same tolerance, so the error a step leaves is about the tolerance; the fitted start
+    // errs the same way from step to step, so its steps' errors add up more coherently. The bounds: 8 % fewer
+    // iterations and 20 % fewer factorisations for the parabola, fewer still with the fit; position errors
+    // below 1/10 of the time-step error (5e-7 m) that hht_options::increment_abs is argued from, 5e-8 m, and
+    // the parabola's no more than 1.5 times the linear start's (they differ by how the rounding of 4000 steps
+    // adds up).
     const problem_type cable = benchmark_cable(36);
-    aancf::hht_options linear;
+    aancf::hht_options quadratic;
+    quadratic.fitted_predictor = false;
+    aancf::hht_options linear = quadratic;
     linear.quadratic_predictor = false;
     const state_type reference = benchmark_for_one_second(cable, converged_newton()).first;
-    const auto [quadratic_state, quadratic_counters] = benchmark_for_one_second(cable, aancf::hht_options{});
+    const auto [fitted_state, fitted_counters] = benchmark_for_one_second(cable, aancf::hht_options{});
+    const auto [quadratic_state, quadratic_counters] = benchmark_for_one_second(cable, quadratic);
     const auto [linear_state, linear_counters] = benchmark_for_one_second(cable, linear);
+    const double error_fitted = largest_position_error(cable, fitted_state, reference);
     const double error_quadratic = largest_position_error(cable, quadratic_state, reference);
     const double error_linear = largest_position_error(cable, linear_state, reference);
-    std::cout << "[quadratic predictor] Newton " << quadratic_counters.newton_iterations << " (quadratic) "
-              << linear_counters.newton_iterations << " (linear); factorisations " << quadratic_counters.factorizations
-              << " " << linear_counters.factorizations << "; position error " << error_quadratic << " " << error_linear
-              << " m\n";
+    std::cout << "[Newton start] Newton " << fitted_counters.newton_iterations << " (fitted) "
+              << quadratic_counters.newton_iterations << " (quadratic) " << linear_counters.newton_iterations
+              << " (linear); factorisations " << fitted_counters.factorizations << " "
+              << quadratic_counters.factorizations << " " << linear_counters.factorizations << "; position error "
+              << error_fitted << " " << error_quadratic << " " << error_linear << " m\n";
     CHECK(100 * quadratic_counters.newton_iterations < 92 * linear_counters.newton_iterations);
     CHECK(10 * quadratic_counters.factorizations < 8 * linear_counters.factorizations);
-    CHECK(error_quadratic < 3e-8);
+    CHECK(fitted_counters.newton_iterations < quadratic_counters.newton_iterations);
+    CHECK(fitted_counters.factorizations <= quadratic_counters.factorizations);
     CHECK(error_quadratic <= 1.5 * error_linear);
+    CHECK(error_quadratic < 5e-8);
+    CHECK(error_fitted < 5e-8);
 }
 
 TEST_CASE("the run counters are consistent", "[integrator][counters]") {

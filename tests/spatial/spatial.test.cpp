@@ -583,11 +583,14 @@ void check_planar_run_equals(const benchmark_run& spatial, const benchmark_run& 
     // another choice of the Newton start where two guesses are about as good, hht_index3::predict), so the runs
     // may differ by that much per step. Such a difference d implies a velocity difference gamma / (beta h) d =
     // 8e3 /s times it, which moves the cable by at most 3 s times that over the run: 4.6e-8 m from one step,
-    // and the steps' differences, of either sign, add up to about that (measured 1.4e-8 m), so 5e-8 m; 1e-7 J on
-    // energies of ~60 J (measured 5.9e-8 J). A wrong term anywhere (a mass, a force, a constraint row) is
-    // orders of magnitude larger.
+    // and the steps' differences, of either sign, add up to about that (measured 1.4e-8 m uniform, 2.1e-8 m
+    // adaptive), so 5e-8 m; energies of ~60 J move by the cable's weight (18 N) times such a position
+    // difference, and by its mass times its speed (3 m/s) times the velocity difference, which is gamma /
+    // (beta h) = 8e3 /s times one step's difference: 9e-7 J and 1e-7 J, so 1e-6 J (measured 5.9e-8 J uniform,
+    // 1.4e-7 J adaptive). A wrong term anywhere (a mass, a force, a constraint row) is orders of magnitude
+    // larger.
     CHECK(position < 5e-8);
-    CHECK(energy < 1e-7);
+    CHECK(energy < 1e-6);
     REQUIRE(spatial.events.size() == planar.events.size());
     for (std::size_t k = 0; k < planar.events.size(); ++k) {
         CHECK(spatial.events[k].t == planar.events[k].t);

@@ -19,6 +19,7 @@
 ///     aancf::dynamic_state<double> state{0, q0, v0};
 ///     stepper.initialize(problem, state);              // consistent q_dd, lambda (index-1 system)
 ///     while (state.t < 3) stepper.advance(problem, state, 2.5e-4);
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <array>
@@ -142,6 +143,24 @@ struct hht_options {
     /// 203; on 1e5 over 100 steps 249 and 16 against 252 and 15, where the clamp's stiff transient keeps the
     /// global choice on `stiff` for the first 17 steps.
     bool quadratic_predictor = true;
+    /// Whether the global choice may take the `fitted` guess (acceleration_predictor::fitted): the combination
+    /// of q_dd,n, q_dd,n - q_dd,n-1 and q_dd,n-1 - q_dd,n-2 whose weights fitted the last step's converged
+    /// accelerations best in least squares, when its steps and the next are equal. Every other guess is such a
+    /// combination, so the fit is at least as close as the best of them on the step it is learnt from, and it
+    /// is taken whenever it can be formed. Where a stiff, alternating transient and smooth motion are
+    /// superposed (the clamp's boundary layer after the release of a finely meshed cable), no single guess fits
+    /// both and the fit does: on 1e5 elements its recurrence q_dd,n+1 = 1.28 q_dd,n + 0.35 q_dd,n-1 - 0.63
+    /// q_dd,n-2 has the roots 1 (smooth motion), 0.95 and -0.67 (the stiff mode, whose ratio per step
+    /// -(1 - 2 beta) / (2 beta) = -0.65 the `stiff` guess assumes).
+    /// Measured with and without it (bench/scaling, the 3 m cable, chain solver), in the first 20 steps after
+    /// the release: on 1e5 elements 50 Newton iterations and 1 factorisation against 78 and 3, on 3e4 41 and 0
+    /// against 46 and 2, on 1e4 40 against 43; over 100 steps on 1e5, 225 and 15 against 249 and 16; on 1e3
+    /// over 400 steps 508 against 566; on 36 elements over 1 s (4000 steps) 5682 and 213 against 6022 and 236.
+    /// The Newton error it leaves is about twice the other starts' at the same tolerance, as its start errs the
+    /// same way from step to step: 2.7e-8 m against 1.5e-8 m at the end of that second on 36 elements, and
+    /// 5.7e-8 against 3.9e-8 m at worst over it (increment_abs), 1/9 of the time-step error. Global choice only
+    /// (hht_options::predictor).
+    bool fitted_predictor = true;
     restart_accelerations restart = restart_accelerations::transferred;  ///< see hht_index3::restart()
 };
 
@@ -152,6 +171,8 @@ enum class acceleration_predictor : std::uint8_t {
     stiff,        ///< -(1 - 2 beta)/(2 beta) q_dd,n: the displacement update's q_dd terms cancel
     quadratic,    ///< the parabola through q_dd,n-2, q_dd,n-1 and q_dd,n at t_n+1, third order on smooth motion
                   ///< (3 q_dd,n - 3 q_dd,n-1 + q_dd,n-2 for equal steps)
+    fitted,       ///< w_0 q_dd,n + w_1 (q_dd,n - q_dd,n-1) + w_2 (q_dd,n-1 - q_dd,n-2) with the weights that fitted
+                  ///< the last step best over all coordinates (hht_history::fitted_weights; equal steps only)
 };
 
 /// What the stepper carries from step to step beyond the state (t, q, q_dot, q_dd, lambda): the HHT
@@ -165,6 +186,8 @@ struct hht_history {
     double previous_step = 0;         ///< h_n-1 [s] (0: no step since the last (re)start)
     Eigen::VectorXd older_q_ddot;     ///< q_dd,n-2 (empty: fewer than two steps since the last (re)start)
     double older_step = 0;            ///< h_n-2 [s] (0: fewer than two steps since the last (re)start)
+    /// The weights of the `fitted` guess, learnt from the last step (detail::fit_extrapolation_weights).
+    std::array<double, 3> fitted_weights{};
     /// Per coordinate, the guess that was closest to the converged q_dd in the last step (see try_step).
     std::vector<acceleration_predictor> predictor;
     /// The last measured contraction rate of the Newton iteration, ||d_k|| / ||d_k-1|| (1: none yet).
@@ -232,6 +255,42 @@ inline extrapolation_coefficients extrapolation_coefficients_for(double h, doubl
     }
     return c;
 }
+
+/// The weights w of the `fitted` guess (acceleration_predictor::fitted): the least-squares fit of `target`
+/// (the converged q_dd,n+1) by w_0 a + w_1 (a - p) + w_2 (p - o) over all coordinates, a = q_dd,n, p = q_dd,n-1,
+/// o = q_dd,n-2. The differences keep the three columns apart where the motion is smooth (a, p and o are then
+/// nearly equal); the 3 x 3 normal equations, summed in one pass over the four vectors, are scaled to a unit
+/// diagonal and solved by LDL^T with pivoting, and a column that is zero gets the weight 0. `valid` is false
+/// if the weights are not finite.
+struct extrapolation_fit {
+    std::array<double, 3> weights{};
+    bool valid = false;
+};
+inline extrapolation_fit fit_extrapolation_weights(const Eigen::VectorXd& target, const Eigen::VectorXd& a,
+                                                   const Eigen::VectorXd& p, const Eigen::VectorXd& o) {
+    double g00 = 0, g01 = 0, g02 = 0, g11 = 0, g12 = 0, g22 = 0, r0 = 0, r1 = 0, r2 = 0;
+    for (Eigen::Index i = 0; i < target.size(); ++i) {
+        const double u0 = a(i), u1 = a(i) - p(i), u2 = p(i) - o(i), t = target(i);
+        g00 += u0 * u0, g01 += u0 * u1, g02 += u0 * u2, g11 += u1 * u1, g12 += u1 * u2, g22 += u2 * u2;
+        r0 += t * u0, r1 += t * u1, r2 += t * u2;
+    }
+    Eigen::Matrix3d gram;
+    gram << g00, g01, g02, g01, g11, g12, g02, g12, g22;
+    Eigen::Vector3d scale;
+    for (int j = 0; j < 3; ++j) scale(j) = gram(j, j) > 0 ? 1 / std::sqrt(gram(j, j)) : 0.0;
+    Eigen::Matrix3d scaled = scale.asDiagonal() * gram * scale.asDiagonal();
+    for (int j = 0; j < 3; ++j)
+        if (scale(j) == 0) scaled(j, j) = 1;  // a zero column: its weight is 0
+    const Eigen::Vector3d w = scale.asDiagonal() * scaled.ldlt().solve(scale.asDiagonal() * Eigen::Vector3d(r0, r1, r2));
+    extrapolation_fit fit;
+    fit.valid = w.allFinite();
+    if (fit.valid) fit.weights = {w(0), w(1), w(2)};
+    return fit;
+}
+
+/// Whether two steps are equal for the `fitted` guess, whose weights belong to a step size (steps that land on
+/// output times differ from dt in their last bits).
+inline bool equal_steps(double h, double other) { return std::abs(h - other) <= 1e-9 * h; }
 
 /// Whether a problem offers coordinate_position_scales() (hht_options::correction).
 template <class Problem, class = void>
@@ -320,6 +379,8 @@ public:
                           "previous_step", "non-negative and finite", h.previous_step, "s");
         require_parameter(std::isfinite(h.older_step) && h.older_step >= 0, "hht_index3::restore", "older_step",
                           "non-negative and finite", h.older_step, "s");
+        for (double w : h.fitted_weights)
+            require_parameter(std::isfinite(w), "hht_index3::restore", "fitted_weights", "finite", w);
         require_parameter(std::isfinite(saved.damping_power), "hht_index3::restore", "damping_power", "finite",
                           saved.damping_power, "W");
         iteration_matrix_ = problem.iteration_matrix_pattern(LinearSolver::symmetric);
@@ -643,6 +704,8 @@ private:
         const extrapolation_guesses e = extrapolation(h, q_ddot_.size());
         const detail::extrapolation_coefficients& c = e.coefficients;
         const double stiff = -(1 - 2 * beta_) / (2 * beta_);
+        const bool fitted = e.older && detail::equal_steps(h, history_.previous_step);
+        const std::array<double, 3>& w = history_.fitted_weights;
         const auto n = static_cast<std::size_t>(q_ddot_.size());
         for (std::size_t i = 0; i < n; ++i) {
             const auto k = static_cast<Eigen::Index>(i);
@@ -652,6 +715,13 @@ private:
                     if (e.linear) q_ddot_(k) += c.ratio * (state.q_ddot(k) - history_.previous_q_ddot(k));
                     break;
                 case acceleration_predictor::stiff: q_ddot_(k) *= stiff; break;
+                case acceleration_predictor::fitted:
+                    if (fitted) {
+                        const double p = history_.previous_q_ddot(k);
+                        q_ddot_(k) = w[0] * q_ddot_(k) + w[1] * (q_ddot_(k) - p) + w[2] * (p - history_.older_q_ddot(k));
+                        break;
+                    }
+                    [[fallthrough]];  // the step changed: the parabola, which follows it
                 case acceleration_predictor::quadratic:
                     if (e.quadratic)
                         q_ddot_(k) += c.c1 * (state.q_ddot(k) - history_.previous_q_ddot(k)) +
@@ -666,15 +736,18 @@ private:
     /// Which extrapolated guesses predict() and learn_predictor() can form for a step h on n coordinates
     /// (those whose accelerations are kept since the last (re)start), and their coefficients.
     struct extrapolation_guesses {
-        bool linear = false, quadratic = false;
+        bool linear = false;     ///< q_dd,n-1 is kept: the linear extrapolation
+        bool older = false;      ///< q_dd,n-2 is kept too (the fitted guess needs it)
+        bool quadratic = false;  ///< and the parabola is among the guesses (hht_options::quadratic_predictor)
         detail::extrapolation_coefficients coefficients;
     };
     extrapolation_guesses extrapolation(double h, Eigen::Index n) const {
         extrapolation_guesses e;
         const double h1 = history_.previous_step, h2 = history_.older_step;
         e.linear = h1 > 0 && history_.previous_q_ddot.size() == n;
-        e.quadratic = e.linear && options_.quadratic_predictor && h2 > 0 && history_.older_q_ddot.size() == n;
-        if (e.linear) e.coefficients = detail::extrapolation_coefficients_for(h, h1, e.quadratic ? h2 : 0.0);
+        e.older = e.linear && h2 > 0 && history_.older_q_ddot.size() == n;
+        e.quadratic = e.older && options_.quadratic_predictor;
+        if (e.linear) e.coefficients = detail::extrapolation_coefficients_for(h, h1, e.older ? h2 : 0.0);
         return e;
     }
 
@@ -705,6 +778,18 @@ private:
         if (options_.predictor == predictor_choice::per_coordinate) {
             for (std::size_t i = 0; i < history_.predictor.size(); ++i) history_.predictor[i] = best_of(errors(i));
             return;
+        }
+        // the fitted guess, where it can be formed: the other guesses are combinations in its span, so on the
+        // step it is learnt from it is at least as close as the best of them
+        if (options_.fitted_predictor && e.older && detail::equal_steps(h, history_.previous_step) &&
+            detail::equal_steps(h, history_.older_step)) {
+            const detail::extrapolation_fit fit =
+                detail::fit_extrapolation_weights(q_ddot_, state.q_ddot, history_.previous_q_ddot, history_.older_q_ddot);
+            if (fit.valid) {
+                history_.fitted_weights = fit.weights;
+                std::fill(history_.predictor.begin(), history_.predictor.end(), acceleration_predictor::fitted);
+                return;
+            }
         }
         // the sums of the squared errors over all coordinates (as errors(i), vectorised)
         const auto a = state.q_ddot.array();
