@@ -292,10 +292,11 @@ def taut_pulse(program, out):
 def health(program, out):
     """The paper's benchmark stays healthy under --strict (uniform 6, adaptive with both merges, 3 s); the
     undamped adaptive plain-merge run is flagged: --strict stops it with status "unhealthy" (exit 3) at the
-    first merge that breaks the energy balance (0.41 s; it fails on its own at 1.46 s after 16,719 mesh
+    first merge that breaks the energy balance (0.41 s; it fails on its own at 1.53 s after 25,971 mesh
     changes), and without --strict it warns on stderr and in run.json, the churn monitor too by 1 s (measured
-    from 0.89 s; when the churn of this undamped run starts depends on the last digits of its Newton
-    iterates: it moved from 0.76 s to 0.89 s when Newton's tolerance was restated in the position norm)."""
+    from 0.76 s; when the churn of this undamped run starts depends on the last digits of its Newton
+    iterates: it moved from 0.76 s to 0.89 s when Newton's tolerance was restated in the position norm, and
+    back to 0.76 s with the quadratic and fitted Newton starts)."""
     for name, args, worst in (("uniform6", ["--elements", "6"], 1e-3),
                               ("plain", ["--mesh", "adaptive", "--merge", "plain"], 0.2),
                               ("continuity", ["--mesh", "adaptive", "--merge", "continuity"], 0.01)):
