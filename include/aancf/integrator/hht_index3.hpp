@@ -721,9 +721,10 @@ private:
                         q_ddot_(k) = w[0] * q_ddot_(k) + w[1] * (q_ddot_(k) - p) + w[2] * (p - history_.older_q_ddot(k));
                         break;
                     }
-                    [[fallthrough]];  // the step changed: the parabola, which follows it
+                    [[fallthrough]];  // the step changed: the parabola, which follows it (with or without
+                                      // hht_options::quadratic_predictor, which only offers it to the choice)
                 case acceleration_predictor::quadratic:
-                    if (e.quadratic)
+                    if (e.older)
                         q_ddot_(k) += c.c1 * (state.q_ddot(k) - history_.previous_q_ddot(k)) +
                                       c.c2 * (history_.previous_q_ddot(k) - history_.older_q_ddot(k));
                     break;
