@@ -607,6 +607,43 @@ TEST_CASE("the global predictor choice keeps the factorisation on a finely meshe
     CHECK(difference < 5e-9);
 }
 
+TEST_CASE("the fitted Newton start has one and then two terms in the first steps after a start", "[integrator][predictor]") {
+    // The 3 m cable on 3e4 elements, released at rest. After the first step only q_dd,0 is kept besides the
+    // converged q_dd,1, so the fit is w_0 q_dd,n alone; after the second it has the difference term too; from
+    // the third on all three. (The weights of the missing terms are exactly 0: their columns are zero.) Each
+    // is at least as close as the guesses it replaces (hold and stiff, then the line as well), and on this
+    // cable the 20 steps after the first take 40 Newton iterations, 2 per step, where `stiff` in the second
+    // and third steps took 41 (measured; 48 against 50 on 1e5 elements). The bound is that measured count:
+    // 2 per step is what the convergence test needs at the least once a start is good (one correction to
+    // measure the contraction by), so more means a worse start.
+    const problem_type cable = benchmark_cable(30000);
+    aancf::hht_index3<aancf::chain_solver> stepper;
+    state_type state = released_at_rest(cable);
+    stepper.initialize(cable, state);
+    const auto all_fitted = [&] {
+        const auto& p = stepper.history().predictor;
+        return std::all_of(p.begin(), p.end(), [](auto c) { return c == aancf::acceleration_predictor::fitted; });
+    };
+    stepper.advance(cable, state, 2.5e-4);
+    CHECK(all_fitted());
+    CHECK(stepper.history().fitted_weights[1] == 0);
+    CHECK(stepper.history().fitted_weights[2] == 0);
+    const std::size_t first = stepper.counters().newton_iterations;
+    stepper.advance(cable, state, 2.5e-4);
+    CHECK(all_fitted());
+    CHECK(stepper.history().fitted_weights[1] != 0);
+    CHECK(stepper.history().fitted_weights[2] == 0);
+    stepper.advance(cable, state, 2.5e-4);
+    CHECK(all_fitted());
+    CHECK(stepper.history().fitted_weights[2] != 0);
+    for (int k = 4; k <= 21; ++k) stepper.advance(cable, state, k * 2.5e-4 - state.t);
+    const std::size_t iterations = stepper.counters().newton_iterations - first;
+    std::cout << "[short fits] 3e4 elements, steps 2-21: " << iterations << " Newton iterations, "
+              << stepper.counters().rejected_steps << " rejected\n";
+    CHECK(stepper.counters().rejected_steps == 0);
+    CHECK(iterations <= 40);
+}
+
 TEST_CASE("the extrapolated Newton starts are exact for accelerations linear and quadratic in time", "[integrator][predictor]") {
     // The guesses of q_dd(t_n + h) from q_dd at t_n, t_n - h_1 and t_n - h_1 - h_2 (detail::
     // extrapolation_coefficients_for), on steps equal and unequal, growing and shrinking. Exactness to
@@ -726,8 +763,8 @@ TEST_CASE("the quadratic and fitted Newton starts save iterations and factorisat
     // The paper's benchmark on 36 elements for 1 s (4000 steps of 2.5e-4 s), modified Newton at the default
     // tolerances: with the linear start only, with the parabola added (hht_options::quadratic_predictor), and
     // with the fitted guess added too (hht_options::fitted_predictor, the default), all three against a run
-    // converged far below the tolerance (full Newton, 1e-15). Measured: 6973, 6023 and 5683 Newton iterations,
-    // 341, 238 and 215 factorisations, and 1.31e-8, 1.49e-8 and 2.70e-8 m in the largest position error at the
+    // converged far below the tolerance (full Newton, 1e-15). Measured: 6973, 6023 and 5675 Newton iterations,
+    // 341, 238 and 215 factorisations, and 1.31e-8, 1.49e-8 and 2.85e-8 m in the largest position error at the
     // end. All stop at the same tolerance, so the error a step leaves is about the tolerance; the fitted start
     // errs the same way from step to step, so its steps' errors add up more coherently. The bounds: 8 % fewer
     // iterations and 20 % fewer factorisations for the parabola, fewer still with the fit; position errors

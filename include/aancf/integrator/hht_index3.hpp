@@ -151,14 +151,19 @@ struct hht_options {
     /// superposed (the clamp's boundary layer after the release of a finely meshed cable), no single guess fits
     /// both and the fit does: on 1e5 elements its recurrence q_dd,n+1 = 1.28 q_dd,n + 0.35 q_dd,n-1 - 0.63
     /// q_dd,n-2 has the roots 1 (smooth motion), 0.95 and -0.67 (the stiff mode, whose ratio per step
-    /// -(1 - 2 beta) / (2 beta) = -0.65 the `stiff` guess assumes).
+    /// -(1 - 2 beta) / (2 beta) = -0.65 the `stiff` guess assumes). In the first two steps after a (re)start,
+    /// before three accelerations are kept, the fit has one and then two terms (w_0 q_dd,n, then
+    /// w_0 q_dd,n + w_1 (q_dd,n - q_dd,n-1)), which are still at least as close as hold, stiff and the line.
     /// Measured with and without it (bench/scaling, the 3 m cable, chain solver), in the first 20 steps after
     /// the release: on 1e5 elements 50 Newton iterations and 1 factorisation against 78 and 3, on 3e4 41 and 0
     /// against 46 and 2, on 1e4 40 against 43; over 100 steps on 1e5, 225 and 15 against 249 and 16; on 1e3
-    /// over 400 steps 508 against 566; on 36 elements over 1 s (4000 steps) 5682 and 213 against 6022 and 236.
+    /// over 400 steps 508 against 566; on 36 elements over 1 s (4000 steps) 5682 and 213 against 6022 and 236
+    /// (these without the shorter fits of the first two steps, below, which make them 48 and 0 on 1e5 elements,
+    /// 40 and 0 on 3e4, and 5674 and 213 on 36 elements over 1 s).
     /// The Newton error it leaves is about twice the other starts' at the same tolerance, as its start errs the
-    /// same way from step to step: 2.7e-8 m against 1.5e-8 m at the end of that second on 36 elements, and
-    /// 5.7e-8 against 3.9e-8 m at worst over it (increment_abs), 1/9 of the time-step error. Global choice only
+    /// same way from step to step: 2.9e-8 m against 1.5e-8 m at the end of that second on 36 elements, and
+    /// 5.7e-8 against 3.9e-8 m at worst over it (increment_abs; without the shorter fits), 1/9 of the time-step
+    /// error. Global choice only
     /// (hht_options::predictor).
     bool fitted_predictor = true;
     restart_accelerations restart = restart_accelerations::transferred;  ///< see hht_index3::restart()
@@ -704,7 +709,9 @@ private:
         const extrapolation_guesses e = extrapolation(h, q_ddot_.size());
         const detail::extrapolation_coefficients& c = e.coefficients;
         const double stiff = -(1 - 2 * beta_) / (2 * beta_);
-        const bool fitted = e.older && detail::equal_steps(h, history_.previous_step);
+        // the fit's weights belong to the step they were learnt from (without q_dd,n-2 or q_dd,n-1 at that
+        // step, the weights of the terms that need them are 0)
+        const bool fitted = e.linear && detail::equal_steps(h, history_.previous_step);
         const std::array<double, 3>& w = history_.fitted_weights;
         const auto n = static_cast<std::size_t>(q_ddot_.size());
         for (std::size_t i = 0; i < n; ++i) {
@@ -718,11 +725,17 @@ private:
                 case acceleration_predictor::fitted:
                     if (fitted) {
                         const double p = history_.previous_q_ddot(k);
-                        q_ddot_(k) = w[0] * q_ddot_(k) + w[1] * (q_ddot_(k) - p) + w[2] * (p - history_.older_q_ddot(k));
+                        const double o = e.older ? history_.older_q_ddot(k) : p;
+                        q_ddot_(k) = w[0] * q_ddot_(k) + w[1] * (q_ddot_(k) - p) + w[2] * (p - o);
                         break;
                     }
-                    [[fallthrough]];  // the step changed: the parabola, which follows it (with or without
-                                      // hht_options::quadratic_predictor, which only offers it to the choice)
+                    // the step changed: the parabola, which follows it (with or without
+                    // hht_options::quadratic_predictor, which only offers it to the choice), or the line
+                    if (!e.older) {
+                        if (e.linear) q_ddot_(k) += c.ratio * (state.q_ddot(k) - history_.previous_q_ddot(k));
+                        break;
+                    }
+                    [[fallthrough]];
                 case acceleration_predictor::quadratic:
                     if (e.older)
                         q_ddot_(k) += c.c1 * (state.q_ddot(k) - history_.previous_q_ddot(k)) +
@@ -781,11 +794,17 @@ private:
             return;
         }
         // the fitted guess, where it can be formed: the other guesses are combinations in its span, so on the
-        // step it is learnt from it is at least as close as the best of them
-        if (options_.fitted_predictor && e.older && detail::equal_steps(h, history_.previous_step) &&
-            detail::equal_steps(h, history_.older_step)) {
-            const detail::extrapolation_fit fit =
-                detail::fit_extrapolation_weights(q_ddot_, state.q_ddot, history_.previous_q_ddot, history_.older_q_ddot);
+        // step it is learnt from it is at least as close as the best of them. In the first two steps after a
+        // (re)start it has fewer terms (p := a or o := p makes a column zero, whose weight is 0): w_0 q_dd,n,
+        // which is at least as close as hold and stiff, then w_0 q_dd,n + w_1 (q_dd,n - q_dd,n-1), which is
+        // at least as close as the line too. (Measured, 3 m cable on 1e5 elements, the first 20 steps after
+        // the release: 48 Newton iterations and no factorisation against 50 and 1 with `stiff` in those steps.)
+        const bool equal_last = e.linear && detail::equal_steps(h, history_.previous_step);
+        const bool equal_older = equal_last && e.older && detail::equal_steps(h, history_.older_step);
+        if (options_.fitted_predictor && (!e.linear || (equal_last && !e.older) || equal_older)) {
+            const vector& p = e.linear ? history_.previous_q_ddot : state.q_ddot;
+            const vector& o = e.older ? history_.older_q_ddot : p;
+            const detail::extrapolation_fit fit = detail::fit_extrapolation_weights(q_ddot_, state.q_ddot, p, o);
             if (fit.valid) {
                 history_.fitted_weights = fit.weights;
                 std::fill(history_.predictor.begin(), history_.predictor.end(), acceleration_predictor::fitted);
