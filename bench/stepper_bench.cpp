@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
     }
     std::printf("stepper_bench: clamped falling cable, dt = 2.5e-4 s, t_end = %g s, median of %d runs\n", t_end,
                 repeats);
-    std::printf("default stepper: chain solver (block-tridiagonal Cholesky, supports eliminated), modified Newton\n\n");
+    std::printf("default stepper: chain solver (twisted block-tridiagonal Cholesky, supports eliminated), modified Newton\n\n");
     std::printf("%9s %10s %12s %14s %12s %12s %14s %14s\n", "elements", "us/step", "Newton/step", "factor./step",
                 "forces/step", "rejected", "tip_x [m]", "tip_y [m]");
     for (int elements : {6, 12, 24, 36, 72, 144}) {

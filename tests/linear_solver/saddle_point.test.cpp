@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
+#include <cmath>
 #include <random>
 #include <tuple>
 #include <stdexcept>
@@ -136,6 +137,51 @@ TEST_CASE("the chain solver keeps a row coupling distant nodes as a Schur comple
     aancf::chain_solver solver;
     solver.analyzePattern(upper(A), sparse(G.sparseView()));
     CHECK(solver.coupling_rows() == 1);
+}
+
+TEST_CASE("the twisted chain factorisation solves chains of every length and finds a bad pivot anywhere",
+          "[linear_solver][chain]") {
+    // The chain is eliminated from both ends towards the meeting node (n - 1) / 2: every length from 1 to 9
+    // nodes (the meeting node at either end, an empty half, halves of equal and unequal length), pinned at
+    // node 0 and at the last node, against the dense solve (round-off as in the first test case). Then, on 9
+    // nodes (m = 4) and without supports, a node block with a positive diagonal that is indefinite in the
+    // top half, at the meeting node and in the bottom half is reported, and so is a meeting node whose block
+    // is positive definite but not what is left of it once both halves are eliminated.
+    for (int nodes = 1; nodes <= 9; ++nodes) {
+        CAPTURE(nodes);
+        const Eigen::MatrixXd A = nodes > 1 ? random_chain(nodes - 1, 5 + static_cast<unsigned>(nodes))
+                                            : Eigen::MatrixXd(Eigen::Matrix4d::Identity() * 2);
+        Eigen::MatrixXd G = Eigen::MatrixXd::Zero(nodes > 1 ? 4 : 2, 4 * nodes);
+        G(0, 0) = G(1, 1) = 1;
+        if (nodes > 1) G(2, 4 * nodes - 4) = G(3, 4 * nodes - 3) = 1;
+        check_against_dense<aancf::chain_solver>(A, G, 1e-10);
+    }
+    const Eigen::MatrixXd A = random_chain(8, 11);
+    const Eigen::MatrixXd G = Eigen::MatrixXd::Zero(0, A.cols());
+    for (int node : {1, 4, 7}) {
+        CAPTURE(node);
+        Eigen::MatrixXd indefinite = A;
+        const int i = 4 * node + 2;
+        indefinite(i, i + 1) = indefinite(i + 1, i) = 3 * std::sqrt(A(i, i) * A(i + 1, i + 1));
+        aancf::chain_solver solver;
+        solver.analyzePattern(upper(indefinite), sparse(G.sparseView()));
+        solver.factorize(upper(indefinite), sparse(G.sparseView()));
+        CHECK(solver.info() == Eigen::NumericalIssue);
+    }
+    // the meeting node's own block positive, but not what is left of it after both halves are eliminated:
+    // A_44 := (its Schur complements from both sides) + a little less than what they subtract
+    Eigen::MatrixXd chain = A;
+    const Eigen::MatrixXd top = A.topLeftCorner(16, 16), bottom = A.bottomRightCorner(16, 16);
+    const Eigen::MatrixXd from_top = A.block(16, 12, 4, 4) * top.ldlt().solve(Eigen::MatrixXd(A.block(0, 16, 16, 4))).bottomRows(4);
+    const Eigen::MatrixXd from_bottom =
+        A.block(16, 20, 4, 4) * bottom.ldlt().solve(Eigen::MatrixXd(A.block(20, 16, 16, 4))).topRows(4);
+    chain.block(16, 16, 4, 4) = from_top + from_bottom - 1e-3 * Eigen::Matrix4d::Identity();
+    REQUIRE(Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(chain.block<4, 4>(16, 16)).eigenvalues().minCoeff() > 0);
+    REQUIRE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(chain).eigenvalues().minCoeff() < 0);
+    aancf::chain_solver solver;
+    solver.analyzePattern(upper(chain), sparse(G.sparseView()));
+    solver.factorize(upper(chain), sparse(G.sparseView()));
+    CHECK(solver.info() == Eigen::NumericalIssue);
 }
 
 TEST_CASE("the chain solver reads only the upper triangle", "[linear_solver][chain]") {

@@ -28,9 +28,21 @@
 /// node blocks (a size that is not a multiple of 4, or an entry coupling nodes i and j with |i - j| > 1)
 /// is refused with std::invalid_argument by analyzePattern().
 ///
-/// The factorisation is the block Cholesky A^ = L L^T: L_jj L_jj^T = A^_jj - W_{j-1}^T W_{j-1},
-/// W_j = L_jj^-1 A^_{j,j+1}, about 300 flops per node; L_jj^-1, L_jj^-1 W_j-1^T and L_jj^-T W_j are kept, so
-/// a solve is four 4 x 4 products per node, only one of which in each sweep waits for the previous node.
+/// The factorisation is a block Cholesky factorisation of A^, twisted ("burn at both ends"): nodes 0 .. m - 1
+/// are eliminated from the top, n - 1 .. m + 1 from the bottom, and the meeting node m = (n - 1) / 2 last.
+/// That is the Cholesky factorisation of A^ in the order 0, 1, .., m - 1, n - 1, .., m + 1, m, which makes no
+/// fill on a chain, so every pivot is a Cholesky pivot and all are positive exactly when A^ is positive
+/// definite: from the top L_j L_j^T = A^_jj - W_j-1^T W_j-1 with W_j = L_j^-1 A^_j,j+1, from the bottom
+/// L_j L_j^T = A^_jj - X_j+1^T X_j+1 with X_j = L_j^-1 A^_j,j-1, and at m both are subtracted; about 300
+/// flops per node. It is kept as the block LDL^T of A itself, the scaling folded in: the inverse pivot
+/// blocks D'_j^-1 = S_j L_j^-T L_j^-1 S_j, and in the coupling block of nodes j and j + 1 either
+/// U_j = S_j L_j^-T W_j S_j+1^-1 (from the top, j < m) or V_j+1^T = S_j^-1 X_j+1^T L_j+1^-1 S_j+1 (from the
+/// bottom). A solve is then three 4 x 4 products per node and reads the right-hand side and 384 B of factor
+/// per node, and it sweeps both halves at once, each loop step advancing both: their two chains of dependent
+/// products, and their memory reads, overlap, and these are what bound a chain's solve. Measured on a chain of
+/// 4 x 4 blocks, the solve alone, against the untwisted Cholesky (kept as L_jj^-1 and the two couplings with
+/// the scaling apart: 512 B of factor and two more passes over the vector per node): 0.75x the time on 1e2
+/// and 1e3 nodes, 0.65x on 1e5 and 4e5.
 /// Before it, A^ is scaled symmetrically by its diagonal, S A^ S with S_ii = 1/sqrt(A^_ii), so every pivot
 /// is relative to one: a pivot below `pivot_tolerance` (1e-13 by default, ~500 eps) means A^ is not positive
 /// definite to working precision, and info() is NumericalIssue (the stepper then rejects the step and halves
@@ -110,8 +122,9 @@ private:
     /// fixed coordinates. False if a node's constraint rows are dependent or more than 4.
     bool rotate_supports(const sparse_matrix& G);
 
-    /// Scales by the diagonal and factorises the chain in place (L_jj in the diagonal blocks, W_j in the
-    /// coupling blocks). False if a pivot is not positive (to pivot_tolerance) or not finite.
+    /// Scales by the diagonal and factorises the chain in place, twisted (see the file comment): the inverse
+    /// pivot blocks D'_j^-1 in the diagonal blocks, U_j (j < m) and V_j+1 (j >= m) in the coupling blocks.
+    /// False if a pivot is not positive (to pivot_tolerance) or not finite.
     bool scale_and_factorize() {
         for (Eigen::Index j = 0; j < nodes_; ++j) {
             const block_matrix& d = diagonal(j);
@@ -127,46 +140,79 @@ private:
             d = s.asDiagonal() * d * s.asDiagonal();
             if (j + 1 < nodes_) coupling(j) = s.asDiagonal() * coupling(j) * scale_.segment<NodeSize>(NodeSize * j + NodeSize).asDiagonal();
         }
-        block_matrix w;  // W_j-1 (coupling(j - 1) holds L_j-1,j-1^-T W_j-1 once node j is done)
-        for (Eigen::Index j = 0; j < nodes_; ++j) {
+        const Eigen::Index m = meeting_node();
+        block_matrix l_inverse, w, x;  // W_j-1 = L_j-1^-1 A^_j-1,j from above, X_j+1 = L_j+1^-1 A^_j+1,j from below
+        for (Eigen::Index j = 0; j < m; ++j) {  // from the top: d_j = A^_jj - W_j-1^T W_j-1 = L_j L_j^T
             block_matrix& d = diagonal(j);
             if (j > 0) d.noalias() -= w.transpose() * w;
-            double* inverse = inverse_pivots_.data() + NodeSize * j;
-            for (int k = 0; k < NodeSize; ++k) {  // d = L L^T in the lower triangle of d
-                double pivot = d(k, k);
-                for (int p = 0; p < k; ++p) pivot -= d(k, p) * d(k, p);
-                if (!(pivot > pivot_tolerance) || !std::isfinite(pivot)) return false;
-                const double l = std::sqrt(pivot);
-                d(k, k) = l;
-                inverse[k] = 1 / l;
-                for (int i = k + 1; i < NodeSize; ++i) {
-                    double v = d(i, k);
-                    for (int p = 0; p < k; ++p) v -= d(i, p) * d(k, p);
-                    d(i, k) = v * inverse[k];
-                }
+            if (!invert_cholesky_factor(d, l_inverse)) return false;
+            w.noalias() = l_inverse * coupling(j);
+            coupling(j).noalias() = l_inverse.transpose() * w;  // U_j = S_j L_j^-T W_j S_j+1^-1
+            coupling(j) = scale_.segment<NodeSize>(NodeSize * j).asDiagonal() * coupling(j) *
+                          scale_.segment<NodeSize>(NodeSize * (j + 1)).cwiseInverse().asDiagonal();
+            keep_inverse_pivot(j, l_inverse);
+        }
+        for (Eigen::Index j = nodes_ - 1; j > m; --j) {  // from the bottom: e_j = A^_jj - X_j+1^T X_j+1 = L_j L_j^T
+            block_matrix& d = diagonal(j);
+            if (j + 1 < nodes_) d.noalias() -= x.transpose() * x;
+            if (!invert_cholesky_factor(d, l_inverse)) return false;
+            x.noalias() = l_inverse * coupling(j - 1).transpose();
+            coupling(j - 1).noalias() = x.transpose() * l_inverse;  // V_j^T = S_j-1^-1 X_j^T L_j^-1 S_j
+            coupling(j - 1) = scale_.segment<NodeSize>(NodeSize * (j - 1)).cwiseInverse().asDiagonal() *
+                              coupling(j - 1) * scale_.segment<NodeSize>(NodeSize * j).asDiagonal();
+            keep_inverse_pivot(j, l_inverse);
+        }
+        block_matrix& d = diagonal(m);  // the meeting node: t = A^_mm - W_m-1^T W_m-1 - X_m+1^T X_m+1
+        if (m > 0) d.noalias() -= w.transpose() * w;
+        if (m + 1 < nodes_) d.noalias() -= x.transpose() * x;
+        if (!invert_cholesky_factor(d, l_inverse)) return false;
+        keep_inverse_pivot(m, l_inverse);
+        return true;
+    }
+
+    /// The node where the elimination from the top (nodes 0 .. m - 1) and from the bottom (n - 1 .. m + 1) meet.
+    Eigen::Index meeting_node() const { return (nodes_ - 1) / 2; }
+
+    /// d = L L^T (Cholesky, in the lower triangle of d) and l_inverse = L^-1. False if a pivot is not above
+    /// pivot_tolerance or not finite.
+    bool invert_cholesky_factor(block_matrix& d, block_matrix& l_inverse) const {
+        double inverse[NodeSize];
+        for (int k = 0; k < NodeSize; ++k) {
+            double pivot = d(k, k);
+            for (int p = 0; p < k; ++p) pivot -= d(k, p) * d(k, p);
+            if (!(pivot > pivot_tolerance) || !std::isfinite(pivot)) return false;
+            const double l = std::sqrt(pivot);
+            d(k, k) = l;
+            inverse[k] = 1 / l;
+            for (int i = k + 1; i < NodeSize; ++i) {
+                double v = d(i, k);
+                for (int p = 0; p < k; ++p) v -= d(i, p) * d(k, p);
+                d(i, k) = v * inverse[k];
             }
-            // d := L_jj^-1 (lower triangular), so that the solves are 4 x 4 products
-            block_matrix l_inverse = block_matrix::Zero();
-            for (int c = 0; c < NodeSize; ++c) {
-                l_inverse(c, c) = inverse[c];
-                for (int r = c + 1; r < NodeSize; ++r) {
-                    double v = 0;
-                    for (int p = c; p < r; ++p) v -= d(r, p) * l_inverse(p, c);
-                    l_inverse(r, c) = v * inverse[r];
-                }
-            }
-            d = l_inverse;
-            if (j > 0) forward_coupling_[static_cast<std::size_t>(j)].noalias() = l_inverse * w.transpose();
-            if (j + 1 < nodes_) {
-                w.noalias() = l_inverse * coupling(j);  // W_j = L_jj^-1 A_{j,j+1}
-                coupling(j).noalias() = l_inverse.transpose() * w;
+        }
+        l_inverse.setZero();
+        for (int c = 0; c < NodeSize; ++c) {
+            l_inverse(c, c) = inverse[c];
+            for (int r = c + 1; r < NodeSize; ++r) {
+                double v = 0;
+                for (int p = c; p < r; ++p) v -= d(r, p) * l_inverse(p, c);
+                l_inverse(r, c) = v * inverse[r];
             }
         }
         return true;
     }
 
+    /// diagonal(j) := D'_j^-1 = S_j L_j^-T L_j^-1 S_j, the inverse pivot block of the unscaled matrix.
+    void keep_inverse_pivot(Eigen::Index j, const block_matrix& l_inverse) {
+        const auto s = scale_.segment<NodeSize>(NodeSize * j);
+        block_matrix& d = diagonal(j);
+        d.noalias() = l_inverse.transpose() * l_inverse;
+        d = s.asDiagonal() * d * s.asDiagonal();
+    }
+
     // The node products of a solve, written out so that they are inlined: Eigen's fixed-size products were
-    // calls at -O2 (measured: a solve on 36 elements takes 27 % less time written out).
+    // calls at -O2 (measured: a solve on 36 elements takes 27 % less time written out). The node's values are
+    // gathered into local arrays, so that no product stores through a pointer that may alias the factor.
     /// out = M x.
     EIGEN_ALWAYS_INLINE static void multiply(const block_matrix& M, const double* x, double* out) {
         const double* m = M.data();  // column-major: m[NodeSize * c + r] = M(r, c)
@@ -180,30 +226,79 @@ private:
         for (int c = 0; c < NodeSize; ++c)
             for (int r = 0; r < NodeSize; ++r) out[r] -= m[NodeSize * c + r] * x[c];
     }
+    /// out -= M^T x (each entry a dot product of a column of M, summed in pairs).
+    EIGEN_ALWAYS_INLINE static void transpose_multiply_subtract(const block_matrix& M, const double* x, double* out) {
+        const double* m = M.data();
+        for (int r = 0; r < NodeSize; ++r) {
+            const double* column = m + NodeSize * r;
+            double even = 0, odd = 0;
+            for (int c = 0; c < NodeSize; c += 2) even += column[c] * x[c], odd += column[c + 1] * x[c + 1];
+            out[r] -= even + odd;
+        }
+    }
 
-    /// b := A^_reduced^-1 b (scaled block forward and back substitution).
+    /// One node of the forward sweeps: z = b_j - C^T z from the top, z = b_j - C z from the bottom (the
+    /// elimination of the neighbour carried in z, skipped at the first node of a sweep), then b_j := D'_j^-1 z.
+    template <bool FromTop>
+    EIGEN_ALWAYS_INLINE void eliminate(Eigen::Index j, const block_matrix* coupling_block, double* data, double* z) const {
+        double* const b = data + NodeSize * j;
+        double v[NodeSize], w[NodeSize];
+        std::copy(b, b + NodeSize, v);
+        if (coupling_block) {
+            if (FromTop)
+                transpose_multiply_subtract(*coupling_block, z, v);
+            else
+                multiply_subtract(*coupling_block, z, v);
+        }
+        multiply(blocks_[static_cast<std::size_t>(2 * j)], v, w);
+        std::copy(w, w + NodeSize, b);
+        std::copy(v, v + NodeSize, z);
+    }
+    /// One node of the back substitution: x_j = b_j - C x_neighbour (b_j holding D'_j^-1 z_j).
+    EIGEN_ALWAYS_INLINE static void substitute(const block_matrix& coupling_block, const double* neighbour, double* x) {
+        double v[NodeSize];
+        std::copy(x, x + NodeSize, v);
+        multiply_subtract(coupling_block, neighbour, v);
+        std::copy(v, v + NodeSize, x);
+    }
+
+    /// b := A_reduced^-1 b, twisted (see the file comment): the sweeps from the top and from the bottom are
+    /// independent of each other, and each step of the loops below advances both, so that the two chains of
+    /// dependent node products (and their memory reads) overlap.
     template <class Vector>
     void solve_reduced(Vector& b) const {
-        // Each sweep carries one 4 x 4 product from node to node (the products with L_jj^-1 do not wait for
-        // the previous node), which halves the chain of dependent operations that bounds a solve's time.
-        b.array() *= scale_.array();
         double* const data = b.data();
+        const Eigen::Index n = nodes_, m = meeting_node(), below = n - 1 - m;  // m nodes above, below >= m below
+        double top[NodeSize] = {}, bottom[NodeSize] = {};
+        const block_matrix* const block = blocks_.data();
+        for (Eigen::Index i = 0; i < below; ++i) {  // top: node i; bottom: node n - 1 - i
+            if (i < m) eliminate<true>(i, i > 0 ? block + 2 * i - 1 : nullptr, data, top);
+            const Eigen::Index j = n - 1 - i;
+            eliminate<false>(j, i > 0 ? block + 2 * j + 1 : nullptr, data, bottom);
+        }
+        {  // the meeting node: x_m = D'_m^-1 (b_m - U_m-1^T z_m-1 - V_m+1^T y_m+1)
+            double* const b_m = data + NodeSize * m;
+            double v[NodeSize];
+            std::copy(b_m, b_m + NodeSize, v);
+            if (m > 0) transpose_multiply_subtract(block[2 * m - 1], top, v);
+            if (below > 0) multiply_subtract(block[2 * m + 1], bottom, v);
+            multiply(block[2 * m], v, b_m);
+        }
+        for (Eigen::Index i = 1; i <= below; ++i) {  // outwards: top x_j = w_j - U_j x_j+1, bottom x_j = u_j - V_j x_j-1
+            if (i <= m) {
+                const Eigen::Index j = m - i;
+                substitute(block[2 * j + 1], data + NodeSize * (j + 1), data + NodeSize * j);
+            }
+            const Eigen::Index j = m + i;
+            substitute_transposed(block[2 * j - 1], data + NodeSize * (j - 1), data + NodeSize * j);
+        }
+    }
+    /// x_j = b_j - C^T x_neighbour.
+    EIGEN_ALWAYS_INLINE static void substitute_transposed(const block_matrix& coupling_block, const double* neighbour, double* x) {
         double v[NodeSize];
-        for (Eigen::Index j = 0; j < nodes_; ++j) {  // L z = b: z_j = L_jj^-1 b_j - (L_jj^-1 W_j-1^T) z_j-1
-            const auto k = static_cast<std::size_t>(j);
-            double* const z = data + NodeSize * j;
-            multiply(blocks_[2 * k], z, v);
-            if (j > 0) multiply_subtract(forward_coupling_[k], z - NodeSize, v);
-            std::copy(v, v + NodeSize, z);
-        }
-        for (Eigen::Index j = nodes_ - 1; j >= 0; --j) {  // L^T x = z: x_j = L_jj^-T z_j - (L_jj^-T W_j) x_j+1
-            const auto k = static_cast<std::size_t>(j);
-            auto x = b.template segment<NodeSize>(NodeSize * j);
-            Eigen::Map<block_vector>(v).noalias() = blocks_[2 * k].transpose().lazyProduct(x);
-            if (j + 1 < nodes_) multiply_subtract(blocks_[2 * k + 1], x.data() + NodeSize, v);
-            x = Eigen::Map<const block_vector>(v);
-        }
-        b.array() *= scale_.array();
+        std::copy(x, x + NodeSize, v);
+        transpose_multiply_subtract(coupling_block, neighbour, v);
+        std::copy(v, v + NodeSize, x);
     }
 
     /// G^_c x^ restricted to the fixed coordinates: the part of the coupling rows that the supports fix.
@@ -212,10 +307,9 @@ private:
     bool factorize_coupling_rows(const sparse_matrix& G);
 
     Eigen::Index nodes_ = 0;
-    std::vector<block_matrix> blocks_;  ///< A^_00, A^_01, A^_11, A^_12, ... (then L_jj^-1 and L_jj^-T W_j)
-    std::vector<block_matrix> forward_coupling_;  ///< L_jj^-1 W_j-1^T (j >= 1; the forward sweep's)
+    std::vector<block_matrix> blocks_;  ///< A^_00, A^_01, A^_11, A^_12, ... (then D'_j^-1, U_j or V_j+1^T)
     std::vector<int> destination_;     ///< A value k -> index into blocks_ (as doubles), -1 if not read
-    Eigen::VectorXd inverse_pivots_, scale_, work_;
+    Eigen::VectorXd scale_, work_;
     std::vector<support> supports_;
     std::ptrdiff_t empty_rows_ = 0;
     std::vector<Eigen::Index> coupling_rows_;
@@ -241,8 +335,6 @@ void block_chain_solver<NodeSize>::analyzePattern(const sparse_matrix& A, const 
                                     std::to_string(A.cols()));
     nodes_ = A.rows() / node_size;
     blocks_.assign(static_cast<std::size_t>(2 * nodes_ - 1), block_matrix::Zero());
-    forward_coupling_.assign(static_cast<std::size_t>(nodes_), block_matrix::Zero());
-    inverse_pivots_.resize(A.rows());
     scale_.resize(A.rows());
     work_.resize(A.rows());
     destination_.assign(static_cast<std::size_t>(A.nonZeros()), -1);
@@ -404,11 +496,16 @@ bool block_chain_solver<NodeSize>::rotate_supports(const sparse_matrix& G) {
         if (j > 0) coupling(j - 1) = (coupling(j - 1) * s.rotation).eval();
         if (j + 1 < nodes_) coupling(j) = (s.rotation.transpose() * coupling(j)).eval();
     }
-    for (support& s : supports_) {  // after every rotation (adjacent supports rotate a block twice)
-        const Eigen::Index j = s.node, m = static_cast<Eigen::Index>(s.rows.size());
+    // the rotated blocks, after every rotation (adjacent supports rotate a block twice) and before any
+    // decoupling (which zeroes rows and columns of a neighbour's coupling block, whose multipliers need them)
+    for (support& s : supports_) {
+        const Eigen::Index j = s.node;
         s.diagonal = diagonal(j);
         s.left = j > 0 ? coupling(j - 1) : block_matrix::Zero();
         s.right = j + 1 < nodes_ ? coupling(j) : block_matrix::Zero();
+    }
+    for (support& s : supports_) {
+        const Eigen::Index j = s.node, m = static_cast<Eigen::Index>(s.rows.size());
         diagonal(j).topRows(m).setZero();
         diagonal(j).leftCols(m).setZero();
         for (Eigen::Index k = 0; k < m; ++k) diagonal(j)(k, k) = 1;
