@@ -476,9 +476,10 @@ public:
         bool increment_small = false;
         double previous_increment = 0;
         bool fresh_growth = false;  // the last correction grew by more than divergence_growth from a fresh matrix
+        q_ = base_q_ + c_stiffness * q_ddot_;
+        q_dot_ = base_q_dot_ + c_damping * q_ddot_;
+        double q_scale = q_.lpNorm<Eigen::Infinity>();  // of the current iterate (the corrections update it)
         for (int iteration = 0;; ++iteration) {
-            q_ = base_q_ + c_stiffness * q_ddot_;
-            q_dot_ = base_q_dot_ + c_damping * q_ddot_;
             const bool need_matrix = !factorization_valid_ ||
                                      (options_.update == jacobian_update::every_iteration && !increment_small);
             if (need_matrix) {
@@ -492,11 +493,10 @@ public:
             ++counters_.force_evaluations;
             problem.constraints(t_next, q_, phi_, constraint_jacobian_);
 
-            // r_1 = M q_dd/(1+alpha) + Phi_q^T lambda - Q - alpha/(1+alpha) (Phi_q^T lambda - Q)_n
-            constraint_force_.noalias() = constraint_jacobian_.transpose() * lambda_;
             problem.mass_times(q_ddot_, mass_acceleration_);
-            residual_ = c_mass * mass_acceleration_ + constraint_force_ - forces_ - (alpha * c_mass) * history_.force_history;
-            result.residual = residual_.lpNorm<Eigen::Infinity>();
+            // with a kept matrix the scaled residual's norm is taken in the same pass
+            const residual_norms norms = evaluate_residual(alpha, c_mass, !need_matrix);
+            result.residual = norms.residual;
             const double constraint_violation = phi_.size() ? phi_.lpNorm<Eigen::Infinity>() : 0.0;
             if (!std::isfinite(result.residual) || !std::isfinite(constraint_violation)) {
                 result.reason = "the residual is not finite";
@@ -530,9 +530,10 @@ public:
                 residual_scale_ = c_stiffness * iteration_matrix_.diagonal().cwiseAbs().cwiseMax(1e-300).cwiseInverse();
                 if (position_scales_.size()) residual_scale_.array() *= position_scales_.array();
             }
-            const double q_scale = q_.lpNorm<Eigen::Infinity>();
             const double tolerance = options_.increment_abs + options_.increment_rel * q_scale;
-            result.scaled_residual = residual_.cwiseProduct(residual_scale_).lpNorm<Eigen::Infinity>();
+            result.scaled_residual = norms.has_scaled && !need_matrix
+                                         ? norms.scaled_residual
+                                         : residual_.cwiseProduct(residual_scale_).lpNorm<Eigen::Infinity>();
             const bool residual_small =
                 result.scaled_residual <= options_.residual_abs + options_.residual_rel * q_scale &&
                 constraint_violation <= options_.constraint_tolerance;
@@ -546,14 +547,11 @@ public:
             }
             constraint_residual_ = phi_ / c_stiffness;
             solver_.solve(constraint_jacobian_, residual_, constraint_residual_, delta_q_ddot_, delta_lambda_);
-            q_ddot_ -= delta_q_ddot_;
             lambda_ -= delta_lambda_;
             ++result.iterations;
             ++counters_.newton_iterations;
-            // the correction in the norm hht_options::correction
-            const double correction = position_scales_.size()
-                                          ? delta_q_ddot_.cwiseProduct(position_scales_).lpNorm<Eigen::Infinity>()
-                                          : delta_q_ddot_.lpNorm<Eigen::Infinity>();
+            double next_q_scale = 0;  // ||q||_inf of the corrected iterate (the tests below use the current one's)
+            const double correction = correct_iterate(c_stiffness, c_damping, next_q_scale);
             result.increment = c_stiffness * correction;
             if (!std::isfinite(result.increment)) {
                 result.reason = "the Newton increment is not finite";
@@ -572,9 +570,7 @@ public:
             // was small and the residual that produced it was small (the new residual is smaller still), or
             // the correction reached round-off.
             const bool at_round_off = iteration > 0 && result.increment <= round_off_factor * q_scale;
-            if (error_small || (increment_small && residual_small) || at_round_off) {
-                q_ = base_q_ + c_stiffness * q_ddot_;
-                q_dot_ = base_q_dot_ + c_damping * q_ddot_;
+            if (error_small || (increment_small && residual_small) || at_round_off) {  // (q_, q_dot_ corrected)
                 problem.mass_times(q_ddot_, mass_acceleration_);
                 result.converged = true;
                 break;
@@ -598,6 +594,7 @@ public:
                 (result.increment > options_.contraction_limit * previous_increment || iteration >= 3))
                 factorization_valid_ = false;
             previous_increment = result.increment;
+            q_scale = next_q_scale;
         }
         if (!result.converged) {
             factorization_valid_ = false;
@@ -628,6 +625,60 @@ public:
     void advance(const Problem& problem, dynamic_state<double>& state, double h) { advance_impl(problem, state, h, 0); }
 
 private:
+    /// The norms of r_1 that evaluate_residual() takes in its pass (scaled_residual only if asked for).
+    struct residual_norms {
+        double residual = 0, scaled_residual = 0;
+        bool has_scaled = false;
+    };
+    /// residual_ := r_1 = M q_dd/(1+alpha) + Phi_q^T lambda - Q - alpha/(1+alpha) (Phi_q^T lambda - Q)_n, with
+    /// mass_acceleration_ = M q_dd and forces_ = Q of the iterate, in one pass that also takes its norm and,
+    /// with `scaled`, ||residual_scale_ . r_1||_inf (a norm is not finite if an entry is not). Phi_q^T lambda
+    /// is summed column by column of Phi_q where it has entries, as the sparse product would, so r_1 is the
+    /// very sum the whole-vector expression gave.
+    residual_norms evaluate_residual(double alpha, double c_mass, bool scaled) {
+        const Eigen::Index n = forces_.size();
+        residual_.resize(n);
+        scaled = scaled && residual_scale_.size() == n;
+        const double c_history = alpha * c_mass;
+        const double *mass = mass_acceleration_.data(), *force = forces_.data(), *history = history_.force_history.data(),
+                     *scale = residual_scale_.data();
+        double* const out = residual_.data();
+        double largest = 0, largest_scaled = 0, poison = 0;  // poison: 0 unless an entry is NaN or infinite
+        for (Eigen::Index i = 0; i < n; ++i) {
+            double constraint_force = 0;
+            for (sparse_matrix::InnerIterator it(constraint_jacobian_, i); it; ++it)
+                constraint_force += it.value() * lambda_(it.row());
+            const double r = c_mass * mass[i] + constraint_force - force[i] - c_history * history[i];
+            out[i] = r;
+            poison += r * 0.0;
+            largest = std::max(largest, std::abs(r));
+            if (scaled) largest_scaled = std::max(largest_scaled, std::abs(r * scale[i]));
+        }
+        return {largest + poison, largest_scaled + poison, scaled};
+    }
+    /// q_dd -= the Newton correction, and q, q_dot of the corrected iterate (the HHT update), in one pass.
+    /// Returns the correction's norm in hht_options::correction (not finite if an entry is not) and sets
+    /// q_scale to ||q||_inf of the corrected iterate.
+    double correct_iterate(double c_stiffness, double c_damping, double& q_scale) {
+        const Eigen::Index n = q_ddot_.size();
+        const double *delta = delta_q_ddot_.data(), *base = base_q_.data(), *base_dot = base_q_dot_.data(),
+                     *weight = position_scales_.size() ? position_scales_.data() : nullptr;
+        double *q_ddot = q_ddot_.data(), *q = q_.data(), *q_dot = q_dot_.data();
+        double largest = 0, largest_q = 0, poison = 0;
+        for (Eigen::Index i = 0; i < n; ++i) {
+            const double d = delta[i], a = q_ddot[i] - d;
+            q_ddot[i] = a;
+            q[i] = base[i] + c_stiffness * a;
+            q_dot[i] = base_dot[i] + c_damping * a;
+            largest_q = std::max(largest_q, std::abs(q[i]));
+            const double c = weight ? d * weight[i] : d;
+            poison += c * 0.0;
+            largest = std::max(largest, std::abs(c));
+        }
+        q_scale = largest_q;
+        return largest + poison;
+    }
+
     /// The weights of the correction norm (hht_options::correction) for the problem's current topology.
     template <class Problem>
     void set_position_scales(const Problem& problem) {
@@ -867,7 +918,7 @@ private:
     sparse_matrix iteration_matrix_, constraint_jacobian_;
     vector factorized_constraints_;  ///< constraint_jacobian_'s values at the last factorisation
     vector forces_, phi_, gamma_rhs_, q_, q_dot_, q_ddot_, lambda_, base_q_, base_q_dot_, residual_,
-        constraint_residual_, constraint_force_, mass_acceleration_, delta_q_ddot_, delta_lambda_, residual_scale_;
+        constraint_residual_, mass_acceleration_, delta_q_ddot_, delta_lambda_, residual_scale_;
 };
 
 }  // namespace aancf
