@@ -45,6 +45,7 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -413,7 +414,7 @@ public:
         for (std::size_t i = 0; i < elements_.size(); ++i) {
             const Eigen::Map<const Eigen::Matrix<scalar, dim, 4>> nodal(v.data() + node_dofs * i);
             Eigen::Map<Eigen::Matrix<scalar, dim, 4>> result(out.data() + node_dofs * i);
-            result.noalias() += nodal * element_mass_blocks_[i];  // (M_e (x) I2) e = E m_e (m_e symmetric)
+            result.noalias() += nodal * element_mass_block(i);  // (M_e (x) I2) e = E m_e (m_e symmetric)
         }
         for (const auto& m : point_masses_) {
             const std::size_t j = *mesh_.index_of(m.node_id);
@@ -529,7 +530,7 @@ public:
         for (std::size_t i = 0; i < elements_.size(); ++i)
             for (int k = 0; k < 4; ++k)
                 for (int l = 0; l < 4; ++l)
-                    h += element_mass_blocks_[i](k, l) * cross(q.template segment<dim>(node_dofs * i + dim * k),
+                    h += element_mass_block(i)(k, l) * cross(q.template segment<dim>(node_dofs * i + dim * k),
                                                                q_dot.template segment<dim>(node_dofs * i + dim * l));
         for (const auto& mass : point_masses_) {
             const Eigen::Index j = static_cast<Eigen::Index>(node_dofs * *mesh_.index_of(mass.node_id));
@@ -752,7 +753,7 @@ private:
 
     /// Ae += c_M M_e (M_e = m_e (x) I_dim, THEORY.md section 1).
     void add_element_mass(std::size_t i, scalar c_M, typename Element::matrix8& Ae) const {
-        const auto& m = element_mass_blocks_[i];
+        const auto& m = element_mass_block(i);
         for (int c = 0; c < 4; ++c)
             for (int r = 0; r < 4; ++r) {
                 const scalar v = c_M * m(r, c);
@@ -818,13 +819,14 @@ private:
 
         // mass blocks and gravity (the iteration matrix's chain pattern is built on demand)
         gravity_force_.setZero(n);
-        element_mass_blocks_.clear();
+        mass_blocks_.clear();
+        element_mass_block_index_.clear();
         for (std::size_t i = 0; i < elements_.size(); ++i) {
             const auto Me = elements_[i].mass_matrix();
             Eigen::Matrix<scalar, 4, 4> block;
             for (int c = 0; c < 4; ++c)
                 for (int r = 0; r < 4; ++r) block(r, c) = Me(dim * r, dim * c);
-            element_mass_blocks_.push_back(block);
+            element_mass_block_index_.push_back(mass_block_index(block));
             gravity_force_.template segment<element_dofs>(node_dofs * i) += elements_[i].gravity_force(gravity_);
         }
         for (const auto& m : point_masses_) {
@@ -895,7 +897,25 @@ private:
     // caches of the current topology (rebuild())
     std::vector<Element> elements_;
     sparse_matrix constraint_pattern_;
-    std::vector<Eigen::Matrix<scalar, 4, 4>> element_mass_blocks_;  ///< the scalar 4 x 4 factor of each M_e
+    /// The distinct scalar 4 x 4 factors of the elements' M_e, and which is each element's: elements of equal
+    /// length and section share one (a uniform mesh has one, a mesh made by division a few), so that
+    /// mass_times(), which runs in every Newton iteration, reads 4 B per element where a block per element
+    /// took 128.
+    std::vector<Eigen::Matrix<scalar, 4, 4>> mass_blocks_;
+    std::vector<std::uint32_t> element_mass_block_index_;
+    const Eigen::Matrix<scalar, 4, 4>& element_mass_block(std::size_t i) const {
+        return mass_blocks_[element_mass_block_index_[i]];
+    }
+    /// The index of `block` in mass_blocks_, which it joins if it is not there: looked for among the first
+    /// 64 distinct blocks and the last one (a mesh with more distinct lengths, a graded one, shares less).
+    std::uint32_t mass_block_index(const Eigen::Matrix<scalar, 4, 4>& block) {
+        const std::size_t searched = std::min<std::size_t>(mass_blocks_.size(), 64);
+        for (std::size_t k = 0; k < searched; ++k)
+            if (mass_blocks_[k] == block) return static_cast<std::uint32_t>(k);
+        if (!mass_blocks_.empty() && mass_blocks_.back() == block) return static_cast<std::uint32_t>(mass_blocks_.size() - 1);
+        mass_blocks_.push_back(block);
+        return static_cast<std::uint32_t>(mass_blocks_.size() - 1);
+    }
     std::vector<constraint_block> constraint_blocks_;
     Eigen::Index constraint_rows_ = 0;
     vector gravity_force_;
