@@ -424,11 +424,11 @@ void block_chain_solver<NodeSize>::factorize(const sparse_matrix& A, const spars
 
 template <int NodeSize>
 void block_chain_solver<NodeSize>::solve(const sparse_matrix& /*G*/, const vector& f, const vector& g, vector& x, vector& y) {
-    const Eigen::Index n = f.size();
-    x.resize(n);
+    // x is solved for in place (x may be f itself: then f is copied first)
+    const vector& rhs = &x == &f ? (work_ = f) : f;
+    x = rhs;
     y.resize(g.size());
     // right-hand side in rotated coordinates, the fixed coordinates moved to it
-    work_ = f;
     for (support& s : supports_) {
         const auto m = static_cast<Eigen::Index>(s.rows.size());
         s.fixed.setZero();  // R^T x^_fixed = g_j (forward substitution, R upper triangular)
@@ -437,32 +437,32 @@ void block_chain_solver<NodeSize>::solve(const sparse_matrix& /*G*/, const vecto
             for (Eigen::Index p = 0; p < k; ++p) v -= s.r_factor(p, k) * s.fixed(p);
             s.fixed(k) = v / s.r_factor(k, k);
         }
-        work_.segment<NodeSize>(NodeSize * s.node) = s.rotation.transpose() * f.segment<NodeSize>(NodeSize * s.node);
+        x.segment<NodeSize>(NodeSize * s.node) = s.rotation.transpose() * rhs.segment<NodeSize>(NodeSize * s.node);
     }
     for (const support& s : supports_) {
         const Eigen::Index j = s.node;
-        work_.segment<NodeSize>(NodeSize * j).noalias() -= s.diagonal * s.fixed;
-        if (j > 0) work_.segment<NodeSize>(NodeSize * (j - 1)).noalias() -= s.left * s.fixed;
-        if (j + 1 < nodes_) work_.segment<NodeSize>(NodeSize * (j + 1)).noalias() -= s.right.transpose() * s.fixed;
+        x.segment<NodeSize>(NodeSize * j).noalias() -= s.diagonal * s.fixed;
+        if (j > 0) x.segment<NodeSize>(NodeSize * (j - 1)).noalias() -= s.left * s.fixed;
+        if (j + 1 < nodes_) x.segment<NodeSize>(NodeSize * (j + 1)).noalias() -= s.right.transpose() * s.fixed;
     }
-    for (const support& s : supports_) work_.segment(NodeSize * s.node, static_cast<Eigen::Index>(s.rows.size())).setZero();
+    for (const support& s : supports_) x.segment(NodeSize * s.node, static_cast<Eigen::Index>(s.rows.size())).setZero();
     if (!coupling_rows_.empty()) {
         coupling_rhs_ = coupling_rows_hat_fixed(g);  // G^_c,fixed a - g_c
-        solve_reduced(work_);
-        coupling_rhs_.noalias() += coupling_free_ * work_;
+        solve_reduced(x);
+        coupling_rhs_.noalias() += coupling_free_ * x;
         coupling_multipliers_ = coupling_schur_.solve(coupling_rhs_);
-        work_.noalias() -= coupling_solutions_ * coupling_multipliers_;
+        x.noalias() -= coupling_solutions_ * coupling_multipliers_;
     } else {
-        solve_reduced(work_);
+        solve_reduced(x);
     }
-    for (const support& s : supports_) work_.segment<NodeSize>(NodeSize * s.node) += s.fixed;  // x^ (rotated)
+    for (const support& s : supports_) x.segment<NodeSize>(NodeSize * s.node) += s.fixed;  // x^ (rotated)
     // multipliers from the fixed rows: R y = (f^ - A^ x^ - G^_c^T y_c)_fixed
     for (support& s : supports_) {
         const Eigen::Index j = s.node, m = static_cast<Eigen::Index>(s.rows.size());
-        block_vector r = s.rotation.transpose() * f.segment<NodeSize>(NodeSize * j);
-        r.noalias() -= s.diagonal * work_.segment<NodeSize>(NodeSize * j);
-        if (j > 0) r.noalias() -= s.left.transpose() * work_.segment<NodeSize>(NodeSize * (j - 1));
-        if (j + 1 < nodes_) r.noalias() -= s.right * work_.segment<NodeSize>(NodeSize * (j + 1));
+        block_vector r = s.rotation.transpose() * rhs.segment<NodeSize>(NodeSize * j);
+        r.noalias() -= s.diagonal * x.segment<NodeSize>(NodeSize * j);
+        if (j > 0) r.noalias() -= s.left.transpose() * x.segment<NodeSize>(NodeSize * (j - 1));
+        if (j + 1 < nodes_) r.noalias() -= s.right * x.segment<NodeSize>(NodeSize * (j + 1));
         if (!coupling_rows_.empty())
             r.noalias() -= coupling_hat_.middleCols<NodeSize>(NodeSize * j).transpose() * coupling_multipliers_;
         for (Eigen::Index k = m - 1; k >= 0; --k) {  // R y_j = r (back substitution)
@@ -473,8 +473,8 @@ void block_chain_solver<NodeSize>::solve(const sparse_matrix& /*G*/, const vecto
     }
     for (std::size_t k = 0; k < coupling_rows_.size(); ++k)
         y(coupling_rows_[k]) = coupling_multipliers_(static_cast<Eigen::Index>(k));
-    x = work_;
-    for (const support& s : supports_) x.segment<NodeSize>(NodeSize * s.node) = s.rotation * work_.segment<NodeSize>(NodeSize * s.node);
+    for (const support& s : supports_)
+        x.segment<NodeSize>(NodeSize * s.node) = (s.rotation * x.segment<NodeSize>(NodeSize * s.node)).eval();
 }
 
 template <int NodeSize>
