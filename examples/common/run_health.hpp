@@ -17,7 +17,7 @@
 ///   uniform 6-72 elements: energy error below 1e-4; adaptive plain merge: 0.134 at most (its merges' energy
 ///   jumps, the paper's Fig. 13), at most 3 changes in any 100 steps; continuity merge: 0.0008, 2 changes.
 ///   Undamped (--damping 0) adaptive plain merge: energy error 0.25 exceeded at 0.41 s, 20 changes in 100
-///   steps at 0.76 s; it fails at 1.53 s after 25,971 changes. Hence 0.25 and 0.2 changes per step.
+///   steps at 0.76 s; it fails at 1.83 s after 29,494 changes. Hence 0.25 and 0.2 changes per step.
 /// A monitor that is exceeded warns once through the diagnostics sink (aancf/diagnostics.hpp) and is
 /// recorded in run.json ("health"); with --strict the run stops with status "unhealthy".
 ///

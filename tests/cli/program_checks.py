@@ -292,9 +292,10 @@ def taut_pulse(program, out):
 def health(program, out):
     """The paper's benchmark stays healthy under --strict (uniform 6, adaptive with both merges, 3 s); the
     undamped adaptive plain-merge run is flagged: --strict stops it with status "unhealthy" (exit 3) at the
-    first merge that breaks the energy balance (0.41 s; it fails on its own at 1.53 s after 25,971 mesh
-    changes), and without --strict it warns on stderr and in run.json, the churn monitor too by 1 s (measured
-    from 0.76 s; when the churn of this undamped run starts depends on the last digits of its Newton
+    first merge that breaks the energy balance (0.41 s; it fails on its own at 1.83 s after 29,494 mesh
+    changes, at 1.53 s after 25,971 before the Newton start's shorter fits after a mesh change), and
+    without --strict it warns on stderr and in run.json, the churn monitor too by 1 s (measured from
+    0.76 s; when the churn of this undamped run starts depends on the last digits of its Newton
     iterates: it moved from 0.76 s to 0.89 s when Newton's tolerance was restated in the position norm, and
     back to 0.76 s with the quadratic and fitted Newton starts)."""
     for name, args, worst in (("uniform6", ["--elements", "6"], 1e-3),
