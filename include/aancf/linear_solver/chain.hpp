@@ -123,7 +123,7 @@ private:
     bool rotate_supports(const sparse_matrix& G);
 
     /// Scales by the diagonal and factorises the chain in place, twisted (see the file comment): the inverse
-    /// pivot blocks D'_j^-1 in the diagonal blocks, U_j (j < m) and V_j+1 (j >= m) in the coupling blocks.
+    /// pivot blocks D'_j^-1 in the diagonal blocks, U_j (j < m) and V_j+1^T (j >= m) in the coupling blocks.
     /// False if a pivot is not positive (to pivot_tolerance) or not finite.
     bool scale_and_factorize() {
         for (Eigen::Index j = 0; j < nodes_; ++j) {
