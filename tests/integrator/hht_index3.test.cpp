@@ -763,8 +763,8 @@ TEST_CASE("the quadratic and fitted Newton starts save iterations and factorisat
     // The paper's benchmark on 36 elements for 1 s (4000 steps of 2.5e-4 s), modified Newton at the default
     // tolerances: with the linear start only, with the parabola added (hht_options::quadratic_predictor), and
     // with the fitted guess added too (hht_options::fitted_predictor, the default), all three against a run
-    // converged far below the tolerance (full Newton, 1e-15). Measured: 6973, 6023 and 5675 Newton iterations,
-    // 341, 238 and 215 factorisations, and 1.31e-8, 1.49e-8 and 2.85e-8 m in the largest position error at the
+    // converged far below the tolerance (full Newton, 1e-15). Measured: 6973, 6033 and 5668 Newton iterations,
+    // 341, 237 and 213 factorisations, and 1.31e-8, 1.37e-8 and 2.61e-8 m in the largest position error at the
     // end. All stop at the same tolerance, so the error a step leaves is about the tolerance; the fitted start
     // errs the same way from step to step, so its steps' errors add up more coherently. The bounds: 8 % fewer
     // iterations and 20 % fewer factorisations for the parabola, fewer still with the fit; position errors

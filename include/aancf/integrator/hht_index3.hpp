@@ -159,9 +159,9 @@ struct hht_options {
     /// against 46 and 2, on 1e4 40 against 43; over 100 steps on 1e5, 225 and 15 against 249 and 16; on 1e3
     /// over 400 steps 508 against 566; on 36 elements over 1 s (4000 steps) 5682 and 213 against 6022 and 236
     /// (these without the shorter fits of the first two steps, below, which make them 48 and 0 on 1e5 elements,
-    /// 40 and 0 on 3e4, and 5674 and 213 on 36 elements over 1 s).
+    /// 40 and 0 on 3e4, and 5668 and 211 on 36 elements over 1 s).
     /// The Newton error it leaves is about twice the other starts' at the same tolerance, as its start errs the
-    /// same way from step to step: 2.9e-8 m against 1.5e-8 m at the end of that second on 36 elements, and
+    /// same way from step to step: 2.6e-8 m against 1.4e-8 m at the end of that second on 36 elements, and
     /// 5.7e-8 against 3.9e-8 m at worst over it (increment_abs; without the shorter fits), 1/9 of the time-step
     /// error. Global choice only
     /// (hht_options::predictor).
