@@ -912,7 +912,8 @@ private:
         const std::size_t searched = std::min<std::size_t>(mass_blocks_.size(), 64);
         for (std::size_t k = 0; k < searched; ++k)
             if (mass_blocks_[k] == block) return static_cast<std::uint32_t>(k);
-        if (!mass_blocks_.empty() && mass_blocks_.back() == block) return static_cast<std::uint32_t>(mass_blocks_.size() - 1);
+        if (mass_blocks_.size() > searched && mass_blocks_.back() == block)
+            return static_cast<std::uint32_t>(mass_blocks_.size() - 1);
         mass_blocks_.push_back(block);
         return static_cast<std::uint32_t>(mass_blocks_.size() - 1);
     }

@@ -237,28 +237,33 @@ private:
         }
     }
 
+    /// out -= C^T x (Transposed) or C x: a coupling block is read transposed by the sweep from the top and
+    /// the back substitution of the bottom half, as it is by the other two.
+    template <bool Transposed>
+    EIGEN_ALWAYS_INLINE static void coupling_subtract(const block_matrix& C, const double* x, double* out) {
+        if (Transposed)
+            transpose_multiply_subtract(C, x, out);
+        else
+            multiply_subtract(C, x, out);
+    }
     /// One node of the forward sweeps: z = b_j - C^T z from the top, z = b_j - C z from the bottom (the
     /// elimination of the neighbour carried in z, skipped at the first node of a sweep), then b_j := D'_j^-1 z.
-    template <bool FromTop>
+    template <bool Transposed>
     EIGEN_ALWAYS_INLINE void eliminate(Eigen::Index j, const block_matrix* coupling_block, double* data, double* z) const {
         double* const b = data + NodeSize * j;
         double v[NodeSize], w[NodeSize];
         std::copy(b, b + NodeSize, v);
-        if (coupling_block) {
-            if (FromTop)
-                transpose_multiply_subtract(*coupling_block, z, v);
-            else
-                multiply_subtract(*coupling_block, z, v);
-        }
+        if (coupling_block) coupling_subtract<Transposed>(*coupling_block, z, v);
         multiply(blocks_[static_cast<std::size_t>(2 * j)], v, w);
         std::copy(w, w + NodeSize, b);
         std::copy(v, v + NodeSize, z);
     }
-    /// One node of the back substitution: x_j = b_j - C x_neighbour (b_j holding D'_j^-1 z_j).
+    /// One node of the back substitution: x_j = b_j - C x_neighbour (b_j holding D'_j^-1 z_j), or C^T.
+    template <bool Transposed>
     EIGEN_ALWAYS_INLINE static void substitute(const block_matrix& coupling_block, const double* neighbour, double* x) {
         double v[NodeSize];
         std::copy(x, x + NodeSize, v);
-        multiply_subtract(coupling_block, neighbour, v);
+        coupling_subtract<Transposed>(coupling_block, neighbour, v);
         std::copy(v, v + NodeSize, x);
     }
 
@@ -280,25 +285,18 @@ private:
             double* const b_m = data + NodeSize * m;
             double v[NodeSize];
             std::copy(b_m, b_m + NodeSize, v);
-            if (m > 0) transpose_multiply_subtract(block[2 * m - 1], top, v);
-            if (below > 0) multiply_subtract(block[2 * m + 1], bottom, v);
+            if (m > 0) coupling_subtract<true>(block[2 * m - 1], top, v);
+            if (below > 0) coupling_subtract<false>(block[2 * m + 1], bottom, v);
             multiply(block[2 * m], v, b_m);
         }
         for (Eigen::Index i = 1; i <= below; ++i) {  // outwards: top x_j = w_j - U_j x_j+1, bottom x_j = u_j - V_j x_j-1
             if (i <= m) {
                 const Eigen::Index j = m - i;
-                substitute(block[2 * j + 1], data + NodeSize * (j + 1), data + NodeSize * j);
+                substitute<false>(block[2 * j + 1], data + NodeSize * (j + 1), data + NodeSize * j);
             }
             const Eigen::Index j = m + i;
-            substitute_transposed(block[2 * j - 1], data + NodeSize * (j - 1), data + NodeSize * j);
+            substitute<true>(block[2 * j - 1], data + NodeSize * (j - 1), data + NodeSize * j);
         }
-    }
-    /// x_j = b_j - C^T x_neighbour.
-    EIGEN_ALWAYS_INLINE static void substitute_transposed(const block_matrix& coupling_block, const double* neighbour, double* x) {
-        double v[NodeSize];
-        std::copy(x, x + NodeSize, v);
-        transpose_multiply_subtract(coupling_block, neighbour, v);
-        std::copy(v, v + NodeSize, x);
     }
 
     /// G^_c x^ restricted to the fixed coordinates: the part of the coupling rows that the supports fix.
