@@ -19,7 +19,7 @@
 ///
 /// Policies may keep state (the estimator and the marker are held by value and called non-const). The
 /// driver's own state (step count, last check, how each element was made) is adaptive_driver_state; with the
-/// policies' states (policy_state.hpp) it is what a checkpoint saves (set_state, save_policies, load_policies).
+/// policies' states (policy_state.hpp) it is what a checkpoint saves (set_state, save_state, load_state).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
