@@ -16,9 +16,9 @@ aancf_add_bench(stepper_bench stepper_bench.cpp aancf::cholmod)  # HHT-I3 on the
 find_package(CLI11 CONFIG QUIET)
 if(TARGET CLI11::CLI11 AND TARGET aancf_falling_cable_model AND TARGET aancf_taut_pulse_model)  # the examples' models
   aancf_add_bench(adapt_lab adapt_lab.cpp aancf_falling_cable_model aancf_taut_pulse_model)  # one run of the accuracy-per-cost runner
-  # error against cost of uniform, graded and adaptive meshes (issue 7; docs/RESULTS.md)
+  # error against cost of uniform, graded and adaptive meshes (docs/RESULTS.md)
   aancf_add_bench(accuracy_per_cost accuracy_per_cost.cpp aancf_falling_cable_model aancf_taut_pulse_model)
-  # the spatial cable against the planar one, side by side, and the spatial benchmarks S1-S3 (issue 9)
+  # the spatial cable against the planar one, side by side, and the spatial benchmarks S1-S3 (docs/SPATIAL.md)
   aancf_add_bench(spatial_bench spatial_bench.cpp aancf_falling_cable_model)
   if(TARGET accuracy_per_cost)
     target_compile_definitions(accuracy_per_cost PRIVATE "AANCF_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")

@@ -1,4 +1,4 @@
-// accuracy_per_cost: the accuracy-per-cost benchmark of issue 7 (docs/RESULTS.md shows its output).
+// accuracy_per_cost: the accuracy-per-cost benchmark (docs/RESULTS.md shows its output).
 //
 //   accuracy_per_cost [--case falling|pulse|both] [--repeats 3] [--out out/accuracy_per_cost] [--quick]
 //
@@ -7,7 +7,7 @@
 // meshes, graded meshes, the paper's adaptive policies and the library's estimators and markers over a range
 // of tolerances. Wall times are of the integration alone, measured `repeats` times with the runs interleaved
 // (one pass over all runs, then the next), and the median is reported. It writes accuracy_per_cost.csv, a
-// markdown table (accuracy_per_cost.md) with each run's equivalent uniform mesh and the targets of issue 7,
+// markdown table (accuracy_per_cost.md) with each run's equivalent uniform mesh and the accuracy-per-cost targets,
 // and, with /usr/bin/python3 and matplotlib, the two accuracy-per-cost fronts (error against time-averaged
 // elements and against wall time) as PNG figures (bench/plot_accuracy_per_cost.py).
 #include <CLI/CLI.hpp>
@@ -193,7 +193,7 @@ double equivalent_uniform(const std::vector<std::pair<double, double>>& uniform_
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"accuracy_per_cost: error against cost of uniform, graded and adaptive meshes (issue 7)"};
+    CLI::App app{"accuracy_per_cost: error against cost of uniform, graded and adaptive meshes"};
     std::string which = "both", out = "out/accuracy_per_cost";
     int repeats = 3;
     bool quick = false;
@@ -278,7 +278,7 @@ int main(int argc, char** argv) {
                   << number(r.average_elements / equivalent) << " | " << r.mesh_changes << " | "
                   << number(100 * check_share, 2) << " % |\n";
         }
-        // the targets of issue 7: each named uniform mesh's error with at most the elements ratio and the time
+        // the targets: each named uniform mesh's error with at most the elements ratio and the time
         // ratio, by the recommended preset at some tolerance
         table << "\nTargets (issue 7): the recommended preset reaching a uniform mesh's error with at most the "
                  "element and time ratios given (time-averaged elements; median wall times of this run):\n\n"

@@ -1,5 +1,5 @@
-// The spatial cable (issue 9, docs/SPATIAL.md) against the planar one, measured side by side in one run, and the
-// spatial benchmarks S1-S3 of the issue on the falling_cable model:
+// The spatial cable (docs/SPATIAL.md) against the planar one, measured side by side in one run, and the
+// spatial benchmarks S1-S3 (docs/SPATIAL.md section 4) on the falling_cable model:
 //   cost       - the element kernel the HHT iteration matrix is built from (forces and the symmetric tangent),
 //                ns per element, planar and spatial batches interleaved, median over repeats; and the whole
 //                stepper on the paper's benchmark (clamped, 36 elements, 0.5 s; the spatial run stays in the

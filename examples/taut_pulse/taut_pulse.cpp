@@ -1,4 +1,4 @@
-/// taut_pulse: a transverse pulse on a pre-stretched cable (issue 7; taut_pulse_model.hpp) from the command
+/// taut_pulse: a transverse pulse on a pre-stretched cable (taut_pulse_model.hpp) from the command
 /// line, with the mesh, adaptivity, integrator and output options of falling_cable (the shared layer in
 /// examples/common/; docs/PARAMETERS.md lists every option).
 ///

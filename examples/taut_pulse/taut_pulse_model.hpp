@@ -1,6 +1,6 @@
 #pragma once
 /// @file taut_pulse_model.hpp
-/// A transverse pulse on a taut cable (issue 7, the accuracy-per-cost benchmark's second case) as a program
+/// A transverse pulse on a taut cable (the accuracy-per-cost benchmark's second case) as a program
 /// model (examples/common/program.hpp): a localised feature that travels, where no fixed mesh suits.
 ///
 /// The cable: unstretched length L = 3 m, E = 2e9 Pa, d = 0.01 m, rho = 7800 kg/m^3, Kelvin-Voigt

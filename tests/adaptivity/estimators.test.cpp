@@ -411,7 +411,7 @@ TEST_CASE("look_ahead: the prediction from the rates averaged since the last che
     CHECK(((*record.seen)[7] - (q3 + tau * v)).norm() <= 1e-11 * q3.norm());
 }
 
-// --- The curvature estimators on the spatial cable (issue 9): kappa the curvature vector ---------------------
+// --- The curvature estimators on the spatial cable (THEORY.md section 7): kappa the curvature vector ---------
 
 namespace {
 

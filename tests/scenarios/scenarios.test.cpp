@@ -1,4 +1,4 @@
-// The scenarios that ship with aancf-run (examples/scenarios/, issue 8), each run through the program and
+// The scenarios that ship with aancf-run (examples/scenarios/, docs/SCENARIOS.md), each run through the program and
 // checked against an independent reference computed here: the extensible elastica (shooting with Boost.Odeint's
 // Dormand-Prince 5(4) at 1e-13), Euler-Bernoulli frequencies, Irvine's elastic catenary, the compound pendulum,
 // and the programs falling_cable and taut_pulse; in space (cable.dim = 3) the planar references turned onto a

@@ -1,4 +1,4 @@
-// Tests of the spatial (3D) ANCF cable (issue 9; THEORY.md section 7): the element (exact tangents against
+// Tests of the spatial (3D) ANCF cable (THEORY.md section 7): the element (exact tangents against
 // finite differences for every policy and both damping forms, rigid motions, objective against global-rate
 // damping, exact mass and gravity, planar data giving the planar element's numbers), and the assembled
 // problem and stepper (a 3D run that stays in a plane equals the 2D run). One translation unit for all 3D
@@ -619,7 +619,7 @@ TEST_CASE("A 3D run in a plane equals the 2D run: the paper's adaptive benchmark
 }
 
 // ------------------------------------------------------------------------------------------------------------
-// The spatial benchmarks of issue 9 on the falling_cable model (examples/falling_cable/falling_cable_model.hpp).
+// The spatial benchmarks S1-S3 (docs/SPATIAL.md section 4) on the falling_cable model (examples/falling_cable/falling_cable_model.hpp).
 
 #include "falling_cable_model.hpp"
 
@@ -681,7 +681,7 @@ TEST_CASE("S3 (pinned, undamped, v_z = V s/L): angular momentum about the vertic
     // Gravity (along -y) and the pin force (through the pin) exert no moment about the vertical axis through the
     // pin, and the internal forces none at all (they are rotation-invariant), so H_y is constant. HHT-alpha on
     // an index-3 system keeps it to the Newton tolerance per step (relative 3e-12 of the increments), far below
-    // the issue's 1e-6 relative over the run.
+    // the 1e-6 relative over the run that this test allows.
     double drift = 0, energy_error = 0, peak = 0, out_of_plane = 0;
     for (const auto& s : run) {
         drift = std::max(drift, std::abs(s.angular_momentum(1) - H0) / std::abs(H0));

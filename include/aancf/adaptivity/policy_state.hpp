@@ -1,7 +1,7 @@
 #pragma once
 /// @file policy_state.hpp
 /// The optional state requirement of the adaptivity policies (estimators, markers), for checkpoints and
-/// bit-exact restarts (issue 11; docs/CHECKPOINT.md). A policy that keeps anything between checks that
+/// bit-exact restarts (docs/CHECKPOINT.md). A policy that keeps anything between checks that
 /// decides a later check's result (look_ahead: the last check's state) provides both
 ///
 ///     void save_state(aancf::state_writer& out) const;   // everything that decides its future

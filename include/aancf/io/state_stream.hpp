@@ -1,6 +1,6 @@
 #pragma once
 /// @file state_stream.hpp
-/// A binary stream of the values a checkpoint holds (issue 11; docs/CHECKPOINT.md): every number is written
+/// A binary stream of the values a checkpoint holds (docs/CHECKPOINT.md): every number is written
 /// bitwise in little-endian byte order (a double as its 64-bit pattern, so a restart gets the very same
 /// value), a size or count as an unsigned 64-bit integer, a vector as its length and then its elements.
 /// The reader checks every read against the bytes that remain, and every length against what such a

@@ -82,7 +82,7 @@ public:
         return line_mesh(s);
     }
 
-    /// A mesh as it was saved (a checkpoint, issue 11): its nodes with their ids, the next id to give and its
+    /// A mesh as it was saved (a checkpoint, docs/CHECKPOINT.md): its nodes with their ids, the next id to give and its
     /// topology version, so that ids and versions continue as they would have. Throws std::invalid_argument
     /// unless there are at least two nodes, their coordinates are finite and strictly increasing, and their
     /// ids are distinct and below next_id.
