@@ -280,7 +280,7 @@ int main(int argc, char** argv) {
         }
         // the targets: each named uniform mesh's error with at most the elements ratio and the time
         // ratio, by the recommended preset at some tolerance
-        table << "\nTargets (issue 7): the recommended preset reaching a uniform mesh's error with at most the "
+        table << "\nTargets: the recommended preset reaching a uniform mesh's error with at most the "
                  "element and time ratios given (time-averaged elements; median wall times of this run):\n\n"
               << "| target | uniform error [m] | best recommended run | its elements | elements ratio | its wall | "
                  "time ratio | met |\n|---|---|---|---|---|---|---|---|\n";
