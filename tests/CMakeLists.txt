@@ -381,3 +381,11 @@ foreach(_case IN ITEMS
             "-DINCLUDES=${_aancf_policy_includes}" "-DDEFINE=${_define}" "-DMESSAGE=${_message}"
             -P "${CMAKE_CURRENT_SOURCE_DIR}/adaptivity/policy_checks/expect_compile_error.cmake")
 endforeach()
+
+# --- The theory the code cites is in the repository ------------------------------------------------------
+# Every "THEORY.md section N[.M]" citation resolves to a heading of docs/THEORY.md, nothing points outside the
+# checkout for it, and no tracker numbers are left in include/, examples/, bench/, docs/ and README.md
+# (docs/check_theory_citations.cmake; no compiler needed).
+add_test(NAME docs.theory_citations
+  COMMAND ${CMAKE_COMMAND} "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/docs/check_theory_citations.cmake")
