@@ -47,7 +47,7 @@ using stepper_type = aancf::hht_index3<aancf::cholmod_schur_solver>;
 
 const double pi = 3.14159265358979323846;
 
-// The benchmark (THEORY.md section 5).
+// The benchmark (THEORY.md sections 5.1 and 5.2).
 constexpr double cable_length = 3.0;     // [m]
 constexpr double diameter = 0.01;        // [m]
 constexpr double youngs_modulus = 2e9;   // [Pa]
@@ -428,7 +428,7 @@ TEST_CASE("plain merge run: divides keep the energy and merges make the paper's 
     }
     REQUIRE(largest != nullptr);
     CHECK(std::abs(energy_change(*largest)) > 0.1);
-    // THEORY.md section 4: a position jump dq_d0 of the deleted node stretches the merged element, which stores
+    // THEORY.md section 4.3: a position jump dq_d0 of the deleted node stretches the merged element, which stores
     // about EA dq_d0^2 / (2 L) (a uniform stretch by |dq_d0|). The true change of the axial strain is not
     // uniform and only the axial part of the jump counts, and the stress already present adds a term linear in
     // dq_d0, so this is an order-of-magnitude estimate: for the five jumps above 0.1 J measured / estimate is
@@ -611,7 +611,7 @@ TEST_CASE("check_every = 10: the policy marks only after every 10th step", "[ada
 
 namespace {
 
-// The paper's AANCF rules written out in one function (sect. 7.2; THEORY.md section 4), as the library had
+// The paper's AANCF rules written out in one function (sect. 7.2; THEORY.md section 4.4), as the library had
 // them before they were split into an estimator, a marker and the shared rules, and computed independently
 // of those: the bending angle from the end slopes of q, the divide and merge rules in one pass.
 template <class MergeRule>

@@ -1,5 +1,5 @@
 // Tests of the adaptivity policies on constructed shapes (no integration): the estimators against the exact
-// curvature error of the interpolated shape (docs/ADAPTIVITY.md, THEORY.md section 6), their convergence
+// curvature error of the interpolated shape (THEORY.md section 6; docs/ADAPTIVITY.md), their convergence
 // under uniform refinement, the markers, the shared rules (dwell, hysteresis, the merge candidate), and a
 // user-defined estimator and merge rule plugged into the driver.
 //
@@ -242,7 +242,7 @@ TEST_CASE("estimators: a localised bump is found where the exact error is", "[ad
 TEST_CASE("estimators: convergence under uniform refinement at the theoretical rates", "[adaptivity][estimator]") {
     // the bump on 24, 48, 96, 192 elements: the exact error and the recovery estimate fall as h^2 (energy)
     // and h^4 (displacement), the jump estimate one order faster (on a uniform mesh the leading-order
-    // curvature errors at both ends of an element are equal, so the jump is O(h^3 f^(5)), docs/ADAPTIVITY.md)
+    // curvature errors at both ends of an element are equal, so the jump is O(h^3 f^(5)), THEORY.md section 6.1)
     const shape f = bump(0.05, 1.3, 0.3);
     for (auto norm : {aancf::estimate_norm::energy, aancf::estimate_norm::displacement}) {
         const double p_exact = norm == aancf::estimate_norm::energy ? 2 : 4;

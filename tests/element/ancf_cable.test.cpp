@@ -58,7 +58,7 @@ double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 // max |a - b| / max |b|: the relative error measure of all matrix and vector comparisons here.
 double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return max_abs(a - b) / max_abs(b); }
 
-// The cubic Hermite shape matrix S (2 x 8) of THEORY.md section 1, written independently of the library.
+// The cubic Hermite shape matrix S (2 x 8) of THEORY.md section 1.1, written independently of the library.
 mat28 reference_shape_matrix(double xi, double L) {
     const double s[4] = {1 - 3 * xi * xi + 2 * xi * xi * xi, L * (xi - 2 * xi * xi + xi * xi * xi),
                          3 * xi * xi - 2 * xi * xi * xi, L * (xi * xi * xi - xi * xi)};
@@ -551,7 +551,7 @@ TEMPLATE_TEST_CASE("A circular arc: exact bending angle, its sign, and curvature
             CHECK(element.curvature(right, L / 2) < 0);
             CHECK(element.curvature(right, L / 2) == Approx(-element.curvature(left, L / 2)).epsilon(1e-12));
             if (uses_material<TestType>) {
-                // K = d(theta)/dx of the interpolant, so Int_0^L K dx = phi exactly (THEORY.md section 1);
+                // K = d(theta)/dx of the interpolant, so Int_0^L K dx = phi exactly (THEORY.md section 1.6);
                 // 20 Gauss points on a smooth integrand leave far less than 1e-12
                 const auto rule = aancf::gauss_legendre_unit<double>(20);
                 double integral = 0;

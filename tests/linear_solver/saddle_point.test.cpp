@@ -1,4 +1,4 @@
-// Tests of the saddle-point solver policies (include/aancf/linear_solver/, THEORY.md section 3) on
+// Tests of the saddle-point solver policies (include/aancf/linear_solver/, THEORY.md section 3.5) on
 // systems [A G^T; G 0][x; y] = [f; g] with a known dense solution: a chain of random symmetric positive
 // definite 8 x 8 element blocks (A block tridiagonal in 4 x 4 node blocks, like the cable's iteration
 // matrix) with supports of the cable's kinds and, for the chain solver's fallback, a constraint coupling

@@ -272,7 +272,7 @@ TEST_CASE("line_mesh: invalid arguments throw and change nothing", "[mesh]") {
 }
 
 // ------------------------------------------------------------------------------------------------------
-// Divide: exact (THEORY.md section 4, paper sect. 7.3.1)
+// Divide: exact (THEORY.md section 4.2, paper sect. 7.3.1)
 // ------------------------------------------------------------------------------------------------------
 
 namespace {
@@ -347,7 +347,7 @@ TEST_CASE("divide: the state and the strain energy are unchanged (engineering st
 
 TEST_CASE("divide at any fraction: the state and the strain energy are unchanged (32-point rules)",
           "[transfer][divide]") {
-    // a cubic restricted to [0, xi L] and [xi L, L] is two cubics (THEORY.md section 6): the same checks as
+    // a cubic restricted to [0, xi L] and [xi L, L] is two cubics (THEORY.md section 6.4): the same checks as
     // the midpoint division, at fractions that make unequal and very unequal neighbours
     const std::vector<double> fractions{0.3, 0.8, 0.6, 0.9, 0.2};  // shortest element 0.072 m (tolerances above)
     check_divide_is_exact<default_element>({32, 32}, true, fractions);
@@ -443,7 +443,7 @@ TEST_CASE("merge: merging the two halves of one cubic restores q exactly with ze
 
 TEST_CASE("merge: the change of the field is S3 dq_d0 + S4 dq_d1 (left) and S1 dq_d0 + S2 dq_d1 (right)",
           "[transfer][merge]") {
-    // Derivation (THEORY.md section 1 shape functions, x local to each old element):
+    // Derivation (THEORY.md section 1.1 shape functions, x local to each old element):
     //   before, on [0, L1]:  r = S(x; L1) [r_a, r_x,a, r_d, r_x,d]
     //   after, the merged cubic restricted to [0, L1] is itself a cubic, with end data (r_a, r_x,a) at 0 and
     //   (r_new(L1), r_new,x(L1)) = (r_d + dq_d0, r_x,d + dq_d1) at L1, so it is S(x; L1) of those data and

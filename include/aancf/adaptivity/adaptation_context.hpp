@@ -1,6 +1,6 @@
 #pragma once
 /// @file adaptation_context.hpp
-/// What every adaptivity policy sees at a check (THEORY.md sections 4 and 6): the time, the last step, the
+/// What every adaptivity policy sees at a check (THEORY.md section 4.6): the time, the last step, the
 /// problem (its mesh, elements, supports) and the state. Estimators, markers and merge rules read it; none
 /// of them changes anything (marking only sets flags, apply_marks executes them).
 ///

@@ -1,6 +1,6 @@
 #pragma once
 /// @file adaptation_rules.hpp
-/// The rules every marker needs, written once (THEORY.md sections 4 and 6): they turn a marker's proposal
+/// The rules every marker needs, written once (THEORY.md section 4.6): they turn a marker's proposal
 /// into marks that can be executed. A division is refused when it would make an element shorter than
 /// min_length, when the element count would pass max_elements (then the largest indicators win), or when the
 /// element was made by a merge less than min_dwell ago; a merge is refused when the pair overlaps a division or
@@ -81,7 +81,7 @@ struct adaptation_rules {
     }
 };
 
-/// Applies the rules to a proposal (THEORY.md section 4): returns the marks to execute. `eta` are the element
+/// Applies the rules to a proposal (THEORY.md section 4.6): returns the marks to execute. `eta` are the element
 /// indicators, `merged` the merged-pair indicators (empty: no merges), `fractions` where each element would
 /// be divided (empty: at the centre), `origins` one per element. The merge rule is asked last, for the pairs
 /// that passed every other rule. The proposal is not changed.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file adaptive_driver.hpp
-/// The adaptive loop (THEORY.md sections 4 and 6; the paper's Fig. 2; deal.II's estimate, mark, refine):
+/// The adaptive loop (THEORY.md section 4.6; the paper's Fig. 2; deal.II's estimate, mark, refine):
 /// after a converged step, when a check is due (adaptation_rules::check_due), the estimator gives one
 /// indicator per element (and per merged pair), the marker proposes divisions and merges, the shared rules
 /// (adaptation_rules.hpp) and the merge rule decide, and the marks are executed on the problem and its state
@@ -277,7 +277,7 @@ struct bending_angle_parameters {
     }
 };
 
-/// The paper's AANCF (sect. 7.2; THEORY.md section 4): the bending-angle estimator, the threshold marker
+/// The paper's AANCF (sect. 7.2; THEORY.md section 4.4): the bending-angle estimator, the threshold marker
 /// (divide when |phi_i| > phi_max; merge a pair bending the same way with |phi_i + phi_{i+1}| < phi_min,
 /// greedily from left to right), bisection, L_i + L_{i+1} <= l_max, and the merge rule given (plain_merge:
 /// the paper's AANCF; continuity_merge: its sect. 8.1.2).

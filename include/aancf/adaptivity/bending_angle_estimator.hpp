@@ -1,6 +1,6 @@
 #pragma once
 /// @file bending_angle_estimator.hpp
-/// The paper's error criterion (sect. 7.1; THEORY.md sections 1 and 4) as an estimator: eta_i = |phi_i|, the
+/// The paper's error criterion (sect. 7.1; THEORY.md sections 1.6 and 4.4) as an estimator: eta_i = |phi_i|, the
 /// magnitude of the signed angle between element i's end tangents [rad].
 ///
 ///     aancf::bending_angle_estimator estimator;                    // straight_angle = 0
@@ -32,7 +32,7 @@
 
 namespace aancf {
 
-/// The bending angle phi_i of every element at state q (THEORY.md section 1). Throws std::invalid_argument
+/// The bending angle phi_i of every element at state q (THEORY.md section 1.6). Throws std::invalid_argument
 /// if q does not have problem.dofs() entries.
 template <class Problem>
 std::vector<typename Problem::scalar> bending_angles(const Problem& problem, const typename Problem::vector& q) {

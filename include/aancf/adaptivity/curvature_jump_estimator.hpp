@@ -1,6 +1,6 @@
 #pragma once
 /// @file curvature_jump_estimator.hpp
-/// The curvature-jump (Kelly-type) estimator (THEORY.md section 6, Eq. 6.1). The cubic Hermite interpolation
+/// The curvature-jump (Kelly-type) estimator (THEORY.md section 6.1, Eq. 6.1). The cubic Hermite interpolation
 /// is C1, not C2, so the element curvatures differ at a node j:
 ///
 ///     [kappa]_j = kappa_{e+1}(0) - kappa_e(L_e),                                            (6.1a)

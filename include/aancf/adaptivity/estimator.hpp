@@ -37,7 +37,7 @@
 
 namespace aancf {
 
-/// The norm a curvature estimator measures the error in (docs/ADAPTIVITY.md, Eq. 6.0). For the cubic
+/// The norm a curvature estimator measures the error in (THEORY.md section 6, Eq. 6.0). For the cubic
 /// Hermite interpolant the leading-order error on an element of length h is e = f^(4)/24 x^2 (h - x)^2, so
 ///     |e'|_L2 = h / sqrt(42) |e''|_L2,    |e|_L2 = h^2 / sqrt(504) |e''|_L2            (6.0)
 /// (42 = 144 210 / 720 and 504 = 576 630 / 720 from the integrals of the squared shapes), and an estimate of
@@ -153,7 +153,7 @@ double equidistributing_fraction(Density&& density, int samples = 32) {
 }
 
 /// The bending measure's value type on a cable of dimension Dim: the scalar curvature in the plane, the
-/// curvature vector kappa = r_x x r_xx / |r_x|^p in space (THEORY.md section 6, docs/SPATIAL.md).
+/// curvature vector kappa = r_x x r_xx / |r_x|^p in space (THEORY.md section 7.1, docs/SPATIAL.md).
 template <int Dim>
 using curvature_value_t = std::conditional_t<Dim == 2, double, Eigen::Vector3d>;
 

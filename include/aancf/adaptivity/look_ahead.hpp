@@ -1,6 +1,6 @@
 #pragma once
 /// @file look_ahead.hpp
-/// An estimator that also looks ahead (docs/ADAPTIVITY.md, Eq. 6.3): the error of a dynamic run is made where
+/// An estimator that also looks ahead (THEORY.md section 6.3, Eq. 6.3): the error of a dynamic run is made where
 /// the cable is about to bend as much as where it bends now, so an element should be divided before it bends.
 /// look_ahead<E> evaluates the estimator E on the state and on its prediction a time tau ahead,
 ///

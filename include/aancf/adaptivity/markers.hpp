@@ -1,6 +1,6 @@
 #pragma once
 /// @file markers.hpp
-/// The marker concept and the library's markers (THEORY.md sections 4 and 6; deal.II's GridRefinement,
+/// The marker concept and the library's markers (THEORY.md sections 4.4 and 6.5; deal.II's GridRefinement,
 /// MFEM's ThresholdRefiner). A marker turns the indicators of an estimator into a proposal: which elements
 /// it wants divided and which neighbour pairs merged. It only proposes: the rules every marker needs
 /// (minimum length, maximum count, l_max, attachments, no overlap, hysteresis, dwell time, the merge rule)
@@ -105,7 +105,7 @@ private:
     double divide_above_, merge_below_;
 };
 
-/// Equidistribution of the estimated error (THEORY.md section 6): for a tolerance TOL on the global estimate
+/// Equidistribution of the estimated error (THEORY.md section 6.5): for a tolerance TOL on the global estimate
 /// (sum eta_e^2)^(1/2), divide element e when eta_e > TOL / sqrt(N) (N the element count), and merge a pair
 /// whose merged indicator is below TOL / (c sqrt(N)), c > 1 the coarsening margin, so that a merged pair is
 /// not divided again at the next check; pairs are taken smallest merged indicator first. TOL has the

@@ -1,7 +1,7 @@
 #pragma once
 /// @file marks.hpp
 /// Marks (flags only: nothing has changed yet) and their execution on a problem and its state (THEORY.md
-/// sections 4 and 6; deal.II's execute_coarsening_and_refinement). Markers and adaptation_rules make the
+/// sections 4.6 and 6.4; deal.II's execute_coarsening_and_refinement). Markers and adaptation_rules make the
 /// marks; apply_marks() divides (at any fraction of an element) and merges, and transfers q, q_dot, q_dd.
 ///
 ///     aancf::adaptation_marks marks;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file merge_rules.hpp
-/// Merge rules: the last word on whether a pair that a marker proposes is merged (THEORY.md section 4; the
+/// Merge rules: the last word on whether a pair that a marker proposes is merged (THEORY.md section 4.4; the
 /// paper, sections 7.3.2 and 8.1.2). A rule sees where the pair is and what the merge would do to the field.
 ///
 /// Requirements on a merge rule type R:
@@ -31,7 +31,7 @@ struct merge_candidate {
     std::size_t first;                 ///< index of the pair's first element
     std::size_t left_id, middle_id, right_id;  ///< stable node ids; the middle node would be deleted
     Scalar s_left, s_middle, s_right;  ///< their material coordinates [m]
-    merge_jumps<Scalar> jumps;         ///< predict_merge_jumps() of the pair (THEORY.md section 4)
+    merge_jumps<Scalar> jumps;         ///< predict_merge_jumps() of the pair (THEORY.md section 4.3)
     double merged_indicator;           ///< the estimator's prediction for the merged element
 
     Scalar length_left() const { return s_middle - s_left; }    ///< L_i [m]
@@ -70,7 +70,7 @@ struct plain_merge {
     }
 };
 
-/// The continuity-optimised merge (paper sect. 8.1.2; THEORY.md section 4): a pair is merged only if the
+/// The continuity-optimised merge (paper sect. 8.1.2; THEORY.md section 4.4): a pair is merged only if the
 /// deleted node's jumps are bounded, |dq_d0| <= delta0 [m] and |dq_d1| <= delta1 [-] (Euclidean norms).
 /// The paper prints no values for the bounds.
 template <class Scalar = double>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file recovery_estimator.hpp
-/// The recovered-curvature (Zienkiewicz-Zhu type) estimator (THEORY.md section 6, Eq. 6.2). For the cubic
+/// The recovered-curvature (Zienkiewicz-Zhu type) estimator (THEORY.md section 6.2, Eq. 6.2). For the cubic
 /// Hermite interpolant of a smooth curve the error e = r - r_h is f''''/24 x^2 (h - x)^2 to leading order, and
 /// its second derivative f''''/2 (x^2 - h x + h^2/6) vanishes at the two Gauss points of the element: there
 /// the element's curvature kappa_h is superconvergent. On the patch of element e and its neighbours a smooth

@@ -1,7 +1,7 @@
 #pragma once
 /// @file state_transfer.hpp
 /// Moving a state vector (q, q_dot or q_dd) from one mesh to the next after a divide or a merge
-/// (THEORY.md section 4; the paper, sections 7.2 and 7.3).
+/// (THEORY.md sections 4.2-4.5; the paper, sections 7.2 and 7.3).
 ///
 /// Vectors hold 2 Dim coordinates per node, [r_j; r_x,j] at (2Dim j .. 2Dim j + 2Dim - 1), nodes ordered along
 /// the cable (cable_problem's layout; Dim = 2 in the plane, the default, 3 in space: transfer_state<3>(...)). The mesh and its caches are changed by cable_problem::divide / merge, which
@@ -28,7 +28,7 @@
 
 namespace aancf {
 
-/// The jumps of the deleted node d of a merge (THEORY.md section 4; paper sect. 7.3.2, Eq. 25):
+/// The jumps of the deleted node d of a merge (THEORY.md section 4.3; paper sect. 7.3.2, Eq. 25):
 ///     position = dq_d0 = r_new(L1) - r_d,   slope = dq_d1 = r_new,x(L1) - r_x,d,
 /// where r_new is the merged element of length L1 + L2 built from the two outer nodes and r_d, r_x,d are
 /// the deleted node's old coordinates. Both zero means the merge leaves the displacement field unchanged.
@@ -46,7 +46,7 @@ struct merge_jumps {
 
 /// The jumps a merge of two elements of lengths L1, L2 would cause, from the 6 Dim coordinates (12 in the
 /// plane, 18 in space) of the left, middle (to be deleted) and right nodes [r_a; r_x,a; r_d; r_x,d; r_b; r_x,b].
-/// Used by merge policies before any merge (THEORY.md section 4). Throws std::invalid_argument unless L1, L2 > 0
+/// Used by merge policies before any merge (THEORY.md section 4.4). Throws std::invalid_argument unless L1, L2 > 0
 /// and finite.
 template <class Scalar, int Size>
 merge_jumps<Scalar> predict_merge_jumps(Scalar L1, Scalar L2, const Eigen::Matrix<Scalar, Size, 1>& three_nodes) {
@@ -64,7 +64,7 @@ merge_jumps<Scalar> predict_merge_jumps(Scalar L1, Scalar L2, const Eigen::Matri
 }
 
 /// The coordinates [r_m; r_x,m] of the node that divides an element [r_a; r_x,a; r_b; r_x,b] of length L at
-/// its centre, exact because the cubic is evaluated there (THEORY.md section 4; paper sect. 7.2.1):
+/// its centre, exact because the cubic is evaluated there (THEORY.md section 4.2; paper sect. 7.2.1):
 ///     r_m = (r_a + r_b)/2 + L/8 (r_x,a - r_x,b),   r_x,m = 3/(2L) (r_b - r_a) - (r_x,a + r_x,b)/4.
 /// (e of 4 Dim coordinates, the node of 2 Dim).
 template <class Scalar, class ElementVector>
@@ -80,7 +80,7 @@ Eigen::Matrix<Scalar, ElementVector::SizeAtCompileTime / 2, 1> midpoint_node(con
 }
 
 /// The coordinates [r(x); r_x(x)] of a node placed at x = xi L inside an element e of length L: the cubic and
-/// its slope evaluated there (THEORY.md section 6). Exact for any xi in (0, 1): the cubic restricted to
+/// its slope evaluated there (THEORY.md section 6.4). Exact for any xi in (0, 1): the cubic restricted to
 /// [0, x] and [x, L] is two cubics with these nodal values, so the field is unchanged. At xi = 1/2 it equals
 /// midpoint_node() (which is what divide-at-the-centre uses, to the bit).
 template <class Scalar, class ElementVector>
@@ -176,8 +176,8 @@ merge_jumps<Scalar> merge_jumps_of(const mesh_change<Scalar>& change,
 }
 
 /// Applies the transfer the change calls for (transfer_divide or transfer_merge) to q, q_dot and q_dd
-/// in place. All three are checked before any is changed. The integrator recomputes consistent q_dd and
-/// lambda on the new mesh anyway (THEORY.md section 4), but the transfer itself is exact for a divide.
+/// in place. All three are checked before any is changed. The stepper's restart then makes q_dd and lambda
+/// consistent on the new mesh (THEORY.md section 3.4); the transfer itself is exact for a divide.
 template <int Dim = 2, class Scalar>
 void transfer_state(const mesh_change<Scalar>& change, Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& q,
                     Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& q_dot, Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& q_dd) {

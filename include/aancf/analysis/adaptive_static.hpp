@@ -1,6 +1,6 @@
 #pragma once
 /// @file adaptive_static.hpp
-/// Adaptive statics (the adaptive-FEM loop of the paper's introduction, THEORY.md sections 4 and 6):
+/// Adaptive statics (the adaptive-FEM loop of the paper's introduction, THEORY.md section 8.3):
 ///
 ///     solve -> estimate -> stop if the global estimate <= tolerance -> mark, refine / coarsen -> solve again
 ///

@@ -1,7 +1,7 @@
 #pragma once
 /// @file modal.hpp
 /// Natural frequencies and mode shapes of a constrained cable about a configuration q (the reference, a
-/// static equilibrium or any state; THEORY.md section 2 linearised):
+/// static equilibrium or any state; THEORY.md section 8.2):
 ///
 ///     K v = omega^2 M v,   Phi_q v = 0,
 ///

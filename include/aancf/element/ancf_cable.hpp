@@ -181,7 +181,7 @@ public:
     const cable_properties<Scalar>& properties() const { return properties_; }
     quadrature_orders orders() const { return orders_; }
 
-    /// Consistent mass matrix rho A L/420 [156 22L 54 -13L; ...] (x) I_Dim (THEORY.md section 1), exact.
+    /// Consistent mass matrix rho A L/420 [156 22L 54 -13L; ...] (x) I_Dim (THEORY.md section 1.2), exact.
     matrix8 mass_matrix() const {
         const Scalar L = length_;
         Eigen::Matrix<Scalar, 4, 4> m;

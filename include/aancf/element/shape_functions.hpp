@@ -1,6 +1,6 @@
 #pragma once
 /// @file shape_functions.hpp
-/// Cubic Hermite shape functions of the gradient-deficient ANCF cable (THEORY.md section 1), planar or spatial:
+/// Cubic Hermite shape functions of the gradient-deficient ANCF cable (THEORY.md section 1.1), planar or spatial:
 ///
 ///     S1 = 1 - 3xi^2 + 2xi^3,  S2 = L (xi - 2xi^2 + xi^3),  S3 = 3xi^2 - 2xi^3,  S4 = L (xi^3 - xi^2)
 ///

@@ -1,6 +1,6 @@
 #pragma once
 /// @file strain_measures.hpp
-/// Strain measures of the ANCF cable as policies (THEORY.md section 1; the spatial cable: docs/SPATIAL.md).
+/// Strain measures of the ANCF cable as policies (THEORY.md section 1.3; in space section 7.1, docs/SPATIAL.md).
 ///
 /// A strain measure is a function of the slope a = r_x and, for bending, of b = r_xx. Each policy gives
 /// its value, gradient and Hessian with respect to the variables it depends on: `arity` = 2 means

@@ -1,6 +1,6 @@
 #pragma once
 /// @file line_mesh.hpp
-/// A line mesh of cable elements with stable node identities (THEORY.md section 4).
+/// A line mesh of cable elements with stable node identities (THEORY.md section 4.1).
 ///
 /// Nodes are ordered along the cable by their material (reference arc-length) coordinate s; element i
 /// joins nodes i and i + 1 and has reference length s_{i+1} - s_i. Each node keeps its id for life,

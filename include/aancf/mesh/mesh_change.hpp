@@ -1,6 +1,6 @@
 #pragma once
 /// @file mesh_change.hpp
-/// The record of one topology change of a line mesh (THEORY.md section 4): what every state transfer,
+/// The record of one topology change of a line mesh (THEORY.md section 4.1): what every state transfer,
 /// cache and event log reads. Old and new node indices are positions along the cable (x = 0 first).
 #include <cstddef>
 #include <optional>
