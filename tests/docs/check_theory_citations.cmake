@@ -27,10 +27,12 @@ set(_theory "${SOURCE_DIR}/docs/THEORY.md")
 set(_problems "")
 set(_problem_count 0)
 
-macro(_report text)
-  string(APPEND _problems "  ${text}\n")
-  math(EXPR _problem_count "${_problem_count} + 1")
-endmacro()
+# _report(<text>): one problem (a function, so that a file's "${...}" in the text is never expanded)
+function(_report text)
+  set(_problems "${_problems}  ${text}\n" PARENT_SCOPE)
+  math(EXPR _count "${_problem_count} + 1")
+  set(_problem_count ${_count} PARENT_SCOPE)
+endfunction()
 
 if(NOT EXISTS "${_theory}")
   message(FATAL_ERROR "check_theory_citations: ${_theory} does not exist")
@@ -117,6 +119,20 @@ function(_matches content regex out)
   set(${out} "${_result}" PARENT_SCOPE)
 endfunction()
 
+# _report_each(<variable> <regex> <what>): reports every match of regex in the variable's value as
+# "<file>:<line>: "<match>" <what>" (the file is _name). The value is passed by name, so that a file's own
+# "${...}" is never expanded.
+macro(_report_each variable regex what)
+  string(REGEX MATCH "${regex}" _any "${${variable}}")
+  if(_any)
+    _matches("${${variable}}" "${regex}" _found)
+    foreach(_item IN LISTS _found)
+      string(REGEX MATCH "^([0-9]+)\\|(.*)$" _unused "${_item}")
+      _report("${_name}:${CMAKE_MATCH_1}: \"${CMAKE_MATCH_2}\" ${what}")
+    endforeach()
+  endif()
+endmacro()
+
 # a space or a line break (the citations are matched in a copy of the file without the comment prefixes of its
 # lines, so that a citation wrapped onto the next comment line reads as one; CMake's regular expressions allow
 # only a few groups)
@@ -188,28 +204,15 @@ foreach(_file IN LISTS _all_files)
   endif()
 
   # 2. the theory outside the repository
-  string(REGEX MATCH "${_outside}" _any "${_content}")
-  if(_any)
-    _matches("${_content}" "[^ \t\n(`\"']*${_outside}[^ \t\n)`\"']*" _found)
-    foreach(_item IN LISTS _found)
-      string(REGEX MATCH "^([0-9]+)\\|(.*)$" _unused "${_item}")
-      _report("${_name}:${CMAKE_MATCH_1}: \"${CMAKE_MATCH_2}\" points outside the repository (the theory is docs/THEORY.md)")
-    endforeach()
-  endif()
+  _report_each(_content "[^ \t\n(`\"']*${_outside}[^ \t\n)`\"']*"
+               "points outside the repository (the theory is docs/THEORY.md)")
 endforeach()
 
 # 3. tracker numbers
 foreach(_file IN LISTS _tracker_files)
   file(RELATIVE_PATH _name "${SOURCE_DIR}" "${_file}")
   file(READ "${_file}" _content)
-  string(REGEX MATCH "${_tracker}" _any "${_content}")
-  if(_any)
-    _matches("${_content}" "${_tracker}" _found)
-    foreach(_item IN LISTS _found)
-      string(REGEX MATCH "^([0-9]+)\\|(.*)$" _unused "${_item}")
-      _report("${_name}:${CMAKE_MATCH_1}: tracker number \"${CMAKE_MATCH_2}\": say what the thing is instead")
-    endforeach()
-  endif()
+  _report_each(_content "${_tracker}" "is a tracker number: say what the thing is instead")
 endforeach()
 
 list(LENGTH _all_files _file_count)
