@@ -1,6 +1,6 @@
 # Example programs: falling_cable (the paper's benchmark, THEORY.md section 5) and taut_pulse (a pulse
-# on a pre-stretched cable, the accuracy-per-cost benchmark's second case). Both are a model on the shared program layer in common/ (options,
-# output folder, run.json, CSV and VTK writers, signals, health monitors).
+# on a pre-stretched cable, the accuracy-per-cost benchmark's second case). Both are a model on the shared
+# program layer in common/ (options, output folder, run.json, CSV and VTK writers, signals, health monitors).
 find_package(CLI11 CONFIG REQUIRED)          # Debian: libcli11-dev
 find_package(nlohmann_json 3 CONFIG REQUIRED) # Debian: nlohmann-json3-dev
 find_package(ZLIB REQUIRED)                   # Debian: zlib1g-dev (CRC-32 of checkpoints and output files)

@@ -4,7 +4,7 @@
 /// of 3 m, clamped (or pinned) at x = 0, released horizontally at rest under gravity. Its defaults are
 /// the paper's values and THEORY.md's assumptions; its own option is --support.
 ///
-/// The same model in space (a spatial Element, docs/SPATIAL.md) gives the spatial benchmarks of docs/SPATIAL.md section 4: S1, the
+/// The same model in space (a spatial Element) gives the spatial benchmarks of docs/SPATIAL.md section 4: S1, the
 /// paper's cable (at rest: it stays in its plane); S2, clamped, damped, v_z(s) = V (s/L)^2 with V = 2 m/s
 /// (initial_velocity_profile "quadratic"); S3, pinned, undamped, v_z(s) = V s/L with V = 1 m/s ("linear").
 /// Both profiles are polynomials of degree <= 2 in s, so the cubic elements carry them exactly.

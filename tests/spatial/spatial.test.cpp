@@ -619,7 +619,8 @@ TEST_CASE("A 3D run in a plane equals the 2D run: the paper's adaptive benchmark
 }
 
 // ------------------------------------------------------------------------------------------------------------
-// The spatial benchmarks S1-S3 (docs/SPATIAL.md section 4) on the falling_cable model (examples/falling_cable/falling_cable_model.hpp).
+// The spatial benchmarks S1-S3 (docs/SPATIAL.md section 4) on the falling_cable model
+// (examples/falling_cable/falling_cable_model.hpp).
 
 #include "falling_cable_model.hpp"
 

@@ -138,8 +138,8 @@ public:
         std::string file;
     };
     const std::vector<entry>& entries() const { return entries_; }
-    /// Continues a collection whose frames `entries` are in the folder already (a restart from a checkpoint, docs/CHECKPOINT.md):
-    /// rewrites the .pvd index of them; the next write() numbers on.
+    /// Continues a collection whose frames `entries` are in the folder already (a restart from a checkpoint,
+    /// docs/CHECKPOINT.md): rewrites the .pvd index of them; the next write() numbers on.
     void resume(std::vector<entry> entries) {
         entries_ = std::move(entries);
         close();
