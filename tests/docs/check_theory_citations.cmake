@@ -193,7 +193,7 @@ foreach(_file IN LISTS _all_files)
       endforeach()
     endforeach()
 
-    # 2b. markdown links to THEORY.md resolve to docs/THEORY.md
+    # 2. markdown links to THEORY.md resolve to docs/THEORY.md
     _matches("${_content}" "\\]\\([^)\n]*THEORY\\.md[^)\n]*\\)" _links)
     foreach(_item IN LISTS _links)
       string(REGEX MATCH "^([0-9]+)\\|\\]\\(([^)#]*)" _unused "${_item}")
