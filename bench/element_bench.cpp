@@ -32,7 +32,7 @@ using vec8 = Eigen::Matrix<double, 8, 1>;
 using mat8 = Eigen::Matrix<double, 8, 8>;
 using ad_vec8 = Eigen::Matrix<ad_scalar, 8, 1>;
 
-// The paper's cable (THEORY.md section 5): E = 2e9 Pa, rho = 7800 kg/m^3, d = 1 cm, C = 0.1 s, and an
+// The paper's cable (THEORY.md sections 5.1 and 5.2): E = 2e9 Pa, rho = 7800 kg/m^3, d = 1 cm, C = 0.1 s, and an
 // element of 0.5 m (the 6-element mesh of the 3 m cable).
 const double element_length = 0.5;
 const auto cable = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);

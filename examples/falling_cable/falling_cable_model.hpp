@@ -2,7 +2,7 @@
 /// @file falling_cable_model.hpp
 /// The paper's benchmark (THEORY.md section 5) as a program model (examples/common/program.hpp): a cable
 /// of 3 m, clamped (or pinned) at x = 0, released horizontally at rest under gravity. Its defaults are
-/// the paper's values and THEORY.md's assumptions; its own option is --support.
+/// the paper's values and THEORY.md's assumptions (section 5.2); its own option is --support.
 ///
 /// The same model in space (a spatial Element) gives the spatial benchmarks of docs/SPATIAL.md section 4: S1, the
 /// paper's cable (at rest: it stays in its plane); S2, clamped, damped, v_z(s) = V (s/L)^2 with V = 2 m/s
