@@ -45,3 +45,8 @@ if(TARGET aancf::spectra)
   target_link_libraries(aancf-run PRIVATE aancf::spectra)
   target_compile_definitions(aancf-run PRIVATE AANCF_RUN_HAS_SPECTRA)
 endif()
+
+# minimal: the library's own loop in numbered steps (cable, support, stepper, adaptive driver, an observer that
+# prints the tip), with no program layer; built and run by ctest (tests/examples/check_minimal.cmake).
+add_executable(minimal minimal/minimal.cpp)
+target_link_libraries(minimal PRIVATE aancf::cholmod aancf_instances)

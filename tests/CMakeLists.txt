@@ -389,3 +389,9 @@ endforeach()
 add_test(NAME docs.theory_citations
   COMMAND ${CMAKE_COMMAND} "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/docs/check_theory_citations.cmake")
+
+# examples/minimal runs and prints what it says (tests/examples/check_minimal.cmake).
+if(TARGET minimal)
+  add_test(NAME example.minimal
+    COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:minimal>" -P "${CMAKE_CURRENT_SOURCE_DIR}/examples/check_minimal.cmake")
+endif()
