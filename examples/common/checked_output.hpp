@@ -1,6 +1,6 @@
 #pragma once
 /// @file checked_output.hpp
-/// Output files whose every write is checked (issue 11, "outputs that never lie").
+/// Output files whose every write is checked: a run's outputs never hold half a row or claim a write that failed.
 ///
 /// - `row_file`: a text file written in whole rows. Rows are formatted into a buffer and written with
 ///   POSIX write(); a failed or short write (disk full, `ulimit -f`, I/O error) truncates the file back to
@@ -12,6 +12,7 @@
 ///     aancf_program::row_file history("out/history.csv");
 ///     history.text("t,x\n");
 ///     history.row(0.0, 1.5);          // "0,1.5\n", numbers with 12 significant digits
+///     history.cells(0.1); for (double v : r) history.cells(v); history.end_row();   // a row in parts
 ///     history.flush();                // throws output_error("writing out/history.csv failed: File too large")
 ///     aancf_program::write_file_atomically("out/run.json", report.dump(2) + "\n");
 #include <cerrno>
@@ -65,6 +66,7 @@ public:
             fd_ = std::exchange(other.fd_, -1);
             committed_ = other.committed_;
             crc_ = other.crc_;
+            row_started_ = other.row_started_;
             pending_ = std::move(other.pending_);
         }
         return *this;
@@ -95,6 +97,18 @@ public:
         pending_ << first;
         ((pending_ << ',' << rest), ...);
         pending_ << '\n';
+        flush_if_full();
+    }
+
+    /// Appends values to the row being written, separated by commas as row() separates them (a row of a
+    /// point whose coordinates are counted at run time); end_row() ends it.
+    template <class... Values>
+    void cells(const Values&... values) {
+        ((pending_ << (row_started_ ? "," : "") << values, row_started_ = true), ...);
+    }
+    void end_row() {
+        pending_ << '\n';
+        row_started_ = false;
         flush_if_full();
     }
 
@@ -143,6 +157,7 @@ private:
     int fd_ = -1;
     off_t committed_ = 0;  ///< bytes of complete rows in the file
     std::uint32_t crc_ = 0;  ///< their CRC-32 (not kept after a failed write, which stops the run)
+    bool row_started_ = false;  ///< cells() has begun a row that end_row() has not ended
     std::ostringstream pending_;
 };
 

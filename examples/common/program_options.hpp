@@ -67,6 +67,7 @@ struct output_options {
     std::vector<double> probes;          ///< material coordinates written to probes.csv [m] (none: no file)
     std::string out = "out/run";
     bool overwrite = false;              ///< replace an earlier run in `out`
+    bool quiet = false;                  ///< no progress display on a terminal (run_progress.hpp)
 };
 
 /// Documented limits on the size of a run, checked before anything is computed (run_size below).
@@ -364,6 +365,7 @@ inline void add_output_options(CLI::App& app, output_options& o) {
         ->capture_default_str();
     app.add_option("--out", o.out, "output folder")->capture_default_str();
     app.add_flag("--overwrite", o.overwrite, "replace an earlier run (a run.json) in --out");
+    app.add_flag("--quiet", o.quiet, "no progress display (shown only when stderr is a terminal)");
 }
 
 inline void add_limit_and_health_options(CLI::App& app, limit_options& l, health_options& h) {

@@ -32,31 +32,27 @@ struct run_summary {
     aancf::hht_counters counters;
     double tip_x = 0, tip_y = 0, tip_z = 0;  ///< [m] the tip at the end (tip_z = 0 in the plane)
     std::size_t final_elements = 0;
-};
-
-/// Where a run is, passed to model_interface::progress at every output time.
-struct run_progress {
-    double t = 0, t_end = 0;          ///< simulated time and end time [s]
-    std::size_t steps = 0;            ///< steps taken so far
-    std::size_t elements = 0;         ///< elements of the current mesh
-    double wall_time = 0;             ///< [s] of the integration so far
+    nlohmann::json report;    ///< the final run.json (a program that writes more after the run may amend it)
+    bool wrote_output = true; ///< false: the folder could not be made or is another run's; nothing written
 };
 
 /// What the run loop needs of a model, for one element type: its name, the cable with its supports on the
-/// initial mesh, and the initial state; optionally a progress display (called at every output time) and a
-/// receiver of the final problem and state (called once at the end of the run, whatever its status).
+/// initial mesh, and the initial state; optionally a receiver of the final problem and state (called once at
+/// the end of the run, whatever its status). A program that cannot restart a run (no --restart) sets
+/// restartable = false: a signal then writes no checkpoint.
 template <class Element>
 struct model_interface {
     using problem_type = aancf::cable_problem<Element>;
     std::string name;
     std::function<problem_type(const program_parameters&)> make_problem;
     std::function<aancf::dynamic_state<double>(const problem_type&, const program_parameters&)> initial_state;
-    std::function<void(const run_progress&)> progress = {};
     std::function<void(const problem_type&, const aancf::dynamic_state<double>&)> final_state = {};
+    bool restartable = true;
 };
 
 /// Runs the model into `folder` (report: the run.json written at the start) on the mesh the options
-/// select; never throws for a failed run: the summary says what happened. Defined in run_loop_impl.hpp,
+/// select; never throws for a failed run: the summary says what happened, and run.json too (a run that
+/// fails while it starts up included). Defined in run_loop_impl.hpp,
 /// instantiated for the element types of with_element_type() in run_loop_elements.cpp.
 template <class Element>
 run_summary run_with(const model_interface<Element>& model, const program_parameters& p, const run_folder& folder,

@@ -1,8 +1,9 @@
 #pragma once
 /// @file run_loop_impl.hpp
 /// The definition of run_with() (run_loop.hpp): included only by run_loop_elements.cpp, which instantiates
-/// it for every element type. It integrates with HHT-alpha (THEORY.md section 3) and writes the files
-/// listed in program.hpp.
+/// it for every element type. It integrates with HHT-alpha (THEORY.md section 3) and passes every step
+/// and every output time to the observers that write the files listed in program.hpp, the checkpoints,
+/// the progress display and run.json.
 #include <nlohmann/json.hpp>
 
 #include <aancf/aancf.hpp>
@@ -25,9 +26,13 @@
 #include "checkpoint.hpp"
 #include "mesh_options.hpp"
 #include "program_options.hpp"
+#include "run_checkpointer.hpp"
 #include "run_folder.hpp"
 #include "run_health.hpp"
 #include "run_loop.hpp"
+#include "run_outputs.hpp"
+#include "run_progress.hpp"
+#include "run_report.hpp"
 #include "run_signals.hpp"
 
 namespace aancf_program {
@@ -47,145 +52,47 @@ inline const char* signal_name(int signal) {
     }
 }
 
-/// An output file of the run loop: its name in the folder, its header, whether this run writes it.
-struct output_file_slot {
-    const char* name;
-    const char* header;
-    bool wanted;
-    row_file* file;
-};
-
-/// run_with() with the mesh hook given (mesh_options.hpp's with_mesh_hook chooses it).
+/// The cable being integrated and what follows it step by step: the problem, the stepper (the chain solver
+/// in blocks of a node's coordinates, the fastest policy of bench/stepper_bench), the simulation, the mesh
+/// hook, the supports' work and the health monitors; their state is what a checkpoint holds of the model.
 template <class Element, class Hook>
-run_summary run_with_hook(const model_interface<Element>& model, const program_parameters& p, Hook hook,
-                          const run_folder& folder, nlohmann::json report) {
-    run_summary summary;
-    const double time_tolerance = 1e-9 * std::max(1.0, p.integrator.t_end);
-    const run_checkpoint* restart = p.restart_from.get();
-    auto problem = model.make_problem(p);
-    using problem_type = decltype(problem);
-    constexpr int dim = problem_type::dim, node_dofs = problem_type::node_dofs, element_dofs = problem_type::element_dofs;
-    constexpr bool spatial = dim == 3;
-    const std::size_t tip_id = problem.mesh().node_at(problem.mesh().node_count() - 1).id;
+struct cable_run {
+    using problem_type = aancf::cable_problem<Element>;
+    static constexpr int dim = problem_type::dim, node_dofs = problem_type::node_dofs;
+    using stepper_type = aancf::hht_index3<aancf::block_chain_solver<node_dofs>>;
 
-    aancf::hht_options options;
-    options.alpha = p.integrator.alpha;
-    options.update = p.integrator.newton == "full" ? aancf::jacobian_update::every_iteration
-                                                   : aancf::jacobian_update::when_slow;
-    // the fastest policy (bench/stepper_bench): the chain solver in blocks of a node's coordinates
-    aancf::hht_index3<aancf::block_chain_solver<node_dofs>> stepper(options);
-    aancf::simulation sim(problem, stepper, model.initial_state(problem, p));
+    static aancf::hht_options stepper_options(const program_parameters& p) {
+        aancf::hht_options options;
+        options.alpha = p.integrator.alpha;
+        options.update = p.integrator.newton == "full" ? aancf::jacobian_update::every_iteration
+                                                       : aancf::jacobian_update::when_slow;
+        return options;
+    }
 
-    health_monitor health(p.health, model.name);
+    cable_run(const model_interface<Element>& model, const program_parameters& p, Hook mesh_hook)
+        : problem(model.make_problem(p)),
+          stepper(stepper_options(p)),
+          sim(problem, stepper, model.initial_state(problem, p)),
+          hook(std::move(mesh_hook)),
+          health(p.health, model.name),
+          tip_id(problem.mesh().node_at(problem.mesh().node_count() - 1).id) {}
+    cable_run(const cable_run&) = delete;  // the simulation refers to the problem and the stepper
+    cable_run& operator=(const cable_run&) = delete;
+
+    problem_type problem;
+    stepper_type stepper;
+    aancf::simulation<problem_type, stepper_type> sim;
+    Hook hook;
+    health_monitor health;
     support_work work_of_supports;
-    row_file history, events, snapshots, curvature, shape, probes;
-    // the headers of program.hpp; in space with z (and curvature.csv has |kappa|)
-    const std::vector<output_file_slot> files = {
-        {"history.csv",
-         spatial ? "t,elements,tip_x,tip_y,tip_z,tip_vx,tip_vy,tip_vz,kinetic,strain,gravity,dissipated,total\n"
-                 : "t,elements,tip_x,tip_y,tip_vx,tip_vy,kinetic,strain,gravity,dissipated,total\n",
-         true, &history},
-        {"events.csv", "t,action,element,x0,x1,length,dq_d0,dq_d1,energy_before,energy_after\n", true, &events},
-        {"snapshots.csv", spatial ? "t,node,s,x,y,z\n" : "t,node,s,x,y\n", true, &snapshots},
-        {"curvature.csv", "t,s,curvature\n", true, &curvature},
-        {"shape.csv", spatial ? "t,s,x,y,z\n" : "t,s,x,y\n", true, &shape},
-        {"probes.csv", spatial ? "t,s,x,y,z\n" : "t,s,x,y\n", !p.output.probes.empty(), &probes}};
-    std::unique_ptr<aancf::vtk_collection> vtk;
-    double next_vtk_time = 0, integration_time = 0, checkpoint_time = 0;
-    std::size_t events_written = 0, mesh_changes_before = 0, checkpoints = 0;
-    double last_recorded_time = -1, next_checkpoint_time = p.checkpoint.every, last_checkpoint_time = -1;
-    const auto mesh_changes = [&]() { return mesh_changes_before + hook.events().size(); };
+    const std::size_t tip_id;  ///< the tip: the last node of the initial mesh
+    std::size_t mesh_changes_before = 0;  ///< mesh changes of the runs this one restarts
+    double integration_time = 0;          ///< [s] wall time of the steps, of the runs restarted too
 
-    auto is_snapshot = [&](double t) {
-        return std::any_of(p.output.snapshots.begin(), p.output.snapshots.end(),
-                           [&](double ts) { return std::abs(ts - t) <= time_tolerance; });
-    };
-    auto record = [&](bool snapshot) {
-        const auto& state = sim.state();
-        const auto& cable = sim.problem();
-        const auto& mesh = cable.mesh();
-        last_recorded_time = state.t;
-        if (vtk && state.t >= next_vtk_time - time_tolerance) {
-            vtk->write(state.t, aancf::sample_centre_line(cable, state.q, p.output.curvature_samples));
-            next_vtk_time = (std::floor((state.t + time_tolerance) / p.output.vtk_every) + 1) * p.output.vtk_every;
-        }
-        const auto tip = static_cast<Eigen::Index>(node_dofs * *mesh.index_of(tip_id));
-        const auto e = sim.energies();
-        if constexpr (spatial)
-            history.row(state.t, double(mesh.element_count()), state.q(tip), state.q(tip + 1), state.q(tip + 2),
-                        state.q_dot(tip), state.q_dot(tip + 1), state.q_dot(tip + 2), e.kinetic, e.strain, e.gravity,
-                        e.dissipated, e.total);
-        else
-            history.row(state.t, double(mesh.element_count()), state.q(tip), state.q(tip + 1), state.q_dot(tip),
-                        state.q_dot(tip + 1), e.kinetic, e.strain, e.gravity, e.dissipated, e.total);
-        for (double s : p.output.probes) {
-            const std::size_t i = mesh.element_containing(s);
-            const auto& element = cable.element(i);
-            const double x = std::clamp(s - mesh.element_start(i), 0.0, element.length());
-            const auto r = element.position(state.q.template segment<element_dofs>(node_dofs * i), x);
-            if constexpr (spatial)
-                probes.row(state.t, s, r(0), r(1), r(2));
-            else
-                probes.row(state.t, s, r(0), r(1));
-        }
-        history.flush();
-        probes.flush();
-        health.check_energy(state.t, e, work_of_supports.work());
-        if (!snapshot) return;
-        for (std::size_t j = 0; j < mesh.node_count(); ++j) {
-            const auto r = state.q.template segment<dim>(static_cast<Eigen::Index>(node_dofs * j));
-            if constexpr (spatial)
-                snapshots.row(state.t, double(j), mesh.node_at(j).s, r(0), r(1), r(2));
-            else
-                snapshots.row(state.t, double(j), mesh.node_at(j).s, r(0), r(1));
-        }
-        for (std::size_t i = 0; i < mesh.element_count(); ++i) {
-            const auto& element = cable.element(i);
-            const auto qe = state.q.template segment<element_dofs>(node_dofs * i);
-            for (int k = 0; k < p.output.curvature_samples; ++k) {
-                const double x = element.length() * k / (p.output.curvature_samples - 1);
-                curvature.row(state.t, mesh.element_start(i) + x, aancf::curvature_scalar(element.curvature(qe, x)));
-                if (k + 1 < p.output.curvature_samples || i + 1 == mesh.element_count()) {
-                    const auto r = element.position(qe, x);
-                    if constexpr (spatial)
-                        shape.row(state.t, mesh.element_start(i) + x, r(0), r(1), r(2));
-                    else
-                        shape.row(state.t, mesh.element_start(i) + x, r(0), r(1));
-                }
-            }
-        }
-        snapshots.flush();
-        curvature.flush();
-        shape.flush();
-    };
-    auto write_events = [&]() {
-        const auto& log = hook.events();
-        for (; events_written < log.size(); ++events_written) {
-            const auto& e = log[events_written];
-            events.row(e.t, aancf::to_string(e.action), e.element, e.x0, e.x1, e.length, e.dq_d0, e.dq_d1,
-                       e.energy_before, e.energy_after);
-        }
-        events.flush();
-    };
-    // The checkpoint (checkpoint.hpp) of the run as it is now, between two steps with every row written;
-    // run.json then names it.
-    auto write_checkpoint = [&]() {
-        const auto started = std::chrono::steady_clock::now();
-        write_events();
-        run_checkpoint c;
-        c.program = model.name;
-        c.aancf_version = aancf::version_string;
-        c.command_lines = p.command_lines;
-        c.parameters_json = report["parameters"].dump();
-        c.last_recorded_time = last_recorded_time;
-        c.next_vtk_time = next_vtk_time;
-        if (vtk)
-            for (const auto& frame : vtk->entries()) c.vtk_times.push_back(frame.t);
-        for (const auto& slot : files) {
-            if (slot.file->path().empty()) continue;
-            slot.file->flush();
-            c.files.push_back({slot.name, slot.file->bytes_written(), slot.file->crc()});
-        }
+    std::size_t mesh_changes() const { return mesh_changes_before + hook.events().size(); }
+
+    /// The model's part of a checkpoint.
+    void save(run_checkpoint& c) const {
         c.mesh_changes = mesh_changes();
         c.integration_time = integration_time;
         const auto& mesh = sim.problem().mesh();
@@ -198,153 +105,190 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
         c.support_work = work_of_supports.saved_state();
         c.health = health.saved_state();
         c.mesh_hook = hook.saved_state();
-        write_checkpoint_file(folder.file(checkpoint_file_name), c);
-        report["checkpoint"] = checkpoint_file_name;
-        report["checkpoint_time"] = c.state.t;
-        folder.write_report(report);
-        last_checkpoint_time = c.state.t;
-        ++checkpoints;
-        checkpoint_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    };
-    auto checkpoint_if_due = [&]() {
-        const double t = sim.state().t, every = p.checkpoint.every;
-        if (!(every > 0) || t < next_checkpoint_time - time_tolerance) return;
-        write_checkpoint();
-        next_checkpoint_time = (std::floor((t + time_tolerance) / every) + 1) * every;
-    };
-    // After every step (simulation::run_to calls it): the mesh hook, then the health of the mesh changes;
-    // a signal or an unhealthy --strict run stops here, after a complete step and its mesh change.
-    auto step_hook = [&](auto& s) {
-        work_of_supports.after_step(s);
-        const bool changed = hook(s);
-        health.check_mesh_changes(s.state().t, mesh_changes());
+    }
+
+    /// The state, the stepper, the monitors and the mesh hook as they were at checkpoint c (docs/CHECKPOINT.md).
+    void restore(const run_checkpoint& c) {
+        if (c.state.q.size() != static_cast<Eigen::Index>(node_dofs * c.nodes.size()))
+            throw std::invalid_argument("the checkpoint's state has " + std::to_string(c.state.q.size()) +
+                                        " coordinates for " + std::to_string(c.nodes.size()) + " nodes, not " +
+                                        std::to_string(node_dofs) + " per node as a cable in " +
+                                        std::to_string(dim) + "D has");
+        problem.restore_mesh(aancf::line_mesh<double>::restore(c.nodes, static_cast<std::size_t>(c.next_node_id),
+                                                               static_cast<std::size_t>(c.topology_version)));
+        sim.restore(c.state, c.simulation);
+        stepper.restore(problem, sim.state(), c.stepper);
+        work_of_supports.restore(c.support_work);
+        health.restore(c.health);
+        hook.restore(c.mesh_hook);
+        mesh_changes_before = static_cast<std::size_t>(c.mesh_changes);
+        integration_time = c.integration_time;
+    }
+
+    /// The tip's coordinates in the state now.
+    Eigen::Matrix<double, dim, 1> tip() const {
+        const auto at = static_cast<Eigen::Index>(node_dofs * *sim.problem().mesh().index_of(tip_id));
+        return sim.state().q.template segment<dim>(at);
+    }
+};
+
+/// Adds the wall time of its life to `total` [s], however it ends (a step that throws too).
+class wall_timer {
+public:
+    explicit wall_timer(double& total) : total_(total) {}
+    wall_timer(const wall_timer&) = delete;
+    wall_timer& operator=(const wall_timer&) = delete;
+    ~wall_timer() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+
+private:
+    double& total_;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+/// The run loop: integrates from output time to output time and passes every accepted step and every output
+/// time to its observers: the output writers (run_outputs.hpp), the health monitors, the checkpointer
+/// (run_checkpointer.hpp), the progress display (run_progress.hpp) and, at the end, the run report
+/// (run_report.hpp).
+template <class Element, class Hook>
+class run_loop {
+public:
+    using problem_type = aancf::cable_problem<Element>;
+
+    run_loop(const model_interface<Element>& model, const program_parameters& p, Hook hook, const run_folder& folder,
+             nlohmann::json report)
+        : model_(model),
+          p_(p),
+          folder_(folder),
+          tolerance_(1e-9 * std::max(1.0, p.integrator.t_end)),
+          run_(model, p, std::move(hook)),
+          outputs_(p, run_.tip_id, tolerance_),
+          checkpoints_(p.checkpoint.every, tolerance_),
+          report_(folder, std::move(report)),
+          progress_(progress_display::wanted(p.output.quiet),
+                    p.restart_from ? p.restart_from->state.t : 0.0, p.integrator.t_end) {}
+
+    /// The whole run; never throws for a failed run: the summary says what happened.
+    run_summary run() {
+        run_summary summary;
+        try {
+            const auto times = output_times(p_);
+            for (std::size_t k = start(times); k < times.size(); ++k) {
+                if (const int signal = interrupt_guard::pending()) throw run_stopped{signal, {}};
+                advance_to(times[k]);
+                observe(times[k]);
+                if (checkpoints_.due(times[k])) write_checkpoint();
+            }
+            if (checkpoints_.due_at_end(run_.sim.state().t)) write_checkpoint();
+            outputs_.close();
+            summary.status = "completed";
+        } catch (const run_stopped& stop) {
+            summary.status = stop.signal != 0 ? "interrupted" : "unhealthy";
+            summary.exit_status = stop.signal != 0 ? 128 + stop.signal : 3;
+            summary.error = stop.signal != 0 ? std::string("interrupted by ") + signal_name(stop.signal)
+                                             : "stopped by --strict: " + stop.reason;
+            if (stop.signal != 0) report_.stopped_by(stop.signal);
+        } catch (const std::exception& error) {  // a step that cannot be completed, a failed write
+            summary.status = "failed";
+            summary.exit_status = 1;
+            summary.error = error.what();
+        }
+        if (summary.status != "completed") keep_partial_output(summary);
+        progress_.finish();
+        finish(summary);
+        return summary;
+    }
+
+private:
+    /// Opens the files (after a restart: restores the run and copies the rows up to the checkpoint) and
+    /// writes the rows of the start; returns the index of the first output time to integrate to.
+    std::size_t start(const std::vector<double>& times) {
+        const run_checkpoint* restart = p_.restart_from.get();
+        if (restart) {
+            run_.restore(*restart);
+            checkpoints_.restarted_at(restart->state.t);
+        } else {
+            run_.work_of_supports.after_step(run_.sim);
+        }
+        const std::filesystem::path source =
+            restart ? std::filesystem::absolute(p_.checkpoint.restart).parent_path() : std::filesystem::path();
+        outputs_.open(folder_.path(), restart, source);
+        if (!restart) {
+            run_.hook.prepare(run_.sim);
+            observe(0);
+            return 1;
+        }
+        const double t = run_.sim.state().t;
+        std::size_t first = 0;
+        while (first < times.size() && times[first] <= t + tolerance_) ++first;
+        // stopped right at an output time, before its rows: write them now
+        if (first > 0 && std::abs(times[first - 1] - t) <= tolerance_ && outputs_.last_recorded_time() < t - tolerance_)
+            observe(t);
+        return first;
+    }
+
+    /// Integrates to output time t; the steps' wall time counts as integration time.
+    void advance_to(double t) {
+        const wall_timer timer(run_.integration_time);
+        run_.sim.resume_to(t, p_.integrator.dt, [this](auto& sim) { return after_step(sim); }, run_.sim.position());
+    }
+
+    /// After every accepted step (simulation::resume_to calls it): the supports' work, the mesh hook, the
+    /// health of the mesh changes and the progress display; a signal or an unhealthy --strict run stops here,
+    /// after a complete step and its mesh change.
+    template <class Simulation>
+    bool after_step(Simulation& sim) {
+        run_.work_of_supports.after_step(sim);
+        const bool changed = run_.hook(sim);
+        run_.health.check_mesh_changes(sim.state().t, run_.mesh_changes());
+        progress_.step(sim.state().t, run_.stepper.counters().steps, sim.problem().mesh().element_count());
         const int signal = interrupt_guard::pending();
-        if (signal != 0 || (p.health.strict && health.exceeded())) {
-            if (changed) s.on_topology_change();
-            throw run_stopped{signal, signal != 0 ? std::string() : health.warnings().front()};
+        if (signal != 0 || (p_.health.strict && run_.health.exceeded())) {
+            if (changed) sim.on_topology_change();
+            throw run_stopped{signal, signal != 0 ? std::string() : run_.health.warnings().front()};
         }
         return changed;
-    };
-
-    try {
-        if (restart) {  // the state, the stepper, the monitors and the mesh hook as they were (docs/CHECKPOINT.md)
-            const auto& c = *restart;
-            if (c.state.q.size() != static_cast<Eigen::Index>(node_dofs * c.nodes.size()))
-                throw std::invalid_argument("the checkpoint's state has " + std::to_string(c.state.q.size()) +
-                                            " coordinates for " + std::to_string(c.nodes.size()) + " nodes, not " +
-                                            std::to_string(node_dofs) + " per node as a cable in " +
-                                            std::to_string(dim) + "D has");
-            problem.restore_mesh(aancf::line_mesh<double>::restore(c.nodes, static_cast<std::size_t>(c.next_node_id),
-                                                                   static_cast<std::size_t>(c.topology_version)));
-            sim.restore(c.state, c.simulation);
-            stepper.restore(problem, sim.state(), c.stepper);
-            work_of_supports.restore(c.support_work);
-            health.restore(c.health);
-            hook.restore(c.mesh_hook);
-            mesh_changes_before = static_cast<std::size_t>(c.mesh_changes);
-            integration_time = c.integration_time;
-            next_vtk_time = c.next_vtk_time;
-            last_recorded_time = c.last_recorded_time;
-            if (p.checkpoint.every > 0)
-                next_checkpoint_time =
-                    (std::floor((c.state.t + time_tolerance) / p.checkpoint.every) + 1) * p.checkpoint.every;
-        } else {
-            work_of_supports.after_step(sim);
-        }
-        // the files: with a restart, the rows up to the checkpoint copied from its folder, then the rows after
-        const std::filesystem::path source =
-            restart ? std::filesystem::absolute(p.checkpoint.restart).parent_path() : std::filesystem::path();
-        for (const auto& slot : files) {
-            if (!slot.wanted) continue;
-            *slot.file = row_file(folder.file(slot.name));
-            const output_file_mark* mark = nullptr;
-            if (restart)
-                for (const auto& m : restart->files)
-                    if (m.name == slot.name) mark = &m;
-            if (mark) {
-                slot.file->text(output_prefix(source, *mark));  // checked against its CRC-32 again
-                slot.file->flush();
-            } else
-                slot.file->text(slot.header);
-        }
-        if (p.output.vtk_every > 0) {
-            vtk = std::make_unique<aancf::vtk_collection>(folder.file("vtk"), "cable");
-            if (restart && !restart->vtk_times.empty()) {
-                std::vector<aancf::vtk_collection::entry> frames;
-                for (std::size_t k = 0; k < restart->vtk_times.size(); ++k) {
-                    const std::string name = vtk_frame_name(k);
-                    std::error_code error;
-                    std::filesystem::copy_file(source / "vtk" / name, folder.file("vtk") / name,
-                                               std::filesystem::copy_options::overwrite_existing, error);
-                    if (error)
-                        throw output_error("copying " + (source / "vtk" / name).string() + " failed: " + error.message());
-                    frames.push_back({restart->vtk_times[k], name});
-                }
-                vtk->resume(std::move(frames));
-            }
-        }
-
-        const auto times = output_times(p);
-        std::size_t first = 1;
-        if (!restart) {
-            hook.prepare(sim);
-            write_events();
-            record(is_snapshot(0));
-            if (p.health.strict && health.exceeded()) throw run_stopped{0, health.warnings().front()};
-        } else {
-            const double t = sim.state().t;
-            first = 0;
-            while (first < times.size() && times[first] <= t + time_tolerance) ++first;
-            // stopped right at an output time, before its rows: write them now
-            if (first > 0 && std::abs(times[first - 1] - t) <= time_tolerance && last_recorded_time < t - time_tolerance) {
-                write_events();
-                record(is_snapshot(t));
-                if (p.health.strict && health.exceeded()) throw run_stopped{0, health.warnings().front()};
-            }
-        }
-        for (std::size_t k = first; k < times.size(); ++k) {
-            if (const int signal = interrupt_guard::pending()) throw run_stopped{signal, {}};
-            const auto t0 = std::chrono::steady_clock::now();
-            try {
-                sim.resume_to(times[k], p.integrator.dt, step_hook, sim.position());
-            } catch (...) {
-                integration_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                throw;
-            }
-            integration_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            write_events();
-            record(is_snapshot(times[k]));
-            if (model.progress)
-                model.progress({sim.state().t, p.integrator.t_end, sim.stepper().counters().steps,
-                                sim.problem().mesh().element_count(), integration_time});
-            if (p.health.strict && health.exceeded()) throw run_stopped{0, health.warnings().front()};
-            checkpoint_if_due();
-        }
-        if (p.checkpoint.every > 0 && last_checkpoint_time != sim.state().t) write_checkpoint();
-        for (auto* file : {&history, &events, &snapshots, &curvature, &shape, &probes}) file->close();
-        summary.status = "completed";
-    } catch (const run_stopped& stop) {
-        summary.status = stop.signal != 0 ? "interrupted" : "unhealthy";
-        summary.exit_status = stop.signal != 0 ? 128 + stop.signal : 3;
-        summary.error = stop.signal != 0 ? std::string("interrupted by ") + signal_name(stop.signal)
-                                         : "stopped by --strict: " + stop.reason;
-        if (stop.signal != 0) report["signal"] = stop.signal;
-    } catch (const output_error& error) {
-        summary.status = "failed";
-        summary.exit_status = 1;
-        summary.error = error.what();
-    } catch (const std::exception& error) {
-        summary.status = "failed";
-        summary.exit_status = 1;
-        summary.error = error.what();
     }
-    if (summary.status != "completed") {
-        // keep what was computed: the events so far and every buffered row; an interrupted run also its
-        // checkpoint, after the complete step it stopped at
+
+    /// At output time t: the mesh changes so far, the rows of t, the energy balance; --strict stops an
+    /// unhealthy run here.
+    void observe(double t) {
+        outputs_.write_events(run_.hook.events());
+        const auto& state = run_.sim.state();
+        const aancf::energy_sample e = run_.sim.energies();
+        const bool snapshot = std::any_of(p_.output.snapshots.begin(), p_.output.snapshots.end(),
+                                          [&](double ts) { return std::abs(ts - t) <= tolerance_; });
+        outputs_.write({run_.sim.problem(), state, e, snapshot});
+        run_.health.check_energy(state.t, e, run_.work_of_supports.work());
+        if (p_.health.strict && run_.health.exceeded()) throw run_stopped{0, run_.health.warnings().front()};
+    }
+
+    /// The checkpoint (checkpoint.hpp) of the run as it is now, between two steps with every row written;
+    /// run.json then names it.
+    void write_checkpoint() {
+        double wall_time = 0;
+        {
+            const wall_timer timer(wall_time);
+            outputs_.write_events(run_.hook.events());
+            run_checkpoint c;
+            c.program = model_.name;
+            c.aancf_version = aancf::version_string;
+            c.command_lines = p_.command_lines;
+            c.parameters_json = report_.parameters().dump();
+            outputs_.save(c);
+            run_.save(c);
+            checkpoints_.write(folder_.file(checkpoint_file_name), c);
+            report_.checkpoint_written(c.state.t);
+        }
+        checkpoints_.add_wall_time(wall_time);
+    }
+
+    /// Keeps what was computed: the events so far and every buffered row; an interrupted run also its
+    /// checkpoint, after the complete step it stopped at (if its program can restart from it).
+    void keep_partial_output(run_summary& summary) {
         try {
-            write_events();
-            for (auto* file : {&history, &events, &snapshots, &curvature, &shape, &probes}) file->close();
-            if (summary.status == "interrupted") write_checkpoint();
+            outputs_.write_events(run_.hook.events());
+            outputs_.close();
+            if (summary.status == "interrupted" && model_.restartable) write_checkpoint();
         } catch (const std::exception& error) {
             if (summary.status != "failed") summary.error += "; " + std::string(error.what());
             summary.status = "failed";
@@ -352,49 +296,60 @@ run_summary run_with_hook(const model_interface<Element>& model, const program_p
         }
     }
 
-    const auto& c = sim.stepper().counters();
-    summary.final_time = sim.state().t;
-    summary.wall_time = integration_time;
-    summary.counters = c;
-    const auto tip = static_cast<Eigen::Index>(node_dofs * *sim.problem().mesh().index_of(tip_id));
-    summary.tip_x = sim.state().q(tip);
-    summary.tip_y = sim.state().q(tip + 1);
-    if constexpr (spatial) summary.tip_z = sim.state().q(tip + 2);
-    summary.final_elements = sim.problem().mesh().element_count();
-    if (model.final_state) model.final_state(sim.problem(), sim.state());
-    report["status"] = summary.status;
-    if (!summary.error.empty()) report["error"] = summary.error;
-    report["final_time"] = summary.final_time;
-    report["final_elements"] = summary.final_elements;
-    report["mesh_changes"] = mesh_changes();
-    report["counters"] = {{"steps", c.steps},
-                          {"rejected_steps", c.rejected_steps},
-                          {"newton_iterations", c.newton_iterations},
-                          {"factorizations", c.factorizations},
-                          {"symbolic_analyses", c.symbolic_analyses},
-                          {"force_evaluations", c.force_evaluations},
-                          {"jacobian_evaluations", c.jacobian_evaluations},
-                          {"cholesky_fallbacks_to_lu", stepper.linear_solver().fallbacks()}};
-    report["health"] = health.to_json();
-    report["wall_time_integration_s"] = integration_time;
-    report["microseconds_per_step"] = c.steps ? 1e6 * integration_time / double(c.steps) : 0.0;
-    if (checkpoints > 0) report["checkpoints"] = {{"written", checkpoints}, {"wall_time_s", checkpoint_time}};
-    try {
-        folder.write_report(report);
-    } catch (const output_error& error) {
-        summary.error += (summary.error.empty() ? "" : "; ") + std::string(error.what());
-        summary.status = "failed";
-        summary.exit_status = 1;
+    /// The summary, the model's final state and the final run.json.
+    void finish(run_summary& summary) {
+        const auto& sim = run_.sim;
+        summary.final_time = sim.state().t;
+        summary.wall_time = run_.integration_time;
+        summary.counters = sim.stepper().counters();
+        const auto tip = run_.tip();
+        summary.tip_x = tip(0);
+        summary.tip_y = tip(1);
+        if constexpr (cable_run<Element, Hook>::dim == 3) summary.tip_z = tip(2);
+        summary.final_elements = sim.problem().mesh().element_count();
+        if (model_.final_state) model_.final_state(sim.problem(), sim.state());
+        run_end end;
+        end.mesh_changes = run_.mesh_changes();
+        end.solver_fallbacks = run_.stepper.linear_solver().fallbacks();
+        end.health = run_.health.to_json();
+        end.checkpoints = checkpoints_.written();
+        end.checkpoint_wall_time = checkpoints_.wall_time();
+        report_.finish(summary, end);
     }
-    return summary;
+
+    const model_interface<Element>& model_;
+    const program_parameters& p_;
+    const run_folder& folder_;
+    const double tolerance_;  ///< [s] two times closer than this are the same output time
+    cable_run<Element, Hook> run_;
+    run_outputs<problem_type> outputs_;
+    run_checkpointer checkpoints_;
+    run_report report_;
+    progress_display progress_;
+};
+
+/// run_with() with the mesh hook given (mesh_options.hpp's with_mesh_hook chooses it).
+template <class Element, class Hook>
+run_summary run_with_hook(const model_interface<Element>& model, const program_parameters& p, Hook hook,
+                          const run_folder& folder, nlohmann::json report) {
+    return run_loop<Element, Hook>(model, p, std::move(hook), folder, std::move(report)).run();
 }
 
 template <class Element>
 run_summary run_with(const model_interface<Element>& model, const program_parameters& p, const run_folder& folder,
                      nlohmann::json report) {
-    return with_mesh_hook<aancf::cable_problem<Element>>(p.mesh, [&](auto hook) {
-        return run_with_hook<Element>(model, p, std::move(hook), folder, std::move(report));
-    });
+    try {
+        return with_mesh_hook<aancf::cable_problem<Element>>(p.mesh, [&](auto hook) {
+            return run_with_hook<Element>(model, p, std::move(hook), folder, report);
+        });
+    } catch (const std::exception& error) {  // the cable, its initial state or its mesh could not be made
+        run_summary summary;
+        summary.status = "failed";
+        summary.exit_status = 1;
+        summary.error = error.what();
+        run_report(folder, std::move(report)).failed_at_start(summary);
+        return summary;
+    }
 }
 
 /// The explicit instantiations of run_with for the four element types of a dimension (run_loop.hpp's

@@ -200,35 +200,6 @@ void write_modes(const aancf_program::run_folder& folder, const Problem& cable, 
     file.close();
 }
 
-/// The one-line progress display on a terminal: simulated time, steps per second, elements, time left.
-class progress_line {
-public:
-    explicit progress_line(bool enabled) : enabled_(enabled) {}
-    ~progress_line() { finish(); }
-    void show(const aancf_program::run_progress& p) {
-        if (!enabled_) return;
-        const double now = seconds_since(start_);
-        if (now - last_ < 0.2 && p.t < p.t_end) return;
-        last_ = now;
-        const double rate = p.wall_time > 0 ? double(p.steps) / p.wall_time : 0;
-        const double left = p.t > 0 ? p.wall_time * (p.t_end - p.t) / p.t : 0;
-        std::fprintf(stderr, "\r  t = %.6g / %.6g s   %.0f steps/s   %zu elements   %.0f s left   ", p.t, p.t_end, rate,
-                     p.elements, left);
-        std::fflush(stderr);
-        shown_ = true;
-    }
-    void finish() {
-        if (shown_) std::fprintf(stderr, "\r%*s\r", 90, "");
-        shown_ = false;
-    }
-
-private:
-    bool enabled_;
-    bool shown_ = false;
-    clock_type::time_point start_ = clock_type::now();
-    double last_ = -1;
-};
-
 /// What a run ends with.
 struct outcome {
     std::string status = "completed";
@@ -256,7 +227,6 @@ struct analysis_run {
     const aancf_program::run_folder& folder;
     nlohmann::json& report;   ///< run.json
     nlohmann::json& result;   ///< result.json
-    bool show_progress;
 
     using problem_type = aancf::cable_problem<Element>;
 
@@ -397,8 +367,6 @@ struct analysis_run {
             }
             return initial;
         };
-        progress_line progress(show_progress);
-        model.progress = [&](const aancf_program::run_progress& at) { progress.show(at); };
         std::optional<problem_type> final_problem;
         Eigen::VectorXd final_q;
         model.final_state = [&](const problem_type& cable, const aancf::dynamic_state<double>& state) {
@@ -406,7 +374,6 @@ struct analysis_run {
             final_q = state.q;
         };
         const auto summary = aancf_program::run_with<Element>(model, p, folder, report);
-        progress.finish();
         outcome o{summary.status, summary.exit_status, summary.error};
         const auto& c = summary.counters;
         result["counters"] = {{"steps", c.steps},
@@ -470,6 +437,7 @@ int run(int argc, char** argv) {
         text << in.rdbuf();
         s = aancf_run::read_scenario(text.str(), file);
         p = program_parameters_of(s, out, overwrite);
+        p.output.quiet = quiet;  // the shared progress display (run_progress.hpp) of the dynamic analysis
         try {
             p.validate();
             aancf_program::run_size::check(p);
@@ -511,10 +479,9 @@ int run(int argc, char** argv) {
     try {
         const aancf_program::run_folder folder(out, overwrite);
         folder.write_report(report);
-        const bool progress = !quiet && isatty(STDERR_FILENO);
         o = aancf_program::with_element_type<true>(p.cable, [&](auto tag) {
             using Element = typename decltype(tag)::type;
-            analysis_run<Element> run{s, p, folder, report, result, progress};
+            analysis_run<Element> run{s, p, folder, report, result};
             return run.run();
         });
         result["status"] = o.status;
