@@ -85,7 +85,7 @@ aancf_add_test_if_present(NAME test_mesh       SOURCES mesh/line_mesh.test.cpp)
 if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")
   set(_aancf_cli_out "${CMAKE_CURRENT_BINARY_DIR}/cli")
   # <program>|<test name>|<options>|<the options the message must name, comma separated>
-  # The counts and sizes (issue 11) are checked against --max-steps (1e8) and --max-memory (16384 MB).
+  # The counts and sizes are checked against --max-steps (1e8) and --max-memory (16384 MB).
   foreach(_case IN ITEMS
       "falling_cable|unknown_flag|--bogus|--bogus"
       "falling_cable|elements_zero|--elements 0|--elements"
@@ -274,6 +274,32 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
     add_test(NAME cli.taut_pulse.files_left_end_and_wave_speed
       COMMAND "${AANCF_PYTHON3}" "${_aancf_checks}" taut-pulse "$<TARGET_FILE:taut_pulse>"
               "${_aancf_cli_out}/taut_pulse")
+    # What run.json and the messages say (cli/run_report_checks.py): a run that fails while it starts up,
+    # a failed write of aancf-run's configuration.csv, the lock of a folder whose run is still going, a
+    # folder that cannot be created, aancf-run stopped by a signal, and the progress line on a terminal.
+    if(TARGET aancf-run)
+      set(_aancf_reports "${CMAKE_CURRENT_SOURCE_DIR}/cli/run_report_checks.py")
+      set(_aancf_scenario "${PROJECT_SOURCE_DIR}/examples/scenarios/falling_cable.toml")
+      add_test(NAME cli.run_report.startup_failure
+        COMMAND "${AANCF_PYTHON3}" "${_aancf_reports}" startup-failure "$<TARGET_FILE:falling_cable>"
+                "$<TARGET_FILE:aancf-run>" "${_aancf_scenario}" "${_aancf_cli_out}/report_startup_failure")
+      add_test(NAME cli.run_report.configuration_write_failure
+        COMMAND "${AANCF_PYTHON3}" "${_aancf_reports}" configuration-write "$<TARGET_FILE:aancf-run>"
+                "${_aancf_scenario}" "${_aancf_cli_out}/report_configuration_write")
+      add_test(NAME cli.run_report.folder_lock
+        COMMAND "${AANCF_PYTHON3}" "${_aancf_reports}" lock "$<TARGET_FILE:falling_cable>"
+                "${_aancf_cli_out}/report_lock")
+      add_test(NAME cli.run_report.folder_not_created
+        COMMAND "${AANCF_PYTHON3}" "${_aancf_reports}" folder-not-created "$<TARGET_FILE:falling_cable>"
+                "$<TARGET_FILE:aancf-run>" "${_aancf_scenario}" "${_aancf_cli_out}/report_folder_not_created")
+      add_test(NAME cli.run_report.signal_checkpoint
+        COMMAND "${AANCF_PYTHON3}" "${_aancf_reports}" signal-checkpoint "$<TARGET_FILE:aancf-run>"
+                "$<TARGET_FILE:falling_cable>" "${_aancf_scenario}" "${_aancf_cli_out}/report_signal_checkpoint")
+      add_test(NAME cli.run_report.progress_on_a_terminal
+        COMMAND "${AANCF_PYTHON3}" "${_aancf_reports}" progress "$<TARGET_FILE:falling_cable>"
+                "$<TARGET_FILE:taut_pulse>" "$<TARGET_FILE:aancf-run>" "${_aancf_scenario}"
+                "${_aancf_cli_out}/report_progress")
+    endif()
   endif()
   # ... and with the default snapshot times (0.5 ... 3 s), which lie beyond a short t-end: a user
   # who only shortens the run must not have to name --snapshots.

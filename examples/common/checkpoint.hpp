@@ -1,6 +1,6 @@
 #pragma once
 /// @file checkpoint.hpp
-/// The checkpoint of a program's run (issue 11): everything that decides the rest of the run, so that a
+/// The checkpoint of a program's run: everything that decides the rest of the run, so that a
 /// restart (--restart FILE) continues it bit for bit. The format is docs/CHECKPOINT.md, version 2:
 ///
 ///     bytes 0-7     magic "AANCFCKP"
@@ -257,7 +257,8 @@ inline run_checkpoint decode_checkpoint(const std::string& payload) {
         if (f.name.empty() || f.name.find('/') != std::string::npos || f.name.find('\0') != std::string::npos ||
             f.name == "." || f.name == "..")
             fail("an output file name is not a plain file name");
-    if (c.command_lines.empty()) fail("it has no command line");
+    // (a checkpoint without command lines, as aancf-run wrote at a signal before it stopped writing them, is
+    // refused by the restart: as another program's, or for the missing command line)
     return c;
 }
 

@@ -24,9 +24,14 @@
 ///                  (checkpoint.hpp, docs/CHECKPOINT.md); --restart DIR/checkpoint.bin --out NEW continues it
 ///                  bit for bit into NEW, which then holds the whole run
 /// The tip is the last node of the initial mesh (the end at s = length).
+/// While it runs, a terminal shows one progress line on stderr (run_progress.hpp; not with --quiet, never
+/// when stderr is a file or a pipe). The run loop (run_loop_impl.hpp) passes every step and output time to
+/// the observers that write these files (run_outputs.hpp), the checkpoints (run_checkpointer.hpp), run.json
+/// (run_report.hpp) and the progress line.
 ///
 /// Exit status: 0 completed; 1 failed (a step that cannot be completed, a failed write: the message names
-/// the file and the error); 2 bad options, before anything is written; 3 stopped by --strict when a health
+/// the file and the error); 2 bad options, or an --out folder that a run still going holds, before anything
+/// is written; 3 stopped by --strict when a health
 /// monitor was exceeded (status "unhealthy"); 128 + N interrupted by signal N (SIGINT, SIGTERM, SIGHUP:
 /// the current step is finished, every file flushed, a checkpoint written, run.json says "interrupted").
 ///
@@ -47,6 +52,7 @@
 #include <aancf/assembly/cable_problem.hpp>
 
 #include <iostream>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -74,9 +80,10 @@ struct is_program_model<
                        decltype(std::declval<const Model&>().template make_problem<default_element>(
                            std::declval<const program_parameters&>()))>> : std::true_type {};
 
-/// Runs validated parameters: prepares the folder (clearing it with --overwrite), writes run.json
+/// Runs validated parameters: prepares the folder (locking it, clearing it with --overwrite), writes run.json
 /// ("running"), integrates and writes the outputs, rewrites run.json. Signals are caught while it runs.
-/// For programs, benchmarks and tests; run_program() adds the command line and the messages.
+/// For programs, benchmarks and tests; run_program() adds the command line and the messages. A folder that
+/// cannot be made or that another run holds (exit status 2) gets nothing written.
 template <class Model>
 run_summary run_model(const Model& model, const program_parameters& p) {
     static_assert(is_program_model<Model>::value,
@@ -89,22 +96,43 @@ run_summary run_model(const Model& model, const program_parameters& p) {
     run_summary failed;
     failed.status = "failed";
     failed.exit_status = 1;
+    std::unique_ptr<run_folder> folder;
     try {
-        const run_folder folder(p.output.out, p.output.overwrite);
-        folder.write_report(report);
-        return with_element_type<is_spatial_model<Model>::value>(p.cable, [&](auto element) {
-            using Element = typename decltype(element)::type;
-            model_interface<Element> interface;
-            interface.name = Model::name;
-            interface.make_problem = [&](const program_parameters& q) { return model.template make_problem<Element>(q); };
-            interface.initial_state = [&](const aancf::cable_problem<Element>& problem, const program_parameters& q) {
-                return model.initial_state(problem, q);
-            };
-            return run_with<Element>(interface, p, folder, report);
-        });
-    } catch (const std::exception& error) {  // the folder or the first run.json could not be written
+        folder = std::make_unique<run_folder>(p.output.out, p.output.overwrite);
+    } catch (const std::exception& error) {  // it cannot be made (1), or another run holds it (usage_error, 2)
+        if (dynamic_cast<const usage_error*>(&error)) failed.exit_status = 2;
+        failed.error = error.what();
+        failed.wrote_output = false;
+        return failed;
+    }
+    try {
+        folder->write_report(report);
+    } catch (const std::exception& error) {  // the first run.json could not be written
         failed.error = error.what();
         return failed;
+    }
+    return with_element_type<is_spatial_model<Model>::value>(p.cable, [&](auto element) {
+        using Element = typename decltype(element)::type;
+        model_interface<Element> interface;
+        interface.name = Model::name;
+        interface.make_problem = [&](const program_parameters& q) { return model.template make_problem<Element>(q); };
+        interface.initial_state = [&](const aancf::cable_problem<Element>& problem, const program_parameters& q) {
+            return model.initial_state(problem, q);
+        };
+        return run_with<Element>(interface, p, *folder, report);
+    });
+}
+
+/// Throws usage_error if the cable's section cannot be made of the options (a diameter so small that its
+/// area or second moment is 0 in double precision): such values are refused before anything is written,
+/// as aancf-run refuses them in a scenario.
+inline void check_section(const program_parameters& p) {
+    try {
+        (void)cable_properties_of(p);
+    } catch (const std::invalid_argument& error) {
+        throw usage_error("--diameter " + format_number(p.cable.diameter) + ", --youngs-modulus " +
+                          format_number(p.cable.youngs_modulus) + ", --density " + format_number(p.cable.density) +
+                          ": " + error.what());
     }
 }
 
@@ -118,6 +146,12 @@ int run_program(int argc, char** argv) {
         (outcome.exit_status == 0 ? std::cout : std::cerr) << outcome.message << '\n';
         return outcome.exit_status;
     }
+    try {
+        check_section(p);
+    } catch (const usage_error& error) {
+        std::cerr << Model::name << ": " << error.what() << '\n';
+        return 2;
+    }
     const run_summary s = run_model(model, p);
     if (s.status == "completed") {
         std::cout << Model::name << ": " << p.mesh.mesh << " mesh, " << p.mesh.elements
@@ -125,6 +159,9 @@ int run_program(int argc, char** argv) {
         if (p.cable.dim == 3) std::cout << ", " << s.tip_z;
         std::cout << ") m, "
                   << s.counters.steps << " steps in " << s.wall_time << " s; output in " << p.output.out << "/\n";
+    } else if (!s.wrote_output) {
+        std::cerr << Model::name << ": " << s.error << (s.exit_status == 2 ? "" : " (status failed; nothing written)")
+                  << '\n';
     } else {
         std::cerr << Model::name << ": " << s.error << " at t = " << s.final_time << " s (status " << s.status
                   << "; partial output kept in " << p.output.out << ")\n";

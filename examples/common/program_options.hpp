@@ -521,6 +521,7 @@ void prepare_restart(Model& model, program_parameters& p, const std::vector<std:
     }
     const auto refuse = [&](const std::string& why) { throw usage_error("--restart " + file + ": " + why); };
     if (checkpoint->program != Model::name) refuse("a checkpoint of " + checkpoint->program + ", not of " + Model::name);
+    if (checkpoint->command_lines.empty()) refuse("inconsistent checkpoint: it has no command line");
 
     // the parameters of the run that wrote it, from its command lines
     Model original_model;

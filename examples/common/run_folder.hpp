@@ -1,12 +1,17 @@
 #pragma once
 /// @file run_folder.hpp
-/// The output folder of one run (issue 11). A folder that holds a run.json is a run folder: a new run
-/// refuses it (exit status 2) unless --overwrite is given, which clears it first by removing the files a
-/// run writes (listed in `run_folder::output_names`; other files are left alone). run.json is written when
-/// the run starts (status "running") and replaced atomically at its end.
+/// The output folder of one run. A folder that holds a run.json is a run folder: a new run refuses it (exit
+/// status 2) unless --overwrite is given, which clears it first by removing the files a run writes (listed
+/// in `run_folder::output_names`; other files are left alone). run.json is written when the run starts
+/// (status "running") and replaced atomically at its end.
+///
+/// A run holds an advisory lock on its folder (flock(2) on the folder itself, so no file is added to it) for
+/// as long as it runs: a second run into the same folder, with or without --overwrite, is refused (exit
+/// status 2, naming the folder) instead of mixing its files with the first one's. The lock goes with the
+/// process, however it ends.
 ///
 ///     aancf_program::run_folder::check_available("out/a", overwrite);   // throws usage_error (exit 2)
-///     aancf_program::run_folder folder("out/a", overwrite);              // creates or clears it
+///     aancf_program::run_folder folder("out/a", overwrite);              // creates, locks, clears it
 ///     folder.write_report(report);                                       // out/a/run.json, atomically
 #include <filesystem>
 #include <initializer_list>
@@ -15,6 +20,11 @@
 #include <system_error>
 
 #include <nlohmann/json.hpp>
+
+#include <cerrno>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "checked_output.hpp"
 
@@ -40,26 +50,39 @@ public:
         "curvature.csv", "shape.csv", "probes.csv", "checkpoint.bin", "checkpoint.bin.tmp",
         "result.json", "result.json.tmp", "configuration.csv", "modes.csv"};  // aancf-run's own
 
-    /// Throws usage_error if `folder` is not a folder, or holds a run.json and `overwrite` is false.
+    /// Throws usage_error if `folder` is not a folder, is the folder of a run that is still going, or holds a
+    /// run.json and `overwrite` is false.
     static void check_available(const std::filesystem::path& folder, bool overwrite) {
         namespace fs = std::filesystem;
         std::error_code error;
         const auto status = fs::status(folder, error);
         if (fs::exists(status) && !fs::is_directory(status))
             throw usage_error("--out " + folder.string() + " exists and is not a folder");
+        if (fs::is_directory(status)) {
+            const int fd = lock(folder);  // only to see whether a run holds it
+            if (fd >= 0) ::close(fd);
+        }
         if (!overwrite && fs::exists(folder / "run.json", error))
             throw usage_error("--out " + folder.string() +
                               " holds an earlier run (run.json); --overwrite replaces it, or choose another --out");
     }
 
-    /// Creates the folder, or clears the outputs of an earlier run from it if `overwrite` is set.
+    /// Creates the folder and locks it, then clears the outputs of an earlier run from it if `overwrite` is set.
+    /// Throws output_error if it cannot be created, usage_error if another run holds it.
     run_folder(std::filesystem::path folder, bool overwrite) : folder_(std::move(folder)) {
         namespace fs = std::filesystem;
         std::error_code error;
-        if (overwrite) clear();
         fs::create_directories(folder_, error);
         if (error || !fs::is_directory(folder_))
-            throw output_error("creating the folder " + folder_.string() + " failed: " + error.message());
+            throw output_error("creating the folder " + folder_.string() + " failed: " +
+                               (error ? error.message() : std::string("it is not a folder")));
+        lock_ = lock(folder_);
+        if (overwrite) clear();
+    }
+    run_folder(const run_folder&) = delete;
+    run_folder& operator=(const run_folder&) = delete;
+    ~run_folder() {
+        if (lock_ >= 0) ::close(lock_);  // releases the lock
     }
 
     const std::filesystem::path& path() const { return folder_; }
@@ -71,6 +94,22 @@ public:
     }
 
 private:
+    /// Locks `folder` for this process (flock, exclusive) and returns the descriptor that holds the lock, or
+    /// -1 if the folder cannot be opened to lock it (a file system without locks: the run goes on
+    /// unlocked); throws usage_error if another run holds it.
+    static int lock(const std::filesystem::path& folder) {
+        const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+        if (fd < 0) return -1;
+        if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return fd;
+        const int error = errno;
+        ::close(fd);
+        if (error == EWOULDBLOCK)
+            throw usage_error("--out " + folder.string() +
+                              " is the folder of a run that is still going (it holds the folder's lock); wait for "
+                              "it to end, or choose another --out");
+        return -1;
+    }
+
     void clear() const {
         namespace fs = std::filesystem;
         std::error_code error;
@@ -94,6 +133,7 @@ private:
     }
 
     std::filesystem::path folder_;
+    int lock_ = -1;  ///< the descriptor that holds the folder's lock (-1: none)
 };
 
 }  // namespace aancf_program

@@ -1,4 +1,4 @@
-/// aancf-run: any planar or spatial (cable.dim = 3, issue 9) cable problem from a TOML scenario file (issue 8),
+/// aancf-run: any planar or spatial (cable.dim = 3) cable problem from a TOML scenario file,
 /// with a static, dynamic or modal analysis; docs/SCENARIOS.md documents every key, the outputs and the exit
 /// statuses.
 ///
@@ -367,6 +367,7 @@ struct analysis_run {
             }
             return initial;
         };
+        model.restartable = false;  // aancf-run has no --restart: a signal writes no checkpoint
         std::optional<problem_type> final_problem;
         Eigen::VectorXd final_q;
         model.final_state = [&](const problem_type& cable, const aancf::dynamic_state<double>& state) {
@@ -397,6 +398,12 @@ struct analysis_run {
                 if (o.exit_status == 0) o = {"failed", 1, e.what()};
             }
         }
+        report = summary.report;  // the run loop's final run.json; it must say what result.json says
+        if (o.status != summary.status) {
+            report["status"] = o.status;
+            report["error"] = o.error;
+            folder.write_report(report);
+        }
         return o;
     }
 
@@ -406,6 +413,14 @@ struct analysis_run {
         return run_dynamic();
     }
 };
+
+/// result.json at the end of a run: its status, error and wall time [s].
+void finish_result(const aancf_program::run_folder& folder, nlohmann::json& result, const outcome& o, double wall) {
+    result["status"] = o.status;
+    if (!o.error.empty()) result["error"] = o.error;
+    result["wall_time_s"] = wall;
+    aancf_program::write_file_atomically(folder.file("result.json"), aancf_program::report_text(result));
+}
 
 /// Parses the command line and the scenario, checks the model, runs, writes result.json. Returns the exit status.
 int run(int argc, char** argv) {
@@ -474,27 +489,41 @@ int run(int argc, char** argv) {
                              {"status", "running"}};
     nlohmann::json result = {{"status", "running"}, {"analysis", s.analysis.type}, {"scenario", file}};
     if (s.cable.dim == 3) result["dim"] = 3;  // the planar result.json stays as it was
+    std::unique_ptr<aancf_program::run_folder> folder;
+    try {
+        folder = std::make_unique<aancf_program::run_folder>(out, overwrite);
+    } catch (const aancf_program::usage_error& e) {  // another run holds the folder
+        std::cerr << "aancf-run: " << e.what() << '\n';
+        return 2;
+    } catch (const std::exception& e) {  // it cannot be made
+        std::cerr << "aancf-run: " << e.what() << " (status failed; nothing written)\n";
+        return 1;
+    }
     outcome o;
     const auto t0 = clock_type::now();
     try {
-        const aancf_program::run_folder folder(out, overwrite);
-        folder.write_report(report);
+        folder->write_report(report);
         o = aancf_program::with_element_type<true>(p.cable, [&](auto tag) {
             using Element = typename decltype(tag)::type;
-            analysis_run<Element> run{s, p, folder, report, result};
+            analysis_run<Element> run{s, p, *folder, report, result};
             return run.run();
         });
-        result["status"] = o.status;
-        if (!o.error.empty()) result["error"] = o.error;
-        result["wall_time_s"] = seconds_since(t0);
         if (s.analysis.type != "dynamic") {  // the run loop writes run.json for dynamics
             report["status"] = o.status;
             if (!o.error.empty()) report["error"] = o.error;
             report["wall_time_s"] = seconds_since(t0);
-            folder.write_report(report);
+            folder->write_report(report);
         }
-        aancf_program::write_file_atomically(folder.file("result.json"), aancf_program::report_text(result));
-    } catch (const std::exception& e) {
+        finish_result(*folder, result, o, seconds_since(t0));
+    } catch (const std::exception& e) {  // run.json and result.json say so, as far as they can still be written
+        o = {"failed", 1, e.what()};
+        report["status"] = o.status;
+        report["error"] = o.error;
+        try {
+            folder->write_report(report);
+            finish_result(*folder, result, o, seconds_since(t0));
+        } catch (const std::exception&) {
+        }
         std::cerr << "aancf-run: " << e.what() << " (status failed; partial output kept in " << out << "/)\n";
         return 1;
     }
