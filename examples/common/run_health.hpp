@@ -1,6 +1,6 @@
 #pragma once
 /// @file run_health.hpp
-/// Run health monitors (issue 11): a bad run is detected while it runs, not when it finally fails.
+/// Run health monitors: a bad run is detected while it runs, not when it finally fails.
 ///
 /// - Energy balance: E = T + U + V + W_d - W_s (kinetic, strain, gravity potential, dissipated, and the
 ///   work W_s = Int q_dot^T (-Phi_q^T lambda) dt that the supports do, non-zero for prescribed motion) is

@@ -1,6 +1,6 @@
 #pragma once
 /// @file run_signals.hpp
-/// Interruption by SIGINT, SIGTERM or SIGHUP (issue 11): while an `interrupt_guard` lives, the first such
+/// Interruption by SIGINT, SIGTERM or SIGHUP: while an `interrupt_guard` lives, the first such
 /// signal only sets a flag, which the run loop reads after every step: it finishes the step, flushes every
 /// file, writes run.json with status "interrupted" and exits with 128 + the signal number. A second signal
 /// ends the process at once (the default action), for a user who does not want to wait.

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Checks of checkpoints and restarts (issue 11; docs/CHECKPOINT.md) that a CMake script cannot make.
+"""Checks of checkpoints and restarts (docs/CHECKPOINT.md) that a CMake script cannot make.
 
     checkpoint_checks.py restart PROGRAM OUT CASE [OPTIONS...]   0 -> T in one go equals 0 -> T/2, checkpoint,
                                                                 restart, T/2 -> T: every output file byte for

@@ -340,7 +340,7 @@ def health(program, out):
 
 
 def spatial(program, out):
-    """falling_cable --dim 3 (issue 9). S1: the paper's cable, adaptive with lowered thresholds so that it
+    """falling_cable --dim 3 (docs/SPATIAL.md). S1: the paper's cable, adaptive with lowered thresholds so that it
     divides and merges within the run, in space and in the plane: the same mesh events, the same tip and
     energies; z = 0 everywhere. S3 (pinned, undamped, v_z = V s/L): out of the plane, with the energy
     conserved."""
@@ -361,7 +361,8 @@ def spatial(program, out):
     # Tolerance: the 3D run solves the same equations with 6 x 6 blocks; with the motion in the plane its
     # z rows vanish exactly, and the planar rows differ only by the order of floating-point sums, which can
     # move the iterate where Newton stops within its tolerance (1.9e-12 m per step; hht_options). Positions:
-    # 1e-9 m, the issue's round-off standard, far below the 1e-3 m the tip moves per step (measured 1.6e-10 m).
+    # 1e-9 m, the round-off standard of the spatial cable's tests, far below the 1e-3 m the tip moves per
+    # step (measured 1.6e-10 m).
     # Velocities, energies and curvatures are derived from them: a position difference d that a step leaves
     # carries the velocity difference gamma / (beta h) d = 8e3 /s times it, 1.5e-8 m/s for d = 1.9e-12 m, and
     # with it 1.84 kg x 3 m/s x 1.5e-8 m/s = 8e-8 J of kinetic energy; a position difference of 1e-10 m over
