@@ -422,64 +422,9 @@ void finish_result(const aancf_program::run_folder& folder, nlohmann::json& resu
     aancf_program::write_file_atomically(folder.file("result.json"), aancf_program::report_text(result));
 }
 
-/// Parses the command line and the scenario, checks the model, runs, writes result.json. Returns the exit status.
-int run(int argc, char** argv) {
-    CLI::App app{"aancf-run: a planar or spatial cable problem from a TOML scenario file (docs/SCENARIOS.md), SI units"};
-    std::string file, out;
-    bool quiet = false, overwrite = false;
-    app.add_option("scenario", file, "the scenario file (TOML)")->required();
-    app.add_option("--out", out, "output folder (default out/<scenario name>)");
-    app.add_flag("--quiet", quiet, "no progress display");
-    app.add_flag("--overwrite", overwrite, "replace an earlier run (a run.json) in --out");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        if (e.get_exit_code() == 0) {
-            std::cout << app.help();
-            return 0;
-        }
-        std::cerr << "aancf-run: " << e.what() << "\nRun with --help for more information.\n";
-        return 2;
-    }
-    if (out.empty()) out = (std::filesystem::path("out") / std::filesystem::path(file).stem()).string();
-
-    scenario s;
-    aancf_program::program_parameters p;
-    try {
-        std::ifstream in(file, std::ios::binary);
-        if (!in) throw aancf_program::usage_error(file + ": cannot be read");
-        std::stringstream text;
-        text << in.rdbuf();
-        s = aancf_run::read_scenario(text.str(), file);
-        p = program_parameters_of(s, out, overwrite);
-        p.output.quiet = quiet;  // the shared progress display (run_progress.hpp) of the dynamic analysis
-        try {
-            p.validate();
-            aancf_program::run_size::check(p);
-        } catch (const std::invalid_argument& e) {
-            throw aancf_program::usage_error(file + ": " + scenario_key_of_option(e.what()));
-        }
-        // the model itself: supports that contradict each other or the initial configuration, a pure cable
-        // that is slack where a static analysis needs tension
-        aancf_program::with_element_type<true>(p.cable, [&](auto tag) {
-            using Element = typename decltype(tag)::type;
-            const auto cable = aancf_run::make_problem<Element>(s);
-            const bool statics = s.analysis.type == "static" || s.analysis.start_from_static ||
-                                 (s.analysis.type == "modes" && s.analysis.about == "static");
-            try {
-                cable.check_model(0.0, aancf_run::initial_configuration(s, cable),
-                                  statics ? aancf::model_purpose::static_equilibrium : aancf::model_purpose::dynamic);
-            } catch (const std::invalid_argument& e) {
-                throw aancf_program::usage_error(file + ": the model is not well posed: " + std::string(e.what()));
-            }
-            return 0;
-        });
-        aancf_program::run_folder::check_available(out, overwrite);
-    } catch (const std::invalid_argument& e) {  // usage_error, scenario_error, the library's refusals
-        std::cerr << "aancf-run: " << e.what() << '\n';
-        return 2;
-    }
-
+/// Runs the checked scenario into `out` and writes run.json and result.json. Returns the exit status.
+int run_analysis(const scenario& s, const aancf_program::program_parameters& p, const std::string& file,
+                 const std::string& out, bool quiet, bool overwrite) {
     aancf_program::interrupt_guard signals;
     nlohmann::json report = {{"program", "aancf-run"},
                              {"aancf_version", aancf::version_string},
@@ -539,6 +484,67 @@ int run(int argc, char** argv) {
         std::cout << ") m; output in " << out << "/\n";
     }
     return 0;
+}
+
+/// Parses the command line and the scenario, checks the model, runs, writes result.json. Returns the exit status.
+int run(int argc, char** argv) {
+    CLI::App app{"aancf-run: a planar or spatial cable problem from a TOML scenario file (docs/SCENARIOS.md), SI units"};
+    std::string file, out;
+    bool quiet = false, overwrite = false;
+    app.add_option("scenario", file, "the scenario file (TOML)")->required();
+    app.add_option("--out", out, "output folder (default out/<scenario name>)");
+    app.add_flag("--quiet", quiet, "no progress display");
+    app.add_flag("--overwrite", overwrite, "replace an earlier run (a run.json) in --out");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) {
+            std::cout << app.help();
+            return 0;
+        }
+        std::cerr << "aancf-run: " << e.what() << "\nRun with --help for more information.\n";
+        return 2;
+    }
+    if (out.empty()) out = (std::filesystem::path("out") / std::filesystem::path(file).stem()).string();
+
+    scenario s;
+    aancf_program::program_parameters p;
+    try {
+        std::ifstream in(file, std::ios::binary);
+        if (!in) throw aancf_program::usage_error(file + ": cannot be read");
+        std::stringstream text;
+        text << in.rdbuf();
+        s = aancf_run::read_scenario(text.str(), file);
+        p = program_parameters_of(s, out, overwrite);
+        p.output.quiet = quiet;  // the shared progress display (run_progress.hpp) of the dynamic analysis
+        try {
+            p.validate();
+            aancf_program::run_size::check(p);
+        } catch (const std::invalid_argument& e) {
+            throw aancf_program::usage_error(file + ": " + scenario_key_of_option(e.what()));
+        }
+        // the model itself: supports that contradict each other or the initial configuration, a pure cable
+        // that is slack where a static analysis needs tension
+        aancf_program::with_element_type<true>(p.cable, [&](auto tag) {
+            using Element = typename decltype(tag)::type;
+            const auto cable = aancf_run::make_problem<Element>(s);
+            const bool statics = s.analysis.type == "static" || s.analysis.start_from_static ||
+                                 (s.analysis.type == "modes" && s.analysis.about == "static");
+            try {
+                cable.check_model(0.0, aancf_run::initial_configuration(s, cable),
+                                  statics ? aancf::model_purpose::static_equilibrium : aancf::model_purpose::dynamic);
+            } catch (const std::invalid_argument& e) {
+                throw aancf_program::usage_error(file + ": the model is not well posed: " + std::string(e.what()));
+            }
+            return 0;
+        });
+        aancf_program::run_folder::check_available(out, overwrite);
+    } catch (const std::invalid_argument& e) {  // usage_error, scenario_error, the library's refusals
+        std::cerr << "aancf-run: " << e.what() << '\n';
+        return 2;
+    }
+
+    return run_analysis(s, p, file, out, quiet, overwrite);
 }
 
 }  // namespace

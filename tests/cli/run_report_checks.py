@@ -27,7 +27,6 @@ import pty
 import re
 import resource
 import select
-import shutil
 import signal
 import struct
 import subprocess
@@ -35,19 +34,8 @@ import sys
 import time
 import zlib
 
-
-def fail(message):
-    print("FAILED: " + message, file=sys.stderr)
-    sys.exit(1)
-
-
-def check(condition, message):
-    if not condition:
-        fail(message)
-
-
-def fresh(path):
-    shutil.rmtree(path, ignore_errors=True)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from program_checks import check, fail, fresh  # noqa: E402 (beside this file)
 
 
 def run(command, **kwargs):
