@@ -9,7 +9,6 @@
 #include <aancf/aancf.hpp>
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/integrator/simulation.hpp>
-#include <aancf/io/vtk.hpp>
 #include <aancf/linear_solver/chain.hpp>
 
 #include <algorithm>
@@ -17,7 +16,6 @@
 #include <cmath>
 #include <csignal>
 #include <filesystem>
-#include <memory>
 #include <string>
 #include <utility>
 #include <vector>

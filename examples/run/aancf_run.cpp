@@ -34,8 +34,6 @@
 #include <sstream>
 #include <string>
 
-#include <unistd.h>
-
 #include "checked_output.hpp"
 #include "mesh_options.hpp"
 #include "program_options.hpp"
