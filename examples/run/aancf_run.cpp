@@ -1,4 +1,4 @@
-/// aancf-run: any planar or spatial (cable.dim = 3, issue 9) cable problem from a TOML scenario file (issue 8),
+/// aancf-run: any planar or spatial (cable.dim = 3) cable problem from a TOML scenario file,
 /// with a static, dynamic or modal analysis; docs/SCENARIOS.md documents every key, the outputs and the exit
 /// statuses.
 ///
@@ -33,8 +33,6 @@
 #include <optional>
 #include <sstream>
 #include <string>
-
-#include <unistd.h>
 
 #include "checked_output.hpp"
 #include "mesh_options.hpp"
@@ -200,35 +198,6 @@ void write_modes(const aancf_program::run_folder& folder, const Problem& cable, 
     file.close();
 }
 
-/// The one-line progress display on a terminal: simulated time, steps per second, elements, time left.
-class progress_line {
-public:
-    explicit progress_line(bool enabled) : enabled_(enabled) {}
-    ~progress_line() { finish(); }
-    void show(const aancf_program::run_progress& p) {
-        if (!enabled_) return;
-        const double now = seconds_since(start_);
-        if (now - last_ < 0.2 && p.t < p.t_end) return;
-        last_ = now;
-        const double rate = p.wall_time > 0 ? double(p.steps) / p.wall_time : 0;
-        const double left = p.t > 0 ? p.wall_time * (p.t_end - p.t) / p.t : 0;
-        std::fprintf(stderr, "\r  t = %.6g / %.6g s   %.0f steps/s   %zu elements   %.0f s left   ", p.t, p.t_end, rate,
-                     p.elements, left);
-        std::fflush(stderr);
-        shown_ = true;
-    }
-    void finish() {
-        if (shown_) std::fprintf(stderr, "\r%*s\r", 90, "");
-        shown_ = false;
-    }
-
-private:
-    bool enabled_;
-    bool shown_ = false;
-    clock_type::time_point start_ = clock_type::now();
-    double last_ = -1;
-};
-
 /// What a run ends with.
 struct outcome {
     std::string status = "completed";
@@ -256,7 +225,6 @@ struct analysis_run {
     const aancf_program::run_folder& folder;
     nlohmann::json& report;   ///< run.json
     nlohmann::json& result;   ///< result.json
-    bool show_progress;
 
     using problem_type = aancf::cable_problem<Element>;
 
@@ -397,8 +365,7 @@ struct analysis_run {
             }
             return initial;
         };
-        progress_line progress(show_progress);
-        model.progress = [&](const aancf_program::run_progress& at) { progress.show(at); };
+        model.restartable = false;  // aancf-run has no --restart: a signal writes no checkpoint
         std::optional<problem_type> final_problem;
         Eigen::VectorXd final_q;
         model.final_state = [&](const problem_type& cable, const aancf::dynamic_state<double>& state) {
@@ -406,7 +373,6 @@ struct analysis_run {
             final_q = state.q;
         };
         const auto summary = aancf_program::run_with<Element>(model, p, folder, report);
-        progress.finish();
         outcome o{summary.status, summary.exit_status, summary.error};
         const auto& c = summary.counters;
         result["counters"] = {{"steps", c.steps},
@@ -430,6 +396,12 @@ struct analysis_run {
                 if (o.exit_status == 0) o = {"failed", 1, e.what()};
             }
         }
+        report = summary.report;  // the run loop's final run.json; it must say what result.json says
+        if (o.status != summary.status) {
+            report["status"] = o.status;
+            report["error"] = o.error;
+            folder.write_report(report);
+        }
         return o;
     }
 
@@ -439,6 +411,78 @@ struct analysis_run {
         return run_dynamic();
     }
 };
+
+/// result.json at the end of a run: its status, error and wall time [s].
+void finish_result(const aancf_program::run_folder& folder, nlohmann::json& result, const outcome& o, double wall) {
+    result["status"] = o.status;
+    if (!o.error.empty()) result["error"] = o.error;
+    result["wall_time_s"] = wall;
+    aancf_program::write_file_atomically(folder.file("result.json"), aancf_program::report_text(result));
+}
+
+/// Runs the checked scenario into `out` and writes run.json and result.json. Returns the exit status.
+int run_analysis(const scenario& s, const aancf_program::program_parameters& p, const std::string& file,
+                 const std::string& out, bool quiet, bool overwrite) {
+    aancf_program::interrupt_guard signals;
+    nlohmann::json report = {{"program", "aancf-run"},
+                             {"aancf_version", aancf::version_string},
+                             {"scenario", file},
+                             {"analysis", s.analysis.type},
+                             {"parameters", p.to_json()},
+                             {"status", "running"}};
+    nlohmann::json result = {{"status", "running"}, {"analysis", s.analysis.type}, {"scenario", file}};
+    if (s.cable.dim == 3) result["dim"] = 3;  // the planar result.json stays as it was
+    std::unique_ptr<aancf_program::run_folder> folder;
+    try {
+        folder = std::make_unique<aancf_program::run_folder>(out, overwrite);
+    } catch (const aancf_program::usage_error& e) {  // another run holds the folder
+        std::cerr << "aancf-run: " << e.what() << '\n';
+        return 2;
+    } catch (const std::exception& e) {  // it cannot be made
+        std::cerr << "aancf-run: " << e.what() << " (status failed; nothing written)\n";
+        return 1;
+    }
+    outcome o;
+    const auto t0 = clock_type::now();
+    try {
+        folder->write_report(report);
+        o = aancf_program::with_element_type<true>(p.cable, [&](auto tag) {
+            using Element = typename decltype(tag)::type;
+            analysis_run<Element> run{s, p, *folder, report, result};
+            return run.run();
+        });
+        if (s.analysis.type != "dynamic") {  // the run loop writes run.json for dynamics
+            report["status"] = o.status;
+            if (!o.error.empty()) report["error"] = o.error;
+            report["wall_time_s"] = seconds_since(t0);
+            folder->write_report(report);
+        }
+        finish_result(*folder, result, o, seconds_since(t0));
+    } catch (const std::exception& e) {  // run.json and result.json say so, as far as they can still be written
+        o = {"failed", 1, e.what()};
+        report["status"] = o.status;
+        report["error"] = o.error;
+        try {
+            folder->write_report(report);
+            finish_result(*folder, result, o, seconds_since(t0));
+        } catch (const std::exception&) {
+        }
+        std::cerr << "aancf-run: " << e.what() << " (status failed; partial output kept in " << out << "/)\n";
+        return 1;
+    }
+    if (o.exit_status != 0) {
+        std::cerr << "aancf-run: " << o.error << " (status " << o.status << "; partial output kept in " << out << "/)\n";
+        return o.exit_status;
+    }
+    if (!quiet) {
+        std::cout << "aancf-run: " << s.analysis.type << " analysis of " << file << " completed in "
+                  << result["wall_time_s"].get<double>() << " s; tip (" << result["tip"][0].get<double>() << ", "
+                  << result["tip"][1].get<double>();
+        if (s.cable.dim == 3) std::cout << ", " << result["tip"][2].get<double>();
+        std::cout << ") m; output in " << out << "/\n";
+    }
+    return 0;
+}
 
 /// Parses the command line and the scenario, checks the model, runs, writes result.json. Returns the exit status.
 int run(int argc, char** argv) {
@@ -470,6 +514,7 @@ int run(int argc, char** argv) {
         text << in.rdbuf();
         s = aancf_run::read_scenario(text.str(), file);
         p = program_parameters_of(s, out, overwrite);
+        p.output.quiet = quiet;  // the shared progress display (run_progress.hpp) of the dynamic analysis
         try {
             p.validate();
             aancf_program::run_size::check(p);
@@ -497,52 +542,7 @@ int run(int argc, char** argv) {
         return 2;
     }
 
-    aancf_program::interrupt_guard signals;
-    nlohmann::json report = {{"program", "aancf-run"},
-                             {"aancf_version", aancf::version_string},
-                             {"scenario", file},
-                             {"analysis", s.analysis.type},
-                             {"parameters", p.to_json()},
-                             {"status", "running"}};
-    nlohmann::json result = {{"status", "running"}, {"analysis", s.analysis.type}, {"scenario", file}};
-    if (s.cable.dim == 3) result["dim"] = 3;  // the planar result.json stays as it was
-    outcome o;
-    const auto t0 = clock_type::now();
-    try {
-        const aancf_program::run_folder folder(out, overwrite);
-        folder.write_report(report);
-        const bool progress = !quiet && isatty(STDERR_FILENO);
-        o = aancf_program::with_element_type<true>(p.cable, [&](auto tag) {
-            using Element = typename decltype(tag)::type;
-            analysis_run<Element> run{s, p, folder, report, result, progress};
-            return run.run();
-        });
-        result["status"] = o.status;
-        if (!o.error.empty()) result["error"] = o.error;
-        result["wall_time_s"] = seconds_since(t0);
-        if (s.analysis.type != "dynamic") {  // the run loop writes run.json for dynamics
-            report["status"] = o.status;
-            if (!o.error.empty()) report["error"] = o.error;
-            report["wall_time_s"] = seconds_since(t0);
-            folder.write_report(report);
-        }
-        aancf_program::write_file_atomically(folder.file("result.json"), aancf_program::report_text(result));
-    } catch (const std::exception& e) {
-        std::cerr << "aancf-run: " << e.what() << " (status failed; partial output kept in " << out << "/)\n";
-        return 1;
-    }
-    if (o.exit_status != 0) {
-        std::cerr << "aancf-run: " << o.error << " (status " << o.status << "; partial output kept in " << out << "/)\n";
-        return o.exit_status;
-    }
-    if (!quiet) {
-        std::cout << "aancf-run: " << s.analysis.type << " analysis of " << file << " completed in "
-                  << result["wall_time_s"].get<double>() << " s; tip (" << result["tip"][0].get<double>() << ", "
-                  << result["tip"][1].get<double>();
-        if (s.cable.dim == 3) std::cout << ", " << result["tip"][2].get<double>();
-        std::cout << ") m; output in " << out << "/\n";
-    }
-    return 0;
+    return run_analysis(s, p, file, out, quiet, overwrite);
 }
 
 }  // namespace
