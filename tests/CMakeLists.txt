@@ -73,7 +73,10 @@ aancf_add_test_if_present(NAME test_model      SOURCES model/model.test.cpp)
 aancf_add_test_if_present(NAME test_linear_solver SOURCES linear_solver/saddle_point.test.cpp
                           LIBS aancf::cholmod)
 aancf_add_test_if_present(NAME test_sundials SOURCES integrator/sundials_ida.test.cpp LIBS aancf::cholmod aancf::sundials)
-aancf_add_test_if_present(NAME test_estimators SOURCES adaptivity/estimators.test.cpp)
+# the adaptivity policies without integration: estimators and markers on constructed shapes, the state transfer
+# across mesh changes, and marking then applying one pass (three files, so that they compile in parallel)
+aancf_add_test_if_present(NAME test_estimators SOURCES adaptivity/estimators.test.cpp adaptivity/state_transfer.test.cpp
+                          adaptivity/marking.test.cpp)
 aancf_add_test_if_present(NAME test_element    SOURCES element/ancf_cable.test.cpp)
 aancf_add_test_if_present(NAME test_mesh       SOURCES mesh/line_mesh.test.cpp)
 
