@@ -1,12 +1,11 @@
 // Tests of the analyses (include/aancf/analysis/) against analytic references computed here: the extensible
 // elastica (shooting with RK4), beam theory under self-weight and distributed loads, the elastic catenary
 // (Irvine's closed form), Euler-Bernoulli frequencies; cross-checks between the static solver and a damped HHT
-// run to rest, KINSOL and Newton, the dense and Spectra eigensolvers. Errors and rates are printed (WARN) so
-// that a run shows the figures.
+// run to rest, KINSOL and Newton, the dense and Spectra eigensolvers. The errors and rates go with the checks
+// (INFO): a failing check shows them, a passing run prints nothing.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Core>
-#include <chrono>
 #include <cmath>
 #include <functional>
 #include <sstream>
@@ -29,10 +28,6 @@ using elastica_element = aancf::ancf_cable_element<double, aancf::engineering_st
 using elastica_problem = aancf::cable_problem<elastica_element>;
 using default_problem = aancf::cable_problem<>;
 const double pi = 3.14159265358979323846;
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // Observed order of convergence between successive refinements by 2.
 double order(double coarse_error, double fine_error) { return std::log2(coarse_error / fine_error); }
@@ -103,16 +98,14 @@ TEST_CASE("Large-deflection cantilever under a dead tip force: the extensible el
         auto cable = cantilever<elastica_problem>(elements, section, L);
         cable.add_point_force(aancf::dead_force<double>(cable.end_node_id(), {0, -P}));
         aancf::static_solver<> solver;
-        const auto start = std::chrono::steady_clock::now();
         const auto result = solver.solve(cable, cable.straight_configuration({0, 0}, {1, 0}));
-        const double time = seconds_since(start);
         REQUIRE(result.load_factor == 1.0);
         const vec2 tip = cable.tip_position(result.q);
         errors.push_back((tip - vec2(exact.x, exact.y)).norm());
         report << elements << " elements: tip error " << errors.back() << " m, " << result.iterations
-               << " iterations, " << result.load_steps << " load steps, " << time << " s\n";
+               << " iterations, " << result.load_steps << " load steps\n";
     }
-    WARN("elastica, exact tip (" << exact.x << ", " << exact.y << ") m\n" << report.str());
+    INFO("elastica, exact tip (" << exact.x << ", " << exact.y << ") m\n" << report.str());
     // the tip is a node: the cubic Hermite element's nodal error is O(h^4) (its strain error O(h^2), squared by
     // the energy); 3.5 allows for the pre-asymptotic first refinement and the reduced bending quadrature
     for (std::size_t k = 1; k < errors.size(); ++k) CHECK(order(errors[k - 1], errors[k]) >= 3.5);
@@ -126,15 +119,12 @@ TEST_CASE("The hardest cantilever in one load step: adaptive increments and thei
     auto cable = cantilever<elastica_problem>(32, props::resultants(EA, EI, 1.0), L);
     cable.add_point_force(aancf::dead_force<double>(cable.end_node_id(), {0, -P}));
     aancf::static_solver<> solver;  // load_steps = 1
-    const auto start = std::chrono::steady_clock::now();
     const auto result = solver.solve(cable, cable.straight_configuration({0, 0}, {1, 0}));
-    const double time = seconds_since(start);
     const elastica_state exact = elastica_tip({0, -P}, L, EA, EI);
     const double error = (cable.tip_position(result.q) - vec2(exact.x, exact.y)).norm();
-    WARN("P L^2/EI = 10, 32 elements: " << result.iterations << " Newton iterations, " << result.load_steps
+    INFO("P L^2/EI = 10, 32 elements: " << result.iterations << " Newton iterations, " << result.load_steps
                                         << " load steps (" << result.rejected_steps << " rejected), "
-                                        << result.backtracks << " backtracks, tip error " << error << " m, " << time
-                                        << " s");
+                                        << result.backtracks << " backtracks, tip error " << error << " m");
     // the curvature is ~3x that of the test above, and the nodal error grows with its 4th-5th power: ~1e-5 m at
     // 32 elements, where P L^2 / EI = 3 had 3e-8 m; 1e-4 m is the bound
     CHECK(error <= 1e-4);
@@ -237,18 +227,16 @@ TEST_CASE("A pure cable pinned at both ends under gravity: the elastic catenary"
             REQUIRE_THROWS_WITH(solver.solve(cable, straight), Catch::Contains("pure cable") && Catch::Contains("EI > 0"));
         }
         aancf::static_solver<> solver;
-        const auto start = std::chrono::steady_clock::now();
         const auto result = solver.solve(cable, stretched_arc(cable, L0, D, 1.01));
-        const double time = seconds_since(start);
         const double sag = -cable.position(result.q, L0 / 2)(1);
         // the left pin's reaction on the cable is -mu (Phi_q^T mu = Q): its horizontal part is -H
         const double H = std::abs(result.multipliers(0));
         sag_errors.push_back(std::abs(sag - exact.sag));
         force_errors.push_back(std::abs(H - exact.H) / exact.H);
         report << elements << " elements: sag error " << sag_errors.back() << " m, H error " << force_errors.back()
-               << " (relative), " << result.iterations << " iterations, " << time << " s\n";
+               << " (relative), " << result.iterations << " iterations\n";
     }
-    WARN("catenary: H = " << exact.H << " N, sag = " << exact.sag << " m\n" << report.str());
+    INFO("catenary: H = " << exact.H << " N, sag = " << exact.sag << " m\n" << report.str());
     // the midspan is a node: O(h^4) as for the elastica; 3.5 allows the first, coarse refinement to be short
     for (std::size_t k = 2; k < sag_errors.size(); ++k) CHECK(order(sag_errors[k - 1], sag_errors[k]) >= 3.5);
     CHECK(sag_errors.back() <= 1e-6 * exact.sag);
@@ -293,7 +281,7 @@ TEST_CASE("Static equilibrium equals a long, damped HHT run to rest", "[analysis
     stepper.initialize(cable, state);
     for (int step = 0; step < 4000; ++step) stepper.advance(cable, state, 1e-3);
     const double difference = (state.q - result.q).lpNorm<Eigen::Infinity>();
-    WARN("static vs HHT at rest: max |dq| = " << difference << " (tip deflection " << -cable.tip_position(result.q)(1)
+    INFO("static vs HHT at rest: max |dq| = " << difference << " (tip deflection " << -cable.tip_position(result.q)(1)
                                               << " m)");
     CHECK(difference <= 1e-9);
     CHECK(state.q_dot.lpNorm<Eigen::Infinity>() <= 1e-9);
@@ -310,15 +298,11 @@ TEST_CASE("KINSOL and the built-in Newton find the same equilibrium", "[analysis
     options.load_steps = 4;
     aancf::static_solver<> newton(options);
     aancf::static_solver<aancf::kinsol_corrector> kinsol(options);
-    auto start = std::chrono::steady_clock::now();
     const auto a = newton.solve(cable, q0);
-    const double newton_time = seconds_since(start);
-    start = std::chrono::steady_clock::now();
     const auto b = kinsol.solve(cable, q0);
-    const double kinsol_time = seconds_since(start);
-    WARN("Newton: " << a.iterations << " iterations, " << a.load_steps << " steps, " << newton_time
-                    << " s; KINSOL: " << b.iterations << " iterations, " << b.load_steps << " steps, " << kinsol_time
-                    << " s; max |dq| = " << (a.q - b.q).lpNorm<Eigen::Infinity>());
+    INFO("Newton: " << a.iterations << " iterations, " << a.load_steps << " steps; KINSOL: " << b.iterations
+                    << " iterations, " << b.load_steps << " steps; max |dq| = "
+                    << (a.q - b.q).lpNorm<Eigen::Infinity>());
     CHECK((a.q - b.q).lpNorm<Eigen::Infinity>() <= 1e-9);
     CHECK((a.multipliers - b.multipliers).lpNorm<Eigen::Infinity>() <= 1e-8 * a.multipliers.lpNorm<Eigen::Infinity>());
 }
@@ -368,7 +352,7 @@ TEST_CASE("A follower tip force: the follower elastica, and Newton stays quadrat
     const double error = (cable.tip_position(result.q) - vec2(exact.x, exact.y)).norm();
     const double theta_tip = std::atan2(cable.node_slope(result.q, cable.end_node_id())(1),
                                         cable.node_slope(result.q, cable.end_node_id())(0));
-    WARN("follower elastica: tip error " << error << " m (exact (" << exact.x << ", " << exact.y << "), tip angle "
+    INFO("follower elastica: tip error " << error << " m (exact (" << exact.x << ", " << exact.y << "), tip angle "
                                          << theta_tip << " rad), " << result.iterations << " iterations");
     CHECK(error <= 1e-6);  // 32 elements: as the dead-load test, ~3e-8 m
     CHECK(std::abs(theta_tip - exact.theta) <= 1e-6);
@@ -415,12 +399,10 @@ TEST_CASE("Free-free and clamped-free frequencies converge to Euler-Bernoulli as
         std::ostringstream report;
         for (int elements : {4, 8, 16, 32}) {
             const default_problem rod = steel_rod(elements, support);
-            const auto start = std::chrono::steady_clock::now();
             const auto modes = aancf::modal_analysis(rod, rod.straight_configuration({0, 0}, {1, 0}), {3});
-            const double time = seconds_since(start);
             CHECK(modes.rigid_body_modes == (support == "clamped" ? 0 : 3));
             REQUIRE(modes.frequencies.size() == 3);
-            report << elements << " elements (" << time << " s):";
+            report << elements << " elements:";
             for (int k = 0; k < 3; ++k) {
                 const double exact = beta[k] * beta[k] * scale;
                 errors[k].push_back(std::abs(modes.frequencies[k] - exact) / exact);
@@ -433,7 +415,7 @@ TEST_CASE("Free-free and clamped-free frequencies converge to Euler-Bernoulli as
             rod.mass_times(v, Mv);
             CHECK(v.dot(Mv) == Approx(1.0).epsilon(1e-10));
         }
-        WARN(support << "-free relative frequency errors (modes 1-3):\n" << report.str());
+        INFO(support << "-free relative frequency errors (modes 1-3):\n" << report.str());
         // O(h^4) for the cubic Hermite element's eigenvalues (2(p + 1 - m) = 4); the coarsest mesh is
         // pre-asymptotic for the higher modes, so the rate is checked from 8 elements on
         for (int k = 0; k < 3; ++k)
@@ -453,17 +435,12 @@ TEST_CASE("Dense and Spectra eigensolvers agree, with and without rigid-body mod
         CAPTURE(support);
         const default_problem rod = steel_rod(64, support);
         const Eigen::VectorXd q = rod.straight_configuration({0, 0}, {1, 0});
-        auto start = std::chrono::steady_clock::now();
         const auto dense = aancf::modal_analysis(rod, q, {6});
-        const double dense_time = seconds_since(start);
-        start = std::chrono::steady_clock::now();
         const auto spectra = aancf::modal_analysis<aancf::spectra_modal_eigensolver>(rod, q, {6});
-        const double spectra_time = seconds_since(start);
         aancf::modal_options small_limit;
         small_limit.count = 6;
         small_limit.dense_limit = 10;
         const auto automatic = aancf::modal_analysis<aancf::automatic_modal_eigensolver>(rod, q, small_limit);
-        WARN(support << ", 64 elements: dense " << dense_time << " s, Spectra " << spectra_time << " s");
         CHECK(dense.method == "dense");
         CHECK(spectra.method == "spectra");
         CHECK(automatic.method == "spectra");

@@ -342,6 +342,9 @@ TEST_CASE("3D element: the regularised objective damping near a straight cable: 
     global.internal_forces_and_tangents(e, e_dot, Q_global, K_global, D_global);
     unregularised.internal_forces_and_tangents(e, e_dot, Q_unregularised, K_unregularised, D_unregularised);
 
+    INFO("nearly straight (|kappa| L = " << largest_curvature * L << "): max |K| regularised " << max_abs(K)
+                                          << ", global rate " << max_abs(K_global) << ", unregularised "
+                                          << max_abs(K_unregularised));
     // The exact tangent. Central differences: the quadratic term kappa x (kdot x kappa)/delta^2 of u, composed with
     // the nonlinear kappa(e) and G(e), gives a truncation ~ h^2 EI C |kdot| |dkappa/de|^2 |dG/de| / delta^2, measured
     // 0.37 h^2/1e-6 of max |K| (1e-6 relative at h = 1e-6, 1e-8 at h = 1e-7, scaling as h^2/delta^2; the bent
@@ -365,9 +368,6 @@ TEST_CASE("3D element: the regularised objective damping near a straight cable: 
     // turning of khat, ~ EI C |kdot| / |kappa|: ~1e9 times the global-rate tangent here.
     CHECK(relative_difference(Q_unregularised, Q_global) > 1e-2);
     CHECK(max_abs(K_unregularised) > 1e4 * max_abs(K_global));
-    WARN("nearly straight (|kappa| L = " << largest_curvature * L << "): max |K| regularised " << max_abs(K)
-                                          << ", global rate " << max_abs(K_global) << ", unregularised "
-                                          << max_abs(K_unregularised));
 
     // A rigid rotation of the nearly straight element: the regularised form damps kdot = w x kappa as the global
     // rate does (to |kappa|^2/delta^2: both forms compute the same kdot, and u = kdot - O(1e-13) kdot); the
@@ -589,6 +589,8 @@ void check_planar_run_equals(const benchmark_run& spatial, const benchmark_run& 
     // (beta h) = 8e3 /s times one step's difference: 9e-7 J and 1e-7 J, so 1e-6 J (measured 5.9e-8 J uniform,
     // 1.4e-7 J adaptive). A wrong term anywhere (a mass, a force, a constraint row) is orders of magnitude
     // larger.
+    INFO("largest tip difference " << position << " m, energy difference " << energy << " J over "
+                                   << planar.samples.size() << " samples, " << planar.events.size() << " mesh events");
     CHECK(position < 5e-8);
     CHECK(energy < 1e-6);
     REQUIRE(spatial.events.size() == planar.events.size());
@@ -597,8 +599,6 @@ void check_planar_run_equals(const benchmark_run& spatial, const benchmark_run& 
         CHECK(spatial.events[k].action == planar.events[k].action);
         CHECK(spatial.events[k].element == planar.events[k].element);
     }
-    WARN("largest tip difference " << position << " m, energy difference " << energy << " J over "
-                                   << planar.samples.size() << " samples, " << planar.events.size() << " mesh events");
 }
 
 }  // namespace
@@ -690,15 +690,15 @@ TEST_CASE("S3 (pinned, undamped, v_z = V s/L): angular momentum about the vertic
         peak = std::max(peak, s.energy.kinetic + s.energy.strain);
         out_of_plane = std::max(out_of_plane, std::abs(s.tip(2)));
     }
+    INFO("S3, 12 elements, 1 s: angular momentum drift " << drift << " relative, energy balance error "
+                                                         << energy_error / peak << " of the peak " << peak << " J");
     // The run leaves the plane: the spin carries the tip out of the x-y plane.
     CHECK(out_of_plane > 0.1);
     CHECK(drift < 1e-6);
     // Undamped: T + U + V changes only by HHT's numerical dissipation (alpha = -0.1 damps the axial and the high
     // bending modes): the 2D standard of the programs' health monitor is 0.25 of the peak kinetic + strain
-    // energy; the measured figure is far below that (reported by WARN), 1 % is the bound.
+    // energy; the measured figure is far below that (bench/spatial_bench scenarios), 1 % is the bound.
     CHECK(energy_error < 1e-2 * peak);
-    WARN("S3, 12 elements, 1 s: angular momentum drift " << drift << " relative, energy balance error "
-                                                         << energy_error / peak << " of the peak " << peak << " J");
 }
 
 TEST_CASE("S1 (the paper's cable at rest) stays in its plane; S2 (clamped, damped, v_z = V (s/L)^2) leaves it",
