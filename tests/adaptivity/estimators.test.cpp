@@ -169,7 +169,7 @@ std::size_t argmax(const std::vector<double>& v) {
 
 }  // namespace
 
-TEST_CASE("estimators: a cubic is interpolated exactly; the jump estimator says so, the recovery nearly",
+TEST_CASE("estimators: a cubic is interpolated exactly: the jump estimator says so, the recovery nearly",
           "[adaptivity][estimator]") {
     const shape f = cubic(0.05);
     const problem_type p = clamped(aancf::line_mesh<double>(std::vector<double>{0, 0.3, 0.7, 1.2, 1.5, 2.0}), f);

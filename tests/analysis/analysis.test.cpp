@@ -388,7 +388,7 @@ default_problem steel_rod(int elements, const std::string& support) {
 }
 }  // namespace
 
-TEST_CASE("Free-free and clamped-free frequencies converge to Euler-Bernoulli as h^4; rigid-body modes counted",
+TEST_CASE("Free-free and clamped-free frequencies converge to Euler-Bernoulli as h^4, rigid-body modes counted",
           "[analysis][modal]") {
     const props steel = props::circular(2e9, 7800, 0.01);
     const double scale = std::sqrt(steel.EI / steel.rhoA);  // L = 1 m

@@ -602,7 +602,7 @@ TEMPLATE_TEST_CASE("A circular arc: exact bending angle, its sign, and curvature
     }
 }
 
-TEST_CASE("The section forms give the same resultants; C sets both damping times", "[element][properties]") {
+TEST_CASE("The section forms give the same resultants, and C sets both damping times", "[element][properties]") {
     using props = aancf::cable_properties<double>;
     const double pi = 3.14159265358979323846, E = 2e9, rho = 7800, d = 0.01, C = 0.1;
     const double A = pi * d * d / 4, I = pi * d * d * d * d / 64;

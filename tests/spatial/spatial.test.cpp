@@ -246,7 +246,7 @@ TEMPLATE_TEST_CASE("3D element: the elastic force is -dU/de", "[spatial][element
     CHECK(relative_difference(-gradient, Q) < 1e-8);
 }
 
-TEMPLATE_TEST_CASE("3D element: rigid motions give no elastic force; only objective damping ignores a rigid rotation",
+TEMPLATE_TEST_CASE("3D element: rigid motions give no elastic force, only objective damping ignores a rigid rotation",
                    "[spatial][element][rigid]", green_geometric, green_material, engineering_geometric,
                    engineering_material) {
     const double L = 0.5;
@@ -701,7 +701,7 @@ TEST_CASE("S3 (pinned, undamped, v_z = V s/L): angular momentum about the vertic
     CHECK(energy_error < 1e-2 * peak);
 }
 
-TEST_CASE("S1 (the paper's cable at rest) stays in its plane; S2 (clamped, damped, v_z = V (s/L)^2) leaves it",
+TEST_CASE("S1 (the paper's cable at rest) stays in its plane, S2 (clamped, damped, v_z = V (s/L)^2) leaves it",
           "[spatial][benchmark][S2]") {
     const auto s1 = run_spatial_benchmark(spatial_model("clamped", "quadratic", 0.0), 0.1, 6, 0.5, 0.05);
     for (const auto& s : s1) CHECK(s.tip(2) == 0);
