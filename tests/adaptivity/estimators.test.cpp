@@ -411,6 +411,26 @@ TEST_CASE("look_ahead: the prediction from the rates averaged since the last che
     CHECK(((*record.seen)[7] - (q3 + tau * v)).norm() <= 1e-11 * q3.norm());
 }
 
+TEST_CASE("estimators give back their norm and look-ahead time, any_estimator what it wraps",
+          "[adaptivity][estimator]") {
+    // the documented defaults (the energy norm, tau = 0) and given values
+    CHECK(aancf::recovery_estimator().norm() == aancf::estimate_norm::energy);
+    CHECK(aancf::curvature_jump_estimator().norm() == aancf::estimate_norm::energy);
+    CHECK(aancf::recovery_estimator(aancf::estimate_norm::slope).norm() == aancf::estimate_norm::slope);
+    CHECK(aancf::look_ahead<aancf::recovery_estimator>().tau() == 0);
+    const auto ahead = aancf::look_ahead(aancf::curvature_jump_estimator(aancf::estimate_norm::displacement), 0.02);
+    CHECK(ahead.tau() == 0.02);
+    CHECK(ahead.estimator().norm() == aancf::estimate_norm::displacement);
+    // a program holds its estimator type-erased; target<E>() is the wrapped one only if it is an E
+    const aancf::any_estimator<problem_type> any = ahead;
+    const auto* wrapped = any.target<aancf::look_ahead<aancf::curvature_jump_estimator>>();
+    REQUIRE(wrapped != nullptr);
+    CHECK(wrapped->tau() == 0.02);
+    CHECK(wrapped->estimator().norm() == aancf::estimate_norm::displacement);
+    CHECK(any.target<aancf::curvature_jump_estimator>() == nullptr);
+    CHECK(any.target<aancf::look_ahead<aancf::recovery_estimator>>() == nullptr);
+}
+
 // --- The curvature estimators on the spatial cable (THEORY.md section 7): kappa the curvature vector ---------
 
 namespace {

@@ -191,6 +191,67 @@ TEST_CASE("policy: continuity_merge bounds the jumps of the deleted node", "[pol
     }
 }
 
+namespace {
+// A merge rule that allows every pair and records the candidates it was asked about.
+struct recording_merge {
+    std::vector<aancf::merge_candidate<double>>* asked;
+    bool allows(const aancf::merge_candidate<double>& c) const {
+        asked->push_back(c);
+        return true;
+    }
+};
+}  // namespace
+
+TEST_CASE("policy: a merge rule reads each candidate's lengths L_i, L_{i+1} and L_i + L_{i+1}", "[policy][merge]") {
+    // a straight cable on a graded mesh (no two neighbours of the same length): every pair bends by 0 < phi_min
+    // and is under l_max = 0.9 m, so the rule is asked about the pairs the greedy pass reaches
+    const default_problem cable(line_mesh<double>(std::vector<double>{0, 0.1, 0.25, 0.45, 0.7, 0.85}),
+                                paper_properties(), {}, paper_gravity);
+    std::vector<aancf::merge_candidate<double>> asked;
+    const auto marks = paper_marks(cable, cable.straight_configuration({0, 0}, {1, 0}), {}, recording_merge{&asked});
+    REQUIRE(asked.size() >= 2);
+    CHECK(marks.merge.size() == asked.size());  // all allowed
+    for (const auto& c : asked) {
+        CAPTURE(c.first);
+        const double L1 = cable.mesh().element_length(c.first), L2 = cable.mesh().element_length(c.first + 1);
+        // the same differences of node coordinates as line_mesh::element_length: equal to the bit
+        CHECK(c.length_left() == L1);
+        CHECK(c.length_right() == L2);
+        // s_right - s_left against L1 + L2: one rounding of a coordinate below 1 m apart (ulp 1.1e-16)
+        CHECK(c.merged_length() == Approx(L1 + L2).margin(1e-15));
+    }
+}
+
+TEST_CASE("policy: the driver and its policies give back the parameters they were made with, defaults filled in",
+          "[policy]") {
+    aancf::bending_angle_parameters<double> p;
+    p.phi_max = 0.5;
+    p.phi_min = 0.2;
+    p.straight_angle = 1e-3;
+    const auto driver = aancf::paper_adaptive_driver(p, aancf::continuity_merge<double>(2e-4, 3e-2));
+    CHECK(driver.estimator().straight_angle() == 1e-3);
+    CHECK(driver.marker().divide_above() == 0.5);  // phi_max
+    CHECK(driver.marker().merge_below() == 0.2);   // phi_min
+    CHECK(driver.merge_rule().delta0() == 2e-4);
+    CHECK(driver.merge_rule().delta1() == 3e-2);
+    // the documented defaults
+    CHECK(aancf::bending_angle_estimator().straight_angle() == 0);
+    CHECK(aancf::continuity_merge<double>().delta0() == 1e-4);
+    CHECK(aancf::continuity_merge<double>().delta1() == 1e-2);
+    const aancf::tolerance_marker tolerance(1e-3);
+    CHECK(tolerance.tolerance() == 1e-3);
+    CHECK(tolerance.coarsening_margin() == 4);
+    CHECK(aancf::tolerance_marker(1e-3, 2.5).coarsening_margin() == 2.5);
+    const aancf::fraction_marker fraction(0.3);
+    CHECK(fraction.theta() == 0.3);
+    CHECK(fraction.coarsen_fraction() == 0.01);
+    CHECK(fraction.tolerance() == 0);
+    const aancf::fraction_marker given(1.0, 0.05, 1e-4);
+    CHECK(given.theta() == 1.0);
+    CHECK(given.coarsen_fraction() == 0.05);
+    CHECK(given.tolerance() == 1e-4);
+}
+
 TEST_CASE("policy: parameter validation names the parameter", "[policy]") {
     using params = aancf::bending_angle_parameters<double>;
     const auto refinement = [](params p) { return aancf::paper_adaptive_driver(p, aancf::plain_merge{}); };

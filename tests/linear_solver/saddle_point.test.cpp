@@ -272,6 +272,7 @@ TEST_CASE("the Schur solver augments A where the constraints remove its indefini
     REQUIRE(solver.info() == Eigen::Success);
     CHECK(solver.augmented());
     CHECK(solver.fallbacks() == 0);  // Cholesky of the augmented block succeeded
+    CHECK_FALSE(solver.using_fallback());
     solver.solve(G, f, g, x, y);
     // a 4 x 4 system with condition ~10: agreement to 1e-13 is round-off
     CHECK((x - x_expected).lpNorm<Eigen::Infinity>() < 1e-13);
@@ -299,9 +300,21 @@ TEST_CASE("the Schur solver augments A where the constraints remove its indefini
     CHECK(said[0].level == aancf::diagnostic_level::warning);
     CHECK(said[0].source == "schur_complement_solver");
     CHECK_THAT(said[0].message, Catch::Contains("SparseLU"));
+    CHECK(plain.using_fallback());  // SparseLU for the rest of this pattern's life
     plain.solve(G2, f, g, x, y);
     CHECK((x - x_expected).lpNorm<Eigen::Infinity>() < 1e-12);
     CHECK((y - y_expected).lpNorm<Eigen::Infinity>() < 1e-12);
+    // a new pattern tries Cholesky again: the fallback is per pattern, the count is the solver's life
+    plain.analyzePattern(A, G);
+    CHECK_FALSE(plain.using_fallback());
+    plain.factorize(A, G);
+    REQUIRE(plain.info() == Eigen::Success);
+    CHECK_FALSE(plain.using_fallback());
+    CHECK(plain.fallbacks() == 1);
+    plain.solve(G, f, g, x, y);
+    dense_solution(A_dense, G_dense, f, g, x_expected, y_expected);
+    CHECK((x - x_expected).lpNorm<Eigen::Infinity>() < 1e-13);
+    CHECK((y - y_expected).lpNorm<Eigen::Infinity>() < 1e-13);
 }
 
 TEST_CASE("the cable problem fills the upper pattern with the symmetric part of the whole iteration matrix",

@@ -19,7 +19,7 @@
 ///
 /// Policies may keep state (the estimator and the marker are held by value and called non-const). The
 /// driver's own state (step count, last check, how each element was made) is adaptive_driver_state; with the
-/// policies' states (policy_state.hpp) it is what a checkpoint saves (set_state, save_state, load_state).
+/// policies' states (policy_state.hpp) it is what a checkpoint saves (save_state, load_state).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -91,8 +91,6 @@ public:
     const adaptation_rules& rules() const { return rules_; }
     const std::vector<adaptation_log_entry>& events() const { return events_; }
     const adaptive_driver_state& state() const { return state_; }
-    /// For a restart: the driver's state as state() gave it (the event log is not part of it).
-    void set_state(adaptive_driver_state state) { state_ = std::move(state); }
     /// For a checkpoint (policy_state.hpp): the driver's state and the estimator's and the marker's, those
     /// that have one; the event log is not part of it (a program writes it out as it goes).
     void save_state(state_writer& out) const {

@@ -55,7 +55,7 @@ public:
     }
     double straight_angle() const { return straight_angle_; }
 
-    /// eta_i = |phi_i| [rad]; the signed angles stay available as angles() until the next call.
+    /// eta_i = |phi_i| [rad] (the angles themselves: aancf::bending_angles()).
     template <class Problem>
     void indicators(const adaptation_context<Problem>& ctx, std::vector<double>& eta) {
         const std::size_t n = ctx.element_count();
@@ -113,9 +113,6 @@ public:
         for (double e : eta) largest = std::max(largest, e);
         return largest;
     }
-
-    /// The signed angles of the last indicators() call [rad] (in space the unsigned angles).
-    const std::vector<double>& angles() const { return phi_; }
 
 private:
     /// +1, -1, or 0 for a straight element (|phi| <= straight_angle, including -0).

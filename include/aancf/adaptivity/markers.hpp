@@ -46,11 +46,6 @@ struct mark_proposal {
     std::vector<std::size_t> divide;
     std::vector<std::size_t> merge;
     double divide_threshold = std::numeric_limits<double>::infinity();
-    void clear() {
-        divide.clear();
-        merge.clear();
-        divide_threshold = std::numeric_limits<double>::infinity();
-    }
 };
 
 namespace detail {

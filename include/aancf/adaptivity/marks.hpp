@@ -31,11 +31,6 @@ struct adaptation_marks {
     bool empty() const { return divide.empty() && merge.empty(); }
     /// Where divide[k] is divided.
     double fraction(std::size_t k) const { return divide_at.empty() ? 0.5 : divide_at[k]; }
-    void clear() {
-        divide.clear();
-        divide_at.clear();
-        merge.clear();
-    }
 };
 
 /// One executed change, for logs: the mesh record, the jumps of q at the deleted node (zero for a divide),

@@ -64,10 +64,6 @@ struct plain_merge {
     bool allows(const merge_candidate<Scalar>&) const {
         return true;
     }
-    template <class Scalar>
-    bool allows(const merge_jumps<Scalar>&) const {
-        return true;
-    }
 };
 
 /// The continuity-optimised merge (paper sect. 8.1.2; THEORY.md section 4.4): a pair is merged only if the

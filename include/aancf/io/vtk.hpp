@@ -130,8 +130,6 @@ public:
                                      " failed: " + std::strerror(errno));
     }
 
-    std::size_t size() const { return entries_.size(); }
-
     /// One frame of the collection: its time [s] and file name (in the folder).
     struct entry {
         double t;

@@ -87,7 +87,6 @@ public:
 
     Eigen::ComputationInfo info() const { return info_; }
     /// The chain solver has no fallback: an indefinite reduced matrix is reported through info().
-    bool using_fallback() const { return false; }
     std::size_t fallbacks() const { return 0; }
     /// Rows of G that couple different nodes (kept as a dense Schur complement).
     std::size_t coupling_rows() const { return coupling_rows_.size(); }

@@ -266,7 +266,6 @@ public:
     }
 
     Eigen::ComputationInfo info() const { return solver_.info(); }
-    bool using_fallback() const { return false; }
 
     void solve(const sparse_matrix& G, const vector& f, const vector& g, vector& x, vector& y) {
         const Eigen::Index n = f.size(), m = G.rows();

@@ -120,14 +120,11 @@ public:
         return f;
     }
 
-    kind type() const { return kind_; }
     /// The kind's name as in a scenario file ("constant", "ramp", ...).
     const char* name() const {
         static const char* const names[] = {"constant", "ramp", "step", "smooth_step", "sine", "table", "custom"};
         return names[static_cast<int>(kind_)];
     }
-
-    Scalar value(Scalar t) const { return (*this)(t).value; }
 
     /// f, f', f'' at t [s].
     sample operator()(Scalar t) const {
