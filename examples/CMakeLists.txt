@@ -5,7 +5,8 @@ find_package(CLI11 CONFIG REQUIRED)          # Debian: libcli11-dev
 find_package(nlohmann_json 3 CONFIG REQUIRED) # Debian: nlohmann-json3-dev
 find_package(ZLIB REQUIRED)                   # Debian: zlib1g-dev (CRC-32 of checkpoints and output files)
 
-# The shared program layer: headers, and its run loop compiled once for all programs (common/run_loop_elements.cpp).
+# The shared program layer: headers, and its run loop compiled once for all programs
+# (common/run_loop_elements.cpp, common/run_loop_spatial_elements.cpp).
 add_library(aancf_program INTERFACE)
 target_include_directories(aancf_program INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(aancf_program INTERFACE aancf::cholmod aancf_instances nlohmann_json::nlohmann_json CLI11::CLI11 ZLIB::ZLIB)
@@ -29,7 +30,7 @@ target_link_libraries(falling_cable PRIVATE aancf_falling_cable_model aancf_prog
 add_executable(taut_pulse taut_pulse/taut_pulse.cpp)
 target_link_libraries(taut_pulse PRIVATE aancf_taut_pulse_model aancf_program_runs)
 
-# aancf-run: any planar cable problem from a TOML scenario file (run/, docs/SCENARIOS.md), read with toml++.
+# aancf-run: any planar or spatial cable problem from a TOML scenario file (run/, docs/SCENARIOS.md), read with toml++.
 find_package(tomlplusplus 3 CONFIG QUIET)
 if(NOT tomlplusplus_FOUND)
   message(FATAL_ERROR "aancf: aancf-run needs toml++ 3 (Debian: libtomlplusplus-dev; scripts/install-deps.sh installs "

@@ -6,15 +6,16 @@
 ///     [ A   G^T ] [ x ]   [ f ]
 ///     [ G   0   ] [ y ] = [ g ]
 ///
-/// where A is block tridiagonal in the nodes (node j owns x(4j .. 4j+3); an element couples nodes i and
-/// i + 1, a point mass or a support acts within one node) and the rows of G are supports.
+/// where A is block tridiagonal in the nodes (with b = NodeSize coordinates per node, 4 planar or 6 spatial,
+/// node j owns x(b j .. b j + b - 1); an element couples nodes i and i + 1, a point mass or a support acts
+/// within one node) and the rows of G are supports.
 ///
 /// How the constraints are handled, and why. A row of G that acts within one node j (every support:
 /// pinned, clamped, prescribed, slider) is eliminated exactly by a null-space method at that node:
-/// G_j^T = Q_j [R_j; 0] (Householder QR of the m_j x 4 block, Q_j orthogonal), so in the rotated
+/// G_j^T = Q_j [R_j; 0] (Householder QR of the m_j x b block, Q_j orthogonal), so in the rotated
 /// coordinates x^_j = Q_j^T x_j the first m_j are fixed by the constraint, R_j^T x^_j,a = g_j, and the
-/// other 4 - m_j are free. The chain is factorised on the free coordinates only (the fixed ones become
-/// decoupled identity rows), so the 4 x 4 block structure stays, nothing is added to A and no Schur
+/// other b - m_j are free. The chain is factorised on the free coordinates only (the fixed ones become
+/// decoupled identity rows), so the b x b block structure stays, nothing is added to A and no Schur
 /// complement is needed; the multipliers follow from the fixed rows, R_j y_j = (f^ - A^ x^)_j,a. The
 /// augmented Schur approach of schur_complement_solver needs a weight w (A + w G^T G), three more chain
 /// solves per factorisation and a dense m x m Schur matrix, and w mixes the scale of the stiffest DOF
@@ -24,8 +25,8 @@
 ///
 /// Rows of G that couple different nodes (a user constraint between distant nodes) are the documented
 /// fallback: they are kept as a dense Schur complement over the reduced chain (one chain solve per such
-/// row and factorisation; exact, but meant for a few rows). A that is not block tridiagonal in 4 x 4
-/// node blocks (a size that is not a multiple of 4, or an entry coupling nodes i and j with |i - j| > 1)
+/// row and factorisation; exact, but meant for a few rows). A that is not block tridiagonal in b x b
+/// node blocks (a size that is not a multiple of b, or an entry coupling nodes i and j with |i - j| > 1)
 /// is refused with std::invalid_argument by analyzePattern().
 ///
 /// The factorisation is a block Cholesky factorisation of A^, twisted ("burn at both ends"): nodes 0 .. m - 1
@@ -34,15 +35,15 @@
 /// fill on a chain, so every pivot is a Cholesky pivot and all are positive exactly when A^ is positive
 /// definite: from the top L_j L_j^T = A^_jj - W_j-1^T W_j-1 with W_j = L_j^-1 A^_j,j+1, from the bottom
 /// L_j L_j^T = A^_jj - X_j+1^T X_j+1 with X_j = L_j^-1 A^_j,j-1, and at m both are subtracted; about 300
-/// flops per node. It is kept as the block LDL^T of A itself, the scaling folded in: the inverse pivot
-/// blocks D'_j^-1 = S_j L_j^-T L_j^-1 S_j, and in the coupling block of nodes j and j + 1 either
+/// flops per node for b = 4. It is kept as the block LDL^T of A itself, the scaling folded in: the inverse
+/// pivot blocks D'_j^-1 = S_j L_j^-T L_j^-1 S_j, and in the coupling block of nodes j and j + 1 either
 /// U_j = S_j L_j^-T W_j S_j+1^-1 (from the top, j < m) or V_j+1^T = S_j^-1 X_j+1^T L_j+1^-1 S_j+1 (from the
-/// bottom). A solve is then three 4 x 4 products per node and reads the right-hand side and 384 B of factor
-/// per node, and it sweeps both halves at once, each loop step advancing both: their two chains of dependent
-/// products, and their memory reads, overlap, and these are what bound a chain's solve. Measured on a chain of
-/// 4 x 4 blocks, the solve alone, against the untwisted Cholesky (kept as L_jj^-1 and the two couplings with
-/// the scaling apart: 512 B of factor and two more passes over the vector per node): 0.75x the time on 1e2
-/// and 1e3 nodes, 0.65x on 1e5 and 4e5.
+/// bottom). A solve is then three b x b products per node and reads the right-hand side and 3 b^2 doubles of
+/// factor per node (384 B for b = 4), and it sweeps both halves at once, each loop step advancing both: their
+/// two chains of dependent products, and their memory reads, overlap, and these are what bound a chain's solve.
+/// Measured on a chain of 4 x 4 blocks, the solve alone, against the untwisted Cholesky (kept as L_jj^-1 and
+/// the two couplings with the scaling apart: 512 B of factor and two more passes over the vector per node):
+/// 0.75x the time on 1e2 and 1e3 nodes, 0.65x on 1e5 and 4e5.
 /// Before it, A^ is scaled symmetrically by its diagonal, S A^ S with S_ii = 1/sqrt(A^_ii), so every pivot
 /// is relative to one: a pivot below `pivot_tolerance` (1e-13 by default, ~500 eps) means A^ is not positive
 /// definite to working precision, and info() is NumericalIssue (the stepper then rejects the step and halves
@@ -79,7 +80,7 @@ public:
     double pivot_tolerance = 1e-13;
 
     /// Reads the patterns: which entries of A go into which node block, which rows of G act within one
-    /// node. Throws std::invalid_argument if A is not a chain of 4 x 4 node blocks.
+    /// node. Throws std::invalid_argument if A is not a chain of NodeSize x NodeSize node blocks.
     void analyzePattern(const sparse_matrix& A, const sparse_matrix& G);
 
     /// Factorises the reduced chain (and the Schur matrix of coupling rows, if any).
