@@ -284,7 +284,7 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
             -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
 endif()
 
-# --- The scenarios of aancf-run (examples/scenarios) against their references (issue 8) ------------------
+# --- The scenarios of aancf-run (examples/scenarios) against their references  --------------------------
 # tests/scenarios/scenarios.test.cpp runs the program on each shipped scenario (scenario_runner.hpp) and
 # compares with references it computes itself (Boost.Odeint for the elastica: Debian's libboost-dev).
 if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")
@@ -304,6 +304,16 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
     add_dependencies(test_scenarios aancf-run falling_cable taut_pulse)
   elseif(NOT (Boost_FOUND AND nlohmann_json_FOUND))
     message(STATUS "aancf: skipping test_scenarios: needs Boost (libboost-dev) and nlohmann-json")
+  endif()
+endif()
+
+# --- The option table (examples/common/option_table.hpp): a test-only entry on the command line, in a scenario,
+# in run.json and in docs/PARAMETERS.md; the doc lists every mesh option with the table's unit and range.
+if(AANCF_BUILD_EXAMPLES AND TARGET aancf_scenario)
+  aancf_add_test(NAME test_option_table SOURCES options/option_table.test.cpp LIBS aancf_scenario)
+  if(TARGET test_option_table)
+    target_compile_definitions(test_option_table PRIVATE
+      "AANCF_PARAMETERS_DOC=\"${PROJECT_SOURCE_DIR}/docs/PARAMETERS.md\"")
   endif()
 endif()
 

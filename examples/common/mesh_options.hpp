@@ -29,32 +29,9 @@
 #include <utility>
 #include <vector>
 
+#include "option_table.hpp"
+
 namespace aancf_program {
-
-/// Throws std::invalid_argument "--<option> must be <condition>, got <value>".
-[[noreturn]] inline void reject_option(const std::string& option, const std::string& condition,
-                                       const std::string& value) {
-    throw std::invalid_argument("--" + option + " must be " + condition + ", got " + value);
-}
-
-/// A number as the messages print it: the fewest significant digits (up to 17) that read back as v.
-inline std::string format_number(double v) {
-    std::string text;
-    for (int digits = 6; digits <= 17; ++digits) {
-        std::ostringstream s;
-        s << std::setprecision(digits) << v;
-        text = s.str();
-        std::istringstream back(text);
-        double read = 0;
-        if ((back >> read) && read == v) break;
-    }
-    return text;
-}
-
-/// Throws unless v is positive and finite.
-inline void require_positive_option(const char* option, double v) {
-    if (!(std::isfinite(v) && v > 0)) reject_option(option, "positive and finite", format_number(v));
-}
 
 /// The mesh: uniform, graded, or adaptive with the policies of include/aancf/adaptivity (docs/ADAPTIVITY.md).
 /// The defaults are the paper's AANCF (bending angle, thresholds phi_max / phi_min, bisection, l_max 0.9 m).
@@ -104,59 +81,12 @@ struct mesh_options {
                           : "--elements " + std::to_string(elements);
     }
 
-    /// Throws std::invalid_argument naming the option and its value.
-    void validate() const {
-        if (mesh != "uniform" && mesh != "graded" && mesh != "adaptive")
-            reject_option("mesh", "uniform, graded or adaptive", mesh);
-        if (elements < 1) reject_option("elements", ">= 1", std::to_string(elements));
-        if (!(std::isfinite(grading) && grading > 0)) reject_option("grading", "positive and finite", format_number(grading));
-        if (!preset.empty() && preset != "recommended") reject_option("preset", "recommended", preset);
-        if (estimator != "bending-angle" && estimator != "curvature-jump" && estimator != "recovery")
-            reject_option("estimator", "bending-angle, curvature-jump or recovery", estimator);
-        if (norm != "energy" && norm != "slope" && norm != "displacement")
-            reject_option("norm", "energy, slope or displacement", norm);
-        if (marker != "threshold" && marker != "fraction" && marker != "tolerance")
-            reject_option("marker", "threshold, fraction or tolerance", marker);
-        require_positive_option("tolerance", tolerance);
-        if (!(std::isfinite(fraction) && fraction > 0 && fraction <= 1))
-            reject_option("fraction", "in (0, 1]", format_number(fraction));
-        if (!(std::isfinite(coarsen_fraction) && coarsen_fraction >= 0 && coarsen_fraction < 1))
-            reject_option("coarsen-fraction", "in [0, 1)", format_number(coarsen_fraction));
-        if (!(std::isfinite(coarsening_margin) && coarsening_margin >= 1))
-            reject_option("coarsening-margin", ">= 1 and finite", format_number(coarsening_margin));
-        if (!(std::isfinite(divide_above) && divide_above >= 0))
-            reject_option("divide-above", "non-negative and finite (0: --tolerance)", format_number(divide_above));
-        if (!(std::isfinite(merge_below) && merge_below >= 0))
-            reject_option("merge-below", "non-negative and finite (0: --divide-above / --coarsening-margin)",
-                          format_number(merge_below));
-        if (marker == "threshold" && estimator != "bending-angle" && !(threshold_merge_below() < threshold_divide_above()))
-            reject_option("merge-below", "less than --divide-above (" + format_number(threshold_divide_above()) + ")",
-                          format_number(threshold_merge_below()));
-        if (!(std::isfinite(look_ahead) && look_ahead >= 0))
-            reject_option("look-ahead", "non-negative and finite", format_number(look_ahead));
-        if (merge != "plain" && merge != "continuity") reject_option("merge", "plain or continuity", merge);
-        require_positive_option("phi-max", phi_max);
-        require_positive_option("phi-min", phi_min);
-        if (!(phi_min < phi_max))
-            reject_option("phi-min", "less than --phi-max (" + format_number(phi_max) + ")", format_number(phi_min));
-        if (!(l_max > 0)) reject_option("l-max", "positive", format_number(l_max));
-        require_positive_option("delta0", delta0);
-        require_positive_option("delta1", delta1);
-        require_positive_option("min-length", min_length);
-        if (max_elements < 1) reject_option("max-elements", ">= 1", std::to_string(max_elements));
-        if (check_every < 1) reject_option("check-every", ">= 1", std::to_string(check_every));
-        if (!(std::isfinite(check_interval) && check_interval >= 0))
-            reject_option("check-interval", "non-negative and finite (0: every --check-every steps)",
-                          format_number(check_interval));
-        if (!(std::isfinite(min_dwell) && min_dwell >= 0))
-            reject_option("min-dwell", "non-negative and finite", format_number(min_dwell));
-        if (!(std::isfinite(hysteresis) && hysteresis >= 1))
-            reject_option("hysteresis", ">= 1 and finite", format_number(hysteresis));
-        if (divide_at != "midpoint" && divide_at != "equidistribute")
-            reject_option("divide-at", "midpoint or equidistribute", divide_at);
-        if (initial_passes < 0 || initial_passes > 100)
-            reject_option("initial-passes", "in [0, 100]", std::to_string(initial_passes));
-    }
+    /// The table of these options (mesh_option_table below).
+    static const option_table<mesh_options>& table();
+
+    /// Throws option_error naming the first option out of range as `spell` spells it (the command line's
+    /// "--phi-min" by default).
+    void validate(const option_spelling& spell = command_line_spelling) const { table().validate(*this, spell); }
 
     /// The threshold marker's bounds for an estimator other than the bending angle.
     double threshold_divide_above() const { return divide_above > 0 ? divide_above : tolerance; }
@@ -165,36 +95,7 @@ struct mesh_options {
     }
 
     /// Adds the run.json keys of these options to `parameters`.
-    void to_json(nlohmann::json& parameters) const {
-        parameters["mesh"] = mesh;
-        parameters["elements"] = elements;
-        parameters["grading"] = grading;
-        parameters["preset"] = preset;
-        parameters["estimator"] = estimator;
-        parameters["norm"] = norm;
-        parameters["marker"] = marker;
-        parameters["tolerance"] = tolerance;
-        parameters["fraction"] = fraction;
-        parameters["coarsen_fraction"] = coarsen_fraction;
-        parameters["coarsening_margin"] = coarsening_margin;
-        parameters["divide_above"] = divide_above;
-        parameters["merge_below"] = merge_below;
-        parameters["look_ahead"] = look_ahead;
-        parameters["merge"] = merge;
-        parameters["phi_max"] = phi_max;
-        parameters["phi_min"] = phi_min;
-        parameters["l_max"] = std::isfinite(l_max) ? nlohmann::json(l_max) : nlohmann::json("inf");
-        parameters["delta0"] = delta0;
-        parameters["delta1"] = delta1;
-        parameters["min_length"] = min_length;
-        parameters["max_elements"] = max_elements;
-        parameters["check_every"] = check_every;
-        parameters["check_interval"] = check_interval;
-        parameters["min_dwell"] = min_dwell;
-        parameters["hysteresis"] = hysteresis;
-        parameters["divide_at"] = divide_at;
-        parameters["initial_passes"] = initial_passes;
-    }
+    void to_json(nlohmann::json& parameters) const { table().to_json(*this, parameters); }
 
     /// The shared rules these options set (adaptation_rules.hpp).
     aancf::adaptation_rules rules() const {
@@ -210,6 +111,104 @@ struct mesh_options {
         return r;
     }
 };
+
+/// The mesh options, each declared once: --help, validation, run.json, the scenario's [adaptivity] keys
+/// (all but mesh, elements and grading) and docs/PARAMETERS.md's mesh table (test_option_table checks it).
+inline const option_table<mesh_options>& mesh_options::table() {
+    static const option_table<mesh_options> t = [] {
+        using m = mesh_options;
+        option_table<m> t;
+        t.add("mesh", "mesh", &m::mesh, "-", "uniform | graded | adaptive")
+            .one_of({"uniform", "graded", "adaptive"})
+            .not_in_scenario();
+        t.add("elements", "elements", &m::elements, "-", "number of (initial) elements")
+            .range(1, std::numeric_limits<int>::max(), false, false, true, ">= 1")
+            .not_in_scenario()
+            .in_scenario_as("cable.elements");
+        t.add("grading", "grading", &m::grading, "-", "ratio of consecutive initial element lengths away from s = 0")
+            .positive()
+            .not_in_scenario();
+        t.add("preset", "preset", &m::preset, "-",
+              "recommended: the adaptive configuration of docs/RESULTS.md, --tolerance TOL [rad] the knob")
+            .one_of({"recommended"}, true)
+            .no_default_shown();
+        t.add("estimator", "estimator", &m::estimator, "-", "adaptive: bending-angle | curvature-jump | recovery")
+            .one_of({"bending-angle", "curvature-jump", "recovery"});
+        t.add("norm", "norm", &m::norm, "-", "curvature-jump, recovery: energy [J^1/2] | slope [rad] | displacement [m]")
+            .one_of({"energy", "slope", "displacement"});
+        t.add("marker", "marker", &m::marker, "-", "adaptive: threshold | fraction | tolerance")
+            .one_of({"threshold", "fraction", "tolerance"});
+        t.add("tolerance", "tolerance", &m::tolerance, "the norm's unit",
+              "tolerance, fraction markers: TOL on the estimate, in the norm's unit")
+            .positive();
+        t.add("fraction", "fraction", &m::fraction, "-",
+              "fraction marker: divide the elements holding this share of the error")
+            .range(0, 1, true, false, true, "in (0, 1]");
+        t.add("coarsen-fraction", "coarsen_fraction", &m::coarsen_fraction, "-",
+              "fraction marker: share of the error merges may add")
+            .range(0, 1, false, true, true, "in [0, 1)");
+        t.add("coarsening-margin", "coarsening_margin", &m::coarsening_margin, "-",
+              "tolerance marker: merge below TOL / (margin sqrt N)")
+            .at_least(1, ">= 1 and finite");
+        t.add("divide-above", "divide_above", &m::divide_above, "the norm's unit",
+              "threshold marker, other estimators: divide above (0: TOL)")
+            .non_negative(" (0: {tolerance})");
+        t.add("merge-below", "merge_below", &m::merge_below, "the norm's unit",
+              "threshold marker, other estimators: merge below (0: above / margin)")
+            .non_negative(" (0: {divide-above} / {coarsening-margin})")
+            .then([](const m& o, const option_spelling& spell) {
+                if (o.marker == "threshold" && o.estimator != "bending-angle" &&
+                    !(o.threshold_merge_below() < o.threshold_divide_above()))
+                    refuse_option("merge-below", "less than {divide-above} (" + format_number(o.threshold_divide_above()) + ")",
+                                  format_number(o.threshold_merge_below()), spell);
+            });
+        t.add("look-ahead", "look_ahead", &m::look_ahead, "s",
+              "adaptive: estimate also on the state predicted this far ahead [s]")
+            .non_negative();
+        t.add("merge", "merge", &m::merge, "-", "adaptive mesh: plain | continuity (continuity-optimised merge)")
+            .one_of({"plain", "continuity"});
+        t.add("phi-max", "phi_max", &m::phi_max, "rad", "adaptive: divide when |bending angle| > phi-max [rad]")
+            .positive();
+        t.add("phi-min", "phi_min", &m::phi_min, "rad", "adaptive: merge when |phi_i + phi_i+1| < phi-min [rad]")
+            .positive()
+            .then([](const m& o, const option_spelling& spell) {
+                if (!(o.phi_min < o.phi_max))
+                    refuse_option("phi-min", "less than {phi-max} (" + format_number(o.phi_max) + ")",
+                                  format_number(o.phi_min), spell);
+            });
+        // not finite: the preset's l_max is inf (run.json: "inf")
+        t.add("l-max", "l_max", &m::l_max, "m", "adaptive: longest merged element [m]")
+            .range(0, std::numeric_limits<double>::infinity(), true, false, false, "positive")
+            .infinity_as_text();
+        t.add("delta0", "delta0", &m::delta0, "m", "continuity merge: bound on the position jump |dq_d0| [m]")
+            .positive();
+        t.add("delta1", "delta1", &m::delta1, "-", "continuity merge: bound on the slope jump |dq_d1| [-]")
+            .positive();
+        t.add("min-length", "min_length", &m::min_length, "m", "adaptive: shortest element a divide may make [m]")
+            .positive();
+        t.add("max-elements", "max_elements", &m::max_elements, "-", "adaptive: most elements a divide may make")
+            .range(1, std::numeric_limits<int>::max(), false, false, true, ">= 1");
+        t.add("check-every", "check_every", &m::check_every, "steps", "adaptive: run the policies every N-th step")
+            .alias("check-every-steps")
+            .range(1, std::numeric_limits<int>::max(), false, false, true, ">= 1");
+        t.add("check-interval", "check_interval", &m::check_interval, "s",
+              "adaptive: run them every DT of simulated time instead [s]")
+            .non_negative(" (0: every {check-every} steps)");
+        t.add("min-dwell", "min_dwell", &m::min_dwell, "s",
+              "adaptive: no merge (divide) within DT of a divide (merge) [s]")
+            .non_negative();
+        t.add("hysteresis", "hysteresis", &m::hysteresis, "-",
+              "adaptive: merged error x this must stay below the divide threshold")
+            .at_least(1, ">= 1 and finite");
+        t.add("divide-at", "divide_at", &m::divide_at, "-", "adaptive: midpoint | equidistribute")
+            .one_of({"midpoint", "equidistribute"});
+        t.add("initial-passes", "initial_passes", &m::initial_passes, "-",
+              "adaptive: adaptations of the initial mesh at t = 0")
+            .range(0, 100, false, false, true, "in [0, 100]");
+        return t;
+    }();
+    return t;
+}
 
 /// --preset recommended: the values of aancf::recommended_adaptivity for every mesh option the command line
 /// did not give (`given(name)` tells, e.g. CLI::App::count), at the run's time step dt [s]; --tolerance stays
@@ -237,59 +236,7 @@ void apply_preset(mesh_options& m, double dt, Given&& given) {
 }
 
 /// Registers the mesh options: --mesh and --elements, then the adaptive ones.
-inline void add_mesh_options(CLI::App& app, mesh_options& m) {
-    app.add_option("--mesh", m.mesh, "uniform | graded | adaptive")->capture_default_str();
-    app.add_option("--elements", m.elements, "number of (initial) elements")->capture_default_str();
-    app.add_option("--grading", m.grading, "ratio of consecutive initial element lengths away from s = 0")
-        ->capture_default_str();
-    app.add_option("--preset", m.preset,
-                   "recommended: the adaptive configuration of docs/RESULTS.md, --tolerance TOL [rad] the knob");
-    app.add_option("--estimator", m.estimator, "adaptive: bending-angle | curvature-jump | recovery")
-        ->capture_default_str();
-    app.add_option("--norm", m.norm, "curvature-jump, recovery: energy [J^1/2] | slope [rad] | displacement [m]")
-        ->capture_default_str();
-    app.add_option("--marker", m.marker, "adaptive: threshold | fraction | tolerance")->capture_default_str();
-    app.add_option("--tolerance", m.tolerance, "tolerance, fraction markers: TOL on the estimate, in the norm's unit")
-        ->capture_default_str();
-    app.add_option("--fraction", m.fraction, "fraction marker: divide the elements holding this share of the error")
-        ->capture_default_str();
-    app.add_option("--coarsen-fraction", m.coarsen_fraction, "fraction marker: share of the error merges may add")
-        ->capture_default_str();
-    app.add_option("--coarsening-margin", m.coarsening_margin, "tolerance marker: merge below TOL / (margin sqrt N)")
-        ->capture_default_str();
-    app.add_option("--divide-above", m.divide_above, "threshold marker, other estimators: divide above (0: TOL)")
-        ->capture_default_str();
-    app.add_option("--merge-below", m.merge_below, "threshold marker, other estimators: merge below (0: above / margin)")
-        ->capture_default_str();
-    app.add_option("--look-ahead", m.look_ahead, "adaptive: estimate also on the state predicted this far ahead [s]")
-        ->capture_default_str();
-    app.add_option("--merge", m.merge, "adaptive mesh: plain | continuity (continuity-optimised merge)")
-        ->capture_default_str();
-    app.add_option("--phi-max", m.phi_max, "adaptive: divide when |bending angle| > phi-max [rad]")
-        ->capture_default_str();
-    app.add_option("--phi-min", m.phi_min, "adaptive: merge when |phi_i + phi_i+1| < phi-min [rad]")
-        ->capture_default_str();
-    app.add_option("--l-max", m.l_max, "adaptive: longest merged element [m]")->capture_default_str();
-    app.add_option("--delta0", m.delta0, "continuity merge: bound on the position jump |dq_d0| [m]")
-        ->capture_default_str();
-    app.add_option("--delta1", m.delta1, "continuity merge: bound on the slope jump |dq_d1| [-]")
-        ->capture_default_str();
-    app.add_option("--min-length", m.min_length, "adaptive: shortest element a divide may make [m]")
-        ->capture_default_str();
-    app.add_option("--max-elements", m.max_elements, "adaptive: most elements a divide may make")
-        ->capture_default_str();
-    app.add_option("--check-every,--check-every-steps", m.check_every, "adaptive: run the policies every N-th step")
-        ->capture_default_str();
-    app.add_option("--check-interval", m.check_interval, "adaptive: run them every DT of simulated time instead [s]")
-        ->capture_default_str();
-    app.add_option("--min-dwell", m.min_dwell, "adaptive: no merge (divide) within DT of a divide (merge) [s]")
-        ->capture_default_str();
-    app.add_option("--hysteresis", m.hysteresis, "adaptive: merged error x this must stay below the divide threshold")
-        ->capture_default_str();
-    app.add_option("--divide-at", m.divide_at, "adaptive: midpoint | equidistribute")->capture_default_str();
-    app.add_option("--initial-passes", m.initial_passes, "adaptive: adaptations of the initial mesh at t = 0")
-        ->capture_default_str();
-}
+inline void add_mesh_options(CLI::App& app, mesh_options& m) { mesh_options::table().add_to(app, m); }
 
 /// The hook of a uniform or graded mesh: never changes anything, logs nothing, keeps no state.
 struct fixed_mesh {

@@ -28,6 +28,7 @@
 
 #include "checkpoint.hpp"
 #include "mesh_options.hpp"
+#include "option_table.hpp"
 #include "run_folder.hpp"
 
 namespace aancf_program {
@@ -98,6 +99,10 @@ constexpr double hard_max_steps = 1e12;  ///< so that dt / t_end >= 1e-12, far a
 constexpr int max_curvature_samples = 10000;
 constexpr std::size_t max_probes = 10000;
 
+struct program_parameters;
+/// The options of program_parameters except the mesh's (mesh_options::table()), each declared once.
+inline const option_table<program_parameters>& program_option_table();
+
 /// Everything a program reads from its command line, except its model's own options.
 struct program_parameters {
     cable_options cable;
@@ -133,116 +138,158 @@ struct program_parameters {
                               format_number(mesh.grading));
             }
         }
-        const auto& c = cable;
-        const auto& i = integrator;
-        const auto& o = output;
-        require_positive_option("t-end", i.t_end);
-        require_positive_option("dt", i.dt);
-        if (!(std::isfinite(i.alpha) && i.alpha >= -1.0 / 3 && i.alpha <= 0))
-            reject_option("alpha", "in [-1/3, 0]", format_number(i.alpha));
-        require_positive_option("length", c.length);
-        require_positive_option("diameter", c.diameter);
-        require_positive_option("youngs-modulus", c.youngs_modulus);
-        require_positive_option("density", c.density);
-        if (!(std::isfinite(c.damping) && c.damping >= 0))
-            reject_option("damping", "non-negative and finite", format_number(c.damping));
-        if (!(std::isfinite(c.gravity))) reject_option("gravity", "finite", format_number(c.gravity));
-        if (c.axial_strain != "green" && c.axial_strain != "engineering")
-            reject_option("axial-strain", "green or engineering", c.axial_strain);
-        if (c.curvature != "geometric" && c.curvature != "material")
-            reject_option("curvature", "geometric or material", c.curvature);
-        if (c.dim != 2 && c.dim != 3) reject_option("dim", "2 (planar) or 3 (spatial)", std::to_string(c.dim));
+        program_option_table().validate(*this);
 #ifdef AANCF_PROGRAM_DEFAULT_ELEMENT_ONLY  // examples/CMakeLists.txt: AANCF_PROGRAM_ELEMENTS
+        const auto& c = cable;
         if (c.axial_strain != "green" || c.curvature != "geometric")
             throw std::invalid_argument("--axial-strain " + c.axial_strain + " --curvature " + c.curvature +
                                         ": this build of the programs runs only green and geometric "
                                         "(configured with -DAANCF_PROGRAM_ELEMENTS=default)");
 #endif
-        if (c.damping_form != "objective" && c.damping_form != "global-rate")
-            reject_option("damping-form", "objective or global-rate", c.damping_form);
-        if (!(std::isfinite(c.objective_damping_scale) && c.objective_damping_scale >= 0))
-            reject_option("objective-damping-scale", "non-negative and finite (1/m)",
-                          format_number(c.objective_damping_scale));
-        if (c.axial_points < 1 || c.axial_points > 64)
-            reject_option("axial-points", "in [1, 64]", std::to_string(c.axial_points));
-        if (c.bending_points < 1 || c.bending_points > 64)
-            reject_option("bending-points", "in [1, 64]", std::to_string(c.bending_points));
-        if (i.newton != "full" && i.newton != "modified") reject_option("newton", "full or modified", i.newton);
-        require_positive_option("output-every", o.output_every);
-        for (double s : o.snapshots)
-            if (!(std::isfinite(s) && s >= 0 && s <= i.t_end))
-                reject_option("snapshots", "times in [0, t-end]", format_number(s));
-        if (o.curvature_samples < 2 || o.curvature_samples > max_curvature_samples)
-            reject_option("curvature-samples", "in [2, " + std::to_string(max_curvature_samples) + "]",
-                          std::to_string(o.curvature_samples));
-        if (!(std::isfinite(o.vtk_every) && o.vtk_every >= 0))
-            reject_option("vtk-every", "non-negative and finite", format_number(o.vtk_every));
-        if (o.probes.size() > max_probes)
-            reject_option("probes", "at most " + std::to_string(max_probes) + " material coordinates",
-                          std::to_string(o.probes.size()));
-        for (double s : o.probes)
-            if (!(std::isfinite(s) && s >= 0 && s <= c.length))
-                reject_option("probes", "material coordinates in [0, --length " + format_number(c.length) + "]",
-                              format_number(s));
-        if (o.out.empty()) reject_option("out", "a folder name", "''");
-        const auto& l = limits;
-        if (!(l.max_steps >= 1 && l.max_steps <= hard_max_steps && l.max_steps == std::floor(l.max_steps)))
-            reject_option("max-steps", "a whole number in [1, 1e12]", format_number(l.max_steps));
-        if (!(std::isfinite(l.max_memory) && l.max_memory > 0))
-            reject_option("max-memory", "positive and finite (MB)", format_number(l.max_memory));
-        const auto& h = health;
-        if (!(std::isfinite(h.max_energy_error) && h.max_energy_error >= 0))
-            reject_option("max-energy-error", "non-negative and finite (0: off)", format_number(h.max_energy_error));
-        if (!(std::isfinite(h.max_mesh_change_rate) && h.max_mesh_change_rate >= 0))
-            reject_option("max-mesh-change-rate", "non-negative and finite (0: off)",
-                          format_number(h.max_mesh_change_rate));
-        if (h.mesh_change_window < 1 || h.mesh_change_window > 1000000)
-            reject_option("mesh-change-window", "in [1, 1000000] steps", std::to_string(h.mesh_change_window));
-        if (!(std::isfinite(checkpoint.every) && checkpoint.every >= 0))
-            reject_option("checkpoint-every", "non-negative and finite (0: only at an interruption)",
-                          format_number(checkpoint.every));
     }
 
     /// The run.json "parameters" of these options (the model adds its own).
     nlohmann::json to_json() const {
         nlohmann::json p;
         mesh.to_json(p);
-        p["t_end"] = integrator.t_end;
-        p["dt"] = integrator.dt;
-        p["alpha"] = integrator.alpha;
-        p["newton"] = integrator.newton;
-        p["length"] = cable.length;
-        p["diameter"] = cable.diameter;
-        p["youngs_modulus"] = cable.youngs_modulus;
-        p["density"] = cable.density;
-        p["damping"] = cable.damping;
-        p["gravity"] = cable.gravity;
-        p["axial_strain"] = cable.axial_strain;
-        p["curvature"] = cable.curvature;
-        p["axial_points"] = cable.axial_points;
-        p["bending_points"] = cable.bending_points;
-        if (cable.dim == 3) {  // the planar run.json stays as it was
-            p["dim"] = cable.dim;
-            p["damping_form"] = cable.damping_form;
-            p["objective_damping_scale"] = cable.objective_damping_scale;
-        }
-        p["output_every"] = output.output_every;
-        p["snapshots"] = output.snapshots;
-        p["curvature_samples"] = output.curvature_samples;
-        p["vtk_every"] = output.vtk_every;
-        p["probes"] = output.probes;
-        p["out"] = output.out;
-        p["overwrite"] = output.overwrite;
-        p["max_steps"] = limits.max_steps;
-        p["max_memory_mb"] = limits.max_memory;
-        p["max_energy_error"] = health.max_energy_error;
-        p["max_mesh_change_rate"] = health.max_mesh_change_rate;
-        p["mesh_change_window"] = health.mesh_change_window;
-        p["strict"] = health.strict;
-        p["checkpoint_every"] = checkpoint.every;
+        program_option_table().to_json(*this, p);
         return p;
     }
 };
+
+/// The table of program_parameters' options: --help's order, the validation's, run.json's keys ("dim" and the
+/// spatial keys only in space: the planar run.json stays as it was), aancf-run's scenario keys for its
+/// messages, and docs/PARAMETERS.md's rows (test_option_table checks them).
+inline const option_table<program_parameters>& program_option_table() {
+    static const option_table<program_parameters> t = [] {
+        using p = program_parameters;
+        using c = cable_options;
+        using i = integrator_options;
+        using o = output_options;
+        using l = limit_options;
+        using h = health_options;
+        option_table<p> t;
+        const auto spatial = [](const p& q) { return q.cable.dim == 3; };
+        // the integrator
+        t.add("t-end", "t_end", &p::integrator, &i::t_end, "s", "end time [s]").positive().in_scenario_as("analysis.t_end");
+        t.add("dt", "dt", &p::integrator, &i::dt, "s", "time step [s]").positive().in_scenario_as("analysis.dt");
+        t.add("alpha", "alpha", &p::integrator, &i::alpha, "-", "HHT alpha in [-1/3, 0]")
+            .range(-1.0 / 3, 0, false, false, true, "in [-1/3, 0]")
+            .documented_range("[-1/3, 0]")
+            .in_scenario_as("analysis.alpha");
+        t.add("newton", "newton", &p::integrator, &i::newton, "-",
+              "full | modified (keep the factorisation while it converges fast)")
+            .one_of({"full", "modified"});
+        // the cable
+        t.add("length", "length", &p::cable, &c::length, "m", "cable length [m]").positive().in_scenario_as("cable.length");
+        t.add("diameter", "diameter", &p::cable, &c::diameter, "m", "cable diameter [m]").positive();
+        t.add("youngs-modulus", "youngs_modulus", &p::cable, &c::youngs_modulus, "Pa", "Young's modulus [Pa]").positive();
+        t.add("density", "density", &p::cable, &c::density, "kg/m^3", "density [kg/m^3]").positive();
+        t.add("damping", "damping", &p::cable, &c::damping, "s", "Kelvin-Voigt damping coefficient C [s]").non_negative();
+        t.add("gravity", "gravity", &p::cable, &c::gravity, "m/s^2", "gravitational acceleration along -y [m/s^2]")
+            .range(-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), false, false, true,
+                   "finite")
+            .documented_range("finite");
+        t.add("axial-strain", "axial_strain", &p::cable, &c::axial_strain, "-", "green | engineering")
+            .one_of({"green", "engineering"});
+        t.add("curvature", "curvature", &p::cable, &c::curvature, "-", "geometric | material").one_of({"geometric", "material"});
+        t.add("axial-points", "axial_points", &p::cable, &c::axial_points, "-", "Gauss points of the axial term")
+            .range(1, 64, false, false, true, "in [1, 64]");
+        t.add("bending-points", "bending_points", &p::cable, &c::bending_points, "-", "Gauss points of the bending term")
+            .range(1, 64, false, false, true, "in [1, 64]");
+        t.add("dim", "dim", &p::cable, &c::dim, "-", "2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)")
+            .one_of({"2", "3"})
+            .says("2 (planar) or 3 (spatial)")
+            .json_only_if(spatial);
+        t.add("damping-form", "damping_form", &p::cable, &c::damping_form, "-",
+              "in space, what the bending damping acts on: objective | global-rate (the same in the plane)")
+            .one_of({"objective", "global-rate"})
+            .json_only_if(spatial);
+        t.add("objective-damping-scale", "objective_damping_scale", &p::cable, &c::objective_damping_scale, "1/m",
+              "in space, the objective damping's curvature scale delta [1/m] (docs/SPATIAL.md section 6)")
+            .non_negative(" (1/m)")
+            .json_only_if(spatial);
+        // the outputs
+        t.add("output-every", "output_every", &p::output, &o::output_every, "s", "output interval of history.csv [s]")
+            .positive()
+            .in_scenario_as("analysis.output_every");
+        t.add("snapshots", "snapshots", &p::output, &o::snapshots, "s",
+              "snapshot times [s], comma separated (defaults after --t-end are dropped)")
+            .documented_range("comma list, each in [0, `--t-end`]")
+            .in_scenario_as("output.snapshots")
+            .then([](const p& q, const option_spelling& spell) {
+                for (double s : q.output.snapshots)
+                    if (!(std::isfinite(s) && s >= 0 && s <= q.integrator.t_end))
+                        refuse_option("snapshots", "times in [0, t-end]", format_number(s), spell);
+            });
+        t.add("curvature-samples", "curvature_samples", &p::output, &o::curvature_samples, "-",
+              "curvature samples per element")
+            .range(2, max_curvature_samples, false, false, true, "in [2, " + std::to_string(max_curvature_samples) + "]")
+            .in_scenario_as("output.samples");
+        t.add("vtk-every", "vtk_every", &p::output, &o::vtk_every, "s",
+              "ParaView frames (vtk/cable.pvd) every DT seconds; 0: none")
+            .non_negative()
+            .in_scenario_as("output.vtk_every");
+        t.add("probes", "probes", &p::output, &o::probes, "m",
+              "material coordinates s [m], comma separated: probes.csv (t,s,x,y; in space with z) at every output time")
+            .documented_range("comma list of at most " + std::to_string(max_probes) + " material coordinates in [0, `--length`]")
+            .in_scenario_as("output.probes")
+            .then([](const p& q, const option_spelling& spell) {
+                const auto& probes = q.output.probes;
+                if (probes.size() > max_probes)
+                    refuse_option("probes", "at most " + std::to_string(max_probes) + " material coordinates",
+                                  std::to_string(probes.size()), spell);
+                for (double s : probes)
+                    if (!(std::isfinite(s) && s >= 0 && s <= q.cable.length))
+                        refuse_option("probes", "material coordinates in [0, {length} " + format_number(q.cable.length) + "]",
+                                      format_number(s), spell);
+            });
+        t.add("out", "out", &p::output, &o::out, "-", "output folder")
+            .documented_range("a folder name")
+            .then([](const p& q, const option_spelling& spell) {
+                if (q.output.out.empty()) refuse_option("out", "a folder name", "''", spell);
+            });
+        t.add("overwrite", "overwrite", &p::output, &o::overwrite, "-", "replace an earlier run (a run.json) in --out")
+            .documented_range("flag");
+        // the limits of a run and its health monitors
+        t.add("max-steps", "max_steps", &p::limits, &l::max_steps, "steps",
+              "most time steps a run may need (t-end / dt + output times)")
+            .range(1, hard_max_steps, false, false, true, "a whole number in [1, 1e12]")
+            .documented_range("whole number in [1, 1e12]")
+            .then([](const p& q, const option_spelling& spell) {
+                const double n = q.limits.max_steps;
+                if (n != std::floor(n)) refuse_option("max-steps", "a whole number in [1, 1e12]", format_number(n), spell);
+            });
+        t.add("max-memory", "max_memory_mb", &p::limits, &l::max_memory, "MB", "most memory a run may need, estimated [MB]")
+            .positive()
+            .says("positive and finite (MB)");
+        t.add("max-energy-error", "max_energy_error", &p::health, &h::max_energy_error, "-",
+              "health: energy balance error relative to the peak kinetic + strain energy; 0: off")
+            .non_negative(" (0: off)");
+        t.add("max-mesh-change-rate", "max_mesh_change_rate", &p::health, &h::max_mesh_change_rate, "1/step",
+              "health: mesh changes per step over --mesh-change-window steps; 0: off")
+            .non_negative(" (0: off)");
+        t.add("mesh-change-window", "mesh_change_window", &p::health, &h::mesh_change_window, "steps",
+              "health: window of the mesh-change rate [steps]")
+            .range(1, 1000000, false, false, true, "in [1, 1000000] steps")
+            .documented_range("integer in [1, 1e6]");
+        t.add("strict", "strict", &p::health, &h::strict, "-",
+              "stop with status \"unhealthy\" (exit 3) when a health monitor is exceeded")
+            .documented_range("flag");
+        // checkpoints and restarts
+        t.add("checkpoint-every", "checkpoint_every", &p::checkpoint, &checkpoint_options::every, "s",
+              "write checkpoint.bin at the first output time after every DT and at the end [s]; 0: only "
+              "when interrupted")
+            .non_negative(" (0: only at an interruption)");
+        t.add("restart", "", &p::checkpoint, &checkpoint_options::restart, "-",
+              "continue the run of this checkpoint into a new --out folder (--t-end and the output options "
+              "may be given anew)")
+            .no_default_shown()
+            .documented_range("a checkpoint file written by the same program");
+        return t;
+    }();
+    return t;
+}
 
 /// The cable's material and section as the library takes them.
 inline aancf::cable_properties<double> cable_properties_of(const program_parameters& p) {
@@ -319,78 +366,6 @@ struct run_size {
     }
 };
 
-/// Registers the options of program_parameters except the mesh options.
-inline void add_cable_options(CLI::App& app, cable_options& c) {
-    app.add_option("--length", c.length, "cable length [m]")->capture_default_str();
-    app.add_option("--diameter", c.diameter, "cable diameter [m]")->capture_default_str();
-    app.add_option("--youngs-modulus", c.youngs_modulus, "Young's modulus [Pa]")->capture_default_str();
-    app.add_option("--density", c.density, "density [kg/m^3]")->capture_default_str();
-    app.add_option("--damping", c.damping, "Kelvin-Voigt damping coefficient C [s]")->capture_default_str();
-    app.add_option("--gravity", c.gravity, "gravitational acceleration along -y [m/s^2]")->capture_default_str();
-    app.add_option("--axial-strain", c.axial_strain, "green | engineering")->capture_default_str();
-    app.add_option("--curvature", c.curvature, "geometric | material")->capture_default_str();
-    app.add_option("--axial-points", c.axial_points, "Gauss points of the axial term")->capture_default_str();
-    app.add_option("--bending-points", c.bending_points, "Gauss points of the bending term")->capture_default_str();
-    app.add_option("--dim", c.dim, "2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)")->capture_default_str();
-    app.add_option("--damping-form", c.damping_form,
-                   "in space, what the bending damping acts on: objective | global-rate (the same in the plane)")
-        ->capture_default_str();
-    app.add_option("--objective-damping-scale", c.objective_damping_scale,
-                   "in space, the objective damping's curvature scale delta [1/m] (docs/SPATIAL.md section 6)")
-        ->capture_default_str();
-}
-
-inline void add_integrator_options(CLI::App& app, integrator_options& i) {
-    app.add_option("--t-end", i.t_end, "end time [s]")->capture_default_str();
-    app.add_option("--dt", i.dt, "time step [s]")->capture_default_str();
-    app.add_option("--alpha", i.alpha, "HHT alpha in [-1/3, 0]")->capture_default_str();
-    app.add_option("--newton", i.newton, "full | modified (keep the factorisation while it converges fast)")
-        ->capture_default_str();
-}
-
-inline void add_output_options(CLI::App& app, output_options& o) {
-    app.add_option("--output-every", o.output_every, "output interval of history.csv [s]")->capture_default_str();
-    app.add_option("--snapshots", o.snapshots,
-                   "snapshot times [s], comma separated (defaults after --t-end are dropped)")
-        ->delimiter(',')
-        ->capture_default_str();
-    app.add_option("--curvature-samples", o.curvature_samples, "curvature samples per element")
-        ->capture_default_str();
-    app.add_option("--vtk-every", o.vtk_every, "ParaView frames (vtk/cable.pvd) every DT seconds; 0: none")
-        ->capture_default_str();
-    app.add_option("--probes", o.probes,
-                   "material coordinates s [m], comma separated: probes.csv (t,s,x,y; in space with z) at every output time")
-        ->delimiter(',')
-        ->capture_default_str();
-    app.add_option("--out", o.out, "output folder")->capture_default_str();
-    app.add_flag("--overwrite", o.overwrite, "replace an earlier run (a run.json) in --out");
-}
-
-inline void add_limit_and_health_options(CLI::App& app, limit_options& l, health_options& h) {
-    app.add_option("--max-steps", l.max_steps, "most time steps a run may need (t-end / dt + output times)")
-        ->capture_default_str();
-    app.add_option("--max-memory", l.max_memory, "most memory a run may need, estimated [MB]")->capture_default_str();
-    app.add_option("--max-energy-error", h.max_energy_error,
-                   "health: energy balance error relative to the peak kinetic + strain energy; 0: off")
-        ->capture_default_str();
-    app.add_option("--max-mesh-change-rate", h.max_mesh_change_rate,
-                   "health: mesh changes per step over --mesh-change-window steps; 0: off")
-        ->capture_default_str();
-    app.add_option("--mesh-change-window", h.mesh_change_window, "health: window of the mesh-change rate [steps]")
-        ->capture_default_str();
-    app.add_flag("--strict", h.strict, "stop with status \"unhealthy\" (exit 3) when a health monitor is exceeded");
-}
-
-inline void add_checkpoint_options(CLI::App& app, checkpoint_options& c) {
-    app.add_option("--checkpoint-every", c.every,
-                   "write checkpoint.bin at the first output time after every DT and at the end [s]; 0: only "
-                   "when interrupted")
-        ->capture_default_str();
-    app.add_option("--restart", c.restart,
-                   "continue the run of this checkpoint into a new --out folder (--t-end and the output options "
-                   "may be given anew)");
-}
-
 /// The output times: the grid k * output_every up to t_end, t_end itself, and the snapshot times
 /// (run_size::check bounds their number).
 inline std::vector<double> output_times(const program_parameters& p) {
@@ -439,11 +414,7 @@ bool parse_into(Model& model, program_parameters& p, const std::vector<std::stri
     CLI::App app{std::string("aancf ") + Model::name + ": " + Model::description + " (SI units)"};
     add_mesh_options(app, p.mesh);
     model.add_options(app);
-    add_integrator_options(app, p.integrator);
-    add_cable_options(app, p.cable);
-    add_output_options(app, p.output);
-    add_limit_and_health_options(app, p.limits, p.health);
-    add_checkpoint_options(app, p.checkpoint);
+    program_option_table().add_to(app, p);
     try {
         std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
         app.parse(reversed);
@@ -477,9 +448,13 @@ inline bool restart_may_change(const std::string& key) {
     return false;
 }
 
-/// The option of a run.json "parameters" key ("max_steps" -> "--max-steps").
+/// The option of a run.json "parameters" key ("max_memory_mb" -> "--max-memory"; a model's "support" ->
+/// "--support").
 inline std::string option_of_key(const std::string& key) {
-    if (key == "max_memory_mb") return "--max-memory";
+    for (const auto& e : program_option_table().entries())
+        if (e.key == key) return "--" + e.option;
+    for (const auto& e : mesh_options::table().entries())
+        if (e.key == key) return "--" + e.option;
     std::string option = "--" + key;
     std::replace(option.begin(), option.end(), '_', '-');
     return option;
@@ -563,12 +538,18 @@ void prepare_restart(Model& model, program_parameters& p, const std::vector<std:
     if (!parse_into(model, p, args, o, [&](CLI::App& app) { snapshots_now = app.count("--snapshots") > 0; }))
         throw usage_error(o.message);
     const nlohmann::json after = parameters_json(model, p);
+    const auto differs = [&](const std::string& key, const nlohmann::json& now, const nlohmann::json& was) {
+        throw usage_error(option_of_key(key) + " " + now.dump() + " differs from the checkpoint's " + was.dump() +
+                          ": a restart (--restart " + file +
+                          ") continues the same run; only --t-end, the output options, --max-steps, "
+                          "--max-memory and --checkpoint-every may be given anew");
+    };
+    // --dim first: it also adds (or drops) the spatial keys (damping_form, ...), which would be named instead
+    const auto dim_of = [](const nlohmann::json& j) { return j.contains("dim") ? j["dim"] : nlohmann::json(2); };
+    if (dim_of(before) != dim_of(after)) differs("dim", dim_of(after), dim_of(before));
     for (const auto& [key, value] : after.items())
-        if (!restart_may_change(key) && before[key] != value)
-            throw usage_error(option_of_key(key) + " " + value.dump() + " differs from the checkpoint's " +
-                              before[key].dump() + ": a restart (--restart " + file +
-                              ") continues the same run; only --t-end, the output options, --max-steps, "
-                              "--max-memory and --checkpoint-every may be given anew");
+        if (!restart_may_change(key) && (!before.contains(key) || before[key] != value))
+            differs(key, value, before.contains(key) ? before[key] : nlohmann::json());
     if (!snapshots_given && !snapshots_now) p.output.snapshots = default_snapshots<Model>(p.integrator.t_end);
     if (p.output.out.empty()) refuse("needs --out DIR, a new folder for the continued run");
     const double t = checkpoint->state.t;

@@ -1,4 +1,4 @@
-/// aancf-run: any planar or spatial (cable.dim = 3, issue 9) cable problem from a TOML scenario file (issue 8),
+/// aancf-run: any planar or spatial (cable.dim = 3) cable problem from a TOML scenario file,
 /// with a static, dynamic or modal analysis; docs/SCENARIOS.md documents every key, the outputs and the exit
 /// statuses.
 ///
@@ -90,22 +90,22 @@ aancf_program::program_parameters program_parameters_of(const scenario& s, const
     return p;
 }
 
-/// "--dt must be ..." -> the scenario key of the option.
+/// "--dt must be ..." -> the scenario key of the option (the option tables' scenario names; the limits of a
+/// run's size, which a scenario cannot set, by their values).
 std::string scenario_key_of_option(const std::string& message) {
-    static const std::pair<const char*, const char*> names[] = {
-        {"--t-end", "analysis.t_end"},       {"--dt", "analysis.dt"},           {"--alpha", "analysis.alpha"},
-        {"--output-every", "analysis.output_every"}, {"--max-steps", "(the limit of 1e8 steps)"},
-        {"--snapshots", "output.snapshots"}, {"--vtk-every", "output.vtk_every"}, {"--probes", "output.probes"},
-        {"--curvature-samples", "output.samples"}, {"--elements", "cable.elements"},
-        {"--max-elements", "adaptivity.max_elements"}, {"--max-memory", "(the memory limit of 16384 MB)"},
-        {"--length", "cable.length"}};
+    std::vector<std::pair<std::string, std::string>> names = {{"--max-steps", "(the limit of 1e8 steps)"},
+                                                              {"--max-memory", "(the memory limit of 16384 MB)"}};
+    for (const auto& e : aancf_program::program_option_table().entries())
+        if (!e.scenario_name.empty()) names.emplace_back("--" + e.option, e.scenario_name);
+    for (const auto& e : aancf_program::mesh_options::table().entries())
+        if (!e.scenario_name.empty()) names.emplace_back("--" + e.option, e.scenario_name);
     std::string text = message;
     for (const auto& [option, key] : names) {
         for (std::size_t at = text.find(option); at != std::string::npos; at = text.find(option, at + 1)) {
-            const std::size_t after = at + std::strlen(option);
+            const std::size_t after = at + option.size();
             if (after < text.size() && (std::isalnum(static_cast<unsigned char>(text[after])) || text[after] == '-'))
                 continue;
-            text.replace(at, std::strlen(option), key);
+            text.replace(at, option.size(), key);
         }
     }
     std::string key;
@@ -459,11 +459,18 @@ int run(int argc, char** argv) {
         std::cerr << "aancf-run: " << e.what() << "\nRun with --help for more information.\n";
         return 2;
     }
+    if (app.count("--out") > 0 && out.empty()) {  // as the other programs refuse it (program_options.hpp)
+        std::cerr << "aancf-run: --out must be a folder name, got ''\n";
+        return 2;
+    }
     if (out.empty()) out = (std::filesystem::path("out") / std::filesystem::path(file).stem()).string();
 
     scenario s;
     aancf_program::program_parameters p;
     try {
+        std::error_code error;
+        if (std::filesystem::is_directory(file, error))
+            throw aancf_program::usage_error(file + ": is a directory, not a scenario file");
         std::ifstream in(file, std::ios::binary);
         if (!in) throw aancf_program::usage_error(file + ": cannot be read");
         std::stringstream text;

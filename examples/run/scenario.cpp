@@ -152,9 +152,6 @@ private:
     std::string name_, file_;
 };
 
-/// The text of an std::invalid_argument from the library, after "<owner>: " (its own naming of the value).
-inline std::string library_message(const std::exception& e) { return e.what(); }
-
 /// A time function table { type = "...", ... } (aancf::time_function's kinds and parameters).
 inline aancf::time_function<double> read_time_function(const toml::table& table, const std::string& name,
                                                        const std::string& file) {
@@ -196,8 +193,9 @@ inline aancf::time_function<double> read_time_function(const toml::table& table,
     } catch (const scenario_error&) {
         throw;
     } catch (const std::invalid_argument& e) {
+        // the library's message whole: its owner names the kind ("time_function::ramp: end must be ...")
         throw scenario_error(file, name, table.source().begin.line, "is not a valid time function: " +
-                                                                        library_message(e));
+                                                                        std::string(e.what()));
     }
     return f;
 }
@@ -267,6 +265,10 @@ inline void read_cable(table_reader& r, scenario& s) {
         if (!positive(c.length)) r.fail("length", "positive and finite (m)", aancf_program::format_number(c.length));
         c.elements = r.integer("elements", 0, 1, 100000);
         if (!r.has("elements")) r.fail_message("elements", "is required (or cable.nodes): the initial uniform mesh");
+        // the uniform mesh's node coordinates are length x j / elements (line_mesh)
+        if (!std::isfinite(c.length * c.elements))
+            r.fail("length", "small enough that length x cable.elements (" + std::to_string(c.elements) +
+                                 ") is finite (m)", aancf_program::format_number(c.length));
     }
     c.start = r.vector("start", {0, 0, 0}, c.dim);
     c.direction = r.vector("direction", {1, 0, 0}, c.dim);
@@ -529,31 +531,14 @@ inline void read_analysis(table_reader& r, scenario& s) {
     }
 }
 
-/// One [adaptivity] key onto its mesh_options field and command-line name (the one owner of the options).
-struct adaptivity_key {
-    const char* key;      ///< the scenario's key
-    const char* option;   ///< mesh_options' command-line option, as its messages name it
-};
-inline const std::vector<adaptivity_key>& adaptivity_keys() {
-    static const std::vector<adaptivity_key> keys = {
-        {"preset", "preset"},           {"estimator", "estimator"},         {"norm", "norm"},
-        {"marker", "marker"},           {"tolerance", "tolerance"},         {"fraction", "fraction"},
-        {"coarsen_fraction", "coarsen-fraction"}, {"coarsening_margin", "coarsening-margin"},
-        {"divide_above", "divide-above"}, {"merge_below", "merge-below"},   {"look_ahead", "look-ahead"},
-        {"merge", "merge"},             {"phi_max", "phi-max"},             {"phi_min", "phi-min"},
-        {"l_max", "l-max"},             {"delta0", "delta0"},               {"delta1", "delta1"},
-        {"min_length", "min-length"},   {"max_elements", "max-elements"},   {"check_every", "check-every"},
-        {"check_interval", "check-interval"}, {"min_dwell", "min-dwell"},   {"hysteresis", "hysteresis"},
-        {"divide_at", "divide-at"},     {"initial_passes", "initial-passes"}};
-    return keys;
-}
-
 /// "--phi-min must be less than --phi-max (0.6), got 0.7" -> "must be less than adaptivity.phi_max (0.6), got
-/// 0.7" with the key of the first option named; also returns that key.
+/// 0.7" with the key of the first option named; also returns that key. For the messages of the shared
+/// program layer that combine options (its run-size check), whose options are the mesh option table's.
 std::string translate_option_message(std::string message, std::string& first_key) {
     first_key.clear();
-    for (const auto& k : adaptivity_keys()) {
-        const std::string option = std::string("--") + k.option;
+    for (const auto& k : aancf_program::mesh_options::table().entries()) {
+        if (!k.in_scenario) continue;
+        const std::string option = "--" + k.option;
         for (std::size_t at = message.find(option); at != std::string::npos; at = message.find(option, at)) {
             const std::size_t after = at + option.size();
             if (after < message.size() && (std::isalnum(static_cast<unsigned char>(message[after])) || message[after] == '-')) {
@@ -561,22 +546,64 @@ std::string translate_option_message(std::string message, std::string& first_key
                 continue;
             }
             if (first_key.empty() || at == 0) first_key = k.key;
-            message.replace(at, option.size(), std::string("adaptivity.") + k.key);
+            message.replace(at, option.size(), "adaptivity." + k.key);
         }
     }
     return message;
 }
 
+/// The scenario's spelling of an option of `options`: "<section>.<key>" ("--<option>" if the section has no key).
+inline aancf_program::option_spelling section_spelling(const std::string& section,
+                                                        const std::vector<aancf_program::bound_option>& options) {
+    return [section, &options](const std::string& option) {
+        for (const auto& b : options)
+            if (b.option == option) return section + "." + b.key;
+        return "--" + option;
+    };
+}
+
+/// Reads the keys of `options` that r has, each as its field's type (a string, a number, an integer).
+inline void read_bound_options(table_reader& r, const std::vector<aancf_program::bound_option>& options) {
+    for (const auto& b : options) {
+        const std::string& key = b.key;
+        if (auto* text = std::get_if<std::string*>(&b.field)) {
+            const toml::node* n = r.get(key);
+            if (!n) continue;
+            if (!n->is_string()) r.fail(key, "a string", describe(*n));
+            **text = n->as_string()->get();
+        } else if (auto* number = std::get_if<double*>(&b.field)) {
+            **number = r.number(key, **number);
+        } else if (auto* whole = std::get_if<int*>(&b.field)) {
+            **whole = r.integer(key, **whole, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
+        }
+    }
+}
+
+/// Runs check(spelling) with the section's spelling of `options`; an option_error becomes a scenario_error
+/// naming the key and its line ("[section]" and the table's line for an option the section has no key of).
+template <class Check>
+void check_bound_options(const table_reader& r, const std::string& section,
+                         const std::vector<aancf_program::bound_option>& options, Check&& check) {
+    try {
+        check(section_spelling(section, options));
+    } catch (const aancf_program::option_error& e) {
+        for (const auto& b : options)
+            if (b.option == e.option()) throw scenario_error(r.file(), section + "." + b.key, r.line_of(b.key), e.rest());
+        throw scenario_error(r.file(), "[" + section + "]", r.line(), e.what());
+    }
+}
+
 inline void read_adaptivity(table_reader& r, scenario& s) {
+    auto& m = s.mesh;
+    const auto options = aancf_program::mesh_options::table().bind(m);
     std::vector<std::string> known;
-    for (const auto& k : adaptivity_keys()) known.push_back(k.key);
+    for (const auto& b : options) known.push_back(b.key);
     const bool statics = s.analysis.type == "static";
     if (statics) known.push_back("max_cycles");
     r.finish(known);
     if (s.analysis.type == "modes")
         throw scenario_error(r.file(), "[adaptivity]", r.line(),
                              "is for static and dynamic analyses (a modal analysis takes the cable's mesh)");
-    auto& m = s.mesh;
     s.adaptive = true;
     if (statics) {
         // adaptive statics: an error estimate and its tolerance (adaptive_static.hpp); the bending angle
@@ -589,41 +616,7 @@ inline void read_adaptivity(table_reader& r, scenario& s) {
     s.adaptivity_line = r.line();
     m.mesh = "adaptive";
     m.elements = static_cast<int>(s.cable.node_count() - 1);
-    const auto text = [&](const char* key, std::string& field) {
-        const toml::node* n = r.get(key);
-        if (!n) return;
-        if (!n->is_string()) r.fail(key, "a string", describe(*n));
-        field = n->as_string()->get();
-    };
-    const auto number = [&](const char* key, double& field) { field = r.number(key, field); };
-    const auto whole = [&](const char* key, int& field) {
-        field = r.integer(key, field, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
-    };
-    text("preset", m.preset);
-    text("estimator", m.estimator);
-    text("norm", m.norm);
-    text("marker", m.marker);
-    number("tolerance", m.tolerance);
-    number("fraction", m.fraction);
-    number("coarsen_fraction", m.coarsen_fraction);
-    number("coarsening_margin", m.coarsening_margin);
-    number("divide_above", m.divide_above);
-    number("merge_below", m.merge_below);
-    number("look_ahead", m.look_ahead);
-    text("merge", m.merge);
-    number("phi_max", m.phi_max);
-    number("phi_min", m.phi_min);
-    number("l_max", m.l_max);
-    number("delta0", m.delta0);
-    number("delta1", m.delta1);
-    number("min_length", m.min_length);
-    whole("max_elements", m.max_elements);
-    whole("check_every", m.check_every);
-    number("check_interval", m.check_interval);
-    number("min_dwell", m.min_dwell);
-    number("hysteresis", m.hysteresis);
-    text("divide_at", m.divide_at);
-    whole("initial_passes", m.initial_passes);
+    read_bound_options(r, options);
     if (statics && m.estimator == "bending-angle")
         r.fail("estimator", "\"recovery\" or \"curvature-jump\" in a static analysis (an error estimate for the "
                             "tolerance)", "\"bending-angle\"");
@@ -631,22 +624,14 @@ inline void read_adaptivity(table_reader& r, scenario& s) {
     // the dt of the preset: the dynamic analysis' step (statics: none, the preset's dwell and look-ahead
     // are in steps of the dynamic run)
     const double dt = s.analysis.type == "dynamic" ? s.analysis.dt : 1.0;
-    try {
-        aancf_program::apply_preset(m, dt, [&](const char* option) {
-            const std::string name(option + 2);
-            for (const auto& k : adaptivity_keys())
-                if (name == k.option) return r.has(k.key);
-            return name == "mesh";
-        });
-        m.validate();
-    } catch (const std::invalid_argument& e) {
-        std::string key;
-        const std::string message = translate_option_message(e.what(), key);
-        const std::string prefix = "adaptivity." + key + " ";
-        const std::string rest = message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message;
-        throw scenario_error(r.file(), key.empty() ? "[adaptivity]" : "adaptivity." + key,
-                             key.empty() ? r.line() : r.line_of(key), rest);
-    }
+    // the preset fills the options the scenario does not give; the mesh is always given (adaptive)
+    aancf_program::apply_preset(m, dt, [&](const char* option) {
+        const std::string name(option + 2);
+        for (const auto& b : options)
+            if (name == b.option) return r.has(b.key);
+        return name == "mesh";
+    });
+    check_bound_options(r, "adaptivity", options, [&](const aancf_program::option_spelling& spell) { m.validate(spell); });
 }
 
 inline void read_output(table_reader& r, scenario& s) {
@@ -669,6 +654,27 @@ inline void read_output(table_reader& r, scenario& s) {
 }
 
 }  // namespace detail
+
+void read_option_section(std::string_view text, const std::string& file, const std::string& section,
+                         const std::vector<aancf_program::bound_option>& options,
+                         const std::function<void(const aancf_program::option_spelling&)>& check) {
+    toml::table root;
+    try {
+        root = toml::parse(text, file);
+    } catch (const toml::parse_error& e) {
+        throw scenario_error(file, "(syntax)", e.source().begin.line, "is not valid TOML: " + std::string(e.description()));
+    }
+    const toml::table empty;
+    const toml::node* n = root.get(section);
+    if (n && !n->is_table())
+        throw scenario_error(file, section, n->source().begin.line, "must be a table [" + section + "]");
+    detail::table_reader r(n ? *n->as_table() : empty, section, file);
+    std::vector<std::string> known;
+    for (const auto& b : options) known.push_back(b.key);
+    r.finish(known);
+    detail::read_bound_options(r, options);
+    detail::check_bound_options(r, section, options, check);
+}
 
 /// Reads and checks a scenario from its text; `file` names it in messages. Throws scenario_error.
 scenario read_scenario(std::string_view text, const std::string& file) {

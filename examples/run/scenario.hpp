@@ -1,6 +1,6 @@
 #pragma once
 /// @file scenario.hpp
-/// A scenario file of aancf-run (issue 8; docs/SCENARIOS.md documents every key with its unit, default and
+/// A scenario file of aancf-run (docs/SCENARIOS.md documents every key with its unit, default and
 /// allowed values): TOML, read with toml++ into a `scenario`, checked completely before anything is
 /// computed or written. Every error names the key, its line and what it may be, and is a usage_error (the
 /// program exits with status 2); an unknown key is an error too, so a misspelt key is never ignored.
@@ -24,6 +24,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <set>
@@ -35,6 +36,7 @@
 #include <vector>
 
 #include "mesh_options.hpp"
+#include "option_table.hpp"
 #include "program_options.hpp"
 #include "run_folder.hpp"
 
@@ -141,6 +143,14 @@ struct scenario {
 
 /// Reads and checks a scenario from its text; `file` names it in messages. Throws scenario_error.
 scenario read_scenario(std::string_view text, const std::string& file);
+
+/// Reads the keys of an option table (option_table.hpp: `table.bind(object)`) from the table [section] of a
+/// scenario's text into their fields, then calls check(spelling) (e.g. the table's validate), whose
+/// option_error becomes a scenario_error naming "<section>.<key>" and its line; an unknown key of the
+/// section is refused as in read_scenario. For a section of a host's own options, and the option table's test.
+void read_option_section(std::string_view text, const std::string& file, const std::string& section,
+                         const std::vector<aancf_program::bound_option>& options,
+                         const std::function<void(const aancf_program::option_spelling&)>& check);
 
 namespace detail {
 /// "--phi-min must be less than --phi-max (0.6), got 0.7" -> "adaptivity.phi_min must be less than

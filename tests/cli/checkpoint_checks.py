@@ -240,6 +240,7 @@ def refusals(program, other_program, out):
         ("another model option", [program, "--restart", good, "--t-end", "0.1", "--support", "pinned"],
          ["--support", "differs"]),
         ("another mesh option", [program, "--restart", good, "--t-end", "0.1", "--mesh", "adaptive"], ["--mesh"]),
+        ("another dimension", [program, "--restart", good, "--t-end", "0.1", "--dim", "3"], ["--dim 3 differs"]),
         ("t-end before the checkpoint", [program, "--restart", good, "--t-end", "0.04"], ["--t-end", "0.05"]),
         ("into its own folder", [program, "--restart", good, "--t-end", "0.1", "--out", source], ["--out", "new folder"]),
         ("another program", [other_program, "--restart", good, "--t-end", "0.1"], ["a checkpoint of"]),

@@ -1,4 +1,4 @@
-// The scenarios that ship with aancf-run (examples/scenarios/, issue 8), each run through the program and
+// The scenarios that ship with aancf-run (examples/scenarios/), each run through the program and
 // checked against an independent reference computed here: the extensible elastica (shooting with Boost.Odeint's
 // Dormand-Prince 5(4) at 1e-13), Euler-Bernoulli frequencies, Irvine's elastic catenary, the compound pendulum,
 // and the programs falling_cable and taut_pulse; in space (cable.dim = 3) the planar references turned onto a
@@ -612,6 +612,39 @@ TEST_CASE("Malformed scenarios: exit 2 naming the key and its line, nothing writ
     CHECK(run.exit_status == 2);
     CHECK(run.messages.find("not well posed") != std::string::npos);
     CHECK(!fs::exists(run.folder));
+}
+
+TEST_CASE("Refusals that name what is wrong: an empty --out, a folder for a file, a length too large", "[scenario]") {
+    const std::string program = std::string("'") + AANCF_RUN_PROGRAM + "' ";
+    const std::string scenario = std::string(AANCF_SCENARIOS) + "/cantilever_tip_force.toml";
+    fs::create_directories(scenario_runner::out_root());
+    {  // --out "" as falling_cable refuses it, not the default folder
+        const auto [status, messages] =
+            scenario_runner::shell(program + "'" + scenario + "' --out '' --quiet", scenario_runner::out_root() + "/empty_out.log");
+        INFO(messages);
+        CHECK(status == 2);
+        CHECK(messages.find("aancf-run: --out must be a folder name, got ''") != std::string::npos);
+        CHECK(!fs::exists("out/cantilever_tip_force"));
+    }
+    {  // a folder given as the scenario: said so, not "[cable] is required"
+        const std::string folder = scenario_runner::out_root() + "/a_folder.toml";
+        fs::create_directories(folder);
+        const auto [status, messages] = scenario_runner::shell(
+            program + "'" + folder + "' --out '" + folder + "_out' --quiet", scenario_runner::out_root() + "/folder.log");
+        INFO(messages);
+        CHECK(status == 2);
+        CHECK(messages.find(folder + ": is a directory, not a scenario file") != std::string::npos);
+        CHECK(messages.find("[cable]") == std::string::npos);
+        CHECK(!fs::exists(folder + "_out"));
+    }
+    {  // a length whose mesh has no finite node coordinates (1e308 x 2 overflows): the file, line and key
+        const auto run = scenario_runner::run("cantilever_tip_force", {{"length", "length = 1e308"}}, "_length_1e308");
+        INFO(run.messages);
+        CHECK(run.exit_status == 2);
+        CHECK(run.messages.find("_length_1e308.toml:6: cable.length must be small enough that length x cable.elements "
+                                "(16) is finite (m), got 1e+308") != std::string::npos);
+        CHECK(!fs::exists(run.folder));
+    }
 }
 
 TEST_CASE("No progress display when the output is not a terminal", "[scenario]") {
