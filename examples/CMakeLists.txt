@@ -45,3 +45,7 @@ if(TARGET aancf::spectra)
   target_link_libraries(aancf-run PRIVATE aancf::spectra)
   target_compile_definitions(aancf-run PRIVATE AANCF_RUN_HAS_SPECTRA)
 endif()
+
+# `cmake --install` puts the programs into bin/ beside the headers (component aancf_programs; the package
+# test tests/package/run_programs_install_test.cmake installs it alone and runs each one).
+install(TARGETS falling_cable taut_pulse aancf-run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT aancf_programs)
