@@ -1,5 +1,5 @@
 # Example programs: falling_cable (the paper's benchmark, THEORY.md section 5) and taut_pulse (a pulse
-# on a pre-stretched cable, issue 7). Both are a model on the shared program layer in common/ (options,
+# on a pre-stretched cable). Both are a model on the shared program layer in common/ (options,
 # output folder, run.json, CSV and VTK writers, signals, health monitors).
 find_package(CLI11 CONFIG REQUIRED)          # Debian: libcli11-dev
 find_package(nlohmann_json 3 CONFIG REQUIRED) # Debian: nlohmann-json3-dev

@@ -85,7 +85,7 @@ aancf_add_test_if_present(NAME test_mesh       SOURCES mesh/line_mesh.test.cpp)
 if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt")
   set(_aancf_cli_out "${CMAKE_CURRENT_BINARY_DIR}/cli")
   # <program>|<test name>|<options>|<the options the message must name, comma separated>
-  # The counts and sizes (issue 11) are checked against --max-steps (1e8) and --max-memory (16384 MB).
+  # The counts and sizes of a run are checked against --max-steps (1e8) and --max-memory (16384 MB).
   foreach(_case IN ITEMS
       "falling_cable|unknown_flag|--bogus|--bogus"
       "falling_cable|elements_zero|--elements 0|--elements"
