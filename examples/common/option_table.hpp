@@ -137,6 +137,8 @@ struct option_entry {
     std::function<void(const Owner&, const option_spelling&)> also;
     /// run.json has the key only where this is true (null: always).
     std::function<bool(const Owner&)> in_json;
+    /// Checked right after this option (its command-line name), not in table order ("": in table order).
+    std::string after;
 
     /// [low, high] with open or closed ends; finite: nan and inf are refused (else only nan).
     option_entry& range(double lo, double hi, bool lo_open, bool hi_open, bool must_be_finite, std::string what) {
@@ -189,6 +191,12 @@ struct option_entry {
     }
     option_entry& json_only_if(std::function<bool(const Owner&)> when) {
         in_json = std::move(when);
+        return *this;
+    }
+    /// Checked right after `option` instead of in table order (so that a table in --help's order keeps an
+    /// older order of the checks: which of two bad options a message names).
+    option_entry& checked_after(std::string option) {
+        after = std::move(option);
         return *this;
     }
     /// aancf-run's scenario key of the value ("analysis.dt"), for its messages.
@@ -318,7 +326,8 @@ public:
 
     /// Throws option_error for the first option out of its range, in table order, named by `spell`.
     void validate(const Owner& o, const option_spelling& spell = command_line_spelling) const {
-        for (const auto& e : entries_) e.check(o, spell);
+        for (const auto& e : entries_)
+            if (e.after.empty()) check_with_followers(e, o, spell);
     }
 
     /// Adds every option's run.json key and value to `parameters`.
@@ -364,6 +373,13 @@ public:
     }
 
 private:
+    /// Checks e, then the entries checked_after it (and theirs).
+    void check_with_followers(const entry& e, const Owner& o, const option_spelling& spell) const {
+        e.check(o, spell);
+        for (const auto& f : entries_)
+            if (f.after == e.option) check_with_followers(f, o, spell);
+    }
+
     /// The cells of a Markdown table row "| a | b | c |", trimmed.
     static std::vector<std::string> columns(const std::string& line) {
         std::vector<std::string> cells;

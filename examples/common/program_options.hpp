@@ -179,7 +179,8 @@ inline const option_table<program_parameters>& program_option_table() {
             .in_scenario_as("analysis.alpha");
         t.add("newton", "newton", &p::integrator, &i::newton, "-",
               "full | modified (keep the factorisation while it converges fast)")
-            .one_of({"full", "modified"});
+            .one_of({"full", "modified"})
+            .checked_after("bending-points");
         // the cable
         t.add("length", "length", &p::cable, &c::length, "m", "cable length [m]").positive().in_scenario_as("cable.length");
         t.add("diameter", "diameter", &p::cable, &c::diameter, "m", "cable diameter [m]").positive();
@@ -194,9 +195,11 @@ inline const option_table<program_parameters>& program_option_table() {
             .one_of({"green", "engineering"});
         t.add("curvature", "curvature", &p::cable, &c::curvature, "-", "geometric | material").one_of({"geometric", "material"});
         t.add("axial-points", "axial_points", &p::cable, &c::axial_points, "-", "Gauss points of the axial term")
-            .range(1, 64, false, false, true, "in [1, 64]");
+            .range(1, 64, false, false, true, "in [1, 64]")
+            .checked_after("objective-damping-scale");
         t.add("bending-points", "bending_points", &p::cable, &c::bending_points, "-", "Gauss points of the bending term")
-            .range(1, 64, false, false, true, "in [1, 64]");
+            .range(1, 64, false, false, true, "in [1, 64]")
+            .checked_after("axial-points");
         t.add("dim", "dim", &p::cable, &c::dim, "-", "2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)")
             .one_of({"2", "3"})
             .says("2 (planar) or 3 (spatial)")

@@ -192,3 +192,18 @@ TEST_CASE("The mesh options' messages: the command line's names, a scenario's ke
           "adaptivity.coarsening_margin), got -1");
     CHECK(scenario_message("check_every = 0\n") == "a.toml:15: adaptivity.check_every must be >= 1, got 0");
 }
+
+TEST_CASE("The shared options' checks: of two bad options, the one the programs always named", "[options]") {
+    aancf_program::program_parameters p;
+    p.integrator.newton = "quasi";
+    p.cable.length = 0;
+    CHECK(message_of([&] { p.validate(); }) == "--length must be positive and finite, got 0");
+    p.cable.length = 1;
+    p.cable.axial_points = 0;
+    p.cable.dim = 4;
+    CHECK(message_of([&] { p.validate(); }) == "--dim must be 2 (planar) or 3 (spatial), got 4");
+    p.cable.dim = 2;
+    CHECK(message_of([&] { p.validate(); }) == "--axial-points must be in [1, 64], got 0");
+    p.cable.axial_points = 5;
+    CHECK(message_of([&] { p.validate(); }) == "--newton must be full or modified, got quasi");
+}
