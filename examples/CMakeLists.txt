@@ -47,6 +47,10 @@ if(TARGET aancf::spectra)
   target_compile_definitions(aancf-run PRIVATE AANCF_RUN_HAS_SPECTRA)
 endif()
 
+# `cmake --install` puts the programs into bin/ beside the headers (component aancf_programs; the package
+# test tests/package/run_programs_install_test.cmake installs it alone and runs each one).
+install(TARGETS falling_cable taut_pulse aancf-run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT aancf_programs)
+
 # minimal: the library's own loop in numbered steps (cable, support, stepper, adaptive driver, an observer that
 # prints the tip), with no program layer; built and run by ctest (tests/examples/check_minimal.cmake).
 add_executable(minimal minimal/minimal.cpp)

@@ -614,6 +614,39 @@ TEST_CASE("Malformed scenarios: exit 2 naming the key and its line, nothing writ
     CHECK(!fs::exists(run.folder));
 }
 
+TEST_CASE("Refusals that name what is wrong: an empty --out, a folder for a file, a length too large", "[scenario]") {
+    const std::string program = std::string("'") + AANCF_RUN_PROGRAM + "' ";
+    const std::string scenario = std::string(AANCF_SCENARIOS) + "/cantilever_tip_force.toml";
+    fs::create_directories(scenario_runner::out_root());
+    {  // --out "" as falling_cable refuses it, not the default folder
+        const auto [status, messages] =
+            scenario_runner::shell(program + "'" + scenario + "' --out '' --quiet", scenario_runner::out_root() + "/empty_out.log");
+        INFO(messages);
+        CHECK(status == 2);
+        CHECK(messages.find("aancf-run: --out must be a folder name, got ''") != std::string::npos);
+        CHECK(!fs::exists("out/cantilever_tip_force"));
+    }
+    {  // a folder given as the scenario: said so, not "[cable] is required"
+        const std::string folder = scenario_runner::out_root() + "/a_folder.toml";
+        fs::create_directories(folder);
+        const auto [status, messages] = scenario_runner::shell(
+            program + "'" + folder + "' --out '" + folder + "_out' --quiet", scenario_runner::out_root() + "/folder.log");
+        INFO(messages);
+        CHECK(status == 2);
+        CHECK(messages.find(folder + ": is a directory, not a scenario file") != std::string::npos);
+        CHECK(messages.find("[cable]") == std::string::npos);
+        CHECK(!fs::exists(folder + "_out"));
+    }
+    {  // a length whose mesh has no finite node coordinates (1e308 x 2 overflows): the file, line and key
+        const auto run = scenario_runner::run("cantilever_tip_force", {{"length", "length = 1e308"}}, "_length_1e308");
+        INFO(run.messages);
+        CHECK(run.exit_status == 2);
+        CHECK(run.messages.find("_length_1e308.toml:6: cable.length must be small enough that length x cable.elements "
+                                "(16) is finite (m), got 1e+308") != std::string::npos);
+        CHECK(!fs::exists(run.folder));
+    }
+}
+
 TEST_CASE("No progress display when the output is not a terminal", "[scenario]") {
     const auto text = scenario_runner::scenario_text("falling_cable", {{"t_end", "t_end = 0.05"}, {"snapshots", ""}});
     const auto run = scenario_runner::run_text(text, "falling_cable_not_a_terminal", "");  // without --quiet
