@@ -22,6 +22,7 @@
 /// the same folder. The default run takes about a minute on two cores; it is not run in CI (only built).
 /// The time is that of the steps alone (initialize(), the problem's set-up and the first step excluded).
 #include <aancf/assembly/cable_problem.hpp>
+#include <aancf/integrator/hht_index3.hpp>
 #include <aancf/integrator/simulation.hpp>
 #include <aancf/linear_solver/chain.hpp>
 #include <aancf/linear_solver/cholmod.hpp>

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "aancf/assembly/cable_problem.hpp"
+#include "aancf/integrator/hht_index3.hpp"
 #include "aancf/integrator/simulation.hpp"
 #include "aancf/linear_solver/chain.hpp"
 #include "falling_cable_model.hpp"

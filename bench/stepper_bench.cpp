@@ -14,6 +14,7 @@
 /// tolerance) for 0.2 s on 36 elements, every policy's tip within 1e-9 m of the chain's (exit status 1
 /// if one is not).
 #include <aancf/assembly/cable_problem.hpp>
+#include <aancf/integrator/hht_index3.hpp>
 #include <aancf/integrator/simulation.hpp>
 #include <aancf/linear_solver/chain.hpp>
 #include <aancf/linear_solver/cholmod.hpp>

@@ -370,7 +370,8 @@ foreach(_case IN ITEMS
     "estimator|BAD_ESTIMATOR|does not meet the estimator requirements"
     "marker|BAD_MARKER|does not meet the marker requirements"
     "merge_rule|BAD_MERGE_RULE|does not meet the merge-rule requirements"
-    "policy_state|BAD_POLICY_STATE|has only one of save_state / load_state")
+    "policy_state|BAD_POLICY_STATE|has only one of save_state / load_state"
+    "dae_problem|BAD_PROBLEM|does not meet the DAE problem requirements: it needs `void mass_times")
   string(REPLACE "|" ";" _fields "${_case}")
   list(GET _fields 0 _name)
   list(GET _fields 1 _define)

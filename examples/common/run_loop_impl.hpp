@@ -7,6 +7,7 @@
 
 #include <aancf/aancf.hpp>
 #include <aancf/assembly/cable_problem.hpp>
+#include <aancf/integrator/hht_index3.hpp>
 #include <aancf/integrator/simulation.hpp>
 #include <aancf/io/vtk.hpp>
 #include <aancf/linear_solver/chain.hpp>

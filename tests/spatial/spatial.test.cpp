@@ -505,6 +505,7 @@ TEST_CASE("3D element: the bending angle is the angle between the end tangents",
 
 #include "aancf/adaptivity/adaptive_driver.hpp"
 #include "aancf/assembly/cable_problem.hpp"
+#include "aancf/integrator/hht_index3.hpp"
 #include "aancf/integrator/simulation.hpp"
 #include "aancf/linear_solver/chain.hpp"
 

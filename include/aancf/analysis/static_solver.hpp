@@ -45,6 +45,7 @@
 #include <vector>
 
 #include "aancf/assembly/cable_problem.hpp"
+#include "aancf/integrator/dae_problem.hpp"
 #include "aancf/linear_solver/saddle_point.hpp"
 #include "aancf/model/cable_properties.hpp"
 
@@ -111,26 +112,36 @@ struct static_failure : std::runtime_error {
 };
 
 namespace detail {
-/// The problem interface a static analysis needs (see cable_problem.hpp).
+/// The problem interface a static analysis needs: a constrained problem of integrator/dae_problem.hpp with
+/// iteration_matrix_pattern(upper), forces_and_iteration_matrix (without the damping power), and the load
+/// factor the load stepping sets (load_factor() and set_load_factor(factor), see cable_problem.hpp).
 template <class P, class = void>
-struct is_static_problem : std::false_type {};
+struct has_load_factor : std::false_type {};
 template <class P>
-struct is_static_problem<
-    P, std::void_t<decltype(std::declval<const P&>().dofs()), decltype(std::declval<const P&>().constraint_count()),
-                   decltype(std::declval<const P&>().iteration_matrix_pattern(true)),
-                   decltype(std::declval<const P&>().topology_version()),
-                   decltype(std::declval<const P&>().constraint_jacobian_pattern()),
-                   decltype(std::declval<const P&>().forces(0.0, std::declval<const Eigen::VectorXd&>(),
-                                                            std::declval<const Eigen::VectorXd&>(),
-                                                            std::declval<Eigen::VectorXd&>())),
-                   decltype(std::declval<const P&>().forces_and_iteration_matrix(
-                       0.0, std::declval<const Eigen::VectorXd&>(), std::declval<const Eigen::VectorXd&>(), 0.0, 0.0,
-                       1.0, true, std::declval<Eigen::VectorXd&>(), std::declval<Eigen::SparseMatrix<double>&>())),
-                   decltype(std::declval<const P&>().constraints(0.0, std::declval<const Eigen::VectorXd&>(),
-                                                                 std::declval<Eigen::VectorXd&>(),
-                                                                 std::declval<Eigen::SparseMatrix<double>&>())),
-                   decltype(std::declval<const P&>().load_factor()),
-                   decltype(std::declval<P&>().set_load_factor(1.0))>> : std::true_type {};
+struct has_load_factor<P, std::void_t<decltype(std::declval<const P&>().load_factor()),
+                                      decltype(std::declval<P&>().set_load_factor(1.0))>> : std::true_type {};
+
+template <class P>
+struct is_static_problem
+    : std::bool_constant<is_constrained_problem_v<P> && has_iteration_matrix_pattern<P>::value &&
+                         has_forces_and_iteration_matrix<P>::value && has_load_factor<P>::value> {};
+
+/// Compile-time check with a readable message naming the first requirement of a static problem P misses.
+template <class P>
+constexpr void check_static_problem() {
+    check_constrained_problem<P>();
+    static_assert(has_iteration_matrix_pattern<P>::value,
+                  "aancf: this Problem type does not meet the static problem requirements: it needs "
+                  "`Eigen::SparseMatrix<double> iteration_matrix_pattern(bool upper_triangle_only) const` "
+                  "(see aancf/integrator/dae_problem.hpp)");
+    static_assert(has_forces_and_iteration_matrix<P>::value,
+                  "aancf: this Problem type does not meet the static problem requirements: it needs "
+                  "`void forces_and_iteration_matrix(t, q, q_dot, c_M, c_D, c_K, upper_triangle_only, Q, A) const` "
+                  "(see aancf/integrator/dae_problem.hpp)");
+    static_assert(has_load_factor<P>::value,
+                  "aancf: this Problem type does not meet the static problem requirements: it needs "
+                  "`double load_factor() const` and `void set_load_factor(double)` (see assembly/cable_problem.hpp)");
+}
 
 template <class P, class = void>
 struct has_model_check_for : std::false_type {};
@@ -313,11 +324,7 @@ public:
     /// cable_problem::check_model). The problem's load factor is stepped and put back afterwards.
     template <class Problem>
     static_result solve(Problem& problem, const vector& q_start) {
-        static_assert(detail::is_static_problem<Problem>::value,
-                      "static_solver: the problem must provide dofs(), constraint_count(), topology_version(), "
-                      "iteration_matrix_pattern(upper_triangle_only), "
-                      "constraint_jacobian_pattern(), forces(), forces_and_iteration_matrix(), constraints(), "
-                      "load_factor() and set_load_factor() (see assembly/cable_problem.hpp)");
+        detail::check_static_problem<Problem>();
         static_assert(detail::is_static_corrector<Corrector, Problem>::value,
                       "static_solver: the corrector must provide `name` and corrector_result correct(problem, q, mu, "
                       "options) (see newton_line_search)");

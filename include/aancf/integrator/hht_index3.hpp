@@ -13,7 +13,8 @@
 /// left as it was); advance() retries it with halved steps down to a minimum and otherwise throws
 /// step_failure naming the time, the step, the residual and the iterations.
 ///
-/// The stepper knows only the problem interface documented in assembly/cable_problem.hpp.
+/// The stepper knows only the DAE problem interface of integrator/dae_problem.hpp (cable_problem meets it;
+/// a type that does not stops the compiler with a message naming the missing member).
 ///
 ///     aancf::hht_index3<aancf::eigen_schur_solver> stepper({-0.1});
 ///     aancf::dynamic_state<double> state{0, q0, v0};
@@ -35,18 +36,11 @@
 #include <utility>
 #include <vector>
 
+#include "aancf/integrator/dae_problem.hpp"
 #include "aancf/linear_solver/saddle_point.hpp"
 #include "aancf/model/cable_properties.hpp"
 
 namespace aancf {
-
-/// Time, coordinates, velocities, accelerations and multipliers of a constrained mechanical system.
-template <class Scalar = double>
-struct dynamic_state {
-    using vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-    Scalar t = 0;
-    vector q, q_dot, q_ddot, lambda;
-};
 
 /// When the iteration matrix is re-evaluated and refactorised.
 enum class jacobian_update {
@@ -206,7 +200,7 @@ struct hht_counters {
 };
 
 /// Everything the stepper carries between steps that decides a later step's floating-point result, for a
-/// checkpoint and a bit-exact restart (issue 11; hht_index3::saved_state() and restore()): the history and
+/// checkpoint and a bit-exact restart (hht_index3::saved_state() and restore()): the history and
 /// predictor, the counters, the damping power of the last step, and the kept factorisation of a modified
 /// Newton iteration as the values of the iteration matrix and of the constraint Jacobian it was made from
 /// (in the problem's patterns), the step it was made for and its residual scaling. A restore refactorises
@@ -221,22 +215,6 @@ struct hht_stepper_state {
     Eigen::VectorXd factorized_matrix;      ///< the iteration matrix's values (empty if none is kept)
     Eigen::VectorXd factorized_constraints; ///< the constraint Jacobian's values it was factorised with
     Eigen::VectorXd residual_scale;         ///< w beta h^2 / |A_ii| [m/N], w the weights of hht_options::correction
-};
-
-/// What try_step found; the state is advanced only if converged.
-struct step_result {
-    bool converged = false;
-    int iterations = 0;
-    double residual = 0;         ///< ||r_1||_inf at the last evaluation [N]
-    /// ||w . beta h^2 r_1,i / A_ii||_inf at the last evaluation [m], w the weights of hht_options::correction
-    double scaled_residual = 0;
-    double increment = 0;  ///< ||w . beta h^2 dq_dd||_inf of the last correction [m]
-    std::string reason;    ///< why it failed, empty if converged
-};
-
-/// Thrown when a step cannot be completed even with the smallest allowed step.
-struct step_failure : std::runtime_error {
-    using std::runtime_error::runtime_error;
 };
 
 namespace detail {
@@ -296,19 +274,6 @@ inline extrapolation_fit fit_extrapolation_weights(const Eigen::VectorXd& target
 /// Whether two steps are equal for the `fitted` guess, whose weights belong to a step size (steps that land on
 /// output times differ from dt in their last bits).
 inline bool equal_steps(double h, double other) { return std::abs(h - other) <= 1e-9 * h; }
-
-/// Whether a problem offers coordinate_position_scales() (hht_options::correction).
-template <class Problem, class = void>
-struct has_position_scales : std::false_type {};
-template <class Problem>
-struct has_position_scales<Problem, std::void_t<decltype(std::declval<const Problem&>().coordinate_position_scales())>>
-    : std::true_type {};
-/// Whether a problem offers check_model(t, q) (model validation before a run).
-template <class Problem, class = void>
-struct has_check_model : std::false_type {};
-template <class Problem>
-struct has_check_model<Problem, std::void_t<decltype(std::declval<const Problem&>().check_model(
-                                    0.0, std::declval<const Eigen::VectorXd&>()))>> : std::true_type {};
 }  // namespace detail
 
 template <class LinearSolver = eigen_schur_solver>
@@ -366,6 +331,7 @@ public:
     /// fit the problem, step_failure if the saved matrix does not factorise.
     template <class Problem>
     void restore(const Problem& problem, const dynamic_state<double>& state, const hht_stepper_state& saved) {
+        check_dae_problem<Problem>();
         const Eigen::Index n = problem.dofs();
         const auto m = static_cast<Eigen::Index>(problem.constraint_count());
         check_vector(state.q, n, "q");
@@ -426,6 +392,7 @@ public:
     /// step_failure if the index-1 system is singular.
     template <class Problem>
     void initialize(const Problem& problem, dynamic_state<double>& state) {
+        check_dae_problem<Problem>();
         if constexpr (detail::has_check_model<Problem>::value) {
             check_vector(state.q, problem.dofs(), "q");
             problem.check_model(state.t, state.q);
@@ -447,6 +414,7 @@ public:
     /// transferred accelerations carry the motion on, and the first step relaxes those modes.
     template <class Problem>
     void restart(const Problem& problem, dynamic_state<double>& state) {
+        check_dae_problem<Problem>();
         start(problem, state, options_.restart == restart_accelerations::transferred);
     }
 
@@ -454,6 +422,7 @@ public:
     /// convergence the state moves to t + h; otherwise it is left unchanged and the result says why.
     template <class Problem>
     step_result try_step(const Problem& problem, dynamic_state<double>& state, double h) {
+        check_dae_problem<Problem>();
         if (static_cast<const void*>(&problem) != problem_)
             throw std::logic_error("hht_index3::try_step: the stepper was initialised on another problem (its history, "
                                    "patterns and factorisation belong to that one); call initialize() with this one");

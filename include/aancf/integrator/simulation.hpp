@@ -20,7 +20,7 @@
 #include <type_traits>
 #include <utility>
 
-#include "aancf/integrator/hht_index3.hpp"
+#include "aancf/integrator/dae_problem.hpp"
 #include "aancf/model/cable_properties.hpp"
 
 namespace aancf {
@@ -37,7 +37,7 @@ struct run_position {
     double steps = 0;  ///< a whole number
 };
 
-/// What the simulation itself carries between steps (a checkpoint's part, issue 11): the dissipated energy,
+/// What the simulation itself carries between steps (a checkpoint's part): the dissipated energy,
 /// the damping power and time of the last step (the trapezoidal rule's left end) and the run position.
 struct simulation_state {
     double dissipated = 0;  ///< W_d [J]
@@ -54,8 +54,16 @@ struct reports_damping_power<Stepper, std::void_t<decltype(double(std::declval<c
     : std::true_type {};
 }  // namespace detail
 
+/// Problem: a problem of integrator/dae_problem.hpp with its energies (has_energies_v), and
+/// damping_power(q, q_dot) for a Stepper without damping_power(); Stepper: initialize, restart and advance as
+/// hht_index3's (which checks that Problem is the DAE problem it integrates).
 template <class Problem, class Stepper>
 class simulation {
+    static_assert((check_constrained_problem<Problem>(), check_energies<Problem>(), true));
+    static_assert(detail::reports_damping_power<Stepper>::value || detail::has_damping_power<Problem>::value,
+                  "aancf: simulation needs the damping power: a Stepper with `double damping_power() const` or "
+                  "a Problem with `double damping_power(q, q_dot) const` (see aancf/integrator/dae_problem.hpp)");
+
 public:
     simulation(Problem& problem, Stepper& stepper, dynamic_state<double> initial)
         : problem_(problem), stepper_(stepper), state_(std::move(initial)) {

@@ -62,7 +62,7 @@
 #include <string>
 #include <type_traits>
 
-#include "aancf/integrator/hht_index3.hpp"
+#include "aancf/integrator/dae_problem.hpp"
 #include "aancf/linear_solver/saddle_point.hpp"
 #include "aancf/model/cable_properties.hpp"
 
@@ -97,9 +97,9 @@ struct ida_statistics {
     long saddle_point_factorizations = 0;  ///< numeric factorisations of [M Phi_q^T; Phi_q 0]
 };
 
-/// IDA on the index-1 form of a constrained problem (see the file comment). Problem: the interface of
-/// assembly/cable_problem.hpp (dofs, constraint_count, topology_version, mass_matrix,
-/// constraint_jacobian_pattern, forces, constraints, constraint_acceleration_rhs). LinearSolver: a
+/// IDA on the index-1 form of a constrained problem (see the file comment). Problem: an index-1 problem of
+/// integrator/dae_problem.hpp (dofs, constraint_count, topology_version, mass_matrix,
+/// constraint_jacobian_pattern, forces, constraints, constraint_acceleration_rhs; checked at compile time). LinearSolver: a
 /// saddle-point policy of linear_solver/saddle_point.hpp (M is symmetric positive definite, so the
 /// Schur complement over Eigen's LL^T is the default). The object keeps a reference to the problem,
 /// which must not change during its life (its mesh is checked through topology_version(); M is copied
@@ -107,6 +107,8 @@ struct ida_statistics {
 /// neither copyable nor movable.
 template <class Problem, class LinearSolver = eigen_schur_solver>
 class ida_reference {
+    static_assert((check_index1_problem<Problem>(), true));
+
 public:
     using vector = Eigen::VectorXd;
     using sparse_matrix = Eigen::SparseMatrix<double>;

@@ -1,8 +1,9 @@
 // Compiled by ctest with -fsyntax-only and one of -DBAD_ESTIMATOR, -DBAD_MARKER, -DBAD_MERGE_RULE,
 // -DBAD_POLICY_STATE (a stateful estimator that can save its state but not load it, policy_state.hpp): each
 // plugs a type that does not meet a policy's requirements into the adaptive driver, and the compiler must
-// stop with the library's readable message (expect_compile_error.cmake checks it). Without any of the three
-// macros the file compiles (the test's control case), so a failure is the policy check's, not a typo's.
+// stop with the library's readable message (expect_compile_error.cmake checks it). -DBAD_PROBLEM gives the
+// stepper a type that is not a DAE problem (integrator/dae_problem.hpp). Without any of these macros the
+// file compiles (the test's control case), so a failure is the policy check's, not a typo's.
 #include <aancf/adaptivity/adaptive_driver.hpp>
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/integrator/hht_index3.hpp>
@@ -24,6 +25,10 @@ struct saves_only {  // an estimator with save_state() but no load_state()
 struct merge_by_jumps_only {  // a merge rule that takes the old argument
     bool allows(const aancf::merge_jumps<double>&) const { return true; }
 };
+struct mass_matrix_only : aancf::cable_problem<> {  // a problem without M v products (mass_times)
+    using aancf::cable_problem<>::cable_problem;
+    void mass_times(const Eigen::VectorXd&) const {}
+};
 }  // namespace
 
 int main() {
@@ -31,6 +36,13 @@ int main() {
     problem_type cable(aancf::line_mesh<double>(1.0, 2), aancf::cable_properties<double>::circular(2e9, 7800, 0.01));
     Eigen::VectorXd q = cable.straight_configuration({0, 0}, {1, 0}), zero = Eigen::VectorXd::Zero(q.size());
     const aancf::adaptation_context<problem_type> ctx{0.0, 0.0, 1, cable, q, zero, zero};
+#if defined(BAD_PROBLEM)
+    const mass_matrix_only not_a_dae_problem(aancf::line_mesh<double>(1.0, 2),
+                                             aancf::cable_properties<double>::circular(2e9, 7800, 0.01));
+    aancf::hht_index3<> stepper;
+    aancf::dynamic_state<double> state{0, q, zero, zero, Eigen::VectorXd()};
+    stepper.initialize(not_a_dae_problem, state);
+#endif
 #if defined(BAD_ESTIMATOR)
     aancf::adaptive_driver driver(no_indicators{}, aancf::threshold_marker(0.6, 0.25));
 #elif defined(BAD_MARKER)
