@@ -5,6 +5,7 @@
 /// aancf/analysis/modal_spectra.hpp).
 #include "aancf/version.hpp"
 #include "aancf/diagnostics.hpp"
+#include "aancf/validation.hpp"
 #include "aancf/model/cable_properties.hpp"
 #include "aancf/model/time_function.hpp"
 #include "aancf/model/constraints.hpp"

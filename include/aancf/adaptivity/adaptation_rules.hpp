@@ -24,7 +24,7 @@
 #include "aancf/adaptivity/marks.hpp"
 #include "aancf/adaptivity/markers.hpp"
 #include "aancf/adaptivity/merge_rules.hpp"
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 
 namespace aancf {
 

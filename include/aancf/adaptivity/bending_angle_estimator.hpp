@@ -28,7 +28,7 @@
 
 #include "aancf/adaptivity/adaptation_context.hpp"
 #include "aancf/adaptivity/estimator.hpp"
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 
 namespace aancf {
 

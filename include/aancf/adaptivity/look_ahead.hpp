@@ -33,7 +33,7 @@
 #include "aancf/adaptivity/estimator.hpp"
 #include "aancf/adaptivity/policy_state.hpp"
 #include "aancf/element/shape_functions.hpp"
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 
 namespace aancf {
 

@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "aancf/adaptivity/adaptation_context.hpp"
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 
 namespace aancf {
 

@@ -20,7 +20,7 @@
 #include <utility>
 
 #include "aancf/adaptivity/state_transfer.hpp"
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 
 namespace aancf {
 

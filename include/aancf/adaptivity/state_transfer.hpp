@@ -24,7 +24,7 @@
 
 #include "aancf/element/shape_functions.hpp"
 #include "aancf/mesh/mesh_change.hpp"
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 
 namespace aancf {
 

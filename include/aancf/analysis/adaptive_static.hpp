@@ -26,7 +26,7 @@
 #include "aancf/adaptivity/adaptation_context.hpp"
 #include "aancf/analysis/static_solver.hpp"
 #include "aancf/integrator/hht_index3.hpp"
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 
 namespace aancf {
 

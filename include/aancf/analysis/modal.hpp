@@ -35,7 +35,7 @@
 #include <string>
 #include <vector>
 
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 
 namespace aancf {
 

@@ -21,7 +21,7 @@
 #include <utility>
 
 #include "aancf/integrator/dae_problem.hpp"
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 
 namespace aancf {
 

@@ -64,7 +64,7 @@
 
 #include "aancf/integrator/dae_problem.hpp"
 #include "aancf/linear_solver/saddle_point.hpp"
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 
 namespace aancf {
 

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "aancf/mesh/mesh_change.hpp"
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 
 namespace aancf {
 

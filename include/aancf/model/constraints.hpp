@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 #include "aancf/model/time_function.hpp"
 
 namespace aancf {

@@ -28,7 +28,7 @@
 #include <utility>
 #include <vector>
 
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 
 namespace aancf {
 
