@@ -215,8 +215,7 @@ public:
         // step it is learnt from it is at least as close as the best of them. In the first two steps after a
         // (re)start it has fewer terms (p := a or o := p makes a column zero, whose weight is 0): w_0 q_dd,n,
         // which is at least as close as hold and stiff, then w_0 q_dd,n + w_1 (q_dd,n - q_dd,n-1), which is
-        // at least as close as the line too. (Measured, 3 m cable on 1e5 elements, the first 20 steps after
-        // the release: 48 Newton iterations and no factorisation against 50 and 1 with `stiff` in those steps.)
+        // at least as close as the line too (docs/RESULTS.md, "The stepper's Newton iteration").
         const bool equal_last = e.linear && detail::equal_steps(h, history.previous_step);
         const bool equal_older = equal_last && e.older && detail::equal_steps(h, history.older_step);
         if (fitted_ && (!e.linear || (equal_last && !e.older) || equal_older)) {

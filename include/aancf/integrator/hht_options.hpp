@@ -40,96 +40,49 @@ enum class predictor_choice {
 };
 
 struct hht_options {
-    double alpha = -0.1;            ///< HHT alpha in [-1/3, 0] (THEORY.md section 5: -0.1)
-    int max_iterations = 12;        ///< Newton iterations per step attempt
-    /// Increment test: ||beta h^2 dq_dd|| <= increment_abs + increment_rel ||q||_inf [m] in the norm `correction`
-    /// (by default the largest change of the cable's position field), applied to the correction itself and to
-    /// the error it leaves, estimated from the contraction rate theta measured in the step, theta / (1 - theta)
-    /// ||beta h^2 dq_dd||. Why these values: the Newton error a step leaves is carried on by the later steps
-    /// (through the velocity it implies, gamma / (beta h) times it) and adds up over the run, and it must stay
-    /// well below the time-step error (5e-7 m at dt = 2.5e-4 s on the paper's benchmark), itself far below the
-    /// mesh error (1e-3 m at 36 elements). Measured on the benchmark (36 elements, 1 s, 4000 steps), the largest
-    /// position error against a run converged far below the tolerance (full Newton, 1e-15): 1.3e-8 m with these
-    /// defaults (||q|| = 3 m, so 1.9e-12 m per step), 1/40 of the time-step error, with the linear start
-    /// (1.5e-8 m with the quadratic one, quadratic_predictor); 6.6e-8 m with 6e-12 m per step. The relative
-    /// part (1350 eps) keeps the test above the round-off of long cables' coordinates.
+    double alpha = -0.1;      ///< HHT alpha in [-1/3, 0] (THEORY.md section 5: -0.1)
+    int max_iterations = 12;  ///< Newton iterations per step attempt
+    /// Increment test [m]: ||beta h^2 dq_dd|| <= increment_abs + increment_rel ||q||_inf in the norm `correction`,
+    /// on the correction and on the error it leaves, theta / (1 - theta) times it (theta the contraction rate).
+    /// Why: the Newton error a step leaves is carried on and adds up over the run, and must stay well below the
+    /// time-step error (docs/RESULTS.md, "The stepper's Newton iteration"); the relative part (1350 eps) keeps
+    /// the test above the round-off of long cables' coordinates.
     double increment_abs = 1e-12;
     double increment_rel = 3e-13;
-    /// Scaled residual test: ||w . beta h^2 r_1,i / A_ii||_inf <= residual_abs + residual_rel ||q||_inf [m], the
-    /// residual of each equation expressed as the change of the position field that would remove it (A_ii the
-    /// diagonal of the iteration matrix, w the weights of the norm `correction`). A force test in newtons would be
-    /// meaningless across DOFs: along the stiff, damped axial direction of the paper's cable 1e-4 N moves the node
-    /// by 1e-13 m, and the force round-off there (EA/L times the round-off of q) already exceeds a relative 1e-8.
+    /// Scaled residual test [m]: ||w . beta h^2 r_1,i / A_ii||_inf <= residual_abs + residual_rel ||q||_inf, each
+    /// equation's residual as the change of the position field that would remove it (A_ii the diagonal of the
+    /// iteration matrix, w the weights of `correction`). Why not newtons: a force means nothing across DOFs
+    /// (along the stiff axial direction of the paper's cable 1e-4 N moves a node by 1e-13 m).
     double residual_abs = 1e-12;
     double residual_rel = 1e-12;
-    /// An iterate is also accepted when its correction has reached round-off, ||beta h^2 dq_dd|| <=
-    /// 64 eps ||q|| (Newton cannot improve it further).
-    /// Constraint test: ||Phi||_inf <= constraint_tolerance (in the constraints' units, m for supports).
+    /// Constraint test: ||Phi||_inf <= constraint_tolerance, in the constraints' units (m for supports). An
+    /// iterate is also accepted when its correction has reached round-off, <= 64 eps ||q||.
     double constraint_tolerance = 1e-11;
-    /// Modified Newton by default: on the benchmark (36 elements, 4000 steps) it needs 0.09 factorisations and
-    /// 1.74 solves per step (341 and 6973), where full Newton needed 1.5 and 1.5 at 3x the time (bench/stepper_bench).
+    /// When the iteration matrix is remade. Modified Newton by default: on the benchmark it takes a third of
+    /// full Newton's time per step (bench/stepper_bench).
     jacobian_update update = jacobian_update::when_slow;
-    /// With when_slow: refresh if ||dx_k|| > limit ||dx_{k-1}|| or after 3 iterations, unless dx_k already passes the
-    /// increment test (then only the residual test is left, and the rate may be a ratio of round-off: a 2D run and
-    /// the same run in space took different refreshes there).
+    /// With when_slow: refresh if ||dx_k|| > contraction_limit ||dx_k-1|| or after 3 iterations, unless dx_k already
+    /// passes the increment test (then only the residual test is left, and the rate may be a ratio of round-off).
     double contraction_limit = 0.25;
-    /// The norm of Newton's correction dx_k and of the scaled residual: in the increment and residual tests, the
-    /// error estimate, and the contraction rate theta = ||dx_k|| / ||dx_k-1|| (the refresh above and the
-    /// divergence test). Position by default, where a slope's correction counts for the change of the position
-    /// field it makes, at most (4/27) L times it; the tolerances are then what they say, metres of the cable's
-    /// position. Why: in the coordinates' norm a dimensionless slope was held to a tolerance in metres, 1/((4/27) L)
-    /// = 81 times tighter than a position on the benchmark's elements and 2e5 times on a 0.03 mm element; and a
-    /// slope next to a short element is a soft, weakly coupled coordinate whose kept-matrix correction can
-    /// overshoot and be undone in the next iteration while the positions contract, which in the coordinates'
-    /// norm looked like a stall and cost a fresh matrix. Measured on the paper's benchmark (36 elements, 1 s) at
-    /// these tolerances: 341 factorisations and 6973 Newton iterations, and 1.3e-8 m against a converged run
-    /// (before, in the coordinates' norm at 3e-12 + 1e-12 ||q||: 862 and 7220, 2.1e-8 m); the 3 m cable on 1e5
-    /// elements, the first 20 steps: 3 factorisations and 78 Newton iterations against 10 and 86 (bench/scaling).
-    /// These with the linear start; with the quadratic one (quadratic_predictor) the benchmark needs 238
-    /// factorisations and 6023 Newton iterations against 196 and 6409 in the coordinates' norm, which takes
-    /// 1.17x the time per step.
+    /// The norm of Newton's correction and of the scaled residual, in all the tests above. Position by default,
+    /// where a slope's correction counts for the position change it makes, at most (4/27) L times it, so the
+    /// tolerances are metres of the cable's position; in the coordinates' norm a dimensionless slope is held
+    /// 81 (the benchmark) to 2e5 (a 0.03 mm element) times tighter, and costs refreshes of the kept matrix.
     correction_norm correction = correction_norm::position;
-    /// A step attempt is abandoned (and retried as two halves by advance()) once its Newton correction grows by
-    /// more than this factor in two consecutive iterations, each with a matrix made at its iterate (a growth
-    /// from a kept matrix only has the matrix refreshed).
+    /// A step attempt is abandoned (and retried as two halves by advance()) once its correction grows by more
+    /// than this factor in two consecutive iterations, each with a matrix made at its iterate.
     double divergence_growth = 2;
-    int max_halvings = 12;            ///< advance(): a step may be halved this often before failing
-    /// Global by default: on the 36- and 144-element benchmarks both choices need the same Newton iterations
-    /// (7220 and 7229 in 4000 steps) and factorisations, but on a finely meshed cable the per-coordinate choice
-    /// makes neighbouring coordinates disagree (one holds, its neighbour alternates), a jagged start that the
-    /// stiff axial direction turns into huge residuals: on the 3 m cable of 1e5 elements it needs 5.7 Newton
-    /// iterations and 3.2 factorisations per step with two rejected steps, the global choice 3.8 and 0.65 with
-    /// none (bench/scaling, the first 20 steps after the release).
+    int max_halvings = 12;  ///< advance(): a step may be halved this often before failing
+    /// How the Newton start chooses among its guesses. Global by default: per coordinate, neighbours on a fine
+    /// mesh take different guesses, a jagged start that the stiff axial direction turns into large residuals.
     predictor_choice predictor = predictor_choice::global;
-    /// Whether the parabola through the last three steps' accelerations is among the guesses of the Newton
-    /// start (acceleration_predictor::quadratic). Measured with and without it (bench/scaling, the 3 m cable,
-    /// chain solver): on 36 elements over 1 s (4000 steps) 6022 Newton iterations and 236 factorisations
-    /// against 6972 and 339; on 1e3 elements over 400 steps 566 against 642; on 1e4 over 100 steps 170 against
-    /// 203; on 1e5 over 100 steps 249 and 16 against 252 and 15, where the clamp's stiff transient keeps the
-    /// global choice on `stiff` for the first 17 steps.
+    /// Whether the parabola through the last three accelerations is among the Newton start's guesses
+    /// (acceleration_predictor::quadratic). On by default: fewer Newton iterations and factorisations.
     bool quadratic_predictor = true;
-    /// Whether the global choice may take the `fitted` guess (acceleration_predictor::fitted): the combination
-    /// of q_dd,n, q_dd,n - q_dd,n-1 and q_dd,n-1 - q_dd,n-2 whose weights fitted the last step's converged
-    /// accelerations best in least squares, when its steps and the next are equal. Every other guess is such a
-    /// combination, so the fit is at least as close as the best of them on the step it is learnt from, and it
-    /// is taken whenever it can be formed. Where a stiff, alternating transient and smooth motion are
-    /// superposed (the clamp's boundary layer after the release of a finely meshed cable), no single guess fits
-    /// both and the fit does: on 1e5 elements its recurrence q_dd,n+1 = 1.28 q_dd,n + 0.35 q_dd,n-1 - 0.63
-    /// q_dd,n-2 has the roots 1 (smooth motion), 0.95 and -0.67 (the stiff mode, whose ratio per step
-    /// -(1 - 2 beta) / (2 beta) = -0.65 the `stiff` guess assumes). In the first two steps after a (re)start,
-    /// before three accelerations are kept, the fit has one and then two terms (w_0 q_dd,n, then
-    /// w_0 q_dd,n + w_1 (q_dd,n - q_dd,n-1)), which are still at least as close as hold, stiff and the line.
-    /// Measured with and without it (bench/scaling, the 3 m cable, chain solver), in the first 20 steps after
-    /// the release: on 1e5 elements 50 Newton iterations and 1 factorisation against 78 and 3, on 3e4 41 and 0
-    /// against 46 and 2, on 1e4 40 against 43; over 100 steps on 1e5, 225 and 15 against 249 and 16; on 1e3
-    /// over 400 steps 508 against 566; on 36 elements over 1 s (4000 steps) 5682 and 213 against 6022 and 236
-    /// (these without the shorter fits of the first two steps, below, which make them 48 and 0 on 1e5 elements,
-    /// 40 and 0 on 3e4, and 5668 and 211 on 36 elements over 1 s).
-    /// The Newton error it leaves is about twice the other starts' at the same tolerance, as its start errs the
-    /// same way from step to step: 2.6e-8 m against 1.4e-8 m at the end of that second on 36 elements, and
-    /// 5.7e-8 against 3.9e-8 m at worst over it (increment_abs; without the shorter fits), 1/9 of the time-step
-    /// error. Global choice only
-    /// (hht_options::predictor).
+    /// Whether the global choice may take the `fitted` guess (acceleration_predictor::fitted), the combination of
+    /// q_dd,n, q_dd,n - q_dd,n-1 and q_dd,n-1 - q_dd,n-2 that fitted the last step's accelerations best (equal
+    /// steps only). On by default: it follows a stiff transient superposed on smooth motion, which no single
+    /// guess does, and is at least as close as each of them on the step it is learnt from.
     bool fitted_predictor = true;
     restart_accelerations restart = restart_accelerations::transferred;  ///< see hht_index3::restart()
 };
