@@ -1,4 +1,4 @@
-/// scaling: how the HHT-I3 stepper scales with the number of elements (issue 10).
+/// scaling: how the HHT-I3 stepper scales with the number of elements.
 ///
 ///     scaling [--steps N] [--sizes 100,1000,...] [--solver chain|cholmod] [--out FILE.csv] [--no-figure]
 ///

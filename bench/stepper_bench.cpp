@@ -13,6 +13,9 @@
 /// Part 3 checks that the policies solve the same systems: full Newton (converged far below its
 /// tolerance) for 0.2 s on 36 elements, every policy's tip within 1e-9 m of the chain's (exit status 1
 /// if one is not).
+/// Part 4 measures the Newton starts and correction norms of hht_options side by side on 36 elements
+/// over 1 s (iterations, factorisations and their ratios, the Newton error each leaves), and the two
+/// predictor choices on 1e4 elements (the figures of docs/RESULTS.md, "The stepper's Newton iteration").
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/integrator/hht_index3.hpp>
 #include <aancf/integrator/simulation.hpp>
@@ -89,6 +92,102 @@ measurement run_benchmark(int elements, double t_end, aancf::jacobian_update upd
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
+}
+
+/// A run of the benchmark (clamped, released at rest) on `elements` for `steps` steps of 2.5e-4 s with the
+/// chain solver and `options`: the counters after the first step and at the end, the final q, the time.
+struct options_run {
+    aancf::hht_counters first, counters;
+    Eigen::VectorXd q;
+    double microseconds_per_step;
+};
+options_run run_with_options(int elements, int steps, const aancf::hht_options& options) {
+    const auto properties = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
+    aancf::cable_problem<> cable(aancf::line_mesh<double>(3.0, elements), properties, {}, {0.0, -9.81});
+    cable.add_constraint(aancf::clamped_node<double>(0, {0, 0}, {1, 0}));
+    aancf::hht_index3<aancf::chain_solver> stepper(options);
+    aancf::dynamic_state<double> state;
+    state.q = cable.straight_configuration({0, 0}, {1, 0});
+    state.q_dot.setZero(state.q.size());
+    stepper.initialize(cable, state);
+    options_run run;
+    const auto start = std::chrono::steady_clock::now();
+    for (int k = 1; k <= steps; ++k) {
+        stepper.advance(cable, state, k * 2.5e-4 - state.t);
+        if (k == 1) run.first = stepper.counters();
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    run.counters = stepper.counters();
+    run.q = state.q;
+    run.microseconds_per_step = 1e6 * seconds / steps;
+    return run;
+}
+
+/// The largest distance between a node's position in q and in reference [m] (planar nodes: x, y, slope).
+double largest_position_error(const Eigen::VectorXd& q, const Eigen::VectorXd& reference) {
+    double worst = 0;
+    for (Eigen::Index j = 0; 4 * j < q.size(); ++j)
+        worst = std::max(worst, (q - reference).segment<2>(4 * j).lpNorm<Eigen::Infinity>());
+    return worst;
+}
+
+/// Part 4: the Newton starts (hht_options::quadratic_predictor, fitted_predictor) and correction norms
+/// (hht_options::correction) on 36 elements over 1 s, side by side and interleaved: Newton iterations and
+/// factorisations, their ratios to the linear start's, and the Newton error each leaves against a run
+/// converged far below the tolerance (full Newton to 1e-15). Then the predictor choice
+/// (hht_options::predictor) on the 3 m cable of 1e4 elements, steps 2-21 after the release, in the
+/// coordinates' norm. tests/integrator checks that every one converges to the same state; this measures
+/// what each costs.
+void compare_newton_starts(int repeats) {
+    aancf::hht_options quadratic, converged;
+    quadratic.fitted_predictor = false;
+    aancf::hht_options linear = quadratic;
+    linear.quadratic_predictor = false;
+    aancf::hht_options coordinates = linear;
+    coordinates.correction = aancf::correction_norm::coordinates;
+    converged.update = aancf::jacobian_update::every_iteration;
+    converged.increment_abs = converged.increment_rel = converged.residual_abs = converged.residual_rel = 1e-15;
+    converged.max_iterations = 30;
+    const int steps = 4000;
+    const Eigen::VectorXd reference = run_with_options(36, steps, converged).q;
+    const std::vector<std::pair<std::string, aancf::hht_options>> variants{
+        {"linear start", linear},
+        {"quadratic start", quadratic},
+        {"fitted start (default)", aancf::hht_options{}},
+        {"linear start, coordinates' norm", coordinates}};
+    std::vector<std::vector<double>> times(variants.size());
+    std::vector<options_run> last(variants.size());
+    for (int r = 0; r < repeats; ++r)
+        for (std::size_t v = 0; v < variants.size(); ++v) {
+            last[v] = run_with_options(36, steps, variants[v].second);
+            times[v].push_back(last[v].microseconds_per_step);
+        }
+    std::printf("\nNewton starts and correction norms, 36 elements, 1 s (%d steps), side by side (median of %d):\n",
+                steps, repeats);
+    std::printf("%-34s %9s %8s %8s %8s %8s %8s %10s %18s\n", "variant", "us/step", "ratio", "Newton", "ratio",
+                "factor.", "ratio", "rejected", "position error [m]");
+    const auto& base = last[0].counters;
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+        const auto& c = last[v].counters;
+        std::printf("%-34s %9.1f %8.2f %8zu %8.3f %8zu %8.3f %10zu %18.2e\n", variants[v].first.c_str(),
+                    median(times[v]), median(times[v]) / median(times[0]), c.newton_iterations,
+                    double(c.newton_iterations) / double(base.newton_iterations), c.factorizations,
+                    double(c.factorizations) / double(base.factorizations), c.rejected_steps,
+                    largest_position_error(last[v].q, reference));
+    }
+    aancf::hht_options global, per_coordinate;
+    global.correction = per_coordinate.correction = aancf::correction_norm::coordinates;
+    per_coordinate.predictor = aancf::predictor_choice::per_coordinate;
+    const options_run g = run_with_options(10000, 21, global), p = run_with_options(10000, 21, per_coordinate);
+    std::printf("\npredictor choice, 3 m cable on 1e4 elements, steps 2-21 after the release, coordinates' norm:\n");
+    const auto print = [](const char* name, const options_run& run) {
+        std::printf("  %-18s %6zu Newton iterations %5zu factorisations %3zu rejected\n", name,
+                    run.counters.newton_iterations - run.first.newton_iterations,
+                    run.counters.factorizations - run.first.factorizations, run.counters.rejected_steps);
+    };
+    print("global (default)", g);
+    print("per coordinate", p);
+    std::printf("  largest coordinate difference %.2e\n", (g.q - p.q).lpNorm<Eigen::Infinity>());
 }
 
 }  // namespace
@@ -202,6 +301,8 @@ int main(int argc, char** argv) {
         std::printf("  %-32s %10.2e %s\n", policies[v].first.c_str(), difference, difference <= agreement ? "ok" : "DIFFERS");
     }
     std::printf("check: every solver policy within %g m of the chain's: %s\n", agreement, agree ? "yes" : "NO");
+
+    compare_newton_starts(repeats);
 
     std::printf("target: <= 15 us/step at 36 elements on an unloaded machine\n");
     return agree ? 0 : 1;

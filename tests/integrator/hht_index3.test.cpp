@@ -21,7 +21,6 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -572,17 +571,15 @@ TEST_CASE("a diverging Newton iteration is abandoned after a few iterations", "[
     CHECK(undetected.increment > 1.0);  // its last correction is still metres: it was nowhere near converging
 }
 
-TEST_CASE("the global predictor choice keeps the factorisation on a finely meshed cable", "[integrator][predictor]") {
-    // The 3 m cable on 1e4 elements, 20 steps of 2.5e-4 s after the release (the clamp's boundary layer). The
-    // per-coordinate choice of the Newton start gives neighbouring coordinates different guesses; the stiff
-    // axial direction turns that jagged start into large residuals, the kept factorisation stops contracting
-    // and is refreshed at nearly every step (20 factorisations measured). One guess for all coordinates
-    // needs 1. Both solve the same equations, so they end where the Newton tolerance allows: each step within
-    // 1e-12 + 3e-13 x 3 = 1.9e-12 m, and an error a step leaves moves the later ones through the velocity it
-    // implies (gamma/(beta h) = 8e3 /s times it, over the 5 ms left: x40), so within 20 x 1.9e-12 x 40 = 1.5e-9;
-    // the bound 5e-9 leaves room for the coordinates' norm below, whose slopes have no length scale (measured
-    // 4.3e-11, a slope). Measured in the coordinates' norm (hht_options::correction), where the stall shows at
-    // once; in the default position norm the per-coordinate start's overshoot is mostly in slopes.
+TEST_CASE("both predictor choices reach the same state on a finely meshed cable", "[integrator][predictor]") {
+    // The 3 m cable on 1e4 elements, 20 steps of 2.5e-4 s after the release (the clamp's boundary layer), with
+    // one guess of the Newton start for all coordinates and with each coordinate's own guess (how many
+    // factorisations each needs there is measured by bench/stepper_bench). Both solve the same equations, so
+    // they end where the Newton tolerance allows: each step within 1e-12 + 3e-13 x 3 = 1.9e-12 m, and an error
+    // a step leaves moves the later ones through the velocity it implies (gamma/(beta h) = 8e3 /s times it,
+    // over the 5 ms left: x40), so within 20 x 1.9e-12 x 40 = 1.5e-9; the bound 5e-9 leaves room for the
+    // coordinates' norm used here, whose slopes have no length scale (measured 4.3e-11, a slope). In the
+    // coordinates' norm (hht_options::correction) the per-coordinate start's jagged guesses show at once.
     const problem_type cable = benchmark_cable(10000);
     const auto run = [&](aancf::predictor_choice choice) {
         aancf::hht_options o;
@@ -591,19 +588,16 @@ TEST_CASE("the global predictor choice keeps the factorisation on a finely meshe
         aancf::hht_index3<aancf::chain_solver> stepper(o);
         state_type state = released_at_rest(cable);
         stepper.initialize(cable, state);
-        stepper.advance(cable, state, 2.5e-4);  // the first step starts from `stiff` either way
-        const std::size_t first = stepper.counters().factorizations;
-        for (int k = 2; k <= 21; ++k) stepper.advance(cable, state, k * 2.5e-4 - state.t);
-        return std::make_tuple(state, stepper.counters().factorizations - first, stepper.counters().rejected_steps);
+        for (int k = 1; k <= 21; ++k) stepper.advance(cable, state, k * 2.5e-4 - state.t);
+        return std::make_pair(state, stepper.counters().rejected_steps);
     };
-    const auto [global_state, global_factorizations, global_rejected] = run(aancf::predictor_choice::global);
-    const auto [local_state, local_factorizations, local_rejected] = run(aancf::predictor_choice::per_coordinate);
-    CAPTURE(global_factorizations, local_factorizations);
+    const auto [global_state, global_rejected] = run(aancf::predictor_choice::global);
+    const auto [local_state, local_rejected] = run(aancf::predictor_choice::per_coordinate);
     CHECK(global_rejected == 0);
     CHECK(local_rejected == 0);
-    CHECK(5 * global_factorizations < local_factorizations);
+    CHECK(global_state.t == local_state.t);
     const double difference = (global_state.q - local_state.q).lpNorm<Eigen::Infinity>();
-    std::cout << "[predictor choice] max coordinate difference " << difference << "\n";
+    CAPTURE(difference);
     CHECK(difference < 5e-9);
 }
 
@@ -611,11 +605,8 @@ TEST_CASE("the fitted Newton start has one and then two terms in the first steps
     // The 3 m cable on 3e4 elements, released at rest. After the first step only q_dd,0 is kept besides the
     // converged q_dd,1, so the fit is w_0 q_dd,n alone; after the second it has the difference term too; from
     // the third on all three. (The weights of the missing terms are exactly 0: their columns are zero.) Each
-    // is at least as close as the guesses it replaces (hold and stiff, then the line as well), and on this
-    // cable the 20 steps after the first take 40 Newton iterations, 2 per step, where `stiff` in the second
-    // and third steps took 41 (measured; 48 against 50 on 1e5 elements). The bound is that measured count:
-    // 2 per step is what the convergence test needs at the least once a start is good (one correction to
-    // measure the contraction by), so more means a worse start.
+    // is at least as close as the guesses it replaces (hold and stiff, then the line as well); how many Newton
+    // iterations that saves is measured by bench/stepper_bench. The 20 steps after the first are not rejected.
     const problem_type cable = benchmark_cable(30000);
     aancf::hht_index3<aancf::chain_solver> stepper;
     state_type state = released_at_rest(cable);
@@ -628,7 +619,6 @@ TEST_CASE("the fitted Newton start has one and then two terms in the first steps
     CHECK(all_fitted());
     CHECK(stepper.history().fitted_weights[1] == 0);
     CHECK(stepper.history().fitted_weights[2] == 0);
-    const std::size_t first = stepper.counters().newton_iterations;
     stepper.advance(cable, state, 2.5e-4);
     CHECK(all_fitted());
     CHECK(stepper.history().fitted_weights[1] != 0);
@@ -637,11 +627,9 @@ TEST_CASE("the fitted Newton start has one and then two terms in the first steps
     CHECK(all_fitted());
     CHECK(stepper.history().fitted_weights[2] != 0);
     for (int k = 4; k <= 21; ++k) stepper.advance(cable, state, k * 2.5e-4 - state.t);
-    const std::size_t iterations = stepper.counters().newton_iterations - first;
-    std::cout << "[short fits] 3e4 elements, steps 2-21: " << iterations << " Newton iterations, "
-              << stepper.counters().rejected_steps << " rejected\n";
+    CHECK(all_fitted());
     CHECK(stepper.counters().rejected_steps == 0);
-    CHECK(iterations <= 40);
+    CHECK(stepper.counters().steps == 21);
 }
 
 TEST_CASE("the extrapolated Newton starts are exact for accelerations linear and quadratic in time", "[integrator][predictor]") {
@@ -726,75 +714,36 @@ TEST_CASE("the fitted Newton start is the least-squares combination of the last 
     CHECK(held.weights[2] == 0);
 }
 
-TEST_CASE("measuring Newton's corrections in the position norm saves iterations and factorisations, not accuracy", "[integrator][contraction]") {
-    // The paper's benchmark on 36 elements for 1 s (4000 steps of 2.5e-4 s), with modified Newton. A slope's
-    // correction moves the cable by at most 4/27 L times it; measured so (correction_norm::position), a slope is
-    // held to the tolerance of the position change it makes, and the kept matrix is refreshed only when the
-    // positions stop contracting. Measured at the default tolerances: 341 factorisations against 1238 in the
-    // coordinates' norm, 6973 Newton iterations against 8185, and as close to a run converged far below the
-    // tolerance (full Newton, 1e-15): 1.3e-8 m and 1.4e-8 m in the largest position error. The bounds: half the
-    // factorisations (0.28 measured) and 5 % fewer iterations (15 % measured); a position error no more than 1.5
-    // times the coordinates' (the two differ by how the rounding of 4000 steps adds up) and below 3e-8 m, 1/17
-    // of the time-step error (5e-7 m) that hht_options::increment_abs is argued from (1/40 measured). All with
-    // the linear start (hht_options::quadratic_predictor off), on which the norm was chosen; with the quadratic
-    // start (and no fit) the kept matrix contracts well in either norm: 238 factorisations (position) against
-    // 196, 6023 Newton iterations against 6409, 1.5e-8 m against 4.8e-9 m, at 13.8 against 16.1 us/step.
-    const problem_type cable = benchmark_cable(36);
-    aancf::hht_options position;
-    position.quadratic_predictor = position.fitted_predictor = false;
-    aancf::hht_options coordinates = position;
-    coordinates.correction = aancf::correction_norm::coordinates;
-    const state_type reference = benchmark_for_one_second(cable, converged_newton()).first;
-    const auto [position_state, position_counters] = benchmark_for_one_second(cable, position);
-    const auto [coordinate_state, coordinate_counters] = benchmark_for_one_second(cable, coordinates);
-    const double error_position = largest_position_error(cable, position_state, reference);
-    const double error_coordinates = largest_position_error(cable, coordinate_state, reference);
-    std::cout << "[correction norm] factorisations " << position_counters.factorizations << " (position) "
-              << coordinate_counters.factorizations << " (coordinates); Newton " << position_counters.newton_iterations
-              << " " << coordinate_counters.newton_iterations << "; position error " << error_position << " "
-              << error_coordinates << " m\n";
-    CHECK(2 * position_counters.factorizations < coordinate_counters.factorizations);
-    CHECK(100 * position_counters.newton_iterations < 95 * coordinate_counters.newton_iterations);
-    CHECK(error_position < 3e-8);
-    CHECK(error_position <= 1.5 * error_coordinates);
-}
-
-TEST_CASE("the quadratic and fitted Newton starts save iterations and factorisations on the benchmark, not accuracy", "[integrator][predictor]") {
+TEST_CASE("every Newton start and correction norm converges to the benchmark's state within the tolerance", "[integrator][predictor][contraction]") {
     // The paper's benchmark on 36 elements for 1 s (4000 steps of 2.5e-4 s), modified Newton at the default
-    // tolerances: with the linear start only, with the parabola added (hht_options::quadratic_predictor), and
-    // with the fitted guess added too (hht_options::fitted_predictor, the default), all three against a run
-    // converged far below the tolerance (full Newton, 1e-15). Measured: 6973, 6033 and 5668 Newton iterations,
-    // 341, 237 and 213 factorisations, and 1.31e-8, 1.37e-8 and 2.61e-8 m in the largest position error at the
-    // end. All stop at the same tolerance, so the error a step leaves is about the tolerance; the fitted start
-    // errs the same way from step to step, so its steps' errors add up more coherently. The bounds: 8 % fewer
-    // iterations and 20 % fewer factorisations for the parabola, fewer still with the fit; position errors
-    // below 1/10 of the time-step error (5e-7 m) that hht_options::increment_abs is argued from, 5e-8 m, and
-    // the parabola's no more than 1.5 times the linear start's (they differ by how the rounding of 4000 steps
-    // adds up).
+    // tolerances, with each Newton start (the line only, the parabola added, hht_options::quadratic_predictor,
+    // and the fitted guess added too, hht_options::fitted_predictor, the default) and, with the line, each
+    // correction norm (hht_options::correction), against a run converged far below the tolerance (full Newton,
+    // 1e-15). The starts and norms change how many iterations a step takes (bench/stepper_bench measures them
+    // side by side), not what it converges to: every run ends within the Newton error that the tolerances
+    // allow. The bound, 5e-8 m, is 1/10 of the time-step error (5e-7 m at this step) that
+    // hht_options::increment_abs is argued from; measured 1.3e-8 to 2.6e-8 m (the fitted start errs the same
+    // way from step to step, so its steps' errors add up more coherently than the others'). No step may be
+    // rejected (benchmark_for_one_second checks it).
     const problem_type cable = benchmark_cable(36);
     aancf::hht_options quadratic;
     quadratic.fitted_predictor = false;
     aancf::hht_options linear = quadratic;
     linear.quadratic_predictor = false;
+    aancf::hht_options coordinates = linear;
+    coordinates.correction = aancf::correction_norm::coordinates;
     const state_type reference = benchmark_for_one_second(cable, converged_newton()).first;
-    const auto [fitted_state, fitted_counters] = benchmark_for_one_second(cable, aancf::hht_options{});
-    const auto [quadratic_state, quadratic_counters] = benchmark_for_one_second(cable, quadratic);
-    const auto [linear_state, linear_counters] = benchmark_for_one_second(cable, linear);
-    const double error_fitted = largest_position_error(cable, fitted_state, reference);
-    const double error_quadratic = largest_position_error(cable, quadratic_state, reference);
-    const double error_linear = largest_position_error(cable, linear_state, reference);
-    std::cout << "[Newton start] Newton " << fitted_counters.newton_iterations << " (fitted) "
-              << quadratic_counters.newton_iterations << " (quadratic) " << linear_counters.newton_iterations
-              << " (linear); factorisations " << fitted_counters.factorizations << " "
-              << quadratic_counters.factorizations << " " << linear_counters.factorizations << "; position error "
-              << error_fitted << " " << error_quadratic << " " << error_linear << " m\n";
-    CHECK(100 * quadratic_counters.newton_iterations < 92 * linear_counters.newton_iterations);
-    CHECK(10 * quadratic_counters.factorizations < 8 * linear_counters.factorizations);
-    CHECK(fitted_counters.newton_iterations < quadratic_counters.newton_iterations);
-    CHECK(fitted_counters.factorizations <= quadratic_counters.factorizations);
-    CHECK(error_quadratic <= 1.5 * error_linear);
-    CHECK(error_quadratic < 5e-8);
-    CHECK(error_fitted < 5e-8);
+    for (const auto& [name, options] : std::vector<std::pair<std::string, aancf::hht_options>>{
+             {"fitted (default)", aancf::hht_options{}},
+             {"quadratic", quadratic},
+             {"linear", linear},
+             {"linear, coordinates' norm", coordinates}}) {
+        const state_type state = benchmark_for_one_second(cable, options).first;
+        const double error = largest_position_error(cable, state, reference);
+        CAPTURE(name, error);
+        CHECK(state.t == reference.t);
+        CHECK(error < 5e-8);
+    }
 }
 
 TEST_CASE("the run counters are consistent", "[integrator][counters]") {
