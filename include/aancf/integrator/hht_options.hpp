@@ -1,0 +1,145 @@
+#pragma once
+/// @file hht_options.hpp
+/// The data of the HHT-I3 stepper (integrator/hht_index3.hpp): its options, the history it carries from step
+/// to step (the HHT force term and what the Newton start has learnt), its counters, and everything a
+/// checkpoint saves of it. Plain structs and enums, so that a checkpoint writer, a program's option table
+/// and the stepper's policies (integrator/acceleration_predictor.hpp, integrator/newton_convergence.hpp) can
+/// use them without the stepper itself.
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace aancf {
+
+/// When the iteration matrix is re-evaluated and refactorised.
+enum class jacobian_update {
+    every_iteration,  ///< full Newton
+    when_slow,        ///< modified Newton: keep the factorisation across iterations and steps while the
+                      ///< iteration contracts by at least `contraction_limit` per iteration
+};
+
+/// How restart() sets the accelerations after a mesh change.
+enum class restart_accelerations {
+    transferred,  ///< the transferred q_dd, projected onto the acceleration-level constraints
+    index1,       ///< recomputed from the index-1 system on the new mesh
+};
+
+/// The norm in which Newton's corrections and residuals are measured (hht_options::correction).
+enum class correction_norm {
+    position,     ///< ||w . beta h^2 dq_dd||_inf, w = the problem's coordinate_position_scales() (1 where it has none):
+                  ///< the largest change of the cable's position field [m]
+    coordinates,  ///< ||beta h^2 dq_dd||_inf, slopes (dimensionless) and positions (m) alike
+};
+
+/// How the Newton start chooses among the acceleration guesses (acceleration_predictor) after a step.
+enum class predictor_choice {
+    global,          ///< one guess for every coordinate: the one with the least squared error over all of them
+    per_coordinate,  ///< each coordinate the guess that was closest to its own converged q_dd
+};
+
+struct hht_options {
+    double alpha = -0.1;      ///< HHT alpha in [-1/3, 0] (THEORY.md section 5: -0.1)
+    int max_iterations = 12;  ///< Newton iterations per step attempt
+    /// Increment test [m]: ||beta h^2 dq_dd|| <= increment_abs + increment_rel ||q||_inf in the norm `correction`,
+    /// on the correction and on the error it leaves, theta / (1 - theta) times it (theta the contraction rate).
+    /// Why: the Newton error a step leaves is carried on and adds up over the run, and must stay well below the
+    /// time-step error (docs/RESULTS.md, "The stepper's Newton iteration"); the relative part (1350 eps) keeps
+    /// the test above the round-off of long cables' coordinates.
+    double increment_abs = 1e-12;
+    double increment_rel = 3e-13;
+    /// Scaled residual test [m]: ||w . beta h^2 r_1,i / A_ii||_inf <= residual_abs + residual_rel ||q||_inf, each
+    /// equation's residual as the change of the position field that would remove it (A_ii the diagonal of the
+    /// iteration matrix, w the weights of `correction`). Why not newtons: a force means nothing across DOFs
+    /// (along the stiff axial direction of the paper's cable 1e-4 N moves a node by 1e-13 m).
+    double residual_abs = 1e-12;
+    double residual_rel = 1e-12;
+    /// Constraint test: ||Phi||_inf <= constraint_tolerance, in the constraints' units (m for supports). An
+    /// iterate is also accepted when its correction has reached round-off, <= 64 eps ||q||.
+    double constraint_tolerance = 1e-11;
+    /// When the iteration matrix is remade. Modified Newton by default: on the benchmark it takes a third of
+    /// full Newton's time per step (bench/stepper_bench).
+    jacobian_update update = jacobian_update::when_slow;
+    /// With when_slow: refresh if ||dx_k|| > contraction_limit ||dx_k-1|| or after 3 iterations, unless dx_k already
+    /// passes the increment test (then only the residual test is left, and the rate may be a ratio of round-off).
+    double contraction_limit = 0.25;
+    /// The norm of Newton's correction and of the scaled residual, in all the tests above. Position by default,
+    /// where a slope's correction counts for the position change it makes, at most (4/27) L times it, so the
+    /// tolerances are metres of the cable's position; in the coordinates' norm a dimensionless slope is held
+    /// 81 (the benchmark) to 2e5 (a 0.03 mm element) times tighter, and costs refreshes of the kept matrix.
+    correction_norm correction = correction_norm::position;
+    /// A step attempt is abandoned (and retried as two halves by advance()) once its correction grows by more
+    /// than this factor in two consecutive iterations, each with a matrix made at its iterate.
+    double divergence_growth = 2;
+    int max_halvings = 12;  ///< advance(): a step may be halved this often before failing
+    /// How the Newton start chooses among its guesses. Global by default: per coordinate, neighbours on a fine
+    /// mesh take different guesses, a jagged start that the stiff axial direction turns into large residuals.
+    predictor_choice predictor = predictor_choice::global;
+    /// Whether the parabola through the last three accelerations is among the Newton start's guesses
+    /// (acceleration_predictor::quadratic). On by default: fewer Newton iterations and factorisations.
+    bool quadratic_predictor = true;
+    /// Whether the global choice may take the `fitted` guess (acceleration_predictor::fitted), the combination of
+    /// q_dd,n, q_dd,n - q_dd,n-1 and q_dd,n-1 - q_dd,n-2 that fitted the last step's accelerations best (equal
+    /// steps only). On by default: it follows a stiff transient superposed on smooth motion, which no single
+    /// guess does, and is at least as close as each of them on the step it is learnt from.
+    bool fitted_predictor = true;
+    restart_accelerations restart = restart_accelerations::transferred;  ///< see hht_index3::restart()
+};
+
+/// Which guess of q_dd,n+1 the predictor takes for a coordinate (hht_history::predictor).
+enum class acceleration_predictor : std::uint8_t {
+    hold,         ///< q_dd,n
+    extrapolate,  ///< q_dd,n + (h / h_prev) (q_dd,n - q_dd,n-1), second order on smooth motion
+    stiff,        ///< -(1 - 2 beta)/(2 beta) q_dd,n: the displacement update's q_dd terms cancel
+    quadratic,    ///< the parabola through q_dd,n-2, q_dd,n-1 and q_dd,n at t_n+1, third order on smooth motion
+                  ///< (3 q_dd,n - 3 q_dd,n-1 + q_dd,n-2 for equal steps)
+    fitted,       ///< w_0 q_dd,n + w_1 (q_dd,n - q_dd,n-1) + w_2 (q_dd,n-1 - q_dd,n-2) with the weights that fitted
+                  ///< the last step best over all coordinates (hht_history::fitted_weights; equal steps only)
+};
+
+/// What the stepper carries from step to step beyond the state (t, q, q_dot, q_dd, lambda): the HHT
+/// history vector and the predictor's data. A plain struct, so that it can be read and set as a whole
+/// (hht_index3::history()). The kept factorisation of a modified Newton iteration is not part of it; a
+/// checkpoint holds it in hht_stepper_state.
+struct hht_history {
+    Eigen::VectorXd force_history;    ///< (Phi_q^T lambda - Q)_n [N], the HHT alpha term
+    Eigen::VectorXd previous_q_ddot;  ///< q_dd,n-1 (empty: none since the last (re)start)
+    Eigen::VectorXd previous_lambda;  ///< lambda_n-1
+    double previous_step = 0;         ///< h_n-1 [s] (0: no step since the last (re)start)
+    Eigen::VectorXd older_q_ddot;     ///< q_dd,n-2 (empty: fewer than two steps since the last (re)start)
+    double older_step = 0;            ///< h_n-2 [s] (0: fewer than two steps since the last (re)start)
+    /// The weights of the `fitted` guess, learnt from the last step (detail::fit_extrapolation_weights).
+    std::array<double, 3> fitted_weights{};
+    /// Per coordinate, the guess that was closest to the converged q_dd in the last step
+    /// (best_guess_predictor::learn).
+    std::vector<acceleration_predictor> predictor;
+    /// The last measured contraction rate of the Newton iteration, ||d_k|| / ||d_k-1|| (1: none yet).
+    double newton_contraction = 1;
+};
+
+/// Counters of a run, available after it.
+struct hht_counters {
+    std::size_t steps = 0, rejected_steps = 0, newton_iterations = 0, factorizations = 0, symbolic_analyses = 0,
+                force_evaluations = 0, jacobian_evaluations = 0;
+};
+
+/// Everything the stepper carries between steps that decides a later step's floating-point result, for a
+/// checkpoint and a bit-exact restart (hht_index3::saved_state() and restore()): the history and
+/// predictor, the counters, the damping power of the last step, and the kept factorisation of a modified
+/// Newton iteration as the values of the iteration matrix and of the constraint Jacobian it was made from
+/// (in the problem's patterns), the step it was made for and its residual scaling. A restore refactorises
+/// exactly those values, which gives the very same factors (the factorisation is a deterministic function
+/// of them), so the run goes on as if it had never stopped.
+struct hht_stepper_state {
+    hht_history history;
+    hht_counters counters;
+    double damping_power = 0;           ///< [W]
+    bool factorization_valid = false;
+    double factorized_step = 0;         ///< [s]
+    Eigen::VectorXd factorized_matrix;      ///< the iteration matrix's values (empty if none is kept)
+    Eigen::VectorXd factorized_constraints; ///< the constraint Jacobian's values it was factorised with
+    Eigen::VectorXd residual_scale;         ///< w beta h^2 / |A_ii| [m/N], w the weights of hht_options::correction
+};
+
+}  // namespace aancf
