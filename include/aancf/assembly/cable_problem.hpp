@@ -13,23 +13,14 @@
 ///   coordinate_position_scales()                                  -- how far each coordinate moves the cable
 ///   load_factor(), set_load_factor(f)                             -- what the static solver steps
 ///
-/// Node j's coordinates [r_j; r_x,j] are q(n j .. n j + n - 1), n = node_dofs = 2 dim (4 for the planar cable,
-/// 6 for the spatial one, docs/SPATIAL.md), nodes ordered along the cable, so element i reads the contiguous
-/// q(n i .. n i + 2n - 1) and the iteration matrix is block tridiagonal in n x n node blocks.
-/// Its pattern is that chain (all of it, or its upper triangle for symmetric solvers), so the scatter of
-/// an element's 8 x 8 block is computed from the column starts (no map is stored); each Newton iteration
-/// refills values in place.
+/// The pieces it is made of, each in its own header: the chain pattern, scatter and shared mass blocks
+/// (chain_assembler.hpp), what it asks of its Element (cable_element.hpp), model validation (model_check.hpp),
+/// the energies and momenta (observables.hpp, free functions that the members of the same names call), and
+/// the loads, each a type (loads/*.hpp; a new line load is added with add_line_load, see loads/line_load.hpp).
 ///
-/// Q = Q_internal(q, q_dot) + load_factor * Q_external(q, t): the external part is gravity (on the cable and
-/// the point masses), point forces (dead or follower) and distributed loads; the load factor is 1 unless a
-/// static solver steps it.
-///
-/// The Element (a policy) must provide, as ancf_cable_element does (checked at compile time):
-///   scalar_type, vector8, matrix8; a constructor Element(length, cable_properties<scalar_type>, quadrature_orders);
-///   mass_matrix() -> matrix8, gravity_force(vector2 g) -> vector8, optionally `dimension` (2 or 3; 2 if absent),
-///   internal_forces(e, e_dot, vector8& Q), internal_forces_and_combined_tangent(e, e_dot, c_D, c_K, Q, matrix8& A),
-///   strain_energy(e), damping_power(e, e_dot), position/slope/curvature/axial_strain_at(e, x), bending_angle(e)
-/// (e, e_dot: 8-vectors of the element's nodal coordinates; x in [0, length] its material coordinate).
+/// Q = Q_internal(q, q_dot) + load_factor * Q_external(q, q_dot, t): the external part is gravity (on the cable
+/// and the point masses), distributed loads, point forces (dead or follower) and the line loads added as types,
+/// in that order; the load factor is 1 unless a static solver steps it.
 ///
 ///     aancf::cable_problem<> cable(aancf::line_mesh<double>(3.0, 36), props);
 ///     cable.set_gravity({0, -9.81});
@@ -44,94 +35,27 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <algorithm>
-#include <array>
 #include <cstdint>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
-#include <Eigen/QR>
-#include <sstream>
-#include <type_traits>
-#include <utility>
-
+#include "aancf/assembly/cable_element.hpp"
+#include "aancf/assembly/chain_assembler.hpp"
+#include "aancf/assembly/model_check.hpp"
+#include "aancf/assembly/observables.hpp"
 #include "aancf/element/ancf_cable.hpp"
 #include "aancf/element/quadrature.hpp"
+#include "aancf/loads/any_line_load.hpp"
 #include "aancf/mesh/line_mesh.hpp"
 #include "aancf/model/cable_properties.hpp"
 #include "aancf/model/constraints.hpp"
 #include "aancf/model/loads.hpp"
 
 namespace aancf {
-
-namespace detail {
-/// Element::dimension, or 2 for an element that does not say.
-template <class Element, class = void>
-struct element_dimension : std::integral_constant<int, 2> {};
-template <class Element>
-struct element_dimension<Element, std::void_t<decltype(Element::dimension)>>
-    : std::integral_constant<int, Element::dimension> {};
-
-/// Whether the element has internal_forces_and_symmetric_tangent (the upper triangle of the symmetric
-/// tangent only, for symmetric solvers); other elements are symmetrised from the combined tangent.
-template <class Element, class = void>
-struct has_symmetric_tangent : std::false_type {};
-template <class Element>
-struct has_symmetric_tangent<
-    Element, std::void_t<decltype(std::declval<const Element&>().internal_forces_and_symmetric_tangent(
-                 std::declval<const typename Element::vector8&>(), std::declval<const typename Element::vector8&>(),
-                 typename Element::scalar_type(), typename Element::scalar_type(),
-                 std::declval<typename Element::vector8&>(), std::declval<typename Element::matrix8&>(),
-                 static_cast<typename Element::scalar_type*>(nullptr)))>> : std::true_type {};
-template <class E, class = void>
-struct is_cable_element : std::false_type {};
-template <class E>
-struct is_cable_element<
-    E, std::void_t<typename E::scalar_type, typename E::vector8, typename E::matrix8,
-                   decltype(E(std::declval<typename E::scalar_type>(),
-                              std::declval<const cable_properties<typename E::scalar_type>&>(),
-                              std::declval<quadrature_orders>())),
-                   decltype(std::declval<typename E::matrix8&>() = std::declval<const E&>().mass_matrix()),
-                   decltype(std::declval<typename E::vector8&>() = std::declval<const E&>().gravity_force(
-                                std::declval<Eigen::Matrix<typename E::scalar_type, element_dimension<E>::value, 1>>())),
-                   decltype(std::declval<const E&>().internal_forces(std::declval<const typename E::vector8&>(),
-                                                                     std::declval<const typename E::vector8&>(),
-                                                                     std::declval<typename E::vector8&>())),
-                   decltype(std::declval<const E&>().internal_forces_and_combined_tangent(
-                       std::declval<const typename E::vector8&>(), std::declval<const typename E::vector8&>(),
-                       std::declval<typename E::scalar_type>(), std::declval<typename E::scalar_type>(),
-                       std::declval<typename E::vector8&>(), std::declval<typename E::matrix8&>())),
-                   decltype(std::declval<const E&>().strain_energy(std::declval<const typename E::vector8&>())),
-                   decltype(std::declval<const E&>().damping_power(std::declval<const typename E::vector8&>(),
-                                                                   std::declval<const typename E::vector8&>())),
-                   decltype(std::declval<const E&>().position(std::declval<const typename E::vector8&>(),
-                                                              std::declval<typename E::scalar_type>())),
-                   decltype(std::declval<const E&>().slope(std::declval<const typename E::vector8&>(),
-                                                           std::declval<typename E::scalar_type>())),
-                   decltype(std::declval<const E&>().curvature(std::declval<const typename E::vector8&>(),
-                                                               std::declval<typename E::scalar_type>())),
-                   decltype(std::declval<const E&>().axial_strain_at(std::declval<const typename E::vector8&>(),
-                                                                     std::declval<typename E::scalar_type>())),
-                   decltype(std::declval<const E&>().bending_angle(std::declval<const typename E::vector8&>()))>>
-    : std::true_type {};
-}  // namespace detail
-
-/// What check_model() checks for: any run, or a static solve (which also needs a stiffness matrix that is
-/// not singular at the start: a pure cable, EI = 0, must be in tension there).
-enum class model_purpose { dynamic, static_equilibrium };
-
-/// Tolerances of cable_problem::check_model.
-struct model_check_options {
-    /// The start must satisfy each constraint to |Phi_i| <= this, in the constraint's units (m for positions,
-    /// - for slopes): a nanometre, far above the round-off of coordinates of O(1-100 m) (~1e-14 m) and far below
-    /// any offset that means something; a larger violation would be removed by a jolt in the first step.
-    double constraint_tolerance = 1e-9;
-    /// Rows of Phi_q, each scaled to unit length, are dependent when a singular value of the stack falls below
-    /// this (supports give O(1) rows, so their rank is exact to ~1e-16).
-    double rank_tolerance = 1e-10;
-};
 
 template <class Element = ancf_cable_element<double>>
 class cable_problem {
@@ -140,7 +64,7 @@ class cable_problem {
                   "matrix8, Element(length, cable_properties, quadrature_orders), mass_matrix(), gravity_force(g), "
                   "internal_forces(e, e_dot, Q), internal_forces_and_combined_tangent(e, e_dot, c_D, c_K, Q, A), "
                   "strain_energy(e), damping_power(e, e_dot), position/slope/curvature/axial_strain_at(e, x), "
-                  "bending_angle(e)); see the list in cable_problem.hpp");
+                  "bending_angle(e)); see the list in assembly/cable_element.hpp");
 
 public:
     using element_type = Element;
@@ -156,6 +80,8 @@ public:
     using point_force_type = point_force<scalar, dim>;
     using distributed_load_type = distributed_load<scalar, dim>;
     using sparse_matrix = Eigen::SparseMatrix<scalar>;
+    using assembler_type = chain_assembler<scalar, dim>;
+    using line_load_type = any_line_load<Element>;
 
     /// A cable on `mesh` with uniform `properties`; gravity [m/s^2], a vector, none by default (a program
     /// sets it from its input, e.g. {0, -9.81}; set_gravity() changes it later).
@@ -180,6 +106,8 @@ public:
     const cable_properties<scalar>& properties() const { return properties_; }
     quadrature_orders orders() const { return orders_; }
     const vector2& gravity() const { return gravity_; }
+    /// Gravity on the cable as a line load (loads/gravity.hpp; the point masses' weights are theirs).
+    gravity_load<scalar, dim> gravity_on_cable() const { return {gravity_, properties_.mass_per_length()}; }
     const std::vector<Element>& elements() const { return elements_; }
     const Element& element(std::size_t i) const { return elements_.at(i); }
     const std::vector<node_constraint<scalar>>& constraint_list() const { return constraints_; }
@@ -213,22 +141,26 @@ public:
     }
     /// Adds a distributed load on [start, end] (0 <= start < end; end clipped to the cable's length).
     void add_distributed_load(distributed_load_type load) {
-        require_parameter(is_finite(load.intensity.norm()), "distributed_load", "intensity", "finite",
-                          load.intensity.norm(), "N/m");
-        const scalar s0 = mesh_.node_at(0).s, s1 = mesh_.nodes().back().s;
-        require_parameter(is_finite(load.start) && load.start >= s0 && load.start < s1, "distributed_load", "start",
-                          "in [0, length) of the cable", load.start, "m");
-        require_parameter(!(load.end <= load.start) && !(load.end != load.end), "distributed_load", "end",
-                          "greater than start", load.end, "m");
-        if (load.end > s1) load.end = s1;
+        load.check_on(mesh_.node_at(0).s, mesh_.nodes().back().s);
         distributed_loads_.push_back(std::move(load));
         rebuild();
     }
+    /// Adds a line load of any type L that meets the requirements of loads/line_load.hpp (checked at compile
+    /// time): a foundation, a fluid's drag, ... . It acts from now on, after the loads above, scaled by the
+    /// load factor as they are.
+    template <class L>
+    void add_line_load(L load) {
+        check_line_load<L, scalar, dim>();
+        line_loads_.emplace_back(std::move(load));
+        line_loads_.back().rebuild(mesh_, elements_);
+    }
+    const std::vector<line_load_type>& line_loads() const { return line_loads_; }
+    std::vector<line_load_type>& line_loads() { return line_loads_; }
     const std::vector<point_mass<scalar>>& point_masses() const { return point_masses_; }
     const std::vector<point_force_type>& point_forces() const { return point_forces_; }
     const std::vector<distributed_load_type>& distributed_loads() const { return distributed_loads_; }
 
-    /// The factor on all external loads (gravity, point forces, distributed loads); 1 by default.
+    /// The factor on all external loads (gravity, point forces, distributed loads, line loads); 1 by default.
     scalar load_factor() const { return load_factor_; }
     void set_load_factor(scalar factor) {
         require_parameter(is_finite(factor), "cable_problem", "load_factor", "finite", factor);
@@ -252,7 +184,7 @@ public:
         return false;
     }
 
-    /// Replaces the mesh by `mesh` (a checkpoint's, issue 11) and rebuilds every cache for it, as divide() and
+    /// Replaces the mesh by `mesh` (a checkpoint's) and rebuilds every cache for it, as divide() and
     /// merge() do, so that the problem is the one that had this mesh. Throws std::invalid_argument, leaving
     /// the problem as it was, if a node that carries a constraint, point mass or point force is not in it,
     /// or if it spans another length.
@@ -377,27 +309,7 @@ public:
     /// The pattern of the iteration matrix: the chain of node_dofs x node_dofs node blocks, whole or (upper_triangle_only,
     /// for solvers that read only that) its upper triangle. Built on demand (the caller keeps it).
     sparse_matrix iteration_matrix_pattern(bool upper_triangle_only = false) const {
-        const Eigen::Index n = dofs();
-        sparse_matrix pattern(n, n);
-        pattern.reserve(upper_triangle_only ? upper_nonzeros() : full_nonzeros());
-        // column by column: the rows of the previous, own and (full only) next node, ascending
-        std::vector<typename sparse_matrix::StorageIndex> outer(static_cast<std::size_t>(n + 1), 0);
-        for (Eigen::Index col = 0; col < n; ++col) {
-            const Eigen::Index first = column_first_row(col);
-            const Eigen::Index last =
-                upper_triangle_only ? col : std::min(n - 1, node_dofs * (col / node_dofs) + 2 * node_dofs - 1);
-            outer[static_cast<std::size_t>(col + 1)] =
-                outer[static_cast<std::size_t>(col)] + static_cast<typename sparse_matrix::StorageIndex>(last - first + 1);
-        }
-        pattern.resizeNonZeros(outer.back());
-        std::copy(outer.begin(), outer.end(), pattern.outerIndexPtr());
-        for (Eigen::Index col = 0; col < n; ++col)
-            for (auto k = outer[static_cast<std::size_t>(col)]; k < outer[static_cast<std::size_t>(col + 1)]; ++k) {
-                pattern.innerIndexPtr()[k] =
-                    static_cast<typename sparse_matrix::StorageIndex>(column_first_row(col) + (k - outer[static_cast<std::size_t>(col)]));
-                pattern.valuePtr()[k] = scalar(0);
-            }
-        return pattern;
+        return assembler_type::pattern(static_cast<Eigen::Index>(mesh_.node_count()), upper_triangle_only);
     }
     const sparse_matrix& constraint_jacobian_pattern() const { return constraint_pattern_; }
     /// The mass matrix (whole, in the iteration matrix's pattern), built on demand.
@@ -411,11 +323,7 @@ public:
     void mass_times(const vector& v, vector& out) const {
         check_size(v, "v");
         out.setZero(dofs());
-        for (std::size_t i = 0; i < elements_.size(); ++i) {
-            const Eigen::Map<const Eigen::Matrix<scalar, dim, 4>> nodal(v.data() + node_dofs * i);
-            Eigen::Map<Eigen::Matrix<scalar, dim, 4>> result(out.data() + node_dofs * i);
-            result.noalias() += nodal * element_mass_block(i);  // (M_e (x) I2) e = E m_e (m_e symmetric)
-        }
+        assembler_.add_element_mass_times(v, out);
         for (const auto& m : point_masses_) {
             const std::size_t j = *mesh_.index_of(m.node_id);
             out.template segment<dim>(node_dofs * j) += m.mass * v.template segment<dim>(node_dofs * j);
@@ -424,13 +332,14 @@ public:
     /// Q_g: gravity on the elements and point masses (constant per topology).
     const vector& gravity_force() const { return gravity_force_; }
 
-    /// Q = load_factor (Q_g + point forces + distributed loads) + elastic + Kelvin-Voigt forces at (t, q, q_dot).
+    /// Q = load_factor (Q_g + distributed loads + point forces + line loads) + elastic + Kelvin-Voigt forces at
+    /// (t, q, q_dot).
     /// With damping_power, also the Kelvin-Voigt power -q_dot^T Q_d of the same evaluation (as
     /// damping_power(q, q_dot)) [W].
     void forces(scalar t, const vector& q, const vector& q_dot, vector& Q, scalar* damping_power = nullptr) const;
 
     /// Q as in forces(), and A = c_M M + c_D D + c_K K with D = -dQ/dq_dot, K = -dQ/dq (follower loads' load
-    /// stiffness included), refilled in place in a matrix that has iteration_matrix_pattern(). With `symmetric`
+    /// stiffness and the line loads' stiffness and damping included), refilled in place in a matrix that has iteration_matrix_pattern(). With `symmetric`
     /// the element tangents are replaced by their symmetric parts (for Cholesky solvers; the non-symmetric
     /// part is the small Kelvin-Voigt term EA C deps (d2eps e_dot)^T, so Newton stays fast), and so is the
     /// load stiffness of follower forces (which then costs Newton its quadratic convergence).
@@ -450,7 +359,7 @@ public:
             const auto& block = constraint_blocks_[c];
             gather(block.node_indices, q, local_x_);
             constraints_[c].evaluate(t, local_x_, local_phi_, local_jacobian_);
-            check_constraint_shape(constraints_[c], local_phi_, &local_jacobian_, "evaluate");
+            check_constraint_shape(constraints_[c], node_dofs, local_phi_, &local_jacobian_, "evaluate");
             phi.segment(block.row, constraints_[c].rows) = local_phi_;
             const Eigen::Index local_cols = local_jacobian_.cols();
             for (Eigen::Index lc = 0; lc < local_cols; ++lc)
@@ -469,81 +378,51 @@ public:
             gather(block.node_indices, q, local_x_);
             gather(block.node_indices, q_dot, local_x_dot_);
             constraints_[c].acceleration_rhs(t, local_x_, local_x_dot_, local_phi_);
-            check_constraint_shape(constraints_[c], local_phi_, nullptr, "acceleration_rhs");
+            check_constraint_shape(constraints_[c], node_dofs, local_phi_, nullptr, "acceleration_rhs");
             gamma.segment(block.row, constraints_[c].rows) = local_phi_;
         }
     }
 
-    // --- model validation (issue 11) -----------------------------------------------------------------
-    /// Checks the model before a run at (t, q) and throws std::invalid_argument saying what is wrong:
-    ///  - q of the wrong size or not finite;
-    ///  - a constraint whose phi, Jacobian or gamma has the wrong shape (named);
-    ///  - dependent constraint rows (rank of Phi_q, rows scaled to unit length, below options.rank_tolerance):
-    ///    the constraints involved are named with their nodes, and called contradictory when they cannot
-    ///    hold together at q (a least-squares residual above constraint_tolerance), redundant otherwise;
-    ///  - a constraint that q violates by more than options.constraint_tolerance (named, with |Phi|);
-    ///  - for model_purpose::static_equilibrium, a pure cable (EI = 0) with an element not in tension at one
-    ///    of its axial Gauss points: its stiffness matrix is singular there (transverse motions cost no energy),
-    ///    so Newton has no direction; start from a stretched configuration, or give EI > 0.
+    // --- model validation (model_check.hpp) -------------------------------------------------------------
+    /// Checks the model before a run at (t, q) and throws std::invalid_argument saying what is wrong (a
+    /// constraint's shapes, dependent or violated constraints, a slack pure cable for a static solve; see
+    /// aancf::check_model).
     void check_model(scalar t, const vector& q, model_purpose purpose = model_purpose::dynamic,
                      const model_check_options& options = {}) const;
 
-    // --- energies (THEORY.md section 2) ----------------------------------------------------------
-    scalar kinetic_energy(const vector& q_dot) const {
-        vector momentum;
-        mass_times(q_dot, momentum);
-        return q_dot.dot(momentum) / 2;
-    }
+    // --- energies and momenta (observables.hpp; THEORY.md section 2) ----------------------------------------
+    scalar kinetic_energy(const vector& q_dot) const { return aancf::kinetic_energy(*this, q_dot); }
     scalar strain_energy(const vector& q) const;
     /// V = -Q_g^T q: zero at y = 0 for gravity along -y (zero without gravity; at load factor 1, as dynamics runs).
-    scalar gravity_potential(const vector& q) const { return -gravity_force_.dot(q); }
+    scalar gravity_potential(const vector& q) const { return aancf::gravity_potential(*this, q); }
+    /// The line loads' potential energy Int V ds at (t, q) [J] (those that have one; at load factor 1).
+    scalar line_load_potential(scalar t, const vector& q) const {
+        scalar sum = 0;
+        for (const auto& load : line_loads_) sum += load.potential(mesh_, t, q);
+        return sum;
+    }
+    /// The power the line loads dissipate at (t, q, q_dot) [W] (those that say; at load factor 1).
+    scalar line_load_dissipated_power(scalar t, const vector& q, const vector& q_dot) const {
+        scalar sum = 0;
+        for (const auto& load : line_loads_) sum += load.dissipated_power(mesh_, t, q, q_dot);
+        return sum;
+    }
     /// -q_dot^T Q_d >= 0, the power the Kelvin-Voigt damping dissipates [W].
     scalar damping_power(const vector& q, const vector& q_dot) const;
-    /// Linear momentum Int rho A r_dot ds plus the point masses' [kg m/s] (exact for the cubic: the weights of
-    /// gravity_force per unit g).
-    space_vector linear_momentum(const vector& q_dot) const {
-        check_size(q_dot, "q_dot");
-        space_vector p = space_vector::Zero();
-        for (std::size_t i = 0; i < elements_.size(); ++i) {
-            const scalar L = mesh_.element_length(i), m = properties_.mass_per_length() * L;
-            const scalar weights[4] = {scalar(0.5), L / 12, scalar(0.5), -L / 12};
-            for (int k = 0; k < 4; ++k) p += m * weights[k] * q_dot.template segment<dim>(node_dofs * i + dim * k);
-        }
-        for (const auto& mass : point_masses_)
-            p += mass.mass * q_dot.template segment<dim>(node_dofs * *mesh_.index_of(mass.node_id));
-        return p;
-    }
-    /// Angular momentum about `origin`, Int rho A (r - origin) x r_dot ds plus the point masses' [kg m^2/s]: with
-    /// the consistent mass m_kl (M_e = m (x) I), sum_kl m_kl e_k x e_dot_l - origin x p, exact for the cubic. A
-    /// 3-vector in space, the scalar (z) component in the plane.
+    space_vector linear_momentum(const vector& q_dot) const { return aancf::linear_momentum(*this, q_dot); }
     auto angular_momentum(const vector& q, const vector& q_dot, const space_vector& origin) const {
-        check_size(q, "q");
-        check_size(q_dot, "q_dot");
-        const auto cross = [](const space_vector& a, const space_vector& b) {
-            if constexpr (dim == 2)
-                return cross2(a, b);
-            else
-                return space_vector(a.cross(b));
-        };
-        using value = decltype(cross(origin, origin));
-        value h = cross(origin, origin);  // zero of the right type
-        for (std::size_t i = 0; i < elements_.size(); ++i)
-            for (int k = 0; k < 4; ++k)
-                for (int l = 0; l < 4; ++l)
-                    h += element_mass_block(i)(k, l) * cross(q.template segment<dim>(node_dofs * i + dim * k),
-                                                               q_dot.template segment<dim>(node_dofs * i + dim * l));
-        for (const auto& mass : point_masses_) {
-            const Eigen::Index j = static_cast<Eigen::Index>(node_dofs * *mesh_.index_of(mass.node_id));
-            h += mass.mass * cross(q.template segment<dim>(j), q_dot.template segment<dim>(j));
-        }
-        return value(h - cross(origin, linear_momentum(q_dot)));
+        return aancf::angular_momentum(*this, q, q_dot, origin);
     }
-
     /// Total mass of cable and point masses [kg].
-    scalar total_mass() const {
-        scalar mass = properties_.mass_per_length() * mesh_.length();
-        for (const auto& m : point_masses_) mass += m.mass;
-        return mass;
+    scalar total_mass() const { return aancf::total_mass(*this); }
+
+    /// The assembly of the chain (pattern, scatter, the elements' shared mass blocks).
+    const assembler_type& assembler() const { return assembler_; }
+    /// Throws std::invalid_argument unless v has dofs() entries (`name` says which vector it is).
+    void check_size(const vector& v, const char* name) const {
+        if (v.size() != dofs())
+            throw std::invalid_argument(std::string("cable_problem: ") + name + " has size " + std::to_string(v.size()) +
+                                        ", expected " + std::to_string(dofs()));
     }
 
 private:
@@ -576,104 +455,10 @@ private:
         return {i, s - mesh_.element_start(i)};
     }
 
-    void check_constraint_shape(const node_constraint<scalar>& c, const vector& values,
-                                const typename node_constraint<scalar>::matrix* jacobian, const char* what) const {
-        const Eigen::Index columns = static_cast<Eigen::Index>(node_dofs * c.node_ids.size());
-        if (values.size() != c.rows || (jacobian && (jacobian->rows() != c.rows || jacobian->cols() != columns))) {
-            std::ostringstream message;
-            message << "cable_problem: constraint '" << c.name << "' (" << c.rows << " rows on " << c.node_ids.size()
-                    << " nodes) returned from " << what << " " << (jacobian ? "phi" : "gamma") << " of length "
-                    << values.size();
-            if (jacobian) message << " and a " << jacobian->rows() << " x " << jacobian->cols() << " Jacobian";
-            message << "; expected length " << c.rows;
-            if (jacobian) message << " and " << c.rows << " x " << columns;
-            throw std::invalid_argument(message.str());
-        }
-        if (!values.allFinite() || (jacobian && !jacobian->allFinite()))
-            throw std::invalid_argument("cable_problem: constraint '" + c.name + "' returned NaN or infinity from " +
-                                        what);
-    }
-
-    /// See check_model(): the rank of Phi_q built constraint by constraint, naming the first dependent set.
-    void check_constraint_rank(const vector& phi, const sparse_matrix& jacobian, const model_check_options& options) const {
-        using dense = Eigen::Matrix<scalar, Eigen::Dynamic, Eigen::Dynamic>;
-        const dense full = dense(jacobian);
-        dense accepted(0, dofs());
-        for (std::size_t c = 0; c < constraints_.size(); ++c) {
-            const auto& block = constraint_blocks_[c];
-            dense rows = full.middleRows(block.row, constraints_[c].rows);
-            for (Eigen::Index r = 0; r < rows.rows(); ++r) {
-                const scalar norm = rows.row(r).norm();
-                if (!(norm > 0))
-                    throw std::invalid_argument("cable_problem::check_model: row " + std::to_string(r) + " of '" +
-                                                constraints_[c].name + "' has a zero Jacobian (it constrains nothing)");
-                rows.row(r) /= norm;
-            }
-            dense stacked(accepted.rows() + rows.rows(), dofs());
-            stacked << accepted, rows;
-            Eigen::ColPivHouseholderQR<dense> qr(stacked.transpose());
-            qr.setThreshold(options.rank_tolerance);
-            if (qr.rank() == stacked.rows()) {
-                accepted = stacked;
-                continue;
-            }
-            // the constraints before c that share a node with it, and whether they can hold together
-            std::vector<std::size_t> involved;
-            for (std::size_t other = 0; other < c; ++other)
-                for (std::size_t id : constraints_[other].node_ids)
-                    if (std::find(constraints_[c].node_ids.begin(), constraints_[c].node_ids.end(), id) !=
-                        constraints_[c].node_ids.end()) {
-                        involved.push_back(other);
-                        break;
-                    }
-            involved.push_back(c);
-            Eigen::Index group_rows = 0;
-            for (std::size_t k : involved) group_rows += constraints_[k].rows;
-            dense group(group_rows, dofs());
-            vector group_phi(group_rows);
-            Eigen::Index row = 0;
-            for (std::size_t k : involved) {
-                group.middleRows(row, constraints_[k].rows) = full.middleRows(constraint_blocks_[k].row, constraints_[k].rows);
-                group_phi.segment(row, constraints_[k].rows) = phi.segment(constraint_blocks_[k].row, constraints_[k].rows);
-                row += constraints_[k].rows;
-            }
-            // the smallest change dq with group dq = -phi; a residual left means no dq satisfies all of them
-            const vector step = group.completeOrthogonalDecomposition().solve(-group_phi);
-            const scalar residual = (group * step + group_phi).template lpNorm<Eigen::Infinity>();
-            std::ostringstream message;
-            message.precision(6);
-            message << "cable_problem::check_model: ";
-            if (involved.size() == 1) {
-                message << "the rows of '" << constraints_[c].name << "' are linearly dependent";
-            } else {
-                message << "'" << constraints_[c].name << "' repeats conditions of ";
-                for (std::size_t k = 0; k + 1 < involved.size(); ++k)
-                    message << (k ? ", " : "") << "'" << constraints_[involved[k]].name << "'";
-            }
-            message << " on node";
-            if (constraints_[c].node_ids.size() > 1) message << "s";
-            for (std::size_t id : constraints_[c].node_ids) message << " " << id;
-            if (residual > options.constraint_tolerance)
-                message << ": they are contradictory (no configuration satisfies them all; they disagree by "
-                        << residual << ")";
-            else
-                message << ": they are redundant (the same condition twice makes Phi_q rank-deficient); remove one";
-            if (involved.size() == 1 && constraints_.size() > 1 && accepted.rows() > 0)
-                message << " (or depend on the constraints added before it)";
-            throw std::invalid_argument(message.str());
-        }
-    }
-
     static void check_gravity(const vector2& g) {
         require_parameter(is_finite(g(0)), "cable_problem", "gravity x", "finite", g(0), "m/s^2");
         require_parameter(is_finite(g(1)), "cable_problem", "gravity y", "finite", g(1), "m/s^2");
         if constexpr (dim == 3) require_parameter(is_finite(g(2)), "cable_problem", "gravity z", "finite", g(2), "m/s^2");
-    }
-
-    void check_size(const vector& v, const char* name) const {
-        if (v.size() != dofs())
-            throw std::invalid_argument(std::string("cable_problem: ") + name + " has size " + std::to_string(v.size()) +
-                                        ", expected " + std::to_string(dofs()));
     }
 
     void gather(const std::vector<std::size_t>& nodes, const vector& q, vector& x) const {
@@ -682,42 +467,29 @@ private:
             x.template segment<node_dofs>(node_dofs * k) = q.template segment<node_dofs>(node_dofs * nodes[k]);
     }
 
-    /// Q = load_factor (Q_g + point forces + distributed loads) at (t, q).
-    void external_forces(scalar t, const vector& q, vector& Q) const {
+    /// Q = load_factor (Q_g + distributed loads + point forces + line loads) at (t, q, q_dot).
+    void external_forces(scalar t, const vector& q, const vector& q_dot, vector& Q) const {
         Q = gravity_force_;
         for (std::size_t k = 0; k < distributed_loads_.size(); ++k)
-            Q += distributed_loads_[k].time(t).value * distributed_unit_forces_[k];
+            Q += distributed_loads_[k].time_factor(t) * distributed_unit_forces_[k];
         for (const auto& f : point_forces_) {
             const std::size_t j = *mesh_.index_of(f.node_id);
-            const vector2 F = f.force(t);
-            if (f.frame == force_frame::global) {
-                Q.template segment<dim>(node_dofs * j) += F;
-            } else if constexpr (dim == 2) {  // add_point_force refuses followers in space
-                const vector2 a = q.template segment<2>(4 * j + 2);
-                const vector2 tangent = a / a.norm(), normal(-tangent(1), tangent(0));
-                Q.template segment<2>(4 * j) += F(0) * tangent + F(1) * normal;
-            }
+            Q.template segment<dim>(node_dofs * j) += f.position_force(t, q.template segment<dim>(node_dofs * j + dim));
         }
+        for (const auto& load : line_loads_) load.add_forces(mesh_, t, q, q_dot, Q);
         if (load_factor_ != scalar(1)) Q *= load_factor_;
     }
 
     /// A += c_K K_load, K_load = -dQ_follower/dq on each follower force's (position, slope) block of its node
-    /// (see loads.hpp); its symmetric part when `symmetric` (only the upper half of it when A is `upper`).
+    /// (see point_loads.hpp); its symmetric part when `symmetric` (only the upper half of it when A is `upper`).
     void add_load_stiffness(scalar t, const vector& q, scalar c_K, bool symmetric, bool upper, sparse_matrix& A) const {
         if constexpr (dim == 2) {  // no follower forces in space
             if (c_K == scalar(0)) return;
             for (const auto& f : point_forces_) {
                 if (f.frame != force_frame::tangent) continue;
                 const std::size_t j = *mesh_.index_of(f.node_id);
-                const vector2 F = f.force(t);
-                const vector2 a = q.template segment<2>(4 * j + 2);
-                const scalar length = a.norm();
-                const vector2 tangent = a / length;
-                Eigen::Matrix<scalar, 2, 2> rotation_sum;  // f_t I + f_n J
-                rotation_sum << F(0), -F(1), F(1), F(0);
-                const Eigen::Matrix<scalar, 2, 2> projector =
-                    Eigen::Matrix<scalar, 2, 2>::Identity() - tangent * tangent.transpose();
-                const Eigen::Matrix<scalar, 2, 2> block = -(c_K * load_factor_ / length) * rotation_sum * projector;
+                const Eigen::Matrix<scalar, 2, 2> block =
+                    f.follower_stiffness(t, q.template segment<2>(4 * j + 2), c_K * load_factor_);
                 for (int r = 0; r < 2; ++r)
                     for (int c = 0; c < 2; ++c) {
                         if (symmetric) {  // the block sits above the diagonal (position rows, slope columns)
@@ -733,81 +505,38 @@ private:
         }
     }
 
-    // --- the chain pattern: column col (of node J = col / n, n = node_dofs) holds the rows of nodes J - 1, J
-    // (and J + 1 in the whole pattern), ascending; in the upper triangle only those up to col ---
-    static Eigen::Index column_first_row(Eigen::Index col) {
-        return node_dofs * std::max<Eigen::Index>(col / node_dofs - 1, 0);
-    }
-    Eigen::Index full_nonzeros() const {
-        const Eigen::Index nodes = dofs() / node_dofs;
-        return node_dofs * node_dofs * (3 * nodes - 2);
-    }
-    Eigen::Index upper_nonzeros() const {
-        const Eigen::Index nodes = dofs() / node_dofs;
-        return node_dofs * node_dofs * (nodes - 1) + node_dofs * (node_dofs + 1) / 2 * nodes;
-    }
-    /// The value index of (row, col) in a chain pattern with the column starts `outer`.
-    static Eigen::Index chain_slot(const typename sparse_matrix::StorageIndex* outer, Eigen::Index row, Eigen::Index col) {
-        return outer[col] + (row - column_first_row(col));
-    }
-
-    /// Ae += c_M M_e (M_e = m_e (x) I_dim, THEORY.md section 1).
-    void add_element_mass(std::size_t i, scalar c_M, typename Element::matrix8& Ae) const {
-        const auto& m = element_mass_block(i);
-        for (int c = 0; c < 4; ++c)
-            for (int r = 0; r < 4; ++r) {
-                const scalar v = c_M * m(r, c);
-                for (int d = 0; d < dim; ++d) Ae(dim * r + d, dim * c + d) += v;
-            }
-    }
-    /// The symmetric part of element i's block into A (its upper triangle only if `upper`, else whole).
-    void scatter_symmetric(std::size_t i, const typename Element::matrix8& Ae, bool upper, sparse_matrix& A) const {
-        const auto* outer = A.outerIndexPtr();
-        scalar* values = A.valuePtr();
-        const Eigen::Index base = static_cast<Eigen::Index>(node_dofs * i);
-        for (int c = 0; c < element_dofs; ++c) {
-            scalar* column = values + chain_slot(outer, base, base + c);
-            for (int r = 0; r <= c; ++r) column[r] += (Ae(r, c) + Ae(c, r)) / 2;
-            if (!upper)
-                for (int r = c + 1; r < element_dofs; ++r) column[r] += (Ae(r, c) + Ae(c, r)) / 2;
+    /// A += load_factor (c_K K + c_D D) of the line loads added as types (their symmetric part when
+    /// `symmetric` or `upper`).
+    void add_line_load_tangents(scalar t, const vector& q, const vector& q_dot, scalar c_D, scalar c_K, bool symmetric,
+                                bool upper, sparse_matrix& A) const {
+        for (const auto& load : line_loads_) {
+            if (!load.has_tangent()) continue;
+            load.add_tangents(mesh_, t, q, q_dot, load_factor_ * c_D, load_factor_ * c_K,
+                              [&](std::size_t i, const typename line_load_type::element_matrix& Ae) {
+                                  if (upper || symmetric)
+                                      assembler_type::scatter_symmetric(i, Ae, upper, A);
+                                  else
+                                      assembler_type::scatter(i, Ae, A);
+                              });
         }
-    }
-    /// Element i's block into A: its upper triangle (as the element's symmetric kernel fills it) into the
-    /// upper pattern, or the whole block into the whole pattern.
-    void scatter(std::size_t i, const typename Element::matrix8& Ae, sparse_matrix& A, bool upper = false) const {
-        const auto* outer = A.outerIndexPtr();
-        scalar* values = A.valuePtr();
-        const Eigen::Index base = static_cast<Eigen::Index>(node_dofs * i);
-        for (int c = 0; c < element_dofs; ++c) {
-            scalar* column = values + chain_slot(outer, base, base + c);
-            for (int r = 0; r < (upper ? c + 1 : element_dofs); ++r) column[r] += Ae(r, c);
-        }
-    }
-    void add_point_masses(scalar c_M, sparse_matrix& A) const {
-        for (const auto& m : point_masses_) {
-            const Eigen::Index j = static_cast<Eigen::Index>(*mesh_.index_of(m.node_id));
-            for (Eigen::Index d = 0; d < dim; ++d)
-                A.valuePtr()[chain_slot(A.outerIndexPtr(), node_dofs * j + d, node_dofs * j + d)] += c_M * m.mass;
-        }
-    }
-    /// A += c_M M in a chain pattern (whole or upper).
-    void add_mass(scalar c_M, sparse_matrix& A) const {
-        const bool upper = A.nonZeros() == upper_nonzeros();
-        typename Element::matrix8 Me;
-        for (std::size_t i = 0; i < elements_.size(); ++i) {
-            Me.setZero();
-            add_element_mass(i, c_M, Me);
-            scatter_symmetric(i, Me, upper, A);
-        }
-        add_point_masses(c_M, A);
     }
 
     static Eigen::Index slot_of(const sparse_matrix& m, Eigen::Index row, Eigen::Index col) {
-        const auto* begin = m.innerIndexPtr() + m.outerIndexPtr()[col];
-        const auto* end = m.innerIndexPtr() + m.outerIndexPtr()[col + 1];
-        const auto* found = std::lower_bound(begin, end, static_cast<typename sparse_matrix::StorageIndex>(row));
-        if (found == end || *found != row) throw std::logic_error("cable_problem: entry outside the pattern");
-        return static_cast<Eigen::Index>(found - m.innerIndexPtr());
+        return assembler_type::slot_of(m, row, col);
+    }
+    Eigen::Index full_nonzeros() const {
+        return assembler_type::full_nonzeros(static_cast<Eigen::Index>(mesh_.node_count()));
+    }
+    Eigen::Index upper_nonzeros() const {
+        return assembler_type::upper_nonzeros(static_cast<Eigen::Index>(mesh_.node_count()));
+    }
+    void add_point_masses(scalar c_M, sparse_matrix& A) const {
+        for (const auto& m : point_masses_) assembler_type::add_point_mass(*mesh_.index_of(m.node_id), c_M, m.mass, A);
+    }
+    /// A += c_M M in a chain pattern (whole or upper).
+    void add_mass(scalar c_M, sparse_matrix& A) const {
+        assembler_.template add_element_masses<typename Element::matrix8>(c_M, A.nonZeros() == upper_nonzeros(), A);
+        add_point_masses(c_M, A);
     }
 
     /// Rebuilds elements, pattern, scatter maps, mass matrix, gravity and constraint rows for the current mesh.
@@ -817,44 +546,22 @@ private:
         for (std::size_t i = 0; i < mesh_.element_count(); ++i)
             elements_.emplace_back(mesh_.element_length(i), properties_, orders_);
 
-        // mass blocks and gravity (the iteration matrix's chain pattern is built on demand)
+        // mass blocks (the iteration matrix's chain pattern is built on demand)
+        assembler_.clear_masses();
+        for (const auto& element : elements_) assembler_.add_element_mass_matrix(element.mass_matrix());
+        // the dead loads' consistent forces: gravity on the elements and the point masses, each distributed
+        // load's Int S^T w ds at f(t) = 1, and those of the line loads added as types
         gravity_force_.setZero(n);
-        mass_blocks_.clear();
-        element_mass_block_index_.clear();
-        for (std::size_t i = 0; i < elements_.size(); ++i) {
-            const auto Me = elements_[i].mass_matrix();
-            Eigen::Matrix<scalar, 4, 4> block;
-            for (int c = 0; c < 4; ++c)
-                for (int r = 0; r < 4; ++r) block(r, c) = Me(dim * r, dim * c);
-            element_mass_block_index_.push_back(mass_block_index(block));
-            gravity_force_.template segment<element_dofs>(node_dofs * i) += elements_[i].gravity_force(gravity_);
-        }
-        for (const auto& m : point_masses_) {
-            const std::size_t j = *mesh_.index_of(m.node_id);
-            gravity_force_.template segment<dim>(node_dofs * j) += m.mass * gravity_;
-        }
-
-        // distributed loads: Int S^T w ds over each element's overlap with [start, end] (3 Gauss points: exact
-        // for the cubic S times a constant w)
+        add_consistent_force(gravity_on_cable(), mesh_, elements_, gravity_force_);
+        for (const auto& m : point_masses_)
+            gravity_force_.template segment<dim>(node_dofs * *mesh_.index_of(m.node_id)) += m.weight(gravity_);
         distributed_unit_forces_.clear();
-        const auto rule = gauss_legendre_unit<scalar>(3);
         for (const auto& load : distributed_loads_) {
             vector unit = vector::Zero(n);
-            for (std::size_t i = 0; i < elements_.size(); ++i) {
-                const scalar a = std::max(load.start, mesh_.element_start(i)) - mesh_.element_start(i);
-                const scalar b = std::min(load.end, mesh_.element_start(i) + mesh_.element_length(i)) -
-                                 mesh_.element_start(i);
-                if (!(b > a)) continue;
-                for (std::size_t k = 0; k < rule.size(); ++k) {
-                    const scalar x = a + rule.points[k] * (b - a);
-                    const auto shape = hermite_shape<scalar>(x, mesh_.element_length(i));
-                    for (int node_vector = 0; node_vector < 4; ++node_vector)
-                        unit.template segment<dim>(node_dofs * i + dim * node_vector) +=
-                            rule.weights[k] * (b - a) * shape.value(node_vector) * load.intensity;
-                }
-            }
+            add_consistent_force(load, mesh_, elements_, unit);
             distributed_unit_forces_.push_back(std::move(unit));
         }
+        for (auto& load : line_loads_) load.rebuild(mesh_, elements_);
 
         // constraint rows
         constraint_blocks_.clear();
@@ -892,31 +599,13 @@ private:
     std::vector<point_mass<scalar>> point_masses_;
     std::vector<point_force_type> point_forces_;
     std::vector<distributed_load_type> distributed_loads_;
+    std::vector<line_load_type> line_loads_;
     scalar load_factor_ = 1;
 
     // caches of the current topology (rebuild())
     std::vector<Element> elements_;
     sparse_matrix constraint_pattern_;
-    /// The distinct scalar 4 x 4 factors of the elements' M_e, and which is each element's: elements of equal
-    /// length and section share one (a uniform mesh has one, a mesh made by division a few), so that
-    /// mass_times(), which runs in every Newton iteration, reads 4 B per element where a block per element
-    /// took 128.
-    std::vector<Eigen::Matrix<scalar, 4, 4>> mass_blocks_;
-    std::vector<std::uint32_t> element_mass_block_index_;
-    const Eigen::Matrix<scalar, 4, 4>& element_mass_block(std::size_t i) const {
-        return mass_blocks_[element_mass_block_index_[i]];
-    }
-    /// The index of `block` in mass_blocks_, which it joins if it is not there: looked for among the first
-    /// 64 distinct blocks and the last one (a mesh with more distinct lengths, a graded one, shares less).
-    std::uint32_t mass_block_index(const Eigen::Matrix<scalar, 4, 4>& block) {
-        const std::size_t searched = std::min<std::size_t>(mass_blocks_.size(), 64);
-        for (std::size_t k = 0; k < searched; ++k)
-            if (mass_blocks_[k] == block) return static_cast<std::uint32_t>(k);
-        if (mass_blocks_.size() > searched && mass_blocks_.back() == block)
-            return static_cast<std::uint32_t>(mass_blocks_.size() - 1);
-        mass_blocks_.push_back(block);
-        return static_cast<std::uint32_t>(mass_blocks_.size() - 1);
-    }
+    assembler_type assembler_;  ///< the elements' shared mass blocks
     std::vector<constraint_block> constraint_blocks_;
     Eigen::Index constraint_rows_ = 0;
     vector gravity_force_;
@@ -933,7 +622,7 @@ void cable_problem<Element>::forces(scalar t, const vector& q, const vector& q_d
                                     scalar* damping_power) const {
     check_size(q, "q");
     check_size(q_dot, "q_dot");
-    external_forces(t, q, Q);
+    external_forces(t, q, q_dot, Q);
     typename Element::vector8 Qe;
     scalar power = 0, element_power = 0;
     for (std::size_t i = 0; i < elements_.size(); ++i) {
@@ -955,7 +644,7 @@ void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector&
     if (A.rows() != dofs() || A.cols() != dofs() || !A.isCompressed() ||
         (!upper && A.nonZeros() != full_nonzeros()))
         throw std::invalid_argument("cable_problem: iteration matrix does not have the current pattern");
-    external_forces(t, q, Q);
+    external_forces(t, q, q_dot, Q);
     std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), scalar(0));
     typename Element::vector8 Qe;
     typename Element::matrix8 Ae;
@@ -967,8 +656,8 @@ void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector&
         if constexpr (detail::has_symmetric_tangent<Element>::value) {
             if (upper) {  // the element's symmetric kernel fills just the upper triangle
                 elements_[i].internal_forces_and_symmetric_tangent(e, e_dot, c_D, c_K, Qe, Ae, power_out);
-                add_element_mass(i, c_M, Ae);
-                scatter(i, Ae, A, true);
+                assembler_.add_element_mass(i, c_M, Ae);
+                assembler_type::scatter(i, Ae, A, true);
                 Q.template segment<element_dofs>(node_dofs * i) += Qe;
                 power += element_power;
                 continue;
@@ -977,75 +666,32 @@ void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector&
         elements_[i].internal_forces_and_combined_tangent(e, e_dot, c_D, c_K, Qe, Ae, power_out);
         Q.template segment<element_dofs>(node_dofs * i) += Qe;
         power += element_power;
-        add_element_mass(i, c_M, Ae);
+        assembler_.add_element_mass(i, c_M, Ae);
         if (upper || symmetric)
-            scatter_symmetric(i, Ae, upper, A);
+            assembler_type::scatter_symmetric(i, Ae, upper, A);
         else
-            scatter(i, Ae, A);
+            assembler_type::scatter(i, Ae, A);
     }
     add_point_masses(c_M, A);
     add_load_stiffness(t, q, c_K, symmetric || upper, upper, A);
+    add_line_load_tangents(t, q, q_dot, c_D, c_K, symmetric, upper, A);
     if (damping_power) *damping_power = power;
 }
 
 template <class Element>
 void cable_problem<Element>::check_model(scalar t, const vector& q, model_purpose purpose,
                                          const model_check_options& options) const {
-    check_size(q, "q");
-    if (!q.allFinite()) throw std::invalid_argument("cable_problem::check_model: q contains NaN or infinity");
-    const vector q_dot = vector::Zero(dofs());
-    vector gamma;
-    constraint_acceleration_rhs(t, q, q_dot, gamma);  // shapes of gamma
-    vector phi;
-    sparse_matrix jacobian = constraint_pattern_;
-    constraints(t, q, phi, jacobian);  // shapes of phi and the Jacobian
-    check_constraint_rank(phi, jacobian, options);
-    for (std::size_t c = 0; c < constraints_.size(); ++c) {
-        const auto& block = constraint_blocks_[c];
-        const scalar violation = phi.segment(block.row, constraints_[c].rows).template lpNorm<Eigen::Infinity>();
-        if (!(violation <= options.constraint_tolerance)) {
-            std::ostringstream message;
-            message.precision(6);
-            message << "cable_problem::check_model: the state at t = " << t << " s violates " << constraints_[c].name
-                    << " by " << violation << " (max |Phi|, in its units: m for positions; tolerance "
-                    << options.constraint_tolerance << "); phi = [" << phi.segment(block.row, constraints_[c].rows).transpose()
-                    << "]";
-            throw std::invalid_argument(message.str());
-        }
-    }
-    if (purpose == model_purpose::static_equilibrium && properties_.pure_cable()) {
-        const auto rule = gauss_legendre_unit<scalar>(orders_.axial);
-        for (std::size_t i = 0; i < elements_.size(); ++i)
-            for (scalar point : rule.points) {
-                const scalar x = point * mesh_.element_length(i);
-                const scalar strain = elements_[i].axial_strain_at(q.template segment<element_dofs>(node_dofs * i), x);
-                if (!(strain > 0)) {
-                    std::ostringstream message;
-                    message.precision(6);
-                    message << "cable_problem::check_model: a pure cable (EI = 0) has no stiffness across a slack "
-                               "element, so its static problem is singular there: element "
-                            << i << " (s = " << mesh_.element_start(i) + x << " m) has axial strain " << strain
-                            << " <= 0 in the starting configuration; start from a stretched one (a pre-stretch, "
-                               "or supports farther apart than its length) or give EI > 0";
-                    throw std::invalid_argument(message.str());
-                }
-            }
-    }
+    aancf::check_model(*this, t, q, purpose, options);
 }
 
 template <class Element>
 typename cable_problem<Element>::scalar cable_problem<Element>::strain_energy(const vector& q) const {
-    scalar energy = 0;
-    for (std::size_t i = 0; i < elements_.size(); ++i) energy += elements_[i].strain_energy(q.template segment<element_dofs>(node_dofs * i));
-    return energy;
+    return aancf::strain_energy(*this, q);
 }
 
 template <class Element>
 typename cable_problem<Element>::scalar cable_problem<Element>::damping_power(const vector& q, const vector& q_dot) const {
-    scalar power = 0;
-    for (std::size_t i = 0; i < elements_.size(); ++i)
-        power += elements_[i].damping_power(q.template segment<element_dofs>(node_dofs * i), q_dot.template segment<element_dofs>(node_dofs * i));
-    return power;
+    return aancf::damping_power(*this, q, q_dot);
 }
 
 /// The element types of cable_problem's compiled instances (the library aancf_instances, instances/), as

@@ -1,0 +1,281 @@
+#pragma once
+/// @file line_load.hpp
+/// The line-load concept: a load integrated along the cable from the local state at each point, as gravity,
+/// the distributed loads (distributed_load.hpp), and the fluid and ground loads of a cable in water or on the
+/// sea bed (drag, buoyancy, added mass, contact) are. A new load is a new type that meets the requirements
+/// below, added with cable_problem::add_line_load; the problem is not edited for it.
+///
+/// At a point of material coordinate s and time t the load reads a cable_point (r, r_x, r_dot, r_x_dot) and
+/// gives a line_force: the generalised force per unit reference length on the position and on the slope, whose
+/// virtual work is dW = Int (f.position . dr + f.slope . dr_x) ds. The problem integrates it element by
+/// element with the shapes S_k of THEORY.md section 1 (r = sum_k S_k e_k):
+///     Q_e,k = Int_e (S_k f.position + S_k,x f.slope) ds,
+/// at Gauss points (integrate_line_load below), and multiplies the result by its load factor as every load.
+///
+/// Requirements on a line-load type L, for the problem's Scalar and Dim (2 planar, 3 spatial), `p` a
+/// const cable_point<Scalar, Dim>&:
+///   l.force(p, f)              REQUIRED. Fills the line_force<Scalar, Dim>& f (both parts) [N/m, N].
+///   l.stiffness(p, K)          optional. K = -d(f.position, f.slope)/d(r, r_x), a line_tangent<Scalar, Dim>&
+///                              (2 Dim x 2 Dim, rows and columns [position; slope]); exact where the force is
+///                              smooth, so that Newton keeps its quadratic convergence. Without it the load
+///                              adds nothing to the iteration matrix (right for a dead load).
+///   l.damping(p, D)            optional. D = -d(f.position, f.slope)/d(r_dot, r_x_dot), as K.
+///   l.potential(p)             optional. The potential energy per unit length V [J/m], with f = -dV/d(r, r_x)
+///                              (a conservative load: gravity, a spring foundation); the energy balance adds
+///                              Int V ds (cable_problem::line_load_potential).
+///   l.dissipated_power(p)      optional. The power the load takes out per unit length [W/m], >= 0 (drag).
+///   l.quadrature_points()      optional. Gauss points per element; 4 if absent (exact for a force linear in
+///                              r and r_x: S_k times a cubic, degree 6).
+///   l.range()                  optional. The interval [start, end] of s that the load acts on, a
+///                              std::pair<Scalar, Scalar> [m]; the whole cable if absent.
+///   l.save_state(out), l.load_state(in)  optional, both or neither: state for checkpoints, as the adaptivity
+///                              policies' (adaptivity/policy_state.hpp).
+/// A dead load (one that does not depend on the state) may give its exact consistent element force instead of
+/// point values, which the problem then computes once per mesh and uses in place of the Gauss integration:
+///   l.add_reference_force(element, start, length, Qe)  adds the consistent force of the element (on
+///                              [start, start + length] of s) at time factor 1
+///                              into Qe (a template parameter `Out&& Qe`: a segment of 4 Dim entries of the
+///                              cable's vector, into which it adds in place so that nodes shared by two
+///                              elements sum as a global assembly does);
+///   l.time_factor(t)           optional. The factor f(t) on that cached force (a constant load without it).
+/// force() must still be given: the generic test (tests/loads/line_loads.test.cpp) checks the exact force
+/// against the integral of the point values, and the tangents against finite differences of force().
+///
+///     struct linear_drag {   // f = -c r_dot [N/m per m/s], a user's load in the user's header
+///         double c;
+///         void force(const aancf::cable_point<double, 2>& p, aancf::line_force<double, 2>& f) const {
+///             f.position = -c * p.r_dot;
+///             f.slope.setZero();
+///         }
+///         void damping(const aancf::cable_point<double, 2>&, aancf::line_tangent<double, 2>& D) const {
+///             D.setZero();
+///             D.topLeftCorner<2, 2>().diagonal().setConstant(c);
+///         }
+///         double dissipated_power(const aancf::cable_point<double, 2>& p) const { return c * p.r_dot.squaredNorm(); }
+///     };
+///     cable.add_line_load(linear_drag{0.5});
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstddef>
+#include <type_traits>
+#include <utility>
+
+#include "aancf/adaptivity/policy_state.hpp"
+#include "aancf/element/quadrature.hpp"
+#include "aancf/element/shape_functions.hpp"
+
+namespace aancf {
+
+/// The local state of the cable at one point, what a line load reads.
+template <class Scalar, int Dim>
+struct cable_point {
+    using space_vector = Eigen::Matrix<Scalar, Dim, 1>;
+    Scalar s = 0;          ///< material coordinate [m]
+    Scalar t = 0;          ///< time [s]
+    space_vector r;        ///< position [m]
+    space_vector r_x;      ///< slope [-] (its length is the stretch)
+    space_vector r_dot;    ///< velocity [m/s]
+    space_vector r_x_dot;  ///< rate of the slope [1/s]
+};
+
+/// A line load's value at a point: the generalised force per unit reference length on the position [N/m]
+/// and on the slope [N] (dW = f.position . dr + f.slope . dr_x per unit length).
+template <class Scalar, int Dim>
+struct line_force {
+    Eigen::Matrix<Scalar, Dim, 1> position;
+    Eigen::Matrix<Scalar, Dim, 1> slope;
+};
+
+/// A line load's derivative at a point, rows (force on position, on slope), columns (r, r_x) for the
+/// stiffness or (r_dot, r_x_dot) for the damping.
+template <class Scalar, int Dim>
+using line_tangent = Eigen::Matrix<Scalar, 2 * Dim, 2 * Dim>;
+
+namespace detail {
+template <class L, class S, int D, class = void>
+struct has_line_force : std::false_type {};
+template <class L, class S, int D>
+struct has_line_force<L, S, D,
+                      std::void_t<decltype(std::declval<const L&>().force(std::declval<const cable_point<S, D>&>(),
+                                                                          std::declval<line_force<S, D>&>()))>>
+    : std::true_type {};
+
+template <class L, class S, int D, class = void>
+struct has_line_stiffness : std::false_type {};
+template <class L, class S, int D>
+struct has_line_stiffness<L, S, D,
+                          std::void_t<decltype(std::declval<const L&>().stiffness(
+                              std::declval<const cable_point<S, D>&>(), std::declval<line_tangent<S, D>&>()))>>
+    : std::true_type {};
+
+template <class L, class S, int D, class = void>
+struct has_line_damping : std::false_type {};
+template <class L, class S, int D>
+struct has_line_damping<L, S, D,
+                        std::void_t<decltype(std::declval<const L&>().damping(
+                            std::declval<const cable_point<S, D>&>(), std::declval<line_tangent<S, D>&>()))>>
+    : std::true_type {};
+
+template <class L, class S, int D, class = void>
+struct has_line_potential : std::false_type {};
+template <class L, class S, int D>
+struct has_line_potential<
+    L, S, D,
+    std::enable_if_t<std::is_convertible_v<
+        decltype(std::declval<const L&>().potential(std::declval<const cable_point<S, D>&>())), S>>>
+    : std::true_type {};
+
+template <class L, class S, int D, class = void>
+struct has_line_dissipation : std::false_type {};
+template <class L, class S, int D>
+struct has_line_dissipation<
+    L, S, D,
+    std::enable_if_t<std::is_convertible_v<
+        decltype(std::declval<const L&>().dissipated_power(std::declval<const cable_point<S, D>&>())), S>>>
+    : std::true_type {};
+
+template <class L, class = void>
+struct has_quadrature_points : std::false_type {};
+template <class L>
+struct has_quadrature_points<
+    L, std::enable_if_t<std::is_convertible_v<decltype(std::declval<const L&>().quadrature_points()), int>>>
+    : std::true_type {};
+
+template <class L, class S, class = void>
+struct has_line_range : std::false_type {};
+template <class L, class S>
+struct has_line_range<
+    L, S,
+    std::enable_if_t<std::is_convertible_v<decltype(std::declval<const L&>().range()), std::pair<S, S>>>>
+    : std::true_type {};
+
+template <class L, class Element, class = void>
+struct has_reference_force : std::false_type {};
+template <class L, class Element>
+struct has_reference_force<
+    L, Element,
+    std::void_t<decltype(std::declval<const L&>().add_reference_force(
+        std::declval<const Element&>(), std::declval<typename Element::scalar_type>(),
+        std::declval<typename Element::scalar_type>(), std::declval<typename Element::vector8&>()))>> : std::true_type {};
+
+template <class L, class S, class = void>
+struct has_time_factor : std::false_type {};
+template <class L, class S>
+struct has_time_factor<
+    L, S, std::enable_if_t<std::is_convertible_v<decltype(std::declval<const L&>().time_factor(S())), S>>>
+    : std::true_type {};
+}  // namespace detail
+
+/// True if L meets the line-load requirements for Scalar and Dim (see the file comment).
+template <class L, class Scalar, int Dim>
+inline constexpr bool is_line_load_v = detail::has_line_force<L, Scalar, Dim>::value;
+/// Which optional parts L has.
+template <class L, class Scalar, int Dim>
+inline constexpr bool line_load_has_stiffness_v = detail::has_line_stiffness<L, Scalar, Dim>::value;
+template <class L, class Scalar, int Dim>
+inline constexpr bool line_load_has_damping_v = detail::has_line_damping<L, Scalar, Dim>::value;
+template <class L, class Scalar, int Dim>
+inline constexpr bool line_load_has_potential_v = detail::has_line_potential<L, Scalar, Dim>::value;
+template <class L, class Scalar, int Dim>
+inline constexpr bool line_load_has_dissipation_v = detail::has_line_dissipation<L, Scalar, Dim>::value;
+template <class L, class Scalar>
+inline constexpr bool line_load_has_range_v = detail::has_line_range<L, Scalar>::value;
+/// True if L is a dead load with an exact consistent element force for elements of type Element.
+template <class L, class Element>
+inline constexpr bool line_load_has_reference_force_v = detail::has_reference_force<L, Element>::value;
+template <class L, class Scalar>
+inline constexpr bool line_load_has_time_factor_v = detail::has_time_factor<L, Scalar>::value;
+
+/// Compile-time check with a readable message; called where a load is added to a problem.
+template <class L, class Scalar, int Dim>
+constexpr void check_line_load() {
+    static_assert(is_line_load_v<L, Scalar, Dim>,
+                  "aancf: this type does not meet the line-load requirements: it needs a member "
+                  "`void force(const aancf::cable_point<Scalar, Dim>&, aancf::line_force<Scalar, Dim>&) const` "
+                  "for the problem's Scalar and Dim (see aancf/loads/line_load.hpp)");
+    check_policy_state<L>();
+}
+
+/// Gauss points per element of L (its quadrature_points(), else 4).
+template <class L>
+int line_load_quadrature_points(const L& load) {
+    if constexpr (detail::has_quadrature_points<L>::value)
+        return load.quadrature_points();
+    else
+        return 4;
+}
+
+/// The part [a, b] of an element (start s0, length L, local coordinates) that L acts on; empty (b <= a) if none.
+template <class L, class Scalar>
+std::pair<Scalar, Scalar> line_load_overlap(const L& load, Scalar s0, Scalar L_e) {
+    if constexpr (detail::has_line_range<L, Scalar>::value) {
+        const std::pair<Scalar, Scalar> range = load.range();
+        return {std::max(range.first, s0) - s0, std::min(range.second, s0 + L_e) - s0};
+    } else {
+        return {Scalar(0), L_e};
+    }
+}
+
+/// What integrate_line_load computes on one element; null pointers are skipped.
+template <class Scalar, int Dim>
+struct line_load_element_terms {
+    Eigen::Matrix<Scalar, 4 * Dim, 1>* force = nullptr;         ///< += Q_e
+    Eigen::Matrix<Scalar, 4 * Dim, 4 * Dim>* tangent = nullptr;  ///< += c_K K_e + c_D D_e
+    Scalar c_K = 0, c_D = 0;
+    Scalar* potential = nullptr;         ///< += Int_e V ds
+    Scalar* dissipated_power = nullptr;  ///< += Int_e P ds
+};
+
+/// Integrates L over the element of start s0 and length L_e, nodal coordinates e and rates e_dot (4 Dim
+/// entries each), at time t, with `rule` (on [0, 1]) over the part of the element L acts on.
+template <class L, class Scalar, int Dim, class E, class EDot>
+void integrate_line_load(const L& load, const quadrature_rule<Scalar>& rule, Scalar s0, Scalar L_e, Scalar t,
+                         const E& e, const EDot& e_dot, const line_load_element_terms<Scalar, Dim>& out) {
+    const auto [a, b] = line_load_overlap(load, s0, L_e);
+    if (!(b > a)) return;
+    cable_point<Scalar, Dim> p;
+    line_force<Scalar, Dim> f;
+    line_tangent<Scalar, Dim> K, D;
+    p.t = t;
+    for (std::size_t k = 0; k < rule.size(); ++k) {
+        const Scalar x = a + rule.points[k] * (b - a), w = rule.weights[k] * (b - a);
+        const auto shape = hermite_shape<Scalar>(x, L_e);
+        p.s = s0 + x;
+        p.r = interpolate(shape.value, e);
+        p.r_x = interpolate(shape.dx, e);
+        p.r_dot = interpolate(shape.value, e_dot);
+        p.r_x_dot = interpolate(shape.dx, e_dot);
+        if (out.force) {
+            load.force(p, f);
+            for (int n = 0; n < 4; ++n)
+                out.force->template segment<Dim>(Dim * n) += w * (shape.value(n) * f.position + shape.dx(n) * f.slope);
+        }
+        if (out.tangent) {
+            line_tangent<Scalar, Dim> A = line_tangent<Scalar, Dim>::Zero();
+            if constexpr (detail::has_line_stiffness<L, Scalar, Dim>::value) {
+                load.stiffness(p, K);
+                A += out.c_K * K;
+            }
+            if constexpr (detail::has_line_damping<L, Scalar, Dim>::value) {
+                load.damping(p, D);
+                A += out.c_D * D;
+            }
+            // B = [S (x) I; S_x (x) I] maps the element's coordinates to (r, r_x): A_e += w B^T A B
+            for (int n = 0; n < 4; ++n)
+                for (int m = 0; m < 4; ++m) {
+                    const Scalar vv = shape.value(n) * shape.value(m), vd = shape.value(n) * shape.dx(m),
+                                 dv = shape.dx(n) * shape.value(m), dd = shape.dx(n) * shape.dx(m);
+                    out.tangent->template block<Dim, Dim>(Dim * n, Dim * m) +=
+                        w * (vv * A.template topLeftCorner<Dim, Dim>() + vd * A.template topRightCorner<Dim, Dim>() +
+                             dv * A.template bottomLeftCorner<Dim, Dim>() +
+                             dd * A.template bottomRightCorner<Dim, Dim>());
+                }
+        }
+        if constexpr (detail::has_line_potential<L, Scalar, Dim>::value)
+            if (out.potential) *out.potential += w * load.potential(p);
+        if constexpr (detail::has_line_dissipation<L, Scalar, Dim>::value)
+            if (out.dissipated_power) *out.dissipated_power += w * load.dissipated_power(p);
+    }
+}
+
+}  // namespace aancf
