@@ -1,6 +1,6 @@
 // Tests of the model layer (include/aancf/model/, the model side of assembly/cable_problem.hpp): gravity as a
 // settable vector, time functions, every support type, distributed and follower loads, the configuration
-// helpers, and model validation (issue 11).
+// helpers, and model validation before a run.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Core>
@@ -428,7 +428,7 @@ TEST_CASE("Position, slope, curvature and strain at a material coordinate; node 
     CHECK(cable.node_id_at("end") == 10);
 }
 
-// --- model validation at the start of a run (issue 11) --------------------------------------------------
+// --- model validation at the start of a run --------------------------------------------------
 
 TEST_CASE("check_model names contradictory and redundant supports, with their nodes", "[model][validation]") {
     const Eigen::VectorXd q = hanging_cable().straight_configuration({0, 0}, {1, 0});

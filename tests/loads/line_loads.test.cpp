@@ -1,0 +1,368 @@
+// Tests of the line loads (include/aancf/loads/): one generic check that every line load passes (its
+// stiffness and damping against central differences of its force, its potential's gradient against its
+// force, its integral over an element against the element's tangent, and a dead load's exact consistent
+// force against the Gauss integral of its point values), run on the library's loads and on loads defined in
+// this file only; and a beam on a Winkler foundation, a load added as a type with no library file changed,
+// against Hetenyi's solution for a point load.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "aancf/analysis/static_solver.hpp"
+#include "aancf/assembly/cable_problem.hpp"
+#include "aancf/loads/distributed_load.hpp"
+#include "aancf/loads/gravity.hpp"
+#include "aancf/loads/line_load.hpp"
+
+namespace {
+using vec2 = Eigen::Vector2d;
+template <int D>
+using point = aancf::cable_point<double, D>;
+template <int D>
+using force = aancf::line_force<double, D>;
+template <int D>
+using tangent = aancf::line_tangent<double, D>;
+
+// --- loads of this test only ---------------------------------------------------------------------------
+
+/// A Winkler elastic foundation: a bed of springs k [N/m^2] that pulls the cable's centre line back to the
+/// straight line through `origin` along the unit `direction`, f = -k (I - d d^T)(r - origin).
+struct winkler_foundation {
+    double k;
+    vec2 origin = vec2::Zero();
+    vec2 direction = vec2::UnitX();
+
+    Eigen::Matrix2d across() const { return Eigen::Matrix2d::Identity() - direction * direction.transpose(); }
+    void force(const point<2>& p, aancf::line_force<double, 2>& f) const {
+        f.position = -k * (across() * (p.r - origin));
+        f.slope.setZero();
+    }
+    void stiffness(const point<2>&, tangent<2>& K) const {
+        K.setZero();
+        K.topLeftCorner<2, 2>() = k * across();
+    }
+    double potential(const point<2>& p) const { return k / 2 * (across() * (p.r - origin)).squaredNorm(); }
+};
+
+/// Quadratic drag in still fluid, f = -c |r_dot| r_dot (c [N s^2/m^3]): a damping that depends on the state.
+template <int D>
+struct quadratic_drag {
+    double c;
+    void force(const point<D>& p, force<D>& f) const {
+        f.position = -c * p.r_dot.norm() * p.r_dot;
+        f.slope.setZero();
+    }
+    void damping(const point<D>& p, tangent<D>& Dm) const {
+        const double speed = p.r_dot.norm();
+        Dm.setZero();
+        Dm.template topLeftCorner<D, D>() = c * (speed * Eigen::Matrix<double, D, D>::Identity() +
+                                                 p.r_dot * p.r_dot.transpose() / speed);
+    }
+    double dissipated_power(const point<D>& p) const { return c * std::pow(p.r_dot.norm(), 3); }
+    int quadrature_points() const { return 5; }
+};
+
+/// A pressure p [N/m^2 times the cable's width, N/m per unit stretch] normal to the planar cable, f = p J r_x
+/// (J the +90 degree turn): a follower load whose stiffness is not symmetric.
+struct normal_pressure {
+    double p;
+    void force(const point<2>& x, force<2>& f) const {
+        f.position = p * vec2(-x.r_x(1), x.r_x(0));
+        f.slope.setZero();
+    }
+    void stiffness(const point<2>&, tangent<2>& K) const {
+        K.setZero();
+        K.topRightCorner<2, 2>() << 0, p, -p, 0;  // -d(p J r_x)/dr_x = -p J
+    }
+};
+
+// --- the generic check -----------------------------------------------------------------------------------
+
+template <int D>
+using element_vector = Eigen::Matrix<double, 4 * D, 1>;
+template <int D>
+using element_matrix = Eigen::Matrix<double, 4 * D, 4 * D>;
+
+/// A state near a straight, slightly stretched cable along x, moving: deterministic from `seed`.
+template <int D>
+point<D> sample_point(std::mt19937& random, double s) {
+    std::uniform_real_distribution<double> u(-1, 1);
+    point<D> p;
+    p.s = s;
+    p.t = 0.3;
+    for (int d = 0; d < D; ++d) {
+        p.r(d) = 2 * u(random);
+        p.r_x(d) = (d == 0 ? 1.05 : 0.0) + 0.2 * u(random);
+        p.r_dot(d) = u(random);
+        p.r_x_dot(d) = 0.5 * u(random);
+    }
+    return p;
+}
+
+/// (position; slope) of the force at p.
+template <class L, int D>
+Eigen::Matrix<double, 2 * D, 1> stacked_force(const L& load, const point<D>& p) {
+    force<D> f;
+    load.force(p, f);
+    Eigen::Matrix<double, 2 * D, 1> out;
+    out << f.position, f.slope;
+    return out;
+}
+
+/// Central differences of x -> F(x) (a 2 D- or 4 D-vector function) in each entry of x, step h max(1, |x_i|):
+/// -dF/dx.
+template <class Function, class X>
+Eigen::MatrixXd minus_central_differences(Function&& F, const X& x, double h) {
+    const Eigen::VectorXd F0 = F(x);
+    Eigen::MatrixXd J(F0.size(), x.size());
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+        const double step = h * std::max(1.0, std::abs(x(i)));
+        X plus = x, minus = x;
+        plus(i) += step;
+        minus(i) -= step;
+        J.col(i) = -(F(plus) - F(minus)) / (2 * step);
+    }
+    return J;
+}
+
+// The tolerance of every comparison with central differences: relative 1e-6 of the larger of the compared
+// matrix's entries and 1. The step is h = 1e-6 (times max(1, |x|)), so the truncation error h^2 |F'''| / 6 is
+// ~1e-13 for these smooth loads (zero for the linear ones) and the round-off eps |F| / h ~ 1e-10 |F| (|F| = O(1-10)
+// here); a wrong sign, a missing term or a transposed block gives an error of O(1).
+constexpr double fd_step = 1e-6, fd_tolerance = 1e-6;
+
+template <class A, class B>
+void check_close(const A& exact, const B& approximate, const char* what) {
+    const double scale = std::max(1.0, Eigen::MatrixXd(exact).cwiseAbs().maxCoeff());
+    const double error = (Eigen::MatrixXd(exact) - Eigen::MatrixXd(approximate)).cwiseAbs().maxCoeff();
+    INFO(what << ": max error " << error << ", scale " << scale);
+    CHECK(error <= fd_tolerance * scale);
+}
+
+/// The point-level checks of L at p: stiffness, damping, potential.
+template <class L, int D>
+void check_point(const L& load, const point<D>& p) {
+    using state = Eigen::Matrix<double, 2 * D, 1>;
+    state x, v;
+    x << p.r, p.r_x;
+    v << p.r_dot, p.r_x_dot;
+    const auto with_position = [&](const state& y) {
+        point<D> q = p;
+        q.r = y.template head<D>();
+        q.r_x = y.template tail<D>();
+        return Eigen::VectorXd(stacked_force(load, q));
+    };
+    const auto with_rate = [&](const state& y) {
+        point<D> q = p;
+        q.r_dot = y.template head<D>();
+        q.r_x_dot = y.template tail<D>();
+        return Eigen::VectorXd(stacked_force(load, q));
+    };
+    tangent<D> K = tangent<D>::Zero(), Dm = tangent<D>::Zero();
+    if constexpr (aancf::line_load_has_stiffness_v<L, double, D>) load.stiffness(p, K);
+    if constexpr (aancf::line_load_has_damping_v<L, double, D>) load.damping(p, Dm);
+    // absent parts must be zero: the derivative of the force is then zero too
+    check_close(K, minus_central_differences(with_position, x, fd_step), "stiffness");
+    check_close(Dm, minus_central_differences(with_rate, v, fd_step), "damping");
+    if constexpr (aancf::line_load_has_potential_v<L, double, D>) {
+        const auto V = [&](const state& y) {
+            point<D> q = p;
+            q.r = y.template head<D>();
+            q.r_x = y.template tail<D>();
+            return Eigen::VectorXd::Constant(1, load.potential(q));
+        };
+        // f = -dV/d(r, r_x): the differences of V are -f^T
+        check_close(stacked_force(load, p).transpose(), minus_central_differences(V, x, fd_step), "potential gradient");
+    }
+    if constexpr (aancf::line_load_has_dissipation_v<L, double, D>) {
+        // the power the load takes out is -f . (r_dot, r_x_dot)
+        const double power = load.dissipated_power(p);
+        CHECK(power >= 0);
+        CHECK(power == Approx(-stacked_force(load, p).dot(v)).epsilon(1e-12));
+    }
+}
+
+/// The element-level checks of L on an element of length 0.7 starting at s0, at `samples` random states.
+template <class L, int D>
+void check_line_load(const L& load, double s0 = 0.4, int samples = 5) {
+    aancf::check_line_load<L, double, D>();
+    std::mt19937 random(20261223);
+    for (int k = 0; k < samples; ++k) check_point(load, sample_point<D>(random, s0 + 0.1 * k));
+
+    const double length = 0.7;
+    const auto rule = aancf::gauss_legendre_unit<double>(aancf::line_load_quadrature_points(load));
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int k = 0; k < samples; ++k) {
+        element_vector<D> e, e_dot;
+        for (int n = 0; n < 2; ++n)
+            for (int d = 0; d < D; ++d) {
+                e(2 * D * n + d) = (d == 0 ? s0 + n * length : 0.0) + 0.1 * u(random);
+                e(2 * D * n + D + d) = (d == 0 ? 1.02 : 0.0) + 0.1 * u(random);
+                e_dot(2 * D * n + d) = u(random);
+                e_dot(2 * D * n + D + d) = 0.3 * u(random);
+            }
+        const double t = 0.3;
+        const auto Q = [&](const element_vector<D>& x, const element_vector<D>& x_dot) {
+            element_vector<D> out = element_vector<D>::Zero();
+            aancf::line_load_element_terms<double, D> terms;
+            terms.force = &out;
+            aancf::integrate_line_load(load, rule, s0, length, t, x, x_dot, terms);
+            return out;
+        };
+        const auto A = [&](double c_K, double c_D) {
+            element_matrix<D> out = element_matrix<D>::Zero();
+            aancf::line_load_element_terms<double, D> terms;
+            terms.tangent = &out;
+            terms.c_K = c_K;
+            terms.c_D = c_D;
+            aancf::integrate_line_load(load, rule, s0, length, t, e, e_dot, terms);
+            return out;
+        };
+        check_close(A(1, 0), minus_central_differences([&](const element_vector<D>& x) { return Eigen::VectorXd(Q(x, e_dot)); }, e, fd_step),
+                    "element stiffness");
+        check_close(A(0, 1), minus_central_differences([&](const element_vector<D>& x) { return Eigen::VectorXd(Q(e, x)); }, e_dot, fd_step),
+                    "element damping");
+        if constexpr (aancf::line_load_has_potential_v<L, double, D>) {
+            const auto V = [&](const element_vector<D>& x) {
+                double sum = 0;
+                aancf::line_load_element_terms<double, D> terms;
+                terms.potential = &sum;
+                aancf::integrate_line_load(load, rule, s0, length, t, x, e_dot, terms);
+                return Eigen::VectorXd::Constant(1, sum);
+            };
+            check_close(Q(e, e_dot).transpose(), minus_central_differences(V, e, fd_step), "element potential gradient");
+        }
+        using element = aancf::ancf_cable_element<double, aancf::green_lagrange_strain, aancf::geometric_curvature, D>;
+        if constexpr (aancf::line_load_has_reference_force_v<L, element>) {
+            // the exact consistent force (once per mesh), times its time factor, is the Gauss integral of the
+            // point values (both exact for these dead loads: to round-off, relative 1e-14)
+            const element cable_element(length, aancf::cable_properties<double>::resultants(1e6, 1.0, 2.5), {});
+            element_vector<D> reference = element_vector<D>::Zero();
+            load.add_reference_force(cable_element, s0, length, reference);
+            double factor = 1;
+            if constexpr (aancf::line_load_has_time_factor_v<L, double>) factor = load.time_factor(t);
+            const element_vector<D> integrated = Q(e, e_dot);
+            INFO("reference " << (factor * reference).transpose() << "\nintegrated " << integrated.transpose());
+            CHECK((factor * reference - integrated).cwiseAbs().maxCoeff() <= 1e-14 * integrated.cwiseAbs().maxCoeff());
+        }
+    }
+}
+}  // namespace
+
+TEST_CASE("Every line load's tangents, potential and exact force agree with its point values", "[loads][tangent]") {
+    SECTION("gravity, planar and spatial") {
+        check_line_load<aancf::gravity_load<double, 2>, 2>({vec2(0.3, -9.81), 2.5});
+        check_line_load<aancf::gravity_load<double, 3>, 3>({Eigen::Vector3d(0.3, -9.81, 1.2), 2.5});
+    }
+    SECTION("a distributed load over part of the element, with a time function") {
+        aancf::distributed_load<double, 2> load{vec2(3, -50), 0.55, 0.9, aancf::time_function<double>::ramp(0, 1)};
+        check_line_load<decltype(load), 2>(load);  // the element is [0.4, 1.1]: the load covers [0.55, 0.9]
+        aancf::distributed_load<double, 3> spatial{Eigen::Vector3d(3, -50, 7)};
+        check_line_load<decltype(spatial), 3>(spatial);
+    }
+    SECTION("loads of this test: a Winkler foundation, quadratic drag, a normal pressure") {
+        check_line_load<winkler_foundation, 2>({250.0, vec2(0, 0.1), vec2(1, 1).normalized()});
+        check_line_load<quadratic_drag<2>, 2>({1.3});
+        check_line_load<quadratic_drag<3>, 3>({1.3});
+        check_line_load<normal_pressure, 2>({40.0});
+    }
+}
+
+TEST_CASE("A line load added as a type enters the problem's forces, tangent and energy", "[loads][problem]") {
+    // the iteration matrix with the foundation and the drag against central differences of forces()
+    aancf::cable_problem<> cable(aancf::line_mesh<double>(2.0, 4), aancf::cable_properties<double>::resultants(1e3, 2.0, 1.5, 0.01));
+    cable.set_gravity({0, -9.81});
+    cable.add_line_load(winkler_foundation{80.0});
+    cable.add_line_load(quadratic_drag<2>{0.7});
+    cable.add_line_load(normal_pressure{5.0});
+    REQUIRE(cable.line_loads().size() == 3);
+    CHECK(cable.line_loads()[0].target<winkler_foundation>() != nullptr);
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Eigen::VectorXd q = cable.straight_configuration({0, 0}, {1, 0}), v(cable.dofs());
+    for (Eigen::Index i = 0; i < q.size(); ++i) q(i) += 0.05 * u(random), v(i) = u(random);
+    for (const double load_factor : {1.0, 0.4}) {
+        cable.set_load_factor(load_factor);
+        const auto A = [&](double c_K, double c_D) {
+            auto matrix = cable.iteration_matrix_pattern();
+            Eigen::VectorXd Q;
+            cable.forces_and_iteration_matrix(0.2, q, v, 0, c_D, c_K, false, Q, matrix);
+            return Eigen::MatrixXd(matrix);
+        };
+        const auto forces = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& x_dot) {
+            Eigen::VectorXd Q;
+            cable.forces(0.2, x, x_dot, Q);
+            return Q;
+        };
+        // tolerance as above; the element's elastic forces (EA = 1e3) set the scale
+        check_close(A(1, 0), minus_central_differences([&](const Eigen::VectorXd& x) { return forces(x, v); }, q, fd_step),
+                    "problem stiffness");
+        check_close(A(0, 1), minus_central_differences([&](const Eigen::VectorXd& x) { return forces(q, x); }, v, fd_step),
+                    "problem damping");
+    }
+    cable.set_load_factor(1);
+    // the foundation's energy: k/2 Int y^2 ds, here from the problem's Gauss integration against a fine
+    // trapezoidal sum of the interpolated y (4 Gauss points integrate the degree-6 y^2 exactly; the sum's error
+    // with 4000 intervals is ~ h^2/12 (y^2)'' ~ 1e-8 of it: relative 1e-6 leaves a margin)
+    double trapezoid = 0;
+    const int intervals = 4000;
+    for (int k = 0; k <= intervals; ++k) {
+        const double s = 2.0 * k / intervals, y = cable.position(q, s)(1);
+        trapezoid += (k == 0 || k == intervals ? 0.5 : 1.0) * y * y * 2.0 / intervals;
+    }
+    CHECK(cable.line_load_potential(0.2, q) == Approx(80.0 / 2 * trapezoid).epsilon(1e-6));
+    CHECK(cable.line_load_dissipated_power(0.2, q, v) > 0);
+    // a divide keeps the loads (they are rebuilt for the new mesh)
+    cable.divide(1);
+    CHECK(cable.line_loads().size() == 3);
+}
+
+TEST_CASE("A beam on a Winkler foundation under a point load matches Hetenyi's solution", "[loads][winkler]") {
+    // w(x) = P beta / (2 k) e^(-beta |x|) (cos beta x + sin beta x), beta = (k / (4 EI))^(1/4), for an infinite
+    // beam. Here EI = 1 N m^2, k = 100 N/m^2: beta = 5^(1/2) = 2.236 1/m. The beam spans x in [-10, 10] m
+    // (22 / beta each side: the infinite beam's deflection there is e^-22 ~ 3e-10 of w(0), so pinned ends change
+    // nothing measurable), 200 elements of 0.1 m (beta h = 0.22). P = 1e-3 N gives w(0) = 1.1e-5 m: slopes of
+    // beta w ~ 2.5e-5, so the geometric nonlinearity of the element (relative ~ slope^2 ~ 1e-9) and the axial
+    // stretch (EA = 1e6 N) are far below the comparison's tolerance.
+    const double EI = 1.0, k = 100.0, P = 1e-3, half = 10.0;
+    const double beta = std::pow(k / (4 * EI), 0.25);
+    const int elements = 200;
+    aancf::cable_problem<> beam(aancf::line_mesh<double>(2 * half, elements),
+                                aancf::cable_properties<double>::resultants(1e6, EI, 1.0));
+    beam.add_constraint(aancf::pinned_node<double>(beam.start_node_id(), vec2(-half, 0)));
+    beam.add_constraint(aancf::pinned_node<double>(beam.end_node_id(), vec2(half, 0)));
+    beam.add_point_force(aancf::dead_force<double>(beam.mesh().node_at(elements / 2).id, vec2(0, -P)));
+    beam.add_line_load(winkler_foundation{k});  // the test's own type: no library file knows it
+    aancf::static_options options;
+    options.tolerance = 1e-13;  // relative to |q| ~ 10 m: 1e-12 m, far below w(0) = 1.1e-5 m
+    const aancf::static_result result =
+        aancf::static_solver<>(options).solve(beam, beam.straight_configuration({-half, 0}, {1, 0}));
+    const double w0 = P * beta / (2 * k);
+    // Cubic Hermite elements with the consistent foundation converge as (beta h)^4: (0.22)^4 = 2.5e-3, with the
+    // small constant of the cubic's interpolation error (1/384 for the deflection of a beam element), ~1e-5 of
+    // w(0); the tolerance 1e-4 w(0) leaves a margin of ten, and a wrong foundation (k twice as large: w(0) 16%
+    // smaller) or a missing one fails it by orders of magnitude.
+    for (const double x_beta : {0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0}) {
+        const double x = x_beta / beta;
+        const double exact = w0 * std::exp(-beta * x) * (std::cos(beta * x) + std::sin(beta * x));
+        for (const double side : {-1.0, 1.0}) {
+            const double w = -beam.position(result.q, half + side * x)(1);
+            INFO("x = " << side * x << " m: w = " << w << " m, Hetenyi " << exact << " m");
+            CHECK(std::abs(w - exact) <= 1e-4 * w0);
+        }
+    }
+    // the bed carries the load: k Int w dx = P
+    double bed = 0;
+    const int intervals = 20000;
+    for (int i = 0; i <= intervals; ++i) {
+        const double s = 2 * half * i / intervals;
+        bed += (i == 0 || i == intervals ? 0.5 : 1.0) * k * -beam.position(result.q, s)(1) * 2 * half / intervals;
+    }
+    // (trapezoidal sum with 1e-3 m intervals: relative error ~ (beta dx)^2 / 12 ~ 4e-7; the pinned ends carry
+    // e^-22 of P)
+    CHECK(bed == Approx(P).epsilon(1e-5));
+}
