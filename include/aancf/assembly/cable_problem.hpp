@@ -45,6 +45,8 @@
 
 #include "aancf/assembly/cable_element.hpp"
 #include "aancf/assembly/chain_assembler.hpp"
+#include "aancf/assembly/constraint_rows.hpp"
+#include "aancf/assembly/external_loads.hpp"
 #include "aancf/assembly/model_check.hpp"
 #include "aancf/assembly/observables.hpp"
 #include "aancf/element/ancf_cable.hpp"
@@ -82,6 +84,7 @@ public:
     using sparse_matrix = Eigen::SparseMatrix<scalar>;
     using assembler_type = chain_assembler<scalar, dim>;
     using line_load_type = any_line_load<Element>;
+    using loads_type = external_loads<Element>;
 
     /// A cable on `mesh` with uniform `properties`; gravity [m/s^2], a vector, none by default (a program
     /// sets it from its input, e.g. {0, -9.81}; set_gravity() changes it later).
@@ -137,12 +140,12 @@ public:
             throw std::invalid_argument("cable_problem: the point force on node " + std::to_string(force.node_id) +
                                         " is a follower force (frame tangent), which the spatial cable does not "
                                         "define (no normal frame without torsion); give it in the global frame");
-        point_forces_.push_back(std::move(force));
+        loads_.point_forces.push_back(std::move(force));
     }
     /// Adds a distributed load on [start, end] (0 <= start < end; end clipped to the cable's length).
     void add_distributed_load(distributed_load_type load) {
         load.check_on(mesh_.node_at(0).s, mesh_.nodes().back().s);
-        distributed_loads_.push_back(std::move(load));
+        loads_.distributed_loads.push_back(std::move(load));
         rebuild();
     }
     /// Adds a line load of any type L that meets the requirements of loads/line_load.hpp (checked at compile
@@ -151,14 +154,14 @@ public:
     template <class L>
     void add_line_load(L load) {
         check_line_load<L, scalar, dim>();
-        line_loads_.emplace_back(std::move(load));
-        line_loads_.back().rebuild(mesh_, elements_);
+        loads_.line_loads.emplace_back(std::move(load));
+        loads_.line_loads.back().rebuild(mesh_, elements_);
     }
-    const std::vector<line_load_type>& line_loads() const { return line_loads_; }
-    std::vector<line_load_type>& line_loads() { return line_loads_; }
+    const std::vector<line_load_type>& line_loads() const { return loads_.line_loads; }
+    std::vector<line_load_type>& line_loads() { return loads_.line_loads; }
     const std::vector<point_mass<scalar>>& point_masses() const { return point_masses_; }
-    const std::vector<point_force_type>& point_forces() const { return point_forces_; }
-    const std::vector<distributed_load_type>& distributed_loads() const { return distributed_loads_; }
+    const std::vector<point_force_type>& point_forces() const { return loads_.point_forces; }
+    const std::vector<distributed_load_type>& distributed_loads() const { return loads_.distributed_loads; }
 
     /// The factor on all external loads (gravity, point forces, distributed loads, line loads); 1 by default.
     scalar load_factor() const { return load_factor_; }
@@ -168,7 +171,7 @@ public:
     }
     /// True if a follower force makes the iteration matrix non-symmetric.
     bool has_follower_loads() const {
-        for (const auto& f : point_forces_)
+        for (const auto& f : loads_.point_forces)
             if (f.frame == force_frame::tangent) return true;
         return false;
     }
@@ -179,7 +182,7 @@ public:
             if (std::find(c.node_ids.begin(), c.node_ids.end(), node_id) != c.node_ids.end()) return true;
         for (const auto& m : point_masses_)
             if (m.node_id == node_id) return true;
-        for (const auto& f : point_forces_)
+        for (const auto& f : loads_.point_forces)
             if (f.node_id == node_id) return true;
         return false;
     }
@@ -197,7 +200,7 @@ public:
         for (const auto& c : constraints_)
             for (std::size_t id : c.node_ids) require_node(id, "constraint " + c.name);
         for (const auto& m : point_masses_) require_node(m.node_id, "a point mass");
-        for (const auto& f : point_forces_) require_node(f.node_id, "a point force");
+        for (const auto& f : loads_.point_forces) require_node(f.node_id, "a point force");
         if (mesh.node_at(0).s != mesh_.node_at(0).s || mesh.nodes().back().s != mesh_.nodes().back().s)
             throw std::invalid_argument("cable_problem::restore_mesh: the restored mesh spans [" +
                                         std::to_string(mesh.node_at(0).s) + ", " + std::to_string(mesh.nodes().back().s) +
@@ -304,14 +307,14 @@ public:
         }
         return scales;
     }
-    Eigen::Index constraint_count() const { return constraint_rows_; }
+    Eigen::Index constraint_count() const { return constraint_rows_.rows(); }
     std::size_t topology_version() const { return mesh_.topology_version(); }
     /// The pattern of the iteration matrix: the chain of node_dofs x node_dofs node blocks, whole or (upper_triangle_only,
     /// for solvers that read only that) its upper triangle. Built on demand (the caller keeps it).
     sparse_matrix iteration_matrix_pattern(bool upper_triangle_only = false) const {
         return assembler_type::pattern(static_cast<Eigen::Index>(mesh_.node_count()), upper_triangle_only);
     }
-    const sparse_matrix& constraint_jacobian_pattern() const { return constraint_pattern_; }
+    const sparse_matrix& constraint_jacobian_pattern() const { return constraint_rows_.pattern(); }
     /// The mass matrix (whole, in the iteration matrix's pattern), built on demand.
     sparse_matrix mass_matrix() const {
         sparse_matrix M = iteration_matrix_pattern();
@@ -330,7 +333,7 @@ public:
         }
     }
     /// Q_g: gravity on the elements and point masses (constant per topology).
-    const vector& gravity_force() const { return gravity_force_; }
+    const vector& gravity_force() const { return loads_.gravity_force; }
 
     /// Q = load_factor (Q_g + distributed loads + point forces + line loads) + elastic + Kelvin-Voigt forces at
     /// (t, q, q_dot).
@@ -351,36 +354,16 @@ public:
     /// Phi(q, t) and Phi_q (refilled in a matrix with constraint_jacobian_pattern()).
     void constraints(scalar t, const vector& q, vector& phi, sparse_matrix& jacobian) const {
         check_size(q, "q");
-        phi.resize(constraint_rows_);
-        if (jacobian.nonZeros() != constraint_pattern_.nonZeros() || jacobian.cols() != dofs())
+        if (jacobian.cols() != dofs())
             throw std::invalid_argument("cable_problem: constraint Jacobian does not have the current pattern");
-        scalar* values = jacobian.valuePtr();
-        for (std::size_t c = 0; c < constraints_.size(); ++c) {
-            const auto& block = constraint_blocks_[c];
-            gather(block.node_indices, q, local_x_);
-            constraints_[c].evaluate(t, local_x_, local_phi_, local_jacobian_);
-            check_constraint_shape(constraints_[c], node_dofs, local_phi_, &local_jacobian_, "evaluate");
-            phi.segment(block.row, constraints_[c].rows) = local_phi_;
-            const Eigen::Index local_cols = local_jacobian_.cols();
-            for (Eigen::Index lc = 0; lc < local_cols; ++lc)
-                for (int lr = 0; lr < constraints_[c].rows; ++lr)
-                    values[block.slots[lc * constraints_[c].rows + lr]] = local_jacobian_(lr, lc);
-        }
+        constraint_rows_.evaluate(constraints_, t, q, phi, jacobian);
     }
 
     /// gamma with Phi_q q_dd = gamma: -(Phi_q q_dot)_q q_dot - 2 Phi_qt q_dot - Phi_tt.
     void constraint_acceleration_rhs(scalar t, const vector& q, const vector& q_dot, vector& gamma) const {
         check_size(q, "q");
         check_size(q_dot, "q_dot");
-        gamma.resize(constraint_rows_);
-        for (std::size_t c = 0; c < constraints_.size(); ++c) {
-            const auto& block = constraint_blocks_[c];
-            gather(block.node_indices, q, local_x_);
-            gather(block.node_indices, q_dot, local_x_dot_);
-            constraints_[c].acceleration_rhs(t, local_x_, local_x_dot_, local_phi_);
-            check_constraint_shape(constraints_[c], node_dofs, local_phi_, nullptr, "acceleration_rhs");
-            gamma.segment(block.row, constraints_[c].rows) = local_phi_;
-        }
+        constraint_rows_.acceleration_rhs(constraints_, t, q, q_dot, gamma);
     }
 
     // --- model validation (model_check.hpp) -------------------------------------------------------------
@@ -398,13 +381,13 @@ public:
     /// The line loads' potential energy Int V ds at (t, q) [J] (those that have one; at load factor 1).
     scalar line_load_potential(scalar t, const vector& q) const {
         scalar sum = 0;
-        for (const auto& load : line_loads_) sum += load.potential(mesh_, t, q);
+        for (const auto& load : loads_.line_loads) sum += load.potential(mesh_, t, q);
         return sum;
     }
     /// The power the line loads dissipate at (t, q, q_dot) [W] (those that say; at load factor 1).
     scalar line_load_dissipated_power(scalar t, const vector& q, const vector& q_dot) const {
         scalar sum = 0;
-        for (const auto& load : line_loads_) sum += load.dissipated_power(mesh_, t, q, q_dot);
+        for (const auto& load : loads_.line_loads) sum += load.dissipated_power(mesh_, t, q, q_dot);
         return sum;
     }
     /// -q_dot^T Q_d >= 0, the power the Kelvin-Voigt damping dissipates [W].
@@ -426,12 +409,6 @@ public:
     }
 
 private:
-    struct constraint_block {
-        Eigen::Index row;
-        std::vector<std::size_t> node_indices;
-        std::vector<Eigen::Index> slots;  ///< local (row, col) column-major -> Jacobian value index
-    };
-
     std::size_t node_index_or_throw(std::size_t id, const char* who) const {
         const auto index = mesh_.index_of(id);
         if (!index)
@@ -461,69 +438,6 @@ private:
         if constexpr (dim == 3) require_parameter(is_finite(g(2)), "cable_problem", "gravity z", "finite", g(2), "m/s^2");
     }
 
-    void gather(const std::vector<std::size_t>& nodes, const vector& q, vector& x) const {
-        x.resize(static_cast<Eigen::Index>(node_dofs * nodes.size()));
-        for (std::size_t k = 0; k < nodes.size(); ++k)
-            x.template segment<node_dofs>(node_dofs * k) = q.template segment<node_dofs>(node_dofs * nodes[k]);
-    }
-
-    /// Q = load_factor (Q_g + distributed loads + point forces + line loads) at (t, q, q_dot).
-    void external_forces(scalar t, const vector& q, const vector& q_dot, vector& Q) const {
-        Q = gravity_force_;
-        for (std::size_t k = 0; k < distributed_loads_.size(); ++k)
-            Q += distributed_loads_[k].time_factor(t) * distributed_unit_forces_[k];
-        for (const auto& f : point_forces_) {
-            const std::size_t j = *mesh_.index_of(f.node_id);
-            Q.template segment<dim>(node_dofs * j) += f.position_force(t, q.template segment<dim>(node_dofs * j + dim));
-        }
-        for (const auto& load : line_loads_) load.add_forces(mesh_, t, q, q_dot, Q);
-        if (load_factor_ != scalar(1)) Q *= load_factor_;
-    }
-
-    /// A += c_K K_load, K_load = -dQ_follower/dq on each follower force's (position, slope) block of its node
-    /// (see point_loads.hpp); its symmetric part when `symmetric` (only the upper half of it when A is `upper`).
-    void add_load_stiffness(scalar t, const vector& q, scalar c_K, bool symmetric, bool upper, sparse_matrix& A) const {
-        if constexpr (dim == 2) {  // no follower forces in space
-            if (c_K == scalar(0)) return;
-            for (const auto& f : point_forces_) {
-                if (f.frame != force_frame::tangent) continue;
-                const std::size_t j = *mesh_.index_of(f.node_id);
-                const Eigen::Matrix<scalar, 2, 2> block =
-                    f.follower_stiffness(t, q.template segment<2>(4 * j + 2), c_K * load_factor_);
-                for (int r = 0; r < 2; ++r)
-                    for (int c = 0; c < 2; ++c) {
-                        if (symmetric) {  // the block sits above the diagonal (position rows, slope columns)
-                            A.valuePtr()[slot_of(A, 4 * j + r, 4 * j + 2 + c)] += block(r, c) / 2;
-                            if (!upper) A.valuePtr()[slot_of(A, 4 * j + 2 + c, 4 * j + r)] += block(r, c) / 2;
-                        } else {
-                            A.valuePtr()[slot_of(A, 4 * j + r, 4 * j + 2 + c)] += block(r, c);
-                        }
-                    }
-            }
-        } else {
-            (void)t, (void)q, (void)c_K, (void)symmetric, (void)upper, (void)A;
-        }
-    }
-
-    /// A += load_factor (c_K K + c_D D) of the line loads added as types (their symmetric part when
-    /// `symmetric` or `upper`).
-    void add_line_load_tangents(scalar t, const vector& q, const vector& q_dot, scalar c_D, scalar c_K, bool symmetric,
-                                bool upper, sparse_matrix& A) const {
-        for (const auto& load : line_loads_) {
-            if (!load.has_tangent()) continue;
-            load.add_tangents(mesh_, t, q, q_dot, load_factor_ * c_D, load_factor_ * c_K,
-                              [&](std::size_t i, const typename line_load_type::element_matrix& Ae) {
-                                  if (upper || symmetric)
-                                      assembler_type::scatter_symmetric(i, Ae, upper, A);
-                                  else
-                                      assembler_type::scatter(i, Ae, A);
-                              });
-        }
-    }
-
-    static Eigen::Index slot_of(const sparse_matrix& m, Eigen::Index row, Eigen::Index col) {
-        return assembler_type::slot_of(m, row, col);
-    }
     Eigen::Index full_nonzeros() const {
         return assembler_type::full_nonzeros(static_cast<Eigen::Index>(mesh_.node_count()));
     }
@@ -549,46 +463,10 @@ private:
         // mass blocks (the iteration matrix's chain pattern is built on demand)
         assembler_.clear_masses();
         for (const auto& element : elements_) assembler_.add_element_mass_matrix(element.mass_matrix());
-        // the dead loads' consistent forces: gravity on the elements and the point masses, each distributed
-        // load's Int S^T w ds at f(t) = 1, and those of the line loads added as types
-        gravity_force_.setZero(n);
-        add_consistent_force(gravity_on_cable(), mesh_, elements_, gravity_force_);
-        for (const auto& m : point_masses_)
-            gravity_force_.template segment<dim>(node_dofs * *mesh_.index_of(m.node_id)) += m.weight(gravity_);
-        distributed_unit_forces_.clear();
-        for (const auto& load : distributed_loads_) {
-            vector unit = vector::Zero(n);
-            add_consistent_force(load, mesh_, elements_, unit);
-            distributed_unit_forces_.push_back(std::move(unit));
-        }
-        for (auto& load : line_loads_) load.rebuild(mesh_, elements_);
-
-        // constraint rows
-        constraint_blocks_.clear();
-        std::vector<Eigen::Triplet<scalar>> jacobian_entries;
-        Eigen::Index row = 0;
-        for (const auto& c : constraints_) {
-            constraint_block block{row, {}, {}};
-            for (std::size_t id : c.node_ids) block.node_indices.push_back(node_index_or_throw(id, c.name.c_str()));
-            for (std::size_t k = 0; k < block.node_indices.size(); ++k)
-                for (int d = 0; d < node_dofs; ++d)
-                    for (int r = 0; r < c.rows; ++r)
-                        jacobian_entries.emplace_back(row + r, node_dofs * block.node_indices[k] + d, scalar(0));
-            constraint_blocks_.push_back(std::move(block));
-            row += c.rows;
-        }
-        constraint_rows_ = row;
-        constraint_pattern_.resize(constraint_rows_, n);
-        constraint_pattern_.setFromTriplets(jacobian_entries.begin(), jacobian_entries.end());
-        constraint_pattern_.makeCompressed();
-        for (std::size_t ci = 0; ci < constraints_.size(); ++ci) {
-            auto& block = constraint_blocks_[ci];
-            for (std::size_t k = 0; k < block.node_indices.size(); ++k)
-                for (int d = 0; d < node_dofs; ++d)
-                    for (int r = 0; r < constraints_[ci].rows; ++r)
-                        block.slots.push_back(
-                            slot_of(constraint_pattern_, block.row + r, node_dofs * block.node_indices[k] + d));
-        }
+        loads_.rebuild(mesh_, elements_, gravity_on_cable(), point_masses_);
+        constraint_rows_.rebuild(constraints_, n, [this](std::size_t id, const char* name) {
+            return node_index_or_throw(id, name);
+        });
     }
 
     line_mesh<scalar> mesh_;
@@ -597,21 +475,13 @@ private:
     vector2 gravity_;
     std::vector<node_constraint<scalar>> constraints_;
     std::vector<point_mass<scalar>> point_masses_;
-    std::vector<point_force_type> point_forces_;
-    std::vector<distributed_load_type> distributed_loads_;
-    std::vector<line_load_type> line_loads_;
+    loads_type loads_;  ///< the external loads (but the point masses' mass) and their caches per mesh
     scalar load_factor_ = 1;
 
     // caches of the current topology (rebuild())
     std::vector<Element> elements_;
-    sparse_matrix constraint_pattern_;
     assembler_type assembler_;  ///< the elements' shared mass blocks
-    std::vector<constraint_block> constraint_blocks_;
-    Eigen::Index constraint_rows_ = 0;
-    vector gravity_force_;
-    std::vector<vector> distributed_unit_forces_;  ///< Int S^T w ds of each distributed load (before f(t))
-    mutable vector local_x_, local_x_dot_, local_phi_;
-    mutable typename node_constraint<scalar>::matrix local_jacobian_;
+    constraint_rows<scalar, node_dofs> constraint_rows_;
 };
 
 // The members that run the element kernels over the cable, defined outside the class so that an explicit
@@ -622,7 +492,7 @@ void cable_problem<Element>::forces(scalar t, const vector& q, const vector& q_d
                                     scalar* damping_power) const {
     check_size(q, "q");
     check_size(q_dot, "q_dot");
-    external_forces(t, q, q_dot, Q);
+    loads_.forces(mesh_, load_factor_, t, q, q_dot, Q);
     typename Element::vector8 Qe;
     scalar power = 0, element_power = 0;
     for (std::size_t i = 0; i < elements_.size(); ++i) {
@@ -644,7 +514,7 @@ void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector&
     if (A.rows() != dofs() || A.cols() != dofs() || !A.isCompressed() ||
         (!upper && A.nonZeros() != full_nonzeros()))
         throw std::invalid_argument("cable_problem: iteration matrix does not have the current pattern");
-    external_forces(t, q, q_dot, Q);
+    loads_.forces(mesh_, load_factor_, t, q, q_dot, Q);
     std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), scalar(0));
     typename Element::vector8 Qe;
     typename Element::matrix8 Ae;
@@ -673,8 +543,8 @@ void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector&
             assembler_type::scatter(i, Ae, A);
     }
     add_point_masses(c_M, A);
-    add_load_stiffness(t, q, c_K, symmetric || upper, upper, A);
-    add_line_load_tangents(t, q, q_dot, c_D, c_K, symmetric, upper, A);
+    loads_.add_follower_stiffness(mesh_, load_factor_, t, q, c_K, symmetric || upper, upper, A);
+    loads_.add_line_load_tangents(mesh_, load_factor_, t, q, q_dot, c_D, c_K, symmetric, upper, A);
     if (damping_power) *damping_power = power;
 }
 
