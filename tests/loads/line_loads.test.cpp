@@ -1,9 +1,9 @@
-// Tests of the line loads (include/aancf/loads/): one generic check that every line load passes (its
+// Tests of the loads as types (include/aancf/loads/): one generic check that every line load passes (its
 // stiffness and damping against central differences of its force, its potential's gradient against its
 // force, its integral over an element against the element's tangent, and a dead load's exact consistent
-// force against the Gauss integral of its point values), run on the library's loads and on loads defined in
-// this file only; and a beam on a Winkler foundation, a load added as a type with no library file changed,
-// against Hetenyi's solution for a point load.
+// force against the Gauss integral of its point values), one that every point load passes, both run on the
+// library's loads and on loads defined in this file only; and a beam on a Winkler foundation, a load added as
+// a type with no library file changed, against Hetenyi's solution for a point load.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Core>
@@ -17,6 +17,7 @@
 #include "aancf/loads/distributed_load.hpp"
 #include "aancf/loads/gravity.hpp"
 #include "aancf/loads/line_load.hpp"
+#include "aancf/loads/point_load.hpp"
 
 namespace {
 using vec2 = Eigen::Vector2d;
@@ -77,6 +78,25 @@ struct normal_pressure {
     void stiffness(const point<2>&, tangent<2>& K) const {
         K.setZero();
         K.topRightCorner<2, 2>() << 0, p, -p, 0;  // -d(p J r_x)/dr_x = -p J
+    }
+};
+
+/// A mooring of one node: a linear spring k [N/m] to the fixed point p0 and a spring c [N] that holds the
+/// node's slope to d0, a point load.
+struct anchor_spring {
+    std::size_t node_id;
+    double k, c;
+    vec2 p0, d0;
+    void nodal_force(double, const aancf::nodal_state<double, 2>& x, aancf::nodal_state<double, 2>& F) const {
+        F << -k * (x.head<2>() - p0), -c * (x.tail<2>() - d0);
+    }
+    void nodal_stiffness(double, const aancf::nodal_state<double, 2>&, tangent<2>& K) const {
+        K.setZero();
+        K.topLeftCorner<2, 2>().diagonal().setConstant(k);
+        K.bottomRightCorner<2, 2>().diagonal().setConstant(c);
+    }
+    double nodal_potential(double, const aancf::nodal_state<double, 2>& x) const {
+        return k / 2 * (x.head<2>() - p0).squaredNorm() + c / 2 * (x.tail<2>() - d0).squaredNorm();
     }
 };
 
@@ -251,7 +271,42 @@ void check_line_load(const L& load, double s0 = 0.4, int samples = 5) {
         }
     }
 }
+
+/// The point-load checks of P at random nodal states: stiffness and potential against its force.
+template <class P, int D>
+void check_point_load(const P& load) {
+    aancf::check_point_load<P, double, D>();
+    std::mt19937 random(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int k = 0; k < 5; ++k) {
+        aancf::nodal_state<double, D> x;
+        for (int d = 0; d < D; ++d) x(d) = 2 * u(random), x(D + d) = (d == 0 ? 1.0 : 0.0) + 0.2 * u(random);
+        const double t = 0.3;
+        const auto F = [&](const aancf::nodal_state<double, D>& y) {
+            aancf::nodal_state<double, D> out;
+            load.nodal_force(t, y, out);
+            return Eigen::VectorXd(out);
+        };
+        tangent<D> K = tangent<D>::Zero();
+        if constexpr (aancf::point_load_has_stiffness_v<P, double, D>) load.nodal_stiffness(t, x, K);
+        check_close(K, minus_central_differences(F, x, fd_step), "point-load stiffness");
+        if constexpr (aancf::point_load_has_potential_v<P, double, D>) {
+            const auto V = [&](const aancf::nodal_state<double, D>& y) {
+                return Eigen::VectorXd::Constant(1, load.nodal_potential(t, y));
+            };
+            check_close(F(x).transpose(), minus_central_differences(V, x, fd_step), "point-load potential gradient");
+        }
+    }
+}
 }  // namespace
+
+TEST_CASE("Every point load's stiffness and potential agree with its force", "[loads][point][tangent]") {
+    check_point_load<anchor_spring, 2>({0, 30.0, 2.0, vec2(2.1, 0.2), vec2(1, 0)});
+    check_point_load<aancf::point_force<double, 2>, 2>(
+        aancf::dead_force<double>(0, vec2(3, -30), aancf::time_function<double>::ramp(0, 1)));
+    check_point_load<aancf::point_force<double, 3>, 3>(aancf::dead_force<double, 3>(0, Eigen::Vector3d(3, -30, 5)));
+    check_point_load<aancf::point_force<double, 2>, 2>(aancf::follower_force<double>(0, vec2(4, -30)));
+}
 
 TEST_CASE("Every line load's tangents, potential and exact force agree with its point values", "[loads][tangent]") {
     SECTION("gravity, planar and spatial") {
@@ -279,7 +334,10 @@ TEST_CASE("A line load added as a type enters the problem's forces, tangent and 
     cable.add_line_load(winkler_foundation{80.0});
     cable.add_line_load(quadratic_drag<2>{0.7});
     cable.add_line_load(normal_pressure{5.0});
+    cable.add_point_load(anchor_spring{cable.mesh().node_at(2).id, 30.0, 2.0, vec2(1.1, 0.2), vec2(1, 0.1)});
+    cable.add_point_force(aancf::follower_force<double>(cable.end_node_id(), vec2(4, -30)));
     REQUIRE(cable.line_loads().size() == 3);
+    REQUIRE(cable.point_loads().size() == 1);
     CHECK(cable.line_loads()[0].target<winkler_foundation>() != nullptr);
     std::mt19937 random(7);
     std::uniform_real_distribution<double> u(-1, 1);
@@ -316,6 +374,11 @@ TEST_CASE("A line load added as a type enters the problem's forces, tangent and 
     }
     CHECK(cable.line_load_potential(0.2, q) == Approx(80.0 / 2 * trapezoid).epsilon(1e-6));
     CHECK(cable.line_load_dissipated_power(0.2, q, v) > 0);
+    const vec2 r2 = q.segment<2>(8), a2 = q.segment<2>(10);
+    CHECK(cable.point_load_potential(0.2, q) ==
+          Approx(15.0 * (r2 - vec2(1.1, 0.2)).squaredNorm() + 1.0 * (a2 - vec2(1, 0.1)).squaredNorm()).epsilon(1e-14));
+    // the node of a point load cannot be merged away
+    CHECK_THROWS_AS(cable.merge(1), std::logic_error);
     // a divide keeps the loads (they are rebuilt for the new mesh)
     cable.divide(1);
     CHECK(cable.line_loads().size() == 3);

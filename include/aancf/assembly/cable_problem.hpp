@@ -157,6 +157,15 @@ public:
         loads_.line_loads.emplace_back(std::move(load));
         loads_.line_loads.back().rebuild(mesh_, elements_);
     }
+    /// Adds a point load of any type P that meets the requirements of loads/point_load.hpp (checked at
+    /// compile time): a spring to a fixed point, a buoy, ... . Its node must exist.
+    template <class P>
+    void add_point_load(P load) {
+        check_point_load<P, scalar, dim>();
+        node_index_or_throw(load.node_id, "point load");
+        loads_.point_loads.emplace_back(std::move(load));
+    }
+    const std::vector<any_point_load<scalar, dim>>& point_loads() const { return loads_.point_loads; }
     const std::vector<line_load_type>& line_loads() const { return loads_.line_loads; }
     std::vector<line_load_type>& line_loads() { return loads_.line_loads; }
     const std::vector<point_mass<scalar>>& point_masses() const { return point_masses_; }
@@ -176,15 +185,14 @@ public:
         return false;
     }
 
-    /// True if a constraint, point mass or point force is attached to the node (it must not be deleted).
+    /// True if a constraint, point mass, point force or point load is attached to the node (it must not be
+    /// deleted).
     bool node_carries_attachment(std::size_t node_id) const {
         for (const auto& c : constraints_)
             if (std::find(c.node_ids.begin(), c.node_ids.end(), node_id) != c.node_ids.end()) return true;
         for (const auto& m : point_masses_)
             if (m.node_id == node_id) return true;
-        for (const auto& f : loads_.point_forces)
-            if (f.node_id == node_id) return true;
-        return false;
+        return loads_.loads_node(node_id);
     }
 
     /// Replaces the mesh by `mesh` (a checkpoint's) and rebuilds every cache for it, as divide() and
@@ -201,6 +209,7 @@ public:
             for (std::size_t id : c.node_ids) require_node(id, "constraint " + c.name);
         for (const auto& m : point_masses_) require_node(m.node_id, "a point mass");
         for (const auto& f : loads_.point_forces) require_node(f.node_id, "a point force");
+        for (const auto& load : loads_.point_loads) require_node(load.node_id(), "a point load");
         if (mesh.node_at(0).s != mesh_.node_at(0).s || mesh.nodes().back().s != mesh_.nodes().back().s)
             throw std::invalid_argument("cable_problem::restore_mesh: the restored mesh spans [" +
                                         std::to_string(mesh.node_at(0).s) + ", " + std::to_string(mesh.nodes().back().s) +
@@ -390,6 +399,13 @@ public:
         for (const auto& load : loads_.line_loads) sum += load.dissipated_power(mesh_, t, q, q_dot);
         return sum;
     }
+    /// The point loads' potential energy at (t, q) [J] (those that have one; at load factor 1).
+    scalar point_load_potential(scalar t, const vector& q) const {
+        scalar sum = 0;
+        for (const auto& load : loads_.point_loads)
+            sum += load.potential(t, q.template segment<node_dofs>(node_dofs * node_index_or_throw(load.node_id(), "point load")));
+        return sum;
+    }
     /// -q_dot^T Q_d >= 0, the power the Kelvin-Voigt damping dissipates [W].
     scalar damping_power(const vector& q, const vector& q_dot) const;
     space_vector linear_momentum(const vector& q_dot) const { return aancf::linear_momentum(*this, q_dot); }
@@ -545,6 +561,7 @@ void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector&
     add_point_masses(c_M, A);
     loads_.add_follower_stiffness(mesh_, load_factor_, t, q, c_K, symmetric || upper, upper, A);
     loads_.add_line_load_tangents(mesh_, load_factor_, t, q, q_dot, c_D, c_K, symmetric, upper, A);
+    loads_.add_point_load_stiffness(mesh_, load_factor_, t, q, c_K, symmetric, upper, A);
     if (damping_power) *damping_power = power;
 }
 

@@ -101,6 +101,21 @@ public:
         }
     }
 
+    /// A node's block K (node_dofs x node_dofs, times `scale`) into node j's diagonal block of A: its symmetric
+    /// part if `symmetric`, its upper triangle only if `upper`.
+    template <class Block>
+    static void scatter_node_block(std::size_t j, const Block& K, Scalar scale, bool symmetric, bool upper,
+                                   sparse_matrix& A) {
+        const auto* outer = A.outerIndexPtr();
+        Scalar* values = A.valuePtr();
+        const Eigen::Index base = static_cast<Eigen::Index>(node_dofs * j);
+        for (int c = 0; c < node_dofs; ++c) {
+            Scalar* column = values + chain_slot(outer, base, base + c);
+            for (int r = 0; r < (upper ? c + 1 : node_dofs); ++r)
+                column[r] += scale * (symmetric ? (K(r, c) + K(c, r)) / 2 : K(r, c));
+        }
+    }
+
     // --- the mass blocks -----------------------------------------------------------------------------
     /// The distinct scalar 4 x 4 factors of the elements' M_e = m_e (x) I_Dim, and which is each element's:
     /// elements of equal length and section share one (a uniform mesh has one, a mesh made by division a

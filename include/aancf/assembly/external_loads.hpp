@@ -2,8 +2,8 @@
 /// @file external_loads.hpp
 /// The external loads of a cable problem, their caches per mesh and their assembly: gravity on the elements
 /// and the point masses (one consistent force per mesh), the distributed loads (Int S^T w ds per mesh, scaled
-/// by f(t)), the point forces (dead or follower) and the line loads added as types (any_line_load). The sum
-/// is taken in that order and multiplied by the load factor.
+/// by f(t)), the point forces (dead or follower), the line loads added as types (any_line_load) and the point
+/// loads added as types (any_point_load). The sum is taken in that order and multiplied by the load factor.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <cstddef>
@@ -14,6 +14,7 @@
 #include "aancf/loads/any_line_load.hpp"
 #include "aancf/loads/distributed_load.hpp"
 #include "aancf/loads/gravity.hpp"
+#include "aancf/loads/point_load.hpp"
 #include "aancf/loads/point_loads.hpp"
 #include "aancf/mesh/line_mesh.hpp"
 
@@ -32,6 +33,7 @@ struct external_loads {
     std::vector<point_force<scalar, dim>> point_forces;
     std::vector<distributed_load<scalar, dim>> distributed_loads;
     std::vector<line_load_type> line_loads;
+    std::vector<any_point_load<scalar, dim>> point_loads;
 
     // caches of the current mesh (rebuild())
     vector gravity_force;                          ///< Q_g of the elements and the point masses
@@ -55,7 +57,7 @@ struct external_loads {
         for (auto& load : line_loads) load.rebuild(mesh, elements);
     }
 
-    /// Q = load_factor (Q_g + distributed loads + point forces + line loads) at (t, q, q_dot).
+    /// Q = load_factor (Q_g + distributed loads + point forces + line loads + point loads) at (t, q, q_dot).
     void forces(const line_mesh<scalar>& mesh, scalar load_factor, scalar t, const vector& q, const vector& q_dot,
                 vector& Q) const {
         Q = gravity_force;
@@ -66,6 +68,12 @@ struct external_loads {
             Q.template segment<dim>(node_dofs * j) += f.position_force(t, q.template segment<dim>(node_dofs * j + dim));
         }
         for (const auto& load : line_loads) load.add_forces(mesh, t, q, q_dot, Q);
+        nodal_state<scalar, dim> F;
+        for (const auto& load : point_loads) {
+            const Eigen::Index j = static_cast<Eigen::Index>(node_dofs * *mesh.index_of(load.node_id()));
+            load.force(t, q.template segment<node_dofs>(j), F);
+            Q.template segment<node_dofs>(j) += F;
+        }
         if (load_factor != scalar(1)) Q *= load_factor;
     }
 
@@ -113,10 +121,25 @@ struct external_loads {
         }
     }
 
-    /// True if a point force acts on the node.
+    /// A += load_factor c_K K of the point loads added as types (their symmetric part when `symmetric` or
+    /// `upper`, then only the upper half of it if `upper`).
+    void add_point_load_stiffness(const line_mesh<scalar>& mesh, scalar load_factor, scalar t, const vector& q,
+                                  scalar c_K, bool symmetric, bool upper, sparse_matrix& A) const {
+        line_tangent<scalar, dim> K;
+        for (const auto& load : point_loads) {
+            if (!load.has_stiffness()) continue;
+            const std::size_t j = *mesh.index_of(load.node_id());
+            load.stiffness(t, q.template segment<node_dofs>(static_cast<Eigen::Index>(node_dofs * j)), K);
+            assembler_type::scatter_node_block(j, K, load_factor * c_K, symmetric || upper, upper, A);
+        }
+    }
+
+    /// True if a point force or a point load acts on the node.
     bool loads_node(std::size_t node_id) const {
         for (const auto& f : point_forces)
             if (f.node_id == node_id) return true;
+        for (const auto& load : point_loads)
+            if (load.node_id() == node_id) return true;
         return false;
     }
 };

@@ -13,7 +13,8 @@
 ///                the gravity force (cable_problem's gravity cache);
 ///   point_force  position_force(t, r_x) [N], the force on the node's position at time t (a follower's
 ///                frame is its slope r_x), and for a follower the load stiffness
-///                follower_stiffness(t, r_x, scale) = -scale dF/dr_x.
+///                follower_stiffness(t, r_x, scale) = -scale dF/dr_x; it meets the point-load requirements
+///                (point_load.hpp) too, as nodal_force and nodal_stiffness.
 /// A follower force is given by its components (f_t, f_n) along the unit tangent t = r_x/|r_x| at its node and
 /// the normal n = (-t_y, t_x) (t turned by +90 degrees): F = f_t t + f_n n. Its load stiffness
 /// -dF/dr_x = -(f_t I + f_n J)(I - t t^T)/|r_x| (J the +90 degree turn) is part of the problem's iteration
@@ -23,6 +24,7 @@
 #include <cstddef>
 #include <functional>
 
+#include "aancf/loads/point_load.hpp"
 #include "aancf/model/cable_properties.hpp"
 #include "aancf/model/time_function.hpp"
 
@@ -79,6 +81,17 @@ struct point_force {
         const Eigen::Matrix<Scalar, 2, 2> projector =
             Eigen::Matrix<Scalar, 2, 2>::Identity() - tangent * tangent.transpose();
         return -(scale / length) * rotation_sum * projector;
+    }
+    // --- the point-load requirements (point_load.hpp) -----------------------------------------------
+    void nodal_force(Scalar t, const nodal_state<Scalar, Dim>& x, nodal_state<Scalar, Dim>& F) const {
+        F.template head<Dim>() = position_force(t, x.template tail<Dim>());
+        F.template tail<Dim>().setZero();
+    }
+    void nodal_stiffness(Scalar t, const nodal_state<Scalar, Dim>& x, line_tangent<Scalar, Dim>& K) const {
+        K.setZero();
+        if constexpr (Dim == 2)
+            if (frame == force_frame::tangent)
+                K.template topRightCorner<2, 2>() = follower_stiffness(t, x.template tail<2>(), Scalar(1));
     }
 };
 
