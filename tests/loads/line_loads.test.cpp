@@ -372,10 +372,10 @@ TEST_CASE("A line load added as a type enters the problem's forces, tangent and 
         const double s = 2.0 * k / intervals, y = cable.position(q, s)(1);
         trapezoid += (k == 0 || k == intervals ? 0.5 : 1.0) * y * y * 2.0 / intervals;
     }
-    CHECK(cable.line_load_potential(0.2, q) == Approx(80.0 / 2 * trapezoid).epsilon(1e-6));
-    CHECK(cable.line_load_dissipated_power(0.2, q, v) > 0);
+    CHECK(aancf::line_load_potential(cable, 0.2, q) == Approx(80.0 / 2 * trapezoid).epsilon(1e-6));
+    CHECK(aancf::line_load_dissipated_power(cable, 0.2, q, v) > 0);
     const vec2 r2 = q.segment<2>(8), a2 = q.segment<2>(10);
-    CHECK(cable.point_load_potential(0.2, q) ==
+    CHECK(aancf::point_load_potential(cable, 0.2, q) ==
           Approx(15.0 * (r2 - vec2(1.1, 0.2)).squaredNorm() + 1.0 * (a2 - vec2(1, 0.1)).squaredNorm()).epsilon(1e-14));
     // the node of a point load cannot be merged away
     CHECK_THROWS_AS(cable.merge(1), std::logic_error);

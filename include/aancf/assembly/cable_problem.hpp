@@ -13,14 +13,15 @@
 ///   coordinate_position_scales()                                  -- how far each coordinate moves the cable
 ///   load_factor(), set_load_factor(f)                             -- what the static solver steps
 ///
-/// The pieces it is made of, each in its own header: the chain pattern, scatter and shared mass blocks
-/// (chain_assembler.hpp), what it asks of its Element (cable_element.hpp), model validation (model_check.hpp),
-/// the energies and momenta (observables.hpp, free functions that the members of the same names call), and
-/// the loads, each a type (loads/*.hpp; a new line load is added with add_line_load, see loads/line_load.hpp).
+/// Its pieces, each in its own header: the chain pattern, scatter and shared mass blocks (chain_assembler.hpp),
+/// what it asks of its Element (cable_element.hpp), the constraint rows (constraint_rows.hpp), model validation
+/// (model_check.hpp), the energies and momenta (observables.hpp, free functions; members of the same names call
+/// them), and the loads, each a type (loads/*.hpp) held with their caches in external_loads.hpp; a new load is
+/// added with add_line_load (loads/line_load.hpp) or add_point_load (loads/point_load.hpp).
 ///
 /// Q = Q_internal(q, q_dot) + load_factor * Q_external(q, q_dot, t): the external part is gravity (on the cable
-/// and the point masses), distributed loads, point forces (dead or follower) and the line loads added as types,
-/// in that order; the load factor is 1 unless a static solver steps it.
+/// and the point masses), distributed loads, point forces (dead or follower), and the line and point loads added
+/// as types, in that order; the load factor is 1 unless a static solver steps it.
 ///
 ///     aancf::cable_problem<> cable(aancf::line_mesh<double>(3.0, 36), props);
 ///     cable.set_gravity({0, -9.81});
@@ -387,25 +388,6 @@ public:
     scalar strain_energy(const vector& q) const;
     /// V = -Q_g^T q: zero at y = 0 for gravity along -y (zero without gravity; at load factor 1, as dynamics runs).
     scalar gravity_potential(const vector& q) const { return aancf::gravity_potential(*this, q); }
-    /// The line loads' potential energy Int V ds at (t, q) [J] (those that have one; at load factor 1).
-    scalar line_load_potential(scalar t, const vector& q) const {
-        scalar sum = 0;
-        for (const auto& load : loads_.line_loads) sum += load.potential(mesh_, t, q);
-        return sum;
-    }
-    /// The power the line loads dissipate at (t, q, q_dot) [W] (those that say; at load factor 1).
-    scalar line_load_dissipated_power(scalar t, const vector& q, const vector& q_dot) const {
-        scalar sum = 0;
-        for (const auto& load : loads_.line_loads) sum += load.dissipated_power(mesh_, t, q, q_dot);
-        return sum;
-    }
-    /// The point loads' potential energy at (t, q) [J] (those that have one; at load factor 1).
-    scalar point_load_potential(scalar t, const vector& q) const {
-        scalar sum = 0;
-        for (const auto& load : loads_.point_loads)
-            sum += load.potential(t, q.template segment<node_dofs>(node_dofs * node_index_or_throw(load.node_id(), "point load")));
-        return sum;
-    }
     /// -q_dot^T Q_d >= 0, the power the Kelvin-Voigt damping dissipates [W].
     scalar damping_power(const vector& q, const vector& q_dot) const;
     space_vector linear_momentum(const vector& q_dot) const { return aancf::linear_momentum(*this, q_dot); }

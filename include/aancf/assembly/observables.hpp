@@ -2,7 +2,8 @@
 /// @file observables.hpp
 /// What a cable problem's state measures, as free functions of the problem (cable_problem keeps members of
 /// the same names that call these): the energies of the balance of THEORY.md section 2 (kinetic, strain,
-/// gravity potential, the line loads' potential, the damping's power), the momenta and the total mass.
+/// gravity potential, the potentials of the loads added as types, the damping's and the loads' dissipated power),
+/// the momenta and the total mass.
 ///
 ///     double E = aancf::kinetic_energy(cable, q_dot) + aancf::strain_energy(cable, q) + aancf::gravity_potential(cable, q);
 ///     Eigen::Vector2d p = aancf::linear_momentum(cable, q_dot);
@@ -97,6 +98,38 @@ auto angular_momentum(const Problem& problem, const typename Problem::vector& q,
         h += mass.mass * cross(q.template segment<dim>(j), q_dot.template segment<dim>(j));
     }
     return value(h - cross(origin, linear_momentum(problem, q_dot)));
+}
+
+/// The potential energy Int V ds of the line loads added as types at (t, q) [J] (those that have one; at load
+/// factor 1), for the energy balance.
+template <class Problem>
+typename Problem::scalar line_load_potential(const Problem& problem, typename Problem::scalar t,
+                                             const typename Problem::vector& q) {
+    typename Problem::scalar sum = 0;
+    for (const auto& load : problem.line_loads()) sum += load.potential(problem.mesh(), t, q);
+    return sum;
+}
+
+/// The power the line loads added as types dissipate at (t, q, q_dot) [W] (those that say; at load factor 1).
+template <class Problem>
+typename Problem::scalar line_load_dissipated_power(const Problem& problem, typename Problem::scalar t,
+                                                    const typename Problem::vector& q,
+                                                    const typename Problem::vector& q_dot) {
+    typename Problem::scalar sum = 0;
+    for (const auto& load : problem.line_loads()) sum += load.dissipated_power(problem.mesh(), t, q, q_dot);
+    return sum;
+}
+
+/// The potential energy of the point loads added as types at (t, q) [J] (those that have one; at load factor 1).
+template <class Problem>
+typename Problem::scalar point_load_potential(const Problem& problem, typename Problem::scalar t,
+                                              const typename Problem::vector& q) {
+    constexpr int node_dofs = Problem::node_dofs;
+    problem.check_size(q, "q");
+    typename Problem::scalar sum = 0;
+    for (const auto& load : problem.point_loads())
+        sum += load.potential(t, q.template segment<node_dofs>(node_dofs * *problem.mesh().index_of(load.node_id())));
+    return sum;
 }
 
 /// Total mass of cable and point masses [kg].
