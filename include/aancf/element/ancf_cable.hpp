@@ -36,6 +36,7 @@
 #include <utility>
 #include <vector>
 
+#include "aancf/element/gauss_points.hpp"
 #include "aancf/element/quadrature.hpp"
 #include "aancf/element/shape_functions.hpp"
 #include "aancf/element/strain_measures.hpp"
@@ -43,93 +44,6 @@
 
 namespace aancf {
 
-/// Gauss points for the axial and the bending integral. Defaults 5 and 3: exact for the Green-Lagrange
-/// axial energy density of a cubic (degree 8 integrand needs 5 points), and the usual reduced choice for
-/// bending that established codes make.
-struct quadrature_orders {
-    int axial = 5;
-    int bending = 3;
-};
-
-namespace detail {
-/// A Gauss point on the unit element: weight w (summing to 1), and the shape derivatives with respect to
-/// xi of S1, S2/L, S3, S4/L (first) and their second derivatives. An element of length L scales them by
-/// (1/L, 1, 1/L, 1) and (1/L^2, 1/L, 1/L^2, 1/L) to get S_x and S_xx, and w by L.
-template <class Scalar>
-struct unit_gauss_point {
-    Scalar weight;
-    Eigen::Matrix<Scalar, 4, 1> d_xi, d_xi2;
-};
-
-/// The n-point table on the unit element, built once per order (gauss_points() scales it).
-template <class Scalar>
-const std::vector<unit_gauss_point<Scalar>>& unit_gauss_points(int order) {
-    static std::mutex mutex;
-    static std::array<std::unique_ptr<const std::vector<unit_gauss_point<Scalar>>>, 65> tables;
-    const std::lock_guard<std::mutex> lock(mutex);
-    auto& table = tables.at(static_cast<std::size_t>(order));
-    if (!table) {
-        const quadrature_rule<Scalar> rule = gauss_legendre_unit<Scalar>(order);
-        auto points = std::make_unique<std::vector<unit_gauss_point<Scalar>>>();
-        for (std::size_t i = 0; i < rule.size(); ++i) {
-            const auto s = hermite_shape<Scalar>(rule.points[i], Scalar(1));  // on L = 1: d/dx = d/dxi
-            points->push_back({rule.weights[i], s.dx, s.dxx});
-        }
-        table = std::move(points);
-    }
-    return *table;
-}
-
-/// A Gauss point of an element of length L: its weight times L, and S_k,x and S_k,xx there.
-template <class Scalar>
-struct gauss_point {
-    Scalar weight;
-    Eigen::Matrix<Scalar, 4, 1> dx, dxx;
-};
-template <class Scalar>
-using gauss_table = std::vector<gauss_point<Scalar>>;
-
-/// The unit table of `order` scaled to an element of `length`: w L, d_xi (1/L, 1, 1/L, 1), d_xi2 (1/L^2, 1/L,
-/// 1/L^2, 1/L).
-template <class Scalar>
-std::shared_ptr<const gauss_table<Scalar>> make_gauss_table(int order, Scalar length) {
-    const Scalar inverse = 1 / length;
-    Eigen::Matrix<Scalar, 4, 1> dx_scale, dxx_scale;
-    dx_scale << inverse, Scalar(1), inverse, Scalar(1);
-    dxx_scale << inverse * inverse, inverse, inverse * inverse, inverse;
-    auto table = std::make_shared<gauss_table<Scalar>>();
-    for (const auto& u : unit_gauss_points<Scalar>(order))
-        table->push_back({u.weight * length, u.d_xi.cwiseProduct(dx_scale), u.d_xi2.cwiseProduct(dxx_scale)});
-    return table;
-}
-
-/// The table of `order` for an element of `length` [m], shared by all elements of that order and (bit for bit)
-/// length while one of them holds it: a uniform mesh, and the halvings of an adaptive one, keep one table per
-/// length, so that the element holds two pointers and the points stay in cache (measured, reading them instead of
-/// scaling the unit table at every point takes 8 % off the planar element's forces). Thread-safe. A Scalar that is
-/// not a floating-point type (automatic differentiation) gets a table of its own.
-template <class Scalar>
-std::shared_ptr<const gauss_table<Scalar>> gauss_points(int order, Scalar length) {
-    if constexpr (!std::is_floating_point_v<Scalar>) {
-        return make_gauss_table(order, length);
-    } else {
-        using key = std::pair<int, Scalar>;
-        static std::mutex mutex;
-        static std::map<key, std::weak_ptr<const gauss_table<Scalar>>> tables;
-        static std::size_t prune_at = 64;
-        const std::lock_guard<std::mutex> lock(mutex);
-        auto& slot = tables[key(order, length)];
-        if (auto table = slot.lock()) return table;
-        std::shared_ptr<const gauss_table<Scalar>> table = make_gauss_table(order, length);
-        slot = table;
-        if (tables.size() >= prune_at) {  // forget the lengths no element has any more
-            for (auto it = tables.begin(); it != tables.end();) it = it->second.expired() ? tables.erase(it) : std::next(it);
-            prune_at = 2 * tables.size() + 64;
-        }
-        return table;
-    }
-}
-}  // namespace detail
 
 /// True if a measure's evaluation is vector-valued (the spatial curvature), i.e. has a `jacobian`.
 template <class Evaluation, class = void>
@@ -152,9 +66,6 @@ public:
     using space_vector = Eigen::Matrix<Scalar, Dim, 1>;  ///< a position, slope, force or gravity
     using element_vector = Eigen::Matrix<Scalar, dofs, 1>;
     using element_matrix = Eigen::Matrix<Scalar, dofs, dofs>;
-    using vector2 = space_vector;      ///< the planar names, kept (2 -> Dim, 8 -> 4 Dim)
-    using vector8 = element_vector;
-    using matrix8 = element_matrix;
     /// The curvature: a scalar in the plane, a vector in space.
     using curvature_type = std::conditional_t<Dim == 2, Scalar, space_vector>;
     /// The curvature the objective damping treats as straight, as an angle over the element: where both
@@ -182,7 +93,7 @@ public:
     quadrature_orders orders() const { return orders_; }
 
     /// Consistent mass matrix rho A L/420 [156 22L 54 -13L; ...] (x) I_Dim (THEORY.md section 1.2), exact.
-    matrix8 mass_matrix() const {
+    element_matrix mass_matrix() const {
         const Scalar L = length_;
         Eigen::Matrix<Scalar, 4, 4> m;
         m << 156, 22 * L, 54, -13 * L,          //
@@ -190,7 +101,7 @@ public:
             54, 13 * L, 156, -22 * L,            //
             -13 * L, -3 * L * L, -22 * L, 4 * L * L;
         m *= properties_.mass_per_length() * L / 420;
-        matrix8 M = matrix8::Zero();
+        element_matrix M = element_matrix::Zero();
         for (int i = 0; i < 4; ++i)
             for (int j = 0; j < 4; ++j)
                 for (int d = 0; d < Dim; ++d) M(Dim * i + d, Dim * j + d) = m(i, j);
@@ -198,10 +109,10 @@ public:
     }
 
     /// Gravity force Q_g = rho A L [1/2, L/12, 1/2, -L/12] (x) g, g in m/s^2.
-    vector8 gravity_force(const space_vector& g) const {
+    element_vector gravity_force(const space_vector& g) const {
         const Scalar mass = properties_.mass_per_length() * length_;
         const Scalar weights[4] = {Scalar(0.5), length_ / 12, Scalar(0.5), -length_ / 12};
-        vector8 Q;
+        element_vector Q;
         for (int k = 0; k < 4; ++k) Q.template segment<Dim>(Dim * k) = mass * weights[k] * g;
         return Q;
     }
@@ -270,7 +181,7 @@ public:
     /// Kinetic energy T = 1/2 e_dot^T M e_dot [J].
     template <class E>
     Scalar kinetic_energy(const E& e_dot) const {
-        const vector8 v = e_dot;
+        const element_vector v = e_dot;
         return v.dot(mass_matrix() * v) / 2;
     }
 
@@ -289,7 +200,7 @@ public:
     /// Q = Q_e + Q_d, the elastic and Kelvin-Voigt forces (gravity is separate: gravity_force). With
     /// damping_power, also -e_dot^T Q_d (as damping_power(), at the same points, in the same pass) [W].
     template <class E, class V>
-    void internal_forces(const E& e, const V& e_dot, vector8& Q, Scalar* damping_power = nullptr) const {
+    void internal_forces(const E& e, const V& e_dot, element_vector& Q, Scalar* damping_power = nullptr) const {
         Q.setZero();
         if (damping_power) *damping_power = 0;
         accumulate<AxialStrain, false>(*axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
@@ -301,7 +212,7 @@ public:
 
     /// Q = Q_e + Q_d and the exact tangents K = -dQ/de, D = -dQ/de_dot.
     template <class E, class V>
-    void internal_forces_and_tangents(const E& e, const V& e_dot, vector8& Q, matrix8& K, matrix8& D) const {
+    void internal_forces_and_tangents(const E& e, const V& e_dot, element_vector& Q, element_matrix& K, element_matrix& D) const {
         Q.setZero();
         K.setZero();
         D.setZero();
@@ -315,8 +226,8 @@ public:
     /// Q = Q_e + Q_d and the combination A = c_D D + c_K K in one pass (what an implicit integrator's
     /// iteration matrix needs; cheaper than forming K and D apart); damping_power as in internal_forces().
     template <class E, class V>
-    void internal_forces_and_combined_tangent(const E& e, const V& e_dot, Scalar c_D, Scalar c_K, vector8& Q,
-                                              matrix8& A, Scalar* damping_power = nullptr) const {
+    void internal_forces_and_combined_tangent(const E& e, const V& e_dot, Scalar c_D, Scalar c_K, element_vector& Q,
+                                              element_matrix& A, Scalar* damping_power = nullptr) const {
         forces_and_combined<false>(e, e_dot, c_D, c_K, Q, A, damping_power);
     }
 
@@ -326,14 +237,14 @@ public:
     /// turning of P_delta (docs/SPATIAL.md sections 2 and 5), bounded by 2 |kappa_dot|/delta; without it Newton
     /// converged slowly on a cable moving through a straight state (measured on S2).
     template <class E, class V>
-    void internal_forces_and_symmetric_tangent(const E& e, const V& e_dot, Scalar c_D, Scalar c_K, vector8& Q,
-                                               matrix8& A, Scalar* damping_power = nullptr) const {
+    void internal_forces_and_symmetric_tangent(const E& e, const V& e_dot, Scalar c_D, Scalar c_K, element_vector& Q,
+                                               element_matrix& A, Scalar* damping_power = nullptr) const {
         forces_and_combined<true>(e, e_dot, c_D, c_K, Q, A, damping_power);
     }
 
 private:
     template <bool Symmetric, class E, class V>
-    void forces_and_combined(const E& e, const V& e_dot, Scalar c_D, Scalar c_K, vector8& Q, matrix8& A,
+    void forces_and_combined(const E& e, const V& e_dot, Scalar c_D, Scalar c_K, element_vector& Q, element_matrix& A,
                              Scalar* damping_power) const {
         Q.setZero();
         A.setZero();
@@ -360,7 +271,7 @@ private:
     static constexpr int variables_of = Measure::arity / 2 * Dim;
     template <class E>
     EIGEN_ALWAYS_INLINE static nodal_matrix as_nodal_matrix(const E& e) {
-        const vector8 v = e;
+        const element_vector v = e;
         return Eigen::Map<const nodal_matrix>(v.data());
     }
 
@@ -427,7 +338,7 @@ private:
     /// Kronecker structure: block (k, l) = sum_{alpha,beta} P_alpha,k P_beta,l M_alpha,beta (Dim x Dim blocks).
     /// With UpperOnly (M symmetric), only the Dim x Dim blocks (k, l), k <= l, which hold the upper triangle.
     template <int N, bool UpperOnly = false>
-    static void add_expanded(const point& p, const Eigen::Matrix<Scalar, N, N>& M, matrix8& out) {
+    static void add_expanded(const point& p, const Eigen::Matrix<Scalar, N, N>& M, element_matrix& out) {
         using block = Eigen::Matrix<Scalar, Dim, Dim>;
         for (int l = 0; l < 4; ++l) {
             block column_a = p.dx(l) * M.template topLeftCorner<Dim, Dim>();
@@ -490,7 +401,7 @@ private:
     /// Arguments as accumulate().
     template <class Measure, bool WithTangents, bool Symmetric, class E, class V>
     void accumulate_vector(const point_table& points, Scalar stiffness, Scalar damping, const E& e_vector,
-                           const V& e_dot_vector, vector8& Q, matrix8* K, matrix8* D, Scalar c_D, Scalar c_K,
+                           const V& e_dot_vector, element_vector& Q, element_matrix* K, element_matrix* D, Scalar c_D, Scalar c_K,
                            Scalar* power) const {
         constexpr int n = variables_of<Measure>;
         static_assert(n == 6, "accumulate_vector: the spatial curvature has the 6 variables (r_x, r_xx)");
@@ -556,7 +467,7 @@ private:
     /// symmetric part of c_K K + c_D D: sym(g (g + C H x_dot)^T) = g g^T + C (g v^T + v g^T)/2, v = H x_dot.
     template <class Measure, bool WithTangents, bool Symmetric = false, class E, class V>
     void accumulate(const point_table& points, Scalar stiffness, Scalar damping, const E& e_vector,
-                    const V& e_dot_vector, vector8& Q, matrix8* K, matrix8* D, Scalar c_D = 0, Scalar c_K = 1,
+                    const V& e_dot_vector, element_vector& Q, element_matrix* K, element_matrix* D, Scalar c_D = 0, Scalar c_K = 1,
                     Scalar* power = nullptr) const {
         if constexpr (vector_valued<Measure>) {
             accumulate_vector<Measure, WithTangents, Symmetric>(points, stiffness, damping, e_vector, e_dot_vector, Q,
@@ -571,7 +482,7 @@ private:
     /// accumulate() for a scalar measure (the axial strain, the planar curvature).
     template <class Measure, bool WithTangents, bool Symmetric, class E, class V>
     void accumulate_scalar(const point_table& points, Scalar stiffness, Scalar damping, const E& e_vector,
-                           const V& e_dot_vector, vector8& Q, matrix8* K, matrix8* D, Scalar c_D, Scalar c_K,
+                           const V& e_dot_vector, element_vector& Q, element_matrix* K, element_matrix* D, Scalar c_D, Scalar c_K,
                            Scalar* power) const {
         constexpr int n = variables_of<Measure>;
         const nodal_matrix e = as_nodal_matrix(e_vector), e_dot = as_nodal_matrix(e_dot_vector);
