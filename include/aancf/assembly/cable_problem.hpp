@@ -63,8 +63,8 @@ namespace aancf {
 template <class Element = ancf_cable_element<double>>
 class cable_problem {
     static_assert(detail::is_cable_element<Element>::value,
-                  "cable_problem<Element>: Element must provide what ancf_cable_element does (scalar_type, vector8, "
-                  "matrix8, Element(length, cable_properties, quadrature_orders), mass_matrix(), gravity_force(g), "
+                  "cable_problem<Element>: Element must provide what ancf_cable_element does (scalar_type, element_vector, "
+                  "element_matrix, Element(length, cable_properties, quadrature_orders), mass_matrix(), gravity_force(g), "
                   "internal_forces(e, e_dot, Q), internal_forces_and_combined_tangent(e, e_dot, c_D, c_K, Q, A), "
                   "strain_energy(e), damping_power(e, e_dot), position/slope/curvature/axial_strain_at(e, x), "
                   "bending_angle(e)); see the list in assembly/cable_element.hpp");
@@ -79,7 +79,6 @@ public:
     static constexpr int element_dofs = 4 * dim;  ///< two nodes
     /// A position, slope, force or gravity vector (2 or 3 components).
     using space_vector = Eigen::Matrix<scalar, dim, 1>;
-    using vector2 = space_vector;  ///< the planar name, kept
     using point_force_type = point_force<scalar, dim>;
     using distributed_load_type = distributed_load<scalar, dim>;
     using sparse_matrix = Eigen::SparseMatrix<scalar>;
@@ -90,7 +89,7 @@ public:
     /// A cable on `mesh` with uniform `properties`; gravity [m/s^2], a vector, none by default (a program
     /// sets it from its input, e.g. {0, -9.81}; set_gravity() changes it later).
     cable_problem(line_mesh<scalar> mesh, const cable_properties<scalar>& properties, quadrature_orders orders = {},
-                  const vector2& gravity = vector2::Zero())
+                  const space_vector& gravity = space_vector::Zero())
         : mesh_(std::move(mesh)), properties_(properties), orders_(orders) {
         properties_.validate();
         check_gravity(gravity);
@@ -99,7 +98,7 @@ public:
     }
 
     /// Sets the gravitational acceleration [m/s^2] (each component finite); rebuilds the gravity force.
-    void set_gravity(const vector2& gravity) {
+    void set_gravity(const space_vector& gravity) {
         check_gravity(gravity);
         gravity_ = gravity;
         rebuild();
@@ -109,7 +108,7 @@ public:
     const line_mesh<scalar>& mesh() const { return mesh_; }
     const cable_properties<scalar>& properties() const { return properties_; }
     quadrature_orders orders() const { return orders_; }
-    const vector2& gravity() const { return gravity_; }
+    const space_vector& gravity() const { return gravity_; }
     /// Gravity on the cable as a line load (loads/gravity.hpp; the point masses' weights are theirs).
     gravity_load<scalar, dim> gravity_on_cable() const { return {gravity_, properties_.mass_per_length()}; }
     const std::vector<Element>& elements() const { return elements_; }
@@ -238,8 +237,8 @@ public:
     }
 
     /// The straight, unstretched configuration r(s) = origin + s d (d normalised), r_x = d.
-    vector straight_configuration(const vector2& origin, const vector2& direction) const {
-        const vector2 d = direction.normalized();
+    vector straight_configuration(const space_vector& origin, const space_vector& direction) const {
+        const space_vector d = direction.normalized();
         vector q(dofs());
         for (std::size_t j = 0; j < mesh_.node_count(); ++j) {
             q.template segment<dim>(node_dofs * j) = origin + mesh_.node_at(j).s * d;
@@ -250,12 +249,12 @@ public:
 
     // --- the configuration at a material coordinate, a node, the tip --------------------------------
     /// r(s) at material coordinate s in [0, length] [m].
-    vector2 position(const vector& q, scalar s) const {
+    space_vector position(const vector& q, scalar s) const {
         const auto [i, x] = locate(s);
         return elements_[i].position(q.template segment<element_dofs>(node_dofs * i), x);
     }
     /// r_x(s), the slope [-] (its length is the stretch).
-    vector2 slope(const vector& q, scalar s) const {
+    space_vector slope(const vector& q, scalar s) const {
         const auto [i, x] = locate(s);
         return elements_[i].slope(q.template segment<element_dofs>(node_dofs * i), x);
     }
@@ -276,12 +275,12 @@ public:
         return properties_.bending_stiffness() * curvature(q, s);
     }
     /// Position of the node with this id [m]; throws std::invalid_argument if it is not in the mesh.
-    vector2 node_position(const vector& q, std::size_t node_id) const {
+    space_vector node_position(const vector& q, std::size_t node_id) const {
         check_size(q, "q");
         return q.template segment<dim>(node_dofs * node_index_or_throw(node_id, "node_position"));
     }
     /// Slope of the node with this id.
-    vector2 node_slope(const vector& q, std::size_t node_id) const {
+    space_vector node_slope(const vector& q, std::size_t node_id) const {
         check_size(q, "q");
         return q.template segment<dim>(node_dofs * node_index_or_throw(node_id, "node_slope") + dim);
     }
@@ -299,7 +298,7 @@ public:
                                     std::to_string(mesh_.node_count() - 1) + "]");
     }
     /// Position of the end node (the tip) [m].
-    vector2 tip_position(const vector& q) const { return node_position(q, end_node_id()); }
+    space_vector tip_position(const vector& q) const { return node_position(q, end_node_id()); }
 
     // --- the problem interface -------------------------------------------------------------------
     Eigen::Index dofs() const { return static_cast<Eigen::Index>(node_dofs * mesh_.node_count()); }
@@ -430,7 +429,7 @@ private:
         return {i, s - mesh_.element_start(i)};
     }
 
-    static void check_gravity(const vector2& g) {
+    static void check_gravity(const space_vector& g) {
         require_parameter(is_finite(g(0)), "cable_problem", "gravity x", "finite", g(0), "m/s^2");
         require_parameter(is_finite(g(1)), "cable_problem", "gravity y", "finite", g(1), "m/s^2");
         if constexpr (dim == 3) require_parameter(is_finite(g(2)), "cable_problem", "gravity z", "finite", g(2), "m/s^2");
@@ -447,7 +446,7 @@ private:
     }
     /// A += c_M M in a chain pattern (whole or upper).
     void add_mass(scalar c_M, sparse_matrix& A) const {
-        assembler_.template add_element_masses<typename Element::matrix8>(c_M, A.nonZeros() == upper_nonzeros(), A);
+        assembler_.template add_element_masses<typename Element::element_matrix>(c_M, A.nonZeros() == upper_nonzeros(), A);
         add_point_masses(c_M, A);
     }
 
@@ -470,7 +469,7 @@ private:
     line_mesh<scalar> mesh_;
     cable_properties<scalar> properties_;
     quadrature_orders orders_;
-    vector2 gravity_;
+    space_vector gravity_;
     std::vector<node_constraint<scalar>> constraints_;
     std::vector<point_mass<scalar>> point_masses_;
     loads_type loads_;  ///< the external loads (but the point masses' mass) and their caches per mesh
@@ -491,7 +490,7 @@ void cable_problem<Element>::forces(scalar t, const vector& q, const vector& q_d
     check_size(q, "q");
     check_size(q_dot, "q_dot");
     loads_.forces(mesh_, load_factor_, t, q, q_dot, Q);
-    typename Element::vector8 Qe;
+    typename Element::element_vector Qe;
     scalar power = 0, element_power = 0;
     for (std::size_t i = 0; i < elements_.size(); ++i) {
         elements_[i].internal_forces(q.template segment<element_dofs>(node_dofs * i), q_dot.template segment<element_dofs>(node_dofs * i), Qe,
@@ -514,8 +513,8 @@ void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector&
         throw std::invalid_argument("cable_problem: iteration matrix does not have the current pattern");
     loads_.forces(mesh_, load_factor_, t, q, q_dot, Q);
     std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), scalar(0));
-    typename Element::vector8 Qe;
-    typename Element::matrix8 Ae;
+    typename Element::element_vector Qe;
+    typename Element::element_matrix Ae;
     scalar power = 0, element_power = 0;
     for (std::size_t i = 0; i < elements_.size(); ++i) {
         const auto e = q.template segment<element_dofs>(node_dofs * i);

@@ -12,7 +12,7 @@
 #include "aancf/element/quadrature.hpp"
 #include "aancf/element/shape_functions.hpp"
 #include "aancf/loads/line_load.hpp"
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 #include "aancf/model/time_function.hpp"
 
 namespace aancf {

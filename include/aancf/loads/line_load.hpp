@@ -156,7 +156,7 @@ struct has_reference_force<
     L, Element,
     std::void_t<decltype(std::declval<const L&>().add_reference_force(
         std::declval<const Element&>(), std::declval<typename Element::scalar_type>(),
-        std::declval<typename Element::scalar_type>(), std::declval<typename Element::vector8&>()))>> : std::true_type {};
+        std::declval<typename Element::scalar_type>(), std::declval<typename Element::element_vector&>()))>> : std::true_type {};
 
 template <class L, class S, class = void>
 struct has_time_factor : std::false_type {};

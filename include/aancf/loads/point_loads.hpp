@@ -25,7 +25,7 @@
 #include <functional>
 
 #include "aancf/loads/point_load.hpp"
-#include "aancf/model/cable_properties.hpp"
+#include "aancf/validation.hpp"
 #include "aancf/model/time_function.hpp"
 
 namespace aancf {
