@@ -69,7 +69,7 @@ struct mesh_options {
 
     bool adaptive() const { return mesh == "adaptive"; }
 
-    /// The most elements the run can have (for the memory estimate of run_size.hpp).
+    /// The most elements the run can have (for the memory estimate of run_size, program_options.hpp).
     double largest_element_count() const {
         return adaptive() ? std::max(double(elements), double(max_elements)) : double(elements);
     }

@@ -1,7 +1,7 @@
 #pragma once
 /// @file run_loop.hpp
 /// The run loop of the programs, compiled once for every element type in the static library
-/// aancf_program_runs (run_loop_elements.cpp) and shared by all programs: a program's own code only turns
+/// aancf_program_runs (run_loop_elements.cpp, run_loop_spatial_elements.cpp) and shared by all programs: a program's own code only turns
 /// its model into a model_interface (the two functions that depend on the element type).
 ///
 ///     aancf_program::model_interface<Element> model{"falling_cable", make_problem, initial_state};
@@ -53,7 +53,7 @@ struct model_interface {
 /// Runs the model into `folder` (report: the run.json written at the start) on the mesh the options
 /// select; never throws for a failed run: the summary says what happened, and run.json too (a run that
 /// fails while it starts up included). Defined in run_loop_impl.hpp,
-/// instantiated for the element types of with_element_type() in run_loop_elements.cpp.
+/// instantiated for the element types of with_element_type() in run_loop_elements.cpp (planar) and run_loop_spatial_elements.cpp (spatial).
 template <class Element>
 run_summary run_with(const model_interface<Element>& model, const program_parameters& p, const run_folder& folder,
                      nlohmann::json report);

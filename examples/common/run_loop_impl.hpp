@@ -1,6 +1,6 @@
 #pragma once
 /// @file run_loop_impl.hpp
-/// The definition of run_with() (run_loop.hpp): included only by run_loop_elements.cpp, which instantiates
+/// The definition of run_with() (run_loop.hpp): included only by run_loop_elements.cpp and run_loop_spatial_elements.cpp, which instantiate
 /// it for every element type. It integrates with HHT-alpha (THEORY.md section 3) and passes every step
 /// and every output time to the observers that write the files listed in program.hpp, the checkpoints,
 /// the progress display and run.json.
