@@ -122,9 +122,10 @@ case_definition falling_case(bool quick) {
     for (int n : quick ? std::vector<int>{6, 12, 24, 36} : std::vector<int>{6, 12, 18, 24, 36, 48, 72})
         c.runs.push_back({"uniform " + std::to_string(n), "uniform", uniform(n)});
     for (auto [n, r] : quick ? std::vector<std::pair<int, double>>{{14, 1.1}}
-                             : std::vector<std::pair<int, double>>{{14, 1.05}, {14, 1.1}, {14, 1.15}, {20, 1.05},
-                                                                   {20, 1.1}, {24, 1.05}})
-        c.runs.push_back({"graded " + std::to_string(n) + " x" + std::to_string(r).substr(0, 4), "graded", graded(n, r)});
+                             : std::vector<std::pair<int, double>>{
+                                   {14, 1.05}, {14, 1.1}, {14, 1.15}, {20, 1.05}, {20, 1.1}, {24, 1.05}})
+        c.runs.push_back(
+            {"graded " + std::to_string(n) + " x" + std::to_string(r).substr(0, 4), "graded", graded(n, r)});
     c.runs.push_back({"paper AANCF, plain merge", "paper", paper(6, "plain")});
     c.runs.push_back({"paper AANCF, continuity merge", "paper", paper(6, "continuity")});
     aancf::recommended_adaptivity recommended{1, dt};
@@ -189,7 +190,6 @@ double equivalent_uniform(const std::vector<std::pair<double, double>>& uniform_
     return std::nan("");
 }
 
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -246,7 +246,7 @@ int main(int argc, char** argv) {
                 walls[k].push_back(result.wall_time);
             }
 
-        std::vector<std::pair<double, double>> uniform_runs;  // (elements, error)
+        std::vector<std::pair<double, double>> uniform_runs;        // (elements, error)
         std::map<int, std::pair<double, double>> uniform_by_count;  // elements -> (error, wall)
         for (std::size_t k = 0; k < c.runs.size(); ++k)
             if (c.runs[k].family == "uniform") {
@@ -257,20 +257,21 @@ int main(int argc, char** argv) {
 
         table << "## " << c.name << "\n\nReference: uniform " << c.reference_elements << " at dt = " << c.reference_dt
               << " s (uniform " << c.reference_elements / 2 << " differs from it by " << number(reference_check, 2)
-              << " m). Error: the largest distance over the output times of the probes (" ;
+              << " m). Error: the largest distance over the output times of the probes (";
         for (std::size_t p = 0; p < c.model.probes.size(); ++p) table << (p ? ", " : "") << "s = " << c.model.probes[p];
         table << " m) to the reference. Wall time: integration alone, median of " << repeats
               << " interleaved runs.\n\n";
-        table << "| run | time-averaged elements | max | error [m] | wall [s] | equivalent uniform | elements / equivalent "
+        table << "| run | time-averaged elements | max | error [m] | wall [s] | equivalent uniform | elements / "
+                 "equivalent "
                  "| changes | check share |\n|---|---|---|---|---|---|---|---|---|\n";
         for (std::size_t k = 0; k < c.runs.size(); ++k) {
             const auto& r = results[k];
             const double error = max_distance(r, reference), wall = median(walls[k]);
             const double equivalent = equivalent_uniform(uniform_runs, error);
             const double check_share = r.wall_time > 0 ? r.check_time / r.wall_time : 0.0;
-            csv << c.name << ',' << '"' << c.runs[k].name << '"' << ',' << c.runs[k].family << ',' << c.runs[k].tolerance
-                << ',' << r.average_elements << ',' << r.max_elements << ',' << r.final_elements << ',' << error << ','
-                << wall << ',' << *std::min_element(walls[k].begin(), walls[k].end()) << ','
+            csv << c.name << ',' << '"' << c.runs[k].name << '"' << ',' << c.runs[k].family << ','
+                << c.runs[k].tolerance << ',' << r.average_elements << ',' << r.max_elements << ',' << r.final_elements
+                << ',' << error << ',' << wall << ',' << *std::min_element(walls[k].begin(), walls[k].end()) << ','
                 << *std::max_element(walls[k].begin(), walls[k].end()) << ',' << check_share << ',' << r.mesh_changes
                 << ',' << r.rejected_steps << ',' << equivalent << '\n';
             table << "| " << c.runs[k].name << " | " << number(r.average_elements) << " | " << r.max_elements << " | "
@@ -290,8 +291,8 @@ int main(int argc, char** argv) {
             if (found == uniform_by_count.end()) continue;
             const auto [target_error, target_wall] = found->second;
             const double time_ratio_goal = t == 0 ? c.target_time_ratio_first : c.target_time_ratio_second;
-            const double element_ratio_goal = c.target_elements_ratio > 0 ? c.target_elements_ratio
-                                                                          : (t == 0 ? 14.0 / 24 : 20.0 / 36);
+            const double element_ratio_goal =
+                c.target_elements_ratio > 0 ? c.target_elements_ratio : (t == 0 ? 14.0 / 24 : 20.0 / 36);
             std::size_t best = c.runs.size();
             for (std::size_t k = 0; k < c.runs.size(); ++k) {
                 if (c.runs[k].family != "recommended") continue;
@@ -305,18 +306,19 @@ int main(int argc, char** argv) {
             const double elements_ratio = results[best].average_elements / n;
             const double time_ratio = median(walls[best]) / target_wall;
             const bool met = elements_ratio <= element_ratio_goal && time_ratio <= time_ratio_goal;
-            table << "| uniform " << n << " (<= " << number(element_ratio_goal, 2) << "x elements, <= " << time_ratio_goal
-                  << "x time) | " << number(target_error) << " | " << c.runs[best].name << " | "
-                  << number(results[best].average_elements) << " | " << number(elements_ratio) << " | "
-                  << number(median(walls[best])) << " | " << number(time_ratio) << " | " << (met ? "yes" : "no")
-                  << " |\n";
+            table << "| uniform " << n << " (<= " << number(element_ratio_goal, 2)
+                  << "x elements, <= " << time_ratio_goal << "x time) | " << number(target_error) << " | "
+                  << c.runs[best].name << " | " << number(results[best].average_elements) << " | "
+                  << number(elements_ratio) << " | " << number(median(walls[best])) << " | " << number(time_ratio)
+                  << " | " << (met ? "yes" : "no") << " |\n";
         }
         table << '\n';
     }
     csv.close();
     table.close();
     std::cout << "accuracy_per_cost: " << out << "/accuracy_per_cost.csv and accuracy_per_cost.md" << std::endl;
-    const std::filesystem::path script = std::filesystem::path(AANCF_SOURCE_DIR) / "bench" / "plot_accuracy_per_cost.py";
+    const std::filesystem::path script =
+        std::filesystem::path(AANCF_SOURCE_DIR) / "bench" / "plot_accuracy_per_cost.py";
     if (std::filesystem::exists("/usr/bin/python3") && std::filesystem::exists(script)) {
         const std::string command = "/usr/bin/python3 '" + script.string() + "' '" + out + "'";
         if (std::system(command.c_str()) != 0) std::cerr << "accuracy_per_cost: the plot script failed\n";

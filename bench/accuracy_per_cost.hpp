@@ -63,21 +63,21 @@ struct model_parameters {
 struct run_configuration {
     std::string mesh = "uniform";  ///< uniform | graded | adaptive
     int elements = 6;
-    double grading = 1;            ///< graded: ratio of consecutive element lengths away from s = 0
-    std::string estimator = "bending-angle";  ///< bending-angle | curvature-jump | recovery
-    std::string marker = "threshold";         ///< threshold | tolerance | fraction
-    double divide_above = 0.6, merge_below = 0.25;  ///< threshold marker (the paper's phi_max, phi_min)
-    double tolerance = 1e-3;         ///< tolerance and fraction markers
-    double coarsening_margin = 4;    ///< tolerance marker
+    double grading = 1;                              ///< graded: ratio of consecutive element lengths away from s = 0
+    std::string estimator = "bending-angle";         ///< bending-angle | curvature-jump | recovery
+    std::string marker = "threshold";                ///< threshold | tolerance | fraction
+    double divide_above = 0.6, merge_below = 0.25;   ///< threshold marker (the paper's phi_max, phi_min)
+    double tolerance = 1e-3;                         ///< tolerance and fraction markers
+    double coarsening_margin = 4;                    ///< tolerance marker
     double fraction = 0.5, coarsen_fraction = 0.01;  ///< fraction marker
-    double look_ahead = 0;           ///< [s]
+    double look_ahead = 0;                           ///< [s]
     double switch_time = -1;
     int switch_kind = 0;
     std::string norm = "displacement";
     int initial_passes = 0;
     /// mesh "adaptive" with a preset: aancf::recommended_adaptivity (its dt is the run's), not the fields above
-    std::optional<aancf::recommended_adaptivity> preset;          ///< adapt_initial_mesh passes before the first step
-    std::string merge = "plain";     ///< plain | continuity
+    std::optional<aancf::recommended_adaptivity> preset;  ///< adapt_initial_mesh passes before the first step
+    std::string merge = "plain";                          ///< plain | continuity
     double delta0 = 1e-4, delta1 = 1e-2;
     aancf::adaptation_rules rules = paper_rules();
 
@@ -89,17 +89,17 @@ struct run_configuration {
 };
 
 struct run_result {
-    std::vector<double> times;                      ///< output times [s]
-    std::vector<std::vector<vector2>> positions;    ///< positions[k][p]: probe p at times[k] [m]
-    std::vector<std::size_t> elements_at;           ///< element count at times[k]
-    std::vector<std::vector<double>> nodes_at;      ///< node coordinates at times[k] (with keep_meshes)
-    double average_elements = 0;                    ///< time average of the element count
+    std::vector<double> times;                    ///< output times [s]
+    std::vector<std::vector<vector2>> positions;  ///< positions[k][p]: probe p at times[k] [m]
+    std::vector<std::size_t> elements_at;         ///< element count at times[k]
+    std::vector<std::vector<double>> nodes_at;    ///< node coordinates at times[k] (with keep_meshes)
+    double average_elements = 0;                  ///< time average of the element count
     std::size_t max_elements = 0, final_elements = 0;
-    double wall_time = 0;                           ///< integration alone [s]
-    double check_time = 0;                          ///< of which in adaptivity checks [s]
+    double wall_time = 0;   ///< integration alone [s]
+    double check_time = 0;  ///< of which in adaptivity checks [s]
     std::size_t steps = 0, rejected_steps = 0, mesh_changes = 0, checks = 0;
     std::size_t newton_iterations = 0, factorizations = 0, force_evaluations = 0;
-    double min_element = 0;                         ///< shortest element ever [m]
+    double min_element = 0;  ///< shortest element ever [m]
 };
 
 /// The position of material point s on the current mesh.
@@ -114,7 +114,7 @@ vector2 position_at(const Problem& problem, const Eigen::VectorXd& q, double s) 
 /// The hook of a fixed mesh; for a study of when the error is made it can change the mesh once, at
 /// switch_time, dividing every element (switch_kind +1) or merging pairs (-1).
 struct fixed_mesh_hook {
-    double switch_time = -1;                   ///< >= 0: at this time divide (+1) or merge (-1) every element once
+    double switch_time = -1;  ///< >= 0: at this time divide (+1) or merge (-1) every element once
     int switch_kind = 0;
     template <class Simulation>
     bool operator()(Simulation& sim) {
@@ -123,8 +123,10 @@ struct fixed_mesh_hook {
             aancf::adaptation_marks marks;
             const std::size_t n = sim.problem().mesh().element_count();
             for (std::size_t i = 0; i < n; ++i)
-                if (switch_kind > 0) marks.divide.push_back(i);
-                else if (i % 2 == 0 && i + 1 < n) marks.merge.push_back(i);
+                if (switch_kind > 0)
+                    marks.divide.push_back(i);
+                else if (i % 2 == 0 && i + 1 < n)
+                    marks.merge.push_back(i);
             auto& st = sim.mutable_state();
             aancf::apply_marks(sim.problem(), st.q, st.q_dot, st.q_ddot, marks);
             return true;
@@ -143,8 +145,10 @@ inline aancf::estimate_norm norm_named(const std::string& name) {
 template <class Problem>
 aancf::any_estimator<Problem> make_estimator(const run_configuration& c) {
     if (c.estimator == "bending-angle") return aancf::look_ahead(aancf::bending_angle_estimator{}, c.look_ahead);
-    if (c.estimator == "curvature-jump") return aancf::look_ahead(aancf::curvature_jump_estimator{norm_named(c.norm)}, c.look_ahead);
-    if (c.estimator == "recovery") return aancf::look_ahead(aancf::recovery_estimator{norm_named(c.norm)}, c.look_ahead);
+    if (c.estimator == "curvature-jump")
+        return aancf::look_ahead(aancf::curvature_jump_estimator{norm_named(c.norm)}, c.look_ahead);
+    if (c.estimator == "recovery")
+        return aancf::look_ahead(aancf::recovery_estimator{norm_named(c.norm)}, c.look_ahead);
     throw std::invalid_argument("unknown estimator " + c.estimator);
 }
 
@@ -187,7 +191,8 @@ run_result run_with(const model_parameters& m, const run_configuration& c) {
         element_time += double(mesh.element_count()) * (s.state().t - last_t);
         last_t = s.state().t;
         out.max_elements = std::max(out.max_elements, mesh.element_count());
-        for (std::size_t i = 0; i < mesh.element_count(); ++i) out.min_element = std::min(out.min_element, mesh.element_length(i));
+        for (std::size_t i = 0; i < mesh.element_count(); ++i)
+            out.min_element = std::min(out.min_element, mesh.element_length(i));
     };
     auto record = [&]() {
         out.times.push_back(sim.state().t);

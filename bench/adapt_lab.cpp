@@ -82,7 +82,8 @@ int main(int argc, char** argv) {
     app.add_option("--mesh-trace", mesh_trace, "write t and the node coordinates per output time");
     app.add_option("--dense-probes", dense, "probe N + 1 equally spaced points (with --trace: dump positions)");
     CLI11_PARSE(app, argc, argv);
-    c.rules.divide_at = divide_at == "equidistribute" ? aancf::divide_point::equidistribute : aancf::divide_point::midpoint;
+    c.rules.divide_at =
+        divide_at == "equidistribute" ? aancf::divide_point::equidistribute : aancf::divide_point::midpoint;
     model_parameters m = model == "falling" ? model_parameters::falling_cable() : model_parameters::taut_pulse();
     if (dt > 0) m.program.integrator.dt = dt;
     if (damping >= 0) m.program.cable.damping = damping;
@@ -128,7 +129,7 @@ int main(int argc, char** argv) {
     std::cout.precision(4);
     std::cout << "error " << max_distance(r, reference) << " avg " << r.average_elements << " max " << r.max_elements
               << " final " << r.final_elements << " newton " << r.newton_iterations << " fact " << r.factorizations
-              << " forces " << r.force_evaluations << " wall " << r.wall_time << " check " << r.check_time << " changes "
-              << r.mesh_changes << " checks " << r.checks << " rejected " << r.rejected_steps << " hmin " << r.min_element
-              << '\n';
+              << " forces " << r.force_evaluations << " wall " << r.wall_time << " check " << r.check_time
+              << " changes " << r.mesh_changes << " checks " << r.checks << " rejected " << r.rejected_steps << " hmin "
+              << r.min_element << '\n';
 }

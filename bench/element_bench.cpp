@@ -25,7 +25,6 @@
 
 using ad_scalar = Eigen::AutoDiffScalar<Eigen::Matrix<double, 8, 1>>;
 
-
 namespace {
 
 using vec8 = Eigen::Matrix<double, 8, 1>;
@@ -170,9 +169,10 @@ int main(int argc, char** argv) {
     }
     const states s = make_states(batch);
     const auto orders = aancf::quadrature_orders{};
-    std::printf("ANCF cable element, L = %g m, quadrature %d axial / %d bending points; median of %d batches of %d"
-                " states, ns per element\n",
-                element_length, orders.axial, orders.bending, repeats, batch);
+    std::printf(
+        "ANCF cable element, L = %g m, quadrature %d axial / %d bending points; median of %d batches of %d"
+        " states, ns per element\n",
+        element_length, orders.axial, orders.bending, repeats, batch);
 #ifndef NDEBUG
     std::printf("(built without NDEBUG: Eigen's assertions are on, the timings are pessimistic)\n");
 #endif
@@ -197,7 +197,8 @@ int main(int argc, char** argv) {
            run<engineering_strain, geometric_curvature>(s, repeats, checksum));
     report(engineering_strain::name, material_curvature::name,
            run<engineering_strain, material_curvature>(s, repeats, checksum));
-    std::printf("AD/K+D: the AD tangent gives Q and K only (D would need a second sweep), the analytic one Q, K and D\n");
+    std::printf(
+        "AD/K+D: the AD tangent gives Q and K only (D would need a second sweep), the analytic one Q, K and D\n");
     std::printf("checksum %.17g\n", checksum);
     if (!agree) {
         std::fprintf(stderr, "error: the AD and the analytic tangents differ by more than 1e-12\n");

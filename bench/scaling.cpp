@@ -58,8 +58,7 @@ template <class Solver>
 result run(const std::string& cable_kind, int elements, int steps) {
     const double length = cable_kind == "refined" ? 3.0 : elements * (3.0 / 36);
     const auto section = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
-    aancf::cable_problem<> cable(aancf::line_mesh<double>(length, elements), section, {},
-                                 Eigen::Vector2d(0, -9.81));
+    aancf::cable_problem<> cable(aancf::line_mesh<double>(length, elements), section, {}, Eigen::Vector2d(0, -9.81));
     cable.add_constraint(aancf::clamped_node<double>(cable.mesh().node_at(0).id, {0, 0}, {1, 0}));
     aancf::hht_index3<Solver> stepper;
     aancf::dynamic_state<double> state;
@@ -155,8 +154,10 @@ int main(int argc, char** argv) {
         csv << "cable,elements,element_length,steps,seconds,us_per_step_per_element,newton_per_step,"
                "factorizations_per_step,rejected_steps,fallbacks,peak_rss_kib,bytes_per_element,tip_x,tip_y,"
                "us_per_newton_per_element\n";
-        std::printf("scaling: %d steps of 2.5e-4 s after the first, every size (small ones repeated to 2e5 element-steps,"
-                    " median), solver %s, each size in its own process\n", steps, solver.c_str());
+        std::printf(
+            "scaling: %d steps of 2.5e-4 s after the first, every size (small ones repeated to 2e5 element-steps,"
+            " median), solver %s, each size in its own process\n",
+            steps, solver.c_str());
         std::printf("%-13s %9s %10s %11s %11s %11s %11s %9s %10s %10s %10s\n", "cable", "elements", "L_e [m]",
                     "us/step/el", "us/Newton/el", "Newton/st", "factor./st", "rejected", "fallbacks", "RSS [MiB]",
                     "B/element");

@@ -10,7 +10,8 @@
 //                the largest energy balance error |T + U + V + W_d - E_0| relative to the peak T + U.
 //   damping    - S2 on 36 and 144 elements with the bending damping forms side by side in one run (docs/SPATIAL.md
 //                section 5): global-rate, then objective with each curvature scale delta given (by default the
-//                default delta and delta = 0, the unregularised form): wall time (and its ratio to the global-rate run),
+//                default delta and delta = 0, the unregularised form): wall time (and its ratio to the global-rate
+//                    run),
 //                steps, rejected steps, Newton iterations per step and the tip at t_end (3 s by default), or
 //                where the step failed.
 //
@@ -110,8 +111,8 @@ void cost() {
         t3.push_back(spatial.time(checksum));
     }
     std::printf("element kernel (forces + symmetric tangent), median of 15 interleaved batches of 20000:\n");
-    std::printf("  planar %.1f ns, spatial %.1f ns per element: ratio %.2f   (checksum %.3g)\n", median(t2),
-                median(t3), median(t3) / median(t2), checksum);
+    std::printf("  planar %.1f ns, spatial %.1f ns per element: ratio %.2f   (checksum %.3g)\n", median(t2), median(t3),
+                median(t3) / median(t2), checksum);
     std::vector<double> s2, s3;
     for (int repeat = 0; repeat < 5; ++repeat) {
         s2.push_back(stepper_microseconds_per_element_step<2>(36, 0.5));
@@ -171,11 +172,12 @@ void damping_run(const char* label, aancf::damping_form form, double delta, int 
     model.validate(p);
     const auto& c = p.cable;
     using problem_type = aancf::cable_problem<aancf::spatial_cable_element<>>;
-    problem_type cable(aancf::line_mesh<double>(c.length, elements),
-                       aancf_program::cable_properties_of(p).with_damping_form(form).with_objective_damping_scale(delta),
-                       aancf::quadrature_orders{c.axial_points, c.bending_points}, Eigen::Vector3d(0, -c.gravity, 0));
-    cable.add_constraint(aancf::clamped_node<double, 3>(cable.mesh().node_at(0).id, Eigen::Vector3d::Zero(),
-                                                        Eigen::Vector3d::UnitX()));
+    problem_type cable(
+        aancf::line_mesh<double>(c.length, elements),
+        aancf_program::cable_properties_of(p).with_damping_form(form).with_objective_damping_scale(delta),
+        aancf::quadrature_orders{c.axial_points, c.bending_points}, Eigen::Vector3d(0, -c.gravity, 0));
+    cable.add_constraint(
+        aancf::clamped_node<double, 3>(cable.mesh().node_at(0).id, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX()));
     aancf::hht_options options;
     options.alpha = p.integrator.alpha;
     aancf::hht_index3<aancf::spatial_chain_solver> stepper(options);

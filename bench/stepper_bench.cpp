@@ -201,7 +201,8 @@ int main(int argc, char** argv) {
     }
     std::printf("stepper_bench: clamped falling cable, dt = 2.5e-4 s, t_end = %g s, median of %d runs\n", t_end,
                 repeats);
-    std::printf("default stepper: chain solver (twisted block-tridiagonal Cholesky, supports eliminated), modified Newton\n\n");
+    std::printf(
+        "default stepper: chain solver (twisted block-tridiagonal Cholesky, supports eliminated), modified Newton\n\n");
     std::printf("%9s %10s %12s %14s %12s %12s %14s %14s\n", "elements", "us/step", "Newton/step", "factor./step",
                 "forces/step", "rejected", "tip_x [m]", "tip_y [m]");
     for (int elements : {6, 12, 24, 36, 72, 144}) {
@@ -286,9 +287,11 @@ int main(int argc, char** argv) {
     const std::vector<std::pair<std::string, std::function<measurement()>>> policies = {
         {"chain", [&] { return run_benchmark<aancf::chain_solver>(36, 0.2, full); }},
         {"CHOLMOD simplicial Schur", [&] { return run_benchmark<aancf::cholmod_schur_solver>(36, 0.2, full); }},
-        {"CHOLMOD supernodal Schur", [&] { return run_benchmark<aancf::cholmod_supernodal_schur_solver>(36, 0.2, full); }},
+        {"CHOLMOD supernodal Schur",
+         [&] { return run_benchmark<aancf::cholmod_supernodal_schur_solver>(36, 0.2, full); }},
         {"Eigen SimplicialLLT Schur", [&] { return run_benchmark<aancf::eigen_schur_solver>(36, 0.2, full); }},
-        {"Eigen SimplicialLDLT full KKT", [&] { return run_benchmark<aancf::eigen_ldlt_saddle_solver>(36, 0.2, full); }},
+        {"Eigen SimplicialLDLT full KKT",
+         [&] { return run_benchmark<aancf::eigen_ldlt_saddle_solver>(36, 0.2, full); }},
         {"Eigen SparseLU full KKT", [&] { return run_benchmark<aancf::eigen_lu_saddle_solver>(36, 0.2, full); }},
     };
     const measurement chain = policies[0].second();
@@ -298,7 +301,8 @@ int main(int argc, char** argv) {
         const measurement m = policies[v].second();
         const double difference = std::hypot(m.tip_x - chain.tip_x, m.tip_y - chain.tip_y);
         agree = agree && difference <= agreement;
-        std::printf("  %-32s %10.2e %s\n", policies[v].first.c_str(), difference, difference <= agreement ? "ok" : "DIFFERS");
+        std::printf("  %-32s %10.2e %s\n", policies[v].first.c_str(), difference,
+                    difference <= agreement ? "ok" : "DIFFERS");
     }
     std::printf("check: every solver policy within %g m of the chain's: %s\n", agreement, agree ? "yes" : "NO");
 

@@ -17,6 +17,7 @@ packages=(
   libtomlplusplus-dev             # aancf-run: scenario files (toml++)
   libboost-dev                    # tests: Boost.Odeint integrates the elastica references
   python3-matplotlib              # scripts/plot_study.py
+  clang-format                    # scripts/check-format.sh: the tree is formatted (.clang-format)
 )
 if [[ ${1:-} == --fuzz ]]; then
   packages+=(clang libclang-rt-14-dev) # scripts/fuzz.sh: clang++ -fsanitize=fuzzer (libFuzzer, sanitizer runtimes)

@@ -74,8 +74,7 @@ public:
     ~row_file() {
         try {
             if (fd_ >= 0) flush();
-        } catch (...) {
-        }
+        } catch (...) {}
         discard();
     }
 
@@ -155,8 +154,8 @@ private:
 
     std::filesystem::path path_;
     int fd_ = -1;
-    off_t committed_ = 0;  ///< bytes of complete rows in the file
-    std::uint32_t crc_ = 0;  ///< their CRC-32 (not kept after a failed write, which stops the run)
+    off_t committed_ = 0;       ///< bytes of complete rows in the file
+    std::uint32_t crc_ = 0;     ///< their CRC-32 (not kept after a failed write, which stops the run)
     bool row_started_ = false;  ///< cells() has begun a row that end_row() has not ended
     std::ostringstream pending_;
 };

@@ -60,17 +60,17 @@ struct output_file_mark {
 /// Everything of a run at a checkpoint (docs/CHECKPOINT.md lists the fields in their order).
 struct run_checkpoint {
     // --- what run it is
-    std::string program;                               ///< Model::name
-    std::string aancf_version;                         ///< of the program that wrote it
+    std::string program;                                  ///< Model::name
+    std::string aancf_version;                            ///< of the program that wrote it
     std::vector<std::vector<std::string>> command_lines;  ///< the run's, then each restart's overrides
-    std::string parameters_json;                       ///< run.json "parameters" of the run that wrote it
+    std::string parameters_json;                          ///< run.json "parameters" of the run that wrote it
     // --- where the outputs are
-    double last_recorded_time = -1;   ///< the last output time whose rows were written [s] (-1: none)
-    double next_vtk_time = 0;         ///< [s]
-    std::vector<double> vtk_times;    ///< the frames written, in order (vtk/cable_NNNN.vtp)
+    double last_recorded_time = -1;  ///< the last output time whose rows were written [s] (-1: none)
+    double next_vtk_time = 0;        ///< [s]
+    std::vector<double> vtk_times;   ///< the frames written, in order (vtk/cable_NNNN.vtp)
     std::vector<output_file_mark> files;
-    std::uint64_t mesh_changes = 0;   ///< logged (and written to events.csv) so far
-    double integration_time = 0;      ///< wall time of the integration so far [s]
+    std::uint64_t mesh_changes = 0;  ///< logged (and written to events.csv) so far
+    double integration_time = 0;     ///< wall time of the integration so far [s]
     // --- the model's state
     std::vector<aancf::line_mesh<double>::node> nodes;
     std::uint64_t next_node_id = 0, topology_version = 0;
@@ -241,8 +241,9 @@ inline run_checkpoint decode_checkpoint(const std::string& payload) {
     if (n != static_cast<Eigen::Index>(4 * c.nodes.size()) && n != static_cast<Eigen::Index>(6 * c.nodes.size()))
         fail("the state has " + std::to_string(n) + " coordinates for " + std::to_string(c.nodes.size()) + " nodes");
     for (const auto* v : {&c.state.q_dot, &c.state.q_ddot})
-        if (v->size() != n) fail("the state has " + std::to_string(v->size()) + " coordinates for " +
-                                 std::to_string(c.nodes.size()) + " nodes");
+        if (v->size() != n)
+            fail("the state has " + std::to_string(v->size()) + " coordinates for " + std::to_string(c.nodes.size()) +
+                 " nodes");
     for (const auto* v : {&c.state.q, &c.state.q_dot, &c.state.q_ddot, &c.state.lambda})
         if (!v->allFinite()) fail("the state is not finite");
     if (!std::isfinite(c.state.t) || !(c.state.t >= 0)) fail("its time is not a finite time >= 0");
@@ -284,7 +285,9 @@ inline std::string checkpoint_file_bytes(const run_checkpoint& c) {
 /// Checks the header and checksum of a checkpoint file's bytes and decodes its payload; throws
 /// checkpoint_error "<what>: <reason>".
 inline run_checkpoint parse_checkpoint_bytes(const std::string& bytes, const std::string& what) {
-    const auto refuse = [&](const std::string& reason) -> run_checkpoint { throw checkpoint_error(what + ": " + reason); };
+    const auto refuse = [&](const std::string& reason) -> run_checkpoint {
+        throw checkpoint_error(what + ": " + reason);
+    };
     if (bytes.size() < 8 || bytes.compare(0, 8, checkpoint_magic, 8) != 0)
         return refuse("not an aancf checkpoint (no \"AANCFCKP\" at its start)");
     if (bytes.size() < checkpoint_header_bytes)
@@ -299,10 +302,10 @@ inline run_checkpoint parse_checkpoint_bytes(const std::string& bytes, const std
                       std::to_string(checkpoint_format_version));
     const std::uint64_t available = bytes.size() - checkpoint_header_bytes;
     if (length != available)
-        return refuse(length > available ? "truncated: the payload has " + std::to_string(available) + " of its " +
-                                               std::to_string(length) + " bytes"
-                                         : "corrupt: " + std::to_string(available - length) +
-                                               " bytes follow the payload");
+        return refuse(length > available
+                          ? "truncated: the payload has " + std::to_string(available) + " of its " +
+                                std::to_string(length) + " bytes"
+                          : "corrupt: " + std::to_string(available - length) + " bytes follow the payload");
     const std::string payload = bytes.substr(checkpoint_header_bytes);
     if (crc32_of(payload) != crc) return refuse("corrupt: the checksum (CRC-32) of the payload does not match");
     try {

@@ -36,36 +36,36 @@ namespace aancf_program {
 /// The mesh: uniform, graded, or adaptive with the policies of include/aancf/adaptivity (docs/ADAPTIVITY.md).
 /// The defaults are the paper's AANCF (bending angle, thresholds phi_max / phi_min, bisection, l_max 0.9 m).
 struct mesh_options {
-    std::string mesh = "uniform";        ///< uniform | graded | adaptive
-    int elements = 6;                    ///< elements of the (initial) mesh
-    double grading = 1;                  ///< ratio of consecutive initial element lengths away from s = 0 [-]
-    std::string preset;                  ///< "" or "recommended" (aancf::recommended_adaptivity)
+    std::string mesh = "uniform";  ///< uniform | graded | adaptive
+    int elements = 6;              ///< elements of the (initial) mesh
+    double grading = 1;            ///< ratio of consecutive initial element lengths away from s = 0 [-]
+    std::string preset;            ///< "" or "recommended" (aancf::recommended_adaptivity)
     // adaptive mesh (the paper's sect. 7-8; THEORY.md section 4; docs/ADAPTIVITY.md)
     std::string estimator = "bending-angle";  ///< bending-angle | curvature-jump | recovery
-    std::string norm = "slope";          ///< curvature-jump and recovery: energy | slope | displacement
-    std::string marker = "threshold";    ///< threshold | fraction | tolerance
-    double tolerance = 1e-3;             ///< tolerance and fraction markers: TOL in the norm's unit
-    double fraction = 0.5;               ///< fraction marker: the share theta of sum eta^2 divided
-    double coarsen_fraction = 0.01;      ///< fraction marker: the share of sum eta^2 merges may add
-    double coarsening_margin = 6;        ///< tolerance marker: merge below TOL / (margin sqrt(N))
-    double divide_above = 0;             ///< threshold marker with another estimator: 0 = --tolerance
-    double merge_below = 0;              ///< threshold marker with another estimator: 0 = divide-above / margin
-    double look_ahead = 0;               ///< estimate also on the state this far ahead [s]
-    std::string merge = "plain";         ///< plain | continuity
-    double phi_max = 0.6;                ///< bending angle with the threshold marker: divide above [rad]
-    double phi_min = 0.25;               ///< bending angle with the threshold marker: merge below [rad]
-    double l_max = 0.9;                  ///< longest merged element [m]
-    double delta0 = 1e-4;                ///< continuity merge: bound on |dq_d0| [m]
-    double delta1 = 1e-2;                ///< continuity merge: bound on |dq_d1| [-]
-    double min_length = 1e-3;            ///< shortest element a divide may make [m]
-    int max_elements = 10000;            ///< most elements a divide may make
-    int check_every = 1;                 ///< run the policies after every check_every-th step
-    double check_interval = 0;           ///< > 0: run them every check_interval of simulated time instead [s]
-    double min_dwell = 0;                ///< no merge within this of an element's making, no divide within it
-                                         ///< of the merge that made it [s]
-    double hysteresis = 1;               ///< a merge needs merged eta x hysteresis <= the divide threshold
-    std::string divide_at = "midpoint";  ///< midpoint | equidistribute
-    int initial_passes = 0;              ///< adaptations of the initial mesh before the first step
+    std::string norm = "slope";               ///< curvature-jump and recovery: energy | slope | displacement
+    std::string marker = "threshold";         ///< threshold | fraction | tolerance
+    double tolerance = 1e-3;                  ///< tolerance and fraction markers: TOL in the norm's unit
+    double fraction = 0.5;                    ///< fraction marker: the share theta of sum eta^2 divided
+    double coarsen_fraction = 0.01;           ///< fraction marker: the share of sum eta^2 merges may add
+    double coarsening_margin = 6;             ///< tolerance marker: merge below TOL / (margin sqrt(N))
+    double divide_above = 0;                  ///< threshold marker with another estimator: 0 = --tolerance
+    double merge_below = 0;                   ///< threshold marker with another estimator: 0 = divide-above / margin
+    double look_ahead = 0;                    ///< estimate also on the state this far ahead [s]
+    std::string merge = "plain";              ///< plain | continuity
+    double phi_max = 0.6;                     ///< bending angle with the threshold marker: divide above [rad]
+    double phi_min = 0.25;                    ///< bending angle with the threshold marker: merge below [rad]
+    double l_max = 0.9;                       ///< longest merged element [m]
+    double delta0 = 1e-4;                     ///< continuity merge: bound on |dq_d0| [m]
+    double delta1 = 1e-2;                     ///< continuity merge: bound on |dq_d1| [-]
+    double min_length = 1e-3;                 ///< shortest element a divide may make [m]
+    int max_elements = 10000;                 ///< most elements a divide may make
+    int check_every = 1;                      ///< run the policies after every check_every-th step
+    double check_interval = 0;                ///< > 0: run them every check_interval of simulated time instead [s]
+    double min_dwell = 0;                     ///< no merge within this of an element's making, no divide within it
+                                              ///< of the merge that made it [s]
+    double hysteresis = 1;                    ///< a merge needs merged eta x hysteresis <= the divide threshold
+    std::string divide_at = "midpoint";       ///< midpoint | equidistribute
+    int initial_passes = 0;                   ///< adaptations of the initial mesh before the first step
 
     bool adaptive() const { return mesh == "adaptive"; }
 
@@ -76,9 +76,9 @@ struct mesh_options {
 
     /// The options whose values bound the element count, for messages: "--elements" (and "--max-elements").
     std::string element_count_options() const {
-        return adaptive() ? "--elements " + std::to_string(elements) + " / --max-elements " +
-                                std::to_string(max_elements)
-                          : "--elements " + std::to_string(elements);
+        return adaptive()
+                   ? "--elements " + std::to_string(elements) + " / --max-elements " + std::to_string(max_elements)
+                   : "--elements " + std::to_string(elements);
     }
 
     /// The table of these options (mesh_option_table below).
@@ -107,7 +107,8 @@ struct mesh_options {
         r.hysteresis = hysteresis;
         r.check_every_steps = static_cast<std::size_t>(check_every);
         r.check_interval = check_interval;
-        r.divide_at = divide_at == "equidistribute" ? aancf::divide_point::equidistribute : aancf::divide_point::midpoint;
+        r.divide_at =
+            divide_at == "equidistribute" ? aancf::divide_point::equidistribute : aancf::divide_point::midpoint;
         return r;
     }
 };
@@ -134,7 +135,8 @@ inline const option_table<mesh_options>& mesh_options::table() {
             .no_default_shown();
         t.add("estimator", "estimator", &m::estimator, "-", "adaptive: bending-angle | curvature-jump | recovery")
             .one_of({"bending-angle", "curvature-jump", "recovery"});
-        t.add("norm", "norm", &m::norm, "-", "curvature-jump, recovery: energy [J^1/2] | slope [rad] | displacement [m]")
+        t.add("norm", "norm", &m::norm, "-",
+              "curvature-jump, recovery: energy [J^1/2] | slope [rad] | displacement [m]")
             .one_of({"energy", "slope", "displacement"});
         t.add("marker", "marker", &m::marker, "-", "adaptive: threshold | fraction | tolerance")
             .one_of({"threshold", "fraction", "tolerance"});
@@ -159,7 +161,8 @@ inline const option_table<mesh_options>& mesh_options::table() {
             .then([](const m& o, const option_spelling& spell) {
                 if (o.marker == "threshold" && o.estimator != "bending-angle" &&
                     !(o.threshold_merge_below() < o.threshold_divide_above()))
-                    refuse_option("merge-below", "less than {divide-above} (" + format_number(o.threshold_divide_above()) + ")",
+                    refuse_option("merge-below",
+                                  "less than {divide-above} (" + format_number(o.threshold_divide_above()) + ")",
                                   format_number(o.threshold_merge_below()), spell);
             });
         t.add("look-ahead", "look_ahead", &m::look_ahead, "s",
@@ -182,8 +185,7 @@ inline const option_table<mesh_options>& mesh_options::table() {
             .infinity_as_text();
         t.add("delta0", "delta0", &m::delta0, "m", "continuity merge: bound on the position jump |dq_d0| [m]")
             .positive();
-        t.add("delta1", "delta1", &m::delta1, "-", "continuity merge: bound on the slope jump |dq_d1| [-]")
-            .positive();
+        t.add("delta1", "delta1", &m::delta1, "-", "continuity merge: bound on the slope jump |dq_d1| [-]").positive();
         t.add("min-length", "min_length", &m::min_length, "m", "adaptive: shortest element a divide may make [m]")
             .positive();
         t.add("max-elements", "max_elements", &m::max_elements, "-", "adaptive: most elements a divide may make")
@@ -216,8 +218,7 @@ inline const option_table<mesh_options>& mesh_options::table() {
 template <class Given>
 void apply_preset(mesh_options& m, double dt, Given&& given) {
     if (m.preset != "recommended") return;
-    if (given("--mesh") && m.mesh != "adaptive")
-        reject_option("mesh", "adaptive with --preset recommended", m.mesh);
+    if (given("--mesh") && m.mesh != "adaptive") reject_option("mesh", "adaptive with --preset recommended", m.mesh);
     const aancf::recommended_adaptivity r{m.tolerance, dt};
     const auto set = [&](const char* option, auto& field, auto value) {
         if (!given(option)) field = value;
@@ -244,7 +245,9 @@ struct fixed_mesh {
     template <class Simulation>
     void prepare(Simulation&) {}
     template <class Simulation>
-    bool operator()(Simulation&) { return false; }
+    bool operator()(Simulation&) {
+        return false;
+    }
     const std::vector<aancf::adaptation_log_entry>& events() const { return none; }
     std::string saved_state() const { return {}; }
     void restore(const std::string& bytes) {
@@ -258,14 +261,17 @@ template <class Problem>
 class adaptive_mesh {
 public:
     explicit adaptive_mesh(const mesh_options& m)
-        : driver_(make_estimator(m), make_marker(m), make_merge_rule(m), m.rules()), initial_passes_(m.initial_passes) {}
+        : driver_(make_estimator(m), make_marker(m), make_merge_rule(m), m.rules()),
+          initial_passes_(m.initial_passes) {}
 
     template <class Simulation>
     void prepare(Simulation& sim) {
         aancf::adapt_initial_mesh(driver_, sim, initial_passes_);
     }
     template <class Simulation>
-    bool operator()(Simulation& sim) { return driver_(sim); }
+    bool operator()(Simulation& sim) {
+        return driver_(sim);
+    }
     const std::vector<aancf::adaptation_log_entry>& events() const { return driver_.events(); }
     /// The driver itself (for adaptive statics, aancf/analysis/adaptive_static.hpp).
     auto& driver() { return driver_; }

@@ -112,27 +112,27 @@ using option_field = std::function<T&(Owner&)>;
 /// One option of an option_table (its setters return it, to chain: add(...).positive()).
 template <class Owner>
 struct option_entry {
-    using field_type = std::variant<option_field<Owner, double>, option_field<Owner, int>,
-                                    option_field<Owner, std::string>, option_field<Owner, bool>,
-                                    option_field<Owner, std::vector<double>>>;
+    using field_type =
+        std::variant<option_field<Owner, double>, option_field<Owner, int>, option_field<Owner, std::string>,
+                     option_field<Owner, bool>, option_field<Owner, std::vector<double>>>;
 
-    std::string option;               ///< command-line name, without "--" ("phi-max")
-    std::string key;                  ///< run.json key ("" : none), and the scenario key if in_scenario ("phi_max")
-    std::string scenario_name;        ///< aancf-run's scenario key of the value, when another section's
+    std::string option;         ///< command-line name, without "--" ("phi-max")
+    std::string key;            ///< run.json key ("" : none), and the scenario key if in_scenario ("phi_max")
+    std::string scenario_name;  ///< aancf-run's scenario key of the value, when another section's
     field_type field;
-    std::string unit;                 ///< as docs/PARAMETERS.md's unit column: "m", "rad", "-" (none)
-    std::string help;                 ///< the --help text
-    std::vector<std::string> aliases; ///< more command-line names (without "--")
-    bool in_scenario = true;          ///< the scenario's section has the key
-    bool show_default = true;         ///< --help shows the default
-    bool infinite_as_text = false;    ///< run.json: "inf" for an infinite value (JSON has no infinity)
+    std::string unit;                  ///< as docs/PARAMETERS.md's unit column: "m", "rad", "-" (none)
+    std::string help;                  ///< the --help text
+    std::vector<std::string> aliases;  ///< more command-line names (without "--")
+    bool in_scenario = true;           ///< the scenario's section has the key
+    bool show_default = true;          ///< --help shows the default
+    bool infinite_as_text = false;     ///< run.json: "inf" for an infinite value (JSON has no infinity)
     // the range: [low, high] (each end open or closed), finite or not; or a list of choices
     double low = -std::numeric_limits<double>::infinity(), high = std::numeric_limits<double>::infinity();
     bool low_open = false, high_open = false, finite = true;
     std::vector<std::string> choices;
-    bool empty_allowed = false;       ///< choices: "" (not given) is allowed too
-    std::string condition;            ///< what a message says the value must be ({name}: another option)
-    std::string doc_range;            ///< docs/PARAMETERS.md's range column, if not the one range_text() derives
+    bool empty_allowed = false;  ///< choices: "" (not given) is allowed too
+    std::string condition;       ///< what a message says the value must be ({name}: another option)
+    std::string doc_range;       ///< docs/PARAMETERS.md's range column, if not the one range_text() derives
     /// A check against other options, run after the range check (throws through refuse_option).
     std::function<void(const Owner&, const option_spelling&)> also;
     /// run.json has the key only where this is true (null: always).
@@ -230,7 +230,9 @@ struct option_entry {
             return out;
         }
         const bool whole = std::holds_alternative<option_field<Owner, int>>(field);
-        const auto number = [&](double v) { return whole ? std::to_string(static_cast<long long>(v)) : format_number(v); };
+        const auto number = [&](double v) {
+            return whole ? std::to_string(static_cast<long long>(v)) : format_number(v);
+        };
         const bool bounded = whole ? high < std::numeric_limits<int>::max() : std::isfinite(high);
         std::string text;
         if (!bounded && low == 0 && low_open)

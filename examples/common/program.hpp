@@ -157,8 +157,8 @@ int run_program(int argc, char** argv) {
         std::cout << Model::name << ": " << p.mesh.mesh << " mesh, " << p.mesh.elements
                   << " elements, t = " << p.integrator.t_end << " s: tip (" << s.tip_x << ", " << s.tip_y;
         if (p.cable.dim == 3) std::cout << ", " << s.tip_z;
-        std::cout << ") m, "
-                  << s.counters.steps << " steps in " << s.wall_time << " s; output in " << p.output.out << "/\n";
+        std::cout << ") m, " << s.counters.steps << " steps in " << s.wall_time << " s; output in " << p.output.out
+                  << "/\n";
     } else if (!s.wrote_output) {
         std::cerr << Model::name << ": " << s.error << (s.exit_status == 2 ? "" : " (status failed; nothing written)")
                   << '\n';

@@ -35,46 +35,46 @@ namespace aancf_program {
 
 /// Material and section of a homogeneous cable with a solid circular section; gravity along -y.
 struct cable_options {
-    double length = 3;                   ///< [m]
-    double diameter = 0.01;              ///< [m]
-    double youngs_modulus = 2e9;         ///< [Pa]
-    double density = 7800;               ///< [kg/m^3]
-    double damping = 0.1;                ///< Kelvin-Voigt coefficient C [s]
-    double gravity = 9.81;               ///< [m/s^2], along -y
-    std::string axial_strain = "green";  ///< green | engineering
-    std::string curvature = "geometric"; ///< geometric | material
+    double length = 3;                    ///< [m]
+    double diameter = 0.01;               ///< [m]
+    double youngs_modulus = 2e9;          ///< [Pa]
+    double density = 7800;                ///< [kg/m^3]
+    double damping = 0.1;                 ///< Kelvin-Voigt coefficient C [s]
+    double gravity = 9.81;                ///< [m/s^2], along -y
+    std::string axial_strain = "green";   ///< green | engineering
+    std::string curvature = "geometric";  ///< geometric | material
     int axial_points = 5, bending_points = 3;
     /// In space, the rate the bending damping acts on: objective | global-rate (docs/SPATIAL.md section 2).
     std::string damping_form = "objective";
-    int dim = 2;                         ///< 2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)
+    int dim = 2;  ///< 2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)
     /// In space, the objective form's curvature scale delta [1/m] (docs/SPATIAL.md section 6).
     double objective_damping_scale = aancf::cable_properties<double>::default_objective_damping_scale;
 };
 
 /// The HHT-alpha integrator (THEORY.md section 3).
 struct integrator_options {
-    double t_end = 3;                    ///< [s]
-    double dt = 2.5e-4;                  ///< [s]
-    double alpha = -0.1;                 ///< HHT alpha in [-1/3, 0]
-    std::string newton = "modified";     ///< full | modified
+    double t_end = 3;                 ///< [s]
+    double dt = 2.5e-4;               ///< [s]
+    double alpha = -0.1;              ///< HHT alpha in [-1/3, 0]
+    std::string newton = "modified";  ///< full | modified
 };
 
 /// What a run writes and where.
 struct output_options {
-    double output_every = 0.01;          ///< [s]
+    double output_every = 0.01;                                      ///< [s]
     std::vector<double> snapshots = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0};  ///< [s]
-    int curvature_samples = 16;          ///< curvature samples per element (both ends included)
-    double vtk_every = 0;                ///< ParaView frames every vtk_every seconds (0: none) [s]
-    std::vector<double> probes;          ///< material coordinates written to probes.csv [m] (none: no file)
+    int curvature_samples = 16;  ///< curvature samples per element (both ends included)
+    double vtk_every = 0;        ///< ParaView frames every vtk_every seconds (0: none) [s]
+    std::vector<double> probes;  ///< material coordinates written to probes.csv [m] (none: no file)
     std::string out = "out/run";
-    bool overwrite = false;              ///< replace an earlier run in `out`
-    bool quiet = false;                  ///< no progress display on a terminal (run_progress.hpp)
+    bool overwrite = false;  ///< replace an earlier run in `out`
+    bool quiet = false;      ///< no progress display on a terminal (run_progress.hpp)
 };
 
 /// Documented limits on the size of a run, checked before anything is computed (run_size below).
 struct limit_options {
-    double max_steps = 1e8;              ///< most time steps (t_end / dt, plus one per output time)
-    double max_memory = 16384;           ///< most memory the estimate may reach [MB]
+    double max_steps = 1e8;     ///< most time steps (t_end / dt, plus one per output time)
+    double max_memory = 16384;  ///< most memory the estimate may reach [MB]
 };
 
 /// Run health monitors (program.hpp): a warning when one is exceeded; with strict, the run stops.
@@ -83,8 +83,8 @@ struct health_options {
     double max_energy_error = 0.25;
     /// mesh changes per step, averaged over the last mesh_change_window steps; 0: off.
     double max_mesh_change_rate = 0.2;
-    int mesh_change_window = 100;        ///< [steps]
-    bool strict = false;                 ///< stop with status "unhealthy" when a monitor is exceeded
+    int mesh_change_window = 100;  ///< [steps]
+    bool strict = false;           ///< stop with status "unhealthy" when a monitor is exceeded
 };
 
 /// Checkpoints and restarts (checkpoint.hpp, docs/CHECKPOINT.md).
@@ -92,7 +92,7 @@ struct checkpoint_options {
     /// Write a checkpoint at the first output time at or after every multiple of this, and at the end of
     /// the run [s]; 0: only when a signal interrupts the run.
     double every = 0;
-    std::string restart;                 ///< --restart FILE: continue the run of this checkpoint
+    std::string restart;  ///< --restart FILE: continue the run of this checkpoint
 };
 
 /// Hard bounds of the ranges in docs/PARAMETERS.md.
@@ -134,8 +134,9 @@ struct program_parameters {
             try {
                 aancf::line_mesh<double>::graded(cable.length, mesh.elements, mesh.grading);
             } catch (const std::invalid_argument&) {
-                reject_option("grading", "moderate enough for --elements " + std::to_string(mesh.elements) +
-                                             " to keep every element longer than zero",
+                reject_option("grading",
+                              "moderate enough for --elements " + std::to_string(mesh.elements) +
+                                  " to keep every element longer than zero",
                               format_number(mesh.grading));
             }
         }
@@ -172,7 +173,9 @@ inline const option_table<program_parameters>& program_option_table() {
         option_table<p> t;
         const auto spatial = [](const p& q) { return q.cable.dim == 3; };
         // the integrator
-        t.add("t-end", "t_end", &p::integrator, &i::t_end, "s", "end time [s]").positive().in_scenario_as("analysis.t_end");
+        t.add("t-end", "t_end", &p::integrator, &i::t_end, "s", "end time [s]")
+            .positive()
+            .in_scenario_as("analysis.t_end");
         t.add("dt", "dt", &p::integrator, &i::dt, "s", "time step [s]").positive().in_scenario_as("analysis.dt");
         t.add("alpha", "alpha", &p::integrator, &i::alpha, "-", "HHT alpha in [-1/3, 0]")
             .range(-1.0 / 3, 0, false, false, true, "in [-1/3, 0]")
@@ -183,22 +186,28 @@ inline const option_table<program_parameters>& program_option_table() {
             .one_of({"full", "modified"})
             .checked_after("bending-points");
         // the cable
-        t.add("length", "length", &p::cable, &c::length, "m", "cable length [m]").positive().in_scenario_as("cable.length");
+        t.add("length", "length", &p::cable, &c::length, "m", "cable length [m]")
+            .positive()
+            .in_scenario_as("cable.length");
         t.add("diameter", "diameter", &p::cable, &c::diameter, "m", "cable diameter [m]").positive();
-        t.add("youngs-modulus", "youngs_modulus", &p::cable, &c::youngs_modulus, "Pa", "Young's modulus [Pa]").positive();
+        t.add("youngs-modulus", "youngs_modulus", &p::cable, &c::youngs_modulus, "Pa", "Young's modulus [Pa]")
+            .positive();
         t.add("density", "density", &p::cable, &c::density, "kg/m^3", "density [kg/m^3]").positive();
-        t.add("damping", "damping", &p::cable, &c::damping, "s", "Kelvin-Voigt damping coefficient C [s]").non_negative();
+        t.add("damping", "damping", &p::cable, &c::damping, "s", "Kelvin-Voigt damping coefficient C [s]")
+            .non_negative();
         t.add("gravity", "gravity", &p::cable, &c::gravity, "m/s^2", "gravitational acceleration along -y [m/s^2]")
-            .range(-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), false, false, true,
-                   "finite")
+            .range(-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), false, false,
+                   true, "finite")
             .documented_range("finite");
         t.add("axial-strain", "axial_strain", &p::cable, &c::axial_strain, "-", "green | engineering")
             .one_of({"green", "engineering"});
-        t.add("curvature", "curvature", &p::cable, &c::curvature, "-", "geometric | material").one_of({"geometric", "material"});
+        t.add("curvature", "curvature", &p::cable, &c::curvature, "-", "geometric | material")
+            .one_of({"geometric", "material"});
         t.add("axial-points", "axial_points", &p::cable, &c::axial_points, "-", "Gauss points of the axial term")
             .range(1, 64, false, false, true, "in [1, 64]")
             .checked_after("objective-damping-scale");
-        t.add("bending-points", "bending_points", &p::cable, &c::bending_points, "-", "Gauss points of the bending term")
+        t.add("bending-points", "bending_points", &p::cable, &c::bending_points, "-",
+              "Gauss points of the bending term")
             .range(1, 64, false, false, true, "in [1, 64]")
             .checked_after("axial-points");
         t.add("dim", "dim", &p::cable, &c::dim, "-", "2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)")
@@ -228,7 +237,8 @@ inline const option_table<program_parameters>& program_option_table() {
             });
         t.add("curvature-samples", "curvature_samples", &p::output, &o::curvature_samples, "-",
               "curvature samples per element")
-            .range(2, max_curvature_samples, false, false, true, "in [2, " + std::to_string(max_curvature_samples) + "]")
+            .range(2, max_curvature_samples, false, false, true,
+                   "in [2, " + std::to_string(max_curvature_samples) + "]")
             .in_scenario_as("output.samples");
         t.add("vtk-every", "vtk_every", &p::output, &o::vtk_every, "s",
               "ParaView frames (vtk/cable.pvd) every DT seconds; 0: none")
@@ -236,7 +246,8 @@ inline const option_table<program_parameters>& program_option_table() {
             .in_scenario_as("output.vtk_every");
         t.add("probes", "probes", &p::output, &o::probes, "m",
               "material coordinates s [m], comma separated: probes.csv (t,s,x,y; in space with z) at every output time")
-            .documented_range("comma list of at most " + std::to_string(max_probes) + " material coordinates in [0, `--length`]")
+            .documented_range("comma list of at most " + std::to_string(max_probes) +
+                              " material coordinates in [0, `--length`]")
             .in_scenario_as("output.probes")
             .then([](const p& q, const option_spelling& spell) {
                 const auto& probes = q.output.probes;
@@ -245,7 +256,8 @@ inline const option_table<program_parameters>& program_option_table() {
                                   std::to_string(probes.size()), spell);
                 for (double s : probes)
                     if (!(std::isfinite(s) && s >= 0 && s <= q.cable.length))
-                        refuse_option("probes", "material coordinates in [0, {length} " + format_number(q.cable.length) + "]",
+                        refuse_option("probes",
+                                      "material coordinates in [0, {length} " + format_number(q.cable.length) + "]",
                                       format_number(s), spell);
             });
         t.add("out", "out", &p::output, &o::out, "-", "output folder")
@@ -265,9 +277,11 @@ inline const option_table<program_parameters>& program_option_table() {
             .documented_range("whole number in [1, 1e12]")
             .then([](const p& q, const option_spelling& spell) {
                 const double n = q.limits.max_steps;
-                if (n != std::floor(n)) refuse_option("max-steps", "a whole number in [1, 1e12]", format_number(n), spell);
+                if (n != std::floor(n))
+                    refuse_option("max-steps", "a whole number in [1, 1e12]", format_number(n), spell);
             });
-        t.add("max-memory", "max_memory_mb", &p::limits, &l::max_memory, "MB", "most memory a run may need, estimated [MB]")
+        t.add("max-memory", "max_memory_mb", &p::limits, &l::max_memory, "MB",
+              "most memory a run may need, estimated [MB]")
             .positive()
             .says("positive and finite (MB)");
         t.add("max-energy-error", "max_energy_error", &p::health, &h::max_energy_error, "-",
@@ -363,13 +377,13 @@ struct run_size {
                               " s and --output-every " + format_number(p.output.output_every) + " s need up to " +
                               format_number(size.steps + size.output_times) + " steps, more than " + limit);
         if (!(size.memory_mb <= l.max_memory))
-            throw usage_error(p.mesh.element_count_options() +
-                              (p.output.vtk_every > 0
-                                   ? " with --curvature-samples " + std::to_string(p.output.curvature_samples) +
-                                         " for --vtk-every"
-                                   : std::string()) +
-                              " needs an estimated " + format_number(std::ceil(size.memory_mb)) +
-                              " MB of memory, more than --max-memory " + format_number(l.max_memory) + " MB");
+            throw usage_error(
+                p.mesh.element_count_options() +
+                (p.output.vtk_every > 0
+                     ? " with --curvature-samples " + std::to_string(p.output.curvature_samples) + " for --vtk-every"
+                     : std::string()) +
+                " needs an estimated " + format_number(std::ceil(size.memory_mb)) +
+                " MB of memory, more than --max-memory " + format_number(l.max_memory) + " MB");
     }
 };
 
@@ -500,7 +514,8 @@ void prepare_restart(Model& model, program_parameters& p, const std::vector<std:
         throw usage_error(std::string("--restart ") + e.what());
     }
     const auto refuse = [&](const std::string& why) { throw usage_error("--restart " + file + ": " + why); };
-    if (checkpoint->program != Model::name) refuse("a checkpoint of " + checkpoint->program + ", not of " + Model::name);
+    if (checkpoint->program != Model::name)
+        refuse("a checkpoint of " + checkpoint->program + ", not of " + Model::name);
     if (checkpoint->command_lines.empty()) refuse("inconsistent checkpoint: it has no command line");
 
     // the parameters of the run that wrote it, from its command lines
@@ -530,8 +545,8 @@ void prepare_restart(Model& model, program_parameters& p, const std::vector<std:
     for (const auto& [key, value] : replayed.items())
         if (key != "out" && key != "overwrite" && (!saved.contains(key) || saved[key] != value))
             refuse("its parameter " + key + " is " + (saved.contains(key) ? saved[key].dump() : "missing") +
-                   ", but its command line gives " + value.dump() + " (written by aancf " +
-                   checkpoint->aancf_version + ")");
+                   ", but its command line gives " + value.dump() + " (written by aancf " + checkpoint->aancf_version +
+                   ")");
     if (saved.size() != replayed.size()) refuse("it has parameters this program does not know");
 
     // this restart's options on top

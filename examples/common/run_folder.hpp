@@ -46,9 +46,9 @@ class run_folder {
 public:
     /// The files a run writes into its folder (vtk/ holds the ParaView frames).
     static constexpr std::initializer_list<const char*> output_names = {
-        "run.json", "run.json.tmp", "history.csv", "events.csv", "snapshots.csv",
-        "curvature.csv", "shape.csv", "probes.csv", "checkpoint.bin", "checkpoint.bin.tmp",
-        "result.json", "result.json.tmp", "configuration.csv", "modes.csv"};  // aancf-run's own
+        "run.json",      "run.json.tmp",    "history.csv",       "events.csv",     "snapshots.csv",
+        "curvature.csv", "shape.csv",       "probes.csv",        "checkpoint.bin", "checkpoint.bin.tmp",
+        "result.json",   "result.json.tmp", "configuration.csv", "modes.csv"};  // aancf-run's own
 
     /// Throws usage_error if `folder` is not a folder, is the folder of a run that is still going, or holds a
     /// run.json and `overwrite` is false.
@@ -74,8 +74,8 @@ public:
         std::error_code error;
         fs::create_directories(folder_, error);
         if (error || !fs::is_directory(folder_))
-            throw output_error("creating the folder " + folder_.string() + " failed: " +
-                               (error ? error.message() : std::string("it is not a folder")));
+            throw output_error("creating the folder " + folder_.string() +
+                               " failed: " + (error ? error.message() : std::string("it is not a folder")));
         lock_ = lock(folder_);
         if (overwrite) clear();
     }

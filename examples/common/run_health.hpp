@@ -114,7 +114,8 @@ public:
             max_energy_error_ = std::isfinite(relative) ? relative : max_energy_error_;
             max_energy_error_time_ = t;
         }
-        const bool bad = !std::isfinite(total) || (options_.max_energy_error > 0 && relative > options_.max_energy_error);
+        const bool bad =
+            !std::isfinite(total) || (options_.max_energy_error > 0 && relative > options_.max_energy_error);
         if (bad && energy_exceeded_at_ < 0) {
             energy_exceeded_at_ = t;
             warn("energy balance error " + format_number(error) + " J is " + format_number(relative) +

@@ -1,7 +1,8 @@
 #pragma once
 /// @file run_loop.hpp
 /// The run loop of the programs, compiled once for every element type in the static library
-/// aancf_program_runs (run_loop_elements.cpp, run_loop_spatial_elements.cpp) and shared by all programs: a program's own code only turns
+/// aancf_program_runs (run_loop_elements.cpp, run_loop_spatial_elements.cpp) and shared by all programs: a program's
+/// own code only turns
 /// its model into a model_interface (the two functions that depend on the element type).
 ///
 ///     aancf_program::model_interface<Element> model{"falling_cable", make_problem, initial_state};
@@ -24,16 +25,16 @@ namespace aancf_program {
 
 /// Result of one run.
 struct run_summary {
-    std::string status;       ///< completed | failed | interrupted | unhealthy
-    int exit_status = 0;      ///< as in the file comment
-    std::string error;        ///< why it did not complete
-    double final_time = 0;    ///< [s]
-    double wall_time = 0;     ///< [s] of the integration alone
+    std::string status;     ///< completed | failed | interrupted | unhealthy
+    int exit_status = 0;    ///< as in the file comment
+    std::string error;      ///< why it did not complete
+    double final_time = 0;  ///< [s]
+    double wall_time = 0;   ///< [s] of the integration alone
     aancf::hht_counters counters;
     double tip_x = 0, tip_y = 0, tip_z = 0;  ///< [m] the tip at the end (tip_z = 0 in the plane)
     std::size_t final_elements = 0;
-    nlohmann::json report;    ///< the final run.json (a program that writes more after the run may amend it)
-    bool wrote_output = true; ///< false: the folder could not be made or is another run's; nothing written
+    nlohmann::json report;     ///< the final run.json (a program that writes more after the run may amend it)
+    bool wrote_output = true;  ///< false: the folder could not be made or is another run's; nothing written
 };
 
 /// What the run loop needs of a model, for one element type: its name, the cable with its supports on the
@@ -53,7 +54,8 @@ struct model_interface {
 /// Runs the model into `folder` (report: the run.json written at the start) on the mesh the options
 /// select; never throws for a failed run: the summary says what happened, and run.json too (a run that
 /// fails while it starts up included). Defined in run_loop_impl.hpp,
-/// instantiated for the element types of with_element_type() in run_loop_elements.cpp (planar) and run_loop_spatial_elements.cpp (spatial).
+/// instantiated for the element types of with_element_type() in run_loop_elements.cpp (planar) and
+/// run_loop_spatial_elements.cpp (spatial).
 template <class Element>
 run_summary run_with(const model_interface<Element>& model, const program_parameters& p, const run_folder& folder,
                      nlohmann::json report);

@@ -1,6 +1,7 @@
 #pragma once
 /// @file run_loop_impl.hpp
-/// The definition of run_with() (run_loop.hpp): included only by run_loop_elements.cpp and run_loop_spatial_elements.cpp, which instantiate
+/// The definition of run_with() (run_loop.hpp): included only by run_loop_elements.cpp and
+/// run_loop_spatial_elements.cpp, which instantiate
 /// it for every element type. It integrates with HHT-alpha (THEORY.md section 3) and passes every step
 /// and every output time to the observers that write the files listed in program.hpp, the checkpoints,
 /// the progress display and run.json.
@@ -38,16 +39,20 @@ namespace aancf_program {
 
 /// Thrown from the step hook to stop a run after a complete step: by a signal, or by --strict.
 struct run_stopped {
-    int signal = 0;           ///< the signal, or 0 for an unhealthy run
+    int signal = 0;  ///< the signal, or 0 for an unhealthy run
     std::string reason;
 };
 
 inline const char* signal_name(int signal) {
     switch (signal) {
-        case SIGINT: return "SIGINT";
-        case SIGTERM: return "SIGTERM";
-        case SIGHUP: return "SIGHUP";
-        default: return "a signal";
+        case SIGINT:
+            return "SIGINT";
+        case SIGTERM:
+            return "SIGTERM";
+        case SIGHUP:
+            return "SIGHUP";
+        default:
+            return "a signal";
     }
 }
 
@@ -63,8 +68,8 @@ struct cable_run {
     static aancf::hht_options stepper_options(const program_parameters& p) {
         aancf::hht_options options;
         options.alpha = p.integrator.alpha;
-        options.update = p.integrator.newton == "full" ? aancf::jacobian_update::every_iteration
-                                                       : aancf::jacobian_update::when_slow;
+        options.update =
+            p.integrator.newton == "full" ? aancf::jacobian_update::every_iteration : aancf::jacobian_update::when_slow;
         return options;
     }
 
@@ -84,7 +89,7 @@ struct cable_run {
     Hook hook;
     health_monitor health;
     support_work work_of_supports;
-    const std::size_t tip_id;  ///< the tip: the last node of the initial mesh
+    const std::size_t tip_id;             ///< the tip: the last node of the initial mesh
     std::size_t mesh_changes_before = 0;  ///< mesh changes of the runs this one restarts
     double integration_time = 0;          ///< [s] wall time of the steps, of the runs restarted too
 
@@ -111,8 +116,8 @@ struct cable_run {
         if (c.state.q.size() != static_cast<Eigen::Index>(node_dofs * c.nodes.size()))
             throw std::invalid_argument("the checkpoint's state has " + std::to_string(c.state.q.size()) +
                                         " coordinates for " + std::to_string(c.nodes.size()) + " nodes, not " +
-                                        std::to_string(node_dofs) + " per node as a cable in " +
-                                        std::to_string(dim) + "D has");
+                                        std::to_string(node_dofs) + " per node as a cable in " + std::to_string(dim) +
+                                        "D has");
         problem.restore_mesh(aancf::line_mesh<double>::restore(c.nodes, static_cast<std::size_t>(c.next_node_id),
                                                                static_cast<std::size_t>(c.topology_version)));
         sim.restore(c.state, c.simulation);
@@ -163,8 +168,8 @@ public:
           outputs_(p, run_.tip_id, tolerance_),
           checkpoints_(p.checkpoint.every, tolerance_),
           report_(folder, std::move(report)),
-          progress_(progress_display::wanted(p.output.quiet),
-                    p.restart_from ? p.restart_from->state.t : 0.0, p.integrator.t_end) {}
+          progress_(progress_display::wanted(p.output.quiet), p.restart_from ? p.restart_from->state.t : 0.0,
+                    p.integrator.t_end) {}
 
     /// The whole run; never throws for a failed run: the summary says what happened.
     run_summary run() {
@@ -228,7 +233,8 @@ private:
     /// Integrates to output time t; the steps' wall time counts as integration time.
     void advance_to(double t) {
         const wall_timer timer(run_.integration_time);
-        run_.sim.resume_to(t, p_.integrator.dt, [this](auto& sim) { return after_step(sim); }, run_.sim.position());
+        run_.sim.resume_to(
+            t, p_.integrator.dt, [this](auto& sim) { return after_step(sim); }, run_.sim.position());
     }
 
     /// After every accepted step (simulation::resume_to calls it): the supports' work, the mesh hook, the
@@ -338,9 +344,8 @@ template <class Element>
 run_summary run_with(const model_interface<Element>& model, const program_parameters& p, const run_folder& folder,
                      nlohmann::json report) {
     try {
-        return with_mesh_hook<aancf::cable_problem<Element>>(p.mesh, [&](auto hook) {
-            return run_with_hook<Element>(model, p, std::move(hook), folder, report);
-        });
+        return with_mesh_hook<aancf::cable_problem<Element>>(
+            p.mesh, [&](auto hook) { return run_with_hook<Element>(model, p, std::move(hook), folder, report); });
     } catch (const std::exception& error) {  // the cable, its initial state or its mesh could not be made
         run_summary summary;
         summary.status = "failed";
@@ -356,18 +361,18 @@ run_summary run_with(const model_interface<Element>& model, const program_parame
 /// default one where the build asks for it (-DAANCF_PROGRAM_ELEMENTS=default: the sanitizer build, where the
 /// run loop's instantiations were a third of the compile time).
 #ifdef AANCF_PROGRAM_DEFAULT_ELEMENT_ONLY
-#define AANCF_PROGRAM_RUN_LOOPS(DIM)                                                                              \
-    template run_summary run_with(const model_interface<program_elements<DIM>::green_geometric>&,                 \
+#define AANCF_PROGRAM_RUN_LOOPS(DIM)                                                              \
+    template run_summary run_with(const model_interface<program_elements<DIM>::green_geometric>&, \
                                   const program_parameters&, const run_folder&, nlohmann::json);
 #else
-#define AANCF_PROGRAM_RUN_LOOPS(DIM)                                                                              \
-    template run_summary run_with(const model_interface<program_elements<DIM>::green_geometric>&,                 \
-                                  const program_parameters&, const run_folder&, nlohmann::json);                  \
-    template run_summary run_with(const model_interface<program_elements<DIM>::green_material>&,                  \
-                                  const program_parameters&, const run_folder&, nlohmann::json);                  \
-    template run_summary run_with(const model_interface<program_elements<DIM>::engineering_geometric>&,           \
-                                  const program_parameters&, const run_folder&, nlohmann::json);                  \
-    template run_summary run_with(const model_interface<program_elements<DIM>::engineering_material>&,            \
+#define AANCF_PROGRAM_RUN_LOOPS(DIM)                                                                    \
+    template run_summary run_with(const model_interface<program_elements<DIM>::green_geometric>&,       \
+                                  const program_parameters&, const run_folder&, nlohmann::json);        \
+    template run_summary run_with(const model_interface<program_elements<DIM>::green_material>&,        \
+                                  const program_parameters&, const run_folder&, nlohmann::json);        \
+    template run_summary run_with(const model_interface<program_elements<DIM>::engineering_geometric>&, \
+                                  const program_parameters&, const run_folder&, nlohmann::json);        \
+    template run_summary run_with(const model_interface<program_elements<DIM>::engineering_material>&,  \
                                   const program_parameters&, const run_folder&, nlohmann::json);
 #endif
 

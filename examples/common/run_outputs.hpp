@@ -137,7 +137,8 @@ public:
             std::error_code error;
             std::filesystem::copy_file(source / "vtk" / name, folder / "vtk" / name,
                                        std::filesystem::copy_options::overwrite_existing, error);
-            if (error) throw output_error("copying " + (source / "vtk" / name).string() + " failed: " + error.message());
+            if (error)
+                throw output_error("copying " + (source / "vtk" / name).string() + " failed: " + error.message());
             frames.push_back({restart->vtk_times[k], name});
         }
         collection_->resume(std::move(frames));
@@ -256,15 +257,16 @@ private:
     };
     /// The headers of program.hpp; in space with z (and curvature.csv has |kappa|).
     std::vector<slot> slots() {
-        return {{"history.csv",
-                 spatial ? "t,elements,tip_x,tip_y,tip_z,tip_vx,tip_vy,tip_vz,kinetic,strain,gravity,dissipated,total\n"
-                         : "t,elements,tip_x,tip_y,tip_vx,tip_vy,kinetic,strain,gravity,dissipated,total\n",
-                 true, &history_},
-                {"events.csv", "t,action,element,x0,x1,length,dq_d0,dq_d1,energy_before,energy_after\n", true, &events_},
-                {"snapshots.csv", spatial ? "t,node,s,x,y,z\n" : "t,node,s,x,y\n", true, &snapshots_},
-                {"curvature.csv", "t,s,curvature\n", true, &curvature_},
-                {"shape.csv", spatial ? "t,s,x,y,z\n" : "t,s,x,y\n", true, &shape_},
-                {"probes.csv", spatial ? "t,s,x,y,z\n" : "t,s,x,y\n", probes_wanted_, &probes_}};
+        return {
+            {"history.csv",
+             spatial ? "t,elements,tip_x,tip_y,tip_z,tip_vx,tip_vy,tip_vz,kinetic,strain,gravity,dissipated,total\n"
+                     : "t,elements,tip_x,tip_y,tip_vx,tip_vy,kinetic,strain,gravity,dissipated,total\n",
+             true, &history_},
+            {"events.csv", "t,action,element,x0,x1,length,dq_d0,dq_d1,energy_before,energy_after\n", true, &events_},
+            {"snapshots.csv", spatial ? "t,node,s,x,y,z\n" : "t,node,s,x,y\n", true, &snapshots_},
+            {"curvature.csv", "t,s,curvature\n", true, &curvature_},
+            {"shape.csv", spatial ? "t,s,x,y,z\n" : "t,s,x,y\n", true, &shape_},
+            {"probes.csv", spatial ? "t,s,x,y,z\n" : "t,s,x,y\n", probes_wanted_, &probes_}};
     }
 
     history_writer<Problem> history_writer_;

@@ -53,7 +53,7 @@ private:
         pending_signal() = signal;
     }
 
-    struct sigaction previous_[3] {};
+    struct sigaction previous_[3]{};
     struct sigaction previous_file_size_ {};
 };
 

@@ -7,9 +7,11 @@
 /// Writes into --out (default out/<scenario name>): result.json (status, analysis, tip, tip_displacement,
 /// load_factor | frequencies and rigid_body_modes, counters, wall times), run.json (the shared program
 /// layer's report), configuration.csv (s,x,y,axial_strain,axial_force,curvature,bending_moment of the final
-/// configuration; s,x,y,z,... with |kappa| and EI |kappa| in space); for dynamics the files of falling_cable (history.csv, events.csv, snapshots.csv,
+/// configuration; s,x,y,z,... with |kappa| and EI |kappa| in space); for dynamics the files of falling_cable
+/// (history.csv, events.csv, snapshots.csv,
 /// curvature.csv, shape.csv, probes.csv, vtk/) through the shared run loop (examples/common); for modes
-/// modes.csv (mode,omega,s,x,y; mode,omega,s,x,y,z in space). A malformed scenario exits with status 2 before anything is written.
+/// modes.csv (mode,omega,s,x,y; mode,omega,s,x,y,z in space). A malformed scenario exits with status 2 before anything
+/// is written.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -58,8 +60,8 @@ double seconds_since(clock_type::time_point start) {
 aancf_program::program_parameters program_parameters_of(const scenario& s, const std::string& out, bool overwrite) {
     aancf_program::program_parameters p;
     p.cable.dim = s.cable.dim;
-    p.cable.damping_form = s.cable.properties.bending_damping_form == aancf::damping_form::global_rate ? "global-rate"
-                                                                                                   : "objective";
+    p.cable.damping_form =
+        s.cable.properties.bending_damping_form == aancf::damping_form::global_rate ? "global-rate" : "objective";
     p.cable.objective_damping_scale = s.cable.properties.objective_damping_scale;
     p.cable.length = s.cable.length;
     p.cable.axial_strain = s.cable.axial_strain == "green" ? "green" : "engineering";
@@ -178,7 +180,8 @@ void write_modes(const aancf_program::run_folder& folder, const Problem& cable, 
                 const double x = h * k / (samples - 1);
                 const Eigen::Matrix<double, dim, 1> u =
                     cable.element(i).position(v.template segment<element_dofs>(n * Eigen::Index(i)), x);
-                points.push_back({k + 1 == samples ? mesh.node_at(i + 1).s : s0 + x, u(0), u(1), dim == 3 ? u(dim - 1) : 0.0});
+                points.push_back(
+                    {k + 1 == samples ? mesh.node_at(i + 1).s : s0 + x, u(0), u(1), dim == 3 ? u(dim - 1) : 0.0});
                 for (int d = 0; d < dim; ++d)
                     if (std::abs(u(d)) > largest) {
                         largest = std::abs(u(d));
@@ -213,8 +216,8 @@ nlohmann::json vector_json(const Eigen::Matrix<double, Dim, 1>& v) {
 }
 
 nlohmann::json static_counters(const aancf::static_result& r) {
-    return {{"load_steps", r.load_steps},   {"rejected_steps", r.rejected_steps},
-            {"iterations", r.iterations},   {"backtracks", r.backtracks},
+    return {{"load_steps", r.load_steps},         {"rejected_steps", r.rejected_steps},
+            {"iterations", r.iterations},         {"backtracks", r.backtracks},
             {"factorizations", r.factorizations}, {"force_evaluations", r.force_evaluations}};
 }
 
@@ -223,8 +226,8 @@ struct analysis_run {
     const scenario& s;
     const aancf_program::program_parameters& p;
     const aancf_program::run_folder& folder;
-    nlohmann::json& report;   ///< run.json
-    nlohmann::json& result;   ///< result.json
+    nlohmann::json& report;  ///< run.json
+    nlohmann::json& result;  ///< result.json
 
     using problem_type = aancf::cable_problem<Element>;
 
@@ -256,19 +259,25 @@ struct analysis_run {
         aancf_program::adaptive_mesh<problem_type> mesh(s.mesh);
         const auto t0 = clock_type::now();
         try {
-            const auto r = aancf::solve_adaptive_static(cable, aancf_run::initial_configuration(s, cable), mesh.driver(),
-                                                        s.analysis.statics, {s.mesh.tolerance, s.max_cycles});
+            const auto r =
+                aancf::solve_adaptive_static(cable, aancf_run::initial_configuration(s, cable), mesh.driver(),
+                                             s.analysis.statics, {s.mesh.tolerance, s.max_cycles});
             result["load_factor"] = r.last.load_factor;
             nlohmann::json cycles = nlohmann::json::array();
             int iterations = 0, load_steps = 0;
             for (const auto& c : r.cycles) {
-                cycles.push_back({{"elements", c.elements}, {"estimate", c.estimate}, {"load_steps", c.load_steps},
+                cycles.push_back({{"elements", c.elements},
+                                  {"estimate", c.estimate},
+                                  {"load_steps", c.load_steps},
                                   {"iterations", c.iterations}});
                 iterations += c.iterations;
                 load_steps += c.load_steps;
             }
-            result["adaptivity"] = {{"converged", r.converged}, {"cycles", cycles}, {"estimate", r.cycles.back().estimate},
-                                    {"tolerance", s.mesh.tolerance}, {"mesh_changes", mesh.events().size()}};
+            result["adaptivity"] = {{"converged", r.converged},
+                                    {"cycles", cycles},
+                                    {"estimate", r.cycles.back().estimate},
+                                    {"tolerance", s.mesh.tolerance},
+                                    {"mesh_changes", mesh.events().size()}};
             if (!r.converged) result["adaptivity"]["reason"] = r.reason;
             result["counters"] = static_counters(r.last);
             result["counters"]["iterations_all_cycles"] = iterations;
@@ -352,7 +361,9 @@ struct analysis_run {
         model.name = "aancf-run";
         std::optional<aancf::static_result> start;
         double static_wall = 0;
-        model.make_problem = [&](const aancf_program::program_parameters&) { return aancf_run::make_problem<Element>(s); };
+        model.make_problem = [&](const aancf_program::program_parameters&) {
+            return aancf_run::make_problem<Element>(s);
+        };
         std::string static_error;
         model.initial_state = [&](const problem_type& cable, const aancf_program::program_parameters&) {
             aancf::dynamic_state<double> initial;
@@ -424,12 +435,9 @@ void finish_result(const aancf_program::run_folder& folder, nlohmann::json& resu
 int run_analysis(const scenario& s, const aancf_program::program_parameters& p, const std::string& file,
                  const std::string& out, bool quiet, bool overwrite) {
     aancf_program::interrupt_guard signals;
-    nlohmann::json report = {{"program", "aancf-run"},
-                             {"aancf_version", aancf::version_string},
-                             {"scenario", file},
-                             {"analysis", s.analysis.type},
-                             {"parameters", p.to_json()},
-                             {"status", "running"}};
+    nlohmann::json report = {{"program", "aancf-run"},    {"aancf_version", aancf::version_string},
+                             {"scenario", file},          {"analysis", s.analysis.type},
+                             {"parameters", p.to_json()}, {"status", "running"}};
     nlohmann::json result = {{"status", "running"}, {"analysis", s.analysis.type}, {"scenario", file}};
     if (s.cable.dim == 3) result["dim"] = 3;  // the planar result.json stays as it was
     std::unique_ptr<aancf_program::run_folder> folder;
@@ -465,13 +473,13 @@ int run_analysis(const scenario& s, const aancf_program::program_parameters& p, 
         try {
             folder->write_report(report);
             finish_result(*folder, result, o, seconds_since(t0));
-        } catch (const std::exception&) {
-        }
+        } catch (const std::exception&) {}
         std::cerr << "aancf-run: " << e.what() << " (status failed; partial output kept in " << out << "/)\n";
         return 1;
     }
     if (o.exit_status != 0) {
-        std::cerr << "aancf-run: " << o.error << " (status " << o.status << "; partial output kept in " << out << "/)\n";
+        std::cerr << "aancf-run: " << o.error << " (status " << o.status << "; partial output kept in " << out
+                  << "/)\n";
         return o.exit_status;
     }
     if (!quiet) {
@@ -486,7 +494,8 @@ int run_analysis(const scenario& s, const aancf_program::program_parameters& p, 
 
 /// Parses the command line and the scenario, checks the model, runs, writes result.json. Returns the exit status.
 int run(int argc, char** argv) {
-    CLI::App app{"aancf-run: a planar or spatial cable problem from a TOML scenario file (docs/SCENARIOS.md), SI units"};
+    CLI::App app{
+        "aancf-run: a planar or spatial cable problem from a TOML scenario file (docs/SCENARIOS.md), SI units"};
     std::string file, out;
     bool quiet = false, overwrite = false;
     app.add_option("scenario", file, "the scenario file (TOML)")->required();

@@ -51,8 +51,7 @@ public:
     }
     double number(const std::string& key, double fallback) { return optional_number(key).value_or(fallback); }
     double required_number(const std::string& key, const std::string& meaning) {
-        if (!has(key))
-            throw scenario_error(file_, key_name(key), line(), "is required (" + meaning + ")");
+        if (!has(key)) throw scenario_error(file_, key_name(key), line(), "is required (" + meaning + ")");
         return *optional_number(key);
     }
     /// A number that must satisfy ok(v); `condition` says what it must be.
@@ -120,8 +119,8 @@ public:
         const bool finite = std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
         if (v.size() != std::size_t(dim) || !finite) {
             if (dim == 3) fail(key, "3 finite numbers [x, y, z] (cable.dim = 3)", describe(*table_.get(key)));
-            fail(key, "two finite numbers [x, y]", describe(*table_.get(key)) +
-                                                       (v.size() == 3 ? " (set cable.dim = 3 for a cable in space)" : ""));
+            fail(key, "two finite numbers [x, y]",
+                 describe(*table_.get(key)) + (v.size() == 3 ? " (set cable.dim = 3 for a cable in space)" : ""));
         }
         return {v[0], v[1], dim == 3 ? v[2] : 0.0};
     }
@@ -142,7 +141,8 @@ public:
             std::string list;
             for (std::size_t i = 0; i < known.size(); ++i) list += (i ? ", " : "") + known[i];
             throw scenario_error(file_, key_name(k), key.source().begin.line,
-                                 "is not a key of " + (name_.empty() ? std::string("the top level") : "[" + name_ + "]") +
+                                 "is not a key of " +
+                                     (name_.empty() ? std::string("the top level") : "[" + name_ + "]") +
                                      " (it takes " + list + ")");
         }
     }
@@ -156,8 +156,7 @@ private:
 inline aancf::time_function<double> read_time_function(const toml::table& table, const std::string& name,
                                                        const std::string& file) {
     table_reader r(table, name, file);
-    const std::string type =
-        r.choice("type", "constant", {"constant", "ramp", "step", "smooth_step", "sine", "table"});
+    const std::string type = r.choice("type", "constant", {"constant", "ramp", "step", "smooth_step", "sine", "table"});
     using tf = aancf::time_function<double>;
     const double inf = std::numeric_limits<double>::infinity();
     tf f;
@@ -194,8 +193,8 @@ inline aancf::time_function<double> read_time_function(const toml::table& table,
         throw;
     } catch (const std::invalid_argument& e) {
         // the library's message whole: its owner names the kind ("time_function::ramp: end must be ...")
-        throw scenario_error(file, name, table.source().begin.line, "is not a valid time function: " +
-                                                                        std::string(e.what()));
+        throw scenario_error(file, name, table.source().begin.line,
+                             "is not a valid time function: " + std::string(e.what()));
     }
     return f;
 }
@@ -232,9 +231,30 @@ inline node_reference read_node(table_reader& r, const std::string& key, std::si
 
 inline void read_cable(table_reader& r, scenario& s) {
     auto& c = s.cable;
-    r.finish({"dim", "length", "elements", "nodes", "start", "direction", "stretch", "EA", "EI", "E", "d", "A", "I", "rhoA",
-              "rho", "damping", "damping_axial", "damping_bending", "damping_form", "objective_damping_scale",
-              "axial_strain", "curvature", "gauss", "initial_velocity"});
+    r.finish({"dim",
+              "length",
+              "elements",
+              "nodes",
+              "start",
+              "direction",
+              "stretch",
+              "EA",
+              "EI",
+              "E",
+              "d",
+              "A",
+              "I",
+              "rhoA",
+              "rho",
+              "damping",
+              "damping_axial",
+              "damping_bending",
+              "damping_form",
+              "objective_damping_scale",
+              "axial_strain",
+              "curvature",
+              "gauss",
+              "initial_velocity"});
     const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
     const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
     // the dimension first: it gives every vector of the file its length
@@ -249,14 +269,18 @@ inline void read_cable(table_reader& r, scenario& s) {
                                     std::to_string(r.line_of("elements")) + ")");
     if (r.has("nodes")) {
         c.nodes = r.numbers("nodes", {});
-        if (c.nodes.size() < 2) r.fail("nodes", "at least two material coordinates [m]", std::to_string(c.nodes.size()));
-        if (c.nodes.front() != 0) r.fail("nodes", "material coordinates that start at 0", aancf_program::format_number(c.nodes.front()));
+        if (c.nodes.size() < 2)
+            r.fail("nodes", "at least two material coordinates [m]", std::to_string(c.nodes.size()));
+        if (c.nodes.front() != 0)
+            r.fail("nodes", "material coordinates that start at 0", aancf_program::format_number(c.nodes.front()));
         for (std::size_t k = 1; k < c.nodes.size(); ++k)
             if (!(std::isfinite(c.nodes[k]) && c.nodes[k] > c.nodes[k - 1]))
-                r.fail("nodes", "increasing and finite", aancf_program::format_number(c.nodes[k]) + " after " +
-                                                               aancf_program::format_number(c.nodes[k - 1]));
+                r.fail("nodes", "increasing and finite",
+                       aancf_program::format_number(c.nodes[k]) + " after " +
+                           aancf_program::format_number(c.nodes[k - 1]));
         if (c.nodes.size() > 100001) r.fail("nodes", "at most 100001 coordinates", std::to_string(c.nodes.size()));
-        c.length = r.has("length") ? r.checked_number("length", 0, positive, "positive and finite (m)") : c.nodes.back();
+        c.length =
+            r.has("length") ? r.checked_number("length", 0, positive, "positive and finite (m)") : c.nodes.back();
         if (c.length != c.nodes.back())
             r.fail("length", "the last of cable.nodes (" + aancf_program::format_number(c.nodes.back()) + ")",
                    aancf_program::format_number(c.length));
@@ -267,20 +291,24 @@ inline void read_cable(table_reader& r, scenario& s) {
         if (!r.has("elements")) r.fail_message("elements", "is required (or cable.nodes): the initial uniform mesh");
         // the uniform mesh's node coordinates are length x j / elements (line_mesh)
         if (!std::isfinite(c.length * c.elements))
-            r.fail("length", "small enough that length x cable.elements (" + std::to_string(c.elements) +
-                                 ") is finite (m)", aancf_program::format_number(c.length));
+            r.fail("length",
+                   "small enough that length x cable.elements (" + std::to_string(c.elements) + ") is finite (m)",
+                   aancf_program::format_number(c.length));
     }
     c.start = r.vector("start", {0, 0, 0}, c.dim);
     c.direction = r.vector("direction", {1, 0, 0}, c.dim);
-    if (!(c.direction.norm() > 0)) r.fail("direction", "a vector of positive length", c.dim == 3 ? "[0, 0, 0]" : "[0, 0]");
+    if (!(c.direction.norm() > 0))
+        r.fail("direction", "a vector of positive length", c.dim == 3 ? "[0, 0, 0]" : "[0, 0]");
     c.direction.normalize();
-    c.stretch = r.checked_number("stretch", 0, [](double v) { return std::isfinite(v) && v > -1 && v < 1; },
-                                 "in (-1, 1) (|r_x| - 1 of the initial configuration)");
+    c.stretch = r.checked_number(
+        "stretch", 0, [](double v) { return std::isfinite(v) && v > -1 && v < 1; },
+        "in (-1, 1) (|r_x| - 1 of the initial configuration)");
 
     // the section: (EA, EI, rhoA), (E, d), (E, A, I); the mass: rhoA, or rho with d or A
     const bool resultants = r.has("EA") || r.has("EI");
     const bool material = r.has("E");
-    if (resultants && material) r.fail_message("E", "and cable.EA/EI exclude each other: give (EA, EI) or E with d or (A, I)");
+    if (resultants && material)
+        r.fail_message("E", "and cable.EA/EI exclude each other: give (EA, EI) or E with d or (A, I)");
     for (const char* k : {"d", "A", "I"})
         if (resultants && r.has(k))
             r.fail_message(k, std::string("belongs to a section (E, d) or (E, A, I); with EA and EI give rhoA (or "
@@ -324,7 +352,8 @@ inline void read_cable(table_reader& r, scenario& s) {
         if (!r.has("d") && !r.has("A") && r.has("rho"))
             r.fail_message("rho", "needs cable.d or cable.A for the mass per length; or give cable.rhoA");
         if (!r.has("rhoA") && !r.has("rho"))
-            throw scenario_error(r.file(), "cable.rhoA", r.line(), "is required (kg/m; or cable.rho in kg/m^3 with d or A)");
+            throw scenario_error(r.file(), "cable.rhoA", r.line(),
+                                 "is required (kg/m; or cable.rho in kg/m^3 with d or A)");
         double rhoA = 0;
         if (r.has("rhoA")) {
             rhoA = r.number("rhoA", 0);
@@ -340,7 +369,8 @@ inline void read_cable(table_reader& r, scenario& s) {
             }
         }
         if (!positive(EA)) r.fail("EA", "positive and finite (N)", aancf_program::format_number(EA));
-        if (!non_negative(EI)) r.fail("EI", "non-negative and finite (N m^2; 0: a pure cable)", aancf_program::format_number(EI));
+        if (!non_negative(EI))
+            r.fail("EI", "non-negative and finite (N m^2; 0: a pure cable)", aancf_program::format_number(EI));
         double axial = 0, bending = 0;
         if (r.has("damping") && (r.has("damping_axial") || r.has("damping_bending")))
             r.fail_message("damping", "sets both damping_axial and damping_bending: give it or them");
@@ -388,7 +418,8 @@ inline void read_cable(table_reader& r, scenario& s) {
                          "(cable.dim = 3)"
                        : "[v_x, v_y] (m/s) or rows [[s, v_x, v_y], ...] with s ascending in [0, length]";
         if (!a) r.fail("initial_velocity", allowed, describe(*v));
-        const bool numbers = !a->empty() && std::all_of(a->begin(), a->end(), [](const toml::node& x) { return x.is_number(); });
+        const bool numbers =
+            !a->empty() && std::all_of(a->begin(), a->end(), [](const toml::node& x) { return x.is_number(); });
         if (c.dim == 2 && a->size() == 2 && (*a)[0].is_number() && (*a)[1].is_number()) {
             c.initial_velocity = r.vector("initial_velocity", {0, 0, 0}, 2);
         } else if (c.dim == 3 && numbers) {
@@ -421,7 +452,8 @@ inline void read_cable(table_reader& r, scenario& s) {
 
 /// A node's coordinate: x, y, slope_x, slope_y; in space (cable.dim = 3) also z, slope_z.
 inline aancf::node_coordinate read_coordinate(table_reader& r, int dim) {
-    const std::vector<std::string> planar{"x", "y", "slope_x", "slope_y"}, spatial{"x", "y", "z", "slope_x", "slope_y", "slope_z"};
+    const std::vector<std::string> planar{"x", "y", "slope_x", "slope_y"},
+        spatial{"x", "y", "z", "slope_x", "slope_y", "slope_z"};
     return aancf::node_coordinate_from_string(r.choice("coordinate", "", dim == 3 ? spatial : planar), dim);
 }
 
@@ -463,9 +495,10 @@ inline load_spec read_load(table_reader& r, const scenario& s) {
         if (dim == 2) out.force = r.vector("force", {0, 0, 0}, dim);
         out.frame = r.choice("frame", "dead", {"dead", "follower"});
         if (dim == 3 && out.frame == "follower")
-            r.fail_message("frame", "\"follower\" is planar only (cable.dim = 3): (f_t, f_n) act along the tangent and "
-                                    "the normal, and the spatial cable has no normal frame (no torsion); give the "
-                                    "force as \"dead\", [F_x, F_y, F_z] in the fixed axes");
+            r.fail_message("frame",
+                           "\"follower\" is planar only (cable.dim = 3): (f_t, f_n) act along the tangent and "
+                           "the normal, and the spatial cable has no normal frame (no torsion); give the "
+                           "force as \"dead\", [F_x, F_y, F_z] in the fixed axes");
         if (dim == 3) out.force = r.vector("force", {0, 0, 0}, dim);
         out.time = time_function_key(r, "time");
     } else if (out.type == "point_mass") {
@@ -477,10 +510,12 @@ inline load_spec read_load(table_reader& r, const scenario& s) {
             r.fail_message("intensity", s.cable.dim == 3 ? "is required: [w_x, w_y, w_z] (N/m per reference length)"
                                                          : "is required: [w_x, w_y] (N/m per reference length)");
         out.intensity = r.vector("intensity", {0, 0, 0}, s.cable.dim);
-        out.start = r.checked_number("start", 0, [&](double v) { return std::isfinite(v) && v >= 0 && v < s.cable.length; },
-                                     "in [0, cable.length) (m)");
-        out.end = r.checked_number("end", s.cable.length, [&](double v) { return v > out.start && v <= s.cable.length; },
-                                   "in (start, cable.length] (m)");
+        out.start = r.checked_number(
+            "start", 0, [&](double v) { return std::isfinite(v) && v >= 0 && v < s.cable.length; },
+            "in [0, cable.length) (m)");
+        out.end = r.checked_number(
+            "end", s.cable.length, [&](double v) { return v > out.start && v <= s.cable.length; },
+            "in (start, cable.length] (m)");
         out.time = time_function_key(r, "time");
     }
     return out;
@@ -505,12 +540,11 @@ inline void read_analysis(table_reader& r, scenario& s) {
     r.finish(known);
     if (statics) {
         a.statics.load_steps = r.integer("load_steps", 1, 1, 1000000);
-        a.statics.tolerance = r.checked_number("tolerance", 1e-10, [](double v) { return std::isfinite(v) && v > 0; },
-                                               "positive and finite (relative)");
+        a.statics.tolerance = r.checked_number(
+            "tolerance", 1e-10, [](double v) { return std::isfinite(v) && v > 0; }, "positive and finite (relative)");
         a.statics.max_iterations = r.integer("max_iterations", 50, 1, 100000);
-        a.statics.min_increment = r.checked_number("min_increment", 1e-6,
-                                                   [](double v) { return std::isfinite(v) && v > 0 && v <= 1; },
-                                                   "in (0, 1]");
+        a.statics.min_increment = r.checked_number(
+            "min_increment", 1e-6, [](double v) { return std::isfinite(v) && v > 0 && v <= 1; }, "in (0, 1]");
     }
     if (a.type == "dynamic") {
         const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
@@ -518,8 +552,8 @@ inline void read_analysis(table_reader& r, scenario& s) {
         if (!positive(a.t_end)) r.fail("t_end", "positive and finite (s)", aancf_program::format_number(a.t_end));
         a.dt = r.required_number("dt", "s, the time step");
         if (!positive(a.dt)) r.fail("dt", "positive and finite (s)", aancf_program::format_number(a.dt));
-        a.alpha = r.checked_number("alpha", -0.1, [](double v) { return std::isfinite(v) && v >= -1.0 / 3 && v <= 0; },
-                                   "in [-1/3, 0]");
+        a.alpha = r.checked_number(
+            "alpha", -0.1, [](double v) { return std::isfinite(v) && v >= -1.0 / 3 && v <= 0; }, "in [-1/3, 0]");
         a.output_every = r.checked_number("output_every", 0.01, positive, "positive and finite (s)");
         a.newton = r.choice("newton", "modified", {"modified", "full"});
     }
@@ -541,7 +575,8 @@ std::string translate_option_message(std::string message, std::string& first_key
         const std::string option = "--" + k.option;
         for (std::size_t at = message.find(option); at != std::string::npos; at = message.find(option, at)) {
             const std::size_t after = at + option.size();
-            if (after < message.size() && (std::isalnum(static_cast<unsigned char>(message[after])) || message[after] == '-')) {
+            if (after < message.size() &&
+                (std::isalnum(static_cast<unsigned char>(message[after])) || message[after] == '-')) {
                 at = after;
                 continue;
             }
@@ -554,7 +589,7 @@ std::string translate_option_message(std::string message, std::string& first_key
 
 /// The scenario's spelling of an option of `options`: "<section>.<key>" ("--<option>" if the section has no key).
 inline aancf_program::option_spelling section_spelling(const std::string& section,
-                                                        const std::vector<aancf_program::bound_option>& options) {
+                                                       const std::vector<aancf_program::bound_option>& options) {
     return [section, &options](const std::string& option) {
         for (const auto& b : options)
             if (b.option == option) return section + "." + b.key;
@@ -588,7 +623,8 @@ void check_bound_options(const table_reader& r, const std::string& section,
         check(section_spelling(section, options));
     } catch (const aancf_program::option_error& e) {
         for (const auto& b : options)
-            if (b.option == e.option()) throw scenario_error(r.file(), section + "." + b.key, r.line_of(b.key), e.rest());
+            if (b.option == e.option())
+                throw scenario_error(r.file(), section + "." + b.key, r.line_of(b.key), e.rest());
         throw scenario_error(r.file(), "[" + section + "]", r.line(), e.what());
     }
 }
@@ -618,8 +654,10 @@ inline void read_adaptivity(table_reader& r, scenario& s) {
     m.elements = static_cast<int>(s.cable.node_count() - 1);
     read_bound_options(r, options);
     if (statics && m.estimator == "bending-angle")
-        r.fail("estimator", "\"recovery\" or \"curvature-jump\" in a static analysis (an error estimate for the "
-                            "tolerance)", "\"bending-angle\"");
+        r.fail("estimator",
+               "\"recovery\" or \"curvature-jump\" in a static analysis (an error estimate for the "
+               "tolerance)",
+               "\"bending-angle\"");
     if (statics && r.has("preset")) r.fail_message("preset", "is for dynamic analyses");
     // the dt of the preset: the dynamic analysis' step (statics: none, the preset's dwell and look-ahead
     // are in steps of the dynamic run)
@@ -631,14 +669,15 @@ inline void read_adaptivity(table_reader& r, scenario& s) {
             if (name == b.option) return r.has(b.key);
         return name == "mesh";
     });
-    check_bound_options(r, "adaptivity", options, [&](const aancf_program::option_spelling& spell) { m.validate(spell); });
+    check_bound_options(r, "adaptivity", options,
+                        [&](const aancf_program::option_spelling& spell) { m.validate(spell); });
 }
 
 inline void read_output(table_reader& r, scenario& s) {
     r.finish({"vtk_every", "snapshots", "probes", "samples"});
     auto& o = s.output;
-    o.vtk_every = r.checked_number("vtk_every", 0, [](double v) { return std::isfinite(v) && v >= 0; },
-                                   "non-negative and finite (s; 0: no VTK)");
+    o.vtk_every = r.checked_number(
+        "vtk_every", 0, [](double v) { return std::isfinite(v) && v >= 0; }, "non-negative and finite (s; 0: no VTK)");
     o.snapshots = r.numbers("snapshots", {});
     for (double t : o.snapshots)
         if (!(std::isfinite(t) && t >= 0 && (s.analysis.type != "dynamic" || t <= s.analysis.t_end)))
@@ -662,7 +701,8 @@ void read_option_section(std::string_view text, const std::string& file, const s
     try {
         root = toml::parse(text, file);
     } catch (const toml::parse_error& e) {
-        throw scenario_error(file, "(syntax)", e.source().begin.line, "is not valid TOML: " + std::string(e.description()));
+        throw scenario_error(file, "(syntax)", e.source().begin.line,
+                             "is not valid TOML: " + std::string(e.description()));
     }
     const toml::table empty;
     const toml::node* n = root.get(section);
@@ -682,7 +722,8 @@ scenario read_scenario(std::string_view text, const std::string& file) {
     try {
         root = toml::parse(text, file);
     } catch (const toml::parse_error& e) {
-        throw scenario_error(file, "(syntax)", e.source().begin.line, "is not valid TOML: " + std::string(e.description()));
+        throw scenario_error(file, "(syntax)", e.source().begin.line,
+                             "is not valid TOML: " + std::string(e.description()));
     }
     scenario s;
     s.file = file;
@@ -702,8 +743,7 @@ scenario read_scenario(std::string_view text, const std::string& file) {
         const toml::node* n = top.get(key);
         if (!n) return out;
         const auto* a = n->as_array();
-        if (!a || !a->is_array_of_tables())
-            top.fail(key, "tables [[" + std::string(key) + "]]", detail::describe(*n));
+        if (!a || !a->is_array_of_tables()) top.fail(key, "tables [[" + std::string(key) + "]]", detail::describe(*n));
         for (const auto& item : *a) out.push_back(item.as_table());
         return out;
     };

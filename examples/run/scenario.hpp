@@ -47,7 +47,8 @@ class scenario_error : public aancf_program::usage_error {
 public:
     scenario_error(const std::string& file, std::string key, std::size_t line, const std::string& message)
         : usage_error(file + ":" + (line ? std::to_string(line) + ":" : std::string()) + " " + key + " " + message),
-          key_(std::move(key)), line_(line) {}
+          key_(std::move(key)),
+          line_(line) {}
     const std::string& key() const { return key_; }
     std::size_t line() const { return line_; }
 
@@ -64,73 +65,73 @@ struct node_reference {
 
 struct support_spec {
     node_reference at;
-    std::string type;                                       ///< pinned | clamped | fixed | prescribed | slider
+    std::string type;                                               ///< pinned | clamped | fixed | prescribed | slider
     aancf::node_coordinate coordinate = aancf::node_coordinate::y;  ///< prescribed, slider (z, slope_z in 3D)
-    aancf::time_function<double> motion;                    ///< prescribed: the coordinate moves by f(t)
+    aancf::time_function<double> motion;                            ///< prescribed: the coordinate moves by f(t)
     std::size_t line = 0;
 };
 
 struct load_spec {
-    std::string type;                                       ///< point_force | point_mass | distributed
-    node_reference at;                                      ///< point loads
-    Eigen::Vector3d force = Eigen::Vector3d::Zero();        ///< point_force [N]: global (F_x, F_y[, F_z]) or (f_t, f_n)
-    std::string frame = "dead";                             ///< point_force: dead | follower (planar only)
-    double mass = 0;                                        ///< point_mass [kg]
-    Eigen::Vector3d intensity = Eigen::Vector3d::Zero();    ///< distributed [N/m] per reference length
+    std::string type;                                     ///< point_force | point_mass | distributed
+    node_reference at;                                    ///< point loads
+    Eigen::Vector3d force = Eigen::Vector3d::Zero();      ///< point_force [N]: global (F_x, F_y[, F_z]) or (f_t, f_n)
+    std::string frame = "dead";                           ///< point_force: dead | follower (planar only)
+    double mass = 0;                                      ///< point_mass [kg]
+    Eigen::Vector3d intensity = Eigen::Vector3d::Zero();  ///< distributed [N/m] per reference length
     double start = 0, end = std::numeric_limits<double>::infinity();  ///< distributed: s range [m]
-    aancf::time_function<double> time;                      ///< the load is its vector times f(t)
+    aancf::time_function<double> time;                                ///< the load is its vector times f(t)
     std::size_t line = 0;
 };
 
 /// The vectors of a scenario are 3-vectors; a planar one (cable.dim = 2) has z = 0 and uses head<2>().
 struct cable_spec {
-    int dim = 2;                              ///< 2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)
-    double length = 0;                        ///< [m]
-    int elements = 0;                         ///< initial uniform mesh (or nodes)
-    std::vector<double> nodes;                ///< material coordinates of the initial mesh [m]
+    int dim = 2;                                      ///< 2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)
+    double length = 0;                                ///< [m]
+    int elements = 0;                                 ///< initial uniform mesh (or nodes)
+    std::vector<double> nodes;                        ///< material coordinates of the initial mesh [m]
     Eigen::Vector3d start = Eigen::Vector3d::Zero();  ///< [m]
-    Eigen::Vector3d direction{1, 0, 0};       ///< unit
-    double stretch = 0;                       ///< |r_x| - 1 of the initial configuration [-]
+    Eigen::Vector3d direction{1, 0, 0};               ///< unit
+    double stretch = 0;                               ///< |r_x| - 1 of the initial configuration [-]
     aancf::cable_properties<double> properties;
-    std::string axial_strain = "engineering"; ///< engineering | green
-    std::string curvature = "material";       ///< material | geometric
+    std::string axial_strain = "engineering";  ///< engineering | green
+    std::string curvature = "material";        ///< material | geometric
     int axial_points = 5, bending_points = 3;
-    Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();   ///< [m/s], uniform
+    Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();  ///< [m/s], uniform
     std::vector<std::array<double, 4>> velocity_table;           ///< rows [s, v_x, v_y, v_z (0 in 2D)], or empty
 
     std::size_t node_count() const { return nodes.empty() ? std::size_t(elements) + 1 : nodes.size(); }
 };
 
 struct analysis_spec {
-    std::string type;                         ///< static | dynamic | modes
-    aancf::static_options statics;            ///< static (and start_from_static, about = "static")
+    std::string type;               ///< static | dynamic | modes
+    aancf::static_options statics;  ///< static (and start_from_static, about = "static")
     // dynamic
     double t_end = 0, dt = 0, alpha = -0.1, output_every = 0;
     std::string newton = "modified";
     bool start_from_static = false;
     // modes
     int count = 3;
-    std::string about = "reference";          ///< reference | static
+    std::string about = "reference";  ///< reference | static
 };
 
 struct output_spec {
-    double vtk_every = 0;                     ///< [s], 0: none
-    std::vector<double> snapshots;            ///< [s]
-    std::vector<double> probes;               ///< [m]
-    int samples = 16;                         ///< configuration.csv, modes.csv: points per element (ends included)
+    double vtk_every = 0;           ///< [s], 0: none
+    std::vector<double> snapshots;  ///< [s]
+    std::vector<double> probes;     ///< [m]
+    int samples = 16;               ///< configuration.csv, modes.csv: points per element (ends included)
 };
 
 /// The whole scenario, checked.
 struct scenario {
-    std::string file;                         ///< as given, for messages
+    std::string file;  ///< as given, for messages
     cable_spec cable;
     Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
     std::vector<support_spec> supports;
     std::vector<load_spec> loads;
     analysis_spec analysis;
-    bool adaptive = false;                    ///< an [adaptivity] table was given
-    int max_cycles = 10;                      ///< adaptive statics: most solves
-    aancf_program::mesh_options mesh;         ///< its options (mesh = "adaptive"), or uniform
+    bool adaptive = false;             ///< an [adaptivity] table was given
+    int max_cycles = 10;               ///< adaptive statics: most solves
+    aancf_program::mesh_options mesh;  ///< its options (mesh = "adaptive"), or uniform
     std::size_t adaptivity_line = 0;
     output_spec output;
 

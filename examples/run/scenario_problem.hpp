@@ -59,7 +59,9 @@ Eigen::VectorXd initial_velocity(const scenario& s, const Problem& cable) {
     const auto& mesh = cable.mesh();
     Eigen::VectorXd v = Eigen::VectorXd::Zero(cable.dofs());
     const auto& table = s.cable.velocity_table;
-    const auto row = [&](std::size_t k) { return vector(Eigen::Vector3d(table[k][1], table[k][2], table[k][3]).head<dim>()); };
+    const auto row = [&](std::size_t k) {
+        return vector(Eigen::Vector3d(table[k][1], table[k][2], table[k][3]).head<dim>());
+    };
     const auto slope_of = [&](std::size_t k) {  // of the piece [row k, row k + 1]
         return vector((row(k + 1) - row(k)) / (table[k + 1][0] - table[k][0]));
     };
@@ -133,8 +135,8 @@ aancf::cable_problem<Element> make_problem(const scenario& s) {
                 cable.add_point_force(aancf::dead_force<double, 3>(id, load.force, load.time));
             }
         } else {
-            cable.add_distributed_load(
-                aancf::distributed_load<double, dim>{vector(load.intensity.head<dim>()), load.start, load.end, load.time});
+            cable.add_distributed_load(aancf::distributed_load<double, dim>{vector(load.intensity.head<dim>()),
+                                                                            load.start, load.end, load.time});
         }
     }
     return cable;
@@ -163,7 +165,8 @@ double axial_force(const Element& element, const aancf::cable_properties<double>
         return properties.EA * eps;
 }
 
-/// The bending moment at x of an element [N m] (in space its size, EI |kappa| or EI |kappa| / |r_x|): M = dW/d(theta') of the bending energy W = EI kappa^2 / 2, theta'
+/// The bending moment at x of an element [N m] (in space its size, EI |kappa| or EI |kappa| / |r_x|): M = dW/d(theta')
+/// of the bending energy W = EI kappa^2 / 2, theta'
 /// the rate of the tangent's angle per reference length: EI kappa for the material curvature (kappa = theta'),
 /// EI kappa / |r_x| for the geometric one (kappa = theta' / |r_x|).
 template <class Element, class Coordinates>

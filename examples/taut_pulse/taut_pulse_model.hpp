@@ -93,8 +93,8 @@ struct taut_pulse_model {
         cable.add_constraint(aancf::prescribed_node<double>(
             mesh.node_at(0).id, [model](double t) { return Eigen::Vector2d(0, model.left_end_y(t)); },
             [model](double t) { return Eigen::Vector2d(0, model.left_end_y_acceleration(t)); }));
-        cable.add_constraint(aancf::pinned_node<double>(mesh.node_at(mesh.node_count() - 1).id,
-                                                        {length * (1 + prestretch), 0}));
+        cable.add_constraint(
+            aancf::pinned_node<double>(mesh.node_at(mesh.node_count() - 1).id, {length * (1 + prestretch), 0}));
         return cable;
     }
 

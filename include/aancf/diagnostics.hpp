@@ -36,8 +36,8 @@ using diagnostic_sink = std::function<void(const diagnostic&)>;
 
 /// The default sink: "aancf: <source>: <message>" on std::cerr.
 inline void stderr_diagnostics(const diagnostic& d) {
-    std::cerr << "aancf: " << d.source << ": " << (d.level == diagnostic_level::warning ? "warning: " : "")
-              << d.message << '\n';
+    std::cerr << "aancf: " << d.source << ": " << (d.level == diagnostic_level::warning ? "warning: " : "") << d.message
+              << '\n';
 }
 
 /// A sink that drops everything.

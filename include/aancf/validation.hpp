@@ -3,7 +3,8 @@
 /// The checks of a parameter's range that every component runs on its inputs, with one message format:
 /// std::invalid_argument "<owner>: <name> must be <condition>, got <value> <unit>".
 ///
-///     aancf::require_positive(dt, "simulation::run_to", "dt", "s");   // "... dt must be positive and finite, got -1 s"
+///     aancf::require_positive(dt, "simulation::run_to", "dt", "s");   // "... dt must be positive and finite, got -1
+///         s"
 #include <cmath>
 #include <sstream>
 #include <stdexcept>

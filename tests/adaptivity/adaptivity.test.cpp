@@ -48,14 +48,14 @@ using stepper_type = aancf::hht_index3<aancf::cholmod_schur_solver>;
 const double pi = 3.14159265358979323846;
 
 // The benchmark (THEORY.md sections 5.1 and 5.2).
-constexpr double cable_length = 3.0;     // [m]
-constexpr double diameter = 0.01;        // [m]
-constexpr double youngs_modulus = 2e9;   // [Pa]
-constexpr double density = 7800;         // [kg/m^3]
-constexpr double damping = 0.1;          // Kelvin-Voigt C [s]
+constexpr double cable_length = 3.0;    // [m]
+constexpr double diameter = 0.01;       // [m]
+constexpr double youngs_modulus = 2e9;  // [Pa]
+constexpr double density = 7800;        // [kg/m^3]
+constexpr double damping = 0.1;         // Kelvin-Voigt C [s]
 constexpr int initial_elements = 6;
-constexpr double time_step = 2.5e-4;     // [s]
-constexpr double end_time = 3.0;         // [s]
+constexpr double time_step = 2.5e-4;                                           // [s]
+constexpr double end_time = 3.0;                                               // [s]
 const double axial_stiffness = youngs_modulus * pi * diameter * diameter / 4;  // EA = 1.571e5 N
 
 // Node coordinates of the benchmark's meshes are dyadic: 0.5 m elements halved or joined. Every coordinate
@@ -173,8 +173,8 @@ struct change_record {
     double root_position_after_step = -1, root_slope_y_after_step = -1;  // the same after the next step
     bool root_keeps_id = false, tip_keeps_id = false, ends_in_place = false;
     // the mesh
-    double length_sum_error = 0;  // |sum L_i - L| / L
-    double grid_offset = 0;       // max_j |s_j / grid - round(s_j / grid)|
+    double length_sum_error = 0;       // |sum L_i - L| / L
+    double grid_offset = 0;            // max_j |s_j / grid - round(s_j / grid)|
     double shortest = 0, longest = 0;  // element lengths [m]
     std::size_t elements = 0, replayed_elements = 0;
     // energies [J]
@@ -189,7 +189,7 @@ struct run_result {
     std::size_t initializations = 0;
     std::vector<std::pair<double, std::size_t>> element_count;  // (t, count) at t = 0 and after every hook call
     std::vector<std::size_t> marked_at;                         // driver step counts at which mark() ran
-    std::vector<double> hook_times;                              // t of every hook call
+    std::vector<double> hook_times;                             // t of every hook call
     std::vector<std::pair<double, std::size_t>> root_domain;    // (t, elements starting in [0, 0.5) m) at 0.5, 1, 1.5 s
     aancf::hht_counters counters;
     std::size_t hook_calls = 0, changing_hook_calls = 0;
@@ -336,7 +336,6 @@ double energy_change(const aancf::adaptation_log_entry& e) { return e.energy_aft
 
 }  // namespace
 
-
 // ------------------------------------------------------------------------------------------------
 
 TEST_CASE("plain merge run: supports, node identities and the dyadic mesh hold after every change",
@@ -434,8 +433,8 @@ TEST_CASE("plain merge run: divides keep the energy and merges make the paper's 
     // dq_d0, so this is an order-of-magnitude estimate: for the five jumps above 0.1 J measured / estimate is
     // 1.00, 0.67, 1.24, 2.39, 0.92 (and 0.996 for the largest, 1.266 J vs 1.271 J); a factor 3 each way.
     const double estimate = axial_stiffness * largest->dq_d0 * largest->dq_d0 / (2 * largest->length);
-    INFO("largest merge jump at t = " << largest->t << " s: dE = " << energy_change(*largest) << " J, EA dq_d0^2/(2L) = "
-                                      << estimate << " J");
+    INFO("largest merge jump at t = " << largest->t << " s: dE = " << energy_change(*largest)
+                                      << " J, EA dq_d0^2/(2L) = " << estimate << " J");
     CHECK(std::abs(energy_change(*largest)) <= 3 * estimate);
     CHECK(std::abs(energy_change(*largest)) >= estimate / 3);
     // The paper reports the jumps at 0.54, 1.03, 2.26 and 2.67 s. Measured: exactly four above 0.2 J (the
@@ -536,7 +535,8 @@ TEST_CASE("plain merge run: the paper's mesh history under THEORY.md's assumptio
     double area = 0;
     const auto& n = run.element_count;
     for (std::size_t k = 1; k < n.size(); ++k)
-        area += (n[k].first - n[k - 1].first) * (static_cast<double>(n[k].second) + static_cast<double>(n[k - 1].second)) / 2;
+        area += (n[k].first - n[k - 1].first) *
+                (static_cast<double>(n[k].second) + static_cast<double>(n[k - 1].second)) / 2;
     const double average = area / (n.back().first - n.front().first);
     INFO("time-averaged element count " << average);
     CHECK(average >= 8);
@@ -552,9 +552,10 @@ TEST_CASE("restart after a mesh change: consistent accelerations, converging ste
     CHECK(run.initializations == 1 + run.changing_hook_calls);
 
     for (const restart_record& r : run.restarts) {
-        INFO("restart at t = " << r.t << " s: ||q_dd|| = " << r.acceleration_scale << ", ||Phi_q q_dd - gamma|| = "
-                               << r.acceleration_constraint_residual << ", ||q_dd - q_dd,transferred|| = "
-                               << r.projection_change << ", index-1 residual of lambda " << r.lambda_residual);
+        INFO("restart at t = " << r.t << " s: ||q_dd|| = " << r.acceleration_scale
+                               << ", ||Phi_q q_dd - gamma|| = " << r.acceleration_constraint_residual
+                               << ", ||q_dd - q_dd,transferred|| = " << r.projection_change
+                               << ", index-1 residual of lambda " << r.lambda_residual);
         // restart() keeps the transferred accelerations, projected onto Phi_q q_dd = gamma (hht_index3.hpp explains
         // why). The projection is a Cholesky + Schur solve: the constraint rows hold to round-off (bound 1e-12
         // relative, the solve's error is ~1e-14). The root node is never changed, so the transferred q_dd already
@@ -583,7 +584,8 @@ TEST_CASE("check_every = 10: the policy marks only after every 10th step", "[ada
     // mark() ran exactly at driver steps 10, 20, ..., 12000
     REQUIRE(every10.marked_at.size() == every10.hook_calls / 10);
     bool all_tenth = true;
-    for (std::size_t k = 0; k < every10.marked_at.size(); ++k) all_tenth = all_tenth && every10.marked_at[k] == 10 * (k + 1);
+    for (std::size_t k = 0; k < every10.marked_at.size(); ++k)
+        all_tenth = all_tenth && every10.marked_at[k] == 10 * (k + 1);
     CHECK(all_tenth);
 
     // Event times are multiples of 10 dt: t = k h with h = 3 s / 12000, so t / (10 dt) is an integer up to the
@@ -616,8 +618,8 @@ namespace {
 // of those: the bending angle from the end slopes of q, the divide and merge rules in one pass.
 template <class MergeRule>
 aancf::adaptation_marks paper_rules_written_out(const problem_type& problem, const Eigen::VectorXd& q,
-                                                const aancf::bending_angle_parameters<double>& p,
-                                                const MergeRule& rule, double t) {
+                                                const aancf::bending_angle_parameters<double>& p, const MergeRule& rule,
+                                                double t) {
     const auto& mesh = problem.mesh();
     const std::size_t n = mesh.element_count();
     std::vector<double> phi(n);
@@ -645,8 +647,14 @@ aancf::adaptation_marks paper_rules_written_out(const problem_type& problem, con
         if (!(mesh.node_at(i + 2).s - mesh.node_at(i).s <= p.l_max * (1 + 1e-12))) continue;
         if (problem.node_carries_attachment(mesh.node_at(i + 1).id)) continue;
         const aancf::merge_candidate<double> candidate{
-            t, i, mesh.node_at(i).id, mesh.node_at(i + 1).id, mesh.node_at(i + 2).id, mesh.node_at(i).s,
-            mesh.node_at(i + 1).s, mesh.node_at(i + 2).s,
+            t,
+            i,
+            mesh.node_at(i).id,
+            mesh.node_at(i + 1).id,
+            mesh.node_at(i + 2).id,
+            mesh.node_at(i).s,
+            mesh.node_at(i + 1).s,
+            mesh.node_at(i + 2).s,
             aancf::predict_merge_jumps(mesh.element_length(i), mesh.element_length(i + 1),
                                        Eigen::Matrix<double, 12, 1>(q.segment<12>(4 * i))),
             std::abs(phi[i] + phi[i + 1])};
@@ -720,8 +728,8 @@ template <class Check>
 void replay_births(const std::vector<aancf::adaptation_log_entry>& events, Check&& check) {
     std::vector<element_birth> elements;
     for (int i = 0; i < initial_elements; ++i)
-        elements.push_back({cable_length * i / initial_elements, cable_length * (i + 1) / initial_elements,
-                            -1e300, false});
+        elements.push_back(
+            {cable_length * i / initial_elements, cable_length * (i + 1) / initial_elements, -1e300, false});
     const auto find = [&](double x0) {
         for (std::size_t k = 0; k < elements.size(); ++k)
             if (std::abs(elements[k].x0 - x0) <= 1e-12) return k;
@@ -733,7 +741,8 @@ void replay_births(const std::vector<aancf::adaptation_log_entry>& events, Check
         if (e.action == aancf::mesh_action::divide) {
             check(e, elements[k], elements[k]);
             elements[k] = {e.x0, e.s_node, e.t, false};
-            elements.insert(elements.begin() + static_cast<std::ptrdiff_t>(k + 1), element_birth{e.s_node, e.x1, e.t, false});
+            elements.insert(elements.begin() + static_cast<std::ptrdiff_t>(k + 1),
+                            element_birth{e.s_node, e.x1, e.t, false});
         } else {
             check(e, elements[k], elements[k + 1]);
             elements[k] = {e.x0, e.x1, e.t, true};
@@ -759,7 +768,8 @@ TEST_CASE("the paper's AANCF composed from estimator, marker and rules equals it
             auto driver = aancf::paper_adaptive_driver(p, aancf::continuity_merge<double>(1e-4, 1e-2));
             library = run_with_hook(driver);
             library_events = driver.events();
-            written_out_paper_hook<aancf::continuity_merge<double>> hook{p, aancf::continuity_merge<double>(1e-4, 1e-2), {}};
+            written_out_paper_hook<aancf::continuity_merge<double>> hook{
+                p, aancf::continuity_merge<double>(1e-4, 1e-2), {}};
             written = run_with_hook(hook);
             written_events = hook.events;
         } else {
@@ -782,14 +792,16 @@ TEST_CASE("the paper's AANCF composed from estimator, marker and rules equals it
         }
         REQUIRE(library.tip.size() == written.tip.size());
         double largest = 0;
-        for (std::size_t k = 0; k < library.tip.size(); ++k) largest = std::max(largest, (library.tip[k] - written.tip[k]).norm());
+        for (std::size_t k = 0; k < library.tip.size(); ++k)
+            largest = std::max(largest, (library.tip[k] - written.tip[k]).norm());
         CHECK(largest <= 1e-12);
     }
 }
 
-TEST_CASE("min_dwell holds in a real run: no element is merged within it of its making, none divided within "
-          "it of the merge that made it",
-          "[adaptivity][driver][dwell]") {
+TEST_CASE(
+    "min_dwell holds in a real run: no element is merged within it of its making, none divided within "
+    "it of the merge that made it",
+    "[adaptivity][driver][dwell]") {
     // the recovery estimator with a 50 ms look-ahead and the tolerance marker: a run with many divides and
     // merges; with min_dwell = 0.1 s the dwell rule must hold at every change, and without it (0) it is
     // broken (the same policies then merge elements a few checks after making them)
@@ -804,14 +816,15 @@ TEST_CASE("min_dwell holds in a real run: no element is merged within it of its 
         const auto& events = driver.events();
         REQUIRE(events.size() >= 20);
         std::size_t violations = 0, merges = 0;
-        replay_births(events, [&](const aancf::adaptation_log_entry& e, const element_birth& a, const element_birth& b) {
-            if (e.action == aancf::mesh_action::merge) {
-                ++merges;
-                if (e.t - a.born < 0.1 || e.t - b.born < 0.1) ++violations;
-            } else if (a.by_merge && e.t - a.born < 0.1) {
-                ++violations;
-            }
-        });
+        replay_births(events,
+                      [&](const aancf::adaptation_log_entry& e, const element_birth& a, const element_birth& b) {
+                          if (e.action == aancf::mesh_action::merge) {
+                              ++merges;
+                              if (e.t - a.born < 0.1 || e.t - b.born < 0.1) ++violations;
+                          } else if (a.by_merge && e.t - a.born < 0.1) {
+                              ++violations;
+                          }
+                      });
         if (dwell > 0) {
             CHECK(violations == 0);
             merges_with = merges;
@@ -834,12 +847,14 @@ struct user_turning_estimator {
             const auto& element = ctx.problem.element(i);
             double largest = 0;
             for (int k = 0; k <= 4; ++k)
-                largest = std::max(largest, std::abs(element.curvature(ctx.element_coordinates(i), element.length() * k / 4)));
+                largest = std::max(largest,
+                                   std::abs(element.curvature(ctx.element_coordinates(i), element.length() * k / 4)));
             eta[i] = element.length() * largest;
         }
     }
     template <class Problem>
-    double merged_indicator(const aancf::adaptation_context<Problem>&, std::size_t i, const std::vector<double>& eta) const {
+    double merged_indicator(const aancf::adaptation_context<Problem>&, std::size_t i,
+                            const std::vector<double>& eta) const {
         return eta[i] + eta[i + 1];
     }
 };
@@ -895,11 +910,13 @@ TEST_CASE("the recommended configuration: TOL is an accuracy knob, and the mesh 
     for (double tolerance : {1e-2, 1e-3}) {
         const aancf::recommended_adaptivity preset{tolerance, time_step};
         auto driver = preset.driver();
-        const tip_history run = run_with_hook(driver, end_time, initial_elements,
-                                              [&](auto& sim) { aancf::adapt_initial_mesh(driver, sim, preset.initial_passes); });
+        const tip_history run = run_with_hook(driver, end_time, initial_elements, [&](auto& sim) {
+            aancf::adapt_initial_mesh(driver, sim, preset.initial_passes);
+        });
         REQUIRE(run.tip.size() == reference.tip.size());
         double worst = 0;
-        for (std::size_t k = 0; k < run.tip.size(); ++k) worst = std::max(worst, (run.tip[k] - reference.tip[k]).norm());
+        for (std::size_t k = 0; k < run.tip.size(); ++k)
+            worst = std::max(worst, (run.tip[k] - reference.tip[k]).norm());
         INFO("TOL " << tolerance << ": error " << worst << " m, " << driver.events().size() << " changes");
         errors.push_back(worst);
         CHECK(double(driver.events().size()) / end_time <= 40);

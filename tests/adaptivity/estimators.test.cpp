@@ -474,11 +474,12 @@ space_shape helix(double R, double b, double a = 0, double s0 = 0, double width 
         return g * (4 * x * x - 2) / (width * width);
     };
     // (each returns a v3, not an Eigen expression of temporaries)
-    return {[=](double s) -> v3 { return v3(R * std::cos(s / c), R * std::sin(s / c), b * s / c) + bump(s, 0) * d; },
-            [=](double s) -> v3 { return v3(-R / c * std::sin(s / c), R / c * std::cos(s / c), b / c) + bump(s, 1) * d; },
-            [=](double s) -> v3 {
-                return v3(-R / (c * c) * std::cos(s / c), -R / (c * c) * std::sin(s / c), 0) + bump(s, 2) * d;
-            }};
+    return {
+        [=](double s) -> v3 { return v3(R * std::cos(s / c), R * std::sin(s / c), b * s / c) + bump(s, 0) * d; },
+        [=](double s) -> v3 { return v3(-R / c * std::sin(s / c), R / c * std::cos(s / c), b / c) + bump(s, 1) * d; },
+        [=](double s) -> v3 {
+            return v3(-R / (c * c) * std::cos(s / c), -R / (c * c) * std::sin(s / c), 0) + bump(s, 2) * d;
+        }};
 }
 
 /// Everything an estimator says about a configuration: the indicators, the merged indicator of every pair and
@@ -493,7 +494,8 @@ estimator_output everything(Estimator estimator, const Problem& problem, const v
     const aancf::adaptation_context<Problem> ctx{0.0, 0.0, 1, problem, q, zero, zero};
     estimator_output out;
     estimator.indicators(ctx, out.eta);
-    for (std::size_t i = 0; i + 1 < out.eta.size(); ++i) out.merged.push_back(estimator.merged_indicator(ctx, i, out.eta));
+    for (std::size_t i = 0; i + 1 < out.eta.size(); ++i)
+        out.merged.push_back(estimator.merged_indicator(ctx, i, out.eta));
     for (std::size_t i = 0; i < out.eta.size(); ++i) out.split.push_back(estimator.split_fraction(ctx, i));
     return out;
 }
@@ -717,8 +719,8 @@ TEST_CASE("estimators in space: the type-erased look-ahead estimators drive a sp
         auto driver3 = driver_as_programs_build<spatial_problem>(use_recovery, rules);
         const auto marks2 = driver2.mark(aancf::adaptation_context<problem_type>{0.0, 0.0, 1, planar, q2, v2z, a2});
         const auto marks3 = driver3.mark(aancf::adaptation_context<spatial_problem>{0.0, 0.0, 1, spatial, q3, v3z, a3});
-        INFO((use_recovery ? "recovery" : "curvature jump") << ": " << marks2.divide.size() << " divisions, "
-                                                            << marks2.merge.size() << " merges");
+        INFO((use_recovery ? "recovery" : "curvature jump")
+             << ": " << marks2.divide.size() << " divisions, " << marks2.merge.size() << " merges");
         REQUIRE(!marks2.divide.empty());
         REQUIRE(!marks2.merge.empty());
         CHECK(marks3.divide == marks2.divide);

@@ -75,16 +75,16 @@ using index_list = std::vector<std::size_t>;
 }  // namespace
 
 TEST_CASE("policy: the arc shapes have the bending angles they are built with", "[policy]") {
-    const default_problem cable(line_mesh<double>(std::vector<double>{0, 0.3, 0.7, 1.2}),
-                                paper_properties(), {}, paper_gravity);
+    const default_problem cable(line_mesh<double>(std::vector<double>{0, 0.3, 0.7, 1.2}), paper_properties(), {},
+                                paper_gravity);
     const std::vector<double> angles{0.61, -0.2, 1.3};
     const auto phi = aancf::bending_angles(cable, arc_state(cable.mesh(), angles));
     for (std::size_t i = 0; i < 3; ++i) CHECK(phi[i] == Approx(angles[i]).margin(1e-14));  // atan2 of unit vectors
 }
 
 TEST_CASE("policy: divide when |phi| > phi_max, subject to min_length and max_elements", "[policy][divide]") {
-    const default_problem cable(line_mesh<double>(3.0, 6),
-                                paper_properties(), {}, paper_gravity);  // L = 0.5: no merge (1.0 > 0.9)
+    const default_problem cable(line_mesh<double>(3.0, 6), paper_properties(), {},
+                                paper_gravity);  // L = 0.5: no merge (1.0 > 0.9)
     const vec q = arc_state(cable.mesh(), {0.6 + 1e-6, 0.6 - 1e-6, -0.6 - 1e-6, -0.6 + 1e-6, 0.7, 0.65});
     CHECK(mark_plain(cable, q).divide == index_list{0, 2, 4, 5});
     CHECK(mark_plain(cable, q).merge.empty());
@@ -109,13 +109,13 @@ TEST_CASE("policy: merge pairs bending the same way with a small total angle, gr
     const auto merges = [&](std::vector<double> angles, aancf::bending_angle_parameters<double> p = {}) {
         return mark_plain(cable, arc_state(cable.mesh(), angles), p).merge;
     };
-    CHECK(merges({0.1, 0.12, 0.3, 0.3, 0.3}) == index_list{0});         // 0.22 < 0.25
-    CHECK(merges({-0.1, -0.12, 0.3, 0.3, 0.3}) == index_list{0});       // the other way round
-    CHECK(merges({0.13, 0.13, 0.3, 0.3, 0.3}).empty());                 // 0.26 >= 0.25
-    CHECK(merges({0.1, -0.1, 0.3, -0.3, 0.3}).empty());                 // opposite ways: sums 0, 0.2, 0, 0
-    CHECK(merges({1e-3, -1e-3, 1e-3, -1e-3, 1e-3}).empty());            // |sum| tiny but opposite
-    CHECK(merges({0.1, 0.1, 0.1, 0.3, 0.3}) == index_list{0});          // (0,1) taken, (1,2) would overlap
-    CHECK(merges({0, 0, 0, 0, 0}) == index_list{0, 2});                 // straight: non-overlapping pairs
+    CHECK(merges({0.1, 0.12, 0.3, 0.3, 0.3}) == index_list{0});    // 0.22 < 0.25
+    CHECK(merges({-0.1, -0.12, 0.3, 0.3, 0.3}) == index_list{0});  // the other way round
+    CHECK(merges({0.13, 0.13, 0.3, 0.3, 0.3}).empty());            // 0.26 >= 0.25
+    CHECK(merges({0.1, -0.1, 0.3, -0.3, 0.3}).empty());            // opposite ways: sums 0, 0.2, 0, 0
+    CHECK(merges({1e-3, -1e-3, 1e-3, -1e-3, 1e-3}).empty());       // |sum| tiny but opposite
+    CHECK(merges({0.1, 0.1, 0.1, 0.3, 0.3}) == index_list{0});     // (0,1) taken, (1,2) would overlap
+    CHECK(merges({0, 0, 0, 0, 0}) == index_list{0, 2});            // straight: non-overlapping pairs
     // an exactly straight element has no direction: it merges with a neighbour bending either way
     CHECK(merges({0, 0.2, 0.3, 0.3, 0.3}) == index_list{0});
     CHECK(merges({0.3, 0.3, 0.3, -0.2, 0}) == index_list{3});
@@ -133,10 +133,10 @@ TEST_CASE("policy: the length limit blocks L_i + L_{i+1} > l_max and allows exac
         const default_problem cable(line_mesh<double>(coordinates), paper_properties(), {}, paper_gravity);
         return mark_plain(cable, cable.straight_configuration({0, 0}, {1, 0})).merge;
     };
-    CHECK(merges_of({0, 0.5, 1.0}).empty());                 // 1.0 > 0.9
-    CHECK(merges_of({0, 0.45, 0.9}) == index_list{0});       // exactly 0.9
-    CHECK(merges_of({0.7, 1.15, 1.6}) == index_list{0});     // 1.6 - 0.7 = 0.9000000000000001: the slack
-    CHECK(merges_of({0, 0.45, 0.9000001}).empty());          // 1e-7 relative over: far beyond the slack
+    CHECK(merges_of({0, 0.5, 1.0}).empty());                      // 1.0 > 0.9
+    CHECK(merges_of({0, 0.45, 0.9}) == index_list{0});            // exactly 0.9
+    CHECK(merges_of({0.7, 1.15, 1.6}) == index_list{0});          // 1.6 - 0.7 = 0.9000000000000001: the slack
+    CHECK(merges_of({0, 0.45, 0.9000001}).empty());               // 1e-7 relative over: far beyond the slack
     CHECK(merges_of({0, 0.5, 1.0, 1.45, 1.9}) == index_list{2});  // 1.0, 0.95 blocked; 0.9 allowed
 }
 
@@ -147,7 +147,7 @@ TEST_CASE("policy: a node with an attachment is never deleted", "[policy][merge]
     CHECK(mark_plain(cable, q).merge == index_list{0, 2});
     cable.add_constraint(aancf::pinned_node<double>(1, {0.3, 0}));  // node id 1, between elements 0 and 1
     CHECK(mark_plain(cable, q).merge == index_list{1});
-    cable.add_point_mass({2, 0.1});                                 // node id 2
+    cable.add_point_mass({2, 0.1});  // node id 2
     CHECK(mark_plain(cable, q).merge == index_list{2});
     // apply_marks refuses to delete an attached node and changes nothing
     vec q1 = q, qd = vec::Zero(q.size()), qdd = vec::Zero(q.size());
@@ -163,8 +163,8 @@ TEST_CASE("policy: continuity_merge bounds the jumps of the deleted node", "[pol
     // at (r_new(L1), r_new,x(L1)) minus chosen jumps, so predict_merge_jumps returns them; the slope jump
     // (<= 0.0101) turns the middle tangent by ~0.01 rad, so both elements keep bending the same way.
     const double L1 = 0.3, L2 = 0.4, delta0 = 1e-3, delta1 = 1e-2;
-    const default_problem cable(line_mesh<double>(std::vector<double>{0, L1, L1 + L2}),
-                                paper_properties(), {}, paper_gravity);
+    const default_problem cable(line_mesh<double>(std::vector<double>{0, L1, L1 + L2}), paper_properties(), {},
+                                paper_gravity);
     Eigen::Matrix<double, 8, 1> outer;
     outer << 0, 0, 1, 0, 0.69, 0.05, std::cos(0.2), std::sin(0.2);
     const default_element merged(L1 + L2, paper_properties());
@@ -350,7 +350,8 @@ TEST_CASE("apply_marks: several divides and merges in one pass keep indices vali
     CHECK(events[1].jumps.slope_norm() == 0);
     for (std::size_t k : {0u, 2u}) {
         const std::size_t i = events[k].change.element;
-        const auto predicted = aancf::predict_merge_jumps(0.375, 0.375, Eigen::Matrix<double, 12, 1>(q0.segment<12>(4 * i)));
+        const auto predicted =
+            aancf::predict_merge_jumps(0.375, 0.375, Eigen::Matrix<double, 12, 1>(q0.segment<12>(4 * i)));
         CHECK((events[k].jumps.position - predicted.position).norm() <= 1e-15);  // same formula, O(1) inputs
         CHECK((events[k].jumps.slope - predicted.slope).norm() <= 1e-14);
         CHECK(events[k].jumps.position_norm() > 1e-6);  // general pairs: not exact
@@ -429,8 +430,8 @@ TEST_CASE("apply_marks: marking then applying on an arc shape", "[policy][apply]
 
 TEST_CASE("apply_marks: events record the lengths on both sides of the node and the jumps", "[policy][apply]") {
     std::mt19937 rng(23);
-    default_problem cable(line_mesh<double>(std::vector<double>{0, 0.3, 0.7, 1.2}),
-                          paper_properties(), {}, paper_gravity);
+    default_problem cable(line_mesh<double>(std::vector<double>{0, 0.3, 0.7, 1.2}), paper_properties(), {},
+                          paper_gravity);
     const vec q0 = nodal_vector(cable.mesh(), smooth_field(rng, 1.0, 0.2));
     vec q = q0, qd = vec::Zero(q0.size()), qdd = vec::Zero(q0.size());
     aancf::adaptation_marks marks;

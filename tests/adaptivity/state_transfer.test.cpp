@@ -143,7 +143,6 @@ TEST_CASE("divide: split_node at 1/2 is midpoint_node, and a fraction outside (0
     CHECK(mesh.node_at(2).s == 1.25);
 }
 
-
 TEST_CASE("divide: midpoint_node is the cubic at the element centre", "[transfer][divide]") {
     // r_m, r_x,m against the element's own shape functions at x = L/2, for an arbitrary element vector
     Eigen::Matrix<double, 8, 1> e;
@@ -197,8 +196,8 @@ TEST_CASE("merge: the change of the field is S3 dq_d0 + S4 dq_d1 (left) and S1 d
     //       r_after - r_before = S1(y; L2) dq_d0 + S2(y; L2) dq_d1.
     //   The same holds for the slopes with S_x, and for velocities with the jumps of q_dot.
     std::mt19937 rng(5);
-    const default_problem original(line_mesh<double>(std::vector<double>{0, 0.3, 0.7, 1.2, 1.5}),
-                                   paper_properties(), {}, paper_gravity);
+    const default_problem original(line_mesh<double>(std::vector<double>{0, 0.3, 0.7, 1.2, 1.5}), paper_properties(),
+                                   {}, paper_gravity);
     const smooth_field shape(rng, 1.0, 0.3), velocity(rng, 0.0, 1.0, v2(0.1, 0.2));
     const vec q0 = nodal_vector(original.mesh(), shape), qd0 = nodal_vector(original.mesh(), velocity);
 
@@ -301,7 +300,8 @@ TEST_CASE("mass: total mass is kept over 50 random changes, and a divide keeps t
             // p = Int rho A r_dot dx, exact on both meshes; relative to m max|r_dot| (>= |p|), so
             // cancellation in p does not loosen the test: round-off ~ n ulp ~ 1e-15
             double max_speed = 0;
-            for (Eigen::Index j = 0; j < qd.size() / 4; ++j) max_speed = std::max(max_speed, qd.segment<2>(4 * j).norm());
+            for (Eigen::Index j = 0; j < qd.size() / 4; ++j)
+                max_speed = std::max(max_speed, qd.segment<2>(4 * j).norm());
             REQUIRE((p_after - p_before).norm() <= 1e-13 * mass * max_speed);
             // the divide changes M too: the slope moment drops by 2 rho A/420 (L^3 - 2 (L/2)^3)
             const double L = c.x1 - c.x0, rhoA = paper_properties().mass_per_length();
@@ -316,8 +316,8 @@ TEST_CASE("mass: total mass is kept over 50 random changes, and a divide keeps t
             ++merges;
             // the merge changes M: the slope moment grows by 2 rho A/420 ((L1+L2)^3 - L1^3 - L2^3) > 0
             const double L = c.x1 - c.x0, rhoA = paper_properties().mass_per_length();
-            REQUIRE(std::abs(slope_moment() - moment_before - rhoA * 2 / 420 * (L * L * L - L1 * L1 * L1 - L2 * L2 * L2)) <=
-                    1e-13 * moment_before);
+            REQUIRE(std::abs(slope_moment() - moment_before -
+                             rhoA * 2 / 420 * (L * L * L - L1 * L1 * L1 - L2 * L2 * L2)) <= 1e-13 * moment_before);
         }
         // total mass: a sum of ~n products rho A L_e, with L_e differences of node coordinates: a few ulp
         // per element, 1e-14 relative for up to ~25 elements

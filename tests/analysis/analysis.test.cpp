@@ -69,7 +69,8 @@ elastica_state elastica_tip(const vec2& P, double L, double EA, double EI) {
     for (int iteration = 0; iteration < 50; ++iteration) {
         const double residual = integrate_elastica(kappa0, P, L, EA, EI).kappa, dk = 1e-7 * (1 + std::abs(kappa0));
         const double slope = (integrate_elastica(kappa0 + dk, P, L, EA, EI).kappa -
-                              integrate_elastica(kappa0 - dk, P, L, EA, EI).kappa) / (2 * dk);
+                              integrate_elastica(kappa0 - dk, P, L, EA, EI).kappa) /
+                             (2 * dk);
         const double step = residual / slope;
         kappa0 -= step;
         if (std::abs(step) < 1e-15 * (1 + std::abs(kappa0))) break;
@@ -102,8 +103,8 @@ TEST_CASE("Large-deflection cantilever under a dead tip force: the extensible el
         REQUIRE(result.load_factor == 1.0);
         const vec2 tip = cable.tip_position(result.q);
         errors.push_back((tip - vec2(exact.x, exact.y)).norm());
-        report << elements << " elements: tip error " << errors.back() << " m, " << result.iterations
-               << " iterations, " << result.load_steps << " load steps\n";
+        report << elements << " elements: tip error " << errors.back() << " m, " << result.iterations << " iterations, "
+               << result.load_steps << " load steps\n";
     }
     INFO("elastica, exact tip (" << exact.x << ", " << exact.y << ") m\n" << report.str());
     // the tip is a node: the cubic Hermite element's nodal error is O(h^4) (its strain error O(h^2), squared by
@@ -192,7 +193,8 @@ catenary elastic_catenary(double L0, double D, double w, double EA) {
 Eigen::VectorXd stretched_arc(const elastica_problem& cable, double L0, double D, double stretch) {
     const double S = stretch * L0;
     double half = 1.0;  // half-angle: sin(half)/half = D/S
-    for (int i = 0; i < 100; ++i) half -= (std::sin(half) / half - D / S) / ((half * std::cos(half) - std::sin(half)) / (half * half));
+    for (int i = 0; i < 100; ++i)
+        half -= (std::sin(half) / half - D / S) / ((half * std::cos(half) - std::sin(half)) / (half * half));
     const double R = S / (2 * half);
     const vec2 centre(D / 2, R * std::cos(half));
     Eigen::VectorXd q(cable.dofs());
@@ -224,7 +226,8 @@ TEST_CASE("A pure cable pinned at both ends under gravity: the elastic catenary"
             for (std::size_t j = 0; j < cable.mesh().node_count(); ++j) straight.segment<4>(4 * j) *= 1;
             straight.segment<2>(4 * elements) = vec2(D, 0);
             aancf::static_solver<> solver;
-            REQUIRE_THROWS_WITH(solver.solve(cable, straight), Catch::Contains("pure cable") && Catch::Contains("EI > 0"));
+            REQUIRE_THROWS_WITH(solver.solve(cable, straight),
+                                Catch::Contains("pure cable") && Catch::Contains("EI > 0"));
         }
         aancf::static_solver<> solver;
         const auto result = solver.solve(cable, stretched_arc(cable, L0, D, 1.01));
@@ -301,8 +304,8 @@ TEST_CASE("KINSOL and the built-in Newton find the same equilibrium", "[analysis
     const auto a = newton.solve(cable, q0);
     const auto b = kinsol.solve(cable, q0);
     INFO("Newton: " << a.iterations << " iterations, " << a.load_steps << " steps; KINSOL: " << b.iterations
-                    << " iterations, " << b.load_steps << " steps; max |dq| = "
-                    << (a.q - b.q).lpNorm<Eigen::Infinity>());
+                    << " iterations, " << b.load_steps
+                    << " steps; max |dq| = " << (a.q - b.q).lpNorm<Eigen::Infinity>());
     CHECK((a.q - b.q).lpNorm<Eigen::Infinity>() <= 1e-9);
     CHECK((a.multipliers - b.multipliers).lpNorm<Eigen::Infinity>() <= 1e-8 * a.multipliers.lpNorm<Eigen::Infinity>());
 }

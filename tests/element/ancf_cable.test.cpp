@@ -38,7 +38,9 @@ template <class Element>
 constexpr bool uses_material = std::is_same<typename Element::curvature_measure, aancf::material_curvature>::value;
 
 // A steel cable of the paper's benchmark (d = 1 cm, C = 0.1 s): EA = 1.6e5 N >> EI/L^2 = 3.9 N.
-aancf::cable_properties<double> steel_cable() { return aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1); }
+aancf::cable_properties<double> steel_cable() {
+    return aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
+}
 
 // A section with EA = EI/L^2 for L = 0.5 m, so that the bending terms are not hidden behind the axial
 // ones in the max-norm comparisons below; separate Kelvin-Voigt times (0.05 s axial, 0.2 s bending), so that
@@ -276,8 +278,7 @@ TEST_CASE("An element's Gauss points are the shape derivatives at the rule's poi
 }
 
 TEMPLATE_TEST_CASE("Mass matrix, gravity and kinetic energy are the integrals of rho A S^T S and rho A S^T g",
-                   "[element][mass]", green_geometric, green_material, engineering_geometric,
-                   engineering_material) {
+                   "[element][mass]", green_geometric, green_material, engineering_geometric, engineering_material) {
     const double L = 0.37;
     const auto props = steel_cable();
     const TestType element(L, props);
@@ -321,8 +322,8 @@ TEMPLATE_TEST_CASE("Mass matrix, gravity and kinetic energy are the integrals of
     CHECK(element.kinetic_energy(e_dot) == Approx(0.5 * mass * v.squaredNorm()).epsilon(1e-14));
 }
 
-TEMPLATE_TEST_CASE("A rigidly moved element has no strain, force or damping force", "[element][rigid]",
-                   green_geometric, green_material, engineering_geometric, engineering_material) {
+TEMPLATE_TEST_CASE("A rigidly moved element has no strain, force or damping force", "[element][rigid]", green_geometric,
+                   green_material, engineering_geometric, engineering_material) {
     const double L = 0.5;
     const auto props = steel_cable();  // C = 0.1 s
     const TestType element(L, props);
@@ -372,41 +373,43 @@ TEMPLATE_TEST_CASE("Tangents K and D match central finite differences of the for
                    green_geometric, green_material, engineering_geometric, engineering_material) {
     for (const aancf::quadrature_orders orders : {aancf::quadrature_orders{}, aancf::quadrature_orders{3, 2}}) {
         CAPTURE(orders.axial, orders.bending);
-        for_random_states<TestType>(2024 + orders.axial, 4, orders, [](const TestType& element, const vec8& e,
-                                                                        const vec8& e_dot) {
-            vec8 Q;
-            mat8 K, D;
-            element.internal_forces_and_tangents(e, e_dot, Q, K, D);
+        for_random_states<TestType>(
+            2024 + orders.axial, 4, orders, [](const TestType& element, const vec8& e, const vec8& e_dot) {
+                vec8 Q;
+                mat8 K, D;
+                element.internal_forces_and_tangents(e, e_dot, Q, K, D);
 
-            // the two entry points run the same sums: identical to rounding
-            CHECK(relative_difference(Q, forces(element, e, e_dot)) <= 1e-15);
+                // the two entry points run the same sums: identical to rounding
+                CHECK(relative_difference(Q, forces(element, e, e_dot)) <= 1e-15);
 
-            const mat8 K_fd = -central_jacobian([&](const vec8& x) { return forces(element, x, e_dot); }, e, fd_step);
-            const mat8 D_fd = -central_jacobian([&](const vec8& x) { return forces(element, e, x); }, e_dot, fd_step);
-            CHECK(relative_difference(K, K_fd) <= fd_tolerance);
-            CHECK(relative_difference(D, D_fd) <= fd_tolerance);
+                const mat8 K_fd =
+                    -central_jacobian([&](const vec8& x) { return forces(element, x, e_dot); }, e, fd_step);
+                const mat8 D_fd =
+                    -central_jacobian([&](const vec8& x) { return forces(element, e, x); }, e_dot, fd_step);
+                CHECK(relative_difference(K, K_fd) <= fd_tolerance);
+                CHECK(relative_difference(D, D_fd) <= fd_tolerance);
 
-            // Kelvin-Voigt D = Int EA C g g^T + EI C g g^T: symmetric and positive semi-definite
-            CHECK(max_abs(D - D.transpose()) <= 1e-14 * max_abs(D));  // products in another order
-            CHECK(Eigen::SelfAdjointEigenSolver<mat8>(D).eigenvalues().minCoeff() >= -1e-12 * max_abs(D));
+                // Kelvin-Voigt D = Int EA C g g^T + EI C g g^T: symmetric and positive semi-definite
+                CHECK(max_abs(D - D.transpose()) <= 1e-14 * max_abs(D));  // products in another order
+                CHECK(Eigen::SelfAdjointEigenSolver<mat8>(D).eigenvalues().minCoeff() >= -1e-12 * max_abs(D));
 
-            // invariance: the strains do not change under a translation (K u = 0, D u = 0, the forces
-            // balance) nor under a rotation (every force term is along deps/de, orthogonal to J e).
-            // B u = 0 holds exactly (dS1/dx = -dS3/dx bit for bit), so only the final sums round.
-            for (int axis = 0; axis < 2; ++axis) {
-                const vec8 u = translation(axis);
-                CHECK(max_abs(K * u) <= 1e-12 * max_abs(K));
-                CHECK(max_abs(D * u) <= 1e-12 * max_abs(D));
-                CHECK(std::abs(Q.dot(u)) <= 1e-12 * max_abs(Q));
-            }
-            // Q . J e sums terms ~|Q||e| that cancel: 1e-12 leaves ~1e3 ulp
-            CHECK(std::abs(Q.dot(quarter_turn(e))) <= 1e-12 * Q.norm() * e.norm());
-        });
+                // invariance: the strains do not change under a translation (K u = 0, D u = 0, the forces
+                // balance) nor under a rotation (every force term is along deps/de, orthogonal to J e).
+                // B u = 0 holds exactly (dS1/dx = -dS3/dx bit for bit), so only the final sums round.
+                for (int axis = 0; axis < 2; ++axis) {
+                    const vec8 u = translation(axis);
+                    CHECK(max_abs(K * u) <= 1e-12 * max_abs(K));
+                    CHECK(max_abs(D * u) <= 1e-12 * max_abs(D));
+                    CHECK(std::abs(Q.dot(u)) <= 1e-12 * max_abs(Q));
+                }
+                // Q . J e sums terms ~|Q||e| that cancel: 1e-12 leaves ~1e3 ulp
+                CHECK(std::abs(Q.dot(quarter_turn(e))) <= 1e-12 * Q.norm() * e.norm());
+            });
     }
 }
 
-TEMPLATE_TEST_CASE("The combined tangent is c_D D + c_K K with the same forces", "[element][tangent]",
-                   green_geometric, green_material, engineering_geometric, engineering_material) {
+TEMPLATE_TEST_CASE("The combined tangent is c_D D + c_K K with the same forces", "[element][tangent]", green_geometric,
+                   green_material, engineering_geometric, engineering_material) {
     for_random_states<TestType>(31, 3, {}, [](const TestType& element, const vec8& e, const vec8& e_dot) {
         vec8 Q, Q_combined;
         mat8 K, D, A;
@@ -422,8 +425,8 @@ TEMPLATE_TEST_CASE("The combined tangent is c_D D + c_K K with the same forces",
     });
 }
 
-TEMPLATE_TEST_CASE("The elastic force is -dU/de and its tangent is symmetric", "[element][energy]",
-                   green_geometric, green_material, engineering_geometric, engineering_material) {
+TEMPLATE_TEST_CASE("The elastic force is -dU/de and its tangent is symmetric", "[element][energy]", green_geometric,
+                   green_material, engineering_geometric, engineering_material) {
     for_random_states<TestType>(99, 4, {}, [](const TestType& element, const vec8& e, const vec8& e_dot) {
         const TestType undamped(element.length(), element.properties().with_damping(0));
 
@@ -529,9 +532,8 @@ double max_relative_curvature_error(const Element& element, const vec8& e, doubl
 }
 }  // namespace
 
-TEMPLATE_TEST_CASE("A circular arc: exact bending angle, its sign, and curvature converging as h^2",
-                   "[element][arc]", green_geometric, green_material, engineering_geometric,
-                   engineering_material) {
+TEMPLATE_TEST_CASE("A circular arc: exact bending angle, its sign, and curvature converging as h^2", "[element][arc]",
+                   green_geometric, green_material, engineering_geometric, engineering_material) {
     const double R = 1.6;
     const auto props = steel_cable();
 
@@ -629,8 +631,7 @@ TEST_CASE("The section forms give the same resultants, and C sets both damping t
 }
 
 TEMPLATE_TEST_CASE("Separate axial and bending damping times: each term is damped by its own time",
-                   "[element][damping]", green_geometric, green_material, engineering_geometric,
-                   engineering_material) {
+                   "[element][damping]", green_geometric, green_material, engineering_geometric, engineering_material) {
     // The axial term alone is the element of a pure cable (EI = 0), so with (C_a, C_b) the forces must be
     //   Q(C_a, C_b) = Q_pure(C_a) + [Q(C_b, C_b) - Q_pure(C_b)],
     // and the tangents likewise; a time applied to the wrong term changes Q_d by O(1).
@@ -693,8 +694,9 @@ TEMPLATE_TEST_CASE("Invalid parameters throw std::invalid_argument naming the pa
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const double inf = std::numeric_limits<double>::infinity();
     const auto valid = steel_cable();
-    auto make = [&](double length, const aancf::cable_properties<double>& props,
-                    aancf::quadrature_orders orders = {}) { return TestType(length, props, orders); };
+    auto make = [&](double length, const aancf::cable_properties<double>& props, aancf::quadrature_orders orders = {}) {
+        return TestType(length, props, orders);
+    };
     REQUIRE_NOTHROW(make(0.5, valid));
     REQUIRE_NOTHROW(make(0.5, valid, {1, 64}));
     REQUIRE_NOTHROW(make(0.5, valid, {64, 1}));
@@ -728,9 +730,9 @@ TEMPLATE_TEST_CASE("Invalid parameters throw std::invalid_argument naming the pa
             REQUIRE_THROWS_WITH(make(0.5, props), Catch::Contains(f.name));
         }
     }
-    REQUIRE_NOTHROW(make(0.5, valid.with_damping(0)));     // C = 0 is allowed: no damping
+    REQUIRE_NOTHROW(make(0.5, valid.with_damping(0)));       // C = 0 is allowed: no damping
     REQUIRE_NOTHROW(make(0.5, valid.with_damping(0, 0.3)));  // damping on one term only
-    REQUIRE_NOTHROW(make(0.5, pure_cable()));               // EI = 0: a pure cable
+    REQUIRE_NOTHROW(make(0.5, pure_cable()));                // EI = 0: a pure cable
     REQUIRE_THROWS_WITH(valid.with_damping(0.1, -1), Catch::Contains("damping_bending"));
 
     // the factories name the parameter as the caller gave it

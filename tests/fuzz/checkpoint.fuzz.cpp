@@ -36,8 +36,8 @@ void require(bool condition, const char* what) {
 using problem_type = aancf::cable_problem<aancf::ancf_cable_element<double>>;
 
 problem_type make_cable() {
-    problem_type cable(aancf::line_mesh<double>(3.0, 6), aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1),
-                       {}, {0.0, -9.81});
+    problem_type cable(aancf::line_mesh<double>(3.0, 6),
+                       aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1), {}, {0.0, -9.81});
     cable.add_constraint(aancf::clamped_node<double>(0, {0, 0}, {1, 0}));
     return cable;
 }
@@ -56,8 +56,7 @@ void restore(const aancf_program::run_checkpoint& c) {
         require(stepper.history().force_history == c.stepper.history.force_history,
                 "the restored history is the checkpoint's");
     } catch (const std::invalid_argument&) {
-    } catch (const aancf::step_failure&) {
-    }
+    } catch (const aancf::step_failure&) {}
     // the mesh hook's state: an adaptive driver whose look-ahead estimator keeps one (policy_state.hpp)
     aancf::adaptive_driver driver(aancf::look_ahead(aancf::bending_angle_estimator{}, 0.025),
                                   aancf::threshold_marker(0.6, 0.25));
@@ -68,8 +67,7 @@ void restore(const aancf_program::run_checkpoint& c) {
         aancf::state_writer out;
         driver.save_state(out);
         require(out.bytes() == c.mesh_hook, "a loaded driver state saves to the same bytes");
-    } catch (const aancf::state_stream_error&) {
-    }
+    } catch (const aancf::state_stream_error&) {}
 }
 
 }  // namespace

@@ -88,7 +88,8 @@ aancf::hht_options converged_newton() {
 double largest_position_error(const problem_type& cable, const state_type& s, const state_type& reference) {
     double worst = 0;
     for (std::size_t j = 0; j < cable.mesh().node_count(); ++j)
-        worst = std::max(worst, (s.q - reference.q).segment<2>(static_cast<Eigen::Index>(4 * j)).lpNorm<Eigen::Infinity>());
+        worst =
+            std::max(worst, (s.q - reference.q).segment<2>(static_cast<Eigen::Index>(4 * j)).lpNorm<Eigen::Infinity>());
     return worst;
 }
 
@@ -262,8 +263,8 @@ TEST_CASE("clamped and pinned supports hold at every step", "[integrator][constr
         ++steps;
         return false;
     });
-    std::cout << "[supports] " << support << ' ' << elements << " elements: max |Phi| " << worst_phi
-              << ", max |r(0)| " << worst_root << ", max |r_x,y(0)| " << worst_slope << '\n';
+    std::cout << "[supports] " << support << ' ' << elements << " elements: max |Phi| " << worst_phi << ", max |r(0)| "
+              << worst_root << ", max |r_x,y(0)| " << worst_slope << '\n';
     REQUIRE(steps == 1200);
     CHECK(worst_phi <= 1e-10);
     CHECK(worst_root <= 1e-10);  // the position rows, read off q directly rather than through Phi
@@ -327,8 +328,8 @@ TEST_CASE("a cantilever vibrates at the Euler-Bernoulli first natural frequency"
     const auto properties = aancf::cable_properties<double>::circular(2e11, 7800, 0.01, 0.0);
     problem_type beam(aancf::line_mesh<double>(L, 16), properties, {}, vec2(0, 0));
     beam.add_constraint(aancf::clamped_node<double>(beam.mesh().node_at(0).id, {0, 0}, {1, 0}));
-    const double omega = beta_l * beta_l *
-                         std::sqrt(properties.bending_stiffness() / (properties.mass_per_length() * L * L * L * L));
+    const double omega =
+        beta_l * beta_l * std::sqrt(properties.bending_stiffness() / (properties.mass_per_length() * L * L * L * L));
     const double b = beta_l / L;
     const double sigma = (std::cosh(beta_l) + std::cos(beta_l)) / (std::sinh(beta_l) + std::sin(beta_l));
     auto shape = [&](double x) {  // w(x): w(0) = w'(0) = 0 (clamped), w''(L) = w'''(L) = 0 (free)
@@ -601,7 +602,8 @@ TEST_CASE("both predictor choices reach the same state on a finely meshed cable"
     CHECK(difference < 5e-9);
 }
 
-TEST_CASE("the fitted Newton start has one and then two terms in the first steps after a start", "[integrator][predictor]") {
+TEST_CASE("the fitted Newton start has one and then two terms in the first steps after a start",
+          "[integrator][predictor]") {
     // The 3 m cable on 3e4 elements, released at rest. After the first step only q_dd,0 is kept besides the
     // converged q_dd,1, so the fit is w_0 q_dd,n alone; after the second it has the difference term too; from
     // the third on all three. (The weights of the missing terms are exactly 0: their columns are zero.) Each
@@ -632,13 +634,16 @@ TEST_CASE("the fitted Newton start has one and then two terms in the first steps
     CHECK(stepper.counters().steps == 21);
 }
 
-TEST_CASE("the extrapolated Newton starts are exact for accelerations linear and quadratic in time", "[integrator][predictor]") {
+TEST_CASE("the extrapolated Newton starts are exact for accelerations linear and quadratic in time",
+          "[integrator][predictor]") {
     // The guesses of q_dd(t_n + h) from q_dd at t_n, t_n - h_1 and t_n - h_1 - h_2 (detail::
     // extrapolation_coefficients_for), on steps equal and unequal, growing and shrinking. Exactness to
     // round-off: the values are O(10) and the coefficients at most O(10) (h / h_1 <= 2.5), so 1e-12 relative is
     // some 50 ulps of the sums.
-    const std::vector<std::array<double, 3>> steps{{2.5e-4, 2.5e-4, 2.5e-4}, {2.5e-4, 1.25e-4, 2.5e-4},
-                                                   {1e-3, 4e-4, 7e-4},       {0.3, 1.0, 2.0},
+    const std::vector<std::array<double, 3>> steps{{2.5e-4, 2.5e-4, 2.5e-4},
+                                                   {2.5e-4, 1.25e-4, 2.5e-4},
+                                                   {1e-3, 4e-4, 7e-4},
+                                                   {0.3, 1.0, 2.0},
                                                    {2.5e-4, 2.5e-4, 1e-5}};
     for (const auto& [h, h_1, h_2] : steps) {
         CAPTURE(h, h_1, h_2);
@@ -658,7 +663,8 @@ TEST_CASE("the extrapolated Newton starts are exact for accelerations linear and
               Approx(curvature_term).epsilon(1e-9));
     }
     // equal steps: 3 q_dd,n - 3 q_dd,n-1 + q_dd,n-2, exactly (powers of two of the step are exact)
-    const aancf::detail::extrapolation_coefficients equal = aancf::detail::extrapolation_coefficients_for(0.25, 0.25, 0.25);
+    const aancf::detail::extrapolation_coefficients equal =
+        aancf::detail::extrapolation_coefficients_for(0.25, 0.25, 0.25);
     CHECK(equal.ratio == 1);
     CHECK(equal.c1 == 2);
     CHECK(equal.c2 == -1);
@@ -669,13 +675,15 @@ TEST_CASE("the extrapolated Newton starts are exact for accelerations linear and
     CHECK(line.c2 == 0);
 }
 
-TEST_CASE("the fitted Newton start is the least-squares combination of the last three accelerations", "[integrator][predictor]") {
+TEST_CASE("the fitted Newton start is the least-squares combination of the last three accelerations",
+          "[integrator][predictor]") {
     // detail::fit_extrapolation_weights on 400 coordinates of O(1). (1) A target that is an exact combination
     // w_0 a + w_1 (a - p) + w_2 (p - o) gives back its weights and a zero error, to round-off: the scaled
     // normal equations of three well-separated columns lose a few digits at most (1e-10 relative). (2) With a
     // target off the span, the fit's error is at most that of every single guess the stepper could take
     // (each is a combination in the span), and its residual is orthogonal to the three columns (the normal
-    // equations hold to round-off, 1e-10 of the norms' product). (3) A zero column (an acceleration held constant) gets the weight 0.
+    // equations hold to round-off, 1e-10 of the norms' product). (3) A zero column (an acceleration held constant) gets
+    // the weight 0.
     const Eigen::Index n = 400;
     Eigen::VectorXd a(n), p(n), o(n), noise(n);
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -714,7 +722,8 @@ TEST_CASE("the fitted Newton start is the least-squares combination of the last 
     CHECK(held.weights[2] == 0);
 }
 
-TEST_CASE("every Newton start and correction norm converges to the benchmark's state within the tolerance", "[integrator][predictor][contraction]") {
+TEST_CASE("every Newton start and correction norm converges to the benchmark's state within the tolerance",
+          "[integrator][predictor][contraction]") {
     // The paper's benchmark on 36 elements for 1 s (4000 steps of 2.5e-4 s), modified Newton at the default
     // tolerances, with each Newton start (the line only, the parabola added, hht_options::quadratic_predictor,
     // and the fitted guess added too, hht_options::fitted_predictor, the default) and, with the line, each
@@ -733,11 +742,11 @@ TEST_CASE("every Newton start and correction norm converges to the benchmark's s
     aancf::hht_options coordinates = linear;
     coordinates.correction = aancf::correction_norm::coordinates;
     const state_type reference = benchmark_for_one_second(cable, converged_newton()).first;
-    for (const auto& [name, options] : std::vector<std::pair<std::string, aancf::hht_options>>{
-             {"fitted (default)", aancf::hht_options{}},
-             {"quadratic", quadratic},
-             {"linear", linear},
-             {"linear, coordinates' norm", coordinates}}) {
+    for (const auto& [name, options] :
+         std::vector<std::pair<std::string, aancf::hht_options>>{{"fitted (default)", aancf::hht_options{}},
+                                                                 {"quadratic", quadratic},
+                                                                 {"linear", linear},
+                                                                 {"linear, coordinates' norm", coordinates}}) {
         const state_type state = benchmark_for_one_second(cable, options).first;
         const double error = largest_position_error(cable, state, reference);
         CAPTURE(name, error);
@@ -763,12 +772,12 @@ TEST_CASE("the run counters are consistent", "[integrator][counters]") {
               << c.jacobian_evaluations << '\n';
     CHECK(c.steps == 400);
     CHECK(c.rejected_steps == 0);
-    CHECK(c.symbolic_analyses == 1);  // one fixed mesh: one symbolic analysis, in initialize()
+    CHECK(c.symbolic_analyses == 1);        // one fixed mesh: one symbolic analysis, in initialize()
     CHECK(c.newton_iterations >= c.steps);  // a step is accepted only after at least one correction
     CHECK(c.factorizations >= 1);
-    CHECK(c.factorizations <= c.newton_iterations + 1);  // at most one per iteration, plus initialize()'s
-    CHECK(c.factorizations <= c.jacobian_evaluations);   // every factorisation of a freshly evaluated matrix
-    CHECK(c.force_evaluations >= c.newton_iterations);   // every correction needs a residual
+    CHECK(c.factorizations <= c.newton_iterations + 1);        // at most one per iteration, plus initialize()'s
+    CHECK(c.factorizations <= c.jacobian_evaluations);         // every factorisation of a freshly evaluated matrix
+    CHECK(c.force_evaluations >= c.newton_iterations);         // every correction needs a residual
     if (!full) CHECK(c.factorizations < c.newton_iterations);  // modified Newton does reuse factorisations
     // initialize() again (as after a mesh change) repeats the symbolic analysis
     stepper.initialize(cable, state);

@@ -132,10 +132,10 @@ TEST_CASE("HHT-I3 converges with second order to the IDA reference", "[sundials]
     aancf::ida_statistics tight_stats, default_stats;
     const auto reference = ida_run(cable, tight, tight_stats);
     const auto loose = ida_run(cable, {}, default_stats);
-    std::cout << "[cross-check] IDA rtol 1e-12: " << tight_stats.steps << " steps, "
-              << tight_stats.residual_evaluations << " + " << tight_stats.jacobian_residual_evaluations
-              << " residuals (solve + Jacobian), " << tight_stats.jacobian_evaluations << " Jacobians; rtol 1e-10: "
-              << default_stats.steps << " steps; " << seconds_since(start) << " s\n";
+    std::cout << "[cross-check] IDA rtol 1e-12: " << tight_stats.steps << " steps, " << tight_stats.residual_evaluations
+              << " + " << tight_stats.jacobian_residual_evaluations << " residuals (solve + Jacobian), "
+              << tight_stats.jacobian_evaluations << " Jacobians; rtol 1e-10: " << default_stats.steps << " steps; "
+              << seconds_since(start) << " s\n";
 
     const std::array<double, 3> steps{1e-3, 5e-4, 2.5e-4};
     // Tip error bounds at h = 2.5e-4 s, per output time: twice the largest of the two alphas measured
@@ -171,8 +171,8 @@ TEST_CASE("HHT-I3 converges with second order to the IDA reference", "[sundials]
             std::cout << "[cross-check] alpha " << alpha << ", t = " << output_times[i] << " s: tip error " << e[0]
                       << ", " << e[1] << ", " << e[2] << " m (ratios " << e[0] / e[1] << ", " << e[1] / e[2]
                       << "); lambda " << l[0] / l[1] << ", " << l[1] / l[2] << " (error " << l[2] << " N of "
-                      << max_abs(reference[i].lambda) << "); q_dd " << a[0] / a[1] << ", " << a[1] / a[2]
-                      << " (error " << a[2] << " of " << max_abs(reference[i].q_ddot) << ")\n";
+                      << max_abs(reference[i].lambda) << "); q_dd " << a[0] / a[1] << ", " << a[1] / a[2] << " (error "
+                      << a[2] << " of " << max_abs(reference[i].q_ddot) << ")\n";
             REQUIRE(reference_error[i] < 0.02 * e[2]);
             // Second order in the positions: 4 per halving; [3, 5] leaves room for the O(h^3) term.
             CHECK(e[0] / e[1] > 3);
@@ -351,8 +351,7 @@ TEST_CASE("ida_reference reports IDA's failures naming the call and the flag", "
         for (; ida.time() < 0.2 && calls < 10000; ++calls) {
             try {
                 ida.integrate_to(0.2, q, v);
-            } catch (const std::runtime_error&) {
-            }
+            } catch (const std::runtime_error&) {}
         }
         CHECK(ida.time() == 0.2);
         CHECK(calls > 100);

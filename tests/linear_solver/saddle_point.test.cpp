@@ -172,7 +172,8 @@ TEST_CASE("the twisted chain factorisation solves chains of every length and fin
     // A_44 := (its Schur complements from both sides) + a little less than what they subtract
     Eigen::MatrixXd chain = A;
     const Eigen::MatrixXd top = A.topLeftCorner(16, 16), bottom = A.bottomRightCorner(16, 16);
-    const Eigen::MatrixXd from_top = A.block(16, 12, 4, 4) * top.ldlt().solve(Eigen::MatrixXd(A.block(0, 16, 16, 4))).bottomRows(4);
+    const Eigen::MatrixXd from_top =
+        A.block(16, 12, 4, 4) * top.ldlt().solve(Eigen::MatrixXd(A.block(0, 16, 16, 4))).bottomRows(4);
     const Eigen::MatrixXd from_bottom =
         A.block(16, 20, 4, 4) * bottom.ldlt().solve(Eigen::MatrixXd(A.block(20, 16, 16, 4))).topRows(4);
     chain.block(16, 16, 4, 4) = from_top + from_bottom - 1e-3 * Eigen::Matrix4d::Identity();
@@ -193,8 +194,8 @@ TEST_CASE("the chain solver reads only the upper triangle", "[linear_solver][cha
     const sparse G_sparse = G.sparseView();
     const Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(A.rows(), -1, 1), g = Eigen::VectorXd::Ones(G.rows());
     Eigen::VectorXd x1, y1, x2, y2;
-    for (auto [matrix, x, y] : {std::tuple<const Eigen::MatrixXd*, Eigen::VectorXd*, Eigen::VectorXd*>{&A, &x1, &y1},
-                                {&garbage, &x2, &y2}}) {
+    for (auto [matrix, x, y] :
+         {std::tuple<const Eigen::MatrixXd*, Eigen::VectorXd*, Eigen::VectorXd*>{&A, &x1, &y1}, {&garbage, &x2, &y2}}) {
         const sparse full = matrix->sparseView();
         aancf::chain_solver solver;
         solver.analyzePattern(full, G_sparse);
@@ -338,7 +339,8 @@ TEST_CASE("the cable problem fills the upper pattern with the symmetric part of 
         sparse upper_matrix = cable.iteration_matrix_pattern(true), whole = cable.iteration_matrix_pattern(false);
         Eigen::VectorXd Q_upper, Q_whole;
         double power_upper = 0, power_whole = 0;
-        cable.forces_and_iteration_matrix(0.0, q, q_dot, 0.9, 1.5e-4, 1.9e-8, true, Q_upper, upper_matrix, &power_upper);
+        cable.forces_and_iteration_matrix(0.0, q, q_dot, 0.9, 1.5e-4, 1.9e-8, true, Q_upper, upper_matrix,
+                                          &power_upper);
         cable.forces_and_iteration_matrix(0.0, q, q_dot, 0.9, 1.5e-4, 1.9e-8, true, Q_whole, whole, &power_whole);
         const Eigen::MatrixXd U = Eigen::MatrixXd(upper_matrix), W = Eigen::MatrixXd(whole);
         const Eigen::MatrixXd W_upper = W.triangularView<Eigen::Upper>();

@@ -60,8 +60,8 @@ struct quadratic_drag {
     void damping(const point<D>& p, tangent<D>& Dm) const {
         const double speed = p.r_dot.norm();
         Dm.setZero();
-        Dm.template topLeftCorner<D, D>() = c * (speed * Eigen::Matrix<double, D, D>::Identity() +
-                                                 p.r_dot * p.r_dot.transpose() / speed);
+        Dm.template topLeftCorner<D, D>() =
+            c * (speed * Eigen::Matrix<double, D, D>::Identity() + p.r_dot * p.r_dot.transpose() / speed);
     }
     double dissipated_power(const point<D>& p) const { return c * std::pow(p.r_dot.norm(), 3); }
     int quadrature_points() const { return 5; }
@@ -242,9 +242,13 @@ void check_line_load(const L& load, double s0 = 0.4, int samples = 5) {
             aancf::integrate_line_load(load, rule, s0, length, t, e, e_dot, terms);
             return out;
         };
-        check_close(A(1, 0), minus_central_differences([&](const element_vector<D>& x) { return Eigen::VectorXd(Q(x, e_dot)); }, e, fd_step),
+        check_close(A(1, 0),
+                    minus_central_differences([&](const element_vector<D>& x) { return Eigen::VectorXd(Q(x, e_dot)); },
+                                              e, fd_step),
                     "element stiffness");
-        check_close(A(0, 1), minus_central_differences([&](const element_vector<D>& x) { return Eigen::VectorXd(Q(e, x)); }, e_dot, fd_step),
+        check_close(A(0, 1),
+                    minus_central_differences([&](const element_vector<D>& x) { return Eigen::VectorXd(Q(e, x)); },
+                                              e_dot, fd_step),
                     "element damping");
         if constexpr (aancf::line_load_has_potential_v<L, double, D>) {
             const auto V = [&](const element_vector<D>& x) {
@@ -254,7 +258,8 @@ void check_line_load(const L& load, double s0 = 0.4, int samples = 5) {
                 aancf::integrate_line_load(load, rule, s0, length, t, x, e_dot, terms);
                 return Eigen::VectorXd::Constant(1, sum);
             };
-            check_close(Q(e, e_dot).transpose(), minus_central_differences(V, e, fd_step), "element potential gradient");
+            check_close(Q(e, e_dot).transpose(), minus_central_differences(V, e, fd_step),
+                        "element potential gradient");
         }
         using element = aancf::ancf_cable_element<double, aancf::green_lagrange_strain, aancf::geometric_curvature, D>;
         if constexpr (aancf::line_load_has_reference_force_v<L, element>) {
@@ -329,7 +334,8 @@ TEST_CASE("Every line load's tangents, potential and exact force agree with its 
 
 TEST_CASE("A line load added as a type enters the problem's forces, tangent and energy", "[loads][problem]") {
     // the iteration matrix with the foundation and the drag against central differences of forces()
-    aancf::cable_problem<> cable(aancf::line_mesh<double>(2.0, 4), aancf::cable_properties<double>::resultants(1e3, 2.0, 1.5, 0.01));
+    aancf::cable_problem<> cable(aancf::line_mesh<double>(2.0, 4),
+                                 aancf::cable_properties<double>::resultants(1e3, 2.0, 1.5, 0.01));
     cable.set_gravity({0, -9.81});
     cable.add_line_load(winkler_foundation{80.0});
     cable.add_line_load(quadratic_drag<2>{0.7});
@@ -357,9 +363,11 @@ TEST_CASE("A line load added as a type enters the problem's forces, tangent and 
             return Q;
         };
         // tolerance as above; the element's elastic forces (EA = 1e3) set the scale
-        check_close(A(1, 0), minus_central_differences([&](const Eigen::VectorXd& x) { return forces(x, v); }, q, fd_step),
+        check_close(A(1, 0),
+                    minus_central_differences([&](const Eigen::VectorXd& x) { return forces(x, v); }, q, fd_step),
                     "problem stiffness");
-        check_close(A(0, 1), minus_central_differences([&](const Eigen::VectorXd& x) { return forces(q, x); }, v, fd_step),
+        check_close(A(0, 1),
+                    minus_central_differences([&](const Eigen::VectorXd& x) { return forces(q, x); }, v, fd_step),
                     "problem damping");
     }
     cable.set_load_factor(1);

@@ -32,7 +32,8 @@ TEST_CASE("line_mesh: construction, divide and merge records", "[mesh]") {
     REQUIRE(mesh.topology_version() == 0);
     for (std::size_t j = 0; j < 7; ++j) {
         CHECK(mesh.node_at(j).id == j);
-        CHECK(mesh.node_at(j).s == Approx(0.5 * static_cast<double>(j)).margin(1e-15));  // j * 3 / 6: exact up to one rounding
+        CHECK(mesh.node_at(j).s ==
+              Approx(0.5 * static_cast<double>(j)).margin(1e-15));  // j * 3 / 6: exact up to one rounding
     }
     CHECK(mesh.node_at(6).s == 3.0);  // the end is set exactly
 
@@ -90,7 +91,8 @@ TEST_CASE("line_mesh: ids stay stable and are never reused over random divides a
         } else {
             const std::size_t i = rng() % (mesh.element_count() - 1);
             const auto c = mesh.merge(i);
-            const auto it = std::find_if(alive.begin(), alive.end(), [&](const auto& a) { return a.first == c.node_id; });
+            const auto it =
+                std::find_if(alive.begin(), alive.end(), [&](const auto& a) { return a.first == c.node_id; });
             REQUIRE(it != alive.end());
             alive.erase(it);
         }

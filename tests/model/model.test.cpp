@@ -105,7 +105,7 @@ TEST_CASE("Time functions: values and derivatives against finite differences", "
 
     // smooth step: the quintic, with f' and f'' continuous and zero at both ends
     const tf smooth = tf::smooth_step(1.0, 3.0, 2, 6);
-    CHECK(smooth(2.0).value == Approx(4.0).epsilon(1e-15));  // symmetric about the middle
+    CHECK(smooth(2.0).value == Approx(4.0).epsilon(1e-15));               // symmetric about the middle
     CHECK(smooth(2.0).rate == Approx(30.0 / 16 * 4 / 2).epsilon(1e-14));  // 30 x^2 (1-x)^2 jump/span at x = 1/2
     for (double t : {1.0, 3.0}) {
         CHECK(std::abs(smooth(t).rate) <= 1e-14);
@@ -151,7 +151,8 @@ TEST_CASE("Time functions refuse bad parameters and empty functions by name", "[
     REQUIRE_THROWS_WITH(tf::table({0, 1}, {0}), Catch::Contains("number of values"));
     REQUIRE_THROWS_WITH(tf::table({0, 0}, {0, 1}), Catch::Contains("strictly increasing"));
     REQUIRE_THROWS_WITH(tf::constant(nan), Catch::Contains("value"));
-    REQUIRE_THROWS_WITH(tf::custom({}, [](double) { return 0.0; }, [](double) { return 0.0; }),
+    REQUIRE_THROWS_WITH(tf::custom(
+                            {}, [](double) { return 0.0; }, [](double) { return 0.0; }),
                         Catch::Contains("value function is empty"));
     REQUIRE_THROWS_WITH(tf::custom([](double) { return 0.0; }, [](double) { return 0.0; }, {}),
                         Catch::Contains("acceleration function is empty"));
@@ -227,21 +228,25 @@ TEST_CASE("Each support holds its coordinates through an HHT run and leaves the 
     const tf shake = tf::smooth_step(0.0, 0.05, 0.0, 0.01);  // prescribed motion starting at rest
     const auto free_moves = [](double now, double before) { CHECK(std::abs(now - before) > 1e-6); };
     std::vector<case_> cases = {
-        {"pinned", {aancf::pinned_node<double>(0, {0, 0})},
+        {"pinned",
+         {aancf::pinned_node<double>(0, {0, 0})},
          [&](const problem_type&, double, const Eigen::VectorXd& q, const Eigen::VectorXd& q0) {
              CHECK(q.head<2>().lpNorm<Eigen::Infinity>() <= 1e-10);
              free_moves(q(3), q0(3));  // the slope turns
          }},
-        {"clamped", {aancf::clamped_node<double>(0, {0, 0}, {1, 0})},
+        {"clamped",
+         {aancf::clamped_node<double>(0, {0, 0}, {1, 0})},
          [&](const problem_type&, double, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
              CHECK(q.head<2>().lpNorm<Eigen::Infinity>() <= 1e-10);
              CHECK(std::abs(q(3)) <= 1e-10);  // direction (1, 0): r_x,y = 0
          }},
-        {"fixed", {aancf::fixed_node<double>(0, {0, 0}, {1, 0})},
+        {"fixed",
+         {aancf::fixed_node<double>(0, {0, 0}, {1, 0})},
          [&](const problem_type&, double, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
              CHECK((q.head<4>() - Eigen::Vector4d(0, 0, 1, 0)).lpNorm<Eigen::Infinity>() <= 1e-10);
          }},
-        {"slider", {aancf::pinned_node<double>(0, {0, 0}), aancf::slider_node<double>(6, aancf::node_coordinate::y, 0.0)},
+        {"slider",
+         {aancf::pinned_node<double>(0, {0, 0}), aancf::slider_node<double>(6, aancf::node_coordinate::y, 0.0)},
          [&](const problem_type&, double, const Eigen::VectorXd& q, const Eigen::VectorXd& q0) {
              CHECK(std::abs(q(4 * 6 + 1)) <= 1e-10);
              free_moves(q(4 * 6), q0(4 * 6));  // the end slides along x as the cable sags
@@ -461,7 +466,8 @@ TEST_CASE("check_model names contradictory and redundant supports, with their no
     {  // supports on different nodes, or complementary ones on one node, are fine
         problem_type cable = hanging_cable();
         cable.add_constraint(aancf::pinned_node<double>(0, {0, 0}));
-        cable.add_constraint(aancf::prescribed_coordinate<double>(0, aancf::node_coordinate::slope_y, 0.0, tf::constant(0)));
+        cable.add_constraint(
+            aancf::prescribed_coordinate<double>(0, aancf::node_coordinate::slope_y, 0.0, tf::constant(0)));
         cable.add_constraint(aancf::slider_node<double>(6, aancf::node_coordinate::y, 0.0));
         REQUIRE_NOTHROW(cable.check_model(0, q));
     }

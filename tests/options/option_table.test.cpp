@@ -113,10 +113,13 @@ TEST_CASE("An option table entry in a scenario: the key is read; a bad value nam
     };
     CHECK(refusal("[knobs]\nlayers = 2\ndrag_coefficient = 11.0\n") ==
           "knobs.toml:3: knobs.drag_coefficient must be in (0, 10], got 11 | knobs.drag_coefficient | 3");
-    CHECK(refusal("[knobs]\n\n\nlayers = 9\n") == "knobs.toml:4: knobs.layers must be in [1, 8], got 9 | knobs.layers | 4");
-    CHECK(refusal("[knobs]\ndrag_coefficient = \"big\"\n").find("knobs.toml:2: knobs.drag_coefficient must be a number, got ") == 0);
-    CHECK(refusal("[knobs]\ndrag = 1.0\n").find("knobs.toml:2: knobs.drag is not a key of [knobs] (it takes "
-                                                "drag_coefficient, layers, shape)") == 0);
+    CHECK(refusal("[knobs]\n\n\nlayers = 9\n") ==
+          "knobs.toml:4: knobs.layers must be in [1, 8], got 9 | knobs.layers | 4");
+    CHECK(refusal("[knobs]\ndrag_coefficient = \"big\"\n")
+              .find("knobs.toml:2: knobs.drag_coefficient must be a number, got ") == 0);
+    CHECK(refusal("[knobs]\ndrag = 1.0\n")
+              .find("knobs.toml:2: knobs.drag is not a key of [knobs] (it takes "
+                    "drag_coefficient, layers, shape)") == 0);
 }
 
 TEST_CASE("An option table entry in run.json's parameters", "[options]") {
@@ -179,10 +182,11 @@ TEST_CASE("The mesh options' messages: the command line's names, a scenario's ke
     CHECK(message_of([&] { m.validate(); }) ==
           "--check-interval must be non-negative and finite (0: every --check-every steps), got -1");
     const auto scenario_message = [](const std::string& adaptivity) {
-        const std::string text = "[cable]\nlength = 1.0\nelements = 4\nEA = 1e6\nEI = 1.0\nrhoA = 1.0\n"
-                                 "[[support]]\nat = \"start\"\ntype = \"clamped\"\n"
-                                 "[analysis]\ntype = \"dynamic\"\nt_end = 0.1\ndt = 0.01\n[adaptivity]\n" +
-                                 adaptivity;
+        const std::string text =
+            "[cable]\nlength = 1.0\nelements = 4\nEA = 1e6\nEI = 1.0\nrhoA = 1.0\n"
+            "[[support]]\nat = \"start\"\ntype = \"clamped\"\n"
+            "[analysis]\ntype = \"dynamic\"\nt_end = 0.1\ndt = 0.01\n[adaptivity]\n" +
+            adaptivity;
         return message_of([&] { aancf_run::read_scenario(text, "a.toml"); });
     };
     CHECK(scenario_message("phi_min = 0.7\n") ==

@@ -87,9 +87,9 @@ inline std::pair<int, std::string> shell(const std::string& command, const std::
 
 struct run_output {
     int exit_status = -1;
-    std::string messages;      ///< stdout and stderr
-    std::string folder;        ///< --out
-    nlohmann::json result;     ///< result.json (null if none)
+    std::string messages;   ///< stdout and stderr
+    std::string folder;     ///< --out
+    nlohmann::json result;  ///< result.json (null if none)
 };
 
 inline std::string out_root() { return AANCF_TEST_OUT; }
@@ -118,9 +118,9 @@ inline run_output run_text(const std::string& text, const std::string& tag, cons
     run_output out;
     out.folder = out_root() + "/" + tag;
     fs::remove_all(out.folder);
-    const auto [status, messages] = shell(std::string("'") + AANCF_RUN_PROGRAM + "' '" + file + "' --out '" + out.folder +
-                                              "' " + options,
-                                          out_root() + "/" + tag + ".log");
+    const auto [status, messages] =
+        shell(std::string("'") + AANCF_RUN_PROGRAM + "' '" + file + "' --out '" + out.folder + "' " + options,
+              out_root() + "/" + tag + ".log");
     out.exit_status = status;
     out.messages = messages;
     const std::string result = out.folder + "/result.json";

@@ -117,8 +117,8 @@ double largest_relative_difference(const csv_table& a, const csv_table& b) {
 std::string run_program(const std::string& program, const std::string& options, const std::string& tag) {
     const std::string folder = scenario_runner::out_root() + "/" + tag;
     fs::remove_all(folder);
-    const auto [status, messages] = scenario_runner::shell(
-        "'" + program + "' " + options + " --out '" + folder + "'", scenario_runner::out_root() + "/" + tag + ".log");
+    const auto [status, messages] = scenario_runner::shell("'" + program + "' " + options + " --out '" + folder + "'",
+                                                           scenario_runner::out_root() + "/" + tag + ".log");
     INFO(messages);
     REQUIRE(status == 0);
     return folder;
@@ -148,16 +148,18 @@ TEST_CASE("falling_cable.toml: its history equals the falling_cable program's", 
 TEST_CASE("[adaptivity] is falling_cable's adaptive mesh: the same divides and merges, the same history",
           "[scenario]") {
     // 0.6 s: past the benchmark's first divides (0.37 s); the continuity merge, one non-default key
-    const auto run = scenario_runner::run("falling_cable", {{"t_end", "t_end = 0.6"}, {"snapshots", "snapshots = [0.5]"}},
-                                          "_adaptive", "\n[adaptivity]\nmerge = \"continuity\"\n");
+    const auto run =
+        scenario_runner::run("falling_cable", {{"t_end", "t_end = 0.6"}, {"snapshots", "snapshots = [0.5]"}},
+                             "_adaptive", "\n[adaptivity]\nmerge = \"continuity\"\n");
     INFO(run.messages);
     REQUIRE(run.exit_status == 0);
-    const std::string program =
-        run_program(AANCF_FALLING_CABLE, "--mesh adaptive --merge continuity --t-end 0.6", "falling_cable_adaptive_program");
+    const std::string program = run_program(AANCF_FALLING_CABLE, "--mesh adaptive --merge continuity --t-end 0.6",
+                                            "falling_cable_adaptive_program");
     const auto events = read_csv(run.folder + "/events.csv");
     REQUIRE(events.rows.size() >= 2);  // the mesh did change
     CHECK(largest_relative_difference(events, read_csv(program + "/events.csv")) <= 1e-12);
-    CHECK(largest_relative_difference(read_csv(run.folder + "/history.csv"), read_csv(program + "/history.csv")) <= 1e-12);
+    CHECK(largest_relative_difference(read_csv(run.folder + "/history.csv"), read_csv(program + "/history.csv")) <=
+          1e-12);
     CHECK(run.result["final_elements"].get<int>() > 6);
 }
 
@@ -170,9 +172,9 @@ TEST_CASE("cantilever_tip_force.toml: the extensible elastica, converging at fou
 
     std::vector<double> errors, position, force, moment;
     for (int elements : {4, 8, 16, 32, 64}) {
-        const auto run = scenario_runner::run("cantilever_tip_force",
-                                              {{"elements", "elements = " + std::to_string(elements)}},
-                                              "_" + std::to_string(elements));
+        const auto run =
+            scenario_runner::run("cantilever_tip_force", {{"elements", "elements = " + std::to_string(elements)}},
+                                 "_" + std::to_string(elements));
         INFO(run.messages);
         REQUIRE(run.exit_status == 0);
         REQUIRE(run.result["load_factor"] == 1.0);
@@ -200,9 +202,10 @@ TEST_CASE("cantilever_tip_force.toml: the extensible elastica, converging at fou
     }
     INFO("tip errors [m]: " << errors[0] << ", " << errors[1] << ", " << errors[2] << ", " << errors[3] << ", "
                             << errors[4]);
-    INFO("16, 32, 64 elements: position " << position[0] << ", " << position[1] << ", " << position[2] << " m; axial force "
-                                          << force[0] << ", " << force[1] << ", " << force[2] << " N; moment "
-                                          << moment[0] << ", " << moment[1] << ", " << moment[2] << " N m");
+    INFO("16, 32, 64 elements: position " << position[0] << ", " << position[1] << ", " << position[2]
+                                          << " m; axial force " << force[0] << ", " << force[1] << ", " << force[2]
+                                          << " N; moment " << moment[0] << ", " << moment[1] << ", " << moment[2]
+                                          << " N m");
     // cubic Hermite elements: the tip converges at fourth order or better (measured 4.9, 5.1, 4.7, 4.6)
     for (std::size_t k = 0; k + 1 < errors.size(); ++k) CHECK(rate(errors[k], errors[k + 1]) > 3.7);
     CHECK(errors[2] < 2e-5);  // the shipped 16 elements (measured 8.5e-6 m of a 1.6 m deflection)
@@ -223,12 +226,13 @@ TEST_CASE("cantilever_self_weight.toml: the elastica under its weight", "[scenar
     const auto tip = rod.solve({0.0, rod.length}).back();
     std::vector<double> errors;
     for (int elements : {16, 32}) {
-        const auto run = scenario_runner::run("cantilever_self_weight",
-                                              {{"elements", "elements = " + std::to_string(elements)}},
-                                              "_" + std::to_string(elements));
+        const auto run =
+            scenario_runner::run("cantilever_self_weight", {{"elements", "elements = " + std::to_string(elements)}},
+                                 "_" + std::to_string(elements));
         INFO(run.messages);
         REQUIRE(run.exit_status == 0);
-        errors.push_back(std::hypot(run.result["tip"][0].get<double>() - tip[0], run.result["tip"][1].get<double>() - tip[1]));
+        errors.push_back(
+            std::hypot(run.result["tip"][0].get<double>() - tip[0], run.result["tip"][1].get<double>() - tip[1]));
     }
     INFO("tip errors [m]: " << errors[0] << ", " << errors[1] << "; tip " << tip[0] << ", " << tip[1]);
     CHECK(errors[0] < 1e-5);                  // measured 3.0e-6 m of a 1.4 m deflection
@@ -321,14 +325,14 @@ TEST_CASE("spatial_cantilever.toml: the planar elastica turned onto a skew axis 
     const auto planar = scenario_runner::run("cantilever_tip_force", {}, "_for_spatial");
     INFO(planar.messages);
     REQUIRE(planar.exit_status == 0);
-    const double discrete =
-        distance(turned(planar.result["tip"][0].get<double>(), planar.result["tip"][1].get<double>()), run.result["tip"]);
+    const double discrete = distance(
+        turned(planar.result["tip"][0].get<double>(), planar.result["tip"][1].get<double>()), run.result["tip"]);
     INFO("spatial tip - turned planar tip: " << discrete << " m");
     CHECK(discrete < 1e-12);
     // configuration.csv: the planar rows turned; the curvature and the moment are their sizes
     const auto c = read_csv(run.folder + "/configuration.csv"), c2 = read_csv(planar.folder + "/configuration.csv");
-    CHECK(c.header == std::vector<std::string>{"s", "x", "y", "z", "axial_strain", "axial_force", "curvature",
-                                               "bending_moment"});
+    CHECK(c.header ==
+          std::vector<std::string>{"s", "x", "y", "z", "axial_strain", "axial_force", "curvature", "bending_moment"});
     REQUIRE(c.rows.size() == c2.rows.size());
     double position = 0, strain = 0, curvature = 0, moment = 0;
     for (std::size_t k = 0; k < c.rows.size(); ++k) {
@@ -400,13 +404,15 @@ TEST_CASE("A spatial dynamic scenario: its history equals falling_cable --dim 3'
         const char* tag;
         std::string keys, options;
     };
-    for (const variant& v : {variant{"objective", "\nobjective_damping_scale = 0.5", "--objective-damping-scale 0.5"},
-                             variant{"global_rate", "\ndamping_form = \"global-rate\"", "--damping-form global-rate"}}) {
+    for (const variant& v :
+         {variant{"objective", "\nobjective_damping_scale = 0.5", "--objective-damping-scale 0.5"},
+          variant{"global_rate", "\ndamping_form = \"global-rate\"", "--damping-form global-rate"}}) {
         INFO(v.tag);
         const std::string text = scenario_runner::scenario_text(
             "falling_cable",
             {{"gravity", "gravity = [0.0, -9.81, 0.0]"},
-             {"length", "dim = 3\nlength = 3.0\ninitial_velocity = [[0.0, 0.0, 0.0, 0.0], [3.0, 0.0, 0.0, 2.0]]" + v.keys},
+             {"length",
+              "dim = 3\nlength = 3.0\ninitial_velocity = [[0.0, 0.0, 0.0, 0.0], [3.0, 0.0, 0.0, 2.0]]" + v.keys},
              {"t_end", "t_end = 0.5"},
              {"snapshots", "snapshots = [0.25, 0.5]"}});
         const auto run = scenario_runner::run_text(text, std::string("falling_cable_spatial_") + v.tag);
@@ -415,7 +421,8 @@ TEST_CASE("A spatial dynamic scenario: its history equals falling_cable --dim 3'
         CHECK(run.result["dim"] == 3);
         const std::string program = run_program(AANCF_FALLING_CABLE,
                                                 "--dim 3 --initial-velocity-profile linear --initial-velocity 2 "
-                                                "--t-end 0.5 --snapshots 0.25,0.5 " + v.options,
+                                                "--t-end 0.5 --snapshots 0.25,0.5 " +
+                                                    v.options,
                                                 std::string("falling_cable_spatial_program_") + v.tag);
         // the same computation: equal to the last printed digit, as in the plane
         for (const char* file : {"history.csv", "snapshots.csv"}) {
@@ -441,22 +448,50 @@ TEST_CASE("Malformed spatial scenarios: a vector of the wrong length, what space
         std::vector<std::string> message;
     };
     const std::vector<bad_case> cases = {
-        {"dim", "spatial_cantilever", {{"dim", "dim = 4"}}, "", {":6:", "cable.dim", "2 (planar) or 3 (spatial)", "got 4"}},
-        {"force_length", "spatial_cantilever", {{"force", "force = [0.0, -2083.3]"}}, "",
+        {"dim",
+         "spatial_cantilever",
+         {{"dim", "dim = 4"}},
+         "",
+         {":6:", "cable.dim", "2 (planar) or 3 (spatial)", "got 4"}},
+        {"force_length",
+         "spatial_cantilever",
+         {{"force", "force = [0.0, -2083.3]"}},
+         "",
          {":21:", "load.force", "3 finite numbers [x, y, z] (cable.dim = 3)"}},
-        {"direction_length", "spatial_cantilever", {{"direction", "direction = [1.0, 2.0]"}}, "",
+        {"direction_length",
+         "spatial_cantilever",
+         {{"direction", "direction = [1.0, 2.0]"}},
+         "",
          {":9:", "cable.direction", "3 finite numbers"}},
-        {"gravity_length", "spatial_cantilever", {}, "gravity = [0.0, -9.81]\n",
+        {"gravity_length",
+         "spatial_cantilever",
+         {},
+         "gravity = [0.0, -9.81]\n",
          {":1:", "gravity", "3 finite numbers [x, y, z] (cable.dim = 3)"}},
-        {"follower", "spatial_cantilever", {{"force", "force = [0.0, -2083.3]\nframe = \"follower\""}}, "",
+        {"follower",
+         "spatial_cantilever",
+         {{"force", "force = [0.0, -2083.3]\nframe = \"follower\""}},
+         "",
          {":22:", "load.frame", "planar only"}},
-        {"velocity_rows", "spatial_cantilever", {{"rhoA", "rhoA = 78.0\ninitial_velocity = [[0.0, 1.0, 2.0]]"}}, "",
+        {"velocity_rows",
+         "spatial_cantilever",
+         {{"rhoA", "rhoA = 78.0\ninitial_velocity = [[0.0, 1.0, 2.0]]"}},
+         "",
          {":13:", "cable.initial_velocity", "[s, v_x, v_y, v_z]"}},
-        {"planar_z", "cantilever_tip_force", {{"force", "force = [0.0, -1.0, 0.0]"}}, "",
+        {"planar_z",
+         "cantilever_tip_force",
+         {{"force", "force = [0.0, -1.0, 0.0]"}},
+         "",
          {":19:", "load.force", "two finite numbers", "set cable.dim = 3"}},
-        {"planar_damping_form", "cantilever_tip_force", {{"rhoA", "rhoA = 78.0\ndamping_form = \"objective\""}}, "",
+        {"planar_damping_form",
+         "cantilever_tip_force",
+         {{"rhoA", "rhoA = 78.0\ndamping_form = \"objective\""}},
+         "",
          {":11:", "cable.damping_form", "is for a cable in space (cable.dim = 3)"}},
-        {"planar_coordinate_z", "cantilever_tip_force", {}, "",
+        {"planar_coordinate_z",
+         "cantilever_tip_force",
+         {},
+         "",
          {":29:", "support.coordinate", "\"slope_y\", got \"z\""}},
     };
     for (const auto& c : cases) {
@@ -528,7 +563,8 @@ TEST_CASE("pendulum_tip_mass.toml: energy conserved, the compound pendulum's per
     // the period from the upward zero crossings of tip_x (linear interpolation between rows 1 ms apart)
     std::vector<double> crossings;
     for (std::size_t k = 1; k < x.size(); ++k)
-        if (x[k - 1] < 0 && x[k] >= 0) crossings.push_back(t[k - 1] + (t[k] - t[k - 1]) * -x[k - 1] / (x[k] - x[k - 1]));
+        if (x[k - 1] < 0 && x[k] >= 0)
+            crossings.push_back(t[k - 1] + (t[k] - t[k - 1]) * -x[k - 1] / (x[k] - x[k - 1]));
     REQUIRE(crossings.size() >= 2);
     const double period = crossings[1] - crossings[0];
     // the compound pendulum: I = (M + m/3) L^2 about the pin, torque (M + m/2) g L sin(theta); L stretched by
@@ -536,8 +572,8 @@ TEST_CASE("pendulum_tip_mass.toml: energy conserved, the compound pendulum's per
     const double M = 1, m = 1e-3, g = 9.81, L = 1 + (M + m / 2) * g / 1e6;
     const double omega = 0.1;  // the initial angular velocity [rad/s]
     const double theta0 = std::acos(1 - (M + m / 3) * L * omega * omega / (2 * (M + m / 2) * g));
-    const double exact = 2 * pi * std::sqrt(L * (M + m / 3) / (g * (M + m / 2))) * 2 / pi *
-                         std::comp_ellint_1(std::sin(theta0 / 2));
+    const double exact =
+        2 * pi * std::sqrt(L * (M + m / 3) / (g * (M + m / 2))) * 2 / pi * std::comp_ellint_1(std::sin(theta0 / 2));
     INFO("period " << std::setprecision(10) << period << " s, compound pendulum " << exact << " s");
     // HHT's period error (omega dt)^2 / 12 = 8e-7, the cable's flexibility below that: 1e-5
     CHECK(period == Approx(exact).epsilon(1e-5));
@@ -571,17 +607,31 @@ TEST_CASE("Malformed scenarios: exit 2 naming the key and its line, nothing writ
         std::vector<std::string> message;  // what the message must contain
     };
     const std::vector<bad_case> cases = {
-        {"misspelt_key", {{"elements", "elemnts = 16"}}, "", {":7:", "cable.elemnts", "is not a key of [cable]", "elements"}},
-        {"wrong_type", {{"elements", "elements = \"sixteen\""}}, "", {":7:", "cable.elements", "an integer in [1, 100000]"}},
+        {"misspelt_key",
+         {{"elements", "elemnts = 16"}},
+         "",
+         {":7:", "cable.elemnts", "is not a key of [cable]", "elements"}},
+        {"wrong_type",
+         {{"elements", "elements = \"sixteen\""}},
+         "",
+         {":7:", "cable.elements", "an integer in [1, 100000]"}},
         {"bad_choice", {}, "", {":14:", "support.type", "\"pinned\", \"clamped\", \"fixed\""}},
         {"negative_EA", {{"EA", "EA = -1.0"}}, "", {":8:", "cable.EA", "positive"}},
         {"node_out_of_range", {{"at", "at = 17"}}, "", {":13:", "support.at", "a node index in [0, 16]"}},
-        {"bad_time_function", {{"force", "force = [0.0, -1.0]\ntime = { type = \"ramp\", start = 1.0, end = 0.5 }"}}, "",
+        {"bad_time_function",
+         {{"force", "force = [0.0, -1.0]\ntime = { type = \"ramp\", start = 1.0, end = 0.5 }"}},
+         "",
          {"load.time", "ramp"}},
         {"unknown_table", {}, "\n[outputs]\nsamples = 4\n", {"outputs", "is not a key of the top level"}},
-        {"adaptivity_option", {}, "\n[adaptivity]\nphi_min = 0.7\n", {":27:", "adaptivity.phi_min", "adaptivity.phi_max"}},
+        {"adaptivity_option",
+         {},
+         "\n[adaptivity]\nphi_min = 0.7\n",
+         {":27:", "adaptivity.phi_min", "adaptivity.phi_max"}},
         {"syntax", {{"EI", "EI = 833.3.3"}}, "", {":9:", "not valid TOML"}},
-        {"missing_analysis_key", {{"load_steps", ""}, {"tolerance", ""}}, "", {":21:", "analysis.t_end", "is required"}},
+        {"missing_analysis_key",
+         {{"load_steps", ""}, {"tolerance", ""}},
+         "",
+         {":21:", "analysis.t_end", "is required"}},
         {"static_key_of_dynamic", {}, "", {":23:", "analysis.load_steps", "is not a key of [analysis]"}},
     };
     for (const auto& c : cases) {
@@ -619,8 +669,8 @@ TEST_CASE("Refusals that name what is wrong: an empty --out, a folder for a file
     const std::string scenario = std::string(AANCF_SCENARIOS) + "/cantilever_tip_force.toml";
     fs::create_directories(scenario_runner::out_root());
     {  // --out "" as falling_cable refuses it, not the default folder
-        const auto [status, messages] =
-            scenario_runner::shell(program + "'" + scenario + "' --out '' --quiet", scenario_runner::out_root() + "/empty_out.log");
+        const auto [status, messages] = scenario_runner::shell(program + "'" + scenario + "' --out '' --quiet",
+                                                               scenario_runner::out_root() + "/empty_out.log");
         INFO(messages);
         CHECK(status == 2);
         CHECK(messages.find("aancf-run: --out must be a folder name, got ''") != std::string::npos);
@@ -629,8 +679,9 @@ TEST_CASE("Refusals that name what is wrong: an empty --out, a folder for a file
     {  // a folder given as the scenario: said so, not "[cable] is required"
         const std::string folder = scenario_runner::out_root() + "/a_folder.toml";
         fs::create_directories(folder);
-        const auto [status, messages] = scenario_runner::shell(
-            program + "'" + folder + "' --out '" + folder + "_out' --quiet", scenario_runner::out_root() + "/folder.log");
+        const auto [status, messages] =
+            scenario_runner::shell(program + "'" + folder + "' --out '" + folder + "_out' --quiet",
+                                   scenario_runner::out_root() + "/folder.log");
         INFO(messages);
         CHECK(status == 2);
         CHECK(messages.find(folder + ": is a directory, not a scenario file") != std::string::npos);

@@ -54,10 +54,10 @@ double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 // A bent, stretched element in general position (no coordinate zero, curvature out of every plane).
 vec12 bent_element(double L) {
     vec12 e;
-    e << 0.1, -0.2, 0.3,                        // r_a
-        0.9, 0.25, -0.35,                       // r_x,a
+    e << 0.1, -0.2, 0.3,                               // r_a
+        0.9, 0.25, -0.35,                              // r_x,a
         0.1 + 0.8 * L, -0.2 + 0.4 * L, 0.3 + 0.1 * L,  // r_b
-        0.7, 0.55, 0.4;                         // r_x,b
+        0.7, 0.55, 0.4;                                // r_x,b
     return e;
 }
 
@@ -126,8 +126,8 @@ std::vector<bending_point> bending_points(const Element& element, const vec12& e
             p.B.block<3, 3>(3, 3 * n) = s.dxx(n) * Eigen::Matrix3d::Identity();
         }
         const Eigen::Matrix<double, 6, 1> x = p.B * e, x_dot = p.B * e_dot;
-        const auto ev = Element::curvature_measure::template evaluate<double, false>(vec3(x.head<3>()),
-                                                                                     vec3(x.tail<3>()));
+        const auto ev =
+            Element::curvature_measure::template evaluate<double, false>(vec3(x.head<3>()), vec3(x.tail<3>()));
         p.kappa = ev.value;
         p.G = ev.jacobian;
         p.kappa_dot = p.G * x_dot;
@@ -153,7 +153,8 @@ mat12 turning_term(const Element& element, const vec12& e, const vec12& e_dot) {
         const Eigen::Matrix3d P = (b.kappa * b.kappa.transpose() + delta * delta * Eigen::Matrix3d::Identity()) / s;
         const vec3 u = P * b.kappa_dot;
         const Eigen::Matrix3d turn = (b.kappa.dot(b.kappa_dot) * Eigen::Matrix3d::Identity() +
-                                      b.kappa * b.kappa_dot.transpose() - 2 * u * b.kappa.transpose()) / s;
+                                      b.kappa * b.kappa_dot.transpose() - 2 * u * b.kappa.transpose()) /
+                                     s;
         K += b.weight * p.EI * p.damping_bending * b.B.transpose() * b.G.transpose() * turn * b.G * b.B;
     }
     return K;
@@ -323,8 +324,10 @@ vec12 damping_force(const Element& element, const vec12& e, const vec12& e_dot) 
 
 }  // namespace
 
-TEST_CASE("3D element: the regularised objective damping near a straight cable: an exact, bounded tangent and the "
-          "global rate", "[spatial][element][damping][straight]") {
+TEST_CASE(
+    "3D element: the regularised objective damping near a straight cable: an exact, bounded tangent and the "
+    "global rate",
+    "[spatial][element][damping][straight]") {
     const double L = 0.5, delta = 1e-2;
     // |kappa| L ~ 1e-9: above straight_angle (1e-10), so the unregularised form projects on khat there
     const vec12 e = nearly_straight_element(L, 1e-9), e_dot = some_velocity();
@@ -332,7 +335,8 @@ TEST_CASE("3D element: the regularised objective damping near a straight cable: 
     const green_geometric unregularised(L, balanced_section(aancf::damping_form::objective, 0.0));
     const green_geometric global(L, balanced_section(aancf::damping_form::global_rate));
     double largest_curvature = 0;
-    for (const auto& b : bending_points(regularised, e, e_dot)) largest_curvature = std::max(largest_curvature, b.kappa.norm());
+    for (const auto& b : bending_points(regularised, e, e_dot))
+        largest_curvature = std::max(largest_curvature, b.kappa.norm());
     REQUIRE(largest_curvature * L > 1e-10);
     REQUIRE(largest_curvature * L < 1e-8);
 
@@ -343,8 +347,8 @@ TEST_CASE("3D element: the regularised objective damping near a straight cable: 
     unregularised.internal_forces_and_tangents(e, e_dot, Q_unregularised, K_unregularised, D_unregularised);
 
     INFO("nearly straight (|kappa| L = " << largest_curvature * L << "): max |K| regularised " << max_abs(K)
-                                          << ", global rate " << max_abs(K_global) << ", unregularised "
-                                          << max_abs(K_unregularised));
+                                         << ", global rate " << max_abs(K_global) << ", unregularised "
+                                         << max_abs(K_unregularised));
     // The exact tangent. Central differences: the quadratic term kappa x (kdot x kappa)/delta^2 of u, composed with
     // the nonlinear kappa(e) and G(e), gives a truncation ~ h^2 EI C |kdot| |dkappa/de|^2 |dG/de| / delta^2, measured
     // 0.37 h^2/1e-6 of max |K| (1e-6 relative at h = 1e-6, 1e-8 at h = 1e-7, scaling as h^2/delta^2; the bent
@@ -396,8 +400,10 @@ TEST_CASE("cable_properties: the objective damping scale delta is validated, nam
     CHECK_THROWS_AS(section.with_objective_damping_scale(HUGE_VAL), std::invalid_argument);
 }
 
-TEST_CASE("3D element: the regularised objective damping of a rigidly rotating bent cable is O(delta^2/|kappa|^2) "
-          "of the global rate's", "[spatial][element][damping][rigid]") {
+TEST_CASE(
+    "3D element: the regularised objective damping of a rigidly rotating bent cable is O(delta^2/|kappa|^2) "
+    "of the global rate's",
+    "[spatial][element][damping][rigid]") {
     const double L = 0.5;
     const Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, vec3(0.3, -0.8, 0.5).normalized()).toRotationMatrix();
     const vec12 e = rotated(bent_element(L), R, vec3(0.2, 0.1, -0.4));
@@ -406,7 +412,8 @@ TEST_CASE("3D element: the regularised objective damping of a rigidly rotating b
     const green_geometric global(L, balanced_section(aancf::damping_form::global_rate));
     const vec12 F_global = damping_force(global, e, rigid);
     double smallest_curvature = 1e300;
-    for (const auto& b : bending_points(global, e, rigid)) smallest_curvature = std::min(smallest_curvature, b.kappa.norm());
+    for (const auto& b : bending_points(global, e, rigid))
+        smallest_curvature = std::min(smallest_curvature, b.kappa.norm());
     REQUIRE(smallest_curvature > 0.5);  // a bent element: delta << |kappa|
     vec12 scaled[2];
     const double deltas[2] = {1e-3, 1e-2};
@@ -431,7 +438,8 @@ TEST_CASE("3D element: the regularised objective damping of a rigidly rotating b
     }
     // F / delta^2 = Sum_g f_g / (|kappa_g|^2 + delta^2) tends to a limit as delta -> 0 with a relative change
     // O(delta^2/|kappa|^2) (<= 4e-4 here): the force scales as delta^2 (a linear scaling would differ by 10 x)
-    CHECK(relative_difference(scaled[0], scaled[1]) < 2 * deltas[1] * deltas[1] / (smallest_curvature * smallest_curvature));
+    CHECK(relative_difference(scaled[0], scaled[1]) <
+          2 * deltas[1] * deltas[1] / (smallest_curvature * smallest_curvature));
 }
 
 TEMPLATE_TEST_CASE("3D element: mass matrix and gravity are the integrals of rho A S^T S and rho A S^T g",
@@ -608,7 +616,8 @@ TEST_CASE("A 3D run in a plane equals the 2D run: the paper's benchmark, uniform
           "[spatial][problem][planar]") {
     for (const auto form : both_forms) {
         CAPTURE(aancf::to_string(form));
-        check_planar_run_equals(run_paper_benchmark<3>(false, form, 12, 3.0), run_paper_benchmark<2>(false, form, 12, 3.0));
+        check_planar_run_equals(run_paper_benchmark<3>(false, form, 12, 3.0),
+                                run_paper_benchmark<2>(false, form, 12, 3.0));
     }
 }
 

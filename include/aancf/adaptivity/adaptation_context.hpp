@@ -17,9 +17,9 @@ struct adaptation_context {
     using problem_type = Problem;
     using vector = typename Problem::vector;
 
-    double t;              ///< time of the state [s]
-    double h;              ///< the step that led to it [s] (0 before the first step)
-    std::size_t steps;     ///< converged steps so far
+    double t;           ///< time of the state [s]
+    double h;           ///< the step that led to it [s] (0 before the first step)
+    std::size_t steps;  ///< converged steps so far
     const Problem& problem;
     const vector& q;       ///< coordinates, Problem::node_dofs per node [r; r_x] [m, -]
     const vector& q_dot;   ///< velocities [m/s, 1/s]

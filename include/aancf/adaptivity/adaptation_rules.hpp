@@ -44,16 +44,16 @@ struct element_origin {
 
 /// The shared rules and the check schedule. Defaults: no limit on length or dwell, a check after every step.
 struct adaptation_rules {
-    double min_length = 1e-3;  ///< no division makes an element shorter than this [m]
-    std::size_t max_elements = 10000;  ///< no division makes the count exceed this
+    double min_length = 1e-3;                                ///< no division makes an element shorter than this [m]
+    std::size_t max_elements = 10000;                        ///< no division makes the count exceed this
     double l_max = std::numeric_limits<double>::infinity();  ///< no merge makes an element longer than this [m]
-    double min_dwell = 0;      ///< an element is not merged within this time of its making, nor divided within it
-                               ///< of the merge that made it [s]
-    double hysteresis = 1;     ///< a merge needs merged indicator * hysteresis <= the marker's divide threshold
+    double min_dwell = 0;   ///< an element is not merged within this time of its making, nor divided within it
+                            ///< of the merge that made it [s]
+    double hysteresis = 1;  ///< a merge needs merged indicator * hysteresis <= the marker's divide threshold
     std::size_t check_every_steps = 1;  ///< check after every N-th converged step (when check_interval is 0)
     double check_interval = 0;          ///< > 0: check whenever this much simulated time has passed [s]
     divide_point divide_at = divide_point::midpoint;
-    double min_split_fraction = 0.25;   ///< equidistribute: the new node stays in [this, 1 - this] of the element
+    double min_split_fraction = 0.25;  ///< equidistribute: the new node stays in [this, 1 - this] of the element
 
     /// Relative slack on l_max: element lengths are differences of node coordinates, so a pair meant to be
     /// exactly l_max long (0.7 .. 1.6 m gives 0.9000000000000001) must not be refused for round-off.
@@ -121,8 +121,7 @@ adaptation_marks apply_rules(const adaptation_rules& rules, const adaptation_con
         if (!(merged_length <= rules.l_max * (1 + adaptation_rules::length_slack))) continue;
         if (ctx.problem.node_carries_attachment(mesh.node_at(i + 1).id)) continue;
         if (recently_made(i) || recently_made(i + 1)) continue;
-        if (std::isfinite(proposal.divide_threshold) &&
-            !(merged[i] * rules.hysteresis <= proposal.divide_threshold))
+        if (std::isfinite(proposal.divide_threshold) && !(merged[i] * rules.hysteresis <= proposal.divide_threshold))
             continue;
         constexpr int node = Problem::node_dofs;
         const Eigen::Matrix<double, 3 * node, 1> three =

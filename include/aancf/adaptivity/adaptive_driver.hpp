@@ -48,25 +48,25 @@ namespace aancf {
 
 /// One logged mesh change. Energies are T + U + V [J] of the whole system just before and after it.
 struct adaptation_log_entry {
-    double t;                ///< [s]
-    mesh_action action;      ///< divide or merge
-    std::size_t element;     ///< index of the element divided, or of the first of the merged pair (before the change)
-    double x0, x1;           ///< material coordinates spanned by the element(s) concerned [m]
-    double length;           ///< reference length of the divided element, or of the merged one [m]
-    double dq_d0, dq_d1;     ///< |jump| of the deleted node's position [m] and slope [-] (0 for a divide)
+    double t;             ///< [s]
+    mesh_action action;   ///< divide or merge
+    std::size_t element;  ///< index of the element divided, or of the first of the merged pair (before the change)
+    double x0, x1;        ///< material coordinates spanned by the element(s) concerned [m]
+    double length;        ///< reference length of the divided element, or of the merged one [m]
+    double dq_d0, dq_d1;  ///< |jump| of the deleted node's position [m] and slope [-] (0 for a divide)
     double energy_before, energy_after;
-    double s_node;           ///< material coordinate of the new or deleted node [m]
+    double s_node;  ///< material coordinate of the new or deleted node [m]
 };
 
 /// What the driver remembers between checks (everything that decides its future, for a restart).
 struct adaptive_driver_state {
-    std::size_t steps = 0;  ///< converged steps seen
-    double last_time = std::numeric_limits<double>::quiet_NaN();         ///< time of the last step seen [s]
+    std::size_t steps = 0;                                        ///< converged steps seen
+    double last_time = std::numeric_limits<double>::quiet_NaN();  ///< time of the last step seen [s]
     /// [s]; 0 before the first check, so that an interval schedule checks at DT, 2 DT, ... of a run from
     /// t = 0 (a run that starts later checks after its first step)
     double last_check_time = 0;
-    std::size_t checks = 0;                                              ///< checks made
-    std::vector<element_origin> origins;                                 ///< one per element
+    std::size_t checks = 0;               ///< checks made
+    std::vector<element_origin> origins;  ///< one per element
 };
 
 template <class Estimator, class Marker, class MergeRule = plain_merge>
@@ -205,7 +205,8 @@ private:
 
     template <class Problem, class State>
     static double mechanical_energy(const Problem& problem, const State& state) {
-        return problem.kinetic_energy(state.q_dot) + problem.strain_energy(state.q) + problem.gravity_potential(state.q);
+        return problem.kinetic_energy(state.q_dot) + problem.strain_energy(state.q) +
+               problem.gravity_potential(state.q);
     }
 
     Estimator estimator_;
@@ -303,12 +304,12 @@ struct recommended_adaptivity {
     double tolerance;  ///< TOL, in the unit of `norm`
     double dt;         ///< the run's time step [s]
     estimate_norm norm = estimate_norm::slope;
-    double coarsening_margin = 6;         ///< merge below TOL / (margin sqrt(N))
-    std::size_t check_every_steps = 40;   ///< (the check then costs about 1 % of a run)
-    double look_ahead_steps = 100;        ///< tau = look_ahead_steps dt
-    double dwell_steps = 200;             ///< min_dwell = dwell_steps dt
-    int initial_passes = 8;               ///< adapt_initial_mesh passes before the first step
-    double min_length = 1e-3;             ///< [m]
+    double coarsening_margin = 6;        ///< merge below TOL / (margin sqrt(N))
+    std::size_t check_every_steps = 40;  ///< (the check then costs about 1 % of a run)
+    double look_ahead_steps = 100;       ///< tau = look_ahead_steps dt
+    double dwell_steps = 200;            ///< min_dwell = dwell_steps dt
+    int initial_passes = 8;              ///< adapt_initial_mesh passes before the first step
+    double min_length = 1e-3;            ///< [m]
     std::size_t max_elements = 10000;
 
     /// Throws std::invalid_argument naming a parameter out of range.

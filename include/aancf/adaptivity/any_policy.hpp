@@ -127,7 +127,9 @@ private:
     template <class M>
     struct model final : concept_t {
         explicit model(M m) : marker(std::move(m)) {}
-        mark_proposal propose(const context& ctx, const indicator_set& eta) override { return marker.propose(ctx, eta); }
+        mark_proposal propose(const context& ctx, const indicator_set& eta) override {
+            return marker.propose(ctx, eta);
+        }
         void save_state(state_writer& out) const override { save_policy_state(marker, out); }
         void load_state(state_reader& in) override { load_policy_state(marker, in); }
         std::unique_ptr<concept_t> clone() const override { return std::make_unique<model>(marker); }

@@ -57,9 +57,12 @@ inline const char* to_string(estimate_norm n) {
 /// root-mean-square value over the cable).
 inline double indicator_in_norm(estimate_norm norm, double EI, double h, double cable_length, double I) {
     switch (norm) {
-        case estimate_norm::energy: return std::sqrt(EI * I);
-        case estimate_norm::slope: return h * std::sqrt(I / (42 * cable_length));
-        default: return h * h * std::sqrt(I / (504 * cable_length));
+        case estimate_norm::energy:
+            return std::sqrt(EI * I);
+        case estimate_norm::slope:
+            return h * std::sqrt(I / (42 * cable_length));
+        default:
+            return h * h * std::sqrt(I / (504 * cable_length));
     }
 }
 
@@ -68,8 +71,8 @@ template <class E, class P, class = void>
 struct has_indicators : std::false_type {};
 template <class E, class P>
 struct has_indicators<E, P,
-                      std::void_t<decltype(std::declval<E&>().indicators(
-                          std::declval<const adaptation_context<P>&>(), std::declval<std::vector<double>&>()))>>
+                      std::void_t<decltype(std::declval<E&>().indicators(std::declval<const adaptation_context<P>&>(),
+                                                                         std::declval<std::vector<double>&>()))>>
     : std::true_type {};
 
 template <class E, class P, class = void>
@@ -85,19 +88,19 @@ struct has_merged_indicator<
 template <class E, class P, class = void>
 struct has_split_fraction : std::false_type {};
 template <class E, class P>
-struct has_split_fraction<E, P,
-                          std::enable_if_t<std::is_convertible_v<
-                              decltype(std::declval<E&>().split_fraction(std::declval<const adaptation_context<P>&>(),
-                                                                         std::size_t{})),
-                              double>>> : std::true_type {};
+struct has_split_fraction<
+    E, P,
+    std::enable_if_t<std::is_convertible_v<decltype(std::declval<E&>().split_fraction(
+                                               std::declval<const adaptation_context<P>&>(), std::size_t{})),
+                                           double>>> : std::true_type {};
 
 template <class E, class = void>
 struct has_global_estimate : std::false_type {};
 template <class E>
-struct has_global_estimate<E, std::enable_if_t<std::is_convertible_v<
-                                  decltype(std::declval<const E&>().global_estimate(
-                                      std::declval<const std::vector<double>&>())),
-                                  double>>> : std::true_type {};
+struct has_global_estimate<
+    E, std::enable_if_t<std::is_convertible_v<
+           decltype(std::declval<const E&>().global_estimate(std::declval<const std::vector<double>&>())), double>>>
+    : std::true_type {};
 }  // namespace detail
 
 /// True if E meets the estimator requirements for problem type P (see the file comment).

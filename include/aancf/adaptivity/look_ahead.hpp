@@ -55,7 +55,7 @@ public:
         predicted_ = tau_ > 0 && predict(ctx);
         remember(ctx);
         if (!predicted_) return;
-        const adaptation_context<Problem> ahead{ctx.t + tau_, ctx.h, ctx.steps, ctx.problem, predicted_q_,
+        const adaptation_context<Problem> ahead{ctx.t + tau_,     ctx.h,     ctx.steps, ctx.problem, predicted_q_,
                                                 predicted_q_dot_, ctx.q_ddot};
         ahead_.indicators(ahead, ahead_eta_);
         for (std::size_t i = 0; i < eta.size(); ++i) eta[i] = std::max(eta[i], ahead_eta_[i]);
@@ -65,7 +65,7 @@ public:
     double merged_indicator(const adaptation_context<Problem>& ctx, std::size_t i, const std::vector<double>& eta) {
         const double now = now_.merged_indicator(ctx, i, eta);
         if (!predicted_) return now;
-        const adaptation_context<Problem> ahead{ctx.t + tau_, ctx.h, ctx.steps, ctx.problem, predicted_q_,
+        const adaptation_context<Problem> ahead{ctx.t + tau_,     ctx.h,     ctx.steps, ctx.problem, predicted_q_,
                                                 predicted_q_dot_, ctx.q_ddot};
         return std::max(now, ahead_.merged_indicator(ahead, i, ahead_eta_));
     }
@@ -98,11 +98,13 @@ public:
         last_nodes_ = in.read_doubles("look_ahead last_nodes");
         // 4 coordinates per node in the plane, 6 in space
         const auto per_node = [&](Eigen::Index n) { return last_q_.size() == n * Eigen::Index(last_nodes_.size()); };
-        if (has_last_ && (last_nodes_.size() < 2 || !(per_node(4) || per_node(6)) || last_q_dot_.size() != last_q_.size()))
+        if (has_last_ &&
+            (last_nodes_.size() < 2 || !(per_node(4) || per_node(6)) || last_q_dot_.size() != last_q_.size()))
             in.fail("look_ahead: the last check's state has " + std::to_string(last_q_.size()) + " coordinates for " +
                     std::to_string(last_nodes_.size()) + " nodes");
         for (std::size_t j = 1; has_last_ && j < last_nodes_.size(); ++j)
-            if (!(last_nodes_[j] > last_nodes_[j - 1])) in.fail("look_ahead: the last check's nodes are not increasing");
+            if (!(last_nodes_[j] > last_nodes_[j - 1]))
+                in.fail("look_ahead: the last check's nodes are not increasing");
         load_policy_state(now_, in);
         load_policy_state(ahead_, in);
     }

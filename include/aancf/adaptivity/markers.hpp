@@ -52,11 +52,11 @@ namespace detail {
 template <class M, class P, class = void>
 struct has_propose : std::false_type {};
 template <class M, class P>
-struct has_propose<M, P,
-                   std::enable_if_t<std::is_same_v<decltype(std::declval<M&>().propose(
-                                                       std::declval<const adaptation_context<P>&>(),
-                                                       std::declval<const indicator_set&>())),
-                                                   mark_proposal>>> : std::true_type {};
+struct has_propose<
+    M, P,
+    std::enable_if_t<std::is_same_v<decltype(std::declval<M&>().propose(std::declval<const adaptation_context<P>&>(),
+                                                                        std::declval<const indicator_set&>())),
+                                    mark_proposal>>> : std::true_type {};
 }  // namespace detail
 
 template <class M, class P>
@@ -146,8 +146,7 @@ public:
     /// Throws std::invalid_argument unless 0 < theta <= 1, 0 <= coarsen_fraction < 1, tolerance >= 0.
     explicit fraction_marker(double theta, double coarsen_fraction = 0.01, double tolerance = 0)
         : theta_(theta), coarsen_(coarsen_fraction), tolerance_(tolerance) {
-        require_parameter(is_finite(theta) && theta > 0 && theta <= 1, "fraction_marker", "theta", "in (0, 1]",
-                          theta);
+        require_parameter(is_finite(theta) && theta > 0 && theta <= 1, "fraction_marker", "theta", "in (0, 1]", theta);
         require_parameter(is_finite(coarsen_fraction) && coarsen_fraction >= 0 && coarsen_fraction < 1,
                           "fraction_marker", "coarsen_fraction", "in [0, 1)", coarsen_fraction);
         require_non_negative(tolerance, "fraction_marker", "tolerance");

@@ -69,7 +69,8 @@ std::vector<adaptation_event<typename Problem::scalar>> apply_marks(Problem& pro
     const auto fail = [who](const std::string& what) { throw std::invalid_argument(std::string(who) + ": " + what); };
     for (const auto* v : {&q, &q_dot, &q_dd})
         if (v->size() != problem.dofs())
-            fail("a state vector has size " + std::to_string(v->size()) + ", expected " + std::to_string(problem.dofs()));
+            fail("a state vector has size " + std::to_string(v->size()) + ", expected " +
+                 std::to_string(problem.dofs()));
 
     const std::size_t n = problem.mesh().element_count();
     if (!marks.divide_at.empty() && marks.divide_at.size() != marks.divide.size())

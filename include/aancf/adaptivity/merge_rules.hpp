@@ -12,7 +12,9 @@
 ///     aancf::all_of(aancf::continuity_merge<double>(), aancf::protected_zone_merge(0, 0.5))
 ///
 /// A user's rule is any type with that member, e.g.
-///     struct keep_root_fine { bool allows(const aancf::merge_candidate<double>& c) const { return c.s_left >= 0.5; } };
+///     struct keep_root_fine {
+///         bool allows(const aancf::merge_candidate<double>& c) const { return c.s_left >= 0.5; }
+///     };
 #include <cmath>
 #include <cstddef>
 #include <tuple>
@@ -27,12 +29,12 @@ namespace aancf {
 /// A pair (first, first + 1) proposed for merging: its place in the mesh and the jumps the merge would cause.
 template <class Scalar = double>
 struct merge_candidate {
-    double t;                          ///< time of the check [s]
-    std::size_t first;                 ///< index of the pair's first element
+    double t;                                  ///< time of the check [s]
+    std::size_t first;                         ///< index of the pair's first element
     std::size_t left_id, middle_id, right_id;  ///< stable node ids; the middle node would be deleted
-    Scalar s_left, s_middle, s_right;  ///< their material coordinates [m]
-    merge_jumps<Scalar> jumps;         ///< predict_merge_jumps() of the pair (THEORY.md section 4.3)
-    double merged_indicator;           ///< the estimator's prediction for the merged element
+    Scalar s_left, s_middle, s_right;          ///< their material coordinates [m]
+    merge_jumps<Scalar> jumps;                 ///< predict_merge_jumps() of the pair (THEORY.md section 4.3)
+    double merged_indicator;                   ///< the estimator's prediction for the merged element
 
     Scalar length_left() const { return s_middle - s_left; }    ///< L_i [m]
     Scalar length_right() const { return s_right - s_middle; }  ///< L_{i+1} [m]
@@ -43,9 +45,10 @@ namespace detail {
 template <class R, class = void>
 struct has_allows : std::false_type {};
 template <class R>
-struct has_allows<R, std::enable_if_t<std::is_convertible_v<
-                         decltype(std::declval<const R&>().allows(std::declval<const merge_candidate<double>&>())),
-                         bool>>> : std::true_type {};
+struct has_allows<R,
+                  std::enable_if_t<std::is_convertible_v<
+                      decltype(std::declval<const R&>().allows(std::declval<const merge_candidate<double>&>())), bool>>>
+    : std::true_type {};
 }  // namespace detail
 
 template <class R>

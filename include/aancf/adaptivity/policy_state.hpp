@@ -49,7 +49,7 @@ struct mentions_load_state<P, std::void_t<decltype(&P::load_state)>> : std::true
 
 /// True if P keeps state between checks and can save and load it (see the file comment).
 template <class P>
-inline constexpr bool has_policy_state_v = detail::has_save_state<P>::value && detail::has_load_state<P>::value;
+inline constexpr bool has_policy_state_v = detail::has_save_state<P>::value&& detail::has_load_state<P>::value;
 
 /// Compile-time check of the optional requirement, with a readable message; called wherever a policy's
 /// state is saved or loaded.

@@ -97,7 +97,8 @@ public:
     /// points each, so the prediction does not fall below the merged element's error where the mesh does not
     /// resolve the shape (where kappa* is poor).
     template <class Problem>
-    double merged_indicator(const adaptation_context<Problem>& ctx, std::size_t i, const std::vector<double>& eta) const {
+    double merged_indicator(const adaptation_context<Problem>& ctx, std::size_t i,
+                            const std::vector<double>& eta) const {
         using element_type = typename Problem::element_type;
         constexpr int node = Problem::node_dofs;
         const auto& points = points_;
@@ -128,8 +129,9 @@ public:
                 change += weights[g] * Lk * d2;
             }
         }
-        change = norm_ == estimate_norm::energy ? std::sqrt(ctx.problem.element(i).properties().bending_stiffness() * change)
-                                                : std::sqrt(change / mesh.length());
+        change = norm_ == estimate_norm::energy
+                     ? std::sqrt(ctx.problem.element(i).properties().bending_stiffness() * change)
+                     : std::sqrt(change / mesh.length());
         return std::sqrt(change * change + eta[i] * eta[i] + eta[i + 1] * eta[i + 1]);
     }
 
@@ -173,7 +175,7 @@ private:
     /// The samples and fits of the last indicators() call on a cable of dimension Dim.
     template <int Dim>
     struct fit_record {
-        std::vector<curvature_value_t<Dim>> samples;  ///< kappa_h at the two Gauss points of every element
+        std::vector<curvature_value_t<Dim>> samples;    ///< kappa_h at the two Gauss points of every element
         std::vector<curvature_value_t<Dim>> integrand;  ///< kappa_h at the 3 points of the integrals (6.2b, c)
         std::vector<polynomial<Dim == 2 ? 1 : 3>> fits;
     };
@@ -183,7 +185,7 @@ private:
     /// component of the curvature vector (the patch's samples a count x 3 matrix): kappa* is the vector
     /// recovery, and it turns with the cable.
     struct fit_plan {
-        Eigen::Index first = 0, count = 0;          ///< the patch's samples [first, first + count)
+        Eigen::Index first = 0, count = 0;  ///< the patch's samples [first, first + count)
         Eigen::Matrix<double, 3, 6> weights = Eigen::Matrix<double, 3, 6>::Zero();
     };
 
@@ -195,8 +197,9 @@ private:
                           Eigen::Matrix3d& coefficients) {
         // std::vector<Vector3d> is contiguous, 3 doubles a sample: the patch is a row-major count x 3 matrix
         using sample_rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-        coefficients = plan.weights.leftCols(plan.count) *
-                       Eigen::Map<const sample_rows>(samples[static_cast<std::size_t>(plan.first)].data(), plan.count, 3);
+        coefficients =
+            plan.weights.leftCols(plan.count) *
+            Eigen::Map<const sample_rows>(samples[static_cast<std::size_t>(plan.first)].data(), plan.count, 3);
     }
 
     template <class Problem>

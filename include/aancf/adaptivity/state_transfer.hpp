@@ -4,7 +4,8 @@
 /// (THEORY.md sections 4.2-4.5; the paper, sections 7.2 and 7.3).
 ///
 /// Vectors hold 2 Dim coordinates per node, [r_j; r_x,j] at (2Dim j .. 2Dim j + 2Dim - 1), nodes ordered along
-/// the cable (cable_problem's layout; Dim = 2 in the plane, the default, 3 in space: transfer_state<3>(...)). The mesh and its caches are changed by cable_problem::divide / merge, which
+/// the cable (cable_problem's layout; Dim = 2 in the plane, the default, 3 in space: transfer_state<3>(...)). The mesh
+/// and its caches are changed by cable_problem::divide / merge, which
 /// return a mesh_change; the functions here read that record and the old vector:
 ///
 ///     auto change = cable.divide(2);
@@ -50,7 +51,8 @@ struct merge_jumps {
 /// and finite.
 template <class Scalar, int Size>
 merge_jumps<Scalar> predict_merge_jumps(Scalar L1, Scalar L2, const Eigen::Matrix<Scalar, Size, 1>& three_nodes) {
-    static_assert(Size == 12 || Size == 18, "predict_merge_jumps: three nodes of 4 (planar) or 6 (spatial) coordinates");
+    static_assert(Size == 12 || Size == 18,
+                  "predict_merge_jumps: three nodes of 4 (planar) or 6 (spatial) coordinates");
     constexpr int Dim = Size / 6, node = 2 * Dim;
     require_positive(L1, "predict_merge_jumps", "L1", "m");
     require_positive(L2, "predict_merge_jumps", "L2", "m");

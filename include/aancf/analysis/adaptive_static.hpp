@@ -49,10 +49,10 @@ struct adaptive_static_cycle {
 };
 
 struct adaptive_static_result {
-    static_result last;                      ///< the final solve (its q on the final mesh)
+    static_result last;  ///< the final solve (its q on the final mesh)
     std::vector<adaptive_static_cycle> cycles;
-    bool converged = false;                  ///< the last estimate is at most the tolerance
-    std::string reason;                      ///< why not: the cycles ran out, or the policies changed nothing
+    bool converged = false;  ///< the last estimate is at most the tolerance
+    std::string reason;      ///< why not: the cycles ran out, or the policies changed nothing
 };
 
 namespace detail {
@@ -86,7 +86,7 @@ adaptive_static_result solve_adaptive_static(Problem& problem, const Eigen::Vect
         view.current.q_dot = Eigen::VectorXd::Zero(result.last.q.size());
         view.current.q_ddot = view.current.q_dot;
         view.current.lambda = result.last.multipliers;
-        const adaptation_context<Problem> ctx{options.time, 0.0, 0, problem, view.current.q, view.current.q_dot,
+        const adaptation_context<Problem> ctx{options.time,       0.0, 0, problem, view.current.q, view.current.q_dot,
                                               view.current.q_ddot};
         driver.mark(ctx);  // the estimate on this mesh (marks not executed)
         adaptive_static_cycle record;
@@ -107,7 +107,8 @@ adaptive_static_result solve_adaptive_static(Problem& problem, const Eigen::Vect
         }
         q = view.current.q;  // the equilibrium transferred to the new mesh
     }
-    result.reason = "the estimate is still above the tolerance after " + std::to_string(adaptive.max_cycles) + " solves";
+    result.reason =
+        "the estimate is still above the tolerance after " + std::to_string(adaptive.max_cycles) + " solves";
     return result;
 }
 

@@ -41,10 +41,10 @@ namespace aancf {
 
 /// Options of modal_analysis (a scenario's [analysis] table for type = "modes": count).
 struct modal_options {
-    int count = 3;                       ///< elastic modes wanted (>= 1); fewer are returned if the system has fewer
-    double rigid_body_tolerance = 1e-12; ///< relative, see the file comment (> 0)
-    double time = 0;                     ///< t [s] at which K and Phi_q are evaluated
-    Eigen::Index dense_limit = 800;      ///< automatic_modal_eigensolver: dense up to this many reduced DOFs
+    int count = 3;                        ///< elastic modes wanted (>= 1); fewer are returned if the system has fewer
+    double rigid_body_tolerance = 1e-12;  ///< relative, see the file comment (> 0)
+    double time = 0;                      ///< t [s] at which K and Phi_q are evaluated
+    Eigen::Index dense_limit = 800;       ///< automatic_modal_eigensolver: dense up to this many reduced DOFs
 
     void validate() const {
         require_parameter(count >= 1, "modal_options", "count", ">= 1", count);
@@ -56,13 +56,13 @@ struct modal_options {
 
 /// The modes found.
 struct modal_result {
-    std::vector<double> frequencies;        ///< omega [rad/s] of the elastic modes, ascending
-    Eigen::MatrixXd shapes;                 ///< dofs x frequencies.size(), M-normalised, in full coordinates
-    int rigid_body_modes = 0;               ///< modes with omega ~ 0 (rigid-body motions, mechanisms)
-    Eigen::MatrixXd rigid_body_shapes;      ///< their shapes (a basis, M-orthonormal)
-    Eigen::Index reduced_dofs = 0;          ///< dofs - rank(Phi_q)
-    double eigenvalue_scale = 0;            ///< s of the rigid-body test [1/s^2]
-    std::string method;                     ///< "dense" or "spectra"
+    std::vector<double> frequencies;    ///< omega [rad/s] of the elastic modes, ascending
+    Eigen::MatrixXd shapes;             ///< dofs x frequencies.size(), M-normalised, in full coordinates
+    int rigid_body_modes = 0;           ///< modes with omega ~ 0 (rigid-body motions, mechanisms)
+    Eigen::MatrixXd rigid_body_shapes;  ///< their shapes (a basis, M-orthonormal)
+    Eigen::Index reduced_dofs = 0;      ///< dofs - rank(Phi_q)
+    double eigenvalue_scale = 0;        ///< s of the rigid-body test [1/s^2]
+    std::string method;                 ///< "dense" or "spectra"
 };
 
 /// The lowest eigenpairs of K x = lambda M x (both symmetric, M positive definite), ascending.
@@ -101,8 +101,9 @@ struct dense_modal_eigensolver {
         Eigen::GeneralizedSelfAdjointEigenSolver<dense_matrix> solver(Md, shifted,
                                                                       Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
         if (solver.info() != Eigen::Success)
-            throw std::runtime_error("modal_analysis (dense): the generalized eigensolver failed (K - sigma M is not "
-                                     "positive definite: a negative stiffness, i.e. an unstable configuration?)");
+            throw std::runtime_error(
+                "modal_analysis (dense): the generalized eigensolver failed (K - sigma M is not "
+                "positive definite: a negative stiffness, i.e. an unstable configuration?)");
         const Eigen::Index n = K.rows();
         eigen_pairs out;
         out.values.resize(n);
@@ -142,7 +143,8 @@ SparseMatrix constraint_null_space(const SparseMatrix& G, double rank_tolerance,
     if (!touched.empty()) {
         const dense_matrix dense(G);
         dense_matrix block(G.rows(), static_cast<Eigen::Index>(touched.size()));
-        for (std::size_t k = 0; k < touched.size(); ++k) block.col(static_cast<Eigen::Index>(k)) = dense.col(touched[k]);
+        for (std::size_t k = 0; k < touched.size(); ++k)
+            block.col(static_cast<Eigen::Index>(k)) = dense.col(touched[k]);
         // full QR of block^T (t x m): its last t - rank columns of Q span null(block)
         Eigen::ColPivHouseholderQR<dense_matrix> qr(block.transpose());
         qr.setThreshold(rank_tolerance);
@@ -187,14 +189,14 @@ modal_result modal_analysis(const Problem& problem, const Eigen::VectorXd& q, co
     const sparse_matrix Z = detail::constraint_null_space(G, 1e-10, rank);
     if (rank < G.rows())
         throw std::invalid_argument("modal_analysis: the constraint Jacobian has rank " + std::to_string(rank) + " < " +
-                                    std::to_string(G.rows()) + " rows (redundant supports; cable_problem::check_model "
+                                    std::to_string(G.rows()) +
+                                    " rows (redundant supports; cable_problem::check_model "
                                     "names them)");
     const sparse_matrix Zt = Z.transpose();
     const sparse_matrix Kr = Zt * K_symmetric * Z, Mr = Zt * problem.mass_matrix() * Z;
     result.reduced_dofs = Z.cols();
     double scale = 0;
-    for (Eigen::Index j = 0; j < Kr.rows(); ++j)
-        scale = std::max(scale, std::abs(Kr.coeff(j, j)) / Mr.coeff(j, j));
+    for (Eigen::Index j = 0; j < Kr.rows(); ++j) scale = std::max(scale, std::abs(Kr.coeff(j, j)) / Mr.coeff(j, j));
     result.eigenvalue_scale = scale;
     const double threshold = options.rigid_body_tolerance * scale;
 
@@ -211,7 +213,8 @@ modal_result modal_analysis(const Problem& problem, const Eigen::VectorXd& q, co
         wanted = std::min<Eigen::Index>(result.reduced_dofs, rigid + options.count + 3);
     }
     std::vector<Eigen::Index> elastic, rigid;
-    for (Eigen::Index k = 0; k < pairs.values.size(); ++k) (pairs.values(k) <= threshold ? rigid : elastic).push_back(k);
+    for (Eigen::Index k = 0; k < pairs.values.size(); ++k)
+        (pairs.values(k) <= threshold ? rigid : elastic).push_back(k);
     result.rigid_body_modes = static_cast<int>(rigid.size());
     const Eigen::Index kept = std::min<Eigen::Index>(options.count, static_cast<Eigen::Index>(elastic.size()));
     result.shapes.resize(n, kept);

@@ -46,14 +46,15 @@ struct spectra_modal_eigensolver {
         using mass_product = Spectra::SparseSymMatProd<scalar>;
         shift_invert op(K, M);
         mass_product mass(M);
-        Spectra::SymGEigsShiftSolver<shift_invert, mass_product, Spectra::GEigsMode::ShiftInvert> solver(op, mass, wanted,
-                                                                                                         ncv, sigma);
+        Spectra::SymGEigsShiftSolver<shift_invert, mass_product, Spectra::GEigsMode::ShiftInvert> solver(
+            op, mass, wanted, ncv, sigma);
         solver.init();
         solver.compute(Spectra::SortRule::LargestMagn, max_iterations, tolerance, Spectra::SortRule::SmallestAlge);
         if (solver.info() != Spectra::CompInfo::Successful)
-            throw std::runtime_error("modal_analysis (spectra): the shift-and-invert Lanczos iteration did not "
-                                     "converge in " + std::to_string(max_iterations) + " restarts for " +
-                                     std::to_string(wanted) + " modes");
+            throw std::runtime_error(
+                "modal_analysis (spectra): the shift-and-invert Lanczos iteration did not "
+                "converge in " +
+                std::to_string(max_iterations) + " restarts for " + std::to_string(wanted) + " modes");
         const dense_vector values = solver.eigenvalues();
         const dense_matrix vectors = solver.eigenvectors();
         std::vector<Eigen::Index> order(static_cast<std::size_t>(values.size()));

@@ -9,7 +9,8 @@
 /// [K Phi_q^T; Phi_q 0] (forces_and_iteration_matrix, refreshed at every iteration: KINSetMaxSetupCalls 1) in
 /// SUNDIALS' dense matrix and dense LU: a reference for small problems, which shares the problem's residual
 /// and nothing else with the built-in Newton. Scaling: F's force rows by 1/K_ii (as newton_line_search), mu by
-/// 1/max K_ii; the stopping tests are set so that it stops where newton_line_search does (see correct()). Every SUNDIALS flag is checked; a failure of KINSol is returned as an unconverged increment
+/// 1/max K_ii; the stopping tests are set so that it stops where newton_line_search does (see correct()). Every
+/// SUNDIALS flag is checked; a failure of KINSol is returned as an unconverged increment
 /// naming KINSOL's flag (static_solver then halves the increment).
 ///
 ///     aancf::static_solver<aancf::kinsol_corrector> solver(options);
@@ -44,8 +45,16 @@ public:
     template <class Problem>
     corrector_result correct(const Problem& problem, vector& q, vector& mu, const static_options& options) {
         const Eigen::Index n = problem.dofs(), m = problem.constraint_count();
-        binding<Problem> bound{problem, options.time, n, m, problem.iteration_matrix_pattern(),
-                               problem.constraint_jacobian_pattern(), vector(), vector(), vector(), {}};
+        binding<Problem> bound{problem,
+                               options.time,
+                               n,
+                               m,
+                               problem.iteration_matrix_pattern(),
+                               problem.constraint_jacobian_pattern(),
+                               vector(),
+                               vector(),
+                               vector(),
+                               {}};
         corrector_result result;
         const vector zero = vector::Zero(n);
         problem.forces_and_iteration_matrix(options.time, q, zero, 0.0, 0.0, 1.0, false, bound.forces, bound.tangent);
@@ -72,7 +81,8 @@ public:
         // the matrix and the linear solver are declared before KINSOL's memory, so that KINFree runs first
         matrix_holder matrix{SUNDenseMatrix(size, size, context.raw)};
         solver_holder linear{matrix.raw ? SUNLinSol_Dense(u.raw, matrix.raw, context.raw) : nullptr};
-        if (!matrix.raw || !linear.raw) throw std::runtime_error("kinsol_corrector: SUNDenseMatrix/SUNLinSol_Dense failed");
+        if (!matrix.raw || !linear.raw)
+            throw std::runtime_error("kinsol_corrector: SUNDenseMatrix/SUNLinSol_Dense failed");
         memory_holder memory{KINCreate(context.raw)};
         if (!memory.raw) throw std::runtime_error("kinsol_corrector: KINCreate failed");
         check(KINInit(memory.raw, &kinsol_corrector::residual<Problem>, u.raw), "KINInit");
@@ -186,8 +196,9 @@ private:
 #endif
 
     static void check(int flag, const char* call) {
-        if (flag < 0) throw std::runtime_error(std::string("kinsol_corrector: ") + call + " failed (flag " +
-                                               std::to_string(flag) + ")");
+        if (flag < 0)
+            throw std::runtime_error(std::string("kinsol_corrector: ") + call + " failed (flag " +
+                                     std::to_string(flag) + ")");
     }
 
     struct context_holder {

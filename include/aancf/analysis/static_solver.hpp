@@ -63,7 +63,7 @@ struct static_options {
     int max_backtracks = 10;      ///< line search halvings of one step (>= 0)
     /// the line search halves a step whose end needs a correction this many times larger than the step (> 1)
     double correction_growth = 100;
-    double time = 0;              ///< t [s] at which time functions and prescribed motions are evaluated
+    double time = 0;  ///< t [s] at which time functions and prescribed motions are evaluated
 
     void validate() const {
         require_parameter(load_steps >= 1, "static_options", "load_steps", ">= 1", load_steps);
@@ -83,9 +83,9 @@ struct static_options {
 struct corrector_result {
     bool converged = false;
     int iterations = 0, backtracks = 0, factorizations = 0, force_evaluations = 0;
-    double scaled_residual = 0;        ///< ||F_scaled||_inf at the last evaluation [m]
+    double scaled_residual = 0;            ///< ||F_scaled||_inf at the last evaluation [m]
     std::vector<double> residual_history;  ///< scaled residual at each iteration's start (for rates)
-    std::string reason;                ///< why it failed
+    std::string reason;                    ///< why it failed
 };
 
 /// The outcome of static_solver::solve.
@@ -93,21 +93,21 @@ struct static_result {
     Eigen::VectorXd q;            ///< the equilibrium configuration
     Eigen::VectorXd multipliers;  ///< mu: Phi_q^T mu are the support reactions' generalised forces [N]
     double load_factor = 0;       ///< 1 when solve() returns
-    int load_steps = 0, rejected_steps = 0, iterations = 0, backtracks = 0, factorizations = 0,
-        force_evaluations = 0;
-    double scaled_residual = 0;   ///< of the last increment [m]
+    int load_steps = 0, rejected_steps = 0, iterations = 0, backtracks = 0, factorizations = 0, force_evaluations = 0;
+    double scaled_residual = 0;  ///< of the last increment [m]
     double constraint_violation = 0;
     corrector_result last_increment;
 };
 
 /// Thrown when the load cannot be followed; keeps the last converged state.
 struct static_failure : std::runtime_error {
-    static_failure(const std::string& message, double factor, Eigen::VectorXd q_converged,
-                   Eigen::VectorXd mu_converged)
-        : std::runtime_error(message), load_factor(factor), q(std::move(q_converged)),
+    static_failure(const std::string& message, double factor, Eigen::VectorXd q_converged, Eigen::VectorXd mu_converged)
+        : std::runtime_error(message),
+          load_factor(factor),
+          q(std::move(q_converged)),
           multipliers(std::move(mu_converged)) {}
-    double load_factor;           ///< the last converged load factor (0 if none)
-    Eigen::VectorXd q;            ///< its configuration (the start if none converged)
+    double load_factor;  ///< the last converged load factor (0 if none)
+    Eigen::VectorXd q;   ///< its configuration (the start if none converged)
     Eigen::VectorXd multipliers;
 };
 
@@ -118,13 +118,14 @@ namespace detail {
 template <class P, class = void>
 struct has_load_factor : std::false_type {};
 template <class P>
-struct has_load_factor<P, std::void_t<decltype(std::declval<const P&>().load_factor()),
-                                      decltype(std::declval<P&>().set_load_factor(1.0))>> : std::true_type {};
+struct has_load_factor<
+    P, std::void_t<decltype(std::declval<const P&>().load_factor()), decltype(std::declval<P&>().set_load_factor(1.0))>>
+    : std::true_type {};
 
 template <class P>
-struct is_static_problem
-    : std::bool_constant<is_constrained_problem_v<P> && has_iteration_matrix_pattern<P>::value &&
-                         has_forces_and_iteration_matrix<P>::value && has_load_factor<P>::value> {};
+struct is_static_problem : std::bool_constant<is_constrained_problem_v<P> && has_iteration_matrix_pattern<P>::value &&
+                                              has_forces_and_iteration_matrix<P>::value && has_load_factor<P>::value> {
+};
 
 /// Compile-time check with a readable message naming the first requirement of a static problem P misses.
 template <class P>
@@ -218,8 +219,9 @@ public:
                 solver_.factorize(tangent_, jacobian_);
                 ++result.factorizations;
                 if (solver_.info() != Eigen::Success) {
-                    result.reason = "the tangent [K Phi_q^T; Phi_q 0] is singular (a limit point, or a mechanism the "
-                                    "supports leave free)";
+                    result.reason =
+                        "the tangent [K Phi_q^T; Phi_q 0] is singular (a limit point, or a mechanism the "
+                        "supports leave free)";
                     return result;
                 }
                 solver_.solve(jacobian_, residual_, phi_, delta_q_, delta_mu_);
@@ -300,12 +302,12 @@ namespace detail {
 template <class C, class P, class = void>
 struct is_static_corrector : std::false_type {};
 template <class C, class P>
-struct is_static_corrector<C, P,
-                           std::void_t<decltype(C::name),
-                                       decltype(std::declval<corrector_result&>() = std::declval<C&>().correct(
-                                                    std::declval<const P&>(), std::declval<Eigen::VectorXd&>(),
-                                                    std::declval<Eigen::VectorXd&>(),
-                                                    std::declval<const static_options&>()))>> : std::true_type {};
+struct is_static_corrector<
+    C, P,
+    std::void_t<decltype(C::name), decltype(std::declval<corrector_result&>() = std::declval<C&>().correct(
+                                                std::declval<const P&>(), std::declval<Eigen::VectorXd&>(),
+                                                std::declval<Eigen::VectorXd&>(),
+                                                std::declval<const static_options&>()))>> : std::true_type {};
 }  // namespace detail
 
 /// Load stepping around a corrector (newton_line_search by default); see the file comment.

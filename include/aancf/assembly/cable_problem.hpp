@@ -62,12 +62,13 @@ namespace aancf {
 
 template <class Element = ancf_cable_element<double>>
 class cable_problem {
-    static_assert(detail::is_cable_element<Element>::value,
-                  "cable_problem<Element>: Element must provide what ancf_cable_element does (scalar_type, element_vector, "
-                  "element_matrix, Element(length, cable_properties, quadrature_orders), mass_matrix(), gravity_force(g), "
-                  "internal_forces(e, e_dot, Q), internal_forces_and_combined_tangent(e, e_dot, c_D, c_K, Q, A), "
-                  "strain_energy(e), damping_power(e, e_dot), position/slope/curvature/axial_strain_at(e, x), "
-                  "bending_angle(e)); see the list in assembly/cable_element.hpp");
+    static_assert(
+        detail::is_cable_element<Element>::value,
+        "cable_problem<Element>: Element must provide what ancf_cable_element does (scalar_type, element_vector, "
+        "element_matrix, Element(length, cable_properties, quadrature_orders), mass_matrix(), gravity_force(g), "
+        "internal_forces(e, e_dot, Q), internal_forces_and_combined_tangent(e, e_dot, c_D, c_K, Q, A), "
+        "strain_energy(e), damping_power(e, e_dot), position/slope/curvature/axial_strain_at(e, x), "
+        "bending_angle(e)); see the list in assembly/cable_element.hpp");
 
 public:
     using element_type = Element;
@@ -211,10 +212,10 @@ public:
         for (const auto& f : loads_.point_forces) require_node(f.node_id, "a point force");
         for (const auto& load : loads_.point_loads) require_node(load.node_id(), "a point load");
         if (mesh.node_at(0).s != mesh_.node_at(0).s || mesh.nodes().back().s != mesh_.nodes().back().s)
-            throw std::invalid_argument("cable_problem::restore_mesh: the restored mesh spans [" +
-                                        std::to_string(mesh.node_at(0).s) + ", " + std::to_string(mesh.nodes().back().s) +
-                                        "] m, the cable [" + std::to_string(mesh_.node_at(0).s) + ", " +
-                                        std::to_string(mesh_.nodes().back().s) + "] m");
+            throw std::invalid_argument(
+                "cable_problem::restore_mesh: the restored mesh spans [" + std::to_string(mesh.node_at(0).s) + ", " +
+                std::to_string(mesh.nodes().back().s) + "] m, the cable [" + std::to_string(mesh_.node_at(0).s) + ", " +
+                std::to_string(mesh_.nodes().back().s) + "] m");
         mesh_ = std::move(mesh);
         rebuild();
     }
@@ -271,9 +272,7 @@ public:
     /// The elastic axial force EA eps at s [N], positive in tension.
     scalar axial_force(const vector& q, scalar s) const { return properties_.axial_stiffness() * axial_strain(q, s); }
     /// The elastic bending moment EI kappa at s [N m] (a vector in space).
-    auto bending_moment(const vector& q, scalar s) const {
-        return properties_.bending_stiffness() * curvature(q, s);
-    }
+    auto bending_moment(const vector& q, scalar s) const { return properties_.bending_stiffness() * curvature(q, s); }
     /// Position of the node with this id [m]; throws std::invalid_argument if it is not in the mesh.
     space_vector node_position(const vector& q, std::size_t node_id) const {
         check_size(q, "q");
@@ -293,8 +292,10 @@ public:
         if (where == "start") return start_node_id();
         if (where == "end") return end_node_id();
         const bool digits = !where.empty() && where.find_first_not_of("0123456789") == std::string::npos;
-        if (digits && where.size() < 10 && std::stoul(where) < mesh_.node_count()) return mesh_.node_at(std::stoul(where)).id;
-        throw std::invalid_argument("cable_problem: node \"" + where + "\" is not \"start\", \"end\" or a node index in [0, " +
+        if (digits && where.size() < 10 && std::stoul(where) < mesh_.node_count())
+            return mesh_.node_at(std::stoul(where)).id;
+        throw std::invalid_argument("cable_problem: node \"" + where +
+                                    "\" is not \"start\", \"end\" or a node index in [0, " +
                                     std::to_string(mesh_.node_count() - 1) + "]");
     }
     /// Position of the end node (the tip) [m].
@@ -312,13 +313,15 @@ public:
             scalar longest = 0;
             if (j > 0) longest = std::max(longest, mesh_.element_length(j - 1));
             if (j + 1 < nodes) longest = std::max(longest, mesh_.element_length(j));
-            scales.template segment<dim>(static_cast<Eigen::Index>(node_dofs * j + dim)).setConstant(scalar(4) / 27 * longest);
+            scales.template segment<dim>(static_cast<Eigen::Index>(node_dofs * j + dim))
+                .setConstant(scalar(4) / 27 * longest);
         }
         return scales;
     }
     Eigen::Index constraint_count() const { return constraint_rows_.rows(); }
     std::size_t topology_version() const { return mesh_.topology_version(); }
-    /// The pattern of the iteration matrix: the chain of node_dofs x node_dofs node blocks, whole or (upper_triangle_only,
+    /// The pattern of the iteration matrix: the chain of node_dofs x node_dofs node blocks, whole or
+    /// (upper_triangle_only,
     /// for solvers that read only that) its upper triangle. Built on demand (the caller keeps it).
     sparse_matrix iteration_matrix_pattern(bool upper_triangle_only = false) const {
         return assembler_type::pattern(static_cast<Eigen::Index>(mesh_.node_count()), upper_triangle_only);
@@ -351,14 +354,16 @@ public:
     void forces(scalar t, const vector& q, const vector& q_dot, vector& Q, scalar* damping_power = nullptr) const;
 
     /// Q as in forces(), and A = c_M M + c_D D + c_K K with D = -dQ/dq_dot, K = -dQ/dq (follower loads' load
-    /// stiffness and the line loads' stiffness and damping included), refilled in place in a matrix that has iteration_matrix_pattern(). With `symmetric`
+    /// stiffness and the line loads' stiffness and damping included), refilled in place in a matrix that has
+    /// iteration_matrix_pattern(). With `symmetric`
     /// the element tangents are replaced by their symmetric parts (for Cholesky solvers; the non-symmetric
     /// part is the small Kelvin-Voigt term EA C deps (d2eps e_dot)^T, so Newton stays fast), and so is the
     /// load stiffness of follower forces (which then costs Newton its quadratic convergence).
     /// A may have the whole pattern or its upper triangle (iteration_matrix_pattern(true)), which is filled
     /// with the symmetric part whatever `symmetric` says.
     void forces_and_iteration_matrix(scalar t, const vector& q, const vector& q_dot, scalar c_M, scalar c_D, scalar c_K,
-                                     bool symmetric, vector& Q, sparse_matrix& A, scalar* damping_power = nullptr) const;
+                                     bool symmetric, vector& Q, sparse_matrix& A,
+                                     scalar* damping_power = nullptr) const;
 
     /// Phi(q, t) and Phi_q (refilled in a matrix with constraint_jacobian_pattern()).
     void constraints(scalar t, const vector& q, vector& phi, sparse_matrix& jacobian) const {
@@ -401,8 +406,8 @@ public:
     /// Throws std::invalid_argument unless v has dofs() entries (`name` says which vector it is).
     void check_size(const vector& v, const char* name) const {
         if (v.size() != dofs())
-            throw std::invalid_argument(std::string("cable_problem: ") + name + " has size " + std::to_string(v.size()) +
-                                        ", expected " + std::to_string(dofs()));
+            throw std::invalid_argument(std::string("cable_problem: ") + name + " has size " +
+                                        std::to_string(v.size()) + ", expected " + std::to_string(dofs()));
     }
 
 private:
@@ -432,7 +437,8 @@ private:
     static void check_gravity(const space_vector& g) {
         require_parameter(is_finite(g(0)), "cable_problem", "gravity x", "finite", g(0), "m/s^2");
         require_parameter(is_finite(g(1)), "cable_problem", "gravity y", "finite", g(1), "m/s^2");
-        if constexpr (dim == 3) require_parameter(is_finite(g(2)), "cable_problem", "gravity z", "finite", g(2), "m/s^2");
+        if constexpr (dim == 3)
+            require_parameter(is_finite(g(2)), "cable_problem", "gravity z", "finite", g(2), "m/s^2");
     }
 
     Eigen::Index full_nonzeros() const {
@@ -446,7 +452,8 @@ private:
     }
     /// A += c_M M in a chain pattern (whole or upper).
     void add_mass(scalar c_M, sparse_matrix& A) const {
-        assembler_.template add_element_masses<typename Element::element_matrix>(c_M, A.nonZeros() == upper_nonzeros(), A);
+        assembler_.template add_element_masses<typename Element::element_matrix>(c_M, A.nonZeros() == upper_nonzeros(),
+                                                                                 A);
         add_point_masses(c_M, A);
     }
 
@@ -461,9 +468,8 @@ private:
         assembler_.clear_masses();
         for (const auto& element : elements_) assembler_.add_element_mass_matrix(element.mass_matrix());
         loads_.rebuild(mesh_, elements_, gravity_on_cable(), point_masses_);
-        constraint_rows_.rebuild(constraints_, n, [this](std::size_t id, const char* name) {
-            return node_index_or_throw(id, name);
-        });
+        constraint_rows_.rebuild(constraints_, n,
+                                 [this](std::size_t id, const char* name) { return node_index_or_throw(id, name); });
     }
 
     line_mesh<scalar> mesh_;
@@ -493,7 +499,8 @@ void cable_problem<Element>::forces(scalar t, const vector& q, const vector& q_d
     typename Element::element_vector Qe;
     scalar power = 0, element_power = 0;
     for (std::size_t i = 0; i < elements_.size(); ++i) {
-        elements_[i].internal_forces(q.template segment<element_dofs>(node_dofs * i), q_dot.template segment<element_dofs>(node_dofs * i), Qe,
+        elements_[i].internal_forces(q.template segment<element_dofs>(node_dofs * i),
+                                     q_dot.template segment<element_dofs>(node_dofs * i), Qe,
                                      damping_power ? &element_power : nullptr);
         Q.template segment<element_dofs>(node_dofs * i) += Qe;
         power += element_power;
@@ -502,14 +509,13 @@ void cable_problem<Element>::forces(scalar t, const vector& q, const vector& q_d
 }
 
 template <class Element>
-void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector& q, const vector& q_dot,
-                                                         scalar c_M, scalar c_D, scalar c_K, bool symmetric, vector& Q,
+void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector& q, const vector& q_dot, scalar c_M,
+                                                         scalar c_D, scalar c_K, bool symmetric, vector& Q,
                                                          sparse_matrix& A, scalar* damping_power) const {
     check_size(q, "q");
     check_size(q_dot, "q_dot");
     const bool upper = A.nonZeros() == upper_nonzeros();
-    if (A.rows() != dofs() || A.cols() != dofs() || !A.isCompressed() ||
-        (!upper && A.nonZeros() != full_nonzeros()))
+    if (A.rows() != dofs() || A.cols() != dofs() || !A.isCompressed() || (!upper && A.nonZeros() != full_nonzeros()))
         throw std::invalid_argument("cable_problem: iteration matrix does not have the current pattern");
     loads_.forces(mesh_, load_factor_, t, q, q_dot, Q);
     std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), scalar(0));
@@ -558,7 +564,8 @@ typename cable_problem<Element>::scalar cable_problem<Element>::strain_energy(co
 }
 
 template <class Element>
-typename cable_problem<Element>::scalar cable_problem<Element>::damping_power(const vector& q, const vector& q_dot) const {
+typename cable_problem<Element>::scalar cable_problem<Element>::damping_power(const vector& q,
+                                                                              const vector& q_dot) const {
     return aancf::damping_power(*this, q, q_dot);
 }
 
@@ -566,16 +573,16 @@ typename cable_problem<Element>::scalar cable_problem<Element>::damping_power(co
 /// X(axial strain, curvature), each in 2D and 3D: the default element, and the programs' other three pairs of
 /// strain measures (examples/common/run_loop.hpp).
 #define AANCF_DEFAULT_CABLE_MEASURES(X) X(green_lagrange_strain, geometric_curvature)
-#define AANCF_OTHER_CABLE_MEASURES(X)              \
-    X(green_lagrange_strain, material_curvature)   \
-    X(engineering_strain, geometric_curvature)     \
+#define AANCF_OTHER_CABLE_MEASURES(X)            \
+    X(green_lagrange_strain, material_curvature) \
+    X(engineering_strain, geometric_curvature)   \
     X(engineering_strain, material_curvature)
 
 // Code linked to aancf_instances (the tests and programs of this project) uses its compiled members instead
 // of instantiating them in every file: AANCF_COMPILED_INSTANCES = 1 for the default element's, 2 for all
 // eight. A header-only user defines nothing and instantiates what it uses, as before.
 #ifdef AANCF_COMPILED_INSTANCES
-#define AANCF_EXTERN_CABLE_PROBLEM(Axial, Curvature)                                \
+#define AANCF_EXTERN_CABLE_PROBLEM(Axial, Curvature)                                      \
     extern template class cable_problem<ancf_cable_element<double, Axial, Curvature, 2>>; \
     extern template class cable_problem<ancf_cable_element<double, Axial, Curvature, 3>>;
 AANCF_DEFAULT_CABLE_MEASURES(AANCF_EXTERN_CABLE_PROBLEM)

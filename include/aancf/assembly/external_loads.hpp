@@ -36,7 +36,7 @@ struct external_loads {
     std::vector<any_point_load<scalar, dim>> point_loads;
 
     // caches of the current mesh (rebuild())
-    vector gravity_force;                          ///< Q_g of the elements and the point masses
+    vector gravity_force;                         ///< Q_g of the elements and the point masses
     std::vector<vector> distributed_unit_forces;  ///< Int S^T w ds of each distributed load (before f(t))
 
     /// The dead loads' consistent forces for the mesh: gravity on the elements and the point masses, each

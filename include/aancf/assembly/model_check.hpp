@@ -50,8 +50,7 @@ void check_constraint_shape(const node_constraint<Scalar>& c, int node_dofs, con
         throw std::invalid_argument(message.str());
     }
     if (!values.allFinite() || (jacobian && !jacobian->allFinite()))
-        throw std::invalid_argument("cable_problem: constraint '" + c.name + "' returned NaN or infinity from " +
-                                    what);
+        throw std::invalid_argument("cable_problem: constraint '" + c.name + "' returned NaN or infinity from " + what);
 }
 
 /// The first row of each constraint in Phi (they are stacked in the order they were added).
@@ -132,8 +131,8 @@ void check_constraint_rank(const Problem& problem, const typename Problem::vecto
         if (constraints[c].node_ids.size() > 1) message << "s";
         for (std::size_t id : constraints[c].node_ids) message << " " << id;
         if (residual > options.constraint_tolerance)
-            message << ": they are contradictory (no configuration satisfies them all; they disagree by "
-                    << residual << ")";
+            message << ": they are contradictory (no configuration satisfies them all; they disagree by " << residual
+                    << ")";
         else
             message << ": they are redundant (the same condition twice makes Phi_q rank-deficient); remove one";
         if (involved.size() == 1 && constraints.size() > 1 && accepted.rows() > 0)
@@ -178,8 +177,8 @@ void check_model(const Problem& problem, typename Problem::scalar t, const typen
             message.precision(6);
             message << "cable_problem::check_model: the state at t = " << t << " s violates " << constraints[c].name
                     << " by " << violation << " (max |Phi|, in its units: m for positions; tolerance "
-                    << options.constraint_tolerance << "); phi = [" << phi.segment(first_row[c], constraints[c].rows).transpose()
-                    << "]";
+                    << options.constraint_tolerance << "); phi = ["
+                    << phi.segment(first_row[c], constraints[c].rows).transpose() << "]";
             throw std::invalid_argument(message.str());
         }
     }

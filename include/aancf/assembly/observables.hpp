@@ -5,7 +5,8 @@
 /// gravity potential, the potentials of the loads added as types, the damping's and the loads' dissipated power),
 /// the momenta and the total mass.
 ///
-///     double E = aancf::kinetic_energy(cable, q_dot) + aancf::strain_energy(cable, q) + aancf::gravity_potential(cable, q);
+///     double E = aancf::kinetic_energy(cable, q_dot) + aancf::strain_energy(cable, q) +
+///         aancf::gravity_potential(cable, q);
 ///     Eigen::Vector2d p = aancf::linear_momentum(cable, q_dot);
 #include <Eigen/Core>
 #include <cstddef>
@@ -28,7 +29,8 @@ typename Problem::scalar strain_energy(const Problem& problem, const typename Pr
     constexpr int n = Problem::node_dofs, ne = Problem::element_dofs;
     typename Problem::scalar energy = 0;
     const auto& elements = problem.elements();
-    for (std::size_t i = 0; i < elements.size(); ++i) energy += elements[i].strain_energy(q.template segment<ne>(n * i));
+    for (std::size_t i = 0; i < elements.size(); ++i)
+        energy += elements[i].strain_energy(q.template segment<ne>(n * i));
     return energy;
 }
 

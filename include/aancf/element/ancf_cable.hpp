@@ -44,7 +44,6 @@
 
 namespace aancf {
 
-
 /// True if a measure's evaluation is vector-valued (the spatial curvature), i.e. has a `jacobian`.
 template <class Evaluation, class = void>
 struct is_vector_evaluation : std::false_type {};
@@ -60,9 +59,9 @@ public:
     using scalar_type = Scalar;
     using axial_strain = AxialStrain;
     using curvature_measure = Curvature;
-    static constexpr int dimension = Dim;      ///< 2 or 3
-    static constexpr int node_dofs = 2 * Dim;  ///< [r_j; r_x,j]
-    static constexpr int dofs = 4 * Dim;       ///< 8 or 12
+    static constexpr int dimension = Dim;                ///< 2 or 3
+    static constexpr int node_dofs = 2 * Dim;            ///< [r_j; r_x,j]
+    static constexpr int dofs = 4 * Dim;                 ///< 8 or 12
     using space_vector = Eigen::Matrix<Scalar, Dim, 1>;  ///< a position, slope, force or gravity
     using element_vector = Eigen::Matrix<Scalar, dofs, 1>;
     using element_matrix = Eigen::Matrix<Scalar, dofs, dofs>;
@@ -96,9 +95,9 @@ public:
     element_matrix mass_matrix() const {
         const Scalar L = length_;
         Eigen::Matrix<Scalar, 4, 4> m;
-        m << 156, 22 * L, 54, -13 * L,          //
+        m << 156, 22 * L, 54, -13 * L,              //
             22 * L, 4 * L * L, 13 * L, -3 * L * L,  //
-            54, 13 * L, 156, -22 * L,            //
+            54, 13 * L, 156, -22 * L,               //
             -13 * L, -3 * L * L, -22 * L, 4 * L * L;
         m *= properties_.mass_per_length() * L / 420;
         element_matrix M = element_matrix::Zero();
@@ -119,13 +118,19 @@ public:
 
     /// r(x), x in [0, L] the material coordinate of the element.
     template <class E>
-    space_vector position(const E& e, Scalar x) const { return interpolate(hermite_shape(x, length_).value, e); }
+    space_vector position(const E& e, Scalar x) const {
+        return interpolate(hermite_shape(x, length_).value, e);
+    }
     /// r_x(x), the slope.
     template <class E>
-    space_vector slope(const E& e, Scalar x) const { return interpolate(hermite_shape(x, length_).dx, e); }
+    space_vector slope(const E& e, Scalar x) const {
+        return interpolate(hermite_shape(x, length_).dx, e);
+    }
     /// r_xx(x).
     template <class E>
-    space_vector second_derivative(const E& e, Scalar x) const { return interpolate(hermite_shape(x, length_).dxx, e); }
+    space_vector second_derivative(const E& e, Scalar x) const {
+        return interpolate(hermite_shape(x, length_).dxx, e);
+    }
     /// The element's bending measure (Curvature policy) at x [1/m]: a scalar in the plane, a vector in space.
     template <class E>
     curvature_type curvature(const E& e, Scalar x) const {
@@ -203,24 +208,25 @@ public:
     void internal_forces(const E& e, const V& e_dot, element_vector& Q, Scalar* damping_power = nullptr) const {
         Q.setZero();
         if (damping_power) *damping_power = 0;
-        accumulate<AxialStrain, false>(*axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
-                                       Q, nullptr, nullptr, 0, 1, damping_power);
+        accumulate<AxialStrain, false>(*axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e,
+                                       e_dot, Q, nullptr, nullptr, 0, 1, damping_power);
         if (has_bending())
-            accumulate<Curvature, false>(*bending_points_, properties_.bending_stiffness(), properties_.damping_bending, e,
-                                         e_dot, Q, nullptr, nullptr, 0, 1, damping_power);
+            accumulate<Curvature, false>(*bending_points_, properties_.bending_stiffness(), properties_.damping_bending,
+                                         e, e_dot, Q, nullptr, nullptr, 0, 1, damping_power);
     }
 
     /// Q = Q_e + Q_d and the exact tangents K = -dQ/de, D = -dQ/de_dot.
     template <class E, class V>
-    void internal_forces_and_tangents(const E& e, const V& e_dot, element_vector& Q, element_matrix& K, element_matrix& D) const {
+    void internal_forces_and_tangents(const E& e, const V& e_dot, element_vector& Q, element_matrix& K,
+                                      element_matrix& D) const {
         Q.setZero();
         K.setZero();
         D.setZero();
-        accumulate<AxialStrain, true>(*axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e, e_dot,
-                                      Q, &K, &D);
+        accumulate<AxialStrain, true>(*axial_points_, properties_.axial_stiffness(), properties_.damping_axial, e,
+                                      e_dot, Q, &K, &D);
         if (has_bending())
-            accumulate<Curvature, true>(*bending_points_, properties_.bending_stiffness(), properties_.damping_bending, e,
-                                        e_dot, Q, &K, &D);
+            accumulate<Curvature, true>(*bending_points_, properties_.bending_stiffness(), properties_.damping_bending,
+                                        e, e_dot, Q, &K, &D);
     }
 
     /// Q = Q_e + Q_d and the combination A = c_D D + c_K K in one pass (what an implicit integrator's
@@ -297,9 +303,8 @@ private:
         }
     }
     template <class Measure>
-    static constexpr bool vector_valued =
-        is_vector_evaluation<decltype(evaluate_measure<Measure, false>(std::declval<const point&>(),
-                                                                        std::declval<const nodal_matrix&>()))>::value;
+    static constexpr bool vector_valued = is_vector_evaluation<decltype(evaluate_measure<Measure, false>(
+        std::declval<const point&>(), std::declval<const nodal_matrix&>()))>::value;
 
     template <class Measure, class E>
     Scalar energy_of(const point_table& points, Scalar stiffness, const E& e_vector) const {
@@ -370,7 +375,8 @@ private:
         Scalar scale;                           ///< s = |kappa|^2 + delta^2 (if projected)
         Scalar power_density;                   ///< kappa_dot . u = kappa_dot^T P kappa_dot >= 0
     };
-    damped_rate damped_rate_of(const Eigen::Matrix<Scalar, 3, 1>& kappa, const Eigen::Matrix<Scalar, 3, 1>& kappa_dot) const {
+    damped_rate damped_rate_of(const Eigen::Matrix<Scalar, 3, 1>& kappa,
+                               const Eigen::Matrix<Scalar, 3, 1>& kappa_dot) const {
         using std::sqrt;
         damped_rate out;
         const Scalar squared = kappa.squaredNorm(), delta = properties_.objective_damping_scale;
@@ -401,8 +407,8 @@ private:
     /// Arguments as accumulate().
     template <class Measure, bool WithTangents, bool Symmetric, class E, class V>
     void accumulate_vector(const point_table& points, Scalar stiffness, Scalar damping, const E& e_vector,
-                           const V& e_dot_vector, element_vector& Q, element_matrix* K, element_matrix* D, Scalar c_D, Scalar c_K,
-                           Scalar* power) const {
+                           const V& e_dot_vector, element_vector& Q, element_matrix* K, element_matrix* D, Scalar c_D,
+                           Scalar c_K, Scalar* power) const {
         constexpr int n = variables_of<Measure>;
         static_assert(n == 6, "accumulate_vector: the spatial curvature has the 6 variables (r_x, r_xx)");
         using vector3 = Eigen::Matrix<Scalar, 3, 1>;
@@ -467,8 +473,8 @@ private:
     /// symmetric part of c_K K + c_D D: sym(g (g + C H x_dot)^T) = g g^T + C (g v^T + v g^T)/2, v = H x_dot.
     template <class Measure, bool WithTangents, bool Symmetric = false, class E, class V>
     void accumulate(const point_table& points, Scalar stiffness, Scalar damping, const E& e_vector,
-                    const V& e_dot_vector, element_vector& Q, element_matrix* K, element_matrix* D, Scalar c_D = 0, Scalar c_K = 1,
-                    Scalar* power = nullptr) const {
+                    const V& e_dot_vector, element_vector& Q, element_matrix* K, element_matrix* D, Scalar c_D = 0,
+                    Scalar c_K = 1, Scalar* power = nullptr) const {
         if constexpr (vector_valued<Measure>) {
             accumulate_vector<Measure, WithTangents, Symmetric>(points, stiffness, damping, e_vector, e_dot_vector, Q,
                                                                 K, D, c_D, c_K, power);
@@ -482,8 +488,8 @@ private:
     /// accumulate() for a scalar measure (the axial strain, the planar curvature).
     template <class Measure, bool WithTangents, bool Symmetric, class E, class V>
     void accumulate_scalar(const point_table& points, Scalar stiffness, Scalar damping, const E& e_vector,
-                           const V& e_dot_vector, element_vector& Q, element_matrix* K, element_matrix* D, Scalar c_D, Scalar c_K,
-                           Scalar* power) const {
+                           const V& e_dot_vector, element_vector& Q, element_matrix* K, element_matrix* D, Scalar c_D,
+                           Scalar c_K, Scalar* power) const {
         constexpr int n = variables_of<Measure>;
         const nodal_matrix e = as_nodal_matrix(e_vector), e_dot = as_nodal_matrix(e_dot_vector);
         Eigen::Map<nodal_matrix> force_matrix(Q.data());
@@ -498,19 +504,21 @@ private:
             if (power) *power += p.weight * stiffness * C * strain_rate * strain_rate;
             const vector_n force = (p.weight * resultant) * ev.gradient;  // per variable
             force_matrix.noalias() -= force.template head<Dim>().lazyProduct(p.dx.transpose());
-            if constexpr (n == 2 * Dim) force_matrix.noalias() -= force.template tail<Dim>().lazyProduct(p.dxx.transpose());
+            if constexpr (n == 2 * Dim)
+                force_matrix.noalias() -= force.template tail<Dim>().lazyProduct(p.dxx.transpose());
             if constexpr (WithTangents) {
                 const matrix_n damp = (p.weight * stiffness * C) * ev.gradient * ev.gradient.transpose();
                 matrix_n stiff;
                 if constexpr (!Symmetric)
-                    stiff = (p.weight * stiffness) * ev.gradient * (ev.gradient + C * (ev.hessian * x_dot)).transpose() +
-                            (p.weight * resultant) * ev.hessian;
+                    stiff =
+                        (p.weight * stiffness) * ev.gradient * (ev.gradient + C * (ev.hessian * x_dot)).transpose() +
+                        (p.weight * resultant) * ev.hessian;
                 if constexpr (Symmetric) {
                     const vector_n rate_term = (p.weight * stiffness * C) * (ev.hessian * x_dot);
-                    const matrix_n symmetric_part = (p.weight * stiffness) * ev.gradient * ev.gradient.transpose() +
-                                                    (rate_term * ev.gradient.transpose() +
-                                                     ev.gradient * rate_term.transpose()) / 2 +
-                                                    (p.weight * resultant) * ev.hessian;
+                    const matrix_n symmetric_part =
+                        (p.weight * stiffness) * ev.gradient * ev.gradient.transpose() +
+                        (rate_term * ev.gradient.transpose() + ev.gradient * rate_term.transpose()) / 2 +
+                        (p.weight * resultant) * ev.hessian;
                     add_expanded<n, true>(p, matrix_n(c_K * symmetric_part + c_D * damp), *K);
                 } else if (D) {
                     add_expanded<n>(p, stiff, *K);

@@ -96,7 +96,8 @@ std::shared_ptr<const gauss_table<Scalar>> gauss_points(int order, Scalar length
         std::shared_ptr<const gauss_table<Scalar>> table = make_gauss_table(order, length);
         slot = table;
         if (tables.size() >= prune_at) {  // forget the lengths no element has any more
-            for (auto it = tables.begin(); it != tables.end();) it = it->second.expired() ? tables.erase(it) : std::next(it);
+            for (auto it = tables.begin(); it != tables.end();)
+                it = it->second.expired() ? tables.erase(it) : std::next(it);
             prune_at = 2 * tables.size() + 64;
         }
         return table;

@@ -3,7 +3,8 @@
 /// Gauss-Legendre rules on the unit interval [0, 1] (THEORY.md section 1.5: one rule per term of the element).
 ///
 ///     const auto rule = aancf::gauss_legendre_unit<double>(5);   // exact for polynomials of degree 9
-///     double integral = 0; for (std::size_t i = 0; i < rule.size(); ++i) integral += rule.weights[i] * f(rule.points[i]);
+///     double integral = 0; for (std::size_t i = 0; i < rule.size(); ++i) integral += rule.weights[i] *
+///         f(rule.points[i]);
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>

@@ -13,9 +13,9 @@ namespace aancf {
 /// The four scalar shape functions and their first and second x-derivatives at one point.
 template <class Scalar>
 struct hermite_shape_values {
-    Eigen::Matrix<Scalar, 4, 1> value;   ///< S_k(x)
-    Eigen::Matrix<Scalar, 4, 1> dx;      ///< dS_k/dx
-    Eigen::Matrix<Scalar, 4, 1> dxx;     ///< d^2 S_k/dx^2
+    Eigen::Matrix<Scalar, 4, 1> value;  ///< S_k(x)
+    Eigen::Matrix<Scalar, 4, 1> dx;     ///< dS_k/dx
+    Eigen::Matrix<Scalar, 4, 1> dxx;    ///< d^2 S_k/dx^2
 };
 
 /// Shape functions of an element of reference length L at material coordinate x in [0, L].

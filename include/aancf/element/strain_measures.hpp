@@ -51,13 +51,13 @@ struct green_lagrange_strain {
     static constexpr const char* name = "green";
     template <class Scalar, bool WithHessian = true>
     EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, 2> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
-                                                 const Eigen::Matrix<Scalar, 2, 1>& /*b*/) {
+                                                                     const Eigen::Matrix<Scalar, 2, 1>& /*b*/) {
         return {(a.squaredNorm() - 1) / 2, a, Eigen::Matrix<Scalar, 2, 2>::Identity()};
     }
     /// The same in space.
     template <class Scalar, bool WithHessian = true>
     EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, 3> evaluate(const Eigen::Matrix<Scalar, 3, 1>& a,
-                                                 const Eigen::Matrix<Scalar, 3, 1>& /*b*/) {
+                                                                     const Eigen::Matrix<Scalar, 3, 1>& /*b*/) {
         return {(a.squaredNorm() - 1) / 2, a, Eigen::Matrix<Scalar, 3, 3>::Identity()};
     }
 };
@@ -68,13 +68,13 @@ struct engineering_strain {
     static constexpr const char* name = "engineering";
     template <class Scalar, bool WithHessian = true>
     EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, 2> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
-                                                 const Eigen::Matrix<Scalar, 2, 1>& /*b*/) {
+                                                                     const Eigen::Matrix<Scalar, 2, 1>& /*b*/) {
         return of<Scalar, WithHessian, 2>(a);
     }
     /// The same in space.
     template <class Scalar, bool WithHessian = true>
     EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, 3> evaluate(const Eigen::Matrix<Scalar, 3, 1>& a,
-                                                 const Eigen::Matrix<Scalar, 3, 1>& /*b*/) {
+                                                                     const Eigen::Matrix<Scalar, 3, 1>& /*b*/) {
         return of<Scalar, WithHessian, 3>(a);
     }
 
@@ -116,7 +116,7 @@ EIGEN_ALWAYS_INLINE std::array<Scalar, 3> inverse_powers(Scalar g) {
 ///   H_ab  = g^-m J - 2m g^(-m-1) a c_b^T,           J = [0 1; -1 0]
 template <int TwiceM, bool WithHessian, class Scalar>
 EIGEN_ALWAYS_INLINE strain_evaluation<Scalar, 4> power_curvature(const Eigen::Matrix<Scalar, 2, 1>& a,
-                                             const Eigen::Matrix<Scalar, 2, 1>& b) {
+                                                                 const Eigen::Matrix<Scalar, 2, 1>& b) {
     static_assert(TwiceM == 2 || TwiceM == 3, "power_curvature: m must be 1 or 3/2");
     const Scalar m = Scalar(TwiceM) / 2;
     using vec2 = Eigen::Matrix<Scalar, 2, 1>;
@@ -148,8 +148,8 @@ EIGEN_ALWAYS_INLINE strain_evaluation<Scalar, 4> power_curvature(const Eigen::Ma
 ///   H_aa,i  = -2m g^(-m-1) (alpha_i a^T + a alpha_i^T) + 4m(m+1) c_i g^(-m-2) a a^T - 2m c_i g^(-m-1) I
 ///   H_ab,i  = -g^-m [e_i]x - 2m g^(-m-1) a beta_i^T,  H_bb,i = 0     ([v]x w = v x w)
 template <int TwiceM, bool WithHessian, class Scalar>
-EIGEN_ALWAYS_INLINE vector_strain_evaluation<Scalar, 3, 6> power_curvature_vector(const Eigen::Matrix<Scalar, 3, 1>& a,
-                                                              const Eigen::Matrix<Scalar, 3, 1>& b) {
+EIGEN_ALWAYS_INLINE vector_strain_evaluation<Scalar, 3, 6> power_curvature_vector(
+    const Eigen::Matrix<Scalar, 3, 1>& a, const Eigen::Matrix<Scalar, 3, 1>& b) {
     static_assert(TwiceM == 2 || TwiceM == 3, "power_curvature_vector: m must be 1 or 3/2");
     const Scalar m = Scalar(TwiceM) / 2;
     using vec3 = Eigen::Matrix<Scalar, 3, 1>;
@@ -187,13 +187,13 @@ struct geometric_curvature {
     static constexpr const char* name = "geometric";
     template <class Scalar, bool WithHessian = true>
     EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, 4> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
-                                                 const Eigen::Matrix<Scalar, 2, 1>& b) {
+                                                                     const Eigen::Matrix<Scalar, 2, 1>& b) {
         return detail::power_curvature<3, WithHessian>(a, b);
     }
     /// The curvature vector (r_x x r_xx)/|r_x|^3 in space.
     template <class Scalar, bool WithHessian = true>
     EIGEN_ALWAYS_INLINE static vector_strain_evaluation<Scalar, 3, 6> evaluate(const Eigen::Matrix<Scalar, 3, 1>& a,
-                                                           const Eigen::Matrix<Scalar, 3, 1>& b) {
+                                                                               const Eigen::Matrix<Scalar, 3, 1>& b) {
         return detail::power_curvature_vector<3, WithHessian>(a, b);
     }
 };
@@ -204,13 +204,13 @@ struct material_curvature {
     static constexpr const char* name = "material";
     template <class Scalar, bool WithHessian = true>
     EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, 4> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
-                                                 const Eigen::Matrix<Scalar, 2, 1>& b) {
+                                                                     const Eigen::Matrix<Scalar, 2, 1>& b) {
         return detail::power_curvature<2, WithHessian>(a, b);
     }
     /// The curvature vector (r_x x r_xx)/|r_x|^2 in space.
     template <class Scalar, bool WithHessian = true>
     EIGEN_ALWAYS_INLINE static vector_strain_evaluation<Scalar, 3, 6> evaluate(const Eigen::Matrix<Scalar, 3, 1>& a,
-                                                           const Eigen::Matrix<Scalar, 3, 1>& b) {
+                                                                               const Eigen::Matrix<Scalar, 3, 1>& b) {
         return detail::power_curvature_vector<2, WithHessian>(a, b);
     }
 };

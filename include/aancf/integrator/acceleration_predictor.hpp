@@ -51,7 +51,8 @@ namespace aancf {
 
 namespace detail {
 /// The coefficients of the extrapolated guesses of q_dd,n+1 = q_dd(t_n + h) from the accelerations of the
-/// last steps (best_guess_predictor::predict, acceleration_predictor), h_1 = h_n-1 and h_2 = h_n-2 the two steps before:
+/// last steps (best_guess_predictor::predict, acceleration_predictor), h_1 = h_n-1 and h_2 = h_n-2 the two steps
+/// before:
 /// linear, q_dd,n + ratio (q_dd,n - q_dd,n-1) with ratio = h / h_1; quadratic, the parabola through q_dd,n-2,
 /// q_dd,n-1 and q_dd,n in Newton's divided differences, q_dd,n + c1 (q_dd,n - q_dd,n-1) + c2 (q_dd,n-1 -
 /// q_dd,n-2) with s = h (h + h_1) / (h_1 + h_2), c1 = ratio + s / h_1, c2 = -s / h_2 (equal steps: 3 q_dd,n -
@@ -96,7 +97,8 @@ inline extrapolation_fit fit_extrapolation_weights(const Eigen::VectorXd& target
     Eigen::Matrix3d scaled = scale.asDiagonal() * gram * scale.asDiagonal();
     for (int j = 0; j < 3; ++j)
         if (scale(j) == 0) scaled(j, j) = 1;  // a zero column: its weight is 0
-    const Eigen::Vector3d w = scale.asDiagonal() * scaled.ldlt().solve(scale.asDiagonal() * Eigen::Vector3d(r0, r1, r2));
+    const Eigen::Vector3d w =
+        scale.asDiagonal() * scaled.ldlt().solve(scale.asDiagonal() * Eigen::Vector3d(r0, r1, r2));
     extrapolation_fit fit;
     fit.valid = w.allFinite();
     if (fit.valid) fit.weights = {w(0), w(1), w(2)};
@@ -117,7 +119,9 @@ public:
     using vector = Eigen::VectorXd;
 
     best_guess_predictor(const hht_options& options, double beta)
-        : choice_(options.predictor), quadratic_(options.quadratic_predictor), fitted_(options.fitted_predictor),
+        : choice_(options.predictor),
+          quadratic_(options.quadratic_predictor),
+          fitted_(options.fitted_predictor),
           beta_(beta) {}
 
     /// After a (re)start nothing has been learnt: every coordinate starts from `stiff` (see predict()).
@@ -153,11 +157,14 @@ public:
         for (std::size_t i = 0; i < n; ++i) {
             const auto k = static_cast<Eigen::Index>(i);
             switch (history.predictor[i]) {
-                case acceleration_predictor::hold: break;
+                case acceleration_predictor::hold:
+                    break;
                 case acceleration_predictor::extrapolate:
                     if (e.linear) q_ddot(k) += c.ratio * (state.q_ddot(k) - history.previous_q_ddot(k));
                     break;
-                case acceleration_predictor::stiff: q_ddot(k) *= stiff; break;
+                case acceleration_predictor::stiff:
+                    q_ddot(k) *= stiff;
+                    break;
                 case acceleration_predictor::fitted:
                     if (fitted) {
                         const double p = history.previous_q_ddot(k);
@@ -175,7 +182,7 @@ public:
                 case acceleration_predictor::quadratic:
                     if (e.older)
                         q_ddot(k) += c.c1 * (state.q_ddot(k) - history.previous_q_ddot(k)) +
-                                      c.c2 * (history.previous_q_ddot(k) - history.older_q_ddot(k));
+                                     c.c2 * (history.previous_q_ddot(k) - history.older_q_ddot(k));
                     break;
             }
         }
@@ -276,10 +283,9 @@ struct has_predict<A, std::void_t<decltype(std::declval<A&>().predict(
 template <class A, class = void>
 struct has_learn : std::false_type {};
 template <class A>
-struct has_learn<A, std::void_t<decltype(std::declval<A&>().learn(std::declval<hht_history&>(),
-                                                                  std::declval<const dynamic_state<double>&>(), 0.0,
-                                                                  std::declval<const Eigen::VectorXd&>()))>>
-    : std::true_type {};
+struct has_learn<A, std::void_t<decltype(std::declval<A&>().learn(
+                        std::declval<hht_history&>(), std::declval<const dynamic_state<double>&>(), 0.0,
+                        std::declval<const Eigen::VectorXd&>()))>> : std::true_type {};
 template <class A, class = void>
 struct has_predictor_restart : std::false_type {};
 template <class A>
@@ -290,9 +296,8 @@ struct has_predictor_restart<
 
 /// True if A meets the acceleration-predictor requirements (see the file comment).
 template <class A>
-inline constexpr bool is_acceleration_predictor_v =
-    std::is_constructible_v<A, const hht_options&, double> && detail::has_predict<A>::value &&
-    detail::has_learn<A>::value && detail::has_predictor_restart<A>::value;
+inline constexpr bool is_acceleration_predictor_v = std::is_constructible_v<A, const hht_options&, double>&&
+    detail::has_predict<A>::value&& detail::has_learn<A>::value&& detail::has_predictor_restart<A>::value;
 
 /// Compile-time check with a readable message naming the first requirement A misses.
 template <class A>

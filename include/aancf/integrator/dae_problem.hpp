@@ -57,7 +57,7 @@ struct dynamic_state {
 struct step_result {
     bool converged = false;
     int iterations = 0;
-    double residual = 0;         ///< ||r_1||_inf at the last evaluation [N]
+    double residual = 0;  ///< ||r_1||_inf at the last evaluation [N]
     /// ||w . beta h^2 r_1,i / A_ii||_inf at the last evaluation [m], w the weights of hht_options::correction
     double scaled_residual = 0;
     double increment = 0;  ///< ||w . beta h^2 dq_dd||_inf of the last correction [m]
@@ -75,34 +75,28 @@ const Eigen::VectorXd& dae_in();
 Eigen::VectorXd& dae_out();
 Eigen::SparseMatrix<double>& dae_out_matrix();
 
-#define AANCF_PROBLEM_TRAIT(trait, call)                                                   \
-    template <class P, class = void>                                                       \
-    struct trait : std::false_type {};                                                     \
-    template <class P>                                                                     \
+#define AANCF_PROBLEM_TRAIT(trait, call) \
+    template <class P, class = void>     \
+    struct trait : std::false_type {};   \
+    template <class P>                   \
     struct trait<P, std::void_t<decltype(std::declval<const P&>().call)>> : std::true_type {}
 
 AANCF_PROBLEM_TRAIT(has_dofs, dofs());
 AANCF_PROBLEM_TRAIT(has_constraint_count, constraint_count());
 AANCF_PROBLEM_TRAIT(has_topology_version, topology_version());
 AANCF_PROBLEM_TRAIT(has_constraint_jacobian_pattern, constraint_jacobian_pattern());
-AANCF_PROBLEM_TRAIT(has_constraints, constraints(0.0, dae_in(), dae_out(),
-                                                 dae_out_matrix()));
+AANCF_PROBLEM_TRAIT(has_constraints, constraints(0.0, dae_in(), dae_out(), dae_out_matrix()));
 AANCF_PROBLEM_TRAIT(has_forces, forces(0.0, dae_in(), dae_in(), dae_out()));
-AANCF_PROBLEM_TRAIT(has_constraint_acceleration_rhs,
-                    constraint_acceleration_rhs(0.0, dae_in(), dae_in(),
-                                                dae_out()));
+AANCF_PROBLEM_TRAIT(has_constraint_acceleration_rhs, constraint_acceleration_rhs(0.0, dae_in(), dae_in(), dae_out()));
 AANCF_PROBLEM_TRAIT(has_mass_times, mass_times(dae_in(), dae_out()));
 AANCF_PROBLEM_TRAIT(has_mass_matrix, mass_matrix());
 AANCF_PROBLEM_TRAIT(has_iteration_matrix_pattern, iteration_matrix_pattern(true));
-AANCF_PROBLEM_TRAIT(has_forces_with_power, forces(0.0, dae_in(), dae_in(),
-                                                  dae_out(), static_cast<double*>(nullptr)));
-AANCF_PROBLEM_TRAIT(has_forces_and_iteration_matrix,
-                    forces_and_iteration_matrix(0.0, dae_in(), dae_in(), 0.0, 0.0, 1.0, true,
-                                                dae_out(), dae_out_matrix()));
+AANCF_PROBLEM_TRAIT(has_forces_with_power, forces(0.0, dae_in(), dae_in(), dae_out(), static_cast<double*>(nullptr)));
+AANCF_PROBLEM_TRAIT(has_forces_and_iteration_matrix, forces_and_iteration_matrix(0.0, dae_in(), dae_in(), 0.0, 0.0, 1.0,
+                                                                                 true, dae_out(), dae_out_matrix()));
 AANCF_PROBLEM_TRAIT(has_forces_and_iteration_matrix_with_power,
-                    forces_and_iteration_matrix(0.0, dae_in(), dae_in(), 0.0, 0.0, 1.0, true,
-                                                dae_out(), dae_out_matrix(),
-                                                static_cast<double*>(nullptr)));
+                    forces_and_iteration_matrix(0.0, dae_in(), dae_in(), 0.0, 0.0, 1.0, true, dae_out(),
+                                                dae_out_matrix(), static_cast<double*>(nullptr)));
 AANCF_PROBLEM_TRAIT(has_kinetic_energy, kinetic_energy(dae_in()));
 AANCF_PROBLEM_TRAIT(has_strain_energy, strain_energy(dae_in()));
 AANCF_PROBLEM_TRAIT(has_gravity_potential, gravity_potential(dae_in()));
@@ -116,35 +110,33 @@ AANCF_PROBLEM_TRAIT(has_check_model, check_model(0.0, dae_in()));
 
 /// True if P is a constrained problem (the first six requirements of the file comment).
 template <class P>
-inline constexpr bool is_constrained_problem_v =
-    detail::has_dofs<P>::value && detail::has_constraint_count<P>::value && detail::has_topology_version<P>::value &&
-    detail::has_constraint_jacobian_pattern<P>::value && detail::has_constraints<P>::value &&
-    detail::has_forces<P>::value;
+inline constexpr bool is_constrained_problem_v = detail::has_dofs<P>::value&& detail::has_constraint_count<P>::value&&
+    detail::has_topology_version<P>::value&& detail::has_constraint_jacobian_pattern<P>::value&&
+        detail::has_constraints<P>::value&& detail::has_forces<P>::value;
 
 /// True if P is a DAE problem that hht_index3 integrates (see the file comment).
 template <class P>
 inline constexpr bool is_dae_problem_v =
-    is_constrained_problem_v<P> && detail::has_constraint_acceleration_rhs<P>::value &&
-    detail::has_mass_times<P>::value && detail::has_iteration_matrix_pattern<P>::value &&
-    detail::has_forces_with_power<P>::value && detail::has_forces_and_iteration_matrix<P>::value &&
-    detail::has_forces_and_iteration_matrix_with_power<P>::value;
+    is_constrained_problem_v<P>&& detail::has_constraint_acceleration_rhs<P>::value&& detail::has_mass_times<P>::value&&
+        detail::has_iteration_matrix_pattern<P>::value&& detail::has_forces_with_power<P>::value&&
+            detail::has_forces_and_iteration_matrix<P>::value&&
+                detail::has_forces_and_iteration_matrix_with_power<P>::value;
 template <class P>
 struct is_dae_problem : std::bool_constant<is_dae_problem_v<P>> {};
 
 /// True if P is an index-1 problem that the IDA reference integrates (see the file comment).
 template <class P>
 inline constexpr bool is_index1_problem_v =
-    is_constrained_problem_v<P> && detail::has_constraint_acceleration_rhs<P>::value &&
-    detail::has_mass_matrix<P>::value;
+    is_constrained_problem_v<P>&& detail::has_constraint_acceleration_rhs<P>::value&& detail::has_mass_matrix<P>::value;
 
 /// True if P offers the energies simulation reports (kinetic_energy, strain_energy, gravity_potential).
 template <class P>
-inline constexpr bool has_energies_v =
-    detail::has_kinetic_energy<P>::value && detail::has_strain_energy<P>::value &&
+inline constexpr bool has_energies_v = detail::has_kinetic_energy<P>::value&& detail::has_strain_energy<P>::value&&
     detail::has_gravity_potential<P>::value;
 
-#define AANCF_PROBLEM_REQUIRES(trait, kind, what)                                                      \
-    static_assert(detail::trait<P>::value, "aancf: this Problem type does not meet the " kind " problem " \
+#define AANCF_PROBLEM_REQUIRES(trait, kind, what)                                             \
+    static_assert(detail::trait<P>::value, "aancf: this Problem type does not meet the " kind \
+                                           " problem "                                        \
                                            "requirements: it needs " what " (see aancf/integrator/dae_problem.hpp)")
 
 /// Compile-time check with a readable message naming the first constrained-problem requirement P misses.

@@ -55,8 +55,10 @@ public:
     using vector = Eigen::VectorXd;
 
     explicit hht_index3(hht_options options = {})
-        : options_(validated(options)), gamma_((1 - 2 * options_.alpha) / 2),
-          beta_((1 - options_.alpha) * (1 - options_.alpha) / 4), predictor_(options_, beta_),
+        : options_(validated(options)),
+          gamma_((1 - 2 * options_.alpha) / 2),
+          beta_((1 - options_.alpha) * (1 - options_.alpha) / 4),
+          predictor_(options_, beta_),
           convergence_(options_) {}
 
     const hht_options& options() const { return options_; }
@@ -245,14 +247,17 @@ public:
     /// Advances by h, retrying a rejected step as two halves (recursively, at most max_halvings deep).
     /// Throws step_failure naming time, step size, residual and iterations if even that fails.
     template <class Problem>
-    void advance(const Problem& problem, dynamic_state<double>& state, double h) { advance_impl(problem, state, h, 0); }
+    void advance(const Problem& problem, dynamic_state<double>& state, double h) {
+        advance_impl(problem, state, h, 0);
+    }
 
 private:
     template <class Problem>
     void check_binding(const Problem& problem) const {
         if (static_cast<const void*>(&problem) != problem_)
-            throw std::logic_error("hht_index3::try_step: the stepper was initialised on another problem (its history, "
-                                   "patterns and factorisation belong to that one); call initialize() with this one");
+            throw std::logic_error(
+                "hht_index3::try_step: the stepper was initialised on another problem (its history, "
+                "patterns and factorisation belong to that one); call initialize() with this one");
         if (problem.topology_version() != topology_version_)
             throw std::logic_error(
                 "hht_index3::try_step: the problem's topology changed; call initialize() or restart() first");
@@ -361,8 +366,8 @@ private:
 
     /// options if they are in range; throws std::invalid_argument naming the first that is not.
     static const hht_options& validated(const hht_options& options) {
-        require_parameter(std::isfinite(options.alpha) && options.alpha >= -1.0 / 3 && options.alpha <= 0,
-                          "hht_index3", "alpha", "in [-1/3, 0]", options.alpha);
+        require_parameter(std::isfinite(options.alpha) && options.alpha >= -1.0 / 3 && options.alpha <= 0, "hht_index3",
+                          "alpha", "in [-1/3, 0]", options.alpha);
         require_parameter(options.max_iterations >= 1, "hht_index3", "max_iterations", ">= 1", options.max_iterations);
         require_non_negative(options.increment_abs, "hht_index3", "increment_abs", "m");
         require_non_negative(options.increment_rel, "hht_index3", "increment_rel");
@@ -390,8 +395,8 @@ private:
         residual_.resize(n);
         scaled = scaled && residual_scale_.size() == n;
         const double c_history = alpha * c_mass;
-        const double *mass = mass_acceleration_.data(), *force = forces_.data(), *history = history_.force_history.data(),
-                     *scale = residual_scale_.data();
+        const double *mass = mass_acceleration_.data(), *force = forces_.data(),
+                     *history = history_.force_history.data(), *scale = residual_scale_.data();
         double* const out = residual_.data();
         double largest = 0, largest_scaled = 0, poison = 0;  // poison: 0 unless an entry is NaN or infinite
         for (Eigen::Index i = 0; i < n; ++i) {
@@ -448,7 +453,8 @@ private:
         check_vector(state.q_dot, n, "q_dot");
         if (keep_accelerations) check_vector(state.q_ddot, n, "q_ddot");
         require_parameter(std::isfinite(state.t), "hht_index3", "t", "finite", state.t, "s");
-        iteration_matrix_ = problem.iteration_matrix_pattern(LinearSolver::symmetric);  // upper triangle for symmetric solvers
+        iteration_matrix_ =
+            problem.iteration_matrix_pattern(LinearSolver::symmetric);  // upper triangle for symmetric solvers
         constraint_jacobian_ = problem.constraint_jacobian_pattern();
         solver_.analyzePattern(iteration_matrix_, constraint_jacobian_);
         ++counters_.symbolic_analyses;
@@ -464,8 +470,8 @@ private:
         predictor_.restart(history_, n);
         history_.newton_contraction = 1;
 
-        problem.forces_and_iteration_matrix(state.t, state.q, state.q_dot, 1.0, 0.0, 0.0, LinearSolver::symmetric, forces_,
-                                            iteration_matrix_, &damping_power_);
+        problem.forces_and_iteration_matrix(state.t, state.q, state.q_dot, 1.0, 0.0, 0.0, LinearSolver::symmetric,
+                                            forces_, iteration_matrix_, &damping_power_);
         ++counters_.jacobian_evaluations;
         problem.constraints(state.t, state.q, phi_, constraint_jacobian_);
         problem.constraint_acceleration_rhs(state.t, state.q, state.q_dot, gamma_rhs_);

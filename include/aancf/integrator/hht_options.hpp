@@ -134,12 +134,12 @@ struct hht_counters {
 struct hht_stepper_state {
     hht_history history;
     hht_counters counters;
-    double damping_power = 0;           ///< [W]
+    double damping_power = 0;  ///< [W]
     bool factorization_valid = false;
-    double factorized_step = 0;         ///< [s]
-    Eigen::VectorXd factorized_matrix;      ///< the iteration matrix's values (empty if none is kept)
-    Eigen::VectorXd factorized_constraints; ///< the constraint Jacobian's values it was factorised with
-    Eigen::VectorXd residual_scale;         ///< w beta h^2 / |A_ii| [m/N], w the weights of hht_options::correction
+    double factorized_step = 0;              ///< [s]
+    Eigen::VectorXd factorized_matrix;       ///< the iteration matrix's values (empty if none is kept)
+    Eigen::VectorXd factorized_constraints;  ///< the constraint Jacobian's values it was factorised with
+    Eigen::VectorXd residual_scale;          ///< w beta h^2 / |A_ii| [m/N], w the weights of hht_options::correction
 };
 
 }  // namespace aancf

@@ -76,8 +76,8 @@ public:
     bool accepts_residual(int iteration, double scaled_residual, double q_scale, double constraint_violation) {
         tolerance_ = options_.increment_abs + options_.increment_rel * q_scale;
         constraint_small_ = constraint_violation <= options_.constraint_tolerance;
-        residual_small_ = scaled_residual <= options_.residual_abs + options_.residual_rel * q_scale &&
-                          constraint_small_;
+        residual_small_ =
+            scaled_residual <= options_.residual_abs + options_.residual_rel * q_scale && constraint_small_;
         return iteration > 0 && increment_small_ && residual_small_;
     }
 
@@ -119,11 +119,13 @@ public:
         switch (verdict) {
             case newton_verdict::exhausted:
                 return "no convergence in " + std::to_string(options_.max_iterations) + " iterations";
-            case newton_verdict::not_finite: return "the Newton increment is not finite";
+            case newton_verdict::not_finite:
+                return "the Newton increment is not finite";
             case newton_verdict::diverges:
                 return "the Newton iteration diverges (its correction grew by more than divergence_growth "
                        "in two iterations in a row, each from a fresh matrix)";
-            default: return "";
+            default:
+                return "";
         }
     }
 
@@ -152,7 +154,7 @@ struct is_newton_convergence_impl<
 /// True if C meets the convergence-test requirements (see the file comment).
 template <class C>
 inline constexpr bool is_newton_convergence_v =
-    std::is_constructible_v<C, const hht_options&> && detail::is_newton_convergence_impl<C>::value;
+    std::is_constructible_v<C, const hht_options&>&& detail::is_newton_convergence_impl<C>::value;
 
 /// Compile-time check with a readable message; call it where C is known.
 template <class C>

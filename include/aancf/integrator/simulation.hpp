@@ -14,7 +14,8 @@
 ///     aancf::simulation sim(cable, stepper, {0, q0, v0});
 ///     sim.run_to(3.0, 2.5e-4);                                // steps of 2.5e-4 s, the last one shortened to hit 3 s
 ///     sim.run_to(4.0, 2.5e-4, [](auto&) { return false; });   // a hook after each step; true if it changed the mesh
-///     auto e = sim.energies();                                 // e.kinetic, e.strain, e.gravity, e.dissipated, e.total
+///     auto e = sim.energies();                                 // e.kinetic, e.strain, e.gravity, e.dissipated,
+///         e.total
 #include <cmath>
 #include <stdexcept>
 #include <type_traits>
@@ -87,11 +88,11 @@ public:
     /// (hht_index3::restore) on the restored problem. Throws std::invalid_argument for non-finite values.
     void restore(dynamic_state<double> state, const simulation_state& saved) {
         require_parameter(std::isfinite(state.t), "simulation::restore", "t", "finite", state.t, "s");
-        require_parameter(std::isfinite(saved.dissipated) && std::isfinite(saved.power) && std::isfinite(saved.last_time),
-                          "simulation::restore", "dissipated energy, power and time", "finite", saved.dissipated);
+        require_parameter(
+            std::isfinite(saved.dissipated) && std::isfinite(saved.power) && std::isfinite(saved.last_time),
+            "simulation::restore", "dissipated energy, power and time", "finite", saved.dissipated);
         require_parameter(std::isfinite(saved.position.start) && saved.position.steps >= 0 &&
-                              saved.position.steps == std::floor(saved.position.steps) &&
-                              saved.position.steps < 1e15,
+                              saved.position.steps == std::floor(saved.position.steps) && saved.position.steps < 1e15,
                           "simulation::restore", "position.steps", "a whole number >= 0", saved.position.steps);
         state_ = std::move(state);
         dissipated_ = saved.dissipated;

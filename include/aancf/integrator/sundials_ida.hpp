@@ -84,22 +84,23 @@ struct ida_options {
 
 /// IDA's counters (IDAGet*) and the reference's own, summed over the object's life.
 struct ida_statistics {
-    long steps = 0;                       ///< IDAGetNumSteps
-    long residual_evaluations = 0;        ///< IDAGetNumResEvals (without those of the Jacobian)
-    long jacobian_evaluations = 0;        ///< IDAGetNumJacEvals
-    long jacobian_residual_evaluations = 0;  ///< IDAGetNumLinResEvals: residuals spent on the DQ Jacobian
-    long linear_solver_setups = 0;        ///< IDAGetNumLinSolvSetups
-    long error_test_failures = 0;         ///< IDAGetNumErrTestFails
-    long nonlinear_iterations = 0;        ///< IDAGetNumNonlinSolvIters
+    long steps = 0;                           ///< IDAGetNumSteps
+    long residual_evaluations = 0;            ///< IDAGetNumResEvals (without those of the Jacobian)
+    long jacobian_evaluations = 0;            ///< IDAGetNumJacEvals
+    long jacobian_residual_evaluations = 0;   ///< IDAGetNumLinResEvals: residuals spent on the DQ Jacobian
+    long linear_solver_setups = 0;            ///< IDAGetNumLinSolvSetups
+    long error_test_failures = 0;             ///< IDAGetNumErrTestFails
+    long nonlinear_iterations = 0;            ///< IDAGetNumNonlinSolvIters
     long nonlinear_convergence_failures = 0;  ///< IDAGetNumNonlinSolvConvFails
-    int last_order = 0;                   ///< IDAGetLastOrder
-    double last_step = 0;                 ///< IDAGetLastStep [s]
-    long saddle_point_factorizations = 0;  ///< numeric factorisations of [M Phi_q^T; Phi_q 0]
+    int last_order = 0;                       ///< IDAGetLastOrder
+    double last_step = 0;                     ///< IDAGetLastStep [s]
+    long saddle_point_factorizations = 0;     ///< numeric factorisations of [M Phi_q^T; Phi_q 0]
 };
 
 /// IDA on the index-1 form of a constrained problem (see the file comment). Problem: an index-1 problem of
 /// integrator/dae_problem.hpp (dofs, constraint_count, topology_version, mass_matrix,
-/// constraint_jacobian_pattern, forces, constraints, constraint_acceleration_rhs; checked at compile time). LinearSolver: a
+/// constraint_jacobian_pattern, forces, constraints, constraint_acceleration_rhs; checked at compile time).
+/// LinearSolver: a
 /// saddle-point policy of linear_solver/saddle_point.hpp (M is symmetric positive definite, so the
 /// Schur complement over Eigen's LL^T is the default). The object keeps a reference to the problem,
 /// which must not change during its life (its mesh is checked through topology_version(); M is copied
@@ -282,8 +283,8 @@ private:
         require_positive(options_.relative_tolerance, "ida_reference", "relative_tolerance");
         require_non_negative(options_.absolute_tolerance, "ida_reference", "absolute_tolerance");
         require_parameter(options_.max_steps >= 1, "ida_reference", "max_steps", ">= 1", options_.max_steps);
-        require_parameter(options_.max_order >= 1 && options_.max_order <= 5, "ida_reference", "max_order",
-                          "in [1, 5]", options_.max_order);
+        require_parameter(options_.max_order >= 1 && options_.max_order <= 5, "ida_reference", "max_order", "in [1, 5]",
+                          options_.max_order);
         require_non_negative(options_.max_step, "ida_reference", "max_step", "s");
         require_non_negative(options_.initial_step, "ida_reference", "initial_step", "s");
         require_non_negative(options_.consistency_tolerance, "ida_reference", "consistency_tolerance");
@@ -291,9 +292,10 @@ private:
 
     void check_state(const vector& x, const char* name) const {
         if (x.size() != n_)
-            throw std::invalid_argument(std::string("ida_reference: ") + name + " has size " + std::to_string(x.size()) +
-                                        ", expected " + std::to_string(n_));
-        if (!x.allFinite()) throw std::invalid_argument(std::string("ida_reference: ") + name + " contains NaN or infinity");
+            throw std::invalid_argument(std::string("ida_reference: ") + name + " has size " +
+                                        std::to_string(x.size()) + ", expected " + std::to_string(n_));
+        if (!x.allFinite())
+            throw std::invalid_argument(std::string("ida_reference: ") + name + " contains NaN or infinity");
     }
 
     static void check_pointer(const void* p, const char* call) {
@@ -343,8 +345,8 @@ private:
 #if SUNDIALS_VERSION_MAJOR < 7
     static void error_handler(int error_code, const char* module, const char* function, char* text, void* data) {
         auto* self = static_cast<ida_reference*>(data);
-        std::string entry = std::string(module ? module : "IDA") + "::" + (function ? function : "?") + ": " +
-                            (text ? text : "");
+        std::string entry =
+            std::string(module ? module : "IDA") + "::" + (function ? function : "?") + ": " + (text ? text : "");
         if (error_code == IDA_WARNING) entry = "warning " + entry;
         if (!self->message_.empty()) self->message_ += "; ";
         self->message_ += entry;
@@ -379,8 +381,9 @@ private:
             ++factorizations_;
             if (solver_.info() != Eigen::Success) {
                 factorizations_ = 0;  // nothing valid is kept
-                throw std::runtime_error("ida_reference: the saddle-point matrix [M Phi_q^T; Phi_q 0] is singular at t = " +
-                                         std::to_string(t) + " s (redundant constraints?)");
+                throw std::runtime_error(
+                    "ida_reference: the saddle-point matrix [M Phi_q^T; Phi_q 0] is singular at t = " +
+                    std::to_string(t) + " s (redundant constraints?)");
             }
             factorized_jacobian_ = Eigen::Map<const vector>(values, nnz);
         }

@@ -69,7 +69,8 @@ private:
 class state_reader {
 public:
     /// Reads `bytes` (not copied: they must outlive the reader); `what` names the stream in messages.
-    state_reader(const std::string& bytes, std::string what) : data_(bytes.data()), size_(bytes.size()), what_(std::move(what)) {}
+    state_reader(const std::string& bytes, std::string what)
+        : data_(bytes.data()), size_(bytes.size()), what_(std::move(what)) {}
 
     std::uint64_t read_u64(const char* name) {
         need(8, name);
@@ -134,8 +135,7 @@ public:
     std::size_t remaining() const { return size_ - position_; }
     /// Throws unless every byte was read.
     void expect_end() const {
-        if (position_ != size_)
-            fail(std::to_string(size_ - position_) + " bytes are left over after the last value");
+        if (position_ != size_) fail(std::to_string(size_ - position_) + " bytes are left over after the last value");
     }
     [[noreturn]] void fail(const std::string& message) const {
         throw state_stream_error(what_ + ": " + message + " (at byte " + std::to_string(position_) + ")");
@@ -143,8 +143,9 @@ public:
 
 private:
     void need(std::size_t n, const char* name) const {
-        if (size_ - position_ < n) fail(std::string("truncated: ") + name + " needs " + std::to_string(n) + " bytes, " +
-                                        std::to_string(size_ - position_) + " left");
+        if (size_ - position_ < n)
+            fail(std::string("truncated: ") + name + " needs " + std::to_string(n) + " bytes, " +
+                 std::to_string(size_ - position_) + " left");
     }
 
     const char* data_;

@@ -81,8 +81,10 @@ inline void write_vtp(const std::filesystem::path& path, const centre_line& line
     out << "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
     for (std::size_t k = 0; k < n; ++k) {
         out << line.x[k] << ' ' << line.y[k] << ' ';
-        if (k < line.z.size()) out << line.z[k] << '\n';
-        else out << "0\n";
+        if (k < line.z.size())
+            out << line.z[k] << '\n';
+        else
+            out << "0\n";
     }
     out << "</DataArray>\n</Points>\n";
     out << "<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
@@ -92,7 +94,8 @@ inline void write_vtp(const std::filesystem::path& path, const centre_line& line
     out << "</DataArray>\n</Verts>\n";
     out << "<Lines>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
     for (std::size_t k = 0; k < n; ++k) out << k << '\n';
-    out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n" << n << "\n</DataArray>\n</Lines>\n";
+    out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n"
+        << n << "\n</DataArray>\n</Lines>\n";
     out << "</Piece>\n</PolyData>\n</VTKFile>\n";
     out.close();  // the last buffered bytes are written here: check them too
     if (!out) throw std::runtime_error("write_vtp: writing " + path.string() + " failed: " + std::strerror(errno));
@@ -102,7 +105,8 @@ inline void write_vtp(const std::filesystem::path& path, const centre_line& line
 /// that stops early still leaves a readable collection.
 class vtk_collection {
 public:
-    vtk_collection(std::filesystem::path folder, std::string name) : folder_(std::move(folder)), name_(std::move(name)) {
+    vtk_collection(std::filesystem::path folder, std::string name)
+        : folder_(std::move(folder)), name_(std::move(name)) {
         std::filesystem::create_directories(folder_);
     }
 

@@ -110,9 +110,9 @@ private:
         Eigen::Index node = 0;
         std::vector<Eigen::Index> rows;  ///< rows of G, in the order of the local rows
         std::vector<g_entry> entries;
-        block_matrix rotation, r_factor;  ///< Q and [R; 0] of G_j^T = Q [R; 0]
+        block_matrix rotation, r_factor;     ///< Q and [R; 0] of G_j^T = Q [R; 0]
         block_matrix diagonal, left, right;  ///< A^_jj, A^_{j-1,j}, A^_{j,j+1} before the elimination
-        block_vector fixed;  ///< the fixed coordinates of the current solve (zero beyond m)
+        block_vector fixed;                  ///< the fixed coordinates of the current solve (zero beyond m)
     };
 
     block_matrix& diagonal(Eigen::Index j) { return blocks_[static_cast<std::size_t>(2 * j)]; }
@@ -138,7 +138,9 @@ private:
             const auto s = scale_.segment<NodeSize>(NodeSize * j);
             block_matrix& d = diagonal(j);
             d = s.asDiagonal() * d * s.asDiagonal();
-            if (j + 1 < nodes_) coupling(j) = s.asDiagonal() * coupling(j) * scale_.segment<NodeSize>(NodeSize * j + NodeSize).asDiagonal();
+            if (j + 1 < nodes_)
+                coupling(j) =
+                    s.asDiagonal() * coupling(j) * scale_.segment<NodeSize>(NodeSize * j + NodeSize).asDiagonal();
         }
         const Eigen::Index m = meeting_node();
         block_matrix l_inverse, w, x;  // W_j-1 = L_j-1^-1 A^_j-1,j from above, X_j+1 = L_j+1^-1 A^_j+1,j from below
@@ -249,7 +251,8 @@ private:
     /// One node of the forward sweeps: z = b_j - C^T z from the top, z = b_j - C z from the bottom (the
     /// elimination of the neighbour carried in z, skipped at the first node of a sweep), then b_j := D'_j^-1 z.
     template <bool Transposed>
-    EIGEN_ALWAYS_INLINE void eliminate(Eigen::Index j, const block_matrix* coupling_block, double* data, double* z) const {
+    EIGEN_ALWAYS_INLINE void eliminate(Eigen::Index j, const block_matrix* coupling_block, double* data,
+                                       double* z) const {
         double* const b = data + NodeSize * j;
         double v[NodeSize], w[NodeSize];
         std::copy(b, b + NodeSize, v);
@@ -289,7 +292,8 @@ private:
             if (below > 0) coupling_subtract<false>(block[2 * m + 1], bottom, v);
             multiply(block[2 * m], v, b_m);
         }
-        for (Eigen::Index i = 1; i <= below; ++i) {  // outwards: top x_j = w_j - U_j x_j+1, bottom x_j = u_j - V_j x_j-1
+        for (Eigen::Index i = 1; i <= below;
+             ++i) {  // outwards: top x_j = w_j - U_j x_j+1, bottom x_j = u_j - V_j x_j-1
             if (i <= m) {
                 const Eigen::Index j = m - i;
                 substitute<false>(block[2 * j + 1], data + NodeSize * (j + 1), data + NodeSize * j);
@@ -306,7 +310,7 @@ private:
 
     Eigen::Index nodes_ = 0;
     std::vector<block_matrix> blocks_;  ///< A^_00, A^_01, A^_11, A^_12, ... (then D'_j^-1, U_j or V_j+1^T)
-    std::vector<int> destination_;     ///< A value k -> index into blocks_ (as doubles), -1 if not read
+    std::vector<int> destination_;      ///< A value k -> index into blocks_ (as doubles), -1 if not read
     Eigen::VectorXd scale_, work_;
     std::vector<support> supports_;
     std::ptrdiff_t empty_rows_ = 0;
@@ -326,8 +330,8 @@ template <int NodeSize>
 void block_chain_solver<NodeSize>::analyzePattern(const sparse_matrix& A, const sparse_matrix& G) {
     if (A.rows() != A.cols() || A.rows() % node_size != 0 || A.rows() == 0)
         throw std::invalid_argument("block_chain_solver: A is " + std::to_string(A.rows()) + " x " +
-                                    std::to_string(A.cols()) +
-                                    ", not a square matrix of " + std::to_string(NodeSize) + " x " + std::to_string(NodeSize) + " node blocks");
+                                    std::to_string(A.cols()) + ", not a square matrix of " + std::to_string(NodeSize) +
+                                    " x " + std::to_string(NodeSize) + " node blocks");
     if (G.cols() != A.cols())
         throw std::invalid_argument("block_chain_solver: G has " + std::to_string(G.cols()) + " columns, A has " +
                                     std::to_string(A.cols()));
@@ -346,8 +350,8 @@ void block_chain_solver<NodeSize>::analyzePattern(const sparse_matrix& A, const 
                                             " and " + std::to_string(J) +
                                             ": not a chain (use schur_complement_solver)");
             if (r > c) continue;  // the upper triangle is read
-            destination_[static_cast<std::size_t>(&it.value() - A.valuePtr())] =
-                static_cast<int>((2 * I + (J - I)) * NodeSize * NodeSize + (r % node_size) + node_size * (c % node_size));
+            destination_[static_cast<std::size_t>(&it.value() - A.valuePtr())] = static_cast<int>(
+                (2 * I + (J - I)) * NodeSize * NodeSize + (r % node_size) + node_size * (c % node_size));
         }
 
     // rows of G: within one node (eliminated) or coupling nodes (Schur complement)
@@ -421,7 +425,8 @@ void block_chain_solver<NodeSize>::factorize(const sparse_matrix& A, const spars
 }
 
 template <int NodeSize>
-void block_chain_solver<NodeSize>::solve(const sparse_matrix& /*G*/, const vector& f, const vector& g, vector& x, vector& y) {
+void block_chain_solver<NodeSize>::solve(const sparse_matrix& /*G*/, const vector& f, const vector& g, vector& x,
+                                         vector& y) {
     // x is solved for in place (x may be f itself: then f is copied first)
     const vector& rhs = &x == &f ? (work_ = f) : f;
     x = rhs;
@@ -528,7 +533,8 @@ bool block_chain_solver<NodeSize>::factorize_coupling_rows(const sparse_matrix& 
     coupling_hat_.setZero();
     for (const g_entry& e : coupling_entries_) coupling_hat_(e.row, e.col) = G.valuePtr()[e.value];
     for (const support& s : supports_)
-        coupling_hat_.middleCols<NodeSize>(NodeSize * s.node) = (coupling_hat_.middleCols<NodeSize>(NodeSize * s.node) * s.rotation).eval();
+        coupling_hat_.middleCols<NodeSize>(NodeSize * s.node) =
+            (coupling_hat_.middleCols<NodeSize>(NodeSize * s.node) * s.rotation).eval();
     coupling_free_ = coupling_hat_;
     for (const support& s : supports_)
         coupling_free_.middleCols(NodeSize * s.node, static_cast<Eigen::Index>(s.rows.size())).setZero();

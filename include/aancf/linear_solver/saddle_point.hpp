@@ -95,7 +95,8 @@ public:
         // X = A^-1 G^T (n x m, dense), S = G X (m x m)
         constraint_transpose_.setZero();
         for (int k = 0; k < G.outerSize(); ++k)
-            for (sparse_matrix::InnerIterator it(G, k); it; ++it) constraint_transpose_(it.col(), it.row()) = it.value();
+            for (sparse_matrix::InnerIterator it(G, k); it; ++it)
+                constraint_transpose_(it.col(), it.row()) = it.value();
         if (G.rows() > 0) {
             if (using_fallback_)
                 a_inverse_g_transpose_ = lu_.solve(constraint_transpose_);
@@ -292,8 +293,9 @@ private:
 /// Eigen-only defaults (no CHOLMOD): Schur complement over Eigen's SimplicialLLT.
 /// The symmetric policies read the upper triangle of A (the cable problem fills only that for them).
 using eigen_schur_solver = schur_complement_solver<Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Upper>>;
-using eigen_ldlt_saddle_solver =
-    full_saddle_point_solver<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>>;
-using eigen_lu_saddle_solver = full_saddle_point_solver<Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>>>;
+using eigen_ldlt_saddle_solver = full_saddle_point_solver<
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>>;
+using eigen_lu_saddle_solver =
+    full_saddle_point_solver<Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>>>;
 
 }  // namespace aancf

@@ -116,7 +116,8 @@ private:
         quadrature_rule<scalar> rule;
         vector reference;  ///< a dead load's consistent force per mesh (time factor 1)
 
-        explicit model(L l) : load(std::move(l)), rule(gauss_legendre_unit<scalar>(line_load_quadrature_points(load))) {}
+        explicit model(L l)
+            : load(std::move(l)), rule(gauss_legendre_unit<scalar>(line_load_quadrature_points(load))) {}
         std::unique_ptr<concept_base> clone() const override { return std::make_unique<model>(*this); }
 
         void rebuild(const line_mesh<scalar>& mesh, const std::vector<Element>& elements) override {
@@ -152,9 +153,10 @@ private:
                 element_vector scratch;
                 line_load_element_terms<scalar, dim> terms;
                 terms.force = &scratch;
-                each_element(mesh, t, q, q_dot, terms, [&](std::size_t i, const element_vector& Qe, const element_matrix&) {
-                    Q.template segment<element_dofs>(static_cast<Eigen::Index>(node_dofs * i)) += Qe;
-                });
+                each_element(mesh, t, q, q_dot, terms,
+                             [&](std::size_t i, const element_vector& Qe, const element_matrix&) {
+                                 Q.template segment<element_dofs>(static_cast<Eigen::Index>(node_dofs * i)) += Qe;
+                             });
             }
         }
         bool has_tangent() const override {

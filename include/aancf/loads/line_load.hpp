@@ -112,8 +112,8 @@ template <class L, class S, int D, class = void>
 struct has_line_damping : std::false_type {};
 template <class L, class S, int D>
 struct has_line_damping<L, S, D,
-                        std::void_t<decltype(std::declval<const L&>().damping(
-                            std::declval<const cable_point<S, D>&>(), std::declval<line_tangent<S, D>&>()))>>
+                        std::void_t<decltype(std::declval<const L&>().damping(std::declval<const cable_point<S, D>&>(),
+                                                                              std::declval<line_tangent<S, D>&>()))>>
     : std::true_type {};
 
 template <class L, class S, int D, class = void>
@@ -122,8 +122,8 @@ template <class L, class S, int D>
 struct has_line_potential<
     L, S, D,
     std::enable_if_t<std::is_convertible_v<
-        decltype(std::declval<const L&>().potential(std::declval<const cable_point<S, D>&>())), S>>>
-    : std::true_type {};
+        decltype(std::declval<const L&>().potential(std::declval<const cable_point<S, D>&>())), S>>> : std::true_type {
+};
 
 template <class L, class S, int D, class = void>
 struct has_line_dissipation : std::false_type {};
@@ -145,8 +145,7 @@ template <class L, class S, class = void>
 struct has_line_range : std::false_type {};
 template <class L, class S>
 struct has_line_range<
-    L, S,
-    std::enable_if_t<std::is_convertible_v<decltype(std::declval<const L&>().range()), std::pair<S, S>>>>
+    L, S, std::enable_if_t<std::is_convertible_v<decltype(std::declval<const L&>().range()), std::pair<S, S>>>>
     : std::true_type {};
 
 template <class L, class Element, class = void>
@@ -156,13 +155,14 @@ struct has_reference_force<
     L, Element,
     std::void_t<decltype(std::declval<const L&>().add_reference_force(
         std::declval<const Element&>(), std::declval<typename Element::scalar_type>(),
-        std::declval<typename Element::scalar_type>(), std::declval<typename Element::element_vector&>()))>> : std::true_type {};
+        std::declval<typename Element::scalar_type>(), std::declval<typename Element::element_vector&>()))>>
+    : std::true_type {};
 
 template <class L, class S, class = void>
 struct has_time_factor : std::false_type {};
 template <class L, class S>
-struct has_time_factor<
-    L, S, std::enable_if_t<std::is_convertible_v<decltype(std::declval<const L&>().time_factor(S())), S>>>
+struct has_time_factor<L, S,
+                       std::enable_if_t<std::is_convertible_v<decltype(std::declval<const L&>().time_factor(S())), S>>>
     : std::true_type {};
 }  // namespace detail
 
@@ -219,7 +219,7 @@ std::pair<Scalar, Scalar> line_load_overlap(const L& load, Scalar s0, Scalar L_e
 /// What integrate_line_load computes on one element; null pointers are skipped.
 template <class Scalar, int Dim>
 struct line_load_element_terms {
-    Eigen::Matrix<Scalar, 4 * Dim, 1>* force = nullptr;         ///< += Q_e
+    Eigen::Matrix<Scalar, 4 * Dim, 1>* force = nullptr;          ///< += Q_e
     Eigen::Matrix<Scalar, 4 * Dim, 4 * Dim>* tangent = nullptr;  ///< += c_K K_e + c_D D_e
     Scalar c_K = 0, c_D = 0;
     Scalar* potential = nullptr;         ///< += Int_e V ds
@@ -266,9 +266,9 @@ void integrate_line_load(const L& load, const quadrature_rule<Scalar>& rule, Sca
                     const Scalar vv = shape.value(n) * shape.value(m), vd = shape.value(n) * shape.dx(m),
                                  dv = shape.dx(n) * shape.value(m), dd = shape.dx(n) * shape.dx(m);
                     out.tangent->template block<Dim, Dim>(Dim * n, Dim * m) +=
-                        w * (vv * A.template topLeftCorner<Dim, Dim>() + vd * A.template topRightCorner<Dim, Dim>() +
-                             dv * A.template bottomLeftCorner<Dim, Dim>() +
-                             dd * A.template bottomRightCorner<Dim, Dim>());
+                        w *
+                        (vv * A.template topLeftCorner<Dim, Dim>() + vd * A.template topRightCorner<Dim, Dim>() +
+                         dv * A.template bottomLeftCorner<Dim, Dim>() + dd * A.template bottomRightCorner<Dim, Dim>());
                 }
         }
         if constexpr (detail::has_line_potential<L, Scalar, Dim>::value)

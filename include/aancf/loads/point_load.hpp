@@ -51,10 +51,9 @@ struct has_nodal_force<
 template <class P, class S, int D, class = void>
 struct has_nodal_stiffness : std::false_type {};
 template <class P, class S, int D>
-struct has_nodal_stiffness<
-    P, S, D,
-    std::void_t<decltype(std::declval<const P&>().nodal_stiffness(S(), std::declval<const nodal_state<S, D>&>(),
-                                                                  std::declval<line_tangent<S, D>&>()))>>
+struct has_nodal_stiffness<P, S, D,
+                           std::void_t<decltype(std::declval<const P&>().nodal_stiffness(
+                               S(), std::declval<const nodal_state<S, D>&>(), std::declval<line_tangent<S, D>&>()))>>
     : std::true_type {};
 template <class P, class S, int D, class = void>
 struct has_nodal_potential : std::false_type {};

@@ -160,8 +160,8 @@ public:
         const std::size_t id = nodes_[i + 1].id;
         nodes_.erase(nodes_.begin() + static_cast<std::ptrdiff_t>(i + 1));
         ++topology_version_;
-        return {mesh_action::merge, i, i + 1, id, x0, x1, nodes_.size() + 1, nodes_.size(), topology_version_,
-                s_deleted};
+        return {mesh_action::merge, i,        i + 1, id, x0, x1, nodes_.size() + 1, nodes_.size(),
+                topology_version_,  s_deleted};
     }
 
 private:

@@ -16,15 +16,15 @@ inline const char* to_string(mesh_action action) { return action == mesh_action:
 template <class Scalar>
 struct mesh_change {
     mesh_action action;
-    std::size_t element;         ///< divide: the element divided; merge: the first element of the pair (old indices)
-    std::size_t node_index;      ///< divide: index of the new node (new mesh); merge: index of the deleted node (old mesh)
-    std::size_t node_id;         ///< the stable id of the new or deleted node
-    Scalar x0;                   ///< material coordinate where the element(s) concerned start [m]
-    Scalar x1;                   ///< material coordinate where they end [m]
+    std::size_t element;     ///< divide: the element divided; merge: the first element of the pair (old indices)
+    std::size_t node_index;  ///< divide: index of the new node (new mesh); merge: index of the deleted node (old mesh)
+    std::size_t node_id;     ///< the stable id of the new or deleted node
+    Scalar x0;               ///< material coordinate where the element(s) concerned start [m]
+    Scalar x1;               ///< material coordinate where they end [m]
     std::size_t old_node_count;
     std::size_t new_node_count;
     std::size_t topology_version;  ///< the mesh's topology_version() after the change
-    Scalar s_node;               ///< material coordinate of the new or deleted node [m]
+    Scalar s_node;                 ///< material coordinate of the new or deleted node [m]
 
     /// Where the node lies along the element(s) concerned, (s_node - x0) / (x1 - x0): the ratio of a divide
     /// (0.5 at the centre), or L1 / (L1 + L2) of a merged pair.

@@ -40,7 +40,9 @@ enum class damping_form {
 };
 
 /// "objective", "global-rate".
-inline const char* to_string(damping_form form) { return form == damping_form::objective ? "objective" : "global-rate"; }
+inline const char* to_string(damping_form form) {
+    return form == damping_form::objective ? "objective" : "global-rate";
+}
 
 /// A homogeneous elastic cable section (THEORY.md section 1): axial force N = EA (eps + damping_axial eps_dot),
 /// bending moment M = EI (kappa + damping_bending kappa_dot) (Kelvin-Voigt, each with its own time).
@@ -118,9 +120,9 @@ struct cable_properties {
         return p;
     }
 
-    Scalar axial_stiffness() const { return EA; }     ///< EA [N]
-    Scalar bending_stiffness() const { return EI; }   ///< EI [N m^2]
-    Scalar mass_per_length() const { return rhoA; }   ///< rho A [kg/m]
+    Scalar axial_stiffness() const { return EA; }    ///< EA [N]
+    Scalar bending_stiffness() const { return EI; }  ///< EI [N m^2]
+    Scalar mass_per_length() const { return rhoA; }  ///< rho A [kg/m]
     /// True for EI = 0: no bending term (see the file comment for when such a problem is well posed).
     bool pure_cable() const { return EI == Scalar(0); }
 

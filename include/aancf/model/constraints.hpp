@@ -128,8 +128,7 @@ struct path_of {
 
 /// Prescribed motion of a node: r = f(t), given f, f' and f'' (Dim rows). Neither function may be empty.
 template <class Scalar = double, int Dim = 2>
-node_constraint<Scalar> prescribed_node(std::size_t node_id,
-                                        typename detail::path_of<Scalar, Dim>::type position,
+node_constraint<Scalar> prescribed_node(std::size_t node_id, typename detail::path_of<Scalar, Dim>::type position,
                                         typename detail::path_of<Scalar, Dim>::type acceleration) {
     if (!position || !acceleration)
         throw std::invalid_argument("prescribed_node " + std::to_string(node_id) + ": the " +
@@ -191,8 +190,8 @@ template <class Scalar = double, int Dim = 2>
 node_constraint<Scalar> fixed_node(std::size_t node_id, const Eigen::Matrix<Scalar, Dim, 1>& r0,
                                    const Eigen::Matrix<Scalar, Dim, 1>& slope) {
     require_parameter(is_finite(r0.norm()), "fixed_node", "position", "finite", r0.norm(), "m");
-    require_parameter(is_finite(slope.norm()) && slope.norm() > 0, "fixed_node", "slope length",
-                      "positive and finite", slope.norm());
+    require_parameter(is_finite(slope.norm()) && slope.norm() > 0, "fixed_node", "slope length", "positive and finite",
+                      slope.norm());
     using c = node_constraint<Scalar>;
     c out;
     out.name = "fixed node " + std::to_string(node_id);

@@ -77,8 +77,8 @@ public:
         require_positive(period, "time_function::sine", "period", "s");
         require_finite(phase, "sine", "phase");
         require_finite(start, "sine", "start");
-        require_parameter(!(until < start) && !std::isnan(until), "time_function::sine", "until", ">= start",
-                          until, "s");
+        require_parameter(!(until < start) && !std::isnan(until), "time_function::sine", "until", ">= start", until,
+                          "s");
         require_finite(offset, "sine", "offset");
         time_function f(kind::sine);
         f.amplitude_ = amplitude;
@@ -111,7 +111,9 @@ public:
                                 std::function<Scalar(Scalar)> acceleration) {
         if (!value || !rate || !acceleration)
             throw std::invalid_argument(std::string("time_function::custom: the ") +
-                                        (!value ? "value" : !rate ? "rate" : "acceleration") +
+                                        (!value  ? "value"
+                                         : !rate ? "rate"
+                                                 : "acceleration") +
                                         " function is empty");
         time_function f(kind::custom);
         f.custom_value_ = std::move(value);

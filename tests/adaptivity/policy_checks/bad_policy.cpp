@@ -15,7 +15,7 @@ struct no_indicators {  // an estimator that forgot indicators()
     void indicator(const aancf::adaptation_context<P>&, std::vector<double>&) {}
 };
 struct no_propose {};  // a marker without propose()
-struct saves_only {  // an estimator with save_state() but no load_state()
+struct saves_only {    // an estimator with save_state() but no load_state()
     template <class P>
     void indicators(const aancf::adaptation_context<P>& ctx, std::vector<double>& eta) {
         eta.assign(ctx.element_count(), 0.0);

@@ -4,6 +4,6 @@
 #include <iostream>
 
 int main() {
-  std::cout << aancf::version_string << '\n';
-  return 0;
+    std::cout << aancf::version_string << '\n';
+    return 0;
 }

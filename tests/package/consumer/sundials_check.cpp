@@ -9,22 +9,22 @@
 #include <iostream>
 
 int main() {
-  SUNContext context = nullptr;
-  if (SUNContext_Create(nullptr, &context) != 0) return 1;
-  N_Vector y = N_VNew_Serial(3, context);
-  SUNMatrix jacobian = SUNDenseMatrix(3, 3, context);
-  SUNLinearSolver linear_solver = SUNLinSol_Dense(y, jacobian, context);
-  void* ida = IDACreate(context);
-  const bool ok = y && jacobian && linear_solver && ida;
+    SUNContext context = nullptr;
+    if (SUNContext_Create(nullptr, &context) != 0) return 1;
+    N_Vector y = N_VNew_Serial(3, context);
+    SUNMatrix jacobian = SUNDenseMatrix(3, 3, context);
+    SUNLinearSolver linear_solver = SUNLinSol_Dense(y, jacobian, context);
+    void* ida = IDACreate(context);
+    const bool ok = y && jacobian && linear_solver && ida;
 
-  char version[32];
-  SUNDIALSGetVersion(version, sizeof version);
-  std::cout << "SUNDIALS " << version << " IDA " << (ok ? "created" : "FAILED") << '\n';
+    char version[32];
+    SUNDIALSGetVersion(version, sizeof version);
+    std::cout << "SUNDIALS " << version << " IDA " << (ok ? "created" : "FAILED") << '\n';
 
-  IDAFree(&ida);
-  SUNLinSolFree(linear_solver);
-  SUNMatDestroy(jacobian);
-  N_VDestroy(y);
-  SUNContext_Free(&context);
-  return ok ? 0 : 1;
+    IDAFree(&ida);
+    SUNLinSolFree(linear_solver);
+    SUNMatDestroy(jacobian);
+    N_VDestroy(y);
+    SUNContext_Free(&context);
+    return ok ? 0 : 1;
 }
