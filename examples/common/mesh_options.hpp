@@ -113,100 +113,112 @@ struct mesh_options {
     }
 };
 
+namespace detail {
+/// The entries of mesh_options::table(), in two groups, in the order of --help and of the checks.
+namespace mesh_entries {
+using m = mesh_options;
+
+/// The mesh, its start, the preset, and the estimator and marker of an adaptive one.
+inline void add_mesh_estimator_and_marker(option_table<m>& t) {
+    t.add("mesh", "mesh", &m::mesh, "-", "uniform | graded | adaptive")
+        .one_of({"uniform", "graded", "adaptive"})
+        .not_in_scenario();
+    t.add("elements", "elements", &m::elements, "-", "number of (initial) elements")
+        .range(1, std::numeric_limits<int>::max(), false, false, true, ">= 1")
+        .not_in_scenario()
+        .in_scenario_as("cable.elements");
+    t.add("grading", "grading", &m::grading, "-", "ratio of consecutive initial element lengths away from s = 0")
+        .positive()
+        .not_in_scenario();
+    t.add("preset", "preset", &m::preset, "-",
+          "recommended: the adaptive configuration of docs/RESULTS.md, --tolerance TOL [rad] the knob")
+        .one_of({"recommended"}, true)
+        .no_default_shown();
+    t.add("estimator", "estimator", &m::estimator, "-", "adaptive: bending-angle | curvature-jump | recovery")
+        .one_of({"bending-angle", "curvature-jump", "recovery"});
+    t.add("norm", "norm", &m::norm, "-", "curvature-jump, recovery: energy [J^1/2] | slope [rad] | displacement [m]")
+        .one_of({"energy", "slope", "displacement"});
+    t.add("marker", "marker", &m::marker, "-", "adaptive: threshold | fraction | tolerance")
+        .one_of({"threshold", "fraction", "tolerance"});
+    t.add("tolerance", "tolerance", &m::tolerance, "the norm's unit",
+          "tolerance, fraction markers: TOL on the estimate, in the norm's unit")
+        .positive();
+    t.add("fraction", "fraction", &m::fraction, "-",
+          "fraction marker: divide the elements holding this share of the error")
+        .range(0, 1, true, false, true, "in (0, 1]");
+    t.add("coarsen-fraction", "coarsen_fraction", &m::coarsen_fraction, "-",
+          "fraction marker: share of the error merges may add")
+        .range(0, 1, false, true, true, "in [0, 1)");
+    t.add("coarsening-margin", "coarsening_margin", &m::coarsening_margin, "-",
+          "tolerance marker: merge below TOL / (margin sqrt N)")
+        .at_least(1, ">= 1 and finite");
+    t.add("divide-above", "divide_above", &m::divide_above, "the norm's unit",
+          "threshold marker, other estimators: divide above (0: TOL)")
+        .non_negative(" (0: {tolerance})");
+    t.add("merge-below", "merge_below", &m::merge_below, "the norm's unit",
+          "threshold marker, other estimators: merge below (0: above / margin)")
+        .non_negative(" (0: {divide-above} / {coarsening-margin})")
+        .then([](const m& o, const option_spelling& spell) {
+            if (o.marker == "threshold" && o.estimator != "bending-angle" &&
+                !(o.threshold_merge_below() < o.threshold_divide_above()))
+                refuse_option("merge-below",
+                              "less than {divide-above} (" + format_number(o.threshold_divide_above()) + ")",
+                              format_number(o.threshold_merge_below()), spell);
+        });
+    t.add("look-ahead", "look_ahead", &m::look_ahead, "s",
+          "adaptive: estimate also on the state predicted this far ahead [s]")
+        .non_negative();
+}
+
+/// The merge rule and the rules every adaptive mesh obeys (lengths, counts, checks, dwell, division point).
+inline void add_merge_and_rules(option_table<m>& t) {
+    t.add("merge", "merge", &m::merge, "-", "adaptive mesh: plain | continuity (continuity-optimised merge)")
+        .one_of({"plain", "continuity"});
+    t.add("phi-max", "phi_max", &m::phi_max, "rad", "adaptive: divide when |bending angle| > phi-max [rad]").positive();
+    t.add("phi-min", "phi_min", &m::phi_min, "rad", "adaptive: merge when |phi_i + phi_i+1| < phi-min [rad]")
+        .positive()
+        .then([](const m& o, const option_spelling& spell) {
+            if (!(o.phi_min < o.phi_max))
+                refuse_option("phi-min", "less than {phi-max} (" + format_number(o.phi_max) + ")",
+                              format_number(o.phi_min), spell);
+        });
+    // not finite: the preset's l_max is inf (run.json: "inf")
+    t.add("l-max", "l_max", &m::l_max, "m", "adaptive: longest merged element [m]")
+        .range(0, std::numeric_limits<double>::infinity(), true, false, false, "positive")
+        .infinity_as_text();
+    t.add("delta0", "delta0", &m::delta0, "m", "continuity merge: bound on the position jump |dq_d0| [m]").positive();
+    t.add("delta1", "delta1", &m::delta1, "-", "continuity merge: bound on the slope jump |dq_d1| [-]").positive();
+    t.add("min-length", "min_length", &m::min_length, "m", "adaptive: shortest element a divide may make [m]")
+        .positive();
+    t.add("max-elements", "max_elements", &m::max_elements, "-", "adaptive: most elements a divide may make")
+        .range(1, std::numeric_limits<int>::max(), false, false, true, ">= 1");
+    t.add("check-every", "check_every", &m::check_every, "steps", "adaptive: run the policies every N-th step")
+        .alias("check-every-steps")
+        .range(1, std::numeric_limits<int>::max(), false, false, true, ">= 1");
+    t.add("check-interval", "check_interval", &m::check_interval, "s",
+          "adaptive: run them every DT of simulated time instead [s]")
+        .non_negative(" (0: every {check-every} steps)");
+    t.add("min-dwell", "min_dwell", &m::min_dwell, "s", "adaptive: no merge (divide) within DT of a divide (merge) [s]")
+        .non_negative();
+    t.add("hysteresis", "hysteresis", &m::hysteresis, "-",
+          "adaptive: merged error x this must stay below the divide threshold")
+        .at_least(1, ">= 1 and finite");
+    t.add("divide-at", "divide_at", &m::divide_at, "-", "adaptive: midpoint | equidistribute")
+        .one_of({"midpoint", "equidistribute"});
+    t.add("initial-passes", "initial_passes", &m::initial_passes, "-",
+          "adaptive: adaptations of the initial mesh at t = 0")
+        .range(0, 100, false, false, true, "in [0, 100]");
+}
+}  // namespace mesh_entries
+}  // namespace detail
+
 /// The mesh options, each declared once: --help, validation, run.json, the scenario's [adaptivity] keys
 /// (all but mesh, elements and grading) and docs/PARAMETERS.md's mesh table (test_option_table checks it).
 inline const option_table<mesh_options>& mesh_options::table() {
     static const option_table<mesh_options> t = [] {
-        using m = mesh_options;
-        option_table<m> t;
-        t.add("mesh", "mesh", &m::mesh, "-", "uniform | graded | adaptive")
-            .one_of({"uniform", "graded", "adaptive"})
-            .not_in_scenario();
-        t.add("elements", "elements", &m::elements, "-", "number of (initial) elements")
-            .range(1, std::numeric_limits<int>::max(), false, false, true, ">= 1")
-            .not_in_scenario()
-            .in_scenario_as("cable.elements");
-        t.add("grading", "grading", &m::grading, "-", "ratio of consecutive initial element lengths away from s = 0")
-            .positive()
-            .not_in_scenario();
-        t.add("preset", "preset", &m::preset, "-",
-              "recommended: the adaptive configuration of docs/RESULTS.md, --tolerance TOL [rad] the knob")
-            .one_of({"recommended"}, true)
-            .no_default_shown();
-        t.add("estimator", "estimator", &m::estimator, "-", "adaptive: bending-angle | curvature-jump | recovery")
-            .one_of({"bending-angle", "curvature-jump", "recovery"});
-        t.add("norm", "norm", &m::norm, "-",
-              "curvature-jump, recovery: energy [J^1/2] | slope [rad] | displacement [m]")
-            .one_of({"energy", "slope", "displacement"});
-        t.add("marker", "marker", &m::marker, "-", "adaptive: threshold | fraction | tolerance")
-            .one_of({"threshold", "fraction", "tolerance"});
-        t.add("tolerance", "tolerance", &m::tolerance, "the norm's unit",
-              "tolerance, fraction markers: TOL on the estimate, in the norm's unit")
-            .positive();
-        t.add("fraction", "fraction", &m::fraction, "-",
-              "fraction marker: divide the elements holding this share of the error")
-            .range(0, 1, true, false, true, "in (0, 1]");
-        t.add("coarsen-fraction", "coarsen_fraction", &m::coarsen_fraction, "-",
-              "fraction marker: share of the error merges may add")
-            .range(0, 1, false, true, true, "in [0, 1)");
-        t.add("coarsening-margin", "coarsening_margin", &m::coarsening_margin, "-",
-              "tolerance marker: merge below TOL / (margin sqrt N)")
-            .at_least(1, ">= 1 and finite");
-        t.add("divide-above", "divide_above", &m::divide_above, "the norm's unit",
-              "threshold marker, other estimators: divide above (0: TOL)")
-            .non_negative(" (0: {tolerance})");
-        t.add("merge-below", "merge_below", &m::merge_below, "the norm's unit",
-              "threshold marker, other estimators: merge below (0: above / margin)")
-            .non_negative(" (0: {divide-above} / {coarsening-margin})")
-            .then([](const m& o, const option_spelling& spell) {
-                if (o.marker == "threshold" && o.estimator != "bending-angle" &&
-                    !(o.threshold_merge_below() < o.threshold_divide_above()))
-                    refuse_option("merge-below",
-                                  "less than {divide-above} (" + format_number(o.threshold_divide_above()) + ")",
-                                  format_number(o.threshold_merge_below()), spell);
-            });
-        t.add("look-ahead", "look_ahead", &m::look_ahead, "s",
-              "adaptive: estimate also on the state predicted this far ahead [s]")
-            .non_negative();
-        t.add("merge", "merge", &m::merge, "-", "adaptive mesh: plain | continuity (continuity-optimised merge)")
-            .one_of({"plain", "continuity"});
-        t.add("phi-max", "phi_max", &m::phi_max, "rad", "adaptive: divide when |bending angle| > phi-max [rad]")
-            .positive();
-        t.add("phi-min", "phi_min", &m::phi_min, "rad", "adaptive: merge when |phi_i + phi_i+1| < phi-min [rad]")
-            .positive()
-            .then([](const m& o, const option_spelling& spell) {
-                if (!(o.phi_min < o.phi_max))
-                    refuse_option("phi-min", "less than {phi-max} (" + format_number(o.phi_max) + ")",
-                                  format_number(o.phi_min), spell);
-            });
-        // not finite: the preset's l_max is inf (run.json: "inf")
-        t.add("l-max", "l_max", &m::l_max, "m", "adaptive: longest merged element [m]")
-            .range(0, std::numeric_limits<double>::infinity(), true, false, false, "positive")
-            .infinity_as_text();
-        t.add("delta0", "delta0", &m::delta0, "m", "continuity merge: bound on the position jump |dq_d0| [m]")
-            .positive();
-        t.add("delta1", "delta1", &m::delta1, "-", "continuity merge: bound on the slope jump |dq_d1| [-]").positive();
-        t.add("min-length", "min_length", &m::min_length, "m", "adaptive: shortest element a divide may make [m]")
-            .positive();
-        t.add("max-elements", "max_elements", &m::max_elements, "-", "adaptive: most elements a divide may make")
-            .range(1, std::numeric_limits<int>::max(), false, false, true, ">= 1");
-        t.add("check-every", "check_every", &m::check_every, "steps", "adaptive: run the policies every N-th step")
-            .alias("check-every-steps")
-            .range(1, std::numeric_limits<int>::max(), false, false, true, ">= 1");
-        t.add("check-interval", "check_interval", &m::check_interval, "s",
-              "adaptive: run them every DT of simulated time instead [s]")
-            .non_negative(" (0: every {check-every} steps)");
-        t.add("min-dwell", "min_dwell", &m::min_dwell, "s",
-              "adaptive: no merge (divide) within DT of a divide (merge) [s]")
-            .non_negative();
-        t.add("hysteresis", "hysteresis", &m::hysteresis, "-",
-              "adaptive: merged error x this must stay below the divide threshold")
-            .at_least(1, ">= 1 and finite");
-        t.add("divide-at", "divide_at", &m::divide_at, "-", "adaptive: midpoint | equidistribute")
-            .one_of({"midpoint", "equidistribute"});
-        t.add("initial-passes", "initial_passes", &m::initial_passes, "-",
-              "adaptive: adaptations of the initial mesh at t = 0")
-            .range(0, 100, false, false, true, "in [0, 100]");
+        option_table<mesh_options> t;
+        detail::mesh_entries::add_mesh_estimator_and_marker(t);
+        detail::mesh_entries::add_merge_and_rules(t);
         return t;
     }();
     return t;

@@ -158,155 +158,167 @@ struct program_parameters {
         return p;
     }
 };
+namespace detail {
+/// The entries of program_option_table(), by group, in the order of --help and of the checks.
+namespace program_entries {
+using p = program_parameters;
+using c = cable_options;
+using i = integrator_options;
+using o = output_options;
+using l = limit_options;
+using h = health_options;
+inline bool spatial(const p& q) { return q.cable.dim == 3; }
+
+/// The integrator: end time, step, HHT alpha, Newton variant.
+inline void add_integrator(option_table<p>& t) {
+    t.add("t-end", "t_end", &p::integrator, &i::t_end, "s", "end time [s]").positive().in_scenario_as("analysis.t_end");
+    t.add("dt", "dt", &p::integrator, &i::dt, "s", "time step [s]").positive().in_scenario_as("analysis.dt");
+    t.add("alpha", "alpha", &p::integrator, &i::alpha, "-", "HHT alpha in [-1/3, 0]")
+        .range(-1.0 / 3, 0, false, false, true, "in [-1/3, 0]")
+        .documented_range("[-1/3, 0]")
+        .in_scenario_as("analysis.alpha");
+    t.add("newton", "newton", &p::integrator, &i::newton, "-",
+          "full | modified (keep the factorisation while it converges fast)")
+        .one_of({"full", "modified"})
+        .checked_after("bending-points");
+}
+
+/// The cable: its length, section, material, strain measures, Gauss points and dimension.
+inline void add_cable(option_table<p>& t) {
+    t.add("length", "length", &p::cable, &c::length, "m", "cable length [m]").positive().in_scenario_as("cable.length");
+    t.add("diameter", "diameter", &p::cable, &c::diameter, "m", "cable diameter [m]").positive();
+    t.add("youngs-modulus", "youngs_modulus", &p::cable, &c::youngs_modulus, "Pa", "Young's modulus [Pa]").positive();
+    t.add("density", "density", &p::cable, &c::density, "kg/m^3", "density [kg/m^3]").positive();
+    t.add("damping", "damping", &p::cable, &c::damping, "s", "Kelvin-Voigt damping coefficient C [s]").non_negative();
+    t.add("gravity", "gravity", &p::cable, &c::gravity, "m/s^2", "gravitational acceleration along -y [m/s^2]")
+        .range(-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), false, false, true,
+               "finite")
+        .documented_range("finite");
+    t.add("axial-strain", "axial_strain", &p::cable, &c::axial_strain, "-", "green | engineering")
+        .one_of({"green", "engineering"});
+    t.add("curvature", "curvature", &p::cable, &c::curvature, "-", "geometric | material")
+        .one_of({"geometric", "material"});
+    t.add("axial-points", "axial_points", &p::cable, &c::axial_points, "-", "Gauss points of the axial term")
+        .range(1, 64, false, false, true, "in [1, 64]")
+        .checked_after("objective-damping-scale");
+    t.add("bending-points", "bending_points", &p::cable, &c::bending_points, "-", "Gauss points of the bending term")
+        .range(1, 64, false, false, true, "in [1, 64]")
+        .checked_after("axial-points");
+    t.add("dim", "dim", &p::cable, &c::dim, "-", "2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)")
+        .one_of({"2", "3"})
+        .says("2 (planar) or 3 (spatial)")
+        .json_only_if(spatial);
+    t.add("damping-form", "damping_form", &p::cable, &c::damping_form, "-",
+          "in space, what the bending damping acts on: objective | global-rate (the same in the plane)")
+        .one_of({"objective", "global-rate"})
+        .json_only_if(spatial);
+    t.add("objective-damping-scale", "objective_damping_scale", &p::cable, &c::objective_damping_scale, "1/m",
+          "in space, the objective damping's curvature scale delta [1/m] (docs/SPATIAL.md section 6)")
+        .non_negative(" (1/m)")
+        .json_only_if(spatial);
+}
+
+/// The outputs: what is written, where, and how often.
+inline void add_outputs(option_table<p>& t) {
+    t.add("output-every", "output_every", &p::output, &o::output_every, "s", "output interval of history.csv [s]")
+        .positive()
+        .in_scenario_as("analysis.output_every");
+    t.add("snapshots", "snapshots", &p::output, &o::snapshots, "s",
+          "snapshot times [s], comma separated (defaults after --t-end are dropped)")
+        .documented_range("comma list, each in [0, `--t-end`]")
+        .in_scenario_as("output.snapshots")
+        .then([](const p& q, const option_spelling& spell) {
+            for (double s : q.output.snapshots)
+                if (!(std::isfinite(s) && s >= 0 && s <= q.integrator.t_end))
+                    refuse_option("snapshots", "times in [0, t-end]", format_number(s), spell);
+        });
+    t.add("curvature-samples", "curvature_samples", &p::output, &o::curvature_samples, "-",
+          "curvature samples per element")
+        .range(2, max_curvature_samples, false, false, true, "in [2, " + std::to_string(max_curvature_samples) + "]")
+        .in_scenario_as("output.samples");
+    t.add("vtk-every", "vtk_every", &p::output, &o::vtk_every, "s",
+          "ParaView frames (vtk/cable.pvd) every DT seconds; 0: none")
+        .non_negative()
+        .in_scenario_as("output.vtk_every");
+    t.add("probes", "probes", &p::output, &o::probes, "m",
+          "material coordinates s [m], comma separated: probes.csv (t,s,x,y; in space with z) at every output time")
+        .documented_range("comma list of at most " + std::to_string(max_probes) +
+                          " material coordinates in [0, `--length`]")
+        .in_scenario_as("output.probes")
+        .then([](const p& q, const option_spelling& spell) {
+            const auto& probes = q.output.probes;
+            if (probes.size() > max_probes)
+                refuse_option("probes", "at most " + std::to_string(max_probes) + " material coordinates",
+                              std::to_string(probes.size()), spell);
+            for (double s : probes)
+                if (!(std::isfinite(s) && s >= 0 && s <= q.cable.length))
+                    refuse_option("probes",
+                                  "material coordinates in [0, {length} " + format_number(q.cable.length) + "]",
+                                  format_number(s), spell);
+        });
+    t.add("out", "out", &p::output, &o::out, "-", "output folder")
+        .documented_range("a folder name")
+        .then([](const p& q, const option_spelling& spell) {
+            if (q.output.out.empty()) refuse_option("out", "a folder name", "''", spell);
+        });
+    t.add("overwrite", "overwrite", &p::output, &o::overwrite, "-", "replace an earlier run (a run.json) in --out")
+        .documented_range("flag");
+    // no key: the progress display changes no result, so it is neither in run.json nor compared on a restart
+    t.add("quiet", "", &p::output, &o::quiet, "-", "no progress display (shown only when stderr is a terminal)")
+        .documented_range("flag");
+}
+
+/// The limits of a run, its health monitors, checkpoints and restarts.
+inline void add_limits(option_table<p>& t) {
+    t.add("max-steps", "max_steps", &p::limits, &l::max_steps, "steps",
+          "most time steps a run may need (t-end / dt + output times)")
+        .range(1, hard_max_steps, false, false, true, "a whole number in [1, 1e12]")
+        .documented_range("whole number in [1, 1e12]")
+        .then([](const p& q, const option_spelling& spell) {
+            const double n = q.limits.max_steps;
+            if (n != std::floor(n)) refuse_option("max-steps", "a whole number in [1, 1e12]", format_number(n), spell);
+        });
+    t.add("max-memory", "max_memory_mb", &p::limits, &l::max_memory, "MB", "most memory a run may need, estimated [MB]")
+        .positive()
+        .says("positive and finite (MB)");
+    t.add("max-energy-error", "max_energy_error", &p::health, &h::max_energy_error, "-",
+          "health: energy balance error relative to the peak kinetic + strain energy; 0: off")
+        .non_negative(" (0: off)");
+    t.add("max-mesh-change-rate", "max_mesh_change_rate", &p::health, &h::max_mesh_change_rate, "1/step",
+          "health: mesh changes per step over --mesh-change-window steps; 0: off")
+        .non_negative(" (0: off)");
+    t.add("mesh-change-window", "mesh_change_window", &p::health, &h::mesh_change_window, "steps",
+          "health: window of the mesh-change rate [steps]")
+        .range(1, 1000000, false, false, true, "in [1, 1000000] steps")
+        .documented_range("integer in [1, 1e6]");
+    t.add("strict", "strict", &p::health, &h::strict, "-",
+          "stop with status \"unhealthy\" (exit 3) when a health monitor is exceeded")
+        .documented_range("flag");
+    // checkpoints and restarts
+    t.add("checkpoint-every", "checkpoint_every", &p::checkpoint, &checkpoint_options::every, "s",
+          "write checkpoint.bin at the first output time after every DT and at the end [s]; 0: only "
+          "when interrupted")
+        .non_negative(" (0: only at an interruption)");
+    t.add("restart", "", &p::checkpoint, &checkpoint_options::restart, "-",
+          "continue the run of this checkpoint into a new --out folder (--t-end and the output options "
+          "may be given anew)")
+        .no_default_shown()
+        .documented_range("a checkpoint file written by the same program");
+}
+
+}  // namespace program_entries
+}  // namespace detail
 
 /// The table of program_parameters' options: --help's order, the validation's, run.json's keys ("dim" and the
 /// spatial keys only in space: the planar run.json stays as it was), aancf-run's scenario keys for its
 /// messages, and docs/PARAMETERS.md's rows (test_option_table checks them).
 inline const option_table<program_parameters>& program_option_table() {
     static const option_table<program_parameters> t = [] {
-        using p = program_parameters;
-        using c = cable_options;
-        using i = integrator_options;
-        using o = output_options;
-        using l = limit_options;
-        using h = health_options;
-        option_table<p> t;
-        const auto spatial = [](const p& q) { return q.cable.dim == 3; };
-        // the integrator
-        t.add("t-end", "t_end", &p::integrator, &i::t_end, "s", "end time [s]")
-            .positive()
-            .in_scenario_as("analysis.t_end");
-        t.add("dt", "dt", &p::integrator, &i::dt, "s", "time step [s]").positive().in_scenario_as("analysis.dt");
-        t.add("alpha", "alpha", &p::integrator, &i::alpha, "-", "HHT alpha in [-1/3, 0]")
-            .range(-1.0 / 3, 0, false, false, true, "in [-1/3, 0]")
-            .documented_range("[-1/3, 0]")
-            .in_scenario_as("analysis.alpha");
-        t.add("newton", "newton", &p::integrator, &i::newton, "-",
-              "full | modified (keep the factorisation while it converges fast)")
-            .one_of({"full", "modified"})
-            .checked_after("bending-points");
-        // the cable
-        t.add("length", "length", &p::cable, &c::length, "m", "cable length [m]")
-            .positive()
-            .in_scenario_as("cable.length");
-        t.add("diameter", "diameter", &p::cable, &c::diameter, "m", "cable diameter [m]").positive();
-        t.add("youngs-modulus", "youngs_modulus", &p::cable, &c::youngs_modulus, "Pa", "Young's modulus [Pa]")
-            .positive();
-        t.add("density", "density", &p::cable, &c::density, "kg/m^3", "density [kg/m^3]").positive();
-        t.add("damping", "damping", &p::cable, &c::damping, "s", "Kelvin-Voigt damping coefficient C [s]")
-            .non_negative();
-        t.add("gravity", "gravity", &p::cable, &c::gravity, "m/s^2", "gravitational acceleration along -y [m/s^2]")
-            .range(-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), false, false,
-                   true, "finite")
-            .documented_range("finite");
-        t.add("axial-strain", "axial_strain", &p::cable, &c::axial_strain, "-", "green | engineering")
-            .one_of({"green", "engineering"});
-        t.add("curvature", "curvature", &p::cable, &c::curvature, "-", "geometric | material")
-            .one_of({"geometric", "material"});
-        t.add("axial-points", "axial_points", &p::cable, &c::axial_points, "-", "Gauss points of the axial term")
-            .range(1, 64, false, false, true, "in [1, 64]")
-            .checked_after("objective-damping-scale");
-        t.add("bending-points", "bending_points", &p::cable, &c::bending_points, "-",
-              "Gauss points of the bending term")
-            .range(1, 64, false, false, true, "in [1, 64]")
-            .checked_after("axial-points");
-        t.add("dim", "dim", &p::cable, &c::dim, "-", "2: the planar cable; 3: the spatial cable (docs/SPATIAL.md)")
-            .one_of({"2", "3"})
-            .says("2 (planar) or 3 (spatial)")
-            .json_only_if(spatial);
-        t.add("damping-form", "damping_form", &p::cable, &c::damping_form, "-",
-              "in space, what the bending damping acts on: objective | global-rate (the same in the plane)")
-            .one_of({"objective", "global-rate"})
-            .json_only_if(spatial);
-        t.add("objective-damping-scale", "objective_damping_scale", &p::cable, &c::objective_damping_scale, "1/m",
-              "in space, the objective damping's curvature scale delta [1/m] (docs/SPATIAL.md section 6)")
-            .non_negative(" (1/m)")
-            .json_only_if(spatial);
-        // the outputs
-        t.add("output-every", "output_every", &p::output, &o::output_every, "s", "output interval of history.csv [s]")
-            .positive()
-            .in_scenario_as("analysis.output_every");
-        t.add("snapshots", "snapshots", &p::output, &o::snapshots, "s",
-              "snapshot times [s], comma separated (defaults after --t-end are dropped)")
-            .documented_range("comma list, each in [0, `--t-end`]")
-            .in_scenario_as("output.snapshots")
-            .then([](const p& q, const option_spelling& spell) {
-                for (double s : q.output.snapshots)
-                    if (!(std::isfinite(s) && s >= 0 && s <= q.integrator.t_end))
-                        refuse_option("snapshots", "times in [0, t-end]", format_number(s), spell);
-            });
-        t.add("curvature-samples", "curvature_samples", &p::output, &o::curvature_samples, "-",
-              "curvature samples per element")
-            .range(2, max_curvature_samples, false, false, true,
-                   "in [2, " + std::to_string(max_curvature_samples) + "]")
-            .in_scenario_as("output.samples");
-        t.add("vtk-every", "vtk_every", &p::output, &o::vtk_every, "s",
-              "ParaView frames (vtk/cable.pvd) every DT seconds; 0: none")
-            .non_negative()
-            .in_scenario_as("output.vtk_every");
-        t.add("probes", "probes", &p::output, &o::probes, "m",
-              "material coordinates s [m], comma separated: probes.csv (t,s,x,y; in space with z) at every output time")
-            .documented_range("comma list of at most " + std::to_string(max_probes) +
-                              " material coordinates in [0, `--length`]")
-            .in_scenario_as("output.probes")
-            .then([](const p& q, const option_spelling& spell) {
-                const auto& probes = q.output.probes;
-                if (probes.size() > max_probes)
-                    refuse_option("probes", "at most " + std::to_string(max_probes) + " material coordinates",
-                                  std::to_string(probes.size()), spell);
-                for (double s : probes)
-                    if (!(std::isfinite(s) && s >= 0 && s <= q.cable.length))
-                        refuse_option("probes",
-                                      "material coordinates in [0, {length} " + format_number(q.cable.length) + "]",
-                                      format_number(s), spell);
-            });
-        t.add("out", "out", &p::output, &o::out, "-", "output folder")
-            .documented_range("a folder name")
-            .then([](const p& q, const option_spelling& spell) {
-                if (q.output.out.empty()) refuse_option("out", "a folder name", "''", spell);
-            });
-        t.add("overwrite", "overwrite", &p::output, &o::overwrite, "-", "replace an earlier run (a run.json) in --out")
-            .documented_range("flag");
-        // no key: the progress display changes no result, so it is neither in run.json nor compared on a restart
-        t.add("quiet", "", &p::output, &o::quiet, "-", "no progress display (shown only when stderr is a terminal)")
-            .documented_range("flag");
-        // the limits of a run and its health monitors
-        t.add("max-steps", "max_steps", &p::limits, &l::max_steps, "steps",
-              "most time steps a run may need (t-end / dt + output times)")
-            .range(1, hard_max_steps, false, false, true, "a whole number in [1, 1e12]")
-            .documented_range("whole number in [1, 1e12]")
-            .then([](const p& q, const option_spelling& spell) {
-                const double n = q.limits.max_steps;
-                if (n != std::floor(n))
-                    refuse_option("max-steps", "a whole number in [1, 1e12]", format_number(n), spell);
-            });
-        t.add("max-memory", "max_memory_mb", &p::limits, &l::max_memory, "MB",
-              "most memory a run may need, estimated [MB]")
-            .positive()
-            .says("positive and finite (MB)");
-        t.add("max-energy-error", "max_energy_error", &p::health, &h::max_energy_error, "-",
-              "health: energy balance error relative to the peak kinetic + strain energy; 0: off")
-            .non_negative(" (0: off)");
-        t.add("max-mesh-change-rate", "max_mesh_change_rate", &p::health, &h::max_mesh_change_rate, "1/step",
-              "health: mesh changes per step over --mesh-change-window steps; 0: off")
-            .non_negative(" (0: off)");
-        t.add("mesh-change-window", "mesh_change_window", &p::health, &h::mesh_change_window, "steps",
-              "health: window of the mesh-change rate [steps]")
-            .range(1, 1000000, false, false, true, "in [1, 1000000] steps")
-            .documented_range("integer in [1, 1e6]");
-        t.add("strict", "strict", &p::health, &h::strict, "-",
-              "stop with status \"unhealthy\" (exit 3) when a health monitor is exceeded")
-            .documented_range("flag");
-        // checkpoints and restarts
-        t.add("checkpoint-every", "checkpoint_every", &p::checkpoint, &checkpoint_options::every, "s",
-              "write checkpoint.bin at the first output time after every DT and at the end [s]; 0: only "
-              "when interrupted")
-            .non_negative(" (0: only at an interruption)");
-        t.add("restart", "", &p::checkpoint, &checkpoint_options::restart, "-",
-              "continue the run of this checkpoint into a new --out folder (--t-end and the output options "
-              "may be given anew)")
-            .no_default_shown()
-            .documented_range("a checkpoint file written by the same program");
+        option_table<program_parameters> t;
+        detail::program_entries::add_integrator(t);
+        detail::program_entries::add_cable(t);
+        detail::program_entries::add_outputs(t);
+        detail::program_entries::add_limits(t);
         return t;
     }();
     return t;
@@ -500,6 +512,30 @@ std::vector<double> default_snapshots(double t_end) {
     return d.output.snapshots;
 }
 
+/// A restart's folders: --out is not the checkpoint's own folder, and the files beside the checkpoint still hold
+/// the rows (and VTK frames) it saw, which the restart copies. Throws usage_error naming the file.
+inline void check_restart_folders(const std::string& file, const run_checkpoint& checkpoint,
+                                  const program_parameters& p) {
+    const auto refuse = [&](const std::string& why) { throw usage_error("--restart " + file + ": " + why); };
+    namespace fs = std::filesystem;
+    std::error_code error;
+    const fs::path source = fs::weakly_canonical(fs::absolute(file).parent_path(), error);
+    const fs::path target = fs::weakly_canonical(fs::absolute(p.output.out), error);
+    if (!error && source == target)
+        throw usage_error("--out " + p.output.out + " is the folder of the checkpoint (--restart " + file +
+                          "); a restart continues into a new folder");
+    const fs::path folder = fs::absolute(file).parent_path();
+    try {
+        for (const auto& mark : checkpoint.files) (void)output_prefix(folder, mark);
+    } catch (const checkpoint_error& e) {
+        refuse(e.what());
+    }
+    if (p.output.vtk_every > 0)
+        for (std::size_t k = 0; k < checkpoint.vtk_times.size(); ++k)
+            if (!fs::is_regular_file(folder / "vtk" / vtk_frame_name(k), error))
+                refuse("its VTK frame " + (folder / "vtk" / vtk_frame_name(k)).string() + " is missing");
+}
+
 /// --restart FILE (docs/CHECKPOINT.md): reads and checks the checkpoint, rebuilds the parameters of the run
 /// that wrote it from its command lines, then applies `args` (this restart's command line), refusing any
 /// option that differs from the checkpoint's except --t-end, the output options and the limits. Throws
@@ -579,24 +615,7 @@ void prepare_restart(Model& model, program_parameters& p, const std::vector<std:
     if (!(p.integrator.t_end > t + 1e-9 * std::max(1.0, t)))
         reject_option("t-end", "after the checkpoint's time " + format_number(t) + " s (--restart " + file + ")",
                       format_number(p.integrator.t_end));
-    namespace fs = std::filesystem;
-    std::error_code error;
-    const fs::path source = fs::weakly_canonical(fs::absolute(file).parent_path(), error);
-    const fs::path target = fs::weakly_canonical(fs::absolute(p.output.out), error);
-    if (!error && source == target)
-        throw usage_error("--out " + p.output.out + " is the folder of the checkpoint (--restart " + file +
-                          "); a restart continues into a new folder");
-    // the rows up to the checkpoint, which the restart copies from beside it, are still those it saw
-    const fs::path folder = fs::absolute(file).parent_path();
-    try {
-        for (const auto& mark : checkpoint->files) (void)output_prefix(folder, mark);
-    } catch (const checkpoint_error& e) {
-        refuse(e.what());
-    }
-    if (p.output.vtk_every > 0)
-        for (std::size_t k = 0; k < checkpoint->vtk_times.size(); ++k)
-            if (!fs::is_regular_file(folder / "vtk" / vtk_frame_name(k), error))
-                refuse("its VTK frame " + (folder / "vtk" / vtk_frame_name(k)).string() + " is missing");
+    check_restart_folders(file, *checkpoint, p);
     p.command_lines = checkpoint->command_lines;
     p.command_lines.push_back(args);
     p.restart_from = std::move(checkpoint);

@@ -94,30 +94,11 @@ public:
         check(KINSetLinearSolver(memory.raw, linear.raw, matrix.raw), "KINSetLinearSolver");
         check(KINSetJacFn(memory.raw, &kinsol_corrector::jacobian<Problem>), "KINSetJacFn");
         check(KINSetMaxSetupCalls(memory.raw, 1), "KINSetMaxSetupCalls");  // exact Newton
-        check(KINSetNumMaxIters(memory.raw, options.max_iterations), "KINSetNumMaxIters");
-        check(KINSetMaxBetaFails(memory.raw, options.max_backtracks), "KINSetMaxBetaFails");
-        // KINSOL stops on ||fscale F||_inf <= fnormtol alone; the scaled residual r_i / K_ii underestimates the
-        // error of the soft (bending) directions by up to EA L^2 / EI, so its bound is 1e-4 of newton_line_search's
-        // and the step test (KIN_STEP_LT_STPTOL, accepted when the residual bound holds) ends it at the same
-        // increment size as Newton's
         const double bound_value = options.tolerance * std::max(1.0, q.lpNorm<Eigen::Infinity>());
-        check(KINSetFuncNormTol(memory.raw, 1e-4 * bound_value), "KINSetFuncNormTol");
-        check(KINSetScaledStepTol(memory.raw, bound_value), "KINSetScaledStepTol");
-        // a Newton step may be as long as the cable's size (KINSOL's default 1000 ||u_0|| is meant for O(1) data)
-        check(KINSetMaxNewtonStep(memory.raw, 1e3 * std::max(1.0, q.lpNorm<Eigen::Infinity>())), "KINSetMaxNewtonStep");
+        set_limits(memory.raw, options, bound_value, q.lpNorm<Eigen::Infinity>());
 
         const int flag = KINSol(memory.raw, u.raw, line_search ? KIN_LINESEARCH : KIN_NONE, u_scale.raw, f_scale.raw);
-        long iterations = 0, evaluations = 0, backtracks = 0;
-        KINGetNumNonlinSolvIters(memory.raw, &iterations);
-        KINGetNumFuncEvals(memory.raw, &evaluations);
-        KINGetNumBacktrackOps(memory.raw, &backtracks);
-        double fnorm = 0;
-        KINGetFuncNorm(memory.raw, &fnorm);
-        result.iterations = static_cast<int>(iterations);
-        result.force_evaluations = static_cast<int>(evaluations);
-        result.backtracks = static_cast<int>(backtracks);
-        result.factorizations = static_cast<int>(iterations);
-        result.scaled_residual = fnorm;
+        const double fnorm = read_statistics(memory.raw, result);
         if (!bound.error.empty()) {
             result.reason = "the residual failed: " + bound.error;
             return result;
@@ -137,6 +118,35 @@ public:
     }
 
 private:
+    /// The iteration limits and the stopping tests. KINSOL stops on ||fscale F||_inf <= fnormtol alone; the
+    /// scaled residual r_i / K_ii underestimates the error of the soft (bending) directions by up to EA L^2 / EI,
+    /// so its bound is 1e-4 of newton_line_search's, and the step test (KIN_STEP_LT_STPTOL, accepted when the
+    /// residual bound holds) ends it at the same increment size as Newton's. A Newton step may be as long as the
+    /// cable's size (KINSOL's default 1000 ||u_0|| is meant for O(1) data).
+    static void set_limits(void* kinsol, const static_options& options, double bound_value, double q_norm) {
+        check(KINSetNumMaxIters(kinsol, options.max_iterations), "KINSetNumMaxIters");
+        check(KINSetMaxBetaFails(kinsol, options.max_backtracks), "KINSetMaxBetaFails");
+        check(KINSetFuncNormTol(kinsol, 1e-4 * bound_value), "KINSetFuncNormTol");
+        check(KINSetScaledStepTol(kinsol, bound_value), "KINSetScaledStepTol");
+        check(KINSetMaxNewtonStep(kinsol, 1e3 * std::max(1.0, q_norm)), "KINSetMaxNewtonStep");
+    }
+
+    /// KINSOL's counts into `result`; returns the final ||fscale F||_inf (also result.scaled_residual).
+    static double read_statistics(void* kinsol, corrector_result& result) {
+        long iterations = 0, evaluations = 0, backtracks = 0;
+        KINGetNumNonlinSolvIters(kinsol, &iterations);
+        KINGetNumFuncEvals(kinsol, &evaluations);
+        KINGetNumBacktrackOps(kinsol, &backtracks);
+        double fnorm = 0;
+        KINGetFuncNorm(kinsol, &fnorm);
+        result.iterations = static_cast<int>(iterations);
+        result.force_evaluations = static_cast<int>(evaluations);
+        result.backtracks = static_cast<int>(backtracks);
+        result.factorizations = static_cast<int>(iterations);
+        result.scaled_residual = fnorm;
+        return fnorm;
+    }
+
     template <class Problem>
     struct binding {
         const Problem& problem;

@@ -193,12 +193,7 @@ public:
         double previous_correction = std::numeric_limits<double>::infinity(), step = 1;
         int backtracks_of_step = 0;
         for (int iteration = 0;; ++iteration) {
-            problem.forces_and_iteration_matrix(t, q, zero, 0.0, 0.0, 1.0, LinearSolver::symmetric, forces_, tangent_);
-            problem.constraints(t, q, phi_, jacobian_);
-            ++result.force_evaluations;
-            if (iteration == 0) scales_ = detail::residual_scales(tangent_);
-            residual_.noalias() = jacobian_.transpose() * mu;
-            residual_ -= forces_;
+            evaluate(problem, t, q, mu, zero, iteration == 0, result);
             const double q_scale = std::max(1.0, q.lpNorm<Eigen::Infinity>());
             const double bound = options.tolerance * q_scale;
             result.scaled_residual = residual_.cwiseProduct(scales_).lpNorm<Eigen::Infinity>();
@@ -215,18 +210,7 @@ public:
                 return result;
             }
             double correction = std::numeric_limits<double>::infinity();
-            if (finite) {
-                solver_.factorize(tangent_, jacobian_);
-                ++result.factorizations;
-                if (solver_.info() != Eigen::Success) {
-                    result.reason =
-                        "the tangent [K Phi_q^T; Phi_q 0] is singular (a limit point, or a mechanism the "
-                        "supports leave free)";
-                    return result;
-                }
-                solver_.solve(jacobian_, residual_, phi_, delta_q_, delta_mu_);
-                correction = delta_q_.lpNorm<Eigen::Infinity>();
-            }
+            if (finite && !solve_correction(result, correction)) return result;
             // Backtracking on divergence: the step just taken is kept unless the correction at its end is more
             // than options.correction_growth times the one that produced it (or the residual there is not
             // finite); then the iterate goes back along that correction to half the step. Corrections are
@@ -272,6 +256,34 @@ public:
 
 private:
     static constexpr double round_off = 64 * std::numeric_limits<double>::epsilon();
+
+    /// Q and K at (q, t) and Phi, Phi_q; the residual r = Phi_q^T mu - Q; the row scales at the first iterate.
+    template <class Problem>
+    void evaluate(const Problem& problem, double t, const vector& q, const vector& mu, const vector& zero, bool first,
+                  corrector_result& result) {
+        problem.forces_and_iteration_matrix(t, q, zero, 0.0, 0.0, 1.0, LinearSolver::symmetric, forces_, tangent_);
+        problem.constraints(t, q, phi_, jacobian_);
+        ++result.force_evaluations;
+        if (first) scales_ = detail::residual_scales(tangent_);
+        residual_.noalias() = jacobian_.transpose() * mu;
+        residual_ -= forces_;
+    }
+
+    /// Factorises [K Phi_q^T; Phi_q 0] and solves for (delta_q_, delta_mu_), `correction` = |delta_q|_inf; false
+    /// (with result.reason) if the tangent is singular.
+    bool solve_correction(corrector_result& result, double& correction) {
+        solver_.factorize(tangent_, jacobian_);
+        ++result.factorizations;
+        if (solver_.info() != Eigen::Success) {
+            result.reason =
+                "the tangent [K Phi_q^T; Phi_q 0] is singular (a limit point, or a mechanism the "
+                "supports leave free)";
+            return false;
+        }
+        solver_.solve(jacobian_, residual_, phi_, delta_q_, delta_mu_);
+        correction = delta_q_.lpNorm<Eigen::Infinity>();
+        return true;
+    }
 
     static std::string to_text(double value) {
         std::ostringstream out;
