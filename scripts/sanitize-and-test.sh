@@ -29,7 +29,9 @@ flags="-fsanitize=address,undefined -fno-sanitize=null,alignment,object-size,poi
 # (test_analysis, test_model, test_sundials, test_spatial, test_scenarios) and the programs taut_pulse and
 # aancf-run: measured, they are half of the sanitized compile time, and they run through the same
 # containers and solvers as the tests above.
-skipped_tests="test_spatial;test_analysis;test_model;test_sundials;test_scenarios"
+# test_loads (numerics of the load types, on the assembly the sanitized tests run) and test_option_table (the
+# option tables, whose parsing the options' fuzz replay runs sanitized) are left out likewise
+skipped_tests="test_spatial;test_analysis;test_model;test_sundials;test_scenarios;test_loads;test_option_table"
 # the run loop for the default element type only (green, geometric; in 2D and 3D): the CLI tests use it, and
 # the four types' instantiations differ only in the strain measures, which the unit tests run
 program_elements=default
@@ -37,13 +39,15 @@ targets=(test_element test_mesh test_linear_solver test_integrator test_estimato
          fuzz_program_options_replay fuzz_checkpoint_replay fuzz_scenario_replay)
 # the tests that only rebuild, compile or plot, and those of the programs not built
 # the stepper's two 1e4-element cases (divergence, predictor choice) are numerics on code the other cases run
-# sanitized; under ASan they took 39 s of CPU. The correction-norm case: 3 x 4000 steps of numerics, likewise
-not_run='^(package_consumer|plot\.study\.smoke|policy_check\..*|cli\.taut_pulse\..*|cli\.falling_cable\.restart_refusals|test_integrator\.(a diverging Newton iteration.*|the global predictor choice.*|measuring Newton.s corrections.*))$'
+# sanitized; under ASan they took 39 s of CPU. The Newton-start and correction-norm case: 5 x 4000 steps of
+# numerics, likewise. The run-report checks, the installed programs' test and examples/minimal need programs
+# this build leaves out (aancf-run, taut_pulse, minimal), and the theory check compiles nothing.
+not_run='^(package_consumer|package_programs|plot\.study\.smoke|policy_check\..*|docs\..*|example\.minimal|cli\.run_report\..*|cli\.taut_pulse\..*|cli\.falling_cable\.restart_refusals|test_integrator\.(a diverging Newton iteration.*|both predictor choices.*|every Newton start and correction norm.*))$'
 if [[ "${AANCF_SANITIZE_ALL:-0}" == 1 ]]; then
   skipped_tests=""
   program_elements=all
   targets=(all)
-  not_run='^(package_consumer|plot\.study\.smoke|policy_check\..*)$'
+  not_run='^(package_consumer|package_programs|plot\.study\.smoke|policy_check\..*|docs\..*)$'
 fi
 
 bash scripts/install-deps.sh
