@@ -692,18 +692,21 @@ inline void read_output(table_reader& r, scenario& s) {
     o.samples = r.integer("samples", 16, 2, aancf_program::max_curvature_samples);
 }
 
+/// The TOML document of a scenario's text; a syntax error names the file and line.
+toml::table parse_toml(std::string_view text, const std::string& file) {
+    try {
+        return toml::parse(text, file);
+    } catch (const toml::parse_error& e) {
+        throw scenario_error(file, "(syntax)", e.source().begin.line,
+                             "is not valid TOML: " + std::string(e.description()));
+    }
+}
 }  // namespace detail
 
 void read_option_section(std::string_view text, const std::string& file, const std::string& section,
                          const std::vector<aancf_program::bound_option>& options,
                          const std::function<void(const aancf_program::option_spelling&)>& check) {
-    toml::table root;
-    try {
-        root = toml::parse(text, file);
-    } catch (const toml::parse_error& e) {
-        throw scenario_error(file, "(syntax)", e.source().begin.line,
-                             "is not valid TOML: " + std::string(e.description()));
-    }
+    toml::table root = detail::parse_toml(text, file);
     const toml::table empty;
     const toml::node* n = root.get(section);
     if (n && !n->is_table())
@@ -718,13 +721,7 @@ void read_option_section(std::string_view text, const std::string& file, const s
 
 /// Reads and checks a scenario from its text; `file` names it in messages. Throws scenario_error.
 scenario read_scenario(std::string_view text, const std::string& file) {
-    toml::table root;
-    try {
-        root = toml::parse(text, file);
-    } catch (const toml::parse_error& e) {
-        throw scenario_error(file, "(syntax)", e.source().begin.line,
-                             "is not valid TOML: " + std::string(e.description()));
-    }
+    toml::table root = detail::parse_toml(text, file);
     scenario s;
     s.file = file;
     detail::table_reader top(root, "", file);
