@@ -8,7 +8,9 @@
 ///     bytes 12-19   payload length in bytes, uint64 little-endian
 ///     bytes 20-23   CRC-32 of the payload (zlib's crc32, the IEEE 802.3 polynomial), uint32 little-endian
 ///     bytes 24-     the payload: the fields of run_checkpoint in the order of encode_checkpoint(), written
-///                   by aancf::state_writer (numbers little-endian, doubles bitwise, sizes uint64)
+///                   by aancf::state_writer (numbers little-endian, doubles bitwise, sizes uint64); the
+///                   model's parts (stepper, simulation, monitors, mesh hook) each write their own state
+///                   by the state protocol (save_state / load_state, aancf/adaptivity/policy_state.hpp)
 ///
 /// A file that is truncated, corrupt (checksum), of another format version, or whose payload does not decode
 /// into consistent parts is refused by read_checkpoint_file() with a checkpoint_error naming the file and
@@ -16,6 +18,7 @@
 ///
 ///     aancf_program::write_checkpoint_file(folder.file("checkpoint.bin"), checkpoint);   // atomically
 ///     aancf_program::run_checkpoint c = aancf_program::read_checkpoint_file("out/a/checkpoint.bin");
+#include <aancf/adaptivity/policy_state.hpp>
 #include <aancf/integrator/hht_index3.hpp>
 #include <aancf/integrator/simulation.hpp>
 #include <aancf/io/state_stream.hpp>
@@ -75,65 +78,13 @@ struct run_checkpoint {
     std::vector<aancf::line_mesh<double>::node> nodes;
     std::uint64_t next_node_id = 0, topology_version = 0;
     aancf::dynamic_state<double> state;
-    aancf::hht_stepper_state stepper;
-    aancf::simulation_state simulation;
-    std::string support_work, health, mesh_hook;  ///< their own streams (run_health.hpp, mesh_options.hpp)
+    // --- the states of the model's parts, each written by its owner's save_state (the state protocol of
+    // aancf/adaptivity/policy_state.hpp) and loaded by its load_state: the stepper's (hht_index3, an
+    // aancf::hht_stepper_state) and the simulation's (an aancf::simulation_state) follow the state in the
+    // payload as they are (their readers know where they end); the others are strings in it.
+    std::string stepper, simulation;
+    std::string support_work, health, mesh_hook;  ///< run_health.hpp, mesh_options.hpp
 };
-
-inline void write_stepper_state(aancf::state_writer& out, const aancf::hht_stepper_state& s) {
-    const auto& h = s.history;
-    out.write_vector(h.force_history);
-    out.write_vector(h.previous_q_ddot);
-    out.write_vector(h.previous_lambda);
-    out.write_double(h.previous_step);
-    out.write_size(h.predictor.size());
-    for (auto p : h.predictor) out.write_u32(static_cast<std::uint32_t>(p));
-    out.write_double(h.newton_contraction);
-    const auto& c = s.counters;
-    for (std::size_t v : {c.steps, c.rejected_steps, c.newton_iterations, c.factorizations, c.symbolic_analyses,
-                          c.force_evaluations, c.jacobian_evaluations})
-        out.write_size(v);
-    out.write_double(s.damping_power);
-    out.write_bool(s.factorization_valid);
-    out.write_double(s.factorized_step);
-    out.write_vector(s.factorized_matrix);
-    out.write_vector(s.factorized_constraints);
-    out.write_vector(s.residual_scale);
-    out.write_vector(h.older_q_ddot);
-    out.write_double(h.older_step);
-    for (double w : h.fitted_weights) out.write_double(w);
-}
-
-inline aancf::hht_stepper_state read_stepper_state(aancf::state_reader& in) {
-    aancf::hht_stepper_state s;
-    auto& h = s.history;
-    h.force_history = in.read_vector("stepper force_history");
-    h.previous_q_ddot = in.read_vector("stepper previous_q_ddot");
-    h.previous_lambda = in.read_vector("stepper previous_lambda");
-    h.previous_step = in.read_double("stepper previous_step");
-    h.predictor.resize(in.read_count("stepper predictor", 4));
-    for (auto& p : h.predictor) {
-        const std::uint32_t v = in.read_u32("stepper predictor");
-        if (v > static_cast<std::uint32_t>(aancf::acceleration_predictor::fitted))
-            in.fail("stepper predictor " + std::to_string(v) + " is not a predictor");
-        p = static_cast<aancf::acceleration_predictor>(v);
-    }
-    h.newton_contraction = in.read_double("stepper newton_contraction");
-    auto& c = s.counters;
-    for (std::size_t* v : {&c.steps, &c.rejected_steps, &c.newton_iterations, &c.factorizations, &c.symbolic_analyses,
-                           &c.force_evaluations, &c.jacobian_evaluations})
-        *v = in.read_size("stepper counters");
-    s.damping_power = in.read_double("stepper damping_power");
-    s.factorization_valid = in.read_bool("stepper factorization_valid");
-    s.factorized_step = in.read_double("stepper factorized_step");
-    s.factorized_matrix = in.read_vector("stepper factorized_matrix");
-    s.factorized_constraints = in.read_vector("stepper factorized_constraints");
-    s.residual_scale = in.read_vector("stepper residual_scale");
-    h.older_q_ddot = in.read_vector("stepper older_q_ddot");
-    h.older_step = in.read_double("stepper older_step");
-    for (double& w : h.fitted_weights) w = in.read_double("stepper fitted_weights");
-    return s;
-}
 
 /// The payload (the fields in their documented order).
 inline std::string encode_checkpoint(const run_checkpoint& c) {
@@ -169,12 +120,8 @@ inline std::string encode_checkpoint(const run_checkpoint& c) {
     out.write_vector(c.state.q_dot);
     out.write_vector(c.state.q_ddot);
     out.write_vector(c.state.lambda);
-    write_stepper_state(out, c.stepper);
-    out.write_double(c.simulation.dissipated);
-    out.write_double(c.simulation.power);
-    out.write_double(c.simulation.last_time);
-    out.write_double(c.simulation.position.start);
-    out.write_double(c.simulation.position.steps);
+    out.write_bytes(c.stepper);
+    out.write_bytes(c.simulation);
     out.write_string(c.support_work);
     out.write_string(c.health);
     out.write_string(c.mesh_hook);
@@ -217,12 +164,15 @@ inline run_checkpoint decode_checkpoint(const std::string& payload) {
     c.state.q_dot = in.read_vector("q_dot");
     c.state.q_ddot = in.read_vector("q_ddot");
     c.state.lambda = in.read_vector("lambda");
-    c.stepper = read_stepper_state(in);
-    c.simulation.dissipated = in.read_double("dissipated energy");
-    c.simulation.power = in.read_double("damping power");
-    c.simulation.last_time = in.read_double("last time");
-    c.simulation.position.start = in.read_double("run position start");
-    c.simulation.position.steps = in.read_double("run position steps");
+    // the stepper's and the simulation's parts: read by their own formats, kept as the bytes they wrote
+    const std::size_t stepper_from = in.position();
+    aancf::hht_stepper_state stepper;
+    stepper.load_state(in);
+    const std::size_t simulation_from = in.position();
+    aancf::simulation_state simulation;
+    simulation.load_state(in);
+    c.stepper = payload.substr(stepper_from, simulation_from - stepper_from);
+    c.simulation = payload.substr(simulation_from, in.position() - simulation_from);
     c.support_work = in.read_string("support work");
     c.health = in.read_string("health");
     c.mesh_hook = in.read_string("mesh hook");
@@ -247,12 +197,12 @@ inline run_checkpoint decode_checkpoint(const std::string& payload) {
     for (const auto* v : {&c.state.q, &c.state.q_dot, &c.state.q_ddot, &c.state.lambda})
         if (!v->allFinite()) fail("the state is not finite");
     if (!std::isfinite(c.state.t) || !(c.state.t >= 0)) fail("its time is not a finite time >= 0");
-    for (double v : {c.simulation.dissipated, c.simulation.power, c.simulation.last_time, c.simulation.position.start,
+    for (double v : {simulation.dissipated, simulation.power, simulation.last_time, simulation.position.start,
                      c.integration_time, c.next_vtk_time, c.last_recorded_time})
         if (!std::isfinite(v)) fail("a time or energy is not finite");
-    const double steps = c.simulation.position.steps;
+    const double steps = simulation.position.steps;
     if (!(steps >= 0 && steps < 1e15 && steps == std::floor(steps))) fail("its run position is not a step count");
-    if (c.simulation.position.start > c.state.t) fail("its run position starts after its time");
+    if (simulation.position.start > c.state.t) fail("its run position starts after its time");
     if (c.last_recorded_time > c.state.t) fail("its outputs are ahead of its time");
     for (const auto& f : c.files)
         if (f.name.empty() || f.name.find('/') != std::string::npos || f.name.find('\0') != std::string::npos ||

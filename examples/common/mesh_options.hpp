@@ -261,9 +261,10 @@ struct fixed_mesh {
         return false;
     }
     const std::vector<aancf::adaptation_log_entry>& events() const { return none; }
-    std::string saved_state() const { return {}; }
-    void restore(const std::string& bytes) {
-        if (!bytes.empty()) throw aancf::state_stream_error("checkpoint mesh hook: a fixed mesh has no state");
+    /// A fixed mesh has no state: it writes nothing and refuses a stream that holds anything.
+    void save_state(aancf::state_writer&) const {}
+    void load_state(aancf::state_reader& in) {
+        if (in.remaining() != 0) throw aancf::state_stream_error("checkpoint mesh hook: a fixed mesh has no state");
     }
 };
 
@@ -290,16 +291,8 @@ public:
 
     /// For a checkpoint (checkpoint.hpp): the driver's state and its policies' (adaptive_driver::save_state);
     /// the event log is the program's (events.csv).
-    std::string saved_state() const {
-        aancf::state_writer out;
-        driver_.save_state(out);
-        return out.bytes();
-    }
-    void restore(const std::string& bytes) {
-        aancf::state_reader in(bytes, "checkpoint mesh hook");
-        driver_.load_state(in);
-        in.expect_end();
-    }
+    void save_state(aancf::state_writer& out) const { driver_.save_state(out); }
+    void load_state(aancf::state_reader& in) { driver_.load_state(in); }
 
 private:
     static aancf::estimate_norm norm_of(const mesh_options& m) {

@@ -67,22 +67,18 @@ public:
     }
     double work() const { return work_; }
 
-    /// For a checkpoint (checkpoint.hpp): the integral so far and its left end.
-    std::string saved_state() const {
-        aancf::state_writer out;
+    /// For a checkpoint (checkpoint.hpp, aancf/adaptivity/policy_state.hpp): the integral so far and its left end.
+    void save_state(aancf::state_writer& out) const {
         out.write_bool(have_previous_);
         out.write_double(previous_power_);
         out.write_double(previous_time_);
         out.write_double(work_);
-        return out.bytes();
     }
-    void restore(const std::string& bytes) {
-        aancf::state_reader in(bytes, "checkpoint support work");
+    void load_state(aancf::state_reader& in) {
         have_previous_ = in.read_bool("have_previous");
         previous_power_ = in.read_double("previous_power");
         previous_time_ = in.read_double("previous_time");
         work_ = in.read_double("work");
-        in.expect_end();
     }
 
 private:
@@ -145,9 +141,9 @@ public:
 
     bool exceeded() const { return energy_exceeded_at_ >= 0 || rate_exceeded_at_ >= 0; }
 
-    /// For a checkpoint (checkpoint.hpp): everything the monitors remember (not the options).
-    std::string saved_state() const {
-        aancf::state_writer out;
+    /// For a checkpoint (checkpoint.hpp, aancf/adaptivity/policy_state.hpp): everything the monitors remember
+    /// (not the options).
+    void save_state(aancf::state_writer& out) const {
         out.write_bool(have_initial_);
         for (double v : {initial_total_, peak_, support_work_, max_energy_error_, max_energy_error_time_,
                          energy_exceeded_at_, max_rate_, max_rate_time_, rate_exceeded_at_})
@@ -157,11 +153,9 @@ public:
         out.write_size(steps_);
         out.write_size(warnings_.size());
         for (const auto& w : warnings_) out.write_string(w);
-        return out.bytes();
     }
-    /// Throws aancf::state_stream_error if the bytes do not fit these options (another window).
-    void restore(const std::string& bytes) {
-        aancf::state_reader in(bytes, "checkpoint health monitors");
+    /// Throws aancf::state_stream_error if the state does not fit these options (another window).
+    void load_state(aancf::state_reader& in) {
         have_initial_ = in.read_bool("have_initial");
         for (double* v : {&initial_total_, &peak_, &support_work_, &max_energy_error_, &max_energy_error_time_,
                           &energy_exceeded_at_, &max_rate_, &max_rate_time_, &rate_exceeded_at_})
@@ -174,7 +168,6 @@ public:
         steps_ = in.read_size("health steps", ~std::uint64_t(0));
         warnings_.resize(in.read_count("health warnings", 8));
         for (auto& w : warnings_) w = in.read_string("health warning");
-        in.expect_end();
     }
     const std::vector<std::string>& warnings() const { return warnings_; }
 

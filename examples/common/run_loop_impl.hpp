@@ -104,11 +104,11 @@ struct cable_run {
         c.next_node_id = mesh.next_id();
         c.topology_version = mesh.topology_version();
         c.state = sim.state();
-        c.stepper = stepper.saved_state();
-        c.simulation = sim.saved_state();
-        c.support_work = work_of_supports.saved_state();
-        c.health = health.saved_state();
-        c.mesh_hook = hook.saved_state();
+        c.stepper = aancf::state_bytes(stepper);
+        c.simulation = aancf::state_bytes(sim);
+        c.support_work = aancf::state_bytes(work_of_supports);
+        c.health = aancf::state_bytes(health);
+        c.mesh_hook = aancf::state_bytes(hook);
     }
 
     /// The state, the stepper, the monitors and the mesh hook as they were at checkpoint c (docs/CHECKPOINT.md).
@@ -120,11 +120,14 @@ struct cable_run {
                                         "D has");
         problem.restore_mesh(aancf::line_mesh<double>::restore(c.nodes, static_cast<std::size_t>(c.next_node_id),
                                                                static_cast<std::size_t>(c.topology_version)));
-        sim.restore(c.state, c.simulation);
-        stepper.restore(problem, sim.state(), c.stepper);
-        work_of_supports.restore(c.support_work);
-        health.restore(c.health);
-        hook.restore(c.mesh_hook);
+        // each part loads its own state; the simulation and the stepper then restart on the restored problem
+        aancf::load_state_bytes(sim, c.simulation, "checkpoint simulation");
+        sim.restart_from_checkpoint(c.state);
+        aancf::load_state_bytes(stepper, c.stepper, "checkpoint stepper");
+        stepper.restart_from_checkpoint(problem, sim.state());
+        aancf::load_state_bytes(work_of_supports, c.support_work, "checkpoint support work");
+        aancf::load_state_bytes(health, c.health, "checkpoint health monitors");
+        aancf::load_state_bytes(hook, c.mesh_hook, "checkpoint mesh hook");
         mesh_changes_before = static_cast<std::size_t>(c.mesh_changes);
         integration_time = c.integration_time;
     }

@@ -13,6 +13,7 @@
 // fuzz_replay.cpp with the normal compiler (ctest fuzz.checkpoint.replay).
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/adaptivity/adaptive_driver.hpp>
+#include <aancf/adaptivity/policy_state.hpp>
 #include <aancf/integrator/hht_index3.hpp>
 #include <aancf/linear_solver/chain.hpp>
 #include <aancf/model/constraints.hpp>
@@ -51,22 +52,24 @@ void restore(const aancf_program::run_checkpoint& c) {
                                                              static_cast<std::size_t>(c.topology_version)));
         require(cable.mesh().node_count() == c.nodes.size() && cable.topology_version() == c.topology_version,
                 "the restored mesh is the checkpoint's");
-        stepper.restore(cable, c.state, c.stepper);
-        require(stepper.counters().steps == c.stepper.counters.steps, "the restored counters are the checkpoint's");
-        require(stepper.history().force_history == c.stepper.history.force_history,
+        aancf::hht_stepper_state saved;
+        aancf::state_reader saved_in(c.stepper, "stepper");
+        saved.load_state(saved_in);
+        aancf::load_state_bytes(stepper, c.stepper, "stepper");
+        stepper.restart_from_checkpoint(cable, c.state);
+        require(stepper.counters().steps == saved.counters.steps, "the restored counters are the checkpoint's");
+        require(stepper.history().force_history == saved.history.force_history,
                 "the restored history is the checkpoint's");
+        require(aancf::state_bytes(stepper).size() == c.stepper.size() || !saved.factorization_valid,
+                "a restarted stepper saves a state of the checkpoint's size");
     } catch (const std::invalid_argument&) {
     } catch (const aancf::step_failure&) {}
     // the mesh hook's state: an adaptive driver whose look-ahead estimator keeps one (policy_state.hpp)
     aancf::adaptive_driver driver(aancf::look_ahead(aancf::bending_angle_estimator{}, 0.025),
                                   aancf::threshold_marker(0.6, 0.25));
     try {
-        aancf::state_reader in(c.mesh_hook, "mesh hook");
-        driver.load_state(in);
-        in.expect_end();
-        aancf::state_writer out;
-        driver.save_state(out);
-        require(out.bytes() == c.mesh_hook, "a loaded driver state saves to the same bytes");
+        aancf::load_state_bytes(driver, c.mesh_hook, "mesh hook");
+        require(aancf::state_bytes(driver) == c.mesh_hook, "a loaded driver state saves to the same bytes");
     } catch (const aancf::state_stream_error&) {}
 }
 

@@ -914,3 +914,54 @@ TEST_CASE("the damping power of the last force evaluation is the converged state
     }
     REQUIRE(largest > 1e-3);  // the damping did work [W]
 }
+
+TEST_CASE("a stepper restarted from its saved state continues bit for bit", "[integrator][checkpoint]") {
+    // The benchmark cable on 8 elements with the modified Newton iteration (jacobian_update::when_slow), so a
+    // factorisation is kept across steps and the restart must refactorise the saved iteration matrix. The
+    // stepper's state goes through save_state into a state_writer's bytes and back with load_state into a new
+    // stepper, which restarts on the problem at the saved state: every later step is the very same
+    // floating-point computation, so the states, the counters and the saved bytes are equal exactly (no
+    // tolerance: any difference is a state the checkpoint missed).
+    const problem_type cable = benchmark_cable(8);
+    aancf::hht_options o;
+    o.update = aancf::jacobian_update::when_slow;
+    const double h = 2.5e-4;
+    aancf::hht_index3<aancf::chain_solver> original(o);
+    state_type state = released_at_rest(cable);
+    original.initialize(cable, state);
+    for (int k = 1; k <= 40; ++k) original.advance(cable, state, k * h - state.t);
+    aancf::state_writer out;
+    original.save_state(out);
+    const state_type at_checkpoint = state;
+    for (int k = 41; k <= 80; ++k) original.advance(cable, state, k * h - state.t);
+
+    aancf::hht_index3<aancf::chain_solver> restarted(o);
+    aancf::state_reader in(out.bytes(), "stepper state");
+    restarted.load_state(in);
+    in.expect_end();
+    restarted.restart_from_checkpoint(cable, at_checkpoint);
+    state_type continued = at_checkpoint;
+    for (int k = 41; k <= 80; ++k) restarted.advance(cable, continued, k * h - continued.t);
+
+    CHECK(original.counters().factorizations < original.counters().newton_iterations);  // a factorisation was kept
+    CHECK(continued.t == state.t);
+    CHECK(continued.q == state.q);
+    CHECK(continued.q_dot == state.q_dot);
+    CHECK(continued.q_ddot == state.q_ddot);
+    CHECK(continued.lambda == state.lambda);
+    CHECK(restarted.counters().steps == original.counters().steps);
+    CHECK(restarted.counters().factorizations == original.counters().factorizations);
+    CHECK(restarted.counters().newton_iterations == original.counters().newton_iterations);
+    aancf::state_writer original_end, restarted_end;
+    original.save_state(original_end);
+    restarted.save_state(restarted_end);
+    CHECK(restarted_end.bytes() == original_end.bytes());
+
+    SECTION("a restart needs a loaded state, and a truncated state is refused") {
+        aancf::hht_index3<aancf::chain_solver> fresh(o);
+        REQUIRE_THROWS_AS(fresh.restart_from_checkpoint(cable, at_checkpoint), std::logic_error);
+        const std::string truncated = out.bytes().substr(0, out.bytes().size() - 8);
+        aancf::state_reader short_in(truncated, "stepper state");
+        REQUIRE_THROWS_AS(fresh.load_state(short_in), aancf::state_stream_error);
+    }
+}

@@ -1,8 +1,13 @@
 #pragma once
 /// @file policy_state.hpp
-/// The optional state requirement of the adaptivity policies (estimators, markers), for checkpoints and
-/// bit-exact restarts (docs/CHECKPOINT.md). A policy that keeps anything between checks that
-/// decides a later check's result (look_ahead: the last check's state) provides both
+/// The state protocol of checkpoints and bit-exact restarts (docs/CHECKPOINT.md), and the optional state
+/// requirement of the adaptivity policies (estimators, markers). Every part of a checkpoint saves and loads
+/// its own state with these two members: the policies and the adaptive driver, the stepper
+/// (hht_index3, whose restore needs the problem: after load_state, hht_index3::restart_from_checkpoint),
+/// the simulation (simulation::restart_from_checkpoint then sets the state) and the programs' monitors. A
+/// checkpoint is the sequence of its parts' states, each written by its owner. A policy that keeps
+/// anything between checks that decides a later check's result (look_ahead: the last check's state)
+/// provides both
 ///
 ///     void save_state(aancf::state_writer& out) const;   // everything that decides its future
 ///     void load_state(aancf::state_reader& in);          // the same, read back; throws state_stream_error
@@ -19,6 +24,7 @@
 ///         void load_state(aancf::state_reader& in) { last_t_ = in.read_double("my_estimator last_t"); }
 ///         double last_t_ = 0;
 ///     };
+#include <string>
 #include <type_traits>
 #include <utility>
 
@@ -75,6 +81,26 @@ template <class P>
 void load_policy_state(P& policy, state_reader& in) {
     check_policy_state<P>();
     if constexpr (has_policy_state_v<P>) policy.load_state(in);
+}
+
+/// The state of a component that has one, as a stream of its own (a checkpoint holds some parts so,
+/// framed as a string).
+template <class C>
+std::string state_bytes(const C& component) {
+    static_assert(has_policy_state_v<C>, "aancf: state_bytes needs save_state(state_writer&) and load_state");
+    state_writer out;
+    component.save_state(out);
+    return out.bytes();
+}
+
+/// Loads what state_bytes() gave; `what` names the stream in messages. Throws state_stream_error if the bytes
+/// are truncated or some are left over.
+template <class C>
+void load_state_bytes(C& component, const std::string& bytes, std::string what) {
+    static_assert(has_policy_state_v<C>, "aancf: load_state_bytes needs save_state and load_state(state_reader&)");
+    state_reader in(bytes, std::move(what));
+    component.load_state(in);
+    in.expect_end();
 }
 
 }  // namespace aancf

@@ -72,8 +72,42 @@ public:
     /// The HHT history and predictor data (hht_history).
     const hht_history& history() const { return history_; }
 
-    /// What a checkpoint saves of the stepper (hht_stepper_state).
-    hht_stepper_state saved_state() const {
+    /// The stepper's checkpoint, in the state protocol of aancf/adaptivity/policy_state.hpp: save_state() writes
+    /// everything that decides its later steps (hht_stepper_state, in the order of docs/CHECKPOINT.md);
+    /// load_state() reads it back and keeps it; restart_from_checkpoint(problem, state) then binds the stepper
+    /// to the restored problem and state with it. Restoring needs the problem (its patterns and symbolic
+    /// analysis, the kept factorisation refactorised), so it is that separate step after load_state():
+    ///
+    ///     stepper.save_state(out);                               // at the checkpoint
+    ///     stepper.load_state(in);                                // at the restart: reads and keeps
+    ///     stepper.restart_from_checkpoint(problem, sim.state()); // then bit for bit as if it had not stopped
+    void save_state(state_writer& out) const { checkpoint_state().save_state(out); }
+    /// Reads what save_state() wrote (throws state_stream_error) and keeps it for restart_from_checkpoint().
+    void load_state(state_reader& in) {
+        hht_stepper_state loaded;
+        loaded.load_state(in);
+        loaded_ = std::move(loaded);
+        have_loaded_ = true;
+    }
+
+    /// Binds the stepper to `problem` with `state` (whose q_dd and lambda are kept, not recomputed) and the
+    /// stepper state load_state() read: the patterns and symbolic analysis of the problem's topology, and the
+    /// kept factorisation refactorised from its saved values. Throws std::logic_error if nothing was loaded,
+    /// std::invalid_argument if a size does not fit the problem, step_failure if the saved matrix does not
+    /// factorise.
+    template <class Problem>
+    void restart_from_checkpoint(const Problem& problem, const dynamic_state<double>& state) {
+        if (!have_loaded_)
+            throw std::logic_error("hht_index3::restart_from_checkpoint: no state was loaded (load_state)");
+        restore(problem, state, loaded_);
+        loaded_ = hht_stepper_state();
+        have_loaded_ = false;
+    }
+    double gamma() const { return gamma_; }
+    double beta() const { return beta_; }
+
+private:
+    hht_stepper_state checkpoint_state() const {
         hht_stepper_state s;
         s.history = history_;
         s.counters = counters_;
@@ -88,10 +122,6 @@ public:
         return s;
     }
 
-    /// Binds the stepper to `problem` with `state` (whose q_dd and lambda are kept, not recomputed) and the
-    /// saved stepper state: the patterns and symbolic analysis of the problem's topology, and the kept
-    /// factorisation refactorised from its saved values. Throws std::invalid_argument if a size does not
-    /// fit the problem, step_failure if the saved matrix does not factorise.
     template <class Problem>
     void restore(const Problem& problem, const dynamic_state<double>& state, const hht_stepper_state& saved) {
         check_dae_problem<Problem>();
@@ -144,8 +174,8 @@ public:
         }
         counters_ = saved.counters;
     }
-    double gamma() const { return gamma_; }
-    double beta() const { return beta_; }
+
+public:
 
     /// Builds the patterns and symbolic analysis for the problem's topology, and makes the state
     /// consistent: q_dd and lambda from [M Phi_q^T; Phi_q 0][q_dd; lambda] = [Q; gamma] (THEORY.md
@@ -540,6 +570,8 @@ private:
     vector factorized_constraints_;  ///< constraint_jacobian_'s values at the last factorisation
     vector forces_, phi_, gamma_rhs_, q_, q_dot_, q_ddot_, lambda_, base_q_, base_q_dot_, residual_,
         constraint_residual_, mass_acceleration_, delta_q_ddot_, delta_lambda_, residual_scale_;
+    hht_stepper_state loaded_;  ///< what load_state() read, until restart_from_checkpoint()
+    bool have_loaded_ = false;
 };
 
 }  // namespace aancf

@@ -9,7 +9,10 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
+
+#include "aancf/io/state_stream.hpp"
 
 namespace aancf {
 
@@ -125,7 +128,8 @@ struct hht_counters {
 };
 
 /// Everything the stepper carries between steps that decides a later step's floating-point result, for a
-/// checkpoint and a bit-exact restart (hht_index3::saved_state() and restore()): the history and
+/// checkpoint and a bit-exact restart (hht_index3::save_state(), load_state() and restart_from_checkpoint()):
+/// the history and
 /// predictor, the counters, the damping power of the last step, and the kept factorisation of a modified
 /// Newton iteration as the values of the iteration matrix and of the constraint Jacobian it was made from
 /// (in the problem's patterns), the step it was made for and its residual scaling. A restore refactorises
@@ -140,6 +144,62 @@ struct hht_stepper_state {
     Eigen::VectorXd factorized_matrix;       ///< the iteration matrix's values (empty if none is kept)
     Eigen::VectorXd factorized_constraints;  ///< the constraint Jacobian's values it was factorised with
     Eigen::VectorXd residual_scale;          ///< w beta h^2 / |A_ii| [m/N], w the weights of hht_options::correction
+
+    /// Writes the fields in the order of docs/CHECKPOINT.md (HHT history, predictor, Newton contraction,
+    /// counters, damping power, kept factorisation, older HHT history).
+    void save_state(state_writer& out) const {
+        const auto& h = history;
+        out.write_vector(h.force_history);
+        out.write_vector(h.previous_q_ddot);
+        out.write_vector(h.previous_lambda);
+        out.write_double(h.previous_step);
+        out.write_size(h.predictor.size());
+        for (auto p : h.predictor) out.write_u32(static_cast<std::uint32_t>(p));
+        out.write_double(h.newton_contraction);
+        const auto& c = counters;
+        for (std::size_t v : {c.steps, c.rejected_steps, c.newton_iterations, c.factorizations, c.symbolic_analyses,
+                              c.force_evaluations, c.jacobian_evaluations})
+            out.write_size(v);
+        out.write_double(damping_power);
+        out.write_bool(factorization_valid);
+        out.write_double(factorized_step);
+        out.write_vector(factorized_matrix);
+        out.write_vector(factorized_constraints);
+        out.write_vector(residual_scale);
+        out.write_vector(h.older_q_ddot);
+        out.write_double(h.older_step);
+        for (double w : h.fitted_weights) out.write_double(w);
+    }
+    /// Reads what save_state() wrote; throws state_stream_error for a truncated stream or an unknown predictor.
+    /// Whether the sizes fit a problem is checked when a stepper restarts from it.
+    void load_state(state_reader& in) {
+        auto& h = history;
+        h.force_history = in.read_vector("stepper force_history");
+        h.previous_q_ddot = in.read_vector("stepper previous_q_ddot");
+        h.previous_lambda = in.read_vector("stepper previous_lambda");
+        h.previous_step = in.read_double("stepper previous_step");
+        h.predictor.resize(in.read_count("stepper predictor", 4));
+        for (auto& p : h.predictor) {
+            const std::uint32_t v = in.read_u32("stepper predictor");
+            if (v > static_cast<std::uint32_t>(acceleration_predictor::fitted))
+                in.fail("stepper predictor " + std::to_string(v) + " is not a predictor");
+            p = static_cast<acceleration_predictor>(v);
+        }
+        h.newton_contraction = in.read_double("stepper newton_contraction");
+        auto& c = counters;
+        for (std::size_t* v : {&c.steps, &c.rejected_steps, &c.newton_iterations, &c.factorizations,
+                               &c.symbolic_analyses, &c.force_evaluations, &c.jacobian_evaluations})
+            *v = in.read_size("stepper counters");
+        damping_power = in.read_double("stepper damping_power");
+        factorization_valid = in.read_bool("stepper factorization_valid");
+        factorized_step = in.read_double("stepper factorized_step");
+        factorized_matrix = in.read_vector("stepper factorized_matrix");
+        factorized_constraints = in.read_vector("stepper factorized_constraints");
+        residual_scale = in.read_vector("stepper residual_scale");
+        h.older_q_ddot = in.read_vector("stepper older_q_ddot");
+        h.older_step = in.read_double("stepper older_step");
+        for (double& w : h.fitted_weights) w = in.read_double("stepper fitted_weights");
+    }
 };
 
 }  // namespace aancf

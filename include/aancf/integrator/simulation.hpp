@@ -22,6 +22,7 @@
 #include <utility>
 
 #include "aancf/integrator/dae_problem.hpp"
+#include "aancf/io/state_stream.hpp"
 #include "aancf/validation.hpp"
 
 namespace aancf {
@@ -45,6 +46,22 @@ struct simulation_state {
     double power = 0;       ///< [W]
     double last_time = 0;   ///< [s]
     run_position position;
+
+    /// The 5 doubles in the order of docs/CHECKPOINT.md ("simulation").
+    void save_state(state_writer& out) const {
+        out.write_double(dissipated);
+        out.write_double(power);
+        out.write_double(last_time);
+        out.write_double(position.start);
+        out.write_double(position.steps);
+    }
+    void load_state(state_reader& in) {
+        dissipated = in.read_double("dissipated energy");
+        power = in.read_double("damping power");
+        last_time = in.read_double("last time");
+        position.start = in.read_double("run position start");
+        position.steps = in.read_double("run position steps");
+    }
 };
 
 namespace detail {
@@ -82,23 +99,35 @@ public:
     /// Where the run_to() in progress (or the last one) is.
     const run_position& position() const { return position_; }
 
-    /// What a checkpoint saves of the simulation (the stepper's part is its own, e.g. hht_stepper_state).
-    simulation_state saved_state() const { return {dissipated_, power_, last_time_, position_}; }
-    /// Sets the state and the simulation's own part from a checkpoint; the stepper is restored separately
-    /// (hht_index3::restore) on the restored problem. Throws std::invalid_argument for non-finite values.
-    void restore(dynamic_state<double> state, const simulation_state& saved) {
-        require_parameter(std::isfinite(state.t), "simulation::restore", "t", "finite", state.t, "s");
+    /// The simulation's own part of a checkpoint, in the state protocol of aancf/adaptivity/policy_state.hpp:
+    /// the dissipated energy, the damping power and time of the last step and the run position
+    /// (simulation_state). The stepper's part is the stepper's own (hht_index3::save_state), and the state
+    /// (t, q, q_dot, q_dd, lambda) is set by restart_from_checkpoint() after load_state(), on the restored
+    /// problem; then the stepper restarts from its own checkpoint (hht_index3::restart_from_checkpoint).
+    void save_state(state_writer& out) const {
+        simulation_state{dissipated_, power_, last_time_, position_}.save_state(out);
+    }
+    /// Reads what save_state() wrote; throws state_stream_error if it is truncated, std::invalid_argument for
+    /// non-finite values or a run position that is not a step count.
+    void load_state(state_reader& in) {
+        simulation_state saved;
+        saved.load_state(in);
         require_parameter(
             std::isfinite(saved.dissipated) && std::isfinite(saved.power) && std::isfinite(saved.last_time),
-            "simulation::restore", "dissipated energy, power and time", "finite", saved.dissipated);
+            "simulation::load_state", "dissipated energy, power and time", "finite", saved.dissipated);
         require_parameter(std::isfinite(saved.position.start) && saved.position.steps >= 0 &&
                               saved.position.steps == std::floor(saved.position.steps) && saved.position.steps < 1e15,
-                          "simulation::restore", "position.steps", "a whole number >= 0", saved.position.steps);
-        state_ = std::move(state);
+                          "simulation::load_state", "position.steps", "a whole number >= 0", saved.position.steps);
         dissipated_ = saved.dissipated;
         power_ = saved.power;
         last_time_ = saved.last_time;
         position_ = saved.position;
+    }
+    /// Sets the state of a checkpoint (after load_state()); the stepper is restarted separately on the restored
+    /// problem. Throws std::invalid_argument for a non-finite time.
+    void restart_from_checkpoint(dynamic_state<double> state) {
+        require_parameter(std::isfinite(state.t), "simulation::restart_from_checkpoint", "t", "finite", state.t, "s");
+        state_ = std::move(state);
     }
 
     energy_sample energies() const {

@@ -7,8 +7,10 @@
 /// length can need, and throws state_stream_error naming what it was reading: a truncated or corrupt
 /// stream is refused, never read past its end, and never makes a huge allocation.
 ///
-/// Stateful adaptivity policies write their state through it (the optional save_state / load_state
-/// requirement, adaptivity/policy_state.hpp).
+/// Every part of a checkpoint writes its own state through it, by the one state protocol of
+/// adaptivity/policy_state.hpp (`save_state(state_writer&) const` / `load_state(state_reader&)`): the
+/// stateful adaptivity policies and the adaptive driver, the stepper (hht_index3), the simulation and the
+/// programs' monitors.
 ///
 ///     aancf::state_writer out;
 ///     out.write_double(t);  out.write_vector(q);  out.write_size(ids.size());
@@ -59,6 +61,8 @@ public:
         write_size(v.size());
         for (double x : v) write_double(x);
     }
+    /// Appends the bytes of another writer as they are (unframed: their reader must know where they end).
+    void write_bytes(const std::string& bytes) { bytes_.append(bytes); }
     /// The bytes written so far.
     const std::string& bytes() const { return bytes_; }
 
@@ -133,6 +137,8 @@ public:
     }
 
     std::size_t remaining() const { return size_ - position_; }
+    /// The bytes read so far.
+    std::size_t position() const { return position_; }
     /// Throws unless every byte was read.
     void expect_end() const {
         if (position_ != size_) fail(std::to_string(size_ - position_) + " bytes are left over after the last value");
