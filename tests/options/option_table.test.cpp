@@ -165,7 +165,7 @@ TEST_CASE("docs/PARAMETERS.md lists every option of the tables with the table's 
     INFO("not in docs/PARAMETERS.md as the tables declare them:\n" << lines);
     CHECK(missing.empty());
     CHECK(aancf_program::mesh_options::table().entries().size() == 28);
-    CHECK(aancf_program::program_option_table().entries().size() == 32);
+    CHECK(aancf_program::program_option_table().entries().size() == 33);  // with --quiet
 }
 
 TEST_CASE("The mesh options' messages: the command line's names, a scenario's keys", "[options]") {
