@@ -176,7 +176,6 @@ private:
     }
 
 public:
-
     /// Builds the patterns and symbolic analysis for the problem's topology, and makes the state
     /// consistent: q_dd and lambda from [M Phi_q^T; Phi_q 0][q_dd; lambda] = [Q; gamma] (THEORY.md
     /// section 3). Call it at the start. A problem that offers check_model(t, q) (cable_problem does) is
