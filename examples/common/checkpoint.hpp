@@ -128,6 +128,8 @@ inline std::string encode_checkpoint(const run_checkpoint& c) {
     return out.bytes();
 }
 
+inline void check_consistency(const run_checkpoint& c, const aancf::simulation_state& simulation);
+
 /// Decodes a payload and checks that its parts fit together (sizes, finite values, a valid mesh); throws
 /// aancf::state_stream_error or checkpoint_error. It does not check it against a problem: restoring does.
 inline run_checkpoint decode_checkpoint(const std::string& payload) {
@@ -177,8 +179,13 @@ inline run_checkpoint decode_checkpoint(const std::string& payload) {
     c.health = in.read_string("health");
     c.mesh_hook = in.read_string("mesh hook");
     in.expect_end();
+    check_consistency(c, simulation);
+    return c;
+}
 
-    // the parts fit together
+/// That a decoded checkpoint's parts fit together (a valid mesh, a state of its size, finite times and energies,
+/// plain output file names); throws checkpoint_error naming what does not.
+inline void check_consistency(const run_checkpoint& c, const aancf::simulation_state& simulation) {
     const auto fail = [](const std::string& what) { throw checkpoint_error("inconsistent checkpoint: " + what); };
     try {
         (void)aancf::line_mesh<double>::restore(c.nodes, static_cast<std::size_t>(c.next_node_id),
@@ -210,7 +217,6 @@ inline run_checkpoint decode_checkpoint(const std::string& payload) {
             fail("an output file name is not a plain file name");
     // (a checkpoint without command lines, as aancf-run wrote at a signal before it stopped writing them, is
     // refused by the restart: as another program's, or for the missing command line)
-    return c;
 }
 
 /// The CRC-32 (zlib) of `bytes`.
