@@ -17,7 +17,6 @@
 #include <array>
 #include <cmath>
 #include <functional>
-#include <iostream>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -198,9 +197,8 @@ TEST_CASE("a very stiff pinned cable swings like a rigid bar pendulum", "[integr
     REQUIRE(rightwards.size() == 1);
     const double period = leftwards[1] - leftwards[0];
     const double half_period = rightwards[0] - leftwards[0];
-    std::cout << "[stiff pendulum] period " << period << " s, exact " << exact << " s, error "
-              << 100 * (period / exact - 1) << " %; half period error " << 100 * (2 * half_period / exact - 1)
-              << " %\n";
+    INFO("[stiff pendulum] period " << period << " s, exact " << exact << " s, error " << 100 * (period / exact - 1)
+                                    << " %; half period error " << 100 * (2 * half_period / exact - 1) << " %");
     CHECK(period == Approx(exact).epsilon(1e-3));
     CHECK(2 * half_period == Approx(exact).epsilon(1e-3));
     // The first passage through the bottom is at T/4 (the swing starts at rest at 90 degrees).
@@ -227,8 +225,7 @@ TEST_CASE("HHT-I3 converges with second order in the time step", "[integrator][o
         tips.push_back(tip_position(cable, state));
     }
     const double e1 = (tips[0] - tips[1]).norm(), e2 = (tips[1] - tips[2]).norm(), e3 = (tips[2] - tips[3]).norm();
-    std::cout << "[order] e1 " << e1 << " m, e2 " << e2 << " m, e3 " << e3 << " m; ratios " << e1 / e2 << ", "
-              << e2 / e3 << '\n';
+    INFO("[order] e1 " << e1 << " m, e2 " << e2 << " m, e3 " << e3 << " m; ratios " << e1 / e2 << ", " << e2 / e3);
     // The smallest difference must stand far above what the Newton stopping test leaves (the increment
     // test, at most 1e-10 m per step by the options' defaults, and far less with full Newton's quadratic
     // convergence; even 1e-10 m at each of the 400 steps of h/8, accumulating randomly, is 2e-9 m), or the
@@ -263,8 +260,8 @@ TEST_CASE("clamped and pinned supports hold at every step", "[integrator][constr
         ++steps;
         return false;
     });
-    std::cout << "[supports] " << support << ' ' << elements << " elements: max |Phi| " << worst_phi << ", max |r(0)| "
-              << worst_root << ", max |r_x,y(0)| " << worst_slope << '\n';
+    INFO("[supports] " << support << ' ' << elements << " elements: max |Phi| " << worst_phi << ", max |r(0)| "
+                       << worst_root << ", max |r_x,y(0)| " << worst_slope);
     REQUIRE(steps == 1200);
     CHECK(worst_phi <= 1e-10);
     CHECK(worst_root <= 1e-10);  // the position rows, read off q directly rather than through Phi
@@ -300,8 +297,9 @@ TEST_CASE("the energy balance holds with and without Kelvin-Voigt damping", "[in
         return false;
     });
     const auto e = sim.energies();
-    std::cout << "[energy] C = " << damping << ": max |E - E0| " << drift << " J = " << drift / peak_kinetic
-              << " of the peak kinetic energy " << peak_kinetic << " J; dissipated " << e.dissipated << " J\n";
+    INFO("[energy] C = " << damping << ": max |E - E0| " << drift << " J = " << drift / peak_kinetic
+                         << " of the peak kinetic energy " << peak_kinetic << " J; dissipated " << e.dissipated
+                         << " J");
     REQUIRE(sim.state().t == Approx(1.0).margin(1e-12));
     // The cable fell and swung: the peak kinetic energy is of the order of m g L / 2 ~ 27 J.
     REQUIRE(peak_kinetic > 1.0);
@@ -361,8 +359,8 @@ TEST_CASE("a cantilever vibrates at the Euler-Bernoulli first natural frequency"
     REQUIRE(up.size() == 3);
     // the mean period over the three (down) and two (up) whole periods spanned
     const double measured = ((down.back() - down.front()) + (up.back() - up.front())) / 5;
-    std::cout << "[cantilever] period " << measured << " s, Euler-Bernoulli " << period << " s, error "
-              << 100 * (measured / period - 1) << " %\n";
+    INFO("[cantilever] period " << measured << " s, Euler-Bernoulli " << period << " s, error "
+                                << 100 * (measured / period - 1) << " %");
     CHECK(measured == Approx(period).epsilon(5e-3));
     // alpha = 0 keeps the amplitude: the last peak is within 1 % of the first (a check that the run is
     // the free vibration intended, not a decaying or drifting one).
@@ -406,8 +404,7 @@ TEST_CASE("every linear-solver policy gives the same trajectory", "[integrator][
     REQUIRE(reference(reference.size() - 1) < -0.1);
     for (const auto& [name, positions] : others) {
         const double difference = max_abs(positions - reference);
-        std::cout << "[solvers] " << name << " vs cholmod_schur_solver: max node position difference " << difference
-                  << " m\n";
+        INFO("[solvers] " << name << " vs cholmod_schur_solver: max node position difference " << difference << " m");
         CAPTURE(name, difference);
         CHECK(difference <= 1e-9);
     }
@@ -506,7 +503,7 @@ TEST_CASE("a step that cannot converge is rejected and leaves the state unchange
 
     SECTION("try_step") {
         const aancf::step_result result = stepper.try_step(cable, state, 2.5e-4);
-        std::cout << "[rejected step] " << result.reason << "; correction " << result.increment << " m\n";
+        INFO("[rejected step] " << result.reason << "; correction " << result.increment << " m");
         CHECK_FALSE(result.converged);
         CHECK(result.iterations == 1);
         // the premise above: the correction was not at round-off (64 eps |q| ~ 4e-14 m here)
@@ -562,7 +559,7 @@ TEST_CASE("a diverging Newton iteration is abandoned after a few iterations", "[
         return result;
     };
     const aancf::step_result detected = first_step(2);
-    std::cout << "[diverging step] " << detected.reason << " after " << detected.iterations << " iterations\n";
+    INFO("[diverging step] " << detected.reason << " after " << detected.iterations << " iterations");
     CHECK_FALSE(detected.converged);
     CHECK_THAT(detected.reason, Catch::Contains("diverges"));
     CHECK(detected.iterations <= 5);
@@ -766,10 +763,10 @@ TEST_CASE("the run counters are consistent", "[integrator][counters]") {
     stepper.initialize(cable, state);
     integrate(stepper, cable, state, 0.1, 2.5e-4, [](const state_type&) {});
     const auto& c = stepper.counters();
-    std::cout << "[counters] " << (full ? "full" : "modified") << " Newton: steps " << c.steps << ", rejected "
-              << c.rejected_steps << ", iterations " << c.newton_iterations << ", factorizations " << c.factorizations
-              << ", symbolic " << c.symbolic_analyses << ", forces " << c.force_evaluations << ", jacobians "
-              << c.jacobian_evaluations << '\n';
+    INFO("[counters] " << (full ? "full" : "modified") << " Newton: steps " << c.steps << ", rejected "
+                       << c.rejected_steps << ", iterations " << c.newton_iterations << ", factorizations "
+                       << c.factorizations << ", symbolic " << c.symbolic_analyses << ", forces " << c.force_evaluations
+                       << ", jacobians " << c.jacobian_evaluations);
     CHECK(c.steps == 400);
     CHECK(c.rejected_steps == 0);
     CHECK(c.symbolic_analyses == 1);        // one fixed mesh: one symbolic analysis, in initialize()
@@ -805,7 +802,7 @@ TEST_CASE("a prescribed node follows its path at every step", "[integrator][cons
         worst = std::max(worst, (s.q.segment<2>(0) - path(s.t)).lpNorm<Eigen::Infinity>());
         farthest = std::max(farthest, s.q.segment<2>(0).norm());
     });
-    std::cout << "[prescribed] max |r_0 - r(t)| " << worst << " m over a path reaching " << farthest << " m\n";
+    INFO("[prescribed] max |r_0 - r(t)| " << worst << " m over a path reaching " << farthest << " m");
     CHECK(worst <= 1e-10);
     CHECK(farthest > 0.1);  // the node did travel: 2 a |(1, 1/2)| = 0.11 m at w t = pi
 }
@@ -835,9 +832,9 @@ TEST_CASE("a tip mass adds the beam-theory deflection of a cantilever", "[integr
     double speed_without = 0, speed_with = 0;
     const double without = static_tip(false, speed_without), with = static_tip(true, speed_with);
     const double delta_q = weight * L * L * L * L / (8 * EI), delta_p = m * g * L * L * L / (3 * EI);
-    std::cout << "[tip mass] deflection " << without << " m (beam theory " << delta_q << "), with mass " << with
-              << " m (beam theory " << delta_q + delta_p << "); final speeds " << speed_without << ", " << speed_with
-              << " m/s\n";
+    INFO("[tip mass] deflection " << without << " m (beam theory " << delta_q << "), with mass " << with
+                                  << " m (beam theory " << delta_q + delta_p << "); final speeds " << speed_without
+                                  << ", " << speed_with << " m/s");
     // at rest: the transient is gone (a speed of 1e-6 m/s is ~1e-5 of the peak, below the 5e-4 tested)
     CHECK(speed_without < 1e-6);
     CHECK(speed_with < 1e-6);
@@ -862,7 +859,7 @@ TEST_CASE("a tip point force gives the beam-theory deflection of a cantilever", 
     stepper.initialize(beam, state);
     integrate(stepper, beam, state, 1.2, 1e-3, [](const state_type&) {});
     const double delta = P * L * L * L / (3 * properties.bending_stiffness());
-    std::cout << "[tip force] deflection " << -tip_position(beam, state)(1) << " m (beam theory " << delta << ")\n";
+    INFO("[tip force] deflection " << -tip_position(beam, state)(1) << " m (beam theory " << delta << ")");
     CHECK(max_abs(state.q_dot) < 1e-6);
     CHECK(-tip_position(beam, state)(1) == Approx(delta).epsilon(5e-4));
     CHECK(std::abs(tip_position(beam, state)(0) - L) < 1e-4);

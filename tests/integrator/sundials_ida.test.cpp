@@ -14,9 +14,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
-#include <iostream>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -50,10 +48,6 @@ vec2 tip(const problem_type& cable, const Eigen::VectorXd& q) {
     return q.segment<2>(4 * static_cast<Eigen::Index>(cable.mesh().node_count() - 1));
 }
 double max_abs(const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // HHT-I3 with full Newton and tolerances 10x below the defaults: the Newton error (<= 1e-13 m per step,
 // and far less with full Newton's quadratic convergence, over at most 4000 steps) stays orders below the
@@ -121,7 +115,6 @@ TEST_CASE("HHT-I3 converges with second order to the IDA reference", "[sundials]
     // against IDA; for a second-order method integrating the same equations, |x_h - x_ref| falls by 4 per
     // halving (only if the reference's own error is far below HHT's, checked first).
     const problem_type cable = benchmark_cable(6);
-    const auto start = std::chrono::steady_clock::now();
 
     // The reference: IDA at rtol 1e-12, atol 1e-14. Its error is below the difference to a run at the
     // default tolerances (rtol 1e-10, 100x looser), which must be below 2 % of HHT's smallest error, so
@@ -132,10 +125,6 @@ TEST_CASE("HHT-I3 converges with second order to the IDA reference", "[sundials]
     aancf::ida_statistics tight_stats, default_stats;
     const auto reference = ida_run(cable, tight, tight_stats);
     const auto loose = ida_run(cable, {}, default_stats);
-    std::cout << "[cross-check] IDA rtol 1e-12: " << tight_stats.steps << " steps, " << tight_stats.residual_evaluations
-              << " + " << tight_stats.jacobian_residual_evaluations << " residuals (solve + Jacobian), "
-              << tight_stats.jacobian_evaluations << " Jacobians; rtol 1e-10: " << default_stats.steps << " steps; "
-              << seconds_since(start) << " s\n";
 
     const std::array<double, 3> steps{1e-3, 5e-4, 2.5e-4};
     // Tip error bounds at h = 2.5e-4 s, per output time: twice the largest of the two alphas measured
@@ -148,9 +137,8 @@ TEST_CASE("HHT-I3 converges with second order to the IDA reference", "[sundials]
     std::array<double, 3> reference_error{};
     for (std::size_t i = 0; i < output_times.size(); ++i) {
         reference_error[i] = (tip(cable, reference[i].q) - tip(cable, loose[i].q)).norm();
-        std::cout << "[cross-check] t = " << output_times[i] << " s: reference tip "
-                  << tip(cable, reference[i].q).transpose() << " m, IDA rtol 1e-10 vs 1e-12 " << reference_error[i]
-                  << " m\n";
+        INFO("[cross-check] t = " << output_times[i] << " s: reference tip " << tip(cable, reference[i].q).transpose()
+                                  << " m, IDA rtol 1e-10 vs 1e-12 " << reference_error[i] << " m");
     }
 
     for (const double alpha : {-0.1, 0.0}) {
@@ -168,11 +156,12 @@ TEST_CASE("HHT-I3 converges with second order to the IDA reference", "[sundials]
             const auto& l = lambda_error[i];
             const auto& a = acceleration_error[i];
             CAPTURE(alpha, output_times[i]);
-            std::cout << "[cross-check] alpha " << alpha << ", t = " << output_times[i] << " s: tip error " << e[0]
-                      << ", " << e[1] << ", " << e[2] << " m (ratios " << e[0] / e[1] << ", " << e[1] / e[2]
-                      << "); lambda " << l[0] / l[1] << ", " << l[1] / l[2] << " (error " << l[2] << " N of "
-                      << max_abs(reference[i].lambda) << "); q_dd " << a[0] / a[1] << ", " << a[1] / a[2] << " (error "
-                      << a[2] << " of " << max_abs(reference[i].q_ddot) << ")\n";
+            INFO("[cross-check] alpha " << alpha << ", t = " << output_times[i] << " s: tip error " << e[0] << ", "
+                                        << e[1] << ", " << e[2] << " m (ratios " << e[0] / e[1] << ", " << e[1] / e[2]
+                                        << "); lambda " << l[0] / l[1] << ", " << l[1] / l[2] << " (error " << l[2]
+                                        << " N of " << max_abs(reference[i].lambda) << "); q_dd " << a[0] / a[1] << ", "
+                                        << a[1] / a[2] << " (error " << a[2] << " of " << max_abs(reference[i].q_ddot)
+                                        << ")");
             REQUIRE(reference_error[i] < 0.02 * e[2]);
             // Second order in the positions: 4 per halving; [3, 5] leaves room for the O(h^3) term.
             CHECK(e[0] / e[1] > 3);
@@ -195,7 +184,6 @@ TEST_CASE("HHT-I3 converges with second order to the IDA reference", "[sundials]
             }
         }
     }
-    std::cout << "[cross-check] " << seconds_since(start) << " s in all\n";
 }
 
 TEST_CASE("the IDA reference conserves energy without damping and its supports do not drift", "[sundials][energy]") {
@@ -219,10 +207,11 @@ TEST_CASE("the IDA reference conserves energy without damping and its supports d
         worst_phi = std::max(worst_phi, ida.constraint_violation());
     }
     const auto stats = ida.statistics();
-    std::cout << "[energy] C = 0: max |E - E0| " << drift << " J = " << drift / scale << " of max |V| " << scale
-              << " J; max |Phi| " << worst_phi << " m; " << stats.steps << " steps, " << stats.residual_evaluations
-              << " + " << stats.jacobian_residual_evaluations << " residuals, order " << stats.last_order
-              << ", last step " << stats.last_step << " s\n";
+    INFO("[energy] C = 0: max |E - E0| " << drift << " J = " << drift / scale << " of max |V| " << scale
+                                         << " J; max |Phi| " << worst_phi << " m; " << stats.steps << " steps, "
+                                         << stats.residual_evaluations << " + " << stats.jacobian_residual_evaluations
+                                         << " residuals, order " << stats.last_order << ", last step "
+                                         << stats.last_step << " s");
     // The cable fell (free fall is 0.2 m in 0.2 s), so there was energy to conserve.
     REQUIRE(scale > 1.0);
     REQUIRE(cable.kinetic_energy(v) > 1.0);
@@ -238,7 +227,7 @@ TEST_CASE("the IDA reference conserves energy without damping and its supports d
     reference_type ida_damped(damped, 0.0, horizontal(damped), at_rest(damped));
     ida_damped.integrate_to(0.2, q, v);
     const double loss = initial - mechanical_energy(damped);
-    std::cout << "[energy] C = 0.1 s: T + U + V lost " << loss << " J by 0.2 s\n";
+    INFO("[energy] C = 0.1 s: T + U + V lost " << loss << " J by 0.2 s");
     CHECK(loss > 1e4 * 1e-8 * scale);
 }
 
