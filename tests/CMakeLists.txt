@@ -431,8 +431,10 @@ add_test(NAME docs.theory_citations
   COMMAND ${CMAKE_COMMAND} "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/docs/check_theory_citations.cmake")
 
-# examples/minimal runs and prints what it says (tests/examples/check_minimal.cmake).
+# examples/minimal runs, prints what it says, and agrees with falling_cable on the same adaptive run
+# (tests/examples/check_minimal.cmake).
 if(TARGET minimal)
   add_test(NAME example.minimal
-    COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:minimal>" -P "${CMAKE_CURRENT_SOURCE_DIR}/examples/check_minimal.cmake")
+    COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:minimal>" "-DFALLING_CABLE=$<TARGET_FILE:falling_cable>"
+            "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_minimal" -P "${CMAKE_CURRENT_SOURCE_DIR}/examples/check_minimal.cmake")
 endif()
