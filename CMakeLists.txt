@@ -92,6 +92,15 @@ else()
   message(STATUS "aancf: Spectra not found, target aancf::spectra is not available")
 endif()
 
+# aancf::scenario = aancf + toml++ (include/aancf/scenario: the scenario files of aancf-run, read and made into a
+# problem)
+find_package(tomlplusplus 3 CONFIG QUIET)
+if(tomlplusplus_FOUND)
+  aancf_add_backend(scenario tomlplusplus::tomlplusplus)
+else()
+  message(STATUS "aancf: toml++ not found, target aancf::scenario is not available")
+endif()
+
 # --- Install and package config --------------------------------------------
 # Everything a consumer needs is in the component "aancf_development", so
 # that it can be installed without building any test, example or benchmark.
@@ -114,7 +123,7 @@ if(TARGET aancf_cholmod)
           ${_aancf_component})
 endif()
 # the other backends: aancf<Name>Targets.cmake each (aancfConfig.cmake includes those present)
-foreach(_backend IN ITEMS "sundials;Sundials" "kinsol;Kinsol" "spectra;Spectra")
+foreach(_backend IN ITEMS "sundials;Sundials" "kinsol;Kinsol" "spectra;Spectra" "scenario;Scenario")
   list(GET _backend 0 _name)
   list(GET _backend 1 _export)
   if(TARGET aancf_${_name})

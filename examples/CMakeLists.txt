@@ -30,18 +30,14 @@ target_link_libraries(falling_cable PRIVATE aancf_falling_cable_model aancf_prog
 add_executable(taut_pulse taut_pulse/taut_pulse.cpp)
 target_link_libraries(taut_pulse PRIVATE aancf_taut_pulse_model aancf_program_runs)
 
-# aancf-run: any planar or spatial cable problem from a TOML scenario file (run/, docs/SCENARIOS.md), read with toml++.
-find_package(tomlplusplus 3 CONFIG QUIET)
-if(NOT tomlplusplus_FOUND)
+# aancf-run: any planar or spatial cable problem from a TOML scenario file (docs/SCENARIOS.md), a thin program over
+# the library's scenario component aancf::scenario (include/aancf/scenario, with toml++).
+if(NOT TARGET aancf::scenario)
   message(FATAL_ERROR "aancf: aancf-run needs toml++ 3 (Debian: libtomlplusplus-dev; scripts/install-deps.sh installs "
                       "it), or configure with -DAANCF_BUILD_EXAMPLES=OFF")
 endif()
-# The scenario reader (run/scenario.hpp), compiled once for the program and its fuzz target.
-add_library(aancf_scenario STATIC run/scenario.cpp)
-target_include_directories(aancf_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/run)
-target_link_libraries(aancf_scenario PUBLIC aancf_program PRIVATE tomlplusplus::tomlplusplus)
 add_executable(aancf-run run/aancf_run.cpp)
-target_link_libraries(aancf-run PRIVATE aancf_scenario aancf_program_runs)
+target_link_libraries(aancf-run PRIVATE aancf::scenario aancf_program_runs)
 if(TARGET aancf::spectra)
   target_link_libraries(aancf-run PRIVATE aancf::spectra)
   target_compile_definitions(aancf-run PRIVATE AANCF_RUN_HAS_SPECTRA)

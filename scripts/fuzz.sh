@@ -20,7 +20,7 @@ case $target in
   program_options) options=(-max_len=512 -dict=tests/fuzz/program_options.dict); extra=() ;;
   checkpoint) options=(-max_len=32768); extra=() ;;  # the seeds are checkpoints of 6 to 16 elements (6-12 kB)
   scenario) options=(-max_len=4096 -dict=tests/fuzz/scenario.dict)
-            extra=(-I examples/run examples/run/scenario.cpp -DTOML_HEADER_ONLY=0 -DTOML_SHARED_LIB=1 -ltomlplusplus) ;;
+            extra=(-DTOML_HEADER_ONLY=0 -DTOML_SHARED_LIB=1 -ltomlplusplus) ;;
   *) echo "fuzz.sh: unknown target $target (program_options, checkpoint, scenario)" >&2; exit 2 ;;
 esac
 

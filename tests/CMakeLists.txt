@@ -337,10 +337,11 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
   endif()
 endif()
 
-# --- The option table (examples/common/option_table.hpp): a test-only entry on the command line, in a scenario,
+# --- The option table (include/aancf/options/option_table.hpp): a test-only entry on the command line, in a scenario,
 # in run.json and in docs/PARAMETERS.md; the doc lists every mesh option with the table's unit and range.
-if(AANCF_BUILD_EXAMPLES AND TARGET aancf_scenario)
-  aancf_add_test(NAME test_option_table SOURCES options/option_table.test.cpp LIBS aancf_scenario)
+if(AANCF_BUILD_EXAMPLES AND TARGET aancf::scenario)
+  aancf_add_test(NAME test_option_table SOURCES options/option_table.test.cpp
+                 LIBS aancf::scenario aancf_falling_cable_model aancf_taut_pulse_model)
   if(TARGET test_option_table)
     target_compile_definitions(test_option_table PRIVATE
       "AANCF_PARAMETERS_DOC=\"${PROJECT_SOURCE_DIR}/docs/PARAMETERS.md\"")
@@ -365,10 +366,9 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
       COMMAND fuzz_checkpoint_replay "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/checkpoint")
   endif()
   # the scenario files of aancf-run (fuzz/scenario.fuzz.cpp; corpus: the shipped scenarios and malformed ones)
-  find_package(tomlplusplus 3 CONFIG QUIET)
-  if(tomlplusplus_FOUND)  # examples/ defines aancf_scenario with it
+  if(TARGET aancf::scenario)
     aancf_add_optimised_executable(fuzz_scenario_replay
-      SOURCES fuzz/scenario.fuzz.cpp fuzz/fuzz_replay.cpp LIBS aancf_scenario WHAT test)
+      SOURCES fuzz/scenario.fuzz.cpp fuzz/fuzz_replay.cpp LIBS aancf::scenario WHAT test)
     add_test(NAME fuzz.scenario.replay
       COMMAND fuzz_scenario_replay "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/scenario")
   endif()

@@ -97,8 +97,6 @@ struct checkpoint_options {
 
 /// Hard bounds of the ranges in docs/PARAMETERS.md.
 constexpr double hard_max_steps = 1e12;  ///< so that dt / t_end >= 1e-12, far above round-off
-constexpr int max_curvature_samples = 10000;
-constexpr std::size_t max_probes = 10000;
 
 struct program_parameters;
 /// The options of program_parameters except the mesh's (mesh_options::table()), each declared once.

@@ -2,7 +2,8 @@
 /// @file falling_cable_model.hpp
 /// The paper's benchmark (THEORY.md section 5) as a program model (examples/common/program.hpp): a cable
 /// of 3 m, clamped (or pinned) at x = 0, released horizontally at rest under gravity. Its defaults are
-/// the paper's values and THEORY.md's assumptions (section 5.2); its own option is --support.
+/// the paper's values and THEORY.md's assumptions (section 5.2); its own options are --support and, in space,
+/// the initial velocity (its table below).
 ///
 /// The same model in space (a spatial Element) gives the spatial benchmarks of docs/SPATIAL.md section 4: S1, the
 /// paper's cable (at rest: it stays in its plane); S2, clamped, damped, v_z(s) = V (s/L)^2 with V = 2 m/s
@@ -21,6 +22,7 @@
 #include <aancf/model/constraints.hpp>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -38,32 +40,40 @@ struct falling_cable_model {
 
     void set_defaults(aancf_program::program_parameters& p) const { p.output.out = "out/falling_cable"; }
 
-    void add_options(CLI::App& app) {
-        app.add_option("--support", support, "condition at x = 0: clamped | pinned")->capture_default_str();
-        app.add_option("--initial-velocity-profile", initial_velocity_profile,
-                       "with --dim 3: v_z(s) = V (s/L)^2 (quadratic) or V s/L (linear)")
-            ->capture_default_str();
-        app.add_option("--initial-velocity", initial_velocity, "with --dim 3: V of the initial v_z(s) [m/s]")
-            ->capture_default_str();
+    /// Its options, each declared once (option_table.hpp): --help, the checks, run.json, docs/PARAMETERS.md.
+    static const aancf_program::option_table<falling_cable_model>& table() {
+        static const aancf_program::option_table<falling_cable_model> options = [] {
+            using m = falling_cable_model;
+            aancf_program::option_table<m> t;
+            t.add("support", "support", &m::support, "-", "condition at x = 0: clamped | pinned")
+                .one_of({"clamped", "pinned"});
+            t.add("initial-velocity-profile", "initial_velocity_profile", &m::initial_velocity_profile, "-",
+                  "with --dim 3: v_z(s) = V (s/L)^2 (quadratic) or V s/L (linear)")
+                .one_of({"quadratic", "linear"});
+            const double inf = std::numeric_limits<double>::infinity();
+            t.add("initial-velocity", "initial_velocity", &m::initial_velocity, "m/s",
+                  "with --dim 3: V of the initial v_z(s) [m/s]")
+                .range(-inf, inf, false, false, true, "finite")
+                .documented_range("finite; 0 in the plane");
+            return t;
+        }();
+        return options;
     }
 
+    void add_options(CLI::App& app) { table().add_to(app, *this); }
+
     void validate(const aancf_program::program_parameters& p) const {
-        if (support != "clamped" && support != "pinned")
-            aancf_program::reject_option("support", "clamped or pinned", support);
-        if (initial_velocity_profile != "quadratic" && initial_velocity_profile != "linear")
-            aancf_program::reject_option("initial-velocity-profile", "quadratic or linear", initial_velocity_profile);
-        if (!std::isfinite(initial_velocity))
-            aancf_program::reject_option("initial-velocity", "finite", aancf_program::format_number(initial_velocity));
+        table().validate(*this);
         if (p.cable.dim == 2 && initial_velocity != 0)
             aancf_program::reject_option("initial-velocity", "0 in the plane (the velocity is along z: give --dim 3)",
                                          aancf_program::format_number(initial_velocity));
     }
 
     void to_json(nlohmann::json& parameters) const {
-        parameters["support"] = support;
-        if (parameters.value("dim", 2) == 3) {  // the planar run.json stays as it was
-            parameters["initial_velocity_profile"] = initial_velocity_profile;
-            parameters["initial_velocity"] = initial_velocity;
+        table().to_json(*this, parameters);
+        if (parameters.value("dim", 2) != 3) {  // the planar run.json stays as it was: the support only
+            parameters.erase("initial_velocity_profile");
+            parameters.erase("initial_velocity");
         }
     }
 

@@ -18,6 +18,8 @@
 #include <aancf/analysis/adaptive_static.hpp>
 #include <aancf/analysis/modal.hpp>
 #include <aancf/analysis/static_solver.hpp>
+#include <aancf/scenario/read_scenario.hpp>
+#include <aancf/scenario/scenario_problem.hpp>
 #include <aancf/version.hpp>
 #ifdef AANCF_RUN_HAS_SPECTRA
 #include <aancf/analysis/modal_spectra.hpp>
@@ -42,8 +44,9 @@
 #include "run_folder.hpp"
 #include "run_loop.hpp"
 #include "run_signals.hpp"
-#include "scenario.hpp"
-#include "scenario_problem.hpp"
+
+/// The scenario component of the library, which this program runs.
+namespace aancf_run = aancf::scenarios;
 
 namespace {
 
@@ -521,14 +524,7 @@ int run(int argc, char** argv) {
     scenario s;
     aancf_program::program_parameters p;
     try {
-        std::error_code error;
-        if (std::filesystem::is_directory(file, error))
-            throw aancf_program::usage_error(file + ": is a directory, not a scenario file");
-        std::ifstream in(file, std::ios::binary);
-        if (!in) throw aancf_program::usage_error(file + ": cannot be read");
-        std::stringstream text;
-        text << in.rdbuf();
-        s = aancf_run::read_scenario(text.str(), file);
+        s = aancf_run::read_scenario_file(file);
         p = program_parameters_of(s, out, overwrite);
         p.output.quiet = quiet;  // the shared progress display (run_progress.hpp) of the dynamic analysis
         try {

@@ -23,6 +23,7 @@
 #include <aancf/model/constraints.hpp>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "program_options.hpp"
@@ -48,28 +49,29 @@ struct taut_pulse_model {
         p.output.out = "out/taut_pulse";
     }
 
-    void add_options(CLI::App& app) {
-        app.add_option("--prestretch", prestretch, "initial uniform axial strain eps0 [-]")->capture_default_str();
-        app.add_option("--pulse-amplitude", pulse_amplitude, "largest lateral displacement of the left end [m]")
-            ->capture_default_str();
-        app.add_option("--pulse-duration", pulse_duration, "duration of the left end's sin^2 motion [s]")
-            ->capture_default_str();
+    /// Its options, each declared once (option_table.hpp): --help, the checks, run.json, docs/PARAMETERS.md.
+    static const aancf_program::option_table<taut_pulse_model>& table() {
+        static const aancf_program::option_table<taut_pulse_model> options = [] {
+            using m = taut_pulse_model;
+            aancf_program::option_table<m> t;
+            t.add("prestretch", "prestretch", &m::prestretch, "-", "initial uniform axial strain eps0 [-]")
+                .range(0, 1, false, true, true, "in [0, 1)");
+            const double inf = std::numeric_limits<double>::infinity();
+            t.add("pulse-amplitude", "pulse_amplitude", &m::pulse_amplitude, "m",
+                  "largest lateral displacement of the left end [m]")
+                .range(-inf, inf, false, false, true, "finite")
+                .documented_range("finite");
+            t.add("pulse-duration", "pulse_duration", &m::pulse_duration, "s",
+                  "duration of the left end's sin^2 motion [s]")
+                .positive();
+            return t;
+        }();
+        return options;
     }
 
-    void validate(const aancf_program::program_parameters&) const {
-        using aancf_program::format_number;
-        if (!(std::isfinite(prestretch) && prestretch >= 0 && prestretch < 1))
-            aancf_program::reject_option("prestretch", "in [0, 1)", format_number(prestretch));
-        if (!std::isfinite(pulse_amplitude))
-            aancf_program::reject_option("pulse-amplitude", "finite", format_number(pulse_amplitude));
-        aancf_program::require_positive_option("pulse-duration", pulse_duration);
-    }
-
-    void to_json(nlohmann::json& parameters) const {
-        parameters["prestretch"] = prestretch;
-        parameters["pulse_amplitude"] = pulse_amplitude;
-        parameters["pulse_duration"] = pulse_duration;
-    }
+    void add_options(CLI::App& app) { table().add_to(app, *this); }
+    void validate(const aancf_program::program_parameters&) const { table().validate(*this); }
+    void to_json(nlohmann::json& parameters) const { table().to_json(*this, parameters); }
 
     /// The lateral position of the left end y(t) [m] and its acceleration y''(t) [m/s^2].
     double left_end_y(double t) const {

@@ -541,7 +541,7 @@ std::vector<planar_case> planar_cases() {
             {cantilever(2.0, 0.01), aancf::line_mesh<double>(2.0, 8), false}};
 }
 
-/// The driver as examples/common/mesh_options.hpp builds it (adaptive_mesh<Problem>::make_estimator): type-erased
+/// The driver as include/aancf/options/mesh_options.hpp builds it (adaptive_mesh<Problem>::make_estimator): type-erased
 /// policies, the estimator look_ahead(curvature_jump_estimator or recovery_estimator, tau), here in the slope
 /// norm with tau = 0.01 s, a fraction marker and the plain merge.
 template <class P>
@@ -700,7 +700,7 @@ TEST_CASE("estimators in space: on a helix the recovery converges at the planar 
 
 TEST_CASE("estimators in space: the type-erased look-ahead estimators drive a spatial mesh as a planar one",
           "[adaptivity][estimator][spatial]") {
-    // what the programs build (examples/common/mesh_options.hpp, adaptive_mesh<Problem>::make_estimator):
+    // what the programs build (include/aancf/options/mesh_options.hpp, adaptive_mesh<Problem>::make_estimator):
     // any_estimator<cable_problem<spatial element>> of look_ahead(curvature_jump or recovery, tau), in an
     // adaptive_driver with a type-erased marker and merge rule. On the bump in the x-y plane, at rest with an
     // acceleration field (the look-ahead predicts from it), the spatial driver marks what the planar one does:

@@ -1,4 +1,4 @@
-// Fuzz target: the scenario files of aancf-run (examples/run/scenario.hpp), read and checked as the program does
+// Fuzz target: the scenario files of aancf-run (include/aancf/scenario/read_scenario.hpp), read and checked as the program does
 // before it writes anything. Nothing is built, run or written (the model's own check, cable_problem::check_model,
 // is left out: it would make the replay's build several times larger).
 //
@@ -18,7 +18,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "scenario.hpp"
+#include <aancf/scenario/read_scenario.hpp>
 
 namespace {
 
@@ -30,7 +30,7 @@ void require(bool condition, const char* what) {
 
 bool positive(double v) { return std::isfinite(v) && v > 0; }
 
-void check_accepted(const aancf_run::scenario& s) {
+void check_accepted(const aancf::scenarios::scenario& s) {
     const auto& c = s.cable;
     require(positive(c.length), "length positive");
     require(c.node_count() >= 2, "at least one element");
@@ -66,10 +66,10 @@ void check_accepted(const aancf_run::scenario& s) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);
-    aancf_run::scenario s;
+    aancf::scenarios::scenario s;
     try {
-        s = aancf_run::read_scenario(text, "fuzz.toml");
-    } catch (const aancf_run::scenario_error& e) {
+        s = aancf::scenarios::read_scenario(text, "fuzz.toml");
+    } catch (const aancf::scenarios::scenario_error& e) {
         require(std::string(e.what()).rfind("fuzz.toml:", 0) == 0, "a refusal names the file");
         require(!e.key().empty(), "a refusal names the key");
         return 0;

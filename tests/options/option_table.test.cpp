@@ -1,4 +1,4 @@
-// The option table (examples/common/option_table.hpp): one entry declares an option for the command line, the
+// The option table (include/aancf/options/option_table.hpp): one entry declares an option for the command line, the
 // scenario reader, run.json's "parameters" and docs/PARAMETERS.md. A test-only table shows an entry reaching all
 // four; the mesh options' table keeps the messages the programs and aancf-run print, and docs/PARAMETERS.md lists
 // each of its options with the table's unit and range.
@@ -10,7 +10,10 @@
 #include <vector>
 
 #include "option_table.hpp"
-#include "scenario.hpp"
+#include "falling_cable_model.hpp"
+#include "program_options.hpp"
+#include "taut_pulse_model.hpp"
+#include <aancf/scenario/read_scenario.hpp>
 
 namespace {
 
@@ -90,8 +93,9 @@ TEST_CASE("An option table entry: on the command line, in --help, refused out of
 TEST_CASE("An option table entry in a scenario: the key is read; a bad value names file, line and key", "[options]") {
     const auto table = knob_table();
     const auto read = [&](const std::string& text, test_knobs& k) {
-        aancf_run::read_option_section(text, "knobs.toml", "knobs", table.bind(k),
-                                       [&](const aancf_program::option_spelling& spell) { table.validate(k, spell); });
+        aancf::scenarios::read_option_section(
+            text, "knobs.toml", "knobs", table.bind(k),
+            [&](const aancf_program::option_spelling& spell) { table.validate(k, spell); });
     };
     test_knobs k;
     read("[knobs]\ndrag_coefficient = 2.5\nlayers = 4\nshape = \"flat\"\n", k);
@@ -106,7 +110,7 @@ TEST_CASE("An option table entry in a scenario: the key is read; a bad value nam
         test_knobs bad;
         try {
             read(text, bad);
-        } catch (const aancf_run::scenario_error& e) {
+        } catch (const aancf::scenarios::scenario_error& e) {
             return std::string(e.what()) + " | " + e.key() + " | " + std::to_string(e.line());
         }
         return std::string("(no error)");
@@ -160,12 +164,16 @@ TEST_CASE("docs/PARAMETERS.md lists every option of the tables with the table's 
     const std::string doc = parameters_doc();
     auto missing = aancf_program::mesh_options::table().undocumented(doc);
     for (const auto& m : aancf_program::program_option_table().undocumented(doc)) missing.push_back(m);
+    for (const auto& m : falling_cable_model::table().undocumented(doc)) missing.push_back(m);
+    for (const auto& m : taut_pulse_model::table().undocumented(doc)) missing.push_back(m);
     std::string lines;
     for (const auto& m : missing) lines += m + "\n";
     INFO("not in docs/PARAMETERS.md as the tables declare them:\n" << lines);
     CHECK(missing.empty());
     CHECK(aancf_program::mesh_options::table().entries().size() == 28);
     CHECK(aancf_program::program_option_table().entries().size() == 33);  // with --quiet
+    CHECK(falling_cable_model::table().entries().size() == 3);            // support, initial velocity (2)
+    CHECK(taut_pulse_model::table().entries().size() == 3);               // prestretch, pulse (2)
 }
 
 TEST_CASE("The mesh options' messages: the command line's names, a scenario's keys", "[options]") {
@@ -187,7 +195,7 @@ TEST_CASE("The mesh options' messages: the command line's names, a scenario's ke
             "[[support]]\nat = \"start\"\ntype = \"clamped\"\n"
             "[analysis]\ntype = \"dynamic\"\nt_end = 0.1\ndt = 0.01\n[adaptivity]\n" +
             adaptivity;
-        return message_of([&] { aancf_run::read_scenario(text, "a.toml"); });
+        return message_of([&] { aancf::scenarios::read_scenario(text, "a.toml"); });
     };
     CHECK(scenario_message("phi_min = 0.7\n") ==
           "a.toml:15: adaptivity.phi_min must be less than adaptivity.phi_max (0.6), got 0.7");

@@ -4,7 +4,7 @@
 # aancf_development, so it needs none of the other test executables.
 
 set(_components "")
-foreach(component cholmod sundials)
+foreach(component cholmod sundials scenario)
   if(TARGET aancf::${component})
     list(APPEND _components ${component})
   endif()

@@ -3,7 +3,7 @@
 cmake_minimum_required(VERSION 3.16)
 project(aancf_consumer LANGUAGES CXX)
 
-# AANCF_COMPONENTS: comma-separated optional aancf targets (cholmod, sundials)
+# AANCF_COMPONENTS: comma-separated optional aancf targets (cholmod, sundials, scenario)
 # to require and try.
 string(REPLACE "," ";" AANCF_COMPONENTS "${AANCF_COMPONENTS}")
 find_package(aancf REQUIRED COMPONENTS ${AANCF_COMPONENTS})

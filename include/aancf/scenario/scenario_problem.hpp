@@ -3,16 +3,10 @@
 /// A scenario (scenario.hpp) as the library's objects: the cable_problem with its supports and loads, and the
 /// initial configuration and velocity (docs/SCENARIOS.md says what each key means).
 ///
-///     auto cable = aancf_run::make_problem<Element>(s);          // mesh, section, gravity, supports, loads
-///     Eigen::VectorXd q0 = aancf_run::initial_configuration(s, cable);
+///     auto cable = aancf::scenarios::make_problem<Element>(s);          // mesh, section, gravity, supports, loads
+///     Eigen::VectorXd q0 = aancf::scenarios::initial_configuration(s, cable);
 ///     cable.check_model(0.0, q0);
 #include <Eigen/Core>
-
-#include <aancf/assembly/cable_problem.hpp>
-#include <aancf/integrator/hht_index3.hpp>
-#include <aancf/mesh/line_mesh.hpp>
-#include <aancf/model/constraints.hpp>
-#include <aancf/model/loads.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -20,9 +14,13 @@
 #include <string>
 #include <type_traits>
 
-#include "scenario.hpp"
+#include "aancf/assembly/cable_problem.hpp"
+#include "aancf/mesh/line_mesh.hpp"
+#include "aancf/model/constraints.hpp"
+#include "aancf/model/loads.hpp"
+#include "aancf/scenario/scenario.hpp"
 
-namespace aancf_run {
+namespace aancf::scenarios {
 
 /// The initial mesh: uniform on [0, length] with cable.elements, or through cable.nodes.
 inline aancf::line_mesh<double> initial_mesh(const scenario& s) {
@@ -98,7 +96,7 @@ aancf::cable_problem<Element> make_problem(const scenario& s) {
     using vector = Eigen::Matrix<double, dim, 1>;
     const auto& c = s.cable;
     if (c.dim != dim)
-        throw std::invalid_argument("aancf-run: a scenario of cable.dim = " + std::to_string(c.dim) + " on a " +
+        throw std::invalid_argument("aancf: a scenario of cable.dim = " + std::to_string(c.dim) + " on a " +
                                     std::to_string(dim) + "D element");
     problem cable(initial_mesh(s), c.properties, aancf::quadrature_orders{c.axial_points, c.bending_points},
                   vector(s.gravity.head<dim>()));
@@ -179,4 +177,4 @@ double bending_moment(const Element& element, const aancf::cable_properties<doub
         return properties.EI * kappa;
 }
 
-}  // namespace aancf_run
+}  // namespace aancf::scenarios

@@ -1,54 +1,42 @@
 #pragma once
 /// @file scenario.hpp
-/// A scenario file of aancf-run (docs/SCENARIOS.md documents every key with its unit, default and
-/// allowed values): TOML, read with toml++ into a `scenario`, checked completely before anything is
-/// computed or written. Every error names the key, its line and what it may be, and is a usage_error (the
-/// program exits with status 2); an unknown key is an error too, so a misspelt key is never ignored.
+/// A scenario: a cable problem and its analysis as a file describes it (docs/SCENARIOS.md documents every key
+/// with its unit, default and allowed values), checked completely by read_scenario (read_scenario.hpp) before
+/// anything is computed or written, and made into the library's objects by scenario_problem.hpp. aancf-run is
+/// a program over it; a host program or the Python package loads the same files with the same messages.
 ///
-///     aancf_run::scenario s = aancf_run::read_scenario(text, "cantilever.toml");   // throws scenario_error
+///     aancf::scenarios::scenario s = aancf::scenarios::read_scenario(text, "cantilever.toml");
 ///     s.analysis.type;     // "static" | "dynamic" | "modes"
-///
-/// Values are checked by their owners where the library has one: the section by aancf::cable_properties,
-/// time functions by aancf::time_function's factories, the static options by aancf::static_options, the
-/// adaptivity options by the shared mesh_options (examples/common/mesh_options.hpp), whose messages name
-/// the command-line option; they are translated here into the scenario's key and line. The reader is
-/// compiled once (scenario.cpp, the library aancf_scenario) for the program and its fuzz target.
 #include <Eigen/Core>
 
-#include <aancf/analysis/static_solver.hpp>
-#include <aancf/model/cable_properties.hpp>
-#include <aancf/model/constraints.hpp>
-#include <aancf/model/time_function.hpp>
-
-#include <algorithm>
 #include <array>
-#include <cmath>
-#include <cstdint>
-#include <functional>
+#include <cstddef>
 #include <limits>
-#include <optional>
-#include <set>
-#include <sstream>
 #include <stdexcept>
 #include <string>
-#include <string_view>
 #include <utility>
 #include <vector>
 
-#include "mesh_options.hpp"
-#include "option_table.hpp"
-#include "program_options.hpp"
-#include "run_folder.hpp"
+#include "aancf/analysis/static_solver.hpp"
+#include "aancf/model/cable_properties.hpp"
+#include "aancf/model/constraints.hpp"
+#include "aancf/model/time_function.hpp"
+#include "aancf/options/mesh_options.hpp"
 
-namespace aancf_run {
+namespace aancf::scenarios {
 
-/// A malformed scenario: the message is "<file>:<line>: <key> ..." (line 0 if the key is absent).
-class scenario_error : public aancf_program::usage_error {
+/// A malformed scenario: the message is "<file>:<line>: <key> ..." (without the line if the key is absent), or
+/// "<file>: ..." for a file that cannot be read. Programs exit with status 2 on it, before writing anything.
+class scenario_error : public std::invalid_argument {
 public:
     scenario_error(const std::string& file, std::string key, std::size_t line, const std::string& message)
-        : usage_error(file + ":" + (line ? std::to_string(line) + ":" : std::string()) + " " + key + " " + message),
+        : std::invalid_argument(file + ":" + (line ? std::to_string(line) + ":" : std::string()) + " " + key + " " +
+                                message),
           key_(std::move(key)),
           line_(line) {}
+    /// The file itself is wrong ("<file>: <message>"): no key, no line.
+    scenario_error(const std::string& file, const std::string& message)
+        : std::invalid_argument(file + ": " + message), line_(0) {}
     const std::string& key() const { return key_; }
     std::size_t line() const { return line_; }
 
@@ -129,9 +117,9 @@ struct scenario {
     std::vector<support_spec> supports;
     std::vector<load_spec> loads;
     analysis_spec analysis;
-    bool adaptive = false;             ///< an [adaptivity] table was given
-    int max_cycles = 10;               ///< adaptive statics: most solves
-    aancf_program::mesh_options mesh;  ///< its options (mesh = "adaptive"), or uniform
+    bool adaptive = false;              ///< an [adaptivity] table was given
+    int max_cycles = 10;                ///< adaptive statics: most solves
+    aancf::options::mesh_options mesh;  ///< its options (mesh = "adaptive"), or uniform
     std::size_t adaptivity_line = 0;
     output_spec output;
 
@@ -142,22 +130,4 @@ struct scenario {
     }
 };
 
-/// Reads and checks a scenario from its text; `file` names it in messages. Throws scenario_error.
-scenario read_scenario(std::string_view text, const std::string& file);
-
-/// Reads the keys of an option table (option_table.hpp: `table.bind(object)`) from the table [section] of a
-/// scenario's text into their fields, then calls check(spelling) (e.g. the table's validate), whose
-/// option_error becomes a scenario_error naming "<section>.<key>" and its line; an unknown key of the
-/// section is refused as in read_scenario. For a section of a host's own options, and the option table's test.
-void read_option_section(std::string_view text, const std::string& file, const std::string& section,
-                         const std::vector<aancf_program::bound_option>& options,
-                         const std::function<void(const aancf_program::option_spelling&)>& check);
-
-namespace detail {
-/// "--phi-min must be less than --phi-max (0.6), got 0.7" -> "adaptivity.phi_min must be less than
-/// adaptivity.phi_max (0.6), got 0.7": the shared mesh options' messages in the scenario's keys; first_key is
-/// the key of the first option named (empty if none).
-std::string translate_option_message(std::string message, std::string& first_key);
-}  // namespace detail
-
-}  // namespace aancf_run
+}  // namespace aancf::scenarios
