@@ -322,6 +322,42 @@ TEST_CASE("A distributed load's nodal forces do the exact virtual work of w on a
     REQUIRE_THROWS_WITH(ramped.add_distributed_load({w, 1.0, 0.5}), Catch::Contains("end"));
 }
 
+namespace {
+/// f = -c r_dot: a line load with a damping, which says (or not) that its tangent is symmetric.
+struct viscous_line_load {
+    double c = 0.5;
+    void force(const aancf::cable_point<double, 2>& p, aancf::line_force<double, 2>& f) const {
+        f.position = -c * p.r_dot;
+        f.slope.setZero();
+    }
+    void damping(const aancf::cable_point<double, 2>&, aancf::line_tangent<double, 2>& D) const {
+        D.setZero();
+        D.topLeftCorner<2, 2>().diagonal().setConstant(c);
+    }
+};
+struct declared_symmetric : viscous_line_load {
+    bool symmetric_tangent() const { return true; }
+};
+struct weight_only {  // no tangent at all
+    void force(const aancf::cable_point<double, 2>&, aancf::line_force<double, 2>& f) const {
+        f.position = vec2(0, -1);
+        f.slope.setZero();
+    }
+};
+}  // namespace
+
+TEST_CASE("A line load added as a type counts as non-symmetric unless it says its tangent is symmetric",
+          "[model][loads]") {
+    problem_type cable(aancf::line_mesh<double>(1.0, 2), steel());
+    CHECK_FALSE(cable.has_follower_loads());
+    cable.add_line_load(weight_only{});
+    CHECK_FALSE(cable.has_follower_loads());  // no tangent: nothing to be non-symmetric
+    cable.add_line_load(declared_symmetric{});
+    CHECK_FALSE(cable.has_follower_loads());
+    cable.add_line_load(viscous_line_load{});
+    CHECK(cable.has_follower_loads());  // a damping that does not say it is symmetric
+}
+
 TEST_CASE("A follower force turns with the tangent, and its load stiffness is -dQ/dq", "[model][loads]") {
     // One element, tip slope turned by theta and stretched by 1.2: the follower force (f_t, f_n) acts along
     // the rotated frame; K_load = -dQ/dq against central differences of Q (only the force depends on the slope).

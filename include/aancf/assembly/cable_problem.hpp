@@ -179,10 +179,14 @@ public:
         require_parameter(is_finite(factor), "cable_problem", "load_factor", "finite", factor);
         load_factor_ = factor;
     }
-    /// True if a follower force makes the iteration matrix non-symmetric.
+    /// True if a load makes the iteration matrix non-symmetric: a follower force, or a line load added as a
+    /// type whose tangent is not declared symmetric (loads/line_load.hpp). The point loads added as types are
+    /// taken as symmetric (a node's spring or buoy, the Hessian of its potential).
     bool has_follower_loads() const {
         for (const auto& f : loads_.point_forces)
             if (f.frame == force_frame::tangent) return true;
+        for (const auto& load : loads_.line_loads)
+            if (load.has_nonsymmetric_tangent()) return true;
         return false;
     }
 

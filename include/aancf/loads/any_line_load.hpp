@@ -68,6 +68,8 @@ public:
     }
     /// True if the load has a stiffness or a damping (else add_tangents gives nothing).
     bool has_tangent() const { return self_->has_tangent(); }
+    /// True if that tangent is not symmetric (line_load.hpp: symmetric_tangent()).
+    bool has_nonsymmetric_tangent() const { return self_->has_nonsymmetric_tangent(); }
     /// Gives each element's c_K K_e + c_D D_e to `add`.
     void add_tangents(const line_mesh<scalar>& mesh, scalar t, const vector& q, const vector& q_dot, scalar c_D,
                       scalar c_K, const block_sink& add) const {
@@ -99,6 +101,7 @@ private:
         virtual void rebuild(const line_mesh<scalar>&, const std::vector<Element>&) = 0;
         virtual void add_forces(const line_mesh<scalar>&, scalar, const vector&, const vector&, vector&) const = 0;
         virtual bool has_tangent() const = 0;
+        virtual bool has_nonsymmetric_tangent() const = 0;
         virtual void add_tangents(const line_mesh<scalar>&, scalar, const vector&, const vector&, scalar, scalar,
                                   const block_sink&) const = 0;
         virtual bool has_potential() const = 0;
@@ -161,6 +164,9 @@ private:
         }
         bool has_tangent() const override {
             return line_load_has_stiffness_v<L, scalar, dim> || line_load_has_damping_v<L, scalar, dim>;
+        }
+        bool has_nonsymmetric_tangent() const override {
+            return line_load_tangent_is_nonsymmetric<L, scalar, dim>(load);
         }
         void add_tangents(const line_mesh<scalar>& mesh, scalar t, const vector& q, const vector& q_dot, scalar c_D,
                           scalar c_K, const block_sink& add) const override {

@@ -20,6 +20,10 @@
 ///                              smooth, so that Newton keeps its quadratic convergence. Without it the load
 ///                              adds nothing to the iteration matrix (right for a dead load).
 ///   l.damping(p, D)            optional. D = -d(f.position, f.slope)/d(r_dot, r_x_dot), as K.
+///   l.symmetric_tangent()      optional. True if K and D are symmetric (a potential's Hessian, an isotropic
+///                              damping): a load with a tangent and without it is taken as non-symmetric, so
+///                              that cable_problem::has_follower_loads() says the iteration matrix is not
+///                              symmetric (a symmetric solver then works with its symmetric part).
 ///   l.potential(p)             optional. The potential energy per unit length V [J/m], with f = -dV/d(r, r_x)
 ///                              (a conservative load: gravity, a spring foundation); the energy balance adds
 ///                              Int V ds (cable_problem::line_load_potential).
@@ -116,6 +120,13 @@ struct has_line_damping<L, S, D,
                                                                               std::declval<line_tangent<S, D>&>()))>>
     : std::true_type {};
 
+template <class L, class = void>
+struct has_line_symmetry_flag : std::false_type {};
+template <class L>
+struct has_line_symmetry_flag<
+    L, std::enable_if_t<std::is_convertible_v<decltype(std::declval<const L&>().symmetric_tangent()), bool>>>
+    : std::true_type {};
+
 template <class L, class S, int D, class = void>
 struct has_line_potential : std::false_type {};
 template <class L, class S, int D>
@@ -194,6 +205,18 @@ constexpr void check_line_load() {
                   "`void force(const aancf::cable_point<Scalar, Dim>&, aancf::line_force<Scalar, Dim>&) const` "
                   "for the problem's Scalar and Dim (see aancf/loads/line_load.hpp)");
     check_policy_state<L>();
+}
+
+/// True if L's tangent is not symmetric: it has a stiffness or a damping and does not say symmetric_tangent().
+template <class L, class Scalar, int Dim>
+bool line_load_tangent_is_nonsymmetric(const L& load) {
+    if constexpr (!detail::has_line_stiffness<L, Scalar, Dim>::value &&
+                  !detail::has_line_damping<L, Scalar, Dim>::value)
+        return false;
+    else if constexpr (detail::has_line_symmetry_flag<L>::value)
+        return !load.symmetric_tangent();
+    else
+        return true;
 }
 
 /// Gauss points per element of L (its quadrature_points(), else 4).
