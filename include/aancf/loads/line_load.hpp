@@ -23,7 +23,8 @@
 ///   l.potential(p)             optional. The potential energy per unit length V [J/m], with f = -dV/d(r, r_x)
 ///                              (a conservative load: gravity, a spring foundation); the energy balance adds
 ///                              Int V ds (cable_problem::line_load_potential).
-///   l.dissipated_power(p)      optional. The power the load takes out per unit length [W/m], >= 0 (drag).
+///   l.dissipated_power(p)      optional. The power the load takes out per unit length [W/m], >= 0 (drag);
+///                              -f . (r_dot, r_x_dot), which a current driving a drag makes negative.
 ///   l.quadrature_points()      optional. Gauss points per element; 4 if absent (exact for a force linear in
 ///                              r and r_x: S_k times a cubic, degree 6).
 ///   l.range()                  optional. The interval [start, end] of s that the load acts on, a
