@@ -10,6 +10,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include "aancf/analysis/static_solver.hpp"
+#include "aancf/assembly/observables.hpp"
+#include "aancf/integrator/hht_index3.hpp"
+#include "aancf/linear_solver/chain.hpp"
 #include "aancf/loads/buoyancy.hpp"
 #include "aancf/loads/morison_drag.hpp"
 #include "aancf/loads/seabed_contact.hpp"
@@ -231,4 +235,133 @@ TEST_CASE("The seabed's spring and resistance: tangents, potential and power agr
         CHECK(f3.position(1) == Approx(-mu_l * Fn).epsilon(1e-14));
         CHECK(f3.position(0) == Approx(0).margin(1e-17));
     }
+}
+
+// --- through the problem: the HHT stepper and the static solver -------------------------------------------
+
+namespace {
+// A cable of rho A = 8 kg/m with d_h = 5 cm (rho_w A_h = 2.01 kg/m): submerged weight w_s = 58.7 N/m. EA and EI
+// are those of a stiff wire; the motions below are rigid translations (no strain) or close to them.
+constexpr double line_mass = 8, wire_EA = 1e5, wire_EI = 1.0;
+double submerged_weight() { return (line_mass - rho_w * M_PI * d_h * d_h / 4) * 9.81; }
+
+aancf::hht_index3<aancf::chain_solver> trapezoidal_stepper() {
+    aancf::hht_options o;
+    o.alpha = 0;  // no numerical dissipation: the trapezoidal rule, second order
+    o.update = aancf::jacobian_update::every_iteration;
+    return aancf::hht_index3<aancf::chain_solver>(o);
+}
+}  // namespace
+
+TEST_CASE("A horizontal cable sinking in still water reaches its terminal velocity as v_T tanh",
+          "[loads][water][dynamics]") {
+    // Normal drag only, no added mass (THEORY.md section 10.3): m v' = w_s - c_n v^2, v = v_T tanh(t/tau),
+    // y = -v_T tau ln cosh(t/tau), v_T = sqrt(w_s/c_n) = 1.38 m/s, tau = m v_T/w_s = 0.19 s. The straight
+    // horizontal cable translates rigidly (the drag is uniform along it; the consistent mass and loads of the
+    // cubic reproduce a rigid translation exactly), so what remains is the trapezoidal rule's error, about
+    // (h/tau)^2/12 max|v'''| tau^3 t_end/tau ~ 5e-6 v_T for h = 1 ms over 5 tau: 1e-4 v_T (the issue's bound)
+    // leaves a margin of 20, and a wrong drag factor (C_dn on pi d_h, or without the 1/2) fails it by 10^4.
+    aancf::cable_problem<> cable(aancf::line_mesh<double>(4.0, 4),
+                                 aancf::cable_properties<double>::resultants(wire_EA, wire_EI, line_mass));
+    cable.set_gravity(planar_gravity);
+    const aancf::water<double, 2> sea(rho_w, planar_gravity, 100.0);  // the surface far above
+    cable.add_line_load(aancf::buoyancy<double, 2>(sea, d_h));
+    cable.add_line_load(aancf::morison_drag<double, 2>(sea, d_h, C_dn, 0.0));
+    const double w_s = submerged_weight(), c_n = rho_w * d_h * C_dn / 2;
+    const double v_T = std::sqrt(w_s / c_n), tau = line_mass * v_T / w_s;
+    auto stepper = trapezoidal_stepper();
+    aancf::dynamic_state<double> state;
+    state.q = cable.straight_configuration({0, 0}, {1, 0});
+    state.q_dot.setZero(state.q.size());
+    stepper.initialize(cable, state);
+    const double h = 1e-3;
+    double worst_v = 0, worst_y = 0;
+    for (int k = 1; k <= 1000; ++k) {
+        stepper.advance(cable, state, k * h - state.t);
+        const double t = state.t, v = v_T * std::tanh(t / tau), y = -v_T * tau * std::log(std::cosh(t / tau));
+        for (std::size_t j = 0; j < cable.mesh().node_count(); ++j) {
+            worst_v = std::max(worst_v, std::abs(-state.q_dot(4 * j + 1) - v));
+            worst_y = std::max(worst_y, std::abs(state.q(4 * j + 1) - y));
+        }
+    }
+    INFO("[sinking] v_T = " << v_T << " m/s, tau = " << tau << " s: max |v - v_T tanh| / v_T = " << worst_v / v_T
+                            << ", max |y - y_exact| = " << worst_y << " m, v(1 s) = " << -state.q_dot(1) << " m/s");
+    CHECK(worst_v <= 1e-4 * v_T);
+    CHECK(worst_y <= 1e-4 * v_T * tau);
+    CHECK(-state.q_dot(1) > 0.99 * v_T);  // it did reach the terminal velocity
+}
+
+TEST_CASE("A cable lying on the seabed sinks into it by w_s / (k d_h)", "[loads][seabed][static]") {
+    // MoorDyn's bed (k = 3e6 Pa/m, c = 3e5 Pa s/m) with friction, at h_b = -1 m: the laid cable penetrates
+    // delta = w_s/(k d_h) = 0.39 mm everywhere (THEORY.md section 10.4), an exact solution of the discrete
+    // equations (uniform penetration; 8 Gauss points integrate the spring's consistent force exactly). A slider
+    // holds x at s = 0 (the bed resists no horizontal motion at rest); the cable starts 0.1 mm in the bed, where
+    // the spring acts from the first iterate. The solver's tolerance 1e-13 relative to |q| ~ 4 m leaves an error of
+    // ~1e-12 m, far below the 1e-9 m checked (2.6e-6 of delta); a bed twice as stiff or without d_h fails by delta/2.
+    aancf::cable_problem<> cable(aancf::line_mesh<double>(4.0, 4),
+                                 aancf::cable_properties<double>::resultants(wire_EA, wire_EI, line_mass));
+    cable.set_gravity(planar_gravity);
+    const double bed_height = -1.0, k = 3e6;
+    const aancf::water<double, 2> sea(rho_w, planar_gravity);
+    cable.add_line_load(aancf::buoyancy<double, 2>(sea, d_h));
+    aancf::add_seabed_contact(cable, aancf::seabed<double, 2>(planar_gravity, bed_height, k, 3e5, 0.5, 0.5), d_h);
+    cable.add_constraint(aancf::slider_node<double>(cable.start_node_id(), aancf::node_coordinate::x, 0.0));
+    aancf::static_options options;
+    options.tolerance = 1e-13;
+    const aancf::static_result result =
+        aancf::static_solver<>(options).solve(cable, cable.straight_configuration({0, bed_height - 1e-4}, {1, 0}));
+    const double delta = submerged_weight() / (k * d_h);
+    double worst = 0, worst_slope = 0;
+    for (std::size_t j = 0; j < cable.mesh().node_count(); ++j) {
+        worst = std::max(worst, std::abs(result.q(4 * j + 1) - (bed_height - delta)));
+        worst_slope = std::max(worst_slope, std::abs(result.q(4 * j + 3)));
+    }
+    INFO("[laid] delta = " << delta << " m: max |y - (h_b - delta)| = " << worst << " m, max |r_x,y| " << worst_slope);
+    CHECK(worst <= 1e-9);
+    CHECK(worst_slope <= 1e-9);
+}
+
+TEST_CASE("The energy the water and the seabed take out is the mechanical energy lost", "[loads][seabed][energy]") {
+    // A free cable thrown at (0.5, -0.3) m/s from 1 cm above a bed (k = 1e5 Pa/m, c = 2e3 Pa s/m, mu_a = 0.5,
+    // mu_l = 0.7, v_s = 5 cm/s) in water with drag (C_dn, C_dt) and buoyancy: it lands, bounces on the damped bed
+    // and slides to rest by friction and drag within 0.6 s. E = T + U + V_g + Int V ds (buoyancy, bed spring)
+    // must lose what Int Int P ds dt (the loads' dissipated power, trapezoidal over the steps) says. The
+    // trapezoidal rule (alpha = 0) conserves the energy of a linear system exactly; here the error is its
+    // O(h^2) error on the nonlinear loads and the kinks (landing, the slip speed): 1.9e-6 of the dissipated
+    // energy with h = 0.2 ms. The bound 2e-5 leaves a margin of ten; leaving out a load's power (the friction's
+    // or the bed damping's, O(1 J) here) or its potential fails it by orders.
+    aancf::cable_problem<> cable(aancf::line_mesh<double>(4.0, 8),
+                                 aancf::cable_properties<double>::resultants(wire_EA, wire_EI, line_mass));
+    cable.set_gravity(planar_gravity);
+    const aancf::water<double, 2> sea(rho_w, planar_gravity);
+    cable.add_line_load(aancf::buoyancy<double, 2>(sea, d_h));
+    cable.add_line_load(aancf::morison_drag<double, 2>(sea, d_h, C_dn, C_dt));
+    aancf::add_seabed_contact(cable, aancf::seabed<double, 2>(planar_gravity, -1.0, 1e5, 2e3, 0.5, 0.7, 0.05), d_h);
+    auto stepper = trapezoidal_stepper();
+    aancf::dynamic_state<double> state;
+    state.q = cable.straight_configuration({0, -0.99}, {1, 0});
+    state.q_dot.setZero(state.q.size());
+    for (std::size_t j = 0; j < cable.mesh().node_count(); ++j) state.q_dot.segment<2>(4 * j) = vec2(0.5, -0.3);
+    stepper.initialize(cable, state);
+    const auto mechanical = [&](const aancf::dynamic_state<double>& s) {
+        return aancf::kinetic_energy(cable, s.q_dot) + aancf::strain_energy(cable, s.q) +
+               aancf::gravity_potential(cable, s.q) + aancf::line_load_potential(cable, s.t, s.q);
+    };
+    const auto power = [&](const aancf::dynamic_state<double>& s) {
+        return aancf::line_load_dissipated_power(cable, s.t, s.q, s.q_dot) + aancf::damping_power(cable, s.q, s.q_dot);
+    };
+    const double E0 = mechanical(state), h = 2e-4;
+    double dissipated = 0, last_power = power(state), worst = 0;
+    for (int k = 1; k <= 3000; ++k) {
+        stepper.advance(cable, state, k * h - state.t);
+        const double P = power(state);
+        dissipated += h * (last_power + P) / 2;
+        last_power = P;
+        worst = std::max(worst, std::abs(mechanical(state) + dissipated - E0));
+    }
+    const double kinetic0 = line_mass * 4.0 * (0.25 + 0.09) / 2;
+    INFO("[energy] initial kinetic " << kinetic0 << " J, dissipated " << dissipated << " J, max |E + W - E0| " << worst
+                                     << " J, final speed " << state.q_dot.segment<2>(0).norm() << " m/s");
+    CHECK(dissipated > 0.5 * kinetic0);  // the loads did take most of it out
+    CHECK(worst <= 2e-5 * dissipated);
 }
