@@ -241,15 +241,117 @@ TEST_CASE("The seabed's spring and resistance: tangents, potential and power agr
 
 namespace {
 // A cable of rho A = 8 kg/m with d_h = 5 cm (rho_w A_h = 2.01 kg/m): submerged weight w_s = 58.7 N/m. EA and EI
-// are those of a stiff wire; the motions below are rigid translations (no strain) or close to them.
+// are those of a stiff wire; the motions below are rigid translations (no strain) or close to them. Gravity is
+// along -y in the plane and in space (in space the motions also leave the plane).
 constexpr double line_mass = 8, wire_EA = 1e5, wire_EI = 1.0;
 double submerged_weight() { return (line_mass - rho_w * M_PI * d_h * d_h / 4) * 9.81; }
 
-aancf::hht_index3<aancf::chain_solver> trapezoidal_stepper() {
+template <int D>
+using wire_problem = aancf::cable_problem<
+    aancf::ancf_cable_element<double, aancf::green_lagrange_strain, aancf::geometric_curvature, D>>;
+template <int D>
+using space_vector = Eigen::Matrix<double, D, 1>;
+
+template <int D>
+space_vector<D> vertical_gravity() {
+    space_vector<D> g = space_vector<D>::Zero();
+    g(1) = -9.81;
+    return g;
+}
+
+/// A free straight wire of 4 m with `elements` elements and gravity along -y.
+template <int D>
+wire_problem<D> free_wire(int elements) {
+    wire_problem<D> cable(aancf::line_mesh<double>(4.0, elements),
+                          aancf::cable_properties<double>::resultants(wire_EA, wire_EI, line_mass));
+    cable.set_gravity(vertical_gravity<D>());
+    return cable;
+}
+
+/// Straight along x from (0, y0), at rest.
+template <int D>
+aancf::dynamic_state<double> straight_at_rest(const wire_problem<D>& cable, double y0) {
+    space_vector<D> start = space_vector<D>::Zero(), along = space_vector<D>::Zero();
+    start(1) = y0;
+    along(0) = 1;
+    aancf::dynamic_state<double> state;
+    state.q = cable.straight_configuration(start, along);
+    state.q_dot.setZero(state.q.size());
+    return state;
+}
+
+template <int D>
+aancf::hht_index3<aancf::block_chain_solver<2 * D>> trapezoidal_stepper() {
     aancf::hht_options o;
     o.alpha = 0;  // no numerical dissipation: the trapezoidal rule, second order
     o.update = aancf::jacobian_update::every_iteration;
-    return aancf::hht_index3<aancf::chain_solver>(o);
+    return aancf::hht_index3<aancf::block_chain_solver<2 * D>>(o);
+}
+
+template <int D>
+void check_sinking() {
+    wire_problem<D> cable = free_wire<D>(4);
+    const aancf::water<double, D> sea(rho_w, vertical_gravity<D>(), 100.0);  // the surface far above
+    cable.add_line_load(aancf::buoyancy<double, D>(sea, d_h));
+    cable.add_line_load(aancf::morison_drag<double, D>(sea, d_h, C_dn, 0.0));
+    const double w_s = submerged_weight(), c_n = rho_w * d_h * C_dn / 2;
+    const double v_T = std::sqrt(w_s / c_n), tau = line_mass * v_T / w_s;
+    auto stepper = trapezoidal_stepper<D>();
+    aancf::dynamic_state<double> state = straight_at_rest<D>(cable, 0.0);
+    stepper.initialize(cable, state);
+    const double h = 1e-3;
+    double worst_v = 0, worst_y = 0;
+    for (int k = 1; k <= 1000; ++k) {
+        stepper.advance(cable, state, k * h - state.t);
+        const double t = state.t, v = v_T * std::tanh(t / tau), y = -v_T * tau * std::log(std::cosh(t / tau));
+        for (std::size_t j = 0; j < cable.mesh().node_count(); ++j) {
+            worst_v = std::max(worst_v, std::abs(-state.q_dot(2 * D * j + 1) - v));
+            worst_y = std::max(worst_y, std::abs(state.q(2 * D * j + 1) - y));
+        }
+    }
+    INFO("[sinking] D = " << D << ", v_T = " << v_T << " m/s, tau = " << tau
+                          << " s: max |v - v_T tanh| / v_T = " << worst_v / v_T << ", max |y - y_exact| = " << worst_y
+                          << " m, v(1 s) = " << -state.q_dot(1) << " m/s");
+    CHECK(worst_v <= 1e-4 * v_T);
+    CHECK(worst_y <= 1e-4 * v_T * tau);
+    CHECK(-state.q_dot(1) > 0.99 * v_T);  // it did reach the terminal velocity
+}
+
+template <int D>
+void check_energy_balance(const space_vector<D>& throw_velocity) {
+    wire_problem<D> cable = free_wire<D>(8);
+    const aancf::water<double, D> sea(rho_w, vertical_gravity<D>());
+    cable.add_line_load(aancf::buoyancy<double, D>(sea, d_h));
+    cable.add_line_load(aancf::morison_drag<double, D>(sea, d_h, C_dn, C_dt));
+    aancf::add_seabed_contact(cable, aancf::seabed<double, D>(vertical_gravity<D>(), -1.0, 1e5, 2e3, 0.5, 0.7, 0.05),
+                              d_h);
+    auto stepper = trapezoidal_stepper<D>();
+    aancf::dynamic_state<double> state = straight_at_rest<D>(cable, -0.99);
+    for (std::size_t j = 0; j < cable.mesh().node_count(); ++j)
+        state.q_dot.template segment<D>(2 * D * j) = throw_velocity;
+    stepper.initialize(cable, state);
+    const auto mechanical = [&](const aancf::dynamic_state<double>& s) {
+        return aancf::kinetic_energy(cable, s.q_dot) + aancf::strain_energy(cable, s.q) +
+               aancf::gravity_potential(cable, s.q) + aancf::line_load_potential(cable, s.t, s.q);
+    };
+    const auto power = [&](const aancf::dynamic_state<double>& s) {
+        return aancf::line_load_dissipated_power(cable, s.t, s.q, s.q_dot) + aancf::damping_power(cable, s.q, s.q_dot);
+    };
+    const double E0 = mechanical(state), h = 2e-4;
+    double dissipated = 0, last_power = power(state), worst = 0;
+    for (int k = 1; k <= 3000; ++k) {
+        stepper.advance(cable, state, k * h - state.t);
+        const double P = power(state);
+        dissipated += h * (last_power + P) / 2;
+        last_power = P;
+        worst = std::max(worst, std::abs(mechanical(state) + dissipated - E0));
+    }
+    const double kinetic0 = line_mass * 4.0 * throw_velocity.squaredNorm() / 2;
+    INFO("[energy] D = " << D << ": initial kinetic " << kinetic0 << " J, dissipated " << dissipated
+                         << " J, max |E + W - E0| " << worst << " J = " << worst / dissipated << " of it, final speed "
+                         << state.q_dot.template segment<D>(0).norm() << " m/s");
+    CHECK(dissipated > 0.5 * kinetic0);  // the loads did take most of it out
+    CHECK(worst <= 2e-5 * dissipated);
 }
 }  // namespace
 
@@ -259,36 +361,11 @@ TEST_CASE("A horizontal cable sinking in still water reaches its terminal veloci
     // y = -v_T tau ln cosh(t/tau), v_T = sqrt(w_s/c_n) = 1.38 m/s, tau = m v_T/w_s = 0.19 s. The straight
     // horizontal cable translates rigidly (the drag is uniform along it; the consistent mass and loads of the
     // cubic reproduce a rigid translation exactly), so what remains is the trapezoidal rule's error, about
-    // (h/tau)^2/12 max|v'''| tau^3 t_end/tau ~ 5e-6 v_T for h = 1 ms over 5 tau: 1e-4 v_T (the issue's bound)
-    // leaves a margin of 20, and a wrong drag factor (C_dn on pi d_h, or without the 1/2) fails it by 10^4.
-    aancf::cable_problem<> cable(aancf::line_mesh<double>(4.0, 4),
-                                 aancf::cable_properties<double>::resultants(wire_EA, wire_EI, line_mass));
-    cable.set_gravity(planar_gravity);
-    const aancf::water<double, 2> sea(rho_w, planar_gravity, 100.0);  // the surface far above
-    cable.add_line_load(aancf::buoyancy<double, 2>(sea, d_h));
-    cable.add_line_load(aancf::morison_drag<double, 2>(sea, d_h, C_dn, 0.0));
-    const double w_s = submerged_weight(), c_n = rho_w * d_h * C_dn / 2;
-    const double v_T = std::sqrt(w_s / c_n), tau = line_mass * v_T / w_s;
-    auto stepper = trapezoidal_stepper();
-    aancf::dynamic_state<double> state;
-    state.q = cable.straight_configuration({0, 0}, {1, 0});
-    state.q_dot.setZero(state.q.size());
-    stepper.initialize(cable, state);
-    const double h = 1e-3;
-    double worst_v = 0, worst_y = 0;
-    for (int k = 1; k <= 1000; ++k) {
-        stepper.advance(cable, state, k * h - state.t);
-        const double t = state.t, v = v_T * std::tanh(t / tau), y = -v_T * tau * std::log(std::cosh(t / tau));
-        for (std::size_t j = 0; j < cable.mesh().node_count(); ++j) {
-            worst_v = std::max(worst_v, std::abs(-state.q_dot(4 * j + 1) - v));
-            worst_y = std::max(worst_y, std::abs(state.q(4 * j + 1) - y));
-        }
-    }
-    INFO("[sinking] v_T = " << v_T << " m/s, tau = " << tau << " s: max |v - v_T tanh| / v_T = " << worst_v / v_T
-                            << ", max |y - y_exact| = " << worst_y << " m, v(1 s) = " << -state.q_dot(1) << " m/s");
-    CHECK(worst_v <= 1e-4 * v_T);
-    CHECK(worst_y <= 1e-4 * v_T * tau);
-    CHECK(-state.q_dot(1) > 0.99 * v_T);  // it did reach the terminal velocity
+    // (h/tau)^2/12 max|v'''| tau^3 t_end/tau ~ 5e-6 v_T for h = 1 ms over 5 tau (measured: 1.4e-6): the
+    // required 1e-4 v_T leaves a margin of 20, and a wrong drag factor (C_dn on pi d_h, or without the 1/2) fails
+    // it by 10^4. Planar and spatial.
+    check_sinking<2>();
+    check_sinking<3>();
 }
 
 TEST_CASE("A cable lying on the seabed sinks into it by w_s / (k d_h)", "[loads][seabed][static]") {
@@ -322,46 +399,15 @@ TEST_CASE("A cable lying on the seabed sinks into it by w_s / (k d_h)", "[loads]
 }
 
 TEST_CASE("The energy the water and the seabed take out is the mechanical energy lost", "[loads][seabed][energy]") {
-    // A free cable thrown at (0.5, -0.3) m/s from 1 cm above a bed (k = 1e5 Pa/m, c = 2e3 Pa s/m, mu_a = 0.5,
-    // mu_l = 0.7, v_s = 5 cm/s) in water with drag (C_dn, C_dt) and buoyancy: it lands, bounces on the damped bed
-    // and slides to rest by friction and drag within 0.6 s. E = T + U + V_g + Int V ds (buoyancy, bed spring)
-    // must lose what Int Int P ds dt (the loads' dissipated power, trapezoidal over the steps) says. The
-    // trapezoidal rule (alpha = 0) conserves the energy of a linear system exactly; here the error is its
-    // O(h^2) error on the nonlinear loads and the kinks (landing, the slip speed): 1.9e-6 of the dissipated
-    // energy with h = 0.2 ms. The bound 2e-5 leaves a margin of ten; leaving out a load's power (the friction's
-    // or the bed damping's, O(1 J) here) or its potential fails it by orders.
-    aancf::cable_problem<> cable(aancf::line_mesh<double>(4.0, 8),
-                                 aancf::cable_properties<double>::resultants(wire_EA, wire_EI, line_mass));
-    cable.set_gravity(planar_gravity);
-    const aancf::water<double, 2> sea(rho_w, planar_gravity);
-    cable.add_line_load(aancf::buoyancy<double, 2>(sea, d_h));
-    cable.add_line_load(aancf::morison_drag<double, 2>(sea, d_h, C_dn, C_dt));
-    aancf::add_seabed_contact(cable, aancf::seabed<double, 2>(planar_gravity, -1.0, 1e5, 2e3, 0.5, 0.7, 0.05), d_h);
-    auto stepper = trapezoidal_stepper();
-    aancf::dynamic_state<double> state;
-    state.q = cable.straight_configuration({0, -0.99}, {1, 0});
-    state.q_dot.setZero(state.q.size());
-    for (std::size_t j = 0; j < cable.mesh().node_count(); ++j) state.q_dot.segment<2>(4 * j) = vec2(0.5, -0.3);
-    stepper.initialize(cable, state);
-    const auto mechanical = [&](const aancf::dynamic_state<double>& s) {
-        return aancf::kinetic_energy(cable, s.q_dot) + aancf::strain_energy(cable, s.q) +
-               aancf::gravity_potential(cable, s.q) + aancf::line_load_potential(cable, s.t, s.q);
-    };
-    const auto power = [&](const aancf::dynamic_state<double>& s) {
-        return aancf::line_load_dissipated_power(cable, s.t, s.q, s.q_dot) + aancf::damping_power(cable, s.q, s.q_dot);
-    };
-    const double E0 = mechanical(state), h = 2e-4;
-    double dissipated = 0, last_power = power(state), worst = 0;
-    for (int k = 1; k <= 3000; ++k) {
-        stepper.advance(cable, state, k * h - state.t);
-        const double P = power(state);
-        dissipated += h * (last_power + P) / 2;
-        last_power = P;
-        worst = std::max(worst, std::abs(mechanical(state) + dissipated - E0));
-    }
-    const double kinetic0 = line_mass * 4.0 * (0.25 + 0.09) / 2;
-    INFO("[energy] initial kinetic " << kinetic0 << " J, dissipated " << dissipated << " J, max |E + W - E0| " << worst
-                                     << " J, final speed " << state.q_dot.segment<2>(0).norm() << " m/s");
-    CHECK(dissipated > 0.5 * kinetic0);  // the loads did take most of it out
-    CHECK(worst <= 2e-5 * dissipated);
+    // A free cable thrown from 1 cm above a bed (k = 1e5 Pa/m, c = 2e3 Pa s/m, mu_a = 0.5, mu_l = 0.7, v_s =
+    // 5 cm/s) in water with drag (C_dn, C_dt) and buoyancy: it lands, bounces on the damped bed and slides to
+    // rest by friction and drag within 0.6 s (in the plane along its axis; in space also across it, where mu_l
+    // acts). E = T + U + V_g + Int V ds (buoyancy, bed spring) must lose what Int Int P ds dt (the loads'
+    // dissipated power, trapezoidal over the steps) says. The trapezoidal rule (alpha = 0) conserves the energy
+    // of a linear system exactly; here the error is its O(h^2) error on the nonlinear loads and the kinks
+    // (landing, the slip speed): 1.9e-6 (plane) and 3.6e-6 (space) of the dissipated energy with h = 0.2 ms. 2e-5
+    // leaves a margin of five; leaving out a load's power (the friction's or the bed damping's, O(1 J) here) or
+    // its potential fails it by orders.
+    check_energy_balance<2>(vec2(0.5, -0.3));
+    check_energy_balance<3>(vec3(0.5, -0.3, 0.4));
 }
