@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <iomanip>
 #include <stdexcept>
 #include <vector>
 
@@ -410,4 +411,47 @@ TEST_CASE("The energy the water and the seabed take out is the mechanical energy
     // its potential fails it by orders.
     check_energy_balance<2>(vec2(0.5, -0.3));
     check_energy_balance<3>(vec3(0.5, -0.3, 0.4));
+}
+
+TEST_CASE("A cable clamped in a current along it stretches under its axial drag", "[loads][water][static]") {
+    // Statics in a current (drag on U, r_dot = 0): a wire clamped at s = 0 along x, in the uniform current U = 1 m/s
+    // along x, weightless (no gravity, no buoyancy). It stays straight; the axial drag f = c_t U^2 along x
+    // (c_t = 1/2 rho_w pi d_h C_dt = 4.03 kg/m^2) is carried by the axial force. With the Green-Lagrange strain
+    // eps = (lambda^2 - 1)/2 and the axial force EA eps lambda, equilibrium from the free end gives
+    //     (lambda^2 - 1) lambda / 2 = c_t U^2 (L - s) / EA,   x(L) = Int_0^L lambda ds,
+    // solved here by Newton at each s and Simpson's rule (2000 intervals: error ~ 1e-13 m on this smooth lambda).
+    // L = 10 m, EA = 1e3 N: lambda(0) - 1 = 0.039, the tip moves 0.194 m. The 8 cubic elements meet the closed
+    // form at the tip to 1e-14 m (measured; nodal values of this one-dimensional problem are exact, and the
+    // solver's tolerance, 1e-13 of |q| ~ 10 m, allows 1e-12 m): checked to 1e-9 m. C_dt on d_h instead of pi d_h,
+    // or a drag on the normal factor, misses by 0.13 m.
+    const double L = 10, EA = 1e3, U = 1;
+    aancf::cable_problem<> cable(aancf::line_mesh<double>(L, 8),
+                                 aancf::cable_properties<double>::resultants(EA, wire_EI, line_mass));
+    const aancf::water<double, 2> sea(rho_w, planar_gravity, 100.0,
+                                      aancf::water_current<double, 2>::uniform(vec2(U, 0)));
+    cable.add_line_load(aancf::morison_drag<double, 2>(sea, d_h, C_dn, C_dt));
+    cable.add_constraint(aancf::clamped_node<double>(cable.start_node_id(), {0, 0}, {1, 0}));
+    aancf::static_options options;
+    options.tolerance = 1e-13;
+    const aancf::static_result result =
+        aancf::static_solver<>(options).solve(cable, cable.straight_configuration({0, 0}, {1, 0}));
+    const double c_t = rho_w * M_PI * d_h * C_dt / 2;
+    const auto stretch = [&](double s) {
+        const double n = c_t * U * U * (L - s) / EA;
+        double lambda = 1 + n;
+        for (int k = 0; k < 50; ++k)
+            lambda -= ((lambda * lambda - 1) * lambda / 2 - n) / ((3 * lambda * lambda - 1) / 2);
+        return lambda;
+    };
+    const int intervals = 2000;
+    double tip = 0;
+    for (int i = 0; i <= intervals; ++i)
+        tip += (i == 0 || i == intervals ? 1 : (i % 2 == 1 ? 4 : 2)) * stretch(L * i / intervals) * L / (3 * intervals);
+    const Eigen::Index last = static_cast<Eigen::Index>(4 * (cable.mesh().node_count() - 1));
+    INFO("[axial current] tip x = " << std::setprecision(12) << result.q(last) << " m, closed form " << tip
+                                    << " m (displacement " << tip - L << " m), difference " << result.q(last) - tip
+                                    << " m, y = " << result.q(last + 1) << " m, " << result.iterations
+                                    << " Newton iterations");
+    CHECK(std::abs(result.q(last) - tip) <= 1e-9);
+    CHECK(std::abs(result.q(last + 1)) <= 1e-12);
 }
