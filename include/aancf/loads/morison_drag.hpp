@@ -68,7 +68,7 @@ public:
         K.setZero();
         if (!fluid_.submerged(p.r)) return;
         const kinematics k(*this, p);
-        const space_vector up = fluid_.up();
+        const space_vector& up = fluid_.up();
         K.template topLeftCorner<Dim, Dim>() =
             -relative_velocity_jacobian(k) * fluid_.current().gradient(up.dot(p.r)) * up.transpose();
         const space_matrix I = space_matrix::Identity();

@@ -97,6 +97,7 @@ public:
         require_parameter(is_finite(gravity.norm()) && gravity.norm() > 0, "water", "gravity",
                           "non-zero and finite (it defines up)", gravity.norm(), "m/s^2");
         require_parameter(is_finite(surface), "water", "surface", "finite", surface, "m");
+        up_ = -gravity / gravity.norm();
     }
 
     Scalar density() const { return density_; }
@@ -104,9 +105,9 @@ public:
     /// |g| [m/s^2].
     Scalar gravity_magnitude() const { return gravity_.norm(); }
     /// up = -g/|g|.
-    space_vector up() const { return -gravity_ / gravity_.norm(); }
+    const space_vector& up() const { return up_; }
     /// h = up . r [m].
-    Scalar height(const space_vector& r) const { return up().dot(r); }
+    Scalar height(const space_vector& r) const { return up_.dot(r); }
     Scalar surface() const { return surface_; }
     /// True where the point is below the free surface (h < h_s), where the fluid loads act.
     bool submerged(const space_vector& r) const { return height(r) < surface_; }
@@ -114,7 +115,7 @@ public:
 
 private:
     Scalar density_;
-    space_vector gravity_;
+    space_vector gravity_, up_;
     Scalar surface_;
     water_current<Scalar, Dim> current_;
 };
