@@ -112,6 +112,11 @@ TEST_CASE("Bad water, drag and seabed parameters are refused with their name and
                       Contains("friction_velocity"));
     const aancf::seabed<double, 2> bed(planar_gravity, -200.0, 3e6);
     CHECK_THROWS_WITH((aancf::seabed_spring<double, 2>(bed, d_h, 2)), Contains("quadrature points"));
+    CHECK_NOTHROW(aancf::check_seabed_in_water(bed, sea));
+    CHECK_THROWS_WITH(aancf::check_seabed_in_water(aancf::seabed<double, 2>(planar_gravity, 1.0, 3e6), sea),
+                      Contains("height") && Contains("surface"));
+    CHECK_THROWS_WITH(aancf::check_seabed_in_water(aancf::seabed<double, 2>(vec2(1, -9.81), -200.0, 3e6), sea),
+                      Contains("gravity"));
 }
 
 TEST_CASE("Buoyancy's potential and tangents agree with its force, above and below the surface",

@@ -27,6 +27,7 @@
 #include <cmath>
 
 #include "aancf/loads/line_load.hpp"
+#include "aancf/loads/water.hpp"
 #include "aancf/validation.hpp"
 
 namespace aancf {
@@ -72,6 +73,16 @@ private:
     space_vector up_;
     Scalar height_, stiffness_, damping_, friction_axial_, friction_lateral_, slip_velocity_;
 };
+
+/// Checks that `bed` lies in `fluid`: below its free surface, with the same up (the same gravity direction, to
+/// 1e-12); throws std::invalid_argument naming the seabed's height or gravity otherwise.
+template <class Scalar, int Dim>
+void check_seabed_in_water(const seabed<Scalar, Dim>& bed, const water<Scalar, Dim>& fluid) {
+    require_parameter(bed.height() < fluid.surface(), "seabed", "height", "below the water's surface", bed.height(),
+                      "m");
+    require_parameter((bed.up() - fluid.up()).norm() <= Scalar(1e-12), "seabed", "gravity",
+                      "along the water's gravity (|up_bed - up_water|)", (bed.up() - fluid.up()).norm());
+}
 
 /// F_n = max(0, k d_h delta - c d_h dh/dt) for delta > 0, else 0 [N/m]: the bed's normal force per unit
 /// reference length on a cable of hydrodynamic diameter d_h at the point (position r, velocity r_dot).
