@@ -460,3 +460,45 @@ TEST_CASE("A cable clamped in a current along it stretches under its axial drag"
     CHECK(std::abs(result.q(last) - tip) <= 1e-9);
     CHECK(std::abs(result.q(last + 1)) <= 1e-12);
 }
+
+TEST_CASE("A landing element's contact force grows without a jump", "[loads][seabed][landing]") {
+    // An element of L = 2 m sagging 5 cm (nodal slopes -+0.1: the parabola y0 - 0.2 xi (1 - xi)) lowered onto a bed at
+    // h = 0 in steps of 10 um, from clear of it to 2 cm in (THEORY.md section 10.4): each quadrature point's force
+    // k d_h delta_+ starts from zero, so the element's consistent force is continuous in its position, Lipschitz
+    // with constant k d_h L on the nodes' position entries (|S| <= 1, weights summing to L): 3 N per step here. A
+    // force that switched on with a finite value would show as a larger step. The first force comes once the
+    // lowest point is 0.2 (g/2)^2 in the bed, g the gap between the two central points: 5.8 mm with 4 points
+    // (g = 0.34), 1.7 mm with 8 (g = 0.18), as measured.
+    const double k = 3e6, L = 2, step = 1e-5;
+    const aancf::seabed<double, 2> bed(planar_gravity, 0.0, k);
+    const auto first_touch_and_largest_change = [&](int points) {
+        const aancf::seabed_spring<double, 2> spring(bed, d_h, points);
+        const auto rule = aancf::gauss_legendre_unit<double>(points);
+        Eigen::Matrix<double, 8, 1> e, e_dot = Eigen::Matrix<double, 8, 1>::Zero(), previous;
+        double largest = 0, lowest_at_touch = 1;
+        for (int i = 0; i <= 7000; ++i) {
+            const double y0 = 0.05 - i * step;  // node height; the lowest point of the element is y0 - 0.05
+            e << 0, y0, 1, -0.1, L, y0, 1, 0.1;
+            Eigen::Matrix<double, 8, 1> Q = Eigen::Matrix<double, 8, 1>::Zero();
+            aancf::line_load_element_terms<double, 2> terms;
+            terms.force = &Q;
+            aancf::integrate_line_load(spring, rule, 0.0, L, 0.0, e, e_dot, terms);
+            if (i > 0) {
+                largest = std::max({largest, std::abs(Q(1) - previous(1)), std::abs(Q(5) - previous(5))});
+                if (Q(1) > 0 && previous(1) == 0) lowest_at_touch = y0 - 0.05;
+            }
+            previous = Q;
+        }
+        return std::make_pair(lowest_at_touch, largest);
+    };
+    const auto [touch4, change4] = first_touch_and_largest_change(4);
+    const auto [touch8, change8] = first_touch_and_largest_change(8);
+    const double bound = k * d_h * L * step;
+    INFO("[landing] first force with the lowest point at "
+         << touch4 << " m (4 points), " << touch8 << " m (8 points); largest change per step " << change4 << " N, "
+         << change8 << " N; bound " << bound << " N");
+    CHECK(change4 <= bound);
+    CHECK(change8 <= bound);
+    CHECK(touch8 > touch4);  // 8 points feel the bed at a shallower penetration
+    CHECK(touch8 < 0);       // and both only once the curve is in it
+}
