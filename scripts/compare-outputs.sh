@@ -65,7 +65,7 @@ for c in "${cases[@]}"; do
         else echo "DIFFERS in size: $name/$file"; status=1; fi ;;
       *.json)
         if cmp -s <(filter_json "$a") <(filter_json "$b"); then echo "same (less times): $name/$file"
-        else echo "DIFFERS: $name/$file"; diff <(filter_json "$a") <(filter_json "$b") | head -10; status=1; fi ;;
+        else echo "DIFFERS: $name/$file"; diff <(filter_json "$a") <(filter_json "$b") | head -10 || true; status=1; fi ;;
       *)
         if cmp -s "$a" "$b"; then echo "same: $name/$file"; else echo "DIFFERS: $name/$file"; status=1; fi ;;
     esac

@@ -39,7 +39,7 @@ struct run_summary {
 
 /// What the run loop needs of a model, for one element type: its name, the cable with its supports on the
 /// initial mesh, and the initial state; optionally a receiver of the final problem and state (called once at
-/// the end of the run, whatever its status). A program that cannot restart a run (no --restart) sets
+/// the end of the run, whatever its status) and one of every output time's. A program that cannot restart a run (no --restart) sets
 /// restartable = false: a signal then writes no checkpoint.
 template <class Element>
 struct model_interface {
@@ -48,6 +48,13 @@ struct model_interface {
     std::function<problem_type(const program_parameters&)> make_problem;
     std::function<aancf::dynamic_state<double>(const problem_type&, const program_parameters&)> initial_state;
     std::function<void(const problem_type&, const aancf::dynamic_state<double>&)> final_state = {};
+    /// Optionally called at every output time (history.csv's), after the shared files' rows, with the problem
+    /// and the state: for a program's own files (aancf-run's reactions, sensors and envelope).
+    std::function<void(const problem_type&, const aancf::dynamic_state<double>&)> at_output = {};
+    /// Optionally more columns of history.csv (aancf-run's contact_length and touchdown_s): their names
+    /// (",a,b") and a writer of their cells (row_file::cells) at each output time.
+    std::string history_columns;
+    std::function<void(const problem_type&, const aancf::dynamic_state<double>&, row_file&)> history_cells = {};
     bool restartable = true;
 };
 

@@ -168,7 +168,8 @@ public:
           folder_(folder),
           tolerance_(1e-9 * std::max(1.0, p.integrator.t_end)),
           run_(model, p, std::move(hook)),
-          outputs_(p, run_.tip_id, tolerance_),
+          outputs_(p, run_.tip_id, tolerance_, run_.sim.problem().has_added_loads(),
+                   {model.history_columns, model.history_cells}),
           checkpoints_(p.checkpoint.every, tolerance_),
           report_(folder, std::move(report)),
           progress_(progress_display::wanted(p.output.quiet), p.restart_from ? p.restart_from->state.t : 0.0,
@@ -266,6 +267,7 @@ private:
         const bool snapshot = std::any_of(p_.output.snapshots.begin(), p_.output.snapshots.end(),
                                           [&](double ts) { return std::abs(ts - t) <= tolerance_; });
         outputs_.write({run_.sim.problem(), state, e, snapshot});
+        if (model_.at_output) model_.at_output(run_.sim.problem(), state);
         run_.health.check_energy(state.t, e, run_.work_of_supports.work());
         if (p_.health.strict && run_.health.exceeded()) throw run_stopped{0, run_.health.warnings().front()};
     }

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <system_error>
@@ -45,11 +46,21 @@ void write_position(row_file& file, const Point& r) {
     for (Eigen::Index d = 0; d < r.size(); ++d) file.cells(r(d));
 }
 
-/// history.csv: the tip (the last node of the initial mesh) and the energies at every output time.
+/// More columns of history.csv, a program's own: their names (",a,b") and the writer of their cells.
+template <class Problem>
+struct history_extension {
+    std::string columns;
+    std::function<void(const Problem&, const aancf::dynamic_state<double>&, row_file&)> cells;
+};
+
+/// history.csv: the tip (the last node of the initial mesh) and the energies at every output time; with loads
+/// added as types their potential (load_potential, in total), then the program's own columns.
 template <class Problem>
 struct history_writer {
     static constexpr int dim = Problem::dim, node_dofs = Problem::node_dofs;
     std::size_t tip_id;
+    bool load_potential = false;
+    history_extension<Problem> extension;
     void write(row_file& file, const output_point<Problem>& at) const {
         const auto& q = at.state.q;
         const auto tip = static_cast<Eigen::Index>(node_dofs * *at.cable.mesh().index_of(tip_id));
@@ -58,8 +69,12 @@ struct history_writer {
         write_position(file, q.template segment<dim>(tip));
         write_position(file, at.state.q_dot.template segment<dim>(tip));
         file.cells(e.kinetic, e.strain, e.gravity, e.dissipated, e.total);
+        if (load_potential) file.cells(e.loads);
+        if (extension.cells) extension.cells(at.cable, at.state, file);
         file.end_row();
     }
+    /// The header's columns after `total`.
+    std::string more_columns() const { return (load_potential ? ",load_potential" : "") + extension.columns; }
 };
 
 /// probes.csv: the material points of --probes at every output time.
@@ -173,8 +188,10 @@ class run_outputs {
 public:
     static constexpr bool spatial = Problem::dim == 3;
 
-    run_outputs(const program_parameters& p, std::size_t tip_id, double time_tolerance)
-        : history_writer_{tip_id},
+    /// load_potential: the problem has loads added as types (history.csv's load_potential column).
+    run_outputs(const program_parameters& p, std::size_t tip_id, double time_tolerance, bool load_potential = false,
+                history_extension<Problem> extension = {})
+        : history_writer_{tip_id, load_potential, std::move(extension)},
           probe_writer_{p.output.probes},
           shape_writer_{p.output.curvature_samples},
           vtk_(p.output.vtk_every, p.output.curvature_samples, time_tolerance),
@@ -251,7 +268,7 @@ private:
     /// An output file: its name in the folder, its header, whether this run writes it.
     struct slot {
         const char* name;
-        const char* header;
+        std::string header;
         bool wanted;
         row_file* file;
     };
@@ -259,8 +276,9 @@ private:
     std::vector<slot> slots() {
         return {
             {"history.csv",
-             spatial ? "t,elements,tip_x,tip_y,tip_z,tip_vx,tip_vy,tip_vz,kinetic,strain,gravity,dissipated,total\n"
-                     : "t,elements,tip_x,tip_y,tip_vx,tip_vy,kinetic,strain,gravity,dissipated,total\n",
+             (spatial ? "t,elements,tip_x,tip_y,tip_z,tip_vx,tip_vy,tip_vz,kinetic,strain,gravity,dissipated,total"
+                      : "t,elements,tip_x,tip_y,tip_vx,tip_vy,kinetic,strain,gravity,dissipated,total") +
+                 history_writer_.more_columns() + "\n",
              true, &history_},
             {"events.csv", "t,action,element,x0,x1,length,dq_d0,dq_d1,energy_before,energy_after\n", true, &events_},
             {"snapshots.csv", spatial ? "t,node,s,x,y,z\n" : "t,node,s,x,y\n", true, &snapshots_},

@@ -39,6 +39,7 @@
 #include <string>
 
 #include "checked_output.hpp"
+#include "line_outputs.hpp"
 #include "mesh_options.hpp"
 #include "program_options.hpp"
 #include "run_folder.hpp"
@@ -241,6 +242,36 @@ struct analysis_run {
         result["tip_displacement"] = vector_json<dim>(tip - s.reference_position<dim>(s.cable.length));
     }
 
+    /// The scenario's seabed (it has one).
+    template <int Dim>
+    aancf::seabed<double, Dim> bed() const {
+        const auto& b = s.seabed;
+        return {Eigen::Matrix<double, Dim, 1>(s.gravity.head<Dim>()),
+                b.height,
+                b.stiffness,
+                b.damping,
+                b.friction_axial,
+                b.friction_lateral,
+                b.friction_velocity};
+    }
+
+    /// result.json's reactions, seabed contact and sensors.csv of a static state (q, mu): the equilibrium, or the
+    /// last converged state of a failed one (multipliers of another size: none converged, no reactions).
+    void static_line_outputs(const problem_type& cable, const Eigen::VectorXd& q, const Eigen::VectorXd& mu) {
+        using outputs = aancf_run_outputs::line_outputs<problem_type>;
+        if (mu.size() == cable.constraint_count()) result["reactions"] = outputs::reactions_json(cable, q, mu);
+        if (s.seabed.given) {
+            const auto contact = aancf_run_outputs::contact_extent(cable, q, bed<problem_type::dim>());
+            result["contact_length"] = contact.length;
+            result["touchdown_s"] = contact.touchdown_s ? nlohmann::json(*contact.touchdown_s) : nlohmann::json();
+            result["touchdown"] =
+                contact.touchdown_s ? vector_json<problem_type::dim>(contact.touchdown) : nlohmann::json();
+        }
+        outputs lines(s, folder, false);
+        lines.write(cable, 0.0, q, Eigen::VectorXd::Zero(q.size()), mu);
+        lines.close();
+    }
+
     /// The static equilibrium from the initial configuration (throws aancf::static_failure).
     aancf::static_result equilibrium(problem_type& cable, double& wall) {
         aancf::static_solver<> solver(s.analysis.statics);
@@ -288,11 +319,13 @@ struct analysis_run {
             result["final_elements"] = cable.mesh().element_count();
             tip_of(cable, r.last.q);
             write_configuration(folder, cable, r.last.q, s.output.samples);
+            static_line_outputs(cable, r.last.q, r.last.multipliers);
         } catch (const aancf::static_failure& failure) {
             o = {"failed", 1, failure.what()};
             result["load_factor"] = failure.load_factor;
             tip_of(cable, failure.q);
             write_configuration(folder, cable, failure.q, s.output.samples);
+            static_line_outputs(cable, failure.q, failure.multipliers);
         }
         result["wall_time_static_s"] = seconds_since(t0);
         return o;
@@ -311,11 +344,13 @@ struct analysis_run {
             result["constraint_violation"] = r.constraint_violation;
             tip_of(cable, r.q);
             write_configuration(folder, cable, r.q, s.output.samples);
+            static_line_outputs(cable, r.q, r.multipliers);
         } catch (const aancf::static_failure& failure) {
             o = {"failed", 1, failure.what()};
             result["load_factor"] = failure.load_factor;
             tip_of(cable, failure.q);
             write_configuration(folder, cable, failure.q, s.output.samples);
+            static_line_outputs(cable, failure.q, failure.multipliers);
         }
         result["wall_time_static_s"] = wall;
         return o;
@@ -380,6 +415,23 @@ struct analysis_run {
             return initial;
         };
         model.restartable = false;  // aancf-run has no --restart: a signal writes no checkpoint
+        std::optional<aancf_run_outputs::line_outputs<problem_type>> lines;  // opened with the run's folder
+        model.at_output = [&](const problem_type& cable, const aancf::dynamic_state<double>& state) {
+            if (!lines) lines.emplace(s, folder, true);
+            lines->write(cable, state.t, state.q, state.q_dot, state.lambda);
+        };
+        if (s.seabed.given) {  // history.csv's contact_length,touchdown_s
+            model.history_columns = ",contact_length,touchdown_s";
+            model.history_cells = [&](const problem_type& cable, const aancf::dynamic_state<double>& state,
+                                      aancf_program::row_file& row) {
+                const auto contact = aancf_run_outputs::contact_extent(cable, state.q, bed<problem_type::dim>());
+                row.cells(contact.length);
+                if (contact.touchdown_s)
+                    row.cells(*contact.touchdown_s);
+                else
+                    row.cells("");
+            };
+        }
         std::optional<problem_type> final_problem;
         Eigen::VectorXd final_q;
         model.final_state = [&](const problem_type& cable, const aancf::dynamic_state<double>& state) {
@@ -409,6 +461,11 @@ struct analysis_run {
             } catch (const aancf_program::output_error& e) {
                 if (o.exit_status == 0) o = {"failed", 1, e.what()};
             }
+        }
+        try {  // the rows so far, whatever the run's status, and the envelope over them
+            if (lines) lines->close();
+        } catch (const aancf_program::output_error& e) {
+            if (o.exit_status == 0) o = {"failed", 1, e.what()};
         }
         report = summary.report;  // the run loop's final run.json; it must say what result.json says
         if (o.status != summary.status) {

@@ -16,6 +16,7 @@
 #include "aancf/analysis/modal_spectra.hpp"
 #include "aancf/analysis/static_kinsol.hpp"
 #include "aancf/analysis/static_solver.hpp"
+#include "aancf/assembly/reactions.hpp"
 #include "aancf/assembly/cable_problem.hpp"
 #include "aancf/integrator/hht_index3.hpp"
 #include "aancf/linear_solver/cholmod.hpp"
@@ -236,6 +237,19 @@ TEST_CASE("A pure cable pinned at both ends under gravity: the elastic catenary"
         const double H = std::abs(result.multipliers(0));
         sag_errors.push_back(std::abs(sag - exact.sag));
         force_errors.push_back(std::abs(H - exact.H) / exact.H);
+        // the reactions (-Phi_q^T mu on the pinned nodes' positions): the left pin pulls the cable to the left
+        // and up, (-H, V), the right one (H, V); together they carry the weight rhoA g L0, which the solver's
+        // equilibrium gives to its tolerance (1e-10 relative here: 1e-9 leaves margin), and V = rhoA g L0 / 2
+        // by symmetry
+        const auto reactions = aancf::support_reactions(cable, 0.0, result.q, result.multipliers);
+        REQUIRE(reactions.size() == 2);
+        CHECK(reactions[0].s == 0.0);
+        CHECK(reactions[1].s == L0);
+        const double weight = rhoA * g * L0;
+        CHECK(std::abs(reactions[0].force(0) + H) <= 1e-9 * H);
+        CHECK(std::abs(reactions[1].force(0) - H) <= 1e-9 * H);
+        CHECK(std::abs(reactions[0].force(1) + reactions[1].force(1) - weight) <= 1e-9 * weight);
+        CHECK(std::abs(reactions[0].force(1) - weight / 2) <= 1e-9 * weight);
         report << elements << " elements: sag error " << sag_errors.back() << " m, H error " << force_errors.back()
                << " (relative), " << result.iterations << " iterations\n";
     }

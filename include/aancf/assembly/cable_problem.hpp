@@ -404,6 +404,19 @@ public:
     }
     /// Total mass of cable and point masses [kg].
     scalar total_mass() const { return aancf::total_mass(*this); }
+    /// The energy terms of the loads added as types (THEORY.md section 2.4): whether there are any, their
+    /// potential Int V ds + sum V_p [J] (buoyancy, a seabed's spring, a node's spring) and the power they
+    /// dissipate [W] (drag, a seabed's damping and friction); at load factor 1, as dynamics runs.
+    bool has_added_loads() const { return !loads_.line_loads.empty() || !loads_.point_loads.empty(); }
+    scalar added_load_potential(scalar t, const vector& q) const {
+        return aancf::line_load_potential(*this, t, q) + aancf::point_load_potential(*this, t, q);
+    }
+    scalar added_load_power(scalar t, const vector& q, const vector& q_dot) const {
+        scalar power = 0;
+        for (const auto& load : loads_.line_loads)
+            if (load.has_dissipation()) power += load.dissipated_power(mesh_, t, q, q_dot);
+        return power;
+    }
 
     /// The assembly of the chain (pattern, scatter, the elements' shared mass blocks).
     const assembler_type& assembler() const { return assembler_; }

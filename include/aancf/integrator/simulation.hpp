@@ -9,7 +9,9 @@
 /// end of a step is the one the stepper computed in its last force evaluation of the step (a stepper with
 /// damping_power(), as hht_index3), which is the converged state to within the Newton increment
 /// tolerance, so no extra pass over the elements is made; for another stepper the problem's
-/// damping_power(q, q_dot) is evaluated after each step.
+/// damping_power(q, q_dot) is evaluated after each step. With loads added as types (cable_problem's
+/// has_added_loads: buoyancy, drag, a seabed), their potential enters the balance (energy_sample::loads) and
+/// their dissipated power W_d's integrand, evaluated after each step (THEORY.md section 2.4).
 ///
 ///     aancf::simulation sim(cable, stepper, {0, q0, v0});
 ///     sim.run_to(3.0, 2.5e-4);                                // steps of 2.5e-4 s, the last one shortened to hit 3 s
@@ -30,6 +32,7 @@ namespace aancf {
 /// Energies of a state [J]: kinetic T, strain U, gravity potential V, dissipated W_d and their sum.
 struct energy_sample {
     double kinetic = 0, strain = 0, gravity = 0, dissipated = 0, total = 0;
+    double loads = 0;  ///< the potential of the loads added as types [J] (0 without; in total)
 };
 
 /// Where a run_to() in progress is: the time it started from and the steps it has taken (step k ends at
@@ -70,6 +73,19 @@ struct reports_damping_power : std::false_type {};
 template <class Stepper>
 struct reports_damping_power<Stepper, std::void_t<decltype(double(std::declval<const Stepper&>().damping_power()))>>
     : std::true_type {};
+
+/// A problem with loads added as types (cable_problem: has_added_loads, added_load_potential, added_load_power),
+/// whose energy terms enter the balance.
+template <class Problem, class = void>
+struct has_added_load_energy : std::false_type {};
+template <class Problem>
+struct has_added_load_energy<Problem, std::void_t<decltype(bool(std::declval<const Problem&>().has_added_loads())),
+                                                  decltype(double(std::declval<const Problem&>().added_load_potential(
+                                                      0.0, std::declval<const typename Problem::vector&>()))),
+                                                  decltype(double(std::declval<const Problem&>().added_load_power(
+                                                      0.0, std::declval<const typename Problem::vector&>(),
+                                                      std::declval<const typename Problem::vector&>())))>>
+    : std::true_type {};
 }  // namespace detail
 
 /// Problem: a problem of integrator/dae_problem.hpp with its energies (has_energies_v), and
@@ -86,7 +102,7 @@ public:
     simulation(Problem& problem, Stepper& stepper, dynamic_state<double> initial)
         : problem_(problem), stepper_(stepper), state_(std::move(initial)) {
         stepper_.initialize(problem_, state_);
-        power_ = damping_power_now();
+        power_ = power_now();
     }
 
     Problem& problem() { return problem_; }
@@ -137,6 +153,11 @@ public:
         e.gravity = problem_.gravity_potential(state_.q);
         e.dissipated = dissipated_;
         e.total = e.kinetic + e.strain + e.gravity + e.dissipated;
+        if constexpr (detail::has_added_load_energy<Problem>::value)
+            if (problem_.has_added_loads()) {
+                e.loads = problem_.added_load_potential(state_.t, state_.q);
+                e.total += e.loads;
+            }
         return e;
     }
 
@@ -145,7 +166,7 @@ public:
     /// nothing there).
     void on_topology_change() {
         stepper_.restart(problem_, state_);
-        power_ = damping_power_now();
+        power_ = power_now();
     }
 
     /// Advances to t_target in steps of dt; the last step is shortened so that the run ends exactly at
@@ -172,7 +193,7 @@ public:
             const double t_next = last ? t_target : planned;
             stepper_.advance(problem_, state_, t_next - state_.t);
             if (last) state_.t = t_target;  // exactly, whatever the rounding of t + h
-            dissipated_ += step_dissipation(damping_power_now());
+            dissipated_ += step_dissipation(power_now());
             position_ = last ? run_position{t_target, 0} : run_position{t_start, k};
             if (hook(*this)) on_topology_change();
             if (last) return;
@@ -185,6 +206,13 @@ public:
     }
 
 private:
+    /// The power dissipated now: the damping's, and the added loads' (drag, friction) where the problem has them.
+    double power_now() const {
+        if constexpr (detail::has_added_load_energy<Problem>::value)
+            if (problem_.has_added_loads())
+                return damping_power_now() + problem_.added_load_power(state_.t, state_.q, state_.q_dot);
+        return damping_power_now();
+    }
     double damping_power_now() const {
         if constexpr (detail::reports_damping_power<Stepper>::value)
             return stepper_.damping_power();

@@ -76,6 +76,8 @@ public:
         self_->add_tangents(mesh, t, q, q_dot, c_D, c_K, add);
     }
     bool has_potential() const { return self_->has_potential(); }
+    /// True if the load says what power it dissipates (dissipated_power).
+    bool has_dissipation() const { return self_->has_dissipation(); }
     /// Int V ds at (t, q) [J] (0 for a load without a potential).
     scalar potential(const line_mesh<scalar>& mesh, scalar t, const vector& q) const {
         return self_->potential(mesh, t, q);
@@ -105,6 +107,7 @@ private:
         virtual void add_tangents(const line_mesh<scalar>&, scalar, const vector&, const vector&, scalar, scalar,
                                   const block_sink&) const = 0;
         virtual bool has_potential() const = 0;
+        virtual bool has_dissipation() const = 0;
         virtual scalar potential(const line_mesh<scalar>&, scalar, const vector&) const = 0;
         virtual scalar dissipated_power(const line_mesh<scalar>&, scalar, const vector&, const vector&) const = 0;
         virtual bool has_state() const = 0;
@@ -180,6 +183,7 @@ private:
                          [&](std::size_t i, const element_vector&, const element_matrix& Ae) { add(i, Ae); });
         }
         bool has_potential() const override { return line_load_has_potential_v<L, scalar, dim>; }
+        bool has_dissipation() const override { return line_load_has_dissipation_v<L, scalar, dim>; }
         scalar potential(const line_mesh<scalar>& mesh, scalar t, const vector& q) const override {
             scalar sum = 0;
             line_load_element_terms<scalar, dim> terms;

@@ -29,6 +29,7 @@
 #include "aancf/options/output_limits.hpp"
 #include "aancf/scenario/scenario.hpp"
 #include "aancf/scenario/option_sections.hpp"
+#include "aancf/scenario/read_environment.hpp"
 #include "aancf/scenario/toml_tables.hpp"
 
 namespace aancf::scenarios {
@@ -209,6 +210,7 @@ inline void read_cable_section(table_reader& r, cable_spec& c) {
         const section_stiffness k = read_section_stiffness(r, resultants, material);
         const double rhoA = read_mass_per_length(r, k.area);
         read_cable_properties(r, c, k, rhoA);
+        if (r.has("d")) c.section_diameter = r.number("d", 0);  // checked positive with the section
     } catch (const std::invalid_argument& e) {
         if (dynamic_cast<const scenario_error*>(&e)) throw;
         throw scenario_error(r.file(), "[cable]", r.line(), std::string("section: ") + e.what());
@@ -246,25 +248,11 @@ inline void read_initial_velocity(table_reader& r, cable_spec& c) {
         } else if (c.dim == 3 && numbers) {
             c.initial_velocity = r.vector("initial_velocity", {0, 0, 0}, 3);
         } else {
-            const std::size_t columns = std::size_t(c.dim) + 1;
-            for (const auto& row : *a) {
-                const auto* cells = row.as_array();
-                if (!cells || cells->size() != columns) r.fail("initial_velocity", allowed, describe(*v));
-                std::array<double, 4> values{};
-                for (std::size_t k = 0; k < columns; ++k) {
-                    const auto& cell = (*cells)[k];
-                    if (auto i = cell.as_integer())
-                        values[k] = static_cast<double>(i->get());
-                    else if (auto f = cell.as_floating_point())
-                        values[k] = f->get();
-                    else
-                        r.fail("initial_velocity", allowed, describe(*v));
-                    if (!std::isfinite(values[k])) r.fail("initial_velocity", allowed, describe(*v));
-                }
-                if (values[0] < 0 || values[0] > c.length ||
-                    (!c.velocity_table.empty() && !(values[0] > c.velocity_table.back()[0])))
+            c.velocity_table = r.rows("initial_velocity", std::size_t(c.dim) + 1, allowed);
+            for (std::size_t k = 0; k < c.velocity_table.size(); ++k) {
+                const double s_k = c.velocity_table[k][0];
+                if (s_k < 0 || s_k > c.length || (k > 0 && !(s_k > c.velocity_table[k - 1][0])))
                     r.fail("initial_velocity", allowed, describe(*v));
-                c.velocity_table.push_back(values);
             }
             if (c.velocity_table.empty()) r.fail("initial_velocity", allowed, "[]");
         }
@@ -298,7 +286,12 @@ inline void read_cable(table_reader& r, scenario& s) {
               "axial_strain",
               "curvature",
               "gauss",
-              "initial_velocity"});
+              "initial_velocity",
+              "diameter_hydro",
+              "drag_normal",
+              "drag_axial",
+              "added_mass_normal",
+              "added_mass_axial"});
     if (const toml::node* n = r.get("dim")) {
         const auto i = n->as_integer();
         if (!i || (i->get() != 2 && i->get() != 3)) r.fail("dim", "2 (planar) or 3 (spatial)", describe(*n));
@@ -309,6 +302,7 @@ inline void read_cable(table_reader& r, scenario& s) {
     read_cable_section(r, c);
     read_cable_element(r, c);
     read_initial_velocity(r, c);
+    read_cable_hydrodynamics(r, c);
 }
 
 /// A node's coordinate: x, y, slope_x, slope_y; in space (cable.dim = 3) also z, slope_z.
@@ -471,7 +465,7 @@ inline void read_adaptivity(table_reader& r, scenario& s) {
 }
 
 inline void read_output(table_reader& r, scenario& s) {
-    r.finish({"vtk_every", "snapshots", "probes", "samples"});
+    r.finish({"vtk_every", "snapshots", "probes", "samples", "sensors", "envelope"});
     auto& o = s.output;
     o.vtk_every = r.checked_number(
         "vtk_every", 0, [](double v) { return std::isfinite(v) && v >= 0; }, "non-negative and finite (s; 0: no VTK)");
@@ -487,6 +481,18 @@ inline void read_output(table_reader& r, scenario& s) {
         if (!(std::isfinite(p) && p >= 0 && p <= s.cable.length))
             r.fail("probes", "material coordinates in [0, cable.length] (m)", aancf::options::format_number(p));
     o.samples = r.integer("samples", 16, 2, aancf::options::max_curvature_samples);
+    if (r.has("sensors") && s.analysis.type == "modes")
+        r.fail_message("sensors", "is for static and dynamic analyses (a modal analysis writes modes.csv)");
+    o.sensors = r.numbers("sensors", {});
+    if (o.sensors.size() > aancf::options::max_probes)
+        r.fail("sensors", "at most " + std::to_string(aancf::options::max_probes) + " material coordinates",
+               std::to_string(o.sensors.size()));
+    for (double p : o.sensors)
+        if (!(std::isfinite(p) && p >= 0 && p <= s.cable.length))
+            r.fail("sensors", "material coordinates in [0, cable.length] (m)", aancf::options::format_number(p));
+    o.envelope = r.integer("envelope", 0, 2, 1000000);
+    if (r.has("envelope") && s.analysis.type != "dynamic")
+        r.fail_message("envelope", "is for dynamic analyses (the range over the output times)");
 }
 
 }  // namespace detail
@@ -497,7 +503,7 @@ inline scenario read_scenario(std::string_view text, const std::string& file) {
     scenario s;
     s.file = file;
     detail::table_reader top(root, "", file);
-    top.finish({"cable", "gravity", "support", "load", "analysis", "adaptivity", "output"});
+    top.finish({"cable", "gravity", "water", "seabed", "support", "load", "analysis", "adaptivity", "output"});
     const auto table = [&](const char* key, bool required) -> const toml::table* {
         const toml::node* n = top.get(key);
         if (!n) {
@@ -522,6 +528,15 @@ inline scenario read_scenario(std::string_view text, const std::string& file) {
         detail::read_cable(r, s);
     }
     s.gravity = top.vector("gravity", {0, 0, 0}, s.cable.dim);  // after [cable]: its dim gives the length
+    if (const auto* t = table("water", false)) {
+        detail::table_reader r(*t, "water", file);
+        detail::read_water(r, s);
+    }
+    if (const auto* t = table("seabed", false)) {
+        detail::table_reader r(*t, "seabed", file);
+        detail::read_seabed(r, s);
+    }
+    detail::check_environment(top, s);
     {
         detail::table_reader r(*table("analysis", true), "analysis", file);
         detail::read_analysis(r, s);

@@ -86,6 +86,11 @@ struct cable_spec {
     int axial_points = 5, bending_points = 3;
     Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();  ///< [m/s], uniform
     std::vector<std::array<double, 4>> velocity_table;           ///< rows [s, v_x, v_y, v_z (0 in 2D)], or empty
+    // in water and on the seabed (THEORY.md section 10)
+    double section_diameter = 0;             ///< the section's d [m] (cable.d), 0 if the section is given otherwise
+    double diameter_hydro = 0;               ///< d_h [m]: cable.diameter_hydro, else the section's d (0: none)
+    double drag_normal = 0, drag_axial = 0;  ///< C_dn (on d_h), C_dt (on pi d_h) [-]
+    double added_mass_normal = 0, added_mass_axial = 0;  ///< C_an, C_at [-]
 
     std::size_t node_count() const { return nodes.empty() ? std::size_t(elements) + 1 : nodes.size(); }
 };
@@ -102,10 +107,33 @@ struct analysis_spec {
     std::string about = "reference";  ///< reference | static
 };
 
+/// [water]: the fluid around the cable (THEORY.md section 10.1).
+struct water_spec {
+    bool given = false;
+    double density = 1025;                              ///< rho_w [kg/m^3]
+    double surface = 0;                                 ///< the free surface's height [m]
+    Eigen::Vector3d current = Eigen::Vector3d::Zero();  ///< uniform U [m/s]
+    std::vector<std::array<double, 4>> current_table;   ///< rows [height, u_x, u_y(, u_z)], or empty
+    std::size_t line = 0;
+};
+
+/// [seabed]: a flat bed with penalty contact and regularised Coulomb friction (THEORY.md section 10.4).
+struct seabed_spec {
+    bool given = false;
+    double height = 0;                                ///< h_b [m]
+    double stiffness = 0;                             ///< k [Pa/m]
+    double damping = 0;                               ///< c [Pa s/m]
+    double friction_axial = 0, friction_lateral = 0;  ///< mu_a, mu_l [-]
+    double friction_velocity = 0.01;                  ///< v_s [m/s]
+    std::size_t line = 0;
+};
+
 struct output_spec {
     double vtk_every = 0;           ///< [s], 0: none
     std::vector<double> snapshots;  ///< [s]
     std::vector<double> probes;     ///< [m]
+    std::vector<double> sensors;    ///< [m] sensors.csv
+    int envelope = 0;               ///< envelope.csv: points along s (0: none)
     int samples = 16;               ///< configuration.csv, modes.csv: points per element (ends included)
 };
 
@@ -116,6 +144,8 @@ struct scenario {
     Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
     std::vector<support_spec> supports;
     std::vector<load_spec> loads;
+    water_spec water;
+    seabed_spec seabed;
     analysis_spec analysis;
     bool adaptive = false;              ///< an [adaptivity] table was given
     int max_cycles = 10;                ///< adaptive statics: most solves

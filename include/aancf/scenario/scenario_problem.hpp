@@ -13,8 +13,14 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "aancf/assembly/cable_problem.hpp"
+#include "aancf/loads/buoyancy.hpp"
+#include "aancf/loads/morison_drag.hpp"
+#include "aancf/loads/seabed_contact.hpp"
+#include "aancf/loads/water.hpp"
 #include "aancf/mesh/line_mesh.hpp"
 #include "aancf/model/constraints.hpp"
 #include "aancf/model/loads.hpp"
@@ -86,6 +92,35 @@ Eigen::VectorXd initial_velocity(const scenario& s, const Problem& cable) {
     return v;
 }
 
+/// The scenario's water (buoyancy, and Morison drag where cable.drag_* is given) and seabed (contact and
+/// friction) as the line loads of THEORY.md section 10, added to `cable`.
+template <class Problem>
+void add_environment(const scenario& s, Problem& cable) {
+    constexpr int dim = Problem::dim;
+    using vector = Eigen::Matrix<double, dim, 1>;
+    const auto& c = s.cable;
+    const vector g = s.gravity.head<dim>();
+    if (s.water.given) {
+        aancf::water_current<double, dim> current =
+            aancf::water_current<double, dim>::uniform(s.water.current.head<dim>());
+        if (!s.water.current_table.empty()) {
+            std::vector<typename aancf::water_current<double, dim>::row> rows;
+            for (const auto& r : s.water.current_table) rows.push_back({r[0], Eigen::Map<const vector>(r.data() + 1)});
+            current = aancf::water_current<double, dim>::piecewise_linear(std::move(rows));
+        }
+        const aancf::water<double, dim> fluid(s.water.density, g, s.water.surface, std::move(current));
+        cable.add_line_load(aancf::buoyancy<double, dim>(fluid, c.diameter_hydro));
+        if (c.drag_normal > 0 || c.drag_axial > 0)
+            cable.add_line_load(aancf::morison_drag<double, dim>(fluid, c.diameter_hydro, c.drag_normal, c.drag_axial));
+    }
+    if (s.seabed.given) {
+        const auto& b = s.seabed;
+        const aancf::seabed<double, dim> bed(g, b.height, b.stiffness, b.damping, b.friction_axial, b.friction_lateral,
+                                             b.friction_velocity);
+        aancf::add_seabed_contact(cable, bed, c.diameter_hydro);
+    }
+}
+
 /// The cable of the scenario on its initial mesh, with gravity, supports and loads. The supports hold their
 /// nodes where the initial configuration puts them. Element is planar or spatial as cable.dim says (a scenario
 /// of the other dimension is refused: std::invalid_argument).
@@ -137,6 +172,7 @@ aancf::cable_problem<Element> make_problem(const scenario& s) {
                                                                             load.start, load.end, load.time});
         }
     }
+    add_environment(s, cable);
     return cable;
 }
 

@@ -140,6 +140,32 @@ public:
         return {v[0], v[1], dim == 3 ? v[2] : 0.0};
     }
 
+    /// The rows [[a, b, ...], ...] at key, each of `columns` finite numbers; any other value fails with
+    /// (key, allowed, the value). Empty if the array is.
+    std::vector<std::array<double, 4>> rows(const std::string& key, std::size_t columns, const std::string& allowed) {
+        const toml::node* v = get(key);
+        const auto* a = v ? v->as_array() : nullptr;
+        if (!a) fail(key, allowed, v ? describe(*v) : std::string("nothing"));
+        std::vector<std::array<double, 4>> out;
+        for (const auto& row : *a) {
+            const auto* cells = row.as_array();
+            if (!cells || cells->size() != columns) fail(key, allowed, describe(*v));
+            std::array<double, 4> values{};
+            for (std::size_t k = 0; k < columns; ++k) {
+                const auto& cell = (*cells)[k];
+                if (auto i = cell.as_integer())
+                    values[k] = static_cast<double>(i->get());
+                else if (auto f = cell.as_floating_point())
+                    values[k] = f->get();
+                else
+                    fail(key, allowed, describe(*v));
+                if (!std::isfinite(values[k])) fail(key, allowed, describe(*v));
+            }
+            out.push_back(values);
+        }
+        return out;
+    }
+
     const toml::table* subtable(const std::string& key) {
         const toml::node* n = get(key);
         if (!n) return nullptr;

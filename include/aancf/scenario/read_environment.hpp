@@ -1,0 +1,110 @@
+#pragma once
+/// @file read_environment.hpp
+/// The scenario's water and seabed (docs/SCENARIOS.md, "Water and seabed"; THEORY.md section 10): the
+/// [water] and [seabed] tables, the cable's hydrodynamic keys, and the checks that join them (gravity defines
+/// up, a hydrodynamic diameter, a bed below the surface). Internal to read_scenario.hpp.
+#include <array>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "aancf/options/option_table.hpp"
+#include "aancf/scenario/scenario.hpp"
+#include "aancf/scenario/toml_tables.hpp"
+
+namespace aancf::scenarios::detail {
+
+/// [cable] diameter_hydro, drag_normal, drag_axial, added_mass_normal, added_mass_axial.
+inline void read_cable_hydrodynamics(table_reader& r, cable_spec& c) {
+    const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
+    c.diameter_hydro =
+        r.has("diameter_hydro")
+            ? r.checked_number(
+                  "diameter_hydro", 0, [](double v) { return std::isfinite(v) && v > 0; }, "positive and finite (m)")
+            : c.section_diameter;
+    c.drag_normal = r.checked_number("drag_normal", 0, non_negative, "non-negative and finite (C_dn, on d_h)");
+    c.drag_axial = r.checked_number("drag_axial", 0, non_negative, "non-negative and finite (C_dt, on pi d_h)");
+    c.added_mass_normal = r.checked_number("added_mass_normal", 0, non_negative, "non-negative and finite (C_an)");
+    c.added_mass_axial = r.checked_number("added_mass_axial", 0, non_negative, "non-negative and finite (C_at)");
+}
+
+/// [water]: density, surface, current (uniform [u_x, u_y(, u_z)] or rows [[height, u_x, u_y(, u_z)], ...] with
+/// the heights ascending).
+inline void read_water(table_reader& r, scenario& s) {
+    r.finish({"density", "surface", "current"});
+    auto& w = s.water;
+    w.given = true;
+    w.line = r.line();
+    w.density = r.checked_number(
+        "density", 1025, [](double v) { return std::isfinite(v) && v > 0; }, "positive and finite (kg/m^3)");
+    w.surface = r.checked_number(
+        "surface", 0, [](double v) { return std::isfinite(v); }, "finite (m, the height of the free surface)");
+    const toml::node* n = r.get("current");
+    if (!n) return;
+    const int dim = s.cable.dim;
+    const std::string allowed =
+        dim == 3 ? "[u_x, u_y, u_z] (m/s) or rows [[height, u_x, u_y, u_z], ...] with the heights ascending"
+                 : "[u_x, u_y] (m/s) or rows [[height, u_x, u_y], ...] with the heights ascending";
+    const auto* a = n->as_array();
+    if (a && !a->empty() && (*a)[0].is_number()) {
+        w.current = r.vector("current", {0, 0, 0}, dim);
+        return;
+    }
+    w.current_table = r.rows("current", std::size_t(dim) + 1, allowed);
+    if (w.current_table.empty()) r.fail("current", allowed, "[]");
+    for (std::size_t k = 1; k < w.current_table.size(); ++k)
+        if (!(w.current_table[k][0] > w.current_table[k - 1][0])) r.fail("current", allowed, describe(*n));
+}
+
+/// [seabed]: height, stiffness, damping, friction (or friction_axial and friction_lateral), friction_velocity.
+inline void read_seabed(table_reader& r, scenario& s) {
+    r.finish({"height", "stiffness", "damping", "friction", "friction_axial", "friction_lateral", "friction_velocity"});
+    auto& b = s.seabed;
+    b.given = true;
+    b.line = r.line();
+    const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
+    const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+    b.height = r.required_number("height", "m, the height of the bed");
+    if (!std::isfinite(b.height)) r.fail("height", "finite (m)", aancf::options::format_number(b.height));
+    b.stiffness = r.required_number("stiffness", "Pa/m, the bed's stiffness per unit penetration and diameter");
+    if (!positive(b.stiffness))
+        r.fail("stiffness", "positive and finite (Pa/m)", aancf::options::format_number(b.stiffness));
+    b.damping = r.checked_number("damping", 0, non_negative, "non-negative and finite (Pa s/m)");
+    if (r.has("friction") && (r.has("friction_axial") || r.has("friction_lateral")))
+        r.fail_message("friction", "sets both friction_axial and friction_lateral: give it or them");
+    if (r.has("friction")) {
+        b.friction_axial = b.friction_lateral =
+            r.checked_number("friction", 0, non_negative, "non-negative and finite (mu)");
+    } else {
+        b.friction_axial = r.checked_number("friction_axial", 0, non_negative, "non-negative and finite (mu_a)");
+        b.friction_lateral = r.checked_number("friction_lateral", 0, non_negative, "non-negative and finite (mu_l)");
+    }
+    b.friction_velocity = r.checked_number("friction_velocity", 0.01, positive, "positive and finite (m/s, v_s)");
+}
+
+/// What joins the tables: gravity defines up for water and bed; they need the hydrodynamic diameter; the
+/// cable's fluid coefficients need water; the bed lies below the surface.
+inline void check_environment(table_reader& top, const scenario& s) {
+    const auto& c = s.cable;
+    const std::string& file = top.file();
+    if ((s.water.given || s.seabed.given) && !(s.gravity.norm() > 0))
+        throw scenario_error(file, "gravity", top.line_of("gravity"),
+                             "is required (non-zero) with [water] or [seabed]: it defines up");
+    if ((s.water.given || s.seabed.given) && !(c.diameter_hydro > 0))
+        throw scenario_error(file, "cable.diameter_hydro", 0,
+                             "is required with [water] or [seabed] when the section has no d (m)");
+    const std::pair<const char*, double> coefficients[] = {{"drag_normal", c.drag_normal},
+                                                           {"drag_axial", c.drag_axial},
+                                                           {"added_mass_normal", c.added_mass_normal},
+                                                           {"added_mass_axial", c.added_mass_axial}};
+    for (const auto& [key, value] : coefficients)
+        if (value != 0 && !s.water.given)
+            throw scenario_error(file, std::string("cable.") + key, 0, "needs a [water] table (the fluid it acts in)");
+    if (s.water.given && s.seabed.given && !(s.seabed.height < s.water.surface))
+        throw scenario_error(file, "seabed.height", s.seabed.line,
+                             "must be below the water's surface (" + aancf::options::format_number(s.water.surface) +
+                                 " m), got " + aancf::options::format_number(s.seabed.height));
+}
+
+}  // namespace aancf::scenarios::detail

@@ -1,0 +1,176 @@
+// aancf-run with water and a seabed (THEORY.md section 10): the shipped scenarios wire_in_water.toml and
+// cable_pulled_on_seabed.toml against their references (the energy balance, the submerged weight, Coulomb's
+// pull), the outputs reactions.csv, sensors.csv, envelope.csv and history.csv's contact columns, and the
+// refusals of malformed [water] and [seabed] tables.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "scenario_runner.hpp"
+
+namespace {
+using scenario_runner::read_csv;
+constexpr double pi = 3.14159265358979323846;
+}  // namespace
+
+TEST_CASE("wire_in_water.toml: the energy balance closes with buoyancy and drag; the pins carry its weight",
+          "[scenario][water]") {
+    const auto run = scenario_runner::run("wire_in_water");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    const auto history = read_csv(run.folder + "/history.csv");
+    REQUIRE(history.header.back() == "load_potential");  // the buoyancy's potential, part of total
+    const auto total = history.values("total"), dissipated = history.values("dissipated");
+    double drift = 0;
+    for (double e : total) drift = std::max(drift, std::abs(e - total.front()));
+    // T + U + V + V_loads + W_d is constant but for HHT's own dissipation and the trapezoidal rule of W_d's
+    // power: measured 2.5e-6 of the energy the drag took (4.8 kJ); 1e-4 leaves room, and a missing term (the
+    // buoyancy's potential alone is 3.2 kJ) would be far above it
+    CHECK(drift <= 1e-4 * dissipated.back());
+    CHECK(dissipated.back() > 4000);  // the drag took most of the 6.6 kJ the wire fell by
+
+    // reactions at the last output time: the pins pull equal and opposite horizontally (to round-off of 56 kN),
+    // and carry the submerged weight (rhoA - rho_w A_h) g L up to the inertia of the residual swing (its kinetic
+    // energy is 0.3 J of the 6.6 kJ; measured 0.85 %)
+    const auto reactions = read_csv(run.folder + "/reactions.csv");
+    REQUIRE(reactions.header == std::vector<std::string>{"t", "node", "s", "fx", "fy"});
+    const auto& end = reactions.rows[reactions.rows.size() - 2];
+    const auto& last = reactions.rows.back();
+    REQUIRE(end[0] == last[0]);
+    CHECK(std::abs(end[3] + last[3]) <= 1e-8 * std::abs(last[3]));
+    const double submerged_weight = (8.0 - 1025.0 * pi * 0.02 * 0.02) * 9.81 * 100.0;
+    CHECK(std::abs(end[4] + last[4] - submerged_weight) <= 0.02 * submerged_weight);
+
+    // sensors at s = 0, 25, 50 every output time; the midspan sags most; the envelope's axial force is the
+    // largest at the pins of a pure cable hanging (T = H / cos), and positive everywhere (a cable)
+    const auto sensors = read_csv(run.folder + "/sensors.csv");
+    REQUIRE(sensors.header ==
+            std::vector<std::string>{"t", "s", "x", "y", "axial_force", "bending_moment", "seabed_force"});
+    CHECK(sensors.rows.size() == 3 * history.rows.size());
+    CHECK(sensors.rows.back()[3] < sensors.rows[sensors.rows.size() - 2][3]);
+    const auto envelope = read_csv(run.folder + "/envelope.csv");
+    REQUIRE(envelope.rows.size() == 21);
+    CHECK(envelope.rows.front()[0] == 0.0);
+    CHECK(envelope.rows.back()[0] == 100.0);
+    for (const auto& row : envelope.rows) {
+        CHECK(row[1] <= row[2]);  // min <= max
+        CHECK(row[3] == 0.0);     // EI = 0: no moment
+        CHECK(row[4] == 0.0);     // no seabed
+    }
+}
+
+TEST_CASE("cable_pulled_on_seabed.toml: sliding on the ground, the pull is mu_a w L", "[scenario][seabed]") {
+    const auto run = scenario_runner::run("cable_pulled_on_seabed");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    // at t = 1 s the pulled end slides at 0.1 m/s (100 times the regularisation's v_s) without acceleration,
+    // so the support's pull is the full Coulomb friction on the whole length, 0.5 x 98.1 N/m x 10 m (measured
+    // 4e-7 relative; 1e-4 bounds the regularisation's and the element's axial inertia's share)
+    const auto reactions = read_csv(run.folder + "/reactions.csv");
+    const auto& last = reactions.rows.back();
+    REQUIRE(last[0] == 1.0);
+    CHECK(last[2] == 10.0);
+    CHECK(std::abs(last[3] - 490.5) <= 1e-4 * 490.5);
+    // the whole cable lies on the bed, sunk by w / (k d_h) = 0.981 mm (exact for the uniform penetration)
+    const auto history = read_csv(run.folder + "/history.csv");
+    REQUIRE(history.header.size() >= 2);
+    CHECK(history.header[history.header.size() - 2] == "contact_length");
+    CHECK(history.header.back() == "touchdown_s");
+    CHECK(history.rows.back()[history.column("contact_length")] == Approx(10.0).margin(1e-12));
+    CHECK(history.rows.back()[history.column("touchdown_s")] == Approx(10.0).margin(1e-12));
+    CHECK(std::abs(history.rows.back()[history.column("tip_y")] + 9.81e-4) <= 1e-9);
+}
+
+TEST_CASE("A static cable on the seabed: result.json's reactions and contact, sensors.csv once", "[scenario][seabed]") {
+    // the pulled cable's section and bed, at rest, pinned at both ends where it lies
+    const std::string text = R"(gravity = [0.0, -9.81]
+
+[cable]
+length = 10.0
+elements = 10
+start = [0.0, -9.81e-4]
+EA = 1e7
+EI = 10.0
+rhoA = 10.0
+diameter_hydro = 0.1
+
+[seabed]
+height = 0.0
+stiffness = 1e6
+friction = 0.5
+
+[[support]]
+at = "start"
+type = "pinned"
+
+[[support]]
+at = "end"
+type = "pinned"
+
+[analysis]
+type = "static"
+
+[output]
+sensors = [5.0]
+)";
+    const auto run = scenario_runner::run_text(text, "seabed_static");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    // it starts in equilibrium (the penetration w / (k d_h) everywhere): the pins carry nothing but the
+    // ends' share of the consistent load that the bed does not balance within the solver's tolerance (1e-6 of
+    // the 981 N weight bounds both)
+    REQUIRE(run.result["reactions"].size() == 2);
+    for (const auto& r : run.result["reactions"]) CHECK(std::abs(double(r["force"][1])) <= 1e-6 * 981.0);
+    CHECK(double(run.result["contact_length"]) == Approx(10.0).margin(1e-12));
+    CHECK(double(run.result["touchdown_s"]) == Approx(10.0).margin(1e-12));
+    const auto sensors = read_csv(run.folder + "/sensors.csv");
+    REQUIRE(sensors.rows.size() == 1);
+    CHECK(sensors.rows[0][0] == 0.0);
+    // the bed's force per length balances the weight, rhoA g = 98.1 N/m (the penetration is exact)
+    CHECK(std::abs(sensors.rows[0][sensors.column("seabed_force")] - 98.1) <= 1e-6 * 98.1);
+}
+
+TEST_CASE("Malformed water and seabed: exit 2 naming the key, nothing written", "[scenario][water]") {
+    namespace fs = std::filesystem;
+    struct bad_case {
+        const char* name;
+        std::string scenario;
+        std::map<std::string, std::string> replace;
+        std::string append;
+        std::vector<std::string> message;
+    };
+    const std::vector<bad_case> cases = {
+        {"water_without_gravity", "wire_in_water", {{"gravity", ""}}, "", {"gravity", "is required", "[water]"}},
+        {"negative_drag", "wire_in_water", {{"drag_normal", "drag_normal = -1.2"}}, "", {"cable.drag_normal"}},
+        {"no_hydro_diameter", "wire_in_water", {{"diameter_hydro", ""}}, "", {"cable.diameter_hydro", "required"}},
+        {"drag_without_water", "cable_pulled_on_seabed", {}, "", {"cable.drag_normal", "[water]"}},
+        {"bed_above_surface",
+         "wire_in_water",
+         {},
+         "\n[seabed]\nheight = 1.0\nstiffness = 1e6\n",
+         {"seabed.height", "below the water's surface"}},
+        {"bed_without_stiffness", "cable_pulled_on_seabed", {{"stiffness", ""}}, "", {"seabed.stiffness", "required"}},
+        {"unknown_water_key", "wire_in_water", {{"density", "densty = 1025.0"}}, "", {"water.densty", "not a key"}},
+        {"descending_current",
+         "wire_in_water",
+         {{"density", "density = 1025.0\ncurrent = [[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]]"}},
+         "",
+         {"water.current", "ascending"}},
+    };
+    for (const auto& c : cases) {
+        INFO(c.name);
+        std::string text = scenario_runner::scenario_text(c.scenario, c.replace, c.append);
+        if (std::string(c.name) == "drag_without_water")
+            text.replace(text.find("diameter_hydro"), 0, "drag_normal = 1.0\n");
+        const auto run = scenario_runner::run_text(text, std::string("bad_water_") + c.name);
+        INFO(run.messages);
+        CHECK(run.exit_status == 2);
+        CHECK(!fs::exists(run.folder));
+        for (const auto& part : c.message) CHECK(run.messages.find(part) != std::string::npos);
+    }
+}
