@@ -257,9 +257,26 @@ TEST_CASE("The catenary's nodal coordinates put a planar or spatial cable on it"
 
 namespace {
 // The finite element mooring line: the engineering strain element, so that T = EA (|r_x| - 1) as in the closed form
-// (the Green-Lagrange strain's EA (|r_x|^2 - 1)/2 |r_x| differs by 3/2 T/EA = 1.4e-3 relative at T_F).
-using mooring_element = aancf::ancf_cable_element<double, aancf::engineering_strain, aancf::geometric_curvature>;
-using mooring_problem = aancf::cable_problem<mooring_element>;
+// (the Green-Lagrange strain's EA (|r_x|^2 - 1)/2 |r_x| differs by 3/2 T/EA = 1.4e-3 relative at T_F); planar, or
+// spatial in the vertical plane 30 degrees off the x axis through an anchor at (5, -7, -200) with gravity along -z.
+template <int D>
+using mooring_problem =
+    aancf::cable_problem<aancf::ancf_cable_element<double, aancf::engineering_strain, aancf::geometric_curvature, D>>;
+template <int D>
+struct mooring_geometry;
+template <>
+struct mooring_geometry<2> {
+    static vec2 anchor_point() { return anchor; }
+    static vec2 fairlead_point() { return fairlead; }
+    static vec2 gravity_vector() { return gravity; }
+};
+template <>
+struct mooring_geometry<3> {
+    static vec3 along() { return vec3(std::cos(M_PI / 6), std::sin(M_PI / 6), 0); }
+    static vec3 anchor_point() { return vec3(5, -7, bed_height); }
+    static vec3 fairlead_point() { return anchor_point() + 800 * along() + vec3(0, 0, 180); }
+    static vec3 gravity_vector() { return vec3(0, 0, -g); }
+};
 
 // The bed's friction on a line dragged slowly towards the fairlead: the seabed_resistance at the configuration with
 // the slip velocity held at 0.1 m/s along +x, ten times the slip speed v_s, so that friction is fully mobilised
@@ -292,24 +309,29 @@ struct mooring_equilibrium {
 };
 
 // The mooring line on `mesh`, pinned at the anchor and the fairlead, in water (gravity and buoyancy) on the bed of
-// stiffness k, with the friction C_B (sliding_friction) or none, solved by static_solver in one load step from the
-// closed form's nodal coordinates (with the same C_B).
+// stiffness k, with the friction C_B (sliding_friction, planar) or none, solved by static_solver in one load step
+// from the closed form's nodal coordinates (with the same C_B).
+template <int D = 2>
 mooring_equilibrium solve_mooring(const aancf::line_mesh<double>& mesh, double k, double friction = 0) {
-    mooring_problem cable(mesh, aancf::cable_properties<double>::resultants(EA, 0.0, rho_A));
-    cable.set_gravity(gravity);
-    const aancf::water<double, 2> sea(rho_w, gravity);
-    cable.add_line_load(aancf::buoyancy<double, 2>(sea, d_h));
+    using space_vector = Eigen::Matrix<double, D, 1>;
+    using geometry = mooring_geometry<D>;
+    const space_vector down = geometry::gravity_vector();
+    mooring_problem<D> cable(mesh, aancf::cable_properties<double>::resultants(EA, 0.0, rho_A));
+    cable.set_gravity(down);
+    const aancf::water<double, D> sea(rho_w, down);
+    cable.add_line_load(aancf::buoyancy<double, D>(sea, d_h));
     // the bed's damping (MoorDyn's 3e5 Pa s/m) acts on dh/dt, zero at rest and in the horizontal slide
-    const aancf::seabed<double, 2> bed(gravity, bed_height, k, 3e5, friction, 0.0, 0.01);
-    if (friction == 0) {
-        aancf::add_seabed_contact(cable, bed, d_h);
-    } else {
-        cable.add_line_load(aancf::seabed_spring<double, 2>(bed, d_h));
-        cable.add_line_load(sliding_friction{aancf::seabed_resistance<double, 2>(bed, d_h), vec2(0.1, 0)});
+    const aancf::seabed<double, D> bed(down, bed_height, k, 3e5, friction, 0.0, 0.01);
+    if constexpr (D == 2) {
+        if (friction > 0) {
+            cable.add_line_load(aancf::seabed_spring<double, 2>(bed, d_h));
+            cable.add_line_load(sliding_friction{aancf::seabed_resistance<double, 2>(bed, d_h), vec2(0.1, 0)});
+        }
     }
-    cable.add_constraint(aancf::pinned_node<double>(cable.start_node_id(), anchor));
-    cable.add_constraint(aancf::pinned_node<double>(cable.end_node_id(), fairlead));
-    const aancf::catenary_plane<double, 2> plane(anchor, fairlead, gravity);
+    if (friction == 0) aancf::add_seabed_contact(cable, bed, d_h);
+    cable.add_constraint(aancf::pinned_node<double, D>(cable.start_node_id(), geometry::anchor_point()));
+    cable.add_constraint(aancf::pinned_node<double, D>(cable.end_node_id(), geometry::fairlead_point()));
+    const aancf::catenary_plane<double, D> plane(geometry::anchor_point(), geometry::fairlead_point(), down);
     const catenary start(mooring_line(friction), plane.span(), plane.height());
     aancf::static_options options;
     options.tolerance = 1e-12;
@@ -323,11 +345,11 @@ mooring_equilibrium solve_mooring(const aancf::line_mesh<double>& mesh, double k
     Eigen::SparseMatrix<double> jacobian = cable.constraint_jacobian_pattern();
     cable.constraints(0.0, result.q, phi, jacobian);
     const Eigen::VectorXd R = -(jacobian.transpose() * result.multipliers);
-    out.anchor_tension = R.segment<2>(0).norm();
-    out.fairlead_tension = R.segment<2>(R.size() - 4).norm();
+    out.anchor_tension = R.template segment<D>(0).norm();
+    out.fairlead_tension = R.template segment<D>(R.size() - 2 * D).norm();
     // contact: scanned from halfway along the laid part in 1 cm steps to where the line leaves the bed, then
     // bisected to 1e-9 m
-    const auto penetration = [&](double s) { return bed_height - cable.position(result.q, s)(1); };
+    const auto penetration = [&](double s) { return bed.penetration(cable.position(result.q, s)); };
     double s = start.laid_length() / 2;
     out.sink = penetration(s);
     for (double fraction : {0.25, 0.5, 0.75})
@@ -504,4 +526,27 @@ TEST_CASE("With friction the anchor keeps the closed form's tension max(H - C_B 
         INFO("largest error of the laid part's tension " << worst << " N");
         CHECK(worst <= 1.0);  // 0.10 and 0.12 N measured, below 1e-6 of the tension there
     }
+}
+
+TEST_CASE("The mooring line's statics in space, in an inclined vertical plane, are the planar ones",
+          "[loads][catenary][static][spatial]") {
+    // The spatial cable started on the spatial placement of the catenary (30 degrees off the x axis, gravity along
+    // -z) on the soft bed, 40 elements with a node at the touchdown point: the same equilibrium as in the plane, to
+    // the round-off that the rotated coordinates propagate through Newton's method (|q| ~ 1e3 m): 8e-15 and 1e-14
+    // relative on the end tensions measured, the sink and the contact's end to the last digit; bounds 1e-9 (the
+    // solver's tolerance 1e-12 of |q|, which a difference in the iterates could leave) and the scan's 1e-6 m
+    const catenary rigid(mooring_line(), 800, 180);
+    const aancf::line_mesh<double> mesh = mesh_with_node_at(rigid.laid_length(), 40);
+    const mooring_equilibrium planar = solve_mooring<2>(mesh, 3e6), spatial = solve_mooring<3>(mesh, 3e6);
+    INFO("T_F planar " << planar.fairlead_tension << " N, spatial " << spatial.fairlead_tension
+                       << " N; contact ends at " << planar.contact_end << " and " << spatial.contact_end << " m; sink "
+                       << planar.sink << " and " << spatial.sink << " m; " << planar.iterations << " and "
+                       << spatial.iterations << " iterations; differences "
+                       << spatial.fairlead_tension / planar.fairlead_tension - 1 << " (T_F, relative), "
+                       << spatial.anchor_tension / planar.anchor_tension - 1 << " (T_A), " << spatial.sink - planar.sink
+                       << " m (sink), " << spatial.contact_end - planar.contact_end << " m (contact end)");
+    CHECK(std::abs(spatial.fairlead_tension / planar.fairlead_tension - 1) <= 1e-9);
+    CHECK(std::abs(spatial.anchor_tension / planar.anchor_tension - 1) <= 1e-9);
+    CHECK(std::abs(spatial.sink - planar.sink) <= 1e-9);
+    CHECK(std::abs(spatial.contact_end - planar.contact_end) <= 1e-6);
 }
