@@ -95,8 +95,8 @@ public:
                 std::ostringstream message;
                 message.precision(17);
                 message << "elastic_catenary: length must be less than " << longest
-                        << " m (the span plus the hanging height of the line: a longer line would double back on "
-                           "the seabed), got "
+                        << " m (the span plus the length that hangs vertically over the height: a longer line "
+                           "would double back on the seabed), got "
                         << L << " m";
                 throw std::invalid_argument(message.str());
             }
@@ -341,7 +341,10 @@ private:
 /// The ANCF nodal coordinates of `mesh` on the catenary `shape` placed in `plane` (THEORY.md section 10.5): at
 /// each node, in the mesh's order and cable_problem's layout [r_j; r_x,j], the position r(s_j) and the stretched
 /// tangent r_x = (1 + T/EA) t. The mesh must span [0, L] of the catenary's line (to 1e-12 L); the catenary's span
-/// and height are the plane's (to 1e-9 of the distance), else std::invalid_argument.
+/// and height are the plane's (to 1e-9 of the distance), else std::invalid_argument. The first node lies at the
+/// anchor, the last at the fairlead to round-off, the laid part on the bed's surface (a spring bed's statics sinks
+/// it by w/(k d_h) from there). Where friction leaves the anchor without tension (T_A = 0), the laid part near it
+/// is slack: a pure cable (EI = 0) is not statically well posed from such a start (THEORY.md section 8.1).
 template <class Scalar, int Dim>
 Eigen::Matrix<Scalar, Eigen::Dynamic, 1> catenary_nodal_coordinates(const elastic_catenary<Scalar>& shape,
                                                                     const catenary_plane<Scalar, Dim>& plane,
