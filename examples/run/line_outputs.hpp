@@ -34,7 +34,8 @@
 namespace aancf_run_outputs {
 
 /// Where the cable touches the bed: the material length in contact (penetration > 0) [m] and the end of the
-/// first contact interval counted from s = 0 with its position, if the cable touches the bed at s = 0.
+/// first contact interval counted from s = 0 with its position, if the cable touches the bed at s = 0
+/// (penetration >= 0 there: an anchor at the bed's height counts).
 template <int Dim>
 struct seabed_contact_extent {
     double length = 0;
@@ -57,7 +58,7 @@ seabed_contact_extent<Problem::dim> contact_extent(const Problem& cable, const E
         const auto e = q.template segment<element_dofs>(node_dofs * static_cast<Eigen::Index>(i));
         const double s0 = mesh.element_start(i), h = element.length();
         double x_prev = 0, d_prev = bed.penetration(element.position(e, 0.0));
-        if (i == 0) in_first = d_prev > 0;
+        if (i == 0) in_first = d_prev >= 0;  // on the bed, or touching it (an anchor at the bed's height)
         for (int k = 1; k <= samples; ++k) {
             const double x = h * k / samples, d = bed.penetration(element.position(e, x));
             const bool a = d_prev > 0, b = d > 0;

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <aancf/model/catenary.hpp>
+
 #include "scenario_runner.hpp"
 
 namespace {
@@ -173,4 +175,61 @@ TEST_CASE("Malformed water and seabed: exit 2 naming the key, nothing written", 
         CHECK(!fs::exists(run.folder));
         for (const auto& part : c.message) CHECK(run.messages.find(part) != std::string::npos);
     }
+}
+
+TEST_CASE("mooring_line.toml: the static line against the closed-form elastic catenary on the seabed",
+          "[scenario][seabed][water]") {
+    // the scenario's statics alone: its dynamic keys dropped, the fairlead held where the catenary puts it
+    std::string text = scenario_runner::scenario_text(
+        "mooring_line", {{"t_end", ""}, {"dt", ""}, {"output_every", ""}, {"start_from_static", ""}, {"envelope", ""}});
+    text.replace(text.find("type = \"dynamic\""), 16, "type = \"static\"");
+    const auto run = scenario_runner::run_text(text, "mooring_static");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+
+    // the closed form (THEORY.md section 10.5) for the submerged weight (rhoA - rho_w A_h) g on a rigid bed
+    const double d = 0.0766, w = (113.35 - 1025.0 * pi * d * d / 4) * 9.81, k = 3.0e6;
+    aancf::catenary_line<double> line;
+    line.length = 850.0;
+    line.axial_stiffness = 7.536e8;
+    line.weight_per_length = w;
+    const aancf::elastic_catenary<double> exact(line, 800.0, 180.0);
+    const auto& reactions = run.result["reactions"];
+    REQUIRE(reactions.size() == 2);
+    const double H = -double(reactions[0]["force"][0]), V_F = double(reactions[1]["force"][1]);
+    const double T_F = std::hypot(double(reactions[1]["force"][0]), V_F);
+    INFO("H " << H << " (closed form " << exact.horizontal_tension() << "), T_F " << T_F << " ("
+              << exact.fairlead_tension() << "), touchdown " << double(run.result["touchdown_s"]) << " ("
+              << exact.touchdown() << ")");
+    // the fairlead tension on the spring bed with 40 elements: the closed form's rigid bed differs by the laid
+    // line's sinking w/(k d_h) = 4.6 mm over the 180 m height, 3e-5 relative; 1e-4 as the issue asks
+    CHECK(std::abs(T_F - exact.fairlead_tension()) <= 1e-4 * exact.fairlead_tension());
+    CHECK(std::abs(H - exact.horizontal_tension()) <= 1e-4 * exact.horizontal_tension());
+    // the pins balance horizontally (no current, no friction in statics) to the solver's tolerance
+    CHECK(std::abs(double(reactions[0]["force"][0]) + double(reactions[1]["force"][0])) <= 1e-8 * H);
+    // on the soft bed the contact ends about sqrt(H/(k d_h)) = 1.45 m beyond the rigid touchdown (THEORY.md
+    // section 10.5); the 21 m elements place the end of the contact to within a fraction of one: 5 m
+    const double lambda = std::sqrt(exact.horizontal_tension() / (k * d));
+    CHECK(std::abs(double(run.result["touchdown_s"]) - (exact.touchdown() + lambda)) <= 5.0);
+    CHECK(double(run.result["contact_length"]) == Approx(double(run.result["touchdown_s"])).margin(1e-9));
+}
+
+TEST_CASE("mooring_line.toml: the surge moves the touchdown point, the envelope holds the static tension",
+          "[scenario][seabed][water]") {
+    const auto run = scenario_runner::run("mooring_line");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    const auto history = read_csv(run.folder + "/history.csv");
+    const auto touchdown = history.values("touchdown_s");
+    const auto [low, high] = std::minmax_element(touchdown.begin(), touchdown.end());
+    // a 10 m surge (peak to peak) lifts and lays tens of metres of line: the touchdown moves by more than 10 m
+    CHECK(*high - *low > 10.0);
+    const auto envelope = read_csv(run.folder + "/envelope.csv");
+    REQUIRE(envelope.rows.size() == 86);
+    const auto& fairlead = envelope.rows.back();
+    CHECK(fairlead[0] == 850.0);
+    // the surge's dynamic tension at the fairlead exceeds the static 674 kN, and the line is never in
+    // compression there
+    CHECK(fairlead[2] > 674e3);
+    CHECK(fairlead[1] > 0);
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "aancf/options/option_table.hpp"
+#include "aancf/scenario/initial_shape.hpp"
 #include "aancf/scenario/scenario.hpp"
 #include "aancf/scenario/toml_tables.hpp"
 
@@ -27,6 +28,13 @@ inline void read_cable_hydrodynamics(table_reader& r, cable_spec& c) {
     c.drag_axial = r.checked_number("drag_axial", 0, non_negative, "non-negative and finite (C_dt, on pi d_h)");
     c.added_mass_normal = r.checked_number("added_mass_normal", 0, non_negative, "non-negative and finite (C_an)");
     c.added_mass_axial = r.checked_number("added_mass_axial", 0, non_negative, "non-negative and finite (C_at)");
+    c.initial_shape = r.choice("initial_shape", "straight", {"straight", "catenary"});
+    if (c.initial_shape == "catenary") {
+        if (!r.has("to")) r.fail_message("to", "is required with initial_shape = \"catenary\": the end point (m)");
+        c.to = r.vector("to", {0, 0, 0}, c.dim);
+    } else if (r.has("to")) {
+        r.fail_message("to", "is for initial_shape = \"catenary\" (the end point of the catenary)");
+    }
 }
 
 /// [water]: density, surface, current (uniform [u_x, u_y(, u_z)] or rows [[height, u_x, u_y(, u_z)], ...] with
@@ -101,6 +109,16 @@ inline void check_environment(table_reader& top, const scenario& s) {
     for (const auto& [key, value] : coefficients)
         if (value != 0 && !s.water.given)
             throw scenario_error(file, std::string("cable.") + key, 0, "needs a [water] table (the fluid it acts in)");
+    if (c.initial_shape == "catenary") {
+        if (!(s.gravity.norm() > 0))
+            throw scenario_error(file, "gravity", top.line_of("gravity"),
+                                 "is required (non-zero) with initial_shape = \"catenary\": it defines up");
+        try {
+            (void)initial_catenary<2>(s);  // the plane and the shape, in the plane: both must exist
+        } catch (const std::invalid_argument& e) {
+            throw scenario_error(file, "cable.to", 0, std::string("gives no catenary: ") + e.what());
+        }
+    }
     if (s.water.given && s.seabed.given && !(s.seabed.height < s.water.surface))
         throw scenario_error(file, "seabed.height", s.seabed.line,
                              "must be below the water's surface (" + aancf::options::format_number(s.water.surface) +

@@ -291,7 +291,9 @@ inline void read_cable(table_reader& r, scenario& s) {
               "drag_normal",
               "drag_axial",
               "added_mass_normal",
-              "added_mass_axial"});
+              "added_mass_axial",
+              "initial_shape",
+              "to"});
     if (const toml::node* n = r.get("dim")) {
         const auto i = n->as_integer();
         if (!i || (i->get() != 2 && i->get() != 3)) r.fail("dim", "2 (planar) or 3 (spatial)", describe(*n));

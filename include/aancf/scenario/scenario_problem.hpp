@@ -24,6 +24,7 @@
 #include "aancf/mesh/line_mesh.hpp"
 #include "aancf/model/constraints.hpp"
 #include "aancf/model/loads.hpp"
+#include "aancf/scenario/initial_shape.hpp"
 #include "aancf/scenario/scenario.hpp"
 
 namespace aancf::scenarios {
@@ -35,9 +36,14 @@ inline aancf::line_mesh<double> initial_mesh(const scenario& s) {
 }
 
 /// The initial configuration on `mesh` of a Dim-dimensional cable (cable.dim): straight from cable.start along
-/// cable.direction, stretched uniformly, r(s) = start + s (1 + stretch) d, r_x = (1 + stretch) d.
+/// cable.direction, stretched uniformly, r(s) = start + s (1 + stretch) d, r_x = (1 + stretch) d; or on the
+/// catenary of initial_shape = "catenary".
 template <int Dim = 2>
 Eigen::VectorXd initial_configuration(const scenario& s, const aancf::line_mesh<double>& mesh) {
+    if (s.cable.initial_shape == "catenary") {  // on the elastic catenary to cable.to (initial_shape.hpp)
+        const auto [shape, plane] = initial_catenary<Dim>(s);
+        return aancf::catenary_nodal_coordinates(shape, plane, mesh);
+    }
     const double lambda = 1 + s.cable.stretch;
     const Eigen::Matrix<double, Dim, 1> start = s.cable.start.head<Dim>(), d = s.cable.direction.head<Dim>();
     Eigen::VectorXd q(2 * Dim * mesh.node_count());
