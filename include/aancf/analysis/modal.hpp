@@ -6,7 +6,8 @@
 ///     K v = omega^2 M v,   Phi_q v = 0,
 ///
 /// with K = -dQ/dq at (q, q_dot = 0) (the elastic and geometric stiffness, so a pre-stress shows in the
-/// frequencies; its symmetric part, should follower loads make it non-symmetric) and the consistent mass M.
+/// frequencies; its symmetric part, should follower loads make it non-symmetric) and the consistent mass M (M(q)
+/// with a fluid's added mass at q, where the problem has one: mass_matrix(q)).
 /// The supports are eliminated with a null-space basis Z of Phi_q (v = Z y): the columns of the identity for
 /// the coordinates no constraint touches, and an orthonormal basis of the null space of the constraint rows
 /// on the coordinates they touch (a dense QR of that small block). The reduced pencil Z^T K Z, Z^T M Z is solved
@@ -35,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "aancf/integrator/dae_problem.hpp"
 #include "aancf/validation.hpp"
 
 namespace aancf {
@@ -193,7 +195,12 @@ modal_result modal_analysis(const Problem& problem, const Eigen::VectorXd& q, co
                                     " rows (redundant supports; cable_problem::check_model "
                                     "names them)");
     const sparse_matrix Zt = Z.transpose();
-    const sparse_matrix Kr = Zt * K_symmetric * Z, Mr = Zt * problem.mass_matrix() * Z;
+    sparse_matrix M;
+    if constexpr (detail::has_configuration_mass_matrix<Problem>::value)
+        M = problem.mass_matrix(q);  // with a fluid's added mass at q (THEORY.md section 10.6)
+    else
+        M = problem.mass_matrix();
+    const sparse_matrix Kr = Zt * K_symmetric * Z, Mr = Zt * M * Z;
     result.reduced_dofs = Z.cols();
     double scale = 0;
     for (Eigen::Index j = 0; j < Kr.rows(); ++j) scale = std::max(scale, std::abs(Kr.coeff(j, j)) / Mr.coeff(j, j));

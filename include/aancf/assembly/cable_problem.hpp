@@ -7,6 +7,7 @@
 ///   dofs(), constraint_count(), topology_version()
 ///   iteration_matrix_pattern(upper_triangle_only), constraint_jacobian_pattern()  -- sparsity, fixed per topology
 ///   forces(t, q, q_dot, Q), mass_times(v, out), mass_matrix()
+///   mass_times(q, v, out), mass_matrix(q)                          -- with the loads' mass M(q) (added mass)
 ///   forces_and_iteration_matrix(t, q, q_dot, c_M, c_D, c_K, symmetric, Q, A)   -- A = c_M M + c_D D + c_K K
 ///   constraints(t, q, Phi, Phi_q), constraint_acceleration_rhs(t, q, q_dot, gamma)
 ///   check_model(t, q, purpose)                                    -- model validation before a run
@@ -331,7 +332,13 @@ public:
         return assembler_type::pattern(static_cast<Eigen::Index>(mesh_.node_count()), upper_triangle_only);
     }
     const sparse_matrix& constraint_jacobian_pattern() const { return constraint_rows_.pattern(); }
-    /// The mass matrix (whole, in the iteration matrix's pattern), built on demand.
+    /// True if a line load adds a mass (loads/line_load.hpp: mass(), the added mass of a fluid): the mass
+    /// matrix is then M(q) = M_cable + Int S^T Ma(q) S ds (THEORY.md section 10.6), and the members that take q
+    /// (mass_times(q, v, out), mass_matrix(q), kinetic_energy(q, q_dot), forces_and_iteration_matrix) include
+    /// it. Without one they are the cable's (and point masses') constant M, computed as before.
+    bool has_configuration_mass() const { return loads_.has_line_mass(); }
+    /// The mass matrix of the cable and the point masses (whole, in the iteration matrix's pattern), built on
+    /// demand; without the loads' mass (mass_matrix(q) has it).
     sparse_matrix mass_matrix() const {
         sparse_matrix M = iteration_matrix_pattern();
         add_mass(scalar(1), M);
@@ -348,6 +355,23 @@ public:
             out.template segment<dim>(node_dofs * j) += m.mass * v.template segment<dim>(node_dofs * j);
         }
     }
+    /// M(q), with the loads' mass at q (the same as mass_matrix() without a load that has one).
+    sparse_matrix mass_matrix(const vector& q) const {
+        sparse_matrix M = mass_matrix();
+        if (has_configuration_mass()) {
+            check_size(q, "q");
+            loads_.add_line_load_masses(mesh_, q, scalar(1), false, M);
+        }
+        return M;
+    }
+    /// out = M(q) v: mass_times(v, out) plus, where a load has a mass, Int S^T Ma(q) S ds v element by element.
+    void mass_times(const vector& q, const vector& v, vector& out) const {
+        mass_times(v, out);
+        if (has_configuration_mass()) {
+            check_size(q, "q");
+            loads_.add_line_load_mass_times(mesh_, q, v, out);
+        }
+    }
     /// Q_g: gravity on the elements and point masses (constant per topology).
     const vector& gravity_force() const { return loads_.gravity_force; }
 
@@ -357,8 +381,9 @@ public:
     /// damping_power(q, q_dot)) [W].
     void forces(scalar t, const vector& q, const vector& q_dot, vector& Q, scalar* damping_power = nullptr) const;
 
-    /// Q as in forces(), and A = c_M M + c_D D + c_K K with D = -dQ/dq_dot, K = -dQ/dq (follower loads' load
-    /// stiffness and the line loads' stiffness and damping included), refilled in place in a matrix that has
+    /// Q as in forces(), and A = c_M M(q) + c_D D + c_K K with D = -dQ/dq_dot, K = -dQ/dq (follower loads' load
+    /// stiffness and the line loads' stiffness and damping included; M(q) with the loads' mass, without the
+    /// derivative of M(q) q_dd with respect to q: THEORY.md section 10.6), refilled in place in a matrix that has
     /// iteration_matrix_pattern(). With `symmetric`
     /// the element tangents are replaced by their symmetric parts (for Cholesky solvers; the non-symmetric
     /// part is the small Kelvin-Voigt term EA C deps (d2eps e_dot)^T, so Newton stays fast), and so is the
@@ -392,7 +417,12 @@ public:
                      const model_check_options& options = {}) const;
 
     // --- energies and momenta (observables.hpp; THEORY.md section 2) ----------------------------------------
+    /// T = q_dot^T M q_dot / 2 with the cable's and point masses' M (without the loads' mass).
     scalar kinetic_energy(const vector& q_dot) const { return aancf::kinetic_energy(*this, q_dot); }
+    /// T = q_dot^T M(q) q_dot / 2, with the loads' mass at q (THEORY.md section 10.6).
+    scalar kinetic_energy(const vector& q, const vector& q_dot) const {
+        return aancf::kinetic_energy(*this, q, q_dot);
+    }
     scalar strain_energy(const vector& q) const;
     /// V = -Q_g^T q: zero at y = 0 for gravity along -y (zero without gravity; at load factor 1, as dynamics runs).
     scalar gravity_potential(const vector& q) const { return aancf::gravity_potential(*this, q); }
@@ -550,6 +580,7 @@ void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector&
             assembler_type::scatter(i, Ae, A);
     }
     add_point_masses(c_M, A);
+    if (has_configuration_mass()) loads_.add_line_load_masses(mesh_, q, c_M, upper, A);
     loads_.add_follower_stiffness(mesh_, load_factor_, t, q, c_K, symmetric || upper, upper, A);
     loads_.add_line_load_tangents(mesh_, load_factor_, t, q, q_dot, c_D, c_K, symmetric, upper, A);
     loads_.add_point_load_stiffness(mesh_, load_factor_, t, q, c_K, symmetric, upper, A);

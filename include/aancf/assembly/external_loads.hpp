@@ -121,6 +121,29 @@ struct external_loads {
         }
     }
 
+    /// True if a line load added as a type has a mass (loads/line_load.hpp: mass()), so that M depends on q.
+    bool has_line_mass() const {
+        for (const auto& load : line_loads)
+            if (load.has_mass()) return true;
+        return false;
+    }
+    /// A += c_M Int S^T Ma(q) S ds of the line loads with a mass (not scaled by the load factor: a mass is not a
+    /// load), symmetric, in the upper half only if `upper`.
+    void add_line_load_masses(const line_mesh<scalar>& mesh, const vector& q, scalar c_M, bool upper,
+                              sparse_matrix& A) const {
+        for (const auto& load : line_loads)
+            if (load.has_mass())
+                load.add_mass_matrices(mesh, q, c_M,
+                                       [&](std::size_t i, const typename line_load_type::element_matrix& Me) {
+                                           assembler_type::scatter_symmetric(i, Me, upper, A);
+                                       });
+    }
+    /// out += Int S^T Ma(q) S ds v of the line loads with a mass.
+    void add_line_load_mass_times(const line_mesh<scalar>& mesh, const vector& q, const vector& v, vector& out) const {
+        for (const auto& load : line_loads)
+            if (load.has_mass()) load.add_mass_times(mesh, q, v, out);
+    }
+
     /// A += load_factor c_K K of the point loads added as types (their symmetric part when `symmetric` or
     /// `upper`, then only the upper half of it if `upper`).
     void add_point_load_stiffness(const line_mesh<scalar>& mesh, scalar load_factor, scalar t, const vector& q,

@@ -23,6 +23,15 @@ typename Problem::scalar kinetic_energy(const Problem& problem, const typename P
     return q_dot.dot(momentum) / 2;
 }
 
+/// T = q_dot^T M(q) q_dot / 2 [J], with the mass the line loads add at q (THEORY.md section 10.6).
+template <class Problem>
+typename Problem::scalar kinetic_energy(const Problem& problem, const typename Problem::vector& q,
+                                        const typename Problem::vector& q_dot) {
+    typename Problem::vector momentum;
+    problem.mass_times(q, q_dot, momentum);
+    return q_dot.dot(momentum) / 2;
+}
+
 /// The elastic energy of the elements [J].
 template <class Problem>
 typename Problem::scalar strain_energy(const Problem& problem, const typename Problem::vector& q) {
@@ -53,7 +62,7 @@ typename Problem::scalar gravity_potential(const Problem& problem, const typenam
 }
 
 /// Linear momentum Int rho A r_dot ds plus the point masses' [kg m/s] (exact for the cubic: the weights of
-/// gravity_force per unit g).
+/// gravity_force per unit g). The cable's own: a load's added mass is the fluid's (THEORY.md section 10.6).
 template <class Problem>
 typename Problem::space_vector linear_momentum(const Problem& problem, const typename Problem::vector& q_dot) {
     using scalar = typename Problem::scalar;
@@ -119,6 +128,18 @@ typename Problem::scalar line_load_dissipated_power(const Problem& problem, type
                                                     const typename Problem::vector& q_dot) {
     typename Problem::scalar sum = 0;
     for (const auto& load : problem.line_loads()) sum += load.dissipated_power(problem.mesh(), t, q, q_dot);
+    return sum;
+}
+
+/// Int l.mass_power ds of the line loads with a mass at (q, q_dot) [W]: -1/2 q_dot^T M_dot q_dot, what the
+/// configuration dependence of M(q) takes out of T + V (THEORY.md section 10.6); the energy balance integrates
+/// it as it does the dissipated power.
+template <class Problem>
+typename Problem::scalar line_load_mass_power(const Problem& problem, const typename Problem::vector& q,
+                                              const typename Problem::vector& q_dot) {
+    typename Problem::scalar sum = 0;
+    for (const auto& load : problem.line_loads())
+        if (load.has_mass()) sum += load.mass_power(problem.mesh(), q, q_dot);
     return sum;
 }
 

@@ -28,7 +28,10 @@
 /// An index-1 problem (is_index1_problem_v, what the IDA reference integrates) is a constrained problem with
 /// constraint_acceleration_rhs and p.mass_matrix() (M, n x n, sparse).
 /// Optional, used where present: p.coordinate_position_scales() (the weights of hht_options::correction),
-/// p.check_model(t, q) (validation before a run); simulation needs p.kinetic_energy(q_dot),
+/// p.check_model(t, q) (validation before a run); a mass that depends on the configuration, M(q) (a fluid's
+/// added mass): p.mass_times(q, v, out), out = M(q) v, which hht_index3 then uses in place of mass_times(v, out)
+/// (the iteration matrix's c_M M is then M(q) too), p.mass_matrix(q) (modal analysis) and
+/// p.kinetic_energy(q, q_dot) (simulation's energies); simulation needs p.kinetic_energy(q_dot),
 /// p.strain_energy(q) and p.gravity_potential(q) [J] (has_energies_v), and p.damping_power(q, q_dot) [W]
 /// for a stepper that does not report it. assembly/cable_problem.hpp meets all of them.
 ///
@@ -98,6 +101,10 @@ AANCF_PROBLEM_TRAIT(has_forces_and_iteration_matrix_with_power,
                     forces_and_iteration_matrix(0.0, dae_in(), dae_in(), 0.0, 0.0, 1.0, true, dae_out(),
                                                 dae_out_matrix(), static_cast<double*>(nullptr)));
 AANCF_PROBLEM_TRAIT(has_kinetic_energy, kinetic_energy(dae_in()));
+/// Whether a problem's mass depends on the configuration: M(q) v, M(q), q_dot^T M(q) q_dot / 2.
+AANCF_PROBLEM_TRAIT(has_configuration_mass_times, mass_times(dae_in(), dae_in(), dae_out()));
+AANCF_PROBLEM_TRAIT(has_configuration_mass_matrix, mass_matrix(dae_in()));
+AANCF_PROBLEM_TRAIT(has_configuration_kinetic_energy, kinetic_energy(dae_in(), dae_in()));
 AANCF_PROBLEM_TRAIT(has_strain_energy, strain_energy(dae_in()));
 AANCF_PROBLEM_TRAIT(has_gravity_potential, gravity_potential(dae_in()));
 AANCF_PROBLEM_TRAIT(has_damping_power, damping_power(dae_in(), dae_in()));

@@ -254,7 +254,7 @@ public:
             const newton_verdict verdict =
                 convergence_.judge(iteration, result.increment, q_scale, need_matrix, history_.newton_contraction);
             if (verdict == newton_verdict::converged) {  // (q_, q_dot_ corrected)
-                problem.mass_times(q_ddot_, mass_acceleration_);
+                mass_times(problem, q_, q_ddot_, mass_acceleration_);
                 result.converged = true;
                 break;
             }
@@ -328,7 +328,16 @@ private:
         }
         ++counters_.force_evaluations;
         problem.constraints(c.t_next, q_, phi_, constraint_jacobian_);
-        problem.mass_times(q_ddot_, mass_acceleration_);
+        mass_times(problem, q_, q_ddot_, mass_acceleration_);
+    }
+
+    /// out = M v, or M(q) v for a problem whose mass depends on the configuration (dae_problem.hpp).
+    template <class Problem>
+    static void mass_times(const Problem& problem, const vector& q, const vector& v, vector& out) {
+        if constexpr (detail::has_configuration_mass_times<Problem>::value)
+            problem.mass_times(q, v, out);
+        else
+            problem.mass_times(v, out);
     }
 
     /// Factorises the iteration matrix made at the iterate (or, if that one is not positive definite, the
@@ -511,7 +520,7 @@ private:
                                std::to_string(state.t) + " s (redundant constraints?)");
         solver_.solve(constraint_jacobian_, forces_, gamma_rhs_, delta_q_ddot_, state.lambda);
         if (keep_accelerations) {
-            problem.mass_times(state.q_ddot, mass_acceleration_);
+            mass_times(problem, state.q, state.q_ddot, mass_acceleration_);
             solver_.solve(constraint_jacobian_, mass_acceleration_, gamma_rhs_, q_ddot_, delta_lambda_);
             state.q_ddot = q_ddot_;
         } else {
@@ -522,7 +531,7 @@ private:
                                " s");
         // (Phi_q^T lambda - Q)_n such that the equation of motion holds with the state's q_dd:
         // -M q_dd (for the index-1 start, exactly Phi_q^T lambda - Q)
-        problem.mass_times(state.q_ddot, mass_acceleration_);
+        mass_times(problem, state.q, state.q_ddot, mass_acceleration_);
         history_.force_history = -mass_acceleration_;
     }
 

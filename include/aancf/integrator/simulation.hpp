@@ -132,7 +132,10 @@ public:
 
     energy_sample energies() const {
         energy_sample e;
-        e.kinetic = problem_.kinetic_energy(state_.q_dot);
+        if constexpr (detail::has_configuration_kinetic_energy<Problem>::value)
+            e.kinetic = problem_.kinetic_energy(state_.q, state_.q_dot);  // with M(q) (THEORY.md section 10.6)
+        else
+            e.kinetic = problem_.kinetic_energy(state_.q_dot);
         e.strain = problem_.strain_energy(state_.q);
         e.gravity = problem_.gravity_potential(state_.q);
         e.dissipated = dissipated_;

@@ -6,7 +6,8 @@
 /// runs in the load's own code, inlined.
 ///
 /// The load's own code (model<L> below) integrates it with integrate_line_load, or, for a dead load with
-/// add_reference_force, caches its consistent force per mesh (rebuild) and scales it by its time_factor.
+/// add_reference_force, caches its consistent force per mesh (rebuild) and scales it by its time_factor; a load
+/// with a mass (an added mass) gives its element mass matrices and M_e v with integrate_line_load_mass.
 #include <Eigen/Core>
 #include <cstddef>
 #include <functional>
@@ -47,12 +48,14 @@ public:
     using block_sink = std::function<void(std::size_t, const element_matrix&)>;
 
     template <class L, class = std::enable_if_t<!std::is_same_v<std::decay_t<L>, any_line_load>>>
-    any_line_load(L load) : self_(std::make_unique<model<std::decay_t<L>>>(std::move(load))) {
+    any_line_load(L load)
+        : self_(std::make_unique<model<std::decay_t<L>>>(std::move(load))),
+          has_mass_(line_load_has_mass_v<std::decay_t<L>, scalar, dim>) {
         check_line_load<std::decay_t<L>, scalar, dim>();
     }
-    any_line_load(const any_line_load& other) : self_(other.self_->clone()) {}
+    any_line_load(const any_line_load& other) : self_(other.self_->clone()), has_mass_(other.has_mass_) {}
     any_line_load& operator=(const any_line_load& other) {
-        if (this != &other) self_ = other.self_->clone();
+        if (this != &other) self_ = other.self_->clone(), has_mass_ = other.has_mass_;
         return *this;
     }
     any_line_load(any_line_load&&) noexcept = default;
@@ -84,6 +87,20 @@ public:
     scalar dissipated_power(const line_mesh<scalar>& mesh, scalar t, const vector& q, const vector& q_dot) const {
         return self_->dissipated_power(mesh, t, q, q_dot);
     }
+    /// True if the load has a mass (line_load.hpp: mass()); a flag, read without a virtual call.
+    bool has_mass() const { return has_mass_; }
+    /// Gives each element's c_M M_e = c_M Int S^T Ma S ds at q to `add` (nothing for a load without a mass).
+    void add_mass_matrices(const line_mesh<scalar>& mesh, const vector& q, scalar c_M, const block_sink& add) const {
+        self_->add_mass_matrices(mesh, q, c_M, add);
+    }
+    /// out += M_load(q) v (nothing for a load without a mass).
+    void add_mass_times(const line_mesh<scalar>& mesh, const vector& q, const vector& v, vector& out) const {
+        self_->add_mass_times(mesh, q, v, out);
+    }
+    /// Int l.mass_power ds at (q, q_dot) [W] (0 for a load without it).
+    scalar mass_power(const line_mesh<scalar>& mesh, const vector& q, const vector& q_dot) const {
+        return self_->mass_power(mesh, q, q_dot);
+    }
     bool has_state() const { return self_->has_state(); }
     void save_state(state_writer& out) const { self_->save_state(out); }
     void load_state(state_reader& in) { self_->load_state(in); }
@@ -107,6 +124,9 @@ private:
         virtual bool has_potential() const = 0;
         virtual scalar potential(const line_mesh<scalar>&, scalar, const vector&) const = 0;
         virtual scalar dissipated_power(const line_mesh<scalar>&, scalar, const vector&, const vector&) const = 0;
+        virtual void add_mass_matrices(const line_mesh<scalar>&, const vector&, scalar, const block_sink&) const = 0;
+        virtual void add_mass_times(const line_mesh<scalar>&, const vector&, const vector&, vector&) const = 0;
+        virtual scalar mass_power(const line_mesh<scalar>&, const vector&, const vector&) const = 0;
         virtual bool has_state() const = 0;
         virtual void save_state(state_writer&) const = 0;
         virtual void load_state(state_reader&) = 0;
@@ -147,7 +167,9 @@ private:
         }
         void add_forces(const line_mesh<scalar>& mesh, scalar t, const vector& q, const vector& q_dot,
                         vector& Q) const override {
-            if constexpr (dead) {
+            if constexpr (!line_load_has_force_v<L, scalar, dim>) {
+                (void)mesh, (void)t, (void)q, (void)q_dot, (void)Q;  // a mass only
+            } else if constexpr (dead) {
                 if constexpr (line_load_has_time_factor_v<L, scalar>)
                     Q += load.time_factor(t) * reference;
                 else
@@ -197,12 +219,58 @@ private:
                 each_element(mesh, t, q, q_dot, terms, [](auto&&...) {});
             return sum;
         }
+        /// Element i's M_e (line_load_mass_terms `terms` with its v and product pointing into the element's
+        /// part) for every element, `per_element(i, Me, product)` after each.
+        template <class PerElement>
+        void each_element_mass(const line_mesh<scalar>& mesh, const vector& q, const vector* v, scalar c_M,
+                               bool with_matrix, PerElement&& per_element) const {
+            if constexpr (line_load_has_mass_v<L, scalar, dim>) {
+                element_matrix Me;
+                element_vector ve, product;
+                line_load_mass_terms<scalar, dim> terms;
+                terms.c_M = c_M;
+                if (with_matrix) terms.matrix = &Me;
+                if (v) terms.v = &ve, terms.product = &product;
+                for (std::size_t i = 0; i < mesh.element_count(); ++i) {
+                    const Eigen::Index base = static_cast<Eigen::Index>(node_dofs * i);
+                    if (with_matrix) Me.setZero();
+                    if (v) ve = v->template segment<element_dofs>(base), product.setZero();
+                    integrate_line_load_mass(load, rule, mesh.element_start(i), mesh.element_length(i),
+                                             q.template segment<element_dofs>(base), terms);
+                    per_element(i, Me, product);
+                }
+            } else {
+                (void)mesh, (void)q, (void)v, (void)c_M, (void)with_matrix, (void)per_element;
+            }
+        }
+        void add_mass_matrices(const line_mesh<scalar>& mesh, const vector& q, scalar c_M,
+                               const block_sink& add) const override {
+            each_element_mass(mesh, q, nullptr, c_M, true,
+                              [&](std::size_t i, const element_matrix& Me, const element_vector&) { add(i, Me); });
+        }
+        void add_mass_times(const line_mesh<scalar>& mesh, const vector& q, const vector& v,
+                            vector& out) const override {
+            each_element_mass(mesh, q, &v, scalar(1), false,
+                              [&](std::size_t i, const element_matrix&, const element_vector& product) {
+                                  out.template segment<element_dofs>(static_cast<Eigen::Index>(node_dofs * i)) +=
+                                      product;
+                              });
+        }
+        scalar mass_power(const line_mesh<scalar>& mesh, const vector& q, const vector& q_dot) const override {
+            scalar sum = 0;
+            line_load_element_terms<scalar, dim> terms;
+            terms.mass_power = &sum;
+            if constexpr (line_load_has_mass_power_v<L, scalar, dim>)
+                each_element(mesh, scalar(0), q, q_dot, terms, [](auto&&...) {});
+            return sum;
+        }
         bool has_state() const override { return has_policy_state_v<L>; }
         void save_state(state_writer& out) const override { save_policy_state(load, out); }
         void load_state(state_reader& in) override { load_policy_state(load, in); }
     };
 
     std::unique_ptr<concept_base> self_;
+    bool has_mass_ = false;
 };
 
 }  // namespace aancf

@@ -14,7 +14,8 @@
 ///
 /// Requirements on a line-load type L, for the problem's Scalar and Dim (2 planar, 3 spatial), `p` a
 /// const cable_point<Scalar, Dim>&:
-///   l.force(p, f)              REQUIRED. Fills the line_force<Scalar, Dim>& f (both parts) [N/m, N].
+///   l.force(p, f)              REQUIRED unless the load has a mass (below). Fills the line_force<Scalar, Dim>& f
+///                              (both parts) [N/m, N].
 ///   l.stiffness(p, K)          optional. K = -d(f.position, f.slope)/d(r, r_x), a line_tangent<Scalar, Dim>&
 ///                              (2 Dim x 2 Dim, rows and columns [position; slope]); exact where the force is
 ///                              smooth, so that Newton keeps its quadratic convergence. Without it the load
@@ -29,6 +30,20 @@
 ///                              Int V ds (cable_problem::line_load_potential).
 ///   l.dissipated_power(p)      optional. The power the load takes out per unit length [W/m], >= 0 (drag);
 ///                              -f . (r_dot, r_x_dot), which a current driving a drag makes negative.
+///   l.mass(p, Ma)              optional. The mass per unit reference length the load adds on the acceleration of
+///                              the position, a line_mass<Scalar, Dim>& (Dim x Dim) [kg/m], symmetric and positive
+///                              semi-definite: a fluid's added mass (added_mass.hpp). It may depend on s, r and
+///                              r_x but not on the time or the rates (p.t and the rates are zero when it is
+///                              called): the problem's mass matrix becomes M(q) = M_cable + Int S^T Ma S ds
+///                              (integrate_line_load_mass; THEORY.md section 10.6), which enters the inertia of
+///                              the stepper, its iteration matrix (c_M M(q); the derivative of M(q) q_dd with
+///                              respect to q is left out), the consistent start and the kinetic energy. It is
+///                              not scaled by the load factor (a mass is not a load). A load with a mass need
+///                              not have a force.
+///   l.mass_power(p)            optional, with mass(). -1/2 r_dot^T (dMa/dt) r_dot [W/m]: what the change of Ma
+///                              with the configuration takes out of the energy balance T + V at a rate r_dot
+///                              (the equation M(q) q_dd = Q has dT/dt = q_dot^T Q + 1/2 q_dot^T M_dot q_dot);
+///                              the balance adds its time integral as it does the dissipated power.
 ///   l.quadrature_points()      optional. Gauss points per element; 4 if absent (exact for a force linear in
 ///                              r and r_x: S_k times a cubic, degree 6).
 ///   l.range()                  optional. The interval [start, end] of s that the load acts on, a
@@ -91,6 +106,10 @@ struct line_force {
     Eigen::Matrix<Scalar, Dim, 1> slope;
 };
 
+/// A line load's mass per unit reference length at a point, on the acceleration of the position [kg/m].
+template <class Scalar, int Dim>
+using line_mass = Eigen::Matrix<Scalar, Dim, Dim>;
+
 /// A line load's derivative at a point, rows (force on position, on slope), columns (r, r_x) for the
 /// stiffness or (r_dot, r_x_dot) for the damping.
 template <class Scalar, int Dim>
@@ -146,6 +165,23 @@ struct has_line_dissipation<
         decltype(std::declval<const L&>().dissipated_power(std::declval<const cable_point<S, D>&>())), S>>>
     : std::true_type {};
 
+template <class L, class S, int D, class = void>
+struct has_line_mass : std::false_type {};
+template <class L, class S, int D>
+struct has_line_mass<L, S, D,
+                     std::void_t<decltype(std::declval<const L&>().mass(std::declval<const cable_point<S, D>&>(),
+                                                                        std::declval<line_mass<S, D>&>()))>>
+    : std::true_type {};
+
+template <class L, class S, int D, class = void>
+struct has_line_mass_power : std::false_type {};
+template <class L, class S, int D>
+struct has_line_mass_power<
+    L, S, D,
+    std::enable_if_t<std::is_convertible_v<
+        decltype(std::declval<const L&>().mass_power(std::declval<const cable_point<S, D>&>())), S>>>
+    : std::true_type {};
+
 template <class L, class = void>
 struct has_quadrature_points : std::false_type {};
 template <class L>
@@ -178,9 +214,16 @@ struct has_time_factor<L, S,
     : std::true_type {};
 }  // namespace detail
 
-/// True if L meets the line-load requirements for Scalar and Dim (see the file comment).
+/// True if L meets the line-load requirements for Scalar and Dim (see the file comment): a force or a mass.
 template <class L, class Scalar, int Dim>
-inline constexpr bool is_line_load_v = detail::has_line_force<L, Scalar, Dim>::value;
+inline constexpr bool is_line_load_v =
+    detail::has_line_force<L, Scalar, Dim>::value || detail::has_line_mass<L, Scalar, Dim>::value;
+template <class L, class Scalar, int Dim>
+inline constexpr bool line_load_has_force_v = detail::has_line_force<L, Scalar, Dim>::value;
+template <class L, class Scalar, int Dim>
+inline constexpr bool line_load_has_mass_v = detail::has_line_mass<L, Scalar, Dim>::value;
+template <class L, class Scalar, int Dim>
+inline constexpr bool line_load_has_mass_power_v = detail::has_line_mass_power<L, Scalar, Dim>::value;
 /// Which optional parts L has.
 template <class L, class Scalar, int Dim>
 inline constexpr bool line_load_has_stiffness_v = detail::has_line_stiffness<L, Scalar, Dim>::value;
@@ -204,7 +247,10 @@ constexpr void check_line_load() {
     static_assert(is_line_load_v<L, Scalar, Dim>,
                   "aancf: this type does not meet the line-load requirements: it needs a member "
                   "`void force(const aancf::cable_point<Scalar, Dim>&, aancf::line_force<Scalar, Dim>&) const` "
+                  "(or `void mass(const aancf::cable_point<Scalar, Dim>&, aancf::line_mass<Scalar, Dim>&) const`) "
                   "for the problem's Scalar and Dim (see aancf/loads/line_load.hpp)");
+    static_assert(!detail::has_line_mass_power<L, Scalar, Dim>::value || detail::has_line_mass<L, Scalar, Dim>::value,
+                  "aancf: a line load with mass_power() must have mass() (see aancf/loads/line_load.hpp)");
     check_policy_state<L>();
 }
 
@@ -248,6 +294,7 @@ struct line_load_element_terms {
     Scalar c_K = 0, c_D = 0;
     Scalar* potential = nullptr;         ///< += Int_e V ds
     Scalar* dissipated_power = nullptr;  ///< += Int_e P ds
+    Scalar* mass_power = nullptr;        ///< += Int_e l.mass_power ds
 };
 
 /// Integrates L over the element of start s0 and length L_e, nodal coordinates e and rates e_dot (4 Dim
@@ -269,11 +316,13 @@ void integrate_line_load(const L& load, const quadrature_rule<Scalar>& rule, Sca
         p.r_x = interpolate(shape.dx, e);
         p.r_dot = interpolate(shape.value, e_dot);
         p.r_x_dot = interpolate(shape.dx, e_dot);
-        if (out.force) {
-            load.force(p, f);
-            for (int n = 0; n < 4; ++n)
-                out.force->template segment<Dim>(Dim * n) += w * (shape.value(n) * f.position + shape.dx(n) * f.slope);
-        }
+        if constexpr (detail::has_line_force<L, Scalar, Dim>::value)
+            if (out.force) {
+                load.force(p, f);
+                for (int n = 0; n < 4; ++n)
+                    out.force->template segment<Dim>(Dim * n) +=
+                        w * (shape.value(n) * f.position + shape.dx(n) * f.slope);
+            }
         if (out.tangent) {
             line_tangent<Scalar, Dim> A = line_tangent<Scalar, Dim>::Zero();
             if constexpr (detail::has_line_stiffness<L, Scalar, Dim>::value) {
@@ -299,6 +348,49 @@ void integrate_line_load(const L& load, const quadrature_rule<Scalar>& rule, Sca
             if (out.potential) *out.potential += w * load.potential(p);
         if constexpr (detail::has_line_dissipation<L, Scalar, Dim>::value)
             if (out.dissipated_power) *out.dissipated_power += w * load.dissipated_power(p);
+        if constexpr (detail::has_line_mass_power<L, Scalar, Dim>::value)
+            if (out.mass_power) *out.mass_power += w * load.mass_power(p);
+    }
+}
+
+/// What integrate_line_load_mass computes on one element; null pointers are skipped.
+template <class Scalar, int Dim>
+struct line_load_mass_terms {
+    Eigen::Matrix<Scalar, 4 * Dim, 4 * Dim>* matrix = nullptr;  ///< += c_M M_e
+    Scalar c_M = 1;
+    const Eigen::Matrix<Scalar, 4 * Dim, 1>* v = nullptr;  ///< the element's part of the vector M multiplies
+    Eigen::Matrix<Scalar, 4 * Dim, 1>* product = nullptr;  ///< += M_e v
+};
+
+/// Integrates L's mass over the element of start s0, length L_e and nodal coordinates e with `rule` (on [0, 1])
+/// over the part of the element L acts on: M_e = Int S^T Ma S ds, S = [S_1 I, ..., S_4 I] (THEORY.md section
+/// 10.6), the element matrix or its product with v, or both.
+template <class L, class Scalar, int Dim, class E>
+void integrate_line_load_mass(const L& load, const quadrature_rule<Scalar>& rule, Scalar s0, Scalar L_e, const E& e,
+                              const line_load_mass_terms<Scalar, Dim>& out) {
+    static_assert(detail::has_line_mass<L, Scalar, Dim>::value, "integrate_line_load_mass: L has no mass()");
+    const auto [a, b] = line_load_overlap(load, s0, L_e);
+    if (!(b > a)) return;
+    cable_point<Scalar, Dim> p;
+    p.r_dot.setZero();
+    p.r_x_dot.setZero();
+    line_mass<Scalar, Dim> Ma;
+    for (std::size_t k = 0; k < rule.size(); ++k) {
+        const Scalar x = a + rule.points[k] * (b - a), w = rule.weights[k] * (b - a);
+        const auto shape = hermite_shape<Scalar>(x, L_e);
+        p.s = s0 + x;
+        p.r = interpolate(shape.value, e);
+        p.r_x = interpolate(shape.dx, e);
+        load.mass(p, Ma);
+        if (out.matrix)
+            for (int n = 0; n < 4; ++n)
+                for (int m = 0; m < 4; ++m)
+                    out.matrix->template block<Dim, Dim>(Dim * n, Dim * m) +=
+                        ((out.c_M * w) * (shape.value(n) * shape.value(m))) * Ma;  // symmetric to the bit
+        if (out.product) {
+            const Eigen::Matrix<Scalar, Dim, 1> inertia = w * (Ma * interpolate(shape.value, *out.v));
+            for (int n = 0; n < 4; ++n) out.product->template segment<Dim>(Dim * n) += shape.value(n) * inertia;
+        }
     }
 }
 
