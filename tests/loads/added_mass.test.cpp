@@ -192,10 +192,8 @@ TEST_CASE("The element's added mass is the direct quadrature of S^T Ma S, and th
         REQUIRE(cable.has_configuration_mass());
         const Eigen::MatrixXd M = cable.mass_matrix(q);
         const double scale = M.cwiseAbs().maxCoeff();
-        // the surface cuts elements between Gauss points, so the library's integral differs from the direct one by
-        // the weight of the points on either side; on the elements wholly above or below it is the quadrature
-        // error above. Checked: symmetric to the bit, and M(q) v, T and the iteration matrix consistent with M(q)
-        // to round-off (1e-14 of its scale)
+        // symmetric to the bit, and M(q) v, T and the iteration matrix consistent with M(q) to round-off (1e-14 of
+        // its scale: sums of a few dozen terms)
         CHECK((M - M.transpose()).cwiseAbs().maxCoeff() == 0);
         cable.mass_times(q, v, with_q);
         CHECK((with_q - M * v).cwiseAbs().maxCoeff() <= 1e-14 * scale);  // |v| <= 1
@@ -217,6 +215,14 @@ TEST_CASE("The element's added mass is the direct quadrature of S^T Ma S, and th
         const double deep_error = (Eigen::MatrixXd(deep.mass_matrix(q)) - expected).cwiseAbs().maxCoeff();
         INFO("[problem] assembled M(q) against the direct quadrature: " << deep_error / scale << " of max |M|");
         CHECK(deep_error <= 8e-7 * scale);
+        // where the surface cuts the cable only the Gauss points below it count: the cut cable's M(q) is the deep
+        // one's less a positive semi-definite part (eigenvalues >= -1e-14 of the scale, round-off; measured -8e-17
+        // to 0.42 kg)
+        const Eigen::VectorXd lost =
+            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Eigen::MatrixXd(deep.mass_matrix(q)) - M).eigenvalues();
+        INFO("[problem] eigenvalues of M_deep - M_cut from " << lost.minCoeff() << " to " << lost.maxCoeff());
+        CHECK(lost.minCoeff() >= -1e-14 * scale);
+        CHECK(lost.maxCoeff() >= 0.1 * displaced * 0.7);  // not nothing: at least a tenth of an element's
         // the added mass is not part of the cable's own mass matrix or momentum
         CHECK(Eigen::MatrixXd(cable.mass_matrix()).isApprox(cable_mass, 0));
     }
