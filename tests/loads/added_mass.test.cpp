@@ -312,10 +312,11 @@ aancf::dynamic_state<double> at_rest_along_x(const problem<D>& cable) {
 }
 
 template <int D>
-aancf::hht_index3<aancf::block_chain_solver<2 * D>> trapezoidal_stepper() {
+aancf::hht_index3<aancf::block_chain_solver<2 * D>> trapezoidal_stepper(
+    aancf::jacobian_update update = aancf::jacobian_update::every_iteration) {
     aancf::hht_options o;
     o.alpha = 0;  // the trapezoidal rule: no numerical dissipation, second order
-    o.update = aancf::jacobian_update::every_iteration;
+    o.update = update;
     return aancf::hht_index3<aancf::block_chain_solver<2 * D>>(o);
 }
 
@@ -377,7 +378,8 @@ struct balance_result {
     double worst = 0, dissipated = 0, mass_work = 0, iterations = 0;
 };
 template <int D>
-balance_result run_balance(bool with_added_mass) {
+balance_result run_balance(bool with_added_mass,
+                           aancf::jacobian_update update = aancf::jacobian_update::every_iteration) {
     const problem<D> cable = wire_in_water<D>(8, 0.05, with_added_mass ? 0.0 : -1);
     aancf::dynamic_state<double> state = at_rest_along_x(cable);
     // velocity (1, -0.5) plus a turn of 1 rad/s about the middle: v = (1, -0.5 + (s - 2)), r_x_dot = (0, 1); in
@@ -389,7 +391,7 @@ balance_result run_balance(bool with_added_mass) {
         state.q_dot(2 * D * j + D + 1) = 1.0;
         if (D == 3) state.q_dot(2 * D * j + 2) = 0.3;
     }
-    auto stepper = trapezoidal_stepper<D>();
+    auto stepper = trapezoidal_stepper<D>(update);
     stepper.initialize(cable, state);
     const auto mechanical = [&](const aancf::dynamic_state<double>& s) {
         return cable.kinetic_energy(s.q, s.q_dot) + aancf::strain_energy(cable, s.q) +
@@ -425,7 +427,8 @@ TEST_CASE("With added mass the energy balance closes with T = 1/2 q_dot^T M(q) q
     // section 10.6). The error is the trapezoidal rule's O(h^2) on the nonlinear drag and mass: measured 7.2e-8
     // (plane) and 7.5e-8 (space) of the dissipated energy (128 J), 8.7e-8 and 9.1e-8 without added mass; checked to
     // 1e-6 of it, a margin of 13. The mass power's work (-0.80 J) is checked to be at least 100 times that bound:
-    // a balance without it, or with the cable's kinetic energy only (the added T is ~5 J), fails by orders.
+    // a balance without it, or with the cable's kinetic energy only (the added T is 6.4 J at the start), fails by
+    // orders.
     for (const bool spatial : {false, true}) {
         const balance_result r = spatial ? run_balance<3>(true) : run_balance<2>(true);
         const balance_result plain = spatial ? run_balance<3>(false) : run_balance<2>(false);
@@ -439,5 +442,15 @@ TEST_CASE("With added mass the energy balance closes with T = 1/2 q_dot^T M(q) q
         // leaving out d(M(q) q_dd)/dq from the iteration matrix costs this turning cable nothing: 2 iterations per
         // step with and without added mass (measured); checked to at most half an iteration more
         CHECK(r.iterations <= plain.iterations + 0.5);
+        // the same with the default modified Newton (a kept matrix, refreshed when the iteration is slow): measured
+        // 2 per step with and without, plane and space
+        const double kept = (spatial ? run_balance<3>(true, aancf::jacobian_update::when_slow)
+                                     : run_balance<2>(true, aancf::jacobian_update::when_slow))
+                                .iterations,
+                     kept_plain = (spatial ? run_balance<3>(false, aancf::jacobian_update::when_slow)
+                                           : run_balance<2>(false, aancf::jacobian_update::when_slow))
+                                      .iterations;
+        INFO("[energy] modified Newton: " << kept << " iterations per step with, " << kept_plain << " without");
+        CHECK(kept <= kept_plain + 0.5);
     }
 }
