@@ -420,9 +420,7 @@ public:
     /// T = q_dot^T M q_dot / 2 with the cable's and point masses' M (without the loads' mass).
     scalar kinetic_energy(const vector& q_dot) const { return aancf::kinetic_energy(*this, q_dot); }
     /// T = q_dot^T M(q) q_dot / 2, with the loads' mass at q (THEORY.md section 10.6).
-    scalar kinetic_energy(const vector& q, const vector& q_dot) const {
-        return aancf::kinetic_energy(*this, q, q_dot);
-    }
+    scalar kinetic_energy(const vector& q, const vector& q_dot) const { return aancf::kinetic_energy(*this, q, q_dot); }
     scalar strain_energy(const vector& q) const;
     /// V = -Q_g^T q: zero at y = 0 for gravity along -y (zero without gravity; at load factor 1, as dynamics runs).
     scalar gravity_potential(const vector& q) const { return aancf::gravity_potential(*this, q); }
@@ -436,15 +434,18 @@ public:
     scalar total_mass() const { return aancf::total_mass(*this); }
     /// The energy terms of the loads added as types (THEORY.md section 2.4): whether there are any, their
     /// potential Int V ds + sum V_p [J] (buoyancy, a seabed's spring, a node's spring) and the power they
-    /// dissipate [W] (drag, a seabed's damping and friction); at load factor 1, as dynamics runs.
+    /// dissipate [W] (drag, a seabed's damping and friction, and P_m of a configuration-dependent mass,
+    /// THEORY.md section 10.6); at load factor 1, as dynamics runs.
     bool has_added_loads() const { return !loads_.line_loads.empty() || !loads_.point_loads.empty(); }
     scalar added_load_potential(scalar t, const vector& q) const {
         return aancf::line_load_potential(*this, t, q) + aancf::point_load_potential(*this, t, q);
     }
     scalar added_load_power(scalar t, const vector& q, const vector& q_dot) const {
         scalar power = 0;
-        for (const auto& load : loads_.line_loads)
+        for (const auto& load : loads_.line_loads) {
             if (load.has_dissipation()) power += load.dissipated_power(mesh_, t, q, q_dot);
+            if (load.has_mass()) power += load.mass_power(mesh_, q, q_dot);  // -1/2 q_dot^T M_dot q_dot (10.6)
+        }
         return power;
     }
 

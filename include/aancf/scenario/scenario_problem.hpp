@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "aancf/assembly/cable_problem.hpp"
+#include "aancf/loads/added_mass.hpp"
 #include "aancf/loads/buoyancy.hpp"
 #include "aancf/loads/morison_drag.hpp"
 #include "aancf/loads/seabed_contact.hpp"
@@ -98,7 +99,8 @@ Eigen::VectorXd initial_velocity(const scenario& s, const Problem& cable) {
     return v;
 }
 
-/// The scenario's water (buoyancy, and Morison drag where cable.drag_* is given) and seabed (contact and
+/// The scenario's water (buoyancy, and Morison drag and added mass where cable.drag_* and added_mass_* are given)
+/// and seabed (contact and
 /// friction) as the line loads of THEORY.md section 10, added to `cable`.
 template <class Problem>
 void add_environment(const scenario& s, Problem& cable) {
@@ -118,6 +120,9 @@ void add_environment(const scenario& s, Problem& cable) {
         cable.add_line_load(aancf::buoyancy<double, dim>(fluid, c.diameter_hydro));
         if (c.drag_normal > 0 || c.drag_axial > 0)
             cable.add_line_load(aancf::morison_drag<double, dim>(fluid, c.diameter_hydro, c.drag_normal, c.drag_axial));
+        if (c.added_mass_normal > 0 || c.added_mass_axial > 0)
+            cable.add_line_load(
+                aancf::added_mass<double, dim>(fluid, c.diameter_hydro, c.added_mass_normal, c.added_mass_axial));
     }
     if (s.seabed.given) {
         const auto& b = s.seabed;
