@@ -18,18 +18,24 @@
 /// factorisations and force evaluations per step, and the ratios of the variants' medians to vacuum's with the
 /// spread of the per-round ratios (each round's runs are adjacent in time). The bound checked is 1.5x per step.
 ///
-/// The vacuum cable falls, a motion other than the moored line's, and its Newton iteration converges in another
-/// number of iterations per step: the per-step ratio mixes what the loads cost with how hard the motion is for
-/// Newton. The per-iteration ratio (each iteration evaluates every load's force, and with modified Newton its
-/// tangent when the iteration matrix is refactorised) is the cost of the loads themselves.
+/// The vacuum cable falls, a motion other than the moored line's, and Newton converges in another number of
+/// iterations per step (3.1 against 2.7 on 40 elements): the per-step ratio mixes what the loads cost with how
+/// hard the motion is for Newton. The per-iteration ratio divides that out and is the fairer one: each iteration
+/// evaluates every load's force (and M(q) q_dd with the added mass), and its tangent when the iteration matrix is
+/// refactorised. It keeps one difference the loads make: the contact's refactorisations per iteration.
 ///
-/// Timed: the steps alone, the first one excluded (it sizes every buffer); not timed: reading the scenario, making
-/// the problem, the static equilibrium, initialize(). Not done: writing outputs (history.csv, sensors, envelope),
-/// which aancf-run adds to every output time; adaptivity (the scenario's mesh is fixed).
+/// Then where an iteration's time goes: one forces(), one forces_and_iteration_matrix() and one M(q) v of the
+/// cable alone and with each load alone, all at the same state (the full scenario's at the end of the window).
 ///
-/// Then, if full_run is 1, once: the whole scenario as aancf-run runs it (static start, then the 60 s surge with
-/// the chain solver and the scenario's options, through aancf::simulation::run_to), its static and integration
-/// wall times, steps and Newton iterations (the outputs excluded).
+/// Timed: the steps alone, the first one excluded (it sizes every buffer), with hht_index3::advance; not timed:
+/// reading the scenario, making the problem, the static equilibrium, initialize(). Left out: the simulation's
+/// energy bookkeeping per step (the loads' dissipated power; the whole runs below include it), writing outputs
+/// (history.csv, sensors, envelope at every output time, as aancf-run does), adaptivity (the mesh is fixed).
+///
+/// Then, if full_run is 1, once per mesh (the window's, and 2 and 4 times as many elements): the whole scenario as
+/// aancf-run runs it (static start, then the 60 s surge with the chain solver and the scenario's options, through
+/// aancf::simulation::run_to), its static and integration wall times, steps, Newton iterations, and the largest
+/// fairlead tension over the run against the finest mesh's (the outputs excluded).
 #include <aancf/analysis/static_solver.hpp>
 #include <aancf/integrator/hht_index3.hpp>
 #include <aancf/integrator/simulation.hpp>
@@ -204,29 +210,62 @@ void cost_per_load(const aancf::scenarios::scenario& full, const aancf::scenario
     }
 }
 
-/// Once: the scenario as aancf-run runs it, without its outputs.
-void full_run(const aancf::scenarios::scenario& s) {
-    problem_type cable = make_cable(s), copy = cable;  // aancf-run solves the statics on a copy
+/// The whole scenario once on `elements` uniform elements, as aancf-run runs it without its outputs: the static
+/// start (on a copy, as aancf-run), then t_end in steps of dt with the chain solver through simulation::run_to
+/// (which keeps the energy balance's dissipation each step). The largest fairlead tension over the steps is the
+/// elastic axial force EA eps at s = L (the Kelvin-Voigt part left out).
+struct whole_run {
+    std::size_t elements = 0;
+    double static_seconds = 0, seconds = 0, largest_fairlead_tension = 0;
+    aancf::hht_counters counters;
+};
+whole_run run_whole(aancf::scenarios::scenario s, int elements) {
+    s.cable.elements = elements;
+    s.cable.nodes.clear();
+    problem_type cable = make_cable(s), copy = cable;
     auto t0 = clock_type::now();
     aancf::static_solver<> statics(s.analysis.statics);
     const aancf::static_result equilibrium = statics.solve(copy, aancf::scenarios::initial_configuration(s, copy));
-    const double static_seconds = std::chrono::duration<double>(clock_type::now() - t0).count();
+    whole_run w;
+    w.static_seconds = std::chrono::duration<double>(clock_type::now() - t0).count();
     aancf::hht_index3<aancf::chain_solver> stepper(scenario_options(s));
     aancf::dynamic_state<double> initial;
     initial.q = equilibrium.q;
     initial.q_dot = aancf::scenarios::initial_velocity(s, cable);
+    const double length = s.cable.length;
     t0 = clock_type::now();
     aancf::simulation sim(cable, stepper, initial);
-    sim.run_to(s.analysis.t_end, s.analysis.dt, [](auto&) { return false; });
-    const double seconds = std::chrono::duration<double>(clock_type::now() - t0).count();
-    const auto& c = stepper.counters();
+    sim.run_to(s.analysis.t_end, s.analysis.dt, [&](auto& simulation) {
+        w.largest_fairlead_tension =
+            std::max(w.largest_fairlead_tension, cable.axial_force(simulation.state().q, length));
+        return false;
+    });
+    w.seconds = std::chrono::duration<double>(clock_type::now() - t0).count();
+    w.elements = cable.mesh().element_count();
+    w.counters = stepper.counters();
+    return w;
+}
+
+/// The whole scenario on its mesh and on 2 and 4 times as many elements: wall time, steps, and how far the
+/// largest fairlead tension is from the finest mesh's.
+void whole_runs(const aancf::scenarios::scenario& s, int elements) {
+    std::vector<whole_run> runs;
+    for (int factor : {1, 2, 4}) runs.push_back(run_whole(s, factor * elements));
     std::printf(
-        "\nthe whole scenario once (static start, then %g s of dt = %g s, chain solver, no outputs), %zu "
-        "elements:\n  static equilibrium %.3f s; integration %.2f s (initialize() included): %zu steps, "
-        "%zu rejected, %.2f Newton and %.3f factorisations per step, %.1f us/step\n",
-        s.analysis.t_end, s.analysis.dt, cable.mesh().element_count(), static_seconds, seconds, c.steps,
-        c.rejected_steps, double(c.newton_iterations) / double(c.steps), double(c.factorizations) / double(c.steps),
-        1e6 * seconds / double(c.steps));
+        "\nthe whole scenario once per mesh (static start, then %g s of dt = %g s, chain solver, simulation"
+        "::run_to, no outputs):\n",
+        s.analysis.t_end, s.analysis.dt);
+    std::printf("%9s %11s %16s %7s %9s %10s %11s %10s %22s %12s\n", "elements", "static [s]", "integration [s]",
+                "steps", "rejected", "Newton/st", "factor./st", "us/step", "max fairlead T [N]", "vs finest");
+    const double finest = runs.back().largest_fairlead_tension;
+    for (const auto& w : runs) {
+        const double steps = double(w.counters.steps);
+        std::printf("%9zu %11.3f %16.2f %7zu %9zu %10.2f %11.3f %10.1f %22.1f %12.2e\n", w.elements, w.static_seconds,
+                    w.seconds, w.counters.steps, w.counters.rejected_steps,
+                    double(w.counters.newton_iterations) / steps, double(w.counters.factorizations) / steps,
+                    1e6 * w.seconds / steps, w.largest_fairlead_tension,
+                    (w.largest_fairlead_tension - finest) / finest);
+    }
 }
 
 }  // namespace
@@ -320,7 +359,7 @@ int main(int argc, char** argv) {
         std::printf("bound: water and seabed at most %.1fx vacuum per step (both solvers): %s\n", bound,
                     within ? "met" : "NOT met");
         cost_per_load(full, vacuum, variants[0].last.q, variants[0].last.q_dot);
-        if (whole) full_run(full);
+        if (whole) whole_runs(full, int(element_count));
         return 0;
     } catch (const std::exception& error) {
         std::fprintf(stderr, "environment_cost: %s\n", error.what());
