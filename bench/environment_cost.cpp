@@ -64,20 +64,8 @@ using element_type = aancf::ancf_cable_element<double>;
 using problem_type = aancf::cable_problem<element_type>;
 using clock_type = std::chrono::steady_clock;
 
-/// The scenario's cable with its loads. The added mass is a water load: if make_problem does not add it (a
-/// library before the added mass entered the scenarios), it is added here, as make_problem does, so that the
-/// full variant carries every load of the scenario.
-problem_type make_cable(const aancf::scenarios::scenario& s) {
-    problem_type cable = aancf::scenarios::make_problem<element_type>(s);
-    const auto& c = s.cable;
-    if (s.water.given && !cable.has_configuration_mass() && (c.added_mass_normal > 0 || c.added_mass_axial > 0)) {
-        const aancf::water<double, 2> fluid(s.water.density, s.gravity.head<2>(), s.water.surface,
-                                            aancf::water_current<double, 2>::uniform(s.water.current.head<2>()));
-        cable.add_line_load(
-            aancf::added_mass<double, 2>(fluid, c.diameter_hydro, c.added_mass_normal, c.added_mass_axial));
-    }
-    return cable;
-}
+/// The scenario's cable with all its loads (make_problem: buoyancy, drag, added mass, the seabed's contact).
+problem_type make_cable(const aancf::scenarios::scenario& s) { return aancf::scenarios::make_problem<element_type>(s); }
 
 /// The stepper's options as aancf-run makes them from the scenario (examples/common/run_loop_impl.hpp).
 aancf::hht_options scenario_options(const aancf::scenarios::scenario& s) {
