@@ -24,6 +24,8 @@
 #include "aancf/integrator/hht_index3.hpp"
 #include "aancf/integrator/sundials_ida.hpp"
 #include "aancf/linear_solver/cholmod.hpp"
+#include "aancf/loads/added_mass.hpp"
+#include "aancf/loads/water.hpp"
 
 namespace {
 
@@ -278,6 +280,13 @@ TEST_CASE("ida_reference rejects bad input", "[sundials][errors]") {
         REQUIRE_THROWS_AS(reference_type(cable, 0.0, q0, v), std::invalid_argument);
         REQUIRE_THROWS_WITH(reference_type(cable, 0.0, q0, v), Catch::Contains("v0"));
         REQUIRE_THROWS_AS(reference_type(cable, nan, q0, v0), std::invalid_argument);
+    }
+    SECTION("a mass that depends on the configuration (the added mass of water)") {
+        problem_type wet = cable;
+        const aancf::water<double, 2> sea(1025.0, Eigen::Vector2d(0, -9.81), 10.0);
+        wet.add_line_load(aancf::added_mass<double, 2>(sea, 0.01, 1.0, 0.0));
+        REQUIRE_THROWS_WITH(reference_type(wet, 0.0, q0, v0), Catch::Contains("depends on its configuration"));
+        CHECK_NOTHROW(reference_type(cable, 0.0, q0, v0));  // the dry cable's mass is constant
     }
     SECTION("a state of the wrong size") {
         REQUIRE_THROWS_AS(reference_type(cable, 0.0, q0.head(8), v0), std::invalid_argument);

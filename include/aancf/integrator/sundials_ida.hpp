@@ -61,6 +61,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "aancf/integrator/dae_problem.hpp"
 #include "aancf/linear_solver/saddle_point.hpp"
@@ -97,6 +98,15 @@ struct ida_statistics {
     long saddle_point_factorizations = 0;     ///< numeric factorisations of [M Phi_q^T; Phi_q 0]
 };
 
+namespace detail {
+/// A problem that says whether its mass depends on the configuration (cable_problem::has_configuration_mass).
+template <class P, class = void>
+struct reports_configuration_mass : std::false_type {};
+template <class P>
+struct reports_configuration_mass<P, std::void_t<decltype(bool(std::declval<const P&>().has_configuration_mass()))>>
+    : std::true_type {};
+}  // namespace detail
+
 /// IDA on the index-1 form of a constrained problem (see the file comment). Problem: an index-1 problem of
 /// integrator/dae_problem.hpp (dofs, constraint_count, topology_version, mass_matrix,
 /// constraint_jacobian_pattern, forces, constraints, constraint_acceleration_rhs; checked at compile time).
@@ -125,6 +135,11 @@ public:
         check_state(v0, "v0");
         t_ = t0;
 
+        if constexpr (detail::reports_configuration_mass<Problem>::value)
+            if (problem_.has_configuration_mass())
+                throw std::invalid_argument(
+                    "ida_reference: the problem's mass depends on its configuration (a load with a mass, the added "
+                    "mass of a fluid: THEORY.md section 10.6); this reference integrates a constant mass matrix");
         mass_ = problem_.mass_matrix();
         constraint_jacobian_ = problem_.constraint_jacobian_pattern();
         solver_.analyzePattern(mass_, constraint_jacobian_);

@@ -179,8 +179,8 @@ template <class L, class S, int D>
 struct has_line_mass_power<
     L, S, D,
     std::enable_if_t<std::is_convertible_v<
-        decltype(std::declval<const L&>().mass_power(std::declval<const cable_point<S, D>&>())), S>>>
-    : std::true_type {};
+        decltype(std::declval<const L&>().mass_power(std::declval<const cable_point<S, D>&>())), S>>> : std::true_type {
+};
 
 template <class L, class = void>
 struct has_quadrature_points : std::false_type {};

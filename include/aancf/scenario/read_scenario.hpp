@@ -475,23 +475,22 @@ inline void read_output(table_reader& r, scenario& s) {
     for (double t : o.snapshots)
         if (!(std::isfinite(t) && t >= 0 && (s.analysis.type != "dynamic" || t <= s.analysis.t_end)))
             r.fail("snapshots", "times in [0, analysis.t_end] (s)", aancf::options::format_number(t));
-    o.probes = r.numbers("probes", {});
-    if (o.probes.size() > aancf::options::max_probes)
-        r.fail("probes", "at most " + std::to_string(aancf::options::max_probes) + " material coordinates",
-               std::to_string(o.probes.size()));
-    for (double p : o.probes)
-        if (!(std::isfinite(p) && p >= 0 && p <= s.cable.length))
-            r.fail("probes", "material coordinates in [0, cable.length] (m)", aancf::options::format_number(p));
+    // material coordinates on the cable, at most max_probes of them
+    const auto material_points = [&](const char* key) {
+        const std::vector<double> points = r.numbers(key, {});
+        if (points.size() > aancf::options::max_probes)
+            r.fail(key, "at most " + std::to_string(aancf::options::max_probes) + " material coordinates",
+                   std::to_string(points.size()));
+        for (double p : points)
+            if (!(std::isfinite(p) && p >= 0 && p <= s.cable.length))
+                r.fail(key, "material coordinates in [0, cable.length] (m)", aancf::options::format_number(p));
+        return points;
+    };
+    o.probes = material_points("probes");
     o.samples = r.integer("samples", 16, 2, aancf::options::max_curvature_samples);
     if (r.has("sensors") && s.analysis.type == "modes")
         r.fail_message("sensors", "is for static and dynamic analyses (a modal analysis writes modes.csv)");
-    o.sensors = r.numbers("sensors", {});
-    if (o.sensors.size() > aancf::options::max_probes)
-        r.fail("sensors", "at most " + std::to_string(aancf::options::max_probes) + " material coordinates",
-               std::to_string(o.sensors.size()));
-    for (double p : o.sensors)
-        if (!(std::isfinite(p) && p >= 0 && p <= s.cable.length))
-            r.fail("sensors", "material coordinates in [0, cable.length] (m)", aancf::options::format_number(p));
+    o.sensors = material_points("sensors");
     o.envelope = r.integer("envelope", 0, 2, 1000000);
     if (r.has("envelope") && s.analysis.type != "dynamic")
         r.fail_message("envelope", "is for dynamic analyses (the range over the output times)");

@@ -31,10 +31,11 @@ type = "static"
 )";
     const auto s = aancf::scenarios::read_scenario(good, "good.toml");
     const auto cable = aancf::scenarios::make_problem<aancf::ancf_cable_element<double>>(s);
-    // 78 kg/m x 2 m of cable and the 4 kg tip mass; a clamped end holds 4 coordinates (position and slope)
+    // 78 kg/m x 2 m of cable and the 4 kg tip mass; a planar clamp holds 3 rows: the position, and the slope's
+    // direction (its length, the stretch, stays free)
     const double mass = aancf::total_mass(cable);
     const bool problem_ok =
-        std::abs(mass - 160.0) < 1e-12 && cable.constraint_count() == 4 && cable.mesh().element_count() == 8;
+        std::abs(mass - 160.0) < 1e-12 && cable.constraint_count() == 3 && cable.mesh().element_count() == 8;
 
     std::string message;
     try {
