@@ -233,3 +233,27 @@ TEST_CASE("mooring_line.toml: the surge moves the touchdown point, the envelope 
     CHECK(fairlead[2] > 674e3);
     CHECK(fairlead[1] > 0);
 }
+
+TEST_CASE("wire_in_cross_current.toml: a taut wire in space across a current, the drag's static load",
+          "[scenario][water]") {
+    const auto run = scenario_runner::run("wire_in_cross_current");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    // the drag per reference length on the straight wire, 1/2 rho_w d_h C_dn U^2; the normal part of the
+    // current falls by the square of the wire's slope (5e-4 here), so to 1e-6 relative
+    const double f = 0.5 * 1025.0 * 0.04 * 1.2 * 0.2 * 0.2, L = 100.0, stretch = 1.001;
+    const auto& reactions = run.result["reactions"];
+    REQUIRE(reactions.size() == 2);
+    const double pull_z = double(reactions[0]["force"][2]) + double(reactions[1]["force"][2]);
+    CHECK(std::abs(pull_z + f * L) <= 1e-6 * f * L);  // the pins hold the current's whole drag
+    // neutrally buoyant: nothing vertical, to round-off of the 1e5 N tension
+    CHECK(std::abs(double(reactions[0]["force"][1]) + double(reactions[1]["force"][1])) <= 1e-9);
+    // the taut string's parabola: the midspan moves f lambda L^2 / (8 H) across (the load per unit of the
+    // stretched span D = lambda L is f / lambda); H from the reactions; to the same 1e-6 and the tension's
+    // rise by the deflection (EA (8/3) (delta/D)^2 = 4 N of 1e5 N, 4e-5): 1e-4
+    const double H = double(reactions[1]["force"][0]);
+    const auto sensors = read_csv(run.folder + "/sensors.csv");
+    REQUIRE(sensors.rows.size() == 1);
+    const double z = sensors.rows[0][sensors.column("z")];
+    CHECK(std::abs(z - f * stretch * L * L / (8 * H)) <= 1e-4 * z);
+}
