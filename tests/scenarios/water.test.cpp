@@ -30,15 +30,15 @@ TEST_CASE("wire_in_water.toml: the energy balance closes with buoyancy and drag;
     const auto total = history.values("total"), dissipated = history.values("dissipated");
     double drift = 0;
     for (double e : total) drift = std::max(drift, std::abs(e - total.front()));
-    // T + U + V + V_loads + W_d is constant but for HHT's own dissipation and the trapezoidal rule of W_d's
-    // power: measured 2.5e-6 of the energy the drag took (4.8 kJ); 1e-4 leaves room, and a missing term (the
-    // buoyancy's potential alone is 3.2 kJ) would be far above it
+    // T(q) + U + V + V_loads + W_d (with the added mass's P_m) is constant but for HHT's own dissipation and the
+    // trapezoidal rule of W_d's power: measured 2.3e-6 of the energy the drag took (4.8 kJ); 1e-4 leaves room,
+    // and a missing term (the buoyancy's potential alone is 3.2 kJ) would be far above it
     CHECK(drift <= 1e-4 * dissipated.back());
     CHECK(dissipated.back() > 4000);  // the drag took most of the 6.6 kJ the wire fell by
 
     // reactions at the last output time: the pins pull equal and opposite horizontally (to round-off of 56 kN),
     // and carry the submerged weight (rhoA - rho_w A_h) g L up to the inertia of the residual swing (its kinetic
-    // energy is 0.3 J of the 6.6 kJ; measured 0.85 %)
+    // energy is 0.3 J of the 6.6 kJ; measured 0.5 %)
     const auto reactions = read_csv(run.folder + "/reactions.csv");
     REQUIRE(reactions.header == std::vector<std::string>{"t", "node", "s", "fx", "fy"});
     const auto& end = reactions.rows[reactions.rows.size() - 2];
