@@ -151,12 +151,8 @@ double microseconds_per_call(const std::function<void()>& call) {
 void cost_per_load(const aancf::scenarios::scenario& full, const aancf::scenarios::scenario& vacuum,
                    const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot) {
     const auto& c = full.cable;
-    const Eigen::Vector2d g = full.gravity.head<2>();
-    const aancf::water<double, 2> fluid(full.water.density, g, full.water.surface,
-                                        aancf::water_current<double, 2>::uniform(full.water.current.head<2>()));
-    const auto& b = full.seabed;
-    const aancf::seabed<double, 2> bed(g, b.height, b.stiffness, b.damping, b.friction_axial, b.friction_lateral,
-                                       b.friction_velocity);
+    const aancf::water<double, 2> fluid = aancf::scenarios::scenario_water<2>(full);
+    const aancf::seabed<double, 2> bed = aancf::scenarios::scenario_seabed<2>(full);
     std::vector<std::pair<std::string, problem_type>> problems;
     problems.emplace_back("cable alone (gravity, supports)", make_cable(vacuum));
     problems.emplace_back("+ buoyancy", make_cable(vacuum));

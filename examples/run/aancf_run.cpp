@@ -242,26 +242,14 @@ struct analysis_run {
         result["tip_displacement"] = vector_json<dim>(tip - s.reference_position<dim>(s.cable.length));
     }
 
-    /// The scenario's seabed (it has one).
-    template <int Dim>
-    aancf::seabed<double, Dim> bed() const {
-        const auto& b = s.seabed;
-        return {Eigen::Matrix<double, Dim, 1>(s.gravity.head<Dim>()),
-                b.height,
-                b.stiffness,
-                b.damping,
-                b.friction_axial,
-                b.friction_lateral,
-                b.friction_velocity};
-    }
-
     /// result.json's reactions, seabed contact and sensors.csv of a static state (q, mu): the equilibrium, or the
     /// last converged state of a failed one (multipliers of another size: none converged, no reactions).
     void static_line_outputs(const problem_type& cable, const Eigen::VectorXd& q, const Eigen::VectorXd& mu) {
         using outputs = aancf_run_outputs::line_outputs<problem_type>;
         if (mu.size() == cable.constraint_count()) result["reactions"] = outputs::reactions_json(cable, q, mu);
         if (s.seabed.given) {
-            const auto contact = aancf_run_outputs::contact_extent(cable, q, bed<problem_type::dim>());
+            const auto contact =
+                aancf_run_outputs::contact_extent(cable, q, aancf_run::scenario_seabed<problem_type::dim>(s));
             result["contact_length"] = contact.length;
             result["touchdown_s"] = contact.touchdown_s ? nlohmann::json(*contact.touchdown_s) : nlohmann::json();
             result["touchdown"] =
@@ -422,9 +410,10 @@ struct analysis_run {
         };
         if (s.seabed.given) {  // history.csv's contact_length,touchdown_s
             model.history_columns = ",contact_length,touchdown_s";
-            model.history_cells = [&](const problem_type& cable, const aancf::dynamic_state<double>& state,
+            model.history_cells = [bed = aancf_run::scenario_seabed<problem_type::dim>(s)](
+                                      const problem_type& cable, const aancf::dynamic_state<double>& state,
                                       aancf_program::row_file& row) {
-                const auto contact = aancf_run_outputs::contact_extent(cable, state.q, bed<problem_type::dim>());
+                const auto contact = aancf_run_outputs::contact_extent(cable, state.q, bed);
                 row.cells(contact.length);
                 if (contact.touchdown_s)
                     row.cells(*contact.touchdown_s);

@@ -94,11 +94,7 @@ public:
 
     /// Opens the files the scenario asks for in `folder` (reactions.csv only if `reactions`: dynamic runs).
     line_outputs(const aancf::scenarios::scenario& s, const aancf_program::run_folder& folder, bool reactions) : s_(s) {
-        if (s.seabed.given) {
-            const auto& b = s.seabed;
-            bed_.emplace(space_vector(s.gravity.head<dim>()), b.height, b.stiffness, b.damping, b.friction_axial,
-                         b.friction_lateral, b.friction_velocity);
-        }
+        if (s.seabed.given) bed_.emplace(aancf::scenarios::scenario_seabed<dim>(s));
         if (reactions) {
             reactions_ = aancf_program::row_file(folder.file("reactions.csv"));
             reactions_.text(dim == 3 ? "t,node,s,fx,fy,fz\n" : "t,node,s,fx,fy\n");
@@ -156,9 +152,6 @@ public:
         for (const auto& p : envelope_) file.row(p.s, p.axial_min, p.axial_max, p.moment_max, p.seabed_max);
         file.close();
     }
-
-    /// The bed of the scenario, if it has one.
-    const std::optional<aancf::seabed<double, dim>>& bed() const { return bed_; }
 
     /// The reactions as result.json lists them: [{node, s, force}].
     static nlohmann::json reactions_json(const Problem& cable, const Eigen::VectorXd& q, const Eigen::VectorXd& mu) {

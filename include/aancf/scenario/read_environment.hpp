@@ -114,7 +114,10 @@ inline void check_environment(table_reader& top, const scenario& s) {
             throw scenario_error(file, "gravity", top.line_of("gravity"),
                                  "is required (non-zero) with initial_shape = \"catenary\": it defines up");
         try {
-            (void)initial_catenary<2>(s);  // the plane and the shape, in the plane: both must exist
+            if (s.cable.dim == 3)  // the plane and the shape must exist, in the scenario's dimension
+                (void)initial_catenary<3>(s);
+            else
+                (void)initial_catenary<2>(s);
         } catch (const std::invalid_argument& e) {
             throw scenario_error(file, "cable.to", 0, std::string("gives no catenary: ") + e.what());
         }

@@ -99,24 +99,41 @@ Eigen::VectorXd initial_velocity(const scenario& s, const Problem& cable) {
     return v;
 }
 
+/// The scenario's [water] as the library's water (THEORY.md section 10.1): density, gravity, surface and the
+/// uniform or piecewise-linear current, in Dim dimensions (the scenario has a [water] table).
+template <int Dim>
+aancf::water<double, Dim> scenario_water(const scenario& s) {
+    using vector = Eigen::Matrix<double, Dim, 1>;
+    auto current = aancf::water_current<double, Dim>::uniform(s.water.current.head<Dim>());
+    if (!s.water.current_table.empty()) {
+        std::vector<typename aancf::water_current<double, Dim>::row> rows;
+        for (const auto& r : s.water.current_table) rows.push_back({r[0], Eigen::Map<const vector>(r.data() + 1)});
+        current = aancf::water_current<double, Dim>::piecewise_linear(std::move(rows));
+    }
+    return {s.water.density, vector(s.gravity.head<Dim>()), s.water.surface, std::move(current)};
+}
+
+/// The scenario's [seabed] as the library's seabed (THEORY.md section 10.4), in Dim dimensions (it has one).
+template <int Dim>
+aancf::seabed<double, Dim> scenario_seabed(const scenario& s) {
+    const auto& b = s.seabed;
+    return {Eigen::Matrix<double, Dim, 1>(s.gravity.head<Dim>()),
+            b.height,
+            b.stiffness,
+            b.damping,
+            b.friction_axial,
+            b.friction_lateral,
+            b.friction_velocity};
+}
+
 /// The scenario's water (buoyancy, and Morison drag and added mass where cable.drag_* and added_mass_* are given)
-/// and seabed (contact and
-/// friction) as the line loads of THEORY.md section 10, added to `cable`.
+/// and seabed (contact and friction) as the line loads of THEORY.md section 10, added to `cable`.
 template <class Problem>
 void add_environment(const scenario& s, Problem& cable) {
     constexpr int dim = Problem::dim;
-    using vector = Eigen::Matrix<double, dim, 1>;
     const auto& c = s.cable;
-    const vector g = s.gravity.head<dim>();
     if (s.water.given) {
-        aancf::water_current<double, dim> current =
-            aancf::water_current<double, dim>::uniform(s.water.current.head<dim>());
-        if (!s.water.current_table.empty()) {
-            std::vector<typename aancf::water_current<double, dim>::row> rows;
-            for (const auto& r : s.water.current_table) rows.push_back({r[0], Eigen::Map<const vector>(r.data() + 1)});
-            current = aancf::water_current<double, dim>::piecewise_linear(std::move(rows));
-        }
-        const aancf::water<double, dim> fluid(s.water.density, g, s.water.surface, std::move(current));
+        const aancf::water<double, dim> fluid = scenario_water<dim>(s);
         cable.add_line_load(aancf::buoyancy<double, dim>(fluid, c.diameter_hydro));
         if (c.drag_normal > 0 || c.drag_axial > 0)
             cable.add_line_load(aancf::morison_drag<double, dim>(fluid, c.diameter_hydro, c.drag_normal, c.drag_axial));
@@ -124,12 +141,7 @@ void add_environment(const scenario& s, Problem& cable) {
             cable.add_line_load(
                 aancf::added_mass<double, dim>(fluid, c.diameter_hydro, c.added_mass_normal, c.added_mass_axial));
     }
-    if (s.seabed.given) {
-        const auto& b = s.seabed;
-        const aancf::seabed<double, dim> bed(g, b.height, b.stiffness, b.damping, b.friction_axial, b.friction_lateral,
-                                             b.friction_velocity);
-        aancf::add_seabed_contact(cable, bed, c.diameter_hydro);
-    }
+    if (s.seabed.given) aancf::add_seabed_contact(cable, scenario_seabed<dim>(s), c.diameter_hydro);
 }
 
 /// The cable of the scenario on its initial mesh, with gravity, supports and loads. The supports hold their
