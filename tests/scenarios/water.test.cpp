@@ -208,7 +208,7 @@ TEST_CASE("mooring_line.toml: the static line against the closed-form elastic ca
     // the pins balance horizontally (no current, no friction in statics) to the solver's tolerance
     CHECK(std::abs(double(reactions[0]["force"][0]) + double(reactions[1]["force"][0])) <= 1e-8 * H);
     // on the soft bed the contact ends about sqrt(H/(k d_h)) = 1.45 m beyond the rigid touchdown (THEORY.md
-    // section 10.5); the 21 m elements place the end of the contact to within a fraction of one: 5 m
+    // section 10.5); the 21 m elements place the end of the contact to within a fraction of one (measured 1.1 m): 5 m
     const double lambda = std::sqrt(exact.horizontal_tension() / (k * d));
     CHECK(std::abs(double(run.result["touchdown_s"]) - (exact.touchdown() + lambda)) <= 5.0);
     CHECK(double(run.result["contact_length"]) == Approx(double(run.result["touchdown_s"])).margin(1e-9));
@@ -222,7 +222,8 @@ TEST_CASE("mooring_line.toml: the surge moves the touchdown point, the envelope 
     const auto history = read_csv(run.folder + "/history.csv");
     const auto touchdown = history.values("touchdown_s");
     const auto [low, high] = std::minmax_element(touchdown.begin(), touchdown.end());
-    // a 10 m surge (peak to peak) lifts and lays tens of metres of line: the touchdown moves by more than 10 m
+    // a 10 m surge (peak to peak) lifts and lays tens of metres of line (measured: the touchdown point moves over
+    // 123 m); a touchdown that stayed where it is, or moved with the fairlead only, stays under 10 m
     CHECK(*high - *low > 10.0);
     const auto envelope = read_csv(run.folder + "/envelope.csv");
     REQUIRE(envelope.rows.size() == 86);
