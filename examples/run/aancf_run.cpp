@@ -260,6 +260,30 @@ struct analysis_run {
         lines.close();
     }
 
+    /// A dynamic run with start_from_static on an adaptive mesh whose estimator estimates an error (not the
+    /// bending angle, no preset) starts on the mesh of the adaptive statics (docs/SCENARIOS.md): on the initial
+    /// mesh the equilibrium can sit far from the adapted one (the mooring line's touchdown point 27 m off at 20
+    /// elements), and the run's first adaptations would then set off a transient.
+    bool starts_from_adaptive_static() const {
+        return s.analysis.type == "dynamic" && s.analysis.start_from_static && s.adaptive &&
+               s.mesh.estimator != "bending-angle" && s.mesh.preset.empty();
+    }
+
+    /// Adaptive statics on `cable` (its mesh adapted in place), as run_adaptive_static solves them.
+    aancf::adaptive_static_result adaptive_equilibrium(problem_type& cable, double& wall) {
+        aancf_program::adaptive_mesh<problem_type> mesh(s.mesh);
+        const auto t0 = clock_type::now();
+        try {
+            auto r = aancf::solve_adaptive_static(cable, aancf_run::initial_configuration(s, cable), mesh.driver(),
+                                                  s.analysis.statics, {s.mesh.tolerance, s.max_cycles});
+            wall = seconds_since(t0);
+            return r;
+        } catch (...) {
+            wall = seconds_since(t0);
+            throw;
+        }
+    }
+
     /// The static equilibrium from the initial configuration (throws aancf::static_failure).
     aancf::static_result equilibrium(problem_type& cable, double& wall) {
         aancf::static_solver<> solver(s.analysis.statics);
@@ -387,15 +411,21 @@ struct analysis_run {
         model.name = "aancf-run";
         std::optional<aancf::static_result> start;
         double static_wall = 0;
+        std::optional<aancf::adaptive_static_result> adapted_start;
         model.make_problem = [&](const aancf_program::program_parameters&) {
-            return aancf_run::make_problem<Element>(s);
+            auto cable = aancf_run::make_problem<Element>(s);
+            if (starts_from_adaptive_static()) adapted_start = adaptive_equilibrium(cable, static_wall);
+            return cable;
         };
         std::string static_error;
         model.initial_state = [&](const problem_type& cable, const aancf_program::program_parameters&) {
             aancf::dynamic_state<double> initial;
             initial.q = aancf_run::initial_configuration(s, cable);
             initial.q_dot = aancf_run::initial_velocity(s, cable);
-            if (s.analysis.start_from_static) {
+            if (adapted_start && adapted_start->last.q.size() == initial.q.size()) {
+                start = adapted_start->last;  // the equilibrium on the mesh the run starts on
+                initial.q = start->q;
+            } else if (s.analysis.start_from_static) {
                 problem_type copy = cable;
                 start = equilibrium(copy, static_wall);  // a static_failure ends the run as "failed"
                 initial.q = start->q;
@@ -442,6 +472,12 @@ struct analysis_run {
         if (start) {
             result["static_counters"] = static_counters(*start);
             result["wall_time_static_s"] = static_wall;
+        }
+        if (adapted_start) {
+            result["static_adaptivity"] = {{"converged", adapted_start->converged},
+                                           {"estimate", adapted_start->cycles.back().estimate},
+                                           {"cycles", adapted_start->cycles.size()},
+                                           {"elements", adapted_start->cycles.back().elements}};
         }
         if (final_problem) {
             tip_of(*final_problem, final_q);
