@@ -1,4 +1,4 @@
-// aancf-run on mooring_line_bending.toml (THEORY.md section 10, docs/ADAPTIVITY.md): the bending boundary layer
+// aancf-run on mooring_line_bending.toml (THEORY.md section 10.7, docs/ADAPTIVITY.md): the bending boundary layer
 // at the touchdown point against its closed form in statics, and the adaptive mesh that follows the touchdown
 // point through the fairlead's surge against a fixed mesh that is fine wherever the touchdown point goes.
 #include <catch2/catch.hpp>
@@ -90,7 +90,7 @@ TEST_CASE("mooring_line_bending.toml statics: the moment rises to EI w_s / H at 
     INFO("H " << H << " N, largest moment " << moment[k] << " N m at s = " << s[k] << " m, touchdown " << touchdown
               << " m, " << run.result["final_elements"] << " elements");
     // Away from the boundary layer the line is the catenary, whose curvature at its lowest point is w_s / H
-    // (per reference length: the stretch cancels, THEORY.md section 10.5); on the bed side the beam on the
+    // (per reference length: the stretch cancels, THEORY.md section 10.7); on the bed side the beam on the
     // elastic foundation under tension, EI y'''' - H y'' + k d_h y = 0, has real roots (H^2 > 4 EI k d_h) and
     // no overshoot, so the moment rises monotonically to EI w_s / H, short of it by the catenary's own decrease
     // over the layer, of order sqrt(EI/H) w_s / H = 1.4e-3 (uniform 640 to 2560 elements: -2.6e-4). The
