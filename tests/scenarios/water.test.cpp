@@ -1,7 +1,8 @@
-// aancf-run with water and a seabed (THEORY.md section 10): the shipped scenarios wire_in_water.toml and
-// cable_pulled_on_seabed.toml against their references (the energy balance, the submerged weight, Coulomb's
-// pull), the outputs reactions.csv, sensors.csv, envelope.csv and history.csv's contact columns, and the
-// refusals of malformed [water] and [seabed] tables.
+// aancf-run with water and a seabed (THEORY.md section 10): the shipped scenarios wire_in_water.toml,
+// cable_pulled_on_seabed.toml and cable_pulled_in_current.toml against their references (the energy balance, the
+// submerged weight, Coulomb's pull, with a current's axial drag and in space its lateral slide), the outputs
+// reactions.csv, sensors.csv, envelope.csv and history.csv's contact columns, and the refusals of malformed [water]
+// and [seabed] tables.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -257,4 +258,149 @@ TEST_CASE("wire_in_cross_current.toml: a taut wire in space across a current, th
     REQUIRE(sensors.rows.size() == 1);
     const double z = sensors.rows[0][sensors.column("z")];
     CHECK(std::abs(z - f * stretch * L * L / (8 * H)) <= 1e-4 * z);
+}
+
+namespace {
+// cable_pulled_in_current.toml's figures (its header): the submerged weight, the bed's sink, the drag factors
+struct pulled_in_current {
+    static constexpr double rho_w = 1025.0, d_h = 0.1, g = 9.81, L = 10.0, mu_a = 0.5, mu_l = 1.0, V = 0.1;
+    double w_s = (20.0 - rho_w * pi * d_h * d_h / 4) * g;  // 117.23 N/m
+    double sink = w_s / (1e6 * d_h);                       // w_s / (k d_h) = 1.172 mm
+    double c_t = 0.5 * rho_w * pi * d_h * 0.05;            // 8.0503 kg/m^2
+    double c_n = 0.5 * rho_w * d_h * 1.2;                  // 61.5 kg/m^2
+    // the rows' linear current at the sunk cable's height h = -20 - sink: u_x = -1 - (h + 40)/40, and in space
+    // u_z = -u_x (the rows of spatial_text)
+    double current = -1.5 + sink / 40;
+    // the pull at t = 2 s: the full axial friction and the axial drag on a = U - V, R = (mu_a w_s + c_t a^2) L
+    double pull() const { return (mu_a * w_s + c_t * (current - V) * (current - V)) * L; }
+};
+
+/// cable_pulled_in_current.toml in space, in the x-y plane, with the current's rows given the z parts `lateral` x
+/// (1, 2) m/s: with lateral = 1 the current is (u_x, 0, -u_x), 1.5 m/s across the cable at the bed.
+std::string pulled_in_current_in_space(double lateral) {
+    const std::string z0 = std::to_string(1.0 * lateral), z1 = std::to_string(2.0 * lateral);
+    return scenario_runner::scenario_text(
+        "cable_pulled_in_current",
+        {{"gravity", "gravity = [0.0, -9.81, 0.0]"},
+         {"elements", "elements = 10\ndim = 3"},
+         {"start", "start = [0.0, -20.00117226251175, 0.0]"},
+         {"current", "current = [[-40.0, -1.0, 0.0, " + z0 + "], [0.0, -2.0, 0.0, " + z1 + "]]"}});
+}
+}  // namespace
+
+TEST_CASE("cable_pulled_in_current.toml: sliding against a current, the pull is mu_a w_s L plus the axial drag",
+          "[scenario][seabed][water][friction]") {
+    const auto run = scenario_runner::run("cable_pulled_in_current");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    const pulled_in_current c;
+    // at t = 2 s the pulled end slides at V = 0.1 m/s (100 times v_s) without acceleration; the whole cable slides
+    // with it, so the friction is full, mu_a w_s L = 586.1 N, and the current's axial drag on the relative velocity
+    // a = U - V = -1.6 m/s adds c_t a^2 L = 206.1 N (26 % of the pull; on U alone it would be 181.1 N, 3 % less).
+    // The balance holds at t = 2 s but the cable's axial inertia rhoA L dV/dt changes at rhoA L V (2 pi/P)^2 =
+    // 12.3 N/s: one time step's offset of the balance is 1.2e-2 N, 1.6e-5 of the pull (measured 2.6e-6); 5e-5
+    // bounds three steps of it. The rows' slope moves the current at the sunk height by sink/40 (3e-5 of the
+    // drag), which the reference keeps.
+    const auto reactions = read_csv(run.folder + "/reactions.csv");
+    const auto& last = reactions.rows.back();
+    REQUIRE(last[0] == 2.0);
+    CHECK(last[2] == 10.0);
+    INFO("pull " << last[3] << " N, closed form " << c.pull() << " N");
+    CHECK(std::abs(last[3] - c.pull()) <= 5e-5 * c.pull());
+    CHECK(last[4] == 0.0);  // the support holds x only
+    // the loads are uniform along the cable, so the tension rises linearly from the free end, T(s) = R s / L
+    // (the sensors' axial force; measured 1.9e-5 and 1.8e-5 of R above, the step's inertia offset), and the bed
+    // carries the submerged weight alone: neither the drag (v_r and t horizontal) nor the friction is vertical
+    const auto sensors = read_csv(run.folder + "/sensors.csv");
+    REQUIRE(sensors.rows.size() >= 3);
+    const std::size_t n = sensors.rows.size(), axial = sensors.column("axial_force"),
+                      bed = sensors.column("seabed_force");
+    CHECK(std::abs(sensors.rows[n - 3][axial]) <= 1e-6 * c.pull());  // s = 0, the free end
+    CHECK(std::abs(sensors.rows[n - 2][axial] - c.pull() / 2) <= 5e-5 * c.pull());
+    CHECK(std::abs(sensors.rows[n - 1][axial] - c.pull()) <= 5e-5 * c.pull());
+    // the bed's damping on the vertical velocity's round-off (1e-11 m/s) is 1e-8 N/m: 1e-6 relative
+    for (std::size_t k = n - 3; k < n; ++k) CHECK(std::abs(sensors.rows[k][bed] - c.w_s) <= 1e-6 * c.w_s);
+    const auto history = read_csv(run.folder + "/history.csv");
+    CHECK(std::abs(history.rows.back()[history.column("tip_y")] - (-20.0 - c.sink)) <= 1e-9);
+    CHECK(history.rows.back()[history.column("contact_length")] == Approx(10.0).margin(1e-12));
+}
+
+TEST_CASE("cable_pulled_in_current.toml in space, the current across it: mu_l holds the slide, the pull unchanged",
+          "[scenario][seabed][water][friction][spatial]") {
+    // the current (u_x, 0, -u_x): 1.5 m/s across the cable at the bed, whose normal drag c_n U^2 = 138 N/m exceeds
+    // the lateral friction mu_l w_s = 117.2 N/m: the cable slides sideways at the terminal speed where the drag on
+    // the relative velocity balances it, c_n (U - v_l)^2 = mu_l w_s, v_l = U - sqrt(mu_l w_s / c_n) = 0.1193 m/s
+    const auto run = scenario_runner::run_text(pulled_in_current_in_space(1.0), "cable_pulled_in_cross_current");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    const pulled_in_current c;
+    const double across = -c.current, v_l = across - std::sqrt(c.mu_l * c.w_s / c.c_n);
+    const auto history = read_csv(run.folder + "/history.csv");
+    REQUIRE(history.rows.back()[0] == 2.0);
+    const double slide = history.rows.back()[history.column("tip_vz")];
+    // from rest it approaches v_l exponentially, with tau = m_tot / (2 c_n (U - v_l)) = 0.165 s (m_tot = rhoA +
+    // rho_w A_h C_an = 28.05 kg/m): at 2 s the 5.5 mm/s left at 0.5 s has fallen to 6e-7 m/s, 5e-6 of v_l
+    // (measured 5.2e-6); 5e-5. The regularised friction's creep (below v_s) or mu_a in its place would be far off.
+    INFO("sideways " << slide << " m/s, terminal " << v_l << " m/s");
+    CHECK(std::abs(slide - v_l) <= 5e-5 * v_l);
+    // it translates without bending: every sensor at the same z (measured 9e-10 m apart)
+    const auto sensors = read_csv(run.folder + "/sensors.csv");
+    const std::size_t n = sensors.rows.size(), z = sensors.column("z");
+    CHECK(std::abs(sensors.rows[n - 3][z] - sensors.rows[n - 1][z]) <= 1e-6);
+    CHECK(std::abs(sensors.rows[n - 2][z] - sensors.rows[n - 1][z]) <= 1e-6);
+    // the axial balance does not see the slide: t stays e_x, and the drag's normal and axial parts, like the
+    // friction's lateral and axial ones, separate. The pull is the planar closed form's, to its 5e-5 (above), and
+    // no support force across (the end is held in x only)
+    const auto reactions = read_csv(run.folder + "/reactions.csv");
+    REQUIRE(reactions.header == std::vector<std::string>{"t", "node", "s", "fx", "fy", "fz"});
+    const auto& last = reactions.rows.back();
+    REQUIRE(last[0] == 2.0);
+    CHECK(std::abs(last[3] - c.pull()) <= 5e-5 * c.pull());
+    CHECK(last[5] == 0.0);
+}
+
+TEST_CASE("cable_pulled_in_current.toml: the planar and the in-plane spatial runs agree to round-off propagation",
+          "[scenario][seabed][water][friction][spatial]") {
+    // the dynamic run with water, a current profile, the bed and its friction, in the plane and in space in the
+    // x-y plane (the current's z part zero): the same motion, to what the different arithmetic of the spatial
+    // element and the Newton iteration's stopping point leave
+    const auto planar = scenario_runner::run("cable_pulled_in_current", {}, "_planar");
+    const auto spatial = scenario_runner::run_text(pulled_in_current_in_space(0.0), "cable_pulled_in_current_spatial");
+    INFO(planar.messages << spatial.messages);
+    REQUIRE(planar.exit_status == 0);
+    REQUIRE(spatial.exit_status == 0);
+    const auto h2 = read_csv(planar.folder + "/history.csv"), h3 = read_csv(spatial.folder + "/history.csv");
+    REQUIRE(h2.rows.size() == 41);
+    REQUIRE(h3.rows.size() == h2.rows.size());
+    // the bounds per kind of column: positions 1e-9 m and velocities 1e-8 m/s (Newton's increment test, 4e-12 m on
+    // the positions of a step, is 8e-9 m/s on its velocities, gamma/(beta h) times it), energies 1e-6 J (25
+    // times the last printed digit of the largest, the 39 kJ of gravity); measured 0, 1.4e-11 m/s and 1.0e-7 J
+    const std::map<std::string, double> bound = {
+        {"tip_x", 1e-9},   {"tip_y", 1e-9},          {"tip_vx", 1e-8},         {"tip_vy", 1e-8},
+        {"kinetic", 1e-6}, {"strain", 1e-6},         {"gravity", 1e-6},        {"dissipated", 1e-6},
+        {"total", 1e-6},   {"load_potential", 1e-6}, {"contact_length", 1e-9}, {"touchdown_s", 1e-9}};
+    for (const auto& [name, limit] : bound) {
+        double worst = 0;
+        for (std::size_t i = 0; i < h2.rows.size(); ++i)
+            worst = std::max(worst, std::abs(h2.rows[i][h2.column(name)] - h3.rows[i][h3.column(name)]));
+        INFO(name << ": largest difference " << worst);
+        CHECK(worst <= limit);
+    }
+    for (const auto& row : h3.rows) {
+        CHECK(row[h3.column("tip_z")] == 0.0);
+        CHECK(row[h3.column("tip_vz")] == 0.0);
+    }
+    // the support's force, from the multiplier, which Newton's increment test resolves to 4e-12 m times the axial
+    // stiffness EA/L_e = 1e7 N/m: 4e-5 N per step, carried on by the HHT history (measured 5.3e-5 N of the 792 N);
+    // 1e-3 N
+    const auto r2 = read_csv(planar.folder + "/reactions.csv"), r3 = read_csv(spatial.folder + "/reactions.csv");
+    REQUIRE(r3.rows.size() == r2.rows.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < r2.rows.size(); ++i) {
+        worst = std::max(worst, std::abs(r2.rows[i][3] - r3.rows[i][3]));
+        CHECK(r3.rows[i][4] == r2.rows[i][4]);
+        CHECK(r3.rows[i][5] == 0.0);
+    }
+    INFO("largest difference of the pull " << worst << " N");
+    CHECK(worst <= 1e-3);
 }
