@@ -404,3 +404,67 @@ TEST_CASE("cable_pulled_in_current.toml: the planar and the in-plane spatial run
     INFO("largest difference of the pull " << worst << " N");
     CHECK(worst <= 1e-3);
 }
+
+namespace {
+/// The largest difference of a column between a planar and a spatial CSV file, relative to the column's largest
+/// magnitude in the planar one (absolute where that is zero); a value that is empty in one file and not in the
+/// other counts as infinite.
+double largest_relative_difference(const scenario_runner::csv_table& planar, const scenario_runner::csv_table& spatial,
+                                   const std::string& name) {
+    const auto a = planar.values(name), b = spatial.values(name);
+    if (a.size() != b.size()) return INFINITY;
+    double scale = 0, worst = 0;
+    for (double v : a)
+        if (!std::isnan(v)) scale = std::max(scale, std::abs(v));
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        if (std::isnan(a[i]) != std::isnan(b[i])) return INFINITY;
+        if (!std::isnan(a[i])) worst = std::max(worst, std::abs(a[i] - b[i]));
+    }
+    return scale > 0 ? worst / scale : worst;
+}
+}  // namespace
+
+TEST_CASE("mooring_line.toml: its surge in the plane and in space in the vertical plane agree to round-off propagation",
+          "[scenario][seabed][water][spatial]") {
+    // the catenary start, the static equilibrium on the bed and 5 s of the surge (to the fairlead's 10 m) at 20
+    // elements: buoyancy, drag with the added mass of a turning tangent, the bed's contact moving with the touchdown
+    // point; in space the same line in the x-y plane (the fairlead free in z: nothing pushes it out of the plane)
+    const std::map<std::string, std::string> shorter = {{"elements", "elements = 20"}, {"t_end", "t_end = 5.0"}};
+    std::map<std::string, std::string> in_space = shorter;
+    in_space["gravity"] = "gravity = [0.0, -9.81, 0.0]";
+    in_space["elements"] = "elements = 20\ndim = 3";
+    in_space["start"] = "start = [0.0, -200.0, 0.0]";
+    in_space["to"] = "to = [800.0, -20.0, 0.0]";
+    const auto planar = scenario_runner::run("mooring_line", shorter, "_planar_20");
+    const auto spatial = scenario_runner::run("mooring_line", in_space, "_spatial_20");
+    INFO(planar.messages << spatial.messages);
+    REQUIRE(planar.exit_status == 0);
+    REQUIRE(spatial.exit_status == 0);
+    // Every column of history.csv, reactions.csv, sensors.csv and envelope.csv to 1e-7 of its largest magnitude:
+    // the two runs differ by the round-off of the spatial element's arithmetic, which each step's Newton iteration
+    // may stop on at a different iterate within its increment test, 1e-12 + 3e-13 |q| = 2.6e-10 m (|q| = 850 m).
+    // That is 5e-8 m/s on the velocities (gamma/(beta h) times it, 1.6e-8 of the fairlead's 3.1 m/s) and, through
+    // the axial stiffness EA/L_e = 1.8e7 N/m, 5e-3 N on the multipliers (4e-9 of the 1.2 MN support force), the
+    // loosest two. Measured at most 3e-11 (the support's fx), 2e-11 (tip_vx), the rest near the printed digits.
+    for (const char* file : {"history.csv", "reactions.csv", "sensors.csv", "envelope.csv"}) {
+        const auto a = read_csv(planar.folder + "/" + file), b = read_csv(spatial.folder + "/" + file);
+        REQUIRE(a.rows.size() > 1);
+        REQUIRE(b.rows.size() == a.rows.size());
+        for (const auto& name : a.header) {
+            const double difference = largest_relative_difference(a, b, name);
+            INFO(file << " " << name << ": " << difference);
+            CHECK(difference <= 1e-7);
+        }
+    }
+    // out of the plane nothing at all: the z columns are zero to the last bit
+    const auto history = read_csv(spatial.folder + "/history.csv");
+    for (const char* name : {"tip_z", "tip_vz"})
+        for (double v : history.values(name)) CHECK(v == 0.0);
+    for (double v : read_csv(spatial.folder + "/reactions.csv").values("fz")) CHECK(v == 0.0);
+    for (double v : read_csv(spatial.folder + "/sensors.csv").values("z")) CHECK(v == 0.0);
+    // and the surge did move the touchdown point (a comparison of two runs that stood still would say little):
+    // measured 97 m in the 5 s
+    const auto touchdown = history.values("touchdown_s");
+    const auto [low, high] = std::minmax_element(touchdown.begin(), touchdown.end());
+    CHECK(*high - *low > 5.0);
+}
