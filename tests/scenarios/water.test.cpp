@@ -372,11 +372,12 @@ TEST_CASE("cable_pulled_in_current.toml: the planar and the in-plane spatial run
     const auto h2 = read_csv(planar.folder + "/history.csv"), h3 = read_csv(spatial.folder + "/history.csv");
     REQUIRE(h2.rows.size() == 41);
     REQUIRE(h3.rows.size() == h2.rows.size());
-    // the bounds per kind of column: positions 1e-9 m and velocities 1e-8 m/s (Newton's increment test, 4e-12 m on
-    // the positions of a step, is 8e-9 m/s on its velocities, gamma/(beta h) times it), energies 1e-6 J (25
-    // times the last printed digit of the largest, the 39 kJ of gravity); measured 0, 1.4e-11 m/s and 1.0e-7 J
+    // the bounds per kind of column: positions 1e-9 m and velocities 1e-7 m/s (Newton's increment test,
+    // 1e-12 + 3e-13 |q| = 7e-12 m on the positions of a step (|q| = 20 m), is 1.4e-8 m/s on its velocities,
+    // gamma/(beta h) times it), energies 1e-6 J (10 times the last printed digit of the largest, the 39 kJ of
+    // gravity); measured 0, 1.4e-11 m/s and 1.0e-7 J
     const std::map<std::string, double> bound = {
-        {"tip_x", 1e-9},   {"tip_y", 1e-9},          {"tip_vx", 1e-8},         {"tip_vy", 1e-8},
+        {"tip_x", 1e-9},   {"tip_y", 1e-9},          {"tip_vx", 1e-7},         {"tip_vy", 1e-7},
         {"kinetic", 1e-6}, {"strain", 1e-6},         {"gravity", 1e-6},        {"dissipated", 1e-6},
         {"total", 1e-6},   {"load_potential", 1e-6}, {"contact_length", 1e-9}, {"touchdown_s", 1e-9}};
     for (const auto& [name, limit] : bound) {
@@ -390,8 +391,8 @@ TEST_CASE("cable_pulled_in_current.toml: the planar and the in-plane spatial run
         CHECK(row[h3.column("tip_z")] == 0.0);
         CHECK(row[h3.column("tip_vz")] == 0.0);
     }
-    // the support's force, from the multiplier, which Newton's increment test resolves to 4e-12 m times the axial
-    // stiffness EA/L_e = 1e7 N/m: 4e-5 N per step, carried on by the HHT history (measured 5.3e-5 N of the 792 N);
+    // the support's force, from the multiplier, which Newton's increment test resolves to 7e-12 m times the axial
+    // stiffness EA/L_e = 1e7 N/m: 7e-5 N per step, carried on by the HHT history (measured 5.3e-5 N of the 792 N);
     // 1e-3 N
     const auto r2 = read_csv(planar.folder + "/reactions.csv"), r3 = read_csv(spatial.folder + "/reactions.csv");
     REQUIRE(r3.rows.size() == r2.rows.size());
@@ -442,9 +443,9 @@ TEST_CASE("mooring_line.toml: its surge in the plane and in space in the vertica
     REQUIRE(spatial.exit_status == 0);
     // Every column of history.csv, reactions.csv, sensors.csv and envelope.csv to 1e-7 of its largest magnitude:
     // the two runs differ by the round-off of the spatial element's arithmetic, which each step's Newton iteration
-    // may stop on at a different iterate within its increment test, 1e-12 + 3e-13 |q| = 2.6e-10 m (|q| = 850 m).
-    // That is 5e-8 m/s on the velocities (gamma/(beta h) times it, 1.6e-8 of the fairlead's 3.1 m/s) and, through
-    // the axial stiffness EA/L_e = 1.8e7 N/m, 5e-3 N on the multipliers (4e-9 of the 1.2 MN support force), the
+    // may stop on at a different iterate within its increment test, 1e-12 + 3e-13 |q| = 2.4e-10 m (|q| = 810 m).
+    // That is 5e-8 m/s on the velocities (gamma/(beta h) times it, 1.5e-8 of the fairlead's 3.1 m/s) and, through
+    // the axial stiffness EA/L_e = 1.8e7 N/m, 4e-3 N on the multipliers (4e-9 of the 1.2 MN support force), the
     // loosest two. Measured at most 3e-11 (the support's fx), 2e-11 (tip_vx), the rest near the printed digits.
     for (const char* file : {"history.csv", "reactions.csv", "sensors.csv", "envelope.csv"}) {
         const auto a = read_csv(planar.folder + "/" + file), b = read_csv(spatial.folder + "/" + file);
