@@ -16,6 +16,86 @@
 
 namespace aancf::scenarios::detail {
 
+/// The rows of initial_shape = [[s, x, y], ...] (in space [s, x, y, z]): 2 to 100000 rows of finite numbers, s
+/// strictly ascending from 0 to the cable's length (to 1e-12 of it, as spline_nodal_coordinates takes them).
+inline void read_shape_rows(table_reader& r, cable_spec& c, const toml::array& rows) {
+    const std::size_t columns = std::size_t(c.dim) + 1, most = 100000;
+    const std::string row_form = c.dim == 3 ? "[s, x, y, z]" : "[s, x, y]";
+    const auto number = aancf::options::format_number;
+    if (rows.size() < 2 || rows.size() > most)
+        r.fail_message("initial_shape", "must have 2 to " + std::to_string(most) + " rows " + row_form +
+                                            " (s from 0 to the cable's length), got " + std::to_string(rows.size()));
+    const auto one_line = [](const toml::node& row) {  // a row as written, on one line
+        const auto* cells = row.as_array();
+        if (!cells) return describe(row);
+        std::string text = "[";
+        for (std::size_t i = 0; i < cells->size(); ++i) text += (i ? ", " : "") + describe((*cells)[i]);
+        return text + "]";
+    };
+    c.shape_rows.clear();
+    c.shape_rows.reserve(rows.size());
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+        const std::string which = "row " + std::to_string(k + 1) + " of " + std::to_string(rows.size());
+        const auto* cells = rows[k].as_array();
+        std::array<double, 4> values{};
+        bool ok = cells && cells->size() == columns;
+        for (std::size_t i = 0; ok && i < columns; ++i) {
+            const auto& cell = (*cells)[i];
+            if (auto integer = cell.as_integer())
+                values[i] = static_cast<double>(integer->get());
+            else if (auto floating = cell.as_floating_point())
+                values[i] = floating->get();
+            else
+                ok = false;
+            ok = ok && std::isfinite(values[i]);
+        }
+        if (!ok)
+            r.fail_message(
+                "initial_shape",
+                which + " must be " + std::to_string(columns) + " finite numbers " + row_form +
+                    " (m; cable.dim = " + std::to_string(c.dim) + "), got " + one_line(rows[k]) +
+                    (c.dim == 2 && cells && cells->size() == 4 ? " (set cable.dim = 3 for a cable in space)" : ""));
+        if (k > 0 && !(values[0] > c.shape_rows.back()[0]))
+            r.fail_message("initial_shape", which + ": s must be ascending, got " + number(values[0]) + " m after " +
+                                                number(c.shape_rows.back()[0]) + " m");
+        c.shape_rows.push_back(values);
+    }
+    const double tolerance = 1e-12 * c.length, first = c.shape_rows.front()[0], last = c.shape_rows.back()[0];
+    if (!(std::abs(first) <= tolerance))
+        r.fail_message("initial_shape", "the first row's s must be 0 (the cable's start), got " + number(first) + " m");
+    if (!(std::abs(last - c.length) <= tolerance))
+        r.fail_message("initial_shape", "the last row's s must be the cable's length, " + number(c.length) +
+                                            " m, got " + number(last) + " m");
+}
+
+/// [cable] initial_shape: "straight" (default), "catenary" (with `to`, the end point) or rows [[s, x, y], ...]
+/// (in space [s, x, y, z]) that the cable starts on the cubic spline through (read_shape_rows; no `to`, and no
+/// `stretch`: the rows give the stretch).
+inline void read_initial_shape(table_reader& r, cable_spec& c) {
+    const toml::node* n = r.get("initial_shape");
+    if (n && n->is_array()) {
+        c.initial_shape = "rows";
+        read_shape_rows(r, c, *n->as_array());
+        if (r.has("stretch"))
+            r.fail_message("stretch",
+                           "is for the straight start: with initial_shape rows the stretch |r_x| - 1 is "
+                           "the rows' own");
+    } else if (n && !(n->is_string() && (n->as_string()->get() == "straight" || n->as_string()->get() == "catenary"))) {
+        r.fail("initial_shape",
+               std::string("\"straight\", \"catenary\" or rows ") +
+                   (c.dim == 3 ? "[[s, x, y, z], ...]" : "[[s, x, y], ...]"),
+               describe(*n));
+    } else {
+        c.initial_shape = n ? n->as_string()->get() : std::string("straight");
+    }
+    if (c.initial_shape == "catenary") {
+        if (!r.has("to")) r.fail_message("to", "is required with initial_shape = \"catenary\": the end point (m)");
+        c.to = r.vector("to", {0, 0, 0}, c.dim);
+    } else if (r.has("to")) {
+        r.fail_message("to", "is for initial_shape = \"catenary\" (the end point of the catenary)");
+    }
+}
+
 /// [cable] diameter_hydro, drag_normal, drag_axial, added_mass_normal, added_mass_axial.
 inline void read_cable_hydrodynamics(table_reader& r, cable_spec& c) {
     const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
@@ -28,13 +108,7 @@ inline void read_cable_hydrodynamics(table_reader& r, cable_spec& c) {
     c.drag_axial = r.checked_number("drag_axial", 0, non_negative, "non-negative and finite (C_dt, on pi d_h)");
     c.added_mass_normal = r.checked_number("added_mass_normal", 0, non_negative, "non-negative and finite (C_an)");
     c.added_mass_axial = r.checked_number("added_mass_axial", 0, non_negative, "non-negative and finite (C_at)");
-    c.initial_shape = r.choice("initial_shape", "straight", {"straight", "catenary"});
-    if (c.initial_shape == "catenary") {
-        if (!r.has("to")) r.fail_message("to", "is required with initial_shape = \"catenary\": the end point (m)");
-        c.to = r.vector("to", {0, 0, 0}, c.dim);
-    } else if (r.has("to")) {
-        r.fail_message("to", "is for initial_shape = \"catenary\" (the end point of the catenary)");
-    }
+    read_initial_shape(r, c);
 }
 
 /// [water]: density, surface, current (uniform [u_x, u_y(, u_z)] or rows [[height, u_x, u_y(, u_z)], ...] with

@@ -91,8 +91,9 @@ struct cable_spec {
     double diameter_hydro = 0;               ///< d_h [m]: cable.diameter_hydro, else the section's d (0: none)
     double drag_normal = 0, drag_axial = 0;  ///< C_dn (on d_h), C_dt (on pi d_h) [-]
     double added_mass_normal = 0, added_mass_axial = 0;  ///< C_an, C_at [-]
-    std::string initial_shape = "straight";              ///< straight | catenary (from start to `to`)
+    std::string initial_shape = "straight";              ///< straight | catenary (from start to `to`) | rows
     Eigen::Vector3d to = Eigen::Vector3d::Zero();        ///< catenary: the end point [m]
+    std::vector<std::array<double, 4>> shape_rows;       ///< rows: [s, x, y, z (0 in 2D)] of the spline [m]
 
     std::size_t node_count() const { return nodes.empty() ? std::size_t(elements) + 1 : nodes.size(); }
 };

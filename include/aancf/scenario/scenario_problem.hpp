@@ -38,13 +38,15 @@ inline aancf::line_mesh<double> initial_mesh(const scenario& s) {
 
 /// The initial configuration on `mesh` of a Dim-dimensional cable (cable.dim): straight from cable.start along
 /// cable.direction, stretched uniformly, r(s) = start + s (1 + stretch) d, r_x = (1 + stretch) d; or on the
-/// catenary of initial_shape = "catenary".
+/// catenary of initial_shape = "catenary"; or on the spline through the rows of initial_shape = [[s, x, y], ...].
 template <int Dim = 2>
 Eigen::VectorXd initial_configuration(const scenario& s, const aancf::line_mesh<double>& mesh) {
     if (s.cable.initial_shape == "catenary") {  // on the elastic catenary to cable.to (initial_shape.hpp)
         const auto [shape, plane] = initial_catenary<Dim>(s);
         return aancf::catenary_nodal_coordinates(shape, plane, mesh);
     }
+    if (s.cable.initial_shape == "rows")  // on the cubic spline through the rows (spline_shape.hpp)
+        return aancf::spline_nodal_coordinates(initial_spline<Dim>(s), mesh);
     const double lambda = 1 + s.cable.stretch;
     const Eigen::Matrix<double, Dim, 1> start = s.cable.start.head<Dim>(), d = s.cable.direction.head<Dim>();
     Eigen::VectorXd q(2 * Dim * mesh.node_count());
