@@ -326,6 +326,7 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
   endif()
   if(TARGET test_scenarios)  # (not when AANCF_SKIP_TESTS leaves it out)
     target_link_libraries(test_scenarios PRIVATE Boost::headers nlohmann_json::nlohmann_json)
+    target_sources(test_scenarios PRIVATE scenarios/initial_shape.test.cpp)
     target_compile_definitions(test_scenarios PRIVATE
       "AANCF_RUN_PROGRAM=\"$<TARGET_FILE:aancf-run>\""
       "AANCF_FALLING_CABLE=\"$<TARGET_FILE:falling_cable>\""
