@@ -1,8 +1,8 @@
 #pragma once
 /// @file read_environment.hpp
 /// The scenario's water and seabed (docs/SCENARIOS.md, "Water and seabed"; THEORY.md section 10): the
-/// [water] and [seabed] tables, the cable's hydrodynamic keys, and the checks that join them (gravity defines
-/// up, a hydrodynamic diameter, a bed below the surface). Internal to read_scenario.hpp.
+/// [water] and [seabed] tables, the cable's hydrodynamic keys and initial shape, and the checks that join them
+/// (gravity defines up, a hydrodynamic diameter, a bed below the surface). Internal to read_scenario.hpp.
 #include <array>
 #include <cmath>
 #include <string>
@@ -84,7 +84,7 @@ inline void read_initial_shape(table_reader& r, cable_spec& c) {
         r.fail("initial_shape",
                std::string("\"straight\", \"catenary\" or rows ") +
                    (c.dim == 3 ? "[[s, x, y, z], ...]" : "[[s, x, y], ...]"),
-               describe(*n));
+               n->is_string() ? "\"" + n->as_string()->get() + "\"" : describe(*n));
     } else {
         c.initial_shape = n ? n->as_string()->get() : std::string("straight");
     }
