@@ -86,6 +86,36 @@ std::vector<std::vector<double>> mooring_rows(int n, bool spatial, double angle 
     return rows;
 }
 
+/// aancf-run on a static scenario text with a support at each end, which must succeed.
+scenario_runner::run_output run_static(const std::string& text, const std::string& tag) {
+    auto run = scenario_runner::run_text(text, tag);
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    REQUIRE(run.result["reactions"].size() == 2);
+    return run;
+}
+
+/// |F| [N] of the second (the fairlead's) reaction of a planar run.
+double fairlead_tension(const scenario_runner::run_output& run) {
+    const auto& force = run.result["reactions"][1]["force"];
+    return std::hypot(double(force[0]), double(force[1]));
+}
+
+/// The largest difference [N] between the reactions of a planar run and another's: planar too, or in space with
+/// the plane turned by `angle` about the vertical y axis, where (f_x, f_y) is (f_x cos, f_y, f_x sin).
+double reactions_difference(const scenario_runner::run_output& planar, const scenario_runner::run_output& other,
+                            bool spatial, double angle = 0) {
+    double difference = 0;
+    for (std::size_t k = 0; k < 2; ++k) {
+        const auto &a = planar.result["reactions"][k]["force"], &b = other.result["reactions"][k]["force"];
+        const double fx = a[0], fy = a[1];
+        const double turned_x = spatial ? fx * std::cos(angle) : fx;
+        difference = std::max({difference, std::abs(double(b[0]) - turned_x), std::abs(double(b[1]) - fy)});
+        if (spatial) difference = std::max(difference, std::abs(double(b[2]) - fx * std::sin(angle)));
+    }
+    return difference;
+}
+
 }  // namespace
 
 TEST_CASE("initial_shape rows: the nodes on the spline through a catenary converge at its order",
@@ -132,7 +162,8 @@ TEST_CASE("initial_shape rows: the nodes on the spline through a catenary conver
                      << " -> " << slope_error[k + 1] << " (order " << slope_order << ")");
         // not-a-knot: O(h^4) in position, O(h^3) in slope (de Boor, chapter IV); measured 4.4, 5.4, 4.0 and 3.4,
         // 3.2, 3.1 over the three halvings; 3.7 and 2.7 leave room below the asymptotic 4 and 3, and a natural
-        // spline's ends (O(h^2) in position) or a linear interpolant (O(h^2), O(h)) would fail them
+        // spline (its straight ends: measured 2.0, 4.0, 2.8 and 1.0 on the same rows) or a linear interpolant
+        // (O(h^2), O(h)) would fail them
         CHECK(position_order >= 3.7);
         CHECK(slope_order >= 2.7);
     }
@@ -212,24 +243,12 @@ TEST_CASE("initial_shape rows: rows on a straight line give the straight start",
 
 TEST_CASE("initial_shape rows: the mooring line's statics from rows off its catenary reach the catenary start's",
           "[scenario][initial_shape][seabed]") {
-    const auto from_catenary = scenario_runner::run_text(mooring_static_text("\"catenary\""), "rows_mooring_catenary");
-    INFO(from_catenary.messages);
-    REQUIRE(from_catenary.exit_status == 0);
+    const auto from_catenary = run_static(mooring_static_text("\"catenary\""), "rows_mooring_catenary");
     // 86 rows, 10 m apart: the spline misses the catenary by up to 6.5 mm in position and 2.6e-3 in slope, next
     // to the touchdown (408 m; its curvature jumps there), a start the statics must correct
-    const auto from_rows =
-        scenario_runner::run_text(mooring_static_text(toml_rows(mooring_rows(85, false))), "rows_mooring_rows");
-    INFO(from_rows.messages);
-    REQUIRE(from_rows.exit_status == 0);
-    const auto& a = from_catenary.result["reactions"];
-    const auto& b = from_rows.result["reactions"];
-    REQUIRE(a.size() == 2);
-    REQUIRE(b.size() == 2);
-    const double T_F = std::hypot(double(a[1]["force"][0]), double(a[1]["force"][1]));
-    double difference = 0;
-    for (std::size_t k = 0; k < 2; ++k)
-        for (std::size_t i = 0; i < 2; ++i)
-            difference = std::max(difference, std::abs(double(a[k]["force"][i]) - double(b[k]["force"][i])));
+    const auto from_rows = run_static(mooring_static_text(toml_rows(mooring_rows(85, false))), "rows_mooring_rows");
+    const double T_F = fairlead_tension(from_catenary);
+    const double difference = reactions_difference(from_catenary, from_rows, false);
     INFO("fairlead tension " << T_F << " N, the reactions differ by " << difference << " N");
     // one equilibrium, reached from both starts to the solver's relative tolerance, 1e-10 (of the residual,
     // the forces of the order of T_F); Newton's last step takes both far below it: measured 6.3e-9 N, 9e-15 T_F
@@ -240,10 +259,7 @@ TEST_CASE("initial_shape rows: the mooring line's statics from rows off its cate
 TEST_CASE("initial_shape rows in space: rows in a turned vertical plane give the planar statics turned",
           "[scenario][initial_shape][spatial]") {
     const double angle = pi / 6;
-    const auto planar =
-        scenario_runner::run_text(mooring_static_text(toml_rows(mooring_rows(85, false))), "rows_mooring_planar");
-    INFO(planar.messages);
-    REQUIRE(planar.exit_status == 0);
+    const auto planar = run_static(mooring_static_text(toml_rows(mooring_rows(85, false))), "rows_mooring_planar");
     // the same line in space: dim = 3, the plane turned by 30 degrees about the vertical, the fairlead pinned
     std::string text = mooring_static_text(toml_rows(mooring_rows(85, true, angle)));
     const auto replace = [&](const std::string& from, const std::string& to) {
@@ -257,21 +273,9 @@ TEST_CASE("initial_shape rows in space: rows in a turned vertical plane give the
     // the fairlead: prescribed x (at rest in statics) and slider y of the planar line; in space also z held
     replace("coordinate = \"y\"",
             "coordinate = \"y\"\n\n[[support]]\nat = \"end\"\ntype = \"slider\"\ncoordinate = \"z\"");
-    const auto spatial = scenario_runner::run_text(text, "rows_mooring_spatial");
-    INFO(spatial.messages);
-    REQUIRE(spatial.exit_status == 0);
-    const auto& a = planar.result["reactions"];
-    const auto& b = spatial.result["reactions"];
-    REQUIRE(a.size() == 2);
-    REQUIRE(b.size() == 2);
-    const double T_F = std::hypot(double(a[1]["force"][0]), double(a[1]["force"][1]));
-    double difference = 0;
-    for (std::size_t k = 0; k < 2; ++k) {
-        const double fx = a[k]["force"][0], fy = a[k]["force"][1];
-        difference = std::max({difference, std::abs(double(b[k]["force"][0]) - fx * std::cos(angle)),
-                               std::abs(double(b[k]["force"][1]) - fy),
-                               std::abs(double(b[k]["force"][2]) - fx * std::sin(angle))});
-    }
+    const auto spatial = run_static(text, "rows_mooring_spatial");
+    const double T_F = fairlead_tension(planar);
+    const double difference = reactions_difference(planar, spatial, true, angle);
     INFO("fairlead tension " << T_F << " N, planar and spatial reactions differ by " << difference << " N");
     // the same discrete equilibrium in a turned frame, each solved to the solver's relative tolerance 1e-10;
     // measured 5.2e-10 N, 8e-16 T_F (round-off)
@@ -306,7 +310,7 @@ TEST_CASE("Malformed initial_shape rows: exit 2 naming the key, nothing written"
          "[[0.0, 0.0, -200.0], [inf, 1.0, -100.0], [850.0, 800.0, -20.0]]",
          {"cable.initial_shape", "row 2 of 3", "finite"}},
         {"one_row", "[[0.0, 0.0, -200.0]]", {"cable.initial_shape", "2 to 100000 rows", "got 1"}},
-        {"not_a_shape", "\"spline\"", {"cable.initial_shape", "\"straight\", \"catenary\" or rows"}},
+        {"not_a_shape", "\"spline\"", {"cable.initial_shape", "\"straight\", \"catenary\" or rows", "got \"spline\""}},
         {"to_with_rows",
          "[[0.0, 0.0, -200.0], [850.0, 800.0, -20.0]]",
          {"cable.to", "catenary"},
