@@ -41,7 +41,8 @@ public:
     using point_matrix = Eigen::Matrix<Scalar, Dim, Eigen::Dynamic>;
 
     /// The spline through the columns of `points` at `s`. Throws std::invalid_argument for fewer than two rows, as
-    /// many s as points not given, an s or a point that is not finite, or s not strictly ascending.
+    /// many s as points not given, an s or a point that is not finite, s not strictly ascending, or slopes that
+    /// are not finite (rows too close in s for the distance between their points).
     cubic_spline_curve(std::vector<Scalar> s, point_matrix points) : s_(std::move(s)), r_(std::move(points)) {
         const Eigen::Index n = static_cast<Eigen::Index>(s_.size());
         require_parameter(n >= 2, "cubic_spline_curve", "number of rows", "at least 2", n);
@@ -54,6 +55,10 @@ public:
                 require_parameter(s_[k] > s_[k - 1], "cubic_spline_curve", "s", "strictly ascending", s_[k], "m");
         }
         solve_slopes();
+        for (Eigen::Index k = 0; k < n; ++k)  // rows so close in s that the slopes overflow
+            require_parameter(is_finite(m_.col(k).norm()), "cubic_spline_curve",
+                              "slope (rows too close in s for the distance between their points)", "finite",
+                              m_.col(k).norm());
     }
 
     std::size_t size() const { return s_.size(); }

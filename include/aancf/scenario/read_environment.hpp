@@ -196,6 +196,16 @@ inline void check_environment(table_reader& top, const scenario& s) {
             throw scenario_error(file, "cable.to", 0, std::string("gives no catenary: ") + e.what());
         }
     }
+    if (c.initial_shape == "rows") {
+        try {  // the spline's slopes must be finite
+            if (s.cable.dim == 3)
+                (void)initial_spline<3>(s);
+            else
+                (void)initial_spline<2>(s);
+        } catch (const std::invalid_argument& e) {
+            throw scenario_error(file, "cable.initial_shape", 0, std::string("gives no spline: ") + e.what());
+        }
+    }
     if (s.water.given && s.seabed.given && !(s.seabed.height < s.water.surface))
         throw scenario_error(file, "seabed.height", s.seabed.line,
                              "must be below the water's surface (" + aancf::options::format_number(s.water.surface) +
