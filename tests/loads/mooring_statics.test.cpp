@@ -3,10 +3,12 @@
 // differences of its positions against its tension), meets its ends and is continuous at the touchdown point; its
 // nodal coordinates put a planar or spatial cable on it; and the finite element cable in water on the seabed
 // (buoyancy, the bed's contact, THEORY.md sections 10.2 and 10.4), solved by aancf::static_solver from that
-// start, has the closed form's fairlead tension, touchdown point and, with friction, anchor tension.
+// start, has the closed form's fairlead tension, touchdown point and, with friction, anchor tension; from a straight
+// start (the line laid on the bed, the fairlead then brought up) it reaches the same equilibrium, also in a current.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Core>
+#include <Eigen/Dense>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
@@ -17,7 +19,9 @@
 
 #include "aancf/analysis/static_solver.hpp"
 #include "aancf/assembly/cable_problem.hpp"
+#include "aancf/element/quadrature.hpp"
 #include "aancf/loads/buoyancy.hpp"
+#include "aancf/loads/morison_drag.hpp"
 #include "aancf/loads/seabed_contact.hpp"
 #include "aancf/loads/water.hpp"
 #include "aancf/model/catenary.hpp"
@@ -549,4 +553,300 @@ TEST_CASE("The mooring line's statics in space, in an inclined vertical plane, a
     CHECK(std::abs(spatial.anchor_tension / planar.anchor_tension - 1) <= 1e-9);
     CHECK(std::abs(spatial.sink - planar.sink) <= 1e-9);
     CHECK(std::abs(spatial.contact_end - planar.contact_end) <= 1e-6);
+}
+
+namespace {
+// The mooring line for the straight starts: MoorDyn's bed (k = 3e6 Pa/m), 40 uniform elements, bending stiffness EI,
+// optionally in a uniform current U along +x with the scenario's drag (C_dn = 1.2, C_dt = 0.05; v = 0 in statics,
+// so the drag is the static load of U). The anchor is pinned; the fairlead's node follows a prescribed_position
+// from `laid_end` (t = 0) to the fairlead (t >= 1), so that the same discrete equations serve the start on the bed
+// and, at t = 1, the catenary start.
+struct line_in_water {
+    static constexpr int elements = 40;
+    static vec2 laid_end() { return vec2(line_length * (1 + laid_stretch), bed_height); }
+    static constexpr double laid_stretch = 1e-3;  // the laid start's tension EA 1e-3 = 7.5e5 N ~ 1.6 H
+    double current;
+    aancf::water<double, 2> sea;
+    aancf::seabed<double, 2> bed;
+    mooring_problem<2> cable;
+
+    line_in_water(double EI, double U)
+        : current(U),
+          sea(rho_w, gravity, 0.0, aancf::water_current<double, 2>::uniform(vec2(U, 0))),
+          bed(gravity, bed_height, 3e6, 3e5),
+          cable(aancf::line_mesh<double>(line_length, elements),
+                aancf::cable_properties<double>::resultants(EA, EI, rho_A)) {
+        cable.set_gravity(gravity);
+        cable.add_line_load(aancf::buoyancy<double, 2>(sea, d_h));
+        if (U != 0) cable.add_line_load(aancf::morison_drag<double, 2>(sea, d_h, 1.2, 0.05));
+        aancf::add_seabed_contact(cable, bed, d_h);
+        cable.add_constraint(aancf::pinned_node<double, 2>(cable.start_node_id(), anchor));
+        cable.add_constraint(aancf::prescribed_position<double, 2>(
+            cable.end_node_id(), laid_end(), fairlead - laid_end(), aancf::time_function<double>::ramp(0, 1)));
+    }
+    // straight from the anchor along d with |r_x| = 1 + stretch: the chord start (d toward the fairlead, stretch
+    // = chord / L - 1, which puts the end on the fairlead) or the laid one (d = x, laid_stretch)
+    Eigen::VectorXd straight(const vec2& d, double stretch) const {
+        Eigen::VectorXd q = cable.straight_configuration(anchor, d);
+        for (std::size_t j = 0; j < cable.mesh().node_count(); ++j) {
+            q.segment<2>(4 * j) = anchor + cable.mesh().node_at(j).s * (1 + stretch) * d.normalized();
+            q.segment<2>(4 * j + 2) = (1 + stretch) * d.normalized();
+        }
+        return q;
+    }
+    Eigen::VectorXd catenary_start() const {
+        const aancf::catenary_plane<double, 2> plane(anchor, fairlead, gravity);
+        return aancf::catenary_nodal_coordinates(catenary(mooring_line(), plane.span(), plane.height()), plane,
+                                                 cable.mesh());
+    }
+    // the supports' forces on the cable at time t, R = -Phi_q^T mu: [R_A; R_F]
+    std::pair<vec2, vec2> reactions(double t, const aancf::static_result& r) const {
+        Eigen::VectorXd phi;
+        Eigen::SparseMatrix<double> jacobian = cable.constraint_jacobian_pattern();
+        cable.constraints(t, r.q, phi, jacobian);
+        const Eigen::VectorXd R = -(jacobian.transpose() * r.multipliers);
+        return {R.segment<2>(0), R.segment<2>(R.size() - 4)};
+    }
+    // the tangent K at q with the supported positions' rows and columns removed (the pinned nodes' positions):
+    // the stiffness of the motions the supports leave free; its lowest eigenvalues
+    Eigen::VectorXd free_stiffness_eigenvalues(double t, const Eigen::VectorXd& q) const {
+        Eigen::VectorXd Q;
+        Eigen::SparseMatrix<double> A = cable.iteration_matrix_pattern(false);
+        cable.forces_and_iteration_matrix(t, q, Eigen::VectorXd::Zero(q.size()), 0.0, 0.0, 1.0, false, Q, A);
+        const Eigen::MatrixXd K(A);
+        const int n = static_cast<int>(K.rows());
+        std::vector<int> free;
+        for (int i = 2; i < n; ++i)
+            if (i != n - 4 && i != n - 3) free.push_back(i);
+        Eigen::MatrixXd K_free(free.size(), free.size());
+        for (std::size_t a = 0; a < free.size(); ++a)
+            for (std::size_t b = 0; b < free.size(); ++b) K_free(a, b) = K(free[a], free[b]);
+        return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>((K_free + K_free.transpose()) / 2).eigenvalues();
+    }
+    // the end of the contact interval that starts on the laid part: scanned from s = 200 m in 1 cm steps, bisected
+    double contact_end(const Eigen::VectorXd& q) const {
+        const auto penetration = [&](double s) { return bed.penetration(cable.position(q, s)); };
+        double s = 200;
+        while (s < line_length && penetration(s) > 0) s += 0.01;
+        double in = s - 0.01, outside = s;
+        while (outside - in > 1e-9) {
+            const double middle = (in + outside) / 2;
+            (penetration(middle) > 0 ? in : outside) = middle;
+        }
+        return in;
+    }
+};
+
+// What a static solve (or a sequence of them) needed: the static_result counters summed.
+struct solver_effort {
+    int solves = 0, load_steps = 0, rejected_steps = 0, iterations = 0;
+    void add(const aancf::static_result& r) {
+        ++solves;
+        load_steps += r.load_steps;
+        rejected_steps += r.rejected_steps;
+        iterations += r.iterations;
+    }
+};
+
+// The laid start: the line straight on the bed from the anchor (stretch 1e-3, in tension, so that EI = 0 is well
+// posed) with the fairlead's node at laid_end, solved at t = 0 (gravity, buoyancy and the bed by load stepping),
+// then the fairlead brought up to its place in `raises` equal moves of its prescribed_position (t = k / raises),
+// each solve from the previous equilibrium moved by the tangent predictor: dq from [K Phi_q^T; Phi_q 0] [dq; dmu]
+// = [0; -Phi(q, t_k)], the supports' new place met exactly (they are linear in q) and the rest of the line
+// following it elastically.
+aancf::static_result raise_fairlead(line_in_water& line, int raises, solver_effort& effort) {
+    aancf::static_options options;
+    Eigen::VectorXd q = line.straight(vec2(1, 0), line_in_water::laid_stretch);
+    aancf::static_result result;
+    for (int k = 0; k <= raises; ++k) {
+        options.time = double(k) / raises;
+        if (k > 0) {
+            Eigen::VectorXd Q, phi;
+            Eigen::SparseMatrix<double> A = line.cable.iteration_matrix_pattern(false);
+            Eigen::SparseMatrix<double> J = line.cable.constraint_jacobian_pattern();
+            line.cable.forces_and_iteration_matrix(options.time, q, Eigen::VectorXd::Zero(q.size()), 0.0, 0.0, 1.0,
+                                                   false, Q, A);
+            line.cable.constraints(options.time, q, phi, J);
+            const Eigen::Index n = q.size(), m = phi.size();
+            Eigen::MatrixXd saddle = Eigen::MatrixXd::Zero(n + m, n + m);
+            saddle.topLeftCorner(n, n) = Eigen::MatrixXd(A);
+            saddle.topRightCorner(n, m) = Eigen::MatrixXd(J).transpose();
+            saddle.bottomLeftCorner(m, n) = Eigen::MatrixXd(J);
+            Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + m);
+            rhs.tail(m) = -phi;
+            q += saddle.partialPivLu().solve(rhs).head(n);
+        }
+        result = aancf::static_solver<>(options).solve(line.cable, q);
+        effort.add(result);
+        q = result.q;
+    }
+    return result;
+}
+
+// The drag f = 1/2 rho_w d_h C_dn |v_rn| v_rn + 1/2 rho_w pi d_h C_dt |v_rt| v_rt on v_r = U (v = 0) and the bed's
+// k d_h max(0, delta), integrated along the cable at the configuration q by composite Simpson on 0.05 m intervals,
+// independently of the loads' own element quadrature; and the bed's force by its own rule (8 Gauss points per
+// element, add_seabed_contact's), evaluated here from the penetration alone.
+struct integrated_loads {
+    vec2 drag = vec2::Zero();
+    double bed = 0, bed_gauss = 0;
+};
+integrated_loads integrate_loads(const line_in_water& line, const Eigen::VectorXd& q) {
+    const int intervals = 17000;  // 0.05 m
+    const double h = line_length / intervals, k_d = 3e6 * d_h;
+    const auto bed_force = [&](double s) {
+        return k_d * std::max(0.0, line.bed.penetration(line.cable.position(q, s)));
+    };
+    integrated_loads out;
+    for (int i = 0; i <= intervals; ++i) {
+        const double s = i * h, weight = (i == 0 || i == intervals) ? 1 : (i % 2 ? 4 : 2);
+        const vec2 t = line.cable.slope(q, s).normalized(), U(line.current, 0);
+        const vec2 v_rt = U.dot(t) * t, v_rn = U - v_rt;
+        out.drag += weight * h / 3 *
+                    (rho_w * d_h * 1.2 / 2 * v_rn.norm() * v_rn + rho_w * M_PI * d_h * 0.05 / 2 * v_rt.norm() * v_rt);
+        out.bed += weight * h / 3 * bed_force(s);
+    }
+    const auto rule = aancf::gauss_legendre_unit<double>(8);
+    const aancf::line_mesh<double>& mesh = line.cable.mesh();
+    for (std::size_t e = 0; e + 1 < mesh.node_count(); ++e)
+        for (std::size_t i = 0; i < rule.points.size(); ++i)
+            out.bed_gauss += rule.weights[i] * mesh.element_length(e) *
+                             bed_force(mesh.element_start(e) + rule.points[i] * mesh.element_length(e));
+    return out;
+}
+}  // namespace
+
+TEST_CASE("From the chord a straight start finds the arch: refused for the chain, an unstable equilibrium with EI",
+          "[loads][catenary][static][straight]") {
+    // The straight start between the supports is the chord from the anchor to the fairlead, 820.0 m for an 850 m
+    // line: compressed to stretch = 820.0 / 850 - 1 = -3.5 %, so that both supports hold their nodes where it puts
+    // them. The chain (EI = 0) has no stiffness across a compressed element: check_model refuses the start, naming
+    // the element and its strain, and nothing is solved.
+    const vec2 chord = fairlead - anchor;
+    const double stretch = chord.norm() / line_length - 1;
+    line_in_water chain(0.0, 0.0);
+    aancf::static_options at_fairlead;
+    at_fairlead.time = 1;
+    using Catch::Matchers::Contains;
+    CHECK_THROWS_WITH(aancf::static_solver<>(at_fairlead).solve(chain.cable, chain.straight(chord, stretch)),
+                      Contains("pure cable (EI = 0)") && Contains("slack element") && Contains("element 0") &&
+                          Contains("-0.0352941"));
+    // With the issue's EI = 2e5 N m^2 the start is admissible and Newton converges at once (1 load step, 4
+    // iterations measured) -- to the other equilibrium of the same equations next to the chord: the arch, the line
+    // carrying its weight as an inverted catenary 3.5 m above the chord under the thrust EA |stretch| = 2.66e7 N
+    // (the fairlead pushes along the chord, 2.65e7 N measured, against the 4.8e5 N it pulls in the hanging
+    // equilibrium). It is unstable: the stiffness of the motions the supports leave free has negative eigenvalues
+    // (80 of 160 measured; the hanging equilibrium's are all positive, the least 2.1e3 N/m). Load stepping does not
+    // leave this branch (it starts at the chord for f -> 0; 5 load steps, 16 iterations with 10), so the chord is no
+    // start for the hanging line.
+    line_in_water bending(2.0e5, 0.0);
+    const aancf::static_result arch =
+        aancf::static_solver<>(at_fairlead).solve(bending.cable, bending.straight(chord, stretch));
+    const aancf::static_result hanging =
+        aancf::static_solver<>(at_fairlead).solve(bending.cable, bending.catenary_start());
+    const vec2 R_F_arch = bending.reactions(1, arch).second, R_F = bending.reactions(1, hanging).second;
+    const Eigen::VectorXd arch_eigenvalues = bending.free_stiffness_eigenvalues(1, arch.q),
+                          hanging_eigenvalues = bending.free_stiffness_eigenvalues(1, hanging.q);
+    const long unstable = (arch_eigenvalues.array() < 0).count();
+    INFO("arch: " << arch.load_steps << " load steps, " << arch.iterations << " iterations, R_F = "
+                  << R_F_arch.transpose() << " N (along the chord " << R_F_arch.dot(chord.normalized())
+                  << " N), mid-span " << bending.cable.position(arch.q, line_length / 2).transpose() << " m, "
+                  << unstable << " negative eigenvalues (least " << arch_eigenvalues(0) << " N/m)\n  hanging: R_F = "
+                  << R_F.transpose() << " N, least eigenvalue " << hanging_eigenvalues(0) << " N/m");
+    CHECK(R_F_arch.dot(chord.normalized()) < 0.9 * EA * stretch);  // a thrust of at least 0.9 EA |stretch|
+    CHECK(unstable > 0);
+    CHECK(hanging_eigenvalues(0) > 0);
+    CHECK(std::abs(R_F.norm() / R_F_arch.norm()) < 0.05);
+    // gravity, buoyancy and the bed stepped in from a tenth of the load: the same arch (to the solver's tolerance)
+    aancf::static_options stepped = at_fairlead;
+    stepped.load_steps = 10;
+    const aancf::static_result arch_stepped =
+        aancf::static_solver<>(stepped).solve(bending.cable, bending.straight(chord, stretch));
+    INFO("stepped: " << arch_stepped.load_steps << " load steps, " << arch_stepped.rejected_steps << " rejected, "
+                     << arch_stepped.iterations << " iterations");
+    CHECK((arch_stepped.q - arch.q).lpNorm<Eigen::Infinity>() <= 1e-7);
+}
+
+TEST_CASE(
+    "From the line laid straight on the bed, the fairlead brought up, statics reach the catenary start's "
+    "equilibrium, also in a current",
+    "[loads][catenary][static][straight]") {
+    // The laid start (raise_fairlead) with the issue's EI = 2.0e5 N m^2, in still water and in a uniform current of
+    // 0.5 m/s along +x (towards the fairlead) or -x. The chain (EI = 0) is not reached this way: the fairlead comes
+    // 50.85 m closer to the anchor, which the predictor's first, elastic step takes as compression of the laid line
+    // (strain -5e-3 at the anchor with 10 raises), and check_model refuses its slack start (checked below). With
+    // EI > 0 a compressed predictor is admissible and Newton restores the tension. 10 raises of 18 m up and 5 m in:
+    // every solve converged in 1 load step without a rejection (11 solves, 145-163 iterations measured); with 20
+    // raises the same; with 2 a raise's Newton falls onto another equilibrium of the discrete equations, a line
+    // folded back on itself (strain -0.11 somewhere, nodes 92 m off, 7.8e6 N at the fairlead), so the raises are
+    // kept short: 5 or more reached the hanging line in every case tried (EI = 2e5 and 1e3 N m^2, 5 to 40 raises).
+    // Both starts are Newton-converged solutions of the same discrete equations to the solver's default tolerance
+    // (its last correction <= 1e-10 |q|_inf = 8.5e-8 m, and Newton converges quadratically below that): the node
+    // positions agree to 2e-13 - 4e-13 m measured, the reactions to 1e-15 relative; bounds 1e-7 m and 1e-8, and 1e-6 m
+    // for the contact's end (bisected to 1e-9 m).
+    for (double U : {0.0, 0.5, -0.5}) {
+        CAPTURE(U);
+        line_in_water line(2.0e5, U);
+        solver_effort raised, from_catenary;
+        const aancf::static_result laid = raise_fairlead(line, 10, raised);
+        aancf::static_options at_fairlead;
+        at_fairlead.time = 1;
+        const aancf::static_result reference =
+            aancf::static_solver<>(at_fairlead).solve(line.cable, line.catenary_start());
+        from_catenary.add(reference);
+        const auto [R_A, R_F] = line.reactions(1, laid);
+        const auto [R_A_ref, R_F_ref] = line.reactions(1, reference);
+        double position_difference = 0;
+        for (std::size_t j = 0; j < line.cable.mesh().node_count(); ++j)
+            position_difference =
+                std::max(position_difference, (laid.q.segment<2>(4 * j) - reference.q.segment<2>(4 * j)).norm());
+        const double touchdown = line.contact_end(laid.q), touchdown_ref = line.contact_end(reference.q);
+        INFO("laid start: " << raised.solves << " solves, " << raised.load_steps << " load steps, "
+                            << raised.rejected_steps << " rejected, " << raised.iterations
+                            << " iterations; catenary start: " << from_catenary.load_steps << " load steps, "
+                            << from_catenary.rejected_steps << " rejected, " << from_catenary.iterations
+                            << " iterations\n  R_F = " << R_F.transpose()
+                            << " N (catenary start: " << R_F_ref.transpose() << "), R_A = " << R_A.transpose()
+                            << " N; contact ends at " << touchdown << " m (" << touchdown - touchdown_ref
+                            << " m); largest node distance " << position_difference << " m");
+        CHECK((R_F - R_F_ref).norm() <= 1e-8 * R_F_ref.norm());
+        CHECK((R_A - R_A_ref).norm() <= 1e-8 * R_F_ref.norm());
+        CHECK(position_difference <= 1e-7);
+        CHECK(std::abs(touchdown - touchdown_ref) <= 1e-6);
+        CHECK(raised.rejected_steps == 0);
+        CHECK(raised.iterations <= 20 * raised.solves);
+        // 20 raises: the same equilibrium
+        line_in_water again(2.0e5, U);
+        solver_effort finer;
+        const aancf::static_result laid_finer = raise_fairlead(again, 20, finer);
+        CHECK((laid_finer.q - laid.q).lpNorm<Eigen::Infinity>() <= 1e-7);
+
+        // The balance of the whole line: the reactions, the weight in water w L (gravity less buoyancy, per
+        // reference length), the bed's support and the drag, integrated independently of the loads' own assembly
+        // (integrate_loads). The bed is frictionless, so the horizontal sum of the reactions is minus the drag
+        // along the cable: 1.9e-7 N of 1.7e3 N measured, the 5-point Gauss rule of the drag on a smooth integrand
+        // against Simpson's; bound 1e-6 of the drag. Vertically the bed's force integrated by its own 8-point rule
+        // closes the balance to round-off (6e-12 of w L measured; bound 1e-8); Simpson's integral of it differs by
+        // 1.3e2 - 6.3e2 N (up to 7e-4 w L): the 8 points of the element that holds the touchdown do not resolve the
+        // kink of max(0, delta) there (THEORY.md section 10.4), an error of the bed's quadrature that the
+        // equilibrium carries.
+        const integrated_loads loads = integrate_loads(line, laid.q);
+        const vec2 reactions = R_A + R_F;
+        const double w_L = submerged_weight() * line_length;
+        const double vertical = reactions(1) + loads.bed_gauss + loads.drag(1) - w_L;
+        INFO("drag " << loads.drag.transpose() << " N, bed " << loads.bed_gauss << " N (Simpson " << loads.bed
+                     << " N), w L = " << w_L << " N; R_A + R_F = " << reactions.transpose() << " N; horizontal misfit "
+                     << reactions(0) + loads.drag(0) << " N, vertical " << vertical << " N (with Simpson's bed "
+                     << vertical - loads.bed_gauss + loads.bed << " N)");
+        CHECK(std::abs(reactions(0) + loads.drag(0)) <= 1e-6 * std::max(std::abs(loads.drag(0)), 1.0));
+        CHECK(std::abs(vertical) <= 1e-8 * w_L);
+        CHECK(std::abs(loads.bed - loads.bed_gauss) <= 1e-3 * w_L);
+        if (U != 0) CHECK(std::abs(loads.drag(0)) > 1000);  // the current's drag is there: 1.7e3 N measured
+    }
+    // The chain by the same way: the first raise's predictor compresses the laid line, and check_model says so
+    line_in_water chain(0.0, 0.0);
+    solver_effort effort;
+    using Catch::Matchers::Contains;
+    CHECK_THROWS_WITH(raise_fairlead(chain, 10, effort), Contains("pure cable (EI = 0)") && Contains("slack element"));
+    CHECK(effort.solves == 1);  // the laid line on the bed was solved; the raise was refused
 }
