@@ -302,6 +302,19 @@ struct sliding_friction {
     int quadrature_points() const { return resistance.quadrature_points(); }
 };
 
+// Where the contact that holds at s ends: scanned from s in 1 cm steps to where the penetration is no longer
+// positive, then bisected to 1e-9 m.
+template <class Penetration>
+double contact_end_from(const Penetration& penetration, double s) {
+    while (s < line_length && penetration(s) > 0) s += 0.01;
+    double in = s - 0.01, outside = s;
+    while (outside - in > 1e-9) {
+        const double middle = (in + outside) / 2;
+        (penetration(middle) > 0 ? in : outside) = middle;
+    }
+    return in;
+}
+
 // What the static equilibrium gives.
 struct mooring_equilibrium {
     double fairlead_tension = 0;       ///< |R_F|, the fairlead's reaction [N]
@@ -358,13 +371,7 @@ mooring_equilibrium solve_mooring(const aancf::line_mesh<double>& mesh, double k
     out.sink = penetration(s);
     for (double fraction : {0.25, 0.5, 0.75})
         out.laid_tension.push_back(cable.axial_force(result.q, fraction * start.laid_length()));
-    while (s < line_length && penetration(s) > 0) s += 0.01;
-    double in = s - 0.01, outside = s;
-    while (outside - in > 1e-9) {
-        const double middle = (in + outside) / 2;
-        (penetration(middle) > 0 ? in : outside) = middle;
-    }
-    out.contact_end = in;
+    out.contact_end = contact_end_from(penetration, s);
     return out;
 }
 
@@ -623,17 +630,9 @@ struct line_in_water {
             for (std::size_t b = 0; b < free.size(); ++b) K_free(a, b) = K(free[a], free[b]);
         return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>((K_free + K_free.transpose()) / 2).eigenvalues();
     }
-    // the end of the contact interval that starts on the laid part: scanned from s = 200 m in 1 cm steps, bisected
+    // the end of the contact interval that starts on the laid part (from s = 200 m)
     double contact_end(const Eigen::VectorXd& q) const {
-        const auto penetration = [&](double s) { return bed.penetration(cable.position(q, s)); };
-        double s = 200;
-        while (s < line_length && penetration(s) > 0) s += 0.01;
-        double in = s - 0.01, outside = s;
-        while (outside - in > 1e-9) {
-            const double middle = (in + outside) / 2;
-            (penetration(middle) > 0 ? in : outside) = middle;
-        }
-        return in;
+        return contact_end_from([&](double s) { return bed.penetration(cable.position(q, s)); }, 200.0);
     }
 };
 
@@ -771,82 +770,113 @@ TEST_CASE(
     "From the line laid straight on the bed, the fairlead brought up, statics reach the catenary start's "
     "equilibrium, also in a current",
     "[loads][catenary][static][straight]") {
-    // The laid start (raise_fairlead) with the EI = 2.0e5 N m^2, in still water and in a uniform current of
-    // 0.5 m/s along +x (towards the fairlead) or -x. The chain (EI = 0) is not reached this way: the fairlead comes
-    // 50.85 m closer to the anchor, which the predictor's first, elastic step takes as compression of the laid line
-    // (strain -5e-3 at the anchor with 10 raises), and check_model refuses its slack start (checked below). With
-    // EI > 0 a compressed predictor is admissible and Newton restores the tension. 10 raises of 18 m up and 5 m in:
-    // every solve converged in 1 load step without a rejection (11 solves, 145-163 iterations measured); with 20
-    // raises the same; with 2 a raise's Newton falls onto another equilibrium of the discrete equations, a line
-    // folded back on itself (strain -0.11 somewhere, nodes 92 m off, 7.8e6 N at the fairlead), so the raises are
-    // kept short: 5 or more reached the hanging line in every case tried (EI = 2e5 and 1e3 N m^2, 5 to 40 raises).
+    // The laid start (raise_fairlead) with the EI = 2.0e5 N m^2 and a small EI = 1e3 N m^2, in still water
+    // and in a uniform current of 0.5 m/s along +x (towards the fairlead) or -x. The chain (EI = 0) is not reached
+    // this way directly: the fairlead comes 50.85 m closer to the anchor, which the predictor's first, elastic step
+    // takes as compression of the laid line (strain -5e-3 at the anchor with 10 raises), and check_model refuses
+    // its slack start (checked below; the chain is reached from the small EI's equilibrium, below). With EI > 0 a
+    // compressed predictor is admissible and Newton restores the tension. 10 raises of 18 m up and 5 m in: every
+    // solve converged in 1 load step without a rejection (11 solves, 142-163 iterations measured); with 20 raises
+    // the same; with 2 a raise's Newton falls onto another equilibrium of the discrete equations, a line folded
+    // back on itself (strain -0.11 somewhere, nodes 92 m off, 7.8e6 N at the fairlead), so the raises are kept
+    // short: 5 or more reached the hanging line in every case tried (EI = 2e5 and 1e3 N m^2, 5 to 40 raises).
     // Both starts are Newton-converged solutions of the same discrete equations to the solver's default tolerance
     // (its last correction <= 1e-10 |q|_inf = 8.5e-8 m, and Newton converges quadratically below that): the node
-    // positions agree to 2e-13 - 4e-13 m measured, the reactions to 1e-15 relative; bounds 1e-7 m and 1e-8, and 1e-6 m
-    // for the contact's end (bisected to 1e-9 m).
-    for (double U : {0.0, 0.5, -0.5}) {
-        CAPTURE(U);
-        line_in_water line(2.0e5, U);
-        solver_effort raised, from_catenary;
-        const aancf::static_result laid = raise_fairlead(line, 10, raised);
-        aancf::static_options at_fairlead;
-        at_fairlead.time = 1;
-        const aancf::static_result reference =
-            aancf::static_solver<>(at_fairlead).solve(line.cable, line.catenary_start());
-        from_catenary.add(reference);
-        const auto [R_A, R_F] = line.reactions(1, laid);
-        const auto [R_A_ref, R_F_ref] = line.reactions(1, reference);
-        double position_difference = 0;
-        for (std::size_t j = 0; j < line.cable.mesh().node_count(); ++j)
-            position_difference =
-                std::max(position_difference, (laid.q.segment<2>(4 * j) - reference.q.segment<2>(4 * j)).norm());
-        const double touchdown = line.contact_end(laid.q), touchdown_ref = line.contact_end(reference.q);
-        INFO("laid start: " << raised.solves << " solves, " << raised.load_steps << " load steps, "
-                            << raised.rejected_steps << " rejected, " << raised.iterations
-                            << " iterations; catenary start: " << from_catenary.load_steps << " load steps, "
-                            << from_catenary.rejected_steps << " rejected, " << from_catenary.iterations
-                            << " iterations\n  R_F = " << R_F.transpose()
-                            << " N (catenary start: " << R_F_ref.transpose() << "), R_A = " << R_A.transpose()
-                            << " N; contact ends at " << touchdown << " m (" << touchdown - touchdown_ref
-                            << " m); largest node distance " << position_difference << " m");
-        CHECK((R_F - R_F_ref).norm() <= 1e-8 * R_F_ref.norm());
-        CHECK((R_A - R_A_ref).norm() <= 1e-8 * R_F_ref.norm());
-        CHECK(position_difference <= 1e-7);
-        CHECK(std::abs(touchdown - touchdown_ref) <= 1e-6);
-        CHECK(raised.rejected_steps == 0);
-        CHECK(raised.iterations <= 20 * raised.solves);
-        // 20 raises: the same equilibrium
-        line_in_water again(2.0e5, U);
-        solver_effort finer;
-        const aancf::static_result laid_finer = raise_fairlead(again, 20, finer);
-        CHECK((laid_finer.q - laid.q).lpNorm<Eigen::Infinity>() <= 1e-7);
+    // positions agree to 1.5e-13 - 4.8e-13 m measured, the fairlead's reaction to 6e-16 - 7e-15 relative; bounds
+    // 1e-7 m and 1e-8, and 1e-6 m for the contact's end (bisected to 1e-9 m).
+    for (double EI : {2.0e5, 1.0e3})
+        for (double U : {0.0, 0.5, -0.5}) {
+            CAPTURE(EI, U);
+            line_in_water line(EI, U);
+            solver_effort raised, from_catenary;
+            const aancf::static_result laid = raise_fairlead(line, 10, raised);
+            aancf::static_options at_fairlead;
+            at_fairlead.time = 1;
+            const aancf::static_result reference =
+                aancf::static_solver<>(at_fairlead).solve(line.cable, line.catenary_start());
+            from_catenary.add(reference);
+            const auto [R_A, R_F] = line.reactions(1, laid);
+            const auto [R_A_ref, R_F_ref] = line.reactions(1, reference);
+            double position_difference = 0;
+            for (std::size_t j = 0; j < line.cable.mesh().node_count(); ++j)
+                position_difference =
+                    std::max(position_difference, (laid.q.segment<2>(4 * j) - reference.q.segment<2>(4 * j)).norm());
+            const double touchdown = line.contact_end(laid.q), touchdown_ref = line.contact_end(reference.q);
+            INFO("laid start: " << raised.solves << " solves, " << raised.load_steps << " load steps, "
+                                << raised.rejected_steps << " rejected, " << raised.iterations
+                                << " iterations; catenary start: " << from_catenary.load_steps << " load steps, "
+                                << from_catenary.rejected_steps << " rejected, " << from_catenary.iterations
+                                << " iterations\n  R_F = " << R_F.transpose()
+                                << " N (catenary start: " << R_F_ref.transpose() << "), R_A = " << R_A.transpose()
+                                << " N; contact ends at " << touchdown << " m (" << touchdown - touchdown_ref
+                                << " m); R_F relative difference " << (R_F - R_F_ref).norm() / R_F_ref.norm()
+                                << "; largest node distance " << position_difference << " m");
+            CHECK((R_F - R_F_ref).norm() <= 1e-8 * R_F_ref.norm());
+            CHECK((R_A - R_A_ref).norm() <= 1e-8 * R_F_ref.norm());
+            CHECK(position_difference <= 1e-7);
+            CHECK(std::abs(touchdown - touchdown_ref) <= 1e-6);
+            CHECK(raised.rejected_steps == 0);
+            CHECK(raised.iterations <= 20 * raised.solves);
+            // 20 raises: the same equilibrium
+            line_in_water again(EI, U);
+            solver_effort finer;
+            const aancf::static_result laid_finer = raise_fairlead(again, 20, finer);
+            CHECK((laid_finer.q - laid.q).lpNorm<Eigen::Infinity>() <= 1e-7);
 
-        // The balance of the whole line: the reactions, the weight in water w L (gravity less buoyancy, per
-        // reference length), the bed's support and the drag, integrated independently of the loads' own assembly
-        // (integrate_loads). The bed is frictionless, so the horizontal sum of the reactions is minus the drag
-        // along the cable: 1.9e-7 N of 1.7e3 N measured, the 5-point Gauss rule of the drag on a smooth integrand
-        // against Simpson's; bound 1e-6 of the drag. Vertically the bed's force integrated by its own 8-point rule
-        // closes the balance to round-off (6e-12 of w L measured; bound 1e-8); Simpson's integral of it differs by
-        // 1.3e2 - 6.3e2 N (up to 7e-4 w L): the 8 points of the element that holds the touchdown do not resolve the
-        // kink of max(0, delta) there (THEORY.md section 10.4), an error of the bed's quadrature that the
-        // equilibrium carries.
-        const integrated_loads loads = integrate_loads(line, laid.q);
-        const vec2 reactions = R_A + R_F;
-        const double w_L = submerged_weight() * line_length;
-        const double vertical = reactions(1) + loads.bed_gauss + loads.drag(1) - w_L;
-        INFO("drag " << loads.drag.transpose() << " N, bed " << loads.bed_gauss << " N (Simpson " << loads.bed
-                     << " N), w L = " << w_L << " N; R_A + R_F = " << reactions.transpose() << " N; horizontal misfit "
-                     << reactions(0) + loads.drag(0) << " N, vertical " << vertical << " N (with Simpson's bed "
-                     << vertical - loads.bed_gauss + loads.bed << " N)");
-        CHECK(std::abs(reactions(0) + loads.drag(0)) <= 1e-6 * std::max(std::abs(loads.drag(0)), 1.0));
-        CHECK(std::abs(vertical) <= 1e-8 * w_L);
-        CHECK(std::abs(loads.bed - loads.bed_gauss) <= 1e-3 * w_L);
-        if (U != 0) CHECK(std::abs(loads.drag(0)) > 1000);  // the current's drag is there: 1.7e3 N measured
-    }
+            // The balance of the whole line: the reactions, the weight in water w L (gravity less buoyancy, per
+            // reference length), the bed's support and the drag, integrated independently of the loads' own assembly
+            // (integrate_loads). The bed is frictionless, so the horizontal sum of the reactions is minus the drag
+            // along the cable: 2.7e-7 N of 1.7e3 N at most measured, the 5-point Gauss rule of the drag on a smooth
+            // integrand against Simpson's; bound 1e-6 of the drag. Vertically the bed's force integrated by its own
+            // 8-point rule closes the balance to round-off (6e-12 of w L measured; bound 1e-8); Simpson's integral of
+            // it differs by 1.3e2 - 6.7e2 N (up to 7.4e-4 w L): the 8 points of the element that holds the touchdown do
+            // not resolve the kink of max(0, delta) there (THEORY.md section 10.4), an error of the bed's quadrature
+            // that the equilibrium carries.
+            const integrated_loads loads = integrate_loads(line, laid.q);
+            const vec2 reactions = R_A + R_F;
+            const double w_L = submerged_weight() * line_length;
+            const double vertical = reactions(1) + loads.bed_gauss + loads.drag(1) - w_L;
+            INFO("drag " << loads.drag.transpose() << " N, bed " << loads.bed_gauss << " N (Simpson " << loads.bed
+                         << " N), w L = " << w_L << " N; R_A + R_F = " << reactions.transpose()
+                         << " N; horizontal misfit " << reactions(0) + loads.drag(0) << " N, vertical " << vertical
+                         << " N (with Simpson's bed " << vertical - loads.bed_gauss + loads.bed << " N)");
+            CHECK(std::abs(reactions(0) + loads.drag(0)) <= 1e-6 * std::max(std::abs(loads.drag(0)), 1.0));
+            CHECK(std::abs(vertical) <= 1e-8 * w_L);
+            CHECK(std::abs(loads.bed - loads.bed_gauss) <= 1e-3 * w_L);
+            if (U != 0) CHECK(std::abs(loads.drag(0)) > 1000);  // the current's drag is there: 1.7e3 N measured
+        }
     // The chain by the same way: the first raise's predictor compresses the laid line, and check_model says so
     line_in_water chain(0.0, 0.0);
     solver_effort effort;
     using Catch::Matchers::Contains;
     CHECK_THROWS_WITH(raise_fairlead(chain, 10, effort), Contains("pure cable (EI = 0)") && Contains("slack element"));
     CHECK(effort.solves == 1);  // the laid line on the bed was solved; the raise was refused
+
+    // ... but the chain is reached through a bending line: the equilibrium of the line with the small EI = 1e3 N m^2
+    // from the laid start is in tension everywhere (strain >= 6e-4), an admissible start for EI = 0, from which
+    // Newton converges to the chain's equilibrium, the catenary start's to round-off (3e-13 m measured; bounds as
+    // above)
+    for (double U : {0.0, 0.5}) {
+        CAPTURE(U);
+        line_in_water bending(1.0e3, U), chain_in_water(0.0, U);
+        solver_effort raised;
+        const aancf::static_result bent = raise_fairlead(bending, 10, raised);
+        aancf::static_options at_fairlead;
+        at_fairlead.time = 1;
+        const aancf::static_result chain_equilibrium =
+            aancf::static_solver<>(at_fairlead).solve(chain_in_water.cable, bent.q);
+        const aancf::static_result reference =
+            aancf::static_solver<>(at_fairlead).solve(chain_in_water.cable, chain_in_water.catenary_start());
+        const vec2 R_F = chain_in_water.reactions(1, chain_equilibrium).second,
+                   R_F_ref = chain_in_water.reactions(1, reference).second;
+        const double difference = (chain_equilibrium.q - reference.q).lpNorm<Eigen::Infinity>();
+        INFO("bending line: " << raised.iterations << " iterations in " << raised.solves
+                              << " solves; the chain from it: " << chain_equilibrium.load_steps << " load steps, "
+                              << chain_equilibrium.rejected_steps << " rejected, " << chain_equilibrium.iterations
+                              << " iterations; |q - q_catenary| = " << difference << " m, R_F = " << R_F.transpose()
+                              << " N (catenary start " << R_F_ref.transpose() << ")");
+        CHECK(difference <= 1e-7);
+        CHECK((R_F - R_F_ref).norm() <= 1e-8 * R_F_ref.norm());
+        CHECK(chain_equilibrium.rejected_steps == 0);
+    }
 }
