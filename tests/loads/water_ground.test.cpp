@@ -8,7 +8,10 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <iomanip>
+#include <limits>
+#include <random>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "aancf/analysis/static_solver.hpp"
@@ -501,4 +504,138 @@ TEST_CASE("A landing element's contact force grows without a jump", "[loads][sea
     CHECK(change8 <= bound);
     CHECK(touch8 > touch4);  // 8 points feel the bed at a shallower penetration
     CHECK(touch8 < 0);       // and both only once the curve is in it
+}
+
+namespace {
+/// L without its vanishes_on(): every element integrated point by point, as without the skip.
+template <class L, int D>
+struct integrated_everywhere {
+    L load;
+    template <class F, class LL = L>
+    auto force(const point<D>& p, F& f) const -> decltype(std::declval<const LL&>().force(p, f)) {
+        load.force(p, f);
+    }
+    template <class T, class LL = L>
+    auto stiffness(const point<D>& p, T& K) const -> decltype(std::declval<const LL&>().stiffness(p, K)) {
+        load.stiffness(p, K);
+    }
+    template <class T, class LL = L>
+    auto damping(const point<D>& p, T& C) const -> decltype(std::declval<const LL&>().damping(p, C)) {
+        load.damping(p, C);
+    }
+    template <class LL = L>
+    auto potential(const point<D>& p) const -> decltype(std::declval<const LL&>().potential(p)) {
+        return load.potential(p);
+    }
+    template <class LL = L>
+    auto dissipated_power(const point<D>& p) const -> decltype(std::declval<const LL&>().dissipated_power(p)) {
+        return load.dissipated_power(p);
+    }
+    int quadrature_points() const { return load.quadrature_points(); }
+};
+
+/// Every term integrate_line_load gives on one element (force, c_K K + c_D D, potential, power).
+template <int D>
+struct element_terms {
+    element_vector<D> Q = element_vector<D>::Zero();
+    element_matrix<D> A = element_matrix<D>::Zero();
+    double V = 0, P = 0;
+    bool operator==(const element_terms& o) const {
+        return (Q.array() == o.Q.array()).all() && (A.array() == o.A.array()).all() && V == o.V && P == o.P;
+    }
+};
+template <class L, int D>
+element_terms<D> integrate_all(const L& load, double L_e, const element_vector<D>& e,
+                               const element_vector<D>& e_dot) {
+    element_terms<D> out;
+    aancf::line_load_element_terms<double, D> terms;
+    terms.force = &out.Q;
+    terms.tangent = &out.A;
+    terms.c_K = 1.3;
+    terms.c_D = 0.7;
+    if constexpr (aancf::line_load_has_potential_v<L, double, D>) terms.potential = &out.V;
+    if constexpr (aancf::line_load_has_dissipation_v<L, double, D>) terms.dissipated_power = &out.P;
+    const auto rule = aancf::gauss_legendre_unit<double>(aancf::line_load_quadrature_points(load));
+    aancf::integrate_line_load(load, rule, 0.2, L_e, 0.3, e, e_dot, terms);
+    return out;
+}
+
+/// Random elements of length 1 near a bed at height 0 (nodes from 5 cm in it to 30 cm above, slopes that make
+/// some sag into it between clear nodes): the spring and the resistance give the same bits with and without
+/// their skip, which must take place on some of them; returns how many were skipped.
+template <class L, int D>
+int check_skip_is_exact(const L& load, const aancf::seabed<double, D>& bed, int samples) {
+    using v = Eigen::Matrix<double, D, 1>;
+    std::mt19937 random(4711);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const v up = bed.up();
+    v along = v::Zero();
+    along(0) = 1;
+    along = (along - along.dot(up) * up).normalized();  // a direction on the bed
+    int skipped = 0;
+    for (int k = 0; k < samples; ++k) {
+        element_vector<D> e, e_dot;
+        for (int n = 0; n < 2; ++n) {
+            const double height = 0.125 + 0.175 * u(random);  // [-0.05, 0.3] m
+            e.template segment<D>(2 * D * n) = n * along + height * up + 0.02 * v::NullaryExpr([&] { return u(random); });
+            e.template segment<D>(2 * D * n + D) = along + 0.4 * u(random) * up;
+            e_dot.template segment<D>(2 * D * n) = v::NullaryExpr([&] { return u(random); });
+            e_dot.template segment<D>(2 * D * n + D) = 0.3 * v::NullaryExpr([&] { return u(random); });
+        }
+        const bool skip = load.vanishes_on(aancf::make_element_hull<double, D>(e, e_dot, 1.0));
+        skipped += skip;
+        const element_terms<D> with_skip = integrate_all<L, D>(load, 1.0, e, e_dot);
+        const element_terms<D> without = integrate_all<integrated_everywhere<L, D>, D>({load}, 1.0, e, e_dot);
+        INFO("sample " << k << (skip ? " (skipped)" : ""));
+        CHECK(with_skip == without);
+        if (skip) CHECK(without.Q.isZero(0));
+    }
+    return skipped;
+}
+}  // namespace
+
+TEST_CASE("An element above the seabed is skipped only where its contact is exactly zero", "[loads][seabed][skip]") {
+    // The element lies in the hull of its Bezier control points r_a, r_a + L/3 r_x,a, r_b - L/3 r_x,b, r_b; the
+    // skip (seabed_clears) requires all four above the bed by 1e-12 of the hull's scale, so that it happens only
+    // where the contact at every Gauss point is zero, to the bit, as the point-by-point integration shows.
+    const double k = 50, c = 40, d = 0.5, mu_a = 0.6, mu_l = 0.9, v_s = 0.3;
+    const aancf::seabed<double, 2> planar(planar_gravity, 0.0, k, c, mu_a, mu_l, v_s);
+    const aancf::seabed<double, 3> spatial(spatial_gravity, 0.0, k, c, mu_a, mu_l, v_s);
+    SECTION("random elements near the bed, planar and spatial: the same bits with and without the skip") {
+        const int samples = 400;
+        const int spring2 = check_skip_is_exact(aancf::seabed_spring<double, 2>(planar, d), planar, samples);
+        const int resistance2 = check_skip_is_exact(aancf::seabed_resistance<double, 2>(planar, d), planar, samples);
+        const int spring3 = check_skip_is_exact(aancf::seabed_spring<double, 3>(spatial, d), spatial, samples);
+        const int resistance3 =
+            check_skip_is_exact(aancf::seabed_resistance<double, 3>(spatial, d), spatial, samples);
+        INFO("[skip] skipped " << spring2 << ", " << resistance2 << " (planar), " << spring3 << ", " << resistance3
+                               << " (spatial) of " << samples);
+        // the same elements are skipped by both parts, and a fair share of the samples in either way
+        CHECK(spring2 == resistance2);
+        CHECK(spring3 == resistance3);
+        CHECK(spring2 >= samples / 4);
+        CHECK(spring2 <= 3 * samples / 4);
+        CHECK(spring3 >= samples / 4);
+        CHECK(spring3 <= 3 * samples / 4);
+    }
+    SECTION("the margin: straight elements along the bed at a clearance h") {
+        const aancf::seabed_spring<double, 2> spring(planar, d);
+        const auto skipped_at = [&](double h, double slope_y) {
+            element_vector<2> e, e_dot = element_vector<2>::Zero();
+            e << 0, h, 1, slope_y, 1, h, 1, -slope_y;
+            return spring.vanishes_on(aancf::make_element_hull<double, 2>(e, e_dot, 1.0));
+        };
+        CHECK(skipped_at(1e-6, 0));    // clear by 1 um: skipped
+        CHECK(!skipped_at(1e-13, 0));  // within the margin (1e-12 of the hull's scale, 3 m): integrated
+        CHECK(!skipped_at(-1e-6, 0));  // in the bed
+        // nodes 1 cm above with slopes -+a sag by a/4 (the curve h - a xi (1 - xi)), their inner control points
+        // are a/3 lower: with a = 0.035 the curve clears the bed by 1.25 mm, its hull does not (-1.7 mm)
+        CHECK(!skipped_at(0.01, -0.035));
+        CHECK(skipped_at(0.01, -0.02));  // a = 0.02: the hull 3.3 mm above the bed: skipped
+        // a state that is not finite is never skipped
+        element_vector<2> e, e_dot = element_vector<2>::Zero();
+        e << 0, 1, 1, 0, 1, 1, 1, 0;
+        e_dot(3) = std::numeric_limits<double>::quiet_NaN();
+        CHECK(!spring.vanishes_on(aancf::make_element_hull<double, 2>(e, e_dot, 1.0)));
+    }
 }

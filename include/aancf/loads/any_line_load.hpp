@@ -158,13 +158,14 @@ private:
                           line_load_element_terms<scalar, dim> terms, PerElement&& per_element) const {
             element_vector Qe;
             element_matrix Ae;
+            line_load_shapes<scalar> shapes;  // computed once per element length
             for (std::size_t i = 0; i < mesh.element_count(); ++i) {
                 const Eigen::Index base = static_cast<Eigen::Index>(node_dofs * i);
                 if (terms.force) Qe.setZero(), terms.force = &Qe;
                 if (terms.tangent) Ae.setZero(), terms.tangent = &Ae;
                 integrate_line_load(load, rule, mesh.element_start(i), mesh.element_length(i), t,
                                     q.template segment<element_dofs>(base), q_dot.template segment<element_dofs>(base),
-                                    terms);
+                                    terms, shapes);
                 per_element(i, Qe, Ae);
             }
         }
@@ -232,6 +233,7 @@ private:
                 element_matrix Me;
                 element_vector ve, product;
                 line_load_mass_terms<scalar, dim> terms;
+                line_load_shapes<scalar> shapes;  // computed once per element length
                 terms.c_M = c_M;
                 if (with_matrix) terms.matrix = &Me;
                 if (v) terms.v = &ve, terms.product = &product;
@@ -240,7 +242,7 @@ private:
                     if (with_matrix) Me.setZero();
                     if (v) ve = v->template segment<element_dofs>(base), product.setZero();
                     integrate_line_load_mass(load, rule, mesh.element_start(i), mesh.element_length(i),
-                                             q.template segment<element_dofs>(base), terms);
+                                             q.template segment<element_dofs>(base), terms, shapes);
                     per_element(i, Me, product);
                 }
             } else {

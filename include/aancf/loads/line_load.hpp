@@ -48,6 +48,13 @@
 ///                              r and r_x: S_k times a cubic, degree 6).
 ///   l.range()                  optional. The interval [start, end] of s that the load acts on, a
 ///                              std::pair<Scalar, Scalar> [m]; the whole cable if absent.
+///   l.vanishes_on(hull)        optional. True only if every part of the load above (force, tangents, potential,
+///                              powers, mass) is exactly zero at every point whose position lies in the convex
+///                              hull of the element's control points, an element_hull<Scalar, Dim> (below),
+///                              whatever its slope and rates: a seabed above which the whole element lies. The
+///                              problem then skips the element's integration, which gives those zeros; the
+///                              load keeps the margin for the round-off of the positions at the Gauss points
+///                              (element_hull::scale). Without it every element is integrated.
 ///   l.save_state(out), l.load_state(in)  optional, both or neither: state for checkpoints, as the adaptivity
 ///                              policies' (adaptivity/policy_state.hpp).
 /// A dead load (one that does not depend on the state) may give its exact consistent element force instead of
@@ -76,9 +83,12 @@
 ///     cable.add_line_load(linear_drag{0.5});
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <limits>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "aancf/adaptivity/policy_state.hpp"
 #include "aancf/element/quadrature.hpp"
@@ -114,6 +124,34 @@ using line_mass = Eigen::Matrix<Scalar, Dim, Dim>;
 /// stiffness or (r_dot, r_x_dot) for the damping.
 template <class Scalar, int Dim>
 using line_tangent = Eigen::Matrix<Scalar, 2 * Dim, 2 * Dim>;
+
+/// The control points of an element's cubic (THEORY.md section 1.1) in Bezier form: B_0 = r_a, B_1 = r_a + (L/3)
+/// r_x,a, B_2 = r_b - (L/3) r_x,b, B_3 = r_b, so that r(x) = sum_i b_i(x/L) B_i with the cubic Bernstein
+/// polynomials b_i >= 0, sum_i b_i = 1: the element lies in the convex hull of the B_i (a line load's
+/// vanishes_on() reads it).
+template <class Scalar, int Dim>
+struct element_hull {
+    Eigen::Matrix<Scalar, Dim, 4> points;  ///< B_0 .. B_3 [m], one per column
+    /// |r_a| + |r_b| + L (|r_x,a| + |r_x,b|) [m], at least the sum of the terms' sizes in a position computed at a
+    /// point of the element (|S_1|, |S_3| <= 1, |S_2|, |S_4| <= 4 L/27): the scale of its round-off. Not finite
+    /// (and so no margin built on it passes) if the element's coordinates or rates are not.
+    Scalar scale = 0;
+};
+
+/// The hull of the element of length L_e with nodal coordinates e and rates e_dot (4 Dim entries each).
+template <class Scalar, int Dim, class E, class EDot>
+element_hull<Scalar, Dim> make_element_hull(const E& e, const EDot& e_dot, Scalar L_e) {
+    element_hull<Scalar, Dim> hull;
+    const auto r_a = e.template segment<Dim>(0), r_xa = e.template segment<Dim>(Dim);
+    const auto r_b = e.template segment<Dim>(2 * Dim), r_xb = e.template segment<Dim>(3 * Dim);
+    hull.points.col(0) = r_a;
+    hull.points.col(1) = r_a + (L_e / 3) * r_xa;
+    hull.points.col(2) = r_b - (L_e / 3) * r_xb;
+    hull.points.col(3) = r_b;
+    hull.scale = r_a.norm() + r_b.norm() + L_e * (r_xa.norm() + r_xb.norm());
+    if (!std::isfinite(e_dot.sum())) hull.scale = std::numeric_limits<Scalar>::quiet_NaN();
+    return hull;
+}
 
 namespace detail {
 template <class L, class S, int D, class = void>
@@ -196,6 +234,14 @@ struct has_line_range<
     L, S, std::enable_if_t<std::is_convertible_v<decltype(std::declval<const L&>().range()), std::pair<S, S>>>>
     : std::true_type {};
 
+template <class L, class S, int D, class = void>
+struct has_vanishes_on : std::false_type {};
+template <class L, class S, int D>
+struct has_vanishes_on<L, S, D,
+                       std::enable_if_t<std::is_convertible_v<decltype(std::declval<const L&>().vanishes_on(
+                                                                  std::declval<const element_hull<S, D>&>())),
+                                                              bool>>> : std::true_type {};
+
 template <class L, class Element, class = void>
 struct has_reference_force : std::false_type {};
 template <class L, class Element>
@@ -235,6 +281,8 @@ template <class L, class Scalar, int Dim>
 inline constexpr bool line_load_has_dissipation_v = detail::has_line_dissipation<L, Scalar, Dim>::value;
 template <class L, class Scalar>
 inline constexpr bool line_load_has_range_v = detail::has_line_range<L, Scalar>::value;
+template <class L, class Scalar, int Dim>
+inline constexpr bool line_load_has_vanishes_on_v = detail::has_vanishes_on<L, Scalar, Dim>::value;
 /// True if L is a dead load with an exact consistent element force for elements of type Element.
 template <class L, class Element>
 inline constexpr bool line_load_has_reference_force_v = detail::has_reference_force<L, Element>::value;
@@ -297,20 +345,57 @@ struct line_load_element_terms {
     Scalar* mass_power = nullptr;        ///< += Int_e l.mass_power ds
 };
 
+/// The points, weights and shapes of a rule (on [0, 1]) on the part [a, b] of an element of length L_e, kept
+/// from one element to the next while (a, b, L_e) stay the same (on a uniform mesh, for the whole cable): the
+/// same values as computed afresh, without computing them per element.
+template <class Scalar>
+class line_load_shapes {
+public:
+    /// Makes the rule's points on [a, b] of an element of length L_e current (recomputed if they are not).
+    void prepare(const quadrature_rule<Scalar>& rule, Scalar a, Scalar b, Scalar L_e) {
+        if (ready_ && a == a_ && b == b_ && L_e == length_ && rule.size() == points_.size()) return;
+        points_.resize(rule.size());
+        for (std::size_t k = 0; k < rule.size(); ++k) {
+            point& q = points_[k];
+            q.x = a + rule.points[k] * (b - a);
+            q.weight = rule.weights[k] * (b - a);
+            q.shape = hermite_shape<Scalar>(q.x, L_e);
+        }
+        a_ = a, b_ = b, length_ = L_e, ready_ = true;
+    }
+    struct point {
+        Scalar x, weight;  ///< the local coordinate [m] and the weight [m]
+        hermite_shape_values<Scalar> shape;
+    };
+    const point& operator[](std::size_t k) const { return points_[k]; }
+    std::size_t size() const { return points_.size(); }
+
+private:
+    std::vector<point> points_;
+    Scalar a_ = 0, b_ = 0, length_ = 0;
+    bool ready_ = false;
+};
+
 /// Integrates L over the element of start s0 and length L_e, nodal coordinates e and rates e_dot (4 Dim
-/// entries each), at time t, with `rule` (on [0, 1]) over the part of the element L acts on.
+/// entries each), at time t, with `rule` (on [0, 1]) over the part of the element L acts on; `shapes` keeps the
+/// rule's shapes for the next element of the same length. Nothing is added if the load vanishes on the element
+/// (its vanishes_on()).
 template <class L, class Scalar, int Dim, class E, class EDot>
 void integrate_line_load(const L& load, const quadrature_rule<Scalar>& rule, Scalar s0, Scalar L_e, Scalar t,
-                         const E& e, const EDot& e_dot, const line_load_element_terms<Scalar, Dim>& out) {
+                         const E& e, const EDot& e_dot, const line_load_element_terms<Scalar, Dim>& out,
+                         line_load_shapes<Scalar>& shapes) {
     const auto [a, b] = line_load_overlap(load, s0, L_e);
     if (!(b > a)) return;
+    if constexpr (detail::has_vanishes_on<L, Scalar, Dim>::value)
+        if (load.vanishes_on(make_element_hull<Scalar, Dim>(e, e_dot, L_e))) return;
+    shapes.prepare(rule, a, b, L_e);
     cable_point<Scalar, Dim> p;
     line_force<Scalar, Dim> f;
     line_tangent<Scalar, Dim> K, D;
     p.t = t;
     for (std::size_t k = 0; k < rule.size(); ++k) {
-        const Scalar x = a + rule.points[k] * (b - a), w = rule.weights[k] * (b - a);
-        const auto shape = hermite_shape<Scalar>(x, L_e);
+        const Scalar x = shapes[k].x, w = shapes[k].weight;
+        const hermite_shape_values<Scalar>& shape = shapes[k].shape;
         p.s = s0 + x;
         p.r = interpolate(shape.value, e);
         p.r_x = interpolate(shape.dx, e);
@@ -353,6 +438,14 @@ void integrate_line_load(const L& load, const quadrature_rule<Scalar>& rule, Sca
     }
 }
 
+/// integrate_line_load on one element alone.
+template <class L, class Scalar, int Dim, class E, class EDot>
+void integrate_line_load(const L& load, const quadrature_rule<Scalar>& rule, Scalar s0, Scalar L_e, Scalar t,
+                         const E& e, const EDot& e_dot, const line_load_element_terms<Scalar, Dim>& out) {
+    line_load_shapes<Scalar> shapes;
+    integrate_line_load(load, rule, s0, L_e, t, e, e_dot, out, shapes);
+}
+
 /// What integrate_line_load_mass computes on one element; null pointers are skipped.
 template <class Scalar, int Dim>
 struct line_load_mass_terms {
@@ -364,20 +457,23 @@ struct line_load_mass_terms {
 
 /// Integrates L's mass over the element of start s0, length L_e and nodal coordinates e with `rule` (on [0, 1])
 /// over the part of the element L acts on: M_e = Int S^T Ma S ds, S = [S_1 I, ..., S_4 I] (THEORY.md section
-/// 10.6), the element matrix or its product with v, or both.
+/// 10.6), the element matrix or its product with v, or both; `shapes` as for integrate_line_load.
 template <class L, class Scalar, int Dim, class E>
 void integrate_line_load_mass(const L& load, const quadrature_rule<Scalar>& rule, Scalar s0, Scalar L_e, const E& e,
-                              const line_load_mass_terms<Scalar, Dim>& out) {
+                              const line_load_mass_terms<Scalar, Dim>& out, line_load_shapes<Scalar>& shapes) {
     static_assert(detail::has_line_mass<L, Scalar, Dim>::value, "integrate_line_load_mass: L has no mass()");
     const auto [a, b] = line_load_overlap(load, s0, L_e);
     if (!(b > a)) return;
+    if constexpr (detail::has_vanishes_on<L, Scalar, Dim>::value)
+        if (load.vanishes_on(make_element_hull<Scalar, Dim>(e, Eigen::Matrix<Scalar, 4 * Dim, 1>::Zero(), L_e))) return;
+    shapes.prepare(rule, a, b, L_e);
     cable_point<Scalar, Dim> p;
     p.r_dot.setZero();
     p.r_x_dot.setZero();
     line_mass<Scalar, Dim> Ma;
     for (std::size_t k = 0; k < rule.size(); ++k) {
-        const Scalar x = a + rule.points[k] * (b - a), w = rule.weights[k] * (b - a);
-        const auto shape = hermite_shape<Scalar>(x, L_e);
+        const Scalar x = shapes[k].x, w = shapes[k].weight;
+        const hermite_shape_values<Scalar>& shape = shapes[k].shape;
         p.s = s0 + x;
         p.r = interpolate(shape.value, e);
         p.r_x = interpolate(shape.dx, e);
@@ -392,6 +488,14 @@ void integrate_line_load_mass(const L& load, const quadrature_rule<Scalar>& rule
             for (int n = 0; n < 4; ++n) out.product->template segment<Dim>(Dim * n) += shape.value(n) * inertia;
         }
     }
+}
+
+/// integrate_line_load_mass on one element alone.
+template <class L, class Scalar, int Dim, class E>
+void integrate_line_load_mass(const L& load, const quadrature_rule<Scalar>& rule, Scalar s0, Scalar L_e, const E& e,
+                              const line_load_mass_terms<Scalar, Dim>& out) {
+    line_load_shapes<Scalar> shapes;
+    integrate_line_load_mass(load, rule, s0, L_e, e, out, shapes);
 }
 
 }  // namespace aancf

@@ -19,6 +19,7 @@
 ///                      friction, dissipative (dissipated_power() = -f . r_dot >= 0).
 /// Both are integrated with 8 Gauss points per element by default (THEORY.md section 10.4: the C1 cubic can
 /// touch the bed between Gauss points; 8 points leave gaps of at most 0.18 L between them, 4 points 0.34 L).
+/// An element that lies wholly above the bed (seabed_clears) is not integrated: its contact is exactly zero.
 ///
 ///     aancf::seabed<double, 2> bed({0.0, -9.81}, -200.0, 3.0e6, 3.0e5);
 ///     aancf::add_seabed_contact(cable, bed, 0.0766);
@@ -94,6 +95,19 @@ Scalar seabed_normal_force(const seabed<Scalar, Dim>& bed, Scalar hydrodynamic_d
     return std::max(Scalar(0), hydrodynamic_diameter * (bed.stiffness() * delta - bed.damping() * bed.up().dot(r_dot)));
 }
 
+/// True if the element of control points `hull` lies above the bed with a margin: its lowest control point
+/// (and so every point of it) is higher than h_b by more than 1e-12 of the hull's scale
+/// and |h_b|. The penetration computed at a Gauss point is then negative although its round-off is of the order of
+/// 1e-16 of that scale, so that a point's contact is zero exactly where the element is skipped; an element that
+/// clears the bed by less (1e-9 m on a cable of 1 km) is integrated. False for a state that is not finite.
+/// (The element lies in the hull, line_load.hpp: element_hull; the height is linear in r, so its least value on
+/// the hull is at a control point.)
+template <class Scalar, int Dim>
+bool seabed_clears(const seabed<Scalar, Dim>& bed, const element_hull<Scalar, Dim>& hull) {
+    const Scalar lowest = (bed.up().transpose() * hull.points).minCoeff();
+    return lowest - bed.height() > Scalar(1e-12) * (hull.scale + std::abs(bed.height()));
+}
+
 /// The bed's elastic part, f = k d_h delta up where delta > 0 (THEORY.md section 10.4): conservative.
 template <class Scalar = double, int Dim = 2>
 class seabed_spring {
@@ -124,6 +138,8 @@ public:
         return bed_.stiffness() * diameter_ * delta * delta / 2;
     }
     int quadrature_points() const { return points_; }
+    /// True if the element lies above the bed: no force, tangent or potential on it (seabed_clears).
+    bool vanishes_on(const element_hull<Scalar, Dim>& hull) const { return seabed_clears(bed_, hull); }
 
 private:
     seabed<Scalar, Dim> bed_;
@@ -199,6 +215,9 @@ public:
         return -f.position.dot(p.r_dot);
     }
     int quadrature_points() const { return points_; }
+    /// True if the element lies above the bed: delta <= 0 at each of its points, where every part of the load
+    /// is zero (seabed_clears).
+    bool vanishes_on(const element_hull<Scalar, Dim>& hull) const { return seabed_clears(bed_, hull); }
 
 private:
     /// The contact state at a point.
