@@ -577,7 +577,8 @@ int check_skip_is_exact(const L& load, const aancf::seabed<double, D>& bed, int 
         element_vector<D> e, e_dot;
         for (int n = 0; n < 2; ++n) {
             const double height = 0.125 + 0.175 * u(random);  // [-0.05, 0.3] m
-            e.template segment<D>(2 * D * n) = n * along + height * up + 0.02 * v::NullaryExpr([&] { return u(random); });
+            const v offset = 0.02 * v::NullaryExpr([&] { return u(random); });
+            e.template segment<D>(2 * D * n) = n * along + height * up + offset;
             e.template segment<D>(2 * D * n + D) = along + 0.4 * u(random) * up;
             e_dot.template segment<D>(2 * D * n) = v::NullaryExpr([&] { return u(random); });
             e_dot.template segment<D>(2 * D * n + D) = 0.3 * v::NullaryExpr([&] { return u(random); });

@@ -132,9 +132,9 @@ using line_tangent = Eigen::Matrix<Scalar, 2 * Dim, 2 * Dim>;
 template <class Scalar, int Dim>
 struct element_hull {
     Eigen::Matrix<Scalar, Dim, 4> points;  ///< B_0 .. B_3 [m], one per column
-    /// |r_a| + |r_b| + L (|r_x,a| + |r_x,b|) [m], at least the sum of the terms' sizes in a position computed at a
-    /// point of the element (|S_1|, |S_3| <= 1, |S_2|, |S_4| <= 4 L/27): the scale of its round-off. Not finite
-    /// (and so no margin built on it passes) if the element's coordinates or rates are not.
+    /// |r_a|_1 + |r_b|_1 + L (|r_x,a|_1 + |r_x,b|_1) [m], at least the sum of the terms' sizes in a position
+    /// computed at a point of the element (|S_1|, |S_3| <= 1, |S_2|, |S_4| <= 4 L/27): the scale of its round-off.
+    /// Not finite (and so no margin built on it passes) if the element's coordinates or rates are not.
     Scalar scale = 0;
 };
 
@@ -148,7 +148,8 @@ element_hull<Scalar, Dim> make_element_hull(const E& e, const EDot& e_dot, Scala
     hull.points.col(1) = r_a + (L_e / 3) * r_xa;
     hull.points.col(2) = r_b - (L_e / 3) * r_xb;
     hull.points.col(3) = r_b;
-    hull.scale = r_a.norm() + r_b.norm() + L_e * (r_xa.norm() + r_xb.norm());
+    // 1-norms (>= the lengths, and no square roots)
+    hull.scale = r_a.cwiseAbs().sum() + r_b.cwiseAbs().sum() + L_e * (r_xa.cwiseAbs().sum() + r_xb.cwiseAbs().sum());
     if (!std::isfinite(e_dot.sum())) hull.scale = std::numeric_limits<Scalar>::quiet_NaN();
     return hull;
 }
@@ -418,15 +419,22 @@ void integrate_line_load(const L& load, const quadrature_rule<Scalar>& rule, Sca
                 load.damping(p, D);
                 A += out.c_D * D;
             }
-            // B = [S (x) I; S_x (x) I] maps the element's coordinates to (r, r_x): A_e += w B^T A B
+            // B = [S (x) I; S_x (x) I] maps the element's coordinates to (r, r_x): A_e += w B^T A B, block by
+            // block w (vv A_rr + vd A_rs + dv A_sr + dd A_ss) summed in that order. A quadrant of A that is zero
+            // (the fluid's and the bed's loads have no force on the slope) is left out: its terms are +-0, which
+            // change neither a non-zero sum nor A_e, which starts at +0 and so never holds -0.
+            const bool slope_rows = !(A.template bottomRows<Dim>().array() == 0).all();
+            const bool slope_columns = !(A.template rightCols<Dim>().array() == 0).all();
+            Eigen::Matrix<Scalar, Dim, Dim> block;
             for (int n = 0; n < 4; ++n)
                 for (int m = 0; m < 4; ++m) {
-                    const Scalar vv = shape.value(n) * shape.value(m), vd = shape.value(n) * shape.dx(m),
-                                 dv = shape.dx(n) * shape.value(m), dd = shape.dx(n) * shape.dx(m);
-                    out.tangent->template block<Dim, Dim>(Dim * n, Dim * m) +=
-                        w *
-                        (vv * A.template topLeftCorner<Dim, Dim>() + vd * A.template topRightCorner<Dim, Dim>() +
-                         dv * A.template bottomLeftCorner<Dim, Dim>() + dd * A.template bottomRightCorner<Dim, Dim>());
+                    block = (shape.value(n) * shape.value(m)) * A.template topLeftCorner<Dim, Dim>();
+                    if (slope_columns) block += (shape.value(n) * shape.dx(m)) * A.template topRightCorner<Dim, Dim>();
+                    if (slope_rows) {
+                        block += (shape.dx(n) * shape.value(m)) * A.template bottomLeftCorner<Dim, Dim>();
+                        block += (shape.dx(n) * shape.dx(m)) * A.template bottomRightCorner<Dim, Dim>();
+                    }
+                    out.tangent->template block<Dim, Dim>(Dim * n, Dim * m) += w * block;
                 }
         }
         if constexpr (detail::has_line_potential<L, Scalar, Dim>::value)

@@ -183,7 +183,7 @@ public:
         else
             K.template topLeftCorner<Dim, Dim>() = -kd * c.friction_direction * n.transpose();
         // through tau: dv_a/dr_x = (tau v_g^T + (tau . v_g) I) dtau/dr_x, dv_l/dr_x = -dv_a/dr_x
-        if (c.normal_force > 0 && c.ground_slope > 0) {
+        if (c.frictional && c.normal_force > 0 && c.ground_slope > 0) {
             const space_matrix I = space_matrix::Identity();
             const space_matrix dtau = (I - c.tau * c.tau.transpose()) * (I - n * n.transpose()) / c.ground_slope;
             const space_matrix dva = (c.tau * c.v_ground.transpose() + c.tau.dot(c.v_ground) * I) * dtau;
@@ -200,6 +200,10 @@ public:
         if (!c.active || c.clipped) return;
         const space_vector& n = bed_.up();
         const Scalar cd = bed_.damping() * diameter_;
+        if (!c.frictional) {  // the friction's term below is +-0 (mu_a = mu_l = 0): left out
+            D.template topLeftCorner<Dim, Dim>() = cd * (n - c.friction_direction) * n.transpose();
+            return;
+        }
         const space_matrix I = space_matrix::Identity();
         const space_matrix axial = c.tau * c.tau.transpose(), lateral = I - n * n.transpose() - axial;
         D.template topLeftCorner<Dim, Dim>() =
@@ -223,6 +227,7 @@ private:
     /// The contact state at a point.
     struct contact {
         bool active = false, clipped = false;
+        bool frictional = false;                    ///< mu_a or mu_l non-zero (else tau and the slips are not set)
         Scalar spring_force = 0, normal_force = 0;  ///< k d delta, F_n [N/m]
         Scalar ground_slope = 0;                    ///< |P_g r_x|, the slope's length on the bed
         space_vector tau, v_ground, v_axial, v_lateral;
@@ -237,6 +242,11 @@ private:
             const Scalar total = spring_force - bed.damping() * load.diameter_ * n.dot(p.r_dot);
             clipped = !(total > 0);
             normal_force = clipped ? Scalar(0) : total;
+            frictional = bed.friction_axial() != 0 || bed.friction_lateral() != 0;
+            if (!frictional) {  // g = 0 mu phi(v): +-0, and not finite where the rates are not, as that product
+                friction_direction = Scalar(0) * p.r_dot;
+                return;
+            }
             v_ground = p.r_dot - n.dot(p.r_dot) * n;
             const space_vector slope_on_ground = p.r_x - n.dot(p.r_x) * n;
             ground_slope = slope_on_ground.norm();
