@@ -83,9 +83,7 @@
 ///     cable.add_line_load(linear_drag{0.5});
 #include <Eigen/Core>
 #include <algorithm>
-#include <cmath>
 #include <cstddef>
-#include <limits>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -93,6 +91,7 @@
 #include "aancf/adaptivity/policy_state.hpp"
 #include "aancf/element/quadrature.hpp"
 #include "aancf/element/shape_functions.hpp"
+#include "aancf/validation.hpp"
 
 namespace aancf {
 
@@ -134,8 +133,8 @@ struct element_hull {
     Eigen::Matrix<Scalar, Dim, 4> points;  ///< B_0 .. B_3 [m], one per column
     /// |r_a|_1 + |r_b|_1 + L (|r_x,a|_1 + |r_x,b|_1) [m], at least the sum of the terms' sizes in a position
     /// computed at a point of the element (|S_1|, |S_3| <= 1, |S_2|, |S_4| <= 4 L/27): the scale of its round-off.
-    /// Not finite (and so no margin built on it passes) if the element's coordinates or rates are not.
     Scalar scale = 0;
+    bool finite = false;  ///< the element's coordinates and rates are finite (a load skips no element else)
 };
 
 /// The hull of the element of length L_e with nodal coordinates e and rates e_dot (4 Dim entries each).
@@ -150,7 +149,7 @@ element_hull<Scalar, Dim> make_element_hull(const E& e, const EDot& e_dot, Scala
     hull.points.col(3) = r_b;
     // 1-norms (>= the lengths, and no square roots)
     hull.scale = r_a.cwiseAbs().sum() + r_b.cwiseAbs().sum() + L_e * (r_xa.cwiseAbs().sum() + r_xb.cwiseAbs().sum());
-    if (!std::isfinite(e_dot.sum())) hull.scale = std::numeric_limits<Scalar>::quiet_NaN();
+    hull.finite = is_finite(Scalar(e.sum() + e_dot.sum()));
     return hull;
 }
 

@@ -105,7 +105,7 @@ Scalar seabed_normal_force(const seabed<Scalar, Dim>& bed, Scalar hydrodynamic_d
 template <class Scalar, int Dim>
 bool seabed_clears(const seabed<Scalar, Dim>& bed, const element_hull<Scalar, Dim>& hull) {
     const Scalar lowest = (bed.up().transpose() * hull.points).minCoeff();
-    return lowest - bed.height() > Scalar(1e-12) * (hull.scale + std::abs(bed.height()));
+    return hull.finite && lowest - bed.height() > Scalar(1e-12) * (hull.scale + std::abs(bed.height()));
 }
 
 /// The bed's elastic part, f = k d_h delta up where delta > 0 (THEORY.md section 10.4): conservative.
