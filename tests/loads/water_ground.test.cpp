@@ -545,8 +545,7 @@ struct element_terms {
     }
 };
 template <class L, int D>
-element_terms<D> integrate_all(const L& load, double L_e, const element_vector<D>& e,
-                               const element_vector<D>& e_dot) {
+element_terms<D> integrate_all(const L& load, double L_e, const element_vector<D>& e, const element_vector<D>& e_dot) {
     element_terms<D> out;
     aancf::line_load_element_terms<double, D> terms;
     terms.force = &out.Q;
@@ -607,8 +606,7 @@ TEST_CASE("An element above the seabed is skipped only where its contact is exac
         const int spring2 = check_skip_is_exact(aancf::seabed_spring<double, 2>(planar, d), planar, samples);
         const int resistance2 = check_skip_is_exact(aancf::seabed_resistance<double, 2>(planar, d), planar, samples);
         const int spring3 = check_skip_is_exact(aancf::seabed_spring<double, 3>(spatial, d), spatial, samples);
-        const int resistance3 =
-            check_skip_is_exact(aancf::seabed_resistance<double, 3>(spatial, d), spatial, samples);
+        const int resistance3 = check_skip_is_exact(aancf::seabed_resistance<double, 3>(spatial, d), spatial, samples);
         INFO("[skip] skipped " << spring2 << ", " << resistance2 << " (planar), " << spring3 << ", " << resistance3
                                << " (spatial) of " << samples);
         // the same elements are skipped by both parts, and a fair share of the samples in either way

@@ -237,10 +237,11 @@ struct has_line_range<
 template <class L, class S, int D, class = void>
 struct has_vanishes_on : std::false_type {};
 template <class L, class S, int D>
-struct has_vanishes_on<L, S, D,
-                       std::enable_if_t<std::is_convertible_v<decltype(std::declval<const L&>().vanishes_on(
-                                                                  std::declval<const element_hull<S, D>&>())),
-                                                              bool>>> : std::true_type {};
+struct has_vanishes_on<
+    L, S, D,
+    std::enable_if_t<std::is_convertible_v<
+        decltype(std::declval<const L&>().vanishes_on(std::declval<const element_hull<S, D>&>())), bool>>>
+    : std::true_type {};
 
 template <class L, class Element, class = void>
 struct has_reference_force : std::false_type {};
