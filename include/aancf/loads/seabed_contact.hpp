@@ -19,6 +19,7 @@
 ///                      friction, dissipative (dissipated_power() = -f . r_dot >= 0).
 /// Both are integrated with 8 Gauss points per element by default (THEORY.md section 10.4: the C1 cubic can
 /// touch the bed between Gauss points; 8 points leave gaps of at most 0.18 L between them, 4 points 0.34 L).
+/// An element that lies wholly above the bed (seabed_clears) is not integrated: its contact is exactly zero.
 ///
 ///     aancf::seabed<double, 2> bed({0.0, -9.81}, -200.0, 3.0e6, 3.0e5);
 ///     aancf::add_seabed_contact(cable, bed, 0.0766);
@@ -94,6 +95,19 @@ Scalar seabed_normal_force(const seabed<Scalar, Dim>& bed, Scalar hydrodynamic_d
     return std::max(Scalar(0), hydrodynamic_diameter * (bed.stiffness() * delta - bed.damping() * bed.up().dot(r_dot)));
 }
 
+/// True if the element of control points `hull` lies above the bed with a margin: its lowest control point
+/// (and so every point of it) is higher than h_b by more than 1e-12 of the hull's scale
+/// and |h_b|. The penetration computed at a Gauss point is then negative although its round-off is of the order of
+/// 1e-16 of that scale, so that a point's contact is zero exactly where the element is skipped; an element that
+/// clears the bed by less (1e-9 m on a cable of 1 km) is integrated. False for a state that is not finite.
+/// (The element lies in the hull, line_load.hpp: element_hull; the height is linear in r, so its least value on
+/// the hull is at a control point.)
+template <class Scalar, int Dim>
+bool seabed_clears(const seabed<Scalar, Dim>& bed, const element_hull<Scalar, Dim>& hull) {
+    const Scalar lowest = (bed.up().transpose() * hull.points).minCoeff();
+    return hull.finite && lowest - bed.height() > Scalar(1e-12) * (hull.scale + std::abs(bed.height()));
+}
+
 /// The bed's elastic part, f = k d_h delta up where delta > 0 (THEORY.md section 10.4): conservative.
 template <class Scalar = double, int Dim = 2>
 class seabed_spring {
@@ -124,6 +138,8 @@ public:
         return bed_.stiffness() * diameter_ * delta * delta / 2;
     }
     int quadrature_points() const { return points_; }
+    /// True if the element lies above the bed: no force, tangent or potential on it (seabed_clears).
+    bool vanishes_on(const element_hull<Scalar, Dim>& hull) const { return seabed_clears(bed_, hull); }
 
 private:
     seabed<Scalar, Dim> bed_;
@@ -167,7 +183,7 @@ public:
         else
             K.template topLeftCorner<Dim, Dim>() = -kd * c.friction_direction * n.transpose();
         // through tau: dv_a/dr_x = (tau v_g^T + (tau . v_g) I) dtau/dr_x, dv_l/dr_x = -dv_a/dr_x
-        if (c.normal_force > 0 && c.ground_slope > 0) {
+        if (c.frictional && c.normal_force > 0 && c.ground_slope > 0) {
             const space_matrix I = space_matrix::Identity();
             const space_matrix dtau = (I - c.tau * c.tau.transpose()) * (I - n * n.transpose()) / c.ground_slope;
             const space_matrix dva = (c.tau * c.v_ground.transpose() + c.tau.dot(c.v_ground) * I) * dtau;
@@ -184,6 +200,10 @@ public:
         if (!c.active || c.clipped) return;
         const space_vector& n = bed_.up();
         const Scalar cd = bed_.damping() * diameter_;
+        if (!c.frictional) {  // the friction's term below is +-0 (mu_a = mu_l = 0): left out
+            D.template topLeftCorner<Dim, Dim>() = cd * (n - c.friction_direction) * n.transpose();
+            return;
+        }
         const space_matrix I = space_matrix::Identity();
         const space_matrix axial = c.tau * c.tau.transpose(), lateral = I - n * n.transpose() - axial;
         D.template topLeftCorner<Dim, Dim>() =
@@ -199,11 +219,15 @@ public:
         return -f.position.dot(p.r_dot);
     }
     int quadrature_points() const { return points_; }
+    /// True if the element lies above the bed: delta <= 0 at each of its points, where every part of the load
+    /// is zero (seabed_clears).
+    bool vanishes_on(const element_hull<Scalar, Dim>& hull) const { return seabed_clears(bed_, hull); }
 
 private:
     /// The contact state at a point.
     struct contact {
         bool active = false, clipped = false;
+        bool frictional = false;                    ///< mu_a or mu_l non-zero (else tau and the slips are not set)
         Scalar spring_force = 0, normal_force = 0;  ///< k d delta, F_n [N/m]
         Scalar ground_slope = 0;                    ///< |P_g r_x|, the slope's length on the bed
         space_vector tau, v_ground, v_axial, v_lateral;
@@ -218,6 +242,11 @@ private:
             const Scalar total = spring_force - bed.damping() * load.diameter_ * n.dot(p.r_dot);
             clipped = !(total > 0);
             normal_force = clipped ? Scalar(0) : total;
+            frictional = bed.friction_axial() != 0 || bed.friction_lateral() != 0;
+            if (!frictional) {  // g = 0 mu phi(v): +-0, and not finite where the rates are not, as that product
+                friction_direction = Scalar(0) * p.r_dot;
+                return;
+            }
             v_ground = p.r_dot - n.dot(p.r_dot) * n;
             const space_vector slope_on_ground = p.r_x - n.dot(p.r_x) * n;
             ground_slope = slope_on_ground.norm();
