@@ -269,19 +269,12 @@ struct analysis_run {
                s.mesh.estimator != "bending-angle" && s.mesh.preset.empty();
     }
 
-    /// Adaptive statics on `cable` (its mesh adapted in place), as run_adaptive_static solves them.
-    aancf::adaptive_static_result adaptive_equilibrium(problem_type& cable, double& wall) {
-        aancf_program::adaptive_mesh<problem_type> mesh(s.mesh);
-        const auto t0 = clock_type::now();
-        try {
-            auto r = aancf::solve_adaptive_static(cable, aancf_run::initial_configuration(s, cable), mesh.driver(),
-                                                  s.analysis.statics, {s.mesh.tolerance, s.max_cycles});
-            wall = seconds_since(t0);
-            return r;
-        } catch (...) {
-            wall = seconds_since(t0);
-            throw;
-        }
+    /// Adaptive statics on `cable` from its initial configuration, its mesh adapted in place by `mesh`'s driver
+    /// (throws aancf::static_failure).
+    aancf::adaptive_static_result adaptive_equilibrium(problem_type& cable,
+                                                       aancf_program::adaptive_mesh<problem_type>& mesh) {
+        return aancf::solve_adaptive_static(cable, aancf_run::initial_configuration(s, cable), mesh.driver(),
+                                            s.analysis.statics, {s.mesh.tolerance, s.max_cycles});
     }
 
     /// The static equilibrium from the initial configuration (throws aancf::static_failure).
@@ -305,9 +298,7 @@ struct analysis_run {
         aancf_program::adaptive_mesh<problem_type> mesh(s.mesh);
         const auto t0 = clock_type::now();
         try {
-            const auto r =
-                aancf::solve_adaptive_static(cable, aancf_run::initial_configuration(s, cable), mesh.driver(),
-                                             s.analysis.statics, {s.mesh.tolerance, s.max_cycles});
+            const auto r = adaptive_equilibrium(cable, mesh);
             result["load_factor"] = r.last.load_factor;
             nlohmann::json cycles = nlohmann::json::array();
             int iterations = 0, load_steps = 0;
@@ -414,7 +405,12 @@ struct analysis_run {
         std::optional<aancf::adaptive_static_result> adapted_start;
         model.make_problem = [&](const aancf_program::program_parameters&) {
             auto cable = aancf_run::make_problem<Element>(s);
-            if (starts_from_adaptive_static()) adapted_start = adaptive_equilibrium(cable, static_wall);
+            if (starts_from_adaptive_static()) {  // a static_failure ends the run as "failed"
+                aancf_program::adaptive_mesh<problem_type> mesh(s.mesh);
+                const auto t0 = clock_type::now();
+                adapted_start = adaptive_equilibrium(cable, mesh);
+                static_wall = seconds_since(t0);
+            }
             return cable;
         };
         std::string static_error;
@@ -422,8 +418,8 @@ struct analysis_run {
             aancf::dynamic_state<double> initial;
             initial.q = aancf_run::initial_configuration(s, cable);
             initial.q_dot = aancf_run::initial_velocity(s, cable);
-            if (adapted_start && adapted_start->last.q.size() == initial.q.size()) {
-                start = adapted_start->last;  // the equilibrium on the mesh the run starts on
+            if (adapted_start) {
+                start = adapted_start->last;  // the equilibrium on the adapted mesh the run starts on
                 initial.q = start->q;
             } else if (s.analysis.start_from_static) {
                 problem_type copy = cable;
