@@ -70,6 +70,7 @@ aancf_add_test_if_present(NAME test_integrator SOURCES integrator/hht_index3.tes
 aancf_add_test_if_present(NAME test_adaptivity SOURCES adaptivity/adaptivity.test.cpp
                           LIBS aancf::cholmod)
 aancf_add_test_if_present(NAME test_model      SOURCES model/model.test.cpp)
+aancf_add_test_if_present(NAME test_winch      SOURCES model/winch.test.cpp)
 aancf_add_test_if_present(NAME test_loads      SOURCES loads/line_loads.test.cpp loads/water_ground.test.cpp
                           loads/mooring_statics.test.cpp loads/added_mass.test.cpp)
 aancf_add_test_if_present(NAME test_linear_solver SOURCES linear_solver/saddle_point.test.cpp

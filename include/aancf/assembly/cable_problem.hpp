@@ -38,6 +38,8 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -58,6 +60,7 @@
 #include "aancf/model/cable_properties.hpp"
 #include "aancf/model/constraints.hpp"
 #include "aancf/model/loads.hpp"
+#include "aancf/model/winch.hpp"
 
 namespace aancf {
 
@@ -167,6 +170,100 @@ public:
         node_index_or_throw(load.node_id, "point load");
         loads_.point_loads.emplace_back(std::move(load));
     }
+    // --- a winch at an end (model/winch.hpp; THEORY.md section 11.3) -----------------------------------------
+    /// Sets the cable's winch, at its start or end node, whose exit the caller fixes with a support (a pinned
+    /// node). The element at it grows and shrinks with the paid-out length (winch_coordinate); winch_mesh.hpp
+    /// divides and merges it. Throws std::invalid_argument naming the parameter: a second winch, a winch node
+    /// that carries a point mass, force or load, a negative min_length or one not below the cable's length, a
+    /// negative element_length or start_time that is not finite.
+    void set_winch(winch<scalar> w) {
+        require_parameter(!winch_, "cable_problem::set_winch", "winch", "at most one per cable", 2);
+        require_non_negative(w.min_length, "winch", "min_length", "m");
+        require_parameter(w.min_length < mesh_.length(), "winch", "min_length", "below the cable's length",
+                          w.min_length, "m");
+        require_non_negative(w.element_length, "winch", "element_length", "m");
+        require_parameter(is_finite(w.start_time), "winch", "start_time", "finite", w.start_time, "s");
+        const std::size_t node = w.at == cable_end::start ? start_node_id() : end_node_id();
+        for (const auto& m : point_masses_)
+            require_parameter(m.node_id != node, "winch", "node", "free of point masses (the exit is a point in space)",
+                              node);
+        require_parameter(!loads_.loads_node(node), "winch", "node", "free of point forces and loads", node);
+        const std::size_t element = w.at == cable_end::start ? 0 : mesh_.element_count() - 1;
+        if (!(w.element_length > 0)) w.element_length = mesh_.element_length(element);
+        winch_reference_ = w.at == cable_end::start ? mesh_.node_at(0).s : mesh_.nodes().back().s;
+        winch_ = std::move(w);
+        rebuild();
+    }
+    bool has_winch() const { return winch_.has_value(); }
+    /// The winch (has_winch() must be true).
+    const winch<scalar>& winch_settings() const { return winch_.value(); }
+    /// The index of the element at the winch (0, or the last element).
+    std::size_t winch_element() const {
+        return winch_settings().at == cable_end::start ? 0 : mesh_.element_count() - 1;
+    }
+    /// The id of the winch's node (the start or end node).
+    std::size_t winch_node_id() const {
+        return winch_settings().at == cable_end::start ? start_node_id() : end_node_id();
+    }
+    /// The paid-out length Int_{t_0}^t u [m] the rate gives, before min_length's stop.
+    scalar paid_out_length(scalar t) const { return winch_settings().rate.integral(winch_settings().start_time, t); }
+    /// True if min_length holds the model at t (the reel-in has stopped there).
+    bool winch_stopped(scalar t) const {
+        const winch<scalar>& w = winch_settings();
+        const scalar free = winch_free_coordinate(t);
+        return w.at == cable_end::start ? free > mesh_.nodes().back().s - w.min_length
+                                        : free < mesh_.node_at(0).s + w.min_length;
+    }
+    /// s_w(t): the material coordinate of the winch end at t [m] (THEORY.md section 11.3), held at min_length.
+    scalar winch_coordinate(scalar t) const {
+        const winch<scalar>& w = winch_settings();
+        const scalar free = winch_free_coordinate(t);
+        return w.at == cable_end::start ? std::min(free, mesh_.nodes().back().s - w.min_length)
+                                        : std::max(free, mesh_.node_at(0).s + w.min_length);
+    }
+    /// u(t) and u'(t) [m/s, m/s^2]: the paid-out rate at t, 0 while min_length holds the model.
+    std::pair<scalar, scalar> winch_rate(scalar t) const {
+        if (winch_stopped(t)) return {scalar(0), scalar(0)};
+        const auto r = winch_settings().rate(t);
+        return {r.value, r.rate};
+    }
+    /// The time at which the model's time-dependent geometry (the element at a winch) is evaluated. The members
+    /// that take a time set it themselves (forces, constraints, ...); the others (mass_times, kinetic_energy,
+    /// strain_energy, the configuration at s, ...) use the last one set: call set_time(t) before them to read a
+    /// state at t. Without a winch nothing depends on it.
+    void set_time(scalar t) const { sync_winch(t); }
+    /// The material rates of q_dot at (t, q): q_dot, and at a winch's node q_dot + u T e (THEORY.md section
+    /// 11.3), the velocity of the material there (q_dot is the node's own, the exit's).
+    vector material_rates(scalar t, const vector& q, const vector& q_dot) const {
+        vector v = q_dot;
+        if (winch_) add_winch_transport(t, q, v);
+        return v;
+    }
+    /// The material accelerations of q_ddot at (t, q, q_dot): q_ddot, and at the element at a winch q_ddot + 2 u T
+    /// e_dot + (u' T + u^2 (T' + T T)) e (THEORY.md section 11.3).
+    vector material_accelerations(scalar t, const vector& q, const vector& q_dot, const vector& q_ddot) const {
+        vector a = q_ddot;
+        if (!winch_) return a;
+        sync_winch(t);
+        const std::size_t i = winch_element();
+        const auto [u, u_rate] = winch_rate(t);
+        if (u == scalar(0) && u_rate == scalar(0)) return a;
+        const scalar L = mesh_.element_length(i);
+        const Eigen::Matrix<scalar, 4, 4> T = winch_transport<scalar>(winch_->at, L);
+        const Eigen::Matrix<scalar, 4, 4> C =
+            u_rate * T + u * u * (winch_transport_derivative<scalar>(winch_->at, L) + T * T);
+        const typename Element::element_vector e = q.template segment<element_dofs>(node_dofs * i);
+        const typename Element::element_vector e_dot = q_dot.template segment<element_dofs>(node_dofs * i);
+        a.template segment<element_dofs>(node_dofs * i) +=
+            apply_nodal<dim>(Eigen::Matrix<scalar, 4, 4>(2 * u * T), e_dot) + apply_nodal<dim>(C, e);
+        return a;
+    }
+    /// The power that enters the model at the winch (THEORY.md section 11.3) [W]: what the material carries in,
+    /// u (1/2 rhoA |v_w|^2 + w + rhoA g_potential) at the exit, and the work of the exit's reaction on the material
+    /// that moves through it, at the state (t, q, q_dot, lambda); 0 without a winch. (The line loads' potentials
+    /// at the exit are not counted.)
+    scalar winch_power(scalar t, const vector& q, const vector& q_dot, const vector& lambda) const;
+
     const std::vector<any_point_load<scalar, dim>>& point_loads() const { return loads_.point_loads; }
     const std::vector<line_load_type>& line_loads() const { return loads_.line_loads; }
     std::vector<line_load_type>& line_loads() { return loads_.line_loads; }
@@ -188,7 +285,7 @@ public:
             if (f.frame == force_frame::tangent) return true;
         for (const auto& load : loads_.line_loads)
             if (load.has_nonsymmetric_tangent()) return true;
-        return false;
+        return winch_.has_value();  // the transport terms of the element at a winch (THEORY.md section 11.3)
     }
 
     /// True if a constraint, point mass, point force or point load is attached to the node (it must not be
@@ -216,7 +313,10 @@ public:
         for (const auto& m : point_masses_) require_node(m.node_id, "a point mass");
         for (const auto& f : loads_.point_forces) require_node(f.node_id, "a point force");
         for (const auto& load : loads_.point_loads) require_node(load.node_id(), "a point load");
-        if (mesh.node_at(0).s != mesh_.node_at(0).s || mesh.nodes().back().s != mesh_.nodes().back().s)
+        const bool start_fixed = !(winch_ && winch_->at == cable_end::start);
+        const bool end_fixed = !(winch_ && winch_->at == cable_end::end);
+        if ((start_fixed && mesh.node_at(0).s != mesh_.node_at(0).s) ||
+            (end_fixed && mesh.nodes().back().s != mesh_.nodes().back().s))
             throw std::invalid_argument(
                 "cable_problem::restore_mesh: the restored mesh spans [" + std::to_string(mesh.node_at(0).s) + ", " +
                 std::to_string(mesh.nodes().back().s) + "] m, the cable [" + std::to_string(mesh_.node_at(0).s) + ", " +
@@ -420,7 +520,11 @@ public:
     /// T = q_dot^T M q_dot / 2 with the cable's and point masses' M (without the loads' mass).
     scalar kinetic_energy(const vector& q_dot) const { return aancf::kinetic_energy(*this, q_dot); }
     /// T = q_dot^T M(q) q_dot / 2, with the loads' mass at q (THEORY.md section 10.6).
-    scalar kinetic_energy(const vector& q, const vector& q_dot) const { return aancf::kinetic_energy(*this, q, q_dot); }
+    /// With a winch, of the material rates (material_rates at the time last set).
+    scalar kinetic_energy(const vector& q, const vector& q_dot) const {
+        if (winch_) return aancf::kinetic_energy(*this, q, material_rates(synced_time_, q, q_dot));
+        return aancf::kinetic_energy(*this, q, q_dot);
+    }
     scalar strain_energy(const vector& q) const;
     /// V = -Q_g^T q: zero at y = 0 for gravity along -y (zero without gravity; at load factor 1, as dynamics runs).
     scalar gravity_potential(const vector& q) const { return aancf::gravity_potential(*this, q); }
@@ -437,14 +541,17 @@ public:
     /// dissipate [W] (drag, a seabed's damping and friction, and P_m of a configuration-dependent mass,
     /// THEORY.md section 10.6); at load factor 1, as dynamics runs.
     bool has_added_loads() const { return !loads_.line_loads.empty() || !loads_.point_loads.empty(); }
+    /// (With a winch, the potential and powers are those of the state at t and of the material rates.)
     scalar added_load_potential(scalar t, const vector& q) const {
         return aancf::line_load_potential(*this, t, q) + aancf::point_load_potential(*this, t, q);
     }
     scalar added_load_power(scalar t, const vector& q, const vector& q_dot) const {
         scalar power = 0;
+        sync_winch(t);
+        const vector& rates = winch_ ? material_rates(t, q, q_dot) : q_dot;
         for (const auto& load : loads_.line_loads) {
-            if (load.has_dissipation()) power += load.dissipated_power(mesh_, t, q, q_dot);
-            if (load.has_mass()) power += load.mass_power(mesh_, q, q_dot);  // -1/2 q_dot^T M_dot q_dot (10.6)
+            if (load.has_dissipation()) power += load.dissipated_power(mesh_, t, q, rates);
+            if (load.has_mass()) power += load.mass_power(mesh_, q, rates);  // -1/2 q_dot^T M_dot q_dot (10.6)
         }
         return power;
     }
@@ -482,6 +589,48 @@ private:
         return {i, s - mesh_.element_start(i)};
     }
 
+    /// s_w(t) before min_length's stop.
+    scalar winch_free_coordinate(scalar t) const {
+        const scalar paid = paid_out_length(t);
+        return winch_settings().at == cable_end::start ? winch_reference_ - paid : winch_reference_ + paid;
+    }
+    /// Moves the winch end to s_w(t) and remakes the element at it (its length, mass block, the dead loads'
+    /// consistent forces), if t is not the time already set. Throws std::invalid_argument if the element at the
+    /// winch would have no length left (a reel-in faster than the mesh merges).
+    void sync_winch(scalar t) const {
+        if (!winch_ || t == synced_time_) return;
+        const bool at_start = winch_->at == cable_end::start;
+        const scalar s = winch_coordinate(t);
+        const std::size_t element = winch_element();
+        const scalar neighbour = at_start ? mesh_.node_at(1).s : mesh_.node_at(mesh_.node_count() - 2).s;
+        if (!(at_start ? s < neighbour : s > neighbour))
+            throw std::invalid_argument(
+                "cable_problem: at t = " + std::to_string(t) + " s the winch has reeled in the whole element at it (" +
+                "s_w = " + std::to_string(s) + " m, its other node at " + std::to_string(neighbour) +
+                " m): the reel-in is faster than one element per step; take shorter steps");
+        synced_time_ = t;
+        if (s == (at_start ? mesh_.node_at(0).s : mesh_.nodes().back().s)) return;
+        mesh_.move_end(at_start, s);
+        elements_[element] = Element(mesh_.element_length(element), properties_, orders_);
+        assembler_.set_own_element_mass_matrix(element, elements_[element].mass_matrix());
+        loads_.rebuild(mesh_, elements_, gravity_on_cable(), point_masses_);
+    }
+    /// v += u T e at the winch's node (v the rates, e the element at the winch; THEORY.md section 11.3).
+    void add_winch_transport(scalar t, const vector& q, vector& v) const {
+        sync_winch(t);
+        const std::size_t i = winch_element();
+        const scalar u = winch_rate(t).first;
+        if (u == scalar(0)) return;
+        const auto T = winch_transport<scalar>(winch_->at, mesh_.element_length(i));
+        const typename Element::element_vector e = q.template segment<element_dofs>(node_dofs * i);
+        v.template segment<element_dofs>(node_dofs * i) += u * apply_nodal<dim>(T, e);
+    }
+    /// Q += -M_e (2 u T e_dot + (u' T + u^2 (T' + T T)) e) on the element at the winch, the transport part of its
+    /// material acceleration (THEORY.md section 11.3); with Ae, Ae += c_D 2 u M_e T + c_K M_e (u' T + u^2 (T' + T T)),
+    /// its tangent.
+    void add_winch_inertia(scalar t, const vector& q, const vector& q_dot, vector& Q, scalar c_D = 0, scalar c_K = 0,
+                           typename Element::element_matrix* Ae = nullptr) const;
+
     static void check_gravity(const space_vector& g) {
         require_parameter(is_finite(g(0)), "cable_problem", "gravity x", "finite", g(0), "m/s^2");
         require_parameter(is_finite(g(1)), "cable_problem", "gravity y", "finite", g(1), "m/s^2");
@@ -515,23 +664,30 @@ private:
         // mass blocks (the iteration matrix's chain pattern is built on demand)
         assembler_.clear_masses();
         for (const auto& element : elements_) assembler_.add_element_mass_matrix(element.mass_matrix());
+        if (winch_) assembler_.set_own_element_mass_matrix(winch_element(), elements_[winch_element()].mass_matrix());
+        synced_time_ = std::numeric_limits<scalar>::quiet_NaN();  // the mesh's winch end is the time's again
         loads_.rebuild(mesh_, elements_, gravity_on_cable(), point_masses_);
         constraint_rows_.rebuild(constraints_, n,
                                  [this](std::size_t id, const char* name) { return node_index_or_throw(id, name); });
     }
 
-    line_mesh<scalar> mesh_;
+    // The mesh and the caches of its elements and loads are mutable for a winch alone: the element at it has the
+    // length of the time last set (sync_winch), which the const members that take a time set.
+    mutable line_mesh<scalar> mesh_;
     cable_properties<scalar> properties_;
     quadrature_orders orders_;
     space_vector gravity_;
     std::vector<node_constraint<scalar>> constraints_;
     std::vector<point_mass<scalar>> point_masses_;
-    loads_type loads_;  ///< the external loads (but the point masses' mass) and their caches per mesh
+    mutable loads_type loads_;  ///< the external loads (but the point masses' mass) and their caches per mesh
     scalar load_factor_ = 1;
 
     // caches of the current topology (rebuild())
-    std::vector<Element> elements_;
-    assembler_type assembler_;  ///< the elements' shared mass blocks
+    mutable std::vector<Element> elements_;
+    mutable assembler_type assembler_;  ///< the elements' shared mass blocks
+    std::optional<winch<scalar>> winch_;
+    scalar winch_reference_ = 0;                                             ///< s_w at the winch's start_time [m]
+    mutable scalar synced_time_ = std::numeric_limits<scalar>::quiet_NaN();  ///< the time the winch end is at
     constraint_rows<scalar, node_dofs> constraint_rows_;
 };
 

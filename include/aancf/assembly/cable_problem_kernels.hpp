@@ -17,17 +17,85 @@ void cable_problem<Element>::forces(scalar t, const vector& q, const vector& q_d
                                     scalar* damping_power) const {
     check_size(q, "q");
     check_size(q_dot, "q_dot");
-    loads_.forces(mesh_, load_factor_, t, q, q_dot, Q);
+    sync_winch(t);
+    vector winch_rates;  // at a winch the loads and the damping read the material rates (THEORY.md section 11.3)
+    if (winch_) winch_rates = material_rates(t, q, q_dot);
+    const vector& rates = winch_ ? winch_rates : q_dot;
+    loads_.forces(mesh_, load_factor_, t, q, rates, Q);
     typename Element::element_vector Qe;
     scalar power = 0, element_power = 0;
     for (std::size_t i = 0; i < elements_.size(); ++i) {
         elements_[i].internal_forces(q.template segment<element_dofs>(node_dofs * i),
-                                     q_dot.template segment<element_dofs>(node_dofs * i), Qe,
+                                     rates.template segment<element_dofs>(node_dofs * i), Qe,
                                      damping_power ? &element_power : nullptr);
         Q.template segment<element_dofs>(node_dofs * i) += Qe;
         power += element_power;
     }
+    if (winch_) add_winch_inertia(t, q, q_dot, Q);
     if (damping_power) *damping_power = power;
+}
+
+template <class Element>
+void cable_problem<Element>::add_winch_inertia(scalar t, const vector& q, const vector& q_dot, vector& Q, scalar c_D,
+                                               scalar c_K, typename Element::element_matrix* Ae) const {
+    const std::size_t i = winch_element();
+    const auto [u, u_rate] = winch_rate(t);
+    if (u == scalar(0) && u_rate == scalar(0)) return;
+    const scalar L = mesh_.element_length(i);
+    const Eigen::Matrix<scalar, 4, 4> T = winch_transport<scalar>(winch_->at, L);
+    const Eigen::Matrix<scalar, 4, 4> C =
+        u_rate * T + u * u * (winch_transport_derivative<scalar>(winch_->at, L) + T * T);
+    const Eigen::Matrix<scalar, 4, 4>& M = assembler_.element_mass_block(i);
+    const Eigen::Matrix<scalar, 4, 4> MT = M * T, MC = M * C;
+    const typename Element::element_vector e = q.template segment<element_dofs>(node_dofs * i);
+    const typename Element::element_vector e_dot = q_dot.template segment<element_dofs>(node_dofs * i);
+    Q.template segment<element_dofs>(node_dofs * i) -= apply_nodal<dim>(Eigen::Matrix<scalar, 4, 4>(2 * u * MT), e_dot);
+    Q.template segment<element_dofs>(node_dofs * i) -= apply_nodal<dim>(MC, e);
+    if (Ae) {
+        Ae->setZero();
+        const Eigen::Matrix<scalar, 4, 4> A4 = (c_D * 2 * u) * MT + c_K * MC;
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c)
+                for (int d = 0; d < dim; ++d) (*Ae)(dim * r + d, dim * c + d) = A4(r, c);
+    }
+}
+
+template <class Element>
+typename cable_problem<Element>::scalar cable_problem<Element>::winch_power(scalar t, const vector& q,
+                                                                            const vector& q_dot,
+                                                                            const vector& lambda) const {
+    if (!winch_) return 0;
+    sync_winch(t);
+    const scalar u = winch_rate(t).first;
+    const std::size_t i = winch_element();
+    const std::size_t node = winch_->at == cable_end::start ? 0 : mesh_.node_count() - 1;
+    const vector rates = material_rates(t, q, q_dot);
+    const space_vector r_w = q.template segment<dim>(node_dofs * node);
+    const space_vector v_w = rates.template segment<dim>(node_dofs * node);
+    const scalar rhoA = properties_.mass_per_length();
+    // the strain energy the material carries in, U_L + Q_el . T e at fixed e (THEORY.md section 11.3). U_L and
+    // Q_el . T e nearly cancel (each is about the tension, their sum the energy density), so U_L is taken by
+    // central differences over h = 1e-4 L and h/2 with Richardson's extrapolation: truncation h^4 U^(5) ~ 1e-16 EA
+    // and round-off 1e-16 U(L +- h)/h ~ 1e-12 EA h/L, both far below the energy density of a strain of 1e-6.
+    const scalar L = mesh_.element_length(i);
+    const typename Element::element_vector e = q.template segment<element_dofs>(node_dofs * i);
+    const auto central = [&](scalar h) {
+        return (Element(L + h, properties_, orders_).strain_energy(e) -
+                Element(L - h, properties_, orders_).strain_energy(e)) /
+               (2 * h);
+    };
+    const scalar h = scalar(1e-4) * L;
+    const scalar U_L = (4 * central(h / 2) - central(h)) / 3;
+    typename Element::element_vector Q_elastic;
+    elements_[i].internal_forces(e, Element::element_vector::Zero().eval(), Q_elastic);
+    const typename Element::element_vector Te = apply_nodal<dim>(winch_transport<scalar>(winch_->at, L), e);
+    const scalar carried = rhoA * v_w.squaredNorm() / 2 - rhoA * gravity_.dot(r_w) + U_L + Q_elastic.dot(Te);
+    // the reaction's work on the material that moves through the exit: -(Phi_q^T lambda) . (v - q_dot)
+    vector phi;
+    sparse_matrix jacobian = constraint_rows_.pattern();
+    constraint_rows_.evaluate(constraints_, t, q, phi, jacobian);
+    const vector reaction_work = jacobian.transpose() * lambda;
+    return u * carried - reaction_work.dot(rates - q_dot);
 }
 
 template <class Element>
@@ -39,14 +107,18 @@ void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector&
     const bool upper = A.nonZeros() == upper_nonzeros();
     if (A.rows() != dofs() || A.cols() != dofs() || !A.isCompressed() || (!upper && A.nonZeros() != full_nonzeros()))
         throw std::invalid_argument("cable_problem: iteration matrix does not have the current pattern");
-    loads_.forces(mesh_, load_factor_, t, q, q_dot, Q);
+    sync_winch(t);
+    vector winch_rates;  // at a winch the loads and the damping read the material rates (THEORY.md section 11.3)
+    if (winch_) winch_rates = material_rates(t, q, q_dot);
+    const vector& rates = winch_ ? winch_rates : q_dot;
+    loads_.forces(mesh_, load_factor_, t, q, rates, Q);
     std::fill(A.valuePtr(), A.valuePtr() + A.nonZeros(), scalar(0));
     typename Element::element_vector Qe;
     typename Element::element_matrix Ae;
     scalar power = 0, element_power = 0;
     for (std::size_t i = 0; i < elements_.size(); ++i) {
         const auto e = q.template segment<element_dofs>(node_dofs * i);
-        const auto e_dot = q_dot.template segment<element_dofs>(node_dofs * i);
+        const auto e_dot = rates.template segment<element_dofs>(node_dofs * i);
         scalar* const power_out = damping_power ? &element_power : nullptr;
         if constexpr (detail::has_symmetric_tangent<Element>::value) {
             if (upper) {  // the element's symmetric kernel fills just the upper triangle
@@ -70,14 +142,22 @@ void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector&
     add_point_masses(c_M, A);
     if (has_configuration_mass()) loads_.add_line_load_masses(mesh_, q, c_M, upper, A);
     loads_.add_follower_stiffness(mesh_, load_factor_, t, q, c_K, symmetric || upper, upper, A);
-    loads_.add_line_load_tangents(mesh_, load_factor_, t, q, q_dot, c_D, c_K, symmetric, upper, A);
+    loads_.add_line_load_tangents(mesh_, load_factor_, t, q, rates, c_D, c_K, symmetric, upper, A);
     loads_.add_point_load_stiffness(mesh_, load_factor_, t, q, c_K, symmetric, upper, A);
+    if (winch_) {  // the transport terms (their derivative through the material rates of the damping is left out)
+        add_winch_inertia(t, q, q_dot, Q, c_D, c_K, &Ae);
+        if (upper || symmetric)
+            assembler_type::scatter_symmetric(winch_element(), Ae, upper, A);
+        else
+            assembler_type::scatter(winch_element(), Ae, A);
+    }
     if (damping_power) *damping_power = power;
 }
 
 template <class Element>
 void cable_problem<Element>::check_model(scalar t, const vector& q, model_purpose purpose,
                                          const model_check_options& options) const {
+    sync_winch(t);
     aancf::check_model(*this, t, q, purpose, options);
 }
 
@@ -89,6 +169,7 @@ typename cable_problem<Element>::scalar cable_problem<Element>::strain_energy(co
 template <class Element>
 typename cable_problem<Element>::scalar cable_problem<Element>::damping_power(const vector& q,
                                                                               const vector& q_dot) const {
+    if (winch_) return aancf::damping_power(*this, q, material_rates(synced_time_, q, q_dot));
     return aancf::damping_power(*this, q, q_dot);
 }
 

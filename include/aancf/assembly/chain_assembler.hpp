@@ -124,6 +124,7 @@ public:
     void clear_masses() {
         mass_blocks_.clear();
         element_mass_block_index_.clear();
+        own_block_ = no_block;
     }
     /// Appends the next element's mass matrix M_e (4 Dim x 4 Dim).
     template <class Matrix>
@@ -132,6 +133,23 @@ public:
         for (int c = 0; c < 4; ++c)
             for (int r = 0; r < 4; ++r) block(r, c) = Me(Dim * r, Dim * c);
         element_mass_block_index_.push_back(mass_block_index(block));
+    }
+    /// Gives element i (already added) a mass block of its own with M_e, shared with no other element, which later
+    /// calls for the same element overwrite in place: the element at a winch, whose length changes with time
+    /// (model/winch.hpp). One element at a time has one; clear_masses() drops it.
+    template <class Matrix>
+    void set_own_element_mass_matrix(std::size_t i, const Matrix& Me) {
+        mass_block block;
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) block(r, c) = Me(Dim * r, Dim * c);
+        if (own_block_ == no_block || own_block_element_ != i) {
+            mass_blocks_.push_back(block);
+            own_block_ = static_cast<std::uint32_t>(mass_blocks_.size() - 1);
+            own_block_element_ = i;
+            element_mass_block_index_.at(i) = own_block_;
+        } else {
+            mass_blocks_[own_block_] = block;
+        }
     }
     const mass_block& element_mass_block(std::size_t i) const { return mass_blocks_[element_mass_block_index_[i]]; }
     std::size_t distinct_mass_blocks() const { return mass_blocks_.size(); }
@@ -187,6 +205,9 @@ private:
 
     std::vector<mass_block> mass_blocks_;
     std::vector<std::uint32_t> element_mass_block_index_;
+    static constexpr std::uint32_t no_block = static_cast<std::uint32_t>(-1);
+    std::uint32_t own_block_ = no_block;  ///< the block of set_own_element_mass_matrix, if any
+    std::size_t own_block_element_ = 0;
 };
 
 }  // namespace aancf

@@ -76,6 +76,17 @@ struct reports_damping_power<Stepper, std::void_t<decltype(double(std::declval<c
 
 /// A problem with loads added as types (cable_problem: has_added_loads, added_load_potential, added_load_power),
 /// whose energy terms enter the balance.
+/// A problem with a winch (cable_problem: has_winch, winch_power), whose power enters the balance.
+template <class Problem, class = void>
+struct has_winch_power : std::false_type {};
+template <class Problem>
+struct has_winch_power<Problem, std::void_t<decltype(bool(std::declval<const Problem&>().has_winch())),
+                                            decltype(double(std::declval<const Problem&>().winch_power(
+                                                0.0, std::declval<const typename Problem::vector&>(),
+                                                std::declval<const typename Problem::vector&>(),
+                                                std::declval<const typename Problem::vector&>())))>> : std::true_type {
+};
+
 template <class Problem, class = void>
 struct has_added_load_energy : std::false_type {};
 template <class Problem>
@@ -148,6 +159,7 @@ public:
 
     energy_sample energies() const {
         energy_sample e;
+        if constexpr (detail::has_winch_power<Problem>::value) problem_.set_time(state_.t);  // the winch's element
         if constexpr (detail::has_configuration_kinetic_energy<Problem>::value)
             e.kinetic = problem_.kinetic_energy(state_.q, state_.q_dot);  // with M(q) (THEORY.md section 10.6)
         else
@@ -210,7 +222,15 @@ public:
 
 private:
     /// The power dissipated now: the damping's, and the added loads' (drag, friction) where the problem has them.
+    /// With a winch, less the power that enters at it (THEORY.md section 11.3): W_d then counts what the winch takes
+    /// out and the material carries away, so that the total stays constant.
     double power_now() const {
+        if constexpr (detail::has_winch_power<Problem>::value)
+            if (problem_.has_winch())
+                return loads_power_now() - problem_.winch_power(state_.t, state_.q, state_.q_dot, state_.lambda);
+        return loads_power_now();
+    }
+    double loads_power_now() const {
         if constexpr (detail::has_added_load_energy<Problem>::value)
             if (problem_.has_added_loads())
                 return damping_power_now() + problem_.added_load_power(state_.t, state_.q, state_.q_dot);

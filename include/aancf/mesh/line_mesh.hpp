@@ -164,6 +164,18 @@ public:
                 topology_version_,  s_deleted};
     }
 
+    /// Moves the first (at_start) or the last node to material coordinate s, which must lie strictly beyond its
+    /// neighbour (and be finite): the end of a cable whose length changes at a winch (model/winch.hpp). Ids and
+    /// the topology version stay (the pattern of the problem does not change). Throws std::invalid_argument
+    /// naming s otherwise.
+    void move_end(bool at_start, Scalar s) {
+        const std::size_t end = at_start ? 0 : nodes_.size() - 1, neighbour = at_start ? 1 : nodes_.size() - 2;
+        const bool beyond = at_start ? s < nodes_[neighbour].s : s > nodes_[neighbour].s;
+        require_parameter(is_finite(s) && beyond, "line_mesh::move_end", "s",
+                          "finite and strictly beyond the neighbouring node (an element of positive length)", s, "m");
+        nodes_[end].s = s;
+    }
+
 private:
     line_mesh() = default;
 

@@ -203,6 +203,29 @@ public:
         return out;
     }
 
+    /// Int_a^b f(t) dt [the value's unit times s]: exact for every kind but custom, whose integral is
+    /// taken with 5-point Gauss-Legendre on 256 equal panels of [a, b] (exact for a polynomial of degree 9 per
+    /// panel). What a rate integrates to: a winch's paid-out length from its rate (model/winch.hpp).
+    Scalar integral(Scalar a, Scalar b) const {
+        if (kind_ != kind::custom) return antiderivative(b) - antiderivative(a);
+        static const Scalar nodes[5] = {Scalar(-0.906179845938663992797626878299392965L),
+                                        Scalar(-0.538469310105683091036314420700208805L), Scalar(0),
+                                        Scalar(0.538469310105683091036314420700208805L),
+                                        Scalar(0.906179845938663992797626878299392965L)};
+        static const Scalar weights[5] = {
+            Scalar(0.236926885056189087514264040719917363L), Scalar(0.478628670499366468041291514835638192L),
+            Scalar(0.568888888888888888888888888888888889L), Scalar(0.478628670499366468041291514835638192L),
+            Scalar(0.236926885056189087514264040719917363L)};
+        const int panels = 256;
+        const Scalar width = (b - a) / panels;
+        Scalar sum = 0;
+        for (int k = 0; k < panels; ++k) {
+            const Scalar centre = a + (Scalar(k) + Scalar(0.5)) * width;
+            for (int g = 0; g < 5; ++g) sum += weights[g] * custom_value_(centre + nodes[g] * width / 2);
+        }
+        return sum * width / 2;
+    }
+
 private:
     explicit time_function(kind k) : kind_(k) {}
 
@@ -224,6 +247,59 @@ private:
         f.from_ = from;
         f.to_ = to;
         return f;
+    }
+
+    /// An antiderivative F of f (F' = f) for every kind but custom, continuous in t.
+    Scalar antiderivative(Scalar t) const {
+        using std::cos;
+        switch (kind_) {
+            case kind::constant:
+                return from_ * t;
+            case kind::ramp: {
+                if (t < start_) return from_ * t;
+                const Scalar slope = (to_ - from_) / (end_ - start_);
+                const Scalar inside = t < end_ ? t : end_;
+                const Scalar x = inside - start_;
+                const Scalar F = from_ * inside + slope * x * x / 2;
+                return t < end_ ? F : F + to_ * (t - end_);
+            }
+            case kind::step:
+                return t < start_ ? from_ * t : from_ * start_ + to_ * (t - start_);
+            case kind::smooth_step: {
+                if (t <= start_) return from_ * t;
+                const Scalar span = end_ - start_, jump = to_ - from_;
+                const Scalar inside = t < end_ ? t : end_, x = (inside - start_) / span;
+                // Int (10x^3 - 15x^4 + 6x^5) = 5/2 x^4 - 3 x^5 + x^6 (times the span)
+                const Scalar F = from_ * inside + jump * span * x * x * x * x * (Scalar(2.5) + x * (-3 + x));
+                return t < end_ ? F : F + to_ * (t - end_);
+            }
+            case kind::sine: {
+                const Scalar omega = 2 * Scalar(3.14159265358979323846264338327950288L) / period_;
+                const Scalar before = from_ + amplitude_ * std::sin(phase_);
+                if (t < start_) return before * t;
+                const Scalar inside = t < end_ ? t : end_;
+                const Scalar F = before * start_ + from_ * (inside - start_) +
+                                 amplitude_ / omega * (cos(phase_) - cos(omega * (inside - start_) + phase_));
+                if (t <= end_) return F;
+                return F + (from_ + amplitude_ * std::sin(omega * (end_ - start_) + phase_)) * (t - end_);
+            }
+            case kind::table: {
+                if (t <= times_.front() || times_.size() == 1) return values_.front() * t;
+                Scalar F = values_.front() * times_.front();
+                for (std::size_t i = 0; i + 1 < times_.size(); ++i) {
+                    const Scalar t0 = times_[i], t1 = times_[i + 1];
+                    if (t <= t0) break;
+                    const Scalar upto = t < t1 ? t : t1;
+                    const Scalar slope = (values_[i + 1] - values_[i]) / (t1 - t0);
+                    F += (values_[i] + slope * (upto - t0) / 2) * (upto - t0);
+                }
+                if (t > times_.back()) F += values_.back() * (t - times_.back());
+                return F;
+            }
+            case kind::custom:
+                break;
+        }
+        return 0;
     }
 
     kind kind_ = kind::constant;
