@@ -247,6 +247,10 @@ private:
     template <class Simulation>
     bool after_step(Simulation& sim) {
         run_.work_of_supports.after_step(sim);
+        // the element at a winch divides and merges as cable is paid out and reeled in (winch_mesh.hpp), before
+        // the mesh hook sees the state
+        if (sim.problem().has_winch() && aancf::update_winch_mesh(sim.problem(), sim.mutable_state()))
+            sim.on_topology_change();
         const bool changed = run_.hook(sim);
         run_.health.check_mesh_changes(sim.state().t, run_.mesh_changes());
         progress_.step(sim.state().t, run_.stepper.counters().steps, sim.problem().mesh().element_count());

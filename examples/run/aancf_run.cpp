@@ -130,6 +130,18 @@ struct full_precision_rows {
     }
 };
 
+/// The size of the reaction at the winch's exit on the cable [N] at the state: |Phi_q^T lambda| on the winch
+/// node's position, the tension the winch holds (THEORY.md section 11.3).
+template <class Problem>
+double winch_tension(const Problem& cable, const aancf::dynamic_state<double>& state) {
+    Eigen::VectorXd phi;
+    auto jacobian = cable.constraint_jacobian_pattern();
+    cable.constraints(state.t, state.q, phi, jacobian);
+    const Eigen::VectorXd generalised = jacobian.transpose() * state.lambda;
+    const auto j = static_cast<Eigen::Index>(*cable.mesh().index_of(cable.winch_node_id()));
+    return generalised.template segment<Problem::dim>(Problem::node_dofs * j).norm();
+}
+
 /// configuration.csv of configuration q: `samples` points per element (both ends; shared nodes once). In space
 /// the position has z and the curvature and the moment are sizes, |kappa| and EI |kappa|.
 template <class Problem>
@@ -447,6 +459,18 @@ struct analysis_run {
                     row.cells("");
             };
         }
+        std::optional<double> winch_stopped_at;  // the first output time at which min_length held the reel-in
+        if (std::any_of(s.supports.begin(), s.supports.end(), [](const auto& x) { return x.type == "winch"; })) {
+            model.history_columns += ",length,winch_tension_1,winch_rate_1";
+            model.history_cells = [before = model.history_cells, &winch_stopped_at](
+                                      const problem_type& cable, const aancf::dynamic_state<double>& state,
+                                      aancf_program::row_file& row) {
+                if (before) before(cable, state, row);
+                cable.set_time(state.t);
+                row.cells(cable.mesh().length(), winch_tension(cable, state), cable.winch_rate(state.t).first);
+                if (!winch_stopped_at && cable.winch_stopped(state.t)) winch_stopped_at = state.t;
+            };
+        }
         std::optional<problem_type> final_problem;
         Eigen::VectorXd final_q;
         model.final_state = [&](const problem_type& cable, const aancf::dynamic_state<double>& state) {
@@ -489,6 +513,16 @@ struct analysis_run {
             if (o.exit_status == 0) o = {"failed", 1, e.what()};
         }
         report = summary.report;  // the run loop's final run.json; it must say what result.json says
+        if (final_problem && final_problem->has_winch()) {  // the model's length, and whether min_length held it
+            final_problem->set_time(summary.final_time);
+            nlohmann::json winch = {{"final_length", final_problem->mesh().length()},
+                                    {"paid_out", final_problem->mesh().length() - s.cable.length},
+                                    {"stopped_at_min_length", winch_stopped_at.has_value()}};
+            if (winch_stopped_at) winch["stopped_at"] = *winch_stopped_at;
+            result["winch"] = winch;
+            report["winch"] = winch;
+            folder.write_report(report);
+        }
         if (o.status != summary.status) {
             report["status"] = o.status;
             report["error"] = o.error;

@@ -314,15 +314,69 @@ inline aancf::node_coordinate read_coordinate(table_reader& r, int dim) {
     return aancf::node_coordinate_from_string(r.choice("coordinate", "", dim == 3 ? spatial : planar), dim);
 }
 
+/// A winch support's keys (THEORY.md section 11.3): at an end, its rate (a number or a time function [m/s]),
+/// min_length and element_length [m]. A constant-tension winch (tension, max_rate) is refused: it is not available.
+inline void read_winch(table_reader& r, const scenario& s, support_spec& out) {
+    if (out.at.where != "start" && out.at.where != "end")
+        r.fail("at", "\"start\" or \"end\" for a winch (it pays out at an end of the cable)", "\"" + out.at.where + "\"");
+    if (r.has("max_rate")) {
+        const double max_rate = r.required_number("max_rate", "m/s");
+        if (!(std::isfinite(max_rate) && max_rate >= 0))
+            r.fail("max_rate", "non-negative and finite (m/s)", aancf::options::format_number(max_rate));
+    }
+    if (r.has("tension") && r.has("rate"))
+        r.fail_message("tension", "cannot be given with rate: a winch pays out at a prescribed rate or holds a tension");
+    if (r.has("tension"))
+        r.fail_message("tension", "(a constant-tension winch) is not available in this version: give the winch a rate");
+    if (!r.has("rate")) r.fail_message("rate", "is required: the paid-out rate u(t) in m/s (negative reels in)");
+    if (const toml::node* rate = r.get("rate"); rate && rate->is_table())
+        out.rate = time_function_key(r, "rate");
+    else
+        out.rate = aancf::time_function<double>::constant(r.required_number("rate", "m/s"));
+    out.min_length = r.checked_number("min_length", 0.0, [&](double v) { return v >= 0 && v < s.cable.length; },
+                                      "in [0, cable.length) (m)");
+    out.element_length = r.checked_number("element_length", 0.0, [](double v) { return v >= 0 && std::isfinite(v); },
+                                          "non-negative and finite (m; 0: the element at the winch)");
+}
+
+/// A winch holds its end alone: no other support there (clamped, pinned, ...), no point load, one winch per cable.
+inline void check_winches(const scenario& s, const std::string& file) {
+    const auto index_of = [&](const node_reference& at) {
+        if (at.where == "start") return std::size_t(0);
+        if (at.where == "end") return s.cable.node_count() - 1;
+        return static_cast<std::size_t>(std::stoul(at.where));
+    };
+    const support_spec* winch = nullptr;
+    for (const auto& support : s.supports) {
+        if (support.type != "winch") continue;
+        if (winch) throw scenario_error(file, "support.type", support.line, "\"winch\": a cable has at most one winch");
+        winch = &support;
+    }
+    if (!winch) return;
+    const std::size_t node = index_of(winch->at);
+    for (const auto& support : s.supports)
+        if (&support != winch && index_of(support.at) == node)
+            throw scenario_error(file, "support.type", support.line,
+                                 "\"" + support.type + "\" at the " + winch->at.where +
+                                     " node, which the winch holds (its exit point): a winch end takes no other support");
+    for (const auto& load : s.loads)
+        if (load.type != "distributed" && index_of(load.at) == node)
+            throw scenario_error(file, "load.at", load.line,
+                                 "is the winch's node (" + winch->at.where +
+                                     "): material passes through the exit, a point load there has no material point");
+}
+
 inline support_spec read_support(table_reader& r, const scenario& s) {
     support_spec out;
     out.line = r.line();
-    out.type = r.choice("type", "", {"pinned", "clamped", "fixed", "prescribed", "slider"});
+    out.type = r.choice("type", "", {"pinned", "clamped", "fixed", "prescribed", "slider", "winch"});
     std::vector<std::string> known{"at", "type"};
     if (out.type == "prescribed") known.insert(known.end(), {"coordinate", "value"});
     if (out.type == "slider") known.push_back("coordinate");
+    if (out.type == "winch") known.insert(known.end(), {"rate", "tension", "max_rate", "min_length", "element_length"});
     r.finish(known);
     out.at = read_node(r, "at", s.cable.node_count(), true);
+    if (out.type == "winch") read_winch(r, s, out);
     if (out.type == "prescribed") {
         out.coordinate = read_coordinate(r, s.cable.dim);
         if (!r.has("value")) r.fail_message("value", "is required: the time function f(t) the coordinate moves by");
@@ -550,6 +604,7 @@ inline scenario read_scenario(std::string_view text, const std::string& file) {
         detail::table_reader r(*t, "load", file);
         s.loads.push_back(detail::read_load(r, s));
     }
+    detail::check_winches(s, file);
     if (const auto* t = table("adaptivity", false)) {
         detail::table_reader r(*t, "adaptivity", file);
         detail::read_adaptivity(r, s);

@@ -53,9 +53,13 @@ struct node_reference {
 
 struct support_spec {
     node_reference at;
-    std::string type;                                               ///< pinned | clamped | fixed | prescribed | slider
+    std::string type;  ///< pinned | clamped | fixed | prescribed | slider | winch
     aancf::node_coordinate coordinate = aancf::node_coordinate::y;  ///< prescribed, slider (z, slope_z in 3D)
     aancf::time_function<double> motion;                            ///< prescribed: the coordinate moves by f(t)
+    // winch (THEORY.md section 11.3): the node is held at its initial position, the exit
+    aancf::time_function<double> rate;  ///< [m/s] unstretched cable paid out (negative: reeled in)
+    double min_length = 0;              ///< [m] the model never holds less cable
+    double element_length = 0;          ///< [m] the elements the winch makes (0: the element at it)
     std::size_t line = 0;
 };
 

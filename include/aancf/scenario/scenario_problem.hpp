@@ -168,7 +168,7 @@ aancf::cable_problem<Element> make_problem(const scenario& s) {
         const auto coordinate = [&] {
             return q0(n * Eigen::Index(j) + aancf::coordinate_index<dim>(support.coordinate));
         };
-        if (support.type == "pinned")
+        if (support.type == "pinned" || support.type == "winch")  // a winch holds its exit point
             cable.add_constraint(aancf::pinned_node<double, dim>(id, r));
         else if (support.type == "clamped")
             cable.add_constraint(aancf::clamped_node<double, dim>(id, r, slope));
@@ -198,6 +198,15 @@ aancf::cable_problem<Element> make_problem(const scenario& s) {
         }
     }
     add_environment(s, cable);
+    for (const auto& support : s.supports)
+        if (support.type == "winch") {  // THEORY.md section 11.3
+            aancf::winch<double> w;
+            w.at = support.at.where == "start" ? aancf::cable_end::start : aancf::cable_end::end;
+            w.rate = support.rate;
+            w.min_length = support.min_length;
+            w.element_length = support.element_length;
+            cable.set_winch(w);
+        }
     return cable;
 }
 

@@ -1,0 +1,133 @@
+// The winch scenarios of aancf-run (examples/scenarios/lowering.toml; THEORY.md section 11.3) against their
+// references: the tension at the winch against the inextensible (M + rhoA l)(g - l''), the model's length against
+// the paid-out length, no jump of the tension at a division, the same run in space, a reel-in that min_length
+// stops (said in run.json), and the winch's bad input (exit 2 naming the key, nothing written).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "aancf/model/time_function.hpp"
+#include "scenario_runner.hpp"
+
+namespace {
+const auto lowering_rate = aancf::time_function<double>::smooth_step(0.5, 1.5, 0.0, 0.5);
+constexpr double tip_mass = 10.0, rhoA = 1.0, g = 9.81, L0 = 10.0;
+
+struct lowering_check {
+    double worst = 0, jump_at_division = 0, jump_elsewhere = 0, length_error = 0;
+    int divisions = 0;
+};
+
+lowering_check check_history(const scenario_runner::csv_table& history) {
+    lowering_check c;
+    const auto t = history.values("t"), tension = history.values("winch_tension_1"), length = history.values("length");
+    const auto elements = history.values("elements");
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        const double l = L0 + lowering_rate.integral(0.0, t[k]);
+        const double exact = (tip_mass + rhoA * l) * (g - lowering_rate(t[k]).rate);
+        c.worst = std::max(c.worst, std::abs(tension[k] - exact) / exact);
+        c.length_error = std::max(c.length_error, std::abs(length[k] - l));
+        if (k == 0) continue;
+        const double jump = std::abs(tension[k] - tension[k - 1]);
+        const bool divided = elements[k] != elements[k - 1];
+        c.divisions += divided;
+        double& worst_jump = divided ? c.jump_at_division : c.jump_elsewhere;
+        worst_jump = std::max(worst_jump, jump);
+    }
+    return c;
+}
+}  // namespace
+
+TEST_CASE("lowering.toml: the winch's tension is (M + rhoA l)(g - l''), with no jump at a division",
+          "[scenario][winch]") {
+    const auto run = scenario_runner::run("lowering");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    const auto history = scenario_runner::read_csv(run.folder + "/history.csv");
+    const lowering_check c = check_history(history);
+    INFO("worst relative tension error " << c.worst << ", largest tension step " << c.jump_at_division
+                                         << " N over a division, " << c.jump_elsewhere << " N elsewhere");
+    // the static start holds the stiff cable to the static solver's tolerance (its tension 4e-4 off, which the
+    // undamped axial mode then keeps), the static strain is 2e-6: 1e-3
+    CHECK(c.worst < 1e-3);
+    // the length is the paid-out length's closed form (history.csv's 12 significant digits of 12 m: 1e-10)
+    CHECK(c.length_error <= 1e-9);
+    CHECK(c.divisions == 2);
+    CHECK(c.jump_at_division <= c.jump_elsewhere);
+    CHECK(double(run.result["winch"]["final_length"]) == Approx(L0 + lowering_rate.integral(0.0, 4.5)).epsilon(1e-14));
+    CHECK(run.result["winch"]["stopped_at_min_length"] == false);
+
+    SECTION("in space the same run has the same tension") {
+        const auto spatial = scenario_runner::run(
+            "lowering",
+            {{"gravity", "gravity = [0.0, -9.81, 0.0]"}, {"direction", "dim = 3\ndirection = [0.0, -1.0, 0.0]"}},
+            "_3d");
+        INFO(spatial.messages);
+        REQUIRE(spatial.exit_status == 0);
+        const auto tension = history.values("winch_tension_1");
+        const auto tension_3d = scenario_runner::read_csv(spatial.folder + "/history.csv").values("winch_tension_1");
+        REQUIRE(tension_3d.size() == tension.size());
+        double worst = 0;
+        for (std::size_t k = 0; k < tension.size(); ++k) worst = std::max(worst, std::abs(tension_3d[k] - tension[k]));
+        // the motion stays in the plane: the two cables differ by round-off in Newton's iterates (its tolerance
+        // 1e-9 m of a cable with EA = 1e8 N: 0.1 N at most; measured below 1e-6 N)
+        CHECK(worst < 1e-3);
+    }
+}
+
+TEST_CASE("A reel-in that would go below min_length stops there and says so", "[scenario][winch]") {
+    const auto run = scenario_runner::run(
+        "lowering",
+        {{"rate", "rate = { type = \"smooth_step\", start = 0.5, end = 1.5, from = 0.0, to = -0.5 }"},
+         {"min_length", "min_length = 9.0"}},
+        "_reel_in");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    CHECK(run.result["winch"]["stopped_at_min_length"] == true);
+    CHECK(double(run.result["winch"]["final_length"]) == Approx(9.0).epsilon(1e-14));
+    // 1 m reeled in: without the stop, 1.75 m by 4.5 s; the stop comes when the paid-out length reaches -1 m
+    const double stop = double(run.result["winch"]["stopped_at"]);
+    CHECK(stop > 3.0);
+    CHECK(stop < 3.5);
+    const auto history = scenario_runner::read_csv(run.folder + "/history.csv");
+    CHECK(history.values("winch_rate_1").back() == 0.0);
+}
+
+TEST_CASE("Malformed winches: exit 2 naming the key, nothing written", "[scenario][winch]") {
+    namespace fs = std::filesystem;
+    struct bad_case {
+        const char* name;
+        std::map<std::string, std::string> replace;
+        std::string append;
+        std::vector<std::string> message;
+    };
+    const std::vector<bad_case> cases = {
+        {"not_an_end", {}, "", {"support.at", "winch"}},
+        {"rate_and_tension", {{"min_length", "min_length = 1.0\ntension = 5e3"}}, "", {"support.tension", "rate"}},
+        {"tension_alone", {{"rate", "tension = 5e3"}}, "", {"support.tension"}},
+        {"negative_max_rate", {{"min_length", "min_length = 1.0\nmax_rate = -1.0"}}, "", {"support.max_rate"}},
+        {"no_rate", {{"rate", ""}}, "", {"support.rate", "required"}},
+        {"min_length_too_long", {{"min_length", "min_length = 10.0"}}, "", {"support.min_length"}},
+        {"also_clamped", {}, "\n[[support]]\nat = \"start\"\ntype = \"clamped\"\n", {"support.type", "winch"}},
+        {"two_winches",
+         {},
+         "\n[[support]]\nat = \"end\"\ntype = \"winch\"\nrate = 0.1\n",
+         {"support.type", "at most one winch"}},
+    };
+    for (const auto& c : cases) {
+        INFO(c.name);
+        std::string text = scenario_runner::scenario_text("lowering", c.replace, c.append);
+        if (std::string(c.name) == "not_an_end")  // the winch on node 3
+            text.replace(text.find("at = \"start\""), 12, "at = \"3\"");
+        const auto run = scenario_runner::run_text(text, std::string("bad_winch_") + c.name);
+        INFO(run.messages);
+        CHECK(run.exit_status == 2);
+        CHECK(!fs::exists(run.folder));
+        for (const auto& part : c.message) CHECK(run.messages.find(part) != std::string::npos);
+    }
+}
