@@ -9,8 +9,10 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
+#include "aancf/adaptivity/policy_state.hpp"
 #include "aancf/adaptivity/winch_mesh.hpp"
 #include "aancf/analysis/static_solver.hpp"
 #include "aancf/assembly/cable_problem.hpp"
@@ -114,8 +116,10 @@ struct lowering_run {
     bool stopped = false;
 };
 
-lowering_run run_lowering(aancf::cable_end at, const tf& rate, double t_end, double min_length = 0) {
-    using problem_type = aancf::cable_problem<>;
+using problem_type = aancf::cable_problem<>;
+
+// The cable with its winch (at the top, at its start or end), and its static equilibrium.
+std::pair<problem_type, Eigen::VectorXd> lowering_model(aancf::cable_end at, const tf& rate, double min_length = 0) {
     const auto properties = aancf::cable_properties<double>::resultants(1e8, 10.0, rhoA, 0.0);
     problem_type cable(aancf::line_mesh<double>(L0, 10), properties, {}, vec2(0, -g));
     const bool top_start = at == aancf::cable_end::start;
@@ -132,7 +136,11 @@ lowering_run run_lowering(aancf::cable_end at, const tf& rate, double t_end, dou
     w.min_length = min_length;
     cable.set_winch(w);
     q = aancf::static_solver<>().solve(cable, q).q;
+    return {std::move(cable), std::move(q)};
+}
 
+lowering_run run_lowering(aancf::cable_end at, const tf& rate, double t_end, double min_length = 0) {
+    auto [cable, q] = lowering_model(at, rate, min_length);
     aancf::hht_index3<> stepper(aancf::hht_options{-0.05});
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q.size());
     aancf::simulation<problem_type, aancf::hht_index3<>> sim(cable, stepper, {0.0, q, zero});
@@ -255,4 +263,44 @@ TEST_CASE("the energy that enters at a winch closes the balance of the semi-disc
         CAPTURE(int(at), rate, rate_fd, carried);
         CHECK(rate == Approx(rate_fd).margin(1e-6 * (1 + std::abs(rate))));
     }
+}
+
+TEST_CASE("a restart from a checkpoint during payout is bit-exact", "[winch]") {
+    // the run to 4.3 s, and the same run stopped at 2.3 s (after the first division), saved as aancf's programs
+    // save a checkpoint (the mesh's nodes, the state, the stepper and the simulation), restored on a problem made
+    // afresh and continued to 4.3 s (a second division on the way): the same bits
+    const tf rate = tf::smooth_step(0.5, 1.5, 0.0, 0.5);
+    const auto hook = [](auto& s) { return aancf::update_winch_mesh(s.problem(), s.mutable_state()); };
+    const double dt = 1e-3;
+    auto [cable, q] = lowering_model(aancf::cable_end::start, rate);
+    aancf::hht_index3<> stepper(aancf::hht_options{-0.05});
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q.size());
+    aancf::simulation<problem_type, aancf::hht_index3<>> sim(cable, stepper, {0.0, q, zero});
+    sim.run_to(2.3, dt, hook);
+    REQUIRE(cable.mesh().element_count() == 11);
+    const auto nodes = cable.mesh().nodes();
+    const std::size_t next_id = cable.mesh().next_id(), version = cable.mesh().topology_version();
+    const aancf::dynamic_state<double> saved = sim.state();
+    const std::string stepper_bytes = aancf::state_bytes(stepper), simulation_bytes = aancf::state_bytes(sim);
+    sim.run_to(4.3, dt, hook);
+    REQUIRE(cable.mesh().element_count() == 12);
+
+    auto [fresh, q_fresh] = lowering_model(aancf::cable_end::start, rate);
+    aancf::hht_index3<> fresh_stepper(aancf::hht_options{-0.05});
+    aancf::simulation<problem_type, aancf::hht_index3<>> restarted(fresh, fresh_stepper, {0.0, q_fresh, zero});
+    fresh.restore_mesh(aancf::line_mesh<double>::restore(nodes, next_id, version));
+    aancf::load_state_bytes(restarted, simulation_bytes, "simulation");
+    restarted.restart_from_checkpoint(saved);
+    aancf::load_state_bytes(fresh_stepper, stepper_bytes, "stepper");
+    fresh_stepper.restart_from_checkpoint(fresh, restarted.state());
+    restarted.resume_to(4.3, dt, hook, restarted.position());
+
+    REQUIRE(fresh.mesh().element_count() == cable.mesh().element_count());
+    for (std::size_t j = 0; j < fresh.mesh().node_count(); ++j)
+        CHECK(fresh.mesh().node_at(j).s == cable.mesh().node_at(j).s);
+    CHECK(restarted.state().t == sim.state().t);
+    CHECK((restarted.state().q.array() == sim.state().q.array()).all());
+    CHECK((restarted.state().q_dot.array() == sim.state().q_dot.array()).all());
+    CHECK((restarted.state().lambda.array() == sim.state().lambda.array()).all());
+    CHECK(restarted.energies().total == sim.energies().total);
 }

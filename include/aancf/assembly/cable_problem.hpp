@@ -414,10 +414,16 @@ public:
     vector coordinate_position_scales() const {
         vector scales = vector::Ones(dofs());
         const std::size_t nodes = mesh_.node_count();
+        // the element at a winch counts with the longest it grows to (1.5 element_length, winch_mesh.hpp), so that
+        // the scales do not change with time between mesh changes (a restart from a checkpoint finds them so)
+        const auto length = [&](std::size_t i) {
+            if (winch_ && i == winch_element()) return std::max(mesh_.element_length(i), 1.5 * winch_->element_length);
+            return mesh_.element_length(i);
+        };
         for (std::size_t j = 0; j < nodes; ++j) {
             scalar longest = 0;
-            if (j > 0) longest = std::max(longest, mesh_.element_length(j - 1));
-            if (j + 1 < nodes) longest = std::max(longest, mesh_.element_length(j));
+            if (j > 0) longest = std::max(longest, length(j - 1));
+            if (j + 1 < nodes) longest = std::max(longest, length(j));
             scales.template segment<dim>(static_cast<Eigen::Index>(node_dofs * j + dim))
                 .setConstant(scalar(4) / 27 * longest);
         }
