@@ -1,8 +1,9 @@
 #pragma once
 /// @file read_environment.hpp
-/// The scenario's water and seabed (docs/SCENARIOS.md, "Water and seabed"; THEORY.md section 10): the
-/// [water] and [seabed] tables, the cable's hydrodynamic keys and initial shape, and the checks that join them
-/// (gravity defines up, a hydrodynamic diameter, a bed below the surface). Internal to read_scenario.hpp.
+/// The scenario's water, seabed and obstacles (docs/SCENARIOS.md, "Water and seabed", "Obstacles"; THEORY.md
+/// sections 10 and 11): the [water], [seabed] and [[obstacle]] tables, the cable's hydrodynamic keys and initial
+/// shape, and the checks that join them (gravity defines up, a hydrodynamic diameter, a bed below the surface).
+/// Internal to read_scenario.hpp.
 #include <array>
 #include <cmath>
 #include <string>
@@ -165,8 +166,82 @@ inline void read_seabed(table_reader& r, scenario& s) {
     b.friction_velocity = r.checked_number("friction_velocity", 0.01, positive, "positive and finite (m/s, v_s)");
 }
 
-/// What joins the tables: gravity defines up for water and bed; they need the hydrodynamic diameter; the
-/// cable's fluid coefficients need water; the bed lies below the surface.
+/// A number or a time function table at `key` of an [[obstacle]] (an obstacle's centre coordinate or its angular
+/// velocity): a number is the constant function.
+inline aancf::time_function<double> number_or_time_function(table_reader& r, const std::string& key,
+                                                            const std::string& meaning) {
+    const toml::node* n = r.get(key);
+    if (n && n->is_table()) return read_time_function(*n->as_table(), r.key_name(key), r.file());
+    if (n && !n->is_number())
+        r.fail(key, "a number or a time function { type = \"...\", ... } (" + meaning + ")", describe(*n));
+    const double v = r.number(key, 0);
+    if (!std::isfinite(v)) r.fail(key, "finite (" + meaning + ")", aancf::options::format_number(v));
+    return aancf::time_function<double>::constant(v);
+}
+
+/// [[obstacle]] center: [x, y] (in space [x, y, z]), or a motion { x = ..., y = ...(, z = ...) } whose
+/// coordinates are numbers or time functions of the centre's position (m).
+inline void read_obstacle_center(table_reader& r, obstacle_spec& o, int dim) {
+    const toml::node* n = r.get("center");
+    if (!n)
+        r.fail_message("center", dim == 3 ? "is required: [x, y, z] (m) or a motion { x = ..., y = ..., z = ... }"
+                                          : "is required: [x, y] (m) or a motion { x = ..., y = ... }");
+    if (!n->is_table()) {
+        const Eigen::Vector3d c = r.vector("center", {0, 0, 0}, dim);
+        for (int i = 0; i < 3; ++i) o.center[std::size_t(i)] = aancf::time_function<double>::constant(c(i));
+        return;
+    }
+    table_reader motion(*n->as_table(), r.key_name("center"), r.file());
+    const std::vector<std::string> axes =
+        dim == 3 ? std::vector<std::string>{"x", "y", "z"} : std::vector<std::string>{"x", "y"};
+    motion.finish(axes);
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+        if (!motion.has(axes[i]))
+            motion.fail_message(axes[i],
+                                "is required: the centre's " + axes[i] + "(t), a number or a time function (m)");
+        o.center[i] = number_or_time_function(motion, axes[i], "m");
+    }
+}
+
+/// [[obstacle]]: type ("circle" in the plane, "cylinder" in space with axis), center, radius, stiffness, damping,
+/// friction, friction_velocity, angular_velocity.
+inline obstacle_spec read_obstacle(table_reader& r, const scenario& s) {
+    r.finish({"type", "center", "radius", "stiffness", "damping", "friction", "friction_velocity", "angular_velocity",
+              "axis"});
+    obstacle_spec o;
+    o.line = r.line();
+    const int dim = s.cable.dim;
+    const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0; };
+    const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+    o.type = r.choice("type", "", {"circle", "cylinder"});
+    if (dim == 2 && o.type == "cylinder")
+        r.fail("type", "\"circle\" in the plane (a cylinder is for a cable in space, cable.dim = 3)", "\"cylinder\"");
+    if (dim == 3 && o.type == "circle")
+        r.fail("type", "\"cylinder\" in space (cable.dim = 3; with its axis)", "\"circle\"");
+    if (dim == 3) {
+        if (!r.has("axis"))
+            r.fail_message("axis", "is required with type = \"cylinder\": [a_x, a_y, a_z], its direction");
+        o.axis = r.vector("axis", {0, 0, 1}, 3);
+        if (!(o.axis.norm() > 0)) r.fail("axis", "a vector of positive length", "[0, 0, 0]");
+        o.axis.normalize();
+    } else if (r.has("axis")) {
+        r.fail_message("axis", "is for a cylinder in space (cable.dim = 3): the circle's axis is z");
+    }
+    read_obstacle_center(r, o, dim);
+    o.radius = r.required_number("radius", "m, the circle's radius");
+    if (!positive(o.radius)) r.fail("radius", "positive and finite (m)", aancf::options::format_number(o.radius));
+    o.stiffness = r.required_number("stiffness", "Pa/m, the surface's stiffness per unit penetration and diameter");
+    if (!positive(o.stiffness))
+        r.fail("stiffness", "positive and finite (Pa/m)", aancf::options::format_number(o.stiffness));
+    o.damping = r.checked_number("damping", 0, non_negative, "non-negative and finite (Pa s/m)");
+    o.friction = r.checked_number("friction", 0, non_negative, "non-negative and finite (mu)");
+    o.friction_velocity = r.checked_number("friction_velocity", 1e-3, positive, "positive and finite (m/s, v_s)");
+    o.angular_velocity = number_or_time_function(r, "angular_velocity", "rad/s");
+    return o;
+}
+
+/// What joins the tables: gravity defines up for water and bed; they and the obstacles need the hydrodynamic
+/// diameter; the cable's fluid coefficients need water; the bed lies below the surface.
 inline void check_environment(table_reader& top, const scenario& s) {
     const auto& c = s.cable;
     const std::string& file = top.file();
@@ -206,6 +281,9 @@ inline void check_environment(table_reader& top, const scenario& s) {
             throw scenario_error(file, "cable.initial_shape", 0, std::string("gives no spline: ") + e.what());
         }
     }
+    if (!s.obstacles.empty() && !(c.diameter_hydro > 0))
+        throw scenario_error(file, "cable.diameter_hydro", 0,
+                             "is required with [[obstacle]] when the section has no d (m): the contact's diameter");
     if (s.water.given && s.seabed.given && !(s.seabed.height < s.water.surface))
         throw scenario_error(file, "seabed.height", s.seabed.line,
                              "must be below the water's surface (" + aancf::options::format_number(s.water.surface) +

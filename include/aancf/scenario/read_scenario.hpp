@@ -504,7 +504,8 @@ inline scenario read_scenario(std::string_view text, const std::string& file) {
     scenario s;
     s.file = file;
     detail::table_reader top(root, "", file);
-    top.finish({"cable", "gravity", "water", "seabed", "support", "load", "analysis", "adaptivity", "output"});
+    top.finish(
+        {"cable", "gravity", "water", "seabed", "obstacle", "support", "load", "analysis", "adaptivity", "output"});
     const auto table = [&](const char* key, bool required) -> const toml::table* {
         const toml::node* n = top.get(key);
         if (!n) {
@@ -536,6 +537,10 @@ inline scenario read_scenario(std::string_view text, const std::string& file) {
     if (const auto* t = table("seabed", false)) {
         detail::table_reader r(*t, "seabed", file);
         detail::read_seabed(r, s);
+    }
+    for (const auto* t : array_of_tables("obstacle")) {
+        detail::table_reader r(*t, "obstacle", file);
+        s.obstacles.push_back(detail::read_obstacle(r, s));
     }
     detail::check_environment(top, s);
     {

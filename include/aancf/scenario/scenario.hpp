@@ -131,6 +131,25 @@ struct seabed_spec {
     std::size_t line = 0;
 };
 
+/// [[obstacle]]: a rigid circle (in the plane) or cylinder (in space) the cable wraps over, with penalty contact
+/// and regularised Coulomb friction against its surface's own velocity (THEORY.md section 11).
+struct obstacle_spec {
+    std::string type;  ///< circle (cable.dim = 2) | cylinder (cable.dim = 3)
+    /// The centre's coordinates x(t), y(t)(, z(t)) [m] (constants for center = [x, y]); the third unused in 2D.
+    std::array<aancf::time_function<double>, 3> center{aancf::time_function<double>::constant(0),
+                                                       aancf::time_function<double>::constant(0),
+                                                       aancf::time_function<double>::constant(0)};
+    double radius = 0;                               ///< R [m]
+    double stiffness = 0;                            ///< k [Pa/m]
+    double damping = 0;                              ///< c [Pa s/m]
+    double friction = 0;                             ///< mu [-]
+    double friction_velocity = 1e-3;                 ///< v_s [m/s]
+    aancf::time_function<double> angular_velocity =  ///< omega(t) [rad/s], about +z (in space: about `axis`)
+        aancf::time_function<double>::constant(0);
+    Eigen::Vector3d axis{0, 0, 1};  ///< cylinder: its axis, unit
+    std::size_t line = 0;
+};
+
 struct output_spec {
     double vtk_every = 0;           ///< [s], 0: none
     std::vector<double> snapshots;  ///< [s]
@@ -149,6 +168,7 @@ struct scenario {
     std::vector<load_spec> loads;
     water_spec water;
     seabed_spec seabed;
+    std::vector<obstacle_spec> obstacles;  ///< in file order (history.csv's wrap_angle_<k>, k = 1, 2, ...)
     analysis_spec analysis;
     bool adaptive = false;              ///< an [adaptivity] table was given
     int max_cycles = 10;                ///< adaptive statics: most solves
