@@ -8,8 +8,9 @@
 /// load_factor | frequencies and rigid_body_modes, counters, wall times), run.json (the shared program
 /// layer's report), configuration.csv (s,x,y,axial_strain,axial_force,curvature,bending_moment of the final
 /// configuration; s,x,y,z,... with |kappa| and EI |kappa| in space); for dynamics the files of falling_cable
-/// (history.csv, events.csv, snapshots.csv,
-/// curvature.csv, shape.csv, probes.csv, vtk/) through the shared run loop (examples/common); for modes
+/// (history.csv, with contact_length,touchdown_s on a seabed and wrap_angle_<k>,contact_force_<k> per obstacle,
+/// events.csv, snapshots.csv, curvature.csv, shape.csv, probes.csv, vtk/) through the shared run loop
+/// (examples/common); for modes
 /// modes.csv (mode,omega,s,x,y; mode,omega,s,x,y,z in space). A malformed scenario exits with status 2 before anything
 /// is written.
 #include <CLI/CLI.hpp>
@@ -37,6 +38,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "checked_output.hpp"
 #include "line_outputs.hpp"
@@ -434,17 +436,36 @@ struct analysis_run {
             if (!lines) lines.emplace(s, folder, true);
             lines->write(cable, state.t, state.q, state.q_dot, state.lambda);
         };
-        if (s.seabed.given) {  // history.csv's contact_length,touchdown_s
-            model.history_columns = ",contact_length,touchdown_s";
-            model.history_cells = [bed = aancf_run::scenario_seabed<problem_type::dim>(s)](
+        if (s.seabed.given || !s.obstacles.empty()) {
+            // history.csv's contact_length,touchdown_s (a seabed), then wrap_angle_<k>,contact_force_<k> (the
+            // obstacles, k = 1, 2, ... in file order)
+            constexpr int dim = problem_type::dim;
+            std::optional<aancf::seabed<double, dim>> bed;
+            if (s.seabed.given) {
+                bed.emplace(aancf_run::scenario_seabed<dim>(s));
+                model.history_columns = ",contact_length,touchdown_s";
+            }
+            std::vector<aancf::rigid_obstacle<double, dim>> obstacles;
+            for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+                obstacles.push_back(aancf_run::scenario_obstacle<dim>(s, k));
+                const std::string n = std::to_string(k + 1);
+                model.history_columns += ",wrap_angle_" + n + ",contact_force_" + n;
+            }
+            model.history_cells = [bed, obstacles, d_h = s.cable.diameter_hydro](
                                       const problem_type& cable, const aancf::dynamic_state<double>& state,
                                       aancf_program::row_file& row) {
-                const auto contact = aancf_run_outputs::contact_extent(cable, state.q, bed);
-                row.cells(contact.length);
-                if (contact.touchdown_s)
-                    row.cells(*contact.touchdown_s);
-                else
-                    row.cells("");
+                if (bed) {
+                    const auto contact = aancf_run_outputs::contact_extent(cable, state.q, *bed);
+                    row.cells(contact.length);
+                    if (contact.touchdown_s)
+                        row.cells(*contact.touchdown_s);
+                    else
+                        row.cells("");
+                }
+                for (const auto& obstacle : obstacles) {
+                    const auto contact = aancf::obstacle_contact(cable, obstacle, d_h, state.t, state.q, state.q_dot);
+                    row.cells(contact.wrap_angle, contact.contact_force);
+                }
             };
         }
         std::optional<problem_type> final_problem;

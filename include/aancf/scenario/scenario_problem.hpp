@@ -20,6 +20,7 @@
 #include "aancf/loads/added_mass.hpp"
 #include "aancf/loads/buoyancy.hpp"
 #include "aancf/loads/morison_drag.hpp"
+#include "aancf/loads/obstacle_contact.hpp"
 #include "aancf/loads/seabed_contact.hpp"
 #include "aancf/loads/water.hpp"
 #include "aancf/mesh/line_mesh.hpp"
@@ -128,8 +129,22 @@ aancf::seabed<double, Dim> scenario_seabed(const scenario& s) {
             b.friction_velocity};
 }
 
+/// The scenario's k-th [[obstacle]] (k from 0, in file order) as the library's rigid obstacle (THEORY.md section
+/// 11), in Dim dimensions: in the plane the circle about z, in space the cylinder about its axis.
+template <int Dim>
+aancf::rigid_obstacle<double, Dim> scenario_obstacle(const scenario& s, std::size_t k) {
+    const obstacle_spec& o = s.obstacles.at(k);
+    std::array<aancf::time_function<double>, Dim> center;
+    for (std::size_t i = 0; i < std::size_t(Dim); ++i) center[i] = o.center[i];
+    if constexpr (Dim == 3)
+        return {center, o.radius, o.stiffness, o.damping, o.friction, o.friction_velocity, o.angular_velocity, o.axis};
+    else
+        return {center, o.radius, o.stiffness, o.damping, o.friction, o.friction_velocity, o.angular_velocity};
+}
+
 /// The scenario's water (buoyancy, and Morison drag and added mass where cable.drag_* and added_mass_* are given)
-/// and seabed (contact and friction) as the line loads of THEORY.md section 10, added to `cable`.
+/// and seabed (contact and friction) as the line loads of THEORY.md section 10, and its obstacles (contact and
+/// friction, THEORY.md section 11), added to `cable`.
 template <class Problem>
 void add_environment(const scenario& s, Problem& cable) {
     constexpr int dim = Problem::dim;
@@ -144,6 +159,8 @@ void add_environment(const scenario& s, Problem& cable) {
                 aancf::added_mass<double, dim>(fluid, c.diameter_hydro, c.added_mass_normal, c.added_mass_axial));
     }
     if (s.seabed.given) aancf::add_seabed_contact(cable, scenario_seabed<dim>(s), c.diameter_hydro);
+    for (std::size_t k = 0; k < s.obstacles.size(); ++k)
+        aancf::add_obstacle_contact(cable, scenario_obstacle<dim>(s, k), c.diameter_hydro);
 }
 
 /// The cable of the scenario on its initial mesh, with gravity, supports and loads. The supports hold their
