@@ -60,6 +60,14 @@ void check_accepted(const aancf::scenarios::scenario& s) {
     }
     if (a.type == "modes") require(a.count >= 1, "mode count");
     for (double p : s.output.probes) require(p >= 0 && p <= c.length, "probes on the cable");
+    for (const auto& o : s.obstacles) {  // [[obstacle]]: the dimension's type, its parameters in range
+        require(o.type == (c.dim == 3 ? "cylinder" : "circle"), "obstacle type of the dimension");
+        require(positive(o.radius) && positive(o.stiffness) && positive(o.friction_velocity), "obstacle positive");
+        require(std::isfinite(o.damping) && o.damping >= 0 && std::isfinite(o.friction) && o.friction >= 0,
+                "obstacle non-negative");
+        require(c.dim == 2 || std::abs(o.axis.norm() - 1) < 1e-12, "obstacle axis unit");
+        require(positive(c.diameter_hydro), "an obstacle has the contact's diameter");
+    }
 }
 
 }  // namespace
