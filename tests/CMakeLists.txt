@@ -71,7 +71,8 @@ aancf_add_test_if_present(NAME test_adaptivity SOURCES adaptivity/adaptivity.tes
                           LIBS aancf::cholmod)
 aancf_add_test_if_present(NAME test_model      SOURCES model/model.test.cpp)
 aancf_add_test_if_present(NAME test_loads      SOURCES loads/line_loads.test.cpp loads/water_ground.test.cpp
-                          loads/mooring_statics.test.cpp loads/added_mass.test.cpp)
+                          loads/mooring_statics.test.cpp loads/added_mass.test.cpp
+                          loads/obstacle_contact.test.cpp)
 aancf_add_test_if_present(NAME test_linear_solver SOURCES linear_solver/saddle_point.test.cpp
                           LIBS aancf::cholmod)
 aancf_add_test_if_present(NAME test_sundials SOURCES integrator/sundials_ida.test.cpp LIBS aancf::cholmod aancf::sundials)
