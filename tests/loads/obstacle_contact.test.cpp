@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -282,4 +283,144 @@ TEST_CASE("An element clear of a fixed obstacle is skipped only where its contac
     CHECK(skipped_at(1e-6));
     CHECK(!skipped_at(1e-13));  // within the margin, 1e-12 of the hull's scale (4.5 m) and the reach
     CHECK(!skipped_at(-1e-6));
+}
+
+// --- through the problem: a cable wrapped over a frictionless circle ---------------------------------------
+
+namespace {
+template <int D>
+using wire_problem = aancf::cable_problem<
+    aancf::ancf_cable_element<double, aancf::green_lagrange_strain, aancf::geometric_curvature, D>>;
+
+/// The string's path over the circle of radius rho about the origin in the plane of (x, y): up the line x = -rho
+/// from (-rho, -a) to the tangent point, clockwise over the arc of angle theta, then straight along t(theta) =
+/// (sin theta, cos theta) for b; position and unit tangent at arc length s.
+std::pair<vec2, vec2> wrapped_path(double s, double rho, double theta, double a) {
+    if (s <= a) return {vec2(-rho, s - a), vec2(0, 1)};
+    if (s <= a + rho * theta) {
+        const double phi = M_PI - (s - a) / rho;  // the polar angle, from pi down to pi - theta
+        return {rho * vec2(std::cos(phi), std::sin(phi)), vec2(std::sin(M_PI - phi), std::cos(M_PI - phi))};
+    }
+    const double phi = M_PI - theta;
+    const vec2 along(std::sin(theta), std::cos(theta));
+    return {rho * vec2(std::cos(phi), std::sin(phi)) + (s - a - rho * theta) * along, along};
+}
+
+struct wrap_result {
+    double wrap_angle, contact_force, pressure_error;  ///< summary; max |F_n - T/rho| / (T/rho) in the arc's middle
+    Eigen::VectorXd resultant, expected;
+    int iterations;
+};
+
+/// A wire (EA = 1e8 N, EI = 1e-3 N m^2: the bending length sqrt(EI/T) is 1 mm) pinned at the foot of the straight
+/// part a = 0.5 m below the tangent point, over a frictionless circle of R = 0.5 m (d_h = 2 cm), pulled by the dead
+/// force T = 1 kN along t(theta) at its free end, 0.5 m beyond the arc; `elements` elements; in space the whole
+/// set-up rotated by `rotation` (the circle a cylinder of axis rotation e_z). Solved by the static solver from the
+/// string's path (at rho = R + d_h/2 - T/(k d_h rho), with the stretch 1 + T/EA), k d_h = kd.
+template <int D>
+wrap_result wrapped_statics(double theta, int elements, const Eigen::Matrix3d& rotation, double kd) {
+    using v = Eigen::Matrix<double, D, 1>;
+    const double R = 0.5, d = 0.02, T = 1e3, EA = 1e8, EI = 1e-3, a = 0.5, b = 0.5;
+    const double reach = R + d / 2, rho = reach - T / (kd * reach), stretch = 1 + T / EA;
+    const double path_length = a + rho * theta + b;  // stretched; the reference length is path_length / stretch
+    const auto embed = [&](const vec2& x) {
+        v out;
+        if constexpr (D == 2)
+            out = x;
+        else
+            out = rotation * vec3(x(0), x(1), 0);
+        return out;
+    };
+    std::array<tf, D> centre;
+    for (int i = 0; i < D; ++i) centre[i] = tf::constant(0.0);
+    v axis = v::Unit(D - 1);
+    if constexpr (D == 3) axis = rotation.col(2);
+    const obstacle<D> circle(centre, R, kd / d, 0.0, 0.0, 1e-3, tf::constant(0), axis);
+    wire_problem<D> cable(aancf::line_mesh<double>(path_length / stretch, elements),
+                          aancf::cable_properties<double>::resultants(EA, EI, 1.0));
+    aancf::add_obstacle_contact(cable, circle, d);
+    Eigen::VectorXd q(2 * D * (elements + 1));
+    for (int j = 0; j <= elements; ++j) {
+        const auto [r, t] = wrapped_path(path_length * j / elements, rho, theta, a);
+        q.template segment<D>(2 * D * j) = embed(r);
+        q.template segment<D>(2 * D * j + D) = stretch * embed(t);
+    }
+    cable.add_constraint(aancf::pinned_node<double, D>(cable.start_node_id(), embed(vec2(-rho, -a))));
+    const v pull = T * embed(vec2(std::sin(theta), std::cos(theta)));
+    cable.add_point_force(aancf::dead_force<double, D>(cable.mesh().nodes().back().id, pull));
+    aancf::static_options options;
+    options.tolerance = 1e-12;
+    const aancf::static_result result = aancf::static_solver<>(options).solve(cable, q);
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q.size());
+    const auto summary = aancf::obstacle_contact(cable, circle, d, 0.0, result.q, zero);
+    // the pressure at the Gauss points within the arc's middle (15 degrees clear of its ends)
+    const aancf::obstacle_spring<double, D> spring(circle, d);
+    const auto rule = aancf::gauss_legendre_unit<double>(8);
+    double worst = 0;
+    for (std::size_t i = 0; i < cable.mesh().element_count(); ++i)
+        for (std::size_t g = 0; g < rule.size(); ++g) {
+            const double L_e = cable.mesh().element_length(i), x = rule.points[g] * L_e;
+            const auto shape = aancf::hermite_shape<double>(x, L_e);
+            point<D> p;
+            p.t = 0;
+            p.r = aancf::interpolate(shape.value, result.q.template segment<4 * D>(2 * D * i));
+            p.r_x = aancf::interpolate(shape.dx, result.q.template segment<4 * D>(2 * D * i));
+            vec2 in_plane;  // the point in the set-up's plane
+            if constexpr (D == 2)
+                in_plane = p.r;
+            else
+                in_plane = (rotation.transpose() * p.r).template head<2>();
+            const double turned = M_PI - std::atan2(in_plane(1), in_plane(0));  // from the first tangent point
+            if (turned < 15 * M_PI / 180 || turned > theta - 15 * M_PI / 180) continue;
+            force<D> f;
+            spring.force(p, f);
+            worst = std::max(worst, std::abs(f.position.norm() - T / rho) / (T / rho));
+        }
+    wrap_result out;
+    out.wrap_angle = summary.wrap_angle;
+    out.contact_force = summary.contact_force;
+    out.pressure_error = worst;
+    out.resultant = summary.resultant;
+    out.expected = T * embed(vec2(0, 1)) - pull;  // the pin's reaction -T e_y and the pull balance it
+    out.iterations = result.iterations;
+    return out;
+}
+}  // namespace
+
+TEST_CASE("A cable wrapped over a frictionless circle: pressure T/rho, resultant 2 T sin(theta/2), the wrap angle",
+          "[loads][obstacle][static]") {
+    // The string's equilibrium over a frictionless circle: the tension T is constant, the pressure per unit length
+    // is T/rho (times the stretch 1 + 1e-5), and the contact's resultant on the cable balances the pin's reaction
+    // -T e_y and the pull T t(theta): T (e_y - t(theta)), of size 2 T sin(theta/2). k d_h = 1e8 N/m^2 makes the
+    // penetration T/(k d_h rho) = 20 um (4e-5 of R). 120 elements of 15-22 mm (48 to 70 over the arc), plane and
+    // space (the set-up rotated out of the coordinate planes: the cylinder's axis inclined).
+    //   pressure: within the arc's middle (15 degrees clear of its ends) the Gauss points' F_n meet T/rho to 1e-3.
+    //     What they miss is the cubic's misfit of the arc, O(R (L_e/rho)^4 / 384) ~ 1e-9 m, against the 20 um
+    //     penetration, and the stretch (1e-5): measured <= 1.1e-4 (60 elements: 9e-3, the misfit 16 times larger).
+    //   resultant: 1e-4 of 2 T sin(theta/2) (measured <= 1.5e-5): the pin's reaction is along the straight part,
+    //     vertical to within the penetration over its length (4e-5) and the bending (EI/T over 0.5 m).
+    //   wrap angle: the turning of the cable over its contact is theta to half an element's angle L_e/rho: the
+    //     cubic element that holds a tangent point has a linear curvature and turns partly outside the contact
+    //     (measured <= 0.05 L_e/rho here, 0.46 on 60 elements).
+    const Eigen::Matrix3d rotation =
+        (Eigen::AngleAxisd(0.4, vec3(1, 0, 0)) * Eigen::AngleAxisd(-0.7, vec3(0, 1, 0))).toRotationMatrix();
+    const int elements = 120;
+    const double T = 1e3, rho = 0.51;
+    for (const double theta : {M_PI / 2, 2 * M_PI / 3, M_PI}) {
+        const wrap_result plane = wrapped_statics<2>(theta, elements, rotation, 1e8);
+        const wrap_result space = wrapped_statics<3>(theta, elements, rotation, 1e8);
+        const double element_angle = (1.0 + rho * theta) / elements / rho;
+        for (const wrap_result* w : {&plane, &space}) {
+            INFO("[wrap] theta = " << theta << ": wrap angle " << w->wrap_angle << " (error " << w->wrap_angle - theta
+                                   << " = " << (w->wrap_angle - theta) / element_angle << " L_e/rho), |resultant| "
+                                   << w->contact_force << " against 2 T sin(theta/2) = " << 2 * T * std::sin(theta / 2)
+                                   << " (vector error " << (w->resultant - w->expected).norm()
+                                   << "), max pressure error " << w->pressure_error << ", " << w->iterations
+                                   << " Newton iterations");
+            CHECK(w->pressure_error <= 1e-3);
+            CHECK((w->resultant - w->expected).norm() <= 1e-4 * 2 * T * std::sin(theta / 2));
+            CHECK(w->contact_force == Approx(w->resultant.norm()).epsilon(1e-15));
+            CHECK(std::abs(w->wrap_angle - theta) <= element_angle / 2);
+        }
+    }
 }

@@ -397,49 +397,23 @@ void add_obstacle_contact(Problem& problem, const rigid_obstacle<Scalar, Dim>& o
 /// What the obstacle does on the cable at (t, q, q_dot).
 template <class Scalar, int Dim>
 struct obstacle_contact_summary {
-    Scalar wrap_angle = 0;     ///< [rad] the angle about the centre/axis that the cable's contact spans (the measure of
-                               ///< the set of contact points' angles; 0 without contact)
+    /// [rad] the angle the contact wraps the cable by: the turning, about the centre/axis, of the cable's tangent
+    /// across the axis over each stretch in contact, summed (for a cable over a circle the geometric wrap, which the
+    /// angle that the contact points span exceeds by the penalty's reach into the straight parts; more than 2 pi on
+    /// a helix of several turns; 0 without contact)
+    Scalar wrap_angle = 0;
     Scalar contact_force = 0;  ///< [N] |resultant| of the contact force (normal + friction) integrated along the cable
     Eigen::Matrix<Scalar, Dim, 1> resultant =
         Eigen::Matrix<Scalar, Dim, 1>::Zero();  ///< [N] that resultant, on the cable
 };
 
-namespace detail {
-/// The measure of the union of arcs [lo, hi] (hi >= lo, each shorter than 2 pi) on the circle [rad], at most 2 pi.
-template <class Scalar>
-Scalar union_of_arcs(std::vector<std::pair<Scalar, Scalar>> arcs) {
-    const Scalar turn = 2 * Scalar(3.14159265358979323846264338327950288L);
-    std::vector<std::pair<Scalar, Scalar>> on_circle;
-    for (auto [lo, hi] : arcs) {
-        const Scalar shift = std::floor(lo / turn) * turn;
-        lo -= shift, hi -= shift;
-        if (hi > turn) {
-            on_circle.emplace_back(lo, turn);
-            on_circle.emplace_back(Scalar(0), std::min(hi - turn, turn));
-        } else {
-            on_circle.emplace_back(lo, hi);
-        }
-    }
-    std::sort(on_circle.begin(), on_circle.end());
-    Scalar measure = 0, start = 0, end = -1;
-    for (const auto& [lo, hi] : on_circle) {
-        if (lo > end) {
-            if (end > start) measure += end - start;
-            start = lo, end = hi;
-        } else {
-            end = std::max(end, hi);
-        }
-    }
-    if (end > start) measure += end - start;
-    return std::min(measure, turn);
-}
-}  // namespace detail
-
 /// What the obstacle does on the cable at (t, q, q_dot): the resultant Int f ds of its spring and resistance with
-/// `points` Gauss points per element (the integration of the loads themselves), and the wrap angle: along the cable,
-/// at the nodes and the Gauss points in order of s, an arc between two consecutive samples in contact, and between
-/// one in contact and one not the part of the arc up to the zero of delta interpolated linearly; the measure of the
-/// union of those arcs on the circle (THEORY.md section 11.1; at most 2 pi).
+/// `points` Gauss points per element (as the loads are integrated), and the wrap angle (THEORY.md section 11.1):
+/// along the cable, at its end nodes and every Gauss point in order of s, the signed turning of the tangent across
+/// the axis between consecutive samples in contact, and between one in contact and one not up to the contact's
+/// edge (the zero of delta between them, by bisection); each stretch in contact adds the size of its sum. It is
+/// resolved to a fraction of an element's angle L_e/rho: the element that holds a point where the cable leaves the
+/// obstacle has a linear curvature and turns partly outside the contact.
 template <class Problem, class Scalar, int Dim>
 obstacle_contact_summary<Scalar, Dim> obstacle_contact(const Problem& problem,
                                                        const rigid_obstacle<Scalar, Dim>& obstacle,
@@ -454,32 +428,31 @@ obstacle_contact_summary<Scalar, Dim> obstacle_contact(const Problem& problem,
     const quadrature_rule<Scalar> rule = gauss_legendre_unit<Scalar>(points);
     const auto& mesh = problem.mesh();
     obstacle_contact_summary<Scalar, Dim> out;
-    std::vector<std::pair<Scalar, Scalar>> arcs;
-    const Scalar pi = Scalar(3.14159265358979323846264338327950288L);
-    bool have_last = false;
-    Scalar last_delta = 0, last_angle = 0;
-    const auto sample = [&](const space_vector& r) {
-        const Scalar delta = obstacle.penetration(r, t, hydrodynamic_diameter), angle = obstacle.angle_of(r, t);
-        if (have_last && (delta > 0 || last_delta > 0)) {
-            const Scalar step = std::remainder(angle - last_angle, 2 * pi);  // the shorter way, in [-pi, pi]
-            Scalar from = last_angle, to = last_angle + step;                // both in contact
-            if (!(delta > 0))
-                to = last_angle + step * last_delta / (last_delta - delta);
-            else if (!(last_delta > 0))
-                from = to - step * delta / (delta - last_delta);
-            arcs.emplace_back(std::min(from, to), std::max(from, to));
-        }
-        have_last = true, last_delta = delta, last_angle = angle;
+    const auto element_coordinates = [&](std::size_t i) {
+        return q.template segment<element_dofs>(static_cast<Eigen::Index>(node_dofs * i));
+    };
+    const auto shape_at = [&](std::size_t i, Scalar x) { return hermite_shape<Scalar>(x, mesh.element_length(i)); };
+    const auto penetration = [&](const space_vector& r) { return obstacle.penetration(r, t, hydrodynamic_diameter); };
+    // the samples along the cable: the first node, every Gauss point, the last node; each with its tangent across
+    // the axis (the slope without its part along the axis)
+    struct sample {
+        std::size_t element;
+        Scalar x, delta;
+        space_vector tangent;
+    };
+    std::vector<sample> samples;
+    samples.reserve(mesh.element_count() * rule.size() + 2);
+    const auto add_sample = [&](std::size_t i, Scalar x, const space_vector& r, const space_vector& r_x) {
+        samples.push_back({i, x, penetration(r), obstacle.across_axis(r_x)});
     };
     cable_point<Scalar, Dim> p;
     line_force<Scalar, Dim> fs, fr;
     p.t = t;
     for (std::size_t i = 0; i < mesh.element_count(); ++i) {
-        const Eigen::Index base = static_cast<Eigen::Index>(node_dofs * i);
-        const auto e = q.template segment<element_dofs>(base);
-        const auto e_dot = q_dot.template segment<element_dofs>(base);
+        const auto e = element_coordinates(i);
+        const auto e_dot = q_dot.template segment<element_dofs>(static_cast<Eigen::Index>(node_dofs * i));
         const Scalar s0 = mesh.element_start(i), L_e = mesh.element_length(i);
-        sample(e.template segment<Dim>(0));
+        if (i == 0) add_sample(i, Scalar(0), e.template segment<Dim>(0), e.template segment<Dim>(Dim));
         for (std::size_t k = 0; k < rule.size(); ++k) {
             const Scalar x = rule.points[k] * L_e, w = rule.weights[k] * L_e;
             const hermite_shape_values<Scalar> shape = hermite_shape<Scalar>(x, L_e);
@@ -491,12 +464,61 @@ obstacle_contact_summary<Scalar, Dim> obstacle_contact(const Problem& problem,
             spring.force(p, fs);
             resistance.force(p, fr);
             out.resultant += w * (fs.position + fr.position);
-            sample(p.r);
+            add_sample(i, x, p.r, p.r_x);
         }
-        if (i + 1 == mesh.element_count()) sample(e.template segment<Dim>(2 * Dim));
+        if (i + 1 == mesh.element_count())
+            add_sample(i, L_e, e.template segment<Dim>(2 * Dim), e.template segment<Dim>(3 * Dim));
     }
+    // The turning of the tangent across the axis from u to v, signed about the axis (+z in the plane) [rad].
+    const auto turning = [&](const space_vector& u, const space_vector& v) {
+        Scalar sine;
+        if constexpr (Dim == 3)
+            sine = obstacle.axis().dot(u.cross(v));
+        else
+            sine = u(0) * v(1) - u(1) * v(0);
+        return std::atan2(sine, u.dot(v));
+    };
+    // The tangent across the axis at the contact's edge between a sample in contact and the next or previous one
+    // out of it: at the zero of delta along the cable found by bisection (in the element where delta changes
+    // sign, which the node between them decides if they are in two elements).
+    const auto edge_tangent = [&](const sample& in, const sample& out_of_contact) {
+        std::size_t element = in.element;
+        Scalar inside = in.x, outside = out_of_contact.x;
+        if (in.element != out_of_contact.element) {
+            const std::size_t later = std::max(in.element, out_of_contact.element);
+            const bool in_is_later = in.element == later;
+            if (penetration(element_coordinates(later).template segment<Dim>(0)) > 0) {  // the node is in contact
+                element = out_of_contact.element;
+                inside = in_is_later ? mesh.element_length(element) : Scalar(0);
+            } else {
+                outside = in_is_later ? Scalar(0) : mesh.element_length(element);
+            }
+        }
+        for (int k = 0; k < 60; ++k) {
+            const Scalar middle = (inside + outside) / 2;
+            if (middle == inside || middle == outside) break;
+            (penetration(interpolate(shape_at(element, middle).value, element_coordinates(element))) > 0 ? inside
+                                                                                                         : outside) =
+                middle;
+        }
+        return obstacle.across_axis(interpolate(shape_at(element, inside).dx, element_coordinates(element))).eval();
+    };
+    // Each stretch of consecutive samples in contact turns the cable by the signed sum of its samples' turnings,
+    // from the edge where it starts to the edge where it ends; the wrap angle sums their sizes.
+    Scalar stretch_turning = 0;
+    for (std::size_t j = 1; j < samples.size(); ++j) {
+        const sample &a = samples[j - 1], &b = samples[j];
+        const bool a_in = a.delta > 0, b_in = b.delta > 0;
+        if (a_in && b_in) stretch_turning += turning(a.tangent, b.tangent);
+        if (!a_in && b_in) stretch_turning = turning(edge_tangent(b, a), b.tangent);
+        if (a_in && !b_in) {
+            stretch_turning += turning(a.tangent, edge_tangent(a, b));
+            out.wrap_angle += std::abs(stretch_turning);
+            stretch_turning = 0;
+        }
+    }
+    if (!samples.empty() && samples.back().delta > 0) out.wrap_angle += std::abs(stretch_turning);
     out.contact_force = out.resultant.norm();
-    out.wrap_angle = detail::union_of_arcs(std::move(arcs));
     return out;
 }
 
