@@ -106,20 +106,20 @@ TEST_CASE("capstan.toml: while the cable slips, T_tight = T_slack e^(mu theta), 
         const auto m = capstan_measured(run, dim);
         INFO("T_slack " << m.slack << " N, T_tight " << m.tight << " N, ratio " << m.tight / m.slack << ", e^(mu pi) "
                         << std::exp(mu * pi) << ", wrap_angle_1 " << m.wrap_angle << ", turn " << m.turn);
-        // the slack side holds the weight: it rises at almost the pull's steady speed (measured 100.31 N with its
+        // the slack side holds the weight: it rises at almost the pull's steady speed (measured 100.33 N with its
         // span's 0.1 N, the mass's acceleration 0.02 m/s^2 as the stretch settles)
         CHECK(std::abs(m.slack - weight) <= 5e-3 * weight);
-        // the spans hang straight down: the tangent turns through pi (measured to 1e-4 rad)
+        // the spans hang straight down: the tangent turns through pi (measured to 1e-5 rad)
         CHECK(std::abs(m.turn - pi) <= 1e-3);
         // the law on the tangent's turn, within 1 %: the slip 0.05 m/s is 50 v_s (the friction is full Coulomb,
-        // phi(u) = u / |u|); the cable's inertia rhoA v^2 = 2.5e-5 N, the bending EI / R^2 = 0.04 N and the wrapped
+        // phi(u) = u / |u|); the cable's inertia rhoA v^2 = 2.5e-5 N, the bending EI / R^2 = 0.004 N and the wrapped
         // cable's weight (rhoA g R = 0.05 N) are below 5e-4 of the tensions; the penalty (a radius smaller by 50
-        // micrometres) leaves the law, which is free of the radius, as it is. Measured +0.03 %
+        // micrometres) leaves the law, which is free of the radius, as it is. Measured +0.04 %
         CHECK(std::abs(m.tight / m.slack / std::exp(mu * pi) - 1) <= 0.01);
-        // and on the wrap angle of history.csv: the contact's extent about the centre, which differs from the turn
-        // by the contact's fringe where the straight spans still touch (about sqrt(2 delta / R) = 0.01 rad each
-        // side) less what the linear interpolation of delta between the sampled points cuts off; measured
-        // 3.1352 rad, the ratio +0.2 % off e^(mu theta)
+        // and on the wrap angle of history.csv: the tangent's turning over the contact, short of the whole turn by
+        // what the bending turns the cable outside it (over about sqrt(EI / T) = 2 to 3 mm at each end) and the
+        // resolution of the contact's edges within their elements (measured 3.1372 rad at 144 elements, 3.1278
+        // with EI = 0.01 N m^2, 3.1195 with that at 72); the ratio +0.17 % off e^(mu theta)
         CHECK(std::abs(m.wrap_angle - pi) <= 0.03);
         CHECK(std::abs(m.tight / m.slack / std::exp(mu * m.wrap_angle) - 1) <= 0.01);
         // the pulled end's reaction (reactions.csv) is the tension there, to the sensor's accuracy (measured 9e-4:
@@ -136,7 +136,7 @@ TEST_CASE("capstan.toml: while the cable slips, T_tight = T_slack e^(mu theta), 
         CHECK(std::abs(resultant - (m.slack + m.tight)) <= 2e-3 * (m.slack + m.tight));
     }
     // the spatial run is the planar one turned by 30 degrees about y: the same equations in turned coordinates,
-    // round-off propagated through the stick and the slip (measured 1.3e-5 N of 257 N)
+    // round-off propagated through the stick and the slip (measured 3.2e-5 N of 257 N)
     const auto planar = read_csv(scenario_runner::out_root() + "/capstan/sensors.csv");
     const auto spatial = read_csv(scenario_runner::out_root() + "/capstan_3d/sensors.csv");
     REQUIRE(planar.rows.size() == spatial.rows.size());
@@ -165,7 +165,7 @@ TEST_CASE("capstan.toml on a sheave that turns with the cable: no slip, no tensi
     const auto m = capstan_measured(run, 2);
     INFO("T_slack " << m.slack << " N, T_tight " << m.tight << " N");
     // the only slip is the creep of the stretch settling, far below v_s, where the regularised friction is
-    // viscous: measured 0.86 % of tension difference, against e^(mu pi) - 1 = 157 % on a fixed circle (and more on
+    // viscous: measured 0.70 % of tension difference, against e^(mu pi) - 1 = 157 % on a fixed circle (and more on
     // one turning the other way)
     CHECK(std::abs(m.tight / m.slack - 1) <= 0.02);
 }
@@ -228,7 +228,7 @@ TEST_CASE("atwood.toml: a = (m1 - m2) g / (m1 + m2 + rhoA L), the tension the sa
     // it mu theta, a third, for each 0.1 of mu)
     CHECK(std::abs(T_left - T_right - rhoA * (pi * r0 - 0.4) * a_end) <= 1e-3 * T_left);
     // the energy balance closes (the obstacle's potential in load_potential, its damping in dissipated): total
-    // constant to 1e-6 of the 0.055 J of kinetic energy gained (measured 1e-8 J)
+    // constant to 1e-6 of the 0.055 J of kinetic energy gained (measured 1.2e-7 J)
     const auto total = history.values("total");
     double drift = 0;
     for (double e : total) drift = std::max(drift, std::abs(e - total.front()));
