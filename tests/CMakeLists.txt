@@ -305,6 +305,25 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
         COMMAND "${AANCF_PYTHON3}" "${_aancf_reports}" progress "$<TARGET_FILE:falling_cable>"
                 "$<TARGET_FILE:taut_pulse>" "$<TARGET_FILE:aancf-run>" "${_aancf_scenario}"
                 "${_aancf_cli_out}/report_progress")
+      # Malformed obstacles: capstan.toml with a radius of 0, and without the contact's diameter, written here
+      # at configure time, must be refused with exit 2 naming the key (cli/expect_failure.cmake)
+      set(_aancf_capstan_file "${PROJECT_SOURCE_DIR}/examples/scenarios/capstan.toml")
+      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_aancf_capstan_file}")
+      file(READ "${_aancf_capstan_file}" _aancf_capstan)
+      string(REPLACE "\nradius = 0.5 " "\nradius = 0.0 " _aancf_bad "${_aancf_capstan}")
+      file(WRITE "${_aancf_cli_out}/obstacle_radius_zero.toml" "${_aancf_bad}")
+      string(REGEX REPLACE "\ndiameter_hydro = [^\n]*" "" _aancf_bad "${_aancf_capstan}")
+      file(WRITE "${_aancf_cli_out}/obstacle_without_diameter.toml" "${_aancf_bad}")
+      foreach(_case IN ITEMS "radius_zero|obstacle.radius" "without_diameter|cable.diameter_hydro")
+        string(REPLACE "|" ";" _fields "${_case}")
+        list(GET _fields 0 _name)
+        list(GET _fields 1 _key)
+        add_test(NAME cli.aancf-run.rejects.obstacle_${_name}
+          COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:aancf-run>"
+                  "-DARGS=${_aancf_cli_out}/obstacle_${_name}.toml" "-DOPTION=${_key}"
+                  "-DOUT=${_aancf_cli_out}/rejects_aancf-run_obstacle_${_name}"
+                  -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_failure.cmake")
+      endforeach()
     endif()
   endif()
   # ... and with the default snapshot times (0.5 ... 3 s), which lie beyond a short t-end: a user
