@@ -72,6 +72,7 @@ public:
         require_positive(friction_velocity, "rigid_obstacle", "friction_velocity", "m/s");
         fixed_ = true;
         for (int i = 0; i < Dim; ++i) fixed_ = fixed_ && std::strcmp(centre_[i].name(), "constant") == 0;
+        steady_spin_ = std::strcmp(angular_velocity_.name(), "constant") == 0;
         if (fixed_)
             for (int i = 0; i < Dim; ++i) fixed_centre_(i) = centre_[i](0).value;
         if constexpr (Dim == 3) {
@@ -90,6 +91,7 @@ public:
             first_ = space_vector::UnitX();
             second_ = space_vector::UnitY();
         }
+        if (steady_spin_) spin_ = spin(angular_velocity_(0).value);
     }
 
     Scalar radius() const { return radius_; }
@@ -134,9 +136,11 @@ public:
             W << 0, -1, 1, 0;
         return omega * W;
     }
+    /// W(t) = omega(t) [a]x (kept once if omega is constant).
+    space_matrix spin_at(Scalar t) const { return steady_spin_ ? spin_ : spin(angular_velocity(t)); }
     /// The obstacle's rigid velocity at r: v_o = c_dot + omega a x (r - c) [m/s].
     space_vector surface_velocity(const space_vector& r, Scalar t) const {
-        return centre_velocity(t) + spin(angular_velocity(t)) * (r - centre(t));
+        return centre_velocity(t) + spin_at(t) * (r - centre(t));
     }
     /// penetration delta = R + d_h/2 - distance of r from the centre (plane) or the axis (space) [m]
     Scalar penetration(const space_vector& r, Scalar t, Scalar hydrodynamic_diameter) const {
@@ -152,8 +156,9 @@ private:
     std::array<time_function<Scalar>, Dim> centre_;
     time_function<Scalar> angular_velocity_;
     Scalar radius_, stiffness_, damping_, friction_, friction_velocity_;
-    bool fixed_ = false;
+    bool fixed_ = false, steady_spin_ = false;
     space_vector fixed_centre_ = space_vector::Zero();
+    space_matrix spin_ = space_matrix::Zero();
     space_vector axis_, first_, second_;
     space_matrix radial_projection_;
 };
@@ -174,6 +179,7 @@ bool obstacle_clears(const rigid_obstacle<Scalar, Dim>& obstacle, Scalar hydrody
     const Scalar margin = Scalar(1e-12) * (hull.scale + c.cwiseAbs().sum() + reach);
     Eigen::Matrix<Scalar, Dim, 4> d;
     for (int i = 0; i < 4; ++i) d.col(i) = obstacle.across_axis(hull.points.col(i) - c);
+    if (!(d.colwise().squaredNorm().minCoeff() > reach * reach)) return false;  // a control point within reach
     const auto separates = [&](const space_vector& direction) {
         const Scalar length = direction.norm();
         if (!(length > 0)) return false;
@@ -365,7 +371,7 @@ private:
             normal_force = clipped ? Scalar(0) : total;
             frictional = obstacle.friction() != 0 && !clipped;
             if (!frictional) return;
-            spin = obstacle.spin(obstacle.angular_velocity(p.t));
+            spin = obstacle.spin_at(p.t);
             slip_rate = relative_velocity - spin * (p.r - geometry.centre);
             slip = slip_rate - n.dot(slip_rate) * n;
             friction_direction = obstacle.friction() * load.phi(slip);
@@ -385,13 +391,16 @@ private:
     int points_;
 };
 
-/// Adds the obstacle's spring and resistance to problem (a cable_problem of the obstacle's Dim).
+/// Adds the obstacle's spring and resistance to problem (a cable_problem of the obstacle's Dim). Without damping
+/// and friction (c = mu = 0) the resistance is zero (F_n = k d_h delta is never clipped) and only the spring is
+/// added: the same forces and tangents at half the cost.
 template <class Problem, class Scalar, int Dim>
 void add_obstacle_contact(Problem& problem, const rigid_obstacle<Scalar, Dim>& obstacle, Scalar hydrodynamic_diameter,
                           int points = 8) {
     static_assert(Problem::dim == Dim, "add_obstacle_contact: the obstacle's Dim is not the problem's");
     problem.add_line_load(obstacle_spring<Scalar, Dim>(obstacle, hydrodynamic_diameter, points));
-    problem.add_line_load(obstacle_resistance<Scalar, Dim>(obstacle, hydrodynamic_diameter, points));
+    if (obstacle.damping() != 0 || obstacle.friction() != 0)
+        problem.add_line_load(obstacle_resistance<Scalar, Dim>(obstacle, hydrodynamic_diameter, points));
 }
 
 /// What the obstacle does on the cable at (t, q, q_dot).
