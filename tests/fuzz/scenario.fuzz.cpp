@@ -68,6 +68,17 @@ void check_accepted(const aancf::scenarios::scenario& s) {
         require(c.dim == 2 || std::abs(o.axis.norm() - 1) < 1e-12, "obstacle axis unit");
         require(positive(c.diameter_hydro), "an obstacle has the contact's diameter");
     }
+    int winches = 0;
+    for (const auto& sup : s.supports) {  // a winch: at an end, its lengths in range, alone at its node
+        if (sup.type != "winch") continue;
+        ++winches;
+        require(sup.at.where == "start" || sup.at.where == "end", "a winch at an end");
+        require(sup.min_length >= 0 && sup.min_length < c.length, "winch min_length in [0, length)");
+        require(std::isfinite(sup.element_length) && sup.element_length >= 0, "winch element_length");
+        for (const auto& other : s.supports)
+            require(&other == &sup || other.at.where != sup.at.where, "a winch's node has no other support");
+    }
+    require(winches <= 1, "at most one winch");
 }
 
 }  // namespace
