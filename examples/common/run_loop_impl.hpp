@@ -251,7 +251,7 @@ private:
         // the mesh hook sees the state
         if (sim.problem().has_winch() && aancf::update_winch_mesh(sim.problem(), sim.mutable_state()))
             sim.on_topology_change();
-        const bool changed = run_.hook(sim);
+        const bool changed = winch_aware_hook(sim);
         run_.health.check_mesh_changes(sim.state().t, run_.mesh_changes());
         progress_.step(sim.state().t, run_.stepper.counters().steps, sim.problem().mesh().element_count());
         const int signal = interrupt_guard::pending();
@@ -260,6 +260,29 @@ private:
             throw run_stopped{signal, signal != 0 ? std::string() : run_.health.warnings().front()};
         }
         return changed;
+    }
+
+    /// The mesh hook; with a winch, on the state's material form (winch_mesh.hpp), so that a division or merge of
+    /// the element at the winch transfers the material's velocity and acceleration, as the winch's own do. The
+    /// state is left as it was (to the bit) when the hook changes nothing.
+    template <class Simulation>
+    bool winch_aware_hook(Simulation& sim) {
+        if (!sim.problem().has_winch()) return run_.hook(sim);
+        auto& state = sim.mutable_state();
+        const auto& cable = sim.problem();
+        const Eigen::VectorXd rates = state.q_dot, accelerations = state.q_ddot;
+        state.q_dot = cable.material_rates(state.t, state.q, rates);
+        state.q_ddot = cable.material_accelerations(state.t, state.q, rates, accelerations);
+        const bool changed = run_.hook(sim);
+        if (!changed) {
+            state.q_dot = rates;
+            state.q_ddot = accelerations;
+            return false;
+        }
+        const Eigen::VectorXd zero = Eigen::VectorXd::Zero(state.q.size());
+        state.q_dot -= cable.material_rates(state.t, state.q, zero);
+        state.q_ddot -= cable.material_accelerations(state.t, state.q, state.q_dot, zero);
+        return true;
     }
 
     /// At output time t: the mesh changes so far, the rows of t, the energy balance; --strict stops an

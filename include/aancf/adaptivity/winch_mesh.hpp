@@ -2,8 +2,9 @@
 /// @file winch_mesh.hpp
 /// The mesh at a winch (model/winch.hpp; THEORY.md section 11.3): the element at the winch grows as cable is
 /// paid out and shrinks as it is reeled in; after a step, update_winch_mesh divides it when it has grown past
-/// 1.5 element_length (a material element of element_length and the rest at the winch) and merges it with its
-/// neighbour when it has shrunk below 0.5 element_length. The state is transferred in its material form (the
+/// 1.5 h (a material element of h and the rest at the winch) and merges it with its neighbour when it has shrunk
+/// below 0.5 h, h = min(element_length, the neighbour's length): on an adaptive mesh the winch makes elements of
+/// the size the estimator made there. The state is transferred in its material form (the
 /// material rates and accelerations, cable_problem::material_rates and material_accelerations), so that the new
 /// node, a material point, gets the velocity and acceleration of the material there: a division is exact, as
 /// any division of the cubic is (the field, its velocity and its acceleration are unchanged).
@@ -12,6 +13,7 @@
 ///         return aancf::update_winch_mesh(s.problem(), s.mutable_state());   // true: the mesh changed
 ///     });
 #include <Eigen/Core>
+#include <algorithm>
 
 #include "aancf/adaptivity/state_transfer.hpp"
 #include "aancf/integrator/dae_problem.hpp"
@@ -34,8 +36,13 @@ winch_mesh_action update_winch_mesh_action(Problem& problem, dynamic_state<doubl
     const auto& w = problem.winch_settings();
     const bool at_start = w.at == cable_end::start;
     const std::size_t i = problem.winch_element();
-    const double L = problem.mesh().element_length(i), ell = w.element_length;
-    const bool grow = L > 1.5 * ell, shrink = L < 0.5 * ell && problem.mesh().element_count() > 1;
+    const auto& mesh = problem.mesh();
+    const std::size_t elements = mesh.element_count();
+    // the size the winch makes: element_length, or its neighbour's where an adaptive mesh has refined there (so
+    // that the winch does not merge what the estimator divided, nor the estimator divide what the winch merged)
+    const double neighbour = elements > 1 ? mesh.element_length(at_start ? 1 : elements - 2) : w.element_length;
+    const double L = mesh.element_length(i), ell = std::min(w.element_length, neighbour);
+    const bool grow = L > 1.5 * ell, shrink = L < 0.5 * ell && elements > 1;
     if (!grow && !shrink) return winch_mesh_action::none;
     // the material form of the state
     vector v = problem.material_rates(state.t, state.q, state.q_dot);

@@ -40,6 +40,7 @@ void cable_problem<Element>::add_winch_inertia(scalar t, const vector& q, const 
                                                scalar c_K, typename Element::element_matrix* Ae) const {
     const std::size_t i = winch_element();
     const auto [u, u_rate] = winch_rate(t);
+    if (Ae) Ae->setZero();
     if (u == scalar(0) && u_rate == scalar(0)) return;
     const scalar L = mesh_.element_length(i);
     const Eigen::Matrix<scalar, 4, 4> T = winch_transport<scalar>(winch_->at, L);
@@ -52,7 +53,6 @@ void cable_problem<Element>::add_winch_inertia(scalar t, const vector& q, const 
     Q.template segment<element_dofs>(node_dofs * i) -= apply_nodal<dim>(Eigen::Matrix<scalar, 4, 4>(2 * u * MT), e_dot);
     Q.template segment<element_dofs>(node_dofs * i) -= apply_nodal<dim>(MC, e);
     if (Ae) {
-        Ae->setZero();
         const Eigen::Matrix<scalar, 4, 4> A4 = (c_D * 2 * u) * MT + c_K * MC;
         for (int r = 0; r < 4; ++r)
             for (int c = 0; c < 4; ++c)

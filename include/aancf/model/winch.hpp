@@ -40,9 +40,10 @@ struct winch {
     time_function<Scalar> rate = time_function<Scalar>::constant(0);
     /// [m] the least reference length the model holds: a reel-in that would go below it stops there.
     Scalar min_length = 0;
-    /// [m] the length of the elements the winch makes as it pays out: the element at the winch is divided when it
-    /// grows past 1.5 of it (into one of this length and the rest at the winch) and merged with its neighbour
-    /// when it shrinks below 0.5 of it. 0: the length of the element at the winch when the winch is set.
+    /// [m] the length h of the elements the winch makes as it pays out: the element at the winch is divided when it
+    /// grows past 1.5 h (into one of length h and the rest at the winch) and merged with its neighbour when it
+    /// shrinks below 0.5 h, h the smaller of this and the neighbour's length (adaptivity/winch_mesh.hpp). 0: the
+    /// length of the element at the winch when the winch is set.
     Scalar element_length = 0;
     /// [s] the time at which the model holds the cable it was made with (the paid-out length counts from it).
     Scalar start_time = 0;
