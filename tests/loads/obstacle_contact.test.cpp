@@ -3,7 +3,7 @@
 // fixed, moving and turning, across the contact's edge, the clip and both branches of the friction; the friction
 // of a known slip and the surface velocity of a turning obstacle; the skip of elements that clear a fixed obstacle;
 // a cable wrapped over a frictionless circle under an end tension T (the pressure T/rho, the resultant 2 T sin
-// (theta/2), the wrap angle); the constructor's messages.
+// (theta/2), the wrap angle); a helix of 1.5 turns (the wrap angle 3 pi); the constructor's messages.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Core>
@@ -423,4 +423,39 @@ TEST_CASE("A cable wrapped over a frictionless circle: pressure T/rho, resultant
             CHECK(std::abs(w->wrap_angle - theta) <= element_angle / 2);
         }
     }
+}
+
+TEST_CASE("The wrap angle of a helix of one and a half turns round a cylinder is 3 pi", "[loads][obstacle][wrap]") {
+    // A cable laid on a helix of radius rho = R + d_h/2 - 1 mm (1 mm deep in the contact all along) and pitch
+    // 0.3 m round the cylinder of axis e_z, rotated out of the coordinate axes, its nodal positions and slopes
+    // those of the helix: every Gauss point is in contact (the cubic's misfit of the helix, ~rho (L/rho)^4 / 384 =
+    // 1.3e-7 m with 96 elements, is far below the 1 mm), so the contact is one stretch, and the turning of the
+    // tangent across the axis from the first node to the last is the angle swept, 3 pi, whatever the Gauss points
+    // between (the sum of the turnings telescopes): to round-off, 1e-12.
+    const Eigen::Matrix3d rotation =
+        (Eigen::AngleAxisd(0.3, vec3(0, 1, 0)) * Eigen::AngleAxisd(1.1, vec3(1, 0, 0))).toRotationMatrix();
+    const double R = 0.5, d = 0.02, rho = R + d / 2 - 1e-3, pitch = 0.3, turns = 1.5;
+    const double climb = pitch / (2 * M_PI), speed = std::hypot(rho, climb);  // |dr/dphi|
+    const int elements = 96;
+    const double length = 2 * M_PI * turns * speed;
+    const vec3 centre(0.2, -0.1, 0.4);
+    const obstacle<3> cylinder({tf::constant(centre(0)), tf::constant(centre(1)), tf::constant(centre(2))}, R, 1e8, 0.0,
+                               0.0, 1e-3, tf::constant(0), rotation.col(2));
+    wire_problem<3> cable(aancf::line_mesh<double>(length, elements),
+                          aancf::cable_properties<double>::resultants(1e6, 1.0, 1.0));
+    Eigen::VectorXd q(6 * (elements + 1));
+    for (int j = 0; j <= elements; ++j) {
+        const double phi = 2 * M_PI * turns * j / elements;
+        q.segment<3>(6 * j) = centre + rotation * vec3(rho * std::cos(phi), rho * std::sin(phi), climb * phi);
+        q.segment<3>(6 * j + 3) = rotation * vec3(-rho * std::sin(phi), rho * std::cos(phi), climb) / speed;
+    }
+    const auto summary = aancf::obstacle_contact(cable, cylinder, d, 0.0, q, Eigen::VectorXd::Zero(q.size()));
+    INFO("[helix] wrap angle " << summary.wrap_angle << " against 3 pi, error " << summary.wrap_angle - 3 * M_PI);
+    CHECK(std::abs(summary.wrap_angle - 3 * M_PI) <= 1e-12);
+    // the resultant of the uniform F_n = k d_h 1 mm: whole turns add nothing, the half turn left |Int F_n n ds| =
+    // F_n |dr/dphi| |Int_0^pi n dphi| = 2 F_n |dr/dphi|; the misfit changes F_n by 1.3e-4 of it (measured 6e-5),
+    // checked to 1e-3 (48 elements, the misfit 16 times larger: 3e-3)
+    const double Fn = 1e8 * d * 1e-3;
+    INFO("[helix] |resultant| " << summary.contact_force << " against 2 F_n |dr/dphi| = " << 2 * Fn * speed);
+    CHECK(summary.contact_force == Approx(2 * Fn * speed).epsilon(1e-3));
 }
