@@ -45,6 +45,8 @@
 #include <aancf/scenario/read_scenario.hpp>
 #include <aancf/scenario/scenario_problem.hpp>
 
+#include "bench_timing.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -59,6 +61,11 @@
 #endif
 
 namespace {
+
+using aancf_bench::largest;
+using aancf_bench::median;
+using aancf_bench::microseconds_per_call;
+using aancf_bench::smallest;
 
 using element_type = aancf::ancf_cable_element<double>;
 using problem_type = aancf::cable_problem<element_type>;
@@ -111,14 +118,6 @@ measurement run_window(const aancf::scenarios::scenario& s, const Eigen::VectorX
     return m;
 }
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-}
-double smallest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
-double largest(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
-
 struct variant {
     std::string name, solver;
     std::function<measurement()> run;
@@ -126,23 +125,6 @@ struct variant {
     measurement last;
 };
 
-/// The median time of one call of `call` [us]: batches of calls of at least 20 ms, 5 batches.
-double microseconds_per_call(const std::function<void()>& call) {
-    int calls = 1;
-    for (;;) {  // size a batch
-        const auto start = clock_type::now();
-        for (int k = 0; k < calls; ++k) call();
-        if (std::chrono::duration<double>(clock_type::now() - start).count() >= 0.02) break;
-        calls *= 2;
-    }
-    std::vector<double> batches;
-    for (int b = 0; b < 5; ++b) {
-        const auto start = clock_type::now();
-        for (int k = 0; k < calls; ++k) call();
-        batches.push_back(1e6 * std::chrono::duration<double>(clock_type::now() - start).count() / calls);
-    }
-    return median(batches);
-}
 
 /// Where the time of an iteration goes: the cable alone and with each load of the scenario alone, at the state
 /// (q, q_dot) that the full scenario reaches at the end of the window (on the bed, moving): one forces(), one

@@ -40,6 +40,8 @@
 #include <aancf/linear_solver/cholmod.hpp>
 #include <aancf/loads/obstacle_contact.hpp>
 
+#include "bench_timing.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -51,6 +53,11 @@
 #include <vector>
 
 namespace {
+
+using aancf_bench::largest;
+using aancf_bench::median;
+using aancf_bench::microseconds_per_call;
+using aancf_bench::smallest;
 
 using problem_type = aancf::cable_problem<aancf::ancf_cable_element<double>>;
 using clock_type = std::chrono::steady_clock;
@@ -156,38 +163,12 @@ measurement run_window(const model& m, double window) {
     return out;
 }
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-}
-double smallest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
-double largest(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
-
 struct variant {
     std::string name, solver;
     std::function<measurement()> run;
     std::vector<double> per_step, per_iteration;  ///< [us], one per round
     measurement last;
 };
-
-/// The median time of one call of `call` [us]: batches of calls of at least 20 ms, 5 batches.
-double microseconds_per_call(const std::function<void()>& call) {
-    int calls = 1;
-    for (;;) {  // size a batch
-        const auto start = clock_type::now();
-        for (int k = 0; k < calls; ++k) call();
-        if (std::chrono::duration<double>(clock_type::now() - start).count() >= 0.02) break;
-        calls *= 2;
-    }
-    std::vector<double> batches;
-    for (int b = 0; b < 5; ++b) {
-        const auto start = clock_type::now();
-        for (int k = 0; k < calls; ++k) call();
-        batches.push_back(1e6 * std::chrono::duration<double>(clock_type::now() - start).count() / calls);
-    }
-    return median(batches);
-}
 
 /// One forces() and one forces_and_iteration_matrix() (the full pattern, the non-symmetric tangent) of the
 /// wrapped cable without the contact and with it, at (q, q_dot).

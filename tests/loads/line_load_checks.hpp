@@ -44,6 +44,21 @@ point<D> sample_point(std::mt19937& random, double s) {
     return p;
 }
 
+/// A point at (r, r_x, r_dot) with s = 0.5, t = 0.3 and r_x_dot = 0.1 in each component: a state to check a load's
+/// force at.
+template <int D>
+point<D> make_point(const Eigen::Matrix<double, D, 1>& r, const Eigen::Matrix<double, D, 1>& r_x,
+                    const Eigen::Matrix<double, D, 1>& r_dot) {
+    point<D> p;
+    p.s = 0.5;
+    p.t = 0.3;
+    p.r = r;
+    p.r_x = r_x;
+    p.r_dot = r_dot;
+    p.r_x_dot = Eigen::Matrix<double, D, 1>::Constant(0.1);
+    return p;
+}
+
 /// (position; slope) of the force at p.
 template <class L, int D>
 Eigen::Matrix<double, 2 * D, 1> stacked_force(const L& load, const point<D>& p) {

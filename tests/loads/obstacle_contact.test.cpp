@@ -61,19 +61,6 @@ struct resistance_tangents {
 };
 
 template <int D>
-point<D> make_point(const Eigen::Matrix<double, D, 1>& r, const Eigen::Matrix<double, D, 1>& r_x,
-                    const Eigen::Matrix<double, D, 1>& r_dot) {
-    point<D> p;
-    p.s = 0.5;
-    p.t = 0.3;
-    p.r = r;
-    p.r_x = r_x;
-    p.r_dot = r_dot;
-    p.r_x_dot = Eigen::Matrix<double, D, 1>::Constant(0.1);
-    return p;
-}
-
-template <int D>
 void check_all(bool moving, double omega) {
     const obstacle<D> o = make_obstacle<D>(moving, omega);
     check_line_load<aancf::obstacle_spring<double, D>, D>({o, d_h}, 0.4, 8);

@@ -60,18 +60,6 @@ aancf::water_current<double, D> sheared_current() {
     return aancf::water_current<double, D>::piecewise_linear(rows);
 }
 
-template <int D>
-point<D> make_point(const Eigen::Matrix<double, D, 1>& r, const Eigen::Matrix<double, D, 1>& r_x,
-                    const Eigen::Matrix<double, D, 1>& r_dot) {
-    point<D> p;
-    p.s = 0.5;
-    p.t = 0.3;
-    p.r = r;
-    p.r_x = r_x;
-    p.r_dot = r_dot;
-    p.r_x_dot = Eigen::Matrix<double, D, 1>::Constant(0.1);
-    return p;
-}
 }  // namespace
 
 TEST_CASE("The current is uniform or piecewise linear in the height and held beyond its rows", "[loads][water]") {
