@@ -3,7 +3,8 @@
 // fixed, moving and turning, across the contact's edge, the clip and both branches of the friction; the friction
 // of a known slip and the surface velocity of a turning obstacle; the skip of elements that clear a fixed obstacle;
 // a cable wrapped over a frictionless circle under an end tension T (the pressure T/rho, the resultant 2 T sin
-// (theta/2), the wrap angle); a helix of 1.5 turns (the wrap angle 3 pi); the constructor's messages.
+// (theta/2), the wrap angle); a helix of 1.5 turns (the wrap angle 3 pi); the energy balance of a wire dropped on
+// a fixed, turning and moving circle; the constructor's messages.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Core>
@@ -16,6 +17,9 @@
 #include <string>
 
 #include "aancf/analysis/static_solver.hpp"
+#include "aancf/assembly/observables.hpp"
+#include "aancf/integrator/hht_index3.hpp"
+#include "aancf/linear_solver/chain.hpp"
 #include "aancf/loads/obstacle_contact.hpp"
 #include "line_load_checks.hpp"
 
@@ -445,4 +449,73 @@ TEST_CASE("The wrap angle of a helix of one and a half turns round a cylinder is
     const double Fn = 1e8 * d * 1e-3;
     INFO("[helix] |resultant| " << summary.contact_force << " against 2 F_n |dr/dphi| = " << 2 * Fn * speed);
     CHECK(summary.contact_force == Approx(2 * Fn * speed).epsilon(1e-3));
+}
+
+namespace {
+/// A free wire of 2 m (8 elements, EA = 1e5 N, EI = 1 N m^2, 8 kg/m) dropped across a circle of R = 0.3 m (k = 1e6
+/// Pa/m, c = 2e3 Pa s/m, mu = 0.5, v_s = 5 cm/s, d_h = 5 cm) from 1 cm above it with 0.5 m/s along itself, under
+/// gravity: it lands, bounces on the damped contact and slides off, for 0.4 s in steps of 0.2 ms with the
+/// trapezoidal rule. Returns max |E + W - E0| / W and W, with E = T + U + V_g + Int V ds and W the time integral
+/// of the loads' dissipated power (trapezoidal over the steps).
+template <int D>
+std::pair<double, double> obstacle_energy_error(bool moving, double omega) {
+    using v = Eigen::Matrix<double, D, 1>;
+    wire_problem<D> cable(aancf::line_mesh<double>(2.0, 8), aancf::cable_properties<double>::resultants(1e5, 1.0, 8.0));
+    v g = v::Zero();
+    g(1) = -9.81;
+    cable.set_gravity(g);
+    std::array<tf, D> centre;
+    for (int i = 0; i < D; ++i) centre[i] = tf::constant(i == 0 ? 1.0 : 0.0);
+    if (moving) centre[1] = tf::sine(0.02, 0.15);  // up and down by 2 cm, 13 m/s^2 at most
+    const obstacle<D> circle(centre, 0.3, 1e6, 2e3, 0.5, 0.05, tf::constant(omega));
+    aancf::add_obstacle_contact(cable, circle, 0.05);
+    aancf::hht_options o;
+    o.alpha = 0;
+    o.update = aancf::jacobian_update::every_iteration;
+    aancf::hht_index3<aancf::block_chain_solver<2 * D>> stepper(o);
+    aancf::dynamic_state<double> state;
+    v start = v::Zero(), along = v::Zero();
+    start(1) = 0.3 + 0.025 + 0.01;
+    along(0) = 1;
+    state.q = cable.straight_configuration(start, along);
+    state.q_dot.setZero(state.q.size());
+    for (std::size_t j = 0; j < cable.mesh().node_count(); ++j) state.q_dot(2 * D * j) = 0.5;
+    stepper.initialize(cable, state);
+    const auto mechanical = [&](const aancf::dynamic_state<double>& s) {
+        return aancf::kinetic_energy(cable, s.q_dot) + aancf::strain_energy(cable, s.q) +
+               aancf::gravity_potential(cable, s.q) + aancf::line_load_potential(cable, s.t, s.q);
+    };
+    const auto power = [&](const aancf::dynamic_state<double>& s) {
+        return aancf::line_load_dissipated_power(cable, s.t, s.q, s.q_dot) + aancf::damping_power(cable, s.q, s.q_dot);
+    };
+    const double E0 = mechanical(state), h = 2e-4;
+    double dissipated = 0, last_power = power(state), worst = 0, total = 0;
+    for (int k = 1; k <= 2000; ++k) {
+        stepper.advance(cable, state, k * h - state.t);
+        const double P = power(state);
+        dissipated += h * (last_power + P) / 2;
+        total += h * std::abs(last_power + P) / 2;
+        last_power = P;
+        worst = std::max(worst, std::abs(mechanical(state) + dissipated - E0));
+    }
+    return {worst / total, total};
+}
+}  // namespace
+
+TEST_CASE("The energy the obstacle takes out (or puts in) is the mechanical energy lost", "[loads][obstacle][energy]") {
+    // The balance E + W = E0 (THEORY.md section 11.1): on a fixed circle W is the damping's and the friction's
+    // dissipation; on a turning one the friction also drives the cable; on a moving one the power books the
+    // obstacle's work on the spring's potential, f_s . c_dot (without it the balance misses by 0.7-1.3 of Int |P|
+    // dt). What is left is the trapezoidal rule's O(h^2) error at the landing, the clip and the friction's kinks:
+    // measured 4.1e-5 (fixed), 1.3e-5 (turning), 3.8e-5 (moving), 5.2e-5 (moving and turning) of Int |P| dt, in
+    // the plane and in space alike (the motion stays in the plane of the circle); checked to 2e-4.
+    for (const auto& [moving, omega] : {std::pair{false, 0.0}, {false, 3.0}, {true, 0.0}, {true, -3.0}}) {
+        const auto [plane, W2] = obstacle_energy_error<2>(moving, omega);
+        const auto [space, W3] = obstacle_energy_error<3>(moving, omega);
+        INFO("[energy] moving " << moving << ", omega " << omega << ": max |E + W - E0| / Int |P| dt = " << plane
+                                << " (plane, of " << W2 << " J), " << space << " (space, of " << W3 << " J)");
+        CHECK(plane <= 2e-4);
+        CHECK(space <= 2e-4);
+        CHECK(W2 > 1.0);  // the contact did work (the wire's kinetic energy is 2 J, its drop 1.6 J)
+    }
 }
