@@ -18,7 +18,12 @@
 ///   obstacle_spring      f = k d_h delta n (delta > 0), V = k d_h delta^2 / 2: conservative;
 ///   obstacle_resistance  the rest, (F_n - k d_h delta) n + f_fr: the damping, the clip and the friction.
 /// Neither acts on the slope. Both are integrated with 8 Gauss points per element by default (THEORY.md section
-/// 11.1). An element whose hull clears a fixed obstacle (obstacle_clears) is not integrated.
+/// 11.1). An element whose hull clears a fixed obstacle (obstacle_clears) is not integrated. Without damping and
+/// friction the resistance is zero and add_obstacle_contact adds the spring alone. The spring's potential depends
+/// on the time through c(t), so the resistance's dissipated power books the moving obstacle's work on it, -f_s .
+/// c_dot, for the energy balance to close; a turning or moving obstacle can drive the cable (negative power). The
+/// friction's tangent is not symmetric: a solver that factorises the symmetric part of the iteration matrix
+/// converges slowly while the friction slips (bench/obstacle_cost.cpp).
 ///
 ///     aancf::rigid_obstacle<double, 2> sheave({aancf::time_function<>::constant(0.0),
 ///                                              aancf::time_function<>::constant(0.0)}, 0.5, 1e8, 1e4, 0.3);
