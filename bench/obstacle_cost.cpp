@@ -50,6 +50,7 @@
 #include <exception>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -214,10 +215,10 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "obstacle_cost: window must be in [2 dt, 100] s, arc_elements >= 4, points >= 4\n");
             return 2;
         }
-        const std::vector<setup> setups{{"sheave slipping", true, 0.3, 0.5},
-                                        {"sheave at rest", true, 0.3, 0.0},
-                                        {"sheave, frictionless", true, 0.0, 0.0},
-                                        {"straight, no contact", false, 0.0, 0.0}};
+        const std::vector<setup> setups{{"sheave slipping", true, 0.3, 0.5, true},
+                                        {"sheave at rest", true, 0.3, 0.0, true},
+                                        {"sheave, frictionless", true, 0.0, 0.0, true},
+                                        {"straight, no contact", false, 0.0, 0.0, false}};
         std::vector<model> models;
         for (const setup& s : setups) models.push_back(make_model(s, arc_elements, points));
         std::printf(
@@ -227,13 +228,18 @@ int main(int argc, char** argv) {
             arc_elements, models.front().cable.mesh().element_count(), points, dt, window,
             static_cast<int>(window / dt + 0.5), repeats);
         std::vector<variant> variants;
+        const auto add = [&](const std::string& name, const char* solver, std::function<measurement()> run) {
+            variant v;
+            v.name = name;
+            v.solver = solver;
+            v.run = std::move(run);
+            variants.push_back(std::move(v));
+        };
         for (std::size_t k = 0; k < setups.size(); ++k) {
             const model* m = &models[k];
-            variants.push_back({setups[k].name, "chain", [=] { return run_window<aancf::chain_solver>(*m, window); }});
-            variants.push_back(
-                {setups[k].name, "CHOLMOD", [=] { return run_window<aancf::cholmod_schur_solver>(*m, window); }});
-            variants.push_back(
-                {setups[k].name, "LU", [=] { return run_window<aancf::eigen_lu_saddle_solver>(*m, window); }});
+            add(setups[k].name, "chain", [=] { return run_window<aancf::chain_solver>(*m, window); });
+            add(setups[k].name, "CHOLMOD", [=] { return run_window<aancf::cholmod_schur_solver>(*m, window); });
+            add(setups[k].name, "LU", [=] { return run_window<aancf::eigen_lu_saddle_solver>(*m, window); });
         }
         for (auto& v : variants) v.last = v.run();  // warm-up round, not counted
         for (int r = 0; r < repeats; ++r)
