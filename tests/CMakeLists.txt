@@ -345,7 +345,7 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
   if(Boost_FOUND AND nlohmann_json_FOUND)
     aancf_add_test(NAME test_scenarios SOURCES scenarios/scenarios.test.cpp scenarios/water.test.cpp
                                             scenarios/touchdown.test.cpp scenarios/obstacle.test.cpp
-                                            scenarios/winch.test.cpp)
+                                            scenarios/winch.test.cpp scenarios/winch_scenarios.test.cpp)
   endif()
   if(TARGET test_scenarios)  # (not when AANCF_SKIP_TESTS leaves it out)
     target_link_libraries(test_scenarios PRIVATE Boost::headers nlohmann_json::nlohmann_json)
