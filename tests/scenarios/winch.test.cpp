@@ -131,3 +131,44 @@ TEST_CASE("Malformed winches: exit 2 naming the key, nothing written", "[scenari
         for (const auto& part : c.message) CHECK(run.messages.find(part) != std::string::npos);
     }
 }
+
+TEST_CASE("The winch's divisions and the estimator's are one mesh", "[scenario][winch][adaptivity]") {
+    // lowering.toml bent by a sideways load on its top 3 m, on the paper's adaptive mesh (bending angles 0.02 /
+    // 0.005 rad: the estimator divides the element at the winch and its neighbours) against a fixed mesh of 80
+    // elements (0.125 m, which the winch keeps making), both from the static equilibrium (a small pre-stretch: the
+    // straight start is slack)
+    const std::map<std::string, std::string> common = {{"EI", "EI = 10.0\nstretch = 2e-6"}};
+    const std::string bend = "\n[[load]]\ntype = \"distributed\"\nintensity = [30.0, 0.0]\nstart = 0.0\nend = 3.0\n";
+    auto adaptive_text = scenario_runner::scenario_text("lowering", common,
+                                                        bend +
+                                                            "\n[adaptivity]\nphi_max = 0.02\n"
+                                                            "phi_min = 0.005\n");
+    auto fine_replace = common;
+    fine_replace["elements"] = "elements = 80";
+    const auto adaptive = scenario_runner::run_text(adaptive_text, "lowering_adaptive");
+    const auto fine =
+        scenario_runner::run_text(scenario_runner::scenario_text("lowering", fine_replace, bend), "lowering_fine");
+    INFO(adaptive.messages << fine.messages);
+    REQUIRE(adaptive.exit_status == 0);
+    REQUIRE(fine.exit_status == 0);
+    const auto a = scenario_runner::read_csv(adaptive.folder + "/history.csv");
+    const auto f = scenario_runner::read_csv(fine.folder + "/history.csv");
+    REQUIRE(a.rows.size() == f.rows.size());
+    const auto ax = a.values("tip_x"), ay = a.values("tip_y"), fx = f.values("tip_x"), fy = f.values("tip_y");
+    const auto a_length = a.values("length"), f_length = f.values("length"), elements = a.values("elements");
+    double tip = 0, length = 0;
+    for (std::size_t k = 0; k < ax.size(); ++k) {
+        tip = std::max(tip, std::hypot(ax[k] - fx[k], ay[k] - fy[k]));
+        length = std::max(length, std::abs(a_length[k] - f_length[k]));
+    }
+    const auto events = scenario_runner::read_csv(adaptive.folder + "/events.csv");
+    INFO("largest tip distance " << tip << " m, " << events.rows.size() << " mesh changes, " << elements.back()
+                                 << " elements at the end");
+    // the tip swings 0.8 m out; the paper's thresholds leave the adaptive mesh's bending error at the 1e-4 m level
+    // (measured 7.2e-4 m over the run, 2e-4 m at its end): 2e-3 m
+    CHECK(tip < 2e-3);
+    CHECK(length <= 1e-9);  // both models hold the paid-out length (history.csv's 12 digits)
+    // no churn between the winch's merges and the estimator's divisions (with the winch's element_length alone:
+    // 3381 changes in 4500 steps; measured 679)
+    CHECK(events.rows.size() < 1000);
+}
