@@ -24,6 +24,7 @@ if(TARGET CLI11::CLI11 AND TARGET aancf_falling_cable_model AND TARGET aancf_tau
     target_compile_definitions(accuracy_per_cost PRIVATE "AANCF_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
   endif()
 endif()
+aancf_add_bench(winch_cost winch_cost.cpp)  # a payout against fixed cables of its element counts, side by side
 aancf_add_bench(obstacle_cost obstacle_cost.cpp aancf::cholmod)  # a cable over a sheave against a straight one, side by side
 aancf_add_bench(scaling scaling.cpp aancf::cholmod)  # 1e2 to 1e5 elements: time per step per element, peak memory (bench/scaling.cpp)
 if(TARGET scaling)
