@@ -125,7 +125,6 @@ struct variant {
     measurement last;
 };
 
-
 /// Where the time of an iteration goes: the cable alone and with each load of the scenario alone, at the state
 /// (q, q_dot) that the full scenario reaches at the end of the window (on the bed, moving): one forces(), one
 /// forces_and_iteration_matrix() (the full pattern, symmetric parts: what a Cholesky solver gets) and, with the

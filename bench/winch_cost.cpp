@@ -72,11 +72,11 @@ problem_type make_cable(int elements, bool winch, Eigen::VectorXd& q) {
         w.rate = payout_rate;
         cable.set_winch(w);
     } else {
-        const auto down = aancf::time_function<double>::custom(
-            [](double t) { return -payout_rate.integral(0.0, t); }, [](double t) { return -payout_rate(t).value; },
-            [](double t) { return -payout_rate(t).rate; });
-        cable.add_constraint(aancf::prescribed_coordinate<double>(cable.start_node_id(), aancf::node_coordinate::x,
-                                                                  0.0, aancf::time_function<double>::constant(0)));
+        const auto down = aancf::time_function<double>::custom([](double t) { return -payout_rate.integral(0.0, t); },
+                                                               [](double t) { return -payout_rate(t).value; },
+                                                               [](double t) { return -payout_rate(t).rate; });
+        cable.add_constraint(aancf::prescribed_coordinate<double>(cable.start_node_id(), aancf::node_coordinate::x, 0.0,
+                                                                  aancf::time_function<double>::constant(0)));
         cable.add_constraint(
             aancf::prescribed_coordinate<double>(cable.start_node_id(), aancf::node_coordinate::y, 0.0, down));
     }
@@ -135,7 +135,8 @@ int main(int argc, char** argv) {
             const double n = fixed_sizes[k], per_step = figures[k].seconds / figures[k].steps;
             sn += n, st += per_step, snn += n * n, snt += n * per_step;
         }
-        const double m = double(fixed_sizes.size()), b = (m * snt - sn * st) / (m * snn - sn * sn), a = (st - b * sn) / m;
+        const double m = double(fixed_sizes.size()), b = (m * snt - sn * st) / (m * snn - sn * sn),
+                     a = (st - b * sn) / m;
         const run_figures& payout = figures.back();
         ratios.push_back(payout.seconds / (payout.steps * (a + b * payout.mean_elements)));
         for (int k = 0; k < runs; ++k) seconds[k].push_back(figures[k].seconds);
@@ -162,11 +163,13 @@ int main(int argc, char** argv) {
             fixed_rate = (1 - w) * last[k].factorizations + w * last[k + 1].factorizations;
         }
     const double extra = (payout.factorizations - fixed_rate) * payout.steps;
-    std::printf("payout: %d divisions, mean %.2f elements; time against the fixed runs' fit at its element counts: "
-                "%.3f (min %.3f, max %.3f over the rounds)\n",
-                payout.divisions, payout.mean_elements, median(ratios), smallest(ratios), largest(ratios));
-    std::printf("payout: %.0f factorisations beyond the fixed runs' rate, %.2f per division (the restart after a "
-                "division factorises once)\n",
-                extra, payout.divisions ? extra / payout.divisions : 0.0);
+    std::printf(
+        "payout: %d divisions, mean %.2f elements; time against the fixed runs' fit at its element counts: "
+        "%.3f (min %.3f, max %.3f over the rounds)\n",
+        payout.divisions, payout.mean_elements, median(ratios), smallest(ratios), largest(ratios));
+    std::printf(
+        "payout: %.0f factorisations beyond the fixed runs' rate, %.2f per division (the restart after a "
+        "division factorises once)\n",
+        extra, payout.divisions ? extra / payout.divisions : 0.0);
     return 0;
 }

@@ -318,14 +318,16 @@ inline aancf::node_coordinate read_coordinate(table_reader& r, int dim) {
 /// min_length and element_length [m]. A constant-tension winch (tension, max_rate) is refused: it is not available.
 inline void read_winch(table_reader& r, const scenario& s, support_spec& out) {
     if (out.at.where != "start" && out.at.where != "end")
-        r.fail("at", "\"start\" or \"end\" for a winch (it pays out at an end of the cable)", "\"" + out.at.where + "\"");
+        r.fail("at", "\"start\" or \"end\" for a winch (it pays out at an end of the cable)",
+               "\"" + out.at.where + "\"");
     if (r.has("max_rate")) {
         const double max_rate = r.required_number("max_rate", "m/s");
         if (!(std::isfinite(max_rate) && max_rate >= 0))
             r.fail("max_rate", "non-negative and finite (m/s)", aancf::options::format_number(max_rate));
     }
     if (r.has("tension") && r.has("rate"))
-        r.fail_message("tension", "cannot be given with rate: a winch pays out at a prescribed rate or holds a tension");
+        r.fail_message("tension",
+                       "cannot be given with rate: a winch pays out at a prescribed rate or holds a tension");
     if (r.has("tension"))
         r.fail_message("tension", "(a constant-tension winch) is not available in this version: give the winch a rate");
     if (!r.has("rate")) r.fail_message("rate", "is required: the paid-out rate u(t) in m/s (negative reels in)");
@@ -333,10 +335,11 @@ inline void read_winch(table_reader& r, const scenario& s, support_spec& out) {
         out.rate = time_function_key(r, "rate");
     else
         out.rate = aancf::time_function<double>::constant(r.required_number("rate", "m/s"));
-    out.min_length = r.checked_number("min_length", 0.0, [&](double v) { return v >= 0 && v < s.cable.length; },
-                                      "in [0, cable.length) (m)");
-    out.element_length = r.checked_number("element_length", 0.0, [](double v) { return v >= 0 && std::isfinite(v); },
-                                          "non-negative and finite (m; 0: the element at the winch)");
+    out.min_length = r.checked_number(
+        "min_length", 0.0, [&](double v) { return v >= 0 && v < s.cable.length; }, "in [0, cable.length) (m)");
+    out.element_length = r.checked_number(
+        "element_length", 0.0, [](double v) { return v >= 0 && std::isfinite(v); },
+        "non-negative and finite (m; 0: the element at the winch)");
 }
 
 /// A winch holds its end alone: no other support there (clamped, pinned, ...), no point load, one winch per cable.
@@ -356,9 +359,10 @@ inline void check_winches(const scenario& s, const std::string& file) {
     const std::size_t node = index_of(winch->at);
     for (const auto& support : s.supports)
         if (&support != winch && index_of(support.at) == node)
-            throw scenario_error(file, "support.type", support.line,
-                                 "\"" + support.type + "\" at the " + winch->at.where +
-                                     " node, which the winch holds (its exit point): a winch end takes no other support");
+            throw scenario_error(
+                file, "support.type", support.line,
+                "\"" + support.type + "\" at the " + winch->at.where +
+                    " node, which the winch holds (its exit point): a winch end takes no other support");
     for (const auto& load : s.loads)
         if (load.type != "distributed" && index_of(load.at) == node)
             throw scenario_error(file, "load.at", load.line,
