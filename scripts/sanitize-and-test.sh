@@ -22,7 +22,8 @@ flags="-fsanitize=address,undefined -fno-sanitize=null,alignment,object-size,poi
 
 # What runs sanitized, to keep CI short: the code that owns memory and reads outside input. The element,
 # mesh, divide/merge and state transfer, chain and sparse solvers, HHT stepper, estimators and drivers
-# (test_element, test_mesh, test_linear_solver, test_integrator, test_estimators, test_adaptivity); the
+# (test_element, test_mesh, test_linear_solver, test_integrator, test_estimators, test_adaptivity), the winch's
+# moving element and its mesh changes (test_winch); the
 # readers of options, checkpoints and scenario files over their fuzz corpora; and the program layer (run
 # loop in 2D and 3D, writers, signals, checkpoints) through falling_cable's command-line tests. Left out:
 # the tests of the analyses, models, SUNDIALS, the spatial element and aancf-run's scenarios
@@ -35,14 +36,15 @@ skipped_tests="test_spatial;test_analysis;test_model;test_sundials;test_scenario
 # the run loop for the default element type only (green, geometric; in 2D and 3D): the CLI tests use it, and
 # the four types' instantiations differ only in the strain measures, which the unit tests run
 program_elements=default
-targets=(test_element test_mesh test_linear_solver test_integrator test_estimators test_adaptivity falling_cable
-         fuzz_program_options_replay fuzz_checkpoint_replay fuzz_scenario_replay)
+targets=(test_element test_mesh test_linear_solver test_integrator test_estimators test_adaptivity test_winch
+         falling_cable fuzz_program_options_replay fuzz_checkpoint_replay fuzz_scenario_replay)
 # the tests that only rebuild, compile or plot, and those of the programs not built
 # the stepper's two 1e4-element cases (divergence, predictor choice) are numerics on code the other cases run
 # sanitized; under ASan they took 39 s of CPU. The Newton-start and correction-norm case: 5 x 4000 steps of
-# numerics, likewise. The run-report checks, the installed programs' test and examples/minimal need programs
-# this build leaves out (aancf-run, taut_pulse, minimal), and the theory check compiles nothing.
-not_run='^(package_consumer|package_programs|plot\.study\.smoke|policy_check\..*|docs\..*|example\.minimal|cli\.run_report\..*|cli\.taut_pulse\..*|cli\.falling_cable\.restart_refusals|test_integrator\.(a diverging Newton iteration.*|both predictor choices.*|every Newton start and correction norm.*))$'
+# numerics, likewise. The run-report checks, aancf-run's command-line refusals, the installed programs' test and
+# examples/minimal need programs this build leaves out (aancf-run, taut_pulse, minimal), and the theory check
+# compiles nothing.
+not_run='^(package_consumer|package_programs|plot\.study\.smoke|policy_check\..*|docs\..*|example\.minimal|cli\.run_report\..*|cli\.taut_pulse\..*|cli\.aancf-run\..*|cli\.falling_cable\.restart_refusals|test_integrator\.(a diverging Newton iteration.*|both predictor choices.*|every Newton start and correction norm.*))$'
 if [[ "${AANCF_SANITIZE_ALL:-0}" == 1 ]]; then
   skipped_tests=""
   program_elements=all

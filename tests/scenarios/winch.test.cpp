@@ -172,3 +172,34 @@ TEST_CASE("The winch's divisions and the estimator's are one mesh", "[scenario][
     // 3381 changes in 4500 steps; measured 679)
     CHECK(events.rows.size() < 1000);
 }
+
+TEST_CASE("capstan.toml reeled in by a winch over the sheave: the capstan's tensions", "[scenario][winch][obstacle]") {
+    // the capstan's tight end, pulled down at 0.05 sin(pi t) m/s by a prescribed motion, made a winch at the end
+    // that reels in at that rate: the cable slips over the circle in the same way, so the winch holds the tension
+    // that the capstan's end reaction is. The two differ by where the tight end's material goes (the capstan's end
+    // moves 16 mm down, the winch's exit stays: the span's weight 1.6e-3 N) and by the axial waves their ends start
+    // (measured 4.8e-4 of the tension at most): 1e-3
+    std::string text = scenario_runner::scenario_text("capstan", {});
+    const auto first = text.find("[[support]]"), loads = text.find("[[load]]");
+    text.replace(first, loads - first,
+                 "[[support]]\nat = \"end\"\ntype = \"winch\"\nrate = { type = \"sine\", amplitude = -0.05, period = "
+                 "2.0 }\n\n");
+    const auto winch = scenario_runner::run_text(text, "capstan_winch");
+    const auto capstan = scenario_runner::run("capstan", {}, "_for_winch");
+    INFO(winch.messages << capstan.messages);
+    REQUIRE(winch.exit_status == 0);
+    REQUIRE(capstan.exit_status == 0);
+    const auto history = scenario_runner::read_csv(winch.folder + "/history.csv");
+    const auto reactions = scenario_runner::read_csv(capstan.folder + "/reactions.csv");
+    const auto tension = history.values("winch_tension_1"), fx = reactions.values("fx"), fy = reactions.values("fy");
+    REQUIRE(tension.size() == fx.size());
+    double worst = 0;
+    for (std::size_t k = 0; k < tension.size(); ++k) {
+        const double end = std::hypot(fx[k], fy[k]);
+        worst = std::max(worst, std::abs(tension[k] - end) / end);
+    }
+    INFO("largest relative difference " << worst << "; winch at the end " << tension.back() << " N");
+    CHECK(worst < 1e-3);
+    // the reel-in: the paid-out length is -0.05/pi m by t = 0.5 s (history.csv's 12 digits)
+    CHECK(history.values("length").back() == Approx(3.58608347196013 - 0.05 / std::acos(-1.0)).margin(1e-9));
+}
