@@ -244,18 +244,13 @@ public:
     vector material_accelerations(scalar t, const vector& q, const vector& q_dot, const vector& q_ddot) const {
         vector a = q_ddot;
         if (!winch_) return a;
-        sync_winch(t);
+        const transport_coefficients c = winch_transport_coefficients(t);
+        if (!c.moving) return a;
         const std::size_t i = winch_element();
-        const auto [u, u_rate] = winch_rate(t);
-        if (u == scalar(0) && u_rate == scalar(0)) return a;
-        const scalar L = mesh_.element_length(i);
-        const Eigen::Matrix<scalar, 4, 4> T = winch_transport<scalar>(winch_->at, L);
-        const Eigen::Matrix<scalar, 4, 4> C =
-            u_rate * T + u * u * (winch_transport_derivative<scalar>(winch_->at, L) + T * T);
         const typename Element::element_vector e = q.template segment<element_dofs>(node_dofs * i);
         const typename Element::element_vector e_dot = q_dot.template segment<element_dofs>(node_dofs * i);
         a.template segment<element_dofs>(node_dofs * i) +=
-            apply_nodal<dim>(Eigen::Matrix<scalar, 4, 4>(2 * u * T), e_dot) + apply_nodal<dim>(C, e);
+            apply_nodal<dim>(Eigen::Matrix<scalar, 4, 4>(2 * c.u * c.T), e_dot) + apply_nodal<dim>(c.C, e);
         return a;
     }
     /// The power that enters the model at the winch (THEORY.md section 11.3) [W]: what the material carries in,
@@ -620,6 +615,25 @@ private:
         elements_[element] = Element(mesh_.element_length(element), properties_, orders_);
         assembler_.set_own_element_mass_matrix(element, elements_[element].mass_matrix());
         loads_.rebuild(mesh_, elements_, gravity_on_cable(), point_masses_);
+    }
+    /// u, T and C = u' T + u^2 (T' + T T) of the element at the winch at t (THEORY.md section 11.3); `moving` false
+    /// (and T, C unset) while u = u' = 0.
+    struct transport_coefficients {
+        bool moving = false;
+        scalar u = 0;
+        Eigen::Matrix<scalar, 4, 4> T, C;
+    };
+    transport_coefficients winch_transport_coefficients(scalar t) const {
+        sync_winch(t);
+        transport_coefficients c;
+        const auto [u, u_rate] = winch_rate(t);
+        if (u == scalar(0) && u_rate == scalar(0)) return c;
+        const scalar L = mesh_.element_length(winch_element());
+        c.moving = true;
+        c.u = u;
+        c.T = winch_transport<scalar>(winch_->at, L);
+        c.C = u_rate * c.T + u * u * (winch_transport_derivative<scalar>(winch_->at, L) + c.T * c.T);
+        return c;
     }
     /// v += u T e at the winch's node (v the rates, e the element at the winch; THEORY.md section 11.3).
     void add_winch_transport(scalar t, const vector& q, vector& v) const {

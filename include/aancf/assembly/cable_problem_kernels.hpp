@@ -38,14 +38,12 @@ void cable_problem<Element>::forces(scalar t, const vector& q, const vector& q_d
 template <class Element>
 void cable_problem<Element>::add_winch_inertia(scalar t, const vector& q, const vector& q_dot, vector& Q, scalar c_D,
                                                scalar c_K, typename Element::element_matrix* Ae) const {
-    const std::size_t i = winch_element();
-    const auto [u, u_rate] = winch_rate(t);
     if (Ae) Ae->setZero();
-    if (u == scalar(0) && u_rate == scalar(0)) return;
-    const scalar L = mesh_.element_length(i);
-    const Eigen::Matrix<scalar, 4, 4> T = winch_transport<scalar>(winch_->at, L);
-    const Eigen::Matrix<scalar, 4, 4> C =
-        u_rate * T + u * u * (winch_transport_derivative<scalar>(winch_->at, L) + T * T);
+    const transport_coefficients coefficients = winch_transport_coefficients(t);
+    if (!coefficients.moving) return;
+    const std::size_t i = winch_element();
+    const scalar u = coefficients.u;
+    const Eigen::Matrix<scalar, 4, 4>&T = coefficients.T, &C = coefficients.C;
     const Eigen::Matrix<scalar, 4, 4>& M = assembler_.element_mass_block(i);
     const Eigen::Matrix<scalar, 4, 4> MT = M * T, MC = M * C;
     const typename Element::element_vector e = q.template segment<element_dofs>(node_dofs * i);
