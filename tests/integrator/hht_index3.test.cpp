@@ -29,6 +29,7 @@
 #include "aancf/linear_solver/chain.hpp"
 #include "aancf/linear_solver/cholmod.hpp"
 #include "aancf/linear_solver/saddle_point.hpp"
+#include "benchmark_cable.hpp"
 
 namespace {
 
@@ -41,26 +42,8 @@ const double pi = 3.14159265358979323846;
 
 // --- models -------------------------------------------------------------------------------------
 
-// The paper's cable (THEORY.md section 5): L = 3 m, d = 1 cm, E = 2e9 Pa, rho = 7800 kg/m^3, g = 9.81 m/s^2,
-// Kelvin-Voigt C [s]; clamped (r = 0, r_x parallel to +x) or pinned at x = 0, lying along +x.
-problem_type benchmark_cable(int elements, const std::string& support = "clamped", double damping = 0.1) {
-    problem_type cable(aancf::line_mesh<double>(3.0, elements),
-                       aancf::cable_properties<double>::circular(2e9, 7800, 0.01, damping), {}, vec2(0, -9.81));
-    const std::size_t root = cable.mesh().node_at(0).id;
-    if (support == "clamped")
-        cable.add_constraint(aancf::clamped_node<double>(root, {0, 0}, {1, 0}));
-    else
-        cable.add_constraint(aancf::pinned_node<double>(root, {0, 0}));
-    return cable;
-}
-
-// Straight along +x from the origin, at rest: the benchmark's release state.
-state_type released_at_rest(const problem_type& cable) {
-    state_type state;
-    state.q = cable.straight_configuration({0, 0}, {1, 0});
-    state.q_dot.setZero(state.q.size());
-    return state;
-}
+using aancf_test::benchmark_cable;
+using aancf_test::released_at_rest;
 
 // The paper's benchmark on `cable` for 1 s (4000 steps of 2.5e-4 s) from the release, with the chain solver and
 // the options o: the final state and the counters (and no step may be rejected).
@@ -379,7 +362,7 @@ Eigen::VectorXd benchmark_positions_with() {
     state_type state = released_at_rest(cable);
     stepper.initialize(cable, state);
     integrate(stepper, cable, state, 0.2, 2.5e-4, [](const state_type&) {});
-    REQUIRE(stepper.counters().steps == 800);
+    REQUIRE(stepper.counters().steps == 800 + 20);  // the first step a ramp of 21 (hht_options::start_ramp)
     REQUIRE(stepper.counters().rejected_steps == 0);
     return node_positions(state.q);
 }
@@ -607,7 +590,9 @@ TEST_CASE("the fitted Newton start has one and then two terms in the first steps
     // is at least as close as the guesses it replaces (hold and stiff, then the line as well); how many Newton
     // iterations that saves is measured by bench/stepper_bench. The 20 steps after the first are not rejected.
     const problem_type cable = benchmark_cable(30000);
-    aancf::hht_index3<aancf::chain_solver> stepper;
+    aancf::hht_options o;
+    o.start_ramp = 0;  // the first step is one step (the ramp's sub-steps would be the history)
+    aancf::hht_index3<aancf::chain_solver> stepper(o);
     state_type state = released_at_rest(cable);
     stepper.initialize(cable, state);
     const auto all_fitted = [&] {
@@ -767,7 +752,7 @@ TEST_CASE("the run counters are consistent", "[integrator][counters]") {
                        << c.rejected_steps << ", iterations " << c.newton_iterations << ", factorizations "
                        << c.factorizations << ", symbolic " << c.symbolic_analyses << ", forces " << c.force_evaluations
                        << ", jacobians " << c.jacobian_evaluations);
-    CHECK(c.steps == 400);
+    CHECK(c.steps == 400 + 20);  // the first step a ramp of 21 (hht_options::start_ramp)
     CHECK(c.rejected_steps == 0);
     CHECK(c.symbolic_analyses == 1);        // one fixed mesh: one symbolic analysis, in initialize()
     CHECK(c.newton_iterations >= c.steps);  // a step is accepted only after at least one correction
@@ -890,7 +875,8 @@ TEST_CASE("run_to takes steps of dt and shortens only the last one to land on th
     CHECK(sim.state().t == 0.011);
     sim.run_to(0.005, 2.5e-4);
     CHECK(sim.state().t == 0.011);
-    CHECK(stepper.counters().steps == 43 + 2);  // 43 to 0.0106, then 2.5e-4 and 1.5e-4 to 0.011
+    // 43 to 0.0106 (the first a ramp of 21 sub-steps, hht_options::start_ramp), then 2.5e-4 and 1.5e-4 to 0.011
+    CHECK(stepper.counters().steps == 43 + 20 + 2);
 }
 
 TEST_CASE("the damping power of the last force evaluation is the converged state's", "[integrator][energy]") {

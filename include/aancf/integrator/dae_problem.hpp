@@ -63,8 +63,9 @@ struct step_result {
     double residual = 0;  ///< ||r_1||_inf at the last evaluation [N]
     /// ||w . beta h^2 r_1,i / A_ii||_inf at the last evaluation [m], w the weights of hht_options::correction
     double scaled_residual = 0;
-    double increment = 0;  ///< ||w . beta h^2 dq_dd||_inf of the last correction [m]
-    std::string reason;    ///< why it failed, empty if converged
+    double increment = 0;    ///< ||w . beta h^2 dq_dd||_inf of the last correction [m]
+    int factorizations = 0;  ///< of the iteration matrix in this attempt (0: a kept one served)
+    std::string reason;      ///< why it failed, empty if converged
 };
 
 /// Thrown when a step cannot be completed even with the smallest allowed step.

@@ -67,7 +67,9 @@ public:
     const LinearSolver& linear_solver() const { return solver_; }
     /// The Kelvin-Voigt power -q_dot^T Q_d [W] of the last accepted step, from its last force evaluation (the
     /// converged iterate before its final correction, which is below the increment tolerance): what
-    /// simulation integrates for the dissipated energy without an extra pass over the elements.
+    /// simulation integrates for the dissipated energy without an extra pass over the elements. Where that
+    /// correction changed the velocities by more than 1e-6 of their largest, the power is evaluated at the
+    /// converged state (a problem with damping_power(q, q_dot)).
     double damping_power() const { return damping_power_; }
     /// The HHT history and predictor data (hht_history).
     const hht_history& history() const { return history_; }
@@ -100,6 +102,7 @@ public:
         if (!have_loaded_)
             throw std::logic_error("hht_index3::restart_from_checkpoint: no state was loaded (load_state)");
         restore(problem, state, loaded_);
+        start_pending_ = false;
         loaded_ = hht_stepper_state();
         have_loaded_ = false;
     }
@@ -190,6 +193,7 @@ public:
             problem.check_model(state.t, state.q);
         }
         start(problem, state, false);
+        start_pending_ = true;
     }
 
     /// The restart after a mesh change (the old HHT history has no meaning on the new mesh; THEORY.md
@@ -216,11 +220,20 @@ public:
     /// where one is made there), the Convergence test's verdict on it and on each correction.
     template <class Problem>
     step_result try_step(const Problem& problem, dynamic_state<double>& state, double h) {
+        return try_step(problem, state, h, [](const step_result&) { return true; });
+    }
+
+    /// try_step() that asks accept(result) after Newton converged, with the attempt still pending (local_error()
+    /// measures it): if accept returns false, the attempt is rejected as a failed one is (the state is left as it
+    /// was, result.converged is false and result.reason says so). The error-controlled step (step_control.hpp).
+    template <class Problem, class Accept>
+    step_result try_step(const Problem& problem, dynamic_state<double>& state, double h, Accept&& accept) {
         check_dae_problem<Problem>();
         check_binding(problem);
         require_positive(h, "hht_index3::try_step", "h", "s");
         const step_coefficients c = begin_step(state, h);
         step_result result;
+        const std::size_t factorizations_before = counters_.factorizations;
         double q_scale = q_.lpNorm<Eigen::Infinity>();  // of the current iterate (the corrections update it)
         for (int iteration = 0;; ++iteration) {
             const bool need_matrix = !factorization_valid_ || convergence_.refresh_each_iteration();
@@ -255,6 +268,11 @@ public:
                 convergence_.judge(iteration, result.increment, q_scale, need_matrix, history_.newton_contraction);
             if (verdict == newton_verdict::converged) {  // (q_, q_dot_ corrected)
                 mass_times(problem, q_, q_ddot_, mass_acceleration_);
+                // the damping power of the last evaluation is the corrected iterate's unless the correction moved
+                // the velocities: a stiff, heavily damped mode (short elements, the start) turns a correction
+                // within the position tolerance into a large change of its power (THEORY.md section 3.2)
+                if constexpr (detail::has_damping_power<Problem>::value)
+                    if (velocity_correction_ > 1e-6) evaluated_damping_power_ = problem.damping_power(q_, q_dot_);
                 result.converged = true;
                 break;
             }
@@ -265,18 +283,58 @@ public:
             if (verdict == newton_verdict::refresh) factorization_valid_ = false;
             q_scale = next_q_scale;
         }
+        result.factorizations = static_cast<int>(counters_.factorizations - factorizations_before);
         if (!result.converged) {
             factorization_valid_ = false;
+            return result;
+        }
+        if (!accept(static_cast<const step_result&>(result))) {
+            result.converged = false;
+            result.reason = "the step controller rejected it";
             return result;
         }
         accept_step(state, h, c);
         return result;
     }
 
+    /// The local error of the attempt of size h from `state` that Newton has just converged (call it from try_step's
+    /// accept): Zienkiewicz and Xie's estimate (THEORY.md section 3.7, step_control.hpp),
+    /// max_i c h^2 |q_dd,n+1 - q_dd,n|_i w_i / (tol + rtol |w_i q_i,n+1|), c = |beta - 1/6| + |gamma - 1/2|, w the
+    /// problem's coordinate_position_scales() (1 where it has none); the multipliers are left out, and so are the
+    /// coordinates a constraint prescribes alone (a support's row with one entry): their position is the
+    /// constraint's, exact, and their q_dd, set by it through 1/(beta h^2), carries the velocity's error divided by
+    /// h, which no step shortens (index-3 codes treat their algebraic variables so). Dimensionless: 1 is an error of
+    /// the tolerance.
+    double local_error(const dynamic_state<double>& state, double h, double tol, double rtol) const {
+        const double c = (std::abs(beta_ - 1.0 / 6) + std::abs(gamma_ - 0.5)) * h * h;
+        const Eigen::Index n = q_ddot_.size();
+        const double* w = error_scales_.size() == n ? error_scales_.data() : nullptr;
+        const bool masked = prescribed_.size() == static_cast<std::size_t>(n);
+        double largest = 0, poison = 0;
+        for (Eigen::Index i = 0; i < n; ++i) {
+            if (masked && prescribed_[static_cast<std::size_t>(i)]) continue;
+            const double wi = w ? w[i] : 1.0;
+            const double e = c * std::abs(q_ddot_(i) - state.q_ddot(i)) * wi / (tol + rtol * std::abs(wi * q_(i)));
+            poison += e * 0.0;
+            largest = std::max(largest, e);
+        }
+        return largest + poison;
+    }
+
     /// Advances by h, retrying a rejected step as two halves (recursively, at most max_halvings deep).
     /// Throws step_failure naming time, step size, residual and iterations if even that fails.
+    /// The first step after initialize() is the ramp of hht_options::start_ramp.
     template <class Problem>
     void advance(const Problem& problem, dynamic_state<double>& state, double h) {
+        if (start_pending_ && options_.start_ramp > 0) {
+            start_pending_ = false;
+            const double t_end = state.t + h;
+            advance_impl(problem, state, std::ldexp(h, -options_.start_ramp), 0);
+            for (int k = options_.start_ramp; k >= 2; --k) advance_impl(problem, state, std::ldexp(h, -k), 0);
+            advance_impl(problem, state, t_end - state.t, 0);  // h/2, landing on t + h
+            return;
+        }
+        start_pending_ = false;
         advance_impl(problem, state, h, 0);
     }
 
@@ -400,6 +458,7 @@ private:
         // and needs no force evaluation at the final iterate)
         history_.force_history = (c.alpha * c.mass) * history_.force_history - c.mass * mass_acceleration_;
         ++counters_.steps;
+        start_pending_ = false;
     }
 
     /// options if they are in range; throws std::invalid_argument naming the first that is not.
@@ -415,6 +474,8 @@ private:
         require_parameter(options.divergence_growth > 1, "hht_index3", "divergence_growth", "> 1",
                           options.divergence_growth);
         require_parameter(options.max_halvings >= 0, "hht_index3", "max_halvings", ">= 0", options.max_halvings);
+        require_parameter(options.start_ramp >= 0 && options.start_ramp <= 60, "hht_index3", "start_ramp", "in [0, 60]",
+                          options.start_ramp);
         return options;
     }
 
@@ -457,30 +518,47 @@ private:
         const double *delta = delta_q_ddot_.data(), *base = base_q_.data(), *base_dot = base_q_dot_.data(),
                      *weight = position_scales_.size() ? position_scales_.data() : nullptr;
         double *q_ddot = q_ddot_.data(), *q = q_.data(), *q_dot = q_dot_.data();
-        double largest = 0, largest_q = 0, poison = 0;
+        double largest = 0, largest_q = 0, poison = 0, largest_dv = 0, largest_v = 0;
         for (Eigen::Index i = 0; i < n; ++i) {
             const double d = delta[i], a = q_ddot[i] - d;
             q_ddot[i] = a;
             q[i] = base[i] + c_stiffness * a;
             q_dot[i] = base_dot[i] + c_damping * a;
             largest_q = std::max(largest_q, std::abs(q[i]));
+            largest_dv = std::max(largest_dv, std::abs(d));
+            largest_v = std::max(largest_v, std::abs(q_dot[i]));
             const double c = weight ? d * weight[i] : d;
             poison += c * 0.0;
             largest = std::max(largest, std::abs(c));
         }
         q_scale = largest_q;
+        velocity_correction_ = c_damping * largest_dv / std::max(largest_v, 1e-300);
         return largest + poison;
     }
 
     /// The weights of the correction norm (hht_options::correction) for the problem's current topology.
+    /// prescribed_: the coordinates that a constraint row with a single entry fixes (of the constraint Jacobian's
+    /// pattern, which a topology keeps).
+    void find_prescribed_coordinates() {
+        std::vector<int> entries(static_cast<std::size_t>(constraint_jacobian_.rows()), 0);
+        for (Eigen::Index i = 0; i < constraint_jacobian_.outerSize(); ++i)
+            for (sparse_matrix::InnerIterator it(constraint_jacobian_, i); it; ++it)
+                ++entries[static_cast<std::size_t>(it.row())];
+        prescribed_.assign(static_cast<std::size_t>(constraint_jacobian_.cols()), false);
+        for (Eigen::Index i = 0; i < constraint_jacobian_.outerSize(); ++i)
+            for (sparse_matrix::InnerIterator it(constraint_jacobian_, i); it; ++it)
+                if (entries[static_cast<std::size_t>(it.row())] == 1) prescribed_[static_cast<std::size_t>(i)] = true;
+    }
+
     template <class Problem>
     void set_position_scales(const Problem& problem) {
+        find_prescribed_coordinates();
         position_scales_.resize(0);
+        error_scales_.resize(0);
         if constexpr (detail::has_position_scales<Problem>::value) {
-            if (options_.correction == correction_norm::position) {
-                position_scales_ = problem.coordinate_position_scales();
-                check_vector(position_scales_, problem.dofs(), "coordinate_position_scales()");
-            }
+            error_scales_ = problem.coordinate_position_scales();
+            check_vector(error_scales_, problem.dofs(), "coordinate_position_scales()");
+            if (options_.correction == correction_norm::position) position_scales_ = error_scales_;
         }
     }
 
@@ -570,7 +648,10 @@ private:
     std::size_t topology_version_ = static_cast<std::size_t>(-1);
     const void* problem_ = nullptr;  ///< the problem initialize() or restart() bound the stepper to
     double evaluated_damping_power_ = 0, damping_power_ = 0;
-    vector position_scales_;  ///< the correction norm's weights (empty: the coordinates' norm)
+    double velocity_correction_ = 0;  ///< ||dq_dot||_inf / ||q_dot||_inf of the last Newton correction
+    vector position_scales_;          ///< the correction norm's weights (empty: the coordinates' norm)
+    vector error_scales_;             ///< the local error's weights, the problem's position scales (empty: none)
+    std::vector<bool> prescribed_;    ///< the coordinates a constraint fixes alone (left out of the local error)
     bool factorization_valid_ = false;
     double factorized_step_ = 0;
     hht_history history_;
@@ -578,7 +659,8 @@ private:
     vector factorized_constraints_;  ///< constraint_jacobian_'s values at the last factorisation
     vector forces_, phi_, gamma_rhs_, q_, q_dot_, q_ddot_, lambda_, base_q_, base_q_dot_, residual_,
         constraint_residual_, mass_acceleration_, delta_q_ddot_, delta_lambda_, residual_scale_;
-    hht_stepper_state loaded_;  ///< what load_state() read, until restart_from_checkpoint()
+    bool start_pending_ = false;  ///< initialize() ran and no step was taken since (advance()'s start ramp)
+    hht_stepper_state loaded_;    ///< what load_state() read, until restart_from_checkpoint()
     bool have_loaded_ = false;
 };
 

@@ -76,6 +76,13 @@ struct hht_options {
     /// than this factor in two consecutive iterations, each with a matrix made at its iterate.
     double divergence_growth = 2;
     int max_halvings = 12;  ///< advance(): a step may be halved this often before failing
+    /// advance()'s first step after initialize() is taken as a ramp of sub-steps h 2^-k, h 2^-k, h 2^-(k-1), ..., h/2
+    /// (k = start_ramp; 0: one step). Why: the index-1 accelerations of the start hold the transient of the stiff
+    /// modes (a released cable's nodes fall at g for the nanoseconds before its elements respond), which HHT's
+    /// update carries over a whole step as h^2 q_dd,0; where the step is far longer than those modes' periods, the
+    /// strain it leaves is held by the Kelvin-Voigt damping for its time C: a 1 mm cable with d = 1 cm made
+    /// 1.5e-5 J of strain energy from 1e-11 J of gravity's work in 0.01 s, 2e-13 J with k = 20 (THEORY.md 3.4).
+    int start_ramp = 20;
     /// How the Newton start chooses among its guesses. Global by default: per coordinate, neighbours on a fine
     /// mesh take different guesses, a jagged start that the stiff axial direction turns into large residuals.
     predictor_choice predictor = predictor_choice::global;
