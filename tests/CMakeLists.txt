@@ -65,7 +65,7 @@ add_subdirectory(package)
 aancf_add_test_if_present(NAME test_spatial  SOURCES spatial/spatial.test.cpp LIBS aancf::cholmod aancf_falling_cable_model)
 aancf_add_test_if_present(NAME test_analysis   SOURCES analysis/analysis.test.cpp
                           LIBS aancf::cholmod aancf::kinsol aancf::spectra)
-aancf_add_test_if_present(NAME test_integrator SOURCES integrator/hht_index3.test.cpp
+aancf_add_test_if_present(NAME test_integrator SOURCES integrator/hht_index3.test.cpp integrator/step_control.test.cpp
                           LIBS aancf::cholmod)
 aancf_add_test_if_present(NAME test_adaptivity SOURCES adaptivity/adaptivity.test.cpp
                           LIBS aancf::cholmod)

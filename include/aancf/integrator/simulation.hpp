@@ -24,6 +24,7 @@
 #include <utility>
 
 #include "aancf/integrator/dae_problem.hpp"
+#include "aancf/integrator/step_control.hpp"
 #include "aancf/io/state_stream.hpp"
 #include "aancf/validation.hpp"
 
@@ -87,6 +88,15 @@ struct has_winch_power<Problem, std::void_t<decltype(bool(std::declval<const Pro
                                                 std::declval<const typename Problem::vector&>())))>> : std::true_type {
 };
 
+/// A stepper that can take error-controlled steps (hht_index3): local_error(state, h, tol, rtol) of an attempt, and
+/// try_step with an accept predicate (step_control.hpp).
+template <class Stepper, class = void>
+struct measures_local_error : std::false_type {};
+template <class Stepper>
+struct measures_local_error<Stepper, std::void_t<decltype(double(std::declval<const Stepper&>().local_error(
+                                         std::declval<const dynamic_state<double>&>(), 0.0, 0.0, 0.0)))>>
+    : std::true_type {};
+
 template <class Problem, class = void>
 struct has_added_load_energy : std::false_type {};
 template <class Problem>
@@ -131,6 +141,7 @@ public:
     /// (simulation_state). The stepper's part is the stepper's own (hht_index3::save_state), and the state
     /// (t, q, q_dot, q_dd, lambda) is set by restart_from_checkpoint() after load_state(), on the restored
     /// problem; then the stepper restarts from its own checkpoint (hht_index3::restart_from_checkpoint).
+    /// An error-controlled step's controller is a part of its own (step_control(): save_state, load_state).
     void save_state(state_writer& out) const {
         simulation_state{dissipated_, power_, last_time_, position_}.save_state(out);
     }
@@ -182,7 +193,26 @@ public:
     void on_topology_change() {
         stepper_.restart(problem_, state_);
         power_ = power_now();
+        if (controlled_) controller_.restart();  // the step it had stays (step_control.hpp)
     }
+
+    /// From now on, run_to() and resume_to() take error-controlled steps (step_control.hpp; THEORY.md section 3.7),
+    /// the first of size first_step [s], instead of fixed ones; their dt is then ignored. The Stepper must offer
+    /// try_step(problem, state, h, accept) and local_error(state, h, tol, rtol), as hht_index3 does. Throws
+    /// std::invalid_argument for options out of range.
+    void set_step_control(const step_control_options& options, double first_step) {
+        static_assert(detail::measures_local_error<Stepper>::value,
+                      "aancf: an error-controlled step needs a Stepper with local_error(state, h, tol, rtol) and "
+                      "try_step(problem, state, h, accept), as hht_index3 (see aancf/integrator/step_control.hpp)");
+        controller_ = step_controller(options, first_step);
+        controlled_ = true;
+    }
+    bool step_controlled() const { return controlled_; }
+    /// The controller (its counters: steps taken and rejected, the smallest and largest step), and its state for a
+    /// checkpoint: aancf::state_bytes(sim.step_control()) saves it, aancf::load_state_bytes(sim.step_control(), ...)
+    /// restores it (after set_step_control()).
+    const step_controller& step_control() const { return controller_; }
+    step_controller& step_control() { return controller_; }
 
     /// Advances to t_target in steps of dt; the last step is shortened so that the run ends exactly at
     /// t_target (dt itself is never changed; a remainder below 1e-9 dt, round-off of a whole number of
@@ -201,6 +231,8 @@ public:
         require_positive(dt, "simulation::run_to", "dt", "s");
         require_parameter(std::isfinite(t_target), "simulation::run_to", "t_target", "finite", t_target, "s");
         if (!(t_target > state_.t)) return;
+        if constexpr (detail::measures_local_error<Stepper>::value)
+            if (controlled_) return controlled_run_to(t_target, std::forward<Hook>(hook));
         const double t_start = from.start, last_sliver = 1e-9 * dt;
         for (double k = from.steps + 1;; ++k) {
             const double planned = t_start + k * dt;
@@ -221,6 +253,33 @@ public:
     }
 
 private:
+    /// run_to() with the step controller's steps: each interval to t_target in equal steps (step_toward), each
+    /// converged attempt judged by its local error; a rejected or failed attempt is retried smaller, down to dt_min
+    /// (then step_failure). The last step lands on t_target exactly.
+    template <class Hook>
+    void controlled_run_to(double t_target, Hook&& hook) {
+        const auto& o = controller_.options();
+        while (state_.t < t_target) {
+            const double t = state_.t, rest = t_target - t, h = controller_.step_toward(t, t_target);
+            bool judged = false;
+            const step_result result = stepper_.try_step(problem_, state_, h, [&](const step_result& attempt) {
+                judged = true;
+                const double error = stepper_.local_error(state_, h, o.tolerance, o.relative_tolerance);
+                return controller_.judge(t, h, controller_.ratio(error, h), attempt.iterations, attempt.factorizations);
+            });
+            if (!result.converged) {
+                if (!judged) controller_.newton_failed(t, h, result.reason);
+                continue;
+            }
+            const bool last = h == rest;
+            if (last) state_.t = t_target;  // exactly, whatever the rounding of t + h
+            dissipated_ += step_dissipation(power_now());
+            position_ = run_position{state_.t, 0};
+            if (hook(*this)) on_topology_change();
+            if (last) return;
+        }
+    }
+
     /// The power dissipated now: the damping's, and the added loads' (drag, friction) where the problem has them.
     /// With a winch, less the power that enters at it (THEORY.md section 11.3): W_d then counts what the winch takes
     /// out and the material carries away, so that the total stays constant.
@@ -258,6 +317,8 @@ private:
     double power_ = 0;
     double last_time_ = state_.t;
     run_position position_{state_.t, 0};
+    bool controlled_ = false;
+    step_controller controller_;
 };
 
 }  // namespace aancf
