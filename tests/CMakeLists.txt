@@ -169,7 +169,15 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
       "falling_cable|initial_velocity_profile_unknown|--dim 3 --initial-velocity-profile cubic|--initial-velocity-profile"
       "falling_cable|initial_velocity_inf|--dim 3 --initial-velocity inf|--initial-velocity"
       "falling_cable|objective_damping_scale_negative|--dim 3 --objective-damping-scale -1|--objective-damping-scale"
-      "taut_pulse|dim_three_planar_program|--dim 3|--dim")
+      "taut_pulse|dim_three_planar_program|--dim 3|--dim"
+      "falling_cable|time_tolerance_zero|--time-tolerance 0|--time-tolerance"
+      "falling_cable|time_tolerance_negative|--time-tolerance -1e-3|--time-tolerance"
+      "falling_cable|time_tolerance_nan|--time-tolerance nan|--time-tolerance"
+      "falling_cable|dt_min_without_time_tolerance|--dt-min 1e-6|--dt-min,--time-tolerance"
+      "falling_cable|dt_max_without_time_tolerance|--dt-max 1e-3|--dt-max,--time-tolerance"
+      "falling_cable|dt_min_above_dt_max|--time-tolerance 1e-3 --dt 1e-4 --dt-min 1e-3 --dt-max 1e-4|--dt-min,--dt-max"
+      "falling_cable|dt_above_dt_max|--time-tolerance 1e-3 --dt 1e-3 --dt-max 1e-4|--dt,--dt-max,--time-tolerance"
+      "falling_cable|dt_min_negative|--time-tolerance 1e-3 --dt-min -1|--dt-min")
     string(REPLACE "|" ";" _fields "${_case}")
     list(GET _fields 0 _program)
     list(GET _fields 1 _name)
@@ -181,13 +189,14 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
               -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_failure.cmake")
   endforeach()
 
-  # 0.05 s with output every 0.01 s: 6 rows from t = 0; 200 steps of the default dt = 2.5e-4 s.
+  # 0.05 s with output every 0.01 s: 6 rows from t = 0; 200 steps of the default dt = 2.5e-4 s, the first of them
+  # taken as 21 sub-steps (hht_options::start_ramp = 20): 220 in run.json's counters.
   set(_aancf_cli_times "0,0.01,0.02,0.03,0.04,0.05")
   # The short run with explicit snapshot times inside [0, t-end] ...
   add_test(NAME cli.falling_cable.short_run
     COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>"
             "-DARGS=--elements 6 --t-end 0.05 --snapshots 0.05" "-DOUT=${_aancf_cli_out}/short_run"
-            -DELEMENTS=6 "-DTIMES=${_aancf_cli_times}" -DSTEPS=200
+            -DELEMENTS=6 "-DTIMES=${_aancf_cli_times}" -DSTEPS=220
             -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
   # The adaptive mesh writes the same files (no change happens in the first 0.05 s: the first divide of the
   # benchmark is at 0.37 s).
@@ -195,7 +204,7 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
     COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>"
             "-DARGS=--mesh adaptive --merge continuity --elements 6 --t-end 0.05 --snapshots 0.05"
             "-DOUT=${_aancf_cli_out}/short_run_adaptive"
-            -DELEMENTS=6 "-DTIMES=${_aancf_cli_times}" -DSTEPS=200
+            -DELEMENTS=6 "-DTIMES=${_aancf_cli_times}" -DSTEPS=220
             -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
   # A graded mesh keeps its elements; the recommended preset and each estimator and marker run and write
   # the documented files (0.05 s: the preset refines the initial mesh at t = 0, so the element count is
@@ -204,10 +213,9 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
     COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>"
             "-DARGS=--mesh graded --elements 14 --grading 1.1 --t-end 0.05 --snapshots 0.05"
             "-DOUT=${_aancf_cli_out}/short_run_graded"
-            -DELEMENTS=14 "-DTIMES=${_aancf_cli_times}" -DSTEPS=200
+            -DELEMENTS=14 "-DTIMES=${_aancf_cli_times}" -DSTEPS=220
             -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
   foreach(_case IN ITEMS
-      "preset|--preset recommended --tolerance 1e-3"
       "jump_tolerance|--mesh adaptive --estimator curvature-jump --norm displacement --marker tolerance --tolerance 1e-5 --check-interval 0.005 --min-dwell 0.01"
       "recovery_fraction|--mesh adaptive --estimator recovery --marker fraction --fraction 0.3 --tolerance 1e-3 --divide-at equidistribute"
       "recovery_threshold|--mesh adaptive --estimator recovery --norm energy --marker threshold --divide-above 0.1 --look-ahead 0.02")
@@ -217,9 +225,21 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
     add_test(NAME cli.falling_cable.short_run_${_name}
       COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>"
               "-DARGS=${_options} --t-end 0.05 --snapshots 0.05" "-DOUT=${_aancf_cli_out}/short_run_${_name}"
-              "-DTIMES=${_aancf_cli_times}" -DSTEPS=200
+              "-DTIMES=${_aancf_cli_times}" -DSTEPS=220
               -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
   endforeach()
+  # The recommended preset and --time-tolerance take the error-controlled step: the same files and output times,
+  # and run.json's step_control consistent with its counters.
+  add_test(NAME cli.falling_cable.short_run_preset
+    COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>"
+            "-DARGS=--preset recommended --tolerance 1e-3 --t-end 0.05 --snapshots 0.05"
+            "-DOUT=${_aancf_cli_out}/short_run_preset" "-DTIMES=${_aancf_cli_times}" -DSTEPS=controlled
+            -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
+  add_test(NAME cli.falling_cable.short_run_time_tolerance
+    COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>"
+            "-DARGS=--elements 6 --time-tolerance 1e-4 --dt 1e-3 --t-end 0.05 --snapshots 0.05"
+            "-DOUT=${_aancf_cli_out}/short_run_time_tolerance" -DELEMENTS=6 "-DTIMES=${_aancf_cli_times}"
+            -DSTEPS=controlled -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
   # ParaView output (--vtk-every): the collection and every frame are consistent (io/check_vtk.py, needs
   # only Python's standard library). 0.05 s every 0.01 s: 6 frames; adaptive, so the frames follow the mesh.
   find_program(AANCF_PYTHON3 NAMES python3)
@@ -261,6 +281,7 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
         "falling_cable|uniform|--elements 6"
         "falling_cable|paper_adaptive|--mesh adaptive --elements 6 --phi-max 0.05 --phi-min 0.02 --vtk-every 0.02"
         "falling_cable|preset|--preset recommended --tolerance 1e-3"
+        "falling_cable|time_tolerance|--elements 8 --time-tolerance 1e-4 --dt 1e-3 --dt-max 5e-3"
         "taut_pulse|uniform|--elements 12 --output-every 0.005 --dt 1e-4"
         "falling_cable|spatial|--dim 3 --support pinned --initial-velocity-profile linear --initial-velocity 1 --mesh adaptive --elements 6 --phi-max 0.05 --phi-min 0.02 --vtk-every 0.02")
       string(REPLACE "|" ";" _fields "${_case}")
@@ -325,6 +346,28 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
                   "-DOUT=${_aancf_cli_out}/rejects_aancf-run_obstacle_${_name}"
                   -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_failure.cmake")
       endforeach()
+      # The error-controlled step's keys in [analysis]: falling_cable.toml with a tolerance of 0, dt_min without a
+      # tolerance, and dt above dt_max
+      file(READ "${_aancf_scenario}" _aancf_falling)
+      set(_aancf_dt_line "
+dt = 2.5e-4                       # s")
+      foreach(_case IN ITEMS "time_tolerance_zero|time_tolerance = 0.0|analysis.time_tolerance"
+                             "dt_min_without_tolerance|dt_min = 1e-6|analysis.dt_min"
+                             "dt_above_dt_max|time_tolerance = 1e-3
+dt_max = 1e-4|analysis.dt,analysis.dt_max")
+        string(REPLACE "|" ";" _fields "${_case}")
+        list(GET _fields 0 _name)
+        list(GET _fields 1 _keys)
+        list(GET _fields 2 _key)
+        string(REPLACE "${_aancf_dt_line}" "${_aancf_dt_line}
+${_keys}" _aancf_bad "${_aancf_falling}")
+        file(WRITE "${_aancf_cli_out}/analysis_${_name}.toml" "${_aancf_bad}")
+        add_test(NAME cli.aancf-run.rejects.analysis_${_name}
+          COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:aancf-run>"
+                  "-DARGS=${_aancf_cli_out}/analysis_${_name}.toml" "-DOPTION=${_key}"
+                  "-DOUT=${_aancf_cli_out}/rejects_aancf-run_analysis_${_name}"
+                  -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_failure.cmake")
+      endforeach()
     endif()
   endif()
   # ... and with the default snapshot times (0.5 ... 3 s), which lie beyond a short t-end: a user
@@ -332,7 +375,7 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
   add_test(NAME cli.falling_cable.short_run_default_snapshots
     COMMAND ${CMAKE_COMMAND} "-DPROGRAM=$<TARGET_FILE:falling_cable>"
             "-DARGS=--elements 6 --t-end 0.05" "-DOUT=${_aancf_cli_out}/short_run_default_snapshots"
-            -DELEMENTS=6 "-DTIMES=${_aancf_cli_times}" -DSTEPS=200
+            -DELEMENTS=6 "-DTIMES=${_aancf_cli_times}" -DSTEPS=220
             -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake")
 endif()
 

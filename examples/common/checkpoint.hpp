@@ -84,6 +84,9 @@ struct run_checkpoint {
     // payload as they are (their readers know where they end); the others are strings in it.
     std::string stepper, simulation;
     std::string support_work, health, mesh_hook;  ///< run_health.hpp, mesh_options.hpp
+    /// The error-controlled step's controller (aancf::step_controller_state); empty with fixed steps, and then not in
+    /// the payload, which stays as it was.
+    std::string step_control;
 };
 
 /// The payload (the fields in their documented order).
@@ -125,6 +128,7 @@ inline std::string encode_checkpoint(const run_checkpoint& c) {
     out.write_string(c.support_work);
     out.write_string(c.health);
     out.write_string(c.mesh_hook);
+    if (!c.step_control.empty()) out.write_string(c.step_control);
     return out.bytes();
 }
 
@@ -178,6 +182,12 @@ inline run_checkpoint decode_checkpoint(const std::string& payload) {
     c.support_work = in.read_string("support work");
     c.health = in.read_string("health");
     c.mesh_hook = in.read_string("mesh hook");
+    if (in.remaining() != 0) {
+        c.step_control = in.read_string("step control");
+        aancf::state_reader controller(c.step_control, "checkpoint step control");
+        aancf::step_controller_state().load_state(controller);
+        controller.expect_end();
+    }
     in.expect_end();
     check_consistency(c, simulation);
     return c;

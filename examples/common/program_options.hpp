@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <aancf/assembly/cable_problem.hpp>
+#include <aancf/integrator/step_control.hpp>
 #include <aancf/model/cable_properties.hpp>
 #include <aancf/version.hpp>
 
@@ -57,6 +58,23 @@ struct integrator_options {
     double dt = 2.5e-4;               ///< [s]
     double alpha = -0.1;              ///< HHT alpha in [-1/3, 0]
     std::string newton = "modified";  ///< full | modified
+    /// The error-controlled step (aancf/integrator/step_control.hpp): the position error [m] a second of simulated
+    /// time may accumulate from the time steps [m/s]; 0 (the default): fixed steps of dt. With it, dt is the first
+    /// step. Per second rather than per run, so that a run continued from a checkpoint to a later --t-end takes the
+    /// very steps of the run that went there in one go.
+    double time_tolerance = 0;
+    double dt_min = 0;                                        ///< [s] 0: 1e-10 s
+    double dt_max = std::numeric_limits<double>::infinity();  ///< [s]
+    bool step_controlled() const { return time_tolerance > 0; }
+    /// The controller's options of these (the error per unit step, over a reference time of 1 s).
+    aancf::step_control_options step_control() const {
+        aancf::step_control_options o;
+        o.tolerance = time_tolerance;
+        o.reference_time = 1;
+        o.dt_min = dt_min > 0 ? dt_min : 1e-10;
+        o.dt_max = dt_max;
+        return o;
+    }
 };
 
 /// What a run writes and where.
@@ -179,6 +197,45 @@ inline void add_integrator(option_table<p>& t) {
           "full | modified (keep the factorisation while it converges fast)")
         .one_of({"full", "modified"})
         .checked_after("bending-points");
+    const auto controlled = [](const p& q) { return q.integrator.step_controlled(); };
+    t.add("time-tolerance", "time_tolerance", &p::integrator, &i::time_tolerance, "m/s",
+          "error-controlled step: the position error a second of the run may accumulate from the steps [m/s] "
+          "(--dt: the first step)")
+        .non_negative()
+        .says("positive and finite")
+        .no_default_shown()
+        .documented_range("positive")
+        .json_only_if(controlled)
+        .in_scenario_as("analysis.time_tolerance");
+    t.add("dt-min", "dt_min", &p::integrator, &i::dt_min, "s",
+          "with --time-tolerance: the smallest step [s] (0: 1e-10 s); a step that needs less fails the run")
+        .non_negative()
+        .json_only_if(controlled)
+        .in_scenario_as("analysis.dt_min")
+        .then([](const p& q, const aancf::options::option_spelling& spell) {
+            const auto& g = q.integrator;
+            if (!g.step_controlled() && (g.dt_min != 0 || g.dt_max != std::numeric_limits<double>::infinity()))
+                refuse_option(g.dt_min != 0 ? "dt-min" : "dt-max",
+                              "given only with {time-tolerance} (with fixed steps of {dt} it means nothing)",
+                              format_number(g.dt_min != 0 ? g.dt_min : g.dt_max), spell);
+        });
+    t.add("dt-max", "dt_max", &p::integrator, &i::dt_max, "s", "with --time-tolerance: the largest step [s]")
+        .range(0, std::numeric_limits<double>::infinity(), true, false, false, "positive")
+        .infinity_as_text()
+        .json_only_if(controlled)
+        .in_scenario_as("analysis.dt_max")
+        .then([](const p& q, const aancf::options::option_spelling& spell) {
+            const auto& g = q.integrator;
+            if (g.dt_min > g.dt_max)
+                refuse_option("dt-min", "at most {dt-max} (" + format_number(g.dt_max) + " s)", format_number(g.dt_min),
+                              spell);
+            if (g.step_controlled() && g.dt > g.dt_max)
+                refuse_option("dt", "at most {dt-max} (" + format_number(g.dt_max) + " s) with {time-tolerance}",
+                              format_number(g.dt), spell);
+            if (g.step_controlled() && g.dt < g.dt_min)
+                refuse_option("dt", "at least {dt-min} (" + format_number(g.dt_min) + " s) with {time-tolerance}",
+                              format_number(g.dt), spell);
+        });
 }
 
 /// The cable: its length, section, material, strain measures, Gauss points and dimension.
@@ -413,6 +470,15 @@ inline std::vector<double> output_times(const program_parameters& p) {
     return unique;
 }
 
+/// apply_preset (mesh_options.hpp) and, with --preset recommended, the error-controlled step with the time
+/// tolerance of recommended_time_tolerance(), unless --time-tolerance is given.
+template <class Given>
+void apply_presets(program_parameters& p, Given&& given) {
+    if (p.mesh.preset == "recommended" && !given("--time-tolerance"))
+        p.integrator.time_tolerance = recommended_time_tolerance(p.mesh.tolerance, p.cable.length);
+    apply_preset(p.mesh, p.integrator.dt, given, p.integrator.step_controlled());
+}
+
 /// The run.json written when a run starts.
 template <class Model>
 nlohmann::json initial_report(const Model& model, const program_parameters& p) {
@@ -561,9 +627,7 @@ void prepare_restart(Model& model, program_parameters& p, const std::vector<std:
         parse_outcome o;
         const bool parsed = parse_into(original_model, original, checkpoint->command_lines[k], o, [&](CLI::App& app) {
             snapshots_given = snapshots_given || app.count("--snapshots") > 0;
-            if (k == 0)
-                apply_preset(original.mesh, original.integrator.dt,
-                             [&](const char* option) { return app.count(option) > 0; });
+            if (k == 0) apply_presets(original, [&](const char* option) { return app.count(option) > 0; });
         });
         if (!parsed) refuse("its command line (" + std::to_string(k + 1) + ") does not parse: " + o.message);
     }
@@ -635,8 +699,9 @@ parse_outcome parse_and_validate(Model& model, program_parameters& p, const std:
     parse_outcome outcome;
     const bool parsed = parse_into(model, p, args, outcome, [&](CLI::App& app) {
         if (app.count("--snapshots") == 0) p.drop_default_snapshots_after_end();
-        if (app.count("--restart") == 0)
-            apply_preset(p.mesh, p.integrator.dt, [&](const char* option) { return app.count(option) > 0; });
+        if (app.count("--restart") == 0) apply_presets(p, [&](const char* option) { return app.count(option) > 0; });
+        if (app.count("--time-tolerance") && !(p.integrator.time_tolerance > 0))
+            reject_option("time-tolerance", "positive and finite", format_number(p.integrator.time_tolerance));
     });
     if (!parsed) return outcome;
     try {

@@ -79,7 +79,9 @@ struct cable_run {
           sim(problem, stepper, model.initial_state(problem, p)),
           hook(std::move(mesh_hook)),
           health(p.health, model.name),
-          tip_id(problem.mesh().node_at(problem.mesh().node_count() - 1).id) {}
+          tip_id(problem.mesh().node_at(problem.mesh().node_count() - 1).id) {
+        if (p.integrator.step_controlled()) sim.set_step_control(p.integrator.step_control(), p.integrator.dt);
+    }
     cable_run(const cable_run&) = delete;  // the simulation refers to the problem and the stepper
     cable_run& operator=(const cable_run&) = delete;
 
@@ -109,6 +111,7 @@ struct cable_run {
         c.support_work = aancf::state_bytes(work_of_supports);
         c.health = aancf::state_bytes(health);
         c.mesh_hook = aancf::state_bytes(hook);
+        if (sim.step_controlled()) c.step_control = aancf::state_bytes(sim.step_control());
     }
 
     /// The state, the stepper, the monitors and the mesh hook as they were at checkpoint c (docs/CHECKPOINT.md).
@@ -128,6 +131,12 @@ struct cable_run {
         aancf::load_state_bytes(work_of_supports, c.support_work, "checkpoint support work");
         aancf::load_state_bytes(health, c.health, "checkpoint health monitors");
         aancf::load_state_bytes(hook, c.mesh_hook, "checkpoint mesh hook");
+        if (sim.step_controlled() != !c.step_control.empty())
+            throw std::invalid_argument(sim.step_controlled()
+                                            ? "the checkpoint has fixed steps, and this run controls its step"
+                                            : "the checkpoint has an error-controlled step, and this run fixed steps");
+        if (sim.step_controlled())
+            aancf::load_state_bytes(sim.step_control(), c.step_control, "checkpoint step control");
         mesh_changes_before = static_cast<std::size_t>(c.mesh_changes);
         integration_time = c.integration_time;
     }
@@ -247,6 +256,7 @@ private:
     template <class Simulation>
     bool after_step(Simulation& sim) {
         run_.work_of_supports.after_step(sim);
+        if (sim.step_controlled()) check_step_count(sim.step_control().counters());
         // the element at a winch divides and merges as cable is paid out and reeled in (winch_mesh.hpp), before
         // the mesh hook sees the state
         if (sim.problem().has_winch() && aancf::update_winch_mesh(sim.problem(), sim.mutable_state()))
@@ -260,6 +270,16 @@ private:
             throw run_stopped{signal, signal != 0 ? std::string() : run_.health.warnings().front()};
         }
         return changed;
+    }
+
+    /// With an error-controlled step the number of steps is the controller's: --max-steps bounds the attempts.
+    void check_step_count(const aancf::step_control_counters& c) const {
+        const double attempts = double(c.accepted + c.rejected_error + c.rejected_newton);
+        if (attempts > p_.limits.max_steps)
+            throw aancf::step_failure("the error-controlled step took " + format_number(attempts) +
+                                      " step attempts by t = " + format_number(run_.sim.state().t) +
+                                      " s, more than --max-steps " + format_number(p_.limits.max_steps) +
+                                      " (raise --max-steps or --time-tolerance)");
     }
 
     /// The mesh hook; with a winch, on the state's material form (winch_mesh.hpp), so that a division or merge of
@@ -351,6 +371,17 @@ private:
         end.health = run_.health.to_json();
         end.checkpoints = checkpoints_.written();
         end.checkpoint_wall_time = checkpoints_.wall_time();
+        if (sim.step_controlled()) {
+            const auto& c = sim.step_control().counters();
+            end.step_control = {{"time_tolerance", p_.integrator.time_tolerance},
+                                {"steps", c.accepted},
+                                {"rejected_steps", c.rejected_error + c.rejected_newton},
+                                {"rejected_for_error", c.rejected_error},
+                                {"rejected_for_newton", c.rejected_newton},
+                                {"smallest_step", c.accepted ? c.smallest : 0.0},
+                                {"largest_step", c.largest},
+                                {"next_step", sim.step_control().next_step()}};
+        }
         report_.finish(summary, end);
     }
 

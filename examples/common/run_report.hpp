@@ -30,6 +30,7 @@ struct run_end {
     nlohmann::json health;             ///< health_monitor::to_json()
     std::size_t checkpoints = 0;       ///< written by this run
     double checkpoint_wall_time = 0;   ///< [s] spent writing them
+    nlohmann::json step_control;       ///< the error-controlled step's counters (null: fixed steps)
 };
 
 class run_report {
@@ -66,6 +67,7 @@ public:
                                {"force_evaluations", c.force_evaluations},
                                {"jacobian_evaluations", c.jacobian_evaluations},
                                {"cholesky_fallbacks_to_lu", end.solver_fallbacks}};
+        if (!end.step_control.is_null()) report_["step_control"] = end.step_control;
         report_["health"] = end.health;
         report_["wall_time_integration_s"] = summary.wall_time;
         report_["microseconds_per_step"] = c.steps ? 1e6 * summary.wall_time / double(c.steps) : 0.0;

@@ -81,6 +81,9 @@ aancf_program::program_parameters program_parameters_of(const scenario& s, const
         p.integrator.dt = a.dt;
         p.integrator.alpha = a.alpha;
         p.integrator.newton = a.newton;
+        p.integrator.time_tolerance = a.time_tolerance;
+        p.integrator.dt_min = a.dt_min;
+        p.integrator.dt_max = a.dt_max;
         p.output.output_every = a.output_every;
     } else {  // not integrated: any valid values
         p.integrator.t_end = 1;

@@ -8,7 +8,8 @@
 #     in TIMES (in order, compared as numbers), each with ELEMENTS elements;
 #   - OUT/events.csv, snapshots.csv, curvature.csv and shape.csv exist with their documented headers;
 #   - OUT/run.json parses, says status "completed", final_time T_END, final_elements ELEMENTS,
-#     counters.steps STEPS and parameters.elements ELEMENTS, T_END being the last of TIMES.
+#     counters.steps STEPS and parameters.elements ELEMENTS, T_END being the last of TIMES. STEPS "controlled": an
+#     error-controlled step, whose step_control counters are checked for consistency instead.
 # Without -DELEMENTS (an adaptive run whose count varies) the element counts are not compared.
 # (CMake's if(EQUAL) compares numbers as doubles, so "0.03" matches 3 * 0.01 printed to 12 digits.)
 foreach(var PROGRAM ARGS OUT TIMES STEPS)
@@ -117,7 +118,21 @@ endif()
 if(DEFINED ELEMENTS AND (NOT final_elements EQUAL ELEMENTS OR NOT parameter_elements EQUAL ELEMENTS))
   message(FATAL_ERROR "${report_file}: final_elements ${final_elements}, parameters.elements ${parameter_elements}, expected ${ELEMENTS}")
 endif()
-if(NOT steps EQUAL STEPS)
+if(STEPS STREQUAL "controlled")
+  # an error-controlled step: run.json's step_control counts the same steps, at least one per output interval,
+  # each no longer than an output interval (the equal division of each interval) and no shorter than the smallest
+  json_get(controlled_steps step_control steps)
+  json_get(smallest step_control smallest_step)
+  json_get(largest step_control largest_step)
+  math(EXPR intervals "${ROWS} - 1")
+  if(NOT controlled_steps EQUAL steps OR steps LESS intervals)
+    message(FATAL_ERROR "${report_file}: counters.steps ${steps}, step_control.steps ${controlled_steps}, for "
+                        "${intervals} output intervals")
+  endif()
+  if(NOT smallest GREATER 0 OR smallest GREATER largest OR largest GREATER 0.0100000001)
+    message(FATAL_ERROR "${report_file}: steps in [${smallest}, ${largest}] s")
+  endif()
+elseif(NOT steps EQUAL STEPS)
   message(FATAL_ERROR "${report_file}: counters.steps is ${steps}, expected ${STEPS}")
 endif()
 message(STATUS "${what}: history.csv (${rows} rows) and run.json (${steps} steps) as documented")

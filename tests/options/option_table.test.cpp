@@ -171,7 +171,7 @@ TEST_CASE("docs/PARAMETERS.md lists every option of the tables with the table's 
     INFO("not in docs/PARAMETERS.md as the tables declare them:\n" << lines);
     CHECK(missing.empty());
     CHECK(aancf_program::mesh_options::table().entries().size() == 28);
-    CHECK(aancf_program::program_option_table().entries().size() == 33);  // with --quiet
+    CHECK(aancf_program::program_option_table().entries().size() == 36);  // with --quiet
     CHECK(falling_cable_model::table().entries().size() == 3);            // support, initial velocity (2)
     CHECK(taut_pulse_model::table().entries().size() == 3);               // prestretch, pulse (2)
 }

@@ -142,7 +142,7 @@ TEST_CASE("falling_cable.toml: its history equals the falling_cable program's", 
     const auto history = read_csv(run.folder + "/history.csv");
     CHECK(run.result["tip"][0].get<double>() == Approx(history.rows.back()[2]).epsilon(1e-11));
     CHECK(run.result["tip"][1].get<double>() == Approx(history.rows.back()[3]).epsilon(1e-11));
-    CHECK(run.result["counters"]["steps"] == 12000);
+    CHECK(run.result["counters"]["steps"] == 12000 + 20);  // the first step a ramp of 21 (hht_options::start_ramp)
 }
 
 TEST_CASE("[adaptivity] is falling_cable's adaptive mesh: the same divides and merges, the same history",

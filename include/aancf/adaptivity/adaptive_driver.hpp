@@ -306,10 +306,13 @@ struct recommended_adaptivity {
     estimate_norm norm = estimate_norm::slope;
     double coarsening_margin = 6;        ///< merge below TOL / (margin sqrt(N))
     std::size_t check_every_steps = 40;  ///< (the check then costs about 1 % of a run)
-    double look_ahead_steps = 100;       ///< tau = look_ahead_steps dt
-    double dwell_steps = 200;            ///< min_dwell = dwell_steps dt
-    int initial_passes = 8;              ///< adapt_initial_mesh passes before the first step
-    double min_length = 1e-3;            ///< [m]
+    /// > 0: check every check_interval of simulated time instead [s]; with an error-controlled step, whose steps
+    /// the controller chooses, check_every_steps dt (step_control.hpp)
+    double check_interval = 0;
+    double look_ahead_steps = 100;  ///< tau = look_ahead_steps dt
+    double dwell_steps = 200;       ///< min_dwell = dwell_steps dt
+    int initial_passes = 8;         ///< adapt_initial_mesh passes before the first step
+    double min_length = 1e-3;       ///< [m]
     std::size_t max_elements = 10000;
 
     /// Throws std::invalid_argument naming a parameter out of range.
@@ -331,6 +334,7 @@ struct recommended_adaptivity {
         r.max_elements = max_elements;
         r.min_dwell = dwell_steps * dt;
         r.check_every_steps = check_every_steps;
+        r.check_interval = check_interval;
         return r;
     }
 

@@ -226,11 +226,21 @@ inline const option_table<mesh_options>& mesh_options::table() {
     return t;
 }
 
+/// The time tolerance [m/s] of `--preset recommended --tolerance TOL` (docs/ADAPTIVITY.md, "One tolerance in space
+/// and time"): TOL L per second, L the cable's length. The preset's space error at the tip is about 3 TOL L
+/// (docs/RESULTS.md) and the time error of a run is about a tenth of the tolerance per second it lasts, so over
+/// the benchmark's 3 s the time error is about a tenth of the space error: near the split of least cost, where
+/// neither is wasted.
+inline double recommended_time_tolerance(double tolerance, double length) { return tolerance * length; }
+
 /// --preset recommended: the values of aancf::recommended_adaptivity for every mesh option the command line
 /// did not give (`given(name)` tells, e.g. CLI::App::count), at the run's time step dt [s]; --tolerance stays
-/// the one accuracy knob (RMS slope error, rad). Throws std::invalid_argument if --mesh names another mesh.
+/// the one accuracy knob (RMS slope error, rad). With an error-controlled step (step_controlled; dt then the first
+/// step) the policies run every check_every_steps dt of simulated time (--check-interval) rather than every
+/// check_every_steps steps, whose length the controller chooses. Throws std::invalid_argument if --mesh names another
+/// mesh.
 template <class Given>
-void apply_preset(mesh_options& m, double dt, Given&& given) {
+void apply_preset(mesh_options& m, double dt, Given&& given, bool step_controlled = false) {
     if (m.preset != "recommended") return;
     if (given("--mesh") && m.mesh != "adaptive") reject_option("mesh", "adaptive with --preset recommended", m.mesh);
     const aancf::recommended_adaptivity r{m.tolerance, dt};
@@ -243,6 +253,7 @@ void apply_preset(mesh_options& m, double dt, Given&& given) {
     set("--marker", m.marker, std::string("tolerance"));
     set("--coarsening-margin", m.coarsening_margin, r.coarsening_margin);
     set("--check-every", m.check_every, static_cast<int>(r.check_every_steps));
+    if (step_controlled) set("--check-interval", m.check_interval, double(r.check_every_steps) * dt);
     set("--look-ahead", m.look_ahead, r.look_ahead_steps * dt);
     set("--min-dwell", m.min_dwell, r.dwell_steps * dt);
     set("--initial-passes", m.initial_passes, r.initial_passes);

@@ -436,12 +436,41 @@ inline load_spec read_load(table_reader& r, const scenario& s) {
     return out;
 }
 
+/// [analysis] time_tolerance, dt_min, dt_max: the error-controlled step; dt_min and dt_max only with it, and
+/// dt_min <= dt <= dt_max.
+inline void read_step_control(table_reader& r, analysis_spec& a) {
+    const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+    const auto format = [](double v) { return aancf::options::format_number(v); };
+    if (r.has("time_tolerance")) {
+        a.time_tolerance = r.required_number("time_tolerance", "m/s, the position error of a second in time");
+        if (!positive(a.time_tolerance))
+            r.fail("time_tolerance", "positive and finite (m/s)", format(a.time_tolerance));
+    }
+    for (const char* key : {"dt_min", "dt_max"})
+        if (r.has(key) && !r.has("time_tolerance"))
+            r.fail_message(key,
+                           "is for an error-controlled step: give time_tolerance too (with fixed steps of dt it "
+                           "means nothing)");
+    a.dt_min = r.checked_number(
+        "dt_min", 0.0, [](double v) { return std::isfinite(v) && v >= 0; }, "non-negative and finite (s)");
+    a.dt_max = r.checked_number(
+        "dt_max", std::numeric_limits<double>::infinity(), [](double v) { return v > 0; }, "positive (s)");
+    if (a.dt_min > a.dt_max) r.fail("dt_min", "at most analysis.dt_max (" + format(a.dt_max) + " s)", format(a.dt_min));
+    if (a.time_tolerance > 0 && a.dt > a.dt_max)
+        r.fail("dt", "at most analysis.dt_max (" + format(a.dt_max) + " s) with time_tolerance (dt: the first step)",
+               format(a.dt));
+    if (a.time_tolerance > 0 && a.dt < a.dt_min)
+        r.fail("dt", "at least analysis.dt_min (" + format(a.dt_min) + " s) with time_tolerance (dt: the first step)",
+               format(a.dt));
+}
+
 inline void read_analysis(table_reader& r, scenario& s) {
     auto& a = s.analysis;
     a.type = r.choice("type", "", {"static", "dynamic", "modes"});
     std::vector<std::string> known{"type"};
     if (a.type == "dynamic") {
-        known.insert(known.end(), {"t_end", "dt", "alpha", "output_every", "newton", "start_from_static"});
+        known.insert(known.end(), {"t_end", "dt", "alpha", "output_every", "newton", "start_from_static",
+                                   "time_tolerance", "dt_min", "dt_max"});
         a.start_from_static = r.boolean("start_from_static", false);
     }
     if (a.type == "modes") {
@@ -471,6 +500,7 @@ inline void read_analysis(table_reader& r, scenario& s) {
             "alpha", -0.1, [](double v) { return std::isfinite(v) && v >= -1.0 / 3 && v <= 0; }, "in [-1/3, 0]");
         a.output_every = r.checked_number("output_every", 0.01, positive, "positive and finite (s)");
         a.newton = r.choice("newton", "modified", {"modified", "full"});
+        read_step_control(r, a);
     }
     if (a.type == "modes") a.count = r.integer("count", 3, 1, 100000);
     try {
@@ -513,13 +543,19 @@ inline void read_adaptivity(table_reader& r, scenario& s) {
     // the dt of the preset: the dynamic analysis' step (statics: none, the preset's dwell and look-ahead
     // are in steps of the dynamic run)
     const double dt = s.analysis.type == "dynamic" ? s.analysis.dt : 1.0;
+    // the recommended preset sets the time tolerance too (docs/ADAPTIVITY.md), unless [analysis] gives it
+    if (m.preset == "recommended" && s.analysis.type == "dynamic" && !(s.analysis.time_tolerance > 0))
+        s.analysis.time_tolerance = aancf::options::recommended_time_tolerance(m.tolerance, s.cable.length);
     // the preset fills the options the scenario does not give; the mesh is always given (adaptive)
-    aancf::options::apply_preset(m, dt, [&](const char* option) {
-        const std::string name(option + 2);
-        for (const auto& b : options)
-            if (name == b.option) return r.has(b.key);
-        return name == "mesh";
-    });
+    aancf::options::apply_preset(
+        m, dt,
+        [&](const char* option) {
+            const std::string name(option + 2);
+            for (const auto& b : options)
+                if (name == b.option) return r.has(b.key);
+            return name == "mesh";
+        },
+        s.analysis.time_tolerance > 0);
     check_bound_options(r, "adaptivity", options,
                         [&](const aancf::options::option_spelling& spell) { m.validate(spell); });
 }

@@ -108,6 +108,10 @@ struct analysis_spec {
     // dynamic
     double t_end = 0, dt = 0, alpha = -0.1, output_every = 0;
     std::string newton = "modified";
+    /// The error-controlled step (aancf/integrator/step_control.hpp): the position error a second of simulated time
+    /// may accumulate from the steps [m/s] (0: fixed steps of dt; with it, dt is the first step), the smallest
+    /// (0: 1e-10 s) and the largest step [s].
+    double time_tolerance = 0, dt_min = 0, dt_max = std::numeric_limits<double>::infinity();
     bool start_from_static = false;
     // modes
     int count = 3;
