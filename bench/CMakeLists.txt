@@ -18,6 +18,8 @@ if(TARGET CLI11::CLI11 AND TARGET aancf_falling_cable_model AND TARGET aancf_tau
   aancf_add_bench(adapt_lab adapt_lab.cpp aancf_falling_cable_model aancf_taut_pulse_model)  # one run of the accuracy-per-cost runner
   # error against cost of uniform, graded and adaptive meshes (docs/RESULTS.md)
   aancf_add_bench(accuracy_per_cost accuracy_per_cost.cpp aancf_falling_cable_model aancf_taut_pulse_model)
+  # the same with the time axis: fixed pairs (elements x dt) against the one-tolerance preset (docs/RESULTS.md)
+  aancf_add_bench(time_accuracy time_accuracy.cpp aancf_falling_cable_model aancf_taut_pulse_model)
   # the spatial cable against the planar one, side by side, and the spatial benchmarks S1-S3 (docs/SPATIAL.md)
   aancf_add_bench(spatial_bench spatial_bench.cpp aancf_falling_cable_model)
   if(TARGET accuracy_per_cost)

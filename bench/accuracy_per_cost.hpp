@@ -78,6 +78,8 @@ struct run_configuration {
     /// mesh "adaptive" with a preset: aancf::recommended_adaptivity (its dt is the run's), not the fields above
     std::optional<aancf::recommended_adaptivity> preset;  ///< adapt_initial_mesh passes before the first step
     std::string merge = "plain";                          ///< plain | continuity
+    double dt = 0;              ///< [s] the step (0: the model's); with time_tolerance the first step
+    double time_tolerance = 0;  ///< > 0: the error-controlled step (step_control.hpp) [m/s], as the programs
     double delta0 = 1e-4, delta1 = 1e-2;
     aancf::adaptation_rules rules = paper_rules();
 
@@ -99,7 +101,8 @@ struct run_result {
     double check_time = 0;  ///< of which in adaptivity checks [s]
     std::size_t steps = 0, rejected_steps = 0, mesh_changes = 0, checks = 0;
     std::size_t newton_iterations = 0, factorizations = 0, force_evaluations = 0;
-    double min_element = 0;  ///< shortest element ever [m]
+    double min_element = 0;                 ///< shortest element ever [m]
+    std::size_t controller_rejections = 0;  ///< with time_tolerance: steps the controller rejected
 };
 
 /// The position of material point s on the current mesh.
@@ -182,6 +185,11 @@ run_result run_with(const model_parameters& m, const run_configuration& c) {
     aancf::hht_options options;
     aancf::hht_index3<aancf::chain_solver> stepper(options);
     aancf::simulation sim(cable, stepper, initial);
+    const double dt = c.dt > 0 ? c.dt : m.dt();
+    if (c.time_tolerance > 0) {
+        p.integrator.time_tolerance = c.time_tolerance;
+        sim.set_step_control(p.integrator.step_control(), dt);  // the programs' controller (program_options.hpp)
+    }
 
     run_result out;
     double element_time = 0, last_t = 0;
@@ -216,7 +224,7 @@ run_result run_with(const model_parameters& m, const run_configuration& c) {
         record();
         for (long k = 1; k <= outputs; ++k) {
             const auto t0 = std::chrono::steady_clock::now();
-            sim.run_to(std::min(m.t_end(), double(k) * m.output_every), m.dt(), counting);
+            sim.run_to(std::min(m.t_end(), double(k) * m.output_every), dt, counting);
             out.wall_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             record();
         }
@@ -230,7 +238,8 @@ run_result run_with(const model_parameters& m, const run_configuration& c) {
     };
     if (c.mesh == "adaptive" && c.preset) {
         auto preset = *c.preset;
-        preset.dt = m.dt();
+        preset.dt = dt;
+        if (c.time_tolerance > 0) preset.check_interval = double(preset.check_every_steps) * dt;
         auto driver = preset.driver();
         adaptive_run(driver, preset.initial_passes);
     } else if (c.mesh == "adaptive") {
@@ -250,6 +259,9 @@ run_result run_with(const model_parameters& m, const run_configuration& c) {
     out.newton_iterations = stepper.counters().newton_iterations;
     out.factorizations = stepper.counters().factorizations;
     out.force_evaluations = stepper.counters().force_evaluations;
+    if (sim.step_controlled())
+        out.controller_rejections =
+            sim.step_control().counters().rejected_error + sim.step_control().counters().rejected_newton;
     return out;
 }
 

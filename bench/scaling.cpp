@@ -1,6 +1,6 @@
 /// scaling: how the HHT-I3 stepper scales with the number of elements (docs/RESULTS.md).
 ///
-///     scaling [--steps N] [--sizes 100,1000,...] [--solver chain|cholmod] [--out FILE.csv] [--no-figure]
+///     scaling [--steps N] [--skip K] [--sizes 100,1000,...] [--solver chain|cholmod] [--out FILE.csv] [--no-figure]
 ///
 /// Two cables of the paper's section (d = 1 cm, E = 2e9 Pa, rho = 7800 kg/m^3, Kelvin-Voigt 0.1 s, clamped at
 /// x = 0, released horizontally at rest under gravity, alpha = -0.1, dt = 2.5e-4 s, modified Newton):
@@ -8,7 +8,9 @@
 ///   fixed_length  N elements of 3/36 m (the paper's 36-element mesh), a cable N/12 m long.
 /// Every (cable, N) runs the same 1 + `steps` steps from the release (default 20; the first step, which sizes
 /// every buffer, is not timed, its rejections are counted), so that every size is timed over the same stretch of
-/// motion, the early steps after the release where the clamp's boundary layer makes Newton work hardest. A
+/// motion, the early steps after the release where the clamp's boundary layer makes Newton work hardest; with
+/// --skip K the K steps after the first are taken untimed too, so that `--skip 39 --steps 161` times steps 41-201,
+/// the window after the release transient. A
 /// small mesh repeats the whole run (a fresh problem each time, same counters) until at least 2e5
 /// element-steps are timed, and its time is the median repetition's. Each size runs in a process of its own
 /// (this program started again with --single), so that the peak resident memory read from the operating
@@ -55,7 +57,7 @@ struct result {
 };
 
 template <class Solver>
-result run(const std::string& cable_kind, int elements, int steps) {
+result run(const std::string& cable_kind, int elements, int steps, int skip) {
     const double length = cable_kind == "refined" ? 3.0 : elements * (3.0 / 36);
     const auto section = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
     aancf::cable_problem<> cable(aancf::line_mesh<double>(length, elements), section, {}, Eigen::Vector2d(0, -9.81));
@@ -66,15 +68,16 @@ result run(const std::string& cable_kind, int elements, int steps) {
     state.q_dot.setZero(state.q.size());
     stepper.initialize(cable, state);
     stepper.advance(cable, state, 2.5e-4);  // the first step sizes every buffer: not timed, not counted
+    for (int k = 2; k <= skip + 1; ++k) stepper.advance(cable, state, k * 2.5e-4 - state.t);  // --skip: nor these
     const aancf::hht_counters first = stepper.counters();
     const auto start = std::chrono::steady_clock::now();
-    for (int k = 2; k <= steps + 1; ++k) stepper.advance(cable, state, k * 2.5e-4 - state.t);
+    for (int k = skip + 2; k <= skip + steps + 1; ++k) stepper.advance(cable, state, k * 2.5e-4 - state.t);
     result r;
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     r.counters = stepper.counters();
     r.counters.steps -= first.steps;
     r.counters.newton_iterations -= first.newton_iterations;
-    r.counters.factorizations -= first.factorizations;  // rejected_steps: all of them, the first step's too
+    r.counters.factorizations -= first.factorizations;  // rejected_steps: all of them, the untimed steps' too
     r.fallbacks = stepper.linear_solver().fallbacks();
     r.tip_x = state.q(cable.dofs() - 4);
     r.tip_y = state.q(cable.dofs() - 3);
@@ -83,12 +86,12 @@ result run(const std::string& cable_kind, int elements, int steps) {
 
 /// The child: one size, `repeats` runs of it, one line "seconds newton factorizations rejected fallbacks steps
 /// rss tip_x tip_y" (the median run's seconds; the runs are deterministic, so the counters are any run's).
-int single(const std::string& solver, const std::string& cable, int elements, int steps, int repeats) {
+int single(const std::string& solver, const std::string& cable, int elements, int steps, int repeats, int skip) {
     std::vector<double> seconds;
     result r;
     for (int k = 0; k < repeats; ++k) {
-        r = solver == "cholmod" ? run<aancf::cholmod_schur_solver>(cable, elements, steps)
-                                : run<aancf::chain_solver>(cable, elements, steps);
+        r = solver == "cholmod" ? run<aancf::cholmod_schur_solver>(cable, elements, steps, skip)
+                                : run<aancf::chain_solver>(cable, elements, steps, skip);
         seconds.push_back(r.seconds);
     }
     std::nth_element(seconds.begin(), seconds.begin() + repeats / 2, seconds.end());
@@ -117,14 +120,15 @@ std::vector<int> parse_sizes(const std::string& text) {
 
 int main(int argc, char** argv) {
     try {
-        int steps = 20;
+        int steps = 20, skip = 0;
         std::string solver = "chain", out = "out/scaling.csv";
         std::vector<int> sizes = {100, 1000, 10000, 30000, 100000};
         bool figure = true;
         std::vector<std::string> args(argv + 1, argv + argc);
-        if ((args.size() == 5 || args.size() == 6) && args[0] == "--single")
+        if (args.size() >= 5 && args.size() <= 7 && args[0] == "--single")
             return single(args[1], args[2], std::atoi(args[3].c_str()), std::atoi(args[4].c_str()),
-                          args.size() == 6 ? std::max(1, std::atoi(args[5].c_str())) : 1);
+                          args.size() >= 6 ? std::max(1, std::atoi(args[5].c_str())) : 1,
+                          args.size() == 7 ? std::max(0, std::atoi(args[6].c_str())) : 0);
         for (std::size_t i = 0; i < args.size(); ++i) {
             auto value = [&]() -> std::string {
                 if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
@@ -133,6 +137,9 @@ int main(int argc, char** argv) {
             if (args[i] == "--steps") {
                 steps = std::atoi(value().c_str());
                 if (steps < 1) throw std::invalid_argument("--steps must be >= 1");
+            } else if (args[i] == "--skip") {
+                skip = std::atoi(value().c_str());
+                if (skip < 0) throw std::invalid_argument("--skip must be >= 0");
             } else if (args[i] == "--sizes") {
                 sizes = parse_sizes(value());
             } else if (args[i] == "--solver") {
@@ -155,9 +162,9 @@ int main(int argc, char** argv) {
                "factorizations_per_step,rejected_steps,fallbacks,peak_rss_kib,bytes_per_element,tip_x,tip_y,"
                "us_per_newton_per_element\n";
         std::printf(
-            "scaling: %d steps of 2.5e-4 s after the first, every size (small ones repeated to 2e5 element-steps,"
+            "scaling: %d steps of 2.5e-4 s after the first %d, every size (small ones repeated to 2e5 element-steps,"
             " median), solver %s, each size in its own process\n",
-            steps, solver.c_str());
+            steps, skip + 1, solver.c_str());
         std::printf("%-13s %9s %10s %11s %11s %11s %11s %9s %10s %10s %10s\n", "cable", "elements", "L_e [m]",
                     "us/step/el", "us/Newton/el", "Newton/st", "factor./st", "rejected", "fallbacks", "RSS [MiB]",
                     "B/element");
@@ -170,7 +177,7 @@ int main(int argc, char** argv) {
                 const int repeats = static_cast<int>(std::max(1L, (200000 + element_steps - 1) / element_steps));
                 const std::string command = "'" + self + "' --single " + solver + " " + cable + " " +
                                             std::to_string(elements) + " " + std::to_string(steps) + " " +
-                                            std::to_string(repeats);
+                                            std::to_string(repeats) + " " + std::to_string(skip);
                 std::unique_ptr<FILE, int (*)(FILE*)> child(popen(command.c_str(), "r"), pclose);
                 if (!child) throw std::runtime_error("cannot start " + command);
                 double seconds = 0, tip_x = 0, tip_y = 0;
