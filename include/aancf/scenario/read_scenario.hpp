@@ -592,9 +592,9 @@ inline void read_output(table_reader& r, scenario& s) {
 
 }  // namespace detail
 
-/// Reads and checks a scenario from its text; `file` names it in messages. Throws scenario_error.
-inline scenario read_scenario(std::string_view text, const std::string& file) {
-    toml::table root = detail::parse_toml(text, file);
+/// Checks a parsed scenario (a file's table, possibly with overrides: scenario_overrides.hpp); `file` names it in
+/// messages. Throws scenario_error.
+inline scenario read_scenario_table(const toml::table& root, const std::string& file) {
     scenario s;
     s.file = file;
     detail::table_reader top(root, "", file);
@@ -661,6 +661,11 @@ inline scenario read_scenario(std::string_view text, const std::string& file) {
         detail::read_output(r, s);
     }
     return s;
+}
+
+/// Reads and checks a scenario from its text; `file` names it in messages. Throws scenario_error.
+inline scenario read_scenario(std::string_view text, const std::string& file) {
+    return read_scenario_table(detail::parse_toml(text, file), file);
 }
 
 /// Reads and checks the scenario file at `path` (named so in messages). Throws scenario_error, also for a
