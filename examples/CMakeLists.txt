@@ -36,12 +36,17 @@ if(NOT TARGET aancf::scenario)
   message(FATAL_ERROR "aancf: aancf-run needs toml++ 3 (Debian: libtomlplusplus-dev; scripts/install-deps.sh installs "
                       "it), or configure with -DAANCF_BUILD_EXAMPLES=OFF")
 endif()
-add_executable(aancf-run run/aancf_run.cpp)
-target_link_libraries(aancf-run PRIVATE aancf::scenario aancf_program_runs)
+# Its runner (run/scenario_runner.hpp) and the scenario as a stepped object (run/scenario_simulation.hpp) are a
+# static library of their own, which the Python package (python/) links too.
+add_library(aancf_scenario_runner STATIC run/scenario_runner.cpp run/scenario_simulation.cpp)
+target_include_directories(aancf_scenario_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/run)
+target_link_libraries(aancf_scenario_runner PUBLIC aancf::scenario aancf_program_runs)
 if(TARGET aancf::spectra)
-  target_link_libraries(aancf-run PRIVATE aancf::spectra)
-  target_compile_definitions(aancf-run PRIVATE AANCF_RUN_HAS_SPECTRA)
+  target_link_libraries(aancf_scenario_runner PRIVATE aancf::spectra)
+  target_compile_definitions(aancf_scenario_runner PRIVATE AANCF_RUN_HAS_SPECTRA)
 endif()
+add_executable(aancf-run run/aancf_run.cpp)
+target_link_libraries(aancf-run PRIVATE aancf_scenario_runner)
 
 # `cmake --install` puts the programs into bin/ beside the headers (component aancf_programs; the package
 # test tests/package/run_programs_install_test.cmake installs it alone and runs each one).
