@@ -133,7 +133,9 @@ def wait_for(path, seconds=60):
 
 def lock(falling_cable, out):
     fresh(out)
-    first = subprocess.Popen([falling_cable, "--elements", "12", "--t-end", "30", "--out", out],
+    # 300 s of 24 elements: about 10 s on a fast machine (it is interrupted long before), so that it still runs
+    # when the second run starts (30 s of 12 elements took 0.3 s, the time this check waits)
+    first = subprocess.Popen([falling_cable, "--elements", "24", "--t-end", "300", "--out", out],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         wait_for(os.path.join(out, "history.csv"))
@@ -144,7 +146,7 @@ def lock(falling_cable, out):
             check(out in text and "still going" in text, "the message does not say the folder is in use: " + text)
             check(first.poll() is None, "the first run ended")
             report = read_json(os.path.join(out, "run.json"))
-            check(report["status"] == "running" and report["parameters"]["t_end"] == 30,
+            check(report["status"] == "running" and report["parameters"]["t_end"] == 300,
                   "the second run touched the first one's run.json: " + json.dumps(report)[:200])
         first.send_signal(signal.SIGINT)
         _, err = first.communicate(timeout=120)
@@ -268,15 +270,15 @@ def compare_folders(a, b):
 
 
 def progress(falling_cable, taut_pulse, aancf_run, scenario, out):
-    """Runs of 150 elements, 0.4 s of wall time or more (6000 steps of 70 us on an idle machine): the line
-    shows after 0.2 s."""
+    """Runs of 150 elements, 0.8 s of wall time or more (24000 steps of 35 us on a fast idle machine; 6000 steps
+    were 0.2 s there): the line shows after 0.2 s."""
     fresh(out)
     os.makedirs(out)
-    path = scenario_variant(scenario, out, "scenario", {"elements =": "elements = 150", "t_end =": "t_end = 1.5",
+    path = scenario_variant(scenario, out, "scenario", {"elements =": "elements = 150", "t_end =": "t_end = 6",
                                                         "snapshots =": ""})
     line = re.compile(r"\r  t = [0-9.e+-]+ / [0-9.e+-]+ s   [0-9]+ steps/s   [0-9]+ elements   [0-9]+ s left")
-    for name, command in (("falling_cable", [falling_cable, "--elements", "150", "--t-end", "1.5"]),
-                          ("taut_pulse", [taut_pulse, "--elements", "150", "--t-end", "0.2"]),
+    for name, command in (("falling_cable", [falling_cable, "--elements", "150", "--t-end", "6"]),
+                          ("taut_pulse", [taut_pulse, "--elements", "150", "--t-end", "0.8"]),
                           ("aancf_run", [aancf_run, path])):
         shown = os.path.join(out, name + "_terminal")
         code, text = on_terminal(command + ["--out", shown])
