@@ -8,7 +8,7 @@ if ! command -v "$clang_format" >/dev/null 2>&1; then
   echo "check-format.sh: $clang_format not found (Debian: clang-format; scripts/install-deps.sh installs it)" >&2
   exit 1
 fi
-mapfile -t files < <(find include examples bench tests instances \( -name '*.hpp' -o -name '*.cpp' \) \
+mapfile -t files < <(find include examples bench tests instances python/src \( -name '*.hpp' -o -name '*.cpp' \) \
   -not -path '*/corpus/*' | sort)
 if [[ ${1:-} == --fix ]]; then
   "$clang_format" -i "${files[@]}"

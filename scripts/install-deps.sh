@@ -17,6 +17,7 @@ packages=(
   libtomlplusplus-dev             # aancf-run: scenario files (toml++)
   libboost-dev                    # tests: Boost.Odeint integrates the elastica references
   python3-matplotlib              # scripts/plot_study.py
+  python3-dev python3-venv        # the Python package: its headers, and the virtual environment of its tests
   clang-format                    # scripts/check-format.sh: the tree is formatted (.clang-format)
 )
 if [[ ${1:-} == --fuzz ]]; then
