@@ -382,7 +382,8 @@ TEST_CASE("every linear-solver policy gives the same trajectory", "[integrator][
         {"cholmod_simplicial_schur_solver", benchmark_positions_with<aancf::cholmod_simplicial_schur_solver>()},
         {"eigen_schur_solver", benchmark_positions_with<aancf::eigen_schur_solver>()},
         {"eigen_ldlt_saddle_solver", benchmark_positions_with<aancf::eigen_ldlt_saddle_solver>()},
-        {"eigen_lu_saddle_solver", benchmark_positions_with<aancf::eigen_lu_saddle_solver>()}};
+        {"eigen_lu_saddle_solver", benchmark_positions_with<aancf::eigen_lu_saddle_solver>()},
+        {"chain_lu_solver", benchmark_positions_with<aancf::chain_lu_solver>()}};
     // The run went somewhere: the tip has fallen by ~0.2 m.
     REQUIRE(reference(reference.size() - 1) < -0.1);
     for (const auto& [name, positions] : others) {
@@ -391,6 +392,39 @@ TEST_CASE("every linear-solver policy gives the same trajectory", "[integrator][
         CAPTURE(name, difference);
         CHECK(difference <= 1e-9);
     }
+}
+
+namespace {
+
+// 0.2 s of the benchmark with a follower force of 30 N normal to the tip (its load stiffness is not symmetric), with a
+// solver policy and full Newton: the node positions and the Newton iterations per step.
+template <class Solver>
+std::pair<Eigen::VectorXd, double> follower_run() {
+    problem_type cable = benchmark_cable(6);
+    cable.add_point_force(aancf::follower_force<double>(cable.mesh().node_at(6).id, Eigen::Vector2d(0, -30)));
+    aancf::hht_index3<Solver> stepper(options_with(-0.1));
+    state_type state = released_at_rest(cable);
+    stepper.initialize(cable, state);
+    integrate(stepper, cable, state, 0.2, 2.5e-4, [](const state_type&) {});
+    const auto& c = stepper.counters();
+    return {node_positions(state.q), static_cast<double>(c.newton_iterations) / static_cast<double>(c.steps)};
+}
+
+}  // namespace
+
+TEST_CASE("the non-symmetric chain solver gives Newton the whole tangent of a follower load", "[integrator][solvers]") {
+    // chain_lu_solver factorises the same (whole, non-symmetric) iteration matrix as the saddle-point LU, so full
+    // Newton takes the same iterations to the same states (1e-9 m: as in the test above); the symmetric chain
+    // solver drops the follower's unsymmetric load stiffness and Newton converges linearly: more iterations.
+    const auto [lu_positions, lu_iterations] = follower_run<aancf::eigen_lu_saddle_solver>();
+    const auto [chain_lu_positions, chain_lu_iterations] = follower_run<aancf::chain_lu_solver>();
+    const auto [chain_positions, chain_iterations] = follower_run<aancf::chain_solver>();
+    INFO("Newton iterations per step: LU " << lu_iterations << ", chain-lu " << chain_lu_iterations << ", chain "
+                                           << chain_iterations);
+    CHECK(max_abs(chain_lu_positions - lu_positions) <= 1e-9);
+    CHECK(chain_lu_iterations == Approx(lu_iterations).epsilon(0.01));
+    CHECK(chain_iterations > 1.005 * chain_lu_iterations);   // measured 1.562 against 1.539 per step (+1.5 %)
+    CHECK(max_abs(chain_positions - lu_positions) <= 1e-8);  // the same motion, converged by other iterates
 }
 
 TEST_CASE("hht_index3 rejects bad parameters and states", "[integrator][errors]") {

@@ -130,6 +130,73 @@ TEST_CASE("every saddle-point policy solves a supported chain like a dense solve
     check_against_dense<aancf::eigen_lu_saddle_solver>(A, G, 1e-10);
 }
 
+/// random_chain with a non-symmetric part in every element block: B C^T with B, C random 8 x 8 (scaled by
+/// `skew` against the symmetric part, as a friction's or an objective damping's tangent is against the cable's).
+Eigen::MatrixXd random_nonsymmetric_chain(int elements, unsigned seed, double skew, double slope_scale = 1.0) {
+    Eigen::MatrixXd A = random_chain(elements, seed, slope_scale);
+    std::mt19937 random(seed + 1000);
+    std::uniform_real_distribution<double> uniform(-1, 1);
+    Eigen::VectorXd scale(A.rows());
+    for (Eigen::Index i = 0; i < scale.size(); ++i) scale(i) = (i % 4) < 2 ? 1.0 : slope_scale;
+    for (int e = 0; e < elements; ++e) {
+        Eigen::MatrixXd B(8, 8), C(8, 8);
+        for (int i = 0; i < 8; ++i)
+            for (int j = 0; j < 8; ++j) B(i, j) = uniform(random), C(i, j) = uniform(random);
+        A.block(4 * e, 4 * e, 8, 8) += skew * scale.segment(4 * e, 8).asDiagonal() * (B * C.transpose() / 8) *
+                                       scale.segment(4 * e, 8).asDiagonal();
+    }
+    return A;
+}
+
+TEST_CASE("the non-symmetric chain solver solves a non-symmetric supported chain like a dense solve",
+          "[linear_solver][chain]") {
+    // The block LU variant (chain_lu_solver) on chains whose element blocks have a non-symmetric part of 0.3 of
+    // the symmetric one's size: every length from 1 to 9 nodes (both halves of the twisted elimination, the
+    // meeting node at either end), the cable's supports with the slope rows scaled by 1e-2, a row coupling
+    // distant nodes; round-off as in the first test case (LU with partial pivoting in each node block is backward
+    // stable here: the scaled pivot blocks stay near the identity). And on a symmetric chain it gives the
+    // Cholesky variant's solution to round-off.
+    const double slope_scale = GENERATE(1.0, 1e-2);
+    CAPTURE(slope_scale);
+    check_against_dense<aancf::chain_lu_solver>(random_nonsymmetric_chain(12, 21, 0.3, slope_scale), supports(13),
+                                                1e-10);
+    check_against_dense<aancf::chain_lu_solver>(random_nonsymmetric_chain(12, 22, 0.3, slope_scale), supports(13, 9),
+                                                1e-10);
+    for (int nodes = 1; nodes <= 9; ++nodes) {
+        CAPTURE(nodes);
+        const Eigen::MatrixXd A = nodes > 1
+                                      ? random_nonsymmetric_chain(nodes - 1, 30 + static_cast<unsigned>(nodes), 0.3)
+                                      : Eigen::MatrixXd(Eigen::Matrix4d::Identity() * 2);
+        Eigen::MatrixXd G = Eigen::MatrixXd::Zero(nodes > 1 ? 4 : 2, 4 * nodes);
+        G(0, 0) = G(1, 1) = 1;
+        if (nodes > 1) G(2, 4 * nodes - 4) = G(3, 4 * nodes - 3) = 1;
+        check_against_dense<aancf::chain_lu_solver>(A, G, 1e-10);
+    }
+    const Eigen::MatrixXd A = random_chain(12, 1, slope_scale), G = supports(13);
+    const sparse G_sparse = G.sparseView();
+    Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(A.rows(), -1, 1), g = Eigen::VectorXd::Constant(G.rows(), 0.1);
+    Eigen::VectorXd x_lu, y_lu, x_cholesky, y_cholesky;
+    aancf::chain_lu_solver lu;
+    lu.analyzePattern(sparse(A.sparseView()), G_sparse);
+    lu.factorize(sparse(A.sparseView()), G_sparse);
+    lu.solve(G_sparse, f, g, x_lu, y_lu);
+    aancf::chain_solver cholesky;
+    cholesky.analyzePattern(upper(A), G_sparse);
+    cholesky.factorize(upper(A), G_sparse);
+    cholesky.solve(G_sparse, f, g, x_cholesky, y_cholesky);
+    CHECK((x_lu - x_cholesky).lpNorm<Eigen::Infinity>() <= 1e-10 * x_cholesky.lpNorm<Eigen::Infinity>());
+    CHECK((y_lu - y_cholesky).lpNorm<Eigen::Infinity>() <= 1e-10 * y_cholesky.lpNorm<Eigen::Infinity>());
+    // a singular matrix is reported: two equal rows of the meeting node (9 nodes, m = 4), so that the last pivot
+    // block is singular whatever the elimination before it
+    Eigen::MatrixXd singular = random_nonsymmetric_chain(8, 40, 0.3);
+    singular.row(4 * 4 + 2) = singular.row(4 * 4 + 1);
+    const sparse none = Eigen::MatrixXd::Zero(0, singular.cols()).sparseView();
+    aancf::chain_lu_solver solver;
+    solver.analyzePattern(sparse(singular.sparseView()), none);
+    solver.factorize(sparse(singular.sparseView()), none);
+    CHECK(solver.info() == Eigen::NumericalIssue);
+}
+
 TEST_CASE("the chain solver keeps a row coupling distant nodes as a Schur complement", "[linear_solver][chain]") {
     // The supports plus a user row coupling nodes 1 and 9 (the documented fallback): still exact.
     const Eigen::MatrixXd A = random_chain(12, 2), G = supports(13, 9);

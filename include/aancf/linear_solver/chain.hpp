@@ -52,6 +52,19 @@
 /// Only the upper triangle of A is read (a full A is accepted as well); all memory is sized by
 /// analyzePattern(): factorize() and solve() allocate nothing.
 ///
+/// The non-symmetric variant (Symmetric = false: chain_lu_solver, spatial_chain_lu_solver) reads the whole of A and
+/// factorises it by block LU in the same twisted order, each pivot block by LU with partial pivoting: from the top
+/// D_j = A^_jj - L_j-1 A^_j-1,j with L_j = A^_j+1,j D_j^-1, from the bottom E_j = A^_jj - K_j+1 A^_j+1,j with
+/// K_j = A^_j-1,j E_j^-1, both subtracted at the meeting node; it keeps D_j^-1, U_j = D_j^-1 A^_j,j+1 and L_j from
+/// the top, E_j^-1, K_j and V_j = E_j^-1 A^_j,j-1 from the bottom (the symmetric factor's L_j and K_j are U_j^T
+/// and V_j^T, which it does not store). The supports are eliminated as above: the rotation needs no symmetry, and
+/// the multipliers come from the fixed rows, R y = (f^ - A^ x^)_fixed, as before. For iteration matrices whose
+/// tangent is not symmetric (a slipping contact's friction, the objective Kelvin-Voigt damping in space, follower
+/// loads), where the symmetric part that the Cholesky variant factorises costs Newton its quadratic convergence.
+/// No pivoting between nodes: it needs the pivot blocks of the scaled matrix to stay regular, as they do for an
+/// iteration matrix M + ... whose unsymmetric part is small against its symmetric one (a pivot below
+/// pivot_tolerance is reported through info(), as an indefinite one is by the Cholesky variant).
+///
 ///     aancf::hht_index3<aancf::chain_solver> stepper(options);      // or directly:
 ///     aancf::chain_solver solver;
 ///     solver.analyzePattern(A, G); solver.factorize(A, G); solver.solve(G, f, g, x, y);
@@ -66,14 +79,16 @@
 
 namespace aancf {
 
-/// The chain solver for node blocks of NodeSize coordinates: 4 for the planar cable, 6 for the spatial one.
-template <int NodeSize>
+/// The chain solver for node blocks of NodeSize coordinates: 4 for the planar cable, 6 for the spatial one; block
+/// Cholesky of the upper triangle (Symmetric) or block LU of the whole matrix (see the file comment).
+template <int NodeSize, bool Symmetric = true>
 class block_chain_solver {
 public:
     using sparse_matrix = Eigen::SparseMatrix<double>;
     using vector = Eigen::VectorXd;
-    static constexpr bool symmetric = true;
-    static constexpr const char* name = NodeSize == 4 ? "chain" : "chain6";
+    static constexpr bool symmetric = Symmetric;
+    static constexpr const char* name =
+        Symmetric ? (NodeSize == 4 ? "chain" : "chain6") : (NodeSize == 4 ? "chain-lu" : "chain6-lu");
     static constexpr int node_size = NodeSize;
 
     /// A pivot of the diagonally scaled matrix below this means "not positive definite" (see the file comment).
@@ -110,13 +125,16 @@ private:
         Eigen::Index node = 0;
         std::vector<Eigen::Index> rows;  ///< rows of G, in the order of the local rows
         std::vector<g_entry> entries;
-        block_matrix rotation, r_factor;     ///< Q and [R; 0] of G_j^T = Q [R; 0]
-        block_matrix diagonal, left, right;  ///< A^_jj, A^_{j-1,j}, A^_{j,j+1} before the elimination
-        block_vector fixed;                  ///< the fixed coordinates of the current solve (zero beyond m)
+        block_matrix rotation, r_factor;       ///< Q and [R; 0] of G_j^T = Q [R; 0]
+        block_matrix diagonal, left, right;    ///< A^_jj, A^_{j-1,j}, A^_{j,j+1} before the elimination
+        block_matrix left_lower, right_lower;  ///< A^_{j,j-1}, A^_{j+1,j} (the non-symmetric variant's)
+        block_vector fixed;                    ///< the fixed coordinates of the current solve (zero beyond m)
     };
 
     block_matrix& diagonal(Eigen::Index j) { return blocks_[static_cast<std::size_t>(2 * j)]; }
     block_matrix& coupling(Eigen::Index j) { return blocks_[static_cast<std::size_t>(2 * j + 1)]; }
+    /// A_{j+1,j} of the non-symmetric variant (then L_j from the top, V_j+1 from the bottom).
+    block_matrix& lower(Eigen::Index j) { return lower_[static_cast<std::size_t>(j)]; }
 
     /// Rotates each support node into its constraint frame, keeps the rotated blocks, and decouples the
     /// fixed coordinates. False if a node's constraint rows are dependent or more than 4.
@@ -141,7 +159,10 @@ private:
             if (j + 1 < nodes_)
                 coupling(j) =
                     s.asDiagonal() * coupling(j) * scale_.segment<NodeSize>(NodeSize * j + NodeSize).asDiagonal();
+            if (!Symmetric && j + 1 < nodes_)
+                lower(j) = scale_.segment<NodeSize>(NodeSize * j + NodeSize).asDiagonal() * lower(j) * s.asDiagonal();
         }
+        if constexpr (!Symmetric) return factorize_lu();
         const Eigen::Index m = meeting_node();
         block_matrix l_inverse, w, x;  // W_j-1 = L_j-1^-1 A^_j-1,j from above, X_j+1 = L_j+1^-1 A^_j+1,j from below
         for (Eigen::Index j = 0; j < m; ++j) {  // from the top: d_j = A^_jj - W_j-1^T W_j-1 = L_j L_j^T
@@ -174,6 +195,54 @@ private:
 
     /// The node where the elimination from the top (nodes 0 .. m - 1) and from the bottom (n - 1 .. m + 1) meet.
     Eigen::Index meeting_node() const { return (nodes_ - 1) / 2; }
+
+    /// The non-symmetric variant's twisted block LU of the scaled matrix (see the file comment), kept unscaled:
+    /// diagonal(j) := D_j^-1 (or E_j^-1), from the top coupling(j) := U_j and lower(j) := L_j, from the bottom
+    /// coupling(j - 1) := K_j and lower(j - 1) := V_j. False if a pivot block is singular to pivot_tolerance.
+    bool factorize_lu() {
+        const auto s = [this](Eigen::Index j) { return scale_.segment<NodeSize>(NodeSize * j).asDiagonal(); };
+        const auto s_inverse = [this](Eigen::Index j) {
+            return scale_.segment<NodeSize>(NodeSize * j).cwiseInverse().asDiagonal();
+        };
+        const Eigen::Index m = meeting_node();
+        block_matrix inverse, from_top, from_bottom;  // L_j-1 A^_j-1,j and K_j+1 A^_j+1,j of the scaled matrix
+        for (Eigen::Index j = 0; j < m; ++j) {
+            block_matrix d = diagonal(j);
+            if (j > 0) d -= from_top;
+            if (!invert_pivot_block(d, inverse)) return false;
+            const block_matrix upper = coupling(j), l = lower(j) * inverse;  // A^_j,j+1 and L_j
+            from_top.noalias() = l * upper;
+            coupling(j) = s(j) * (inverse * upper) * s_inverse(j + 1);
+            lower(j) = s_inverse(j + 1) * l * s(j);
+            diagonal(j) = s(j) * inverse * s(j);
+        }
+        for (Eigen::Index j = nodes_ - 1; j > m; --j) {
+            block_matrix e = diagonal(j);
+            if (j + 1 < nodes_) e -= from_bottom;
+            if (!invert_pivot_block(e, inverse)) return false;
+            const block_matrix k = coupling(j - 1) * inverse, below = lower(j - 1);  // K_j and A^_j,j-1
+            from_bottom.noalias() = k * below;
+            coupling(j - 1) = s_inverse(j - 1) * k * s(j);
+            lower(j - 1) = s(j) * (inverse * below) * s_inverse(j - 1);
+            diagonal(j) = s(j) * inverse * s(j);
+        }
+        block_matrix t = diagonal(m);
+        if (m > 0) t -= from_top;
+        if (m + 1 < nodes_) t -= from_bottom;
+        if (!invert_pivot_block(t, inverse)) return false;
+        diagonal(m) = s(m) * inverse * s(m);
+        return true;
+    }
+
+    /// inverse = d^-1 by LU with partial pivoting; false if a pivot of U is below pivot_tolerance (d scaled to a
+    /// unit diagonal) or the inverse is not finite.
+    bool invert_pivot_block(const block_matrix& d, block_matrix& inverse) const {
+        const Eigen::PartialPivLU<block_matrix> lu(d);
+        const double smallest = lu.matrixLU().diagonal().cwiseAbs().minCoeff();
+        if (!(smallest > pivot_tolerance)) return false;
+        inverse = lu.inverse();
+        return inverse.allFinite();
+    }
 
     /// d = L L^T (Cholesky, in the lower triangle of d) and l_inverse = L^-1. False if a pivot is not above
     /// pivot_tolerance or not finite.
@@ -279,8 +348,11 @@ private:
         const Eigen::Index n = nodes_, m = meeting_node(), below = n - 1 - m;  // m nodes above, below >= m below
         double top[NodeSize] = {}, bottom[NodeSize] = {};
         const block_matrix* const block = blocks_.data();
+        // from the top, the coupling to the node above: U_j-1^T (symmetric) or L_j-1; at the bottom V_j^T or V_j
+        const block_matrix* const lower = lower_.data();
+        const auto above = [&](Eigen::Index i) { return Symmetric ? block + 2 * i - 1 : lower + i - 1; };  // i >= 1
         for (Eigen::Index i = 0; i < below; ++i) {  // top: node i; bottom: node n - 1 - i
-            if (i < m) eliminate<true>(i, i > 0 ? block + 2 * i - 1 : nullptr, data, top);
+            if (i < m) eliminate<Symmetric>(i, i > 0 ? above(i) : nullptr, data, top);
             const Eigen::Index j = n - 1 - i;
             eliminate<false>(j, i > 0 ? block + 2 * j + 1 : nullptr, data, bottom);
         }
@@ -288,7 +360,7 @@ private:
             double* const b_m = data + NodeSize * m;
             double v[NodeSize];
             std::copy(b_m, b_m + NodeSize, v);
-            if (m > 0) coupling_subtract<true>(block[2 * m - 1], top, v);
+            if (m > 0) coupling_subtract<Symmetric>(*above(m), top, v);
             if (below > 0) coupling_subtract<false>(block[2 * m + 1], bottom, v);
             multiply(block[2 * m], v, b_m);
         }
@@ -299,7 +371,7 @@ private:
                 substitute<false>(block[2 * j + 1], data + NodeSize * (j + 1), data + NodeSize * j);
             }
             const Eigen::Index j = m + i;
-            substitute<true>(block[2 * j - 1], data + NodeSize * (j - 1), data + NodeSize * j);
+            substitute<Symmetric>(*above(j), data + NodeSize * (j - 1), data + NodeSize * j);
         }
     }
 
@@ -310,7 +382,9 @@ private:
 
     Eigen::Index nodes_ = 0;
     std::vector<block_matrix> blocks_;  ///< A^_00, A^_01, A^_11, A^_12, ... (then D'_j^-1, U_j or V_j+1^T)
-    std::vector<int> destination_;      ///< A value k -> index into blocks_ (as doubles), -1 if not read
+    std::vector<block_matrix> lower_;   ///< the non-symmetric variant's A^_10, A^_21, ... (then L_j or V_j+1)
+    /// A value k -> index into blocks_ (as doubles), or -2 - the index into lower_ (as doubles), -1 if not read
+    std::vector<int> destination_;
     Eigen::VectorXd scale_, work_;
     std::vector<support> supports_;
     std::ptrdiff_t empty_rows_ = 0;
@@ -326,8 +400,8 @@ private:
 // defined outside the class so that an explicit instantiation declaration (AANCF_COMPILED_INSTANCES, below)
 // keeps them out of the files that use a compiled instance: they are most of the solver's compile time
 // (measured at -O2: a file that runs the stepper on a cable with chain_solver, 35 s; with the instance, 9 s).
-template <int NodeSize>
-void block_chain_solver<NodeSize>::analyzePattern(const sparse_matrix& A, const sparse_matrix& G) {
+template <int NodeSize, bool Symmetric>
+void block_chain_solver<NodeSize, Symmetric>::analyzePattern(const sparse_matrix& A, const sparse_matrix& G) {
     if (A.rows() != A.cols() || A.rows() % node_size != 0 || A.rows() == 0)
         throw std::invalid_argument("block_chain_solver: A is " + std::to_string(A.rows()) + " x " +
                                     std::to_string(A.cols()) + ", not a square matrix of " + std::to_string(NodeSize) +
@@ -337,6 +411,7 @@ void block_chain_solver<NodeSize>::analyzePattern(const sparse_matrix& A, const 
                                     std::to_string(A.cols()));
     nodes_ = A.rows() / node_size;
     blocks_.assign(static_cast<std::size_t>(2 * nodes_ - 1), block_matrix::Zero());
+    lower_.assign(Symmetric ? 0 : static_cast<std::size_t>(nodes_ - 1), block_matrix::Zero());
     scale_.resize(A.rows());
     work_.resize(A.rows());
     destination_.assign(static_cast<std::size_t>(A.nonZeros()), -1);
@@ -349,9 +424,14 @@ void block_chain_solver<NodeSize>::analyzePattern(const sparse_matrix& A, const 
                                             std::to_string(c) + "), which couples nodes " + std::to_string(I) +
                                             " and " + std::to_string(J) +
                                             ": not a chain (use schur_complement_solver)");
-            if (r > c) continue;  // the upper triangle is read
-            destination_[static_cast<std::size_t>(&it.value() - A.valuePtr())] = static_cast<int>(
-                (2 * I + (J - I)) * NodeSize * NodeSize + (r % node_size) + node_size * (c % node_size));
+            const auto k = static_cast<std::size_t>(&it.value() - A.valuePtr());
+            const int within = static_cast<int>((r % node_size) + node_size * (c % node_size));
+            if (r / node_size > c / node_size) {  // a lower coupling block A_{J,I}
+                if (!Symmetric) destination_[k] = -2 - static_cast<int>(I * NodeSize * NodeSize + within);
+                continue;
+            }
+            if (Symmetric && r > c) continue;  // the upper triangle is read
+            destination_[k] = static_cast<int>((2 * I + (J - I)) * NodeSize * NodeSize + within);
         }
 
     // rows of G: within one node (eliminated) or coupling nodes (Schur complement)
@@ -404,19 +484,27 @@ void block_chain_solver<NodeSize>::analyzePattern(const sparse_matrix& A, const 
     info_ = Eigen::Success;
 }
 
-template <int NodeSize>
-void block_chain_solver<NodeSize>::factorize(const sparse_matrix& A, const sparse_matrix& G) {
+template <int NodeSize, bool Symmetric>
+void block_chain_solver<NodeSize, Symmetric>::factorize(const sparse_matrix& A, const sparse_matrix& G) {
     info_ = Eigen::NumericalIssue;
     if (empty_rows_ > 0) return;  // a constraint row with no entries is singular
     for (block_matrix& b : blocks_) b.setZero();
+    for (block_matrix& b : lower_) b.setZero();
     double* storage = blocks_.front().data();
+    double* lower_storage = lower_.empty() ? nullptr : lower_.front().data();
     const double* values = A.valuePtr();
-    for (std::size_t k = 0; k < destination_.size(); ++k)
-        if (destination_[k] >= 0) storage[destination_[k]] += values[k];
-    for (Eigen::Index j = 0; j < nodes_; ++j) {  // mirror the diagonal blocks' upper triangle
-        block_matrix& d = diagonal(j);
-        for (int c = 0; c < NodeSize; ++c)
-            for (int r = c + 1; r < NodeSize; ++r) d(r, c) = d(c, r);
+    for (std::size_t k = 0; k < destination_.size(); ++k) {
+        if (destination_[k] >= 0)
+            storage[destination_[k]] += values[k];
+        else if (destination_[k] <= -2)
+            lower_storage[-2 - destination_[k]] += values[k];
+    }
+    if constexpr (Symmetric) {
+        for (Eigen::Index j = 0; j < nodes_; ++j) {  // mirror the diagonal blocks' upper triangle
+            block_matrix& d = diagonal(j);
+            for (int c = 0; c < NodeSize; ++c)
+                for (int r = c + 1; r < NodeSize; ++r) d(r, c) = d(c, r);
+        }
     }
     if (!rotate_supports(G)) return;
     if (!scale_and_factorize()) return;
@@ -424,9 +512,9 @@ void block_chain_solver<NodeSize>::factorize(const sparse_matrix& A, const spars
     info_ = Eigen::Success;
 }
 
-template <int NodeSize>
-void block_chain_solver<NodeSize>::solve(const sparse_matrix& /*G*/, const vector& f, const vector& g, vector& x,
-                                         vector& y) {
+template <int NodeSize, bool Symmetric>
+void block_chain_solver<NodeSize, Symmetric>::solve(const sparse_matrix& /*G*/, const vector& f, const vector& g,
+                                                    vector& x, vector& y) {
     // x is solved for in place (x may be f itself: then f is copied first)
     const vector& rhs = &x == &f ? (work_ = f) : f;
     x = rhs;
@@ -446,7 +534,12 @@ void block_chain_solver<NodeSize>::solve(const sparse_matrix& /*G*/, const vecto
         const Eigen::Index j = s.node;
         x.segment<NodeSize>(NodeSize * j).noalias() -= s.diagonal * s.fixed;
         if (j > 0) x.segment<NodeSize>(NodeSize * (j - 1)).noalias() -= s.left * s.fixed;
-        if (j + 1 < nodes_) x.segment<NodeSize>(NodeSize * (j + 1)).noalias() -= s.right.transpose() * s.fixed;
+        if (j + 1 < nodes_) {
+            if constexpr (Symmetric)
+                x.segment<NodeSize>(NodeSize * (j + 1)).noalias() -= s.right.transpose() * s.fixed;
+            else
+                x.segment<NodeSize>(NodeSize * (j + 1)).noalias() -= s.right_lower * s.fixed;
+        }
     }
     for (const support& s : supports_) x.segment(NodeSize * s.node, static_cast<Eigen::Index>(s.rows.size())).setZero();
     if (!coupling_rows_.empty()) {
@@ -464,7 +557,12 @@ void block_chain_solver<NodeSize>::solve(const sparse_matrix& /*G*/, const vecto
         const Eigen::Index j = s.node, m = static_cast<Eigen::Index>(s.rows.size());
         block_vector r = s.rotation.transpose() * rhs.segment<NodeSize>(NodeSize * j);
         r.noalias() -= s.diagonal * x.segment<NodeSize>(NodeSize * j);
-        if (j > 0) r.noalias() -= s.left.transpose() * x.segment<NodeSize>(NodeSize * (j - 1));
+        if (j > 0) {
+            if constexpr (Symmetric)
+                r.noalias() -= s.left.transpose() * x.segment<NodeSize>(NodeSize * (j - 1));
+            else
+                r.noalias() -= s.left_lower * x.segment<NodeSize>(NodeSize * (j - 1));
+        }
         if (j + 1 < nodes_) r.noalias() -= s.right * x.segment<NodeSize>(NodeSize * (j + 1));
         if (!coupling_rows_.empty())
             r.noalias() -= coupling_hat_.middleCols<NodeSize>(NodeSize * j).transpose() * coupling_multipliers_;
@@ -480,8 +578,8 @@ void block_chain_solver<NodeSize>::solve(const sparse_matrix& /*G*/, const vecto
         x.segment<NodeSize>(NodeSize * s.node) = (s.rotation * x.segment<NodeSize>(NodeSize * s.node)).eval();
 }
 
-template <int NodeSize>
-bool block_chain_solver<NodeSize>::rotate_supports(const sparse_matrix& G) {
+template <int NodeSize, bool Symmetric>
+bool block_chain_solver<NodeSize, Symmetric>::rotate_supports(const sparse_matrix& G) {
     const double* values = G.valuePtr();
     for (support& s : supports_) {
         const auto m = static_cast<Eigen::Index>(s.rows.size());
@@ -498,6 +596,10 @@ bool block_chain_solver<NodeSize>::rotate_supports(const sparse_matrix& G) {
         diagonal(j) = (s.rotation.transpose() * diagonal(j) * s.rotation).eval();
         if (j > 0) coupling(j - 1) = (coupling(j - 1) * s.rotation).eval();
         if (j + 1 < nodes_) coupling(j) = (s.rotation.transpose() * coupling(j)).eval();
+        if constexpr (!Symmetric) {
+            if (j > 0) lower(j - 1) = (s.rotation.transpose() * lower(j - 1)).eval();
+            if (j + 1 < nodes_) lower(j) = (lower(j) * s.rotation).eval();
+        }
     }
     // the rotated blocks, after every rotation (adjacent supports rotate a block twice) and before any
     // decoupling (which zeroes rows and columns of a neighbour's coupling block, whose multipliers need them)
@@ -506,6 +608,10 @@ bool block_chain_solver<NodeSize>::rotate_supports(const sparse_matrix& G) {
         s.diagonal = diagonal(j);
         s.left = j > 0 ? coupling(j - 1) : block_matrix::Zero();
         s.right = j + 1 < nodes_ ? coupling(j) : block_matrix::Zero();
+        if constexpr (!Symmetric) {
+            s.left_lower = j > 0 ? lower(j - 1) : block_matrix::Zero();
+            s.right_lower = j + 1 < nodes_ ? lower(j) : block_matrix::Zero();
+        }
     }
     for (support& s : supports_) {
         const Eigen::Index j = s.node, m = static_cast<Eigen::Index>(s.rows.size());
@@ -514,12 +620,16 @@ bool block_chain_solver<NodeSize>::rotate_supports(const sparse_matrix& G) {
         for (Eigen::Index k = 0; k < m; ++k) diagonal(j)(k, k) = 1;
         if (j > 0) coupling(j - 1).leftCols(m).setZero();
         if (j + 1 < nodes_) coupling(j).topRows(m).setZero();
+        if constexpr (!Symmetric) {
+            if (j > 0) lower(j - 1).topRows(m).setZero();
+            if (j + 1 < nodes_) lower(j).leftCols(m).setZero();
+        }
     }
     return true;
 }
 
-template <int NodeSize>
-Eigen::VectorXd& block_chain_solver<NodeSize>::coupling_rows_hat_fixed(const vector& g) {
+template <int NodeSize, bool Symmetric>
+Eigen::VectorXd& block_chain_solver<NodeSize, Symmetric>::coupling_rows_hat_fixed(const vector& g) {
     coupling_multipliers_.setZero();
     for (const support& s : supports_)
         coupling_multipliers_.noalias() += coupling_hat_.middleCols<NodeSize>(NodeSize * s.node) * s.fixed;
@@ -528,8 +638,8 @@ Eigen::VectorXd& block_chain_solver<NodeSize>::coupling_rows_hat_fixed(const vec
     return coupling_multipliers_;
 }
 
-template <int NodeSize>
-bool block_chain_solver<NodeSize>::factorize_coupling_rows(const sparse_matrix& G) {
+template <int NodeSize, bool Symmetric>
+bool block_chain_solver<NodeSize, Symmetric>::factorize_coupling_rows(const sparse_matrix& G) {
     coupling_hat_.setZero();
     for (const g_entry& e : coupling_entries_) coupling_hat_(e.row, e.col) = G.valuePtr()[e.value];
     for (const support& s : supports_)
@@ -551,12 +661,17 @@ bool block_chain_solver<NodeSize>::factorize_coupling_rows(const sparse_matrix& 
 using chain_solver = block_chain_solver<4>;
 /// The spatial cable's chain of 6 x 6 node blocks (docs/SPATIAL.md).
 using spatial_chain_solver = block_chain_solver<6>;
+/// The non-symmetric variants (block LU; the file comment).
+using chain_lu_solver = block_chain_solver<4, false>;
+using spatial_chain_lu_solver = block_chain_solver<6, false>;
 
 // Code linked to aancf_instances (the tests and programs of this project) uses the compiled solvers
 // (instances/chain_solver.cpp) instead of instantiating them in every file; see cable_problem.hpp.
 #ifdef AANCF_COMPILED_INSTANCES
 extern template class block_chain_solver<4>;
 extern template class block_chain_solver<6>;
+extern template class block_chain_solver<4, false>;
+extern template class block_chain_solver<6, false>;
 #endif
 
 }  // namespace aancf
