@@ -56,14 +56,31 @@ inline const char* signal_name(int signal) {
     }
 }
 
-/// The cable being integrated and what follows it step by step: the problem, the stepper (the chain solver
-/// in blocks of a node's coordinates, the fastest policy of bench/stepper_bench), the simulation, the mesh
-/// hook, the supports' work and the health monitors; their state is what a checkpoint holds of the model.
-template <class Element, class Hook>
+/// Whether the cable's iteration matrix is far from symmetric: a load whose tangent is not symmetric (a contact's
+/// friction or resistance, the water's drag, a follower force, the winch's transport terms: has_follower_loads()),
+/// or the objective Kelvin-Voigt bending damping in space (THEORY.md section 7.2). Then the run steps with the
+/// chain solver's non-symmetric variant (Newton with the whole tangent converges as with the sparse LU: a slipping
+/// sheave 8.7x faster, the in-plane spatial cable without rejected steps; bench/obstacle_cost, docs/RESULTS.md),
+/// else with the symmetric one (4 % faster on the paper's benchmark, 10 % on 1e4 elements).
+template <class Problem>
+bool needs_nonsymmetric_solver(const Problem& problem) {
+    if (problem.has_follower_loads()) return true;
+    const auto& c = problem.properties();
+    return Problem::dim == 3 && c.bending_damping_form == aancf::damping_form::objective && c.damping_bending > 0;
+}
+
+/// The chain solver in blocks of a node's coordinates (the fastest policy of bench/stepper_bench), symmetric or not.
+template <class Element, bool Symmetric>
+using chain_solver_of = aancf::block_chain_solver<aancf::cable_problem<Element>::node_dofs, Symmetric>;
+
+/// The cable being integrated and what follows it step by step: the problem, the stepper (with the chain solver
+/// `Solver`, chosen by needs_nonsymmetric_solver()), the simulation, the mesh hook, the supports' work and the
+/// health monitors; their state is what a checkpoint holds of the model.
+template <class Element, class Hook, class Solver = chain_solver_of<Element, true>>
 struct cable_run {
     using problem_type = aancf::cable_problem<Element>;
     static constexpr int dim = problem_type::dim, node_dofs = problem_type::node_dofs;
-    using stepper_type = aancf::hht_index3<aancf::block_chain_solver<node_dofs>>;
+    using stepper_type = aancf::hht_index3<Solver>;
 
     static aancf::hht_options stepper_options(const program_parameters& p) {
         aancf::hht_options options;
@@ -73,8 +90,9 @@ struct cable_run {
         return options;
     }
 
-    cable_run(const model_interface<Element>& model, const program_parameters& p, Hook mesh_hook)
-        : problem(model.make_problem(p)),
+    /// The run of `cable` (the model's make_problem(p)).
+    cable_run(const model_interface<Element>& model, const program_parameters& p, problem_type cable, Hook mesh_hook)
+        : problem(std::move(cable)),
           stepper(stepper_options(p)),
           sim(problem, stepper, model.initial_state(problem, p)),
           hook(std::move(mesh_hook)),
@@ -141,6 +159,39 @@ struct cable_run {
         integration_time = c.integration_time;
     }
 
+    /// After an accepted step: the element at a winch divides and merges as cable is paid out and reeled in
+    /// (winch_mesh.hpp), then the mesh hook sees the state. Returns whether the hook changed the mesh (the
+    /// simulation then restarts on it: simulation::on_topology_change).
+    template <class Simulation>
+    bool change_mesh(Simulation& sim) {
+        if (sim.problem().has_winch() && aancf::update_winch_mesh(sim.problem(), sim.mutable_state()))
+            sim.on_topology_change();
+        return winch_aware_hook(sim);
+    }
+
+    /// The mesh hook; with a winch, on the state's material form (winch_mesh.hpp), so that a division or merge of
+    /// the element at the winch transfers the material's velocity and acceleration, as the winch's own do. The
+    /// state is left as it was (to the bit) when the hook changes nothing.
+    template <class Simulation>
+    bool winch_aware_hook(Simulation& sim) {
+        if (!sim.problem().has_winch()) return hook(sim);
+        auto& state = sim.mutable_state();
+        const auto& cable = sim.problem();
+        const Eigen::VectorXd rates = state.q_dot, accelerations = state.q_ddot;
+        state.q_dot = cable.material_rates(state.t, state.q, rates);
+        state.q_ddot = cable.material_accelerations(state.t, state.q, rates, accelerations);
+        const bool changed = hook(sim);
+        if (!changed) {
+            state.q_dot = rates;
+            state.q_ddot = accelerations;
+            return false;
+        }
+        const Eigen::VectorXd zero = Eigen::VectorXd::Zero(state.q.size());
+        state.q_dot -= cable.material_rates(state.t, state.q, zero);
+        state.q_ddot -= cable.material_accelerations(state.t, state.q, state.q_dot, zero);
+        return true;
+    }
+
     /// The tip's coordinates in the state now.
     Eigen::Matrix<double, dim, 1> tip() const {
         const auto at = static_cast<Eigen::Index>(node_dofs * *sim.problem().mesh().index_of(tip_id));
@@ -165,18 +216,18 @@ private:
 /// time to its observers: the output writers (run_outputs.hpp), the health monitors, the checkpointer
 /// (run_checkpointer.hpp), the progress display (run_progress.hpp) and, at the end, the run report
 /// (run_report.hpp).
-template <class Element, class Hook>
+template <class Element, class Hook, class Solver>
 class run_loop {
 public:
     using problem_type = aancf::cable_problem<Element>;
 
-    run_loop(const model_interface<Element>& model, const program_parameters& p, Hook hook, const run_folder& folder,
-             nlohmann::json report)
+    run_loop(const model_interface<Element>& model, const program_parameters& p, problem_type cable, Hook hook,
+             const run_folder& folder, nlohmann::json report)
         : model_(model),
           p_(p),
           folder_(folder),
           tolerance_(1e-9 * std::max(1.0, p.integrator.t_end)),
-          run_(model, p, std::move(hook)),
+          run_(model, p, std::move(cable), std::move(hook)),
           outputs_(p, run_.tip_id, tolerance_, run_.sim.problem().has_added_loads(),
                    {model.history_columns, model.history_cells}),
           checkpoints_(p.checkpoint.every, tolerance_),
@@ -257,11 +308,7 @@ private:
     bool after_step(Simulation& sim) {
         run_.work_of_supports.after_step(sim);
         if (sim.step_controlled()) check_step_count(sim.step_control().counters());
-        // the element at a winch divides and merges as cable is paid out and reeled in (winch_mesh.hpp), before
-        // the mesh hook sees the state
-        if (sim.problem().has_winch() && aancf::update_winch_mesh(sim.problem(), sim.mutable_state()))
-            sim.on_topology_change();
-        const bool changed = winch_aware_hook(sim);
+        const bool changed = run_.change_mesh(sim);
         run_.health.check_mesh_changes(sim.state().t, run_.mesh_changes());
         progress_.step(sim.state().t, run_.stepper.counters().steps, sim.problem().mesh().element_count());
         const int signal = interrupt_guard::pending();
@@ -280,29 +327,6 @@ private:
                                       " step attempts by t = " + format_number(run_.sim.state().t) +
                                       " s, more than --max-steps " + format_number(p_.limits.max_steps) +
                                       " (raise --max-steps or --time-tolerance)");
-    }
-
-    /// The mesh hook; with a winch, on the state's material form (winch_mesh.hpp), so that a division or merge of
-    /// the element at the winch transfers the material's velocity and acceleration, as the winch's own do. The
-    /// state is left as it was (to the bit) when the hook changes nothing.
-    template <class Simulation>
-    bool winch_aware_hook(Simulation& sim) {
-        if (!sim.problem().has_winch()) return run_.hook(sim);
-        auto& state = sim.mutable_state();
-        const auto& cable = sim.problem();
-        const Eigen::VectorXd rates = state.q_dot, accelerations = state.q_ddot;
-        state.q_dot = cable.material_rates(state.t, state.q, rates);
-        state.q_ddot = cable.material_accelerations(state.t, state.q, rates, accelerations);
-        const bool changed = run_.hook(sim);
-        if (!changed) {
-            state.q_dot = rates;
-            state.q_ddot = accelerations;
-            return false;
-        }
-        const Eigen::VectorXd zero = Eigen::VectorXd::Zero(state.q.size());
-        state.q_dot -= cable.material_rates(state.t, state.q, zero);
-        state.q_ddot -= cable.material_accelerations(state.t, state.q, state.q_dot, zero);
-        return true;
     }
 
     /// At output time t: the mesh changes so far, the rows of t, the energy balance; --strict stops an
@@ -362,7 +386,7 @@ private:
         const auto tip = run_.tip();
         summary.tip_x = tip(0);
         summary.tip_y = tip(1);
-        if constexpr (cable_run<Element, Hook>::dim == 3) summary.tip_z = tip(2);
+        if constexpr (problem_type::dim == 3) summary.tip_z = tip(2);
         summary.final_elements = sim.problem().mesh().element_count();
         if (model_.final_state) model_.final_state(sim.problem(), sim.state());
         run_end end;
@@ -389,26 +413,36 @@ private:
     const program_parameters& p_;
     const run_folder& folder_;
     const double tolerance_;  ///< [s] two times closer than this are the same output time
-    cable_run<Element, Hook> run_;
+    cable_run<Element, Hook, Solver> run_;
     run_outputs<problem_type> outputs_;
     run_checkpointer checkpoints_;
     run_report report_;
     progress_display progress_;
 };
 
-/// run_with() with the mesh hook given (mesh_options.hpp's with_mesh_hook chooses it).
+/// run_with() with the cable made, the mesh hook given (mesh_options.hpp's with_mesh_hook chooses it) and the chain
+/// solver that needs_nonsymmetric_solver() chooses.
 template <class Element, class Hook>
-run_summary run_with_hook(const model_interface<Element>& model, const program_parameters& p, Hook hook,
-                          const run_folder& folder, nlohmann::json report) {
-    return run_loop<Element, Hook>(model, p, std::move(hook), folder, std::move(report)).run();
+run_summary run_with_hook(const model_interface<Element>& model, const program_parameters& p,
+                          aancf::cable_problem<Element> cable, Hook hook, const run_folder& folder,
+                          nlohmann::json report) {
+    if (needs_nonsymmetric_solver(cable))
+        return run_loop<Element, Hook, chain_solver_of<Element, false>>(model, p, std::move(cable), std::move(hook),
+                                                                        folder, std::move(report))
+            .run();
+    return run_loop<Element, Hook, chain_solver_of<Element, true>>(model, p, std::move(cable), std::move(hook), folder,
+                                                                   std::move(report))
+        .run();
 }
 
 template <class Element>
 run_summary run_with(const model_interface<Element>& model, const program_parameters& p, const run_folder& folder,
                      nlohmann::json report) {
     try {
-        return with_mesh_hook<aancf::cable_problem<Element>>(
-            p.mesh, [&](auto hook) { return run_with_hook<Element>(model, p, std::move(hook), folder, report); });
+        auto cable = model.make_problem(p);
+        return with_mesh_hook<aancf::cable_problem<Element>>(p.mesh, [&](auto hook) {
+            return run_with_hook<Element>(model, p, std::move(cable), std::move(hook), folder, report);
+        });
     } catch (const std::exception& error) {  // the cable, its initial state or its mesh could not be made
         run_summary summary;
         summary.status = "failed";

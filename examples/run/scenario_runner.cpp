@@ -48,6 +48,7 @@
 #include "run_loop.hpp"
 #include "run_signals.hpp"
 #include "scenario_runner.hpp"
+#include "scenario_start.hpp"
 
 /// The scenario component of the library, which this program runs.
 namespace aancf_run = aancf::scenarios;
@@ -280,23 +281,6 @@ struct analysis_run {
         lines.close();
     }
 
-    /// A dynamic run with start_from_static on an adaptive mesh whose estimator estimates an error (not the
-    /// bending angle, no preset) starts on the mesh of the adaptive statics (docs/SCENARIOS.md): on the initial
-    /// mesh the equilibrium can sit far from the adapted one (the mooring line's touchdown point 27 m off at 20
-    /// elements), and the run's first adaptations would then set off a transient.
-    bool starts_from_adaptive_static() const {
-        return s.analysis.type == "dynamic" && s.analysis.start_from_static && s.adaptive &&
-               s.mesh.estimator != "bending-angle" && s.mesh.preset.empty();
-    }
-
-    /// Adaptive statics on `cable` from its initial configuration, its mesh adapted in place by `mesh`'s driver
-    /// (throws aancf::static_failure).
-    aancf::adaptive_static_result adaptive_equilibrium(problem_type& cable,
-                                                       aancf_program::adaptive_mesh<problem_type>& mesh) {
-        return aancf::solve_adaptive_static(cable, aancf_run::initial_configuration(s, cable), mesh.driver(),
-                                            s.analysis.statics, {s.mesh.tolerance, s.max_cycles});
-    }
-
     /// The static equilibrium from the initial configuration (throws aancf::static_failure).
     aancf::static_result equilibrium(problem_type& cable, double& wall) {
         aancf::static_solver<> solver(s.analysis.statics);
@@ -318,7 +302,7 @@ struct analysis_run {
         aancf_program::adaptive_mesh<problem_type> mesh(s.mesh);
         const auto t0 = clock_type::now();
         try {
-            const auto r = adaptive_equilibrium(cable, mesh);
+            const auto r = adaptive_equilibrium(s, cable, mesh);
             result["load_factor"] = r.last.load_factor;
             nlohmann::json cycles = nlohmann::json::array();
             int iterations = 0, load_steps = 0;
@@ -425,10 +409,10 @@ struct analysis_run {
         std::optional<aancf::adaptive_static_result> adapted_start;
         model.make_problem = [&](const aancf_program::program_parameters&) {
             auto cable = aancf_run::make_problem<Element>(s);
-            if (starts_from_adaptive_static()) {  // a static_failure ends the run as "failed"
+            if (starts_from_adaptive_static(s)) {  // a static_failure ends the run as "failed"
                 aancf_program::adaptive_mesh<problem_type> mesh(s.mesh);
                 const auto t0 = clock_type::now();
-                adapted_start = adaptive_equilibrium(cable, mesh);
+                adapted_start = adaptive_equilibrium(s, cable, mesh);
                 static_wall = seconds_since(t0);
             }
             return cable;

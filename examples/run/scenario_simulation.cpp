@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "run_loop_impl.hpp"
+#include "scenario_start.hpp"
 
 namespace aancf_runner {
 
@@ -38,20 +39,40 @@ private:
     std::vector<aancf::adaptation_log_entry> none_;
 };
 
+/// The cable of a scenario as aancf-run's dynamic analysis makes it (scenario_runner.cpp): on the mesh of its
+/// adaptive statics where the run starts from them (their equilibrium kept as the start).
 template <class Element>
+struct scenario_cable {
+    aancf::cable_problem<Element> cable;
+    std::optional<Eigen::VectorXd> adapted_start;
+
+    explicit scenario_cable(const scenarios::scenario& s) : cable(scenarios::make_problem<Element>(s)) {
+        if (starts_from_adaptive_static(s)) {
+            aancf_program::adaptive_mesh<aancf::cable_problem<Element>> mesh(s.mesh);
+            adapted_start = adaptive_equilibrium(s, cable, mesh).last.q;
+        }
+    }
+};
+
+/// The stepped analysis with the chain solver `Solver` (aancf-run's choice: needs_nonsymmetric_solver()).
+template <class Element, class Solver>
 class simulation_of final : public scenario_simulation {
 public:
     using problem_type = aancf::cable_problem<Element>;
     using hook_type = scenario_mesh_hook<problem_type>;
     static constexpr int dimension = problem_type::dim, node_dofs = problem_type::node_dofs;
 
-    simulation_of(const scenarios::scenario& s, const aancf_program::program_parameters& p)
-        : scenario_(s), dt_(p.integrator.dt), model_(model_of(scenario_)), run_(model_, p, hook_type(p.mesh)) {
+    simulation_of(const scenarios::scenario& s, const aancf_program::program_parameters& p, scenario_cable<Element> c)
+        : scenario_(s),
+          dt_(p.integrator.dt),
+          adapted_start_(std::move(c.adapted_start)),
+          model_(model_of(scenario_)),
+          run_(model_, p, std::move(c.cable), hook_type(p.mesh)) {
         run_.hook.prepare(run_.sim);
     }
 
     void advance_to(double t) override {
-        run_.sim.run_to(t, dt_, [this](auto& sim) { return run_.hook(sim); });
+        run_.sim.run_to(t, dt_, [this](auto& sim) { return run_.change_mesh(sim); });
     }
     double time() const override { return run_.sim.state().t; }
     int dim() const override { return dimension; }
@@ -78,19 +99,19 @@ public:
     }
 
 private:
-    /// The cable and its initial state as aancf-run makes them (scenario_runner.cpp's dynamic analysis).
-    static aancf_program::model_interface<Element> model_of(const scenarios::scenario& s) {
+    /// The initial state as aancf-run makes it (scenario_runner.cpp's dynamic analysis): the adaptive statics'
+    /// equilibrium on their adapted mesh, the static equilibrium, or the scenario's initial configuration.
+    aancf_program::model_interface<Element> model_of(const scenarios::scenario& s) {
         aancf_program::model_interface<Element> model;
         model.name = "aancf";
         model.restartable = false;
-        model.make_problem = [&s](const aancf_program::program_parameters&) {
-            return scenarios::make_problem<Element>(s);
-        };
-        model.initial_state = [&s](const problem_type& cable, const aancf_program::program_parameters&) {
+        model.initial_state = [this, &s](const problem_type& cable, const aancf_program::program_parameters&) {
             aancf::dynamic_state<double> initial;
             initial.q = scenarios::initial_configuration(s, cable);
             initial.q_dot = scenarios::initial_velocity(s, cable);
-            if (s.analysis.start_from_static) {
+            if (adapted_start_) {
+                initial.q = *adapted_start_;
+            } else if (s.analysis.start_from_static) {
                 problem_type copy = cable;
                 aancf::static_solver<> solver(s.analysis.statics);
                 initial.q = solver.solve(copy, initial.q).q;
@@ -102,8 +123,9 @@ private:
 
     scenarios::scenario scenario_;  ///< (model_'s functions refer to it)
     double dt_;
+    std::optional<Eigen::VectorXd> adapted_start_;  ///< the adaptive statics' equilibrium, where the run starts there
     aancf_program::model_interface<Element> model_;
-    aancf_program::cable_run<Element, hook_type> run_;
+    aancf_program::cable_run<Element, hook_type, Solver> run_;
 };
 
 }  // namespace
@@ -113,12 +135,14 @@ std::unique_ptr<scenario_simulation> scenario_simulation::make(const scenarios::
     if (s.analysis.type != "dynamic")
         throw std::invalid_argument(s.file + ": analysis.type is \"" + s.analysis.type +
                                     "\": a Simulation steps a dynamic analysis (run the scenario whole instead)");
-    for (const auto& support : s.supports)
-        if (support.type == "winch")
-            throw std::invalid_argument(s.file + ": a Simulation does not step a winch yet (run the scenario whole)");
     return aancf_program::with_element_type<true>(p.cable, [&](auto tag) -> std::unique_ptr<scenario_simulation> {
         using Element = typename decltype(tag)::type;
-        return std::make_unique<simulation_of<Element>>(s, p);
+        scenario_cable<Element> cable(s);
+        if (aancf_program::needs_nonsymmetric_solver(cable.cable))
+            return std::make_unique<simulation_of<Element, aancf_program::chain_solver_of<Element, false>>>(
+                s, p, std::move(cable));
+        return std::make_unique<simulation_of<Element, aancf_program::chain_solver_of<Element, true>>>(
+            s, p, std::move(cable));
     });
 }
 

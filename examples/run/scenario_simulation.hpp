@@ -2,8 +2,9 @@
 /// @file scenario_simulation.hpp
 /// The dynamic analysis of a scenario as an object that its caller steps (the Python package's Simulation),
 /// compiled in the static library aancf_scenario_runner: the cable, the stepper and the mesh hook of aancf-run's
-/// run loop (run_loop_impl.hpp's cable_run) on the scenario's mesh, fixed or adaptive, with its error-controlled
-/// step where [analysis] time_tolerance asks for it. It writes nothing: the caller reads the state.
+/// run loop (run_loop_impl.hpp's cable_run, whose change_mesh() both call after every step) on the scenario's mesh,
+/// fixed or adaptive, with its error-controlled step where [analysis] time_tolerance asks for it. It writes
+/// nothing: the caller reads the state.
 ///
 ///     auto sim = aancf_runner::scenario_simulation::make(s, aancf_runner::prepare_run(s, file, out, true, false));
 ///     sim->advance_to(0.1);                // [s]
@@ -28,8 +29,8 @@ class scenario_simulation {
 public:
     /// The dynamic analysis of s (analysis.type = "dynamic") with the parameters of prepare_run(), at its initial
     /// state (the static equilibrium where analysis.start_from_static says so), its initial mesh adapted where the
-    /// mesh is adaptive. Throws std::invalid_argument for another analysis or a winch (run such a scenario whole,
-    /// run_analysis), aancf::static_failure where the static start fails.
+    /// mesh is adaptive; a winch's element divides and merges as the run loop's does. Throws std::invalid_argument
+    /// for another analysis (run it whole: run_analysis), aancf::static_failure where the static start fails.
     static std::unique_ptr<scenario_simulation> make(const aancf::scenarios::scenario& s,
                                                      const aancf_program::program_parameters& p);
     virtual ~scenario_simulation() = default;

@@ -35,9 +35,16 @@ class Simulation:
         """Advances by the analysis' dt (with analysis.time_tolerance, to t + dt in the controller's steps)."""
         self._core.advance_to(self._core.time + self.dt)
 
-    def run_to(self, t, observer=None):
-        """Integrates to time t [s]; calls observer(self) at each output time in (now, t]."""
+    def run_to(self, t, observer=None, every_step=False):
+        """Integrates to time t [s]; calls observer(self) at each output time in (now, t], or after every step of
+        dt with every_step=True (the last one shortened to end on t)."""
         now = self._core.time
+        if observer is not None and every_step:
+            tolerance = 1e-9 * self.dt
+            while self._core.time < t - tolerance:
+                self._core.advance_to(min(self._core.time + self.dt, float(t)))
+                observer(self)
+            return
         if observer is not None:
             tolerance = 1e-9 * max(1.0, self.t_end)
             for time in self._output_times[(self._output_times > now + tolerance) & (self._output_times < t - tolerance)]:
