@@ -16,9 +16,9 @@
 ///                        the same pull: the tensioned cable without the obstacle.
 /// `points` Gauss points per element for the contact (8, add_obstacle_contact's default). Each starts from its own
 /// static equilibrium (aancf::static_solver, not timed). Each variant runs with the chain solver (as aancf-run
-/// steps), with CHOLMOD (simplicial Schur) and with the full saddle-point LU (SparseLU): the first two factorise the
-/// symmetric part of the iteration matrix, the LU the whole, with the friction's non-symmetric tangent (THEORY.md
-/// section 11.1). The 12 runs are interleaved and repeated (after one warm-up round that is not counted), each
+/// steps), with CHOLMOD (simplicial Schur), with the full saddle-point LU (SparseLU) and with the non-symmetric chain
+/// solver (chain-lu, block LU): the first two factorise the symmetric part of the iteration matrix, the last two the
+/// whole, with the friction's non-symmetric tangent (THEORY.md section 11.1). The 16 runs are interleaved and repeated (after one warm-up round that is not counted), each
 /// round in a rotated order, so that machine noise hits all alike. Prints per run microseconds per step and per
 /// Newton iteration (median, min-max over the repeats), Newton iterations, factorisations and force evaluations per
 /// step, and the ratios of the sheave's medians to the straight cable's with the same solver, with the spread of
@@ -240,6 +240,7 @@ int main(int argc, char** argv) {
             add(setups[k].name, "chain", [=] { return run_window<aancf::chain_solver>(*m, window); });
             add(setups[k].name, "CHOLMOD", [=] { return run_window<aancf::cholmod_schur_solver>(*m, window); });
             add(setups[k].name, "LU", [=] { return run_window<aancf::eigen_lu_saddle_solver>(*m, window); });
+            add(setups[k].name, "chain-lu", [=] { return run_window<aancf::chain_lu_solver>(*m, window); });
         }
         for (auto& v : variants) v.last = v.run();  // warm-up round, not counted
         for (int r = 0; r < repeats; ++r)
@@ -270,7 +271,7 @@ int main(int argc, char** argv) {
             "ratios)\n",
             repeats);
         std::printf("%-22s %-8s %24s %24s\n", "variant", "solver", "per step", "per Newton iteration");
-        const std::size_t solvers = 3;
+        const std::size_t solvers = 4;
         for (std::size_t k = 0; k + solvers < variants.size(); ++k) {
             const variant &v = variants[k], &base = variants[variants.size() - solvers + k % solvers];
             std::vector<double> step_ratios, iteration_ratios;

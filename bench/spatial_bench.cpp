@@ -10,8 +10,9 @@
 //                the largest energy balance error |T + U + V + W_d - E_0| relative to the peak T + U.
 //   damping    - S2 on 36 and 144 elements with the bending damping forms side by side in one run (docs/SPATIAL.md
 //                section 5): global-rate, then objective with each curvature scale delta given (by default the
-//                default delta and delta = 0, the unregularised form): wall time (and its ratio to the global-rate
-//                    run),
+//                default delta and delta = 0, the unregularised form), each with the symmetric chain solver
+//                (Newton with the tangent's symmetric part) and the non-symmetric one (chain6-lu: the whole
+//                tangent), and global-rate with chain6-lu: wall time (and its ratio to the global-rate chain run),
 //                steps, rejected steps, Newton iterations per step and the tip at t_end (3 s by default), or
 //                where the step failed.
 //
@@ -158,8 +159,9 @@ void scenario(const char* name, const char* support, const char* profile, double
     std::printf("  [%.1f s]\n", seconds_since(start));
 }
 
-// S2 with the given bending damping form and curvature scale delta [1/m]: the falling_cable model's cable and clamp
-// (model.make_problem), with the properties changed.
+// S2 with the given bending damping form and curvature scale delta [1/m] and the stepper's saddle-point Solver: the
+// falling_cable model's cable and clamp (model.make_problem), with the properties changed.
+template <class Solver = aancf::spatial_chain_solver>
 void damping_run(const char* label, aancf::damping_form form, double delta, int elements, double t_end,
                  double global_rate_seconds, double* seconds_out) {
     falling_cable_model model;
@@ -180,7 +182,7 @@ void damping_run(const char* label, aancf::damping_form form, double delta, int 
         aancf::clamped_node<double, 3>(cable.mesh().node_at(0).id, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX()));
     aancf::hht_options options;
     options.alpha = p.integrator.alpha;
-    aancf::hht_index3<aancf::spatial_chain_solver> stepper(options);
+    aancf::hht_index3<Solver> stepper(options);
     aancf::simulation sim(cable, stepper, model.initial_state(cable, p));
     std::string failure;
     const auto start = clock_type::now();
@@ -192,7 +194,7 @@ void damping_run(const char* label, aancf::damping_form form, double delta, int 
     const double seconds = seconds_since(start);
     if (seconds_out) *seconds_out = seconds;
     const auto& n = sim.stepper().counters();
-    std::printf("S2 %4d elements, %-28s %7.2f s", elements, label, seconds);
+    std::printf("S2 %4d elements, %-28s %-9s %7.2f s", elements, label, Solver::name, seconds);
     if (global_rate_seconds > 0) std::printf(" (x%5.2f)", seconds / global_rate_seconds);
     std::printf("  %6zu steps, %4zu rejected, %.2f Newton iterations per step", n.steps, n.rejected_steps,
                 n.steps ? static_cast<double>(n.newton_iterations) / static_cast<double>(n.steps) : 0.0);
@@ -213,7 +215,12 @@ void damping_forms(double t_end, const std::vector<double>& deltas) {
         for (double delta : deltas) {
             std::snprintf(label, sizeof label, "objective, delta = %g 1/m", delta);
             damping_run(label, aancf::damping_form::objective, delta, elements, t_end, reference, nullptr);
+            // the non-symmetric chain solver: Newton with the objective form's whole tangent
+            damping_run<aancf::spatial_chain_lu_solver>(label, aancf::damping_form::objective, delta, elements, t_end,
+                                                        reference, nullptr);
         }
+        damping_run<aancf::spatial_chain_lu_solver>("global-rate", aancf::damping_form::global_rate, 0.0, elements,
+                                                    t_end, reference, nullptr);
     }
 }
 

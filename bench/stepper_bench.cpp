@@ -249,6 +249,8 @@ int main(int argc, char** argv) {
          [&] { return run_benchmark<aancf::chain_solver>(36, t_variant, update::when_slow); }},
         {"chain, full Newton",
          [&] { return run_benchmark<aancf::chain_solver>(36, t_variant, update::every_iteration); }},
+        {"chain-lu (non-symmetric), modified Newton",
+         [&] { return run_benchmark<aancf::chain_lu_solver>(36, t_variant, update::when_slow); }},
         {"CHOLMOD simplicial Schur, modified Newton",
          [&] { return run_benchmark<aancf::cholmod_schur_solver>(36, t_variant, update::when_slow); }},
         {"CHOLMOD supernodal Schur, modified Newton",
@@ -286,6 +288,7 @@ int main(int argc, char** argv) {
     const auto full = update::every_iteration;
     const std::vector<std::pair<std::string, std::function<measurement()>>> policies = {
         {"chain", [&] { return run_benchmark<aancf::chain_solver>(36, 0.2, full); }},
+        {"chain-lu", [&] { return run_benchmark<aancf::chain_lu_solver>(36, 0.2, full); }},
         {"CHOLMOD simplicial Schur", [&] { return run_benchmark<aancf::cholmod_schur_solver>(36, 0.2, full); }},
         {"CHOLMOD supernodal Schur",
          [&] { return run_benchmark<aancf::cholmod_supernodal_schur_solver>(36, 0.2, full); }},
