@@ -59,9 +59,20 @@ public:
           gamma_((1 - 2 * options_.alpha) / 2),
           beta_((1 - options_.alpha) * (1 - options_.alpha) / 4),
           predictor_(options_, beta_),
-          convergence_(options_) {}
+          convergence_(options_),
+          increment_abs_(options_.increment_abs) {}
 
     const hht_options& options() const { return options_; }
+    /// The Newton increment tolerance of the next attempts: hht_options::increment_abs, or `floor` [m] where that is
+    /// larger. The error-controlled step sets it to a fraction of the error it allows a step (step_control.hpp:
+    /// step_control_options::newton_fraction), so that Newton does not iterate far below the step's own error.
+    void set_increment_floor(double floor) {
+        require_non_negative(floor, "hht_index3::set_increment_floor", "floor", "m");
+        const double tolerance = std::max(increment_abs_, floor);
+        if (tolerance == options_.increment_abs) return;
+        options_.increment_abs = tolerance;
+        convergence_ = Convergence(options_);
+    }
     const hht_counters& counters() const { return counters_; }
     /// The linear solver (e.g. to read a Schur solver's fallbacks()).
     const LinearSolver& linear_solver() const { return solver_; }
@@ -643,6 +654,7 @@ private:
     double gamma_, beta_;
     Predictor predictor_;
     Convergence convergence_;
+    double increment_abs_;  ///< hht_options::increment_abs as given (set_increment_floor() raises the one in use)
     hht_counters counters_;
     LinearSolver solver_;
     std::size_t topology_version_ = static_cast<std::size_t>(-1);

@@ -88,13 +88,14 @@ struct has_winch_power<Problem, std::void_t<decltype(bool(std::declval<const Pro
                                                 std::declval<const typename Problem::vector&>())))>> : std::true_type {
 };
 
-/// A stepper that can take error-controlled steps (hht_index3): local_error(state, h, tol, rtol) of an attempt, and
-/// try_step with an accept predicate (step_control.hpp).
+/// A stepper that can take error-controlled steps (hht_index3): local_error(state, h, tol, rtol) of an attempt,
+/// try_step with an accept predicate and set_increment_floor(m), Newton's tolerance per attempt (step_control.hpp).
 template <class Stepper, class = void>
 struct measures_local_error : std::false_type {};
 template <class Stepper>
 struct measures_local_error<Stepper, std::void_t<decltype(double(std::declval<const Stepper&>().local_error(
-                                         std::declval<const dynamic_state<double>&>(), 0.0, 0.0, 0.0)))>>
+                                                     std::declval<const dynamic_state<double>&>(), 0.0, 0.0, 0.0))),
+                                                 decltype(std::declval<Stepper&>().set_increment_floor(0.0))>>
     : std::true_type {};
 
 template <class Problem, class = void>
@@ -202,8 +203,9 @@ public:
     /// std::invalid_argument for options out of range.
     void set_step_control(const step_control_options& options, double first_step) {
         static_assert(detail::measures_local_error<Stepper>::value,
-                      "aancf: an error-controlled step needs a Stepper with local_error(state, h, tol, rtol) and "
-                      "try_step(problem, state, h, accept), as hht_index3 (see aancf/integrator/step_control.hpp)");
+                      "aancf: an error-controlled step needs a Stepper with local_error(state, h, tol, rtol), "
+                      "try_step(problem, state, h, accept) and set_increment_floor(m), as hht_index3 (see "
+                      "aancf/integrator/step_control.hpp)");
         controller_ = step_controller(options, first_step);
         controlled_ = true;
     }
@@ -261,6 +263,7 @@ private:
         const auto& o = controller_.options();
         while (state_.t < t_target) {
             const double t = state_.t, rest = t_target - t, h = controller_.step_toward(t, t_target);
+            stepper_.set_increment_floor(o.newton_fraction * controller_.allowed_error(h));
             bool judged = false;
             const step_result result = stepper_.try_step(problem_, state_, h, [&](const step_result& attempt) {
                 judged = true;

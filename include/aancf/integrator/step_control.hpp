@@ -64,6 +64,13 @@ struct step_control_options {
     /// tolerance (hht_options::increment_abs), below which the estimate measures where Newton stopped, not the
     /// step (per unit step, the allowed error tol h / T_ref would otherwise fall below it on short steps)
     double error_floor = 1e-10;
+    /// Newton's increment tolerance is this fraction of the error allowed per step, allowed_error(h) (never below
+    /// hht_options::increment_abs; 0: that alone). A Newton error e left in a step is carried on by the later
+    /// steps through the velocity it implies, about 2 e / h (THEORY.md section 3.7), which over a second is
+    /// 2 e / h against the error tol the control allows a second: 1e-2 keeps it at 2 % of that. At the default
+    /// increment_abs of 1e-12 m Newton iterated far below a long step's error (the falling cable at TOL 1e-3:
+    /// 7e-6 m a step): 5.4 iterations and 2.6 factorisations a step.
+    double newton_fraction = 1e-2;
 
     /// Throws std::invalid_argument naming the first option out of range.
     void validate() const {
@@ -81,6 +88,8 @@ struct step_control_options {
         require_parameter(hold_band >= 1 && hold_band <= max_growth, who, "hold_band", "in [1, max_growth]", hold_band);
         require_parameter(newton_ceiling >= 1, who, "newton_ceiling", ">= 1", newton_ceiling);
         require_non_negative(error_floor, who, "error_floor", "m");
+        require_parameter(newton_fraction >= 0 && newton_fraction <= 1, who, "newton_fraction", "in [0, 1]",
+                          newton_fraction);
     }
     /// The power k of h in the ratio r (r ~ h^k): 3 per step, 2 per unit step.
     double ratio_order() const { return reference_time > 0 ? 2.0 : 3.0; }
@@ -151,6 +160,14 @@ public:
         const double rest = t_target - t;
         const double steps = std::max(1.0, std::ceil(rest / state_.next_step * (1 - 1e-9)));
         return rest / steps;
+    }
+
+    /// The absolute error an attempt of size h may make [m]: tolerance h / T_ref (per unit step) or tolerance (per
+    /// step), no less than error_floor.
+    double allowed_error(double h) const {
+        const double per_step =
+            options_.reference_time > 0 ? options_.tolerance * h / options_.reference_time : options_.tolerance;
+        return std::max(per_step, options_.error_floor);
     }
 
     /// The error ratio r of an attempt of size h whose largest scaled local error per step is `error_per_step` (in
