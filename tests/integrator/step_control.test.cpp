@@ -106,6 +106,41 @@ TEST_CASE("the controlled step's error follows the tolerance, at second order in
     CHECK(slope > -2.5);
 }
 
+TEST_CASE("Newton stops at a fraction of the controlled step's error, not far below it", "[step_control][newton]") {
+    // The falling cable on 36 elements for 1 s at a tolerance of 3e-3 m per second (the preset's at TOL 1e-3):
+    // with Newton's tolerance at 1 % of the error a step is allowed (the default) against the fixed-step
+    // tolerance alone (newton_fraction = 0). Measured: 1023 against 1529 Newton iterations, 318 against 724
+    // factorisations; the largest tip error against the paper's step 3.8e-4 m against 2.5e-4 m. The errors
+    // differ as the step sequences do (the estimate sees the iterate Newton stopped at: 1.6e-4 to 5.0e-4 m for
+    // fractions from 1e-3 to 3e-2), all far within the 3e-3 m the tolerance allows over the second.
+    const auto run = [](double fraction) {
+        problem_type cable = falling_cable(36);
+        stepper_type stepper;
+        simulation_type sim(cable, stepper, released_at_rest(cable));
+        auto o = per_unit_step(3e-3, 1.0);
+        o.newton_fraction = fraction;
+        sim.set_step_control(o, 1e-3);
+        tip_path path;
+        for (int k = 1; k <= 100; ++k) {
+            sim.run_to(k * 0.01, 1e-3);
+            path.tips.push_back(tip(sim.state()));
+        }
+        return std::make_pair(path, stepper.counters());
+    };
+    const auto [relaxed, relaxed_counters] = run(1e-2);
+    const auto [tight, tight_counters] = run(0.0);
+    const tip_path reference = run_falling_cable(36, 1.0, 2.5e-4, 0);
+    const double relaxed_error = largest_distance(relaxed, reference), tight_error = largest_distance(tight, reference);
+    INFO("Newton iterations " << relaxed_counters.newton_iterations << " against " << tight_counters.newton_iterations
+                              << ", factorisations " << relaxed_counters.factorizations << " against "
+                              << tight_counters.factorizations << "; errors " << relaxed_error << " and " << tight_error
+                              << " m");
+    CHECK(relaxed_counters.newton_iterations < 0.75 * tight_counters.newton_iterations);
+    CHECK(relaxed_counters.factorizations < 0.75 * tight_counters.factorizations);
+    CHECK(relaxed_error < 2.5 * tight_error);  // of the same size (1.5x measured: other steps, not a Newton drift)
+    CHECK(relaxed_error < 0.5 * 3e-3);         // and far within what the tolerance allows over the second
+}
+
 TEST_CASE("the controlled step meets every output time exactly and reports its steps", "[step_control][output]") {
     problem_type cable = falling_cable(6);
     stepper_type stepper;
