@@ -281,6 +281,20 @@ struct analysis_run {
         lines.close();
     }
 
+    /// The outputs of a static state (q, mu): result.json's tip, configuration.csv, the line outputs.
+    void static_state_outputs(const problem_type& cable, const Eigen::VectorXd& q, const Eigen::VectorXd& mu) {
+        tip_of(cable, q);
+        write_configuration(folder, cable, q, s.output.samples);
+        static_line_outputs(cable, q, mu);
+    }
+
+    /// A static analysis that failed: its last converged state's outputs, and the outcome that says why.
+    outcome failed_static(const problem_type& cable, const aancf::static_failure& failure) {
+        result["load_factor"] = failure.load_factor;
+        static_state_outputs(cable, failure.q, failure.multipliers);
+        return {"failed", 1, failure.what()};
+    }
+
     /// The static equilibrium from the initial configuration (throws aancf::static_failure).
     aancf::static_result equilibrium(problem_type& cable, double& wall) {
         aancf::static_solver<> solver(s.analysis.statics);
@@ -324,15 +338,9 @@ struct analysis_run {
             result["counters"]["iterations_all_cycles"] = iterations;
             result["counters"]["load_steps_all_cycles"] = load_steps;
             result["final_elements"] = cable.mesh().element_count();
-            tip_of(cable, r.last.q);
-            write_configuration(folder, cable, r.last.q, s.output.samples);
-            static_line_outputs(cable, r.last.q, r.last.multipliers);
+            static_state_outputs(cable, r.last.q, r.last.multipliers);
         } catch (const aancf::static_failure& failure) {
-            o = {"failed", 1, failure.what()};
-            result["load_factor"] = failure.load_factor;
-            tip_of(cable, failure.q);
-            write_configuration(folder, cable, failure.q, s.output.samples);
-            static_line_outputs(cable, failure.q, failure.multipliers);
+            o = failed_static(cable, failure);
         }
         result["wall_time_static_s"] = seconds_since(t0);
         return o;
@@ -349,15 +357,9 @@ struct analysis_run {
             result["counters"] = static_counters(r);
             result["scaled_residual"] = r.scaled_residual;
             result["constraint_violation"] = r.constraint_violation;
-            tip_of(cable, r.q);
-            write_configuration(folder, cable, r.q, s.output.samples);
-            static_line_outputs(cable, r.q, r.multipliers);
+            static_state_outputs(cable, r.q, r.multipliers);
         } catch (const aancf::static_failure& failure) {
-            o = {"failed", 1, failure.what()};
-            result["load_factor"] = failure.load_factor;
-            tip_of(cable, failure.q);
-            write_configuration(folder, cable, failure.q, s.output.samples);
-            static_line_outputs(cable, failure.q, failure.multipliers);
+            o = failed_static(cable, failure);
         }
         result["wall_time_static_s"] = wall;
         return o;
