@@ -329,7 +329,8 @@ private:
         for (const point& p : points) {
             const auto ev = evaluate_measure<Measure, false>(p, e);
             if constexpr (vector_valued<Measure>) {
-                const damped_rate rate = damped_rate_of(ev.value, (ev.jacobian * variables_at<n>(p, e_dot)).eval());
+                const damped_rate rate =
+                    damped_rate_of<false>(ev.value, (ev.jacobian * variables_at<n>(p, e_dot)).eval());
                 power += p.weight * stiffness * damping * rate.power_density;
             } else {
                 const Scalar rate = ev.gradient.dot(variables_at<n>(p, e_dot));
@@ -370,11 +371,14 @@ private:
     /// to the bit); global-rate, or where both |kappa| L and delta L are <= straight_angle, u = kappa_dot, P = I.
     struct damped_rate {
         Eigen::Matrix<Scalar, 3, 1> rate;       ///< u
-        Eigen::Matrix<Scalar, 3, 3> projector;  ///< P_delta = du/dkappa_dot (symmetric)
+        Eigen::Matrix<Scalar, 3, 3> projector;  ///< P_delta = du/dkappa_dot (symmetric; only WithProjector)
         bool projected;                         ///< P = P_delta (else I)
         Scalar scale;                           ///< s = |kappa|^2 + delta^2 (if projected)
         Scalar power_density;                   ///< kappa_dot . u = kappa_dot^T P kappa_dot >= 0
     };
+    /// WithProjector: also P (the tangents need it; the forces and the power do not: 3 % of a spatial Newton
+    /// iteration was this 3 x 3 quotient).
+    template <bool WithProjector>
     damped_rate damped_rate_of(const Eigen::Matrix<Scalar, 3, 1>& kappa,
                                const Eigen::Matrix<Scalar, 3, 1>& kappa_dot) const {
         using std::sqrt;
@@ -386,12 +390,15 @@ private:
         if (out.projected) {
             out.scale = squared + delta * delta;
             out.rate = kappa_dot - kappa.cross(kappa_dot.cross(kappa)) / out.scale;
-            out.projector = (kappa * kappa.transpose() - squared * Eigen::Matrix<Scalar, 3, 3>::Identity()) / out.scale;
-            out.projector.diagonal().array() += Scalar(1);
+            if constexpr (WithProjector) {
+                out.projector =
+                    (kappa * kappa.transpose() - squared * Eigen::Matrix<Scalar, 3, 3>::Identity()) / out.scale;
+                out.projector.diagonal().array() += Scalar(1);
+            }
             out.power_density = kappa_dot.dot(out.rate);
         } else {
             out.scale = 0;
-            out.projector.setIdentity();
+            if constexpr (WithProjector) out.projector.setIdentity();
             out.rate = kappa_dot;
             out.power_density = kappa_dot.squaredNorm();
         }
@@ -424,7 +431,7 @@ private:
             const auto ev = evaluate_measure<Measure, WithTangents>(p, e);
             const jacobian_type& G = ev.jacobian;
             const vector3 kappa_dot = G * x_dot;
-            const damped_rate u = damped_rate_of(ev.value, kappa_dot);
+            const damped_rate u = damped_rate_of<WithTangents>(ev.value, kappa_dot);
             const vector3 resultant = stiffness * (ev.value + C * u.rate);
             if (power) *power += p.weight * stiffness * C * u.power_density;
             const vector_n force = p.weight * (G.transpose() * resultant);
