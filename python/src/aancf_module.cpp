@@ -29,18 +29,21 @@ namespace {
 
 using override_list = std::vector<std::pair<std::string, std::string>>;
 
-/// The scenario of text with its overrides, checked by the library's reader.
-scenarios::scenario read(const std::string& text, const std::string& origin, const override_list& overrides) {
+/// The scenario text parsed with its overrides set (scenario_overrides.hpp).
+toml::table parse(const std::string& text, const std::string& origin, const override_list& overrides) {
     std::vector<scenarios::scenario_override> o;
     for (const auto& [key, value] : overrides) o.push_back({key, value});
-    return scenarios::read_scenario_table(scenarios::parse_with_overrides(text, origin, o), origin);
+    return scenarios::parse_with_overrides(text, origin, o);
+}
+
+/// The scenario of text with its overrides, checked by the library's reader.
+scenarios::scenario read(const std::string& text, const std::string& origin, const override_list& overrides) {
+    return scenarios::read_scenario_table(parse(text, origin, overrides), origin);
 }
 
 /// What the Python layer needs to know of a checked scenario, and its canonical text (the study's hash).
 nb::dict describe(const std::string& text, const std::string& origin, const override_list& overrides) {
-    std::vector<scenarios::scenario_override> o;
-    for (const auto& [key, value] : overrides) o.push_back({key, value});
-    const toml::table root = scenarios::parse_with_overrides(text, origin, o);
+    const toml::table root = parse(text, origin, overrides);
     const scenarios::scenario s = scenarios::read_scenario_table(root, origin);
     const auto p = aancf_runner::prepare_run(s, origin, "", true, true);  // the program layer's checks too
     nb::dict d;

@@ -199,7 +199,8 @@ public:
 
     /// From now on, run_to() and resume_to() take error-controlled steps (step_control.hpp; THEORY.md section 3.7),
     /// the first of size first_step [s], instead of fixed ones; their dt is then ignored. The Stepper must offer
-    /// try_step(problem, state, h, accept) and local_error(state, h, tol, rtol), as hht_index3 does. Throws
+    /// try_step(problem, state, h, accept), local_error(state, h, tol, rtol) and set_increment_floor(m), as hht_index3
+    /// does. Throws
     /// std::invalid_argument for options out of range.
     void set_step_control(const step_control_options& options, double first_step) {
         static_assert(detail::measures_local_error<Stepper>::value,

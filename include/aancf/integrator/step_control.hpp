@@ -173,9 +173,7 @@ public:
     /// The error ratio r of an attempt of size h whose largest scaled local error per step is `error_per_step` (in
     /// units of the tolerance), with the allowed error per step no less than error_floor.
     double ratio(double error_per_step, double h) const {
-        const double floor = options_.error_floor / options_.tolerance;
-        const double allowed = options_.reference_time > 0 ? h / options_.reference_time : 1.0;
-        return error_per_step / std::max(allowed, floor);
+        return error_per_step * options_.tolerance / allowed_error(h);
     }
 
     /// Judges a converged attempt of size h with error ratio r whose Newton iteration needed `iterations` iterations
