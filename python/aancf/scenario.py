@@ -10,6 +10,11 @@ from ._toml import toml_document, toml_value
 from .result import Result
 
 
+def override_list(overrides):
+    """The overrides {key: value} as the compiled reader takes them: (key, TOML text) pairs."""
+    return [(str(key), toml_value(value)) for key, value in overrides.items()]
+
+
 class Scenario:
     """A checked scenario, possibly with overrides; immutable.
 
@@ -56,7 +61,7 @@ class Scenario:
         return Scenario(self._text, self._origin, merged)
 
     def _override_list(self):
-        return [(str(key), toml_value(value)) for key, value in self._overrides.items()]
+        return override_list(self._overrides)
 
     @property
     def text(self):

@@ -38,21 +38,18 @@ class Simulation:
     def run_to(self, t, observer=None, every_step=False):
         """Integrates to time t [s]; calls observer(self) at each output time in (now, t], or after every step of
         dt with every_step=True (the last one shortened to end on t)."""
-        now = self._core.time
+        t = float(t)
         if observer is not None and every_step:
-            tolerance = 1e-9 * self.dt
-            while self._core.time < t - tolerance:
-                self._core.advance_to(min(self._core.time + self.dt, float(t)))
+            while self._core.time < t - 1e-9 * self.dt:
+                self._core.advance_to(min(self._core.time + self.dt, t))
                 observer(self)
             return
-        if observer is not None:
-            tolerance = 1e-9 * max(1.0, self.t_end)
-            for time in self._output_times[(self._output_times > now + tolerance) & (self._output_times < t - tolerance)]:
-                self._core.advance_to(float(time))
+        if observer is not None:  # the output times in (now, t], an output time within round-off of t being t
+            tolerance, times = 1e-9 * max(1.0, self.t_end), self._output_times
+            for time in times[(times > self._core.time + tolerance) & (times <= t + tolerance)]:
+                self._core.advance_to(min(float(time), t))
                 observer(self)
-        self._core.advance_to(float(t))
-        if observer is not None and np.any(np.abs(self._output_times - t) <= 1e-9 * max(1.0, self.t_end)):
-            observer(self)
+        self._core.advance_to(t)
 
     @property
     def nodes(self):

@@ -24,7 +24,7 @@ from pathlib import Path
 
 from ._errors import ScenarioError
 from .result import Result
-from .scenario import Scenario
+from .scenario import Scenario, override_list
 
 
 def cases_of_grid(grid):
@@ -33,27 +33,44 @@ def cases_of_grid(grid):
     return [dict(zip(keys, values)) for values in itertools.product(*(list(grid[k]) for k in keys))]
 
 
+def _staging(store, key):
+    """A new folder for an attempt at case `key`, beside the store's cases."""
+    staging = store / ".staging" / f"{key}-{uuid.uuid4().hex[:8]}"
+    staging.mkdir(parents=True, exist_ok=True)
+    return staging
+
+
+def _store(store, key, record, staging):
+    """Writes record as case.json into the attempt's folder and renames that into cases/<key> whole (atomic);
+    returns the stored record, another attempt's where that one was first."""
+    (staging / "case.json").write_text(json.dumps(record, indent=1) + "\n")
+    folder = store / "cases" / key
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        os.rename(staging, folder)
+    except OSError:  # another attempt stored it first
+        shutil.rmtree(staging, ignore_errors=True)
+        return json.loads((folder / "case.json").read_text())
+    return record
+
+
 def run_case(text, origin, overrides, store, key):
     """One case, run in a worker: its case.json record (also when the case was stored already)."""
     from . import _aancf
 
     store = Path(store)
-    folder = store / "cases" / key
-    record_file = folder / "case.json"
+    record_file = store / "cases" / key / "case.json"
     if record_file.exists():
         return json.loads(record_file.read_text())
-    staging = store / ".staging" / f"{key}-{uuid.uuid4().hex[:8]}"
-    staging.parent.mkdir(parents=True, exist_ok=True)
+    staging = _staging(store, key)
     record = {"key": key, "overrides": overrides, "status": "failed", "error": "", "exit_status": 1}
     start = time.perf_counter()
-    try:
-        scenario = Scenario(text, origin, overrides)
-        record["exit_status"] = _aancf.run(scenario.text, origin, scenario._override_list(), str(staging), True,
-                                           False)
+    try:  # the run reads and checks the scenario itself: a refusal raises ScenarioError before anything is written
+        record["exit_status"] = _aancf.run(text, origin, override_list(overrides), str(staging), True, False)
         result = Result.load(staging)
         record["status"] = result.status
         record["error"] = result.error
-    except ScenarioError as error:  # a model that is not well posed: nothing was written
+    except ScenarioError as error:  # a model that is not well posed
         record["status"] = "invalid"
         record["error"] = str(error)
     except Exception as error:  # noqa: BLE001 - stored, as the sweep promises, with its message
@@ -62,15 +79,7 @@ def run_case(text, origin, overrides, store, key):
     if record["exit_status"] >= 128:  # a signal stopped the run (the cluster shutting down): not stored, so that
         shutil.rmtree(staging, ignore_errors=True)  # the sweep run again runs the case
         return record
-    staging.mkdir(parents=True, exist_ok=True)
-    (staging / "case.json").write_text(json.dumps(record, indent=1) + "\n")
-    folder.parent.mkdir(parents=True, exist_ok=True)
-    try:
-        os.rename(staging, folder)  # atomic: the case appears whole
-    except OSError:  # another attempt stored it first
-        shutil.rmtree(staging, ignore_errors=True)
-        return json.loads(record_file.read_text())
-    return record
+    return _store(store, key, record, staging)
 
 
 def _scalars(result_json):
@@ -207,13 +216,13 @@ def sweep(scenario, grid=None, cases=None, store="sweeps/sweep", client=None, pr
 
 
 def _store_invalid(store, key, overrides, message):
-    folder = store / "cases" / key
-    if not (folder / "case.json").exists():
-        folder.mkdir(parents=True, exist_ok=True)
-        record = {"key": key, "overrides": overrides, "status": "invalid", "error": message, "exit_status": 2,
-                  "wall_time_s": 0.0}
-        (folder / "case.json").write_text(json.dumps(record, indent=1) + "\n")
-    return json.loads((folder / "case.json").read_text())
+    """A case whose overrides the reader refused, stored as invalid (once)."""
+    record_file = store / "cases" / key / "case.json"
+    if record_file.exists():
+        return json.loads(record_file.read_text())
+    record = {"key": key, "overrides": overrides, "status": "invalid", "error": message, "exit_status": 2,
+              "wall_time_s": 0.0}
+    return _store(store, key, record, _staging(store, key))
 
 
 def _run_pending(scenario, pending, merged, store, client, progress, total):

@@ -120,6 +120,8 @@ def test_convergence_gives_observed_orders(tmp_path, cluster):
                               client=cluster)
     errors, orders = study["errors"], study["orders"]
     assert all(a > b for a, b in zip(errors, errors[1:])), errors
+    # the cubic element's tip converges at fourth order on this elastica (docs/SCENARIOS.md); 1.5 leaves room for the
+    # pre-asymptotic first meshes (1 and 2 elements of a tip bent by F L^2 / EI = 10) and fails a first-order helper
     assert all(order > 1.5 for order in orders[:2]), orders
 
 
