@@ -87,6 +87,8 @@ struct run_checkpoint {
     /// The error-controlled step's controller (aancf::step_controller_state); empty with fixed steps, and then not in
     /// the payload, which stays as it was.
     std::string step_control;
+    /// A constant-tension winch's drive (aancf::tension_drive); empty without one, and then not in the payload.
+    std::string winch_drive;
 };
 
 /// The payload (the fields in their documented order).
@@ -128,7 +130,9 @@ inline std::string encode_checkpoint(const run_checkpoint& c) {
     out.write_string(c.support_work);
     out.write_string(c.health);
     out.write_string(c.mesh_hook);
-    if (!c.step_control.empty()) out.write_string(c.step_control);
+    // the optional parts: the step control's (kept, empty, before a winch drive's), the winch drive's
+    if (!c.step_control.empty() || !c.winch_drive.empty()) out.write_string(c.step_control);
+    if (!c.winch_drive.empty()) out.write_string(c.winch_drive);
     return out.bytes();
 }
 
@@ -184,9 +188,15 @@ inline run_checkpoint decode_checkpoint(const std::string& payload) {
     c.mesh_hook = in.read_string("mesh hook");
     if (in.remaining() != 0) {
         c.step_control = in.read_string("step control");
-        aancf::state_reader controller(c.step_control, "checkpoint step control");
-        aancf::step_controller_state().load_state(controller);
-        controller.expect_end();
+        if (!c.step_control.empty()) {
+            aancf::state_reader controller(c.step_control, "checkpoint step control");
+            aancf::step_controller_state().load_state(controller);
+            controller.expect_end();
+        }
+    }
+    if (in.remaining() != 0) {
+        c.winch_drive = in.read_string("winch drive");
+        if (c.winch_drive.empty()) throw checkpoint_error("inconsistent checkpoint: an empty winch drive");
     }
     in.expect_end();
     check_consistency(c, simulation);

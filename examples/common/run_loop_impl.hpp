@@ -130,7 +130,10 @@ struct cable_run {
         c.health = aancf::state_bytes(health);
         c.mesh_hook = aancf::state_bytes(hook);
         if (sim.step_controlled()) c.step_control = aancf::state_bytes(sim.step_control());
+        if (holds_tension()) c.winch_drive = aancf::state_bytes(problem.winch_drive());
     }
+    /// True with a constant-tension winch, whose drive is a part of the checkpoint.
+    bool holds_tension() const { return problem.has_winch() && problem.winch_holds_tension(); }
 
     /// The state, the stepper, the monitors and the mesh hook as they were at checkpoint c (docs/CHECKPOINT.md).
     void restore(const run_checkpoint& c) {
@@ -141,6 +144,11 @@ struct cable_run {
                                         "D has");
         problem.restore_mesh(aancf::line_mesh<double>::restore(c.nodes, static_cast<std::size_t>(c.next_node_id),
                                                                static_cast<std::size_t>(c.topology_version)));
+        if (holds_tension() != !c.winch_drive.empty())
+            throw std::invalid_argument(holds_tension()
+                                            ? "the checkpoint has no constant-tension winch, and this run has"
+                                            : "the checkpoint has a constant-tension winch, and this run has not");
+        if (holds_tension()) aancf::load_state_bytes(problem.winch_drive(), c.winch_drive, "checkpoint winch drive");
         // each part loads its own state; the simulation and the stepper then restart on the restored problem
         aancf::load_state_bytes(sim, c.simulation, "checkpoint simulation");
         sim.restart_from_checkpoint(c.state);

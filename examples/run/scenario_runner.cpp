@@ -139,16 +139,11 @@ struct full_precision_rows {
     }
 };
 
-/// The size of the reaction at the winch's exit on the cable [N] at the state: |Phi_q^T lambda| on the winch
-/// node's position, the tension the winch holds (THEORY.md section 11.3).
+/// The size of the reaction at the winch's exit on the cable [N] at the state: the tension the winch holds
+/// (cable_problem::winch_reaction; THEORY.md section 11.3).
 template <class Problem>
 double winch_tension(const Problem& cable, const aancf::dynamic_state<double>& state) {
-    Eigen::VectorXd phi;
-    auto jacobian = cable.constraint_jacobian_pattern();
-    cable.constraints(state.t, state.q, phi, jacobian);
-    const Eigen::VectorXd generalised = jacobian.transpose() * state.lambda;
-    const auto j = static_cast<Eigen::Index>(*cable.mesh().index_of(cable.winch_node_id()));
-    return generalised.template segment<Problem::dim>(Problem::node_dofs * j).norm();
+    return cable.winch_reaction(state.t, state.q, state.lambda).norm();
 }
 
 /// configuration.csv of configuration q: `samples` points per element (both ends; shared nodes once). In space
@@ -532,6 +527,9 @@ struct analysis_run {
                                     {"paid_out", final_problem->mesh().length() - s.cable.length},
                                     {"stopped_at_min_length", winch_stopped_at.has_value()}};
             if (winch_stopped_at) winch["stopped_at"] = *winch_stopped_at;
+            if (final_problem->winch_holds_tension())  // the constant-tension drive's work (THEORY.md section 11.6)
+                winch["tension_drive"] = {{"condition_checks", final_problem->winch_drive().checks()},
+                                          {"rate_corrections", final_problem->winch_drive().corrections()}};
             result["winch"] = winch;
             report["winch"] = winch;
             folder.write_report(report);

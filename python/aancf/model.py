@@ -122,9 +122,11 @@ class Support(_Table):
         return cls(at=at, type="prescribed", coordinate=coordinate, value=value)
 
     @classmethod
-    def winch(cls, at, rate, **keys):
-        """Cable paid out at rate [m/s] (a number or a time function; negative: reeled in); min_length [m],
-        element_length [m]."""
+    def winch(cls, at, rate=None, **keys):
+        """Cable paid out at rate [m/s] (a number or a time function; negative: reeled in); or, with
+        tension=T [N] (a number or a time function) and max_rate [m/s] in place of rate, a constant-tension
+        winch that pays out and reels in to hold T (tension_tolerance: its relative error at a step's end);
+        min_length [m], element_length [m]."""
         return cls(at=at, type="winch", rate=rate, **keys)
 
 

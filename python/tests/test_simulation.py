@@ -47,9 +47,10 @@ def test_an_observer_of_every_step():
     np.testing.assert_allclose(np.diff(times)[:-1], 2.5e-4, rtol=1e-9)
 
 
-@pytest.mark.parametrize("name, t_end", [("lowering", 3.0), ("mooring_line_bending", 1.0)])
+@pytest.mark.parametrize("name, t_end", [("lowering", 3.0), ("tension_winch", 2.5), ("mooring_line_bending", 1.0)])
 def test_a_simulation_follows_the_program_with_a_winch_and_an_adaptive_static_start(name, t_end):
-    # lowering.toml pays cable out of a winch (its element divides as it grows: 1 m paid out by 3 s);
+    # lowering.toml pays cable out of a winch (its element divides as it grows: 1 m paid out by 3 s), and
+    # tension_winch.toml out of a constant-tension one (1.2 m by 2.5 s, its rate found with each step);
     # mooring_line_bending.toml starts on the mesh of its adaptive statics and adapts as its touchdown point moves.
     from conftest import SCENARIOS
 
@@ -67,5 +68,5 @@ def test_a_simulation_follows_the_program_with_a_winch_and_an_adaptive_static_st
         # the tip to history.csv's 12 printed digits of its largest coordinate
         scale = np.max(np.abs(tip))
         np.testing.assert_allclose(tip, [history["tip_x"][row], history["tip_y"][row]], rtol=0, atol=1e-11 * scale)
-    if name == "lowering":
+    if name in ("lowering", "tension_winch"):
         assert history["elements"][-1] > history["elements"][0]  # the winch divided its element

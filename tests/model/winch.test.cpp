@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -109,7 +110,7 @@ namespace {
 constexpr double rhoA = 1.0, tip_mass = 10.0, g = 9.81, L0 = 10.0;
 
 struct lowering_run {
-    std::vector<double> t, tension, exact, mass_error, energy, length;
+    std::vector<double> t, tension, exact, mass_error, energy, length, rate;
     std::vector<bool> changed;
     double winch_work = 0;  ///< [J] what left the model at the winch (W_d without damping or drag)
     int divisions = 0, merges = 0;
@@ -119,7 +120,9 @@ struct lowering_run {
 using problem_type = aancf::cable_problem<>;
 
 // The cable with its winch (at the top, at its start or end), and its static equilibrium.
-std::pair<problem_type, Eigen::VectorXd> lowering_model(aancf::cable_end at, const tf& rate, double min_length = 0) {
+// With `tension`, a constant-tension winch (THEORY.md section 11.6) up to max_rate; rate is then not used.
+std::pair<problem_type, Eigen::VectorXd> lowering_model(aancf::cable_end at, const tf& rate, double min_length = 0,
+                                                        std::optional<tf> tension = std::nullopt, double max_rate = 0) {
     const auto properties = aancf::cable_properties<double>::resultants(1e8, 10.0, rhoA, 0.0);
     problem_type cable(aancf::line_mesh<double>(L0, 10), properties, {}, vec2(0, -g));
     const bool top_start = at == aancf::cable_end::start;
@@ -134,13 +137,16 @@ std::pair<problem_type, Eigen::VectorXd> lowering_model(aancf::cable_end at, con
     w.at = at;
     w.rate = rate;
     w.min_length = min_length;
+    w.tension = std::move(tension);
+    w.max_rate = max_rate;
     cable.set_winch(w);
     q = aancf::static_solver<>().solve(cable, q).q;
     return {std::move(cable), std::move(q)};
 }
 
-lowering_run run_lowering(aancf::cable_end at, const tf& rate, double t_end, double min_length = 0) {
-    auto [cable, q] = lowering_model(at, rate, min_length);
+lowering_run run_lowering(aancf::cable_end at, const tf& rate, double t_end, double min_length = 0,
+                          std::optional<tf> tension = std::nullopt, double max_rate = 0) {
+    auto [cable, q] = lowering_model(at, rate, min_length, std::move(tension), max_rate);
     aancf::hht_index3<> stepper(aancf::hht_options{-0.05});
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q.size());
     aancf::simulation<problem_type, aancf::hht_index3<>> sim(cable, stepper, {0.0, q, zero});
@@ -152,6 +158,7 @@ lowering_run run_lowering(aancf::cable_end at, const tf& rate, double t_end, dou
         out.tension.push_back(-s.lambda(1));  // the reaction on the cable at the exit, up
         const double l = cable.mesh().length(), l_dd = cable.winch_rate(s.t).second;
         out.length.push_back(l);
+        out.rate.push_back(cable.winch_rate(s.t).first);
         out.exact.push_back((tip_mass + rhoA * l) * (g - l_dd));
         out.mass_error.push_back(cable.total_mass() - (tip_mass + rhoA * l));
         out.energy.push_back(sim.energies().total);
@@ -171,7 +178,8 @@ lowering_run run_lowering(aancf::cable_end at, const tf& rate, double t_end, dou
     return out;
 }
 
-void check_lowering(const lowering_run& run, double rate_tolerance) {
+// energy_tolerance: of the winch's work (the default: a prescribed rate's; see the check)
+void check_lowering(const lowering_run& run, double rate_tolerance, double energy_tolerance = 1e-7) {
     double worst = 0, worst_mass = 0, jump_at_change = 0, jump_elsewhere = 0;
     for (std::size_t k = 0; k < run.t.size(); ++k) {
         worst = std::max(worst, std::abs(run.tension[k] - run.exact[k]) / run.exact[k]);
@@ -193,7 +201,7 @@ void check_lowering(const lowering_run& run, double rate_tolerance) {
     // T + U + V + W_d with the winch's power in W_d (simulation.hpp): the semi-discrete balance is exact (the test
     // below), the time integration's error at dt = 1e-3 s on this smooth motion is measured at 3e-9 of the winch's
     // work (330 J): bound 1e-7 of it
-    CHECK(energy_drift < 1e-7 * std::abs(run.winch_work));
+    CHECK(energy_drift < energy_tolerance * std::abs(run.winch_work));
 }
 }  // namespace
 
@@ -265,35 +273,39 @@ TEST_CASE("the energy that enters at a winch closes the balance of the semi-disc
     }
 }
 
-TEST_CASE("a restart from a checkpoint during payout is bit-exact", "[winch]") {
-    // the run to 4.3 s, and the same run stopped at 2.3 s (after the first division), saved as aancf's programs
-    // save a checkpoint (the mesh's nodes, the state, the stepper and the simulation), restored on a problem made
-    // afresh and continued to 4.3 s (a second division on the way): the same bits
-    const tf rate = tf::smooth_step(0.5, 1.5, 0.0, 0.5);
+namespace {
+/// Runs the model make() gives to t_end, and the same run stopped at t_stop, saved as aancf's programs save a
+/// checkpoint (the mesh's nodes, the state, the stepper, the simulation and a constant-tension winch's drive),
+/// restored on a model made afresh and continued to t_end: the same bits. Returns the element counts at t_stop and
+/// t_end.
+template <class Make>
+std::pair<std::size_t, std::size_t> check_restart_bit_exact(const Make& make, double t_stop, double t_end) {
     const auto hook = [](auto& s) { return aancf::update_winch_mesh(s.problem(), s.mutable_state()); };
     const double dt = 1e-3;
-    auto [cable, q] = lowering_model(aancf::cable_end::start, rate);
+    auto [cable, q] = make();
     aancf::hht_index3<> stepper(aancf::hht_options{-0.05});
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q.size());
     aancf::simulation<problem_type, aancf::hht_index3<>> sim(cable, stepper, {0.0, q, zero});
-    sim.run_to(2.3, dt, hook);
-    REQUIRE(cable.mesh().element_count() == 11);
+    sim.run_to(t_stop, dt, hook);
+    const std::size_t stopped_with = cable.mesh().element_count();
     const auto nodes = cable.mesh().nodes();
     const std::size_t next_id = cable.mesh().next_id(), version = cable.mesh().topology_version();
     const aancf::dynamic_state<double> saved = sim.state();
     const std::string stepper_bytes = aancf::state_bytes(stepper), simulation_bytes = aancf::state_bytes(sim);
-    sim.run_to(4.3, dt, hook);
-    REQUIRE(cable.mesh().element_count() == 12);
+    const bool drive = cable.winch_holds_tension();
+    const std::string drive_bytes = drive ? aancf::state_bytes(cable.winch_drive()) : std::string();
+    sim.run_to(t_end, dt, hook);
 
-    auto [fresh, q_fresh] = lowering_model(aancf::cable_end::start, rate);
+    auto [fresh, q_fresh] = make();
     aancf::hht_index3<> fresh_stepper(aancf::hht_options{-0.05});
     aancf::simulation<problem_type, aancf::hht_index3<>> restarted(fresh, fresh_stepper, {0.0, q_fresh, zero});
     fresh.restore_mesh(aancf::line_mesh<double>::restore(nodes, next_id, version));
+    if (drive) aancf::load_state_bytes(fresh.winch_drive(), drive_bytes, "winch drive");
     aancf::load_state_bytes(restarted, simulation_bytes, "simulation");
     restarted.restart_from_checkpoint(saved);
     aancf::load_state_bytes(fresh_stepper, stepper_bytes, "stepper");
     fresh_stepper.restart_from_checkpoint(fresh, restarted.state());
-    restarted.resume_to(4.3, dt, hook, restarted.position());
+    restarted.resume_to(t_end, dt, hook, restarted.position());
 
     REQUIRE(fresh.mesh().element_count() == cable.mesh().element_count());
     for (std::size_t j = 0; j < fresh.mesh().node_count(); ++j)
@@ -302,5 +314,127 @@ TEST_CASE("a restart from a checkpoint during payout is bit-exact", "[winch]") {
     CHECK((restarted.state().q.array() == sim.state().q.array()).all());
     CHECK((restarted.state().q_dot.array() == sim.state().q_dot.array()).all());
     CHECK((restarted.state().lambda.array() == sim.state().lambda.array()).all());
+    if (drive) CHECK(aancf::state_bytes(fresh.winch_drive()) == aancf::state_bytes(cable.winch_drive()));
     CHECK(restarted.energies().total == sim.energies().total);
+    return {stopped_with, cable.mesh().element_count()};
+}
+}  // namespace
+
+TEST_CASE("a restart from a checkpoint during payout is bit-exact", "[winch]") {
+    // stopped at 2.3 s (after the first division), continued to 4.3 s (a second division on the way)
+    const tf rate = tf::smooth_step(0.5, 1.5, 0.0, 0.5);
+    const auto [at_stop, at_end] =
+        check_restart_bit_exact([&] { return lowering_model(aancf::cable_end::start, rate); }, 2.3, 4.3);
+    CHECK(at_stop == 11);
+    CHECK(at_end == 12);
+}
+
+namespace {
+// The set tension of the constant-tension runs: the static 196.2 N ((M + rhoA l) g) down to 180 N by a smooth step
+// over [0.5, 1.5] s (slow against the axial period, 6 ms: no axial wave), then held.
+const tf set_tension = tf::smooth_step(0.5, 1.5, (tip_mass + rhoA * L0) * g, 180.0);
+
+// l(t) of the inextensible limit, (M + rhoA l) l'' = (M + rhoA l) g - T_set(t), l(0) = L0, l'(0) = 0, with l' held
+// at max_rate once it reaches it; classical Runge-Kutta with 1e-4 s (error ~ h^4 l^(5) ~ 1e-16 m), sampled at t.
+std::pair<double, double> inextensible_length(double t_end, double max_rate) {
+    double l = L0, v = 0;
+    const auto acceleration = [&](double t, double length, double speed) {
+        const double a = g - set_tension(t).value / (tip_mass + rhoA * length);
+        return speed >= max_rate && a > 0 ? 0.0 : a;
+    };
+    const int n = static_cast<int>(std::lround(t_end / 1e-4));
+    const double h = t_end / n;
+    for (int k = 0; k < n; ++k) {
+        const double t = k * h;
+        const double k1l = v, k1v = acceleration(t, l, v);
+        const double k2l = v + h / 2 * k1v, k2v = acceleration(t + h / 2, l + h / 2 * k1l, v + h / 2 * k1v);
+        const double k3l = v + h / 2 * k2v, k3v = acceleration(t + h / 2, l + h / 2 * k2l, v + h / 2 * k2v);
+        const double k4l = v + h * k3v, k4v = acceleration(t + h, l + h * k3l, v + h * k3v);
+        l += h / 6 * (k1l + 2 * k2l + 2 * k3l + k4l);
+        v = std::min(v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v), max_rate);
+    }
+    return {l, v};
+}
+}  // namespace
+
+TEST_CASE("a constant-tension winch holds its tension and pays out as the inextensible law says", "[winch]") {
+    // max_rate 3 m/s: not reached by 2.5 s (2.1 m/s at 3 s)
+    for (auto at : {aancf::cable_end::start, aancf::cable_end::end}) {
+        CAPTURE(int(at));
+        const lowering_run run = run_lowering(at, tf::constant(0), 2.5, 0, set_tension, 3.0);
+        double worst_tension = 0, worst_length = 0, worst_rate = 0;
+        for (std::size_t k = 0; k < run.t.size(); k += 50) {
+            const auto [l, u] = inextensible_length(run.t[k], 3.0);
+            const double T_set = set_tension(run.t[k]).value;
+            if (!run.changed[k]) worst_tension = std::max(worst_tension, std::abs(run.tension[k] - T_set) / T_set);
+            worst_length = std::max(worst_length, std::abs(run.length[k] - l));
+            worst_rate = std::max(worst_rate, std::abs(run.rate[k] - u));
+        }
+        INFO("tension error " << worst_tension << " of T_set, length error " << worst_length << " m, rate error "
+                              << worst_rate << " m/s");
+        // the drive's secant stops within its tolerance, 1e-6 of T_set (steps without a division; at a division
+        // the stepper's restart solves the multipliers afresh, measured 4e-6)
+        CHECK(worst_tension <= 1.01e-6);
+        // the inextensible law: the cable's stretch, T l / EA = 2e-5 m, changes by 10 % as the tension falls and the
+        // cable grows; the time error, measured at dt = 2e-3, 1e-3 and 5e-4 s, is below that: 3e-5 m and 3e-5 m/s
+        CHECK(worst_length < 3e-5);
+        CHECK(worst_rate < 3e-5);
+        CHECK(run.divisions >= 1);
+        // the same balances as a prescribed winch: the winch's tension against (M + rhoA l)(g - l''), the model's
+        // mass, no jump at a division, the energy with the winch's power; the drive's rate is linear over each step
+        // (its u' jumps between steps), so the balance's time error is larger than a smooth rate's: measured
+        // 1.35e-7 of the work at dt = 1e-3 s and 4.0e-8 at 5e-4 s (second order): bound 5e-7
+        check_lowering(run, 1e-3, 5e-7);
+    }
+}
+
+TEST_CASE("a constant-tension winch runs at max_rate once it reaches it", "[winch]") {
+    // max_rate 1 m/s: reached at about 1.9 s; then the tension rises with the weight the winch cannot let go of
+    const double max_rate = 1.0;
+    const lowering_run run = run_lowering(aancf::cable_end::start, tf::constant(0), 2.5, 0, set_tension, max_rate);
+    std::size_t reached = 0;
+    while (reached < run.rate.size() && run.rate[reached] < max_rate) ++reached;
+    REQUIRE(reached < run.rate.size());
+    const auto [l_at_limit, u] = inextensible_length(run.t[reached], max_rate);
+    CAPTURE(run.t[reached], u, l_at_limit, run.length[reached]);
+    CHECK(run.t[reached] > 1.5);
+    CHECK(run.t[reached] < 2.3);
+    for (std::size_t k = reached; k < run.t.size(); ++k) {
+        CHECK(run.rate[k] == max_rate);
+        // the length grows at max_rate from where it reached it (the step's end rate is max_rate exactly)
+        CHECK(run.length[k] == Approx(run.length[reached] + max_rate * (run.t[k] - run.t[reached])).margin(1e-12));
+    }
+    // beyond the limit the winch holds more than T_set: at the end T = (M + rhoA l) g within the axial ringing
+    // that the stop of the acceleration (0.5 m/s^2 of 22 kg) starts, about 11 N
+    CHECK(run.tension.back() > set_tension(2.5).value);
+    CHECK(std::abs(run.length.back() - inextensible_length(2.5, max_rate).first) < 1e-3);
+}
+
+TEST_CASE("a constant-tension winch that reels in stops at min_length", "[winch]") {
+    // 200 N holds more than the weight: the winch reels in (l'' = g - 200 / 20 < 0) until 9.8 m, reached at about
+    // 2.3 s at 0.3 m/s: the stop (the winch does not decelerate) starts an axial snap of Z u = 3 kN in the cable
+    const tf pull = tf::smooth_step(0.5, 1.5, (tip_mass + rhoA * L0) * g, 200.0);
+    const lowering_run run = run_lowering(aancf::cable_end::start, tf::constant(0), 3.0, 9.8, pull, 2.0);
+    CHECK(run.stopped);
+    // never below it; at it the winch reels in no more, and pays out when the snap pulls harder than 200 N
+    const double shortest = *std::min_element(run.length.begin(), run.length.end());
+    CHECK(shortest == Approx(9.8).epsilon(1e-14));
+    for (std::size_t k = 0; k < run.t.size(); ++k)
+        if (run.length[k] <= 9.8) CHECK(run.rate[k] >= 0.0);
+}
+
+TEST_CASE("a restart from a checkpoint of a constant-tension winch is bit-exact", "[winch]") {
+    // with the drive's state (aancf::tension_drive) in the checkpoint; a division after it
+    const auto [at_stop, at_end] = check_restart_bit_exact(
+        [] { return lowering_model(aancf::cable_end::start, tf::constant(0), 0, set_tension, 3.0); }, 1.7, 2.5);
+    CHECK(at_stop == 10);
+    CHECK(at_end == 11);
+}
+
+TEST_CASE("a constant-tension winch's bad input names the parameter", "[winch]") {
+    CHECK_THROWS_WITH(aancf::tension_drive(tf::constant(100), 0.0, 1e-6), Catch::Contains("max_rate"));
+    CHECK_THROWS_WITH(aancf::tension_drive(tf::constant(100), 1.0, 0.0), Catch::Contains("tension_tolerance"));
+    aancf::tension_drive drive(tf::constant(100), 1.0, 1e-6);
+    drive.begin_step(1.0, 1e-3, -1.0);
+    CHECK_THROWS_AS(drive.begin_step(0.5, 1e-3, -1.0), std::logic_error);  // a step before the drive's last one
 }

@@ -1,7 +1,8 @@
-// The winch scenarios of aancf-run (examples/scenarios/lowering.toml; THEORY.md section 11.3) against their
-// references: the tension at the winch against the inextensible (M + rhoA l)(g - l''), the model's length against
-// the paid-out length, no jump of the tension at a division, the same run in space, a reel-in that min_length
-// stops (said in run.json), and the winch's bad input (exit 2 naming the key, nothing written).
+// The winch scenarios of aancf-run (examples/scenarios/lowering.toml and tension_winch.toml; THEORY.md sections
+// 11.3 and 11.6) against their references: the tension at the winch against the inextensible (M + rhoA l)(g - l''),
+// the model's length against the paid-out length, no jump of the tension at a division, the same run in space, a
+// reel-in that min_length stops (said in run.json), a constant-tension winch's tension, law and max_rate, and the
+// winch's bad input (exit 2 naming the key, nothing written).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -98,6 +99,70 @@ TEST_CASE("A reel-in that would go below min_length stops there and says so", "[
     CHECK(history.values("winch_rate_1").back() == 0.0);
 }
 
+TEST_CASE("tension_winch.toml: the winch holds its set tension, and the length moves as (M + rhoA l)(g - l'') = T",
+          "[scenario][winch]") {
+    const auto run = scenario_runner::run("tension_winch");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    const auto history = scenario_runner::read_csv(run.folder + "/history.csv");
+    const auto t = history.values("t"), tension = history.values("winch_tension_1"), length = history.values("length");
+    const auto rate = history.values("winch_rate_1"), elements = history.values("elements");
+    const auto set = aancf::time_function<double>::smooth_step(0.5, 1.5, 196.2, 180.0);
+    double worst_tension = 0, worst_law = 0, fastest = 0;
+    for (std::size_t k = 1; k + 1 < t.size(); ++k) {
+        const double T_set = set(t[k]).value;
+        if (elements[k] == elements[k - 1])
+            worst_tension = std::max(worst_tension, std::abs(tension[k] - T_set) / T_set);
+        // l'' by central differences of the output's lengths (0.01 s apart; 12 digits of 12 m: 1e-7 m/s^2 of
+        // round-off, truncation h^2 l'''' / 12 ~ 1e-5 m/s^2)
+        const double h = t[k + 1] - t[k], l_dd = (length[k + 1] - 2 * length[k] + length[k - 1]) / (h * h);
+        worst_law = std::max(worst_law, std::abs((tip_mass + rhoA * length[k]) * (g - l_dd) - T_set) / T_set);
+        fastest = std::max(fastest, rate[k]);
+    }
+    INFO("tension error " << worst_tension << " of T_set, law error " << worst_law << ", fastest " << fastest
+                          << " m/s");
+    // the drive's tolerance, 1e-6 of T_set, at the steps without a division (at one the stepper's restart solves
+    // the multipliers afresh); history.csv's 12 digits: 1e-11
+    CHECK(worst_tension <= 1.01e-6);
+    // the inextensible law: the cable's stretch (2e-5 m) changes by 10 % over the run, and the differences'
+    // truncation: measured 2e-6 of T_set; bound 1e-4
+    CHECK(worst_law < 1e-4);
+    CHECK(fastest < 3.0);  // below max_rate: the drive, not the limit, set the rate
+    CHECK(elements.back() > elements.front());
+
+    SECTION("with max_rate = 1 m/s the winch runs at it once it gets there, and the tension is what the cable makes") {
+        const auto capped = scenario_runner::run("tension_winch", {{"max_rate", "max_rate = 1.0"}}, "_max_rate");
+        INFO(capped.messages);
+        REQUIRE(capped.exit_status == 0);
+        const auto h = scenario_runner::read_csv(capped.folder + "/history.csv");
+        const auto u = h.values("winch_rate_1"), T = h.values("winch_tension_1"), time = h.values("t");
+        const auto at_limit = std::find(u.begin(), u.end(), 1.0);
+        REQUIRE(at_limit != u.end());
+        for (auto k = at_limit; k != u.end(); ++k) CHECK(*k == 1.0);
+        CHECK(T.back() > set(time.back()).value);  // it cannot let go as fast as T_set asks
+    }
+    SECTION("in space the same run has the same length and tension") {
+        const auto spatial = scenario_runner::run(
+            "tension_winch",
+            {{"gravity", "gravity = [0.0, -9.81, 0.0]"}, {"direction", "dim = 3\ndirection = [0.0, -1.0, 0.0]"}},
+            "_3d");
+        INFO(spatial.messages);
+        REQUIRE(spatial.exit_status == 0);
+        const auto h3 = scenario_runner::read_csv(spatial.folder + "/history.csv");
+        const auto length_3d = h3.values("length"), tension_3d = h3.values("winch_tension_1");
+        REQUIRE(length_3d.size() == length.size());
+        double worst_l = 0, worst_T = 0;
+        for (std::size_t k = 0; k < length.size(); ++k) {
+            worst_l = std::max(worst_l, std::abs(length_3d[k] - length[k]));
+            worst_T = std::max(worst_T, std::abs(tension_3d[k] - tension[k]));
+        }
+        // in the plane of the motion: the drive's secant stops within 1e-6 of T_set (2e-4 N) in either model,
+        // at slightly different points (round-off in Newton's iterates), which the length integrates (~1e-7 m)
+        CHECK(worst_T < 1e-3);
+        CHECK(worst_l < 1e-5);
+    }
+}
+
 TEST_CASE("Malformed winches: exit 2 naming the key, nothing written", "[scenario][winch]") {
     namespace fs = std::filesystem;
     struct bad_case {
@@ -109,7 +174,18 @@ TEST_CASE("Malformed winches: exit 2 naming the key, nothing written", "[scenari
     const std::vector<bad_case> cases = {
         {"not_an_end", {}, "", {"support.at", "winch"}},
         {"rate_and_tension", {{"min_length", "min_length = 1.0\ntension = 5e3"}}, "", {"support.tension", "rate"}},
-        {"tension_alone", {{"rate", "tension = 5e3"}}, "", {"support.tension"}},
+        {"tension_without_max_rate", {{"rate", "tension = 5e3"}}, "", {"support.max_rate", "required"}},
+        {"negative_tension", {{"rate", "tension = -5e3\nmax_rate = 1.0"}}, "", {"support.tension", "positive"}},
+        {"zero_max_rate", {{"rate", "tension = 5e3\nmax_rate = 0.0"}}, "", {"support.max_rate", "positive"}},
+        {"max_rate_with_rate", {{"min_length", "min_length = 1.0\nmax_rate = 1.0"}}, "", {"support.max_rate"}},
+        {"tension_tolerance_with_rate",
+         {{"min_length", "min_length = 1.0\ntension_tolerance = 1e-6"}},
+         "",
+         {"support.tension_tolerance"}},
+        {"tension_tolerance_one",
+         {{"rate", "tension = 5e3\nmax_rate = 1.0\ntension_tolerance = 1.0"}},
+         "",
+         {"support.tension_tolerance"}},
         {"negative_max_rate", {{"min_length", "min_length = 1.0\nmax_rate = -1.0"}}, "", {"support.max_rate"}},
         {"no_rate", {{"rate", ""}}, "", {"support.rate", "required"}},
         {"min_length_too_long", {{"min_length", "min_length = 10.0"}}, "", {"support.min_length"}},

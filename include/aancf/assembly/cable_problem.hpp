@@ -61,6 +61,7 @@
 #include "aancf/model/constraints.hpp"
 #include "aancf/model/loads.hpp"
 #include "aancf/model/winch.hpp"
+#include "aancf/model/winch_drive.hpp"
 
 namespace aancf {
 
@@ -191,6 +192,11 @@ public:
         const std::size_t element = w.at == cable_end::start ? 0 : mesh_.element_count() - 1;
         if (!(w.element_length > 0)) w.element_length = mesh_.element_length(element);
         winch_reference_ = w.at == cable_end::start ? mesh_.node_at(0).s : mesh_.nodes().back().s;
+        lowest_paid_out_ = w.min_length - mesh_.length();
+        if (w.tension)
+            drive_ = tension_drive(*w.tension, w.max_rate, w.tension_tolerance, w.start_time);
+        else
+            drive_.reset();
         winch_ = std::move(w);
         rebuild();
     }
@@ -205,8 +211,37 @@ public:
     std::size_t winch_node_id() const {
         return winch_settings().at == cable_end::start ? start_node_id() : end_node_id();
     }
-    /// The paid-out length Int_{t_0}^t u [m] the rate gives, before min_length's stop.
-    scalar paid_out_length(scalar t) const { return winch_settings().rate.integral(winch_settings().start_time, t); }
+    /// The paid-out length Int_{t_0}^t u [m] the rate (or a constant-tension winch's drive) gives, before
+    /// min_length's stop.
+    scalar paid_out_length(scalar t) const {
+        if (drive_) return drive_->paid_out(t);
+        return winch_settings().rate.integral(winch_settings().start_time, t);
+    }
+    /// True for a constant-tension winch (winch::tension; THEORY.md section 11.6).
+    bool winch_holds_tension() const { return drive_.has_value(); }
+    /// A constant-tension winch's drive (winch_holds_tension() must be true): its state for a checkpoint
+    /// (aancf::state_bytes(cable.winch_drive()), aancf::load_state_bytes(cable.winch_drive(), ...)).
+    const tension_drive& winch_drive() const { return drive_.value(); }
+    tension_drive& winch_drive() {
+        synced_time_ = std::numeric_limits<scalar>::quiet_NaN();  // a loaded state moves the winch end
+        return drive_.value();
+    }
+    /// The exit's reaction on the cable, -Phi_q^T lambda on the winch node's position [N], at (t, q, lambda): the
+    /// force the winch holds (its size is the winch's tension, THEORY.md section 11.3).
+    space_vector winch_reaction(scalar t, const vector& q, const vector& lambda) const;
+
+    // --- the step condition of a constant-tension winch (integrator/dae_problem.hpp; THEORY.md section 11.6) ----
+    /// At the start of a step attempt from t of size h: the drive commits the step that ended at t.
+    void begin_step_condition(scalar t, scalar h) const {
+        if (!drive_) return;
+        drive_->begin_step(t, h, lowest_paid_out_);
+        synced_time_ = std::numeric_limits<scalar>::quiet_NaN();
+    }
+    /// After Newton converged the attempt to t_next: met if the winch holds its tension there (or runs at max_rate,
+    /// or has stopped at min_length); adjusted if the drive changed its rate for the step (the winch end at t_next
+    /// moves: Newton iterates again).
+    step_condition_verdict step_condition(scalar t_next, scalar h, const vector& q, const vector& q_dot,
+                                          const vector& lambda) const;
     /// True if min_length holds the model at t (the reel-in has stopped there).
     bool winch_stopped(scalar t) const {
         const winch<scalar>& w = winch_settings();
@@ -224,6 +259,7 @@ public:
     /// u(t) and u'(t) [m/s, m/s^2]: the paid-out rate at t, 0 while min_length holds the model.
     std::pair<scalar, scalar> winch_rate(scalar t) const {
         if (winch_stopped(t)) return {scalar(0), scalar(0)};
+        if (drive_) return {drive_->rate(t), drive_->rate_change(t)};
         const auto r = winch_settings().rate(t);
         return {r.value, r.rate};
     }
@@ -706,7 +742,9 @@ private:
     mutable std::vector<Element> elements_;
     mutable assembler_type assembler_;  ///< the elements' shared mass blocks
     std::optional<winch<scalar>> winch_;
-    scalar winch_reference_ = 0;                                             ///< s_w at the winch's start_time [m]
+    scalar winch_reference_ = 0;  ///< s_w at the winch's start_time [m]
+    scalar lowest_paid_out_ = 0;  ///< the paid-out length at which the model holds min_length [m] (negative)
+    mutable std::optional<tension_drive> drive_;  ///< a constant-tension winch's (step_condition moves it on)
     mutable scalar synced_time_ = std::numeric_limits<scalar>::quiet_NaN();  ///< the time the winch end is at
     constraint_rows<scalar, node_dofs> constraint_rows_;
 };

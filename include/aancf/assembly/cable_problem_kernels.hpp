@@ -97,6 +97,38 @@ typename cable_problem<Element>::scalar cable_problem<Element>::winch_power(scal
 }
 
 template <class Element>
+typename cable_problem<Element>::space_vector cable_problem<Element>::winch_reaction(scalar t, const vector& q,
+                                                                                     const vector& lambda) const {
+    vector phi;
+    sparse_matrix jacobian = constraint_rows_.pattern();
+    constraint_rows_.evaluate(constraints_, t, q, phi, jacobian);
+    const vector generalised = jacobian.transpose() * lambda;  // M q_dd + Phi_q^T lambda = Q: the force is minus it
+    const std::size_t node = winch_->at == cable_end::start ? 0 : mesh_.node_count() - 1;
+    return -generalised.template segment<dim>(node_dofs * node);
+}
+
+template <class Element>
+step_condition_verdict cable_problem<Element>::step_condition(scalar t_next, scalar h, const vector& q, const vector&,
+                                                              const vector& lambda) const {
+    if (!drive_) return step_condition_verdict::met;
+    sync_winch(t_next);
+    // the tension the exit holds: the reaction's component along the cable, positive when it pulls the cable
+    // toward the winch (a compression, a snap after a hard stop, is negative: the winch does not pay out into it)
+    const std::size_t node = winch_->at == cable_end::start ? 0 : mesh_.node_count() - 1;
+    const space_vector along = q.template segment<dim>(node_dofs * node + dim).normalized();  // r_x: into the cable
+    const scalar pull = winch_reaction(t_next, q, lambda).dot(along);
+    const scalar T = winch_->at == cable_end::start ? -pull : pull;
+    // the first guess of dT/du_n+1 (THEORY.md section 11.6): paying out du more at the step's end (h du / 2 more
+    // cable) slackens the element at the winch by EA h du / (2 L); within a step shorter than the axial wave's
+    // passage over it, the wave's impedance sqrt(EA rhoA) bounds the response. The secant corrects it.
+    const scalar EA = properties_.EA, rhoA = properties_.mass_per_length();
+    const scalar slope = -std::min(EA * h / (2 * mesh_.element_length(winch_element())), std::sqrt(EA * rhoA));
+    const step_condition_verdict verdict = drive_->settle(t_next, h, T, winch_stopped(t_next), slope);
+    if (verdict == step_condition_verdict::adjusted) synced_time_ = std::numeric_limits<scalar>::quiet_NaN();
+    return verdict;
+}
+
+template <class Element>
 void cable_problem<Element>::forces_and_iteration_matrix(scalar t, const vector& q, const vector& q_dot, scalar c_M,
                                                          scalar c_D, scalar c_K, bool symmetric, vector& Q,
                                                          sparse_matrix& A, scalar* damping_power) const {

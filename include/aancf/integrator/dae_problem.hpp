@@ -33,7 +33,11 @@
 /// (the iteration matrix's c_M M is then M(q) too), p.mass_matrix(q) (modal analysis) and
 /// p.kinetic_energy(q, q_dot) (simulation's energies); simulation needs p.kinetic_energy(q_dot),
 /// p.strain_energy(q) and p.gravity_potential(q) [J] (has_energies_v), and p.damping_power(q, q_dot) [W]
-/// for a stepper that does not report it. assembly/cable_problem.hpp meets all of them.
+/// for a stepper that does not report it; a condition a step must meet beyond its equations, set by a parameter
+/// of the problem that the step adjusts (a constant-tension winch's rate, THEORY.md section 11.6):
+/// p.begin_step_condition(t_n, h) at the start of each attempt, and p.step_condition(t_n+1, h, q, q_dot, lambda)
+/// after Newton converged, a step_condition (met; adjusted: the parameter changed, iterate again; failed).
+/// assembly/cable_problem.hpp meets all of them.
 ///
 /// Each requirement is a detection trait (std::void_t on the call), and check_dae_problem<P>() (and the
 /// others below) stop the compiler with a message naming the first requirement P misses:
@@ -66,6 +70,13 @@ struct step_result {
     double increment = 0;    ///< ||w . beta h^2 dq_dd||_inf of the last correction [m]
     int factorizations = 0;  ///< of the iteration matrix in this attempt (0: a kept one served)
     std::string reason;      ///< why it failed, empty if converged
+};
+
+/// What a problem's step condition (file comment) says of a converged attempt.
+enum class step_condition_verdict {
+    met,       ///< the attempt may be accepted
+    adjusted,  ///< the problem changed its parameter for this step: Newton iterates again from the iterate
+    failed     ///< the condition cannot be met in this attempt: it is rejected (a shorter one may meet it)
 };
 
 /// Thrown when a step cannot be completed even with the smallest allowed step.
@@ -111,6 +122,8 @@ AANCF_PROBLEM_TRAIT(has_gravity_potential, gravity_potential(dae_in()));
 AANCF_PROBLEM_TRAIT(has_damping_power, damping_power(dae_in(), dae_in()));
 /// Whether a problem offers coordinate_position_scales() (hht_options::correction).
 AANCF_PROBLEM_TRAIT(has_position_scales, coordinate_position_scales());
+/// Whether a problem has a step condition (file comment).
+AANCF_PROBLEM_TRAIT(has_step_condition, step_condition(0.0, 0.0, dae_in(), dae_in(), dae_in()));
 /// Whether a problem offers check_model(t, q) (model validation before a run).
 AANCF_PROBLEM_TRAIT(has_check_model, check_model(0.0, dae_in()));
 #undef AANCF_PROBLEM_TRAIT

@@ -243,56 +243,25 @@ public:
         check_binding(problem);
         require_positive(h, "hht_index3::try_step", "h", "s");
         const step_coefficients c = begin_step(state, h);
+        if constexpr (detail::has_step_condition<Problem>::value) problem.begin_step_condition(state.t, h);
         step_result result;
         const std::size_t factorizations_before = counters_.factorizations;
-        double q_scale = q_.lpNorm<Eigen::Infinity>();  // of the current iterate (the corrections update it)
-        for (int iteration = 0;; ++iteration) {
-            const bool need_matrix = !factorization_valid_ || convergence_.refresh_each_iteration();
-            evaluate(problem, c, need_matrix);
-            // with a kept matrix the scaled residual's norm is taken in the same pass
-            const residual_norms norms = evaluate_residual(c.alpha, c.mass, !need_matrix);
-            result.residual = norms.residual;
-            const double constraint_violation = phi_.size() ? phi_.lpNorm<Eigen::Infinity>() : 0.0;
-            if (!std::isfinite(result.residual) || !std::isfinite(constraint_violation)) {
-                result.reason = "the residual is not finite";
+        // Newton, and again from its converged iterate while the problem's step condition adjusts its parameter
+        for (int round = 1;; ++round) {
+            iterate_newton(problem, state, c, h, result);
+            if constexpr (detail::has_step_condition<Problem>::value) {
+                if (!result.converged) break;
+                const step_condition_verdict condition = problem.step_condition(c.t_next, h, q_, q_dot_, lambda_);
+                if (condition == step_condition_verdict::met) break;
+                result.converged = false;
+                if (condition == step_condition_verdict::failed || round == max_condition_rounds) {
+                    result.reason = "the problem's step condition (a constant-tension winch's) was not met in " +
+                                    std::to_string(round) + " rounds";
+                    break;
+                }
+            } else {
                 break;
             }
-            if (need_matrix && !factorize_at_iterate(problem, state, c, h)) {
-                result.reason = "the iteration matrix could not be factorised";
-                break;
-            }
-            result.scaled_residual = norms.has_scaled && !need_matrix
-                                         ? norms.scaled_residual
-                                         : residual_.cwiseProduct(residual_scale_).lpNorm<Eigen::Infinity>();
-            if (convergence_.accepts_residual(iteration, result.scaled_residual, q_scale, constraint_violation)) {
-                result.converged = true;
-                break;
-            }
-            if (convergence_.exhausted(iteration)) {
-                result.reason = convergence_.reason(newton_verdict::exhausted);
-                break;
-            }
-            double next_q_scale = 0;  // ||q||_inf of the corrected iterate (the tests use the current one's)
-            result.increment = c.stiffness * newton_correction(c, next_q_scale);
-            ++result.iterations;
-            const newton_verdict verdict =
-                convergence_.judge(iteration, result.increment, q_scale, need_matrix, history_.newton_contraction);
-            if (verdict == newton_verdict::converged) {  // (q_, q_dot_ corrected)
-                mass_times(problem, q_, q_ddot_, mass_acceleration_);
-                // the damping power of the last evaluation is the corrected iterate's unless the correction moved
-                // the velocities: a stiff, heavily damped mode (short elements, the start) turns a correction
-                // within the position tolerance into a large change of its power (THEORY.md section 3.2)
-                if constexpr (detail::has_damping_power<Problem>::value)
-                    if (velocity_correction_ > 1e-6) evaluated_damping_power_ = problem.damping_power(q_, q_dot_);
-                result.converged = true;
-                break;
-            }
-            if (verdict != newton_verdict::iterate && verdict != newton_verdict::refresh) {
-                result.reason = convergence_.reason(verdict);
-                break;
-            }
-            if (verdict == newton_verdict::refresh) factorization_valid_ = false;
-            q_scale = next_q_scale;
         }
         result.factorizations = static_cast<int>(counters_.factorizations - factorizations_before);
         if (!result.converged) {
@@ -307,6 +276,9 @@ public:
         accept_step(state, h, c);
         return result;
     }
+
+    /// The most Newton solves of one attempt under a problem's step condition (dae_problem.hpp).
+    static constexpr int max_condition_rounds = 12;
 
     /// The local error of the attempt of size h from `state` that Newton has just converged (call it from try_step's
     /// accept): Zienkiewicz and Xie's estimate (THEORY.md section 3.7, step_control.hpp),
@@ -382,6 +354,63 @@ private:
         q_ = base_q_ + c_stiffness * q_ddot_;
         q_dot_ = base_q_dot_ + c_damping * q_ddot_;
         return {alpha, t_next, c_mass, c_damping, c_stiffness};
+    }
+
+    /// Newton's iteration from the current iterate to convergence or failure (result.converged, result.reason);
+    /// adds its iterations to result's.
+    template <class Problem>
+    void iterate_newton(const Problem& problem, const dynamic_state<double>& state, const step_coefficients& c,
+                        double h, step_result& result) {
+        result.reason.clear();
+        double q_scale = q_.lpNorm<Eigen::Infinity>();  // of the current iterate (the corrections update it)
+        for (int iteration = 0;; ++iteration) {
+            const bool need_matrix = !factorization_valid_ || convergence_.refresh_each_iteration();
+            evaluate(problem, c, need_matrix);
+            // with a kept matrix the scaled residual's norm is taken in the same pass
+            const residual_norms norms = evaluate_residual(c.alpha, c.mass, !need_matrix);
+            result.residual = norms.residual;
+            const double constraint_violation = phi_.size() ? phi_.lpNorm<Eigen::Infinity>() : 0.0;
+            if (!std::isfinite(result.residual) || !std::isfinite(constraint_violation)) {
+                result.reason = "the residual is not finite";
+                break;
+            }
+            if (need_matrix && !factorize_at_iterate(problem, state, c, h)) {
+                result.reason = "the iteration matrix could not be factorised";
+                break;
+            }
+            result.scaled_residual = norms.has_scaled && !need_matrix
+                                         ? norms.scaled_residual
+                                         : residual_.cwiseProduct(residual_scale_).lpNorm<Eigen::Infinity>();
+            if (convergence_.accepts_residual(iteration, result.scaled_residual, q_scale, constraint_violation)) {
+                result.converged = true;
+                break;
+            }
+            if (convergence_.exhausted(iteration)) {
+                result.reason = convergence_.reason(newton_verdict::exhausted);
+                break;
+            }
+            double next_q_scale = 0;  // ||q||_inf of the corrected iterate (the tests use the current one's)
+            result.increment = c.stiffness * newton_correction(c, next_q_scale);
+            ++result.iterations;
+            const newton_verdict verdict =
+                convergence_.judge(iteration, result.increment, q_scale, need_matrix, history_.newton_contraction);
+            if (verdict == newton_verdict::converged) {  // (q_, q_dot_ corrected)
+                mass_times(problem, q_, q_ddot_, mass_acceleration_);
+                // the damping power of the last evaluation is the corrected iterate's unless the correction moved
+                // the velocities: a stiff, heavily damped mode (short elements, the start) turns a correction
+                // within the position tolerance into a large change of its power (THEORY.md section 3.2)
+                if constexpr (detail::has_damping_power<Problem>::value)
+                    if (velocity_correction_ > 1e-6) evaluated_damping_power_ = problem.damping_power(q_, q_dot_);
+                result.converged = true;
+                break;
+            }
+            if (verdict != newton_verdict::iterate && verdict != newton_verdict::refresh) {
+                result.reason = convergence_.reason(verdict);
+                break;
+            }
+            if (verdict == newton_verdict::refresh) factorization_valid_ = false;
+            q_scale = next_q_scale;
+        }
     }
 
     /// Q, Phi, Phi_q and M q_dd at the iterate, and the iteration matrix there if `with_matrix`.

@@ -21,9 +21,12 @@
 ///     w.rate = aancf::time_function<>::smooth_step(0.0, 1.0, 0.0, 0.5);   // m/s
 ///     w.min_length = 1.0;                          // m: reel-in stops there
 ///     cable.set_winch(w);                          // cable_problem: its element grows, divides, merges
+///     w.tension = aancf::time_function<>::constant(5e3);   // or: a constant-tension winch (N), up to
+///     w.max_rate = 1.0;                                    // this speed (m/s) either way
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "aancf/model/time_function.hpp"
 
@@ -47,6 +50,12 @@ struct winch {
     Scalar element_length = 0;
     /// [s] the time at which the model holds the cable it was made with (the paid-out length counts from it).
     Scalar start_time = 0;
+    /// A constant-tension winch (THEORY.md section 11.6, model/winch_drive.hpp): T_set(t) [N] the exit's reaction
+    /// holds, up to max_rate [m/s] either way; `rate` is then not used. None: the winch pays out at `rate`.
+    std::optional<time_function<Scalar>> tension;
+    Scalar max_rate = 0;
+    /// The relative error of the tension at the end of a step (the drive's secant stops within it).
+    Scalar tension_tolerance = Scalar(1e-6);
 };
 
 /// T of the element at a winch (file comment) for an element of length L: the 4 x 4 factor on the nodal

@@ -314,8 +314,9 @@ inline aancf::node_coordinate read_coordinate(table_reader& r, int dim) {
     return aancf::node_coordinate_from_string(r.choice("coordinate", "", dim == 3 ? spatial : planar), dim);
 }
 
-/// A winch support's keys (THEORY.md section 11.3): at an end, its rate (a number or a time function [m/s]),
-/// min_length and element_length [m]. A constant-tension winch (tension, max_rate) is refused: it is not available.
+/// A winch support's keys (THEORY.md section 11.3): at an end, its rate (a number or a time function [m/s]), or the
+/// tension it holds (a number or a time function [N]) with max_rate [m/s] and tension_tolerance (section 11.6);
+/// min_length and element_length [m].
 inline void read_winch(table_reader& r, const scenario& s, support_spec& out) {
     if (out.at.where != "start" && out.at.where != "end")
         r.fail("at", "\"start\" or \"end\" for a winch (it pays out at an end of the cable)",
@@ -328,13 +329,31 @@ inline void read_winch(table_reader& r, const scenario& s, support_spec& out) {
     if (r.has("tension") && r.has("rate"))
         r.fail_message("tension",
                        "cannot be given with rate: a winch pays out at a prescribed rate or holds a tension");
-    if (r.has("tension"))
-        r.fail_message("tension", "(a constant-tension winch) is not available in this version: give the winch a rate");
-    if (!r.has("rate")) r.fail_message("rate", "is required: the paid-out rate u(t) in m/s (negative reels in)");
-    if (const toml::node* rate = r.get("rate"); rate && rate->is_table())
-        out.rate = time_function_key(r, "rate");
-    else
-        out.rate = aancf::time_function<double>::constant(r.required_number("rate", "m/s"));
+    if (r.has("tension")) {  // a constant-tension winch
+        if (const toml::node* tension = r.get("tension"); tension && tension->is_table()) {
+            out.tension = time_function_key(r, "tension");
+        } else {
+            const double T = r.required_number("tension", "N");
+            if (!(std::isfinite(T) && T > 0))
+                r.fail("tension", "positive and finite (N)", aancf::options::format_number(T));
+            out.tension = aancf::time_function<double>::constant(T);
+        }
+        if (!r.has("max_rate"))
+            r.fail_message("max_rate", "is required with tension: the winch's top speed either way (m/s)");
+        out.max_rate = r.checked_number(
+            "max_rate", 0.0, [](double v) { return v > 0 && std::isfinite(v); }, "positive and finite (m/s)");
+        out.tension_tolerance = r.checked_number(
+            "tension_tolerance", 1e-6, [](double v) { return v > 0 && v < 1; },
+            "in (0, 1) (the relative error of the tension at a step's end)");
+    } else {
+        for (const char* key : {"max_rate", "tension_tolerance"})
+            if (r.has(key)) r.fail_message(key, "is a constant-tension winch's: give it with tension");
+        if (!r.has("rate")) r.fail_message("rate", "is required: the paid-out rate u(t) in m/s (negative reels in)");
+        if (const toml::node* rate = r.get("rate"); rate && rate->is_table())
+            out.rate = time_function_key(r, "rate");
+        else
+            out.rate = aancf::time_function<double>::constant(r.required_number("rate", "m/s"));
+    }
     out.min_length = r.checked_number(
         "min_length", 0.0, [&](double v) { return v >= 0 && v < s.cable.length; }, "in [0, cable.length) (m)");
     out.element_length = r.checked_number(
@@ -377,7 +396,8 @@ inline support_spec read_support(table_reader& r, const scenario& s) {
     std::vector<std::string> known{"at", "type"};
     if (out.type == "prescribed") known.insert(known.end(), {"coordinate", "value"});
     if (out.type == "slider") known.push_back("coordinate");
-    if (out.type == "winch") known.insert(known.end(), {"rate", "tension", "max_rate", "min_length", "element_length"});
+    if (out.type == "winch")
+        known.insert(known.end(), {"rate", "tension", "max_rate", "tension_tolerance", "min_length", "element_length"});
     r.finish(known);
     out.at = read_node(r, "at", s.cable.node_count(), true);
     if (out.type == "winch") read_winch(r, s, out);

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <limits>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -60,6 +61,10 @@ struct support_spec {
     aancf::time_function<double> rate;  ///< [m/s] unstretched cable paid out (negative: reeled in)
     double min_length = 0;              ///< [m] the model never holds less cable
     double element_length = 0;          ///< [m] the elements the winch makes (0: the element at it)
+    /// A constant-tension winch (THEORY.md section 11.6): the tension [N] it holds up to max_rate [m/s] (rate unused)
+    std::optional<aancf::time_function<double>> tension;
+    double max_rate = 0;
+    double tension_tolerance = 1e-6;  ///< the relative error of the tension at a step's end
     std::size_t line = 0;
 };
 

@@ -222,6 +222,9 @@ aancf::cable_problem<Element> make_problem(const scenario& s) {
             w.rate = support.rate;
             w.min_length = support.min_length;
             w.element_length = support.element_length;
+            w.tension = support.tension;  // THEORY.md section 11.6
+            w.max_rate = support.max_rate;
+            w.tension_tolerance = support.tension_tolerance;
             cable.set_winch(w);
         }
     return cable;
