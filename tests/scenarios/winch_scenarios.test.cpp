@@ -1,5 +1,5 @@
-// The shipped winch scenarios with a reference of their own: crane_hoist.toml (a payload hoisted while it swings)
-// against the variable-length pendulum (l^2 theta')' = -g l sin(theta) (THEORY.md section 11.4), and
+// The shipped winch scenarios with a reference of their own: crane_hoist.toml (a payload hoisted over a sheave while
+// it swings) against the variable-length pendulum that unwraps from the sheave (THEORY.md section 11.4), and
 // tether_deploy.toml (a tether paid out in still water, in space) against the steady payout's force balance
 // T = (w_s - c_t u^2) l + M g (section 11.5), with the same run in the plane.
 #include <catch2/catch.hpp>
@@ -17,18 +17,21 @@
 namespace {
 constexpr double g = 9.81;
 
-/// crane_hoist.toml's reel-in and its length at t = 0.
+/// crane_hoist.toml's reel-in, and the radius of the cable's centre line on its sheave (R + d_h/2).
 const auto hoist_rate = aancf::time_function<double>::smooth_step(1.0, 2.0, 0.0, -0.5);
+constexpr double sheave_radius = 0.26;
 
-/// theta(t) of the pendulum of length l(t) = l0 + Int_0^t u, (l^2 theta')' = -g l sin(theta), that is
-/// theta'' = -(g/l) sin(theta) - 2 (l'/l) theta', from rest at theta0, at the sorted times `at`.
-std::vector<double> hoisted_pendulum(double l0, double theta0, const std::vector<double>& at) {
+/// theta(t) of the payload on a string that unwraps from a circle of radius r about the origin (THEORY.md section
+/// 11.4): l_f theta'' = -g sin(theta) - 2 l_0' theta' - r theta'^2, l_f = l_0(t) + r theta, l_0(t) = l00 +
+/// Int_0^t u, from rest at theta0, at the sorted times `at`. With r = 0: the pendulum of a fixed pivot,
+/// (l^2 theta')' = -g l sin(theta).
+std::vector<double> hoisted_pendulum(double r, double l00, double theta0, const std::vector<double>& at) {
     namespace odeint = boost::numeric::odeint;
     using state = std::array<double, 2>;  // theta, theta'
-    const auto rhs = [l0](const state& y, state& dy, double t) {
-        const double l = l0 + hoist_rate.integral(0.0, t), l_dot = hoist_rate(t).value;
+    const auto rhs = [r, l00](const state& y, state& dy, double t) {
+        const double l0 = l00 + hoist_rate.integral(0.0, t), l0_dot = hoist_rate(t).value;
         dy[0] = y[1];
-        dy[1] = -g / l * std::sin(y[0]) - 2 * l_dot / l * y[1];
+        dy[1] = (-g * std::sin(y[0]) - 2 * l0_dot * y[1] - r * y[1] * y[1]) / (l0 + r * y[0]);
     };
     auto stepper = odeint::make_dense_output(1e-11, 1e-11, odeint::runge_kutta_dopri5<state>());
     state y{theta0, 0.0};
@@ -37,6 +40,10 @@ std::vector<double> hoisted_pendulum(double l0, double theta0, const std::vector
                             [&](const state& x, double) { out.push_back(x[0]); });
     return out;
 }
+
+/// The angle from the vertical of the string from a circle of radius r about the origin to the payload at (x, y):
+/// it leaves the circle at the tangent point r (cos(theta), sin(theta)), so (x, y) . (cos, sin) = r.
+double unwrapped_angle(double r, double x, double y) { return std::atan2(y, x) + std::acos(r / std::hypot(x, y)); }
 
 /// The largest |theta| over the rows with t in [from, to].
 double amplitude(const std::vector<double>& t, const std::vector<double>& theta, double from, double to) {
@@ -47,48 +54,52 @@ double amplitude(const std::vector<double>& t, const std::vector<double>& theta,
 }
 }  // namespace
 
-TEST_CASE("crane_hoist.toml: the hoisted payload swings as the variable-length pendulum", "[scenario][winch]") {
+TEST_CASE("crane_hoist.toml: the payload hoisted over a sheave swings as the pendulum that unwraps from it",
+          "[scenario][winch][obstacle]") {
     const auto run = scenario_runner::run("crane_hoist");
     INFO(run.messages);
     REQUIRE(run.exit_status == 0);
     const auto history = scenario_runner::read_csv(run.folder + "/history.csv");
     const auto t = history.values("t"), x = history.values("tip_x"), y = history.values("tip_y");
-    const auto length = history.values("length");
-    // the pivot is the winch's exit at the origin; l0 is the free length at the start, stretched
-    const double l0 = std::hypot(x[0], y[0]);
-    std::vector<double> theta(t.size());
-    for (std::size_t k = 0; k < t.size(); ++k) theta[k] = std::atan2(x[k], -y[k]);
-    const auto reference = hoisted_pendulum(l0, theta[0], t);
+    const auto length = history.values("length"), elements = history.values("elements");
+    const double r = sheave_radius, L0 = 7.35640704496667;
+    std::vector<double> theta(t.size()), pivot_theta(t.size());
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        theta[k] = unwrapped_angle(r, x[k], y[k]);
+        pivot_theta[k] = std::atan2(x[k] - r, -y[k]);  // about the tangent point of the vertical, (r, 0)
+    }
+    // l00: the free length at theta = 0 from the released state (the tangent point's distance less r theta0)
+    const double l_free = std::hypot(x[0] - r * std::cos(theta[0]), y[0] - r * std::sin(theta[0]));
+    const auto reference = hoisted_pendulum(r, l_free - r * theta[0], theta[0], t);
+    const auto pivot = hoisted_pendulum(0.0, std::hypot(x[0] - r, y[0]), pivot_theta[0], t);
     REQUIRE(reference.size() == t.size());
-    double worst = 0, worst_length = 0, worst_model_length = 0;
+    double worst = 0, worst_pivot = 0, worst_model_length = 0;
     for (std::size_t k = 0; k < t.size(); ++k) {
         worst = std::max(worst, std::abs(theta[k] - reference[k]));
-        const double l = l0 + hoist_rate.integral(0.0, t[k]);
-        worst_length = std::max(worst_length, std::abs(std::hypot(x[k], y[k]) - l));
-        worst_model_length =
-            std::max(worst_model_length, std::abs(length[k] - (10.0 + hoist_rate.integral(0.0, t[k]))));
+        worst_pivot = std::max(worst_pivot, std::abs(pivot_theta[k] - pivot[k]));
+        worst_model_length = std::max(worst_model_length, std::abs(length[k] - (L0 + hoist_rate.integral(0.0, t[k]))));
     }
-    // the swing's amplitude: released at theta0, the largest |theta| over the last 4 s (about a period at 5 m)
-    const double last = amplitude(t, theta, t.back() - 4.0, t.back());
-    const double last_ref = amplitude(t, reference, t.back() - 4.0, t.back());
-    INFO("theta0 " << theta[0] << " rad, largest |theta - theta_ref| " << worst << " rad, free length off by "
-                   << worst_length << " m; amplitude " << theta[0] << " -> " << last << " rad (reference " << last_ref
-                   << ")");
-    // released straight along the direction 0.2 rad out (history.csv's 12 digits)
-    CHECK(std::abs(theta[0] - 0.2) < 1e-10);
+    // the swing's amplitude: released at theta0, the largest |theta| over the last 3.5 s (a period at 3 m)
+    const double last = amplitude(t, theta, t.back() - 3.5, t.back());
+    const double last_ref = amplitude(t, reference, t.back() - 3.5, t.back());
+    INFO("theta0 " << theta[0] << " rad, largest |theta - theta_ref| " << worst << " rad (about a fixed pivot: "
+                   << worst_pivot << " rad); amplitude " << theta[0] << " -> " << last << " rad (reference " << last_ref
+                   << "), " << elements.front() << " -> " << elements.back() << " elements");
+    // released straight along the direction 0.2 rad out, from the tangent point (the rows' spline: 1e-9 rad)
+    CHECK(std::abs(theta[0] - 0.2) < 1e-8);
     CHECK(worst_model_length <= 1e-9);
-    // the free length is the model's plus the stretch (M g cos(theta) + M l theta'^2) l / EA <= 1.1e-3 m, which the
-    // release from the unstretched cable overshoots to at most twice that: 2.5e-3 m (measured 1.8e-3 m), 2.5e-4 of
-    // l, the ODE's frequency off by half that
-    CHECK(worst_length < 2.5e-3);
-    // the cable's mass m = rhoA l shifts the frequency by m/(12 M) <= 8.3e-4 relative (THEORY.md section 11.4):
-    // over the run's 2.3 swings a phase of 2 pi 2.3 x 8.3e-4 = 0.012 rad, on the amplitude up to 0.33 rad 4e-3
-    // rad; with the cable's flexibility, of the same order, 5e-3 rad (measured 2.4e-3 rad)
-    CHECK(worst < 5e-3);
-    // shortening the pendulum from 10 m to 4.75 m grows the swing (the adiabatic l^(-3/4): 1.75 times; measured
-    // 1.65 over the last 4 s), as the ODE's to the phase error's share, 5e-3 rad of 0.33 rad: 2e-2
-    CHECK(last / theta[0] > 1.5);
+    // the cable's mass m = rhoA l shifts the frequency by m/(12 M) <= 6e-4 relative (THEORY.md section 11.4):
+    // over the run's 1.7 swings a phase of 2 pi 1.7 x 6e-4 = 6.4e-3 rad, on the amplitude of 0.2 to 0.3 rad 1.6e-3
+    // rad; with the cable's flexibility and stretch (1e-4), of the same order: 3e-3 rad (measured 1.7e-3 rad)
+    CHECK(worst < 3e-3);
+    // the sheave's part: about a fixed pivot at the tangent point the error is several times larger (measured
+    // 5.1e-3 rad, the unwrapping's r theta against l)
+    CHECK(worst_pivot > 2 * worst);
+    // shortening the pendulum from 6 m to 3 m grows the swing (the adiabatic l^(-3/4): 1.68 times; measured 1.52), as the ODE's to
+    // the phase error's share, 3e-3 rad of 0.3 rad: 2e-2
+    CHECK(last / theta[0] > 1.4);
     CHECK(last == Approx(last_ref).epsilon(2e-2));
+    CHECK(elements.back() < elements.front());  // the winch merged what it reeled in (3 m of 50 mm elements)
 }
 
 namespace {
