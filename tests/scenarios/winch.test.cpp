@@ -279,3 +279,40 @@ TEST_CASE("capstan.toml reeled in by a winch over the sheave: the capstan's tens
     // the reel-in: the paid-out length is -0.05/pi m by t = 0.5 s (history.csv's 12 digits)
     CHECK(history.values("length").back() == Approx(3.58608347196013 - 0.05 / std::acos(-1.0)).margin(1e-9));
 }
+
+TEST_CASE(
+    "capstan.toml pulled by a constant-tension winch: it holds T_set while the cable sticks, and the capstan's "
+    "tension while it slips at max_rate",
+    "[scenario][winch][obstacle]") {
+    // the capstan's tight end made a constant-tension winch whose set tension rises smoothly from 200 N to 300 N over
+    // 1 s: below T_slack e^(mu theta) = 256.6 N friction holds the cable (the winch reels in only its stretch, a
+    // millimetre per second); above it the cable slips, the weight rises, and the winch reaches max_rate = 0.2 m/s,
+    // from where the cable slips at that speed and the winch holds what the capstan law gives
+    std::string text = scenario_runner::scenario_text("capstan", {{"t_end", "t_end = 2.0"}});
+    const auto first = text.find("[[support]]"), loads = text.find("[[load]]");
+    text.replace(first, loads - first,
+                 "[[support]]\nat = \"end\"\ntype = \"winch\"\ntension = { type = \"smooth_step\", start = 0.0, end = "
+                 "1.0, from = 200.0, to = 300.0 }\nmax_rate = 0.2\n\n");
+    const auto run = scenario_runner::run_text(text, "capstan_tension_winch");
+    INFO(run.messages);
+    REQUIRE(run.exit_status == 0);
+    const auto history = scenario_runner::read_csv(run.folder + "/history.csv");
+    const auto t = history.values("t"), tension = history.values("winch_tension_1"), u = history.values("winch_rate_1");
+    const auto set = aancf::time_function<double>::smooth_step(0.0, 1.0, 200.0, 300.0);
+    const double capstan = 100.0 * std::exp(0.3 * std::acos(-1.0));
+    double worst_stick = 0, worst_slip = 0;
+    for (std::size_t k = 1; k < t.size(); ++k) {  // (row 0: the static start's 100 N)
+        if (t[k] <= 0.5) worst_stick = std::max(worst_stick, std::abs(tension[k] - set(t[k]).value) / set(t[k]).value);
+        if (t[k] >= 1.6) {
+            worst_slip = std::max(worst_slip, std::abs(tension[k] - capstan) / capstan);
+            CHECK(u[k] == -0.2);  // reeling in at max_rate
+        }
+    }
+    INFO("sticking: the tension off T_set by " << worst_stick << "; slipping at max_rate: off the capstan's by "
+                                               << worst_slip);
+    // the drive's tolerance, 1e-6 of T_set (measured 6.9e-7)
+    CHECK(worst_stick <= 1.01e-6);
+    // the capstan's 1 % (as capstan.toml's test); the transient after the winch reaches max_rate (the weight's
+    // acceleration stopped) decays from 7 % at 0.9 s to 0.15 % at 1.5 s (measured 0.19 % from 1.6 s)
+    CHECK(worst_slip < 1e-2);
+}
