@@ -141,6 +141,31 @@ TEST_CASE("tension_winch.toml: the winch holds its set tension, and the length m
         for (auto k = at_limit; k != u.end(); ++k) CHECK(*k == 1.0);
         CHECK(T.back() > set(time.back()).value);  // it cannot let go as fast as T_set asks
     }
+    SECTION("with an error-controlled step the winch holds its tension and the law as well") {
+        // time_tolerance 1e-5 (THEORY.md section 3.7): steps of 1 to 10 ms, outputs at the same times
+        const auto controlled =
+            scenario_runner::run("tension_winch", {{"dt", "dt = 1e-3\ntime_tolerance = 1e-5"}}, "_controlled");
+        INFO(controlled.messages);
+        REQUIRE(controlled.exit_status == 0);
+        const auto h = scenario_runner::read_csv(controlled.folder + "/history.csv");
+        const auto time = h.values("t"), T = h.values("winch_tension_1"), l = h.values("length");
+        const auto count = h.values("elements");
+        const auto report = nlohmann::json::parse(scenario_runner::read_text(controlled.folder + "/run.json"));
+        const double steps = report["step_control"]["steps"];
+        REQUIRE(time.size() == t.size());
+        double worst_T = 0, worst_l = 0;
+        for (std::size_t k = 1; k < time.size(); ++k) {
+            if (count[k] == count[k - 1])
+                worst_T = std::max(worst_T, std::abs(T[k] - set(time[k]).value) / set(time[k]).value);
+            worst_l = std::max(worst_l, std::abs(l[k] - length[k]));
+        }
+        INFO("tension error " << worst_T << " of T_set, length off the fixed steps' by " << worst_l << " m, " << steps
+                              << " steps");
+        CHECK(worst_T <= 1.01e-6);  // the drive's tolerance, at every step
+        // both within 3e-6 m of the inextensible law (the library's test): 1e-5
+        CHECK(worst_l < 1e-5);
+        CHECK(steps < 1500);  // fewer than the fixed run's 3000 (measured 599)
+    }
     SECTION("in space the same run has the same length and tension") {
         const auto spatial = scenario_runner::run(
             "tension_winch",

@@ -255,8 +255,10 @@ public:
                 if (condition == step_condition_verdict::met) break;
                 result.converged = false;
                 if (condition == step_condition_verdict::failed || round == max_condition_rounds) {
-                    result.reason = "the problem's step condition (a constant-tension winch's) was not met in " +
-                                    std::to_string(round) + " rounds";
+                    result.reason =
+                        "the problem's step condition (e.g. a constant-tension winch's tension) was not met "
+                        "in " +
+                        std::to_string(round) + " Newton solves";
                     break;
                 }
             } else {
