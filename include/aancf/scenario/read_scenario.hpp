@@ -321,11 +321,6 @@ inline void read_winch(table_reader& r, const scenario& s, support_spec& out) {
     if (out.at.where != "start" && out.at.where != "end")
         r.fail("at", "\"start\" or \"end\" for a winch (it pays out at an end of the cable)",
                "\"" + out.at.where + "\"");
-    if (r.has("max_rate")) {
-        const double max_rate = r.required_number("max_rate", "m/s");
-        if (!(std::isfinite(max_rate) && max_rate >= 0))
-            r.fail("max_rate", "non-negative and finite (m/s)", aancf::options::format_number(max_rate));
-    }
     if (r.has("tension") && r.has("rate"))
         r.fail_message("tension",
                        "cannot be given with rate: a winch pays out at a prescribed rate or holds a tension");
