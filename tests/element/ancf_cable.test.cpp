@@ -277,6 +277,36 @@ TEST_CASE("An element's Gauss points are the shape derivatives at the rule's poi
     CHECK(mismatches == std::vector<int>(4, 0));
 }
 
+TEST_CASE("set_length gives the element made anew with that length, bit for bit, and leaves its copies alone",
+          "[element][quadrature]") {
+    const auto props = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
+    std::mt19937 rng(7);
+    const vec8 e = deformed_state(rng, 0.3), e_dot = deformed_state(rng, 0.3);
+    const auto forces_and_energy = [&](const aancf::ancf_cable_element<double>& element) {
+        vec8 Q;
+        element.internal_forces(e, e_dot, Q);
+        return std::make_pair(Q, element.strain_energy(e));
+    };
+    aancf::ancf_cable_element<double> grown(0.25, props);
+    const aancf::ancf_cable_element<double> kept = grown;  // shares grown's tables until grown changes its length
+    const auto before = forces_and_energy(kept);
+    // lengths that change at every call, as at a winch: the first call makes the element's own tables, the next
+    // ones scale them in place; each time the forces and energy are those of a new element of that length
+    for (const double L : {0.3, 0.3 + 1e-13, 0.2, 0.7, 0.25}) {
+        CAPTURE(L);
+        grown.set_length(L);
+        CHECK(grown.length() == L);
+        CHECK(forces_and_energy(grown) == forces_and_energy(aancf::ancf_cable_element<double>(L, props)));
+        CHECK(grown.mass_matrix() == aancf::ancf_cable_element<double>(L, props).mass_matrix());
+    }
+    // a copy made between two calls keeps its length's tables when the original is rescaled again
+    const aancf::ancf_cable_element<double> copy = grown;
+    grown.set_length(0.4);
+    CHECK(forces_and_energy(copy) == forces_and_energy(aancf::ancf_cable_element<double>(0.25, props)));
+    CHECK(forces_and_energy(kept) == before);
+    CHECK_THROWS_WITH(grown.set_length(-1.0), Catch::Contains("length"));
+}
+
 TEMPLATE_TEST_CASE("Mass matrix, gravity and kinetic energy are the integrals of rho A S^T S and rho A S^T g",
                    "[element][mass]", green_geometric, green_material, engineering_geometric, engineering_material) {
     const double L = 0.37;

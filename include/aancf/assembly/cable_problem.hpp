@@ -648,9 +648,15 @@ private:
         synced_time_ = t;
         if (s == (at_start ? mesh_.node_at(0).s : mesh_.nodes().back().s)) return;
         mesh_.move_end(at_start, s);
-        elements_[element] = Element(mesh_.element_length(element), properties_, orders_);
+        elements_[element].set_length(mesh_.element_length(element));
         assembler_.set_own_element_mass_matrix(element, elements_[element].mass_matrix());
         loads_.rebuild(mesh_, elements_, gravity_on_cable(), point_masses_);
+    }
+    /// Phi_q^T lambda at (t, q, lambda), into a scratch vector kept for the next call.
+    const vector& constraint_forces(scalar t, const vector& q, const vector& lambda) const {
+        constraint_rows_.evaluate(constraints_, t, q, constraint_values_, constraint_jacobian_);
+        constraint_forces_.noalias() = constraint_jacobian_.transpose() * lambda;
+        return constraint_forces_;
     }
     /// u, T and C = u' T + u^2 (T' + T T) of the element at the winch at t (THEORY.md section 11.3); `moving` false
     /// (and T, C unset) while u = u' = 0.
@@ -725,6 +731,7 @@ private:
         loads_.rebuild(mesh_, elements_, gravity_on_cable(), point_masses_);
         constraint_rows_.rebuild(constraints_, n,
                                  [this](std::size_t id, const char* name) { return node_index_or_throw(id, name); });
+        constraint_jacobian_ = constraint_rows_.pattern();
     }
 
     // The mesh and the caches of its elements and loads are mutable for a winch alone: the element at it has the
@@ -747,6 +754,10 @@ private:
     mutable std::optional<tension_drive> drive_;  ///< a constant-tension winch's (step_condition moves it on)
     mutable scalar synced_time_ = std::numeric_limits<scalar>::quiet_NaN();  ///< the time the winch end is at
     constraint_rows<scalar, node_dofs> constraint_rows_;
+    // scratch of the winch's reaction and power (constraint_forces, winch_power), kept from step to step
+    mutable sparse_matrix constraint_jacobian_;  ///< of the constraint rows' pattern (rebuild())
+    mutable vector constraint_values_, constraint_forces_;
+    mutable std::optional<Element> length_probe_;  ///< the element at the winch at other lengths (winch_power)
 };
 
 }  // namespace aancf

@@ -77,11 +77,12 @@ typename cable_problem<Element>::scalar cable_problem<Element>::winch_power(scal
     // and round-off 1e-16 U(L +- h)/h ~ 1e-12 EA h/L, both far below the energy density of a strain of 1e-6.
     const scalar L = mesh_.element_length(i);
     const typename Element::element_vector e = q.template segment<element_dofs>(node_dofs * i);
-    const auto central = [&](scalar h) {
-        return (Element(L + h, properties_, orders_).strain_energy(e) -
-                Element(L - h, properties_, orders_).strain_energy(e)) /
-               (2 * h);
+    if (!length_probe_) length_probe_.emplace(elements_[i]);
+    const auto energy_at = [&](scalar length) {
+        length_probe_->set_length(length);
+        return length_probe_->strain_energy(e);
     };
+    const auto central = [&](scalar h) { return (energy_at(L + h) - energy_at(L - h)) / (2 * h); };
     const scalar h = scalar(1e-4) * L;
     const scalar U_L = (4 * central(h / 2) - central(h)) / 3;
     typename Element::element_vector Q_elastic;
@@ -89,22 +90,15 @@ typename cable_problem<Element>::scalar cable_problem<Element>::winch_power(scal
     const typename Element::element_vector Te = apply_nodal<dim>(winch_transport<scalar>(winch_->at, L), e);
     const scalar carried = rhoA * v_w.squaredNorm() / 2 - rhoA * gravity_.dot(r_w) + U_L + Q_elastic.dot(Te);
     // the reaction's work on the material that moves through the exit: -(Phi_q^T lambda) . (v - q_dot)
-    vector phi;
-    sparse_matrix jacobian = constraint_rows_.pattern();
-    constraint_rows_.evaluate(constraints_, t, q, phi, jacobian);
-    const vector reaction_work = jacobian.transpose() * lambda;
-    return u * carried - reaction_work.dot(rates - q_dot);
+    return u * carried - constraint_forces(t, q, lambda).dot(rates - q_dot);
 }
 
 template <class Element>
 typename cable_problem<Element>::space_vector cable_problem<Element>::winch_reaction(scalar t, const vector& q,
                                                                                      const vector& lambda) const {
-    vector phi;
-    sparse_matrix jacobian = constraint_rows_.pattern();
-    constraint_rows_.evaluate(constraints_, t, q, phi, jacobian);
-    const vector generalised = jacobian.transpose() * lambda;  // M q_dd + Phi_q^T lambda = Q: the force is minus it
+    // M q_dd + Phi_q^T lambda = Q: the force is minus it
     const std::size_t node = winch_->at == cable_end::start ? 0 : mesh_.node_count() - 1;
-    return -generalised.template segment<dim>(node_dofs * node);
+    return -constraint_forces(t, q, lambda).template segment<dim>(node_dofs * node);
 }
 
 template <class Element>

@@ -87,6 +87,17 @@ public:
         bending_points_ = detail::gauss_points<Scalar>(orders.bending, length);
     }
 
+    /// Gives the element the reference length `length` [m] in place: the element made anew with that length, to
+    /// the bit, except that its Gauss tables are its own (not the ones elements of equal length share), which the
+    /// next set_length rescales without allocating: for an element whose length changes at every step, as the
+    /// one at a winch (THEORY.md section 11.3). Throws std::invalid_argument as the constructor.
+    void set_length(Scalar length) {
+        require_positive(length, "ancf_cable_element", "length", "m");
+        length_ = length;
+        axial_points_ = own_table(own_axial_points_, orders_.axial, length);
+        bending_points_ = own_table(own_bending_points_, orders_.bending, length);
+    }
+
     Scalar length() const { return length_; }
     const cable_properties<Scalar>& properties() const { return properties_; }
     quadrature_orders orders() const { return orders_; }
@@ -542,6 +553,16 @@ private:
     quadrature_orders orders_;
     std::shared_ptr<const point_table> axial_points_;  ///< shared by the elements of this length (detail::gauss_points)
     std::shared_ptr<const point_table> bending_points_;
+    /// The tables set_length scales in place (null until it is called): held with the points above while no copy
+    /// of the element shares them.
+    std::shared_ptr<point_table> own_axial_points_, own_bending_points_;
+
+    /// `own` scaled to `length`: in place if only this element holds it (here and in its points), else anew.
+    static std::shared_ptr<const point_table> own_table(std::shared_ptr<point_table>& own, int order, Scalar length) {
+        if (!own || own.use_count() > 2) own = std::make_shared<point_table>();
+        detail::scale_gauss_table(order, length, *own);
+        return own;
+    }
 };
 
 /// The spatial cable (docs/SPATIAL.md): 6 coordinates per node, the curvature a 3-vector.

@@ -62,17 +62,26 @@ struct gauss_point {
 template <class Scalar>
 using gauss_table = std::vector<gauss_point<Scalar>>;
 
-/// The unit table of `order` scaled to an element of `length`: w L, d_xi (1/L, 1, 1/L, 1), d_xi2 (1/L^2, 1/L,
-/// 1/L^2, 1/L).
+/// The unit table of `order` scaled to an element of `length` into `table` (resized, its storage kept): w L, d_xi
+/// (1/L, 1, 1/L, 1), d_xi2 (1/L^2, 1/L, 1/L^2, 1/L).
 template <class Scalar>
-std::shared_ptr<const gauss_table<Scalar>> make_gauss_table(int order, Scalar length) {
+void scale_gauss_table(int order, Scalar length, gauss_table<Scalar>& table) {
     const Scalar inverse = 1 / length;
     Eigen::Matrix<Scalar, 4, 1> dx_scale, dxx_scale;
     dx_scale << inverse, Scalar(1), inverse, Scalar(1);
     dxx_scale << inverse * inverse, inverse, inverse * inverse, inverse;
+    const std::vector<unit_gauss_point<Scalar>>& unit = unit_gauss_points<Scalar>(order);
+    table.resize(unit.size());
+    for (std::size_t k = 0; k < unit.size(); ++k)
+        table[k] = {unit[k].weight * length, unit[k].d_xi.cwiseProduct(dx_scale),
+                    unit[k].d_xi2.cwiseProduct(dxx_scale)};
+}
+
+/// A new table of `order` for an element of `length` (scale_gauss_table).
+template <class Scalar>
+std::shared_ptr<const gauss_table<Scalar>> make_gauss_table(int order, Scalar length) {
     auto table = std::make_shared<gauss_table<Scalar>>();
-    for (const auto& u : unit_gauss_points<Scalar>(order))
-        table->push_back({u.weight * length, u.d_xi.cwiseProduct(dx_scale), u.d_xi2.cwiseProduct(dxx_scale)});
+    scale_gauss_table(order, length, *table);
     return table;
 }
 
