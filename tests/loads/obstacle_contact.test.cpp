@@ -73,6 +73,35 @@ void check_all(bool moving, double omega) {
     else  // a turning obstacle drives the cable: -f . r_dot has no sign
         check_line_load<aancf::obstacle_resistance<double, D>, D>({o, d_h}, 0.4, 8, omega == 0);
 }
+
+/// The fixed obstacle turning at 2 rad/s, its spring and resistance, and the spring of the obstacle moving.
+template <int D>
+struct sample_contact {
+    obstacle<D> o = make_obstacle<D>(false, 2.0);
+    aancf::obstacle_spring<double, D> spring{o, d_h};
+    aancf::obstacle_resistance<double, D> resistance{o, d_h};
+    aancf::obstacle_spring<double, D> moving{make_obstacle<D>(true, 2.0), d_h};
+};
+
+/// A random element of length L near the obstacle o: its first node (distance + spread u) x (a vector in the unit
+/// box) from the centre, u in [-1, 1], its second one L further along a random direction; nodal slopes along it,
+/// each bent by `bend` times a vector in the unit box; rates in the unit box.
+template <int D>
+std::pair<element_vector<D>, element_vector<D>> random_element(std::mt19937& random, const obstacle<D>& o,
+                                                               double distance, double spread, double L, double bend) {
+    using v = Eigen::Matrix<double, D, 1>;
+    std::uniform_real_distribution<double> u(-1, 1);
+    element_vector<D> e, e_dot;
+    const v start = o.centre(0) + (distance + spread * u(random)) * v::NullaryExpr([&] { return u(random); });
+    const v along = v::NullaryExpr([&] { return u(random); }).normalized();
+    for (int n = 0; n < 2; ++n) {
+        e.template segment<D>(2 * D * n) = start + n * L * along;
+        e.template segment<D>(2 * D * n + D) = along + bend * v::NullaryExpr([&] { return u(random); });
+        e_dot.template segment<D>(2 * D * n) = v::NullaryExpr([&] { return u(random); });
+        e_dot.template segment<D>(2 * D * n + D) = v::NullaryExpr([&] { return u(random); });
+    }
+    return {e, e_dot};
+}
 }  // namespace
 
 TEST_CASE("Bad obstacle parameters are refused with their name", "[loads][obstacle][input]") {
@@ -211,24 +240,12 @@ TEST_CASE("An element clear of a fixed obstacle is skipped only where its contac
     const auto check = [](auto dimension) {
         constexpr int D = decltype(dimension)::value;
         using v = Eigen::Matrix<double, D, 1>;
-        const obstacle<D> o = make_obstacle<D>(false, 2.0);
-        const aancf::obstacle_spring<double, D> spring(o, d_h);
-        const aancf::obstacle_resistance<double, D> resistance(o, d_h);
-        const aancf::obstacle_spring<double, D> moving(make_obstacle<D>(true, 2.0), d_h);
+        const auto& [o, spring, resistance, moving] = sample_contact<D>();
         std::mt19937 random(4711);
-        std::uniform_real_distribution<double> u(-1, 1);
         const auto rule = aancf::gauss_legendre_unit<double>(8);
         int skipped = 0, samples = 400;
         for (int k = 0; k < samples; ++k) {
-            element_vector<D> e, e_dot;
-            const v start = o.centre(0) + (1.3 + 0.6 * u(random)) * v::NullaryExpr([&] { return u(random); });
-            const v along = v::NullaryExpr([&] { return u(random); }).normalized();
-            for (int n = 0; n < 2; ++n) {
-                e.template segment<D>(2 * D * n) = start + n * along;
-                e.template segment<D>(2 * D * n + D) = along + 0.5 * v::NullaryExpr([&] { return u(random); });
-                e_dot.template segment<D>(2 * D * n) = v::NullaryExpr([&] { return u(random); });
-                e_dot.template segment<D>(2 * D * n + D) = v::NullaryExpr([&] { return u(random); });
-            }
+            const auto [e, e_dot] = random_element<D>(random, o, 1.3, 0.6, 1.0, 0.5);
             const auto hull = aancf::make_element_hull<double, D>(e, e_dot, 1.0);
             const bool skip = spring.vanishes_on(hull);
             CHECK(skip == resistance.vanishes_on(hull));
@@ -274,6 +291,81 @@ TEST_CASE("An element clear of a fixed obstacle is skipped only where its contac
     CHECK(skipped_at(1e-6));
     CHECK(!skipped_at(1e-13));  // within the margin, 1e-12 of the hull's scale (4.5 m) and the reach
     CHECK(!skipped_at(-1e-6));
+}
+
+TEST_CASE("An element the obstacle touches whole takes the smooth rule, only where its contact has no edge",
+          "[loads][obstacle][smooth]") {
+    // Random elements of length 0.3 about 0.8-1.4 m from the centre of an obstacle of reach R + d_h/2 = 1.25 m:
+    // where smooth_on() says so, the penetration is positive at every one of 64 points along the element (no edge:
+    // the claim that lets 4 Gauss points do), and the element is integrated with the 4-point rule, else with the
+    // 8-point one, to the bit; it must happen on some of the elements, not all; never on a moving obstacle.
+    const auto check = [](auto dimension) {
+        constexpr int D = decltype(dimension)::value;
+        using v = Eigen::Matrix<double, D, 1>;
+        const auto& [o, spring, resistance, moving] = sample_contact<D>();
+        const auto rules = aancf::make_line_load_rules<aancf::obstacle_spring<double, D>, double, D>(spring);
+        REQUIRE(rules.full.size() == 8);
+        REQUIRE(rules.smooth.size() == aancf::obstacle_smooth_points);
+        std::mt19937 random(815);
+        const double L = 0.3;
+        int touched = 0, samples = 400;
+        for (int k = 0; k < samples; ++k) {
+            const auto [e, e_dot] = random_element<D>(random, o, 1.1, 0.3, L, 0.3);
+            const auto hull = aancf::make_element_hull<double, D>(e, e_dot, L);
+            const bool whole = spring.smooth_on(hull);
+            CHECK(whole == resistance.smooth_on(hull));
+            CHECK(!moving.smooth_on(hull));
+            if (whole) {
+                ++touched;
+                for (int j = 0; j <= 63; ++j) {
+                    const v r = aancf::interpolate(aancf::hermite_shape<double>(L * j / 63.0, L).value, e);
+                    CHECK(o.penetration(r, 0.3, d_h) > 0);
+                }
+            }
+            // the rules' integration is the chosen rule's: the force and c_K K + c_D D
+            using terms_type = std::pair<element_vector<D>, element_matrix<D>>;
+            const auto terms_into = [](terms_type& out) {
+                out = {element_vector<D>::Zero(), element_matrix<D>::Zero()};
+                aancf::line_load_element_terms<double, D> terms;
+                terms.force = &out.first;
+                terms.tangent = &out.second;
+                terms.c_K = 1.3;
+                terms.c_D = 0.7;
+                return terms;
+            };
+            const auto integrate = [&](const auto& load, const aancf::quadrature_rule<double>& rule) {
+                terms_type out;
+                aancf::integrate_line_load(load, rule, 0.2, L, 0.3, e, e_dot, terms_into(out));
+                return out;
+            };
+            const auto with_rules = [&](const auto& load) {
+                terms_type out;
+                aancf::line_load_shapes<double> shapes, smooth_shapes;
+                aancf::integrate_line_load(load, rules, 0.2, L, 0.3, e, e_dot, terms_into(out), shapes, smooth_shapes);
+                return out;
+            };
+            const auto& chosen = whole ? rules.smooth : rules.full;
+            CHECK(with_rules(spring) == integrate(spring, chosen));
+            CHECK(with_rules(resistance) == integrate(resistance, chosen));
+        }
+        INFO("[smooth] D = " << D << ": touched whole " << touched << " of " << samples);
+        CHECK(touched >= samples / 10);  // measured: 313 (plane) and 326 (space) of 400
+        CHECK(touched <= 9 * samples / 10);
+    };
+    check(std::integral_constant<int, 2>());
+    check(std::integral_constant<int, 3>());
+    // the margin: a straight element along a radius, its farthest point rho from the centre
+    const obstacle<2> o({tf::constant(0.0), tf::constant(0.0)}, radius, k);
+    const aancf::obstacle_spring<double, 2> spring(o, d_h);
+    const auto touched_at = [&](double rho) {
+        element_vector<2> e, e_dot = element_vector<2>::Zero();
+        e << rho - 0.2, 0, 1, 0, rho, 0, 1, 0;
+        return spring.smooth_on(aancf::make_element_hull<double, 2>(e, e_dot, 0.2));
+    };
+    const double reach = radius + d_h / 2;
+    CHECK(touched_at(reach - 1e-6));
+    CHECK(!touched_at(reach - 1e-13));  // within the margin, 1e-12 of the hull's scale and the reach
+    CHECK(!touched_at(reach + 1e-6));
 }
 
 // --- through the problem: a cable wrapped over a frictionless circle ---------------------------------------

@@ -532,9 +532,9 @@ struct element_terms {
         return (Q.array() == o.Q.array()).all() && (A.array() == o.A.array()).all() && V == o.V && P == o.P;
     }
 };
+/// The terms that fill `out` (with c_K = 1.3, c_D = 0.7; the potential and the power if L has them).
 template <class L, int D>
-element_terms<D> integrate_all(const L& load, double L_e, const element_vector<D>& e, const element_vector<D>& e_dot) {
-    element_terms<D> out;
+aancf::line_load_element_terms<double, D> terms_into(element_terms<D>& out) {
     aancf::line_load_element_terms<double, D> terms;
     terms.force = &out.Q;
     terms.tangent = &out.A;
@@ -542,8 +542,13 @@ element_terms<D> integrate_all(const L& load, double L_e, const element_vector<D
     terms.c_D = 0.7;
     if constexpr (aancf::line_load_has_potential_v<L, double, D>) terms.potential = &out.V;
     if constexpr (aancf::line_load_has_dissipation_v<L, double, D>) terms.dissipated_power = &out.P;
+    return terms;
+}
+template <class L, int D>
+element_terms<D> integrate_all(const L& load, double L_e, const element_vector<D>& e, const element_vector<D>& e_dot) {
+    element_terms<D> out;
     const auto rule = aancf::gauss_legendre_unit<double>(aancf::line_load_quadrature_points(load));
-    aancf::integrate_line_load(load, rule, 0.2, L_e, 0.3, e, e_dot, terms);
+    aancf::integrate_line_load(load, rule, 0.2, L_e, 0.3, e, e_dot, terms_into<L, D>(out));
     return out;
 }
 
@@ -625,4 +630,87 @@ TEST_CASE("An element above the seabed is skipped only where its contact is exac
         e_dot(3) = std::numeric_limits<double>::quiet_NaN();
         CHECK(!spring.vanishes_on(aancf::make_element_hull<double, 2>(e, e_dot, 1.0)));
     }
+}
+
+namespace {
+/// Random elements of length 1 with nodes from 30 cm in the bed to 10 cm above it, moving at up to 1 m/s: where
+/// load.smooth_on() says so, the penetration is positive at 64 points along the element, and the load's force,
+/// tangent, potential and power with its 4 Gauss points are those with 8 to round-off (there they are polynomials
+/// of degree 6 in x, which 4 points integrate exactly: the difference is the sums' roundings, about 1e-15 of the
+/// terms' size); the rules' integration takes the 4-point rule there and the 8-point one elsewhere. Returns how
+/// many elements took the 4 points.
+template <class L, int D>
+int check_smooth_rule(const L& load, const aancf::seabed<double, D>& bed, int samples) {
+    using v = Eigen::Matrix<double, D, 1>;
+    const auto rules = aancf::make_line_load_rules<L, double, D>(load);
+    REQUIRE(rules.full.size() == 8);
+    REQUIRE(rules.smooth.size() == aancf::seabed_smooth_points);
+    std::mt19937 random(99);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const v up = bed.up();
+    v along = v::Zero();
+    along(0) = 1;
+    along = (along - along.dot(up) * up).normalized();
+    int whole = 0;
+    for (int k = 0; k < samples; ++k) {
+        element_vector<D> e, e_dot;
+        for (int n = 0; n < 2; ++n) {
+            const double height = -0.1 + 0.2 * u(random);  // [-0.3, 0.1] m
+            e.template segment<D>(2 * D * n) = n * along + height * up;
+            e.template segment<D>(2 * D * n + D) = along + 0.3 * u(random) * up;
+            e_dot.template segment<D>(2 * D * n) = 0.1 * v::NullaryExpr([&] { return u(random); });
+            e_dot.template segment<D>(2 * D * n + D) = 0.1 * v::NullaryExpr([&] { return u(random); });
+        }
+        const bool smooth = load.smooth_on(aancf::make_element_hull<double, D>(e, e_dot, 1.0));
+        const auto integrate = [&](const aancf::quadrature_rule<double>& rule) {
+            element_terms<D> out;
+            aancf::integrate_line_load(load, rule, 0.2, 1.0, 0.3, e, e_dot, terms_into<L, D>(out));
+            return out;
+        };
+        element_terms<D> chosen;
+        aancf::line_load_shapes<double> shapes, smooth_shapes;
+        aancf::integrate_line_load(load, rules, 0.2, 1.0, 0.3, e, e_dot, terms_into<L, D>(chosen), shapes,
+                                   smooth_shapes);
+        INFO("sample " << k << (smooth ? " (4 points)" : ""));
+        CHECK(chosen == integrate(smooth ? rules.smooth : rules.full));
+        if (!smooth) continue;
+        ++whole;
+        for (int j = 0; j <= 63; ++j)
+            CHECK(bed.penetration(aancf::interpolate(aancf::hermite_shape<double>(j / 63.0, 1.0).value, e)) > 0);
+        const element_terms<D> four = integrate(rules.smooth), eight = integrate(rules.full);
+        CHECK((four.Q - eight.Q).norm() <= 1e-13 * eight.Q.norm());
+        CHECK((four.A - eight.A).norm() <= 1e-13 * eight.A.norm());
+        CHECK(std::abs(four.V - eight.V) <= 1e-13 * std::abs(eight.V));
+        CHECK(std::abs(four.P - eight.P) <= 1e-13 * std::abs(eight.P));
+    }
+    return whole;
+}
+}  // namespace
+
+TEST_CASE("An element wholly in the seabed takes 4 points where they integrate its contact exactly",
+          "[loads][seabed][smooth]") {
+    // k d_h delta against c d_h v_n: with k = 50, c = 5 the clip opens where the element rises faster than 10 delta
+    // per second, which some of the samples do
+    const double d = 0.5;
+    const auto check = [&](auto dimension, const auto& gravity) {
+        constexpr int D = decltype(dimension)::value;
+        const aancf::seabed<double, D> bed(gravity, 0.0, 50, 5, 0.0, 0.0, 0.3);
+        const aancf::seabed<double, D> rough(gravity, 0.0, 50, 5, 0.6, 0.9, 0.3);
+        const int samples = 300;
+        const int spring = check_smooth_rule(aancf::seabed_spring<double, D>(bed, d), bed, samples);
+        const int resistance = check_smooth_rule(aancf::seabed_resistance<double, D>(bed, d), bed, samples);
+        // with friction the resistance keeps its 8 points (not exact with 4), the spring takes 4 as without
+        const int rough_resistance = check_smooth_rule(aancf::seabed_resistance<double, D>(rough, d), rough, samples);
+        const int rough_spring = check_smooth_rule(aancf::seabed_spring<double, D>(rough, d), rough, samples);
+        INFO("[smooth] D = " << D << ": 4 points on " << spring << " (spring), " << resistance << " (resistance) of "
+                             << samples);
+        CHECK(spring >= samples / 10);
+        CHECK(spring <= 9 * samples / 10);
+        CHECK(resistance >= samples / 20);  // the elements wholly in the bed and not clipped
+        CHECK(resistance < spring);
+        CHECK(rough_resistance == 0);
+        CHECK(rough_spring == spring);
+    };
+    check(std::integral_constant<int, 2>(), planar_gravity);
+    check(std::integral_constant<int, 3>(), spatial_gravity);
 }

@@ -139,11 +139,10 @@ private:
     struct model final : concept_base {
         static constexpr bool dead = line_load_has_reference_force_v<L, Element>;
         L load;
-        quadrature_rule<scalar> rule;
+        line_load_rules<scalar> rules;
         vector reference;  ///< a dead load's consistent force per mesh (time factor 1)
 
-        explicit model(L l)
-            : load(std::move(l)), rule(gauss_legendre_unit<scalar>(line_load_quadrature_points(load))) {}
+        explicit model(L l) : load(std::move(l)), rules(make_line_load_rules<L, scalar, dim>(load)) {}
         std::unique_ptr<concept_base> clone() const override { return std::make_unique<model>(*this); }
 
         void rebuild(const line_mesh<scalar>& mesh, const std::vector<Element>& elements) override {
@@ -158,14 +157,14 @@ private:
                           line_load_element_terms<scalar, dim> terms, PerElement&& per_element) const {
             element_vector Qe;
             element_matrix Ae;
-            line_load_shapes<scalar> shapes;  // computed once per element length
+            line_load_shapes<scalar> shapes, smooth_shapes;  // computed once per element length
             for (std::size_t i = 0; i < mesh.element_count(); ++i) {
                 const Eigen::Index base = static_cast<Eigen::Index>(node_dofs * i);
                 if (terms.force) Qe.setZero(), terms.force = &Qe;
                 if (terms.tangent) Ae.setZero(), terms.tangent = &Ae;
-                integrate_line_load(load, rule, mesh.element_start(i), mesh.element_length(i), t,
+                integrate_line_load(load, rules, mesh.element_start(i), mesh.element_length(i), t,
                                     q.template segment<element_dofs>(base), q_dot.template segment<element_dofs>(base),
-                                    terms, shapes);
+                                    terms, shapes, smooth_shapes);
                 per_element(i, Qe, Ae);
             }
         }
@@ -241,7 +240,7 @@ private:
                     const Eigen::Index base = static_cast<Eigen::Index>(node_dofs * i);
                     if (with_matrix) Me.setZero();
                     if (v) ve = v->template segment<element_dofs>(base), product.setZero();
-                    integrate_line_load_mass(load, rule, mesh.element_start(i), mesh.element_length(i),
+                    integrate_line_load_mass(load, rules.full, mesh.element_start(i), mesh.element_length(i),
                                              q.template segment<element_dofs>(base), terms, shapes);
                     per_element(i, Me, product);
                 }

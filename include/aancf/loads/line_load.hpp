@@ -55,6 +55,13 @@
 ///                              problem then skips the element's integration, which gives those zeros; the
 ///                              load keeps the margin for the round-off of the positions at the Gauss points
 ///                              (element_hull::scale). Without it every element is integrated.
+///   l.smooth_on(hull)          optional, with l.smooth_quadrature_points() (an int). True only if the load has
+///                              no edge on the element of that hull (a contact that touches every point of it),
+///                              so that its integrand is smooth there and the element is integrated with
+///                              smooth_quadrature_points() Gauss points instead of quadrature_points(): fewer,
+///                              where the extra points serve the edge at which a contact starts or ends inside an
+///                              element (THEORY.md section 10.4). Without it every element takes
+///                              quadrature_points().
 ///   l.save_state(out), l.load_state(in)  optional, both or neither: state for checkpoints, as the adaptivity
 ///                              policies' (adaptivity/policy_state.hpp).
 /// A dead load (one that does not depend on the state) may give its exact consistent element force instead of
@@ -127,10 +134,13 @@ using line_tangent = Eigen::Matrix<Scalar, 2 * Dim, 2 * Dim>;
 /// The control points of an element's cubic (THEORY.md section 1.1) in Bezier form: B_0 = r_a, B_1 = r_a + (L/3)
 /// r_x,a, B_2 = r_b - (L/3) r_x,b, B_3 = r_b, so that r(x) = sum_i b_i(x/L) B_i with the cubic Bernstein
 /// polynomials b_i >= 0, sum_i b_i = 1: the element lies in the convex hull of the B_i (a line load's
-/// vanishes_on() reads it).
+/// vanishes_on() and smooth_on() read it). The velocity r_dot(x), a cubic of the rates, has its own control points
+/// (the same formulas with e_dot); a quantity linear in (r, r_dot) lies between the least and the largest of its
+/// values at the four pairs (B_i, Bdot_i).
 template <class Scalar, int Dim>
 struct element_hull {
     Eigen::Matrix<Scalar, Dim, 4> points;  ///< B_0 .. B_3 [m], one per column
+    Eigen::Matrix<Scalar, Dim, 4> rates;   ///< the velocity's control points Bdot_0 .. Bdot_3 [m/s]
     /// |r_a|_1 + |r_b|_1 + L (|r_x,a|_1 + |r_x,b|_1) [m], at least the sum of the terms' sizes in a position
     /// computed at a point of the element (|S_1|, |S_3| <= 1, |S_2|, |S_4| <= 4 L/27): the scale of its round-off.
     Scalar scale = 0;
@@ -147,6 +157,10 @@ element_hull<Scalar, Dim> make_element_hull(const E& e, const EDot& e_dot, Scala
     hull.points.col(1) = r_a + (L_e / 3) * r_xa;
     hull.points.col(2) = r_b - (L_e / 3) * r_xb;
     hull.points.col(3) = r_b;
+    hull.rates.col(0) = e_dot.template segment<Dim>(0);
+    hull.rates.col(1) = e_dot.template segment<Dim>(0) + (L_e / 3) * e_dot.template segment<Dim>(Dim);
+    hull.rates.col(2) = e_dot.template segment<Dim>(2 * Dim) - (L_e / 3) * e_dot.template segment<Dim>(3 * Dim);
+    hull.rates.col(3) = e_dot.template segment<Dim>(2 * Dim);
     // 1-norms (>= the lengths, and no square roots)
     hull.scale = r_a.cwiseAbs().sum() + r_b.cwiseAbs().sum() + L_e * (r_xa.cwiseAbs().sum() + r_xb.cwiseAbs().sum());
     hull.finite = is_finite(Scalar(e.sum() + e_dot.sum()));
@@ -243,6 +257,16 @@ struct has_vanishes_on<
         decltype(std::declval<const L&>().vanishes_on(std::declval<const element_hull<S, D>&>())), bool>>>
     : std::true_type {};
 
+template <class L, class S, int D, class = void>
+struct has_smooth_on : std::false_type {};
+template <class L, class S, int D>
+struct has_smooth_on<
+    L, S, D,
+    std::enable_if_t<
+        std::is_convertible_v<decltype(std::declval<const L&>().smooth_on(std::declval<const element_hull<S, D>&>())),
+                              bool> &&
+        std::is_convertible_v<decltype(std::declval<const L&>().smooth_quadrature_points()), int>>> : std::true_type {};
+
 template <class L, class Element, class = void>
 struct has_reference_force : std::false_type {};
 template <class L, class Element>
@@ -284,6 +308,8 @@ template <class L, class Scalar>
 inline constexpr bool line_load_has_range_v = detail::has_line_range<L, Scalar>::value;
 template <class L, class Scalar, int Dim>
 inline constexpr bool line_load_has_vanishes_on_v = detail::has_vanishes_on<L, Scalar, Dim>::value;
+template <class L, class Scalar, int Dim>
+inline constexpr bool line_load_has_smooth_on_v = detail::has_smooth_on<L, Scalar, Dim>::value;
 /// True if L is a dead load with an exact consistent element force for elements of type Element.
 template <class L, class Element>
 inline constexpr bool line_load_has_reference_force_v = detail::has_reference_force<L, Element>::value;
@@ -324,6 +350,24 @@ int line_load_quadrature_points(const L& load) {
         return 4;
 }
 
+/// The Gauss rules (on [0, 1]) a load is integrated with: `full` of its quadrature_points(), and `smooth` of its
+/// smooth_quadrature_points() for the elements it is smooth on (the full rule again for a load without smooth_on).
+template <class Scalar>
+struct line_load_rules {
+    quadrature_rule<Scalar> full, smooth;
+};
+
+/// L's rules for a cable of Dim (line_load_rules).
+template <class L, class Scalar, int Dim>
+line_load_rules<Scalar> make_line_load_rules(const L& load) {
+    line_load_rules<Scalar> rules{gauss_legendre_unit<Scalar>(line_load_quadrature_points(load)), {}};
+    if constexpr (detail::has_smooth_on<L, Scalar, Dim>::value)
+        rules.smooth = gauss_legendre_unit<Scalar>(load.smooth_quadrature_points());
+    else
+        rules.smooth = rules.full;
+    return rules;
+}
+
 /// The part [a, b] of an element (start s0, length L, local coordinates) that L acts on; empty (b <= a) if none.
 template <class L, class Scalar>
 std::pair<Scalar, Scalar> line_load_overlap(const L& load, Scalar s0, Scalar L_e) {
@@ -352,15 +396,34 @@ struct line_load_element_terms {
 template <class Scalar>
 class line_load_shapes {
 public:
-    /// Makes the rule's points on [a, b] of an element of length L_e current (recomputed if they are not).
+    /// Makes the rule's points on [a, b] of an element of length L_e current (recomputed if they are not): on the
+    /// whole element (a = 0, b = L_e) the shapes on the unit element scaled to L_e as the element's Gauss tables
+    /// are (gauss_points.hpp; the lengths of a uniform mesh differ in their last bits, s_i+1 - s_i), else the shapes
+    /// at the points.
     void prepare(const quadrature_rule<Scalar>& rule, Scalar a, Scalar b, Scalar L_e) {
         if (ready_ && a == a_ && b == b_ && L_e == length_ && rule.size() == points_.size()) return;
         points_.resize(rule.size());
+        const bool whole = a == Scalar(0) && b == L_e;
+        if (whole && unit_points_ != rule.points) {
+            unit_points_ = rule.points;
+            unit_shapes_.clear();
+            for (const Scalar xi : rule.points) unit_shapes_.push_back(hermite_shape<Scalar>(xi, Scalar(1)));
+        }
+        const Scalar inverse = 1 / L_e;
         for (std::size_t k = 0; k < rule.size(); ++k) {
             point& q = points_[k];
             q.x = a + rule.points[k] * (b - a);
             q.weight = rule.weights[k] * (b - a);
-            q.shape = hermite_shape<Scalar>(q.x, L_e);
+            if (!whole) {
+                q.shape = hermite_shape<Scalar>(q.x, L_e);
+                continue;
+            }
+            // S_k(x) = (S_1, L S_2, S_3, L S_4)(xi), x = xi L: d/dx scales by 1/L, d2/dx2 by 1/L^2
+            const hermite_shape_values<Scalar>& u = unit_shapes_[k];
+            q.shape.value << u.value(0), L_e * u.value(1), u.value(2), L_e * u.value(3);
+            q.shape.dx << inverse * u.dx(0), u.dx(1), inverse * u.dx(2), u.dx(3);
+            q.shape.dxx << inverse * inverse * u.dxx(0), inverse * u.dxx(1), inverse * inverse * u.dxx(2),
+                inverse * u.dxx(3);
         }
         a_ = a, b_ = b, length_ = L_e, ready_ = true;
     }
@@ -375,20 +438,16 @@ private:
     std::vector<point> points_;
     Scalar a_ = 0, b_ = 0, length_ = 0;
     bool ready_ = false;
+    std::vector<Scalar> unit_points_;                        ///< the rule's points the unit shapes are of
+    std::vector<hermite_shape_values<Scalar>> unit_shapes_;  ///< the shapes there on the unit element
 };
 
-/// Integrates L over the element of start s0 and length L_e, nodal coordinates e and rates e_dot (4 Dim
-/// entries each), at time t, with `rule` (on [0, 1]) over the part of the element L acts on; `shapes` keeps the
-/// rule's shapes for the next element of the same length. Nothing is added if the load vanishes on the element
-/// (its vanishes_on()).
+namespace detail {
+/// integrate_line_load's sum over the points of `rule` on the part [a, b] of the element that L acts on.
 template <class L, class Scalar, int Dim, class E, class EDot>
-void integrate_line_load(const L& load, const quadrature_rule<Scalar>& rule, Scalar s0, Scalar L_e, Scalar t,
-                         const E& e, const EDot& e_dot, const line_load_element_terms<Scalar, Dim>& out,
-                         line_load_shapes<Scalar>& shapes) {
-    const auto [a, b] = line_load_overlap(load, s0, L_e);
-    if (!(b > a)) return;
-    if constexpr (detail::has_vanishes_on<L, Scalar, Dim>::value)
-        if (load.vanishes_on(make_element_hull<Scalar, Dim>(e, e_dot, L_e))) return;
+void integrate_line_load_points(const L& load, const quadrature_rule<Scalar>& rule, Scalar a, Scalar b, Scalar s0,
+                                Scalar L_e, Scalar t, const E& e, const EDot& e_dot,
+                                const line_load_element_terms<Scalar, Dim>& out, line_load_shapes<Scalar>& shapes) {
     shapes.prepare(rule, a, b, L_e);
     cable_point<Scalar, Dim> p;
     line_force<Scalar, Dim> f;
@@ -444,6 +503,44 @@ void integrate_line_load(const L& load, const quadrature_rule<Scalar>& rule, Sca
         if constexpr (detail::has_line_mass_power<L, Scalar, Dim>::value)
             if (out.mass_power) *out.mass_power += w * load.mass_power(p);
     }
+}
+
+}  // namespace detail
+
+/// Integrates L over the element of start s0 and length L_e, nodal coordinates e and rates e_dot (4 Dim
+/// entries each), at time t, with `rule` (on [0, 1]) over the part of the element L acts on; `shapes` keeps the
+/// rule's shapes for the next element of the same length. Nothing is added if the load vanishes on the element
+/// (its vanishes_on()).
+template <class L, class Scalar, int Dim, class E, class EDot>
+void integrate_line_load(const L& load, const quadrature_rule<Scalar>& rule, Scalar s0, Scalar L_e, Scalar t,
+                         const E& e, const EDot& e_dot, const line_load_element_terms<Scalar, Dim>& out,
+                         line_load_shapes<Scalar>& shapes) {
+    const auto [a, b] = line_load_overlap(load, s0, L_e);
+    if (!(b > a)) return;
+    if constexpr (detail::has_vanishes_on<L, Scalar, Dim>::value)
+        if (load.vanishes_on(make_element_hull<Scalar, Dim>(e, e_dot, L_e))) return;
+    detail::integrate_line_load_points(load, rule, a, b, s0, L_e, t, e, e_dot, out, shapes);
+}
+
+/// integrate_line_load with L's rules (make_line_load_rules): the smooth rule where L is smooth on the element
+/// (its smooth_on()), else the full one; each keeps its shapes in its own `shapes`.
+template <class L, class Scalar, int Dim, class E, class EDot>
+void integrate_line_load(const L& load, const line_load_rules<Scalar>& rules, Scalar s0, Scalar L_e, Scalar t,
+                         const E& e, const EDot& e_dot, const line_load_element_terms<Scalar, Dim>& out,
+                         line_load_shapes<Scalar>& shapes, line_load_shapes<Scalar>& smooth_shapes) {
+    const auto [a, b] = line_load_overlap(load, s0, L_e);
+    if (!(b > a)) return;
+    if constexpr (detail::has_vanishes_on<L, Scalar, Dim>::value || detail::has_smooth_on<L, Scalar, Dim>::value) {
+        const element_hull<Scalar, Dim> hull = make_element_hull<Scalar, Dim>(e, e_dot, L_e);
+        if constexpr (detail::has_vanishes_on<L, Scalar, Dim>::value)
+            if (load.vanishes_on(hull)) return;
+        if constexpr (detail::has_smooth_on<L, Scalar, Dim>::value)
+            if (load.smooth_on(hull)) {
+                detail::integrate_line_load_points(load, rules.smooth, a, b, s0, L_e, t, e, e_dot, out, smooth_shapes);
+                return;
+            }
+    }
+    detail::integrate_line_load_points(load, rules.full, a, b, s0, L_e, t, e, e_dot, out, shapes);
 }
 
 /// integrate_line_load on one element alone.

@@ -17,8 +17,9 @@
 /// force be that potential's gradient), added together by add_obstacle_contact:
 ///   obstacle_spring      f = k d_h delta n (delta > 0), V = k d_h delta^2 / 2: conservative;
 ///   obstacle_resistance  the rest, (F_n - k d_h delta) n + f_fr: the damping, the clip and the friction.
-/// Neither acts on the slope. Both are integrated with 8 Gauss points per element by default (THEORY.md section
-/// 11.1). An element whose hull clears a fixed obstacle (obstacle_clears) is not integrated. Without damping and
+/// Neither acts on the slope. Both are integrated with 8 Gauss points per element by default, and with 4 on an
+/// element that the contact touches whole (obstacle_touches_whole: no edge on it; THEORY.md section 11.1). An
+/// element whose hull clears a fixed obstacle (obstacle_clears) is not integrated. Without damping and
 /// friction the resistance is zero and add_obstacle_contact adds the spring alone. The spring's potential depends
 /// on the time through c(t), so the resistance's dissipated power books the moving obstacle's work on it, -f_s .
 /// c_dot, for the energy balance to close; a turning or moving obstacle can drive the cable (negative power). The
@@ -168,6 +169,11 @@ private:
     space_matrix radial_projection_;
 };
 
+/// Gauss points per element of the obstacle's loads on an element that the contact touches whole
+/// (obstacle_touches_whole), in place of their `points`: the integrand has no edge there, and 4 points integrate
+/// its smooth pressure to the cubic's own misfit of the arc (THEORY.md section 11.1).
+inline constexpr int obstacle_smooth_points = 4;
+
 /// True if the obstacle is fixed and the element of control points `hull` lies outside the contact distance R +
 /// d_h/2 with a margin: some direction m across the axis (towards one of the control points, or their mean) has
 /// m . (B_i - c) > R + d_h/2 for all four, by more than 1e-12 of the hull's scale, |c|_1 and R + d_h/2. Every
@@ -194,6 +200,24 @@ bool obstacle_clears(const rigid_obstacle<Scalar, Dim>& obstacle, Scalar hydrody
     for (int i = 0; i < 4; ++i)
         if (separates(d.col(i))) return true;
     return false;
+}
+
+/// True if the obstacle is fixed and the element of control points `hull` lies inside the contact distance R + d_h/2
+/// with obstacle_clears' margin: every control point's distance from the centre (plane) or the axis (space) is
+/// below it, and so, the disk and the cylinder being convex, is every point of the element: the contact touches
+/// all of it (the penetration is positive everywhere) and has no edge on it. False for a moving obstacle and for a
+/// state that is not finite.
+template <class Scalar, int Dim>
+bool obstacle_touches_whole(const rigid_obstacle<Scalar, Dim>& obstacle, Scalar hydrodynamic_diameter,
+                            const element_hull<Scalar, Dim>& hull) {
+    if (!obstacle.fixed() || !hull.finite) return false;
+    const Eigen::Matrix<Scalar, Dim, 1> c = obstacle.centre(0);
+    const Scalar reach = obstacle.radius() + hydrodynamic_diameter / 2;
+    const Scalar inner = reach - Scalar(1e-12) * (hull.scale + c.cwiseAbs().sum() + reach);
+    Scalar farthest = 0;
+    for (int i = 0; i < 4; ++i)
+        farthest = std::max(farthest, obstacle.across_axis(hull.points.col(i) - c).squaredNorm());
+    return inner > 0 && farthest < inner * inner;
 }
 
 namespace detail {
@@ -261,6 +285,12 @@ public:
     bool vanishes_on(const element_hull<Scalar, Dim>& hull) const {
         return obstacle_clears(obstacle_, diameter_, hull);
     }
+    /// True if the contact touches the whole element (obstacle_touches_whole), which then takes
+    /// smooth_quadrature_points() (THEORY.md section 11.1).
+    bool smooth_on(const element_hull<Scalar, Dim>& hull) const {
+        return obstacle_touches_whole(obstacle_, diameter_, hull);
+    }
+    int smooth_quadrature_points() const { return obstacle_smooth_points; }
 
 private:
     rigid_obstacle<Scalar, Dim> obstacle_;
@@ -348,6 +378,12 @@ public:
     bool vanishes_on(const element_hull<Scalar, Dim>& hull) const {
         return obstacle_clears(obstacle_, diameter_, hull);
     }
+    /// True if the contact touches the whole element (obstacle_touches_whole), which then takes
+    /// smooth_quadrature_points() (THEORY.md section 11.1).
+    bool smooth_on(const element_hull<Scalar, Dim>& hull) const {
+        return obstacle_touches_whole(obstacle_, diameter_, hull);
+    }
+    int smooth_quadrature_points() const { return obstacle_smooth_points; }
 
 private:
     /// The contact state at a point.

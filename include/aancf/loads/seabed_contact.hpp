@@ -19,7 +19,8 @@
 ///                      friction, dissipative (dissipated_power() = -f . r_dot >= 0).
 /// Both are integrated with 8 Gauss points per element by default (THEORY.md section 10.4: the C1 cubic can
 /// touch the bed between Gauss points; 8 points leave gaps of at most 0.18 L between them, 4 points 0.34 L).
-/// An element that lies wholly above the bed (seabed_clears) is not integrated: its contact is exactly zero.
+/// An element that lies wholly above the bed (seabed_clears) is not integrated: its contact is exactly zero; one
+/// that lies wholly in it (seabed_touches_whole) has no edge and takes 4 points, exact there for the spring.
 ///
 ///     aancf::seabed<double, 2> bed({0.0, -9.81}, -200.0, 3.0e6, 3.0e5);
 ///     aancf::add_seabed_contact(cable, bed, 0.0766);
@@ -108,6 +109,20 @@ bool seabed_clears(const seabed<Scalar, Dim>& bed, const element_hull<Scalar, Di
     return hull.finite && lowest - bed.height() > Scalar(1e-12) * (hull.scale + std::abs(bed.height()));
 }
 
+/// True if the element of control points `hull` lies below the bed with seabed_clears' margin: its highest control
+/// point (and so every point of it) is lower than h_b. The contact then touches the whole element and has no edge
+/// on it. False for a state that is not finite.
+template <class Scalar, int Dim>
+bool seabed_touches_whole(const seabed<Scalar, Dim>& bed, const element_hull<Scalar, Dim>& hull) {
+    const Scalar highest = (bed.up().transpose() * hull.points).maxCoeff();
+    return hull.finite && bed.height() - highest > Scalar(1e-12) * (hull.scale + std::abs(bed.height()));
+}
+
+/// Gauss points per element of the bed's loads on an element that lies wholly in the bed (seabed_touches_whole), in
+/// place of their `points`: there the spring's force is linear in r and 4 points integrate it exactly (degree 6),
+/// as they do the resistance's without friction where F_n is not clipped (THEORY.md section 10.4).
+inline constexpr int seabed_smooth_points = 4;
+
 /// The bed's elastic part, f = k d_h delta up where delta > 0 (THEORY.md section 10.4): conservative.
 template <class Scalar = double, int Dim = 2>
 class seabed_spring {
@@ -140,6 +155,9 @@ public:
     int quadrature_points() const { return points_; }
     /// True if the element lies above the bed: no force, tangent or potential on it (seabed_clears).
     bool vanishes_on(const element_hull<Scalar, Dim>& hull) const { return seabed_clears(bed_, hull); }
+    /// True if the element lies wholly in the bed (seabed_touches_whole): it takes smooth_quadrature_points().
+    bool smooth_on(const element_hull<Scalar, Dim>& hull) const { return seabed_touches_whole(bed_, hull); }
+    int smooth_quadrature_points() const { return seabed_smooth_points; }
 
 private:
     seabed<Scalar, Dim> bed_;
@@ -222,6 +240,20 @@ public:
     /// True if the element lies above the bed: delta <= 0 at each of its points, where every part of the load
     /// is zero (seabed_clears).
     bool vanishes_on(const element_hull<Scalar, Dim>& hull) const { return seabed_clears(bed_, hull); }
+    /// True if the bed has no friction, the element lies wholly in it (seabed_touches_whole) and F_n is not clipped
+    /// anywhere on it (k delta - c up . r_dot, linear in (r, r_dot), positive at the four pairs of control points):
+    /// the force -c d_h (up . r_dot) up is then linear in the rates, and the element takes
+    /// smooth_quadrature_points(), which integrate it exactly. (With friction, the rule's change where an element
+    /// lands would change its force by the quadrature's error: a jump that costs Newton more than 4 points save.)
+    bool smooth_on(const element_hull<Scalar, Dim>& hull) const {
+        if (bed_.friction_axial() != 0 || bed_.friction_lateral() != 0 || !seabed_touches_whole(bed_, hull))
+            return false;
+        const Eigen::Matrix<Scalar, 1, 4> total =
+            bed_.stiffness() * (bed_.height() - (bed_.up().transpose() * hull.points).array()).matrix() -
+            bed_.damping() * (bed_.up().transpose() * hull.rates);
+        return total.minCoeff() > 0;
+    }
+    int smooth_quadrature_points() const { return seabed_smooth_points; }
 
 private:
     /// The contact state at a point.
