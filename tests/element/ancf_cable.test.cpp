@@ -487,6 +487,60 @@ TEMPLATE_TEST_CASE("The elastic force is -dU/de and its tangent is symmetric", "
     });
 }
 
+namespace {
+/// dU/dL at fixed e by Richardson-extrapolated central differences of elements made anew with L +- h, L +- h/2,
+/// h = 1e-3 L: truncation h^4 U^(5) ~ 1e-12 and rounding 1e-16 U / h ~ 1e-13 of U/L.
+template <class Element, class E>
+double length_derivative_by_differences(const Element& element, const E& e) {
+    const double L = element.length();
+    const auto central = [&](double h) {
+        return (Element(L + h, element.properties(), element.orders()).strain_energy(e) -
+                Element(L - h, element.properties(), element.orders()).strain_energy(e)) /
+               (2 * h);
+    };
+    const double h = 1e-3 * L;
+    return (4 * central(h / 2) - central(h)) / 3;
+}
+
+/// The geometric curvature without its linear_in_b flag: the element then takes differences for dU/dL.
+struct unflagged_curvature {
+    static constexpr int arity = 4;
+    static constexpr const char* name = "geometric, unflagged";
+    template <class Scalar, bool WithHessian = true>
+    static aancf::strain_evaluation<Scalar, 4> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
+                                                        const Eigen::Matrix<Scalar, 2, 1>& b) {
+        return aancf::geometric_curvature::evaluate<Scalar, WithHessian>(a, b);
+    }
+    template <class Scalar, bool WithHessian = true>
+    static aancf::vector_strain_evaluation<Scalar, 3, 6> evaluate(const Eigen::Matrix<Scalar, 3, 1>& a,
+                                                                  const Eigen::Matrix<Scalar, 3, 1>& b) {
+        return aancf::geometric_curvature::evaluate<Scalar, WithHessian>(a, b);
+    }
+};
+}  // namespace
+
+TEMPLATE_TEST_CASE("The strain energy's derivative with the element's length is that of the Gauss sums",
+                   "[element][energy][winch]", green_geometric, green_material, engineering_geometric,
+                   engineering_material, (element<aancf::green_lagrange_strain, unflagged_curvature>)) {
+    // the closed form (U + Q_r . e_r - 2 U_b) / L of a curvature linear in r_xx, or the element's own differences,
+    // against differences of elements made anew: both within the differences' 1e-12 of U/L (bound 1e-9)
+    for_random_states<TestType>(17, 4, {}, [](const TestType& element, const vec8& e, const vec8&) {
+        const double exact = element.strain_energy_length_derivative(e);
+        const double by_differences = length_derivative_by_differences(element, e);
+        CHECK(std::abs(exact - by_differences) <= 1e-9 * element.strain_energy(e) / element.length());
+    });
+    // in space, on a deformed spatial element
+    const aancf::spatial_cable_element<double> spatial(0.5, balanced_section());
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Eigen::Matrix<double, 12, 1> e;
+    for (int i = 0; i < 12; ++i) e(i) = 0.1 * u(rng);
+    e.segment<3>(3) += Eigen::Vector3d::UnitX(), e.segment<3>(9) += Eigen::Vector3d::UnitX();
+    e.segment<3>(6) += 0.5 * Eigen::Vector3d::UnitX();
+    CHECK(std::abs(spatial.strain_energy_length_derivative(e) - length_derivative_by_differences(spatial, e)) <=
+          1e-9 * spatial.strain_energy(e) / 0.5);
+}
+
 TEMPLATE_TEST_CASE("Damping power equals -e_dot . Q_d and is non-negative", "[element][damping]", green_geometric,
                    green_material, engineering_geometric, engineering_material) {
     for_random_states<TestType>(5, 6, {}, [](const TestType& element, const vec8& e, const vec8& e_dot) {

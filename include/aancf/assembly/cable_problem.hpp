@@ -754,10 +754,9 @@ private:
     mutable std::optional<tension_drive> drive_;  ///< a constant-tension winch's (step_condition moves it on)
     mutable scalar synced_time_ = std::numeric_limits<scalar>::quiet_NaN();  ///< the time the winch end is at
     constraint_rows<scalar, node_dofs> constraint_rows_;
-    // scratch of the winch's reaction and power (constraint_forces, winch_power), kept from step to step
+    // scratch of the winch's reaction (constraint_forces), kept from step to step
     mutable sparse_matrix constraint_jacobian_;  ///< of the constraint rows' pattern (rebuild())
     mutable vector constraint_values_, constraint_forces_;
-    mutable std::optional<Element> length_probe_;  ///< the element at the winch at other lengths (winch_power)
 };
 
 }  // namespace aancf

@@ -71,20 +71,12 @@ typename cable_problem<Element>::scalar cable_problem<Element>::winch_power(scal
     const space_vector r_w = q.template segment<dim>(node_dofs * node);
     const space_vector v_w = rates.template segment<dim>(node_dofs * node);
     const scalar rhoA = properties_.mass_per_length();
-    // the strain energy the material carries in, U_L + Q_el . T e at fixed e (THEORY.md section 11.3). U_L and
-    // Q_el . T e nearly cancel (each is about the tension, their sum the energy density), so U_L is taken by
-    // central differences over h = 1e-4 L and h/2 with Richardson's extrapolation: truncation h^4 U^(5) ~ 1e-16 EA
-    // and round-off 1e-16 U(L +- h)/h ~ 1e-12 EA h/L, both far below the energy density of a strain of 1e-6.
+    // the strain energy the material carries in, U_L + Q_el . T e at fixed e (THEORY.md section 11.3), with U_L the
+    // element's derivative of its strain energy with its length, exact to round-off: U_L and Q_el . T e nearly
+    // cancel (each is about the tension, their sum the energy density)
     const scalar L = mesh_.element_length(i);
     const typename Element::element_vector e = q.template segment<element_dofs>(node_dofs * i);
-    if (!length_probe_) length_probe_.emplace(elements_[i]);
-    const auto energy_at = [&](scalar length) {
-        length_probe_->set_length(length);
-        return length_probe_->strain_energy(e);
-    };
-    const auto central = [&](scalar h) { return (energy_at(L + h) - energy_at(L - h)) / (2 * h); };
-    const scalar h = scalar(1e-4) * L;
-    const scalar U_L = (4 * central(h / 2) - central(h)) / 3;
+    const scalar U_L = elements_[i].strain_energy_length_derivative(e);
     typename Element::element_vector Q_elastic;
     elements_[i].internal_forces(e, Element::element_vector::Zero().eval(), Q_elastic);
     const typename Element::element_vector Te = apply_nodal<dim>(winch_transport<scalar>(winch_->at, L), e);

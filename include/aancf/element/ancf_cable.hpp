@@ -194,6 +194,38 @@ public:
         return energy;
     }
 
+    /// dU/dL [J/m]: the change of the strain energy with the element's reference length at fixed nodal coordinates e
+    /// (what the material that enters at a winch carries, THEORY.md section 11.3). The shapes scale with L: r_x and
+    /// r_xx take the nodes' positions with factors 1/L and 1/L^2, their slopes with 1 and 1/L, so that differentiating
+    /// the Gauss sums U = L sum_g w_g W gives dU/dL = (U + Q_r . e_r - Int W_,r_xx . r_xx dx) / L, Q_r the elastic
+    /// force (-dU/de) on the positions; for a curvature linear in r_xx (strain_measures.hpp: linear_in_b) the last
+    /// integral is 2 U_b, twice the bending energy, and the result is exact to round-off. Another curvature takes
+    /// Richardson-extrapolated central differences over 1e-4 L and its half (a relative error of about 1e-12).
+    template <class E>
+    Scalar strain_energy_length_derivative(const E& e_vector) const {
+        if constexpr (curvature_is_linear_in_b) {
+            const element_vector e = e_vector;
+            element_vector Q;
+            internal_forces(e, element_vector::Zero().eval(), Q, nullptr);  // no rates: the elastic force alone
+            Scalar positions_work = 0;
+            for (int node = 0; node < 2; ++node)
+                positions_work += Q.template segment<Dim>(2 * Dim * node).dot(e.template segment<Dim>(2 * Dim * node));
+            const Scalar bending =
+                has_bending() ? energy_of<Curvature>(*bending_points_, properties_.bending_stiffness(), e) : Scalar(0);
+            return (strain_energy(e) + positions_work - 2 * bending) / length_;
+        } else {
+            ancf_cable_element probe = *this;
+            const auto central = [&](Scalar h) {
+                probe.set_length(length_ + h);
+                const Scalar longer = probe.strain_energy(e_vector);
+                probe.set_length(length_ - h);
+                return (longer - probe.strain_energy(e_vector)) / (2 * h);
+            };
+            const Scalar h = Scalar(1e-4) * length_;
+            return (4 * central(h / 2) - central(h)) / 3;
+        }
+    }
+
     /// Kinetic energy T = 1/2 e_dot^T M e_dot [J].
     template <class E>
     Scalar kinetic_energy(const E& e_dot) const {
@@ -276,6 +308,12 @@ private:
     }
 
     /// A quadrature point: its weight times L and the shape derivatives S_k,x and S_k,xx there.
+    template <class C, class = void>
+    struct linear_in_b_flag : std::false_type {};
+    template <class C>
+    struct linear_in_b_flag<C, std::enable_if_t<C::linear_in_b>> : std::true_type {};
+    static constexpr bool curvature_is_linear_in_b = linear_in_b_flag<Curvature>::value;
+
     using point = detail::gauss_point<Scalar>;
     using point_table = detail::gauss_table<Scalar>;  ///< this element's points (detail::gauss_points)
 

@@ -12,6 +12,10 @@
 /// scalar in the plane (the 2D cross product) and a vector in space, kappa = (a x b)/|a|^p: its 3D evaluate
 /// returns a vector_strain_evaluation (value, Jacobian and one Hessian per component).
 ///
+/// A curvature may declare `static constexpr bool linear_in_b = true` when its value is linear in b (both below
+/// are): the element then has the exact derivative of its strain energy with its length in closed form
+/// (ancf_cable_element::strain_energy_length_derivative); without it the element takes differences.
+///
 ///     auto eval = aancf::green_lagrange_strain::evaluate<double>(r_x, r_xx);   // eval.value, .gradient, .hessian
 ///     auto k3 = aancf::geometric_curvature::evaluate<double>(a3, b3);         // k3.value (3), .jacobian (3 x 6)
 #include <Eigen/Core>
@@ -185,6 +189,7 @@ EIGEN_ALWAYS_INLINE vector_strain_evaluation<Scalar, 3, 6> power_curvature_vecto
 struct geometric_curvature {
     static constexpr int arity = 4;
     static constexpr const char* name = "geometric";
+    static constexpr bool linear_in_b = true;  ///< kappa = (a x b)/|a|^p
     template <class Scalar, bool WithHessian = true>
     EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, 4> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
                                                                      const Eigen::Matrix<Scalar, 2, 1>& b) {
@@ -202,6 +207,7 @@ struct geometric_curvature {
 struct material_curvature {
     static constexpr int arity = 4;
     static constexpr const char* name = "material";
+    static constexpr bool linear_in_b = true;  ///< kappa = (a x b)/|a|^p
     template <class Scalar, bool WithHessian = true>
     EIGEN_ALWAYS_INLINE static strain_evaluation<Scalar, 4> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
                                                                      const Eigen::Matrix<Scalar, 2, 1>& b) {
