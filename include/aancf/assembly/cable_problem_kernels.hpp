@@ -66,23 +66,25 @@ typename cable_problem<Element>::scalar cable_problem<Element>::winch_power(scal
     sync_winch(t);
     const scalar u = winch_rate(t).first;
     const std::size_t i = winch_element();
-    const std::size_t node = winch_->at == cable_end::start ? 0 : mesh_.node_count() - 1;
-    const vector rates = material_rates(t, q, q_dot);
-    const space_vector r_w = q.template segment<dim>(node_dofs * node);
-    const space_vector v_w = rates.template segment<dim>(node_dofs * node);
+    const Eigen::Index base = static_cast<Eigen::Index>(node_dofs * i);
+    const scalar L = mesh_.element_length(i);
+    const typename Element::element_vector e = q.template segment<element_dofs>(base);
+    // the material rates differ from q_dot only on the element at the winch, by u T e (material_rates)
+    const typename Element::element_vector Te = apply_nodal<dim>(winch_transport<scalar>(winch_->at, L), e);
+    const typename Element::element_vector transport = u * Te;
+    const Eigen::Index local = winch_->at == cable_end::start ? 0 : node_dofs;  // the winch's node in the element
+    const space_vector r_w = e.template segment<dim>(local);
+    const space_vector v_w = q_dot.template segment<dim>(base + local) + transport.template segment<dim>(local);
     const scalar rhoA = properties_.mass_per_length();
     // the strain energy the material carries in, U_L + Q_el . T e at fixed e (THEORY.md section 11.3), with U_L the
     // element's derivative of its strain energy with its length, exact to round-off: U_L and Q_el . T e nearly
     // cancel (each is about the tension, their sum the energy density)
-    const scalar L = mesh_.element_length(i);
-    const typename Element::element_vector e = q.template segment<element_dofs>(node_dofs * i);
     const scalar U_L = elements_[i].strain_energy_length_derivative(e);
     typename Element::element_vector Q_elastic;
     elements_[i].internal_forces(e, Element::element_vector::Zero().eval(), Q_elastic);
-    const typename Element::element_vector Te = apply_nodal<dim>(winch_transport<scalar>(winch_->at, L), e);
     const scalar carried = rhoA * v_w.squaredNorm() / 2 - rhoA * gravity_.dot(r_w) + U_L + Q_elastic.dot(Te);
     // the reaction's work on the material that moves through the exit: -(Phi_q^T lambda) . (v - q_dot)
-    return u * carried - constraint_forces(t, q, lambda).dot(rates - q_dot);
+    return u * carried - constraint_forces(t, q, lambda).template segment<element_dofs>(base).dot(transport);
 }
 
 template <class Element>
