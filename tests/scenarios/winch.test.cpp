@@ -16,6 +16,9 @@
 #include "scenario_runner.hpp"
 
 namespace {
+/// The overrides that run a planar vertical scenario in space, in the plane z = 0 (gravity and the cable along -y).
+const std::map<std::string, std::string> vertical_in_space = {{"gravity", "gravity = [0.0, -9.81, 0.0]"},
+                                                              {"direction", "dim = 3\ndirection = [0.0, -1.0, 0.0]"}};
 const auto lowering_rate = aancf::time_function<double>::smooth_step(0.5, 1.5, 0.0, 0.5);
 constexpr double tip_mass = 10.0, rhoA = 1.0, g = 9.81, L0 = 10.0;
 
@@ -64,10 +67,7 @@ TEST_CASE("lowering.toml: the winch's tension is (M + rhoA l)(g - l''), with no 
     CHECK(run.result["winch"]["stopped_at_min_length"] == false);
 
     SECTION("in space the same run has the same tension") {
-        const auto spatial = scenario_runner::run(
-            "lowering",
-            {{"gravity", "gravity = [0.0, -9.81, 0.0]"}, {"direction", "dim = 3\ndirection = [0.0, -1.0, 0.0]"}},
-            "_3d");
+        const auto spatial = scenario_runner::run("lowering", vertical_in_space, "_3d");
         INFO(spatial.messages);
         REQUIRE(spatial.exit_status == 0);
         const auto tension = history.values("winch_tension_1");
@@ -167,10 +167,7 @@ TEST_CASE("tension_winch.toml: the winch holds its set tension, and the length m
         CHECK(steps < 1500);  // fewer than the fixed run's 3000 (measured 599)
     }
     SECTION("in space the same run has the same length and tension") {
-        const auto spatial = scenario_runner::run(
-            "tension_winch",
-            {{"gravity", "gravity = [0.0, -9.81, 0.0]"}, {"direction", "dim = 3\ndirection = [0.0, -1.0, 0.0]"}},
-            "_3d");
+        const auto spatial = scenario_runner::run("tension_winch", vertical_in_space, "_3d");
         INFO(spatial.messages);
         REQUIRE(spatial.exit_status == 0);
         const auto h3 = scenario_runner::read_csv(spatial.folder + "/history.csv");

@@ -79,9 +79,9 @@ typename cable_problem<Element>::scalar cable_problem<Element>::winch_power(scal
     // the strain energy the material carries in, U_L + Q_el . T e at fixed e (THEORY.md section 11.3), with U_L the
     // element's derivative of its strain energy with its length, exact to round-off: U_L and Q_el . T e nearly
     // cancel (each is about the tension, their sum the energy density)
-    const scalar U_L = elements_[i].strain_energy_length_derivative(e);
     typename Element::element_vector Q_elastic;
     elements_[i].internal_forces(e, Element::element_vector::Zero().eval(), Q_elastic);
+    const scalar U_L = elements_[i].strain_energy_length_derivative(e, Q_elastic);
     const scalar carried = rhoA * v_w.squaredNorm() / 2 - rhoA * gravity_.dot(r_w) + U_L + Q_elastic.dot(Te);
     // the reaction's work on the material that moves through the exit: -(Phi_q^T lambda) . (v - q_dot)
     return u * carried - constraint_forces(t, q, lambda).template segment<element_dofs>(base).dot(transport);

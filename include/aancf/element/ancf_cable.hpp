@@ -203,10 +203,15 @@ public:
     /// Richardson-extrapolated central differences over 1e-4 L and its half (a relative error of about 1e-12).
     template <class E>
     Scalar strain_energy_length_derivative(const E& e_vector) const {
+        element_vector elastic_force;
+        internal_forces(e_vector, element_vector::Zero().eval(), elastic_force);  // no rates: the elastic force
+        return strain_energy_length_derivative(e_vector, elastic_force);
+    }
+    /// strain_energy_length_derivative with the elastic force Q = internal_forces(e, 0) already computed.
+    template <class E>
+    Scalar strain_energy_length_derivative(const E& e_vector, const element_vector& Q) const {
         if constexpr (curvature_is_linear_in_b) {
             const element_vector e = e_vector;
-            element_vector Q;
-            internal_forces(e, element_vector::Zero().eval(), Q, nullptr);  // no rates: the elastic force alone
             Scalar positions_work = 0;
             for (int node = 0; node < 2; ++node)
                 positions_work += Q.template segment<Dim>(2 * Dim * node).dot(e.template segment<Dim>(2 * Dim * node));
@@ -307,13 +312,14 @@ private:
                                                    damping_power);
     }
 
-    /// A quadrature point: its weight times L and the shape derivatives S_k,x and S_k,xx there.
+    /// True if the curvature says it is linear in r_xx (strain_measures.hpp: linear_in_b).
     template <class C, class = void>
     struct linear_in_b_flag : std::false_type {};
     template <class C>
     struct linear_in_b_flag<C, std::enable_if_t<C::linear_in_b>> : std::true_type {};
     static constexpr bool curvature_is_linear_in_b = linear_in_b_flag<Curvature>::value;
 
+    /// A quadrature point: its weight times L and the shape derivatives S_k,x and S_k,xx there.
     using point = detail::gauss_point<Scalar>;
     using point_table = detail::gauss_table<Scalar>;  ///< this element's points (detail::gauss_points)
 
