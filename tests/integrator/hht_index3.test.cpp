@@ -427,6 +427,112 @@ TEST_CASE("the non-symmetric chain solver gives Newton the whole tangent of a fo
     CHECK(max_abs(chain_positions - lu_positions) <= 1e-8);  // the same motion, converged by other iterates
 }
 
+namespace {
+
+// The benchmark on 20 elements (15 cm, the recommended preset's mesh at TOL 1e-3) from 0.5 s to 1 s in steps of h
+// with full Newton, from the state a run at the paper's step reaches at 0.5 s: the node positions at 1 s and the
+// stepper's counters.
+struct swing_result {
+    Eigen::VectorXd positions;
+    aancf::hht_counters counters;
+    double iterations_per_step() const {
+        return static_cast<double>(counters.newton_iterations) / static_cast<double>(counters.steps);
+    }
+};
+template <class Solver>
+swing_result damped_swing(const state_type& at_half_second, double h) {
+    const problem_type cable = benchmark_cable(20);
+    aancf::hht_index3<Solver> stepper(options_with(-0.1));
+    state_type state = at_half_second;
+    stepper.initialize(cable, state);
+    integrate(stepper, cable, state, 1.0, h, [](const state_type&) {});
+    return {node_positions(state.q), stepper.counters()};
+}
+
+}  // namespace
+
+TEST_CASE("at long steps the Kelvin-Voigt damping's skew tangent needs the non-symmetric chain solver",
+          "[integrator][solvers]") {
+    // The damping's tangent X C g (H e_dot)^T has a skew part weighted by beta h^2 against the mass, in the ratio
+    // beta (E C / rho) omega h^2 / L^2 (THEORY.md section 3.5): about 0.1 at the paper's step, about 10 at the
+    // controlled steps of 5 ms. The symmetric chain drops it; at 5 ms full Newton then converges linearly (measured
+    // 8.6 iterations per step against 1.86 with the whole tangent, and 52 of the 100 steps did not converge within
+    // 12 iterations and were retried as halves), at 2.5e-4 s it costs nothing (1.005 against 1.005).
+    const problem_type cable = benchmark_cable(20);
+    aancf::hht_index3<aancf::chain_solver> stepper(options_with(-0.1, aancf::jacobian_update::when_slow));
+    state_type start = released_at_rest(cable);
+    stepper.initialize(cable, start);
+    integrate(stepper, cable, start, 0.5, 2.5e-4, [](const state_type&) {});
+    for (double h : {5e-3, 2.5e-4}) {
+        const swing_result lu = damped_swing<aancf::chain_lu_solver>(start, h);
+        const swing_result chain = damped_swing<aancf::chain_solver>(start, h);
+        CAPTURE(h, lu.iterations_per_step(), chain.iterations_per_step(), chain.counters.rejected_steps);
+        CHECK(lu.counters.rejected_steps == 0);  // the whole tangent takes every step as it comes
+        if (h > 1e-3) {
+            CHECK(chain.iterations_per_step() > 3 * lu.iterations_per_step());
+        } else {
+            CHECK(chain.iterations_per_step() < 1.05 * lu.iterations_per_step());
+            // the same steps to the same states, each converged to Newton's tolerance (1e-12 m)
+            CHECK(max_abs(chain.positions - lu.positions) <= 1e-9);
+        }
+    }
+}
+
+TEST_CASE("modified Newton backs off from matrices kept across steps that fail at their first use",
+          "[integrator][newton]") {
+    // The 20-element benchmark from 0.5 s in steps of 5 ms with the whole tangent (as a controlled run steps): the
+    // iteration matrix changes faster than a step, and a matrix kept from the step before made corrections that
+    // grew (two corrections lost per step before the refresh). The back-off (THEORY.md section 3.2) starts steps
+    // with a fresh matrix after failures in a row and tries a kept one again later. Measured: 2.08 iterations and
+    // 1.04 factorisations per step; without the back-off 3.79 and 1.28 (a kept matrix tried and lost at each step).
+    const problem_type cable = benchmark_cable(20);
+    state_type state = released_at_rest(cable);
+    {
+        aancf::hht_index3<aancf::chain_solver> paper_step(options_with(-0.1, aancf::jacobian_update::when_slow));
+        paper_step.initialize(cable, state);
+        integrate(paper_step, cable, state, 0.5, 2.5e-4, [](const state_type&) {});
+    }
+    aancf::hht_index3<aancf::chain_lu_solver> stepper(options_with(-0.1, aancf::jacobian_update::when_slow));
+    stepper.initialize(cable, state);
+    int most_failures = 0, fresh_starts = 0;
+    integrate(stepper, cable, state, 1.0, 5e-3, [&](const state_type&) {
+        most_failures = std::max(most_failures, stepper.history().kept_matrix_failures);
+        fresh_starts = std::max(fresh_starts, stepper.history().fresh_start_steps);
+    });
+    const auto& c = stepper.counters();
+    const double iterations = double(c.newton_iterations) / double(c.steps),
+                 factorizations = double(c.factorizations) / double(c.steps);
+    CAPTURE(iterations, factorizations, most_failures, fresh_starts, c.rejected_steps);
+    CHECK(c.rejected_steps == 0);
+    CHECK(most_failures >= 2);  // kept matrices failed in a row ...
+    CHECK(fresh_starts >= 1);   // ... and steps started fresh
+    CHECK(iterations < 2.5);
+    CHECK(factorizations < 1.15);
+}
+
+TEST_CASE("modified Newton measures a matrix's rate only between two of its own corrections", "[integrator][newton]") {
+    // A kept matrix's correction of 1e-6 m, then a fresh matrix's of 0.9e-6 m (more than contraction_limit = 0.25
+    // times it: a slow rate were it one matrix's), then that matrix's next of 0.5e-6 m (its own rate 0.56): the
+    // fresh one goes on; its second, judged against its first, asks for a refresh.
+    aancf::hht_options o;
+    o.update = aancf::jacobian_update::when_slow;
+    aancf::newton_convergence c(o);
+    double contraction = 1;
+    c.begin_step();
+    REQUIRE_FALSE(c.accepts_residual(0, 1.0, 1.0, 0.0));
+    CHECK(c.judge(0, 1e-6, 1.0, false, contraction) == aancf::newton_verdict::iterate);
+    REQUIRE_FALSE(c.accepts_residual(1, 1.0, 1.0, 0.0));
+    CHECK(c.judge(1, 0.9e-6, 1.0, true, contraction) == aancf::newton_verdict::iterate);
+    REQUIRE_FALSE(c.accepts_residual(2, 1.0, 1.0, 0.0));
+    CHECK(c.judge(2, 0.5e-6, 1.0, false, contraction) == aancf::newton_verdict::refresh);
+    // a kept matrix's own slow rate is refreshed as before
+    c.begin_step();
+    REQUIRE_FALSE(c.accepts_residual(0, 1.0, 1.0, 0.0));
+    CHECK(c.judge(0, 1e-6, 1.0, false, contraction) == aancf::newton_verdict::iterate);
+    REQUIRE_FALSE(c.accepts_residual(1, 1.0, 1.0, 0.0));
+    CHECK(c.judge(1, 0.9e-6, 1.0, false, contraction) == aancf::newton_verdict::refresh);
+}
+
 TEST_CASE("hht_index3 rejects bad parameters and states", "[integrator][errors]") {
     SECTION("alpha outside [-1/3, 0]") {
         const double alpha = GENERATE(0.5, 1e-3, -0.34, -1.0, std::numeric_limits<double>::quiet_NaN());

@@ -60,17 +60,23 @@ public:
           beta_((1 - options_.alpha) * (1 - options_.alpha) / 4),
           predictor_(options_, beta_),
           convergence_(options_),
-          increment_abs_(options_.increment_abs) {}
+          increment_abs_(options_.increment_abs),
+          residual_abs_(options_.residual_abs) {}
 
     const hht_options& options() const { return options_; }
-    /// The Newton increment tolerance of the next attempts: hht_options::increment_abs, or `floor` [m] where that is
-    /// larger. The error-controlled step sets it to a fraction of the error it allows a step (step_control.hpp:
-    /// step_control_options::newton_fraction), so that Newton does not iterate far below the step's own error.
+    /// The Newton tolerances of the next attempts, the increment's and the scaled residual's (both metres of the
+    /// cable's position): hht_options::increment_abs and residual_abs, or `floor` [m] where that is larger. The
+    /// error-controlled step sets it to a fraction of the error it allows a step (step_control.hpp:
+    /// step_control_options::newton_fraction), so that Newton does not iterate far below the step's own error. (With
+    /// the increment's raised alone, an iterate whose corrections were within it but whose residual was not could
+    /// only pass the contraction test: a kept matrix contracting at 0.9 went on for all 12 iterations, since a
+    /// correction within the tolerance does not ask for a fresh matrix.)
     void set_increment_floor(double floor) {
         require_non_negative(floor, "hht_index3::set_increment_floor", "floor", "m");
-        const double tolerance = std::max(increment_abs_, floor);
-        if (tolerance == options_.increment_abs) return;
-        options_.increment_abs = tolerance;
+        const double increment = std::max(increment_abs_, floor), residual = std::max(residual_abs_, floor);
+        if (increment == options_.increment_abs && residual == options_.residual_abs) return;
+        options_.increment_abs = increment;
+        options_.residual_abs = residual;
         convergence_ = Convergence(options_);
     }
     const hht_counters& counters() const { return counters_; }
@@ -159,6 +165,12 @@ private:
                           "non-negative and finite", h.older_step, "s");
         for (double w : h.fitted_weights)
             require_parameter(std::isfinite(w), "hht_index3::restore", "fitted_weights", "finite", w);
+        require_parameter(
+            h.kept_matrix_failures >= 0 && h.kept_matrix_failures <= hht_history::max_kept_matrix_failures,
+            "hht_index3::restore", "kept_matrix_failures", "in [0, max_kept_matrix_failures]", h.kept_matrix_failures);
+        require_parameter(
+            h.fresh_start_steps >= 0 && h.fresh_start_steps < (1 << hht_history::max_kept_matrix_failures),
+            "hht_index3::restore", "fresh_start_steps", "in [0, 2^max_kept_matrix_failures)", h.fresh_start_steps);
         require_parameter(std::isfinite(saved.damping_power), "hht_index3::restore", "damping_power", "finite",
                           saved.damping_power, "W");
         iteration_matrix_ = problem.iteration_matrix_pattern(LinearSolver::symmetric);
@@ -246,6 +258,9 @@ public:
         if constexpr (detail::has_step_condition<Problem>::value) problem.begin_step_condition(state.t, h);
         step_result result;
         const std::size_t factorizations_before = counters_.factorizations;
+        using_kept_matrix_ = factorization_valid_ && !convergence_.refresh_each_iteration();
+        kept_matrix_failed_ = false;
+        const bool began_with_kept_matrix = using_kept_matrix_;
         // Newton, and again from its converged iterate while the problem's step condition adjusts its parameter
         for (int round = 1;; ++round) {
             iterate_newton(problem, state, c, h, result);
@@ -266,6 +281,7 @@ public:
             }
         }
         result.factorizations = static_cast<int>(counters_.factorizations - factorizations_before);
+        if (began_with_kept_matrix) learn_from_kept_matrix(kept_matrix_failed_);
         if (!result.converged) {
             factorization_valid_ = false;
             return result;
@@ -348,6 +364,10 @@ private:
         // one it was made for (equal steps that land on output times differ in their last bits)
         if (factorization_valid_ && std::abs(h - factorized_step_) > 0.01 * factorized_step_)
             factorization_valid_ = false;
+        if (history_.fresh_start_steps > 0) {  // backing off from kept matrices (learn_from_kept_matrix)
+            --history_.fresh_start_steps;
+            factorization_valid_ = false;
+        }
 
         predictor_.predict(history_, state, h, q_ddot_, lambda_);
         base_q_ = state.q + h * state.q_dot + (h * h / 2 * (1 - 2 * beta_)) * state.q_ddot;
@@ -367,6 +387,7 @@ private:
         double q_scale = q_.lpNorm<Eigen::Infinity>();  // of the current iterate (the corrections update it)
         for (int iteration = 0;; ++iteration) {
             const bool need_matrix = !factorization_valid_ || convergence_.refresh_each_iteration();
+            if (need_matrix) using_kept_matrix_ = false;
             evaluate(problem, c, need_matrix);
             // with a kept matrix the scaled residual's norm is taken in the same pass
             const residual_norms norms = evaluate_residual(c.alpha, c.mass, !need_matrix);
@@ -410,9 +431,28 @@ private:
                 result.reason = convergence_.reason(verdict);
                 break;
             }
-            if (verdict == newton_verdict::refresh) factorization_valid_ = false;
+            if (verdict == newton_verdict::refresh) {
+                if (using_kept_matrix_) kept_matrix_failed_ = true;
+                factorization_valid_ = false;
+            }
             q_scale = next_q_scale;
         }
+    }
+
+    /// Modified Newton's back-off from matrices kept across steps (THEORY.md section 3.2): after a step whose matrix,
+    /// kept from an earlier step, had to be refreshed at its first use (`failed`), the f-th such step in a row, the
+    /// next 2^(f-1) - 1 steps (f <= 5: at most 15) start with a fresh matrix; a kept matrix that serves its step
+    /// ends the run of failures. Where the iteration matrix changes faster than a step (the falling cable's long
+    /// controlled steps: a matrix one step old diverged, two kept corrections wasted per step) this stops paying
+    /// for the failed attempts; where kept matrices mostly serve, a single failure changes nothing.
+    void learn_from_kept_matrix(bool failed) {
+        auto& h = history_;
+        if (!failed) {
+            h.kept_matrix_failures = 0;
+            return;
+        }
+        h.kept_matrix_failures = std::min(h.kept_matrix_failures + 1, hht_history::max_kept_matrix_failures);
+        h.fresh_start_steps = (1 << (h.kept_matrix_failures - 1)) - 1;
     }
 
     /// Q, Phi, Phi_q and M q_dd at the iterate, and the iteration matrix there if `with_matrix`.
@@ -686,6 +726,7 @@ private:
     Predictor predictor_;
     Convergence convergence_;
     double increment_abs_;  ///< hht_options::increment_abs as given (set_increment_floor() raises the one in use)
+    double residual_abs_;   ///< hht_options::residual_abs as given (likewise)
     hht_counters counters_;
     LinearSolver solver_;
     std::size_t topology_version_ = static_cast<std::size_t>(-1);
@@ -696,6 +737,8 @@ private:
     vector error_scales_;             ///< the local error's weights, the problem's position scales (empty: none)
     std::vector<bool> prescribed_;    ///< the coordinates a constraint fixes alone (left out of the local error)
     bool factorization_valid_ = false;
+    bool using_kept_matrix_ = false;   ///< this attempt's corrections so far used a matrix kept from an earlier step
+    bool kept_matrix_failed_ = false;  ///< ... and it was refreshed (learn_from_kept_matrix)
     double factorized_step_ = 0;
     hht_history history_;
     sparse_matrix iteration_matrix_, constraint_jacobian_;

@@ -64,8 +64,9 @@ struct hht_options {
     /// When the iteration matrix is remade. Modified Newton by default: on the benchmark it takes a third of
     /// full Newton's time per step (bench/stepper_bench).
     jacobian_update update = jacobian_update::when_slow;
-    /// With when_slow: refresh if ||dx_k|| > contraction_limit ||dx_k-1|| or after 3 iterations, unless dx_k already
-    /// passes the increment test (then only the residual test is left, and the rate may be a ratio of round-off).
+    /// With when_slow: refresh if ||dx_k|| > contraction_limit ||dx_k-1|| (dx_k-1 made with the same matrix) or after 3
+    /// iterations, unless dx_k already passes the increment test (then only the residual test is left, and the rate
+    /// may be a ratio of round-off).
     double contraction_limit = 0.25;
     /// The norm of Newton's correction and of the scaled residual, in all the tests above. Position by default,
     /// where a slope's correction counts for the position change it makes, at most (4/27) L times it, so the
@@ -126,6 +127,12 @@ struct hht_history {
     std::vector<acceleration_predictor> predictor;
     /// The last measured contraction rate of the Newton iteration, ||d_k|| / ||d_k-1|| (1: none yet).
     double newton_contraction = 1;
+    /// Modified Newton's back-off from matrices kept across steps (hht_index3::learn_from_kept_matrix): the steps in a
+    /// row whose kept matrix had to be refreshed at its first use (at most max_kept_matrix_failures), and how many of
+    /// the next steps start with a fresh matrix instead.
+    int kept_matrix_failures = 0;
+    int fresh_start_steps = 0;
+    static constexpr int max_kept_matrix_failures = 5;
 };
 
 /// Counters of a run, available after it.
@@ -153,7 +160,7 @@ struct hht_stepper_state {
     Eigen::VectorXd residual_scale;          ///< w beta h^2 / |A_ii| [m/N], w the weights of hht_options::correction
 
     /// Writes the fields in the order of docs/CHECKPOINT.md (HHT history, predictor, Newton contraction,
-    /// counters, damping power, kept factorisation, older HHT history).
+    /// counters, damping power, kept factorisation, older HHT history, back-off from kept matrices).
     void save_state(state_writer& out) const {
         const auto& h = history;
         out.write_vector(h.force_history);
@@ -176,6 +183,8 @@ struct hht_stepper_state {
         out.write_vector(h.older_q_ddot);
         out.write_double(h.older_step);
         for (double w : h.fitted_weights) out.write_double(w);
+        out.write_u32(static_cast<std::uint32_t>(h.kept_matrix_failures));
+        out.write_u32(static_cast<std::uint32_t>(h.fresh_start_steps));
     }
     /// Reads what save_state() wrote; throws state_stream_error for a truncated stream or an unknown predictor.
     /// Whether the sizes fit a problem is checked when a stepper restarts from it.
@@ -206,6 +215,13 @@ struct hht_stepper_state {
         h.older_q_ddot = in.read_vector("stepper older_q_ddot");
         h.older_step = in.read_double("stepper older_step");
         for (double& w : h.fitted_weights) w = in.read_double("stepper fitted_weights");
+        const std::uint32_t failures = in.read_u32("stepper kept_matrix_failures");
+        const std::uint32_t fresh = in.read_u32("stepper fresh_start_steps");
+        if (failures > hht_history::max_kept_matrix_failures || fresh >= (1u << hht_history::max_kept_matrix_failures))
+            in.fail("stepper back-off from kept matrices out of range (" + std::to_string(failures) + " failures, " +
+                    std::to_string(fresh) + " fresh starts)");
+        h.kept_matrix_failures = static_cast<int>(failures);
+        h.fresh_start_steps = static_cast<int>(fresh);
     }
 };
 

@@ -50,7 +50,8 @@ enum class newton_verdict {
 /// below their tolerances, or when the error left after its correction, estimated from the contraction rate
 /// theta as theta / (1 - theta) ||d_k|| (the tail of a geometric series; Hairer & Wanner, Solving ODEs II,
 /// sect. IV.8), is, or when the correction has reached round-off. With jacobian_update::when_slow a kept
-/// matrix is refreshed when the correction contracts by less than contraction_limit or after 3 iterations;
+/// matrix is refreshed when the correction contracts by less than contraction_limit (measured between two
+/// corrections made with the same matrix) or after 3 iterations;
 /// the attempt is abandoned when the correction grows by more than divergence_growth twice in a row, each
 /// from a fresh matrix.
 class newton_convergence {
@@ -108,8 +109,14 @@ public:
         if (grew && fresh_matrix && fresh_growth_) return newton_verdict::diverges;
         fresh_growth_ = grew && fresh_matrix;
         // contracting too slowly: refresh at the next iterate (not once the correction is below the tolerance,
-        // where only the residual test is left and the rate may be a ratio of round-off)
+        // where only the residual test is left and the rate may be a ratio of round-off). A rate is a matrix's own
+        // only between two corrections made with it: the first correction of a matrix made at its iterate also undoes
+        // what the kept one's last correction did wrong, so it is not judged against that one (refreshing it there
+        // threw away a good matrix: the falling cable's long controlled steps took a second fresh matrix per step),
+        // unless it grew by more than divergence_growth: then the next iterate gets a fresh matrix too, so that the
+        // divergence test above can see a second growth from a fresh matrix
         const bool slow = options_.update == jacobian_update::when_slow && iteration > 0 && !increment_small_ &&
+                          (!fresh_matrix || grew) &&
                           (increment > options_.contraction_limit * previous_increment_ || iteration >= 3);
         previous_increment_ = increment;
         return slow ? newton_verdict::refresh : newton_verdict::iterate;
