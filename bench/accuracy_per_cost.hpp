@@ -17,6 +17,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace accuracy {
@@ -169,21 +170,17 @@ inline aancf::any_merge_rule make_merge_rule(const run_configuration& c) {
     throw std::invalid_argument("unknown merge rule " + c.merge);
 }
 
-/// One run with the given element type.
-template <class Element>
-run_result run_with(const model_parameters& m, const run_configuration& c) {
+/// One run with the given element type and the chain solver `Solver` (the programs' choice, run_with below).
+template <class Element, class Solver>
+run_result run_with_solver(const model_parameters& m, const run_configuration& c, aancf_program::program_parameters p,
+                           aancf::cable_problem<Element> cable) {
     using problem_type = aancf::cable_problem<Element>;
-    aancf_program::program_parameters p = m.program;
-    p.mesh.elements = c.elements;
-    p.mesh.grading = c.mesh == "graded" ? c.grading : 1.0;
-    problem_type cable = m.kind == model_kind::falling_cable ? falling_cable_model{}.make_problem<Element>(p)
-                                                             : taut_pulse_model{}.make_problem<Element>(p);
     const aancf::dynamic_state<double> initial = m.kind == model_kind::falling_cable
                                                      ? falling_cable_model{}.initial_state(cable, p)
                                                      : taut_pulse_model{}.initial_state(cable, p);
 
     aancf::hht_options options;
-    aancf::hht_index3<aancf::chain_solver> stepper(options);
+    aancf::hht_index3<Solver> stepper(options);
     aancf::simulation sim(cable, stepper, initial);
     const double dt = c.dt > 0 ? c.dt : m.dt();
     if (c.time_tolerance > 0) {
@@ -263,6 +260,20 @@ run_result run_with(const model_parameters& m, const run_configuration& c) {
         out.controller_rejections =
             sim.step_control().counters().rejected_error + sim.step_control().counters().rejected_newton;
     return out;
+}
+
+/// One run with the given element type, with the chain solver the programs choose (needs_nonsymmetric_solver).
+template <class Element>
+run_result run_with(const model_parameters& m, const run_configuration& c) {
+    aancf_program::program_parameters p = m.program;
+    p.mesh.elements = c.elements;
+    p.mesh.grading = c.mesh == "graded" ? c.grading : 1.0;
+    aancf::cable_problem<Element> cable = m.kind == model_kind::falling_cable
+                                              ? falling_cable_model{}.make_problem<Element>(p)
+                                              : taut_pulse_model{}.make_problem<Element>(p);
+    if (aancf_program::needs_nonsymmetric_solver(cable, c.time_tolerance > 0))
+        return run_with_solver<Element, aancf::chain_lu_solver>(m, c, std::move(p), std::move(cable));
+    return run_with_solver<Element, aancf::chain_solver>(m, c, std::move(p), std::move(cable));
 }
 
 /// One run of the model's case.

@@ -58,6 +58,25 @@ struct model_interface {
     bool restartable = true;
 };
 
+/// Whether the cable's iteration matrix is far from symmetric: a load whose tangent is not symmetric (a contact's
+/// friction or resistance, the water's drag, a follower force, the winch's transport terms: has_follower_loads()),
+/// the objective Kelvin-Voigt bending damping in space (THEORY.md section 7.2), or, with the error-controlled step
+/// (`step_controlled`), any Kelvin-Voigt damping: its tangent X g (g + C H e_dot)^T is not symmetric, and the skew
+/// part that the symmetric kernel drops grows as beta h^2 against the mass (THEORY.md section 3.5); at the controller's
+/// long steps it outweighs the transverse inertia of short elements, and Newton with the symmetric part converged
+/// only linearly (the paper's benchmark at --preset recommended --tolerance 1e-3, steps of 2-10 ms: a fresh matrix's
+/// second correction as large as its first). Then the run steps with the chain solver's non-symmetric variant
+/// (Newton with the whole tangent converges as with the sparse LU: a slipping sheave 8.7x faster, the in-plane
+/// spatial cable without rejected steps; bench/obstacle_cost, docs/RESULTS.md), else with the symmetric one (4 %
+/// faster on the paper's benchmark at its fixed step, 10 % on 1e4 elements).
+template <class Problem>
+bool needs_nonsymmetric_solver(const Problem& problem, bool step_controlled) {
+    if (problem.has_follower_loads()) return true;
+    const auto& c = problem.properties();
+    if (step_controlled && (c.damping_axial > 0 || c.damping_bending > 0)) return true;
+    return Problem::dim == 3 && c.bending_damping_form == aancf::damping_form::objective && c.damping_bending > 0;
+}
+
 /// Runs the model into `folder` (report: the run.json written at the start) on the mesh the options
 /// select; never throws for a failed run: the summary says what happened, and run.json too (a run that
 /// fails while it starts up included). Defined in run_loop_impl.hpp,

@@ -56,19 +56,6 @@ inline const char* signal_name(int signal) {
     }
 }
 
-/// Whether the cable's iteration matrix is far from symmetric: a load whose tangent is not symmetric (a contact's
-/// friction or resistance, the water's drag, a follower force, the winch's transport terms: has_follower_loads()),
-/// or the objective Kelvin-Voigt bending damping in space (THEORY.md section 7.2). Then the run steps with the
-/// chain solver's non-symmetric variant (Newton with the whole tangent converges as with the sparse LU: a slipping
-/// sheave 8.7x faster, the in-plane spatial cable without rejected steps; bench/obstacle_cost, docs/RESULTS.md),
-/// else with the symmetric one (4 % faster on the paper's benchmark, 10 % on 1e4 elements).
-template <class Problem>
-bool needs_nonsymmetric_solver(const Problem& problem) {
-    if (problem.has_follower_loads()) return true;
-    const auto& c = problem.properties();
-    return Problem::dim == 3 && c.bending_damping_form == aancf::damping_form::objective && c.damping_bending > 0;
-}
-
 /// The chain solver in blocks of a node's coordinates (the fastest policy of bench/stepper_bench), symmetric or not.
 template <class Element, bool Symmetric>
 using chain_solver_of = aancf::block_chain_solver<aancf::cable_problem<Element>::node_dofs, Symmetric>;
@@ -434,7 +421,7 @@ template <class Element, class Hook>
 run_summary run_with_hook(const model_interface<Element>& model, const program_parameters& p,
                           aancf::cable_problem<Element> cable, Hook hook, const run_folder& folder,
                           nlohmann::json report) {
-    if (needs_nonsymmetric_solver(cable))
+    if (needs_nonsymmetric_solver(cable, p.integrator.step_controlled()))
         return run_loop<Element, Hook, chain_solver_of<Element, false>>(model, p, std::move(cable), std::move(hook),
                                                                         folder, std::move(report))
             .run();

@@ -138,7 +138,7 @@ std::unique_ptr<scenario_simulation> scenario_simulation::make(const scenarios::
     return aancf_program::with_element_type<true>(p.cable, [&](auto tag) -> std::unique_ptr<scenario_simulation> {
         using Element = typename decltype(tag)::type;
         scenario_cable<Element> cable(s);
-        if (aancf_program::needs_nonsymmetric_solver(cable.cable))
+        if (aancf_program::needs_nonsymmetric_solver(cable.cable, p.integrator.step_controlled()))
             return std::make_unique<simulation_of<Element, aancf_program::chain_solver_of<Element, false>>>(
                 s, p, std::move(cable));
         return std::make_unique<simulation_of<Element, aancf_program::chain_solver_of<Element, true>>>(

@@ -25,7 +25,7 @@ namespace {
 using vec2 = Eigen::Vector2d;
 using problem_type = aancf::cable_problem<>;
 using state_type = aancf::dynamic_state<double>;
-using stepper_type = aancf::hht_index3<aancf::block_chain_solver<4>>;
+using stepper_type = aancf::hht_index3<aancf::block_chain_solver<4, false>>;  // as the programs step (run_loop.hpp)
 using simulation_type = aancf::simulation<problem_type, stepper_type>;
 
 // The paper's cable, clamped, released at rest (benchmark_cable.hpp).
@@ -94,7 +94,7 @@ TEST_CASE("the controlled step's error follows the tolerance, at second order in
     const double spread =
         *std::max_element(ratios.begin(), ratios.end()) / *std::min_element(ratios.begin(), ratios.end());
     // proportional: a control of the error per step would give error ~ tol^(2/3), a spread of 10 over three decades;
-    // measured 4.4 (the estimate from the change of acceleration also sees the stiff modes HHT damps, which weigh
+    // measured 3.7 (the estimate from the change of acceleration also sees the stiff modes HHT damps, which weigh
     // more on long steps)
     INFO("error / tolerance varies by " << spread << "x over three decades");
     CHECK(spread < 6);
@@ -109,8 +109,10 @@ TEST_CASE("the controlled step's error follows the tolerance, at second order in
 TEST_CASE("Newton stops at a fraction of the controlled step's error, not far below it", "[step_control][newton]") {
     // The falling cable on 36 elements for 1 s at a tolerance of 3e-3 m per second (the preset's at TOL 1e-3):
     // with Newton's tolerance at 1 % of the error a step is allowed (the default) against the fixed-step
-    // tolerance alone (newton_fraction = 0). Measured: 1023 against 1529 Newton iterations, 318 against 724
-    // factorisations; the largest tip error against the paper's step 3.8e-4 m against 2.5e-4 m. The errors
+    // tolerance alone (newton_fraction = 0). Measured with the whole tangent (the non-symmetric chain, as the
+    // programs step controlled runs): 567 against 682 Newton iterations, 199 against 296 factorisations (with the
+    // symmetric part alone, which converges linearly at these steps, it was 1023 against 1529 and 318 against 724);
+    // the largest tip error against the paper's step 4.5e-4 m against 2.5e-4 m. The errors
     // differ as the step sequences do (the estimate sees the iterate Newton stopped at: 1.6e-4 to 5.0e-4 m for
     // fractions from 1e-3 to 3e-2), all far within the 3e-3 m the tolerance allows over the second.
     const auto run = [](double fraction) {
@@ -135,9 +137,10 @@ TEST_CASE("Newton stops at a fraction of the controlled step's error, not far be
                               << ", factorisations " << relaxed_counters.factorizations << " against "
                               << tight_counters.factorizations << "; errors " << relaxed_error << " and " << tight_error
                               << " m");
-    CHECK(relaxed_counters.newton_iterations < 0.75 * tight_counters.newton_iterations);
+    // (quadratic convergence makes the tight tolerance cheap: the iterations a relaxed one saves are fewer)
+    CHECK(relaxed_counters.newton_iterations < 0.9 * tight_counters.newton_iterations);
     CHECK(relaxed_counters.factorizations < 0.75 * tight_counters.factorizations);
-    CHECK(relaxed_error < 2.5 * tight_error);  // of the same size (1.5x measured: other steps, not a Newton drift)
+    CHECK(relaxed_error < 2.5 * tight_error);  // of the same size (1.8x measured: other steps, not a Newton drift)
     CHECK(relaxed_error < 0.5 * 3e-3);         // and far within what the tolerance allows over the second
 }
 
