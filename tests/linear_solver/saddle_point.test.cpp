@@ -186,6 +186,23 @@ TEST_CASE("the non-symmetric chain solver solves a non-symmetric supported chain
     cholesky.solve(G_sparse, f, g, x_cholesky, y_cholesky);
     CHECK((x_lu - x_cholesky).lpNorm<Eigen::Infinity>() <= 1e-10 * x_cholesky.lpNorm<Eigen::Infinity>());
     CHECK((y_lu - y_cholesky).lpNorm<Eigen::Infinity>() <= 1e-10 * y_cholesky.lpNorm<Eigen::Infinity>());
+    // pivot blocks that need row exchanges: each node's block plus a skew-symmetric part three times its largest
+    // diagonal entry, so that in the first node's block, scaled to a unit diagonal, an entry below the diagonal
+    // outweighs the diagonal's 1 (partial pivoting swaps rows there); round-off grows with the blocks' condition,
+    // hence 1e-9
+    Eigen::MatrixXd skewed = random_nonsymmetric_chain(8, 50, 0.3);
+    std::mt19937 random(51);
+    std::uniform_real_distribution<double> uniform(-1, 1);
+    for (int j = 0; j < 9; ++j) {
+        const Eigen::Matrix4d r = Eigen::Matrix4d::NullaryExpr([&]() { return uniform(random); });
+        skewed.block<4, 4>(4 * j, 4 * j) +=
+            3 * skewed.block<4, 4>(4 * j, 4 * j).diagonal().maxCoeff() * (r - r.transpose());
+    }
+    const Eigen::Matrix4d first = skewed.topLeftCorner<4, 4>();
+    const Eigen::Vector4d unit = first.diagonal().cwiseSqrt().cwiseInverse();
+    const Eigen::Matrix4d scaled = unit.asDiagonal() * first * unit.asDiagonal();
+    REQUIRE(scaled.triangularView<Eigen::StrictlyLower>().toDenseMatrix().cwiseAbs().maxCoeff() > 1);
+    check_against_dense<aancf::chain_lu_solver>(skewed, supports(9), 1e-9);
     // a singular matrix is reported: two equal rows of the meeting node (9 nodes, m = 4), so that the last pivot
     // block is singular whatever the elimination before it
     Eigen::MatrixXd singular = random_nonsymmetric_chain(8, 40, 0.3);

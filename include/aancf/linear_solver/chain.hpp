@@ -234,13 +234,32 @@ private:
         return true;
     }
 
-    /// inverse = d^-1 by LU with partial pivoting; false if a pivot of U is below pivot_tolerance (d scaled to a
-    /// unit diagonal) or the inverse is not finite.
+    /// inverse = d^-1 by Gauss-Jordan elimination with partial pivoting, whose pivots are those of d's LU with
+    /// partial pivoting (U's diagonal); false if a pivot is below pivot_tolerance (d scaled to a unit diagonal) or
+    /// the inverse is not finite. (Eigen's PartialPivLU of the fixed-size block took its inverse through the
+    /// dynamic-size triangular solver: three quarters of the non-symmetric factorisation.)
     bool invert_pivot_block(const block_matrix& d, block_matrix& inverse) const {
-        const Eigen::PartialPivLU<block_matrix> lu(d);
-        const double smallest = lu.matrixLU().diagonal().cwiseAbs().minCoeff();
-        if (!(smallest > pivot_tolerance)) return false;
-        inverse = lu.inverse();
+        block_matrix a = d;
+        inverse.setIdentity();
+        for (int k = 0; k < NodeSize; ++k) {
+            int p = k;  // the row of the largest |a_ik|, i >= k
+            for (int i = k + 1; i < NodeSize; ++i)
+                if (std::abs(a(i, k)) > std::abs(a(p, k))) p = i;
+            if (!(std::abs(a(p, k)) > pivot_tolerance)) return false;
+            if (p != k) {
+                a.row(p).swap(a.row(k));
+                inverse.row(p).swap(inverse.row(k));
+            }
+            const double reciprocal = 1 / a(k, k);
+            a.row(k) *= reciprocal;
+            inverse.row(k) *= reciprocal;
+            for (int i = 0; i < NodeSize; ++i) {
+                const double factor = a(i, k);
+                if (i == k || factor == 0) continue;
+                a.row(i) -= factor * a.row(k);
+                inverse.row(i) -= factor * inverse.row(k);
+            }
+        }
         return inverse.allFinite();
     }
 
