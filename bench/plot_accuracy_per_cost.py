@@ -22,6 +22,18 @@ STYLE = {  # family: (marker, linestyle) -- lines join the runs of a family in t
 }
 
 
+def finish_error_plot(fig, ax, xlabel, title, path):
+    """Labels, grid and legend of an error-against-cost plot (log-log), saved to path and closed."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("error: largest probe distance to the reference [m]")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main(folder):
     rows = list(csv.DictReader(open(os.path.join(folder, "accuracy_per_cost.csv"))))
     for case in dict.fromkeys(r["case"] for r in rows):
@@ -36,14 +48,7 @@ def main(folder):
                 y = [float(r["error"]) for r in runs]
                 ax.loglog(x, y, marker=marker, linestyle=line, label=family,
                           markersize=10 if family == "recommended" else 6)
-            ax.set_xlabel(label)
-            ax.set_ylabel("error: largest probe distance to the reference [m]")
-            ax.set_title(f"{case}: accuracy per cost")
-            ax.grid(True, which="both", alpha=0.3)
-            ax.legend(fontsize=8)
-            fig.tight_layout()
-            fig.savefig(os.path.join(folder, f"{case}_{axis}.png"), dpi=110)
-            plt.close(fig)
+            finish_error_plot(fig, ax, label, f"{case}: accuracy per cost", os.path.join(folder, f"{case}_{axis}.png"))
     print(f"plot_accuracy_per_cost.py: figures in {folder}")
 
 

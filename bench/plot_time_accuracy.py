@@ -17,6 +17,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from plot_accuracy_per_cost import finish_error_plot  # noqa: E402  (beside this script)
+
 
 def read_tables(path):
     """{case: [(run, error, wall), ...]} from the '== case: ...' headers and the table rows under them."""
@@ -55,14 +57,9 @@ def main(text, folder):
         preset = [(wall, error) for name, error, wall in runs if name.startswith("recommended")]
         ax.loglog([w for w, _ in preset], [e for _, e in preset], marker="*", markersize=11, linestyle="-",
                   color="black", label="recommended preset (one TOL)")
-        ax.set_xlabel("integration wall time [s] (median)")
-        ax.set_ylabel("error: largest probe distance to the reference [m]")
-        ax.set_title(f"{case}: error against wall time, space and time")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(os.path.join(folder, f"{case}_time_axis.png"), dpi=110)
-        plt.close(fig)
+        finish_error_plot(fig, ax, "integration wall time [s] (median)",
+                          f"{case}: error against wall time, space and time",
+                          os.path.join(folder, f"{case}_time_axis.png"))
     print(f"plot_time_accuracy.py: figures in {folder}")
 
 

@@ -506,6 +506,8 @@ TEST_CASE("modified Newton backs off from matrices kept across steps that fail a
     CHECK(c.rejected_steps == 0);
     CHECK(most_failures >= 2);  // kept matrices failed in a row ...
     CHECK(fresh_starts >= 1);   // ... and steps started fresh
+    // bounds between the two: the back-off must save most of the lost corrections (2.08 measured, 3.79 without) and
+    // the refreshes they caused (1.04, 1.28 without)
     CHECK(iterations < 2.5);
     CHECK(factorizations < 1.15);
 }
