@@ -24,7 +24,7 @@ case $target in
   *) echo "fuzz.sh: unknown target $target (program_options, checkpoint, scenario)" >&2; exit 2 ;;
 esac
 
-bash scripts/install-deps.sh --fuzz
+bash scripts/install-deps.sh --clang
 mkdir -p "$build_dir"
 fuzzer="$build_dir/${target}_fuzz"
 sanitizers=fuzzer,address,undefined,float-cast-overflow

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages aancf needs to build, test and plot, and only
 # those that are missing; silent when everything is there.
-#   --fuzz             also what scripts/fuzz.sh needs (clang with libFuzzer and the sanitizers)
+#   --clang            also clang with its sanitizer runtimes and libFuzzer: what scripts/sanitize-and-test.sh
+#                      and scripts/fuzz.sh compile with (--fuzz, its former name, still works)
 #   AANCF_SKIP_DEPS=1  skip the check (e.g. on a non-Debian system set up by hand)
 set -euo pipefail
 
@@ -20,8 +21,8 @@ packages=(
   python3-dev python3-venv        # the Python package: its headers, and the virtual environment of its tests
   clang-format                    # scripts/check-format.sh: the tree is formatted (.clang-format)
 )
-if [[ ${1:-} == --fuzz ]]; then
-  packages+=(clang libclang-rt-14-dev) # scripts/fuzz.sh: clang++ -fsanitize=fuzzer (libFuzzer, sanitizer runtimes)
+if [[ ${1:-} == --clang || ${1:-} == --fuzz ]]; then
+  packages+=(clang libclang-rt-14-dev) # clang++ -fsanitize=address,undefined[,fuzzer]: the runtimes, libFuzzer
 fi
 
 if [[ ${AANCF_SKIP_DEPS:-0} == 1 ]]; then

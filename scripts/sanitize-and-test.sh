@@ -5,7 +5,13 @@
 # -fsanitize=undefined leaves out in GCC) in a second build folder, and runs them there. Any sanitizer
 # report fails its test (-fno-sanitize-recover=all, halt_on_error). Called by .ci/run after
 # scripts/build-and-test.sh, which builds and runs everything without sanitizers.
+# The compiler is clang (Debian's clang and libclang-rt-14-dev, installed by install-deps.sh --clang), where the
+# main build's is GCC: the same code then goes through a second compiler's front end and warnings, and clang's
+# front end instantiates this code's templates in about half GCC's time (measured side by side on the sanitized
+# files: adaptivity.test.cpp 102 s -> 60 s, the planar run loop 76 s -> 54 s; the whole sanitized build about a
+# third shorter).
 #   AANCF_SANITIZE_BUILD_DIR   build folder (default: build-sanitize)
+#   AANCF_SANITIZE_CXX         the compiler (default: clang++; g++ works too)
 #   AANCF_SANITIZE_ALL=1       build and run every test under the sanitizers (about twice the time)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -52,11 +58,12 @@ if [[ "${AANCF_SANITIZE_ALL:-0}" == 1 ]]; then
   not_run='^(package_consumer|package_programs|plot\.study\.smoke|policy_check\..*|docs\..*)$'
 fi
 
-bash scripts/install-deps.sh
+compiler=${AANCF_SANITIZE_CXX:-clang++}
+if [[ $compiler == clang++ ]]; then bash scripts/install-deps.sh --clang; else bash scripts/install-deps.sh; fi
 # -O1 instead of -O2: with the sanitizers it compiles a third faster (measured: 142 s against 217 s for
 # the programs' run loop) and still runs the numeric tests in seconds
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DAANCF_BUILD_BENCHMARKS=OFF \
-  "-DCMAKE_CXX_FLAGS=$flags" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
+cmake -S . -B "$build_dir" -G Ninja "-DCMAKE_CXX_COMPILER=$compiler" -DCMAKE_BUILD_TYPE=Release \
+  -DAANCF_BUILD_BENCHMARKS=OFF "-DCMAKE_CXX_FLAGS=$flags" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
   "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" -DAANCF_OPTIMISE_FLAG=-O1 "-DAANCF_SKIP_TESTS=$skipped_tests" \
   "-DAANCF_PROGRAM_ELEMENTS=$program_elements"
 cmake --build "$build_dir" -j 2 --target "${targets[@]}"

@@ -523,11 +523,16 @@ TEMPLATE_TEST_CASE("The strain energy's derivative with the element's length is 
                    "[element][energy][winch]", green_geometric, green_material, engineering_geometric,
                    engineering_material, (element<aancf::green_lagrange_strain, unflagged_curvature>)) {
     // the closed form (U + Q_r . e_r - 2 U_b) / L of a curvature linear in r_xx, or the element's own differences,
-    // against differences of elements made anew: both within the differences' 1e-12 of U/L (bound 1e-9)
+    // against differences of elements made anew, within 1e-9 of the larger of |dU/dL| and U/L: the differences'
+    // error is some 1e-7 whatever U is (measured on these samples, against |dU/dL| of 4e2 to 3e4), so a state of
+    // small strain energy whose derivative is ten times U/L failed a bound relative to U/L alone (3.5e-10 of its
+    // |dU/dL|; the samples depend on the compiler's order of evaluation of the random draws)
     for_random_states<TestType>(17, 4, {}, [](const TestType& element, const vec8& e, const vec8&) {
         const double exact = element.strain_energy_length_derivative(e);
         const double by_differences = length_derivative_by_differences(element, e);
-        CHECK(std::abs(exact - by_differences) <= 1e-9 * element.strain_energy(e) / element.length());
+        const double scale = std::max(element.strain_energy(e) / element.length(), std::abs(exact));
+        CAPTURE(exact, by_differences, scale);
+        CHECK(std::abs(exact - by_differences) <= 1e-9 * scale);
     });
     // in space, on a deformed spatial element
     const aancf::spatial_cable_element<double> spatial(0.5, balanced_section());

@@ -769,7 +769,8 @@ TEST_CASE("the extrapolated Newton starts are exact for accelerations linear and
                                                    {1e-3, 4e-4, 7e-4},
                                                    {0.3, 1.0, 2.0},
                                                    {2.5e-4, 2.5e-4, 1e-5}};
-    for (const auto& [h, h_1, h_2] : steps) {
+    for (const auto& step : steps) {
+        const double h = step[0], h_1 = step[1], h_2 = step[2];  // (C++17 lambdas cannot capture structured bindings)
         CAPTURE(h, h_1, h_2);
         const double scale = h + h_1 + h_2;  // the samples' span, so that the polynomials stay O(10)
         const auto quadratic = [&](double t) { return 1.7 - 4.1 * (t / scale) + 9.3 * (t / scale) * (t / scale); };

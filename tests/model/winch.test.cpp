@@ -146,7 +146,9 @@ std::pair<problem_type, Eigen::VectorXd> lowering_model(aancf::cable_end at, con
 
 lowering_run run_lowering(aancf::cable_end at, const tf& rate, double t_end, double min_length = 0,
                           std::optional<tf> tension = std::nullopt, double max_rate = 0) {
-    auto [cable, q] = lowering_model(at, rate, min_length, std::move(tension), max_rate);
+    auto model = lowering_model(at, rate, min_length, std::move(tension), max_rate);
+    problem_type& cable = model.first;  // (C++17 lambdas cannot capture structured bindings)
+    Eigen::VectorXd& q = model.second;
     aancf::hht_index3<> stepper(aancf::hht_options{-0.05});
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q.size());
     aancf::simulation<problem_type, aancf::hht_index3<>> sim(cable, stepper, {0.0, q, zero});
