@@ -10,7 +10,8 @@
 ///   every output time. `support_work` integrates W_s with the trapezoidal rule over every step, as
 ///   simulation.hpp integrates W_d.
 /// - Mesh-change rate: the mesh changes (divides and merges) per step, averaged over the last `window`
-///   steps; churn (a mesh that changes every few steps) is checked after every step.
+///   steps; churn (a mesh that changes every few steps) is checked after every step. The initial passes of an
+///   adaptive mesh, before the first step, are not counted (start_mesh_changes).
 ///
 /// The default thresholds (health_options in program_options.hpp) were chosen by measurement on the
 /// paper's benchmark, falling_cable with dt = 2.5e-4 s (README.md, "Run health"):
@@ -120,10 +121,15 @@ public:
         }
     }
 
+    /// Before the first step of a run (not of a restart): `changes` = the mesh changes logged so far, those of the
+    /// adaptive mesh's initial passes on the initial state. They set the mesh up and are not churn: the rate counts
+    /// the changes after them (a preset run's 25-50 initial changes read as 0.25-0.5 per step at its first step).
+    void start_mesh_changes(std::size_t changes) { std::fill(window_.begin(), window_.end(), changes); }
+
     /// After a step: `changes` = mesh changes logged since the start.
     void check_mesh_changes(double t, std::size_t changes) {
         const std::size_t slot = steps_ % window_.size();
-        const std::size_t before = steps_ >= window_.size() ? window_[slot] : 0;  // changes W steps ago
+        const std::size_t before = window_[slot];  // changes W steps ago (in the first W steps: at the start)
         window_[slot] = changes;
         ++steps_;
         const double rate = double(changes - before) / double(window_.size());

@@ -277,6 +277,7 @@ private:
         outputs_.open(folder_.path(), restart, source);
         if (!restart) {
             run_.hook.prepare(run_.sim);
+            run_.health.start_mesh_changes(run_.mesh_changes());
             observe(0);
             return 1;
         }

@@ -312,6 +312,22 @@ def health(program, out):
         # here are those figures with a margin, below the 0.25 threshold
         check(h["healthy"] and e < worst and rate <= 0.05, "%s: health %r" % (name, h))
         print("%s: healthy, energy error %.3g of the peak, at most %.3g mesh changes per step" % (name, e, rate))
+    # the preset's initial passes at t = 0 are set-up, not churn. At TOL 1e-5 they make 46 changes before the first
+    # step: over a window of 50 steps that read as 0.92 per step at the first one while they were counted (exit 3
+    # under --strict with a threshold of 0.6); the run's own changes after them reach 0.38 per step (measured), and
+    # the threshold lies between the two with a margin of 1.5 either way
+    folder = os.path.join(out, "preset_initial_passes")
+    fresh(folder)
+    status, output, command = run(program, ["--mesh", "adaptive", "--preset", "recommended", "--tolerance", "1e-5",
+                                            "--t-end", "0.2", "--mesh-change-window", "50",
+                                            "--max-mesh-change-rate", "0.6", "--strict"], folder)
+    check(status == 0, "`%s`: exit %d; output:\n%s" % (command, status, output))
+    initial = sum(1 for row in read_csv(folder, "events.csv") if row["t"] == 0)
+    h = read_report(folder)["health"]
+    rate = h["mesh_change_rate"]["max_changes_per_step"]
+    check(initial > 0.6 * 50 and h["healthy"] and rate < 0.6, "%d changes at t = 0; health %r" % (initial, h))
+    print("preset's initial passes: %d changes at t = 0, healthy, at most %.3g changes per step after them" %
+          (initial, rate))
     folder = os.path.join(out, "undamped_plain_strict")
     fresh(folder)
     undamped = ["--damping", "0", "--mesh", "adaptive", "--merge", "plain", "--t-end", "1.5"]
