@@ -11,7 +11,7 @@
 # files: adaptivity.test.cpp 102 s -> 60 s, the planar run loop 76 s -> 54 s; the whole sanitized build about a
 # third shorter).
 #   AANCF_SANITIZE_BUILD_DIR   build folder (default: build-sanitize)
-#   AANCF_SANITIZE_CXX         the compiler (default: clang++; g++ works too)
+#   AANCF_SANITIZE_CXX         the compiler (default: clang++, e.g. clang++-14; g++ works too)
 #   AANCF_SANITIZE_ALL=1       build and run every test under the sanitizers (about twice the time)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -59,7 +59,7 @@ if [[ "${AANCF_SANITIZE_ALL:-0}" == 1 ]]; then
 fi
 
 compiler=${AANCF_SANITIZE_CXX:-clang++}
-if [[ $compiler == clang++ ]]; then bash scripts/install-deps.sh --clang; else bash scripts/install-deps.sh; fi
+if [[ $(basename "$compiler") == clang* ]]; then bash scripts/install-deps.sh --clang; else bash scripts/install-deps.sh; fi
 # -O1 instead of -O2: with the sanitizers it compiles a third faster (measured: 142 s against 217 s for
 # the programs' run loop) and still runs the numeric tests in seconds
 cmake -S . -B "$build_dir" -G Ninja "-DCMAKE_CXX_COMPILER=$compiler" -DCMAKE_BUILD_TYPE=Release \
