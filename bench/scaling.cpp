@@ -1,6 +1,7 @@
 /// scaling: how the HHT-I3 stepper scales with the number of elements (docs/RESULTS.md).
 ///
-///     scaling [--steps N] [--skip K] [--sizes 100,1000,...] [--solver chain|cholmod] [--out FILE.csv] [--no-figure]
+///     scaling [--steps N] [--skip K] [--sizes 100,1000,...] [--solver chain|cholmod] [--kept-matrix turned|unturned]
+///             [--out FILE.csv] [--no-figure]
 ///
 /// Two cables of the paper's section (d = 1 cm, E = 2e9 Pa, rho = 7800 kg/m^3, Kelvin-Voigt 0.1 s, clamped at
 /// x = 0, released horizontally at rest under gravity, alpha = -0.1, dt = 2.5e-4 s, modified Newton):
@@ -10,7 +11,8 @@
 /// every buffer, is not timed, its rejections are counted), so that every size is timed over the same stretch of
 /// motion, the early steps after the release where the clamp's boundary layer makes Newton work hardest; with
 /// --skip K the K steps after the first are taken untimed too, so that `--skip 39 --steps 161` times steps 41-201,
-/// the window after the release transient. A
+/// the window after the release transient. --kept-matrix unturned steps with hht_options::rotate_kept_matrix off
+/// (the modified Newton iteration's kept matrix used as it was made, as before THEORY.md section 3.2 turned it). A
 /// small mesh repeats the whole run (a fresh problem each time, same counters) until at least 2e5
 /// element-steps are timed, and its time is the median repetition's. Each size runs in a process of its own
 /// (this program started again with --single), so that the peak resident memory read from the operating
@@ -57,12 +59,14 @@ struct result {
 };
 
 template <class Solver>
-result run(const std::string& cable_kind, int elements, int steps, int skip) {
+result run(const std::string& cable_kind, int elements, int steps, int skip, bool turned) {
     const double length = cable_kind == "refined" ? 3.0 : elements * (3.0 / 36);
     const auto section = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
     aancf::cable_problem<> cable(aancf::line_mesh<double>(length, elements), section, {}, Eigen::Vector2d(0, -9.81));
     cable.add_constraint(aancf::clamped_node<double>(cable.mesh().node_at(0).id, {0, 0}, {1, 0}));
-    aancf::hht_index3<Solver> stepper;
+    aancf::hht_options options;
+    options.rotate_kept_matrix = turned;
+    aancf::hht_index3<Solver> stepper(options);
     aancf::dynamic_state<double> state;
     state.q = cable.straight_configuration({0, 0}, {1, 0});
     state.q_dot.setZero(state.q.size());
@@ -86,12 +90,13 @@ result run(const std::string& cable_kind, int elements, int steps, int skip) {
 
 /// The child: one size, `repeats` runs of it, one line "seconds newton factorizations rejected fallbacks steps
 /// rss tip_x tip_y" (the median run's seconds; the runs are deterministic, so the counters are any run's).
-int single(const std::string& solver, const std::string& cable, int elements, int steps, int repeats, int skip) {
+int single(const std::string& solver, const std::string& cable, int elements, int steps, int repeats, int skip,
+           bool turned) {
     std::vector<double> seconds;
     result r;
     for (int k = 0; k < repeats; ++k) {
-        r = solver == "cholmod" ? run<aancf::cholmod_schur_solver>(cable, elements, steps, skip)
-                                : run<aancf::chain_solver>(cable, elements, steps, skip);
+        r = solver == "cholmod" ? run<aancf::cholmod_schur_solver>(cable, elements, steps, skip, turned)
+                                : run<aancf::chain_solver>(cable, elements, steps, skip, turned);
         seconds.push_back(r.seconds);
     }
     std::nth_element(seconds.begin(), seconds.begin() + repeats / 2, seconds.end());
@@ -121,14 +126,15 @@ std::vector<int> parse_sizes(const std::string& text) {
 int main(int argc, char** argv) {
     try {
         int steps = 20, skip = 0;
-        std::string solver = "chain", out = "out/scaling.csv";
+        std::string solver = "chain", out = "out/scaling.csv", kept_matrix = "turned";
         std::vector<int> sizes = {100, 1000, 10000, 30000, 100000};
         bool figure = true;
         std::vector<std::string> args(argv + 1, argv + argc);
-        if (args.size() >= 5 && args.size() <= 7 && args[0] == "--single")
+        if (args.size() >= 5 && args.size() <= 8 && args[0] == "--single")
             return single(args[1], args[2], std::atoi(args[3].c_str()), std::atoi(args[4].c_str()),
                           args.size() >= 6 ? std::max(1, std::atoi(args[5].c_str())) : 1,
-                          args.size() == 7 ? std::max(0, std::atoi(args[6].c_str())) : 0);
+                          args.size() >= 7 ? std::max(0, std::atoi(args[6].c_str())) : 0,
+                          args.size() < 8 || args[7] != "unturned");
         for (std::size_t i = 0; i < args.size(); ++i) {
             auto value = [&]() -> std::string {
                 if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
@@ -146,6 +152,10 @@ int main(int argc, char** argv) {
                 solver = value();
                 if (solver != "chain" && solver != "cholmod")
                     throw std::invalid_argument("--solver must be chain or cholmod, got " + solver);
+            } else if (args[i] == "--kept-matrix") {
+                kept_matrix = value();
+                if (kept_matrix != "turned" && kept_matrix != "unturned")
+                    throw std::invalid_argument("--kept-matrix must be turned or unturned, got " + kept_matrix);
             } else if (args[i] == "--out") {
                 out = value();
             } else if (args[i] == "--no-figure") {
@@ -163,8 +173,8 @@ int main(int argc, char** argv) {
                "us_per_newton_per_element\n";
         std::printf(
             "scaling: %d steps of 2.5e-4 s after the first %d, every size (small ones repeated to 2e5 element-steps,"
-            " median), solver %s, each size in its own process\n",
-            steps, skip + 1, solver.c_str());
+            " median), solver %s, kept matrix %s, each size in its own process\n",
+            steps, skip + 1, solver.c_str(), kept_matrix.c_str());
         std::printf("%-13s %9s %10s %11s %11s %11s %11s %9s %10s %10s %10s\n", "cable", "elements", "L_e [m]",
                     "us/step/el", "us/Newton/el", "Newton/st", "factor./st", "rejected", "fallbacks", "RSS [MiB]",
                     "B/element");
@@ -177,7 +187,7 @@ int main(int argc, char** argv) {
                 const int repeats = static_cast<int>(std::max(1L, (200000 + element_steps - 1) / element_steps));
                 const std::string command = "'" + self + "' --single " + solver + " " + cable + " " +
                                             std::to_string(elements) + " " + std::to_string(steps) + " " +
-                                            std::to_string(repeats) + " " + std::to_string(skip);
+                                            std::to_string(repeats) + " " + std::to_string(skip) + " " + kept_matrix;
                 std::unique_ptr<FILE, int (*)(FILE*)> child(popen(command.c_str(), "r"), pclose);
                 if (!child) throw std::runtime_error("cannot start " + command);
                 double seconds = 0, tip_x = 0, tip_y = 0;

@@ -13,8 +13,8 @@
 /// Part 3 checks that the policies solve the same systems: full Newton (converged far below its
 /// tolerance) for 0.2 s on 36 elements, every policy's tip within 1e-9 m of the chain's (exit status 1
 /// if one is not).
-/// Part 4 measures the Newton starts and correction norms of hht_options side by side on 36 elements
-/// over 1 s (iterations, factorisations and their ratios, the Newton error each leaves), and the two
+/// Part 4 measures the Newton starts, correction norms and the turned kept matrix of hht_options side by side on 36
+/// elements over 1 s (iterations, factorisations and their ratios, the Newton error each leaves), and the two
 /// predictor choices on 1e4 elements (the figures of docs/RESULTS.md, "The stepper's Newton iteration").
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/integrator/hht_index3.hpp>
@@ -145,6 +145,8 @@ void compare_newton_starts(int repeats) {
     linear.quadratic_predictor = false;
     aancf::hht_options coordinates = linear;
     coordinates.correction = aancf::correction_norm::coordinates;
+    aancf::hht_options unturned;  // the default but for the kept matrix (THEORY.md section 3.2)
+    unturned.rotate_kept_matrix = false;
     converged.update = aancf::jacobian_update::every_iteration;
     converged.increment_abs = converged.increment_rel = converged.residual_abs = converged.residual_rel = 1e-15;
     converged.max_iterations = 30;
@@ -154,7 +156,8 @@ void compare_newton_starts(int repeats) {
         {"linear start", linear},
         {"quadratic start", quadratic},
         {"fitted start (default)", aancf::hht_options{}},
-        {"linear start, coordinates' norm", coordinates}};
+        {"linear start, coordinates' norm", coordinates},
+        {"fitted start, kept matrix unturned", unturned}};
     std::vector<std::vector<double>> times(variants.size());
     std::vector<options_run> last(variants.size());
     for (int r = 0; r < repeats; ++r)

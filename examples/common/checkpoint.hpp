@@ -1,7 +1,7 @@
 #pragma once
 /// @file checkpoint.hpp
 /// The checkpoint of a program's run: everything that decides the rest of the run, so that a
-/// restart (--restart FILE) continues it bit for bit. The format is docs/CHECKPOINT.md, version 3:
+/// restart (--restart FILE) continues it bit for bit. The format is docs/CHECKPOINT.md, version 4:
 ///
 ///     bytes 0-7     magic "AANCFCKP"
 ///     bytes 8-11    format version, uint32 little-endian (checkpoint_format_version)
@@ -42,7 +42,7 @@ namespace aancf_program {
 constexpr char checkpoint_magic[9] = "AANCFCKP";
 /// 2: the stepper's history holds q_dd,n-2, h_n-2 and the fitted guess's weights (the quadratic and fitted
 /// Newton starts); 1 had none of them.
-constexpr std::uint32_t checkpoint_format_version = 3;
+constexpr std::uint32_t checkpoint_format_version = 4;
 constexpr std::size_t checkpoint_header_bytes = 24;
 /// The checkpoint's name in the output folder (rewritten atomically at every checkpoint; run.json names it).
 constexpr const char* checkpoint_file_name = "checkpoint.bin";

@@ -69,7 +69,7 @@ def read_checkpoint(path):
         data = f.read()
     check(data[:8] == b"AANCFCKP", path + ": no magic")
     version, length, crc = struct.unpack("<IQI", data[8:24])
-    check(version == 3, path + ": format version %d" % version)
+    check(version == 4, path + ": format version %d" % version)
     payload = data[24:]
     check(len(payload) == length, path + ": payload length %d, header says %d" % (len(payload), length))
     check(zlib.crc32(payload) == crc, path + ": the CRC-32 of the payload does not match its header")
@@ -227,13 +227,13 @@ def refusals(program, other_program, out):
     flipped = bytearray(data)
     flipped[len(data) // 2] ^= 0x10
     version = bytearray(data)
-    version[8:12] = struct.pack("<I", 4)
+    version[8:12] = struct.pack("<I", 3)
     cases = [
         ("corrupt (a flipped byte)", [program, "--restart", variant("flipped.bin", bytes(flipped))],
          ["corrupt", "checksum"]),
         ("truncated", [program, "--restart", variant("truncated.bin", data[:len(data) - 100])], ["truncated"]),
         ("truncated header", [program, "--restart", variant("header.bin", data[:16])], ["truncated"]),
-        ("wrong version", [program, "--restart", variant("version.bin", bytes(version))], ["format version 4"]),
+        ("wrong version", [program, "--restart", variant("version.bin", bytes(version))], ["format version 3"]),
         ("not a checkpoint", [program, "--restart", variant("text.bin", b"t,x\n0,1\n")], ["not an aancf checkpoint"]),
         ("missing", [program, "--restart", os.path.join(out, "none.bin")], ["cannot be read"]),
         ("another option", [program, "--restart", good, "--t-end", "0.1", "--dt", "1e-4"], ["--dt", "differs"]),

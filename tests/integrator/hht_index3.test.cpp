@@ -512,6 +512,139 @@ TEST_CASE("modified Newton backs off from matrices kept across steps that fail a
     CHECK(factorizations < 1.15);
 }
 
+namespace {
+// q with each node's position and slope turned by Q (a rigid rotation of the cable about the origin).
+template <int D>
+Eigen::VectorXd turned(const Eigen::VectorXd& q, const Eigen::Matrix<double, D, D>& Q) {
+    Eigen::VectorXd out = q;
+    for (Eigen::Index k = 0; k < q.size() / D; ++k) out.segment<D>(D * k) = Q * q.segment<D>(D * k);
+    return out;
+}
+
+// The matrix R of rotate_as_nodes(q_from, q_to, ., false), column by column.
+template <class Problem>
+Eigen::MatrixXd rotation_matrix(const Problem& cable, const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to) {
+    const Eigen::Index n = cable.dofs();
+    Eigen::MatrixXd R(n, n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+        Eigen::VectorXd e = Eigen::VectorXd::Unit(n, i);
+        cable.rotate_as_nodes(q_from, q_to, e, false);
+        R.col(i) = e;
+    }
+    return R;
+}
+
+// A(Q q, Q q_dot) against R A(q, q_dot) R^T for a free cable (no constraint), R as rotate_as_nodes makes it. In the
+// plane (and in space for a cable bent in a plane that Q turns about its normal) R = diag(Q, ..., Q) and the turned
+// matrix is exact: the elastic and damping forces are objective, the mass is m I, gravity has no tangent. Returns
+// |A(Q q) - R A R^T| / |A(Q q) - A| (the turned matrix's error against the unturned one's).
+template <int D, class Problem>
+double turned_matrix_error(const Problem& cable, const Eigen::Matrix<double, D, D>& Q, bool bent_in_plane) {
+    const Eigen::Index n = cable.dofs();
+    Eigen::VectorXd q =
+        cable.straight_configuration(Eigen::Matrix<double, D, 1>::Zero(), Eigen::Matrix<double, D, 1>::Unit(0));
+    std::srand(7);
+    Eigen::VectorXd bend = 0.02 * Eigen::VectorXd::Random(n);  // bent and stretched by up to 2 %
+    if (bent_in_plane)
+        for (Eigen::Index k = 0; k < n / D; ++k) bend.segment<D - 2>(D * k + 2).setZero();
+    q += bend;
+    const Eigen::VectorXd q_dot = 0.5 * Eigen::VectorXd::Random(n);  // moving, stretching and bending
+    const double h = 1e-3, beta = 0.3025, gamma = 0.6;               // the HHT coefficients at alpha = -0.1
+    const auto matrix_at = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& x_dot) {
+        Eigen::SparseMatrix<double> A = cable.iteration_matrix_pattern(false);
+        Eigen::VectorXd forces;
+        cable.forces_and_iteration_matrix(0.0, x, x_dot, 1 / 0.9, gamma * h, beta * h * h, false, forces, A);
+        return Eigen::MatrixXd(A);
+    };
+    const Eigen::MatrixXd A = matrix_at(q, q_dot), A_turned = matrix_at(turned<D>(q, Q), turned<D>(q_dot, Q));
+    const Eigen::MatrixXd R = rotation_matrix(cable, q, turned<D>(q, Q));
+    Eigen::MatrixXd blocks = Eigen::MatrixXd::Zero(n, n);
+    for (Eigen::Index k = 0; k < n / D; ++k) blocks.template block<D, D>(D * k, D * k) = Q;
+    const double scale = A.cwiseAbs().maxCoeff();
+    CAPTURE(scale, bent_in_plane);
+    CHECK((A_turned - A).cwiseAbs().maxCoeff() > 1e-2 * scale);  // the rotation matters
+    if (bent_in_plane) {
+        // R is diag(Q, ..., Q) to round-off: each node's slope turned by Q is Q times it, whatever its length
+        CHECK((R - blocks).cwiseAbs().maxCoeff() < 1e-14);
+        // exact to the round-off of A's largest entries (its terms sum products of the coordinates, each rounded
+        // at eps |A|; 1e-12 leaves a factor of 50 over what was measured)
+        CHECK((A_turned - R * A * R.transpose()).cwiseAbs().maxCoeff() < 1e-12 * scale);
+    }
+    return (A_turned - R * A * R.transpose()).cwiseAbs().maxCoeff() / (A_turned - A).cwiseAbs().maxCoeff();
+}
+}  // namespace
+
+TEST_CASE("a kept iteration matrix turns with the nodes: A(Q q) = R A(q) R^T", "[integrator][newton]") {
+    const auto section = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
+    SECTION("planar") {
+        const problem_type cable(aancf::line_mesh<double>(3.0, 5), section, {}, vec2(0, -9.81));
+        const double theta = 0.7;
+        Eigen::Matrix2d Q;
+        Q << std::cos(theta), -std::sin(theta), std::sin(theta), std::cos(theta);
+        CHECK(turned_matrix_error<2>(cable, Q, true) < 1e-10);
+    }
+    SECTION("spatial, both forms of the bending damping") {
+        for (const bool objective : {true, false}) {
+            auto properties = section;
+            if (!objective) properties.bending_damping_form = aancf::damping_form::global_rate;
+            const aancf::cable_problem<aancf::spatial_cable_element<double>> cable(
+                aancf::line_mesh<double>(3.0, 5), properties, {}, Eigen::Vector3d(0, -9.81, 0));
+            CAPTURE(objective);
+            // about the normal of the plane the cable is bent in: exact
+            const Eigen::Matrix3d about_normal = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+            CHECK(turned_matrix_error<3>(cable, about_normal, true) < 1e-10);
+            // any rotation of a cable bent in space: each node turns by the least rotation of its slope, which
+            // misses Q's twist about the slope (the cable has no twist coordinate to tell it), so the turned
+            // matrix is not exact; measured 0.021 of the unturned one's error
+            const Eigen::Matrix3d any =
+                Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+            CHECK(turned_matrix_error<3>(cable, any, false) < 0.2);
+        }
+    }
+    SECTION("R turns each slope into the direction of the other, leaves constrained nodes, and R^T undoes it") {
+        problem_type cable = benchmark_cable(4, "pinned");
+        const state_type start = released_at_rest(cable);
+        std::srand(11);
+        const Eigen::VectorXd bent = start.q + 0.3 * Eigen::VectorXd::Random(start.q.size());
+        const Eigen::MatrixXd R = rotation_matrix(cable, start.q, bent);
+        CHECK((R.transpose() * R - Eigen::MatrixXd::Identity(R.rows(), R.cols())).cwiseAbs().maxCoeff() < 1e-14);
+        CHECK((R.block<4, 4>(0, 0) - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff() == 0);  // the pinned root
+        for (Eigen::Index j = 1; j < 5; ++j) {
+            const vec2 from = start.q.segment<2>(4 * j + 2), to = bent.segment<2>(4 * j + 2);
+            CHECK((R.block<2, 2>(4 * j + 2, 4 * j + 2) * from.normalized() - to.normalized()).norm() < 1e-14);
+        }
+        Eigen::VectorXd v = Eigen::VectorXd::Random(start.q.size()), back = v;
+        cable.rotate_as_nodes(start.q, bent, back, false);
+        cable.rotate_as_nodes(start.q, bent, back, true);
+        CHECK((back - v).cwiseAbs().maxCoeff() < 1e-15);
+    }
+}
+
+TEST_CASE("modified Newton with the kept matrix turned keeps it over the swing of the benchmark",
+          "[integrator][newton]") {
+    // The paper's benchmark on 36 elements for 1 s at its step: the cable swings through 90 degrees, and a matrix
+    // kept unturned stops contracting once the stiff axial direction it was made with (EA/L_e = 1.9e6 N/m, 800 times
+    // that with the Kelvin-Voigt damping at this step, against the mass term's 2e6 N/m across) has turned by about
+    // a milliradian (THEORY.md section 3.2). Measured at the default tolerances: 5545 Newton iterations and 42
+    // factorisations turned, 6613 and 216 unturned, Newton errors 1.6e-8 and 6e-10 m. The bounds leave room for other
+    // platforms' round-off (a few factorisations more or less) and fail if the matrix is not turned; both runs
+    // must end within the Newton error the tolerances allow, 5e-8 m (the bound of the Newton starts' test below).
+    const problem_type cable = benchmark_cable(36);
+    aancf::hht_options unturned;
+    unturned.rotate_kept_matrix = false;
+    const auto [turned_state, turned_counters] = benchmark_for_one_second(cable, aancf::hht_options{});
+    const auto [unturned_state, unturned_counters] = benchmark_for_one_second(cable, unturned);
+    const state_type reference = benchmark_for_one_second(cable, converged_newton()).first;
+    const double turned_error = largest_position_error(cable, turned_state, reference),
+                 unturned_error = largest_position_error(cable, unturned_state, reference);
+    CAPTURE(turned_counters.newton_iterations, turned_counters.factorizations, unturned_counters.newton_iterations,
+            unturned_counters.factorizations, turned_error, unturned_error);
+    CHECK(turned_counters.factorizations * 4 < unturned_counters.factorizations);
+    CHECK(turned_counters.newton_iterations < unturned_counters.newton_iterations);
+    CHECK(turned_error < 5e-8);
+    CHECK(unturned_error < 5e-8);
+}
+
 TEST_CASE("modified Newton measures a matrix's rate only between two of its own corrections", "[integrator][newton]") {
     // A kept matrix's correction of 1e-6 m, then a fresh matrix's of 0.9e-6 m (more than contraction_limit = 0.25
     // times it: a slow rate were it one matrix's), then that matrix's next of 0.5e-6 m (its own rate 0.56): the

@@ -108,11 +108,11 @@ TEST_CASE("the controlled step's error follows the tolerance, at second order in
 
 TEST_CASE("Newton stops at a fraction of the controlled step's error, not far below it", "[step_control][newton]") {
     // The falling cable on 36 elements for 1 s at a tolerance of 3e-3 m per second (the preset's at TOL 1e-3):
-    // with Newton's tolerance at 1 % of the error a step is allowed (the default) against the fixed-step
+    // with Newton's tolerance at 0.3 % of the error a step is allowed (the default) against the fixed-step
     // tolerance alone (newton_fraction = 0). Measured with the whole tangent (the non-symmetric chain, as the
-    // programs step controlled runs): 567 against 682 Newton iterations, 199 against 296 factorisations (with the
-    // symmetric part alone, which converges linearly at these steps, it was 1023 against 1529 and 318 against 724);
-    // the largest tip error against the paper's step 4.5e-4 m against 2.5e-4 m. The errors
+    // programs step controlled runs) and the kept matrix turned (THEORY.md section 3.2): 522 against 776 Newton
+    // iterations, 64 against 255 factorisations (at 1 % before the kept matrix was turned: 567 against 682, 199
+    // against 296); the largest tip error against the paper's step 4.5e-4 m against 2.5e-4 m. The errors
     // differ as the step sequences do (the estimate sees the iterate Newton stopped at: 1.6e-4 to 5.0e-4 m for
     // fractions from 1e-3 to 3e-2), all far within the 3e-3 m the tolerance allows over the second.
     const auto run = [](double fraction) {
@@ -129,7 +129,7 @@ TEST_CASE("Newton stops at a fraction of the controlled step's error, not far be
         }
         return std::make_pair(path, stepper.counters());
     };
-    const auto [relaxed, relaxed_counters] = run(1e-2);
+    const auto [relaxed, relaxed_counters] = run(aancf::step_control_options{}.newton_fraction);
     const auto [tight, tight_counters] = run(0.0);
     const tip_path reference = run_falling_cable(36, 1.0, 2.5e-4, 0);
     const double relaxed_error = largest_distance(relaxed, reference), tight_error = largest_distance(tight, reference);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -154,8 +155,11 @@ TEST_CASE("mooring_line_bending.toml: the adaptive mesh follows the touchdown po
     CHECK(divided.size() > 100);
     CHECK(double(repeated) <= 0.05 * double(divided.size()));
 
-    // at the snapshot times the element holding the touchdown point is at least four halvings finer than the
-    // coarse mesh (measured 1.5, 1.1, 0.23, 0.93 m), and the coarse mesh is kept away from it
+    // at the snapshot times the mesh at least four halvings finer than the coarse one reaches the touchdown point, to
+    // within the 1 m it moves between two checks (check_every = 5 steps, 0.025 s; the scenario's comment): the
+    // fine zone runs with it and may be a check ahead (measured: the touchdown point in an element of 1.5, 1.1,
+    // 0.23, 0.93 m; with the Newton tolerances of THEORY.md section 3.2 in one of 3.55, 2.0, 0.31, 0.78 m, at 2.5 s
+    // 0.59 m behind the fine zone it moves towards at 35 m/s), and the coarse mesh is kept away from it
     const auto snapshots = read_csv(adaptive.folder + "/snapshots.csv");
     const auto snapshot_t = snapshots.values("t"), snapshot_s = snapshots.values("s");
     for (double time : times) {
@@ -168,11 +172,16 @@ TEST_CASE("mooring_line_bending.toml: the adaptive mesh follows the touchdown po
         const auto right = std::upper_bound(mesh.begin(), mesh.end(), at);
         REQUIRE(right != mesh.begin());
         REQUIRE(right != mesh.end());
-        double longest = 0;
-        for (std::size_t i = 0; i + 1 < mesh.size(); ++i) longest = std::max(longest, mesh[i + 1] - mesh[i]);
-        INFO("t = " << time << " s: touchdown at " << at << " m in an element of " << *right - *(right - 1)
-                    << " m; the longest " << longest << " m");
-        CHECK(*right - *(right - 1) <= 42.5 / 16 + 1e-9);
+        double longest = 0, to_fine = std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i + 1 < mesh.size(); ++i) {
+            longest = std::max(longest, mesh[i + 1] - mesh[i]);
+            if (mesh[i + 1] - mesh[i] <= 42.5 / 16 + 1e-9)  // the distance from the touchdown point to this element
+                to_fine = std::min(to_fine, std::max({0.0, mesh[i] - at, at - mesh[i + 1]}));
+        }
+        INFO("t = " << time << " s: touchdown at " << at << " m in an element of " << *right - *(right - 1) << " m, "
+                    << to_fine << " m from the fine zone; the longest " << longest << " m");
+        CHECK(to_fine <= 1.0);
+        CHECK(*right - *(right - 1) <= 42.5 / 8 + 1e-9);
         CHECK(longest == Approx(42.5));
     }
 }

@@ -126,6 +126,9 @@ AANCF_PROBLEM_TRAIT(has_position_scales, coordinate_position_scales());
 AANCF_PROBLEM_TRAIT(has_step_condition, step_condition(0.0, 0.0, dae_in(), dae_in(), dae_in()));
 /// Whether a problem offers check_model(t, q) (model validation before a run).
 AANCF_PROBLEM_TRAIT(has_check_model, check_model(0.0, dae_in()));
+/// Whether a problem offers rotate_as_nodes(q_from, q_to, v, transpose) (a kept iteration matrix transported with
+/// the nodes' rotations, hht_index3).
+AANCF_PROBLEM_TRAIT(has_node_rotation, rotate_as_nodes(dae_in(), dae_in(), dae_out(), true));
 #undef AANCF_PROBLEM_TRAIT
 }  // namespace detail
 

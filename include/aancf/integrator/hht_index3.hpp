@@ -138,6 +138,7 @@ private:
             s.factorized_matrix = Eigen::Map<const vector>(iteration_matrix_.valuePtr(), iteration_matrix_.nonZeros());
             s.factorized_constraints = factorized_constraints_;
             s.residual_scale = residual_scale_;
+            s.factorized_q = factorized_q_;
         }
         return s;
     }
@@ -188,6 +189,7 @@ private:
             check_vector(saved.factorized_matrix, iteration_matrix_.nonZeros(), "factorized_matrix");
             check_vector(saved.factorized_constraints, constraint_jacobian_.nonZeros(), "factorized_constraints");
             check_vector(saved.residual_scale, n, "residual_scale");
+            check_vector(saved.factorized_q, n, "factorized_q");
             Eigen::Map<vector>(iteration_matrix_.valuePtr(), iteration_matrix_.nonZeros()) = saved.factorized_matrix;
             Eigen::Map<vector>(constraint_jacobian_.valuePtr(), constraint_jacobian_.nonZeros()) =
                 saved.factorized_constraints;
@@ -196,6 +198,7 @@ private:
                 throw step_failure("hht_index3::restore: the saved iteration matrix does not factorise");
             factorized_constraints_ = saved.factorized_constraints;
             residual_scale_ = saved.residual_scale;
+            factorized_q_ = saved.factorized_q;
             factorization_valid_ = true;
         }
         counters_ = saved.counters;
@@ -389,8 +392,9 @@ private:
             const bool need_matrix = !factorization_valid_ || convergence_.refresh_each_iteration();
             if (need_matrix) using_kept_matrix_ = false;
             evaluate(problem, c, need_matrix);
-            // with a kept matrix the scaled residual's norm is taken in the same pass
-            const residual_norms norms = evaluate_residual(c.alpha, c.mass, !need_matrix);
+            const bool turned = !need_matrix && turns_kept_matrix(problem);
+            // with a kept matrix the scaled residual's norm is taken in the same pass (turned: of R^T r_1 below)
+            const residual_norms norms = evaluate_residual(c.alpha, c.mass, !need_matrix && !turned);
             result.residual = norms.residual;
             const double constraint_violation = phi_.size() ? phi_.lpNorm<Eigen::Infinity>() : 0.0;
             if (!std::isfinite(result.residual) || !std::isfinite(constraint_violation)) {
@@ -401,9 +405,16 @@ private:
                 result.reason = "the iteration matrix could not be factorised";
                 break;
             }
-            result.scaled_residual = norms.has_scaled && !need_matrix
-                                         ? norms.scaled_residual
-                                         : residual_.cwiseProduct(residual_scale_).lpNorm<Eigen::Infinity>();
+            if (turned) {
+                // the kept matrix's diagonal scales the residual in the frame it was made in (a residual along the
+                // direction that was stiff then and is soft now would otherwise pass for a small position change)
+                turn_residual(problem);
+                result.scaled_residual = transported_residual_.cwiseProduct(residual_scale_).lpNorm<Eigen::Infinity>();
+            } else {
+                result.scaled_residual = norms.has_scaled && !need_matrix
+                                             ? norms.scaled_residual
+                                             : residual_.cwiseProduct(residual_scale_).lpNorm<Eigen::Infinity>();
+            }
             if (convergence_.accepts_residual(iteration, result.scaled_residual, q_scale, constraint_violation)) {
                 result.converged = true;
                 break;
@@ -413,7 +424,7 @@ private:
                 break;
             }
             double next_q_scale = 0;  // ||q||_inf of the corrected iterate (the tests use the current one's)
-            result.increment = c.stiffness * newton_correction(c, next_q_scale);
+            result.increment = c.stiffness * newton_correction(problem, c, turned, next_q_scale);
             ++result.iterations;
             const newton_verdict verdict =
                 convergence_.judge(iteration, result.increment, q_scale, need_matrix, history_.newton_contraction);
@@ -487,7 +498,9 @@ private:
                               double h) {
         solver_.factorize(iteration_matrix_, constraint_jacobian_);
         ++counters_.factorizations;
+        const vector* made_at = &q_;
         if (solver_.info() != Eigen::Success) {
+            made_at = &state.q;
             // The matrix at this iterate is not positive definite (far from the solution, e.g. the
             // first step after a start, whose predictor carries the index-1 accelerations of the
             // clamp's boundary layer): use the one at the step's start state, which is.
@@ -503,6 +516,7 @@ private:
         }
         factorization_valid_ = true;
         factorized_step_ = h;
+        factorized_q_ = *made_at;
         // the constraint Jacobian the factors were made with (a checkpoint saves it, hht_stepper_state)
         factorized_constraints_ =
             Eigen::Map<const vector>(constraint_jacobian_.valuePtr(), constraint_jacobian_.nonZeros());
@@ -512,11 +526,34 @@ private:
         return true;
     }
 
+    /// Whether this iterate's correction uses the matrix kept from an earlier step turned with the problem's nodes
+    /// (hht_options::rotate_kept_matrix, where the problem offers rotate_as_nodes).
+    template <class Problem>
+    bool turns_kept_matrix(const Problem&) const {
+        if constexpr (detail::has_node_rotation<Problem>::value)
+            return using_kept_matrix_ && options_.rotate_kept_matrix && factorized_q_.size() == q_.size();
+        else
+            return false;
+    }
+    /// transported_residual_ = R^T r_1, R the rotation of the nodes from the kept matrix's configuration to the iterate.
+    template <class Problem>
+    void turn_residual(const Problem& problem) {
+        transported_residual_ = residual_;
+        if constexpr (detail::has_node_rotation<Problem>::value)
+            problem.rotate_as_nodes(factorized_q_, q_, transported_residual_, true);
+    }
+
     /// Solves for the Newton correction and applies it (lambda, then q_dd, q and q_dot by correct_iterate());
     /// returns the correction's norm and sets q_scale to ||q||_inf of the corrected iterate.
-    double newton_correction(const step_coefficients& c, double& q_scale) {
+    /// With `turned` (turns_kept_matrix()), the kept matrix S is used as R S R^T (THEORY.md section 3.2): the
+    /// correction R S^-1 R^T r_1, from transported_residual_ = R^T r_1 (turn_residual()).
+    template <class Problem>
+    double newton_correction(const Problem& problem, const step_coefficients& c, bool turned, double& q_scale) {
         constraint_residual_ = phi_ / c.stiffness;
-        solver_.solve(constraint_jacobian_, residual_, constraint_residual_, delta_q_ddot_, delta_lambda_);
+        solver_.solve(constraint_jacobian_, turned ? transported_residual_ : residual_, constraint_residual_,
+                      delta_q_ddot_, delta_lambda_);
+        if constexpr (detail::has_node_rotation<Problem>::value)
+            if (turned) problem.rotate_as_nodes(factorized_q_, q_, delta_q_ddot_, false);
         lambda_ -= delta_lambda_;
         ++counters_.newton_iterations;
         return correct_iterate(c.stiffness, c.damping, q_scale);
@@ -743,6 +780,8 @@ private:
     hht_history history_;
     sparse_matrix iteration_matrix_, constraint_jacobian_;
     vector factorized_constraints_;  ///< constraint_jacobian_'s values at the last factorisation
+    vector factorized_q_;            ///< the configuration the kept iteration matrix was made at
+    vector transported_residual_;    ///< R^T r_1 (newton_correction)
     vector forces_, phi_, gamma_rhs_, q_, q_dot_, q_ddot_, lambda_, base_q_, base_q_dot_, residual_,
         constraint_residual_, mass_acceleration_, delta_q_ddot_, delta_lambda_, residual_scale_;
     bool start_pending_ = false;  ///< initialize() ran and no step was taken since (advance()'s start ramp)

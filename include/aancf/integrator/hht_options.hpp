@@ -48,22 +48,30 @@ struct hht_options {
     /// Increment test [m]: ||beta h^2 dq_dd|| <= increment_abs + increment_rel ||q||_inf in the norm `correction`,
     /// on the correction and on the error it leaves, theta / (1 - theta) times it (theta the contraction rate).
     /// Why: the Newton error a step leaves is carried on and adds up over the run, and must stay well below the
-    /// time-step error (docs/RESULTS.md, "The stepper's Newton iteration"); the relative part (1350 eps) keeps
-    /// the test above the round-off of long cables' coordinates.
-    double increment_abs = 1e-12;
-    double increment_rel = 3e-13;
+    /// time-step error (docs/RESULTS.md, "The stepper's Newton iteration"); the relative part (135 eps) keeps
+    /// the test above the round-off of long cables' coordinates (and above the round-off test's 64 eps). Ten times
+    /// tighter than before the kept matrix was turned with the nodes (rotate_kept_matrix): its corrections, from one
+    /// matrix over hundreds of steps, leave errors of one sign from step to step, which add up (the benchmark on 36
+    /// elements over 3 s, tip against full Newton to 1e-15: 2e-6 m at 1e-12 and 3e-13, 1.4e-8 m now, and 1.4e-7 m
+    /// with the unturned matrix at 1e-12; 16,379 Newton iterations and 102 factorisations now, 16,010 and 729 then).
+    double increment_abs = 1e-13;
+    double increment_rel = 3e-14;
     /// Scaled residual test [m]: ||w . beta h^2 r_1,i / A_ii||_inf <= residual_abs + residual_rel ||q||_inf, each
     /// equation's residual as the change of the position field that would remove it (A_ii the diagonal of the
     /// iteration matrix, w the weights of `correction`). Why not newtons: a force means nothing across DOFs
     /// (along the stiff axial direction of the paper's cable 1e-4 N moves a node by 1e-13 m).
-    double residual_abs = 1e-12;
-    double residual_rel = 1e-12;
+    double residual_abs = 1e-13;
+    double residual_rel = 3e-14;
     /// Constraint test: ||Phi||_inf <= constraint_tolerance, in the constraints' units (m for supports). An
     /// iterate is also accepted when its correction has reached round-off, <= 64 eps ||q||.
     double constraint_tolerance = 1e-11;
     /// When the iteration matrix is remade. Modified Newton by default: on the benchmark it takes a third of
     /// full Newton's time per step (bench/stepper_bench).
     jacobian_update update = jacobian_update::when_slow;
+    /// With a kept matrix, solve with R S R^T instead of S, R the rotation of the problem's nodes since S was made
+    /// (where the problem offers rotate_as_nodes, dae_problem.hpp; THEORY.md section 3.2): the stiff directions of
+    /// S (axial on long elements, bending on short ones, each damped 1/(beta h) times) turn with the cable.
+    bool rotate_kept_matrix = true;
     /// With when_slow: refresh if ||dx_k|| > contraction_limit ||dx_k-1|| (dx_k-1 made with the same matrix) or after 3
     /// iterations, unless dx_k already passes the increment test (then only the residual test is left, and the rate
     /// may be a ratio of round-off).
@@ -146,7 +154,7 @@ struct hht_counters {
 /// the history and
 /// predictor, the counters, the damping power of the last step, and the kept factorisation of a modified
 /// Newton iteration as the values of the iteration matrix and of the constraint Jacobian it was made from
-/// (in the problem's patterns), the step it was made for and its residual scaling. A restore refactorises
+/// (in the problem's patterns), the step it was made for, its residual scaling and the configuration it was made at. A restore refactorises
 /// exactly those values, which gives the very same factors (the factorisation is a deterministic function
 /// of them), so the run goes on as if it had never stopped.
 struct hht_stepper_state {
@@ -158,9 +166,11 @@ struct hht_stepper_state {
     Eigen::VectorXd factorized_matrix;       ///< the iteration matrix's values (empty if none is kept)
     Eigen::VectorXd factorized_constraints;  ///< the constraint Jacobian's values it was factorised with
     Eigen::VectorXd residual_scale;          ///< w beta h^2 / |A_ii| [m/N], w the weights of hht_options::correction
+    Eigen::VectorXd factorized_q;            ///< the configuration it was made at (hht_options::rotate_kept_matrix)
 
     /// Writes the fields in the order of docs/CHECKPOINT.md (HHT history, predictor, Newton contraction,
-    /// counters, damping power, kept factorisation, older HHT history, back-off from kept matrices).
+    /// counters, damping power, kept factorisation, older HHT history, back-off from kept matrices, the kept
+    /// factorisation's configuration).
     void save_state(state_writer& out) const {
         const auto& h = history;
         out.write_vector(h.force_history);
@@ -185,6 +195,7 @@ struct hht_stepper_state {
         for (double w : h.fitted_weights) out.write_double(w);
         out.write_u32(static_cast<std::uint32_t>(h.kept_matrix_failures));
         out.write_u32(static_cast<std::uint32_t>(h.fresh_start_steps));
+        out.write_vector(factorized_q);
     }
     /// Reads what save_state() wrote; throws state_stream_error for a truncated stream or an unknown predictor.
     /// Whether the sizes fit a problem is checked when a stepper restarts from it.
@@ -222,6 +233,7 @@ struct hht_stepper_state {
                     std::to_string(fresh) + " fresh starts)");
         h.kept_matrix_failures = static_cast<int>(failures);
         h.fresh_start_steps = static_cast<int>(fresh);
+        factorized_q = in.read_vector("stepper factorized_q");
     }
 };
 

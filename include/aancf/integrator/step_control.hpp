@@ -60,17 +60,21 @@ struct step_control_options {
     double max_shrink = 0.2;                                  ///< the least factor of a step (after a rejection too)
     double hold_band = 1.3;  ///< a new step within [0.9, hold_band] of the one it has keeps it
     int newton_ceiling = 6;  ///< a step that needed more Newton iterations does not grow
-    /// [m] the local error no step is rejected for: a hundred times the Newton iteration's default increment
+    /// [m] the local error no step is rejected for: a thousand times the Newton iteration's default increment
     /// tolerance (hht_options::increment_abs), below which the estimate measures where Newton stopped, not the
     /// step (per unit step, the allowed error tol h / T_ref would otherwise fall below it on short steps)
     double error_floor = 1e-10;
     /// Newton's increment tolerance is this fraction of the error allowed per step, allowed_error(h) (never below
     /// hht_options::increment_abs; 0: that alone). A Newton error e left in a step is carried on by the later
     /// steps through the velocity it implies, about 2 e / h (THEORY.md section 3.7), which over a second is
-    /// 2 e / h against the error tol the control allows a second: 1e-2 keeps it at 2 % of that. At the default
-    /// increment_abs of 1e-12 m Newton iterated far below a long step's error (the falling cable at TOL 1e-3:
-    /// 7e-6 m a step): 5.4 iterations and 2.6 factorisations a step.
-    double newton_fraction = 1e-2;
+    /// 2 e / h against the error tol the control allows a second: 1e-2 would keep it at 2 % of that, but the
+    /// errors of successive steps' iterations with a kept matrix share their sign and add up: measured on the falling
+    /// cable's preset (bench/time_accuracy) with 1e-2, the tip's error at TOL 3e-5 was 1.4e-4 m against the 6.3e-5 m
+    /// Newton converged to 1e-3 of the allowed error gives; with 3e-3, 6.9e-5 m (at TOL 1e-3 4.7 mm, 3.68 mm, against
+    /// 3.69 mm), at 10-15 % more iterations and no more factorisations. At the fixed-step increment_abs of 1e-12 m
+    /// Newton iterated far below a long step's error (the falling cable at TOL 1e-3: 7e-6 m a step): 5.4
+    /// iterations and 2.6 factorisations a step.
+    double newton_fraction = 3e-3;
 
     /// Throws std::invalid_argument naming the first option out of range.
     void validate() const {
