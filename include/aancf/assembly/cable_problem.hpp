@@ -460,43 +460,70 @@ public:
         }
         return scales;
     }
-    /// v := R v, or R^T v with `transpose`: R the block-diagonal rotation diag(R_j, R_j) over the nodes j (position
-    /// and slope rotate alike), R_j the rotation that turns node j's slope in q_from into its direction in q_to (in
-    /// space the least such rotation, about their cross product). The elastic forces are objective, so a rigid
-    /// rotation of the cable turns its stiffness K into R K R^T; hht_index3 transports a kept iteration matrix so
-    /// (THEORY.md section 3.2). A node that a constraint acts on keeps R_j = I (its rows of Phi_q, with which the
-    /// matrix was factorised, stay those of the coordinates: a pinned end's position stays fixed in x and y), and
-    /// so does a node whose slope reverses or vanishes.
-    void rotate_as_nodes(const vector& q_from, const vector& q_to, vector& v, bool transpose) const {
+    /// The rotation R = diag(R_j, R_j) over the nodes j (position and slope rotate alike), R_j the rotation that
+    /// turns node j's slope in q_from into its direction in q_to (in space the least such rotation, about their cross
+    /// product), as `rotation_parameters` per node for rotate_as_nodes(): in the plane (cos, sin), in space
+    /// (cos, k, 1 / (1 + cos)) with k = a x b / (|a| |b|). The elastic forces are objective, so a rigid rotation of the
+    /// cable turns its stiffness K into R K R^T; hht_index3 transports a kept iteration matrix so (THEORY.md
+    /// section 3.2). A node that a constraint acts on keeps R_j = I (its rows of Phi_q, with which the matrix was
+    /// factorised, stay those of the coordinates: a pinned end's position stays fixed in x and y), and so does a
+    /// node whose slope reverses or vanishes.
+    static constexpr int rotation_parameters = dim == 2 ? 2 : 5;
+    void node_rotations(const vector& q_from, const vector& q_to, vector& rotations) const {
         const Eigen::Index nodes = dofs() / node_dofs;
+        rotations.resize(rotation_parameters * nodes);
         const sparse_matrix& constraints = constraint_rows_.pattern();  // m x n, by columns (the coordinates)
-        static_assert(!sparse_matrix::IsRowMajor, "rotate_as_nodes reads the constraints' pattern by columns");
+        static_assert(!sparse_matrix::IsRowMajor, "node_rotations reads the constraints' pattern by columns");
         const bool constrained = constraints.nonZeros() > 0;
-        if (constrained && (!constraints.isCompressed() || constraints.cols() != dofs())) return;  // v as it is
+        const bool readable = !constrained || (constraints.isCompressed() && constraints.cols() == dofs());
         const auto* column_starts = constraints.outerIndexPtr();
         for (Eigen::Index j = 0; j < nodes; ++j) {
-            if (constrained && column_starts[node_dofs * (j + 1)] != column_starts[node_dofs * j]) continue;
+            auto p = rotations.template segment<rotation_parameters>(rotation_parameters * j);
+            p.setZero();
+            p(0) = 1;
+            if constexpr (dim == 3) p(4) = scalar(0.5);
+            if (!readable || (constrained && column_starts[node_dofs * (j + 1)] != column_starts[node_dofs * j]))
+                continue;
             const space_vector a = q_from.template segment<dim>(node_dofs * j + dim);
             const space_vector b = q_to.template segment<dim>(node_dofs * j + dim);
-            const scalar norms = a.norm() * b.norm();
-            if (!(norms > 0)) continue;
-            const scalar c = a.dot(b) / norms;
+            const scalar norms_squared = a.squaredNorm() * b.squaredNorm();
+            if (!(norms_squared > 0)) continue;
+            const scalar inverse = 1 / std::sqrt(norms_squared), c = a.dot(b) * inverse;
             if (!(c > scalar(-0.5))) continue;
+            p(0) = c;
+            if constexpr (dim == 2) {
+                p(1) = (a.x() * b.y() - a.y() * b.x()) * inverse;
+            } else {
+                p.template segment<3>(1) = a.cross(b) * inverse;
+                p(4) = 1 / (1 + c);
+            }
+        }
+    }
+    /// v := R v, or R^T v with `transpose`, R given by node_rotations().
+    void rotate_as_nodes(const vector& rotations, vector& v, bool transpose) const {
+        const Eigen::Index nodes = dofs() / node_dofs;
+        const scalar sign = transpose ? -1 : 1;
+        for (Eigen::Index j = 0; j < nodes; ++j) {
+            const auto p = rotations.template segment<rotation_parameters>(rotation_parameters * j);
             for (int part = 0; part < 2; ++part) {
                 auto x = v.template segment<dim>(node_dofs * j + part * dim);
                 if constexpr (dim == 2) {
-                    const scalar s = (transpose ? -1 : 1) * (a.x() * b.y() - a.y() * b.x()) / norms;
-                    const scalar x0 = x(0);
+                    const scalar c = p(0), s = sign * p(1), x0 = x(0);
                     x(0) = c * x0 - s * x(1);
                     x(1) = s * x0 + c * x(1);
                 } else {
                     // Rodrigues with k = a x b / (|a||b|) (|k| = sin theta): R x = c x + k x x + k (k.x) / (1 + c)
-                    const space_vector k = (transpose ? -1 : 1) * a.cross(b) / norms;
-                    const space_vector x0 = x;
-                    x = c * x0 + k.cross(x0) + k * (k.dot(x0) / (1 + c));
+                    const space_vector k = sign * p.template segment<3>(1), x0 = x;
+                    x = p(0) * x0 + k.cross(x0) + k * (k.dot(x0) * p(4));
                 }
             }
         }
+    }
+    /// rotate_as_nodes() with the rotation node_rotations(q_from, q_to) makes.
+    void rotate_as_nodes(const vector& q_from, const vector& q_to, vector& v, bool transpose) const {
+        vector rotations;
+        node_rotations(q_from, q_to, rotations);
+        rotate_as_nodes(rotations, v, transpose);
     }
     Eigen::Index constraint_count() const { return constraint_rows_.rows(); }
     std::size_t topology_version() const { return mesh_.topology_version(); }

@@ -31,7 +31,9 @@
 /// p.check_model(t, q) (validation before a run); a mass that depends on the configuration, M(q) (a fluid's
 /// added mass): p.mass_times(q, v, out), out = M(q) v, which hht_index3 then uses in place of mass_times(v, out)
 /// (the iteration matrix's c_M M is then M(q) too), p.mass_matrix(q) (modal analysis) and
-/// p.kinetic_energy(q, q_dot) (simulation's energies); simulation needs p.kinetic_energy(q_dot),
+/// p.kinetic_energy(q, q_dot) (simulation's energies); p.node_rotations(q_from, q_to, rotations) and
+/// p.rotate_as_nodes(rotations, v, transpose) (v := R v or R^T v, R the rotation of the nodes from q_from to q_to, with
+/// which a kept iteration matrix is turned: hht_options::rotate_kept_matrix); simulation needs p.kinetic_energy(q_dot),
 /// p.strain_energy(q) and p.gravity_potential(q) [J] (has_energies_v), and p.damping_power(q, q_dot) [W]
 /// for a stepper that does not report it; a condition a step must meet beyond its equations, set by a parameter
 /// of the problem that the step adjusts (a constant-tension winch's rate, THEORY.md section 11.6):
@@ -126,9 +128,12 @@ AANCF_PROBLEM_TRAIT(has_position_scales, coordinate_position_scales());
 AANCF_PROBLEM_TRAIT(has_step_condition, step_condition(0.0, 0.0, dae_in(), dae_in(), dae_in()));
 /// Whether a problem offers check_model(t, q) (model validation before a run).
 AANCF_PROBLEM_TRAIT(has_check_model, check_model(0.0, dae_in()));
-/// Whether a problem offers rotate_as_nodes(q_from, q_to, v, transpose) (a kept iteration matrix transported with
-/// the nodes' rotations, hht_index3).
-AANCF_PROBLEM_TRAIT(has_node_rotation, rotate_as_nodes(dae_in(), dae_in(), dae_out(), true));
+/// Whether a problem offers node_rotations(q_from, q_to, rotations) and rotate_as_nodes(rotations, v, transpose) (a
+/// kept iteration matrix transported with the nodes' rotations, hht_index3; assembly/cable_problem.hpp).
+AANCF_PROBLEM_TRAIT(has_node_rotations, node_rotations(dae_in(), dae_in(), dae_out()));
+AANCF_PROBLEM_TRAIT(has_rotate_as_nodes, rotate_as_nodes(dae_in(), dae_out(), true));
+template <class P>
+struct has_node_rotation : std::conjunction<has_node_rotations<P>, has_rotate_as_nodes<P>> {};
 #undef AANCF_PROBLEM_TRAIT
 }  // namespace detail
 

@@ -535,12 +535,15 @@ private:
         else
             return false;
     }
-    /// transported_residual_ = R^T r_1, R the rotation of the nodes from the kept matrix's configuration to the iterate.
+    /// transported_residual_ = R^T r_1, R the rotation of the nodes from the kept matrix's configuration to the iterate
+    /// (node_rotations_, which newton_correction() turns the correction with).
     template <class Problem>
     void turn_residual(const Problem& problem) {
         transported_residual_ = residual_;
-        if constexpr (detail::has_node_rotation<Problem>::value)
-            problem.rotate_as_nodes(factorized_q_, q_, transported_residual_, true);
+        if constexpr (detail::has_node_rotation<Problem>::value) {
+            problem.node_rotations(factorized_q_, q_, node_rotations_);
+            problem.rotate_as_nodes(node_rotations_, transported_residual_, true);
+        }
     }
 
     /// Solves for the Newton correction and applies it (lambda, then q_dd, q and q_dot by correct_iterate());
@@ -553,7 +556,7 @@ private:
         solver_.solve(constraint_jacobian_, turned ? transported_residual_ : residual_, constraint_residual_,
                       delta_q_ddot_, delta_lambda_);
         if constexpr (detail::has_node_rotation<Problem>::value)
-            if (turned) problem.rotate_as_nodes(factorized_q_, q_, delta_q_ddot_, false);
+            if (turned) problem.rotate_as_nodes(node_rotations_, delta_q_ddot_, false);
         lambda_ -= delta_lambda_;
         ++counters_.newton_iterations;
         return correct_iterate(c.stiffness, c.damping, q_scale);
@@ -782,6 +785,7 @@ private:
     vector factorized_constraints_;  ///< constraint_jacobian_'s values at the last factorisation
     vector factorized_q_;            ///< the configuration the kept iteration matrix was made at
     vector transported_residual_;    ///< R^T r_1 (newton_correction)
+    vector node_rotations_;          ///< R at the iterate, as the problem's node_rotations() gives it
     vector forces_, phi_, gamma_rhs_, q_, q_dot_, q_ddot_, lambda_, base_q_, base_q_dot_, residual_,
         constraint_residual_, mass_acceleration_, delta_q_ddot_, delta_lambda_, residual_scale_;
     bool start_pending_ = false;  ///< initialize() ran and no step was taken since (advance()'s start ramp)
