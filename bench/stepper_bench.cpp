@@ -147,6 +147,8 @@ void compare_newton_starts(int repeats) {
     coordinates.correction = aancf::correction_norm::coordinates;
     aancf::hht_options unturned;  // the default but for the kept matrix (THEORY.md section 3.2)
     unturned.rotate_kept_matrix = false;
+    aancf::hht_options unlimited;  // the default but for the kept matrix's age (hht_options::max_kept_steps)
+    unlimited.max_kept_steps = 0;
     converged.update = aancf::jacobian_update::every_iteration;
     converged.increment_abs = converged.increment_rel = converged.residual_abs = converged.residual_rel = 1e-15;
     converged.max_iterations = 30;
@@ -157,7 +159,8 @@ void compare_newton_starts(int repeats) {
         {"quadratic start", quadratic},
         {"fitted start (default)", aancf::hht_options{}},
         {"linear start, coordinates' norm", coordinates},
-        {"fitted start, kept matrix unturned", unturned}};
+        {"fitted start, kept matrix unturned", unturned},
+        {"fitted start, kept matrix without age limit", unlimited}};
     std::vector<std::vector<double>> times(variants.size());
     std::vector<options_run> last(variants.size());
     for (int r = 0; r < repeats; ++r)

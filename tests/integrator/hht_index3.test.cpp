@@ -625,24 +625,33 @@ TEST_CASE("modified Newton with the kept matrix turned keeps it over the swing o
     // The paper's benchmark on 36 elements for 1 s at its step: the cable swings through 90 degrees, and a matrix
     // kept unturned stops contracting once the stiff axial direction it was made with (EA/L_e = 1.9e6 N/m, 800 times
     // that with the Kelvin-Voigt damping at this step, against the mass term's 2e6 N/m across) has turned by about
-    // a milliradian (THEORY.md section 3.2). Measured at the default tolerances: 5545 Newton iterations and 42
-    // factorisations turned, 6613 and 216 unturned, Newton errors 1.6e-8 and 6e-10 m. The bounds leave room for other
-    // platforms' round-off (a few factorisations more or less) and fail if the matrix is not turned; both runs
-    // must end within the Newton error the tolerances allow, 5e-8 m (the bound of the Newton starts' test below).
+    // a milliradian (THEORY.md section 3.2). Turned, it contracts well for its first tens of steps, where a step
+    // needs one correction; later its rate grows, unseen by a step that stops after one correction, and its errors
+    // add up, which hht_options::max_kept_steps (16) stops. Measured: turned 4053 Newton iterations, 271
+    // factorisations, a Newton error of 1.5e-10 m; unturned (with the limit too) 5301, 328, 9.2e-9 m; turned without
+    // the limit 4899, 38, 5.3e-7 m. The bounds leave room for other platforms' round-off and fail if the matrix is not turned or
+    // not renewed; 5e-8 m is the Newton error the tolerances allow (the bound of the Newton starts' test below).
     const problem_type cable = benchmark_cable(36);
-    aancf::hht_options unturned;
+    aancf::hht_options unturned, unlimited;
     unturned.rotate_kept_matrix = false;
+    unlimited.max_kept_steps = 0;
     const auto [turned_state, turned_counters] = benchmark_for_one_second(cable, aancf::hht_options{});
     const auto [unturned_state, unturned_counters] = benchmark_for_one_second(cable, unturned);
+    const auto [unlimited_state, unlimited_counters] = benchmark_for_one_second(cable, unlimited);
     const state_type reference = benchmark_for_one_second(cable, converged_newton()).first;
     const double turned_error = largest_position_error(cable, turned_state, reference),
-                 unturned_error = largest_position_error(cable, unturned_state, reference);
+                 unturned_error = largest_position_error(cable, unturned_state, reference),
+                 unlimited_error = largest_position_error(cable, unlimited_state, reference);
     CAPTURE(turned_counters.newton_iterations, turned_counters.factorizations, unturned_counters.newton_iterations,
-            unturned_counters.factorizations, turned_error, unturned_error);
-    CHECK(turned_counters.factorizations * 4 < unturned_counters.factorizations);
-    CHECK(turned_counters.newton_iterations < unturned_counters.newton_iterations);
+            unturned_counters.factorizations, unlimited_counters.newton_iterations, unlimited_counters.factorizations,
+            turned_error, unturned_error, unlimited_error);
+    CHECK(turned_counters.newton_iterations < 0.85 * double(unturned_counters.newton_iterations));
+    CHECK(turned_counters.factorizations < unturned_counters.factorizations);
     CHECK(turned_error < 5e-8);
     CHECK(unturned_error < 5e-8);
+    // without the limit the turned matrix serves for hundreds of steps, and its errors add up
+    CHECK(2 * unlimited_counters.factorizations < turned_counters.factorizations);
+    CHECK(unlimited_error > 10 * turned_error);
 }
 
 TEST_CASE("modified Newton measures a matrix's rate only between two of its own corrections", "[integrator][newton]") {

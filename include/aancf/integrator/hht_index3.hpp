@@ -139,6 +139,7 @@ private:
             s.factorized_constraints = factorized_constraints_;
             s.residual_scale = residual_scale_;
             s.factorized_q = factorized_q_;
+            s.factorized_at_step = factorized_at_step_;
         }
         return s;
     }
@@ -199,6 +200,7 @@ private:
             factorized_constraints_ = saved.factorized_constraints;
             residual_scale_ = saved.residual_scale;
             factorized_q_ = saved.factorized_q;
+            factorized_at_step_ = saved.factorized_at_step;
             factorization_valid_ = true;
         }
         counters_ = saved.counters;
@@ -367,6 +369,10 @@ private:
         // one it was made for (equal steps that land on output times differ in their last bits)
         if (factorization_valid_ && std::abs(h - factorized_step_) > 0.01 * factorized_step_)
             factorization_valid_ = false;
+        // a kept matrix serves at most max_kept_steps steps (hht_options: its rate grows with its age)
+        if (factorization_valid_ && options_.max_kept_steps > 0 &&
+            counters_.steps - factorized_at_step_ >= static_cast<std::size_t>(options_.max_kept_steps))
+            factorization_valid_ = false;
         if (history_.fresh_start_steps > 0) {  // backing off from kept matrices (learn_from_kept_matrix)
             --history_.fresh_start_steps;
             factorization_valid_ = false;
@@ -517,6 +523,7 @@ private:
         factorization_valid_ = true;
         factorized_step_ = h;
         factorized_q_ = *made_at;
+        factorized_at_step_ = counters_.steps;
         // the constraint Jacobian the factors were made with (a checkpoint saves it, hht_stepper_state)
         factorized_constraints_ =
             Eigen::Map<const vector>(constraint_jacobian_.valuePtr(), constraint_jacobian_.nonZeros());
@@ -588,6 +595,8 @@ private:
         require_parameter(std::isfinite(options.alpha) && options.alpha >= -1.0 / 3 && options.alpha <= 0, "hht_index3",
                           "alpha", "in [-1/3, 0]", options.alpha);
         require_parameter(options.max_iterations >= 1, "hht_index3", "max_iterations", ">= 1", options.max_iterations);
+        require_parameter(options.max_kept_steps >= 0, "hht_index3", "max_kept_steps", ">= 0 (0: no limit)",
+                          options.max_kept_steps);
         require_non_negative(options.increment_abs, "hht_index3", "increment_abs", "m");
         require_non_negative(options.increment_rel, "hht_index3", "increment_rel");
         require_non_negative(options.residual_abs, "hht_index3", "residual_abs", "m");
@@ -782,10 +791,11 @@ private:
     double factorized_step_ = 0;
     hht_history history_;
     sparse_matrix iteration_matrix_, constraint_jacobian_;
-    vector factorized_constraints_;  ///< constraint_jacobian_'s values at the last factorisation
-    vector factorized_q_;            ///< the configuration the kept iteration matrix was made at
-    vector transported_residual_;    ///< R^T r_1 (newton_correction)
-    vector node_rotations_;          ///< R at the iterate, as the problem's node_rotations() gives it
+    vector factorized_constraints_;       ///< constraint_jacobian_'s values at the last factorisation
+    vector factorized_q_;                 ///< the configuration the kept iteration matrix was made at
+    std::size_t factorized_at_step_ = 0;  ///< counters_.steps when it was made (hht_options::max_kept_steps)
+    vector transported_residual_;         ///< R^T r_1 (newton_correction)
+    vector node_rotations_;               ///< R at the iterate, as the problem's node_rotations() gives it
     vector forces_, phi_, gamma_rhs_, q_, q_dot_, q_ddot_, lambda_, base_q_, base_q_dot_, residual_,
         constraint_residual_, mass_acceleration_, delta_q_ddot_, delta_lambda_, residual_scale_;
     bool start_pending_ = false;  ///< initialize() ran and no step was taken since (advance()'s start ramp)

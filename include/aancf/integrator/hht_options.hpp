@@ -48,20 +48,16 @@ struct hht_options {
     /// Increment test [m]: ||beta h^2 dq_dd|| <= increment_abs + increment_rel ||q||_inf in the norm `correction`,
     /// on the correction and on the error it leaves, theta / (1 - theta) times it (theta the contraction rate).
     /// Why: the Newton error a step leaves is carried on and adds up over the run, and must stay well below the
-    /// time-step error (docs/RESULTS.md, "The stepper's Newton iteration"); the relative part (135 eps) keeps
-    /// the test above the round-off of long cables' coordinates (and above the round-off test's 64 eps). Ten times
-    /// tighter than before the kept matrix was turned with the nodes (rotate_kept_matrix): its corrections, from one
-    /// matrix over hundreds of steps, leave errors of one sign from step to step, which add up (the benchmark on 36
-    /// elements over 3 s, tip against full Newton to 1e-15: 2e-6 m at 1e-12 and 3e-13, 1.4e-8 m now, and 1.4e-7 m
-    /// with the unturned matrix at 1e-12; 16,379 Newton iterations and 102 factorisations now, 16,010 and 729 then).
-    double increment_abs = 1e-13;
-    double increment_rel = 3e-14;
+    /// time-step error (docs/RESULTS.md, "The stepper's Newton iteration"); the relative part (1350 eps) keeps
+    /// the test above the round-off of long cables' coordinates.
+    double increment_abs = 1e-12;
+    double increment_rel = 3e-13;
     /// Scaled residual test [m]: ||w . beta h^2 r_1,i / A_ii||_inf <= residual_abs + residual_rel ||q||_inf, each
     /// equation's residual as the change of the position field that would remove it (A_ii the diagonal of the
     /// iteration matrix, w the weights of `correction`). Why not newtons: a force means nothing across DOFs
     /// (along the stiff axial direction of the paper's cable 1e-4 N moves a node by 1e-13 m).
-    double residual_abs = 1e-13;
-    double residual_rel = 3e-14;
+    double residual_abs = 1e-12;
+    double residual_rel = 1e-12;
     /// Constraint test: ||Phi||_inf <= constraint_tolerance, in the constraints' units (m for supports). An
     /// iterate is also accepted when its correction has reached round-off, <= 64 eps ||q||.
     double constraint_tolerance = 1e-11;
@@ -72,6 +68,15 @@ struct hht_options {
     /// (where the problem offers rotate_as_nodes, dae_problem.hpp; THEORY.md section 3.2): the stiff directions of
     /// S (axial on long elements, bending on short ones, each damped 1/(beta h) times) turn with the cable.
     bool rotate_kept_matrix = true;
+    /// A matrix kept across steps serves at most this many steps (0: no limit); the next step starts with a fresh one.
+    /// Why: a kept matrix contracts the worse the older it is (on the benchmark, turned, the rate after 16, 64 and 256
+    /// steps is 0.025, 0.10 and 0.47: THEORY.md section 3.2), and a step that stops after one correction does not
+    /// measure it, so its error is accepted as if the rate were small; those errors share their sign from step to
+    /// step and add up. Measured on the benchmark (36 elements, 3 s, tip against full Newton to 1e-15): no limit
+    /// 4.0e-7 m, 85 factorisations; 16 steps 2.8e-9 m, 771 factorisations, and fewer Newton iterations and force
+    /// evaluations than either (12,053 and 13,162 against 14,441 and 15,150); 25 steps 5.3e-9 m, 501, but the linear
+    /// Newton start's error grows to 6e-8 m (2.3e-8, 3.8e-8, 4.9e-8 m at 10, 16, 20 steps).
+    int max_kept_steps = 16;
     /// With when_slow: refresh if ||dx_k|| > contraction_limit ||dx_k-1|| (dx_k-1 made with the same matrix) or after 3
     /// iterations, unless dx_k already passes the increment test (then only the residual test is left, and the rate
     /// may be a ratio of round-off).
@@ -167,10 +172,11 @@ struct hht_stepper_state {
     Eigen::VectorXd factorized_constraints;  ///< the constraint Jacobian's values it was factorised with
     Eigen::VectorXd residual_scale;          ///< w beta h^2 / |A_ii| [m/N], w the weights of hht_options::correction
     Eigen::VectorXd factorized_q;            ///< the configuration it was made at (hht_options::rotate_kept_matrix)
+    std::size_t factorized_at_step = 0;      ///< counters.steps when it was made (hht_options::max_kept_steps)
 
     /// Writes the fields in the order of docs/CHECKPOINT.md (HHT history, predictor, Newton contraction,
     /// counters, damping power, kept factorisation, older HHT history, back-off from kept matrices, the kept
-    /// factorisation's configuration).
+    /// factorisation's configuration and step).
     void save_state(state_writer& out) const {
         const auto& h = history;
         out.write_vector(h.force_history);
@@ -196,6 +202,7 @@ struct hht_stepper_state {
         out.write_u32(static_cast<std::uint32_t>(h.kept_matrix_failures));
         out.write_u32(static_cast<std::uint32_t>(h.fresh_start_steps));
         out.write_vector(factorized_q);
+        out.write_size(factorized_at_step);
     }
     /// Reads what save_state() wrote; throws state_stream_error for a truncated stream or an unknown predictor.
     /// Whether the sizes fit a problem is checked when a stepper restarts from it.
@@ -234,6 +241,7 @@ struct hht_stepper_state {
         h.kept_matrix_failures = static_cast<int>(failures);
         h.fresh_start_steps = static_cast<int>(fresh);
         factorized_q = in.read_vector("stepper factorized_q");
+        factorized_at_step = in.read_size("stepper factorized_at_step");
     }
 };
 
