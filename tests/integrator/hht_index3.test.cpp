@@ -629,8 +629,9 @@ TEST_CASE("modified Newton with the kept matrix turned keeps it over the swing o
     // needs one correction; later its rate grows, unseen by a step that stops after one correction, and its errors
     // add up, which hht_options::max_kept_steps (16) stops. Measured: turned 4053 Newton iterations, 271
     // factorisations, a Newton error of 1.5e-10 m; unturned (with the limit too) 5301, 328, 9.2e-9 m; turned without
-    // the limit 4899, 38, 5.3e-7 m. The bounds leave room for other platforms' round-off and fail if the matrix is not turned or
-    // not renewed; 5e-8 m is the Newton error the tolerances allow (the bound of the Newton starts' test below).
+    // the limit 4899, 38, 5.3e-7 m. The bounds leave room for other platforms' round-off and fail if the matrix is
+    // not turned or not renewed; 5e-8 m is the Newton error the tolerances allow (the bound of the Newton starts'
+    // test below).
     const problem_type cable = benchmark_cable(36);
     aancf::hht_options unturned, unlimited;
     unturned.rotate_kept_matrix = false;

@@ -534,7 +534,7 @@ private:
     }
 
     /// Whether this iterate's correction uses the matrix kept from an earlier step turned with the problem's nodes
-    /// (hht_options::rotate_kept_matrix, where the problem offers rotate_as_nodes).
+    /// (hht_options::rotate_kept_matrix, where the problem offers node_rotations).
     template <class Problem>
     bool turns_kept_matrix(const Problem&) const {
         if constexpr (detail::has_node_rotation<Problem>::value)

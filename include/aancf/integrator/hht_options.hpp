@@ -65,7 +65,7 @@ struct hht_options {
     /// full Newton's time per step (bench/stepper_bench).
     jacobian_update update = jacobian_update::when_slow;
     /// With a kept matrix, solve with R S R^T instead of S, R the rotation of the problem's nodes since S was made
-    /// (where the problem offers rotate_as_nodes, dae_problem.hpp; THEORY.md section 3.2): the stiff directions of
+    /// (where the problem offers node_rotations, dae_problem.hpp; THEORY.md section 3.2): the stiff directions of
     /// S (axial on long elements, bending on short ones, each damped 1/(beta h) times) turn with the cable.
     bool rotate_kept_matrix = true;
     /// A matrix kept across steps serves at most this many steps (0: no limit); the next step starts with a fresh one.
@@ -159,9 +159,9 @@ struct hht_counters {
 /// the history and
 /// predictor, the counters, the damping power of the last step, and the kept factorisation of a modified
 /// Newton iteration as the values of the iteration matrix and of the constraint Jacobian it was made from
-/// (in the problem's patterns), the step it was made for, its residual scaling and the configuration it was made at. A restore refactorises
-/// exactly those values, which gives the very same factors (the factorisation is a deterministic function
-/// of them), so the run goes on as if it had never stopped.
+/// (in the problem's patterns), the step it was made for, its residual scaling and the configuration and step it
+/// was made at. A restore refactorises exactly those values, which gives the very same factors (the factorisation
+/// is a deterministic function of them), so the run goes on as if it had never stopped.
 struct hht_stepper_state {
     hht_history history;
     hht_counters counters;
