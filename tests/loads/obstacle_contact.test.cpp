@@ -310,7 +310,10 @@ TEST_CASE("An element the obstacle touches whole takes the smooth rule, only whe
         const double L = 0.3;
         int touched = 0, samples = 400;
         for (int k = 0; k < samples; ++k) {
-            const auto [e, e_dot] = random_element<D>(random, o, 1.1, 0.3, L, 0.3);
+            // not a structured binding: the lambdas below capture e and e_dot, which C++17 allows only for variables
+            const auto element = random_element<D>(random, o, 1.1, 0.3, L, 0.3);  // a std::pair
+            const element_vector<D>& e = element.first;
+            const element_vector<D>& e_dot = element.second;
             const auto hull = aancf::make_element_hull<double, D>(e, e_dot, L);
             const bool whole = spring.smooth_on(hull);
             CHECK(whole == resistance.smooth_on(hull));
