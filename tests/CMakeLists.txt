@@ -470,8 +470,9 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
 endif()
 
 # --- Compile-time checks of the adaptivity policies --------------------------------------------------
-# A type that does not meet the estimator, marker or merge-rule requirements must stop the compiler with
-# the library's message (adaptivity/policy_checks/bad_policy.cpp); the control case must compile.
+# A type that does not meet the estimator, marker, merge-rule, DAE-problem or load requirements must stop the
+# compiler with the library's message as its first error (adaptivity/policy_checks/bad_policy.cpp); the control
+# case must compile.
 set(_aancf_policy_includes "${PROJECT_SOURCE_DIR}/include;$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>")
 foreach(_case IN ITEMS
     "control||"
@@ -479,7 +480,9 @@ foreach(_case IN ITEMS
     "marker|BAD_MARKER|does not meet the marker requirements"
     "merge_rule|BAD_MERGE_RULE|does not meet the merge-rule requirements"
     "policy_state|BAD_POLICY_STATE|has only one of save_state / load_state"
-    "dae_problem|BAD_PROBLEM|does not meet the DAE problem requirements: it needs `void mass_times")
+    "dae_problem|BAD_PROBLEM|does not meet the DAE problem requirements: it needs `void mass_times"
+    "line_load|BAD_LINE_LOAD|does not meet the line-load requirements"
+    "point_load|BAD_POINT_LOAD|does not meet the point-load requirements")
   string(REPLACE "|" ";" _fields "${_case}")
   list(GET _fields 0 _name)
   list(GET _fields 1 _define)

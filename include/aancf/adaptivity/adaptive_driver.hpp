@@ -79,9 +79,9 @@ public:
           marker_(std::move(marker)),
           merge_rule_(std::move(merge_rule)),
           rules_(rules) {
-        check_merge_rule<MergeRule>();
-        check_policy_state<Estimator>();
-        check_policy_state<Marker>();
+        static_assert((check_merge_rule<MergeRule>(), true));
+        static_assert((check_policy_state<Estimator>(), true));
+        static_assert((check_policy_state<Marker>(), true));
         rules_.validate();
     }
 
@@ -128,8 +128,8 @@ public:
     /// Estimate, propose and apply the rules for ctx: the marks, nothing changed (for tests and tools).
     template <class Problem>
     adaptation_marks mark(const adaptation_context<Problem>& ctx) {
-        check_estimator<Estimator, Problem>();
-        check_marker<Marker, Problem>();
+        static_assert((check_estimator<Estimator, Problem>(), true));
+        static_assert((check_marker<Marker, Problem>(), true));
         const std::size_t n = ctx.element_count();
         if (state_.origins.size() != n) state_.origins.assign(n, element_origin{});
         estimator_.indicators(ctx, eta_);

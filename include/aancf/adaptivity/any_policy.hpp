@@ -34,7 +34,7 @@ public:
 
     template <class E, class = std::enable_if_t<!std::is_same_v<std::decay_t<E>, any_estimator>>>
     any_estimator(E estimator) : self_(std::make_unique<model<E>>(std::move(estimator))) {
-        check_estimator<E, Problem>();
+        static_assert((check_estimator<E, Problem>(), true));
     }
     any_estimator(const any_estimator& other) : self_(other.self_->clone()) {}
     any_estimator(any_estimator&&) noexcept = default;
@@ -103,7 +103,7 @@ public:
 
     template <class M, class = std::enable_if_t<!std::is_same_v<std::decay_t<M>, any_marker>>>
     any_marker(M marker) : self_(std::make_unique<model<M>>(std::move(marker))) {
-        check_marker<M, Problem>();
+        static_assert((check_marker<M, Problem>(), true));
     }
     any_marker(const any_marker& other) : self_(other.self_->clone()) {}
     any_marker(any_marker&&) noexcept = default;
@@ -143,7 +143,7 @@ class any_merge_rule {
 public:
     template <class R, class = std::enable_if_t<!std::is_same_v<std::decay_t<R>, any_merge_rule>>>
     any_merge_rule(R rule) {
-        check_merge_rule<R>();
+        static_assert((check_merge_rule<R>(), true));
         allows_ = [rule = std::move(rule)](const merge_candidate<double>& c) { return rule.allows(c); };
     }
     any_merge_rule() : any_merge_rule(plain_merge{}) {}

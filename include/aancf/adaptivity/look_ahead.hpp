@@ -50,7 +50,7 @@ public:
 
     template <class Problem>
     void indicators(const adaptation_context<Problem>& ctx, std::vector<double>& eta) {
-        check_estimator<Estimator, Problem>();
+        static_assert((check_estimator<Estimator, Problem>(), true));
         now_.indicators(ctx, eta);
         predicted_ = tau_ > 0 && predict(ctx);
         remember(ctx);

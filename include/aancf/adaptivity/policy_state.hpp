@@ -72,14 +72,14 @@ constexpr void check_policy_state() {
 /// Saves P's state if it has one (nothing otherwise).
 template <class P>
 void save_policy_state(const P& policy, state_writer& out) {
-    check_policy_state<P>();
+    static_assert((check_policy_state<P>(), true));
     if constexpr (has_policy_state_v<P>) policy.save_state(out);
 }
 
 /// Loads P's state if it has one (nothing otherwise).
 template <class P>
 void load_policy_state(P& policy, state_reader& in) {
-    check_policy_state<P>();
+    static_assert((check_policy_state<P>(), true));
     if constexpr (has_policy_state_v<P>) policy.load_state(in);
 }
 

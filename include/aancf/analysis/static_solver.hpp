@@ -338,7 +338,7 @@ public:
     /// cable_problem::check_model). The problem's load factor is stepped and put back afterwards.
     template <class Problem>
     static_result solve(Problem& problem, const vector& q_start) {
-        detail::check_static_problem<Problem>();
+        static_assert((detail::check_static_problem<Problem>(), true));
         static_assert(detail::is_static_corrector<Corrector, Problem>::value,
                       "static_solver: the corrector must provide `name` and corrector_result correct(problem, q, mu, "
                       "options) (see newton_line_search)");

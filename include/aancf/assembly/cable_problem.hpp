@@ -159,7 +159,7 @@ public:
     /// load factor as they are.
     template <class L>
     void add_line_load(L load) {
-        check_line_load<L, scalar, dim>();
+        static_assert((check_line_load<L, scalar, dim>(), true));
         loads_.line_loads.emplace_back(std::move(load));
         loads_.line_loads.back().rebuild(mesh_, elements_);
     }
@@ -167,7 +167,7 @@ public:
     /// compile time): a spring to a fixed point, a buoy, ... . Its node must exist.
     template <class P>
     void add_point_load(P load) {
-        check_point_load<P, scalar, dim>();
+        static_assert((check_point_load<P, scalar, dim>(), true));
         node_index_or_throw(load.node_id, "point load");
         loads_.point_loads.emplace_back(std::move(load));
     }

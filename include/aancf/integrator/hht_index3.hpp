@@ -146,7 +146,7 @@ private:
 
     template <class Problem>
     void restore(const Problem& problem, const dynamic_state<double>& state, const hht_stepper_state& saved) {
-        check_dae_problem<Problem>();
+        static_assert((check_dae_problem<Problem>(), true));
         const Eigen::Index n = problem.dofs();
         const auto m = static_cast<Eigen::Index>(problem.constraint_count());
         check_vector(state.q, n, "q");
@@ -215,7 +215,7 @@ public:
     /// step_failure if the index-1 system is singular.
     template <class Problem>
     void initialize(const Problem& problem, dynamic_state<double>& state) {
-        check_dae_problem<Problem>();
+        static_assert((check_dae_problem<Problem>(), true));
         if constexpr (detail::has_check_model<Problem>::value) {
             check_vector(state.q, problem.dofs(), "q");
             problem.check_model(state.t, state.q);
@@ -238,7 +238,7 @@ public:
     /// transferred accelerations carry the motion on, and the first step relaxes those modes.
     template <class Problem>
     void restart(const Problem& problem, dynamic_state<double>& state) {
-        check_dae_problem<Problem>();
+        static_assert((check_dae_problem<Problem>(), true));
         start(problem, state, options_.restart == restart_accelerations::transferred);
     }
 
@@ -256,7 +256,7 @@ public:
     /// was, result.converged is false and result.reason says so). The error-controlled step (step_control.hpp).
     template <class Problem, class Accept>
     step_result try_step(const Problem& problem, dynamic_state<double>& state, double h, Accept&& accept) {
-        check_dae_problem<Problem>();
+        static_assert((check_dae_problem<Problem>(), true));
         check_binding(problem);
         require_positive(h, "hht_index3::try_step", "h", "s");
         const step_coefficients c = begin_step(state, h);

@@ -51,7 +51,7 @@ public:
     any_line_load(L load)
         : self_(std::make_unique<model<std::decay_t<L>>>(std::move(load))),
           has_mass_(line_load_has_mass_v<std::decay_t<L>, scalar, dim>) {
-        check_line_load<std::decay_t<L>, scalar, dim>();
+        static_assert((check_line_load<std::decay_t<L>, scalar, dim>(), true));
     }
     any_line_load(const any_line_load& other) : self_(other.self_->clone()), has_mass_(other.has_mass_) {}
     any_line_load& operator=(const any_line_load& other) {

@@ -92,7 +92,7 @@ public:
 
     template <class P, class = std::enable_if_t<!std::is_same_v<std::decay_t<P>, any_point_load>>>
     any_point_load(P load) : self_(std::make_unique<model<std::decay_t<P>>>(std::move(load))) {
-        check_point_load<std::decay_t<P>, Scalar, Dim>();
+        static_assert((check_point_load<std::decay_t<P>, Scalar, Dim>(), true));
     }
     any_point_load(const any_point_load& other) : self_(other.self_->clone()) {}
     any_point_load& operator=(const any_point_load& other) {

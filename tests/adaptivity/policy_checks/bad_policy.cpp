@@ -2,8 +2,9 @@
 // -DBAD_POLICY_STATE (a stateful estimator that can save its state but not load it, policy_state.hpp): each
 // plugs a type that does not meet a policy's requirements into the adaptive driver, and the compiler must
 // stop with the library's readable message (expect_compile_error.cmake checks it). -DBAD_PROBLEM gives the
-// stepper a type that is not a DAE problem (integrator/dae_problem.hpp). Without any of these macros the
-// file compiles (the test's control case), so a failure is the policy check's, not a typo's.
+// stepper a type that is not a DAE problem (integrator/dae_problem.hpp); -DBAD_LINE_LOAD and -DBAD_POINT_LOAD add
+// to a cable a load whose force has the wrong signature (loads/line_load.hpp, loads/point_load.hpp). Without any of
+// these macros the file compiles (the test's control case), so a failure is the policy check's, not a typo's.
 #include <aancf/adaptivity/adaptive_driver.hpp>
 #include <aancf/assembly/cable_problem.hpp>
 #include <aancf/integrator/hht_index3.hpp>
@@ -25,6 +26,13 @@ struct saves_only {    // an estimator with save_state() but no load_state()
 struct merge_by_jumps_only {  // a merge rule that takes the old argument
     bool allows(const aancf::merge_jumps<double>&) const { return true; }
 };
+struct force_without_output {  // a line load whose force() returns the force instead of filling it
+    aancf::line_force<double, 2> force(const aancf::cable_point<double, 2>&) const { return {}; }
+};
+struct force_without_time {  // a point load whose nodal_force() misses the time argument
+    std::size_t node_id = 0;
+    void nodal_force(const aancf::nodal_state<double, 2>&, aancf::nodal_state<double, 2>&) const {}
+};
 struct mass_matrix_only : aancf::cable_problem<> {  // a problem without M v products (mass_times)
     using aancf::cable_problem<>::cable_problem;
     void mass_times(const Eigen::VectorXd&) const {}
@@ -42,6 +50,11 @@ int main() {
     aancf::hht_index3<> stepper;
     aancf::dynamic_state<double> state{0, q, zero, zero, Eigen::VectorXd()};
     stepper.initialize(not_a_dae_problem, state);
+#endif
+#if defined(BAD_LINE_LOAD)
+    cable.add_line_load(force_without_output{});
+#elif defined(BAD_POINT_LOAD)
+    cable.add_point_load(force_without_time{});
 #endif
 #if defined(BAD_ESTIMATOR)
     aancf::adaptive_driver driver(no_indicators{}, aancf::threshold_marker(0.6, 0.25));
