@@ -31,6 +31,14 @@ if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
 else()
   set(_aancf_top_level OFF)
 endif()
+# The project's own code (library instances, tests, examples, benchmarks, the Python module) compiles with GCC's and
+# clang's -Wall -Wextra when aancf is the top-level project; it is warning-free there, and -Wall's -Wdangling-pointer
+# found an Eigen expression returned by `auto` that referred to a temporary. Not an error: another compiler version
+# may warn where this one does not. The headers' users set their own flags.
+option(AANCF_WARNINGS "Compile aancf's own targets with -Wall -Wextra (GCC, clang)" ${_aancf_top_level})
+if(AANCF_WARNINGS AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-Wall -Wextra)
+endif()
 option(AANCF_BUILD_TESTS "Build the test suite" ${_aancf_top_level})
 option(AANCF_BUILD_EXAMPLES "Build the example programs" ${_aancf_top_level})
 option(AANCF_BUILD_BENCHMARKS "Build the benchmark programs" ${_aancf_top_level})

@@ -239,7 +239,6 @@ TEST_CASE("An element clear of a fixed obstacle is skipped only where its contac
     // no bit); it must happen on some of them, not all; a moving obstacle is never skipped.
     const auto check = [](auto dimension) {
         constexpr int D = decltype(dimension)::value;
-        using v = Eigen::Matrix<double, D, 1>;
         const auto& [o, spring, resistance, moving] = sample_contact<D>();
         std::mt19937 random(4711);
         const auto rule = aancf::gauss_legendre_unit<double>(8);

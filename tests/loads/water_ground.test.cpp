@@ -34,17 +34,6 @@ using vec3 = Eigen::Vector3d;
 const vec2 planar_gravity(0.0, -9.81);
 const vec3 spatial_gravity(0.3, -9.81, 1.2);
 
-template <int D>
-Eigen::Matrix<double, D, 1> gravity();
-template <>
-Eigen::Matrix<double, 2, 1> gravity<2>() {
-    return planar_gravity;
-}
-template <>
-Eigen::Matrix<double, 3, 1> gravity<3>() {
-    return spatial_gravity;
-}
-
 // d_h = 5 cm, C_dn = 1.2, C_dt = 0.05 (the mooring line's coefficients), rho_w = 1025 kg/m^3: the drag's
 // factors are 30.8 and 4.0 kg/m^2, so its forces at the sample speeds (<= 2 m/s relative) are O(1-100) N/m.
 constexpr double rho_w = 1025, d_h = 0.05, C_dn = 1.2, C_dt = 0.05;

@@ -802,6 +802,16 @@ TEST_CASE("3D static cantilever under an out-of-plane tip force equals the plana
             const Eigen::Vector2d r2 = planar_result.q.segment<2>(4 * static_cast<Eigen::Index>(j));
             CHECK((r - Eigen::Vector3d(r2(0), r2(1) * std::cos(a), r2(1) * std::sin(a))).norm() < 1e-10);
         }
+        // the bending moment EI kappa, a vector in space (cable_problem::bending_moment evaluates it: EI * kappa of the
+        // curvature it computes is an expression that refers to that temporary), as large as the planar one (the
+        // curvature of the rotated solution; 1e-8 N m: ~1e-9 of the largest moment, the 1e-10 m above over elements
+        // of 0.125 m, differentiated twice)
+        for (const double s : {0.05, 0.3, 0.61, 0.9}) {
+            CAPTURE(s);
+            const Eigen::Vector3d moment = spatial.bending_moment(result.q, s);
+            CHECK(moment == (section.bending_stiffness() * spatial.curvature(result.q, s)).eval());
+            CHECK(std::abs(moment.norm() - std::abs(planar.bending_moment(planar_result.q, s))) < 1e-8);
+        }
     }
 }
 

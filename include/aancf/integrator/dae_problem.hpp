@@ -54,12 +54,14 @@
 
 namespace aancf {
 
-/// Time, coordinates, velocities, accelerations and multipliers of a constrained mechanical system.
+/// Time, coordinates, velocities, accelerations and multipliers of a constrained mechanical system. The accelerations
+/// and multipliers may be left out of its initialiser ({t, q, q_dot}: the stepper's initialize() computes them); their
+/// empty default initialisers say so to -Wmissing-field-initializers.
 template <class Scalar = double>
 struct dynamic_state {
     using vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
     Scalar t = 0;
-    vector q, q_dot, q_ddot, lambda;
+    vector q, q_dot, q_ddot{}, lambda{};
 };
 
 /// What a stepper's try_step found; the state is advanced only if converged.
