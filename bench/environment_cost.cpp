@@ -121,8 +121,8 @@ measurement run_window(const aancf::scenarios::scenario& s, const Eigen::VectorX
 struct variant {
     std::string name, solver;
     std::function<measurement()> run;
-    std::vector<double> per_step, per_iteration;  ///< [us], one per round
-    measurement last;
+    std::vector<double> per_step{}, per_iteration{};  ///< [us], one per round
+    measurement last{};
 };
 
 /// Where the time of an iteration goes: the cable alone and with each load of the scenario alone, at the state

@@ -36,8 +36,8 @@ struct timed_run {
     int elements = 0;
     double dt = 0, tolerance = 0;
     run_configuration config;
-    run_result result;
-    std::vector<double> walls;
+    run_result result{};  // filled by the runs below
+    std::vector<double> walls{};
     double error = 0;
     double wall() const {
         std::vector<double> w = walls;

@@ -294,7 +294,7 @@ private:
     void advance_to(double t) {
         const wall_timer timer(run_.integration_time);
         run_.sim.resume_to(
-            t, p_.integrator.dt, [this](auto& sim) { return after_step(sim); }, run_.sim.position());
+            t, p_.integrator.dt, [this](auto& sim) { return this->after_step(sim); }, run_.sim.position());
     }
 
     /// After every accepted step (simulation::resume_to calls it): the supports' work, the mesh hook, the

@@ -505,7 +505,6 @@ double length_derivative_by_differences(const Element& element, const E& e) {
 /// The geometric curvature without its linear_in_b flag: the element then takes differences for dU/dL.
 struct unflagged_curvature {
     static constexpr int arity = 4;
-    static constexpr const char* name = "geometric, unflagged";
     template <class Scalar, bool WithHessian = true>
     static aancf::strain_evaluation<Scalar, 4> evaluate(const Eigen::Matrix<Scalar, 2, 1>& a,
                                                         const Eigen::Matrix<Scalar, 2, 1>& b) {
