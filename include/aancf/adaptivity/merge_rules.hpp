@@ -139,7 +139,7 @@ private:
 /// all_of(a, b, ...): the conjunction of merge rules.
 template <class... Rules>
 all_of_merge_rules<Rules...> all_of(Rules... rules) {
-    (check_merge_rule<Rules>(), ...);
+    static_assert((check_merge_rule<Rules>(), ..., true));
     return all_of_merge_rules<Rules...>(std::move(rules)...);
 }
 

@@ -407,11 +407,12 @@ public:
     }
     /// The elastic axial force EA eps at s [N], positive in tension.
     scalar axial_force(const vector& q, scalar s) const { return properties_.axial_stiffness() * axial_strain(q, s); }
-    /// The elastic bending moment EI kappa at s [N m] (a vector in space). Evaluated into the curvature's own type: in
-    /// space EI * kappa is an Eigen expression that refers to the curvature vector, a temporary of this function.
+    /// The elastic bending moment EI kappa at s [N m] (THEORY.md sections 1.4 and 7.1: a vector in space). Scaled in
+    /// place: returning EI * kappa by `auto` in space returned an Eigen expression that referred to a temporary.
     auto bending_moment(const vector& q, scalar s) const {
-        const auto kappa = curvature(q, s);
-        return std::decay_t<decltype(kappa)>(properties_.bending_stiffness() * kappa);
+        auto moment = curvature(q, s);
+        moment *= properties_.bending_stiffness();
+        return moment;
     }
     /// Position of the node with this id [m]; throws std::invalid_argument if it is not in the mesh.
     space_vector node_position(const vector& q, std::size_t node_id) const {
