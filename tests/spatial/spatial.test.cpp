@@ -802,10 +802,10 @@ TEST_CASE("3D static cantilever under an out-of-plane tip force equals the plana
             const Eigen::Vector2d r2 = planar_result.q.segment<2>(4 * static_cast<Eigen::Index>(j));
             CHECK((r - Eigen::Vector3d(r2(0), r2(1) * std::cos(a), r2(1) * std::sin(a))).norm() < 1e-10);
         }
-        // the bending moment EI kappa, a vector in space (cable_problem::bending_moment evaluates it: EI * kappa of the
-        // curvature it computes is an expression that refers to that temporary), as large as the planar one (the
-        // curvature of the rotated solution; 1e-8 N m: ~1e-9 of the largest moment, the 1e-10 m above over elements
-        // of 0.125 m, differentiated twice)
+        // the bending moment EI kappa, a vector in space (cable_problem::bending_moment; returning EI * kappa by `auto`
+        // once referred to a temporary curvature), as large as the planar one. 1e-8 N m: the coordinates agree to
+        // 1e-10 m, which differentiated twice over elements of 0.125 m is 1e-10/0.125^2 = 6.4e-9 1/m, times EI = 1;
+        // ~5e-9 of the largest moment, P times the reach 0.75 m = 2.2 N m
         for (const double s : {0.05, 0.3, 0.61, 0.9}) {
             CAPTURE(s);
             const Eigen::Vector3d moment = spatial.bending_moment(result.q, s);
