@@ -14,6 +14,7 @@
 #include <aancf/integrator/hht_index3.hpp>
 
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -86,6 +87,32 @@ template <class Element>
 run_summary run_with(const model_interface<Element>& model, const program_parameters& p, const run_folder& folder,
                      nlohmann::json report);
 
+/// A run that its caller steps instead of run_with's loop (the Python package's Simulation, through aancf-run's
+/// scenario_simulation.hpp): run_with's cable, stepper, chain solver and mesh hook (run_loop_impl.hpp's cable_run,
+/// whose change_mesh() both call after every step). It writes nothing: the caller reads the state.
+template <class Element>
+class stepped_run {
+public:
+    using problem_type = aancf::cable_problem<Element>;
+    static constexpr int dim = problem_type::dim;
+    virtual ~stepped_run() = default;
+    /// Integrates to time t [s] in steps of the parameters' dt (or the error-controlled step's), the mesh hook and a
+    /// winch's mesh changes after each; the last step ends on t exactly. Throws aancf::step_failure where a step
+    /// cannot be completed.
+    virtual void advance_to(double t) = 0;
+    virtual const problem_type& problem() const = 0;
+    virtual const aancf::dynamic_state<double>& state() const = 0;
+    virtual aancf::hht_counters counters() const = 0;
+    virtual Eigen::Matrix<double, dim, 1> tip() const = 0;  ///< [m] the last node of the initial mesh
+};
+
+/// The model's run as a stepped_run, at its initial state on its initial mesh (adapted by the mesh hook's
+/// prepare() where the mesh is adaptive). Throws what the model's make_problem and initial_state throw. Defined in
+/// run_loop_impl.hpp, instantiated with run_with.
+template <class Element>
+std::unique_ptr<stepped_run<Element>> make_stepped_run(const model_interface<Element>& model,
+                                                       const program_parameters& p);
+
 /// The element types a program can run (--axial-strain, --curvature, --dim): one instantiation of run_with
 /// each, the planar ones in run_loop_elements.cpp, the spatial ones in run_loop_spatial_elements.cpp.
 template <class AxialStrain, class Curvature, int Dim>
@@ -101,6 +128,19 @@ using element_green_geometric = program_elements<2>::green_geometric;
 using element_green_material = program_elements<2>::green_material;
 using element_engineering_geometric = program_elements<2>::engineering_geometric;
 using element_engineering_material = program_elements<2>::engineering_material;
+
+/// X(Element) for each element type of program_elements<DIM> that this build's programs run (all four, or the
+/// default one with -DAANCF_PROGRAM_ELEMENTS=default): for the explicit instantiations of what with_element_type
+/// dispatches to (run_loop_impl.hpp, aancf-run's scenario_runner.cpp).
+#ifdef AANCF_PROGRAM_DEFAULT_ELEMENT_ONLY
+#define AANCF_FOR_PROGRAM_ELEMENTS(X, DIM) X(::aancf_program::program_elements<DIM>::green_geometric)
+#else
+#define AANCF_FOR_PROGRAM_ELEMENTS(X, DIM)                           \
+    X(::aancf_program::program_elements<DIM>::green_geometric)       \
+    X(::aancf_program::program_elements<DIM>::green_material)        \
+    X(::aancf_program::program_elements<DIM>::engineering_geometric) \
+    X(::aancf_program::program_elements<DIM>::engineering_material)
+#endif
 
 /// Calls f(element_tag<Element>{}) with the element type of the strain measures and the dimension the options
 /// name; the spatial types only for a program that runs them (Spatial: a model with `spatial = true`).

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -449,24 +450,47 @@ run_summary run_with(const model_interface<Element>& model, const program_parame
     }
 }
 
-/// The explicit instantiations of run_with for the four element types of a dimension (run_loop.hpp's
-/// program_elements<DIM>), for run_loop_elements.cpp (2) and run_loop_spatial_elements.cpp (3); only the
-/// default one where the build asks for it (-DAANCF_PROGRAM_ELEMENTS=default: the sanitizer build, where the
-/// run loop's instantiations were a third of the compile time).
-#ifdef AANCF_PROGRAM_DEFAULT_ELEMENT_ONLY
-#define AANCF_PROGRAM_RUN_LOOPS(DIM)                                                              \
-    template run_summary run_with(const model_interface<program_elements<DIM>::green_geometric>&, \
-                                  const program_parameters&, const run_folder&, nlohmann::json);
-#else
-#define AANCF_PROGRAM_RUN_LOOPS(DIM)                                                                    \
-    template run_summary run_with(const model_interface<program_elements<DIM>::green_geometric>&,       \
-                                  const program_parameters&, const run_folder&, nlohmann::json);        \
-    template run_summary run_with(const model_interface<program_elements<DIM>::green_material>&,        \
-                                  const program_parameters&, const run_folder&, nlohmann::json);        \
-    template run_summary run_with(const model_interface<program_elements<DIM>::engineering_geometric>&, \
-                                  const program_parameters&, const run_folder&, nlohmann::json);        \
-    template run_summary run_with(const model_interface<program_elements<DIM>::engineering_material>&,  \
-                                  const program_parameters&, const run_folder&, nlohmann::json);
-#endif
+/// make_stepped_run's run: a cable_run on the chain solver `Solver`, with the mesh hook the options select.
+template <class Element, class Solver>
+class stepped_run_of final : public stepped_run<Element> {
+public:
+    using problem_type = aancf::cable_problem<Element>;
+    using hook_type = mesh_hook<problem_type>;
+
+    stepped_run_of(const model_interface<Element>& model, const program_parameters& p, problem_type cable)
+        : dt_(p.integrator.dt), run_(model, p, std::move(cable), hook_type(p.mesh)) {
+        run_.hook.prepare(run_.sim);
+    }
+
+    void advance_to(double t) override {
+        run_.sim.run_to(t, dt_, [this](auto& sim) { return run_.change_mesh(sim); });
+    }
+    const problem_type& problem() const override { return run_.sim.problem(); }
+    const aancf::dynamic_state<double>& state() const override { return run_.sim.state(); }
+    aancf::hht_counters counters() const override { return run_.stepper.counters(); }
+    Eigen::Matrix<double, problem_type::dim, 1> tip() const override { return run_.tip(); }
+
+private:
+    double dt_;  ///< [s] the fixed step, or the error-controlled step's first
+    cable_run<Element, hook_type, Solver> run_;
+};
+
+template <class Element>
+std::unique_ptr<stepped_run<Element>> make_stepped_run(const model_interface<Element>& model,
+                                                       const program_parameters& p) {
+    auto cable = model.make_problem(p);
+    if (needs_nonsymmetric_solver(cable, p.integrator.step_controlled()))
+        return std::make_unique<stepped_run_of<Element, chain_solver_of<Element, false>>>(model, p, std::move(cable));
+    return std::make_unique<stepped_run_of<Element, chain_solver_of<Element, true>>>(model, p, std::move(cable));
+}
+
+/// The explicit instantiations of run_with and make_stepped_run for the element types of a dimension
+/// (run_loop.hpp's AANCF_FOR_PROGRAM_ELEMENTS), for run_loop_elements.cpp (2) and run_loop_spatial_elements.cpp (3).
+#define AANCF_PROGRAM_RUN_LOOP(Element)                                                                          \
+    template run_summary run_with(const model_interface<Element>&, const program_parameters&, const run_folder&, \
+                                  nlohmann::json);                                                               \
+    template std::unique_ptr<stepped_run<Element>> make_stepped_run(const model_interface<Element>&,             \
+                                                                    const program_parameters&);
+#define AANCF_PROGRAM_RUN_LOOPS(DIM) AANCF_FOR_PROGRAM_ELEMENTS(AANCF_PROGRAM_RUN_LOOP, DIM)
 
 }  // namespace aancf_program

@@ -401,33 +401,10 @@ struct analysis_run {
     outcome run_dynamic() {
         aancf_program::model_interface<Element> model;
         model.name = "aancf-run";
-        std::optional<aancf::static_result> start;
-        double static_wall = 0;
-        std::optional<aancf::adaptive_static_result> adapted_start;
-        model.make_problem = [&](const aancf_program::program_parameters&) {
-            auto cable = aancf_run::make_problem<Element>(s);
-            if (starts_from_adaptive_static(s)) {  // a static_failure ends the run as "failed"
-                aancf_program::adaptive_mesh<problem_type> mesh(s.mesh);
-                const auto t0 = clock_type::now();
-                adapted_start = adaptive_equilibrium(s, cable, mesh);
-                static_wall = seconds_since(t0);
-            }
-            return cable;
-        };
-        std::string static_error;
+        dynamic_start<Element> start(s);  // a static_failure in either function ends the run as "failed"
+        model.make_problem = [&](const aancf_program::program_parameters&) { return start.make_problem(); };
         model.initial_state = [&](const problem_type& cable, const aancf_program::program_parameters&) {
-            aancf::dynamic_state<double> initial;
-            initial.q = aancf_run::initial_configuration(s, cable);
-            initial.q_dot = aancf_run::initial_velocity(s, cable);
-            if (adapted_start) {
-                start = adapted_start->last;  // the equilibrium on the adapted mesh the run starts on
-                initial.q = start->q;
-            } else if (s.analysis.start_from_static) {
-                problem_type copy = cable;
-                start = equilibrium(copy, static_wall);  // a static_failure ends the run as "failed"
-                initial.q = start->q;
-            }
-            return initial;
+            return start.initial_state(cable);
         };
         model.restartable = false;  // aancf-run has no --restart: a signal writes no checkpoint
         std::optional<aancf_run_outputs::line_outputs<problem_type>> lines;  // opened with the run's folder
@@ -497,15 +474,15 @@ struct analysis_run {
         result["final_time"] = summary.final_time;
         result["final_elements"] = summary.final_elements;
         result["wall_time_integration_s"] = summary.wall_time;
-        if (start) {
-            result["static_counters"] = static_counters(*start);
-            result["wall_time_static_s"] = static_wall;
+        if (const auto& statics = start.equilibrium()) {
+            result["static_counters"] = static_counters(*statics);
+            result["wall_time_static_s"] = start.static_wall_time();
         }
-        if (adapted_start) {
-            result["static_adaptivity"] = {{"converged", adapted_start->converged},
-                                           {"estimate", adapted_start->cycles.back().estimate},
-                                           {"cycles", adapted_start->cycles.size()},
-                                           {"elements", adapted_start->cycles.back().elements}};
+        if (const auto& adapted = start.adapted()) {
+            result["static_adaptivity"] = {{"converged", adapted->converged},
+                                           {"estimate", adapted->cycles.back().estimate},
+                                           {"cycles", adapted->cycles.size()},
+                                           {"elements", adapted->cycles.back().elements}};
         }
         if (final_problem) {
             tip_of(*final_problem, final_q);
@@ -558,6 +535,46 @@ void finish_result(const aancf_program::run_folder& folder, nlohmann::json& resu
 }
 
 }  // namespace
+
+template <class Element>
+typename dynamic_start<Element>::problem_type dynamic_start<Element>::make_problem() {
+    auto cable = aancf_run::make_problem<Element>(s_);
+    if (starts_from_adaptive_static(s_)) {
+        aancf_program::adaptive_mesh<problem_type> mesh(s_.mesh);
+        const auto t0 = clock_type::now();
+        adapted_ = adaptive_equilibrium(s_, cable, mesh);
+        static_wall_ = seconds_since(t0);
+    }
+    return cable;
+}
+
+template <class Element>
+aancf::dynamic_state<double> dynamic_start<Element>::initial_state(const problem_type& cable) {
+    aancf::dynamic_state<double> initial;
+    initial.q = aancf_run::initial_configuration(s_, cable);
+    initial.q_dot = aancf_run::initial_velocity(s_, cable);
+    if (adapted_) {
+        equilibrium_ = adapted_->last;  // the equilibrium on the adapted mesh the run starts on
+    } else if (s_.analysis.start_from_static) {
+        problem_type copy = cable;
+        aancf::static_solver<> solver(s_.analysis.statics);
+        const auto t0 = clock_type::now();
+        try {
+            equilibrium_ = solver.solve(copy, initial.q);
+        } catch (...) {
+            static_wall_ = seconds_since(t0);
+            throw;
+        }
+        static_wall_ = seconds_since(t0);
+    }
+    if (equilibrium_) initial.q = equilibrium_->q;
+    return initial;
+}
+
+#define AANCF_RUNNER_DYNAMIC_START(Element) template class dynamic_start<Element>;
+AANCF_FOR_PROGRAM_ELEMENTS(AANCF_RUNNER_DYNAMIC_START, 2)
+AANCF_FOR_PROGRAM_ELEMENTS(AANCF_RUNNER_DYNAMIC_START, 3)
+#undef AANCF_RUNNER_DYNAMIC_START
 
 aancf_program::program_parameters prepare_run(const scenario& s, const std::string& file, const std::string& out,
                                               bool quiet, bool overwrite) {

@@ -1,10 +1,10 @@
 #pragma once
 /// @file scenario_simulation.hpp
 /// The dynamic analysis of a scenario as an object that its caller steps (the Python package's Simulation),
-/// compiled in the static library aancf_scenario_runner: the cable, the stepper and the mesh hook of aancf-run's
-/// run loop (run_loop_impl.hpp's cable_run, whose change_mesh() both call after every step) on the scenario's mesh,
-/// fixed or adaptive, with its error-controlled step where [analysis] time_tolerance asks for it. It writes
-/// nothing: the caller reads the state.
+/// compiled in the static library aancf_scenario_runner: the program layer's stepped_run (run_loop.hpp: the cable,
+/// the stepper and the mesh hook of aancf-run's run loop, compiled with it) on the scenario's mesh, fixed or
+/// adaptive, with its error-controlled step where [analysis] time_tolerance asks for it, started as aancf-run
+/// starts (scenario_start.hpp). It writes nothing: the caller reads the state.
 ///
 ///     auto sim = aancf_runner::scenario_simulation::make(s, aancf_runner::prepare_run(s, file, out, true, false));
 ///     sim->advance_to(0.1);                // [s]
