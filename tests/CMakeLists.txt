@@ -67,6 +67,9 @@ aancf_add_test_if_present(NAME test_analysis   SOURCES analysis/analysis.test.cp
                           LIBS aancf::cholmod aancf::kinsol aancf::spectra)
 aancf_add_test_if_present(NAME test_integrator SOURCES integrator/hht_index3.test.cpp integrator/step_control.test.cpp
                           LIBS aancf::cholmod)
+if(TARGET test_integrator)  # as test_loads, below
+  set_target_properties(test_integrator PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+endif()
 aancf_add_test_if_present(NAME test_adaptivity SOURCES adaptivity/adaptivity.test.cpp
                           LIBS aancf::cholmod)
 aancf_add_test_if_present(NAME test_model      SOURCES model/model.test.cpp)
@@ -74,13 +77,21 @@ aancf_add_test_if_present(NAME test_winch      SOURCES model/winch.test.cpp)
 aancf_add_test_if_present(NAME test_loads      SOURCES loads/line_loads.test.cpp loads/water_ground.test.cpp
                           loads/mooring_statics.test.cpp loads/added_mass.test.cpp
                           loads/obstacle_contact.test.cpp)
+# test_loads' files compiled as one unit (each file in a namespace of its own): they instantiate the same stepper,
+# static solver and load models, which one unit compiles once (measured at -O2: 181 s instead of 254 s for five)
+if(TARGET test_loads)
+  set_target_properties(test_loads PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+endif()
 aancf_add_test_if_present(NAME test_linear_solver SOURCES linear_solver/saddle_point.test.cpp
                           LIBS aancf::cholmod)
 aancf_add_test_if_present(NAME test_sundials SOURCES integrator/sundials_ida.test.cpp LIBS aancf::cholmod aancf::sundials)
 # the adaptivity policies without integration: estimators and markers on constructed shapes, the state transfer
-# across mesh changes, and marking then applying one pass (three files, so that they compile in parallel)
+# across mesh changes, and marking then applying one pass (three files compiled as one unit, as test_loads)
 aancf_add_test_if_present(NAME test_estimators SOURCES adaptivity/estimators.test.cpp adaptivity/state_transfer.test.cpp
                           adaptivity/marking.test.cpp)
+if(TARGET test_estimators)
+  set_target_properties(test_estimators PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+endif()
 aancf_add_test_if_present(NAME test_element    SOURCES element/ancf_cable.test.cpp)
 aancf_add_test_if_present(NAME test_mesh       SOURCES mesh/line_mesh.test.cpp)
 
@@ -400,6 +411,9 @@ if(AANCF_BUILD_EXAMPLES AND EXISTS "${PROJECT_SOURCE_DIR}/examples/CMakeLists.tx
       "AANCF_SCENARIOS=\"${PROJECT_SOURCE_DIR}/examples/scenarios\""
       "AANCF_TEST_OUT=\"${CMAKE_CURRENT_BINARY_DIR}/scenarios\"")
     add_dependencies(test_scenarios aancf-run falling_cable taut_pulse)
+    # its files compiled as one unit (each in a namespace of its own): each includes the scenario reader, the runner
+    # and the elastica's Boost.Odeint, which one unit parses once
+    set_target_properties(test_scenarios PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   elseif(NOT (Boost_FOUND AND nlohmann_json_FOUND))
     message(STATUS "aancf: skipping test_scenarios: needs Boost (libboost-dev) and nlohmann-json")
   endif()

@@ -30,6 +30,9 @@
 #include "aancf/assembly/cable_problem.hpp"
 #include "aancf/element/quadrature.hpp"
 
+// (a namespace of its own: test_estimators compiles its files as one unit, CMake UNITY_BUILD)
+namespace estimators_test {
+
 namespace {
 
 using problem_type = aancf::cable_problem<>;
@@ -731,3 +734,5 @@ TEST_CASE("estimators in space: the type-erased look-ahead estimators drive a sp
             CHECK(marks3.divide_at[k] == Approx(marks2.divide_at[k]).margin(1e-12));
     }
 }
+
+}  // namespace estimators_test

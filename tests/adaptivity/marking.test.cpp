@@ -21,6 +21,9 @@
 #include "aancf/mesh/line_mesh.hpp"
 #include "cable_fixtures.hpp"
 
+// (a namespace of its own: test_estimators compiles its files as one unit, CMake UNITY_BUILD)
+namespace marking_test {
+
 using namespace cable_fixtures;  // the paper's cable and the smooth fields, shared with state_transfer.test.cpp
 
 namespace {
@@ -452,3 +455,5 @@ TEST_CASE("apply_marks: events record the lengths on both sides of the node and 
     CHECK((events[1].jumps.slope - expected.slope).norm() <= 1e-14);
     CHECK(cable.mesh().element_count() == 3);
 }
+
+}  // namespace marking_test

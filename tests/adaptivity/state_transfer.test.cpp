@@ -23,6 +23,9 @@
 #include "aancf/mesh/line_mesh.hpp"
 #include "cable_fixtures.hpp"
 
+// (a namespace of its own: test_estimators compiles its files as one unit, CMake UNITY_BUILD)
+namespace state_transfer_test {
+
 using namespace cable_fixtures;  // the paper's cable and the smooth fields, shared with marking.test.cpp
 
 namespace {
@@ -328,3 +331,5 @@ TEST_CASE("mass: total mass is kept over 50 random changes, and a divide keeps t
     CHECK(divides >= 15);  // the sequence exercised both changes
     CHECK(merges >= 10);
 }
+
+}  // namespace state_transfer_test

@@ -31,6 +31,9 @@
 #include "aancf/linear_solver/saddle_point.hpp"
 #include "benchmark_cable.hpp"
 
+// (a namespace of its own: test_integrator compiles its files as one unit, CMake UNITY_BUILD)
+namespace hht_index3_test {
+
 namespace {
 
 using vec2 = Eigen::Vector2d;
@@ -1234,3 +1237,5 @@ TEST_CASE("a stepper restarted from its saved state continues bit for bit", "[in
         REQUIRE_THROWS_AS(fresh.load_state(short_in), aancf::state_stream_error);
     }
 }
+
+}  // namespace hht_index3_test

@@ -20,6 +20,9 @@
 #include "aancf/linear_solver/chain.hpp"
 #include "benchmark_cable.hpp"
 
+// (a namespace of its own: test_integrator compiles its files as one unit, CMake UNITY_BUILD)
+namespace step_control_test {
+
 namespace {
 
 using vec2 = Eigen::Vector2d;
@@ -358,3 +361,5 @@ TEST_CASE("a cable far shorter than its diameter does not make energy at its sta
         CHECK(std::abs(e.total) < 1e-11);
     }
 }
+
+}  // namespace step_control_test

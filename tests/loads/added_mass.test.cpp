@@ -21,6 +21,9 @@
 #include "aancf/loads/morison_drag.hpp"
 #include "aancf/loads/water.hpp"
 
+// (a namespace of its own: test_loads compiles its files as one unit, CMake UNITY_BUILD)
+namespace added_mass_test {
+
 namespace {
 using vec2 = Eigen::Vector2d;
 using vec3 = Eigen::Vector3d;
@@ -454,3 +457,5 @@ TEST_CASE("With added mass the energy balance closes with T = 1/2 q_dot^T M(q) q
         CHECK(kept <= kept_plain + 0.5);
     }
 }
+
+}  // namespace added_mass_test

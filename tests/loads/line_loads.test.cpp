@@ -22,6 +22,9 @@
 
 #include "line_load_checks.hpp"
 
+// (a namespace of its own: test_loads compiles its files as one unit, CMake UNITY_BUILD)
+namespace line_loads_test {
+
 namespace {
 
 // --- loads of this test only ---------------------------------------------------------------------------
@@ -256,3 +259,5 @@ TEST_CASE("A beam on a Winkler foundation under a point load matches Hetenyi's s
     // e^-22 of P)
     CHECK(bed == Approx(P).epsilon(1e-5));
 }
+
+}  // namespace line_loads_test

@@ -26,6 +26,9 @@
 #include "aancf/loads/water.hpp"
 #include "aancf/model/catenary.hpp"
 
+// (a namespace of its own: test_loads compiles its files as one unit, CMake UNITY_BUILD)
+namespace mooring_statics_test {
+
 namespace {
 using vec2 = Eigen::Vector2d;
 using vec3 = Eigen::Vector3d;
@@ -880,3 +883,5 @@ TEST_CASE(
         CHECK(chain_equilibrium.rejected_steps == 0);
     }
 }
+
+}  // namespace mooring_statics_test

@@ -23,6 +23,9 @@
 #include "aancf/loads/obstacle_contact.hpp"
 #include "line_load_checks.hpp"
 
+// (a namespace of its own: test_loads compiles its files as one unit, CMake UNITY_BUILD)
+namespace obstacle_contact_test {
+
 namespace {
 using vec3 = Eigen::Vector3d;
 using tf = aancf::time_function<double>;
@@ -613,3 +616,5 @@ TEST_CASE("The energy the obstacle takes out (or puts in) is the mechanical ener
         CHECK(W2 > 1.0);  // the contact did work (the wire's kinetic energy is 2 J, its drop 1.6 J)
     }
 }
+
+}  // namespace obstacle_contact_test

@@ -24,6 +24,9 @@
 #include "aancf/loads/water.hpp"
 #include "line_load_checks.hpp"
 
+// (a namespace of its own: test_loads compiles its files as one unit, CMake UNITY_BUILD)
+namespace water_ground_test {
+
 namespace {
 using vec3 = Eigen::Vector3d;
 
@@ -703,3 +706,5 @@ TEST_CASE("An element wholly in the seabed takes 4 points where they integrate i
     check(std::integral_constant<int, 2>(), planar_gravity);
     check(std::integral_constant<int, 3>(), spatial_gravity);
 }
+
+}  // namespace water_ground_test

@@ -20,6 +20,9 @@
 
 #include "scenario_runner.hpp"
 
+// (a namespace of its own: test_scenarios compiles its files as one unit, CMake UNITY_BUILD)
+namespace initial_shape_test {
+
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
@@ -343,3 +346,5 @@ TEST_CASE("Malformed initial_shape rows: exit 2 naming the key, nothing written"
     CHECK(!fs::exists(run.folder));
     CHECK(run.messages.find("row 1 of 2 must be 4 finite numbers [s, x, y, z]") != std::string::npos);
 }
+
+}  // namespace initial_shape_test

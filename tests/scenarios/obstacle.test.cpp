@@ -15,6 +15,9 @@
 
 #include "scenario_runner.hpp"
 
+// (a namespace of its own: test_scenarios compiles its files as one unit, CMake UNITY_BUILD)
+namespace obstacle_test {
+
 namespace {
 using scenario_runner::read_csv;
 constexpr double pi = 3.14159265358979323846, g = 9.81;
@@ -303,3 +306,5 @@ TEST_CASE("Malformed obstacles: exit 2 naming the key, nothing written", "[scena
         for (const auto& part : c.message) CHECK(run.messages.find(part) != std::string::npos);
     }
 }
+
+}  // namespace obstacle_test

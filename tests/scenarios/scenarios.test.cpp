@@ -20,6 +20,9 @@
 
 #include "scenario_runner.hpp"
 
+// (a namespace of its own: test_scenarios compiles its files as one unit, CMake UNITY_BUILD)
+namespace scenarios_test {
+
 namespace {
 
 using scenario_runner::csv_table;
@@ -752,3 +755,5 @@ TEST_CASE("Adaptive statics: the estimate and the true error of the elastica fal
         }
     }
 }
+
+}  // namespace scenarios_test

@@ -14,6 +14,9 @@
 
 #include "scenario_runner.hpp"
 
+// (a namespace of its own: test_scenarios compiles its files as one unit, CMake UNITY_BUILD)
+namespace touchdown_test {
+
 namespace {
 using scenario_runner::read_csv;
 constexpr double pi = 3.14159265358979323846;
@@ -185,3 +188,5 @@ TEST_CASE("mooring_line_bending.toml: the adaptive mesh follows the touchdown po
         CHECK(longest == Approx(42.5));
     }
 }
+
+}  // namespace touchdown_test

@@ -16,6 +16,9 @@
 
 #include "scenario_runner.hpp"
 
+// (a namespace of its own: test_scenarios compiles its files as one unit, CMake UNITY_BUILD)
+namespace water_test {
+
 namespace {
 using scenario_runner::read_csv;
 constexpr double pi = 3.14159265358979323846;
@@ -469,3 +472,5 @@ TEST_CASE("mooring_line.toml: its surge in the plane and in space in the vertica
     const auto [low, high] = std::minmax_element(touchdown.begin(), touchdown.end());
     CHECK(*high - *low > 5.0);
 }
+
+}  // namespace water_test

@@ -15,6 +15,9 @@
 #include "aancf/model/time_function.hpp"
 #include "scenario_runner.hpp"
 
+// (a namespace of its own: test_scenarios compiles its files as one unit, CMake UNITY_BUILD)
+namespace winch_test {
+
 namespace {
 /// The overrides that run a planar vertical scenario in space, in the plane z = 0 (gravity and the cable along -y).
 const std::map<std::string, std::string> vertical_in_space = {{"gravity", "gravity = [0.0, -9.81, 0.0]"},
@@ -338,3 +341,5 @@ TEST_CASE(
     // acceleration stopped) decays from 7 % at 0.9 s to 0.15 % at 1.5 s (measured 0.19 % from 1.6 s)
     CHECK(worst_slip < 1e-2);
 }
+
+}  // namespace winch_test

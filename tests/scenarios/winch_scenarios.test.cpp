@@ -14,6 +14,9 @@
 #include "aancf/model/time_function.hpp"
 #include "scenario_runner.hpp"
 
+// (a namespace of its own: test_scenarios compiles its files as one unit, CMake UNITY_BUILD)
+namespace winch_scenarios_test {
+
 namespace {
 constexpr double g = 9.81;
 
@@ -159,3 +162,5 @@ TEST_CASE("tether_deploy.toml: at a steady payout the winch holds the submerged 
         CHECK(largest < 1e-3);
     }
 }
+
+}  // namespace winch_scenarios_test
