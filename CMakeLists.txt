@@ -174,16 +174,16 @@ if(NOT AANCF_PROGRAM_ELEMENTS MATCHES "^(all|default)$")
 endif()
 
 # aancf_instances: cable_problem's members that run the element kernels, compiled once for the element types
-# the tests and programs use, and the chain solvers (instances/, AANCF_COMPILED_INSTANCES in cable_problem.hpp
-# and chain.hpp), instead of in every file that uses them; their template instantiation was most of each test
-# file's compile time. Internal to this project: the installed library stays header-only.
+# the tests and programs use, the chain solvers and Eigen's SparseLU (instances/, AANCF_COMPILED_INSTANCES in
+# cable_problem.hpp, chain.hpp and saddle_point.hpp), instead of in every file that uses them; their template
+# instantiation was most of each test file's compile time. Internal to this project: the installed library stays header-only.
 if(AANCF_BUILD_TESTS OR AANCF_BUILD_EXAMPLES)
   set(_aancf_instance_set 2)  # all eight element types
   if(AANCF_PROGRAM_ELEMENTS STREQUAL "default")
     set(_aancf_instance_set 1)  # the default element's only
   endif()
   add_library(aancf_instances STATIC instances/cable_problem_planar.cpp instances/cable_problem_spatial.cpp
-              instances/chain_solver.cpp)
+              instances/chain_solver.cpp instances/sparse_lu.cpp)
   target_link_libraries(aancf_instances PUBLIC aancf::aancf)
   target_compile_definitions(aancf_instances PUBLIC AANCF_COMPILED_INSTANCES=${_aancf_instance_set})
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

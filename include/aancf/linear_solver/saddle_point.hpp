@@ -29,6 +29,15 @@
 
 #include "aancf/diagnostics.hpp"
 
+// Code linked to aancf_instances (this project's tests and programs, AANCF_COMPILED_INSTANCES) uses Eigen's
+// SparseLU (the saddle-point solvers' LU, and the Schur complement's fallback) compiled once there
+// (instances/sparse_lu.cpp) instead of in every file that solves with it: measured at -O2, a file that runs the
+// static solver compiles in 7 s instead of 11 s. A header-only user defines nothing and instantiates it as before.
+#ifdef AANCF_COMPILED_INSTANCES
+extern template class Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>>;
+extern template class Eigen::internal::SparseLUImpl<double, int>;
+#endif
+
 namespace aancf {
 
 namespace detail {
