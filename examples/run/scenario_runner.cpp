@@ -241,6 +241,22 @@ nlohmann::json static_counters(const aancf::static_result& r) {
             {"factorizations", r.factorizations}, {"force_evaluations", r.force_evaluations}};
 }
 
+/// The static equilibrium of `cable` from the scenario's initial configuration (throws aancf::static_failure);
+/// `wall` [s] its wall time, a failed solve's too.
+template <class Problem>
+aancf::static_result static_equilibrium(const scenario& s, Problem& cable, double& wall) {
+    aancf::static_solver<> solver(s.analysis.statics);
+    const auto t0 = clock_type::now();
+    try {
+        auto r = solver.solve(cable, aancf_run::initial_configuration(s, cable));
+        wall = seconds_since(t0);
+        return r;
+    } catch (...) {
+        wall = seconds_since(t0);
+        throw;
+    }
+}
+
 template <class Element>
 struct analysis_run {
     const scenario& s;
@@ -290,20 +306,6 @@ struct analysis_run {
         return {"failed", 1, failure.what()};
     }
 
-    /// The static equilibrium from the initial configuration (throws aancf::static_failure).
-    aancf::static_result equilibrium(problem_type& cable, double& wall) {
-        aancf::static_solver<> solver(s.analysis.statics);
-        const auto t0 = clock_type::now();
-        try {
-            auto r = solver.solve(cable, aancf_run::initial_configuration(s, cable));
-            wall = seconds_since(t0);
-            return r;
-        } catch (...) {
-            wall = seconds_since(t0);
-            throw;
-        }
-    }
-
     /// Adaptive statics: solve, estimate, refine / coarsen until the estimate meets adaptivity.tolerance.
     outcome run_adaptive_static() {
         outcome o;
@@ -347,7 +349,7 @@ struct analysis_run {
         auto cable = aancf_run::make_problem<Element>(s);
         double wall = 0;
         try {
-            const auto r = equilibrium(cable, wall);
+            const auto r = static_equilibrium(s, cable, wall);
             result["load_factor"] = r.load_factor;
             result["counters"] = static_counters(r);
             result["scaled_residual"] = r.scaled_residual;
@@ -367,7 +369,7 @@ struct analysis_run {
         if (s.analysis.about == "static") {
             double wall = 0;
             try {
-                const auto r = equilibrium(cable, wall);
+                const auto r = static_equilibrium(s, cable, wall);
                 q = r.q;
                 result["static_counters"] = static_counters(r);
             } catch (const aancf::static_failure& failure) {
@@ -557,15 +559,7 @@ aancf::dynamic_state<double> dynamic_start<Element>::initial_state(const problem
         equilibrium_ = adapted_->last;  // the equilibrium on the adapted mesh the run starts on
     } else if (s_.analysis.start_from_static) {
         problem_type copy = cable;
-        aancf::static_solver<> solver(s_.analysis.statics);
-        const auto t0 = clock_type::now();
-        try {
-            equilibrium_ = solver.solve(copy, initial.q);
-        } catch (...) {
-            static_wall_ = seconds_since(t0);
-            throw;
-        }
-        static_wall_ = seconds_since(t0);
+        equilibrium_ = static_equilibrium(s_, copy, static_wall_);
     }
     if (equilibrium_) initial.q = equilibrium_->q;
     return initial;
