@@ -25,6 +25,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "checkpoint.hpp"
@@ -455,18 +456,30 @@ struct run_size {
 };
 
 /// The output times: the grid k * output_every up to t_end, t_end itself, and the snapshot times
-/// (run_size::check bounds their number).
+/// (run_size::check bounds their number). Times closer than 1e-9 max(1, t_end) s are one, and then the run
+/// lands on t_end, else on the grid's time: a snapshot asked for at a time of the grid (0.35 s with output_every
+/// = 0.01 s, where 35 * 0.01 is 0.35000000000000003 and not the double nearest 0.35) is written there and leaves
+/// the run's steps as they are without it (a last step shorter by an ulp changes later round-off, and with it
+/// the threshold decisions of an adaptive mesh).
 inline std::vector<double> output_times(const program_parameters& p) {
     const double t_end = p.integrator.t_end, every = p.output.output_every;
-    std::vector<double> times;
+    const double tolerance = 1e-9 * std::max(1.0, t_end);
+    std::vector<std::pair<double, int>> times{{t_end, 0}};  // (time, precedence: t_end, the grid, a snapshot)
     const long count = static_cast<long>(std::floor(t_end / every * (1 + 1e-12)));
-    for (long k = 0; k <= count; ++k) times.push_back(std::min(t_end, static_cast<double>(k) * every));
-    times.push_back(t_end);
-    times.insert(times.end(), p.output.snapshots.begin(), p.output.snapshots.end());
+    for (long k = 0; k <= count; ++k) times.emplace_back(std::min(t_end, static_cast<double>(k) * every), 1);
+    for (double t : p.output.snapshots) times.emplace_back(t, 2);
     std::sort(times.begin(), times.end());
     std::vector<double> unique;
-    for (double t : times)
-        if (unique.empty() || t - unique.back() > 1e-9 * std::max(1.0, t_end)) unique.push_back(t);
+    double group_start = 0;
+    int group_precedence = 0;
+    for (const auto& [t, precedence] : times) {
+        if (unique.empty() || t - group_start > tolerance) {
+            unique.push_back(t);
+            group_start = t, group_precedence = precedence;
+        } else if (precedence < group_precedence) {
+            unique.back() = t, group_precedence = precedence;
+        }
+    }
     return unique;
 }
 

@@ -219,3 +219,24 @@ TEST_CASE("The shared options' checks: of two bad options, the one the programs 
     p.cable.axial_points = 5;
     CHECK(message_of([&] { p.validate(); }) == "--newton must be full or modified, got quasi");
 }
+
+TEST_CASE("The output times: a snapshot on the grid lands on the grid's time, t_end is the last", "[options]") {
+    aancf_program::program_parameters p;
+    p.integrator.t_end = 1.0;
+    p.output.output_every = 0.01;
+    // 35 * 0.01 is 0.35000000000000003, one ulp above the double nearest 0.35: the snapshot at 0.35 is that grid
+    // time (a run that landed on 0.35 would take its last step an ulp shorter than without the snapshot)
+    REQUIRE(35 * 0.01 != 0.35);
+    p.output.snapshots = {0.35, 0.355, 1.0};
+    const std::vector<double> times = aancf_program::output_times(p);
+    REQUIRE(times.size() == 102);  // the 101 grid times and the snapshot 0.355, which is none of them
+    CHECK(times[35] == 35 * 0.01);
+    CHECK(times[36] == 0.355);
+    CHECK(times[37] == 36 * 0.01);
+    CHECK(times.back() == 1.0);
+    // without the snapshots the grid's times are the same to the bit
+    p.output.snapshots = {};
+    std::vector<double> grid = aancf_program::output_times(p);
+    grid.insert(grid.begin() + 36, 0.355);
+    CHECK(grid == times);
+}
