@@ -681,6 +681,42 @@ TEST_CASE("modified Newton measures a matrix's rate only between two of its own 
     CHECK(c.judge(1, 0.9e-6, 1.0, false, contraction) == aancf::newton_verdict::refresh);
 }
 
+TEST_CASE("modified Newton undoes a reused matrix's correction that grew by more than divergence_growth",
+          "[integrator][newton]") {
+    // A fresh matrix's correction of 1e-6 m; that matrix's next of 1.5e-6 m grew, but by less than divergence_growth
+    // = 2: a refresh at the corrected iterate. From 1e-6 m again, a reused correction of 3e-6 m: undone (retract), and
+    // the next correction, of a matrix made at the iterate before it, is judged against the 1e-6 m that led there.
+    aancf::hht_options o;
+    o.update = aancf::jacobian_update::when_slow;
+    REQUIRE(o.divergence_growth == 2);
+    aancf::newton_convergence c(o);
+    double contraction = 1;
+    c.begin_step();
+    REQUIRE_FALSE(c.accepts_residual(0, 1.0, 1.0, 0.0));
+    CHECK(c.judge(0, 1e-6, 1.0, true, contraction) == aancf::newton_verdict::iterate);
+    REQUIRE_FALSE(c.accepts_residual(1, 1.0, 1.0, 0.0));
+    CHECK(c.judge(1, 1.5e-6, 1.0, false, contraction) == aancf::newton_verdict::refresh);
+    c.begin_step();
+    REQUIRE_FALSE(c.accepts_residual(0, 1.0, 1.0, 0.0));
+    CHECK(c.judge(0, 1e-6, 1.0, true, contraction) == aancf::newton_verdict::iterate);
+    REQUIRE_FALSE(c.accepts_residual(1, 1.0, 1.0, 0.0));
+    CHECK(c.judge(1, 3e-6, 1.0, false, contraction) == aancf::newton_verdict::retract);
+    // a fresh correction of 2.5e-6 m: more than twice the 1e-6 m before the undone one, so it counts as a growth
+    // from a fresh matrix (against the undone 3e-6 m it would not); a second such growth ends the attempt
+    REQUIRE_FALSE(c.accepts_residual(2, 1.0, 1.0, 0.0));
+    CHECK(c.judge(2, 2.5e-6, 1.0, true, contraction) == aancf::newton_verdict::refresh);
+    REQUIRE_FALSE(c.accepts_residual(3, 1.0, 1.0, 0.0));
+    CHECK(c.judge(3, 6e-6, 1.0, true, contraction) == aancf::newton_verdict::diverges);
+    // full Newton (a matrix made at every iterate) never retracts: its growths are judged by the divergence test
+    o.update = aancf::jacobian_update::every_iteration;
+    aancf::newton_convergence full(o);
+    full.begin_step();
+    REQUIRE_FALSE(full.accepts_residual(0, 1.0, 1.0, 0.0));
+    CHECK(full.judge(0, 1e-6, 1.0, true, contraction) == aancf::newton_verdict::iterate);
+    REQUIRE_FALSE(full.accepts_residual(1, 1.0, 1.0, 0.0));
+    CHECK(full.judge(1, 3e-6, 1.0, true, contraction) == aancf::newton_verdict::iterate);
+}
+
 TEST_CASE("hht_index3 rejects bad parameters and states", "[integrator][errors]") {
     SECTION("alpha outside [-1/3, 0]") {
         const double alpha = GENERATE(0.5, 1e-3, -0.34, -1.0, std::numeric_limits<double>::quiet_NaN());

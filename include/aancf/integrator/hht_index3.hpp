@@ -444,14 +444,16 @@ private:
                 result.converged = true;
                 break;
             }
-            if (verdict != newton_verdict::iterate && verdict != newton_verdict::refresh) {
+            if (verdict != newton_verdict::iterate && verdict != newton_verdict::refresh &&
+                verdict != newton_verdict::retract) {
                 result.reason = convergence_.reason(verdict);
                 break;
             }
-            if (verdict == newton_verdict::refresh) {
+            if (verdict != newton_verdict::iterate) {
                 if (using_kept_matrix_) kept_matrix_failed_ = true;
                 factorization_valid_ = false;
             }
+            if (verdict == newton_verdict::retract) next_q_scale = undo_correction(c.stiffness, c.damping);
             q_scale = next_q_scale;
         }
     }
@@ -641,6 +643,16 @@ private:
         }
         return {largest + poison, largest_scaled + poison, scaled};
     }
+    /// Takes back the last correction (newton_verdict::retract): the iterate it started from, to round-off.
+    /// Returns its ||q||_inf.
+    double undo_correction(double c_stiffness, double c_damping) {
+        q_ddot_ += delta_q_ddot_;
+        lambda_ += delta_lambda_;
+        q_ = base_q_ + c_stiffness * q_ddot_;
+        q_dot_ = base_q_dot_ + c_damping * q_ddot_;
+        return q_.lpNorm<Eigen::Infinity>();
+    }
+
     /// q_dd -= the Newton correction, and q, q_dot of the corrected iterate (the HHT update), in one pass.
     /// Returns the correction's norm in hht_options::correction (not finite if an entry is not) and sets
     /// q_scale to ||q||_inf of the corrected iterate.

@@ -87,7 +87,8 @@ struct hht_options {
     /// 81 (the benchmark) to 2e5 (a 0.03 mm element) times tighter, and costs refreshes of the kept matrix.
     correction_norm correction = correction_norm::position;
     /// A step attempt is abandoned (and retried as two halves by advance()) once its correction grows by more
-    /// than this factor in two consecutive iterations, each with a matrix made at its iterate.
+    /// than this factor in two consecutive iterations, each with a matrix made at its iterate; a correction that grows
+    /// by more with a matrix made at an earlier iterate is undone (newton_convergence.hpp, newton_verdict::retract).
     double divergence_growth = 2;
     int max_halvings = 12;  ///< advance(): a step may be halved this often before failing
     /// advance()'s first step after initialize() is taken as a ramp of sub-steps h 2^-k, h 2^-k, h 2^-(k-1), ..., h/2

@@ -39,6 +39,8 @@ namespace aancf {
 enum class newton_verdict {
     iterate,     ///< go on with the kept matrix
     refresh,     ///< go on, with a matrix made at the next iterate
+    retract,     ///< undo the correction (it grew by more than divergence_growth, made with a matrix not made at
+                 ///< its iterate) and go on with a matrix made at the iterate before it
     converged,   ///< accept the corrected iterate
     exhausted,   ///< (exhausted(k)) no convergence within the allowed iterations
     not_finite,  ///< the correction is not finite
@@ -51,7 +53,8 @@ enum class newton_verdict {
 /// theta as theta / (1 - theta) ||d_k|| (the tail of a geometric series; Hairer & Wanner, Solving ODEs II,
 /// sect. IV.8), is, or when the correction has reached round-off. With jacobian_update::when_slow a kept
 /// matrix is refreshed when the correction contracts by less than contraction_limit (measured between two
-/// corrections made with the same matrix) or after 3 iterations;
+/// corrections made with the same matrix) or after 3 iterations, and a correction of a matrix made at an earlier
+/// iterate that grew by more than divergence_growth is undone first (retract);
 /// the attempt is abandoned when the correction grows by more than divergence_growth twice in a row, each
 /// from a fresh matrix.
 class newton_convergence {
@@ -118,6 +121,11 @@ public:
         const bool slow = options_.update == jacobian_update::when_slow && iteration > 0 && !increment_small_ &&
                           (!fresh_matrix || grew) &&
                           (increment > options_.contraction_limit * previous_increment_ || iteration >= 3);
+        // a correction of a matrix made at an earlier iterate that grew by more than divergence_growth has taken the
+        // iterate away from the solution: it is undone, and the fresh matrix made where it started (THEORY.md section
+        // 3.2). Made at the worse iterate instead, the objective damping's fast events in space (S2 on 144 elements)
+        // alternated a fresh correction and a growing one until the step was halved.
+        if (slow && !fresh_matrix && grew) return newton_verdict::retract;
         previous_increment_ = increment;
         return slow ? newton_verdict::refresh : newton_verdict::iterate;
     }
