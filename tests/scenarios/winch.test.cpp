@@ -100,6 +100,28 @@ TEST_CASE("A reel-in that would go below min_length stops there and says so", "[
     CHECK(stop < 3.5);
     const auto history = scenario_runner::read_csv(run.folder + "/history.csv");
     CHECK(history.values("winch_rate_1").back() == 0.0);
+    // After the stop (THEORY.md section 11.3) the stepper restarts and the run stays physical: the stopped winch does
+    // no work and HHT's alpha only takes energy out, so the cable's energy (kinetic + strain + gravity's potential)
+    // never rises above its value at the last output before the stop (1e-6 J: the 12 digits of ~1280 J); the
+    // winch's tension stays below 20 kN (the relief wave v sqrt(EA rhoA) = 5 kN, doubled where it reflects, on the
+    // static 186 N; measured 7.7 kN). Without the restart: 3.9e8 J and 1.7e8 N 0.02 s after the stop.
+    const auto t = history.values("t"), rate = history.values("winch_rate_1"),
+               tension = history.values("winch_tension_1");
+    const auto kinetic = history.values("kinetic"), strain = history.values("strain"),
+               gravity = history.values("gravity");
+    std::size_t first_stopped = 0;
+    while (first_stopped < t.size() && !(t[first_stopped] > 1.5 && rate[first_stopped] == 0.0)) ++first_stopped;
+    REQUIRE(first_stopped > 0);
+    REQUIRE(first_stopped < t.size());
+    const double before = kinetic[first_stopped - 1] + strain[first_stopped - 1] + gravity[first_stopped - 1];
+    double rise = -1e300, largest_tension = 0;
+    for (std::size_t k = first_stopped; k < t.size(); ++k) {
+        rise = std::max(rise, kinetic[k] + strain[k] + gravity[k] - before);
+        largest_tension = std::max(largest_tension, std::abs(tension[k]));
+    }
+    INFO("stop at t = " << t[first_stopped] << " s; energy rise " << rise << " J; largest tension " << largest_tension);
+    CHECK(rise < 1e-6);
+    CHECK(largest_tension < 2e4);
 }
 
 TEST_CASE("tension_winch.toml: the winch holds its set tension, and the length moves as (M + rhoA l)(g - l'') = T",
