@@ -85,8 +85,7 @@ struct cable_run {
           sim(problem, stepper, model.initial_state(problem, p)),
           hook(std::move(mesh_hook)),
           health(p.health, model.name),
-          tip_id(problem.mesh().node_at(problem.mesh().node_count() - 1).id),
-          winch_was_stopped(winch_stopped_now()) {
+          tip_id(problem.mesh().node_at(problem.mesh().node_count() - 1).id) {
         if (p.integrator.step_controlled()) sim.set_step_control(p.integrator.step_control(), p.integrator.dt);
     }
     cable_run(const cable_run&) = delete;  // the simulation refers to the problem and the stepper
@@ -101,11 +100,6 @@ struct cable_run {
     const std::size_t tip_id;             ///< the tip: the last node of the initial mesh
     std::size_t mesh_changes_before = 0;  ///< mesh changes of the runs this one restarts
     double integration_time = 0;          ///< [s] wall time of the steps, of the runs restarted too
-    /// Whether min_length held a reel-in at the state after the last step (a function of the state's time, so that
-    /// a checkpoint need not hold it): where it begins or ends, the winch's rate jumps (THEORY.md section 11.3).
-    bool winch_was_stopped = false;
-
-    bool winch_stopped_now() const { return problem.has_winch() && problem.winch_stopped(sim.state().t); }
 
     std::size_t mesh_changes() const { return mesh_changes_before + hook.events().size(); }
 
@@ -159,22 +153,15 @@ struct cable_run {
             aancf::load_state_bytes(sim.step_control(), c.step_control, "checkpoint step control");
         mesh_changes_before = static_cast<std::size_t>(c.mesh_changes);
         integration_time = c.integration_time;
-        winch_was_stopped = winch_stopped_now();
     }
 
     /// After an accepted step: the element at a winch divides and merges as cable is paid out and reeled in
-    /// (winch_mesh.hpp), and the stepper restarts where min_length stops a reel-in (or lets it go on): the rate
-    /// jumps there, and the history of the steps before belongs to the model with the old rate (THEORY.md section
-    /// 11.3); then the mesh hook sees the state. Returns whether the hook changed the mesh (the simulation then
-    /// restarts on it: simulation::on_topology_change).
+    /// (winch_mesh.hpp), then the mesh hook sees the state. Returns whether the hook changed the mesh (the
+    /// simulation then restarts on it: simulation::on_topology_change).
     template <class Simulation>
     bool change_mesh(Simulation& sim) {
-        if (sim.problem().has_winch()) {
-            const bool divided_or_merged = aancf::update_winch_mesh(sim.problem(), sim.mutable_state());
-            const bool stopped = winch_stopped_now();
-            if (divided_or_merged || stopped != winch_was_stopped) sim.on_topology_change();
-            winch_was_stopped = stopped;
-        }
+        if (sim.problem().has_winch() && aancf::update_winch_mesh(sim.problem(), sim.mutable_state()))
+            sim.on_topology_change();
         return winch_aware_hook(sim);
     }
 

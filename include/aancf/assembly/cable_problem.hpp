@@ -249,6 +249,11 @@ public:
         return w.at == cable_end::start ? free > mesh_.nodes().back().s - w.min_length
                                         : free < mesh_.node_at(0).s + w.min_length;
     }
+    /// True if min_length began or ceased to hold the model between t_from and t_to: the winch's rate jumps there
+    /// (THEORY.md section 11.3), and simulation restarts the stepper (dae_problem.hpp). False without a winch.
+    bool changes_abruptly(scalar t_from, scalar t_to) const {
+        return winch_ && winch_stopped(t_from) != winch_stopped(t_to);
+    }
     /// s_w(t): the material coordinate of the winch end at t [m] (THEORY.md section 11.3), held at min_length.
     scalar winch_coordinate(scalar t) const {
         const winch<scalar>& w = winch_settings();

@@ -38,7 +38,10 @@
 /// for a stepper that does not report it; a condition a step must meet beyond its equations, set by a parameter
 /// of the problem that the step adjusts (a constant-tension winch's rate, THEORY.md section 11.6):
 /// p.begin_step_condition(t_n, h) at the start of each attempt, and p.step_condition(t_n+1, h, q, q_dot, lambda)
-/// after Newton converged, a step_condition (met; adjusted: the parameter changed, iterate again; failed).
+/// after Newton converged, a step_condition (met; adjusted: the parameter changed, iterate again; failed);
+/// p.changes_abruptly(t_from, t_to) -> bool, true if the problem's time-dependent model changed non-smoothly in
+/// (t_from, t_to] (a winch's rate that jumps where min_length stops a reel-in), after which simulation restarts
+/// the stepper (the history of the steps before belongs to the old model).
 /// assembly/cable_problem.hpp meets all of them.
 ///
 /// Each requirement is a detection trait (std::void_t on the call), and check_dae_problem<P>() (and the

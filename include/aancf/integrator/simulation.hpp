@@ -11,7 +11,9 @@
 /// tolerance, so no extra pass over the elements is made; for another stepper the problem's
 /// damping_power(q, q_dot) is evaluated after each step. With loads added as types (cable_problem's
 /// has_added_loads: buoyancy, drag, a seabed), their potential enters the balance (energy_sample::loads) and
-/// their dissipated power W_d's integrand, evaluated after each step (THEORY.md section 2.4).
+/// their dissipated power W_d's integrand, evaluated after each step (THEORY.md section 2.4). After a step in which
+/// the problem's time-dependent model changed abruptly (its changes_abruptly(t_n, t_n+1): a winch that min_length
+/// stops, THEORY.md section 11.3) the stepper restarts, as after a mesh change, before the hook sees the state.
 ///
 ///     aancf::simulation sim(cable, stepper, {0, q0, v0});
 ///     sim.run_to(3.0, 2.5e-4);                                // steps of 2.5e-4 s, the last one shortened to hit 3 s
@@ -87,6 +89,14 @@ struct has_winch_power<Problem, std::void_t<decltype(bool(std::declval<const Pro
                                                 std::declval<const typename Problem::vector&>(),
                                                 std::declval<const typename Problem::vector&>())))>> : std::true_type {
 };
+
+/// A problem whose time-dependent model can change abruptly (dae_problem.hpp: changes_abruptly).
+template <class Problem, class = void>
+struct has_abrupt_changes : std::false_type {};
+template <class Problem>
+struct has_abrupt_changes<Problem,
+                          std::void_t<decltype(bool(std::declval<const Problem&>().changes_abruptly(0.0, 0.0)))>>
+    : std::true_type {};
 
 /// A stepper that can take error-controlled steps (hht_index3): local_error(state, h, tol, rtol) of an attempt,
 /// try_step with an accept predicate and set_increment_floor(m), Newton's tolerance per attempt (step_control.hpp).
@@ -240,11 +250,12 @@ public:
         for (double k = from.steps + 1;; ++k) {
             const double planned = t_start + k * dt;
             const bool last = planned >= t_target - last_sliver;
-            const double t_next = last ? t_target : planned;
+            const double t_next = last ? t_target : planned, t_before = state_.t;
             stepper_.advance(problem_, state_, t_next - state_.t);
             if (last) state_.t = t_target;  // exactly, whatever the rounding of t + h
             dissipated_ += step_dissipation(power_now());
             position_ = last ? run_position{t_target, 0} : run_position{t_start, k};
+            if (changed_abruptly(t_before)) on_topology_change();
             if (hook(*this)) on_topology_change();
             if (last) return;
         }
@@ -279,9 +290,16 @@ private:
             if (last) state_.t = t_target;  // exactly, whatever the rounding of t + h
             dissipated_ += step_dissipation(power_now());
             position_ = run_position{state_.t, 0};
+            if (changed_abruptly(t)) on_topology_change();
             if (hook(*this)) on_topology_change();
             if (last) return;
         }
+    }
+
+    /// True if the problem's model changed abruptly in the step from t_before to the state's time.
+    bool changed_abruptly(double t_before) const {
+        if constexpr (detail::has_abrupt_changes<Problem>::value) return problem_.changes_abruptly(t_before, state_.t);
+        return false;
     }
 
     /// The power dissipated now: the damping's, and the added loads' (drag, friction) where the problem has them.
