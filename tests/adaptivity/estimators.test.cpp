@@ -333,6 +333,86 @@ TEST_CASE("estimators: the merged indicator bounds the merged element's error", 
     }
 }
 
+TEST_CASE("estimators: the recovery's kept fit weights and unpredicted merges change no indicator or mark",
+          "[adaptivity][estimator]") {
+    // A recovery estimator that planned its fits on a mesh and then sees the mesh after a divide and a merge keeps
+    // the weights of the patches that did not move: its indicators equal a fresh estimator's to the bit. Its merged
+    // indicator is at least the larger of its pair's (6.2d), also under look_ahead, which is what lets the driver
+    // leave out the pairs that the tolerance marker's merge ceiling excludes: the marks equal those of a driver
+    // whose marker does not declare the ceiling (all pairs predicted), on a mesh where both divide and merge.
+    const shape f = bump(0.05, 1.3, 0.15);
+    problem_type p = clamped(aancf::line_mesh<double>(3.0, 24), f);
+    vec q = interpolate_shape(p, f), v = 0.3 * interpolate_shape(p, arc(2.0)), a = vec::Zero(q.size());
+    for (auto norm : {aancf::estimate_norm::energy, aancf::estimate_norm::slope, aancf::estimate_norm::displacement}) {
+        CAPTURE(aancf::to_string(norm));
+        problem_type changed = p;
+        vec qc = q, vc = v, ac = a;
+        aancf::recovery_estimator kept(norm);
+        std::vector<double> eta, fresh_eta;
+        kept.indicators(context{0.0, 0.0, 1, changed, qc, vc, ac}, eta);
+        aancf::adaptation_marks marks;
+        marks.divide = {10};
+        marks.merge = {2};
+        aancf::apply_marks(changed, qc, vc, ac, marks);
+        qc = interpolate_shape(changed, f);
+        const context after{0.0, 0.0, 1, changed, qc, vc, ac};
+        kept.indicators(after, eta);
+        aancf::recovery_estimator(norm).indicators(after, fresh_eta);
+        CHECK(eta == fresh_eta);
+        for (std::size_t i = 0; i + 1 < eta.size(); ++i)
+            CHECK(kept.merged_indicator(after, i, eta) >= std::max(eta[i], eta[i + 1]));
+    }
+    // the driver: look_ahead over a moving state, the preset's slope norm and a tolerance at which the bump's
+    // elements divide and the flat ends merge
+    struct no_ceiling {  // the tolerance marker without its merge_ceiling
+        aancf::tolerance_marker marker;
+        aancf::mark_proposal propose(const context& ctx, const aancf::indicator_set& eta) const {
+            return marker.propose(ctx, eta);
+        }
+    };
+    CHECK(std::isinf(aancf::merge_ceiling_of(no_ceiling{aancf::tolerance_marker(1.0)}, 4)));
+    CHECK(aancf::merged_at_least_pair_of(aancf::look_ahead<aancf::recovery_estimator>()));
+    CHECK_FALSE(aancf::merged_at_least_pair_of(aancf::curvature_jump_estimator()));
+    // type-erased, as the programs run them: what the wrapped policies declare
+    CHECK(aancf::any_estimator<problem_type>(aancf::look_ahead<aancf::recovery_estimator>()).merged_at_least_pair());
+    CHECK_FALSE(aancf::any_estimator<problem_type>(aancf::curvature_jump_estimator()).merged_at_least_pair());
+    CHECK(aancf::any_marker<problem_type>(aancf::tolerance_marker(1.0, 4)).merge_ceiling(4) == 1.0 / 2 / 4);
+    CHECK(std::isinf(aancf::any_marker<problem_type>(no_ceiling{aancf::tolerance_marker(1.0)}).merge_ceiling(4)));
+    const double tolerance = 2e-3;  // rad
+    const auto estimator = [] {
+        return aancf::look_ahead<aancf::recovery_estimator>(aancf::recovery_estimator(aancf::estimate_norm::slope),
+                                                            0.05);
+    };
+    auto skipping = aancf::adaptive_driver(estimator(), aancf::tolerance_marker(tolerance, 6), aancf::plain_merge{});
+    auto predicting =
+        aancf::adaptive_driver(estimator(), no_ceiling{aancf::tolerance_marker(tolerance, 6)}, aancf::plain_merge{});
+    auto erased = aancf::adaptive_driver(aancf::any_estimator<problem_type>(estimator()),  // as the programs run it
+                                         aancf::any_marker<problem_type>(aancf::tolerance_marker(tolerance, 6)),
+                                         aancf::any_merge_rule{});
+    auto look = estimator();  // another copy, checked alike: its indicators are the drivers'
+    std::size_t skipped = 0, merges = 0, divides = 0;
+    for (int check = 0; check < 3; ++check) {  // the look-ahead predicts from the second check on
+        const double t = 0.01 * check;
+        const vec qt = q + t * v;
+        const context ctx{t, 0.01, std::size_t(check + 1), p, qt, v, a};
+        const auto with_skip = skipping.mark(ctx), without = predicting.mark(ctx), erased_marks = erased.mark(ctx);
+        CHECK(with_skip.divide == without.divide);
+        CHECK(with_skip.merge == without.merge);
+        CHECK(erased_marks.divide == without.divide);
+        CHECK(erased_marks.merge == without.merge);
+        merges += without.merge.size();
+        divides += without.divide.size();
+        std::vector<double> eta;
+        look.indicators(ctx, eta);
+        const double ceiling = aancf::tolerance_marker(tolerance, 6).merge_ceiling(eta.size());
+        for (std::size_t i = 0; i + 1 < eta.size(); ++i) skipped += std::max(eta[i], eta[i + 1]) >= ceiling;
+    }
+    INFO(divides << " divides, " << merges << " merges, " << skipped << " pairs not predicted");
+    CHECK(divides > 0);
+    CHECK(merges > 0);
+    CHECK(skipped > 0);
+}
+
 TEST_CASE("estimators: the split point leans where the error density grows", "[adaptivity][estimator]") {
     // w = a exp(+-s/l): the fourth derivative, and with it the interpolation error, grows (or falls) by
     // e^(h/l) = e^(1/2) across each 0.5 m element (slowly enough for the patch's quadratic to follow the

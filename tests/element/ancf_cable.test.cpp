@@ -214,6 +214,18 @@ TEST_CASE("Gauss-Legendre rules on [0, 1] are exact exactly up to degree 2n-1", 
     REQUIRE_THROWS_WITH(aancf::gauss_legendre_unit<double>(65), Catch::Contains("number of points"));
 }
 
+TEST_CASE("hermite_value and hermite_dx are hermite_shape's value and slope weights, bit for bit", "[element][shape]") {
+    // the estimators evaluate only the part they need; a different rounding would move their thresholds' decisions
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> unit(0, 1);
+    for (int k = 0; k < 200; ++k) {
+        const double L = std::pow(10.0, -4 + 5 * unit(rng)), x = unit(rng) * L;
+        const auto s = aancf::hermite_shape(x, L);
+        CHECK(aancf::hermite_value(x, L) == s.value);
+        CHECK(aancf::hermite_dx(x, L) == s.dx);
+    }
+}
+
 TEST_CASE("An element's Gauss points are the shape derivatives at the rule's points, shared by equal lengths",
           "[element][quadrature]") {
     for (const double L : {0.5, 3.0 / 36, 3e-5}) {

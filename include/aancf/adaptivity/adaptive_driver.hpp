@@ -139,7 +139,14 @@ public:
         merged_.clear();
         if constexpr (estimator_predicts_merges_v<Estimator, Problem>) {
             merged_.resize(n > 0 ? n - 1 : 0);
-            for (std::size_t i = 0; i + 1 < n; ++i) merged_[i] = estimator_.merged_indicator(ctx, i, eta_);
+            // a pair whose indicators already reach the marker's merge ceiling cannot merge: its merged indicator,
+            // at least theirs, is not predicted (the marks are those of predicting it)
+            const double ceiling = merged_at_least_pair_of(estimator_) ? merge_ceiling_of(marker_, n)
+                                                                       : std::numeric_limits<double>::infinity();
+            for (std::size_t i = 0; i + 1 < n; ++i) {
+                const double pair = std::max(eta_[i], eta_[i + 1]);
+                merged_[i] = pair >= ceiling ? pair : estimator_.merged_indicator(ctx, i, eta_);
+            }
         }
         const indicator_set indicators{eta_, merged_, global_estimate_of(estimator_, eta_)};
         last_global_estimate_ = indicators.global;

@@ -10,8 +10,9 @@
 ///     aancf::adaptive_driver driver(std::move(estimator), std::move(marker), std::move(rule), rules);
 ///
 /// An estimator without merged_indicator() gives +infinity for every pair (no merges); one without
-/// split_fraction() gives 0.5. save_state / load_state (policy_state.hpp) forward to the wrapped policy, and
-/// do nothing for one without a state.
+/// split_fraction() gives 0.5; merged_at_least_pair() and merge_ceiling() forward what the wrapped policy declares
+/// (false and +infinity where it declares nothing). save_state / load_state (policy_state.hpp) forward to the
+/// wrapped policy, and do nothing for one without a state.
 #include <functional>
 #include <limits>
 #include <memory>
@@ -47,6 +48,7 @@ public:
     double merged_indicator(const context& ctx, std::size_t i, const std::vector<double>& eta) {
         return self_->merged_indicator(ctx, i, eta);
     }
+    bool merged_at_least_pair() const { return self_->merged_at_least_pair(); }
     double split_fraction(const context& ctx, std::size_t i) { return self_->split_fraction(ctx, i); }
     double global_estimate(const std::vector<double>& eta) const { return self_->global_estimate(eta); }
     void save_state(state_writer& out) const { self_->save_state(out); }
@@ -63,6 +65,7 @@ private:
         virtual ~concept_t() = default;
         virtual void indicators(const context&, std::vector<double>&) = 0;
         virtual double merged_indicator(const context&, std::size_t, const std::vector<double>&) = 0;
+        virtual bool merged_at_least_pair() const = 0;
         virtual double split_fraction(const context&, std::size_t) = 0;
         virtual double global_estimate(const std::vector<double>&) const = 0;
         virtual void save_state(state_writer&) const = 0;
@@ -79,6 +82,7 @@ private:
             else
                 return std::numeric_limits<double>::infinity();
         }
+        bool merged_at_least_pair() const override { return merged_at_least_pair_of(estimator); }
         double split_fraction(const context& ctx, std::size_t i) override {
             if constexpr (estimator_splits_v<E, Problem>)
                 return estimator.split_fraction(ctx, i);
@@ -113,6 +117,7 @@ public:
     }
 
     mark_proposal propose(const context& ctx, const indicator_set& eta) { return self_->propose(ctx, eta); }
+    double merge_ceiling(std::size_t element_count) const { return self_->merge_ceiling(element_count); }
     void save_state(state_writer& out) const { self_->save_state(out); }
     void load_state(state_reader& in) { self_->load_state(in); }
 
@@ -120,6 +125,7 @@ private:
     struct concept_t {
         virtual ~concept_t() = default;
         virtual mark_proposal propose(const context&, const indicator_set&) = 0;
+        virtual double merge_ceiling(std::size_t) const = 0;
         virtual void save_state(state_writer&) const = 0;
         virtual void load_state(state_reader&) = 0;
         virtual std::unique_ptr<concept_t> clone() const = 0;
@@ -129,6 +135,9 @@ private:
         explicit model(M m) : marker(std::move(m)) {}
         mark_proposal propose(const context& ctx, const indicator_set& eta) override {
             return marker.propose(ctx, eta);
+        }
+        double merge_ceiling(std::size_t element_count) const override {
+            return merge_ceiling_of(marker, element_count);
         }
         void save_state(state_writer& out) const override { save_policy_state(marker, out); }
         void load_state(state_reader& in) override { load_policy_state(marker, in); }

@@ -10,6 +10,10 @@
 ///   e.merged_indicator(ctx, i, eta)    optional. The indicator that the element made by merging elements i
 ///                                      and i + 1 would have (eta: what indicators() just gave); +infinity
 ///                                      means the pair must not be merged. Without it no merges are proposed.
+///   e.merged_at_least_pair() -> bool   optional. True if merged_indicator(ctx, i, eta) >= max(eta[i], eta[i + 1])
+///                                      always (the merged element's error bounded below by its halves'). Then a
+///                                      pair that cannot be merged anyway (a marker's merge_ceiling, markers.hpp)
+///                                      is not predicted: its entry is that bound. Absent: false.
 ///   e.split_fraction(ctx, i)           optional. Where to divide element i so that its estimated error is
 ///                                      split evenly, xi in (0, 1) (used with divide_point::equidistribute).
 ///                                      Without it elements are divided at their centre.
@@ -95,6 +99,13 @@ struct has_split_fraction<
                                            double>>> : std::true_type {};
 
 template <class E, class = void>
+struct has_merged_at_least_pair : std::false_type {};
+template <class E>
+struct has_merged_at_least_pair<
+    E, std::enable_if_t<std::is_same_v<decltype(std::declval<const E&>().merged_at_least_pair()), bool>>>
+    : std::true_type {};
+
+template <class E, class = void>
 struct has_global_estimate : std::false_type {};
 template <class E>
 struct has_global_estimate<
@@ -120,6 +131,15 @@ constexpr void check_estimator() {
                   "aancf: this Estimator type does not meet the estimator requirements: it needs a member "
                   "`void indicators(const aancf::adaptation_context<Problem>&, std::vector<double>& eta)` "
                   "(see aancf/adaptivity/estimator.hpp)");
+}
+
+/// E's merged_at_least_pair() if it has one, else false (see the file comment).
+template <class E>
+bool merged_at_least_pair_of(const E& estimator) {
+    if constexpr (detail::has_merged_at_least_pair<E>::value)
+        return estimator.merged_at_least_pair();
+    else
+        return false;
 }
 
 /// The whole cable's estimate: E's global_estimate(eta) if it has one, else (sum eta_i^2)^(1/2).

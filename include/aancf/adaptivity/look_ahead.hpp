@@ -45,6 +45,9 @@ public:
         : now_(estimator), ahead_(std::move(estimator)), tau_(tau) {
         require_non_negative(tau, "look_ahead", "tau", "s");
     }
+    /// The larger of two merged indicators each at least its pair's, of eta = the larger of both states' indicators
+    bool merged_at_least_pair() const { return merged_at_least_pair_of(now_); }
+
     double tau() const { return tau_; }
     const Estimator& estimator() const { return now_; }
 

@@ -8,6 +8,11 @@
 ///
 /// Requirements on a marker type M, for a problem type P and `ctx` an adaptation_context<P>:
 ///   m.propose(ctx, indicators) -> mark_proposal     REQUIRED; `indicators` is an indicator_set.
+///   m.merge_ceiling(element_count) -> double        optional. A bound c(N) such that the marker proposes the
+///                                                   merge of a pair only if its merged indicator is below c(N)
+///                                                   on a mesh of N elements. With it, and an estimator whose
+///                                                   merged indicators are at least their pair's (estimator.hpp),
+///                                                   the driver predicts only the pairs that could merge.
 /// `propose` may be non-const (a marker may keep state; document it).
 ///
 ///     aancf::threshold_marker paper(0.6, 0.25);          // the paper: divide above 0.6 rad, merge below 0.25
@@ -62,6 +67,24 @@ struct has_propose<
 template <class M, class P>
 inline constexpr bool is_marker_v = detail::has_propose<M, P>::value;
 
+namespace detail {
+template <class M, class = void>
+struct has_merge_ceiling : std::false_type {};
+template <class M>
+struct has_merge_ceiling<
+    M, std::enable_if_t<std::is_convertible_v<decltype(std::declval<const M&>().merge_ceiling(std::size_t{})), double>>>
+    : std::true_type {};
+}  // namespace detail
+
+/// M's merge_ceiling(element_count) if it has one, else +infinity (see the file comment).
+template <class M>
+double merge_ceiling_of(const M& marker, std::size_t element_count) {
+    if constexpr (detail::has_merge_ceiling<M>::value)
+        return marker.merge_ceiling(element_count);
+    else
+        return std::numeric_limits<double>::infinity();
+}
+
 template <class M, class P>
 constexpr void check_marker() {
     static_assert(is_marker_v<M, P>,
@@ -84,6 +107,7 @@ public:
     }
     double divide_above() const { return divide_above_; }
     double merge_below() const { return merge_below_; }
+    double merge_ceiling(std::size_t) const { return merge_below_; }
 
     template <class Problem>
     mark_proposal propose(const adaptation_context<Problem>&, const indicator_set& eta) const {
@@ -116,17 +140,21 @@ public:
     }
     double tolerance() const { return tolerance_; }
     double coarsening_margin() const { return margin_; }
+    /// TOL / (c sqrt(N)): no pair with a larger merged indicator is proposed.
+    double merge_ceiling(std::size_t element_count) const {
+        return tolerance_ / std::sqrt(static_cast<double>(element_count)) / margin_;
+    }
 
     template <class Problem>
     mark_proposal propose(const adaptation_context<Problem>&, const indicator_set& eta) const {
         mark_proposal out;
-        const double n = static_cast<double>(eta.element.size());
-        const double per_element = tolerance_ / std::sqrt(n);
+        const double per_element = tolerance_ / std::sqrt(static_cast<double>(eta.element.size()));
         out.divide_threshold = per_element;
         for (std::size_t i = 0; i < eta.element.size(); ++i)
             if (eta.element[i] > per_element) out.divide.push_back(i);
+        const double ceiling = merge_ceiling(eta.element.size());
         for (std::size_t i = 0; i < eta.merged.size(); ++i)
-            if (eta.merged[i] < per_element / margin_) out.merge.push_back(i);
+            if (eta.merged[i] < ceiling) out.merge.push_back(i);
         std::stable_sort(out.merge.begin(), out.merge.end(),
                          [&](std::size_t a, std::size_t b) { return eta.merged[a] < eta.merged[b]; });
         return out;

@@ -43,6 +43,8 @@
 /// The estimator keeps the fits of its last indicators() call and the least-squares weights of the mesh's
 /// topology (a cache rebuilt identically from the mesh, so a restart needs no state of it: policy_state.hpp).
 #include <Eigen/Dense>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <vector>
@@ -54,6 +56,9 @@ namespace aancf {
 
 class recovery_estimator {
 public:
+    /// merged_indicator() >= max(eta_i, eta_{i+1}) (6.2d; so is its floating-point value: sqrt(a * a) == a)
+    bool merged_at_least_pair() const { return true; }
+
     explicit recovery_estimator(estimate_norm norm = estimate_norm::energy) : norm_(norm) {}
     estimate_norm norm() const { return norm_; }
 
@@ -120,11 +125,11 @@ public:
                     const curvature_value_t<Problem::dim> d =
                         curvature_of_cubic<element_type>(merged, xm, L) - curvature_of_cubic<element_type>(e, x, Lk);
                     d2 = squared(d);
+                } else if (norm_ == estimate_norm::slope) {
+                    d2 = (interpolate(hermite_dx(xm, L), merged) - interpolate(hermite_dx(x, Lk), e)).squaredNorm();
                 } else {
-                    const auto merged_shape = hermite_shape(xm, L), shape = hermite_shape(x, Lk);
-                    d2 = norm_ == estimate_norm::slope
-                             ? (interpolate(merged_shape.dx, merged) - interpolate(shape.dx, e)).squaredNorm()
-                             : (interpolate(merged_shape.value, merged) - interpolate(shape.value, e)).squaredNorm();
+                    d2 = (interpolate(hermite_value(xm, L), merged) - interpolate(hermite_value(x, Lk), e))
+                             .squaredNorm();
                 }
                 change += weights[g] * Lk * d2;
             }
@@ -187,6 +192,13 @@ private:
     struct fit_plan {
         Eigen::Index first = 0, count = 0;  ///< the patch's samples [first, first + count)
         Eigen::Matrix<double, 3, 6> weights = Eigen::Matrix<double, 3, 6>::Zero();
+        std::array<double, 4> nodes{};  ///< the s of the patch's count / 2 + 1 nodes, which alone W depends on
+        std::size_t own = 0;            ///< the element's place in its patch (0, or 1 after a left neighbour)
+        std::size_t node_count() const { return static_cast<std::size_t>(count / 2 + 1); }
+        bool same_patch(const fit_plan& other) const {
+            return count == other.count && own == other.own &&
+                   std::equal(nodes.begin(), nodes.begin() + node_count(), other.nodes.begin());
+        }
     };
 
     static void fit_patch(const fit_plan& plan, const std::vector<double>& samples, Eigen::Vector3d& coefficients) {
@@ -202,19 +214,36 @@ private:
             Eigen::Map<const sample_rows>(samples[static_cast<std::size_t>(plan.first)].data(), plan.count, 3);
     }
 
+    /// A patch's Vandermonde matrix (at most 6 samples, 3 terms) and identity, on the stack.
+    using patch_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 3>;
+    using patch_identity = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+
+    /// The weights W of every element's patch for the mesh. A mesh change moves few patches: the weights of a patch
+    /// whose nodes are those of a patch of the mesh before are kept (the same nodes give the same W to the bit), so
+    /// a check after a divide or a merge makes a few QRs instead of one per element, twice under look_ahead.
     template <class Problem>
     void plan_fits(const adaptation_context<Problem>& ctx) {
         const auto& mesh = ctx.mesh();
         const std::size_t n = ctx.element_count();
+        previous_weights_.swap(fit_weights_);
         fit_weights_.assign(n, fit_plan{});
+        std::size_t j = 0;  // the first previous plan whose element does not start before element i
         for (std::size_t i = 0; i < n; ++i) {
             const std::size_t first = i > 0 ? i - 1 : 0, last = i + 1 < n ? i + 1 : i;
             fit_plan& plan = fit_weights_[i];
             plan.first = static_cast<Eigen::Index>(2 * first);
             plan.count = static_cast<Eigen::Index>(2 * (last + 1 - first));
+            plan.own = i - first;
+            for (std::size_t k = 0; k < plan.node_count(); ++k) plan.nodes[k] = mesh.node_at(first + k).s;
+            const double start = plan.nodes[plan.own];
+            while (j < previous_weights_.size() && previous_weights_[j].nodes[previous_weights_[j].own] < start) ++j;
+            if (j < previous_weights_.size() && previous_weights_[j].same_patch(plan)) {
+                plan.weights = previous_weights_[j].weights;
+                continue;
+            }
             const double L = mesh.element_length(i), centre = mesh.element_start(i) + L / 2;
             const Eigen::Index terms = plan.count >= 3 ? 3 : 2;
-            Eigen::MatrixXd V(plan.count, terms);
+            patch_matrix V(plan.count, terms);
             for (Eigen::Index r = 0; r < plan.count; ++r) {
                 const double u = (sample_s_[static_cast<std::size_t>(plan.first + r)] - centre) / L;
                 double power = 1;
@@ -222,7 +251,7 @@ private:
             }
             // (V^T V)^-1 V^T by a QR solve (the scaled u keeps V well conditioned)
             plan.weights.topLeftCorner(terms, plan.count) =
-                V.colPivHouseholderQr().solve(Eigen::MatrixXd::Identity(plan.count, plan.count));
+                V.colPivHouseholderQr().solve(patch_identity::Identity(plan.count, plan.count));
         }
         fit_topology_ = ctx.problem.topology_version();
     }
@@ -249,7 +278,7 @@ private:
     estimate_norm norm_;
     std::vector<double> sample_s_;
     per_dimension<fit_record> records_;
-    std::vector<fit_plan> fit_weights_;
+    std::vector<fit_plan> fit_weights_, previous_weights_;
     std::size_t fit_topology_ = static_cast<std::size_t>(-1);
 };
 

@@ -29,6 +29,20 @@ hermite_shape_values<Scalar> hermite_shape(Scalar x, Scalar L) {
     return s;
 }
 
+/// hermite_shape(x, L).value alone (the same arithmetic, to the bit), where only the position is needed.
+template <class Scalar>
+Eigen::Matrix<Scalar, 4, 1> hermite_value(Scalar x, Scalar L) {
+    const Scalar xi = x / L, xi2 = xi * xi, xi3 = xi2 * xi;
+    return {1 - 3 * xi2 + 2 * xi3, L * (xi - 2 * xi2 + xi3), 3 * xi2 - 2 * xi3, L * (xi3 - xi2)};
+}
+
+/// hermite_shape(x, L).dx alone (the same arithmetic, to the bit), where only the slope is needed.
+template <class Scalar>
+Eigen::Matrix<Scalar, 4, 1> hermite_dx(Scalar x, Scalar L) {
+    const Scalar xi = x / L, xi2 = xi * xi;
+    return {(-6 * xi + 6 * xi2) / L, 1 - 4 * xi + 3 * xi2, (6 * xi - 6 * xi2) / L, 3 * xi2 - 2 * xi};
+}
+
 /// Evaluates sum_k w_k e_k for a weight 4-vector w (S, S_x or S_xx) and an element vector e of 4 Dim entries
 /// (8 in the plane, 12 in space; Dim is read from e's compile-time size).
 template <class Weights, class ElementVector>
