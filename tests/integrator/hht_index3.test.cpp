@@ -658,6 +658,20 @@ TEST_CASE("modified Newton with the kept matrix turned keeps it over the swing o
     CHECK(unlimited_error > 10 * turned_error);
 }
 
+namespace {
+/// Newton's tests as hht_index3 calls them in an iteration: the residual test (which these cases keep failing), then
+/// the verdict on iteration k's correction of `increment` [m], made with a fresh matrix or not; the measured rate is
+/// carried from call to call as the stepper carries it.
+struct newton_judge {
+    aancf::newton_convergence& convergence;
+    double contraction = 1;
+    aancf::newton_verdict operator()(int k, double increment, bool fresh_matrix) {
+        REQUIRE_FALSE(convergence.accepts_residual(k, 1.0, 1.0, 0.0));
+        return convergence.judge(k, increment, 1.0, fresh_matrix, contraction);
+    }
+};
+}  // namespace
+
 TEST_CASE("modified Newton measures a matrix's rate only between two of its own corrections", "[integrator][newton]") {
     // A kept matrix's correction of 1e-6 m, then a fresh matrix's of 0.9e-6 m (more than contraction_limit = 0.25
     // times it: a slow rate were it one matrix's), then that matrix's next of 0.5e-6 m (its own rate 0.56): the
@@ -665,20 +679,16 @@ TEST_CASE("modified Newton measures a matrix's rate only between two of its own 
     aancf::hht_options o;
     o.update = aancf::jacobian_update::when_slow;
     aancf::newton_convergence c(o);
-    double contraction = 1;
+    newton_judge judge{c};
+    using v = aancf::newton_verdict;
     c.begin_step();
-    REQUIRE_FALSE(c.accepts_residual(0, 1.0, 1.0, 0.0));
-    CHECK(c.judge(0, 1e-6, 1.0, false, contraction) == aancf::newton_verdict::iterate);
-    REQUIRE_FALSE(c.accepts_residual(1, 1.0, 1.0, 0.0));
-    CHECK(c.judge(1, 0.9e-6, 1.0, true, contraction) == aancf::newton_verdict::iterate);
-    REQUIRE_FALSE(c.accepts_residual(2, 1.0, 1.0, 0.0));
-    CHECK(c.judge(2, 0.5e-6, 1.0, false, contraction) == aancf::newton_verdict::refresh);
+    CHECK(judge(0, 1e-6, false) == v::iterate);
+    CHECK(judge(1, 0.9e-6, true) == v::iterate);
+    CHECK(judge(2, 0.5e-6, false) == v::refresh);
     // a kept matrix's own slow rate is refreshed as before
     c.begin_step();
-    REQUIRE_FALSE(c.accepts_residual(0, 1.0, 1.0, 0.0));
-    CHECK(c.judge(0, 1e-6, 1.0, false, contraction) == aancf::newton_verdict::iterate);
-    REQUIRE_FALSE(c.accepts_residual(1, 1.0, 1.0, 0.0));
-    CHECK(c.judge(1, 0.9e-6, 1.0, false, contraction) == aancf::newton_verdict::refresh);
+    CHECK(judge(0, 1e-6, false) == v::iterate);
+    CHECK(judge(1, 0.9e-6, false) == v::refresh);
 }
 
 TEST_CASE("modified Newton undoes a reused matrix's correction that grew by more than divergence_growth",
@@ -690,31 +700,25 @@ TEST_CASE("modified Newton undoes a reused matrix's correction that grew by more
     o.update = aancf::jacobian_update::when_slow;
     REQUIRE(o.divergence_growth == 2);
     aancf::newton_convergence c(o);
-    double contraction = 1;
+    newton_judge judge{c};
+    using v = aancf::newton_verdict;
     c.begin_step();
-    REQUIRE_FALSE(c.accepts_residual(0, 1.0, 1.0, 0.0));
-    CHECK(c.judge(0, 1e-6, 1.0, true, contraction) == aancf::newton_verdict::iterate);
-    REQUIRE_FALSE(c.accepts_residual(1, 1.0, 1.0, 0.0));
-    CHECK(c.judge(1, 1.5e-6, 1.0, false, contraction) == aancf::newton_verdict::refresh);
+    CHECK(judge(0, 1e-6, true) == v::iterate);
+    CHECK(judge(1, 1.5e-6, false) == v::refresh);
     c.begin_step();
-    REQUIRE_FALSE(c.accepts_residual(0, 1.0, 1.0, 0.0));
-    CHECK(c.judge(0, 1e-6, 1.0, true, contraction) == aancf::newton_verdict::iterate);
-    REQUIRE_FALSE(c.accepts_residual(1, 1.0, 1.0, 0.0));
-    CHECK(c.judge(1, 3e-6, 1.0, false, contraction) == aancf::newton_verdict::retract);
+    CHECK(judge(0, 1e-6, true) == v::iterate);
+    CHECK(judge(1, 3e-6, false) == v::retract);
     // a fresh correction of 2.5e-6 m: more than twice the 1e-6 m before the undone one, so it counts as a growth
     // from a fresh matrix (against the undone 3e-6 m it would not); a second such growth ends the attempt
-    REQUIRE_FALSE(c.accepts_residual(2, 1.0, 1.0, 0.0));
-    CHECK(c.judge(2, 2.5e-6, 1.0, true, contraction) == aancf::newton_verdict::refresh);
-    REQUIRE_FALSE(c.accepts_residual(3, 1.0, 1.0, 0.0));
-    CHECK(c.judge(3, 6e-6, 1.0, true, contraction) == aancf::newton_verdict::diverges);
+    CHECK(judge(2, 2.5e-6, true) == v::refresh);
+    CHECK(judge(3, 6e-6, true) == v::diverges);
     // full Newton (a matrix made at every iterate) never retracts: its growths are judged by the divergence test
     o.update = aancf::jacobian_update::every_iteration;
     aancf::newton_convergence full(o);
+    newton_judge judge_full{full};
     full.begin_step();
-    REQUIRE_FALSE(full.accepts_residual(0, 1.0, 1.0, 0.0));
-    CHECK(full.judge(0, 1e-6, 1.0, true, contraction) == aancf::newton_verdict::iterate);
-    REQUIRE_FALSE(full.accepts_residual(1, 1.0, 1.0, 0.0));
-    CHECK(full.judge(1, 3e-6, 1.0, true, contraction) == aancf::newton_verdict::iterate);
+    CHECK(judge_full(0, 1e-6, true) == v::iterate);
+    CHECK(judge_full(1, 3e-6, true) == v::iterate);
 }
 
 TEST_CASE("hht_index3 rejects bad parameters and states", "[integrator][errors]") {
