@@ -1,14 +1,16 @@
 // time_accuracy: accuracy per cost with the time axis (docs/RESULTS.md, "One tolerance in space and time").
 //
-//   time_accuracy [--case falling|pulse|both] [--repeats 3] [--quick]
+//   time_accuracy [--case falling|pulse|both] [--repeats 5] [--quick]
 //
 // For each case: its reference (the falling cable: uniform 144 at half the paper's dt; the pulse: uniform 384 at
 // half its dt), a cloud of fixed pairs (uniform elements x fixed dt, wide enough to hold the cheapest pair for each
 // accuracy) and the recommended preset with its error-controlled step over its tolerance (--preset recommended
 // --tolerance TOL: the mesh's tolerance and the time tolerance TOL L per second, as the programs set them). Every run
 // is timed `repeats` times, interleaved (one pass over all runs, then the next), and the median of the integration's
-// wall time is reported. Printed: each run's error (the largest distance of the probes from the reference over the
-// output times) and time, and the targets as ratios measured in this run:
+// wall time is reported; a ratio of two runs is the median over the passes of their ratio within the pass (a pass's
+// runs share the machine's speed of the moment, which on a shared machine drifts by tens of per cent between passes).
+// Printed: each run's error (the largest distance of the probes from the reference over the output times) and time,
+// and the targets as ratios measured in this run:
 //   - the preset reaching the error of the case's target uniform mesh at its default dt, against the cheapest
 //     fixed pair that reaches it (<= 0.5x) and, for the falling cable, against the target itself (<= 0.15x);
 //   - calibration: the preset's error / TOL over its tolerances (the largest over the smallest, <= 3).
@@ -45,6 +47,14 @@ struct timed_run {
         return w[w.size() / 2];
     }
 };
+
+/// The median over the passes of a's wall time over b's in the same pass.
+double median_ratio(const timed_run& a, const timed_run& b) {
+    std::vector<double> ratios;
+    for (std::size_t k = 0; k < a.walls.size() && k < b.walls.size(); ++k) ratios.push_back(a.walls[k] / b.walls[k]);
+    std::sort(ratios.begin(), ratios.end());
+    return ratios[ratios.size() / 2];
+}
 
 std::string number(double v, int digits = 3) {
     std::ostringstream s;
@@ -128,7 +138,7 @@ int run_case(const case_definition& c, int repeats) {
         std::cout << "  no preset run reaches it: target missed\n";
         ++failures;
     } else {
-        const double against_pair = preset->wall() / pair->wall(), against_target = preset->wall() / target->wall();
+        const double against_pair = median_ratio(*preset, *pair), against_target = median_ratio(*preset, *target);
         std::cout << "  cheapest fixed pair: " << pair->name << ", " << number(pair->wall()) << " s\n"
                   << "  cheapest preset run: " << preset->name << ", " << number(preset->error) << " m, "
                   << number(preset->wall()) << " s\n"
@@ -158,7 +168,7 @@ int run_case(const case_definition& c, int repeats) {
 int main(int argc, char** argv) {
     CLI::App app{"time_accuracy: error against wall time of fixed pairs and the one-tolerance preset"};
     std::string which = "both";
-    int repeats = 3;
+    int repeats = 5;
     bool quick = false;
     app.add_option("--case", which, "falling | pulse | both")->capture_default_str();
     app.add_option("--repeats", repeats, "timed runs of each configuration (the median is reported)")
