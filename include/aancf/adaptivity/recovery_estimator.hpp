@@ -47,6 +47,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "aancf/adaptivity/adaptation_context.hpp"
@@ -225,7 +226,7 @@ private:
     void plan_fits(const adaptation_context<Problem>& ctx) {
         const auto& mesh = ctx.mesh();
         const std::size_t n = ctx.element_count();
-        previous_weights_.swap(fit_weights_);
+        const std::vector<fit_plan> previous = std::move(fit_weights_);
         fit_weights_.assign(n, fit_plan{});
         std::size_t j = 0;  // the first previous plan whose element does not start before element i
         for (std::size_t i = 0; i < n; ++i) {
@@ -236,9 +237,9 @@ private:
             plan.own = i - first;
             for (std::size_t k = 0; k < plan.node_count(); ++k) plan.nodes[k] = mesh.node_at(first + k).s;
             const double start = plan.nodes[plan.own];
-            while (j < previous_weights_.size() && previous_weights_[j].nodes[previous_weights_[j].own] < start) ++j;
-            if (j < previous_weights_.size() && previous_weights_[j].same_patch(plan)) {
-                plan.weights = previous_weights_[j].weights;
+            while (j < previous.size() && previous[j].nodes[previous[j].own] < start) ++j;
+            if (j < previous.size() && previous[j].same_patch(plan)) {
+                plan.weights = previous[j].weights;
                 continue;
             }
             const double L = mesh.element_length(i), centre = mesh.element_start(i) + L / 2;
@@ -278,7 +279,7 @@ private:
     estimate_norm norm_;
     std::vector<double> sample_s_;
     per_dimension<fit_record> records_;
-    std::vector<fit_plan> fit_weights_, previous_weights_;
+    std::vector<fit_plan> fit_weights_;
     std::size_t fit_topology_ = static_cast<std::size_t>(-1);
 };
 
