@@ -483,11 +483,13 @@ TEST_CASE("at long steps the Kelvin-Voigt damping's skew tangent needs the non-s
 
 TEST_CASE("modified Newton backs off from matrices kept across steps that fail at their first use",
           "[integrator][newton]") {
-    // The 20-element benchmark from 0.5 s in steps of 5 ms with the whole tangent (as a controlled run steps): the
-    // iteration matrix changes faster than a step, and a matrix kept from the step before made corrections that
-    // grew (two corrections lost per step before the refresh). The back-off (THEORY.md section 3.2) starts steps
-    // with a fresh matrix after failures in a row and tries a kept one again later. Measured: 2.08 iterations and
-    // 1.04 factorisations per step; without the back-off 3.79 and 1.28 (a kept matrix tried and lost at each step).
+    // The 20-element benchmark from 0.5 s in steps of 5 ms with the whole tangent (as a controlled run steps) and the
+    // kept matrix unturned: the iteration matrix changes faster than a step, and a matrix kept from the step before
+    // made corrections that grew (two corrections lost per step before the refresh). The back-off (THEORY.md section
+    // 3.2) starts steps with a fresh matrix after failures in a row and tries a kept one again later. Measured: 2.07
+    // iterations and 1.03 factorisations per step; without the back-off 3.79 and 1.28 (a kept matrix tried and lost
+    // at each step; measured when the matrix turned node by node failed here as the unturned one does). Turned by
+    // (3.2a) the kept matrix serves these steps: 2.98 iterations and 0.30 factorisations per step, no failure in a row.
     const problem_type cable = benchmark_cable(20);
     state_type state = released_at_rest(cable);
     {
@@ -495,7 +497,9 @@ TEST_CASE("modified Newton backs off from matrices kept across steps that fail a
         paper_step.initialize(cable, state);
         integrate(paper_step, cable, state, 0.5, 2.5e-4, [](const state_type&) {});
     }
-    aancf::hht_index3<aancf::chain_lu_solver> stepper(options_with(-0.1, aancf::jacobian_update::when_slow));
+    aancf::hht_options unturned = options_with(-0.1, aancf::jacobian_update::when_slow);
+    unturned.rotate_kept_matrix = false;
+    aancf::hht_index3<aancf::chain_lu_solver> stepper(unturned);
     stepper.initialize(cable, state);
     int most_failures = 0, fresh_starts = 0;
     integrate(stepper, cable, state, 1.0, 5e-3, [&](const state_type&) {
@@ -604,23 +608,98 @@ TEST_CASE("a kept iteration matrix turns with the nodes: A(Q q) = R A(q) R^T", "
             CHECK(turned_matrix_error<3>(cable, any, false) < 0.2);
         }
     }
-    SECTION("R turns each slope into the direction of the other, leaves constrained nodes, and R^T undoes it") {
+    SECTION(
+        "T turns each slope into the direction of the other, leaves constrained nodes and translations, and "
+        "its transpose is T^T") {
         problem_type cable = benchmark_cable(4, "pinned");
         const state_type start = released_at_rest(cable);
         std::srand(11);
         const Eigen::VectorXd bent = start.q + 0.3 * Eigen::VectorXd::Random(start.q.size());
-        const Eigen::MatrixXd R = rotation_matrix(cable, start.q, bent);
-        CHECK((R.transpose() * R - Eigen::MatrixXd::Identity(R.rows(), R.cols())).cwiseAbs().maxCoeff() < 1e-14);
-        CHECK((R.block<4, 4>(0, 0) - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff() == 0);  // the pinned root
+        const Eigen::MatrixXd T = rotation_matrix(cable, start.q, bent);
+        const Eigen::Index n = T.rows();
+        Eigen::MatrixXd transposed(n, n);
+        for (Eigen::Index i = 0; i < n; ++i) {
+            Eigen::VectorXd e = Eigen::VectorXd::Unit(n, i);
+            cable.rotate_as_nodes(start.q, bent, e, true);
+            transposed.col(i) = e;
+        }
+        CHECK((transposed - T.transpose()).cwiseAbs().maxCoeff() < 1e-14);
+        // the pinned root's rows are the identity's: Phi_q T = Phi_q, so the constraint rows S was factorised with
+        // stay those of the turned matrix
+        CHECK((T.topRows(4) - Eigen::MatrixXd::Identity(n, n).topRows(4)).cwiseAbs().maxCoeff() == 0);
         for (Eigen::Index j = 1; j < 5; ++j) {
             const vec2 from = start.q.segment<2>(4 * j + 2), to = bent.segment<2>(4 * j + 2);
-            CHECK((R.block<2, 2>(4 * j + 2, 4 * j + 2) * from.normalized() - to.normalized()).norm() < 1e-14);
+            CHECK((T.block<2, 2>(4 * j + 2, 4 * j + 2) * from.normalized() - to.normalized()).norm() < 1e-14);
+            // a slope turns alone (its rows hold only its node's rotation)
+            CHECK(T.block(4 * j + 2, 0, 2, n).cwiseAbs().sum() ==
+                  Approx(T.block<2, 2>(4 * j + 2, 4 * j + 2).cwiseAbs().sum()).epsilon(1e-15));
         }
-        Eigen::VectorXd v = Eigen::VectorXd::Random(start.q.size()), back = v;
-        cable.rotate_as_nodes(start.q, bent, back, false);
-        cable.rotate_as_nodes(start.q, bent, back, true);
-        CHECK((back - v).cwiseAbs().maxCoeff() < 1e-15);
+        // a translation stays a translation: T (a, 0, a, 0, ...) = (a, 0, a, 0, ...) behind a fixed root
+        Eigen::VectorXd translation = Eigen::VectorXd::Zero(n);
+        for (Eigen::Index j = 0; j < 5; ++j) translation.segment<2>(4 * j) = vec2(0.3, -0.7);
+        CHECK((T * translation - translation).cwiseAbs().maxCoeff() < 1e-15);
     }
+}
+
+namespace {
+/// An arc of curvature kappa [1/m] from the origin along x: positions and unit slopes at the nodes.
+Eigen::VectorXd arc(int elements, double length, double kappa) {
+    Eigen::VectorXd q(4 * (elements + 1));
+    for (int j = 0; j <= elements; ++j) {
+        const double s = length * j / elements, phi = kappa * s;
+        q.segment<2>(4 * j) = vec2(std::sin(phi) / kappa, (1 - std::cos(phi)) / kappa);
+        q.segment<2>(4 * j + 2) = vec2(std::cos(phi), std::sin(phi));
+    }
+    return q;
+}
+}  // namespace
+
+TEST_CASE("a kept matrix turned on a fine mesh keeps the stiffness of a smooth axial field", "[integrator][newton]") {
+    // THEORY.md section 3.2: S made on an arc of curvature 0.2 1/m is turned to the arc of 0.3 1/m; on a smooth axial
+    // field w of the first arc (u(s) = sin(pi s / 6) along the cable), w^T S w against (T w)^T A (T w), A the matrix
+    // on the second arc. T turns the elements' relative positions, so the ratio is that of the change of shape alone
+    // and does not depend on the mesh (measured 0.9784 on 36, 300, 3000 and 30,000 elements, within 2e-5); turning
+    // the positions node by node carries the first arc's curvature into the relative positions, which the bending
+    // stiffness of elements short against the diameter resists the more the shorter they are (measured 1.00015 on
+    // 36 elements, 1.013 on 300, 2.33 on 3000, 134 on 30,000; on the refined 3 m cable of 1e5 elements, 14 steps after
+    // a fresh matrix, it made the turned matrix 24 % too soft on Newton's correction, which then overshot by 30 %).
+    // Bounds: the shape's own 2.2 % with 40 % to spare; the two meshes 50 times the measured difference apart; the
+    // node-by-node turn's error on 3000 elements at 40 % of what was measured.
+    const auto section = aancf::cable_properties<double>::circular(2e9, 7800, 0.01, 0.1);
+    const double h = 2.5e-4, beta = 0.3025, gamma = 0.6, k_from = 0.2, k_to = 0.3;
+    const auto ratios = [&](int elements) {
+        problem_type cable(aancf::line_mesh<double>(3.0, elements), section, {}, vec2(0, -9.81));
+        cable.add_constraint(aancf::clamped_node<double>(cable.mesh().node_at(0).id, {0, 0}, {1, 0}));
+        const Eigen::VectorXd q_from = arc(elements, 3.0, k_from), q_to = arc(elements, 3.0, k_to);
+        const Eigen::VectorXd rest = Eigen::VectorXd::Zero(q_from.size());
+        const auto matrix_at = [&](const Eigen::VectorXd& q) {
+            Eigen::SparseMatrix<double> A = cable.iteration_matrix_pattern(false);
+            Eigen::VectorXd forces;
+            cable.forces_and_iteration_matrix(0.0, q, rest, 1 / 0.9, gamma * h, beta * h * h, false, forces, A);
+            return A;
+        };
+        const Eigen::SparseMatrix<double> S = matrix_at(q_from), A = matrix_at(q_to);
+        Eigen::VectorXd w = rest, node_by_node = rest;
+        for (int j = 1; j <= elements; ++j) {
+            const double s = 3.0 * j / elements, u = std::sin(M_PI * s / 6), du = M_PI / 6 * std::cos(M_PI * s / 6);
+            const vec2 t = q_from.segment<2>(4 * j + 2), normal(-t.y(), t.x());
+            w.segment<2>(4 * j) = u * t;
+            w.segment<2>(4 * j + 2) = du * t + u * k_from * normal;  // d(u t)/ds
+            const double turn = (k_to - k_from) * s;
+            const Eigen::Matrix2d R = Eigen::Rotation2Dd(turn).toRotationMatrix();
+            node_by_node.segment<2>(4 * j) = R * w.segment<2>(4 * j);
+            node_by_node.segment<2>(4 * j + 2) = R * w.segment<2>(4 * j + 2);
+        }
+        Eigen::VectorXd v = w;
+        cable.rotate_as_nodes(q_from, q_to, v, false);
+        const double old_energy = w.dot(S * w);
+        return std::make_pair(v.dot(A * v) / old_energy, node_by_node.dot(A * node_by_node) / old_energy);
+    };
+    const auto coarse = ratios(300), fine = ratios(3000);
+    CAPTURE(coarse.first, coarse.second, fine.first, fine.second);
+    CHECK(std::abs(fine.first - coarse.first) < 1e-3);
+    CHECK(std::abs(fine.first - 1) < 0.03);
+    CHECK(fine.second - 1 > 0.5);
 }
 
 TEST_CASE("modified Newton with the kept matrix turned keeps it over the swing of the benchmark",

@@ -113,9 +113,10 @@ TEST_CASE("Newton stops at a fraction of the controlled step's error, not far be
     // The falling cable on 36 elements for 1 s at a tolerance of 3e-3 m per second (the preset's at TOL 1e-3):
     // with Newton's tolerance at 0.3 % of the error a step is allowed (the default) against the fixed-step
     // tolerance alone (newton_fraction = 0). Measured with the whole tangent (the non-symmetric chain, as the
-    // programs step controlled runs) and the kept matrix turned (THEORY.md section 3.2): 522 against 776 Newton
-    // iterations, 64 against 255 factorisations (at 1 % before the kept matrix was turned: 567 against 682, 199
-    // against 296); the largest tip error against the paper's step 4.5e-4 m against 2.5e-4 m. The errors
+    // programs step controlled runs) and the kept matrix turned (THEORY.md section 3.2, (3.2a)): 366 against 823
+    // Newton iterations, 28 against 25 factorisations (the turned matrix serves both; turned node by node 522 against
+    // 776 and 64 against 255; at 1 % before the kept matrix was turned: 567 against 682, 199 against 296); the
+    // largest tip error against the paper's step 4.0e-4 m against 2.5e-4 m. The errors
     // differ as the step sequences do (the estimate sees the iterate Newton stopped at: 1.6e-4 to 5.0e-4 m for
     // fractions from 1e-3 to 3e-2), all far within the 3e-3 m the tolerance allows over the second.
     const auto run = [](double fraction) {
@@ -142,7 +143,8 @@ TEST_CASE("Newton stops at a fraction of the controlled step's error, not far be
                               << " m");
     // (quadratic convergence makes the tight tolerance cheap: the iterations a relaxed one saves are fewer)
     CHECK(relaxed_counters.newton_iterations < 0.9 * tight_counters.newton_iterations);
-    CHECK(relaxed_counters.factorizations < 0.75 * tight_counters.factorizations);
+    // and no more matrices than a fifth beyond the tight one's (1.12x measured: the steps differ)
+    CHECK(relaxed_counters.factorizations < 1.2 * tight_counters.factorizations);
     CHECK(relaxed_error < 2.5 * tight_error);  // of the same size (1.8x measured: other steps, not a Newton drift)
     CHECK(relaxed_error < 0.5 * 3e-3);         // and far within what the tolerance allows over the second
 }

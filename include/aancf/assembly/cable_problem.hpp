@@ -470,63 +470,112 @@ public:
         }
         return scales;
     }
-    /// The rotation R = diag(R_j, R_j) over the nodes j (position and slope rotate alike), R_j the rotation that
-    /// turns node j's slope in q_from into its direction in q_to (in space the least such rotation, about their cross
-    /// product), as `rotation_parameters` per node for rotate_as_nodes(): in the plane (cos, sin), in space
-    /// (cos, k, 1 / (1 + cos)) with k = a x b / (|a| |b|). The elastic forces are objective, so a rigid rotation of the
-    /// cable turns its stiffness K into R K R^T; hht_index3 transports a kept iteration matrix so (THEORY.md
-    /// section 3.2). A node that a constraint acts on keeps R_j = I (its rows of Phi_q, with which the matrix was
-    /// factorised, stay those of the coordinates: a pinned end's position stays fixed in x and y), and so does a
-    /// node whose slope reverses or vanishes.
+    /// The turn T of the cable from q_from to q_to with which hht_index3 uses a kept iteration matrix S as T S T^T
+    /// (THEORY.md section 3.2). Its parts, as `rotation_parameters` each (in the plane (cos, sin), in space
+    /// (cos, k, 1 / (1 + cos)) with k = a x b / (|a| |b|)): R_j per node, the rotation that turns node j's slope a in
+    /// q_from into its direction b in q_to (in space the least such rotation, about a x b); then Q_e per element
+    /// e = (j, j + 1), the same for the sum of its two end slopes; then one entry per node, 1 where the node is a
+    /// root (the first node, and every node a constraint acts on) and 0 elsewhere. T turns each slope by its node's
+    /// R_j and each element's relative position r_j+1 - r_j by its Q_e, from the root before it, which it turns by
+    /// R_j (v_root = R_root w_root, v_j+1 = v_j + Q_e (w_j+1 - w_j)), so that a translation stays a translation:
+    /// turning positions node by node too carried the old curvature into the relative positions of a smooth axial
+    /// field, which the bending stiffness of elements short against the diameter resists (THEORY.md section 3.2). A
+    /// rigid rotation Q of the whole cable gives T = diag(Q, ..., Q), and the objective elastic forces make
+    /// T S T^T the matrix at q_to. A root a constraint acts on keeps R_j = I, so that T leaves its coordinates as they
+    /// are (the rows of Phi_q that S was factorised with stay those of T S T^T: a pinned end's position stays fixed in
+    /// x and y); a node or element whose slope reverses or vanishes keeps I too.
     static constexpr int rotation_parameters = dim == 2 ? 2 : 5;
     void node_rotations(const vector& q_from, const vector& q_to, vector& rotations) const {
-        const Eigen::Index nodes = dofs() / node_dofs;
-        rotations.resize(rotation_parameters * nodes);
+        const Eigen::Index nodes = dofs() / node_dofs, P = rotation_parameters;
+        rotations.resize(P * (2 * nodes - 1) + nodes);
         const sparse_matrix& constraints = constraint_rows_.pattern();  // m x n, by columns (the coordinates)
         static_assert(!sparse_matrix::IsRowMajor, "node_rotations reads the constraints' pattern by columns");
         const bool constrained = constraints.nonZeros() > 0;
         const bool readable = !constrained || (constraints.isCompressed() && constraints.cols() == dofs());
         const auto* column_starts = constraints.outerIndexPtr();
+        const auto slope = [&](const vector& q, Eigen::Index j) {
+            return q.template segment<dim>(node_dofs * j + dim);
+        };
         for (Eigen::Index j = 0; j < nodes; ++j) {
-            auto p = rotations.template segment<rotation_parameters>(rotation_parameters * j);
-            p.setZero();
-            p(0) = 1;
-            if constexpr (dim == 3) p(4) = scalar(0.5);
-            if (!readable || (constrained && column_starts[node_dofs * (j + 1)] != column_starts[node_dofs * j]))
-                continue;
-            const space_vector a = q_from.template segment<dim>(node_dofs * j + dim);
-            const space_vector b = q_to.template segment<dim>(node_dofs * j + dim);
-            const scalar norms_squared = a.squaredNorm() * b.squaredNorm();
-            if (!(norms_squared > 0)) continue;
-            const scalar inverse = 1 / std::sqrt(norms_squared), c = a.dot(b) * inverse;
-            if (!(c > scalar(-0.5))) continue;
-            p(0) = c;
-            if constexpr (dim == 2) {
-                p(1) = (a.x() * b.y() - a.y() * b.x()) * inverse;
-            } else {
-                p.template segment<3>(1) = a.cross(b) * inverse;
-                p(4) = 1 / (1 + c);
+            const bool held =
+                !readable || (constrained && column_starts[node_dofs * (j + 1)] != column_starts[node_dofs * j]);
+            rotations(P * (2 * nodes - 1) + j) = held || j == 0 ? 1 : 0;
+            auto p = rotations.template segment<rotation_parameters>(P * j);
+            if (held)
+                least_rotation(space_vector::Zero(), space_vector::Zero(), p);
+            else
+                least_rotation(slope(q_from, j), slope(q_to, j), p);
+            if (j + 1 < nodes)
+                least_rotation(slope(q_from, j) + slope(q_from, j + 1), slope(q_to, j) + slope(q_to, j + 1),
+                               rotations.template segment<rotation_parameters>(P * (nodes + j)));
+        }
+    }
+    /// v := T v, or T^T v with `transpose`, T given by node_rotations(). O(n): T's position part runs along the
+    /// chain from each root, T^T's back from the end of each root's stretch.
+    void rotate_as_nodes(const vector& rotations, vector& v, bool transpose) const {
+        const Eigen::Index nodes = dofs() / node_dofs, P = rotation_parameters;
+        const auto node_turn = [&](Eigen::Index j) { return rotations.template segment<rotation_parameters>(P * j); };
+        const auto element_turn = [&](Eigen::Index e) {
+            return rotations.template segment<rotation_parameters>(P * (nodes + e));
+        };
+        const auto is_root = [&](Eigen::Index j) { return rotations(P * (2 * nodes - 1) + j) != 0; };
+        const auto position = [&](Eigen::Index j) { return v.template segment<dim>(node_dofs * j); };
+        for (Eigen::Index j = 0; j < nodes; ++j) {
+            auto g = v.template segment<dim>(node_dofs * j + dim);
+            g = turned(node_turn(j), space_vector(g), transpose);
+        }
+        if (!transpose) {  // v_root = R_root w_root, v_j+1 = v_j + Q_e (w_j+1 - w_j)
+            space_vector w_before = space_vector::Zero(), v_before = space_vector::Zero();
+            for (Eigen::Index j = 0; j < nodes; ++j) {
+                const space_vector w = position(j);
+                position(j) = is_root(j) ? turned(node_turn(j), w, false)
+                                         : space_vector(v_before + turned(element_turn(j - 1), w - w_before, false));
+                w_before = w;
+                v_before = position(j);
+            }
+        } else {
+            // (T^T r)_j = Q_j-1^T (r_j + s_j) - Q_j^T s_j, s_j the sum of r over the nodes after j up to the next root
+            space_vector after = space_vector::Zero();
+            for (Eigen::Index j = nodes - 1; j >= 0; --j) {
+                const space_vector through = position(j) + after;
+                space_vector u =
+                    is_root(j) ? turned(node_turn(j), through, true) : turned(element_turn(j - 1), through, true);
+                if (j + 1 < nodes && !is_root(j + 1)) u -= turned(element_turn(j), after, true);
+                position(j) = u;
+                after = is_root(j) ? space_vector::Zero() : through;
             }
         }
     }
-    /// v := R v, or R^T v with `transpose`, R given by node_rotations().
-    void rotate_as_nodes(const vector& rotations, vector& v, bool transpose) const {
-        const Eigen::Index nodes = dofs() / node_dofs;
+    /// The least rotation that turns direction a into direction b, as rotation_parameters into p (the identity where
+    /// either vanishes or b points more than 120 degrees away from a).
+    template <class Parameters>
+    static void least_rotation(const space_vector& a, const space_vector& b, Parameters&& p) {
+        p.setZero();
+        p(0) = 1;
+        if constexpr (dim == 3) p(4) = scalar(0.5);
+        const scalar norms_squared = a.squaredNorm() * b.squaredNorm();
+        if (!(norms_squared > 0)) return;
+        const scalar inverse = 1 / std::sqrt(norms_squared), c = a.dot(b) * inverse;
+        if (!(c > scalar(-0.5))) return;
+        p(0) = c;
+        if constexpr (dim == 2) {
+            p(1) = (a.x() * b.y() - a.y() * b.x()) * inverse;
+        } else {
+            p.template segment<3>(1) = a.cross(b) * inverse;
+            p(4) = 1 / (1 + c);
+        }
+    }
+    /// x turned by the rotation with parameters p (least_rotation), or by its transpose.
+    template <class Parameters>
+    static space_vector turned(const Parameters& p, const space_vector& x, bool transpose) {
         const scalar sign = transpose ? -1 : 1;
-        for (Eigen::Index j = 0; j < nodes; ++j) {
-            const auto p = rotations.template segment<rotation_parameters>(rotation_parameters * j);
-            for (int part = 0; part < 2; ++part) {
-                auto x = v.template segment<dim>(node_dofs * j + part * dim);
-                if constexpr (dim == 2) {
-                    const scalar c = p(0), s = sign * p(1), x0 = x(0);
-                    x(0) = c * x0 - s * x(1);
-                    x(1) = s * x0 + c * x(1);
-                } else {
-                    // Rodrigues with k = a x b / (|a||b|) (|k| = sin theta): R x = c x + k x x + k (k.x) / (1 + c)
-                    const space_vector k = sign * p.template segment<3>(1), x0 = x;
-                    x = p(0) * x0 + k.cross(x0) + k * (k.dot(x0) * p(4));
-                }
-            }
+        if constexpr (dim == 2) {
+            const scalar c = p(0), s = sign * p(1);
+            return space_vector(c * x(0) - s * x(1), s * x(0) + c * x(1));
+        } else {
+            // Rodrigues with k = a x b / (|a||b|) (|k| = sin theta): R x = c x + k x x + k (k.x) / (1 + c)
+            const space_vector k = sign * p.template segment<3>(1);
+            return p(0) * x + k.cross(x) + k * (k.dot(x) * p(4));
         }
     }
     /// rotate_as_nodes() with the rotation node_rotations(q_from, q_to) makes.

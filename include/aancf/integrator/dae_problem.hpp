@@ -32,17 +32,18 @@
 /// added mass): p.mass_times(q, v, out), out = M(q) v, which hht_index3 then uses in place of mass_times(v, out)
 /// (the iteration matrix's c_M M is then M(q) too), p.mass_matrix(q) (modal analysis) and
 /// p.kinetic_energy(q, q_dot) (simulation's energies); p.node_rotations(q_from, q_to, rotations) and
-/// p.rotate_as_nodes(rotations, v, transpose) (v := R v or R^T v, R the rotation of the nodes from q_from to q_to, with
-/// which a kept iteration matrix is turned: hht_options::rotate_kept_matrix); simulation needs p.kinetic_energy(q_dot),
-/// p.strain_energy(q) and p.gravity_potential(q) [J] (has_energies_v), and p.damping_power(q, q_dot) [W]
-/// for a stepper that does not report it; a condition a step must meet beyond its equations, set by a parameter
-/// of the problem that the step adjusts (a constant-tension winch's rate, THEORY.md section 11.6):
-/// p.begin_step_condition(t_n, h) at the start of each attempt, and p.step_condition(t_n+1, h, q, q_dot, lambda)
-/// after Newton converged, a step_condition (met; adjusted: the parameter changed, iterate again; failed);
+/// p.rotate_as_nodes(rotations, v, transpose) (v := T v or T^T v, T the turn of the problem from q_from to q_to, an
+/// invertible map of the coordinates' changes that leaves those a constraint acts on as they are, with which a kept
+/// iteration matrix S is used as T^-T S T^-1: hht_options::rotate_kept_matrix); simulation needs
+/// p.kinetic_energy(q_dot), p.strain_energy(q) and p.gravity_potential(q) [J] (has_energies_v), and
+/// p.damping_power(q, q_dot) [W] for a stepper that does not report it; a condition a step must meet beyond its
+/// equations, set by a parameter of the problem that the step adjusts (a constant-tension winch's rate, THEORY.md
+/// section 11.6): p.begin_step_condition(t_n, h) at the start of each attempt, and
+/// p.step_condition(t_n+1, h, q, q_dot, lambda) after Newton converged, a step_condition (met; adjusted: the
+/// parameter changed, iterate again; failed);
 /// p.changes_abruptly(t_from, t_to) -> bool, true if the problem's time-dependent model changed non-smoothly in
-/// (t_from, t_to] (a winch's rate that jumps where min_length stops a reel-in), after which simulation restarts
-/// the stepper (the history of the steps before belongs to the old model).
-/// assembly/cable_problem.hpp meets all of them.
+/// (t_from, t_to] (a winch's rate that jumps where min_length stops a reel-in), after which simulation restarts the
+/// stepper (the history of the steps before belongs to the old model). assembly/cable_problem.hpp meets all of them.
 ///
 /// Each requirement is a detection trait (std::void_t on the call), and check_dae_problem<P>() (and the
 /// others below) stop the compiler with a message naming the first requirement P misses:

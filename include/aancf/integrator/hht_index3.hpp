@@ -399,7 +399,7 @@ private:
             if (need_matrix) using_kept_matrix_ = false;
             evaluate(problem, c, need_matrix);
             const bool turned = !need_matrix && turns_kept_matrix(problem);
-            // with a kept matrix the scaled residual's norm is taken in the same pass (turned: of R^T r_1 below)
+            // with a kept matrix the scaled residual's norm is taken in the same pass (turned: of T^T r_1 below)
             const residual_norms norms = evaluate_residual(c.alpha, c.mass, !need_matrix && !turned);
             result.residual = norms.residual;
             const double constraint_violation = phi_.size() ? phi_.lpNorm<Eigen::Infinity>() : 0.0;
@@ -544,7 +544,7 @@ private:
         else
             return false;
     }
-    /// transported_residual_ = R^T r_1, R the rotation of the nodes from the kept matrix's configuration to the iterate
+    /// transported_residual_ = T^T r_1, T the turn of the problem from the kept matrix's configuration to the iterate
     /// (node_rotations_, which newton_correction() turns the correction with).
     template <class Problem>
     void turn_residual(const Problem& problem) {
@@ -557,8 +557,8 @@ private:
 
     /// Solves for the Newton correction and applies it (lambda, then q_dd, q and q_dot by correct_iterate());
     /// returns the correction's norm and sets q_scale to ||q||_inf of the corrected iterate.
-    /// With `turned` (turns_kept_matrix()), the kept matrix S is used as R S R^T (THEORY.md section 3.2): the
-    /// correction R S^-1 R^T r_1, from transported_residual_ = R^T r_1 (turn_residual()).
+    /// With `turned` (turns_kept_matrix()), the kept matrix S is used as T^-T S T^-1 (THEORY.md section 3.2): the
+    /// correction T S^-1 T^T r_1, from transported_residual_ = T^T r_1 (turn_residual()).
     template <class Problem>
     double newton_correction(const Problem& problem, const step_coefficients& c, bool turned, double& q_scale) {
         constraint_residual_ = phi_ / c.stiffness;
@@ -806,8 +806,8 @@ private:
     vector factorized_constraints_;       ///< constraint_jacobian_'s values at the last factorisation
     vector factorized_q_;                 ///< the configuration the kept iteration matrix was made at
     std::size_t factorized_at_step_ = 0;  ///< counters_.steps when it was made (hht_options::max_kept_steps)
-    vector transported_residual_;         ///< R^T r_1 (newton_correction)
-    vector node_rotations_;               ///< R at the iterate, as the problem's node_rotations() gives it
+    vector transported_residual_;         ///< T^T r_1 (newton_correction)
+    vector node_rotations_;               ///< T at the iterate, as the problem's node_rotations() gives it
     vector forces_, phi_, gamma_rhs_, q_, q_dot_, q_ddot_, lambda_, base_q_, base_q_dot_, residual_,
         constraint_residual_, mass_acceleration_, delta_q_ddot_, delta_lambda_, residual_scale_;
     bool start_pending_ = false;  ///< initialize() ran and no step was taken since (advance()'s start ramp)

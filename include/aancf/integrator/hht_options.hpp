@@ -64,9 +64,10 @@ struct hht_options {
     /// When the iteration matrix is remade. Modified Newton by default: on the benchmark it takes a third of
     /// full Newton's time per step (bench/stepper_bench).
     jacobian_update update = jacobian_update::when_slow;
-    /// With a kept matrix, solve with R S R^T instead of S, R the rotation of the problem's nodes since S was made
-    /// (where the problem offers node_rotations, dae_problem.hpp; THEORY.md section 3.2): the stiff directions of
-    /// S (axial on long elements, bending on short ones, each damped 1/(beta h) times) turn with the cable.
+    /// With a kept matrix, correct by T S^-1 T^T r instead of S^-1 r, T the turn of the problem's nodes and elements
+    /// since S was made (where the problem offers node_rotations, dae_problem.hpp; THEORY.md section 3.2): the stiff
+    /// directions of S (axial on long elements, bending on short ones, each damped 1/(beta h) times) turn with the
+    /// cable.
     bool rotate_kept_matrix = true;
     /// A matrix kept across steps serves at most this many steps (0: no limit); the next step starts with a fresh one.
     /// Why: a kept matrix contracts the worse the older it is (on the benchmark, turned, the rate after 16, 64 and 256
