@@ -470,20 +470,21 @@ public:
         }
         return scales;
     }
-    /// The turn T of the cable from q_from to q_to with which hht_index3 uses a kept iteration matrix S as T S T^T
-    /// (THEORY.md section 3.2). Its parts, as `rotation_parameters` each (in the plane (cos, sin), in space
-    /// (cos, k, 1 / (1 + cos)) with k = a x b / (|a| |b|)): R_j per node, the rotation that turns node j's slope a in
-    /// q_from into its direction b in q_to (in space the least such rotation, about a x b); then Q_e per element
-    /// e = (j, j + 1), the same for the sum of its two end slopes; then one entry per node, 1 where the node is a
-    /// root (the first node, and every node a constraint acts on) and 0 elsewhere. T turns each slope by its node's
-    /// R_j and each element's relative position r_j+1 - r_j by its Q_e, from the root before it, which it turns by
-    /// R_j (v_root = R_root w_root, v_j+1 = v_j + Q_e (w_j+1 - w_j)), so that a translation stays a translation:
-    /// turning positions node by node too carried the old curvature into the relative positions of a smooth axial
-    /// field, which the bending stiffness of elements short against the diameter resists (THEORY.md section 3.2). A
-    /// rigid rotation Q of the whole cable gives T = diag(Q, ..., Q), and the objective elastic forces make
-    /// T S T^T the matrix at q_to. A root a constraint acts on keeps R_j = I, so that T leaves its coordinates as they
-    /// are (the rows of Phi_q that S was factorised with stay those of T S T^T: a pinned end's position stays fixed in
-    /// x and y); a node or element whose slope reverses or vanishes keeps I too.
+    /// The turn T of the cable from q_from to q_to with which hht_index3 uses a kept iteration matrix S as T^-T S T^-1,
+    /// correcting by T S^-1 T^T r (THEORY.md section 3.2, (3.2a)). Its parts, as `rotation_parameters` each (in the
+    /// plane (cos, sin), in space (cos, k, 1 / (1 + cos)) with k = a x b / (|a| |b|)): R_j per node, the rotation that
+    /// turns node j's slope a in q_from into its direction b in q_to (in space the least such rotation, about a x b);
+    /// then Q_e per element e = (j, j + 1), the same for the sum of its two end slopes; then one entry per node, 1
+    /// where the node is a root (the first node, and every node a constraint acts on) and 0 elsewhere. T turns each
+    /// slope by its node's R_j and each element's relative position r_j+1 - r_j by its Q_e, from the root before it,
+    /// which it turns by R_j (v_root = R_root w_root, v_j+1 = v_j + Q_e (w_j+1 - w_j)), so that a translation stays a
+    /// translation: turning positions node by node too carried the old curvature into the relative positions of a
+    /// smooth axial field, which the bending stiffness of elements short against the diameter resists (THEORY.md
+    /// section 3.2). A rigid rotation Q of the whole cable gives T = diag(Q, ..., Q), orthogonal, and the objective
+    /// elastic forces make T S T^T the matrix at q_to. A root a constraint acts on keeps R_j = I, so that T leaves its
+    /// coordinates as they are (Phi_q T = Phi_q: the constraint rows S was factorised with stay those of the turned
+    /// matrix, a pinned end's position stays fixed in x and y); a node or element whose slope reverses or vanishes
+    /// keeps I too.
     static constexpr int rotation_parameters = dim == 2 ? 2 : 5;
     void node_rotations(const vector& q_from, const vector& q_to, vector& rotations) const {
         const Eigen::Index nodes = dofs() / node_dofs, P = rotation_parameters;
