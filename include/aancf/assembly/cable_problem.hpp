@@ -503,7 +503,7 @@ public:
             rotations(P * (2 * nodes - 1) + j) = held || j == 0 ? 1 : 0;
             auto p = rotations.template segment<rotation_parameters>(P * j);
             if (held)
-                least_rotation(space_vector::Zero(), space_vector::Zero(), p);
+                identity_rotation(p);
             else
                 least_rotation(slope(q_from, j), slope(q_to, j), p);
             if (j + 1 < nodes)
@@ -551,9 +551,7 @@ public:
     /// either vanishes or b points more than 120 degrees away from a).
     template <class Parameters>
     static void least_rotation(const space_vector& a, const space_vector& b, Parameters&& p) {
-        p.setZero();
-        p(0) = 1;
-        if constexpr (dim == 3) p(4) = scalar(0.5);
+        identity_rotation(p);
         const scalar norms_squared = a.squaredNorm() * b.squaredNorm();
         if (!(norms_squared > 0)) return;
         const scalar inverse = 1 / std::sqrt(norms_squared), c = a.dot(b) * inverse;
@@ -565,6 +563,13 @@ public:
             p.template segment<3>(1) = a.cross(b) * inverse;
             p(4) = 1 / (1 + c);
         }
+    }
+    /// The identity as rotation_parameters: c = 1, no axis (in space 1 / (1 + c) = 1/2).
+    template <class Parameters>
+    static void identity_rotation(Parameters&& p) {
+        p.setZero();
+        p(0) = 1;
+        if constexpr (dim == 3) p(4) = scalar(0.5);
     }
     /// x turned by the rotation with parameters p (least_rotation), or by its transpose.
     template <class Parameters>
